@@ -1,0 +1,16 @@
+# main(): the GUI, the headless runner and the command line.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @ONLY)
+
+add_library(riasmc_app STATIC
+  run_config.cpp run_config.h
+  runner.cpp runner.h
+  plot_renderer.cpp plot_renderer.h
+  commands.cpp commands.h
+)
+target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_device riasmc_resources Qt6::Core Qt6::Gui
+  PRIVATE riasmc_warnings)
+
+add_executable(riasmc-tuner main.cpp)
+target_link_libraries(riasmc-tuner PRIVATE riasmc_app riasmc_warnings)
+install(TARGETS riasmc-tuner RUNTIME DESTINATION bin)

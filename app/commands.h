@@ -1,0 +1,18 @@
+#pragma once
+// The command line (shared/spec/cli.md): run, presets, devices, identify, --help, --version.
+// Exit status: 0 done; 2 bad usage or an invalid value (nothing is run); 3 the run started
+// but a device or runtime fault ended it (the record so far is kept).
+
+#include <QStringList>
+
+namespace riasmc::app {
+
+constexpr int kExitOk = 0;
+constexpr int kExitUsage = 2;
+constexpr int kExitFault = 3;
+
+/// args without the program name. Output goes to stdout / stderr.
+int runCommandLine(const QStringList &args);
+QString helpText();
+
+} // namespace riasmc::app

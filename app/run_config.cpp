@@ -1,0 +1,476 @@
+#include "app/run_config.h"
+
+#include "core/diophantine.h"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QRegularExpression>
+#include <cmath>
+#include <functional>
+
+namespace riasmc::app {
+
+namespace {
+
+enum class Kind
+{
+    Number,
+    Int,
+    String,
+    NumberArray,
+    Object,
+    Bool
+};
+
+struct KeySpec
+{
+    const char *key;
+    Kind kind;
+    const char *help;
+    std::function<std::optional<QString>(const QJsonValue &)> check; ///< extra checks
+};
+
+std::optional<QString> oneOf(const QJsonValue &v, const QStringList &choices)
+{
+    if (!choices.contains(v.toString()))
+        return QStringLiteral("one of ") + choices.join(QStringLiteral(", "));
+    return std::nullopt;
+}
+
+std::optional<QString> positive(const QJsonValue &v)
+{
+    if (!(v.toDouble() > 0.0))
+        return QStringLiteral("a number > 0");
+    return std::nullopt;
+}
+
+std::optional<QString> nonNegative(const QJsonValue &v)
+{
+    if (!(v.toDouble() >= 0.0))
+        return QStringLiteral("a number >= 0");
+    return std::nullopt;
+}
+
+const QStringList kControllerTypes = {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed"),
+                                      QStringLiteral("flc"), QStringLiteral("pid")};
+const QStringList kPlantTypes = {QStringLiteral("paper-section5")};
+const QStringList kDeviceTypes = {QStringLiteral("sim"), QStringLiteral("serial"),
+                                  QStringLiteral("ethercat")};
+
+const std::vector<KeySpec> &schema()
+{
+    static const std::vector<KeySpec> specs = {
+        {"name", Kind::String, "preset name", {}},
+        {"description", Kind::String, "one-line description", {}},
+        {"controller.type", Kind::String, "controller",
+         [](const QJsonValue &v) { return oneOf(v, kControllerTypes); }},
+        {"controller.na", Kind::Int, "model order na", {}},
+        {"controller.nb", Kind::Int, "model order nb", {}},
+        {"controller.epsilon", Kind::Number, "adaptation gain", {}},
+        {"controller.chi_bar", Kind::Number, "compensation threshold", {}},
+        {"controller.gamma", Kind::NumberArray, "desired closed-loop polynomial", {}},
+        {"controller.theta0", Kind::NumberArray, "initial estimate [b1..bnb, a1..ana]", {}},
+        {"controller.sigma0", Kind::Number, "initial bound estimate", {}},
+        {"controller.r0", Kind::Number, "initial normaliser", {}},
+        {"controller.p_fixed", Kind::NumberArray, "fixed P", {}},
+        {"controller.q_fixed", Kind::NumberArray, "fixed Q'", {}},
+        {"controller.u_min", Kind::Number, "lower input limit", {}},
+        {"controller.u_max", Kind::Number, "upper input limit", {}},
+        {"plant.type", Kind::String, "plant",
+         [](const QJsonValue &v) { return oneOf(v, kPlantTypes); }},
+        {"plant.noise_std", Kind::Number, "noise standard deviation", nonNegative},
+        {"plant.seed", Kind::Int, "noise seed", nonNegative},
+        {"scenario.steps", Kind::Int, "run length in samples", positive},
+        {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
+        {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
+         nonNegative},
+        {"scenario.reference", Kind::Object, "reference signal", {}},
+        {"device.type", Kind::String, "device backend",
+         [](const QJsonValue &v) { return oneOf(v, kDeviceTypes); }},
+    };
+    return specs;
+}
+
+const KeySpec *findSpec(const QString &key)
+{
+    for (const KeySpec &s : schema())
+        if (key == QLatin1String(s.key))
+            return &s;
+    return nullptr;
+}
+
+QString kindText(Kind kind)
+{
+    switch (kind) {
+    case Kind::Number:
+        return QStringLiteral("a number");
+    case Kind::Int:
+        return QStringLiteral("an integer");
+    case Kind::String:
+        return QStringLiteral("a string");
+    case Kind::NumberArray:
+        return QStringLiteral("an array of numbers");
+    case Kind::Object:
+        return QStringLiteral("an object");
+    case Kind::Bool:
+        return QStringLiteral("true or false");
+    }
+    return {};
+}
+
+bool hasKind(const QJsonValue &v, Kind kind)
+{
+    switch (kind) {
+    case Kind::Number:
+        return v.isDouble() || (v.isString() && (v.toString() == QLatin1String("inf") ||
+                                                 v.toString() == QLatin1String("-inf")));
+    case Kind::Int:
+        return v.isDouble() && std::floor(v.toDouble()) == v.toDouble() &&
+               std::abs(v.toDouble()) < 9.0e15;
+    case Kind::String:
+        return v.isString();
+    case Kind::NumberArray: {
+        if (!v.isArray())
+            return false;
+        for (const QJsonValue &e : v.toArray())
+            if (!e.isDouble())
+                return false;
+        return true;
+    }
+    case Kind::Object:
+        return v.isObject();
+    case Kind::Bool:
+        return v.isBool();
+    }
+    return false;
+}
+
+[[noreturn]] void fail(const QString &message)
+{
+    throw ConfigError{message};
+}
+
+double number(const QJsonValue &v)
+{
+    if (v.isString())
+        return v.toString().startsWith(QLatin1Char('-')) ? -INFINITY : INFINITY;
+    return v.toDouble();
+}
+
+Poly toPoly(const QJsonValue &v, const QString &key)
+{
+    const QJsonArray a = v.toArray();
+    if (a.size() > Poly::kCapacity)
+        fail(key + QStringLiteral(" = ") + jsonText(v) + QStringLiteral(" is invalid: at most ") +
+             QString::number(Poly::kCapacity) + QStringLiteral(" coefficients"));
+    Poly p;
+    p.resize(static_cast<int>(a.size()));
+    for (int i = 0; i < a.size(); ++i)
+        p.coef(i) = a[i].toDouble();
+    return p;
+}
+
+void collectKeys(const QJsonObject &obj, const QString &prefix, QStringList &out)
+{
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+        const QString key = prefix.isEmpty() ? it.key() : prefix + QLatin1Char('.') + it.key();
+        if (it.value().isObject() && !findSpec(key))
+            collectKeys(it.value().toObject(), key, out);
+        else
+            out << key;
+    }
+}
+
+} // namespace
+
+QString jsonText(const QJsonValue &value)
+{
+    if (value.isUndefined())
+        return QStringLiteral("(missing)");
+    QJsonArray wrapper;
+    wrapper.append(value);
+    QString text = QString::fromUtf8(QJsonDocument(wrapper).toJson(QJsonDocument::Compact));
+    text = text.mid(1, text.size() - 2);
+    if (value.isArray())
+        text.replace(QLatin1Char(','), QStringLiteral(", "));
+    return text;
+}
+
+QList<QPair<QString, QString>> builtinPresets()
+{
+    QList<QPair<QString, QString>> list;
+    const QDir dir(QStringLiteral(":/presets"));
+    for (const QString &file : dir.entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name)) {
+        QFile f(dir.filePath(file));
+        if (!f.open(QIODevice::ReadOnly))
+            continue;
+        const QJsonObject obj = QJsonDocument::fromJson(f.readAll()).object();
+        list.append({QFileInfo(file).completeBaseName(),
+                     obj.value(QStringLiteral("description")).toString()});
+    }
+    return list;
+}
+
+QJsonObject loadPreset(const QString &nameOrPath)
+{
+    QString path;
+    const bool looksLikeFile =
+        nameOrPath.endsWith(QLatin1String(".json")) || nameOrPath.contains(QLatin1Char('/'));
+    if (looksLikeFile || QFileInfo::exists(nameOrPath)) {
+        path = nameOrPath;
+    } else {
+        path = QStringLiteral(":/presets/") + nameOrPath + QStringLiteral(".json");
+        if (!QFile::exists(path)) {
+            QStringList names;
+            for (const auto &p : builtinPresets())
+                names << p.first;
+            fail(QStringLiteral("--preset ") + nameOrPath +
+                 QStringLiteral(": no such built-in preset (built-in: ") +
+                 names.join(QStringLiteral(", ")) +
+                 QStringLiteral("; or give a path to a .json file)"));
+        }
+    }
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        fail(QStringLiteral("--preset ") + nameOrPath + QStringLiteral(": cannot open ") + path +
+             QStringLiteral(": ") + file.errorString());
+    const QByteArray bytes = file.readAll();
+    QJsonParseError error{};
+    const QJsonDocument doc = QJsonDocument::fromJson(bytes, &error);
+    if (error.error != QJsonParseError::NoError) {
+        const QByteArray before = bytes.left(error.offset);
+        const int line = static_cast<int>(before.count('\n')) + 1;
+        const int column = static_cast<int>(error.offset - (before.lastIndexOf('\n') + 1)) + 1;
+        fail(QStringLiteral("preset file ") + path + QStringLiteral(": malformed JSON at line ") +
+             QString::number(line) + QStringLiteral(", column ") + QString::number(column) +
+             QStringLiteral(": ") + error.errorString());
+    }
+    if (!doc.isObject())
+        fail(QStringLiteral("preset file ") + path +
+             QStringLiteral(": the top level must be a JSON object"));
+    QJsonObject obj = doc.object();
+    if (!obj.contains(QStringLiteral("name")))
+        obj.insert(QStringLiteral("name"), QFileInfo(path).completeBaseName());
+    return obj;
+}
+
+QJsonValue valueAt(const QJsonObject &root, const QString &dottedKey)
+{
+    const QStringList parts = dottedKey.split(QLatin1Char('.'));
+    QJsonValue v = root;
+    for (const QString &part : parts) {
+        if (!v.isObject())
+            return QJsonValue(QJsonValue::Undefined);
+        v = v.toObject().value(part);
+    }
+    return v;
+}
+
+void setValueAt(QJsonObject &root, const QString &dottedKey, const QJsonValue &value)
+{
+    const int dot = dottedKey.indexOf(QLatin1Char('.'));
+    if (dot < 0) {
+        root.insert(dottedKey, value);
+        return;
+    }
+    const QString head = dottedKey.left(dot);
+    QJsonObject child = root.value(head).toObject();
+    setValueAt(child, dottedKey.mid(dot + 1), value);
+    root.insert(head, child);
+}
+
+void applyOverride(QJsonObject &preset, const QString &assignment)
+{
+    const int eq = assignment.indexOf(QLatin1Char('='));
+    if (eq <= 0)
+        fail(QStringLiteral("--set ") + assignment + QStringLiteral(": expected KEY=VALUE"));
+    const QString key = assignment.left(eq).trimmed();
+    const QString text = assignment.mid(eq + 1);
+    static const QRegularExpression keyPattern(QStringLiteral("^[a-z0-9_]+(\\.[a-z0-9_]+)+$"));
+    if (!keyPattern.match(key).hasMatch())
+        fail(QStringLiteral("--set ") + assignment + QStringLiteral(": '") + key +
+             QStringLiteral("' is not a key of the form section.name"));
+    if (!findSpec(key) && !key.startsWith(QLatin1String("device.")) &&
+        !key.startsWith(QLatin1String("scenario.reference.")))
+        fail(key + QStringLiteral(": unknown key (see `riasmc-tuner --help` and docs/presets.md)"));
+    // VALUE is JSON if it parses as JSON, otherwise a bare string.
+    QJsonParseError error{};
+    const QJsonDocument doc = QJsonDocument::fromJson("[" + text.toUtf8() + "]", &error);
+    QJsonValue value;
+    if (error.error == QJsonParseError::NoError && doc.array().size() == 1)
+        value = doc.array().at(0);
+    else
+        value = text;
+    setValueAt(preset, key, value);
+}
+
+Reference buildReference(const QJsonObject &ref, const QString &prefix)
+{
+    const QString type = ref.value(QStringLiteral("type")).toString(QStringLiteral("paper-square"));
+    if (type == QLatin1String("paper-square"))
+        return Reference::paperSquare();
+    if (type == QLatin1String("constant")) {
+        const QJsonValue v = ref.value(QStringLiteral("value"));
+        if (!v.isDouble())
+            fail(prefix + QStringLiteral(".value = ") + jsonText(v) +
+                 QStringLiteral(" is invalid: expected a number"));
+        return Reference::constant(v.toDouble());
+    }
+    if (type == QLatin1String("steps")) {
+        const QJsonValue v = ref.value(QStringLiteral("schedule"));
+        std::vector<std::pair<double, double>> schedule;
+        bool ok = v.isArray() && !v.toArray().isEmpty();
+        for (const QJsonValue &e : v.toArray()) {
+            const QJsonArray pair = e.toArray();
+            if (pair.size() != 2 || !pair[0].isDouble() || !pair[1].isDouble() ||
+                pair[0].toDouble() < 0)
+                ok = false;
+            else
+                schedule.emplace_back(pair[0].toDouble(), pair[1].toDouble());
+        }
+        if (!ok)
+            fail(prefix + QStringLiteral(".schedule = ") + jsonText(v) +
+                 QStringLiteral(
+                     " is invalid: expected a non-empty array of [time_s >= 0, value] pairs"));
+        return Reference::steps(std::move(schedule));
+    }
+    fail(prefix + QStringLiteral(".type = ") + jsonText(QJsonValue(type)) +
+         QStringLiteral(" is invalid: one of paper-square, constant, steps"));
+}
+
+RunConfig buildRunConfig(const QJsonObject &preset)
+{
+    // 1. Every key known, every value of its kind.
+    QStringList keys;
+    collectKeys(preset, QString(), keys);
+    for (const QString &key : keys) {
+        if (key.startsWith(QLatin1String("device.")) && key != QLatin1String("device.type"))
+            continue; // validated against the backend's schema
+        if (key.startsWith(QLatin1String("scenario.reference.")))
+            continue; // validated by buildReference
+        const KeySpec *spec = findSpec(key);
+        if (!spec)
+            fail(key + QStringLiteral(": unknown key (see docs/presets.md)"));
+        const QJsonValue v = valueAt(preset, key);
+        if (!hasKind(v, spec->kind))
+            fail(key + QStringLiteral(" = ") + jsonText(v) +
+                 QStringLiteral(" is invalid: expected ") + kindText(spec->kind));
+        if (spec->check)
+            if (auto what = spec->check(v))
+                fail(key + QStringLiteral(" = ") + jsonText(v) +
+                     QStringLiteral(" is invalid: expected ") + *what);
+    }
+
+    RunConfig c;
+    c.json = preset;
+    c.presetName = preset.value(QStringLiteral("name")).toString();
+    c.presetDescription = preset.value(QStringLiteral("description")).toString();
+
+    // 2. Controller.
+    const QJsonObject ctrl = preset.value(QStringLiteral("controller")).toObject();
+    c.controllerJson = ctrl;
+    c.controllerType = ctrl.value(QStringLiteral("type")).toString(QStringLiteral("riasmc"));
+    RiasmcParams &p = c.riasmc;
+    auto num = [&](const char *name, double &field) {
+        const QJsonValue v = ctrl.value(QLatin1String(name));
+        if (!v.isUndefined())
+            field = number(v);
+    };
+    auto integer = [&](const char *name, int &field) {
+        const QJsonValue v = ctrl.value(QLatin1String(name));
+        if (!v.isUndefined()) {
+            const double d = v.toDouble();
+            field = d > 1e6 ? 1000000 : (d < -1e6 ? -1000000 : static_cast<int>(d));
+        }
+    };
+    auto poly = [&](const char *name, Poly &field) {
+        const QJsonValue v = ctrl.value(QLatin1String(name));
+        if (!v.isUndefined())
+            field = toPoly(v, QStringLiteral("controller.") + QLatin1String(name));
+    };
+    integer("na", p.na);
+    integer("nb", p.nb);
+    num("epsilon", p.epsilon);
+    num("chi_bar", p.chiBar);
+    poly("gamma", p.gamma);
+    poly("theta0", p.theta0);
+    num("sigma0", p.sigma0);
+    num("r0", p.r0);
+    poly("p_fixed", p.pFixed);
+    poly("q_fixed", p.qFixed);
+    num("u_min", p.uMin);
+    num("u_max", p.uMax);
+    p.fixedWeights = c.controllerType == QLatin1String("riasmc-fixed");
+    if (auto error = validate(p)) {
+        QString msg = QString::fromStdString(error->message("controller."));
+        fail(msg);
+    }
+    if (c.controllerType == QLatin1String("flc") || c.controllerType == QLatin1String("pid"))
+        fail(QStringLiteral("controller.type = \"") + c.controllerType +
+             QStringLiteral("\" is not available with plant.type = \"") +
+             preset.value(QStringLiteral("plant"))
+                 .toObject()
+                 .value(QStringLiteral("type"))
+                 .toString() +
+             QStringLiteral("\": the baselines need the SMA plant"));
+
+    // 3. Plant.
+    const QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
+    c.plantJson = plant;
+    c.plantType = plant.value(QStringLiteral("type")).toString(QStringLiteral("paper-section5"));
+    c.noiseStd = plant.value(QStringLiteral("noise_std")).toDouble(0.05);
+    c.seed = static_cast<quint64>(plant.value(QStringLiteral("seed")).toDouble(1));
+
+    // 4. Scenario.
+    const QJsonObject scenario = preset.value(QStringLiteral("scenario")).toObject();
+    c.scenarioJson = scenario;
+    if (scenario.contains(QStringLiteral("steps")) &&
+        scenario.contains(QStringLiteral("duration_s")))
+        fail(QStringLiteral(
+            "scenario.steps and scenario.duration_s are both set: give one of them"));
+    c.steps = static_cast<long>(scenario.value(QStringLiteral("steps")).toDouble(200));
+    c.durationS = scenario.value(QStringLiteral("duration_s")).toDouble(0.0);
+    c.metricsFromS = scenario.value(QStringLiteral("metrics_from_s")).toDouble(0.0);
+    c.referenceJson = scenario.value(QStringLiteral("reference")).toObject();
+    buildReference(c.referenceJson, QStringLiteral("scenario.reference")); // validates
+
+    // 5. Device.
+    const QJsonObject device = preset.value(QStringLiteral("device")).toObject();
+    c.deviceType = device.value(QStringLiteral("type")).toString(QStringLiteral("sim"));
+    for (auto it = device.begin(); it != device.end(); ++it) {
+        if (it.key() == QLatin1String("type"))
+            continue;
+        const QJsonValue v = it.value();
+        dev::SettingValue sv;
+        if (v.isBool())
+            sv = v.toBool();
+        else if (v.isDouble() && std::floor(v.toDouble()) == v.toDouble() &&
+                 std::abs(v.toDouble()) < 9e15)
+            sv = static_cast<long long>(v.toDouble());
+        else if (v.isDouble())
+            sv = v.toDouble();
+        else if (v.isString())
+            sv = v.toString().toStdString();
+        else
+            fail(QStringLiteral("device.") + it.key() + QStringLiteral(" = ") + jsonText(v) +
+                 QStringLiteral(" is invalid: expected a number, a string or true/false"));
+        c.deviceSettings[it.key().toStdString()] = sv;
+    }
+    return c;
+}
+
+QStringList flattenedParameters(const QJsonObject &preset)
+{
+    QStringList keys;
+    collectKeys(preset, QString(), keys);
+    keys.sort();
+    QStringList lines;
+    for (const QString &key : keys)
+        lines << key + QStringLiteral(" = ") + jsonText(valueAt(preset, key));
+    return lines;
+}
+
+} // namespace riasmc::app

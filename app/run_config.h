@@ -1,0 +1,81 @@
+#pragma once
+// A run's configuration: a preset (JSON) with --set overrides, validated key by key.
+//
+// Preset files are JSON objects with the sections "controller", "plant", "scenario",
+// "device" (and "name", "description"). Every key is known to a schema; an unknown key, a
+// value of the wrong type or out of its range is refused with a message naming the key,
+// the value and what is valid (docs/presets.md lists the keys).
+//
+// Threading: GUI / CLI thread only.
+
+#include "core/params.h"
+#include "core/reference.h"
+#include "devices/device.h"
+
+#include <QJsonObject>
+#include <QString>
+#include <QStringList>
+#include <optional>
+
+namespace riasmc::app {
+
+/// Thrown for bad usage or an invalid value (exit status 2).
+struct ConfigError
+{
+    QString message;
+};
+
+struct RunConfig
+{
+    QString presetName;
+    QString presetDescription;
+    QJsonObject json; ///< the effective preset (after overrides)
+
+    QString controllerType = QStringLiteral("riasmc"); ///< riasmc, riasmc-fixed, flc, pid
+    RiasmcParams riasmc;
+    QJsonObject controllerJson; ///< the controller section (baselines read their keys)
+
+    QString plantType = QStringLiteral("paper-section5");
+    double noiseStd = 0.05;
+    quint64 seed = 1;
+    QJsonObject plantJson;
+
+    long steps = 200;          ///< transitions: samples k = 0..steps
+    double durationS = 0.0;    ///< alternative to steps (0: use steps)
+    double metricsFromS = 0.0; ///< metrics ignore samples before this time
+    QJsonObject referenceJson;
+    QJsonObject scenarioJson;
+
+    QString deviceType = QStringLiteral("sim");
+    dev::Settings deviceSettings; ///< device.* other than type
+};
+
+/// Built-in preset names with their descriptions (from the Qt resources).
+QList<QPair<QString, QString>> builtinPresets();
+
+/// Loads a built-in preset by name, or a file if nameOrPath ends in .json or exists.
+/// @throws ConfigError naming the file and the JSON error position, or the unknown name.
+QJsonObject loadPreset(const QString &nameOrPath);
+
+/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset.
+/// @throws ConfigError for a malformed assignment or an unknown key.
+void applyOverride(QJsonObject &preset, const QString &assignment);
+
+/// Validates every key and value and builds the configuration.
+/// @throws ConfigError naming the key.
+RunConfig buildRunConfig(const QJsonObject &preset);
+
+/// Reads the dotted key (e.g. "controller.epsilon"); an undefined QJsonValue if absent.
+QJsonValue valueAt(const QJsonObject &root, const QString &dottedKey);
+void setValueAt(QJsonObject &root, const QString &dottedKey, const QJsonValue &value);
+
+/// The reference described by scenario.reference.
+Reference buildReference(const QJsonObject &referenceJson, const QString &keyPrefix);
+
+/// Text of a JSON value for messages ("2.5", "[1, -0.8]", "\"abc\"").
+QString jsonText(const QJsonValue &value);
+
+/// Every "KEY = VALUE" line of the effective configuration (for CSV headers), sorted.
+QStringList flattenedParameters(const QJsonObject &preset);
+
+} // namespace riasmc::app

@@ -1,0 +1,32 @@
+# Project-wide compile settings and helpers.
+
+add_library(riasmc_warnings INTERFACE)
+target_compile_options(riasmc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+  -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+if(RIASMC_WERROR)
+  target_compile_options(riasmc_warnings INTERFACE -Werror)
+endif()
+
+if(RIASMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# riasmc_add_qtest(NAME SOURCES src... LIBS lib... [LABELS l...] [TIMEOUT s])
+# One QtTest executable registered with CTest; runs with the offscreen platform.
+function(riasmc_add_qtest name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test riasmc_warnings ${T_LIBS})
+  target_compile_definitions(${name} PRIVATE RIASMC_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;RIASMC_PLUGIN_PATH=${RIASMC_PLUGIN_OUTPUT_DIR}")
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()

@@ -1,0 +1,149 @@
+#include "core/csv_format.h"
+
+#include <charconv>
+#include <cmath>
+
+namespace riasmc {
+
+namespace {
+
+struct FlagName
+{
+    std::uint32_t bit;
+    const char *name;
+};
+
+constexpr FlagName kFlagNames[] = {
+    {kFlagWeightsHeld, "weights_held"},
+    {kFlagClamped, "clamped"},
+    {kFlagInputHeld, "input_held"},
+    {kFlagSafeOutput, "safe_output"},
+    {kFlagEStop, "estop"},
+    {kFlagStaleInput, "stale_input"},
+    {kFlagDeviceError, "device_error"},
+    {kFlagOverrun, "overrun"},
+    {kFlagRateLimited, "rate_limited"},
+};
+
+} // namespace
+
+void appendNumber(std::string &out, double v)
+{
+    if (std::isnan(v)) {
+        out += "nan";
+        return;
+    }
+    if (std::isinf(v)) {
+        out += v > 0 ? "inf" : "-inf";
+        return;
+    }
+    char buf[40];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, res.ptr);
+}
+
+std::string flagsText(std::uint32_t flags)
+{
+    std::string s;
+    for (const FlagName &f : kFlagNames)
+        if (flags & f.bit) {
+            if (!s.empty())
+                s += '|';
+            s += f.name;
+        }
+    return s;
+}
+
+std::uint32_t parseFlags(const std::string &text)
+{
+    std::uint32_t flags = 0;
+    size_t start = 0;
+    while (start <= text.size()) {
+        size_t end = text.find('|', start);
+        if (end == std::string::npos)
+            end = text.size();
+        const std::string token = text.substr(start, end - start);
+        for (const FlagName &f : kFlagNames)
+            if (token == f.name)
+                flags |= f.bit;
+        start = end + 1;
+    }
+    return flags;
+}
+
+CsvLayout layoutFor(const Sample &first, std::vector<std::string> extraNames, bool timing)
+{
+    CsvLayout l;
+    l.nb = first.nb;
+    l.na = first.na;
+    l.np = first.np;
+    l.nq = first.nq;
+    l.extraNames = std::move(extraNames);
+    l.timing = timing;
+    return l;
+}
+
+std::string csvHeader(const CsvLayout &l)
+{
+    std::string h = "k,t,y_ref,y,u,e,lambda,sigma_hat,zeta_hat,chi,s";
+    for (int i = 1; i <= l.nb; ++i)
+        h += ",b" + std::to_string(i);
+    for (int i = 1; i <= l.na; ++i)
+        h += ",a" + std::to_string(i);
+    for (int i = 0; i < l.np; ++i)
+        h += ",p" + std::to_string(i);
+    for (int i = 0; i < l.nq; ++i)
+        h += ",q" + std::to_string(i);
+    h += ",R,flags";
+    for (const std::string &name : l.extraNames)
+        h += "," + name;
+    if (l.timing)
+        h += ",wake_latency_us,compute_us";
+    return h + "\n";
+}
+
+void appendCsvRow(std::string &out, const Sample &s, const CsvLayout &l)
+{
+    char buf[24];
+    const auto res = std::to_chars(buf, buf + sizeof buf, s.k);
+    out.append(buf, res.ptr);
+    const double head[] = {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s};
+    for (double v : head) {
+        out += ',';
+        appendNumber(out, v);
+    }
+    for (int i = 0; i < l.nb + l.na; ++i) {
+        out += ',';
+        appendNumber(out, i < s.nb + s.na ? s.theta[i] : kNaN);
+    }
+    for (int i = 0; i < l.np; ++i) {
+        out += ',';
+        appendNumber(out, i < s.np ? s.p[i] : kNaN);
+    }
+    for (int i = 0; i < l.nq; ++i) {
+        out += ',';
+        appendNumber(out, i < s.nq ? s.q[i] : kNaN);
+    }
+    out += ',';
+    appendNumber(out, s.R);
+    out += ',';
+    for (const FlagName &f : kFlagNames)
+        if (s.flags & f.bit) {
+            if (out.back() != ',')
+                out += '|';
+            out += f.name;
+        }
+    for (size_t i = 0; i < l.extraNames.size(); ++i) {
+        out += ',';
+        appendNumber(out, static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN);
+    }
+    if (l.timing) {
+        out += ',';
+        appendNumber(out, s.wakeLatencyUs);
+        out += ',';
+        appendNumber(out, s.computeUs);
+    }
+    out += '\n';
+}
+
+} // namespace riasmc

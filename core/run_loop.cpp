@@ -1,0 +1,174 @@
+#include "core/run_loop.h"
+
+#include "core/params.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+
+namespace riasmc {
+
+std::optional<Pacing> Pacing::parse(const std::string &text)
+{
+    Pacing p;
+    if (text == "fast") {
+        p.mode = Mode::Fast;
+        return p;
+    }
+    if (text == "realtime" || text == "1") {
+        p.mode = Mode::RealTime;
+        return p;
+    }
+    char *end = nullptr;
+    const double f = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !(f > 0.0) || !std::isfinite(f))
+        return std::nullopt;
+    p.mode = Mode::Scaled;
+    p.factor = f;
+    return p;
+}
+
+std::string Pacing::toString() const
+{
+    switch (mode) {
+    case Mode::Fast:
+        return "fast";
+    case Mode::RealTime:
+        return "realtime";
+    case Mode::Scaled:
+        return formatNumber(factor);
+    }
+    return "?";
+}
+
+LoopIo::Status PlantIo::read(double, double &y, Sample &sample)
+{
+    y = m_plant.output();
+    const int n = m_plant.extraCount() < kMaxExtra ? m_plant.extraCount() : kMaxExtra;
+    sample.nExtra = n;
+    for (int i = 0; i < n; ++i)
+        sample.extra[i] = m_plant.extraValue(i);
+    return Status::Ok;
+}
+
+LoopIo::Status PlantIo::write(double, double u)
+{
+    m_plant.advance(u);
+    return Status::Ok;
+}
+
+ControlLoop::ControlLoop(Controller &controller, LoopIo &io, const Reference &reference,
+                         SampleSink &sink, LoopHooks *hooks)
+    : m_controller(controller), m_io(io), m_reference(reference), m_sink(sink), m_hooks(hooks)
+{
+}
+
+namespace {
+
+constexpr long kNsPerSec = 1000000000L;
+
+timespec addNs(timespec t, long long ns)
+{
+    long long total = static_cast<long long>(t.tv_nsec) + ns;
+    t.tv_sec += static_cast<time_t>(total / kNsPerSec);
+    t.tv_nsec = static_cast<long>(total % kNsPerSec);
+    if (t.tv_nsec < 0) {
+        t.tv_nsec += kNsPerSec;
+        t.tv_sec -= 1;
+    }
+    return t;
+}
+
+double diffUs(const timespec &a, const timespec &b)
+{
+    return static_cast<double>(a.tv_sec - b.tv_sec) * 1e6 +
+           static_cast<double>(a.tv_nsec - b.tv_nsec) * 1e-3;
+}
+
+} // namespace
+
+LoopOutcome ControlLoop::run(const LoopOptions &options)
+{
+    LoopOutcome outcome;
+    const double ts = options.samplePeriod;
+    const bool paced = options.pacing.mode != Pacing::Mode::Fast;
+    const double factor = options.pacing.mode == Pacing::Mode::Scaled ? options.pacing.factor : 1.0;
+    const long long periodNs = static_cast<long long>(std::llround(ts / factor * 1e9));
+    timespec start{};
+    clock_gettime(CLOCK_MONOTONIC, &start);
+
+    for (long k = 0; options.steps <= 0 || k < options.steps; ++k) {
+        if (stopRequested()) {
+            outcome.end = LoopOutcome::End::Stopped;
+            break;
+        }
+        Sample sample;
+        const timespec deadline = addNs(start, periodNs * k);
+        if (paced) {
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+            }
+        }
+        timespec woke{};
+        clock_gettime(CLOCK_MONOTONIC, &woke);
+        if (paced) {
+            sample.wakeLatencyUs = diffUs(woke, deadline);
+            if (sample.wakeLatencyUs > periodNs * 1e-3)
+                sample.flags |= kFlagOverrun;
+        }
+
+        const double t = static_cast<double>(k) * ts;
+        if (m_hooks)
+            m_hooks->beginCycle(k, t);
+        sample.k = k;
+        sample.t = t;
+        sample.yRef = m_reference.at(k, t);
+        double y = 0.0;
+        const LoopIo::Status readStatus = m_io.read(t, y, sample);
+        sample.y = y;
+        if (readStatus == LoopIo::Status::Error) {
+            sample.flags |= kFlagDeviceError | kFlagSafeOutput;
+            sample.u = m_io.safeOutput();
+            m_io.goSafe();
+            m_sink.consume(sample);
+            outcome.end = LoopOutcome::End::Fault;
+            outcome.cycles = k + 1;
+            outcome.message =
+                "device read failed at k = " + std::to_string(k) + ": " + m_io.errorText();
+            return outcome;
+        }
+        if (readStatus == LoopIo::Status::Stale)
+            sample.flags |= kFlagStaleInput;
+
+        const double yRefNext = m_reference.at(k + 1, t + ts);
+        double u = m_controller.step(y, yRefNext);
+        m_controller.fillSample(sample);
+        if (m_hooks) {
+            const double filtered = m_hooks->filterOutput(u, sample);
+            if (filtered != u) {
+                m_controller.overrideLastInput(filtered);
+                u = filtered;
+            }
+        }
+        sample.u = u;
+        const LoopIo::Status writeStatus = m_io.write(t, u);
+        timespec done{};
+        clock_gettime(CLOCK_MONOTONIC, &done);
+        sample.computeUs = diffUs(done, woke);
+        if (writeStatus == LoopIo::Status::Error) {
+            sample.flags |= kFlagDeviceError | kFlagSafeOutput;
+            m_io.goSafe();
+            m_sink.consume(sample);
+            outcome.end = LoopOutcome::End::Fault;
+            outcome.cycles = k + 1;
+            outcome.message =
+                "device write failed at k = " + std::to_string(k) + ": " + m_io.errorText();
+            return outcome;
+        }
+        m_sink.consume(sample);
+        outcome.cycles = k + 1;
+    }
+    return outcome;
+}
+
+} // namespace riasmc

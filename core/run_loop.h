@@ -1,0 +1,141 @@
+#pragma once
+// The one control loop: couples a controller, an I/O endpoint (a simulated plant or a
+// device) and a reference, and yields one Sample per cycle. Headless runs, the GUI's
+// engine and hardware runs all use this loop; only the pacing differs.
+//
+// Cycle k (nominal time t = k Ts):
+//   wait for the deadline t0 + k Ts / factor (not in Fast mode)
+//   y(k)   <- io.read(t)
+//   u(k)   <- controller.step(y(k), y*(k+1))
+//   u      <- hooks.filterOutput(u)         (safety layer: limits, rate, e-stop)
+//   io.write(t, u);  sink.consume(sample k)
+//
+// Threading: run() executes on the calling thread (the control thread) and does not
+// allocate; requestStop() may be called from any thread.
+
+#include "core/controller.h"
+#include "core/plant.h"
+#include "core/reference.h"
+#include "core/sample.h"
+
+#include <atomic>
+#include <optional>
+#include <string>
+
+namespace riasmc {
+
+/// How the loop is paced.
+struct Pacing
+{
+    enum class Mode
+    {
+        Fast,
+        RealTime,
+        Scaled
+    };
+    Mode mode = Mode::Fast;
+    double factor = 1.0; ///< Scaled: this many times real time
+    /// "fast", "realtime" or a positive factor ("10" = ten times real time).
+    static std::optional<Pacing> parse(const std::string &text);
+    std::string toString() const;
+};
+
+/// The loop's view of what it controls.
+class LoopIo
+{
+public:
+    enum class Status
+    {
+        Ok,
+        Stale,
+        Error
+    };
+    virtual ~LoopIo() = default;
+    /// Real-time: the measurement for cycle time t; may fill sample.extra / nExtra.
+    virtual Status read(double t, double &y, Sample &sample) = 0;
+    /// Real-time: apply u for the cycle.
+    virtual Status write(double t, double u) = 0;
+    /// The output that is safe to hold (e.g. 0 A).
+    virtual double safeOutput() const = 0;
+    /// Drive the safe output after a fault or at the end (may block briefly).
+    virtual void goSafe() = 0;
+    /// Non-real-time: what went wrong after an Error.
+    virtual std::string errorText() const { return {}; }
+};
+
+/// A simulated plant as a LoopIo: write(u) advances the plant one sample.
+class PlantIo final : public LoopIo
+{
+public:
+    explicit PlantIo(Plant &plant, double safe = 0.0) : m_plant(plant), m_safe(safe) {}
+    Status read(double t, double &y, Sample &sample) override;
+    Status write(double t, double u) override;
+    double safeOutput() const override { return m_safe; }
+    void goSafe() override {}
+
+private:
+    Plant &m_plant;
+    double m_safe;
+};
+
+/// Receives every sample on the control thread; must not block (push to a ring).
+class SampleSink
+{
+public:
+    virtual ~SampleSink() = default;
+    virtual void consume(const Sample &sample) = 0;
+};
+
+/// Per-cycle hooks of the engine (mailbox, safety); the defaults do nothing.
+class LoopHooks
+{
+public:
+    virtual ~LoopHooks() = default;
+    /// At the cycle boundary, before the read (apply queued parameter changes here).
+    virtual void beginCycle(long /*k*/, double /*t*/) {}
+    /// The safety layer: returns the output to write; may set flags in the sample.
+    virtual double filterOutput(double u, Sample & /*sample*/) { return u; }
+};
+
+struct LoopOptions
+{
+    long steps = 0;            ///< cycles to run (k = 0 .. steps-1); <= 0: until stopped
+    double samplePeriod = 1.0; ///< Ts in seconds
+    Pacing pacing;
+    /// Pacing only: nominal seconds per cycle of wall time = samplePeriod / factor.
+};
+
+struct LoopOutcome
+{
+    enum class End
+    {
+        Completed,
+        Stopped,
+        Fault
+    };
+    End end = End::Completed;
+    long cycles = 0;
+    std::string message;
+};
+
+class ControlLoop
+{
+public:
+    ControlLoop(Controller &controller, LoopIo &io, const Reference &reference, SampleSink &sink,
+                LoopHooks *hooks = nullptr);
+    /// Runs on the calling thread until the steps are done, a stop is requested, or the
+    /// I/O fails (then the safe output is driven and the outcome says why).
+    LoopOutcome run(const LoopOptions &options);
+    void requestStop() { m_stop.store(true, std::memory_order_release); }
+    bool stopRequested() const { return m_stop.load(std::memory_order_acquire); }
+
+private:
+    Controller &m_controller;
+    LoopIo &m_io;
+    const Reference &m_reference;
+    SampleSink &m_sink;
+    LoopHooks *m_hooks;
+    std::atomic<bool> m_stop{false};
+};
+
+} // namespace riasmc

@@ -1,0 +1,23 @@
+# The device interface (Qt-free) and one folder per backend plugin.
+add_library(riasmc_device STATIC device.cpp device.h)
+target_include_directories(riasmc_device PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_device PRIVATE riasmc_warnings)
+
+# The Qt plugin interface (header only) for backends and the loader.
+add_library(riasmc_device_plugin INTERFACE)
+target_link_libraries(riasmc_device_plugin INTERFACE riasmc_device Qt6::Core)
+
+# riasmc_add_device_plugin(NAME SOURCES ... LIBS ...): a backend as a Qt MODULE in bin/plugins.
+function(riasmc_add_device_plugin name)
+  cmake_parse_arguments(P "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} MODULE ${P_SOURCES})
+  target_link_libraries(${name} PRIVATE riasmc_device_plugin riasmc_warnings ${P_LIBS})
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RIASMC_PLUGIN_OUTPUT_DIR} PREFIX "")
+  install(TARGETS ${name} LIBRARY DESTINATION lib/riasmc-tuner/plugins)
+endfunction()
+
+foreach(backend sim serial ethercat)
+  if(NOT backend IN_LIST RIASMC_EXCLUDE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt)
+    add_subdirectory(${backend})
+  endif()
+endforeach()

@@ -1,0 +1,246 @@
+#include "devices/device.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace riasmc::dev {
+
+const char *toString(DeviceState state)
+{
+    switch (state) {
+    case DeviceState::Unconfigured:
+        return "unconfigured";
+    case DeviceState::Inactive:
+        return "inactive";
+    case DeviceState::Active:
+        return "active";
+    case DeviceState::Error:
+        return "error";
+    }
+    return "?";
+}
+
+std::string toText(const SettingValue &value)
+{
+    struct Visitor
+    {
+        std::string operator()(bool b) const { return b ? "true" : "false"; }
+        std::string operator()(long long i) const { return std::to_string(i); }
+        std::string operator()(double d) const
+        {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.17g", d);
+            return buf;
+        }
+        std::string operator()(const std::string &s) const { return "\"" + s + "\""; }
+    };
+    return std::visit(Visitor{}, value);
+}
+
+Result Device::configure(const Settings &settings)
+{
+    const DeviceState s = state();
+    if (s == DeviceState::Active)
+        return Result::failure("configure() refused: the device is active; deactivate it first");
+    if (s != DeviceState::Unconfigured)
+        cleanup();
+    Settings full;
+    if (Result v = validateSettings(info(), settings, &full); !v)
+        return v;
+    Result r = doConfigure(full);
+    if (!r) {
+        m_lastError = r.message;
+        doCleanup();
+        m_state.store(DeviceState::Unconfigured, std::memory_order_release);
+        return r;
+    }
+    m_state.store(DeviceState::Inactive, std::memory_order_release);
+    return r;
+}
+
+Result Device::activate()
+{
+    const DeviceState s = state();
+    if (s == DeviceState::Active)
+        return Result::success();
+    if (s != DeviceState::Inactive)
+        return Result::failure(std::string("activate() refused: the device is ") + toString(s) +
+                               ", it must be configured (inactive) first");
+    Result r = doActivate();
+    if (!r) {
+        m_lastError = r.message;
+        return r;
+    }
+    m_state.store(DeviceState::Active, std::memory_order_release);
+    return r;
+}
+
+Result Device::deactivate()
+{
+    const DeviceState s = state();
+    if (s == DeviceState::Unconfigured || s == DeviceState::Inactive)
+        return Result::success();
+    // Safe output first, whatever state we are in, then let the backend quiet the link.
+    doSafeOutput();
+    Result r = doDeactivate();
+    m_state.store(DeviceState::Inactive, std::memory_order_release);
+    if (!r)
+        m_lastError = r.message;
+    return r;
+}
+
+void Device::cleanup()
+{
+    if (state() == DeviceState::Active || state() == DeviceState::Error)
+        deactivate();
+    if (state() != DeviceState::Unconfigured)
+        doCleanup();
+    m_state.store(DeviceState::Unconfigured, std::memory_order_release);
+}
+
+IoStatus Device::read(double t, Measurement &out)
+{
+    const DeviceState s = state();
+    if (s != DeviceState::Active && s != DeviceState::Inactive)
+        return s == DeviceState::Error ? IoStatus::Error : IoStatus::Refused;
+    const IoStatus st = doRead(t, out);
+    if (st == IoStatus::Error) {
+        m_state.store(DeviceState::Error, std::memory_order_release);
+        doSafeOutput();
+    }
+    return st;
+}
+
+IoStatus Device::write(double t, double u)
+{
+    const DeviceState s = state();
+    if (s == DeviceState::Error)
+        return IoStatus::Error;
+    if (s != DeviceState::Active)
+        return IoStatus::Refused;
+    const IoStatus st = doWrite(t, u);
+    if (st == IoStatus::Error) {
+        m_state.store(DeviceState::Error, std::memory_order_release);
+        doSafeOutput();
+    }
+    return st;
+}
+
+std::string Device::lastError() const
+{
+    return m_lastError;
+}
+
+void Device::setError(const std::string &message)
+{
+    m_lastError = message;
+}
+
+namespace {
+
+std::string describeValid(const SettingSpec &spec)
+{
+    std::ostringstream os;
+    switch (spec.type) {
+    case SettingSpec::Type::Bool:
+        os << "true or false";
+        break;
+    case SettingSpec::Type::Int:
+        os << "an integer";
+        if (spec.hasRange)
+            os << " in " << static_cast<long long>(spec.min) << ".."
+               << static_cast<long long>(spec.max);
+        break;
+    case SettingSpec::Type::Double:
+        os << "a number";
+        if (spec.hasRange)
+            os << " in [" << spec.min << ", " << spec.max << "]";
+        break;
+    case SettingSpec::Type::String:
+        os << "a string";
+        break;
+    case SettingSpec::Type::Choice: {
+        os << "one of ";
+        for (size_t i = 0; i < spec.choices.size(); ++i)
+            os << (i ? ", " : "") << '"' << spec.choices[i] << '"';
+        break;
+    }
+    }
+    return os.str();
+}
+
+} // namespace
+
+Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Settings *out)
+{
+    Settings full;
+    for (const SettingSpec &spec : info.settings)
+        full[spec.key] = spec.defaultValue;
+    for (const auto &[key, value] : in) {
+        const SettingSpec *spec = nullptr;
+        for (const SettingSpec &candidate : info.settings)
+            if (candidate.key == key)
+                spec = &candidate;
+        if (!spec) {
+            std::string known;
+            for (const SettingSpec &candidate : info.settings)
+                known += (known.empty() ? "" : ", ") + candidate.key;
+            return Result::failure("device." + key + ": unknown setting of the '" + info.name +
+                                   "' backend (known: " + (known.empty() ? "none" : known) + ")");
+        }
+        const std::string bad = "device." + key + " = " + toText(value) + " is invalid: expected " +
+                                describeValid(*spec);
+        SettingValue v = value;
+        switch (spec->type) {
+        case SettingSpec::Type::Bool:
+            if (!std::holds_alternative<bool>(v))
+                return Result::failure(bad);
+            break;
+        case SettingSpec::Type::Int: {
+            if (std::holds_alternative<double>(v)) {
+                const double d = std::get<double>(v);
+                if (std::floor(d) != d || !std::isfinite(d))
+                    return Result::failure(bad);
+                v = static_cast<long long>(d);
+            }
+            if (!std::holds_alternative<long long>(v))
+                return Result::failure(bad);
+            const auto i = std::get<long long>(v);
+            if (spec->hasRange && (i < spec->min || i > spec->max))
+                return Result::failure(bad);
+            break;
+        }
+        case SettingSpec::Type::Double: {
+            if (std::holds_alternative<long long>(v))
+                v = static_cast<double>(std::get<long long>(v));
+            if (!std::holds_alternative<double>(v))
+                return Result::failure(bad);
+            const double d = std::get<double>(v);
+            if (!std::isfinite(d) || (spec->hasRange && (d < spec->min || d > spec->max)))
+                return Result::failure(bad);
+            break;
+        }
+        case SettingSpec::Type::String:
+            if (!std::holds_alternative<std::string>(v))
+                return Result::failure(bad);
+            break;
+        case SettingSpec::Type::Choice: {
+            if (!std::holds_alternative<std::string>(v))
+                return Result::failure(bad);
+            bool found = false;
+            for (const std::string &c : spec->choices)
+                found = found || c == std::get<std::string>(v);
+            if (!found)
+                return Result::failure(bad);
+            break;
+        }
+        }
+        full[key] = v;
+    }
+    if (out)
+        *out = std::move(full);
+    return Result::success();
+}
+
+} // namespace riasmc::dev

@@ -1,0 +1,182 @@
+#pragma once
+// The device interface: what the control engine reads measurements from and writes
+// actuation to. Qt-free. A lifecycle in the manner of ros2_control hardware components:
+//
+//   Unconfigured --configure(settings)--> Inactive --activate()--> Active
+//        ^                                  |  ^                      |
+//        +-------------cleanup()------------+  +-----deactivate()-----+
+//   any state --fault--> Error (outputs safe) --deactivate()/cleanup()--> Inactive/Unconfigured
+//
+// The public methods are non-virtual and enforce the lifecycle; backends implement the
+// protected do*() hooks. write() in any state but Active is refused and never reaches the
+// hardware; deactivate() writes the safe output before the link goes quiet.
+//
+// Threading contract:
+//  - info(), configure(), activate(), deactivate(), cleanup(), lastError(): non-real-time,
+//    called by the engine's owner thread (GUI or CLI) while the loop is not cycling, or by
+//    the control thread at start/stop. They may allocate and block (bounded by timeouts).
+//  - read(), write(), stats(): real-time, control thread only. They must not allocate,
+//    lock a contended mutex, log, or block: slow links exchange latest values with their own
+//    I/O thread.
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace riasmc::dev {
+
+/// A settings value: bool, integer, real number or text.
+using SettingValue = std::variant<bool, long long, double, std::string>;
+using Settings = std::map<std::string, SettingValue>;
+
+/// One entry of a backend's settings schema, enough for a GUI to build a form and for the
+/// command line to validate `--set device.KEY=VALUE`.
+struct SettingSpec
+{
+    enum class Type
+    {
+        Bool,
+        Int,
+        Double,
+        String,
+        Choice
+    };
+    std::string key;   ///< e.g. "port", "baud"
+    std::string label; ///< human label
+    Type type = Type::String;
+    SettingValue defaultValue;
+    double min = 0.0; ///< Int/Double: valid range (inclusive) when hasRange
+    double max = 0.0;
+    bool hasRange = false;
+    std::vector<std::string> choices; ///< Choice: the allowed strings
+    std::string unit;
+    std::string help;
+};
+
+struct Range
+{
+    double min = 0.0;
+    double max = 0.0;
+};
+
+/// Self-description of a backend.
+struct DeviceInfo
+{
+    std::string name;            ///< backend name used as device.type ("sim", "serial", ...)
+    std::string displayName;     ///< for the GUI
+    std::string version;         ///< backend version
+    std::string inputName = "y"; ///< the measurement the controller reads
+    std::string inputUnit;
+    Range inputRange;
+    std::string outputName = "u"; ///< the actuation the controller drives
+    std::string outputUnit;
+    Range outputRange;
+    double safeOutput = 0.0;
+    std::vector<double> samplePeriods; ///< supported periods in seconds; empty: any
+    std::vector<SettingSpec> settings;
+    std::vector<std::string> extraColumns; ///< names of Measurement::extra, for the CSV
+};
+
+enum class DeviceState
+{
+    Unconfigured,
+    Inactive,
+    Active,
+    Error
+};
+const char *toString(DeviceState state);
+
+enum class IoStatus
+{
+    Ok,      ///< fresh value exchanged
+    Stale,   ///< no fresh measurement this cycle; the value is the last one
+    Refused, ///< not allowed in this lifecycle state (nothing reached the hardware)
+    Error    ///< the device failed; the engine goes safe
+};
+
+/// Result of a non-real-time call: ok, or a message saying what went wrong.
+struct Result
+{
+    bool ok = true;
+    std::string message;
+    static Result success() { return {}; }
+    static Result failure(std::string text) { return {false, std::move(text)}; }
+    explicit operator bool() const { return ok; }
+};
+
+constexpr int kMaxDeviceExtra = 8;
+
+struct Measurement
+{
+    double y = 0.0;
+    double deviceTime = 0.0; ///< device timestamp in seconds (or the host time if none)
+    int nExtra = 0;
+    double extra[kMaxDeviceExtra] = {};
+};
+
+/// Counters every backend keeps (read from the control thread; atomics for other readers).
+struct DeviceStats
+{
+    std::uint64_t framesSent = 0;
+    std::uint64_t framesReceived = 0;
+    std::uint64_t lostFrames = 0;  ///< replies that never came
+    std::uint64_t lateFrames = 0;  ///< replies that came after their cycle
+    std::uint64_t errorFrames = 0; ///< corrupt / rejected frames
+    std::uint64_t staleCycles = 0; ///< read() returned Stale
+};
+
+class Device
+{
+public:
+    virtual ~Device() = default;
+    Device(const Device &) = delete;
+    Device &operator=(const Device &) = delete;
+
+    /// Self-description (non-real-time).
+    virtual DeviceInfo info() const = 0;
+
+    Result configure(const Settings &settings);
+    Result activate();
+    Result deactivate();
+    void cleanup();
+
+    /// Real-time: fetch the newest measurement for the cycle at time t (seconds since start).
+    IoStatus read(double t, Measurement &out);
+    /// Real-time: send u for the cycle at time t. Refused unless Active.
+    IoStatus write(double t, double u);
+
+    DeviceState state() const { return m_state.load(std::memory_order_acquire); }
+    /// Message of the last failure (non-real-time).
+    std::string lastError() const;
+    virtual DeviceStats stats() const { return {}; }
+
+    /// Validates settings against the schema of info(): unknown keys, wrong types and values
+    /// out of range are refused with a message naming the key, the value and what is valid.
+    /// Missing keys take their defaults (filled into the returned map).
+    static Result validateSettings(const DeviceInfo &info, const Settings &in, Settings *out);
+
+protected:
+    Device() = default;
+    virtual Result doConfigure(const Settings &settings) = 0;
+    virtual Result doActivate() = 0;
+    virtual Result doDeactivate() = 0;
+    virtual void doCleanup() = 0;
+    virtual IoStatus doRead(double t, Measurement &out) = 0;
+    virtual IoStatus doWrite(double t, double u) = 0;
+    /// Called when read/write report Error: drive the safe output if the link allows.
+    virtual void doSafeOutput() {}
+    /// For backends' I/O threads: record a failure message (non-real-time contexts only).
+    void setError(const std::string &message);
+
+private:
+    std::atomic<DeviceState> m_state{DeviceState::Unconfigured};
+    std::string m_lastError;
+};
+
+/// Text form of a setting value (for messages and CSV headers).
+std::string toText(const SettingValue &value);
+
+} // namespace riasmc::dev

@@ -1,0 +1,6 @@
+# Presets (JSON), icons and the .desktop file, built into the binary as Qt resources.
+file(GLOB RIASMC_PRESET_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/presets/*.json)
+add_library(riasmc_resources STATIC resources.cpp)
+target_link_libraries(riasmc_resources PUBLIC Qt6::Core)
+qt_add_resources(riasmc_resources "riasmc_presets" PREFIX "/" FILES ${RIASMC_PRESET_FILES})
