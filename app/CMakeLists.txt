@@ -8,9 +8,12 @@ add_library(riasmc_app STATIC
   commands.cpp commands.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_device riasmc_resources Qt6::Core Qt6::Gui
+target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim
+  riasmc_resources Qt6::Core Qt6::Gui
   PRIVATE riasmc_warnings)
 
 add_executable(riasmc-tuner main.cpp)
+# The built-in backend plugins must exist for a run: build them with the executable.
+add_dependencies(riasmc-tuner riasmc_device_sim)
 target_link_libraries(riasmc-tuner PRIVATE riasmc_app riasmc_warnings)
 install(TARGETS riasmc-tuner RUNTIME DESTINATION bin)

@@ -8,11 +8,31 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QTextStream>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 
 namespace riasmc::app {
 
 namespace {
+
+std::atomic<bool> g_stopRequested{false};
+
+extern "C" void onStopSignal(int)
+{
+    g_stopRequested.store(true);
+}
+
+void installStopHandler()
+{
+    struct sigaction sa
+    {
+    };
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+}
 
 QTextStream &out()
 {
@@ -104,21 +124,32 @@ int commandRun(const QStringList &args)
                 QStringLiteral("--pace ") + a.pace +
                 QStringLiteral(" is invalid: expected realtime, fast or a factor > 0"));
         pacing = *p;
+    } else if (config.deviceType != QLatin1String("sim")) {
+        pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
-    if (config.deviceType != QLatin1String("sim"))
-        return usageError(QStringLiteral("device.type = \"") + config.deviceType +
-                          QStringLiteral("\" is not available in this build (available: sim)"));
+    for (const QString &w : config.warnings)
+        err() << "riasmc-tuner: warning: " << w << "\n";
+    err().flush();
 
-    const RunResult result = executeRun(config, pacing);
+    RunOptions options;
+    options.pacing = pacing;
+    options.csvPath = a.csv;
+    options.stop = &g_stopRequested;
+    installStopHandler();
+    const RunResult result = executeRun(config, options);
+    if (result.status == RunResult::Status::Invalid)
+        return usageError(result.message);
     int status = kExitOk;
-    if (result.outcome.end == LoopOutcome::End::Fault) {
-        err() << "riasmc-tuner: run ended by a fault: "
-              << QString::fromStdString(result.outcome.message) << "\n";
+    if (result.status == RunResult::Status::Fault) {
+        err() << "riasmc-tuner: run ended by a fault: " << result.message << "\n";
+        if (!a.csv.isEmpty() && result.recordedRows > 0)
+            err() << "riasmc-tuner: the record so far is kept: " << a.csv << " ("
+                  << result.recordedRows << " samples)\n";
         status = kExitFault;
     }
     QString error;
-    if (!a.csv.isEmpty() && !writeCsv(a.csv, result, config, &error)) {
-        err() << "riasmc-tuner: " << error << "\n";
+    for (const QString &w : result.warnings) {
+        err() << "riasmc-tuner: " << w << "\n";
         status = status ? status : kExitFault;
     }
     const QJsonObject metrics = metricsJson(result.metrics);
@@ -148,21 +179,33 @@ int commandRun(const QStringList &args)
             status = status ? status : kExitFault;
         }
     }
-    if (a.metrics != QLatin1String("-")) {
-        const Metrics &m = result.metrics;
-        out() << "run " << config.presetName << ": " << result.samples.size() << " samples, RMSE "
-              << formatValue(m.rmse) << ", MAD " << formatValue(m.mad) << ", IAE "
-              << formatValue(m.iae) << ", max overshoot " << formatValue(m.maxOvershootPct)
-              << " %, settling time "
-              << (std::isfinite(m.settlingTime) ? formatValue(m.settlingTime)
-                                                : QStringLiteral("not settled"))
-              << ", TV(u) " << formatValue(m.totalVariationU) << "\n";
-        if (!a.csv.isEmpty())
-            out() << "csv: " << a.csv << "\n";
-        if (!a.plot.isEmpty())
-            out() << "plot: " << a.plot << "\n";
+    QTextStream &summary = a.metrics == QLatin1String("-") ? err() : out();
+    const Metrics &m = result.metrics;
+    summary << "run " << config.presetName << ": " << result.samples.size() << " samples, RMSE "
+            << formatValue(m.rmse) << ", MAD " << formatValue(m.mad) << ", IAE "
+            << formatValue(m.iae) << ", max overshoot " << formatValue(m.maxOvershootPct)
+            << " %, settling time "
+            << (std::isfinite(m.settlingTime) ? formatValue(m.settlingTime)
+                                              : QStringLiteral("not settled"))
+            << ", TV(u) " << formatValue(m.totalVariationU) << "\n";
+    if (pacing.mode != Pacing::Mode::Fast) {
+        const LatencySummary &l = result.latency;
+        summary << "timing: " << l.count << " cycles at " << formatValue(1.0 / result.samplePeriod)
+                << " Hz (" << QString::fromStdString(pacing.toString()) << "), wake-up latency p50 "
+                << formatValue(l.p50Us) << " us, p99 " << formatValue(l.p99Us) << " us, max "
+                << formatValue(l.maxUs) << " us, overruns " << l.overruns << "; "
+                << result.realtimeStatus << "\n";
+        if (result.droppedSamples)
+            summary << "telemetry: " << result.droppedSamples
+                    << " samples dropped by a slow consumer\n";
     }
+    if (!a.csv.isEmpty() && status != kExitFault)
+        summary << "csv: " << a.csv << "\n";
+    if (!a.plot.isEmpty())
+        summary << "plot: " << a.plot << "\n";
+    summary.flush();
     out().flush();
+    err().flush();
     return status;
 }
 
@@ -180,8 +223,21 @@ int commandDevices(const QStringList &args)
 {
     if (!args.isEmpty())
         return usageError(QStringLiteral("devices takes no arguments"));
-    out() << "sim\tbuilt-in simulated plant\n";
+    const dev::PluginRegistry &registry = pluginRegistry();
+    for (const dev::PluginRecord &r : registry.records()) {
+        if (r.loaded)
+            out() << r.name << "\t" << r.version << "\t"
+                  << QString::fromStdString(r.factory->describe().displayName) << "\t" << r.path
+                  << "\n";
+    }
+    for (const dev::PluginRecord &r : registry.records())
+        if (!r.loaded)
+            err() << "riasmc-tuner: skipped plugin " << r.path << ": " << r.error << "\n";
+    if (registry.backendNames().isEmpty())
+        err() << "riasmc-tuner: no device backends found in "
+              << dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) << "\n";
     out().flush();
+    err().flush();
     return kExitOk;
 }
 

@@ -1,6 +1,7 @@
 #include "app/run_config.h"
 
 #include "core/diophantine.h"
+#include "devices/sim/plant_factory.h"
 
 #include <QDir>
 #include <QFile>
@@ -56,9 +57,6 @@ std::optional<QString> nonNegative(const QJsonValue &v)
 
 const QStringList kControllerTypes = {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed"),
                                       QStringLiteral("flc"), QStringLiteral("pid")};
-const QStringList kPlantTypes = {QStringLiteral("paper-section5")};
-const QStringList kDeviceTypes = {QStringLiteral("sim"), QStringLiteral("serial"),
-                                  QStringLiteral("ethercat")};
 
 const std::vector<KeySpec> &schema()
 {
@@ -79,17 +77,14 @@ const std::vector<KeySpec> &schema()
         {"controller.q_fixed", Kind::NumberArray, "fixed Q'", {}},
         {"controller.u_min", Kind::Number, "lower input limit", {}},
         {"controller.u_max", Kind::Number, "upper input limit", {}},
-        {"plant.type", Kind::String, "plant",
-         [](const QJsonValue &v) { return oneOf(v, kPlantTypes); }},
-        {"plant.noise_std", Kind::Number, "noise standard deviation", nonNegative},
-        {"plant.seed", Kind::Int, "noise seed", nonNegative},
         {"scenario.steps", Kind::Int, "run length in samples", positive},
         {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
         {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
          nonNegative},
         {"scenario.reference", Kind::Object, "reference signal", {}},
-        {"device.type", Kind::String, "device backend",
-         [](const QJsonValue &v) { return oneOf(v, kDeviceTypes); }},
+        {"scenario.sample_period_s", Kind::Number, "sample period of the loop (hardware)",
+         positive},
+        {"device.type", Kind::String, "device backend (a plugin: see riasmc-tuner devices)", {}},
     };
     return specs;
 }
@@ -294,6 +289,7 @@ void applyOverride(QJsonObject &preset, const QString &assignment)
         fail(QStringLiteral("--set ") + assignment + QStringLiteral(": '") + key +
              QStringLiteral("' is not a key of the form section.name"));
     if (!findSpec(key) && !key.startsWith(QLatin1String("device.")) &&
+        !key.startsWith(QLatin1String("plant.")) &&
         !key.startsWith(QLatin1String("scenario.reference.")))
         fail(key + QStringLiteral(": unknown key (see `riasmc-tuner --help` and docs/presets.md)"));
     // VALUE is JSON if it parses as JSON, otherwise a bare string.
@@ -351,6 +347,8 @@ RunConfig buildRunConfig(const QJsonObject &preset)
             continue; // validated against the backend's schema
         if (key.startsWith(QLatin1String("scenario.reference.")))
             continue; // validated by buildReference
+        if (key.startsWith(QLatin1String("plant.")))
+            continue; // validated by the plant factory below
         const KeySpec *spec = findSpec(key);
         if (!spec)
             fail(key + QStringLiteral(": unknown key (see docs/presets.md)"));
@@ -423,6 +421,18 @@ RunConfig buildRunConfig(const QJsonObject &preset)
     c.plantType = plant.value(QStringLiteral("type")).toString(QStringLiteral("paper-section5"));
     c.noiseStd = plant.value(QStringLiteral("noise_std")).toDouble(0.05);
     c.seed = static_cast<quint64>(plant.value(QStringLiteral("seed")).toDouble(1));
+    const QString deviceTypeForPlant = preset.value(QStringLiteral("device"))
+                                           .toObject()
+                                           .value(QStringLiteral("type"))
+                                           .toString(QStringLiteral("sim"));
+    if (deviceTypeForPlant == QLatin1String("sim")) {
+        QString warning;
+        const QString error = sim::validatePlantJson(plant, &warning);
+        if (!error.isEmpty())
+            fail(error);
+        if (!warning.isEmpty())
+            c.warnings << warning;
+    }
 
     // 4. Scenario.
     const QJsonObject scenario = preset.value(QStringLiteral("scenario")).toObject();

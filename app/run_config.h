@@ -46,6 +46,8 @@ struct RunConfig
     QJsonObject referenceJson;
     QJsonObject scenarioJson;
 
+    QStringList warnings; ///< valid but worth saying (e.g. a load above 172 MPa)
+
     QString deviceType = QStringLiteral("sim");
     dev::Settings deviceSettings; ///< device.* other than type
 };

@@ -1,27 +1,20 @@
 #include "app/runner.h"
 
 #include "app/version.h"
+#include "core/device_io.h"
+#include "core/recorder.h"
 #include "core/riasmc_controller.h"
-#include "core/section5_plant.h"
 
 #include <QDateTime>
 #include <QFile>
-#include <QSaveFile>
+#include <QJsonDocument>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 namespace riasmc::app {
 
 namespace {
-
-class VectorSink final : public SampleSink
-{
-public:
-    explicit VectorSink(std::vector<Sample> &out) : m_out(out) {}
-    void consume(const Sample &s) override { m_out.push_back(s); }
-
-private:
-    std::vector<Sample> &m_out;
-};
 
 QJsonValue jsonNumber(double v)
 {
@@ -30,14 +23,29 @@ QJsonValue jsonNumber(double v)
 
 } // namespace
 
+dev::PluginRegistry &pluginRegistry()
+{
+    static dev::PluginRegistry registry;
+    static bool scanned = false;
+    if (!scanned) {
+        registry.scan();
+        scanned = true;
+    }
+    return registry;
+}
+
 std::unique_ptr<Controller> makeController(const RunConfig &config)
 {
     return std::make_unique<RiasmcController>(config.riasmc);
 }
 
-std::unique_ptr<Plant> makePlant(const RunConfig &config)
+dev::Settings deviceSettings(const RunConfig &config)
 {
-    return std::make_unique<Section5Plant>(config.noiseStd, config.seed);
+    dev::Settings s = config.deviceSettings;
+    if (config.deviceType == QLatin1String("sim"))
+        s["plant_json"] =
+            QJsonDocument(config.plantJson).toJson(QJsonDocument::Compact).toStdString();
+    return s;
 }
 
 long cycleCount(const RunConfig &config, double samplePeriod)
@@ -47,44 +55,7 @@ long cycleCount(const RunConfig &config, double samplePeriod)
     return config.steps + 1;
 }
 
-RunResult executeRun(const RunConfig &config, const Pacing &pacing)
-{
-    RunResult result;
-    auto controller = makeController(config);
-    auto plant = makePlant(config);
-    const Reference reference =
-        buildReference(config.referenceJson, QStringLiteral("scenario.reference"));
-    result.samplePeriod = plant->samplePeriod();
-    result.outputUnit = QString::fromUtf8(plant->outputUnit());
-    result.inputUnit = QString::fromUtf8(plant->inputUnit());
-    result.timeUnit = config.plantType == QLatin1String("paper-section5")
-                          ? QStringLiteral("samples")
-                          : QStringLiteral("s");
-    LoopOptions options;
-    options.steps = cycleCount(config, result.samplePeriod);
-    options.samplePeriod = result.samplePeriod;
-    options.pacing = pacing;
-    result.samples.reserve(static_cast<size_t>(options.steps));
-
-    PlantIo io(*plant);
-    VectorSink sink(result.samples);
-    ControlLoop loop(*controller, io, reference, sink);
-    result.outcome = loop.run(options);
-
-    MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
-    for (const Sample &s : result.samples)
-        metrics.add(s);
-    result.metrics = metrics.result();
-
-    std::vector<std::string> extra;
-    for (int i = 0; i < plant->extraCount(); ++i)
-        extra.emplace_back(plant->extraName(i));
-    result.layout =
-        layoutFor(result.samples.empty() ? Sample{} : result.samples.front(), extra, false);
-    return result;
-}
-
-QStringList csvMetadata(const RunConfig &config)
+QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device)
 {
     QStringList lines;
     lines << QStringLiteral("riasmc-tuner ") + QStringLiteral(RIASMC_VERSION);
@@ -92,31 +63,153 @@ QStringList csvMetadata(const RunConfig &config)
     lines << QStringLiteral("preset ") + config.presetName;
     for (const QString &line : flattenedParameters(config.json))
         lines << QStringLiteral("param ") + line;
+    if (device) {
+        lines << QStringLiteral("device ") + QString::fromStdString(device->name) +
+                     QLatin1Char(' ') + QString::fromStdString(device->version) +
+                     QStringLiteral(": ") + QString::fromStdString(device->displayName);
+        lines << QStringLiteral("device input ") + QString::fromStdString(device->inputName) +
+                     QStringLiteral(" [") + QString::fromStdString(device->inputUnit) +
+                     QStringLiteral("], output ") + QString::fromStdString(device->outputName) +
+                     QStringLiteral(" [") + QString::fromStdString(device->outputUnit) +
+                     QStringLiteral("], safe output ") + QString::number(device->safeOutput);
+    }
     return lines;
 }
 
-bool writeCsv(const QString &path, const RunResult &result, const RunConfig &config, QString *error)
+RunResult executeRun(const RunConfig &config, const RunOptions &options)
 {
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly)) {
-        if (error)
-            *error = QStringLiteral("--csv ") + path + QStringLiteral(": ") + file.errorString();
-        return false;
+    RunResult result;
+    auto fail = [&](RunResult::Status status, const QString &message) {
+        result.status = status;
+        result.message = message;
+        return std::move(result);
+    };
+
+    dev::PluginRegistry &registry = pluginRegistry();
+    dev::DeviceFactory *factory = registry.factory(config.deviceType);
+    if (!factory) {
+        QString found = registry.backendNames().join(QStringLiteral(", "));
+        QString errors;
+        for (const dev::PluginRecord &r : registry.records())
+            if (!r.loaded)
+                errors += QStringLiteral("; ") + r.path + QStringLiteral(": ") + r.error;
+        return fail(RunResult::Status::Invalid,
+                    QStringLiteral("device.type = \"") + config.deviceType +
+                        QStringLiteral("\": no such device backend (found: ") +
+                        (found.isEmpty() ? QStringLiteral("none") : found) +
+                        QStringLiteral("; searched ") +
+                        dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) + errors +
+                        QLatin1Char(')'));
     }
-    std::string text;
-    for (const QString &line : csvMetadata(config))
-        text += "# " + line.toStdString() + "\n";
-    text += csvHeader(result.layout);
-    text.reserve(text.size() + result.samples.size() * 400);
-    for (const Sample &s : result.samples)
-        appendCsvRow(text, s, result.layout);
-    file.write(text.data(), static_cast<qint64>(text.size()));
-    if (!file.commit()) {
-        if (error)
-            *error = QStringLiteral("--csv ") + path + QStringLiteral(": ") + file.errorString();
-        return false;
+    std::unique_ptr<dev::Device> device = factory->create();
+    {
+        dev::Settings checked;
+        const dev::Result v =
+            dev::Device::validateSettings(device->info(), deviceSettings(config), &checked);
+        if (!v)
+            return fail(RunResult::Status::Invalid, QString::fromStdString(v.message));
     }
-    return true;
+    if (const dev::Result r = device->configure(deviceSettings(config)); !r)
+        return fail(RunResult::Status::Fault, QStringLiteral("device ") + config.deviceType +
+                                                  QStringLiteral(": ") +
+                                                  QString::fromStdString(r.message));
+    const dev::DeviceInfo info = device->info();
+    result.samplePeriod = info.samplePeriods.empty() ? 1.0 : info.samplePeriods.front();
+    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
+        result.samplePeriod =
+            config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    result.outputUnit = QString::fromStdString(info.inputUnit);
+    result.inputUnit = QString::fromStdString(info.outputUnit);
+    result.timeUnit = config.plantType == QLatin1String("paper-section5") &&
+                              result.samplePeriod == 1.0 &&
+                              config.deviceType == QLatin1String("sim")
+                          ? QStringLiteral("samples")
+                          : QStringLiteral("s");
+
+    std::unique_ptr<Controller> controller = makeController(config);
+    const Reference reference =
+        buildReference(config.referenceJson, QStringLiteral("scenario.reference"));
+    DeviceIo io(*device);
+
+    EngineConfig ec;
+    ec.samplePeriod = result.samplePeriod;
+    ec.cycles = cycleCount(config, result.samplePeriod);
+    ec.pacing = options.pacing;
+    ec.outputMin = info.outputRange.min;
+    ec.outputMax = info.outputRange.max;
+    Engine engine(*controller, io, reference, ec);
+    SpscRing<Sample> &collector = engine.addSampleConsumer();
+
+    Sample first;
+    controller->fillSample(first);
+    const bool paced = options.pacing.mode != Pacing::Mode::Fast;
+    result.layout = layoutFor(first, info.extraColumns, paced);
+
+    std::unique_ptr<Recorder> recorder;
+    if (!options.csvPath.isEmpty()) {
+        RecorderConfig rc;
+        rc.path = options.csvPath.toStdString();
+        for (const QString &line : csvMetadata(config, &info))
+            rc.headerLines.push_back(line.toStdString());
+        rc.layout = result.layout;
+        recorder =
+            std::make_unique<Recorder>(engine.addSampleConsumer(), &engine.addEventConsumer(), rc);
+        std::string error;
+        if (!recorder->open(&error))
+            return fail(RunResult::Status::Invalid, QStringLiteral("--csv ") + options.csvPath +
+                                                        QStringLiteral(": ") +
+                                                        QString::fromStdString(error));
+        recorder->start();
+    }
+
+    if (const dev::Result r = device->activate(); !r) {
+        if (recorder)
+            recorder->finish(nullptr); // an empty record (header only), not a stray .part
+        return fail(RunResult::Status::Fault, QStringLiteral("device ") + config.deviceType +
+                                                  QStringLiteral(": activate failed: ") +
+                                                  QString::fromStdString(r.message));
+    }
+
+    MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
+    if (options.collect)
+        result.samples.reserve(static_cast<size_t>(std::max(0L, ec.cycles)));
+    engine.start();
+    result.realtimeStatus = QString::fromStdString(engine.realtimeStatus());
+    Sample s;
+    auto drain = [&]() {
+        bool any = false;
+        while (collector.pop(s)) {
+            metrics.add(s);
+            if (options.collect)
+                result.samples.push_back(s);
+            any = true;
+        }
+        return any;
+    };
+    while (engine.running()) {
+        if (options.stop && options.stop->load())
+            engine.requestStop();
+        if (!drain())
+            std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
+    }
+    result.outcome = engine.wait();
+    drain();
+    device->deactivate();
+    device->cleanup();
+    result.metrics = metrics.result();
+    result.latency = engine.latency();
+    result.droppedSamples = collector.drops();
+    if (recorder) {
+        std::string error;
+        if (!recorder->finish(&error))
+            result.warnings << QString::fromStdString(error);
+        result.recordedRows = recorder->rows();
+    }
+    if (result.outcome.end == LoopOutcome::End::Fault) {
+        result.status = RunResult::Status::Fault;
+        result.message = QString::fromStdString(result.outcome.message);
+    }
+    return result;
 }
 
 QJsonObject metricsJson(const Metrics &m)

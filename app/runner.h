@@ -1,44 +1,71 @@
 #pragma once
-// The headless runner: builds the controller, the plant and the reference of a RunConfig,
-// runs the control loop and writes the artefacts (CSV, metrics JSON, plot).
+// The headless runner: builds the controller, the device (a plugin: the simulated plant or
+// hardware) and the reference of a RunConfig, runs them in the control engine with the
+// recorder, and collects the samples for metrics and plots.
 //
-// Threading: CLI / GUI thread; the loop runs on the calling thread.
+// Threading: CLI / GUI thread; the loop runs on the engine's control thread.
 
 #include "app/run_config.h"
 #include "core/controller.h"
 #include "core/csv_format.h"
+#include "core/engine.h"
 #include "core/metrics.h"
-#include "core/plant.h"
 #include "core/run_loop.h"
+#include "devices/plugin_loader.h"
 
 #include <QJsonObject>
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <vector>
 
 namespace riasmc::app {
 
+/// The process-wide plugin registry, scanned on first use.
+dev::PluginRegistry &pluginRegistry();
+
 std::unique_ptr<Controller> makeController(const RunConfig &config);
-std::unique_ptr<Plant> makePlant(const RunConfig &config);
+/// Settings for the backend: device.* keys, and for "sim" the plant section as plant_json.
+dev::Settings deviceSettings(const RunConfig &config);
+
+struct RunOptions
+{
+    Pacing pacing;
+    QString csvPath;                   ///< empty: no recording
+    bool collect = true;               ///< keep every sample in RunResult::samples
+    std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
+};
 
 struct RunResult
 {
+    enum class Status
+    {
+        Ok,
+        Invalid,
+        Fault
+    };
+    Status status = Status::Ok;
+    QString message; ///< what went wrong (Invalid: exit 2, Fault: exit 3)
     std::vector<Sample> samples;
     Metrics metrics;
     LoopOutcome outcome;
     CsvLayout layout;
     double samplePeriod = 1.0;
     QString outputUnit, inputUnit, timeUnit;
+    LatencySummary latency;
+    QString realtimeStatus;
+    std::uint64_t droppedSamples = 0;
+    std::uint64_t recordedRows = 0;
+    QStringList warnings;
 };
 
 /// Number of loop cycles: scenario.steps + 1 (k = 0..steps), or duration / Ts + 1.
 long cycleCount(const RunConfig &config, double samplePeriod);
 
-RunResult executeRun(const RunConfig &config, const Pacing &pacing);
+RunResult executeRun(const RunConfig &config, const RunOptions &options);
 
-/// '#' metadata lines: tool version, date, preset, every parameter.
-QStringList csvMetadata(const RunConfig &config);
-bool writeCsv(const QString &path, const RunResult &result, const RunConfig &config,
-              QString *error);
+/// '#' metadata lines: tool version, date, preset, every parameter, the device.
+QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device = nullptr);
 QJsonObject metricsJson(const Metrics &metrics);
 
 } // namespace riasmc::app

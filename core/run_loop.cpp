@@ -139,6 +139,19 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         }
         if (readStatus == LoopIo::Status::Stale)
             sample.flags |= kFlagStaleInput;
+        if (m_hooks) {
+            if (const char *fault = m_hooks->checkInput(static_cast<int>(readStatus), sample)) {
+                sample.flags |= kFlagDeviceError | kFlagSafeOutput;
+                sample.u = m_io.safeOutput();
+                m_io.write(t, sample.u);
+                m_io.goSafe();
+                m_sink.consume(sample);
+                outcome.end = LoopOutcome::End::Fault;
+                outcome.cycles = k + 1;
+                outcome.message = fault;
+                return outcome;
+            }
+        }
 
         const double yRefNext = m_reference.at(k + 1, t + ts);
         double u = m_controller.step(y, yRefNext);
@@ -165,6 +178,8 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
                 "device write failed at k = " + std::to_string(k) + ": " + m_io.errorText();
             return outcome;
         }
+        if (m_hooks)
+            m_hooks->endCycle(sample);
         m_sink.consume(sample);
         outcome.cycles = k + 1;
     }

@@ -93,8 +93,16 @@ public:
     virtual ~LoopHooks() = default;
     /// At the cycle boundary, before the read (apply queued parameter changes here).
     virtual void beginCycle(long /*k*/, double /*t*/) {}
+    /// After the read: the watchdog. Returns a fault text to end the run (the safe output is
+    /// then driven), or nullptr to go on.
+    virtual const char *checkInput(int /*LoopIo::Status*/ /*status*/, Sample & /*sample*/)
+    {
+        return nullptr;
+    }
     /// The safety layer: returns the output to write; may set flags in the sample.
     virtual double filterOutput(double u, Sample & /*sample*/) { return u; }
+    /// After the write, with the complete sample (timing statistics).
+    virtual void endCycle(const Sample & /*sample*/) {}
 };
 
 struct LoopOptions

@@ -4,8 +4,8 @@
 
 namespace riasmc {
 
-Section5Plant::Section5Plant(double noiseStd, std::uint64_t seed)
-    : m_noiseStd(noiseStd), m_seed(seed)
+Section5Plant::Section5Plant(double noiseStd, std::uint64_t seed, double samplePeriod)
+    : m_noiseStd(noiseStd), m_samplePeriod(samplePeriod), m_seed(seed)
 {
     reset();
 }

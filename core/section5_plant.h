@@ -20,14 +20,16 @@ namespace riasmc {
 class Section5Plant final : public Plant
 {
 public:
-    explicit Section5Plant(double noiseStd = 0.05, std::uint64_t seed = 1);
+    /// samplePeriod only scales time (for pacing); the dynamics are per sample.
+    explicit Section5Plant(double noiseStd = 0.05, std::uint64_t seed = 1,
+                           double samplePeriod = 1.0);
 
     const char *typeName() const override { return "paper-section5"; }
-    double samplePeriod() const override { return 1.0; }
+    double samplePeriod() const override { return m_samplePeriod; }
     void reset() override;
     double output() const override { return m_y; }
     void advance(double u) override;
-    double time() const override { return static_cast<double>(m_k); }
+    double time() const override { return static_cast<double>(m_k) * m_samplePeriod; }
 
     int extraCount() const override { return 2; }
     const char *extraName(int i) const override;
@@ -35,6 +37,7 @@ public:
 
 private:
     double m_noiseStd;
+    double m_samplePeriod;
     std::uint64_t m_seed;
     std::mt19937_64 m_rng;
     std::normal_distribution<double> m_normal{0.0, 1.0};

@@ -7,6 +7,12 @@ target_link_libraries(riasmc_device PRIVATE riasmc_warnings)
 add_library(riasmc_device_plugin INTERFACE)
 target_link_libraries(riasmc_device_plugin INTERFACE riasmc_device Qt6::Core)
 
+# Plugin discovery (Qt Core: QPluginLoader).
+add_library(riasmc_device_loader STATIC plugin_loader.cpp plugin_loader.h)
+target_link_libraries(riasmc_device_loader PUBLIC riasmc_device_plugin PRIVATE riasmc_warnings)
+target_compile_definitions(riasmc_device_loader PRIVATE
+  RIASMC_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner/plugins")
+
 # riasmc_add_device_plugin(NAME SOURCES ... LIBS ...): a backend as a Qt MODULE in bin/plugins.
 function(riasmc_add_device_plugin name)
   cmake_parse_arguments(P "" "" "SOURCES;LIBS" ${ARGN})

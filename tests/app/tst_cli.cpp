@@ -153,7 +153,7 @@ private slots:
         // The same run in-process: every number of the file must read back bit for bit.
         QJsonObject preset = app::loadPreset("paper-section5");
         app::applyOverride(preset, "plant.seed=5");
-        const app::RunResult run = app::executeRun(app::buildRunConfig(preset), Pacing{});
+        const app::RunResult run = app::executeRun(app::buildRunConfig(preset), app::RunOptions{});
         QCOMPARE(int(run.samples.size()), 201);
         for (int k = 0; k < 201; ++k) {
             const Sample &s = run.samples[k];

@@ -1,0 +1,339 @@
+#include "core/engine.h"
+
+#include "core/riasmc_controller.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+namespace riasmc {
+
+namespace {
+
+void copyText(char (&dst)[200], const std::string &src)
+{
+    std::snprintf(dst, sizeof dst, "%s", src.c_str());
+}
+
+} // namespace
+
+class Engine::Hooks final : public LoopHooks
+{
+public:
+    explicit Hooks(Engine &e) : m_e(e) {}
+
+    void beginCycle(long k, double t) override
+    {
+        m_k = k;
+        m_t = t;
+        Command cmd;
+        while (m_e.m_mailbox.pop(cmd)) {
+            EngineEvent ev;
+            ev.k = k;
+            ev.t = t;
+            if (cmd.kind == Command::Kind::Params && m_e.m_riasmc) {
+                ev.kind = EngineEvent::Kind::ParamsApplied;
+                ev.before = m_e.m_riasmc->params();
+                m_e.m_riasmc->applyValidated(cmd.params);
+                ev.after = m_e.m_riasmc->params();
+            } else {
+                ev.kind = EngineEvent::Kind::EstimatorReset;
+                m_e.m_controller.reset();
+            }
+            m_e.pushLoopEvent(ev);
+        }
+        const bool latched = m_e.m_eStop.load(std::memory_order_acquire);
+        if (latched != m_lastEStop) {
+            EngineEvent ev;
+            ev.kind = latched ? EngineEvent::Kind::EStop : EngineEvent::Kind::EStopReset;
+            ev.k = k;
+            ev.t = t;
+            std::snprintf(ev.text, sizeof ev.text, "%s",
+                          latched ? "e-stop latched: safe output held"
+                                  : "e-stop reset: control output live");
+            m_e.pushLoopEvent(ev);
+            m_lastEStop = latched;
+        }
+    }
+
+    const char *checkInput(int status, Sample &) override
+    {
+        if (status != static_cast<int>(LoopIo::Status::Stale)) {
+            m_stale = 0;
+            return nullptr;
+        }
+        ++m_stale;
+        const int limit = m_e.m_config.watchdogCycles;
+        if (limit > 0 && m_stale >= limit) {
+            std::snprintf(
+                m_fault, sizeof m_fault,
+                "watchdog: no fresh measurement for %d cycles (%.3g s) at k = %ld; outputs "
+                "driven to the safe value",
+                m_stale, m_stale * m_e.m_config.samplePeriod, m_k);
+            return m_fault;
+        }
+        return nullptr;
+    }
+
+    double filterOutput(double u, Sample &sample) override
+    {
+        const EngineConfig &c = m_e.m_config;
+        double out = u;
+        if (m_e.m_eStop.load(std::memory_order_acquire)) {
+            out = m_e.m_io.safeOutput();
+            sample.flags |= kFlagEStop | kFlagSafeOutput;
+        } else {
+            if (!std::isfinite(out)) {
+                out = m_e.m_io.safeOutput();
+                sample.flags |= kFlagSafeOutput;
+            }
+            if (out < c.outputMin || out > c.outputMax) {
+                out = std::clamp(out, c.outputMin, c.outputMax);
+                sample.flags |= kFlagClamped;
+            }
+            const double rate = m_e.m_slewRate.load(std::memory_order_relaxed);
+            if (rate > 0.0 && m_havePrev) {
+                const double step = rate * c.samplePeriod;
+                const double limited = std::clamp(out, m_prev - step, m_prev + step);
+                if (limited != out) {
+                    out = limited;
+                    sample.flags |= kFlagRateLimited;
+                }
+            }
+        }
+        m_prev = out;
+        m_havePrev = true;
+        return out;
+    }
+
+    void endCycle(const Sample &sample) override
+    {
+        if (m_e.m_config.pacing.mode != Pacing::Mode::Fast)
+            m_e.m_latency.add(sample.wakeLatencyUs, sample.flags & kFlagOverrun);
+        m_e.m_cycles.store(sample.k + 1, std::memory_order_relaxed);
+    }
+
+private:
+    Engine &m_e;
+    long m_k = 0;
+    double m_t = 0.0;
+    int m_stale = 0;
+    bool m_lastEStop = false;
+    double m_prev = 0.0;
+    bool m_havePrev = false;
+    char m_fault[256] = {};
+};
+
+class Engine::Sink final : public SampleSink
+{
+public:
+    explicit Sink(Engine &e) : m_e(e) {}
+    void consume(const Sample &sample) override
+    {
+        const bool wait = m_e.m_config.pacing.mode == Pacing::Mode::Fast;
+        for (auto &ring : m_e.m_consumers) {
+            if (wait)
+                ring->pushWait(sample);
+            else
+                ring->tryPush(sample);
+        }
+    }
+
+private:
+    Engine &m_e;
+};
+
+Engine::Engine(Controller &controller, LoopIo &io, const Reference &reference,
+               const EngineConfig &config)
+    : m_controller(controller), m_riasmc(dynamic_cast<RiasmcController *>(&controller)), m_io(io),
+      m_reference(reference), m_config(config), m_hooks(std::make_unique<Hooks>(*this)),
+      m_sink(std::make_unique<Sink>(*this)),
+      m_loop(controller, io, reference, *m_sink, m_hooks.get()), m_mailbox(64)
+{
+    m_slewRate.store(config.slewRate);
+    if (m_riasmc)
+        m_submitted = m_riasmc->params();
+}
+
+Engine::~Engine()
+{
+    requestStop();
+    for (auto &ring : m_consumers)
+        ring->abandon();
+    if (m_thread.joinable())
+        m_thread.join();
+}
+
+SpscRing<Sample> &Engine::addSampleConsumer(std::size_t capacity)
+{
+    m_consumers.push_back(
+        std::make_unique<SpscRing<Sample>>(capacity ? capacity : m_config.ringCapacity));
+    return *m_consumers.back();
+}
+
+void Engine::start()
+{
+    m_running.store(true, std::memory_order_release);
+    m_thread = std::thread([this] { threadMain(); });
+    // Wait until the thread has its scheduling settled, so realtimeStatus() is meaningful.
+    while (!m_rtDone.load(std::memory_order_acquire))
+        std::this_thread::yield();
+}
+
+void Engine::threadMain()
+{
+    const bool paced = m_config.pacing.mode != Pacing::Mode::Fast;
+    if (paced && m_config.requestRealtime) {
+        std::string status;
+#if defined(__SANITIZE_ADDRESS__)
+        status = "mlockall skipped (AddressSanitizer build)";
+#else
+        if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+            status = "mlockall";
+        else
+            status = std::string("mlockall refused (") + std::strerror(errno) + ")";
+#endif
+        sched_param sp{};
+        sp.sched_priority = m_config.realtimePriority;
+        const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+        if (rc == 0)
+            status = "SCHED_FIFO " + std::to_string(m_config.realtimePriority) + " and " + status;
+        else
+            status = std::string("SCHED_FIFO refused (") + std::strerror(rc) +
+                     "; running SCHED_OTHER) and " + status;
+        m_realtimeStatus = status;
+    } else {
+        m_realtimeStatus = paced ? "SCHED_OTHER (real-time scheduling not requested)"
+                                 : "SCHED_OTHER (unpaced run)";
+    }
+    // Touch the stack the loop will use, so that no page fault happens in the first cycles.
+    volatile char stack[64 * 1024];
+    for (std::size_t i = 0; i < sizeof stack; i += 4096)
+        stack[i] = 0;
+    m_rtDone.store(true, std::memory_order_release);
+
+    LoopOptions options;
+    options.steps = m_config.cycles;
+    options.samplePeriod = m_config.samplePeriod;
+    options.pacing = m_config.pacing;
+    m_outcome = m_loop.run(options);
+
+    if (m_outcome.end == LoopOutcome::End::Fault) {
+        EngineEvent ev;
+        ev.kind = EngineEvent::Kind::Fault;
+        ev.k = m_outcome.cycles - 1;
+        ev.t = ev.k * m_config.samplePeriod;
+        copyText(ev.text, m_outcome.message);
+        pushLoopEvent(ev);
+    }
+#if !defined(__SANITIZE_ADDRESS__)
+    if (paced && m_config.requestRealtime)
+        munlockall();
+#endif
+    m_running.store(false, std::memory_order_release);
+    m_finished.store(true, std::memory_order_release);
+}
+
+LoopOutcome Engine::wait()
+{
+    if (m_thread.joinable())
+        m_thread.join();
+    return m_outcome;
+}
+
+std::optional<ParamError> Engine::submitParams(const RiasmcParams &params)
+{
+    EngineEvent ev;
+    ev.k = cyclesDone();
+    ev.t = ev.k * m_config.samplePeriod;
+    ev.before = m_submitted;
+    ev.after = params;
+    std::optional<ParamError> error;
+    if (!m_riasmc)
+        error = ParamError{"controller", m_controller.typeName(),
+                           "a RIASMC controller (riasmc, riasmc-fixed)",
+                           "live parameter changes go to the RIASMC controller only"};
+    else
+        error = validate(params);
+    if (!error && !m_mailbox.tryPush(Command{Command::Kind::Params, params}))
+        error =
+            ParamError{"mailbox", "full", "at most 64 pending changes", "the loop is not cycling"};
+    if (error) {
+        ev.kind = EngineEvent::Kind::ParamsRefused;
+        copyText(ev.text, error->message("controller."));
+        logEvent(ev);
+        return error;
+    }
+    m_submitted = params;
+    return std::nullopt;
+}
+
+void Engine::logEvent(const EngineEvent &event)
+{
+    for (auto &channel : m_eventChannels) {
+        std::lock_guard<std::mutex> lock(channel->m_mutex);
+        channel->m_owner.push_back(event);
+    }
+}
+
+void Engine::pushLoopEvent(const EngineEvent &event)
+{
+    for (auto &channel : m_eventChannels)
+        channel->m_ring.tryPush(event);
+}
+
+Engine::EventChannel &Engine::addEventConsumer()
+{
+    m_eventChannels.push_back(std::unique_ptr<EventChannel>(new EventChannel()));
+    return *m_eventChannels.back();
+}
+
+bool Engine::EventChannel::pop(EngineEvent &out)
+{
+    {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_owner.empty()) {
+            out = m_owner.front();
+            m_owner.pop_front();
+            return true;
+        }
+    }
+    return m_ring.pop(out);
+}
+
+void Engine::requestEstimatorReset()
+{
+    m_mailbox.tryPush(Command{Command::Kind::ResetEstimator, {}});
+}
+
+void Engine::eStop()
+{
+    m_eStop.store(true, std::memory_order_release);
+}
+
+void Engine::resetEStop()
+{
+    m_eStop.store(false, std::memory_order_release);
+}
+
+void Engine::setSlewRate(double unitsPerSecond)
+{
+    m_slewRate.store(unitsPerSecond > 0 ? unitsPerSecond : 0.0, std::memory_order_relaxed);
+}
+
+std::string Engine::realtimeStatus() const
+{
+    return m_rtDone.load(std::memory_order_acquire) ? m_realtimeStatus : std::string();
+}
+
+RiasmcParams Engine::currentParams() const
+{
+    return m_submitted;
+}
+
+} // namespace riasmc

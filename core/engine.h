@@ -1,0 +1,170 @@
+#pragma once
+// The control engine: one control thread running the ControlLoop on absolute deadlines,
+// with the command mailbox, the safety layer, the watchdog and the telemetry rings.
+//
+//   GUI / CLI thread                    control thread                 consumers
+//   submitParams() --validate--> mailbox --applied at a cycle boundary--> events ring
+//   eStop()/resetEStop() ------> atomics                                  samples rings
+//                                 read -> step -> safety -> write ------> (recorder, GUI)
+//
+// Safety layer, in order: e-stop latch (safe output until resetEStop()), output clamp to
+// [outputMin, outputMax], optional slew-rate limit (|du/dt| <= slewRate). Watchdog: a
+// device read that fails, or that brings no fresh measurement for watchdogCycles cycles
+// in a row, ends the run with the safe output driven (outcome Fault; the record is kept).
+//
+// Threading: the public methods are for the owner thread (GUI or CLI) unless noted; the
+// control thread allocates nothing after start() (buffers are sized in the constructor).
+
+#include "core/controller.h"
+#include "core/params.h"
+#include "core/reference.h"
+#include "core/run_loop.h"
+#include "core/sample.h"
+#include "core/spsc_ring.h"
+#include "core/timing_stats.h"
+
+#include <atomic>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace riasmc {
+
+class RiasmcController;
+
+struct EngineConfig
+{
+    double samplePeriod = 1.0;
+    long cycles = 0; ///< <= 0: until stop()
+    Pacing pacing;
+    bool requestRealtime = true; ///< ask for SCHED_FIFO + mlockall when paced
+    int realtimePriority = 80;
+    int watchdogCycles = 50; ///< stale reads in a row before the watchdog trips (0: off)
+    double outputMin = -1e300, outputMax = 1e300; ///< safety clamp
+    double slewRate = 0.0; ///< max |du/dt| in output units per second (0: off)
+    std::size_t ringCapacity = 1u << 15;
+};
+
+/// One entry of the run's event log.
+struct EngineEvent
+{
+    enum class Kind
+    {
+        ParamsApplied,
+        ParamsRefused,
+        EStop,
+        EStopReset,
+        EstimatorReset,
+        Fault,
+        Info
+    };
+    Kind kind = Kind::Info;
+    long k = 0;
+    double t = 0.0;
+    RiasmcParams before, after; ///< ParamsApplied / ParamsRefused
+    char text[200] = {};
+};
+
+class Engine
+{
+public:
+    /// controller, io and reference must outlive the engine.
+    Engine(Controller &controller, LoopIo &io, const Reference &reference,
+           const EngineConfig &config);
+    ~Engine();
+    Engine(const Engine &) = delete;
+    Engine &operator=(const Engine &) = delete;
+
+    /// A telemetry ring for one consumer; call before start(). Unpaced runs wait for the
+    /// consumer when its ring is full (nothing lost); paced runs never wait (drops counted).
+    SpscRing<Sample> &addSampleConsumer(std::size_t capacity = 0);
+
+    /// The event log as one consumer sees it: events of the loop (applied changes, e-stop,
+    /// faults) and of the owner thread (refused changes). One consumer per channel.
+    class EventChannel
+    {
+    public:
+        /// Consumer thread. Events of the owner thread first, then the loop's.
+        bool pop(EngineEvent &out);
+
+    private:
+        friend class Engine;
+        EventChannel() : m_ring(1024) {}
+        SpscRing<EngineEvent> m_ring; ///< from the control thread
+        std::mutex m_mutex;           ///< guards m_owner (never taken by the control thread)
+        std::deque<EngineEvent> m_owner;
+    };
+    /// Call before start().
+    EventChannel &addEventConsumer();
+
+    /// Starts the control thread.
+    void start();
+    /// Asks the loop to stop at the next cycle boundary (any thread).
+    void requestStop() { m_loop.requestStop(); }
+    /// Waits for the control thread; returns how the run ended.
+    LoopOutcome wait();
+    bool running() const { return m_running.load(std::memory_order_acquire); }
+    bool finished() const { return m_finished.load(std::memory_order_acquire); }
+
+    /// Validates (off the loop) and queues a parameter change for the RIASMC controller;
+    /// a refused one is logged as an event and never reaches the loop.
+    std::optional<ParamError> submitParams(const RiasmcParams &params);
+    void requestEstimatorReset();
+    /// Any thread. Latches the safe output until resetEStop().
+    void eStop();
+    void resetEStop();
+    bool eStopLatched() const { return m_eStop.load(std::memory_order_acquire); }
+    void setSlewRate(double unitsPerSecond);
+
+    LatencySummary latency() const { return m_latency.summary(); }
+    /// "SCHED_FIFO 80 and mlockall" or why it was refused (set once the thread started).
+    std::string realtimeStatus() const;
+    long cyclesDone() const { return m_cycles.load(std::memory_order_relaxed); }
+    const EngineConfig &config() const { return m_config; }
+    /// The parameters the loop runs with (as of the last applied change).
+    RiasmcParams currentParams() const;
+
+private:
+    class Hooks;
+    class Sink;
+    struct Command
+    {
+        enum class Kind
+        {
+            Params,
+            ResetEstimator
+        } kind = Kind::Params;
+        RiasmcParams params;
+    };
+    void threadMain();
+    void logEvent(const EngineEvent &event);
+
+    Controller &m_controller;
+    RiasmcController *m_riasmc; ///< m_controller if it is one
+    LoopIo &m_io;
+    const Reference &m_reference;
+    EngineConfig m_config;
+    std::unique_ptr<Hooks> m_hooks;
+    std::unique_ptr<Sink> m_sink;
+    ControlLoop m_loop;
+    void pushLoopEvent(const EngineEvent &event); ///< control thread
+    std::vector<std::unique_ptr<SpscRing<Sample>>> m_consumers;
+    std::vector<std::unique_ptr<EventChannel>> m_eventChannels;
+    SpscRing<Command> m_mailbox;
+    std::atomic<bool> m_eStop{false};
+    std::atomic<double> m_slewRate{0.0};
+    std::atomic<bool> m_running{false}, m_finished{false};
+    std::atomic<long> m_cycles{0};
+    LatencyHistogram m_latency;
+    std::thread m_thread;
+    LoopOutcome m_outcome;
+    std::string m_realtimeStatus;
+    RiasmcParams m_submitted; ///< owner thread's view of the latest accepted parameters
+    std::atomic<bool> m_rtDone{false};
+};
+
+} // namespace riasmc

@@ -1,0 +1,132 @@
+#include "devices/plugin_loader.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonObject>
+#include <QPluginLoader>
+
+#ifndef RIASMC_INSTALL_PLUGIN_DIR
+#define RIASMC_INSTALL_PLUGIN_DIR "/usr/local/lib/riasmc-tuner/plugins"
+#endif
+
+namespace riasmc::dev {
+
+PluginRegistry::PluginRegistry() = default;
+
+PluginRegistry::~PluginRegistry()
+{
+    // Factories live in the plugins: keep the libraries loaded until the process ends, as
+    // devices created from them may outlive the registry's owner in static teardown order.
+    for (auto &loader : m_loaders)
+        loader.release();
+}
+
+QStringList PluginRegistry::defaultSearchPath()
+{
+    QStringList folders;
+    const QString env = qEnvironmentVariable("RIASMC_PLUGIN_PATH");
+    for (const QString &f : env.split(QLatin1Char(':'), Qt::SkipEmptyParts))
+        folders << f;
+    const QString exe = QCoreApplication::applicationDirPath();
+    if (!exe.isEmpty()) {
+        folders << exe + QStringLiteral("/plugins");
+        folders << QDir::cleanPath(exe + QStringLiteral("/../lib/riasmc-tuner/plugins"));
+    }
+    folders << QStringLiteral(RIASMC_INSTALL_PLUGIN_DIR);
+    folders.removeDuplicates();
+    return folders;
+}
+
+PluginRecord PluginRegistry::loadFile(const QString &path)
+{
+    PluginRecord rec;
+    rec.path = path;
+    auto loader = std::make_unique<QPluginLoader>(path);
+    // Resolve every symbol at load time: a missing one is a clean load error, not a crash later.
+    loader->setLoadHints(QLibrary::ResolveAllSymbolsHint);
+    const QJsonObject meta = loader->metaData();
+    if (meta.isEmpty()) {
+        // Not a Qt plugin at all (or unreadable): load() says why.
+        if (!loader->load())
+            rec.error = QStringLiteral("not loadable: ") + loader->errorString();
+        else
+            rec.error = QStringLiteral("not a Qt plugin (no plugin metadata)");
+        loader->unload();
+        return rec;
+    }
+    const QString iid = meta.value(QStringLiteral("IID")).toString();
+    const QJsonObject data = meta.value(QStringLiteral("MetaData")).toObject();
+    rec.name = data.value(QStringLiteral("name")).toString();
+    rec.version = data.value(QStringLiteral("version")).toString();
+    if (iid != QLatin1String(RIASMC_DEVICE_FACTORY_IID)) {
+        rec.error = QStringLiteral("wrong interface: IID '") + iid +
+                    QStringLiteral("', expected '") + QStringLiteral(RIASMC_DEVICE_FACTORY_IID) +
+                    QLatin1Char('\'');
+        return rec;
+    }
+    QObject *instance = loader->instance();
+    if (!instance) {
+        rec.error = QStringLiteral("failed to load: ") + loader->errorString();
+        return rec;
+    }
+    auto *factory = qobject_cast<DeviceFactory *>(instance);
+    if (!factory) {
+        rec.error =
+            QStringLiteral("the plugin object does not implement riasmc::dev::DeviceFactory");
+        loader->unload();
+        return rec;
+    }
+    const DeviceInfo info = factory->describe();
+    rec.name = QString::fromStdString(info.name);
+    rec.version = QString::fromStdString(info.version);
+    rec.loaded = true;
+    rec.factory = factory;
+    m_loaders.push_back(std::move(loader));
+    return rec;
+}
+
+void PluginRegistry::scan(const QStringList &folders)
+{
+    for (const QString &folder : folders) {
+        const QDir dir(folder);
+        if (!dir.exists())
+            continue;
+        for (const QFileInfo &file :
+             dir.entryInfoList({QStringLiteral("*.so")}, QDir::Files, QDir::Name)) {
+            const QString path = file.canonicalFilePath();
+            bool seen = false;
+            for (const PluginRecord &r : m_records)
+                seen = seen || r.path == path;
+            if (seen)
+                continue;
+            PluginRecord rec = loadFile(path);
+            if (rec.loaded && factory(rec.name)) {
+                rec.loaded = false;
+                rec.factory = nullptr;
+                rec.error = QStringLiteral("backend '") + rec.name +
+                            QStringLiteral("' already provided by another plugin");
+            }
+            m_records << rec;
+        }
+    }
+}
+
+DeviceFactory *PluginRegistry::factory(const QString &backendName) const
+{
+    for (const PluginRecord &r : m_records)
+        if (r.loaded && r.name == backendName)
+            return r.factory;
+    return nullptr;
+}
+
+QStringList PluginRegistry::backendNames() const
+{
+    QStringList names;
+    for (const PluginRecord &r : m_records)
+        if (r.loaded)
+            names << r.name;
+    return names;
+}
+
+} // namespace riasmc::dev

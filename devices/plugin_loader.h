@@ -1,0 +1,54 @@
+#pragma once
+// Discovery of device backend plugins. Searched, in order: RIASMC_PLUGIN_PATH (':'-separated
+// folders), `plugins/` beside the executable, `../lib/riasmc-tuner/plugins` relative to the
+// executable, and the install directory. A plugin that fails to load (not a Qt plugin, wrong
+// interface IID or version, missing symbol, no factory) is reported and skipped, never fatal;
+// of two plugins with the same backend name the first found wins and the other is reported.
+//
+// Threading: GUI / CLI thread only.
+
+#include "devices/device_plugin.h"
+
+#include <QList>
+#include <QString>
+#include <QStringList>
+#include <memory>
+
+class QPluginLoader;
+
+namespace riasmc::dev {
+
+struct PluginRecord
+{
+    QString path;
+    QString name; ///< backend name (device.type) when loaded
+    QString version;
+    bool loaded = false;
+    QString error; ///< why it was skipped
+    DeviceFactory *factory = nullptr;
+};
+
+class PluginRegistry
+{
+public:
+    PluginRegistry();
+    ~PluginRegistry();
+    PluginRegistry(const PluginRegistry &) = delete;
+    PluginRegistry &operator=(const PluginRegistry &) = delete;
+
+    static QStringList defaultSearchPath();
+    /// Scans the folders (default: defaultSearchPath()).
+    void scan(const QStringList &folders = defaultSearchPath());
+    /// Loads one file; the record says what happened.
+    PluginRecord loadFile(const QString &path);
+
+    const QList<PluginRecord> &records() const { return m_records; }
+    DeviceFactory *factory(const QString &backendName) const;
+    QStringList backendNames() const;
+
+private:
+    QList<PluginRecord> m_records;
+    std::vector<std::unique_ptr<QPluginLoader>> m_loaders;
+};
+
+} // namespace riasmc::dev

@@ -1,0 +1,22 @@
+// The simulated-plant backend as a Qt plugin (a factory only).
+#include "devices/device_plugin.h"
+#include "devices/sim/sim_device.h"
+
+#include <QObject>
+
+namespace riasmc::sim {
+
+class SimPlugin : public QObject, public dev::DeviceFactory
+{
+    Q_OBJECT
+    Q_PLUGIN_METADATA(IID RIASMC_DEVICE_FACTORY_IID FILE "sim.json")
+    Q_INTERFACES(riasmc::dev::DeviceFactory)
+
+public:
+    dev::DeviceInfo describe() const override { return simDescription(); }
+    std::unique_ptr<dev::Device> create() const override { return std::make_unique<SimDevice>(); }
+};
+
+} // namespace riasmc::sim
+
+#include "sim_plugin.moc"

@@ -1,0 +1,26 @@
+# Test plugins: a working fake backend (its own folder) and broken ones (another folder).
+set(FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
+set(BROKEN_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/broken-plugins)
+
+add_library(riasmc_test_fake_plugin MODULE fake_plugin.cpp fake.json fake_device.h)
+target_link_libraries(riasmc_test_fake_plugin PRIVATE riasmc_device_plugin)
+set_target_properties(riasmc_test_fake_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FAKE_PLUGIN_DIR} PREFIX "")
+
+add_library(riasmc_test_wrong_iid MODULE wrong_iid_plugin.cpp)
+target_link_libraries(riasmc_test_wrong_iid PRIVATE Qt6::Core)
+add_library(riasmc_test_missing_symbol MODULE missing_symbol_plugin.cpp)
+target_link_libraries(riasmc_test_missing_symbol PRIVATE riasmc_device_plugin)
+# The unresolved symbol is the point of this plugin: let the linker leave it undefined.
+target_link_options(riasmc_test_missing_symbol PRIVATE -Wl,--unresolved-symbols=ignore-all)
+set_target_properties(riasmc_test_wrong_iid riasmc_test_missing_symbol PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${BROKEN_PLUGIN_DIR} PREFIX "")
+file(WRITE ${BROKEN_PLUGIN_DIR}/not_a_plugin.so "this is not an ELF file\n")
+
+riasmc_add_qtest(tst_plugin_loader SOURCES tst_plugin_loader.cpp LIBS riasmc_device_loader LABELS devices)
+target_compile_definitions(tst_plugin_loader PRIVATE FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}"
+  BROKEN_PLUGIN_DIR="${BROKEN_PLUGIN_DIR}")
+add_dependencies(tst_plugin_loader riasmc_test_fake_plugin riasmc_test_wrong_iid riasmc_test_missing_symbol riasmc_device_sim)
+
+riasmc_add_qtest(tst_device_lifecycle SOURCES tst_device_lifecycle.cpp LIBS riasmc_engine riasmc_sim LABELS devices)
+target_compile_definitions(tst_device_lifecycle PRIVATE FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}")
+add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)

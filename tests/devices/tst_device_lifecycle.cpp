@@ -1,0 +1,174 @@
+// The device lifecycle and what the engine does when a device fails mid-run.
+#include "core/device_io.h"
+#include "core/engine.h"
+#include "core/riasmc_controller.h"
+#include "devices/sim/sim_device.h"
+#include "fake_device.h"
+
+#include <QJsonDocument>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "../common/csv_reader.h"
+
+using namespace riasmc;
+
+class TestDeviceLifecycle : public QObject
+{
+    Q_OBJECT
+private slots:
+    void writeBeforeActivateIsRefused()
+    {
+        test::FakeDevice d;
+        QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Refused);
+        QVERIFY(d.configure({}).ok);
+        QCOMPARE(d.state(), dev::DeviceState::Inactive);
+        QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Refused);
+        QVERIFY(d.hardwareWrites.empty()); // nothing reached the hardware
+        QVERIFY(d.activate().ok);
+        QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Ok);
+        QCOMPARE(d.hardwareWrites.back(), 0.3);
+        QVERIFY(d.configure({}).ok == false); // no reconfiguring an active device
+    }
+
+    void deactivateDrivesSafeValue()
+    {
+        test::FakeDevice d;
+        QVERIFY(d.configure({}).ok && d.activate().ok);
+        d.write(0.0, 0.35);
+        QVERIFY(d.deactivate().ok);
+        QCOMPARE(d.hardwareWrites.back(), 0.0);
+        QCOMPARE(d.state(), dev::DeviceState::Inactive);
+        QCOMPARE(d.write(0.0, 0.2), dev::IoStatus::Refused);
+        d.cleanup();
+        QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    }
+
+    void settingsValidatedAgainstSchema()
+    {
+        test::FakeDevice d;
+        dev::Result r = d.configure({{"fail_after", 3LL}});
+        QVERIFY(!r.ok);
+        QVERIFY2(QString::fromStdString(r.message).contains("device.fail_after") &&
+                     QString::fromStdString(r.message).contains("fail_at"),
+                 r.message.c_str());
+        r = d.configure({{"fail_at", -5LL}});
+        QVERIFY(!r.ok);
+        QVERIFY2(QString::fromStdString(r.message).contains("device.fail_at = -5") &&
+                     QString::fromStdString(r.message).contains("-1.."),
+                 r.message.c_str());
+        r = d.configure({{"fail_at", std::string("soon")}});
+        QVERIFY(!r.ok);
+        QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    }
+
+    void simDeviceMatchesPlant()
+    {
+        sim::SimDevice d;
+        QVERIFY(
+            d.configure({{"plant_json", std::string(R"({"type":"paper-section5","noise_std":0})")}})
+                .ok);
+        QVERIFY(d.activate().ok);
+        QCOMPARE(d.info().samplePeriods.front(), 1.0);
+        dev::Measurement m;
+        QCOMPARE(d.read(0, m), dev::IoStatus::Ok);
+        QCOMPARE(m.y, 0.0);
+        d.write(0, 1.0); // y(1) = 0.25 u(0) + zeta(0) = 0.25 + 0.1/sqrt(2)
+        d.read(1, m);
+        QVERIFY(std::abs(m.y - (0.25 + 0.1 / std::sqrt(2.0))) < 1e-15);
+        const dev::Result bad =
+            sim::SimDevice().configure({{"plant_json", std::string(R"({"type":"nope"})")}});
+        QVERIFY(!bad.ok);
+        QVERIFY(QString::fromStdString(bad.message).contains("plant.type"));
+    }
+
+    void failingDeviceSendsEngineSafeAndKeepsRecord()
+    {
+        test::FakeDevice d;
+        QVERIFY(d.configure({{"fail_at", 50LL}}).ok && d.activate().ok);
+        DeviceIo io(d);
+        RiasmcController c;
+        const Reference ref = Reference::constant(0.2);
+        EngineConfig ec;
+        ec.samplePeriod = 0.001;
+        ec.cycles = 1000;
+        Engine engine(c, io, ref, ec);
+        SpscRing<Sample> &ring = engine.addSampleConsumer();
+        Engine::EventChannel &events = engine.addEventConsumer();
+        engine.start();
+        const LoopOutcome out = engine.wait();
+        QCOMPARE(out.end, LoopOutcome::End::Fault);
+        QVERIFY(QString::fromStdString(out.message).contains("link lost at cycle 50"));
+        QCOMPARE(d.hardwareWrites.back(), 0.0); // the safe value was the last thing written
+        QCOMPARE(d.state(), dev::DeviceState::Inactive);
+        int n = 0;
+        Sample s, last;
+        while (ring.pop(s)) {
+            last = s;
+            ++n;
+        }
+        QCOMPARE(n, 51);
+        QVERIFY(last.flags & kFlagDeviceError);
+        EngineEvent ev;
+        bool faultLogged = false;
+        while (events.pop(ev))
+            faultLogged = faultLogged || ev.kind == EngineEvent::Kind::Fault;
+        QVERIFY(faultLogged);
+    }
+
+    void runExitsThreeAndKeepsTheRecord()
+    {
+        QTemporaryDir dir;
+        const QString csv = dir.filePath("fault.csv");
+        QProcess p;
+        QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+        env.insert("RIASMC_PLUGIN_PATH", FAKE_PLUGIN_DIR);
+        p.setProcessEnvironment(env);
+        p.start(RIASMC_BIN_DIR "/riasmc-tuner",
+                {"run", "--set", "device.type=fake", "--set", "device.fail_at=120", "--set",
+                 "controller.u_min=0", "--set", "controller.u_max=0.4", "--pace", "fast", "--csv",
+                 csv});
+        QVERIFY(p.waitForFinished(30000));
+        const QString err = QString::fromUtf8(p.readAllStandardError());
+        QCOMPARE(p.exitCode(), 3);
+        QVERIFY2(err.contains("link lost at cycle 120") && err.contains("record so far is kept"),
+                 qPrintable(err));
+        QVERIFY(!QFile::exists(csv + ".part"));
+        const test::CsvTable t = test::readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 121);
+        QVERIFY(t.rows.last()[t.column("flags")].contains("device_error"));
+        QVERIFY(t.column("fake_state") > t.column("flags")); // device columns after the spec's
+        QVERIFY(t.metadata.join('\n').contains("device fake 0.9"));
+    }
+
+    void stalledDeviceTripsWatchdog()
+    {
+        test::FakeDevice d;
+        QVERIFY(d.configure({{"stall_at", 30LL}}).ok && d.activate().ok);
+        DeviceIo io(d);
+        RiasmcController c;
+        const Reference ref = Reference::constant(0.2);
+        EngineConfig ec;
+        ec.samplePeriod = 0.001;
+        ec.cycles = 1000;
+        ec.watchdogCycles = 10;
+        Engine engine(c, io, ref, ec);
+        SpscRing<Sample> &ring = engine.addSampleConsumer();
+        engine.start();
+        const LoopOutcome out = engine.wait();
+        QCOMPARE(out.end, LoopOutcome::End::Fault);
+        QVERIFY2(QString::fromStdString(out.message).contains("watchdog"), out.message.c_str());
+        QCOMPARE(out.cycles, 40L); // 30 fresh, then the 10th stale read trips it
+        QCOMPARE(d.hardwareWrites.back(), 0.0);
+        Sample s;
+        long n = 0;
+        while (ring.pop(s))
+            ++n;
+        QCOMPARE(n, 40L);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestDeviceLifecycle)
+#include "tst_device_lifecycle.moc"
