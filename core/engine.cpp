@@ -149,8 +149,9 @@ private:
 };
 
 Engine::Engine(Controller &controller, LoopIo &io, const Reference &reference,
-               const EngineConfig &config)
-    : m_controller(controller), m_riasmc(dynamic_cast<RiasmcController *>(&controller)), m_io(io),
+               const EngineConfig &config, RiasmcController *tunable)
+    : m_controller(controller),
+      m_riasmc(tunable ? tunable : dynamic_cast<RiasmcController *>(&controller)), m_io(io),
       m_reference(reference), m_config(config), m_hooks(std::make_unique<Hooks>(*this)),
       m_sink(std::make_unique<Sink>(*this)),
       m_loop(controller, io, reference, *m_sink, m_hooks.get()), m_mailbox(64)

@@ -72,9 +72,10 @@ struct EngineEvent
 class Engine
 {
 public:
-    /// controller, io and reference must outlive the engine.
+    /// controller, io and reference must outlive the engine. tunable is the RIASMC
+    /// controller that submitParams() changes (default: controller itself, if it is one).
     Engine(Controller &controller, LoopIo &io, const Reference &reference,
-           const EngineConfig &config);
+           const EngineConfig &config, RiasmcController *tunable = nullptr);
     ~Engine();
     Engine(const Engine &) = delete;
     Engine &operator=(const Engine &) = delete;

@@ -1,0 +1,118 @@
+// No heap allocation in the control thread after start: the global allocation functions
+// count the calls made from the control thread (identified by the controller on its first
+// step), while the run exercises the mailbox, the e-stop, the event log and the rings.
+#include "core/engine.h"
+#include "core/riasmc_controller.h"
+#include "core/section5_plant.h"
+#include "engine_test_util.h"
+
+#include <QtTest>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <thread>
+
+namespace {
+std::atomic<long> g_controlAllocations{0};
+std::atomic<bool> g_watching{false};
+std::thread::id g_controlThread;
+
+void countIfControl()
+{
+    if (g_watching.load(std::memory_order_acquire) && std::this_thread::get_id() == g_controlThread)
+        g_controlAllocations.fetch_add(1, std::memory_order_relaxed);
+}
+} // namespace
+
+void *operator new(std::size_t size)
+{
+    countIfControl();
+    if (void *p = std::malloc(size ? size : 1))
+        return p;
+    throw std::bad_alloc();
+}
+void *operator new[](std::size_t size)
+{
+    return operator new(size);
+}
+void operator delete(void *p) noexcept
+{
+    std::free(p);
+}
+void operator delete[](void *p) noexcept
+{
+    std::free(p);
+}
+void operator delete(void *p, std::size_t) noexcept
+{
+    std::free(p);
+}
+void operator delete[](void *p, std::size_t) noexcept
+{
+    std::free(p);
+}
+
+using namespace riasmc;
+
+/// Marks the thread that runs step() as the one to watch.
+class WatchedController final : public Controller
+{
+public:
+    RiasmcController inner;
+    const char *typeName() const override { return inner.typeName(); }
+    double step(double y, double r) override
+    {
+        if (!g_watching.load(std::memory_order_relaxed)) {
+            g_controlThread = std::this_thread::get_id();
+            g_watching.store(true, std::memory_order_release);
+        }
+        return inner.step(y, r);
+    }
+    void reset() override { inner.reset(); }
+    void fillSample(Sample &s) const override { inner.fillSample(s); }
+    void overrideLastInput(double u) override { inner.overrideLastInput(u); }
+};
+
+class TestEngineNoAlloc : public QObject
+{
+    Q_OBJECT
+private slots:
+    void controlThreadDoesNotAllocate()
+    {
+        WatchedController c;
+        Section5Plant plant(0.05, 3, 0.001);
+        PlantIo io(plant);
+        const Reference ref = Reference::paperSquare();
+        EngineConfig ec;
+        ec.samplePeriod = 0.001;
+        ec.cycles = 800;
+        ec.pacing.mode = Pacing::Mode::RealTime;
+        ec.requestRealtime = false;
+        ec.slewRate = 50.0;
+        Engine engine(c, io, ref, ec, &c.inner);
+        SpscRing<Sample> &ring = engine.addSampleConsumer();
+        SpscRing<Sample> &small = engine.addSampleConsumer(16); // overflows: the drop path too
+        Engine::EventChannel &events = engine.addEventConsumer();
+        engine.start();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        RiasmcParams p = c.inner.params();
+        p.epsilon = 0.7;
+        p.gamma = Poly{1.0, -0.5};
+        const auto error = engine.submitParams(p);
+        QVERIFY2(!error, error ? error->message().c_str() : "");
+        engine.requestEstimatorReset();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        engine.eStop();
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        engine.resetEStop();
+        const auto samples = test::drainUntilDone(engine, ring);
+        (void)small;
+        QCOMPARE(int(samples.size()), 800);
+        QVERIFY(g_watching.load());
+        QVERIFY(test::allEvents(events).size() >= 4);
+        QCOMPARE(g_controlAllocations.load(), 0L);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestEngineNoAlloc)
+#include "tst_engine_noalloc.moc"
