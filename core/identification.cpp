@@ -1,0 +1,432 @@
+#include "core/identification.h"
+
+#include "core/sample.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace riasmc {
+
+namespace {
+
+bool fail(std::string *error, const std::string &message)
+{
+    if (error)
+        *error = message;
+    return false;
+}
+
+bool checkData(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
+               std::string *error)
+{
+    if (na < 1 || na > kMaxOrder)
+        return fail(error, "na = " + std::to_string(na) + " is out of range: valid 1.." +
+                               std::to_string(kMaxOrder));
+    if (nb < 1 || nb > kMaxOrder)
+        return fail(error, "nb = " + std::to_string(nb) + " is out of range: valid 1.." +
+                               std::to_string(kMaxOrder));
+    if (u.size() != y.size())
+        return fail(error, "u has " + std::to_string(u.size()) + " samples but y has " +
+                               std::to_string(y.size()) + ": they must match");
+    const std::size_t n0 = static_cast<std::size_t>(std::max(na, nb));
+    const std::size_t need = n0 + static_cast<std::size_t>(na + nb);
+    if (u.size() < need)
+        return fail(error, "the record has " + std::to_string(u.size()) + " samples: at least " +
+                               std::to_string(need) + " are needed for na = " + std::to_string(na) +
+                               ", nb = " + std::to_string(nb));
+    for (std::size_t k = 0; k < u.size(); ++k) {
+        if (!std::isfinite(u[k]) || !std::isfinite(y[k]))
+            return fail(error, "sample " + std::to_string(k) + " is not finite");
+    }
+    return true;
+}
+
+void regressor(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
+               std::size_t k, double *phi)
+{
+    for (int i = 0; i < nb; ++i)
+        phi[i] = u[k - 1 - static_cast<std::size_t>(i)];
+    for (int i = 0; i < na; ++i)
+        phi[nb + i] = -y[k - 1 - static_cast<std::size_t>(i)];
+}
+
+// Roots in z of c0 z^n + c1 z^(n-1) + .. + cn (companion-matrix eigenvalues).
+std::vector<std::complex<double>> polyRoots(std::vector<double> c)
+{
+    while (!c.empty() && c.front() == 0.0)
+        c.erase(c.begin());
+    std::vector<std::complex<double>> roots;
+    const int n = static_cast<int>(c.size()) - 1;
+    if (n < 1)
+        return roots;
+    Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(n, n);
+    for (int j = 0; j < n; ++j)
+        companion(0, j) = -c[static_cast<std::size_t>(j + 1)] / c[0];
+    for (int i = 1; i < n; ++i)
+        companion(i, i - 1) = 1.0;
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
+    for (int i = 0; i < n; ++i)
+        roots.push_back(solver.eigenvalues()(i));
+    std::sort(roots.begin(), roots.end(), [](const auto &a, const auto &b) {
+        return std::abs(a) != std::abs(b) ? std::abs(a) > std::abs(b) : a.imag() > b.imag();
+    });
+    return roots;
+}
+
+} // namespace
+
+bool identifyArxBatch(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
+                      std::vector<double> &theta, std::string *error)
+{
+    if (!checkData(u, y, na, nb, error))
+        return false;
+    const std::size_t n0 = static_cast<std::size_t>(std::max(na, nb));
+    const int n = na + nb;
+    const Eigen::Index rows = static_cast<Eigen::Index>(u.size() - n0);
+    Eigen::MatrixXd phi(rows, n);
+    Eigen::VectorXd target(rows);
+    double row[2 * kMaxOrder];
+    for (std::size_t k = n0; k < u.size(); ++k) {
+        regressor(u, y, na, nb, k, row);
+        const Eigen::Index r = static_cast<Eigen::Index>(k - n0);
+        for (int j = 0; j < n; ++j)
+            phi(r, j) = row[j];
+        target(r) = y[k];
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
+    qr.setThreshold(1e-10);
+    if (qr.rank() < n)
+        return fail(error, "the regressors are not persistently exciting: rank " +
+                               std::to_string(qr.rank()) + " of " + std::to_string(n) +
+                               " (a constant or too simple input?)");
+    const Eigen::VectorXd solution = qr.solve(target);
+    theta.assign(solution.data(), solution.data() + n);
+    return true;
+}
+
+bool identifyArxRls(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
+                    const RlsOptions &options, std::vector<double> &theta, std::string *error)
+{
+    if (!checkData(u, y, na, nb, error))
+        return false;
+    const int n = na + nb;
+    if (!(std::isfinite(options.p0) && options.p0 > 0.0))
+        return fail(error,
+                    "rls.p0 = " + std::to_string(options.p0) + " is out of range: valid > 0");
+    if (!(std::isfinite(options.forgetting) && options.forgetting > 0.0 &&
+          options.forgetting <= 1.0))
+        return fail(error, "rls.forgetting = " + std::to_string(options.forgetting) +
+                               " is out of range: valid (0, 1]");
+    if (!options.theta0.empty() && static_cast<int>(options.theta0.size()) != n)
+        return fail(error, "rls.theta0 has " + std::to_string(options.theta0.size()) +
+                               " values: valid nb + na = " + std::to_string(n));
+    Eigen::VectorXd th = Eigen::VectorXd::Zero(n);
+    for (std::size_t i = 0; i < options.theta0.size(); ++i)
+        th(static_cast<Eigen::Index>(i)) = options.theta0[i];
+    Eigen::MatrixXd p = options.p0 * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd phi(n);
+    double row[2 * kMaxOrder];
+    const std::size_t n0 = static_cast<std::size_t>(std::max(na, nb));
+    for (std::size_t k = n0; k < u.size(); ++k) {
+        regressor(u, y, na, nb, k, row);
+        for (int j = 0; j < n; ++j)
+            phi(j) = row[j];
+        const Eigen::VectorXd pPhi = p * phi;
+        const double denom = options.forgetting + phi.dot(pPhi);
+        th += pPhi * ((y[k] - phi.dot(th)) / denom);
+        p = (p - pPhi * pPhi.transpose() / denom) / options.forgetting;
+        p = 0.5 * (p + p.transpose()); // keep it symmetric against rounding
+    }
+    theta.assign(th.data(), th.data() + n);
+    if (!std::all_of(theta.begin(), theta.end(), [](double v) { return std::isfinite(v); }))
+        return fail(error, "RLS diverged (non-finite estimate)");
+    return true;
+}
+
+bool evaluateArxFit(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
+                    const std::vector<double> &theta, ArxFit &fit, std::string *error)
+{
+    if (!checkData(u, y, na, nb, error))
+        return false;
+    const int n = na + nb;
+    if (static_cast<int>(theta.size()) != n)
+        return fail(error, "theta has " + std::to_string(theta.size()) +
+                               " values: valid nb + na = " + std::to_string(n));
+    fit.na = na;
+    fit.nb = nb;
+    fit.theta = theta;
+    const std::size_t n0 = static_cast<std::size_t>(std::max(na, nb));
+    std::vector<double> sim(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n0));
+    sim.resize(y.size());
+    double row[2 * kMaxOrder];
+    double sumPred = 0.0, sumSim = 0.0;
+    for (std::size_t k = n0; k < y.size(); ++k) {
+        regressor(u, y, na, nb, k, row);
+        double pred = 0.0;
+        for (int j = 0; j < n; ++j)
+            pred += row[j] * theta[static_cast<std::size_t>(j)];
+        regressor(u, sim, na, nb, k, row);
+        double s = 0.0;
+        for (int j = 0; j < n; ++j)
+            s += row[j] * theta[static_cast<std::size_t>(j)];
+        // A free-running unstable model may overflow; report it as infinite, not NaN.
+        sim[k] = std::isfinite(s) ? s : std::copysign(HUGE_VAL, s);
+        sumPred += (y[k] - pred) * (y[k] - pred);
+        const double d = y[k] - sim[k];
+        sumSim += std::isfinite(d) ? d * d : HUGE_VAL;
+    }
+    const double count = static_cast<double>(y.size() - n0);
+    fit.samplesUsed = static_cast<int>(y.size() - n0);
+    fit.predictionRmse = std::sqrt(sumPred / count);
+    fit.simulationRmse = std::sqrt(sumSim / count);
+    std::vector<double> a(1, 1.0);
+    for (int i = 0; i < na; ++i)
+        a.push_back(theta[static_cast<std::size_t>(nb + i)]);
+    fit.poles = polyRoots(a);
+    fit.zeros = polyRoots(std::vector<double>(theta.begin(), theta.begin() + nb));
+    return true;
+}
+
+bool identifyArx(const std::vector<double> &u, const std::vector<double> &y,
+                 const IdentificationOptions &options, IdentificationResult &result,
+                 std::string *error)
+{
+    if (!checkData(u, y, options.na, options.nb, error))
+        return false;
+    std::vector<double> uc = u, yc = y;
+    double uMean = 0.0, yMean = 0.0;
+    if (options.removeMeans) {
+        for (std::size_t k = 0; k < u.size(); ++k) {
+            uMean += u[k];
+            yMean += y[k];
+        }
+        uMean /= static_cast<double>(u.size());
+        yMean /= static_cast<double>(y.size());
+        for (std::size_t k = 0; k < u.size(); ++k) {
+            uc[k] -= uMean;
+            yc[k] -= yMean;
+        }
+    }
+    std::vector<double> thetaRls, thetaBatch;
+    if (!identifyArxRls(uc, yc, options.na, options.nb, options.rls, thetaRls, error))
+        return false;
+    if (!identifyArxBatch(uc, yc, options.na, options.nb, thetaBatch, error))
+        return false;
+    if (!evaluateArxFit(uc, yc, options.na, options.nb, thetaRls, result.rls, error) ||
+        !evaluateArxFit(uc, yc, options.na, options.nb, thetaBatch, result.batch, error))
+        return false;
+    for (ArxFit *f : {&result.rls, &result.batch}) {
+        f->meansRemoved = options.removeMeans;
+        f->uMean = uMean;
+        f->yMean = yMean;
+    }
+    return true;
+}
+
+std::vector<double> prbsSequence(int count, int switchSamples, std::uint64_t seed)
+{
+    std::vector<double> out;
+    if (count <= 0)
+        return out;
+    switchSamples = std::max(1, switchSamples);
+    // A dense start state (splitmix64 of the seed): from a sparse one (seed 1, 2, ..) a trinomial
+    // LFSR emits long runs of one level for thousands of bits.
+    std::uint64_t z = seed + 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    std::uint32_t state = static_cast<std::uint32_t>(z & 0x7FFFFFFFu);
+    if (state == 0)
+        state = 0x5EED1234u & 0x7FFFFFFFu;
+    out.reserve(static_cast<std::size_t>(count));
+    double level = 1.0;
+    for (int k = 0; k < count; ++k) {
+        if (k % switchSamples == 0) {
+            // Fibonacci LFSR, taps 31 and 28: period 2^31 - 1.
+            const std::uint32_t bit = ((state >> 30) ^ (state >> 27)) & 1u;
+            state = ((state << 1) | bit) & 0x7FFFFFFFu;
+            level = bit ? 1.0 : -1.0;
+        }
+        out.push_back(level);
+    }
+    return out;
+}
+
+bool exciteSmaPlant(const SmaParams &params, const SmaExcitation &ex, std::vector<double> &u,
+                    std::vector<double> &y, std::string *error)
+{
+    if (auto err = validateSmaParams(params, nullptr))
+        return fail(error, *err);
+    auto bad = [&](const char *name, double v, const char *range) {
+        std::ostringstream s;
+        s << "excitation." << name << " = " << v << " is out of range: valid " << range;
+        return fail(error, s.str());
+    };
+    if (!(std::isfinite(ex.bias) && ex.bias >= 0.0 && ex.bias <= params.maxCurrent))
+        return bad("bias", ex.bias, "[0, max_current] A");
+    if (!(std::isfinite(ex.amplitude) && ex.amplitude >= 0.0 && ex.amplitude <= ex.bias &&
+          ex.bias + ex.amplitude <= params.maxCurrent))
+        return bad("amplitude", ex.amplitude, "[0, bias] A with bias + amplitude <= max_current");
+    if (!(std::isfinite(ex.warmUp) && ex.warmUp >= 0.0 && ex.warmUp <= 1e5))
+        return bad("warm_up", ex.warmUp, "[0, 1e5] s");
+    if (!(std::isfinite(ex.duration) && ex.duration > 0.0 && ex.duration <= 1e5))
+        return bad("duration", ex.duration, "(0, 1e5] s");
+    if (!(std::isfinite(ex.switchingPeriod) && ex.switchingPeriod >= params.samplePeriod &&
+          ex.switchingPeriod <= ex.duration))
+        return bad("switching_period", ex.switchingPeriod, "[sample_period, duration] s");
+
+    SmaPlant plant(params);
+    const double ts = params.samplePeriod;
+    const long warm = std::lround(ex.warmUp / ts);
+    for (long k = 0; k < warm; ++k)
+        plant.advance(ex.bias);
+    const int count = static_cast<int>(std::lround(ex.duration / ts));
+    const int switchSamples = static_cast<int>(std::lround(ex.switchingPeriod / ts));
+    const std::vector<double> prbs = prbsSequence(count, switchSamples, ex.seed);
+    u.assign(static_cast<std::size_t>(count), 0.0);
+    y.assign(static_cast<std::size_t>(count), 0.0);
+    for (int k = 0; k < count; ++k) {
+        const double current = ex.bias + ex.amplitude * prbs[static_cast<std::size_t>(k)];
+        y[static_cast<std::size_t>(k)] = plant.output();
+        u[static_cast<std::size_t>(k)] = current;
+        plant.advance(current);
+    }
+    return true;
+}
+
+namespace {
+
+// Splits one CSV line into fields; double quotes protect commas ("" is a literal quote).
+std::vector<std::string> splitCsv(const std::string &line)
+{
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+                fields.back() += '"';
+                ++i;
+            } else if (c == '"') {
+                quoted = false;
+            } else {
+                fields.back() += c;
+            }
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            fields.emplace_back();
+        } else if (c != '\r') {
+            fields.back() += c;
+        }
+    }
+    return fields;
+}
+
+std::string trimmed(const std::string &s)
+{
+    std::size_t b = 0, e = s.size();
+    while (b < e && std::isspace(static_cast<unsigned char>(s[b])))
+        ++b;
+    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1])))
+        --e;
+    return s.substr(b, e - b);
+}
+
+bool parseNumber(const std::string &text, double &value)
+{
+    const std::string t = trimmed(text);
+    if (t.empty())
+        return false;
+    std::istringstream in(t);
+    in.imbue(std::locale::classic());
+    in >> value;
+    return !in.fail() && in.eof() && std::isfinite(value);
+}
+
+std::string lowered(std::string s)
+{
+    for (char &c : s)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+}
+
+} // namespace
+
+bool readUyCsv(const std::string &path, std::vector<double> &u, std::vector<double> &y,
+               std::string *error)
+{
+    u.clear();
+    y.clear();
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return fail(error, path + ": cannot open the file");
+    std::string line;
+    long lineNo = 0;
+    int uCol = -1, yCol = -1;
+    bool haveLayout = false;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        const std::string t = trimmed(line);
+        if (t.empty() || t[0] == '#')
+            continue;
+        const std::vector<std::string> fields = splitCsv(line);
+        if (!haveLayout) {
+            haveLayout = true;
+            bool allNumbers = true;
+            double dummy = 0.0;
+            for (const std::string &f : fields)
+                allNumbers = allNumbers && parseNumber(f, dummy);
+            if (allNumbers) {
+                if (fields.size() < 2)
+                    return fail(error, path + ": line " + std::to_string(lineNo) +
+                                           ", column 2: missing column y (a data row needs u, y)");
+                uCol = 0;
+                yCol = 1;
+            } else {
+                for (std::size_t c = 0; c < fields.size(); ++c) {
+                    const std::string name = lowered(trimmed(fields[c]));
+                    if (name == "u" && uCol < 0)
+                        uCol = static_cast<int>(c);
+                    if (name == "y" && yCol < 0)
+                        yCol = static_cast<int>(c);
+                }
+                if (uCol < 0 || yCol < 0)
+                    return fail(error, path + ": line " + std::to_string(lineNo) +
+                                           ": the header has no column named '" +
+                                           (uCol < 0 ? "u" : "y") + "'");
+                continue;
+            }
+        }
+        for (int which = 0; which < 2; ++which) {
+            const int col = which == 0 ? uCol : yCol;
+            const char *name = which == 0 ? "u" : "y";
+            if (col >= static_cast<int>(fields.size()))
+                return fail(error, path + ": line " + std::to_string(lineNo) + ", column " +
+                                       std::to_string(col + 1) + ": missing column " + name +
+                                       " (the row has " + std::to_string(fields.size()) +
+                                       " fields)");
+            double v = 0.0;
+            if (!parseNumber(fields[static_cast<std::size_t>(col)], v))
+                return fail(error, path + ": line " + std::to_string(lineNo) + ", column " +
+                                       std::to_string(col + 1) + ": '" +
+                                       trimmed(fields[static_cast<std::size_t>(col)]) +
+                                       "' is not a number (" + name + ")");
+            (which == 0 ? u : y).push_back(v);
+        }
+    }
+    if (!haveLayout)
+        return fail(error, path + ": line " + std::to_string(lineNo + 1) +
+                               ", column 1: the file is empty (no header, no data)");
+    if (u.empty())
+        return fail(error, path + ": line " + std::to_string(lineNo + 1) +
+                               ", column 1: no data rows after the header");
+    return true;
+}
+
+} // namespace riasmc
