@@ -4,8 +4,10 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @O
 add_library(riasmc_app STATIC
   run_config.cpp run_config.h
   runner.cpp runner.h
+  run_session.cpp run_session.h
   plot_renderer.cpp plot_renderer.h
   commands.cpp commands.h
+  commands_sma.cpp commands_sma.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim

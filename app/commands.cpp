@@ -1,5 +1,6 @@
 #include "app/commands.h"
 
+#include "app/commands_sma.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
 #include "app/runner.h"
@@ -167,8 +168,7 @@ int commandRun(const QStringList &args)
     }
     if (!a.plot.isEmpty()) {
         PlotInfo info;
-        info.title = config.presetName + QStringLiteral(" — ") +
-                     QString::fromUtf8(makeController(config)->typeName());
+        info.title = config.presetName + QStringLiteral(" — ") + config.controllerType;
         info.timeUnit = result.timeUnit;
         info.outputUnit = result.outputUnit;
         info.inputUnit = result.inputUnit;
@@ -301,6 +301,10 @@ int runCommandLine(const QStringList &args)
         return commandPresets(rest);
     if (command == QLatin1String("devices"))
         return commandDevices(rest);
+    if (command == QLatin1String("identify"))
+        return commandIdentify(rest);
+    if (command == QLatin1String("compare"))
+        return commandCompare(rest);
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));
 }

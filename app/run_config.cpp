@@ -2,6 +2,9 @@
 
 #include "core/diophantine.h"
 #include "devices/sim/plant_factory.h"
+#if RIASMC_HAVE_SMA
+#include "core/sma_plant.h"
+#endif
 
 #include <QDir>
 #include <QFile>
@@ -11,6 +14,7 @@
 #include <QRegularExpression>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 namespace riasmc::app {
 
@@ -77,6 +81,18 @@ const std::vector<KeySpec> &schema()
         {"controller.q_fixed", Kind::NumberArray, "fixed Q'", {}},
         {"controller.u_min", Kind::Number, "lower input limit", {}},
         {"controller.u_max", Kind::Number, "upper input limit", {}},
+        {"controller.pid.kp", Kind::Number, "PID proportional gain", {}},
+        {"controller.pid.ki", Kind::Number, "PID integral gain", {}},
+        {"controller.pid.kd", Kind::Number, "PID derivative gain", {}},
+        {"controller.pid.derivative_tau", Kind::Number, "PID derivative filter time constant", {}},
+        {"controller.pid.tracking_time",
+         Kind::Number,
+         "PID anti-windup tracking time (0: conditional)",
+         {}},
+        {"controller.pid.bias", Kind::Number, "PID feed-forward bias", {}},
+        {"controller.flc.poles", Kind::NumberArray, "FLC closed-loop poles (rad/s)", {}},
+        {"controller.flc.observer_pole", Kind::Number, "FLC observer pole (rad/s)", {}},
+        {"controller.flc.reference_pole", Kind::Number, "FLC reference-model pole (rad/s)", {}},
         {"scenario.steps", Kind::Int, "run length in samples", positive},
         {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
         {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
@@ -277,6 +293,21 @@ void setValueAt(QJsonObject &root, const QString &dottedKey, const QJsonValue &v
     root.insert(head, child);
 }
 
+void removeValueAt(QJsonObject &root, const QString &dottedKey)
+{
+    const int dot = dottedKey.indexOf(QLatin1Char('.'));
+    if (dot < 0) {
+        root.remove(dottedKey);
+        return;
+    }
+    const QString head = dottedKey.left(dot);
+    if (!root.value(head).isObject())
+        return;
+    QJsonObject child = root.value(head).toObject();
+    removeValueAt(child, dottedKey.mid(dot + 1));
+    root.insert(head, child);
+}
+
 void applyOverride(QJsonObject &preset, const QString &assignment)
 {
     const int eq = assignment.indexOf(QLatin1Char('='));
@@ -300,6 +331,10 @@ void applyOverride(QJsonObject &preset, const QString &assignment)
         value = doc.array().at(0);
     else
         value = text;
+    if (value.isNull()) { // KEY=null removes the key: its default applies again
+        removeValueAt(preset, key);
+        return;
+    }
     setValueAt(preset, key, value);
 }
 
@@ -406,14 +441,49 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         QString msg = QString::fromStdString(error->message("controller."));
         fail(msg);
     }
+#if RIASMC_HAVE_SMA
+    {
+        const QJsonObject pid = ctrl.value(QStringLiteral("pid")).toObject();
+        PidParams &pp = c.pid;
+        auto pnum = [&](const char *key, double &field) {
+            if (pid.contains(QLatin1String(key)))
+                field = pid.value(QLatin1String(key)).toDouble();
+        };
+        pnum("kp", pp.kp);
+        pnum("ki", pp.ki);
+        pnum("kd", pp.kd);
+        pnum("derivative_tau", pp.derivativeTau);
+        pnum("tracking_time", pp.trackingTime);
+        pnum("bias", pp.bias);
+        if (ctrl.contains(QStringLiteral("u_min")))
+            pp.uMin = p.uMin;
+        if (ctrl.contains(QStringLiteral("u_max")))
+            pp.uMax = p.uMax;
+        const QJsonObject flc = ctrl.value(QStringLiteral("flc")).toObject();
+        FlcParams &fp = c.flc;
+        const QJsonArray poles = flc.value(QStringLiteral("poles")).toArray();
+        if (flc.contains(QStringLiteral("poles"))) {
+            if (poles.size() != 3)
+                fail(QStringLiteral("controller.flc.poles = ") +
+                     jsonText(flc.value(QStringLiteral("poles"))) +
+                     QStringLiteral(" is invalid: expected three poles [p1, p2, p3] in rad/s"));
+            for (int i = 0; i < 3; ++i)
+                fp.poles[i] = poles[i].toDouble();
+        }
+        if (flc.contains(QStringLiteral("observer_pole")))
+            fp.observerPole = flc.value(QStringLiteral("observer_pole")).toDouble();
+        if (flc.contains(QStringLiteral("reference_pole")))
+            fp.referencePole = flc.value(QStringLiteral("reference_pole")).toDouble();
+        if (ctrl.contains(QStringLiteral("u_min")) && std::isfinite(p.uMin))
+            fp.currentMin = p.uMin;
+        if (ctrl.contains(QStringLiteral("u_max")) && std::isfinite(p.uMax))
+            fp.currentMax = p.uMax;
+    }
+#else
     if (c.controllerType == QLatin1String("flc") || c.controllerType == QLatin1String("pid"))
         fail(QStringLiteral("controller.type = \"") + c.controllerType +
-             QStringLiteral("\" is not available with plant.type = \"") +
-             preset.value(QStringLiteral("plant"))
-                 .toObject()
-                 .value(QStringLiteral("type"))
-                 .toString() +
-             QStringLiteral("\": the baselines need the SMA plant"));
+             QStringLiteral("\" is not available in this build (no SMA model)"));
+#endif
 
     // 3. Plant.
     const QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
@@ -433,6 +503,32 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         if (!warning.isEmpty())
             c.warnings << warning;
     }
+
+#if RIASMC_HAVE_SMA
+    if (c.plantType == QLatin1String("sma")) {
+        // The FLC's nominal model is the simulated rig's, at the nominal 500 g load and
+        // nominal convection, without the scenario's events: it degrades under load changes
+        // and model mismatch, as in the paper.
+        std::unique_ptr<Plant> probe = sim::makePlant(plant, nullptr);
+        if (auto *sma = dynamic_cast<SmaPlant *>(probe.get())) {
+            SmaParams nominal = sma->params();
+            nominal.loadKg = 0.5;
+            nominal.loadEvents.clear();
+            nominal.forcePulses.clear();
+            nominal.lateral = SmaLateralDisturbance{};
+            c.flc.nominal = nominal;
+            c.pid.samplePeriod = nominal.samplePeriod;
+        }
+    }
+    if (c.controllerType == QLatin1String("pid")) {
+        if (auto error = validatePidParams(c.pid))
+            fail(QStringLiteral("controller.") + QString::fromStdString(*error));
+    }
+    if (c.controllerType == QLatin1String("flc")) {
+        if (auto error = validateFlcParams(c.flc))
+            fail(QStringLiteral("controller.") + QString::fromStdString(*error));
+    }
+#endif
 
     // 4. Scenario.
     const QJsonObject scenario = preset.value(QStringLiteral("scenario")).toObject();

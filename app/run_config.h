@@ -9,6 +9,10 @@
 // Threading: GUI / CLI thread only.
 
 #include "core/params.h"
+#if RIASMC_HAVE_SMA
+#include "core/flc_controller.h"
+#include "core/pid_controller.h"
+#endif
 #include "core/reference.h"
 #include "devices/device.h"
 
@@ -34,6 +38,10 @@ struct RunConfig
     QString controllerType = QStringLiteral("riasmc"); ///< riasmc, riasmc-fixed, flc, pid
     RiasmcParams riasmc;
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
+#if RIASMC_HAVE_SMA
+    FlcParams flc; ///< controller.flc.* (nominal model: the plant's, at 500 g)
+    PidParams pid; ///< controller.pid.* with controller.u_min/u_max
+#endif
 
     QString plantType = QStringLiteral("paper-section5");
     double noiseStd = 0.05;
@@ -59,7 +67,7 @@ QList<QPair<QString, QString>> builtinPresets();
 /// @throws ConfigError naming the file and the JSON error position, or the unknown name.
 QJsonObject loadPreset(const QString &nameOrPath);
 
-/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset.
+/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset; KEY=null removes it.
 /// @throws ConfigError for a malformed assignment or an unknown key.
 void applyOverride(QJsonObject &preset, const QString &assignment);
 
@@ -70,6 +78,7 @@ RunConfig buildRunConfig(const QJsonObject &preset);
 /// Reads the dotted key (e.g. "controller.epsilon"); an undefined QJsonValue if absent.
 QJsonValue valueAt(const QJsonObject &root, const QString &dottedKey);
 void setValueAt(QJsonObject &root, const QString &dottedKey, const QJsonValue &value);
+void removeValueAt(QJsonObject &root, const QString &dottedKey);
 
 /// The reference described by scenario.reference.
 Reference buildReference(const QJsonObject &referenceJson, const QString &keyPrefix);

@@ -1,9 +1,7 @@
 #include "app/runner.h"
 
+#include "app/run_session.h"
 #include "app/version.h"
-#include "core/device_io.h"
-#include "core/recorder.h"
-#include "core/riasmc_controller.h"
 
 #include <QDateTime>
 #include <QFile>
@@ -32,11 +30,6 @@ dev::PluginRegistry &pluginRegistry()
         scanned = true;
     }
     return registry;
-}
-
-std::unique_ptr<Controller> makeController(const RunConfig &config)
-{
-    return std::make_unique<RiasmcController>(config.riasmc);
 }
 
 dev::Settings deviceSettings(const RunConfig &config)
@@ -79,45 +72,21 @@ QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device)
 RunResult executeRun(const RunConfig &config, const RunOptions &options)
 {
     RunResult result;
-    auto fail = [&](RunResult::Status status, const QString &message) {
-        result.status = status;
-        result.message = message;
-        return std::move(result);
-    };
-
-    dev::PluginRegistry &registry = pluginRegistry();
-    dev::DeviceFactory *factory = registry.factory(config.deviceType);
-    if (!factory) {
-        QString found = registry.backendNames().join(QStringLiteral(", "));
-        QString errors;
-        for (const dev::PluginRecord &r : registry.records())
-            if (!r.loaded)
-                errors += QStringLiteral("; ") + r.path + QStringLiteral(": ") + r.error;
-        return fail(RunResult::Status::Invalid,
-                    QStringLiteral("device.type = \"") + config.deviceType +
-                        QStringLiteral("\": no such device backend (found: ") +
-                        (found.isEmpty() ? QStringLiteral("none") : found) +
-                        QStringLiteral("; searched ") +
-                        dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) + errors +
-                        QLatin1Char(')'));
+    SessionOptions so;
+    so.pacing = options.pacing;
+    so.csvPath = options.csvPath;
+    QString error;
+    RunSession::Failure failure = RunSession::Failure::None;
+    std::unique_ptr<RunSession> session = RunSession::create(config, so, &error, &failure);
+    if (!session) {
+        result.status = failure == RunSession::Failure::Invalid ? RunResult::Status::Invalid
+                                                                : RunResult::Status::Fault;
+        result.message = error;
+        return result;
     }
-    std::unique_ptr<dev::Device> device = factory->create();
-    {
-        dev::Settings checked;
-        const dev::Result v =
-            dev::Device::validateSettings(device->info(), deviceSettings(config), &checked);
-        if (!v)
-            return fail(RunResult::Status::Invalid, QString::fromStdString(v.message));
-    }
-    if (const dev::Result r = device->configure(deviceSettings(config)); !r)
-        return fail(RunResult::Status::Fault, QStringLiteral("device ") + config.deviceType +
-                                                  QStringLiteral(": ") +
-                                                  QString::fromStdString(r.message));
-    const dev::DeviceInfo info = device->info();
-    result.samplePeriod = info.samplePeriods.empty() ? 1.0 : info.samplePeriods.front();
-    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
-        result.samplePeriod =
-            config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    const dev::DeviceInfo &info = session->deviceInfo();
+    result.samplePeriod = session->samplePeriod();
+    result.layout = session->layout();
     result.outputUnit = QString::fromStdString(info.inputUnit);
     result.inputUnit = QString::fromStdString(info.outputUnit);
     result.timeUnit = config.plantType == QLatin1String("paper-section5") &&
@@ -125,86 +94,33 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
                               config.deviceType == QLatin1String("sim")
                           ? QStringLiteral("samples")
                           : QStringLiteral("s");
-
-    std::unique_ptr<Controller> controller = makeController(config);
-    const Reference reference =
-        buildReference(config.referenceJson, QStringLiteral("scenario.reference"));
-    DeviceIo io(*device);
-
-    EngineConfig ec;
-    ec.samplePeriod = result.samplePeriod;
-    ec.cycles = cycleCount(config, result.samplePeriod);
-    ec.pacing = options.pacing;
-    ec.outputMin = info.outputRange.min;
-    ec.outputMax = info.outputRange.max;
-    Engine engine(*controller, io, reference, ec);
-    SpscRing<Sample> &collector = engine.addSampleConsumer();
-
-    Sample first;
-    controller->fillSample(first);
-    const bool paced = options.pacing.mode != Pacing::Mode::Fast;
-    result.layout = layoutFor(first, info.extraColumns, paced);
-
-    std::unique_ptr<Recorder> recorder;
-    if (!options.csvPath.isEmpty()) {
-        RecorderConfig rc;
-        rc.path = options.csvPath.toStdString();
-        for (const QString &line : csvMetadata(config, &info))
-            rc.headerLines.push_back(line.toStdString());
-        rc.layout = result.layout;
-        recorder =
-            std::make_unique<Recorder>(engine.addSampleConsumer(), &engine.addEventConsumer(), rc);
-        std::string error;
-        if (!recorder->open(&error))
-            return fail(RunResult::Status::Invalid, QStringLiteral("--csv ") + options.csvPath +
-                                                        QStringLiteral(": ") +
-                                                        QString::fromStdString(error));
-        recorder->start();
-    }
-
-    if (const dev::Result r = device->activate(); !r) {
-        if (recorder)
-            recorder->finish(nullptr); // an empty record (header only), not a stray .part
-        return fail(RunResult::Status::Fault, QStringLiteral("device ") + config.deviceType +
-                                                  QStringLiteral(": activate failed: ") +
-                                                  QString::fromStdString(r.message));
-    }
-
     MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
     if (options.collect)
-        result.samples.reserve(static_cast<size_t>(std::max(0L, ec.cycles)));
-    engine.start();
-    result.realtimeStatus = QString::fromStdString(engine.realtimeStatus());
-    Sample s;
-    auto drain = [&]() {
-        bool any = false;
-        while (collector.pop(s)) {
-            metrics.add(s);
-            if (options.collect)
-                result.samples.push_back(s);
-            any = true;
-        }
-        return any;
+        result.samples.reserve(static_cast<size_t>(std::max(0L, session->cycles())));
+    auto take = [&](const Sample &s) {
+        metrics.add(s);
+        if (options.collect)
+            result.samples.push_back(s);
     };
-    while (engine.running()) {
+    if (!session->start(&error)) {
+        result.status = RunResult::Status::Fault;
+        result.message = error;
+        return result;
+    }
+    result.realtimeStatus = QString::fromStdString(session->engine().realtimeStatus());
+    const bool paced = options.pacing.mode != Pacing::Mode::Fast;
+    while (session->running()) {
         if (options.stop && options.stop->load())
-            engine.requestStop();
-        if (!drain())
+            session->requestStop();
+        if (session->poll(take) == 0)
             std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
     }
-    result.outcome = engine.wait();
-    drain();
-    device->deactivate();
-    device->cleanup();
+    session->poll(take);
+    result.outcome = session->finish(&result.warnings);
     result.metrics = metrics.result();
-    result.latency = engine.latency();
-    result.droppedSamples = collector.drops();
-    if (recorder) {
-        std::string error;
-        if (!recorder->finish(&error))
-            result.warnings << QString::fromStdString(error);
-        result.recordedRows = recorder->rows();
-    }
+    result.latency = session->engine().latency();
+    result.droppedSamples = session->droppedSamples();
+    result.recordedRows = session->recordedRows();
     if (result.outcome.end == LoopOutcome::End::Fault) {
         result.status = RunResult::Status::Fault;
         result.message = QString::fromStdString(result.outcome.message);

@@ -24,7 +24,6 @@ namespace riasmc::app {
 /// The process-wide plugin registry, scanned on first use.
 dev::PluginRegistry &pluginRegistry();
 
-std::unique_ptr<Controller> makeController(const RunConfig &config);
 /// Settings for the backend: device.* keys, and for "sim" the plant section as plant_json.
 dev::Settings deviceSettings(const RunConfig &config);
 

@@ -1,0 +1,175 @@
+#include "app/run_session.h"
+
+#include "app/runner.h"
+#include "core/device_io.h"
+
+#include <QJsonDocument>
+#include <cmath>
+#if RIASMC_HAVE_SMA
+#include "core/flc_controller.h"
+#include "core/pid_controller.h"
+#endif
+
+namespace riasmc::app {
+
+std::unique_ptr<Controller> makeController(const RunConfig &config)
+{
+#if RIASMC_HAVE_SMA
+    if (config.controllerType == QLatin1String("flc"))
+        return std::make_unique<FlcController>(config.flc);
+    if (config.controllerType == QLatin1String("pid"))
+        return std::make_unique<PidController>(config.pid);
+#endif
+    return std::make_unique<RiasmcController>(config.riasmc);
+}
+
+std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
+                                               const SessionOptions &options, QString *error,
+                                               Failure *failure)
+{
+    auto fail = [&](Failure f, const QString &message) -> std::unique_ptr<RunSession> {
+        if (error)
+            *error = message;
+        if (failure)
+            *failure = f;
+        return nullptr;
+    };
+    std::unique_ptr<RunSession> s(new RunSession());
+    s->m_config = config;
+
+    dev::PluginRegistry &registry = pluginRegistry();
+    dev::DeviceFactory *factory = registry.factory(config.deviceType);
+    if (!factory) {
+        const QString found = registry.backendNames().join(QStringLiteral(", "));
+        QString errors;
+        for (const dev::PluginRecord &r : registry.records())
+            if (!r.loaded)
+                errors += QStringLiteral("; ") + r.path + QStringLiteral(": ") + r.error;
+        return fail(Failure::Invalid,
+                    QStringLiteral("device.type = \"") + config.deviceType +
+                        QStringLiteral("\": no such device backend (found: ") +
+                        (found.isEmpty() ? QStringLiteral("none") : found) +
+                        QStringLiteral("; searched ") +
+                        dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) + errors +
+                        QLatin1Char(')'));
+    }
+    s->m_device = factory->create();
+    const dev::Settings settings = deviceSettings(config);
+    if (const dev::Result v = dev::Device::validateSettings(s->m_device->info(), settings, nullptr);
+        !v)
+        return fail(Failure::Invalid, QString::fromStdString(v.message));
+    if (const dev::Result r = s->m_device->configure(settings); !r)
+        return fail(Failure::Fault, QStringLiteral("device ") + config.deviceType +
+                                        QStringLiteral(": ") + QString::fromStdString(r.message));
+    s->m_info = s->m_device->info();
+    s->m_samplePeriod = s->m_info.samplePeriods.empty() ? 0.005 : s->m_info.samplePeriods.front();
+    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
+        s->m_samplePeriod = config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    s->m_cycles = cycleCount(config, s->m_samplePeriod);
+
+    try {
+        s->m_controller = makeController(config);
+    } catch (const std::exception &e) {
+        return fail(Failure::Invalid, QString::fromUtf8(e.what()));
+    }
+    s->m_reference = std::make_unique<Reference>(
+        buildReference(config.referenceJson, QStringLiteral("scenario.reference")));
+    s->m_io = std::make_unique<DeviceIo>(*s->m_device);
+
+    EngineConfig ec;
+    ec.samplePeriod = s->m_samplePeriod;
+    ec.cycles = s->m_cycles;
+    ec.pacing = options.pacing;
+    ec.outputMin = s->m_info.outputRange.min;
+    ec.outputMax = s->m_info.outputRange.max;
+    ec.ringCapacity = options.ringCapacity;
+    s->m_engine = std::make_unique<Engine>(*s->m_controller, *s->m_io, *s->m_reference, ec);
+    s->m_collector = &s->m_engine->addSampleConsumer();
+    if (options.extraEventChannel)
+        s->m_extraEvents = &s->m_engine->addEventConsumer();
+
+    Sample first;
+    s->m_controller->fillSample(first);
+    s->m_layout =
+        layoutFor(first, s->m_info.extraColumns, options.pacing.mode != Pacing::Mode::Fast);
+
+    if (!options.csvPath.isEmpty()) {
+        RecorderConfig rc;
+        rc.path = options.csvPath.toStdString();
+        for (const QString &line : csvMetadata(config, &s->m_info))
+            rc.headerLines.push_back(line.toStdString());
+        rc.layout = s->m_layout;
+        s->m_recorder = std::make_unique<Recorder>(s->m_engine->addSampleConsumer(),
+                                                   &s->m_engine->addEventConsumer(), rc);
+        std::string why;
+        if (!s->m_recorder->open(&why))
+            return fail(Failure::Invalid, QStringLiteral("--csv ") + options.csvPath +
+                                              QStringLiteral(": ") + QString::fromStdString(why));
+    }
+    return s;
+}
+
+RunSession::~RunSession()
+{
+    if (m_started && !m_finished)
+        finish(nullptr);
+}
+
+bool RunSession::start(QString *error)
+{
+    if (m_recorder)
+        m_recorder->start();
+    if (const dev::Result r = m_device->activate(); !r) {
+        if (error)
+            *error = QStringLiteral("device ") + m_config.deviceType +
+                     QStringLiteral(": activate failed: ") + QString::fromStdString(r.message);
+        if (m_recorder)
+            m_recorder->finish(nullptr); // an empty record (header only), not a stray .part
+        m_finished = true;
+        return false;
+    }
+    m_engine->start();
+    m_started = true;
+    return true;
+}
+
+int RunSession::poll(const std::function<void(const Sample &)> &onSample)
+{
+    int n = 0;
+    Sample s;
+    while (m_collector->pop(s)) {
+        onSample(s);
+        ++n;
+    }
+    return n;
+}
+
+LoopOutcome RunSession::finish(QStringList *warnings)
+{
+    LoopOutcome outcome;
+    if (m_finished)
+        return outcome;
+    m_finished = true;
+    if (m_started) {
+        m_engine->requestStop();
+        for (;;) { // the collector may still be full in an unpaced run: keep it moving
+            Sample s;
+            while (m_collector->pop(s)) {
+            }
+            if (!m_engine->running())
+                break;
+            std::this_thread::yield();
+        }
+        outcome = m_engine->wait();
+    }
+    m_device->deactivate();
+    m_device->cleanup();
+    if (m_recorder) {
+        std::string error;
+        if (!m_recorder->finish(&error) && warnings)
+            warnings->append(QString::fromStdString(error));
+    }
+    return outcome;
+}
+
+} // namespace riasmc::app

@@ -1,0 +1,95 @@
+#pragma once
+// One run, set up and owned: the controller, the device (a plugin), the engine with its
+// telemetry rings and event log, and the recorder. The CLI runs a session to its end; the
+// GUI starts one and drains it on a timer. Both use this class, so a GUI run and a
+// headless run are the same run.
+//
+// Threading: owner thread only (GUI or CLI); the loop runs on the engine's thread.
+
+#include "app/run_config.h"
+#include "core/engine.h"
+#include "core/metrics.h"
+#include "core/recorder.h"
+#include "core/riasmc_controller.h"
+#include "devices/device.h"
+
+#include <QString>
+#include <QStringList>
+#include <functional>
+#include <memory>
+
+namespace riasmc {
+class DeviceIo;
+}
+
+namespace riasmc::app {
+
+std::unique_ptr<Controller> makeController(const RunConfig &config);
+
+struct SessionOptions
+{
+    Pacing pacing;
+    QString csvPath; ///< empty: no recording
+    std::size_t ringCapacity = 1u << 16;
+    bool extraEventChannel = false; ///< a second event consumer (the GUI's markers)
+};
+
+class RunSession
+{
+public:
+    enum class Failure
+    {
+        None,
+        Invalid,
+        Fault
+    };
+
+    /// Builds everything; nothing moves yet. On failure returns null with the reason.
+    static std::unique_ptr<RunSession> create(const RunConfig &config,
+                                              const SessionOptions &options, QString *error,
+                                              Failure *failure);
+    ~RunSession();
+
+    /// Activates the device and starts the recorder and the control thread.
+    bool start(QString *error);
+    bool running() const { return m_engine->running(); }
+    /// Hands every new sample to the callback (owner thread); returns how many.
+    int poll(const std::function<void(const Sample &)> &onSample);
+    void requestStop() { m_engine->requestStop(); }
+    /// Waits for the loop, drains, drives the device safe and closes it, closes the record.
+    /// Returns the outcome; warnings (e.g. a record that could not be renamed) go to *warnings.
+    LoopOutcome finish(QStringList *warnings);
+
+    Engine &engine() { return *m_engine; }
+    Controller &controller() { return *m_controller; }
+    RiasmcController *riasmc() { return dynamic_cast<RiasmcController *>(m_controller.get()); }
+    dev::Device &device() { return *m_device; }
+    const dev::DeviceInfo &deviceInfo() const { return m_info; }
+    const CsvLayout &layout() const { return m_layout; }
+    double samplePeriod() const { return m_samplePeriod; }
+    long cycles() const { return m_cycles; }
+    const RunConfig &config() const { return m_config; }
+    /// The GUI's event consumer (SessionOptions::extraEventChannel), else null.
+    Engine::EventChannel *extraEvents() { return m_extraEvents; }
+    std::uint64_t recordedRows() const { return m_recorder ? m_recorder->rows() : 0; }
+    std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
+
+private:
+    RunSession() = default;
+    RunConfig m_config;
+    std::unique_ptr<Controller> m_controller;
+    std::unique_ptr<dev::Device> m_device;
+    dev::DeviceInfo m_info;
+    std::unique_ptr<DeviceIo> m_io;
+    std::unique_ptr<Reference> m_reference;
+    std::unique_ptr<Engine> m_engine;
+    std::unique_ptr<Recorder> m_recorder;
+    SpscRing<Sample> *m_collector = nullptr;
+    Engine::EventChannel *m_extraEvents = nullptr;
+    CsvLayout m_layout;
+    double m_samplePeriod = 1.0;
+    long m_cycles = 0;
+    bool m_started = false, m_finished = false;
+};
+
+} // namespace riasmc::app
