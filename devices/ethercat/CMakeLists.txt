@@ -1,0 +1,57 @@
+# EtherCAT backend: a small master for Beckhoff analog terminals (riasmc_ethercat, Qt-free),
+# the virtual segment that emulates them (riasmc_ethercat_sim + riasmc-ethercat-sim) and the
+# Qt plugin (riasmc_device_ethercat), a thin factory over the library.
+find_package(Threads REQUIRED)
+
+add_library(riasmc_ethercat STATIC
+  ec_protocol.h
+  ec_frame.cpp ec_frame.h
+  ec_ethernet.cpp ec_ethernet.h
+  ec_transport.h
+  ec_udp_transport.cpp ec_udp_transport.h
+  ec_raw_transport.cpp ec_raw_transport.h
+  ec_slave.h
+  ec_master.cpp ec_master.h
+  ec_process_mapping.cpp ec_process_mapping.h
+  ethercat_device.cpp ethercat_device.h
+)
+target_include_directories(riasmc_ethercat PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_ethercat PUBLIC riasmc_device Threads::Threads PRIVATE riasmc_warnings)
+set_target_properties(riasmc_ethercat PROPERTIES AUTOMOC OFF)
+
+# The virtual segment. It needs only the header-only core/plant.h, not riasmc_core.
+add_library(riasmc_ethercat_sim STATIC
+  sim/virtual_esc.cpp sim/virtual_esc.h
+  sim/sii_image.cpp sim/sii_image.h
+  sim/virtual_terminal.cpp sim/virtual_terminal.h
+  sim/first_order_plant.cpp sim/first_order_plant.h
+  sim/virtual_segment.cpp sim/virtual_segment.h
+  sim/segment_server.cpp sim/segment_server.h
+)
+target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat PRIVATE riasmc_warnings)
+set_target_properties(riasmc_ethercat_sim PROPERTIES AUTOMOC OFF)
+
+add_executable(riasmc-ethercat-sim sim/sim_main.cpp)
+target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_warnings)
+set_target_properties(riasmc-ethercat-sim PROPERTIES AUTOMOC OFF)
+# --plant sma: the SMA model of core/sma_plant.h, when riasmc_core carries it. Only the
+# program links riasmc_core; the libraries and tests need nothing but core/plant.h.
+set(RIASMC_ETHERCAT_SIM_SMA OFF)
+if(TARGET riasmc_core)
+  get_target_property(_riasmc_ec_core_sources riasmc_core SOURCES)
+  if(_riasmc_ec_core_sources MATCHES "sma_plant\\.cpp")
+    set(RIASMC_ETHERCAT_SIM_SMA ON)
+  endif()
+endif()
+if(RIASMC_ETHERCAT_SIM_SMA)
+  target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_core)
+  target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_HAVE_SMA_PLANT=1)
+  message(STATUS "riasmc-ethercat-sim: with the SMA plant (--plant sma)")
+else()
+  message(STATUS "riasmc-ethercat-sim: first-order plant only (riasmc_core has no sma_plant.cpp)")
+endif()
+install(TARGETS riasmc-ethercat-sim RUNTIME DESTINATION bin)
+
+riasmc_add_device_plugin(riasmc_device_ethercat
+  SOURCES ethercat_plugin.cpp ethercat_plugin.h ethercat.json
+  LIBS riasmc_ethercat)

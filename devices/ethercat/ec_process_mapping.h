@@ -1,0 +1,61 @@
+#pragma once
+// Mapping between the controller's quantities and the terminals' process data:
+//
+//   output: current u [A] -> V/I converter input voltage V = u / viGain  [viGain in A/V]
+//           -> EL4102 counts c = round(V / outputFullScaleVolts * 0x7FFF), clamped to
+//              0..0x7FFF (the EL4102 is a 0..10 V terminal: 0 = 0 V, 0x7FFF = 10 V)
+//   input:  EL3102 counts c (INT16, 0x7FFF = +10 V, 0x8000 = -10 V)
+//           -> V = c * inputFullScaleVolts / 0x7FFF
+//           -> displacement y [m] = potGain * (V - potZeroVolts)  [potGain in m/V]
+//
+// The EL4102 output image holds INT16 per channel (bytes 2(ch-1)..2(ch-1)+1); the EL3102
+// input image holds per channel a status byte (bit 0 underrange, 1 overrange, 6 error) and
+// an INT16 value (bytes 3(ch-1) .. 3(ch-1)+2).
+//
+// Threading: configure() is non-real-time; the conversions are pure and real-time safe.
+
+#include "devices/device.h"
+
+#include <cstdint>
+
+namespace riasmc::ec {
+
+struct EcMappingSettings
+{
+    int outputChannel = 1;              ///< EL4102 channel driving the V/I converter (1..2)
+    int inputChannel = 1;               ///< EL3102 channel reading the potentiometer (1..2)
+    double viGain = 0.04;               ///< A/V of the V/I converter (10 V -> 0.4 A)
+    double potGain = 0.001;             ///< m/V of the potentiometer (1 mm per volt)
+    double potZeroVolts = 0.0;          ///< potentiometer voltage at y = 0
+    double outputFullScaleVolts = 10.0; ///< EL4102: volts at 0x7FFF
+    double inputFullScaleVolts = 10.0;  ///< EL3102: volts at 0x7FFF
+};
+
+class EcProcessMapping
+{
+public:
+    /// Validates the settings; the message names the value and the valid range.
+    dev::Result configure(const EcMappingSettings &settings);
+    const EcMappingSettings &settings() const { return m_settings; }
+
+    /// Largest current the output can command: viGain * outputFullScaleVolts.
+    double maxCurrent() const { return m_settings.viGain * m_settings.outputFullScaleVolts; }
+    /// Displacement range the input can read (at -/+ full scale).
+    double minDisplacement() const;
+    double maxDisplacement() const;
+
+    std::int16_t currentToCounts(double amps) const;
+    double countsToCurrent(std::int16_t counts) const;
+    double countsToDisplacement(std::int16_t counts) const;
+    std::int16_t displacementToCounts(double metres) const;
+
+    /// Writes u into the EL4102 output area (its first byte in the output image).
+    void writeOutput(std::uint8_t *el4102Outputs, double amps) const;
+    /// Reads y from the EL3102 input area; *status gets the channel's status byte.
+    double readInput(const std::uint8_t *el3102Inputs, std::uint8_t *status) const;
+
+private:
+    EcMappingSettings m_settings;
+};
+
+} // namespace riasmc::ec

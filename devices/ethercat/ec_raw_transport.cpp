@@ -1,0 +1,163 @@
+#include "devices/ethercat/ec_raw_transport.h"
+
+#include "devices/ethercat/ec_ethernet.h"
+
+#include <arpa/inet.h>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <linux/if_packet.h>
+#include <net/ethernet.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+namespace riasmc::ec {
+
+namespace {
+const std::uint8_t kBroadcast[6] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
+}
+
+EcRawTransport::~EcRawTransport()
+{
+    close();
+}
+
+dev::Result EcRawTransport::open(const std::string &interfaceName, const std::uint8_t *srcMac)
+{
+    close();
+    if (interfaceName.empty() || interfaceName.size() >= IFNAMSIZ)
+        return dev::Result::failure("raw EtherCAT: interface name \"" + interfaceName +
+                                    "\" is invalid (1.." + std::to_string(IFNAMSIZ - 1) +
+                                    " characters, e.g. eth1)");
+    if (srcMac)
+        std::memcpy(m_srcMac.data(), srcMac, 6);
+    m_fd = ::socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(kEtherType));
+    if (m_fd < 0) {
+        const int err = errno;
+        if (err == EPERM || err == EACCES)
+            return dev::Result::failure(
+                "raw EtherCAT on " + interfaceName + ": opening an AF_PACKET socket was refused (" +
+                std::strerror(err) +
+                "): this needs root or the CAP_NET_RAW capability (e.g. "
+                "`sudo setcap cap_net_raw+ep <executable>`), or use device.transport=udp");
+        return dev::Result::failure("raw EtherCAT: AF_PACKET socket: " +
+                                    std::string(std::strerror(err)));
+    }
+    const int one = 1;
+    ::setsockopt(m_fd, SOL_SOCKET, SO_DONTROUTE, &one, sizeof one);
+    ifreq ifr{};
+    std::strncpy(ifr.ifr_name, interfaceName.c_str(), IFNAMSIZ - 1);
+    if (::ioctl(m_fd, SIOCGIFINDEX, &ifr) != 0) {
+        const std::string msg = "raw EtherCAT: no network interface named \"" + interfaceName +
+                                "\" (" + std::strerror(errno) + ")";
+        close();
+        return dev::Result::failure(msg);
+    }
+    m_ifIndex = ifr.ifr_ifindex;
+    sockaddr_ll sll{};
+    sll.sll_family = AF_PACKET;
+    sll.sll_protocol = htons(kEtherType);
+    sll.sll_ifindex = m_ifIndex;
+    if (::bind(m_fd, reinterpret_cast<const sockaddr *>(&sll), sizeof sll) != 0) {
+        const std::string msg =
+            "raw EtherCAT: bind to " + interfaceName + ": " + std::string(std::strerror(errno));
+        close();
+        return dev::Result::failure(msg);
+    }
+    // Drain anything queued before the bind took effect.
+    while (::recv(m_fd, m_rxBuffer.data(), m_rxBuffer.size(), MSG_DONTWAIT) > 0) {
+    }
+    m_interface = interfaceName;
+    return dev::Result::success();
+}
+
+bool EcRawTransport::send(const std::uint8_t *payload, std::size_t size)
+{
+    if (m_fd < 0) {
+        m_lastError = "raw transport is not open";
+        return false;
+    }
+    const std::size_t n = wrapEthernet(payload, size, m_srcMac.data(), kBroadcast,
+                                       m_txBuffer.data(), m_txBuffer.size());
+    if (n == 0) {
+        m_lastError = "EtherCAT payload too large for one Ethernet frame";
+        return false;
+    }
+    sockaddr_ll to{};
+    to.sll_family = AF_PACKET;
+    to.sll_protocol = htons(kEtherType);
+    to.sll_ifindex = m_ifIndex;
+    to.sll_halen = 6;
+    std::memcpy(to.sll_addr, kBroadcast, 6);
+    const ssize_t sent = ::sendto(m_fd, m_txBuffer.data(), n, MSG_DONTWAIT,
+                                  reinterpret_cast<const sockaddr *>(&to), sizeof to);
+    if (sent != static_cast<ssize_t>(n)) {
+        m_lastError = std::string("raw send: ") + (sent < 0 ? std::strerror(errno) : "short write");
+        return false;
+    }
+    return true;
+}
+
+long EcRawTransport::receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs)
+{
+    if (m_fd < 0)
+        return -1;
+    timespec deadline{};
+    clock_gettime(CLOCK_MONOTONIC, &deadline);
+    deadline.tv_sec += timeoutUs / 1000000;
+    deadline.tv_nsec += (timeoutUs % 1000000) * 1000;
+    if (deadline.tv_nsec >= 1000000000L) {
+        deadline.tv_sec += 1;
+        deadline.tv_nsec -= 1000000000L;
+    }
+    for (;;) {
+        timespec now{};
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        long remainNs =
+            (deadline.tv_sec - now.tv_sec) * 1000000000L + (deadline.tv_nsec - now.tv_nsec);
+        if (remainNs < 0)
+            remainNs = 0;
+        const timespec ts{remainNs / 1000000000L, remainNs % 1000000000L};
+        pollfd pfd{m_fd, POLLIN, 0};
+        const int r = ::ppoll(&pfd, 1, &ts, nullptr);
+        if (r == 0)
+            return 0;
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        sockaddr_ll from{};
+        socklen_t fromLen = sizeof from;
+        const ssize_t n = ::recvfrom(m_fd, m_rxBuffer.data(), m_rxBuffer.size(), MSG_DONTWAIT,
+                                     reinterpret_cast<sockaddr *>(&from), &fromLen);
+        if (n < 0) {
+            if (errno == EAGAIN || errno == EINTR)
+                continue;
+            m_lastError = std::string("raw receive: ") + std::strerror(errno);
+            return -1;
+        }
+        if (from.sll_pkttype == PACKET_OUTGOING)
+            continue; // our own transmission
+        const std::uint8_t *payload = nullptr;
+        std::size_t size = 0;
+        if (!unwrapEthernet(m_rxBuffer.data(), static_cast<std::size_t>(n), &payload, &size))
+            continue;
+        if (size > capacity)
+            size = capacity;
+        std::memcpy(buffer, payload, size);
+        return static_cast<long>(size);
+    }
+}
+
+void EcRawTransport::close()
+{
+    if (m_fd >= 0)
+        ::close(m_fd);
+    m_fd = -1;
+}
+
+} // namespace riasmc::ec

@@ -1,0 +1,44 @@
+#pragma once
+// Raw Ethernet transport: an AF_PACKET socket bound to EtherType 0x88A4 on one named
+// interface (SOEM's way). Frames are sent to the broadcast MAC with the configured source
+// MAC and padded to 60 bytes; received frames of other types and our own outgoing copies
+// (PACKET_OUTGOING) are skipped.
+//
+// Needs UID 0 or CAP_NET_RAW: without them open() fails with a message that says so and
+// how to grant it (setcap cap_net_raw+ep on the executable).
+//
+// Threading: see EcTransport. open/close are non-real-time.
+
+#include "devices/device.h"
+#include "devices/ethercat/ec_protocol.h"
+#include "devices/ethercat/ec_transport.h"
+
+#include <array>
+
+namespace riasmc::ec {
+
+class EcRawTransport : public EcTransport
+{
+public:
+    EcRawTransport() = default;
+    ~EcRawTransport() override;
+
+    /// Opens interfaceName (e.g. "eth1"). srcMac: 6 bytes, default 01:01:01:01:01:01.
+    dev::Result open(const std::string &interfaceName, const std::uint8_t *srcMac = nullptr);
+
+    bool send(const std::uint8_t *payload, std::size_t size) override;
+    long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) override;
+    std::string describe() const override { return "raw " + m_interface; }
+    bool isOpen() const override { return m_fd >= 0; }
+    void close() override;
+
+private:
+    int m_fd = -1;
+    int m_ifIndex = 0;
+    std::string m_interface;
+    std::array<std::uint8_t, 6> m_srcMac{{1, 1, 1, 1, 1, 1}};
+    std::array<std::uint8_t, kEthernetMaxFrame> m_txBuffer{};
+    std::array<std::uint8_t, kEthernetMaxFrame + 4> m_rxBuffer{};
+};
+
+} // namespace riasmc::ec

@@ -1,0 +1,58 @@
+#pragma once
+// What the master knows about one slave after the scan: identity and mailbox from the SII
+// words 0x08-0x1C, sync managers from SII category 41, process data sizes from the PDO
+// categories 50 (TxPDO, inputs) and 51 (RxPDO, outputs), and its place in the process image.
+//
+// Threading: plain data; written by the master while it configures, read afterwards.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace riasmc::ec {
+
+/// One SII category-41 entry (or an SM register to program).
+struct EcSmConfig
+{
+    std::uint16_t start = 0;
+    std::uint16_t length = 0;
+    std::uint8_t control = 0;
+    std::uint8_t enable = 0;
+    std::uint8_t type = 0; ///< sii::kSmMailboxOut .. sii::kSmInputs, 0 unused
+};
+
+struct EcSlave
+{
+    int position = 0;          ///< 1-based position on the segment
+    std::uint16_t station = 0; ///< configured station address, 0x1000 + position
+    std::uint32_t vendor = 0;
+    std::uint32_t product = 0;
+    std::uint32_t revision = 0;
+    std::uint32_t serial = 0;
+    std::string name;        ///< SII order string ("EL4102"), else the known terminal name
+    std::string description; ///< SII device name string ("EL4102 2Ch. Ana. Output 0-10V")
+    std::uint16_t mailboxOutStart = 0; ///< SII 0x18: master -> slave mailbox (SM0)
+    std::uint16_t mailboxOutSize = 0;  ///< SII 0x19
+    std::uint16_t mailboxInStart = 0;  ///< SII 0x1A: slave -> master mailbox (SM1)
+    std::uint16_t mailboxInSize = 0;   ///< SII 0x1B
+    std::uint16_t mailboxProtocols = 0;
+    std::vector<EcSmConfig> syncManagers; ///< SII category 41, index = SM number
+    int outputBits = 0;                   ///< sum of the RxPDO entries assigned to an SM
+    int inputBits = 0;                    ///< sum of the TxPDO entries assigned to an SM
+    int outputSm = -1;                    ///< SM number carrying the outputs (type 3), -1 none
+    int inputSm = -1;                     ///< SM number carrying the inputs (type 4), -1 none
+    int outputOffset = 0; ///< byte offset of its outputs in the output image (= logical address)
+    int inputOffset = 0;  ///< byte offset of its inputs in the input image
+    std::uint8_t alStatus = 0;
+    std::uint16_t alStatusCode = 0;
+
+    bool hasMailbox() const { return mailboxOutSize > 0 && mailboxInSize > 0; }
+    int outputBytes() const { return (outputBits + 7) / 8; }
+    int inputBytes() const { return (inputBits + 7) / 8; }
+    /// "EL4102 at position 2 (station 0x1002, product 0x10063052)".
+    std::string describe() const;
+    /// "SAFEOP+ERR, AL status code 0x001B (sync manager watchdog)" or "OP".
+    std::string describeState() const;
+};
+
+} // namespace riasmc::ec

@@ -1,0 +1,42 @@
+#pragma once
+// The transport a master (or the virtual segment) exchanges EtherCAT payloads over:
+// the 2-byte EtherCAT header and its datagrams, without any Ethernet/IP/UDP header.
+// Implementations: EcUdpTransport (EtherCAT over UDP, port 0x88A4) and EcRawTransport
+// (raw Ethernet frames of EtherType 0x88A4 on a named interface).
+//
+// Threading: one thread at a time uses a transport. send() and receive() do not allocate
+// and block at most for the given timeout, so the master's I/O thread calls them every
+// cycle; open/close are non-real-time.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace riasmc::ec {
+
+class EcTransport
+{
+public:
+    virtual ~EcTransport() = default;
+    EcTransport() = default;
+    EcTransport(const EcTransport &) = delete;
+    EcTransport &operator=(const EcTransport &) = delete;
+
+    /// Sends one payload; false when the socket refused it (see lastError()).
+    virtual bool send(const std::uint8_t *payload, std::size_t size) = 0;
+    /// Waits up to timeoutUs microseconds for one payload and copies it to buffer.
+    /// Returns its size, 0 on timeout, -1 on a socket error. Frames that are not EtherCAT
+    /// (wrong EtherType, our own transmissions) are skipped.
+    virtual long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) = 0;
+    /// Text for messages, e.g. "udp 127.0.0.1:34980" or "raw eth0".
+    virtual std::string describe() const = 0;
+    virtual bool isOpen() const = 0;
+    virtual void close() = 0;
+    /// Message of the last failed call (non-real-time).
+    const std::string &lastError() const { return m_lastError; }
+
+protected:
+    std::string m_lastError;
+};
+
+} // namespace riasmc::ec

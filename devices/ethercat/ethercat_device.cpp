@@ -1,0 +1,596 @@
+#include "devices/ethercat/ethercat_device.h"
+
+#include "devices/ethercat/ec_raw_transport.h"
+#include "devices/ethercat/ec_udp_transport.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <pthread.h>
+#include <sched.h>
+#include <sstream>
+
+namespace riasmc::ec {
+
+namespace {
+
+double monotonicNow()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
+template <typename T> T get(const dev::Settings &s, const std::string &key, T fallback)
+{
+    const auto it = s.find(key);
+    if (it == s.end())
+        return fallback;
+    if (const T *v = std::get_if<T>(&it->second))
+        return *v;
+    return fallback;
+}
+
+double getNumber(const dev::Settings &s, const std::string &key, double fallback)
+{
+    const auto it = s.find(key);
+    if (it == s.end())
+        return fallback;
+    if (const double *d = std::get_if<double>(&it->second))
+        return *d;
+    if (const long long *i = std::get_if<long long>(&it->second))
+        return static_cast<double>(*i);
+    return fallback;
+}
+
+dev::Result parseTerminals(const std::string &text, std::vector<std::uint32_t> *out)
+{
+    out->clear();
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        const auto b = item.find_first_not_of(" \t");
+        const auto e = item.find_last_not_of(" \t");
+        item = b == std::string::npos ? std::string() : item.substr(b, e - b + 1);
+        if (item.empty())
+            continue;
+        if (item == "EK1100")
+            out->push_back(kProductEK1100);
+        else if (item == "EL4102")
+            out->push_back(kProductEL4102);
+        else if (item == "EL3102")
+            out->push_back(kProductEL3102);
+        else if (item.size() > 2 && (item.rfind("0x", 0) == 0 || item.rfind("0X", 0) == 0)) {
+            char *end = nullptr;
+            const unsigned long v = std::strtoul(item.c_str() + 2, &end, 16);
+            if (!end || *end)
+                return dev::Result::failure("device.terminals: \"" + item +
+                                            "\" is not a hexadecimal product code");
+            out->push_back(static_cast<std::uint32_t>(v));
+        } else {
+            return dev::Result::failure("device.terminals: \"" + item +
+                                        "\" is not a known terminal (valid: EK1100, EL4102, "
+                                        "EL3102 or a product code such as 0x0C1E3052)");
+        }
+    }
+    if (out->empty())
+        return dev::Result::failure("device.terminals = \"" + text +
+                                    "\" lists no terminal (e.g. \"EK1100,EL4102,EL3102\")");
+    return dev::Result::success();
+}
+
+dev::SettingSpec spec(std::string key, std::string label, dev::SettingSpec::Type type,
+                      dev::SettingValue def, std::string unit, std::string help, double min = 0.0,
+                      double max = 0.0, bool hasRange = false,
+                      std::vector<std::string> choices = {})
+{
+    dev::SettingSpec s;
+    s.key = std::move(key);
+    s.label = std::move(label);
+    s.type = type;
+    s.defaultValue = std::move(def);
+    s.unit = std::move(unit);
+    s.help = std::move(help);
+    s.min = min;
+    s.max = max;
+    s.hasRange = hasRange;
+    s.choices = std::move(choices);
+    return s;
+}
+
+} // namespace
+
+EthercatDevice::EthercatDevice()
+{
+    m_mapping.configure(EcMappingSettings());
+}
+
+EthercatDevice::~EthercatDevice()
+{
+    cleanup();
+    stopIoThread();
+}
+
+dev::DeviceInfo EthercatDevice::describe()
+{
+    using T = dev::SettingSpec::Type;
+    dev::DeviceInfo i;
+    i.name = "ethercat";
+    i.displayName = "EtherCAT (EK1100 + EL4102 + EL3102)";
+    i.version = "0.1.0";
+    i.inputName = "y";
+    i.inputUnit = "m";
+    i.outputName = "u";
+    i.outputUnit = "A";
+    i.safeOutput = 0.0;
+    i.extraColumns = {"ec_wkc", "ec_al_status", "ec_slave_faults", "ec_lost_frames"};
+    i.settings = {
+        spec("transport", "Transport", T::Choice, std::string("udp"), "",
+             "udp: EtherCAT over UDP (port 34980); raw: Ethernet frames on an interface "
+             "(needs CAP_NET_RAW)",
+             0, 0, false, {"udp", "raw"}),
+        spec("host", "UDP host", T::String, std::string("127.0.0.1"), "",
+             "IPv4 address of the UDP segment (transport udp)"),
+        spec("port", "UDP port", T::Int, 34980LL, "", "UDP port of the segment", 1, 65535, true),
+        spec("interface", "Network interface", T::String, std::string(""), "",
+             "interface of the segment (transport raw), e.g. eth1"),
+        spec("cycle_period", "Cycle period", T::Double, 0.005, "s",
+             "period of the cyclic process-data exchange", 0.0002, 0.1, true),
+        spec("frame_timeout_us", "Frame timeout", T::Int, 0LL, "us",
+             "reply timeout of one frame; 0: two cycles, at most 2000 us (SOEM's default)", 0,
+             100000, true),
+        spec("terminals", "Expected terminals", T::String, std::string("EK1100,EL4102,EL3102"), "",
+             "terminals in segment order: names or product codes, comma separated"),
+        spec("output_channel", "EL4102 channel", T::Int, 1LL, "",
+             "analog output channel driving the V/I converter", 1, 2, true),
+        spec("input_channel", "EL3102 channel", T::Int, 1LL, "",
+             "analog input channel reading the potentiometer", 1, 2, true),
+        spec("vi_gain", "V/I converter gain", T::Double, 0.04, "A/V",
+             "current per volt of the converter (10 V -> 0.4 A)", 1e-6, 10.0, true),
+        spec("pot_gain", "Potentiometer gain", T::Double, 0.001, "m/V",
+             "displacement per volt of the potentiometer", -1.0, 1.0, true),
+        spec("pot_zero", "Potentiometer zero", T::Double, 0.0, "V",
+             "potentiometer voltage at zero displacement", -10.0, 10.0, true),
+        spec("lost_frame_limit", "Lost-frame limit", T::Int, 10LL, "cycles",
+             "consecutive lost or invalid cycles before the device reports an error", 1, 100000,
+             true),
+        spec("recovery_timeout", "Recovery timeout", T::Double, 2.0, "s",
+             "time allowed to bring a faulted slave back to OP", 0.05, 60.0, true),
+        spec("state_timeout", "State timeout", T::Double, 2.0, "s",
+             "time allowed for one state transition at start-up", 0.05, 60.0, true),
+        spec("sm_watchdog_ms", "SM watchdog", T::Int, 0LL, "ms",
+             "sync manager watchdog of the terminals: outputs fall to 0 after this time "
+             "without process data (0: the terminals' default, 100 ms)",
+             0, 6553, true),
+        spec("io_priority", "I/O thread priority", T::Int, 0LL, "",
+             "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99, true),
+    };
+    i.inputRange = {-10.0 * 0.001, 10.0 * 0.001};
+    i.outputRange = {0.0, 0.04 * 10.0};
+    return i;
+}
+
+dev::DeviceInfo EthercatDevice::info() const
+{
+    dev::DeviceInfo i = describe();
+    i.inputRange = {m_mapping.minDisplacement(), m_mapping.maxDisplacement()};
+    i.outputRange = {0.0, m_mapping.maxCurrent()};
+    return i;
+}
+
+dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
+{
+    // Counters describe one configuration (one run).
+    for (std::atomic<std::uint64_t> *c :
+         {&m_framesSent, &m_framesReceived, &m_lost, &m_late, &m_errorFrames, &m_staleReads,
+          &m_cycles, &m_wkcErrors, &m_slaveFaults, &m_recoveries, &m_maxInvalid, &m_overruns})
+        c->store(0);
+    m_maxRoundTripUs = 0.0;
+    setFault("");
+    m_transportKind = get<std::string>(s, "transport", "udp");
+    m_host = get<std::string>(s, "host", "127.0.0.1");
+    m_port = static_cast<int>(get<long long>(s, "port", 34980));
+    m_interface = get<std::string>(s, "interface", "");
+    m_period = getNumber(s, "cycle_period", 0.005);
+    m_frameTimeoutUs = static_cast<long>(get<long long>(s, "frame_timeout_us", 0));
+    m_lostFrameLimit = static_cast<int>(get<long long>(s, "lost_frame_limit", 10));
+    m_recoveryTimeout = getNumber(s, "recovery_timeout", 2.0);
+    m_ioPriority = static_cast<int>(get<long long>(s, "io_priority", 0));
+    const double stateTimeout = getNumber(s, "state_timeout", 2.0);
+    const int smWatchdogMs = static_cast<int>(get<long long>(s, "sm_watchdog_ms", 0));
+    if (dev::Result r = parseTerminals(get<std::string>(s, "terminals", ""), &m_expected); !r)
+        return r;
+    EcMappingSettings ms;
+    ms.outputChannel = static_cast<int>(get<long long>(s, "output_channel", 1));
+    ms.inputChannel = static_cast<int>(get<long long>(s, "input_channel", 1));
+    ms.viGain = getNumber(s, "vi_gain", 0.04);
+    ms.potGain = getNumber(s, "pot_gain", 0.001);
+    ms.potZeroVolts = getNumber(s, "pot_zero", 0.0);
+    if (dev::Result r = m_mapping.configure(ms); !r)
+        return dev::Result::failure("device: " + r.message);
+    if (m_frameTimeoutUs == 0)
+        m_frameTimeoutUs = std::min(2000L, static_cast<long>(m_period * 2e6));
+
+    if (m_transportKind == "raw") {
+        if (m_interface.empty())
+            return dev::Result::failure(
+                "device.interface is empty: the raw transport needs the name of the network "
+                "interface the segment is connected to (e.g. device.interface=eth1)");
+        auto raw = std::make_unique<EcRawTransport>();
+        if (dev::Result r = raw->open(m_interface); !r)
+            return r;
+        m_transport = std::move(raw);
+    } else {
+        auto udp = std::make_unique<EcUdpTransport>();
+        if (dev::Result r = udp->openClient(m_host, m_port); !r)
+            return dev::Result::failure("device.host/port: " + r.message);
+        m_transport = std::move(udp);
+    }
+    m_master = std::make_unique<EcMaster>(*m_transport);
+    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L)); // acyclic: SOEM's 2 ms
+    m_master->setStateTimeoutMs(static_cast<int>(stateTimeout * 1000.0));
+    m_master->setSmWatchdogMs(smWatchdogMs);
+    if (dev::Result r = m_master->scan(); !r)
+        return r;
+    if (dev::Result r = m_master->checkConfiguration(m_expected); !r)
+        return r;
+    int out = -1;
+    int in = -1;
+    for (std::size_t k = 0; k < m_master->slaves().size(); ++k) {
+        const EcSlave &sl = m_master->slaves()[k];
+        if (out < 0 && sl.product == kProductEL4102)
+            out = static_cast<int>(k);
+        if (in < 0 && sl.product == kProductEL3102)
+            in = static_cast<int>(k);
+    }
+    if (out < 0 || in < 0)
+        return dev::Result::failure(
+            "device.terminals: the segment needs an EL4102 (output) and an EL3102 (input); "
+            "found " +
+            m_master->describeStates());
+    if (dev::Result r = m_master->configureMailboxes(); !r)
+        return r;
+    if (dev::Result r = m_master->mapProcessData(); !r)
+        return r;
+    const EcSlave &o = m_master->slaves()[static_cast<std::size_t>(out)];
+    const EcSlave &i = m_master->slaves()[static_cast<std::size_t>(in)];
+    if (o.outputBytes() < 2 * ms.outputChannel || i.inputBytes() < 3 * ms.inputChannel)
+        return dev::Result::failure("EtherCAT: process data too small for the chosen channels (" +
+                                    o.describe() + ": " + std::to_string(o.outputBytes()) +
+                                    " output bytes; " + i.describe() + ": " +
+                                    std::to_string(i.inputBytes()) + " input bytes)");
+    m_outOffset = o.outputOffset;
+    m_inOffset = i.inputOffset;
+    // Zero outputs, one round trip: the inputs are valid in SAFEOP.
+    std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+    m_master->setFrameTimeoutUs(m_frameTimeoutUs);
+    m_epoch = monotonicNow();
+    const EcCycleResult r = m_master->exchange();
+    if (r.ok())
+        publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), 0.0, r.wkc,
+                r.alStatusOr);
+    m_failed = false;
+    m_faultActive = false;
+    m_command = 0.0;
+    return dev::Result::success();
+}
+
+dev::Result EthercatDevice::doActivate()
+{
+    if (!m_master)
+        return dev::Result::failure("EtherCAT: not configured");
+    m_command = 0.0;
+    m_failed = false;
+    m_faultActive = false;
+    m_consecutiveInvalid = 0;
+    std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+    dev::Result r = m_master->goOperational();
+    if (!r) {
+        m_master->setFrameTimeoutUs(m_frameTimeoutUs);
+        return r;
+    }
+    m_epoch = monotonicNow();
+    m_sampleMono = -1.0;
+    // A first measurement in OP, so that the first read() after activate() is fresh.
+    const EcCycleResult first = m_master->exchange();
+    m_master->setFrameTimeoutUs(m_frameTimeoutUs);
+    if (first.ok())
+        publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), 0.0, first.wkc,
+                first.alStatusOr);
+    m_stopIo = false;
+    m_io = std::thread([this] { ioLoop(); });
+    return dev::Result::success();
+}
+
+void EthercatDevice::stopIoThread()
+{
+    m_stopIo = true;
+    if (m_io.joinable())
+        m_io.join();
+}
+
+dev::Result EthercatDevice::doDeactivate()
+{
+    m_command = 0.0;
+    stopIoThread();
+    if (!m_master)
+        return dev::Result::success();
+    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+    std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+    m_master->exchange();
+    m_master->acknowledgeErrors();
+    dev::Result r = m_master->requestState(kStateSafeOp, false);
+    m_master->setFrameTimeoutUs(m_frameTimeoutUs);
+    return r;
+}
+
+void EthercatDevice::doCleanup()
+{
+    stopIoThread();
+    if (m_master) {
+        m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+        if (!m_master->slaves().empty()) {
+            m_master->acknowledgeErrors();
+            m_master->stop();
+        }
+    }
+    m_master.reset();
+    if (m_transport)
+        m_transport->close();
+    m_transport.reset();
+}
+
+void EthercatDevice::publish(double y, double deviceTime, int wkc, int al)
+{
+    const std::uint32_t s = m_seq.load(std::memory_order_relaxed);
+    m_seq.store(s + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    m_y.store(y, std::memory_order_relaxed);
+    m_sampleTime.store(deviceTime, std::memory_order_relaxed);
+    m_sampleMono.store(monotonicNow(), std::memory_order_relaxed);
+    m_wkc.store(wkc, std::memory_order_relaxed);
+    m_al.store(al, std::memory_order_relaxed);
+    m_seq.store(s + 2, std::memory_order_release);
+}
+
+dev::IoStatus EthercatDevice::doRead(double /*t*/, dev::Measurement &out)
+{
+    if (m_failed.load(std::memory_order_acquire))
+        return dev::IoStatus::Error;
+    double y = 0.0, time = 0.0, mono = -1.0;
+    int wkc = 0, al = 0;
+    for (;;) {
+        const std::uint32_t s1 = m_seq.load(std::memory_order_acquire);
+        y = m_y.load(std::memory_order_relaxed);
+        time = m_sampleTime.load(std::memory_order_relaxed);
+        mono = m_sampleMono.load(std::memory_order_relaxed);
+        wkc = m_wkc.load(std::memory_order_relaxed);
+        al = m_al.load(std::memory_order_relaxed);
+        std::atomic_thread_fence(std::memory_order_acquire);
+        const std::uint32_t s2 = m_seq.load(std::memory_order_relaxed);
+        if (!(s1 & 1) && s1 == s2)
+            break;
+    }
+    out.y = y;
+    out.deviceTime = time;
+    out.nExtra = 4;
+    out.extra[0] = wkc;
+    out.extra[1] = al;
+    out.extra[2] = static_cast<double>(m_slaveFaults.load(std::memory_order_relaxed));
+    out.extra[3] = static_cast<double>(m_lost.load(std::memory_order_relaxed));
+    // Fresh: a valid reply within two cycles plus the frame timeout.
+    const double maxAge = 2.0 * m_period + m_frameTimeoutUs * 1e-6;
+    const bool fresh = mono >= 0.0 && monotonicNow() - mono <= maxAge;
+    if (state() != dev::DeviceState::Active || m_faultActive.load(std::memory_order_acquire) ||
+        !fresh) {
+        m_staleReads.fetch_add(1, std::memory_order_relaxed);
+        return dev::IoStatus::Stale;
+    }
+    return dev::IoStatus::Ok;
+}
+
+dev::IoStatus EthercatDevice::doWrite(double /*t*/, double u)
+{
+    if (m_failed.load(std::memory_order_acquire))
+        return dev::IoStatus::Error;
+    m_command.store(std::isfinite(u) ? u : 0.0, std::memory_order_relaxed);
+    return dev::IoStatus::Ok;
+}
+
+void EthercatDevice::doSafeOutput()
+{
+    m_command.store(0.0, std::memory_order_relaxed);
+}
+
+void EthercatDevice::setFault(const std::string &text)
+{
+    std::lock_guard<std::mutex> lock(m_faultMutex);
+    m_lastFault = text;
+}
+
+std::string EthercatDevice::lastFault() const
+{
+    std::lock_guard<std::mutex> lock(m_faultMutex);
+    return m_lastFault;
+}
+
+void EthercatDevice::trip(const std::string &message)
+{
+    if (m_failed.load())
+        return;
+    setError(message); // written before m_failed is released: read by the owner after Error
+    m_failed.store(true, std::memory_order_release);
+}
+
+void EthercatDevice::superviseAndRecover(const EcCycleResult &r, double now)
+{
+    const std::uint8_t al = r.alStatusOr;
+    const bool healthy = r.alValid && !(al & kAlErrorFlag) && (al & kAlStateMask) == kStateOp;
+    if (!m_faultActive.load(std::memory_order_relaxed)) {
+        if (!r.alValid || healthy)
+            return;
+        m_faultActive.store(true, std::memory_order_release);
+        m_slaveFaults.fetch_add(1, std::memory_order_relaxed);
+        std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+        m_master->readAlStatus();
+        setFault("EtherCAT: slave fault during operation: " + m_master->describeStates() +
+                 "; outputs set to 0, recovery started");
+        m_faultStart = now;
+        m_phase = RecoveryPhase::Acknowledge;
+        m_phaseStart = now;
+    }
+    if (healthy) {
+        m_faultActive.store(false, std::memory_order_release);
+        m_recoveries.fetch_add(1, std::memory_order_relaxed);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.0f ms", (now - m_faultStart) * 1e3);
+        setFault(lastFault() + "; recovered to OP after " + buf);
+        return;
+    }
+    if (now - m_faultStart > m_recoveryTimeout) {
+        m_master->readAlStatus();
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g s", m_recoveryTimeout);
+        trip("EtherCAT: recovery failed: the segment did not return to OP within " +
+             std::string(buf) + " (" + m_master->describeStates() + "); outputs are at 0");
+        return;
+    }
+    switch (m_phase) {
+    case RecoveryPhase::Acknowledge:
+        m_master->acknowledgeErrors();
+        m_phase = RecoveryPhase::RequestOp;
+        m_phaseStart = now;
+        break;
+    case RecoveryPhase::RequestOp:
+        if (r.alValid && !(al & kAlErrorFlag)) {
+            m_master->requestStateNoWait(kStateOp);
+            m_phase = RecoveryPhase::WaitOp;
+            m_phaseStart = now;
+        } else if (now - m_phaseStart > 0.1) {
+            m_phase = RecoveryPhase::Acknowledge;
+        }
+        break;
+    case RecoveryPhase::WaitOp:
+        if (r.alValid && (al & kAlErrorFlag))
+            m_phase = RecoveryPhase::Acknowledge;
+        else if (now - m_phaseStart > 0.5)
+            m_phase = RecoveryPhase::RequestOp;
+        break;
+    }
+}
+
+void EthercatDevice::ioLoop()
+{
+    if (m_ioPriority > 0) {
+        sched_param sp{};
+        sp.sched_priority = m_ioPriority;
+        pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); // best effort
+    }
+    const long periodNs = static_cast<long>(m_period * 1e9);
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    while (!m_stopIo.load(std::memory_order_relaxed)) {
+        const bool outputsLive = !m_faultActive.load(std::memory_order_relaxed) &&
+                                 !m_failed.load(std::memory_order_relaxed);
+        if (outputsLive)
+            m_mapping.writeOutput(m_master->outputs() + m_outOffset,
+                                  m_command.load(std::memory_order_relaxed));
+        else
+            std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+        const double sentAt = monotonicNow();
+        const EcCycleResult r = m_master->exchange();
+        const double now = monotonicNow();
+        if (r.status != EcCycleResult::Status::Lost &&
+            (now - sentAt) * 1e6 > m_maxRoundTripUs.load(std::memory_order_relaxed))
+            m_maxRoundTripUs.store((now - sentAt) * 1e6, std::memory_order_relaxed);
+        m_cycles.fetch_add(1, std::memory_order_relaxed);
+        m_framesSent.fetch_add(1, std::memory_order_relaxed);
+        if (r.lateReplies)
+            m_late.fetch_add(static_cast<std::uint64_t>(r.lateReplies), std::memory_order_relaxed);
+        switch (r.status) {
+        case EcCycleResult::Status::Ok:
+        case EcCycleResult::Status::WkcMismatch:
+        case EcCycleResult::Status::Corrupt:
+            m_framesReceived.fetch_add(1, std::memory_order_relaxed);
+            break;
+        default:
+            break;
+        }
+        if (r.ok()) {
+            m_consecutiveInvalid = 0;
+            publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), now - m_epoch,
+                    r.wkc, r.alStatusOr);
+        } else {
+            ++m_consecutiveInvalid;
+            if (r.status == EcCycleResult::Status::Lost)
+                m_lost.fetch_add(1, std::memory_order_relaxed);
+            else
+                m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+            if (r.status == EcCycleResult::Status::WkcMismatch)
+                m_wkcErrors.fetch_add(1, std::memory_order_relaxed);
+            if (static_cast<std::uint64_t>(m_consecutiveInvalid) > m_maxInvalid.load())
+                m_maxInvalid.store(static_cast<std::uint64_t>(m_consecutiveInvalid));
+            if (m_consecutiveInvalid >= m_lostFrameLimit && !m_failed.load()) {
+                std::string why = toString(r.status);
+                if (r.status == EcCycleResult::Status::WkcMismatch)
+                    why += " (WKC " + std::to_string(r.wkc) + ", expected " +
+                           std::to_string(r.expectedWkc) + ")";
+                trip("EtherCAT watchdog: " + std::to_string(m_consecutiveInvalid) +
+                     " consecutive cycles without a valid reply over " + m_transport->describe() +
+                     " (limit device.lost_frame_limit = " + std::to_string(m_lostFrameLimit) +
+                     "; last: " + why + "); outputs are driven to 0");
+            }
+        }
+        if (!m_failed.load(std::memory_order_relaxed) && r.status != EcCycleResult::Status::Lost)
+            superviseAndRecover(r, now);
+
+        next.tv_nsec += periodNs;
+        while (next.tv_nsec >= 1000000000L) {
+            next.tv_nsec -= 1000000000L;
+            ++next.tv_sec;
+        }
+        timespec cur{};
+        clock_gettime(CLOCK_MONOTONIC, &cur);
+        const double lag = (cur.tv_sec - next.tv_sec) + (cur.tv_nsec - next.tv_nsec) * 1e-9;
+        if (lag > 0.0)
+            m_overruns.fetch_add(1, std::memory_order_relaxed);
+        if (lag > m_period)
+            next = cur; // missed more than a cycle: restart the schedule instead of bursting
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+        }
+    }
+    // Leave the outputs at 0 on the wire.
+    std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
+    m_master->exchange();
+}
+
+dev::DeviceStats EthercatDevice::stats() const
+{
+    dev::DeviceStats s;
+    s.framesSent = m_framesSent.load(std::memory_order_relaxed);
+    s.framesReceived = m_framesReceived.load(std::memory_order_relaxed);
+    s.lostFrames = m_lost.load(std::memory_order_relaxed);
+    s.lateFrames = m_late.load(std::memory_order_relaxed);
+    s.errorFrames = m_errorFrames.load(std::memory_order_relaxed);
+    s.staleCycles = m_staleReads.load(std::memory_order_relaxed);
+    return s;
+}
+
+EthercatStats EthercatDevice::ethercatStats() const
+{
+    EthercatStats s;
+    s.cycles = m_cycles.load(std::memory_order_relaxed);
+    s.wkcErrors = m_wkcErrors.load(std::memory_order_relaxed);
+    s.slaveFaults = m_slaveFaults.load(std::memory_order_relaxed);
+    s.recoveries = m_recoveries.load(std::memory_order_relaxed);
+    s.maxConsecutiveInvalid = m_maxInvalid.load(std::memory_order_relaxed);
+    s.overruns = m_overruns.load(std::memory_order_relaxed);
+    s.maxRoundTripUs = m_maxRoundTripUs.load(std::memory_order_relaxed);
+    s.watchdogTripped = m_failed.load(std::memory_order_relaxed);
+    s.faultActive = m_faultActive.load(std::memory_order_relaxed);
+    return s;
+}
+
+} // namespace riasmc::ec

@@ -1,0 +1,159 @@
+#pragma once
+// The EtherCAT backend as a riasmc::dev::Device: a small master (EcMaster) on the UDP or the
+// raw transport, an I/O thread doing the cyclic exchange, and the process-image mapping
+// (EcProcessMapping: u in A -> EL4102 counts; EL3102 counts -> y in m).
+//
+// Lifecycle:
+//  configure(): open the transport, scan, check the terminals against the expected list
+//               (setting "terminals"), mailboxes, PREOP, map SM2/SM3 + FMMUs, SAFEOP; one
+//               process-data round trip gives the first measurement. Outputs are not live.
+//  activate():  OP (exchanging process data while waiting), then the I/O thread starts
+//               cycling at cycle_period with absolute deadlines (clock_nanosleep).
+//  deactivate(): outputs 0 on the wire, the I/O thread stops, the segment goes to SAFEOP.
+//  cleanup():   INIT, transport closed.
+//
+// Every cycle the I/O thread sends one frame (LRW over the image + BRD 0x0130) and checks its
+// reply: a lost frame, a WKC other than expected (2 x outputs + inputs = 3) or a malformed
+// reply is an invalid cycle. After lost_frame_limit consecutive invalid cycles the device
+// watchdog trips: read() returns IoStatus::Error and lastError() says what happened.
+// Supervision: when the ORed AL status shows an error or a state other than OP, the outputs
+// are driven to 0, the fault is counted and recorded (lastFault(), extra column
+// ec_slave_faults) and recovery runs: acknowledge (state|0x10), re-request OP; while the
+// fault lasts read() returns IoStatus::Stale (the actuation is not applied). If the segment
+// is not back in OP within recovery_timeout, read() returns IoStatus::Error.
+//
+// Threading (see devices/device.h): configure/activate/deactivate/cleanup/info/lastFault are
+// non-real-time. read()/write()/stats() are real-time safe: they exchange the newest values
+// with the I/O thread through atomics (a sequence lock for the measurement), never block
+// and never allocate.
+
+#include "devices/device.h"
+#include "devices/ethercat/ec_master.h"
+#include "devices/ethercat/ec_process_mapping.h"
+#include "devices/ethercat/ec_transport.h"
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace riasmc::ec {
+
+/// Counters beyond DeviceStats (atomically readable from any thread).
+struct EthercatStats
+{
+    std::uint64_t cycles = 0;
+    std::uint64_t wkcErrors = 0;
+    std::uint64_t slaveFaults = 0; ///< times the segment left OP or raised an error
+    std::uint64_t recoveries = 0;  ///< times it came back to OP
+    std::uint64_t maxConsecutiveInvalid = 0;
+    std::uint64_t overruns = 0;  ///< I/O cycles that ended after their deadline
+    double maxRoundTripUs = 0.0; ///< longest answered cyclic exchange
+    bool watchdogTripped = false;
+    bool faultActive = false;
+};
+
+class EthercatDevice : public dev::Device
+{
+public:
+    EthercatDevice();
+    ~EthercatDevice() override;
+
+    /// Description and settings schema. Non-real-time.
+    dev::DeviceInfo info() const override;
+    /// Real-time safe.
+    dev::DeviceStats stats() const override;
+    /// Real-time safe.
+    EthercatStats ethercatStats() const;
+    /// Text of the last slave fault and recovery ("" if none). Non-real-time.
+    std::string lastFault() const;
+    /// The master's view of the slaves after configure() (non-real-time, not while cycling).
+    const EcMaster *master() const { return m_master.get(); }
+
+    static dev::DeviceInfo describe();
+
+protected:
+    dev::Result doConfigure(const dev::Settings &settings) override;
+    dev::Result doActivate() override;
+    dev::Result doDeactivate() override;
+    void doCleanup() override;
+    dev::IoStatus doRead(double t, dev::Measurement &out) override;
+    dev::IoStatus doWrite(double t, double u) override;
+    void doSafeOutput() override;
+
+private:
+    enum class RecoveryPhase
+    {
+        Acknowledge,
+        RequestOp,
+        WaitOp
+    };
+
+    void ioLoop();
+    void publish(double y, double deviceTime, int wkc, int al);
+    void superviseAndRecover(const EcCycleResult &r, double now);
+    void trip(const std::string &message);
+    void stopIoThread();
+    void setFault(const std::string &text);
+
+    // Settings
+    std::string m_transportKind = "udp";
+    std::string m_host = "127.0.0.1";
+    int m_port = 34980;
+    std::string m_interface;
+    double m_period = 0.005;
+    long m_frameTimeoutUs = 0;
+    int m_lostFrameLimit = 10;
+    double m_recoveryTimeout = 2.0;
+    int m_ioPriority = 0;
+    std::vector<std::uint32_t> m_expected;
+    EcProcessMapping m_mapping;
+
+    std::unique_ptr<EcTransport> m_transport;
+    std::unique_ptr<EcMaster> m_master;
+    int m_outOffset = 0; ///< EL4102 outputs in the output image
+    int m_inOffset = 0;  ///< EL3102 inputs in the input image
+
+    std::thread m_io;
+    std::atomic<bool> m_stopIo{false};
+    std::atomic<double> m_command{0.0};
+    std::atomic<bool> m_failed{false};
+    std::atomic<bool> m_faultActive{false};
+    double m_epoch = 0.0;
+
+    // Newest measurement (sequence lock).
+    std::atomic<std::uint32_t> m_seq{0};
+    std::atomic<double> m_y{0.0};
+    std::atomic<double> m_sampleTime{0.0};
+    std::atomic<double> m_sampleMono{-1.0};
+    std::atomic<int> m_wkc{0};
+    std::atomic<int> m_al{0};
+
+    // Counters.
+    std::atomic<std::uint64_t> m_framesSent{0};
+    std::atomic<std::uint64_t> m_framesReceived{0};
+    std::atomic<std::uint64_t> m_lost{0};
+    std::atomic<std::uint64_t> m_late{0};
+    std::atomic<std::uint64_t> m_errorFrames{0};
+    mutable std::atomic<std::uint64_t> m_staleReads{0};
+    std::atomic<std::uint64_t> m_cycles{0};
+    std::atomic<std::uint64_t> m_wkcErrors{0};
+    std::atomic<std::uint64_t> m_slaveFaults{0};
+    std::atomic<std::uint64_t> m_recoveries{0};
+    std::atomic<std::uint64_t> m_maxInvalid{0};
+    std::atomic<std::uint64_t> m_overruns{0};
+    std::atomic<double> m_maxRoundTripUs{0.0};
+
+    // I/O-thread-only recovery state.
+    RecoveryPhase m_phase = RecoveryPhase::Acknowledge;
+    double m_faultStart = 0.0;
+    double m_phaseStart = 0.0;
+    int m_consecutiveInvalid = 0;
+
+    mutable std::mutex m_faultMutex; ///< guards m_lastFault (never taken on the control thread)
+    std::string m_lastFault;
+};
+
+} // namespace riasmc::ec

@@ -1,0 +1,228 @@
+#include "devices/ethercat/sim/virtual_esc.h"
+
+#include "devices/ethercat/ec_protocol.h"
+
+#include <cstring>
+
+namespace riasmc::ec::sim {
+
+VirtualEsc::VirtualEsc(std::vector<std::uint16_t> sii) : m_sii(std::move(sii))
+{
+    m_mem[0x0000] = 0x11; // type
+    m_mem[0x0004] = kFmmuCount;
+    m_mem[0x0005] = kSmCount;
+    m_mem[0x0006] = 8; // process RAM in KiB
+    m_mem[0x0007] = 0x0F;
+    setU16(reg::kDlStatus, 0x0130);
+    setU16(reg::kAlStatus, kStateInit);
+    setU16(reg::kWatchdogDivider, 2498); // 25 MHz / 2500 -> 100 us ticks
+    setU16(reg::kSmWatchdogTime, 1000);  // 100 ms
+    setU16(reg::kEepromControl, eeprom::kRead8Bytes);
+}
+
+void VirtualEsc::beginFrame()
+{
+    if (m_eepromBusy) {
+        m_eepromBusy = false;
+        setU16(reg::kEepromControl,
+               static_cast<std::uint16_t>(u16(reg::kEepromControl) & ~eeprom::kBusy));
+    }
+}
+
+std::uint16_t VirtualEsc::u16(std::uint16_t address) const
+{
+    return getU16(m_mem.data() + address);
+}
+
+void VirtualEsc::setU16(std::uint16_t address, std::uint16_t value)
+{
+    putU16(m_mem.data() + address, value);
+}
+
+VirtualEsc::Sm VirtualEsc::sm(int n) const
+{
+    const std::uint8_t *p = m_mem.data() + reg::kSm0 + reg::kSmSize * n;
+    Sm s;
+    s.start = getU16(p);
+    s.length = getU16(p + 2);
+    s.control = p[4];
+    s.enabled = (p[6] & 1) != 0;
+    return s;
+}
+
+VirtualEsc::Fmmu VirtualEsc::fmmu(int n) const
+{
+    const std::uint8_t *p = m_mem.data() + reg::kFmmu0 + reg::kFmmuSize * n;
+    Fmmu f;
+    f.logical = getU32(p);
+    f.length = getU16(p + 4);
+    f.physical = getU16(p + 8);
+    f.type = p[11];
+    f.active = (p[12] & 1) != 0;
+    return f;
+}
+
+bool VirtualEsc::matchesAddress(std::uint16_t adp) const
+{
+    const std::uint16_t alias = u16(reg::kStationAlias);
+    return adp == u16(reg::kStationAddress) || (alias != 0 && adp == alias);
+}
+
+bool VirtualEsc::writableByEcat(std::uint32_t a) const
+{
+    if (a < 0x0010)
+        return false;
+    if (a >= reg::kDlStatus && a < reg::kDlStatus + 2)
+        return false;
+    if (a >= reg::kAlStatus && a < reg::kAlStatus + 6)
+        return false;
+    if (a >= reg::kEepromData && a < reg::kEepromData + 8)
+        return false;
+    if (a >= reg::kSm0 && a < reg::kSm0 + reg::kSmSize * kSmCount) {
+        const int n = static_cast<int>((a - reg::kSm0) / reg::kSmSize);
+        const int off = static_cast<int>((a - reg::kSm0) % reg::kSmSize);
+        if (off == 5 || off == 7)
+            return false;
+        if (off < 5 && sm(n).enabled)
+            return false;
+    }
+    return true;
+}
+
+void VirtualEsc::ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const
+{
+    for (std::uint32_t i = 0; i < length; ++i) {
+        const std::uint32_t a = address + i;
+        out[i] = a < kMemorySize ? m_mem[a] : 0;
+    }
+}
+
+void VirtualEsc::ecatOrRead(std::uint16_t address, std::uint8_t *inout, std::uint16_t length) const
+{
+    for (std::uint32_t i = 0; i < length; ++i) {
+        const std::uint32_t a = address + i;
+        if (a < kMemorySize)
+            inout[i] = static_cast<std::uint8_t>(inout[i] | m_mem[a]);
+    }
+}
+
+void VirtualEsc::ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length)
+{
+    // Writability is judged on the state before this datagram (SM enable in the same write
+    // does not unlock or lock its own start/length).
+    std::array<bool, 64> smLocked{};
+    for (int n = 0; n < kSmCount; ++n)
+        smLocked[static_cast<std::size_t>(n)] = sm(n).enabled;
+    bool eeprom = false;
+    for (std::uint32_t i = 0; i < length; ++i) {
+        const std::uint32_t a = address + i;
+        if (a >= kMemorySize)
+            continue;
+        bool ok = writableByEcat(a);
+        if (a >= reg::kSm0 && a < reg::kSm0 + reg::kSmSize * kSmCount) {
+            const int n = static_cast<int>((a - reg::kSm0) / reg::kSmSize);
+            const int off = static_cast<int>((a - reg::kSm0) % reg::kSmSize);
+            ok = off != 5 && off != 7 && !(off < 5 && smLocked[static_cast<std::size_t>(n)]);
+        }
+        if (!ok)
+            continue;
+        m_mem[a] = in[i];
+        if (a == reg::kAlControl || a == reg::kAlControl + 1u)
+            m_alControlWritten = true;
+        if (a == reg::kEepromControl || a == reg::kEepromControl + 1u)
+            eeprom = true;
+        const int smIndex = a >= 0x1000 ? smAt(a) : -1;
+        if (smIndex >= 0 && (sm(smIndex).control & smctl::kDirMask) == smctl::kDirEcatWrites &&
+            (sm(smIndex).control & smctl::kModeMask) == smctl::kModeBuffered)
+            m_outputsWritten = true;
+    }
+    if (eeprom)
+        eepromCommand(u16(reg::kEepromControl));
+}
+
+int VirtualEsc::smAt(std::uint32_t physical) const
+{
+    for (int n = 0; n < kSmCount; ++n) {
+        const Sm s = sm(n);
+        if (s.enabled && s.length > 0 && physical >= s.start && physical < s.start + s.length)
+            return n;
+    }
+    return -1;
+}
+
+int VirtualEsc::ecatLogical(std::uint32_t address, std::uint8_t *data, std::uint16_t length,
+                            bool mayRead, bool mayWrite)
+{
+    int done = 0;
+    for (int n = 0; n < kFmmuCount; ++n) {
+        const Fmmu f = fmmu(n);
+        if (!f.active || f.length == 0)
+            continue;
+        const std::uint64_t lo = std::max<std::uint64_t>(address, f.logical);
+        const std::uint64_t hi = std::min<std::uint64_t>(std::uint64_t(address) + length,
+                                                         std::uint64_t(f.logical) + f.length);
+        for (std::uint64_t l = lo; l < hi; ++l) {
+            const std::uint32_t phys = static_cast<std::uint32_t>(f.physical + (l - f.logical));
+            if (phys >= kMemorySize)
+                continue;
+            const int smIndex = smAt(phys);
+            if (smIndex < 0)
+                continue; // FMMU points outside every enabled SM: no access
+            const std::uint8_t dir = sm(smIndex).control & smctl::kDirMask;
+            std::uint8_t &d = data[l - address];
+            if ((f.type & kFmmuRead) && mayRead && dir == smctl::kDirEcatReads) {
+                d = m_mem[phys];
+                done |= 1;
+            }
+            if ((f.type & kFmmuWrite) && mayWrite && dir == smctl::kDirEcatWrites) {
+                m_mem[phys] = d;
+                done |= 2;
+                m_outputsWritten = true;
+            }
+        }
+    }
+    return done;
+}
+
+void VirtualEsc::eepromCommand(std::uint16_t value)
+{
+    std::uint16_t status = eeprom::kRead8Bytes;
+    if ((value & eeprom::kCmdMask) == 0) {
+        setU16(reg::kEepromControl, status); // clears the error bits
+        return;
+    }
+    if ((value & eeprom::kCmdMask) == eeprom::kCmdRead) {
+        const std::uint32_t word = getU32(m_mem.data() + reg::kEepromAddress);
+        if (word >= m_sii.size()) {
+            status |= eeprom::kAckError;
+        } else {
+            for (std::uint32_t i = 0; i < 4; ++i) {
+                const std::uint16_t w = word + i < m_sii.size() ? m_sii[word + i] : 0xFFFF;
+                putU16(m_mem.data() + reg::kEepromData + 2 * i, w);
+            }
+        }
+    } else {
+        status |= eeprom::kAckError; // write/reload are not supported by this emulation
+    }
+    status |= eeprom::kBusy;
+    m_eepromBusy = true;
+    setU16(reg::kEepromControl, status);
+}
+
+bool VirtualEsc::takeAlControl(std::uint16_t *value)
+{
+    if (!m_alControlWritten)
+        return false;
+    m_alControlWritten = false;
+    *value = u16(reg::kAlControl);
+    return true;
+}
+
+bool VirtualEsc::takeOutputsWritten()
+{
+    const bool w = m_outputsWritten;
+    m_outputsWritten = false;
+    return w;
+}
+
+} // namespace riasmc::ec::sim

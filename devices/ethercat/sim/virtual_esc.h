@@ -1,0 +1,91 @@
+#pragma once
+// The memory model of one emulated EtherCAT slave controller (ESC): 8 KiB of registers and
+// process RAM (registers below 0x1000, process RAM 0x1000-0x1FFF) with the rules the master
+// can observe, and the EEPROM (SII) interface.
+//
+// ECAT-side rules implemented (ESC datasheet section I/II):
+//  - read-only: 0x0000-0x000F (type, features), DL status 0x0110, AL status 0x0130-0x0135,
+//    EEPROM data 0x0508-0x050F, SM status byte (offset 5) and PDI control byte (offset 7);
+//  - SM start/length/control (offsets 0-5) are writable only while the SM is disabled
+//    (activate bit 0 clear before the datagram);
+//  - EEPROM: a write of cmd 0x0100 to 0x0502 loads 4 words (8 bytes, status bit 6) from the
+//    word address at 0x0504 into 0x0508; busy (bit 15) stays set until the next frame; an
+//    address beyond the image sets the ACK/command error bit 13; writing 0 clears errors;
+//  - logical access goes through active FMMUs (byte granular) and reaches the physical
+//    memory only inside an enabled SM of the right direction (outputs: ECAT writes, inputs:
+//    ECAT reads), so a wrongly configured SM gives a lower working counter.
+//
+// Threading: not thread-safe; the owning VirtualSegment serialises access.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace riasmc::ec::sim {
+
+class VirtualEsc
+{
+public:
+    static constexpr std::size_t kMemorySize = 0x2000;
+    static constexpr int kFmmuCount = 3;
+    static constexpr int kSmCount = 4;
+
+    explicit VirtualEsc(std::vector<std::uint16_t> sii);
+
+    /// Start of a frame: EEPROM commands of the previous frame complete.
+    void beginFrame();
+
+    /// ECAT reads/writes of physical memory (APxx, FPxx, Bxx). Out-of-range bytes read 0.
+    void ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const;
+    void ecatOrRead(std::uint16_t address, std::uint8_t *inout, std::uint16_t length) const;
+    void ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length);
+    /// Logical access through the FMMUs for LRD/LWR/LRW (read/write allowed by the command).
+    /// Returns bit 0 when something was read, bit 1 when something was written.
+    int ecatLogical(std::uint32_t address, std::uint8_t *data, std::uint16_t length, bool mayRead,
+                    bool mayWrite);
+
+    /// Configured station address (0x0010) or alias (0x0012, when non-zero) equals adp.
+    bool matchesAddress(std::uint16_t adp) const;
+
+    /// Events for the firmware: the AL control register was written (value returned),
+    /// the outputs SM received data since the last call.
+    bool takeAlControl(std::uint16_t *value);
+    bool takeOutputsWritten();
+
+    // PDI side (the terminal's firmware): direct memory access without ECAT rules.
+    std::uint8_t *memory() { return m_mem.data(); }
+    const std::uint8_t *memory() const { return m_mem.data(); }
+    std::uint16_t u16(std::uint16_t address) const;
+    void setU16(std::uint16_t address, std::uint16_t value);
+
+    struct Sm
+    {
+        std::uint16_t start = 0, length = 0;
+        std::uint8_t control = 0;
+        bool enabled = false;
+    };
+    struct Fmmu
+    {
+        std::uint32_t logical = 0;
+        std::uint16_t length = 0;
+        std::uint16_t physical = 0;
+        std::uint8_t type = 0;
+        bool active = false;
+    };
+    Sm sm(int n) const;
+    Fmmu fmmu(int n) const;
+    const std::vector<std::uint16_t> &sii() const { return m_sii; }
+
+private:
+    bool writableByEcat(std::uint32_t address) const;
+    void eepromCommand(std::uint16_t value);
+    int smAt(std::uint32_t physical) const;
+
+    std::array<std::uint8_t, kMemorySize> m_mem{};
+    std::vector<std::uint16_t> m_sii;
+    bool m_eepromBusy = false;
+    bool m_alControlWritten = false;
+    bool m_outputsWritten = false;
+};
+
+} // namespace riasmc::ec::sim

@@ -1,0 +1,298 @@
+#include "devices/ethercat/sim/virtual_segment.h"
+
+#include "devices/ethercat/sim/first_order_plant.h"
+
+#include <array>
+#include <cstring>
+
+namespace riasmc::ec::sim {
+
+VirtualSegment::VirtualSegment(SegmentConfig config, std::unique_ptr<riasmc::Plant> plant)
+    : m_config(std::move(config)), m_plant(std::move(plant)), m_rng(m_config.seed)
+{
+    if (!m_plant)
+        m_plant = std::make_unique<FirstOrderPlant>();
+    m_terminals.reserve(m_config.terminals.size());
+    for (std::size_t i = 0; i < m_config.terminals.size(); ++i) {
+        const auto it = m_config.productOverrides.find(static_cast<int>(i + 1));
+        m_terminals.emplace_back(m_config.terminals[i],
+                                 it == m_config.productOverrides.end() ? 0u : it->second);
+    }
+    for (VirtualTerminal &t : m_terminals) {
+        if (!m_out && t.kind() == TerminalKind::EL4102)
+            m_out = &t;
+        if (!m_in && t.kind() == TerminalKind::EL3102)
+            m_in = &t;
+    }
+}
+
+bool VirtualSegment::dropLocked(double now)
+{
+    if (now >= m_dropFrom && now < m_dropTo)
+        return true;
+    if (m_firstOp >= 0.0 && m_config.dropWindowStart >= 0.0) {
+        const double t = now - m_firstOp;
+        if (t >= m_config.dropWindowStart && t < m_config.dropWindowEnd)
+            return true;
+    }
+    if (m_config.dropProbability > 0.0) {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        if (u(m_rng) < m_config.dropProbability)
+            return true;
+    }
+    return false;
+}
+
+void VirtualSegment::advanceLocked(double now)
+{
+    if (m_origin < 0.0)
+        m_origin = now;
+    m_now = now;
+    if (!m_forced && m_config.forceErrorPosition > 0 && m_config.forceErrorAt >= 0.0 &&
+        m_firstOp >= 0.0 && now - m_firstOp >= m_config.forceErrorAt) {
+        m_forced = true;
+        const int p = m_config.forceErrorPosition;
+        if (p <= static_cast<int>(m_terminals.size()))
+            m_terminals[static_cast<std::size_t>(p - 1)].forceError(m_config.forceErrorCode);
+    }
+    for (VirtualTerminal &t : m_terminals)
+        t.tick(now);
+    const double ts = m_plant->samplePeriod();
+    const double target = now - m_origin;
+    int steps = 0;
+    while (m_plant->time() + ts <= target + 1e-9 && steps < 100000) {
+        m_current = m_out ? m_config.viGain * m_out->outputVolts(m_config.outputChannel) : 0.0;
+        m_plant->advance(m_current);
+        ++steps;
+    }
+    if (m_in)
+        m_in->setInputVolts(m_config.inputChannel,
+                            m_plant->output() / m_config.potGain + m_config.potZeroVolts);
+}
+
+void VirtualSegment::processDatagram(std::uint8_t *payload, const EcDatagramView &v, double now)
+{
+    std::uint16_t adp = v.adp;
+    std::uint16_t wkc = v.wkc;
+    const Cmd cmd = static_cast<Cmd>(v.cmd);
+    std::array<std::uint8_t, kMaxDatagramData> tmp{};
+    for (VirtualTerminal &t : m_terminals) {
+        VirtualEsc &e = t.esc();
+        switch (cmd) {
+        case Cmd::NOP:
+            break;
+        case Cmd::APRD:
+        case Cmd::APWR:
+        case Cmd::APRW:
+        case Cmd::FPRD:
+        case Cmd::FPWR:
+        case Cmd::FPRW: {
+            const bool autoInc = cmd == Cmd::APRD || cmd == Cmd::APWR || cmd == Cmd::APRW;
+            const bool addressed = autoInc ? adp == 0 : e.matchesAddress(adp);
+            if (addressed) {
+                if (cmd == Cmd::APRD || cmd == Cmd::FPRD) {
+                    e.ecatRead(v.ado, v.data, v.length);
+                    wkc += 1;
+                } else if (cmd == Cmd::APWR || cmd == Cmd::FPWR) {
+                    e.ecatWrite(v.ado, v.data, v.length);
+                    wkc += 1;
+                } else {
+                    std::memcpy(tmp.data(), v.data, v.length);
+                    e.ecatRead(v.ado, v.data, v.length);
+                    e.ecatWrite(v.ado, tmp.data(), v.length);
+                    wkc += 3;
+                }
+            }
+            if (autoInc)
+                ++adp;
+            break;
+        }
+        case Cmd::BRD:
+            e.ecatOrRead(v.ado, v.data, v.length);
+            wkc += 1;
+            ++adp;
+            break;
+        case Cmd::BWR:
+            e.ecatWrite(v.ado, v.data, v.length);
+            wkc += 1;
+            ++adp;
+            break;
+        case Cmd::BRW:
+            std::memcpy(tmp.data(), v.data, v.length);
+            e.ecatOrRead(v.ado, v.data, v.length);
+            e.ecatWrite(v.ado, tmp.data(), v.length);
+            wkc += 3;
+            ++adp;
+            break;
+        case Cmd::LRD:
+        case Cmd::LWR:
+        case Cmd::LRW: {
+            const int r = e.ecatLogical(v.logicalAddress(), v.data, v.length, cmd != Cmd::LWR,
+                                        cmd != Cmd::LRD);
+            if (cmd == Cmd::LRW)
+                wkc += static_cast<std::uint16_t>(((r & 1) ? 1 : 0) + ((r & 2) ? 2 : 0));
+            else if (r)
+                wkc += 1;
+            break;
+        }
+        case Cmd::ARMW:
+        case Cmd::FRMW: {
+            const bool addressed = cmd == Cmd::ARMW ? adp == 0 : e.matchesAddress(adp);
+            if (addressed)
+                e.ecatRead(v.ado, v.data, v.length);
+            else
+                e.ecatWrite(v.ado, v.data, v.length);
+            wkc += 1;
+            if (cmd == Cmd::ARMW)
+                ++adp;
+            break;
+        }
+        default:
+            break; // unknown commands pass unchanged
+        }
+        t.afterAccess(now);
+    }
+    std::uint8_t *d = payload + v.offset;
+    if (cmd != Cmd::LRD && cmd != Cmd::LWR && cmd != Cmd::LRW)
+        putU16(d + 2, adp);
+    putU16(v.data + v.length, wkc);
+}
+
+bool VirtualSegment::processFrame(std::uint8_t *payload, std::size_t size, double now)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    advanceLocked(now);
+    if (dropLocked(now)) {
+        ++m_stats.framesDropped;
+        return false;
+    }
+    std::array<EcDatagramView, EcFrame::kMaxDatagrams> views{};
+    int count = 0;
+    if (EcFrame::parse(payload, size, views.data(), static_cast<int>(views.size()), &count)) {
+        ++m_stats.framesMalformed;
+        return false;
+    }
+    for (VirtualTerminal &t : m_terminals)
+        t.beginFrame();
+    for (int i = 0; i < count; ++i)
+        processDatagram(payload, views[static_cast<std::size_t>(i)], now);
+    if (m_firstOp < 0.0 && !m_terminals.empty()) {
+        bool allOp = true;
+        for (const VirtualTerminal &t : m_terminals)
+            allOp = allOp && t.alState() == kStateOp && !t.alError();
+        if (allOp)
+            m_firstOp = now;
+    }
+    ++m_stats.framesProcessed;
+    return true;
+}
+
+void VirtualSegment::advance(double now)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    advanceLocked(now);
+}
+
+void VirtualSegment::forceError(int position, std::uint16_t code)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (position >= 1 && position <= static_cast<int>(m_terminals.size()))
+        m_terminals[static_cast<std::size_t>(position - 1)].forceError(code);
+}
+
+void VirtualSegment::powerCycle(int position)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (position >= 1 && position <= static_cast<int>(m_terminals.size()))
+        m_terminals[static_cast<std::size_t>(position - 1)].powerCycle();
+}
+
+void VirtualSegment::setDropWindow(double from, double to)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_dropFrom = from;
+    m_dropTo = to;
+}
+
+void VirtualSegment::setDropProbability(double p)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_config.dropProbability = p;
+}
+
+std::int16_t VirtualSegment::writtenOutput(int position, int channel) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    const VirtualTerminal &t = m_terminals.at(static_cast<std::size_t>(position - 1));
+    const TerminalLayout layout;
+    return getI16(t.esc().memory() + layout.outputs + 2 * (channel - 1));
+}
+
+int VirtualSegment::writesInError(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).writesInError();
+}
+
+int VirtualSegment::nonZeroWritesInError(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).nonZeroWritesInError();
+}
+
+int VirtualSegment::terminalCount() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return static_cast<int>(m_terminals.size());
+}
+
+std::uint8_t VirtualSegment::alStatus(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    const VirtualTerminal &t = m_terminals.at(static_cast<std::size_t>(position - 1));
+    return static_cast<std::uint8_t>(t.alState() | (t.alError() ? kAlErrorFlag : 0));
+}
+
+std::uint16_t VirtualSegment::alStatusCode(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).alStatusCode();
+}
+
+int VirtualSegment::watchdogTrips(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).watchdogTrips();
+}
+
+double VirtualSegment::firstOpTime() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_firstOp;
+}
+
+double VirtualSegment::time() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_now;
+}
+
+double VirtualSegment::plantOutput() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_plant->output();
+}
+
+double VirtualSegment::plantInput() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_current;
+}
+
+SegmentStats VirtualSegment::stats() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_stats;
+}
+
+} // namespace riasmc::ec::sim

@@ -1,0 +1,97 @@
+#pragma once
+// The "firmware" of one emulated terminal (EK1100, EL4102 or EL3102) on top of its ESC:
+// the AL state machine, the checks of the master's SM/FMMU settings on state requests, the
+// SM watchdog, and the copy of process data between the SM buffers and the analog I/O.
+//
+// State machine (AL control 0x0120 -> AL status 0x0130 / code 0x0134):
+//  - bit 4 of AL control (Error Ind Ack) clears the error bit and the code; while the error
+//    bit is set, requests without the acknowledge are ignored;
+//  - allowed: INIT->PREOP, PREOP->SAFEOP, SAFEOP->OP and any step down; other steps up are
+//    refused with 0x0011 (invalid requested state change), BOOT and unknown states with
+//    0x0011 / 0x0012. A refusal keeps the state and sets the error bit;
+//  - INIT->PREOP (terminals with a mailbox): SM0/SM1 must match SII words 0x18-0x1B
+//    (start, length, mailbox mode and direction, enabled), else 0x0016;
+//  - PREOP->SAFEOP and SAFEOP->OP: the process-data SMs must start where the SII says with
+//    3-buffer mode and the right direction (else 0x0017), have the PDO size and be enabled,
+//    and be covered by an active FMMU of the right type over their whole length (else
+//    0x001D for outputs, 0x001E for inputs);
+//  - SM watchdog (EL4102): in OP, if the outputs SM receives no data for the watchdog time
+//    (0x0420 x (0x0400 + 2) / 25 MHz, default 100 ms), outputs go to 0 and the terminal
+//    drops to SAFEOP+ERR (0x14) with code 0x001B.
+//
+// Analog I/O: EL4102 INT16 per channel, 0x7FFF = 10 V, negative values give 0 V (0..10 V
+// terminal); outputs are 0 V outside OP. EL3102: status U8 + INT16 per channel, 0x7FFF = 10 V,
+// under/overrange bits when the voltage leaves -10..+10 V.
+//
+// Threading: not thread-safe; the owning VirtualSegment serialises access.
+
+#include "devices/ethercat/ec_protocol.h"
+#include "devices/ethercat/sim/sii_image.h"
+#include "devices/ethercat/sim/virtual_esc.h"
+
+#include <cstdint>
+
+namespace riasmc::ec::sim {
+
+class VirtualTerminal
+{
+public:
+    VirtualTerminal(TerminalKind kind, std::uint32_t productOverride = 0,
+                    const TerminalLayout &layout = TerminalLayout());
+
+    TerminalKind kind() const { return m_kind; }
+    VirtualEsc &esc() { return m_esc; }
+    const VirtualEsc &esc() const { return m_esc; }
+
+    /// Before the frame passes: inputs into the SM buffer, EEPROM completion.
+    void beginFrame();
+    /// After each datagram touched this ESC: AL control requests, output latching.
+    void afterAccess(double now);
+    /// Time-driven work: the SM watchdog.
+    void tick(double now);
+    /// Fault injection: the terminal drops to SAFEOP+ERR with the given code (if it was in
+    /// SAFEOP or OP), outputs to 0.
+    void forceError(std::uint16_t code);
+    /// Fault injection: a power glitch. The ESC restarts with cleared registers (no station
+    /// address, SMs and FMMUs off), the terminal is in INIT, outputs 0.
+    void powerCycle();
+
+    std::uint8_t alState() const { return m_state; }
+    bool alError() const { return m_error; }
+    std::uint16_t alStatusCode() const { return m_code; }
+
+    int outputBytes() const { return m_kind == TerminalKind::EL4102 ? 4 : 0; }
+    int inputBytes() const { return m_kind == TerminalKind::EL3102 ? 6 : 0; }
+    /// EL4102: the voltage at channel ch (1..2) now (0 outside OP or after the watchdog).
+    double outputVolts(int channel) const;
+    /// EL3102: the voltage seen by channel ch (1..2).
+    void setInputVolts(int channel, double volts);
+    /// Watchdog expiries so far.
+    int watchdogTrips() const { return m_watchdogTrips; }
+    /// Frames that wrote the outputs SM while the terminal was in an error state, and those
+    /// of them carrying a non-zero output value (a master should send its safe value 0).
+    int writesInError() const { return m_writesInError; }
+    int nonZeroWritesInError() const { return m_nonZeroWritesInError; }
+
+private:
+    void request(std::uint16_t control, double now);
+    std::uint16_t checkMailbox() const;
+    std::uint16_t checkProcessData() const;
+    void publishStatus();
+    double watchdogSeconds() const;
+
+    TerminalKind m_kind;
+    TerminalLayout m_layout;
+    VirtualEsc m_esc;
+    std::uint8_t m_state = kStateInit;
+    bool m_error = false;
+    std::uint16_t m_code = 0;
+    std::int16_t m_outputCounts[2] = {0, 0};
+    double m_inputVolts[2] = {0.0, 0.0};
+    double m_lastOutputWrite = 0.0;
+    int m_watchdogTrips = 0;
+    int m_writesInError = 0;
+    int m_nonZeroWritesInError = 0;
+};
+
+} // namespace riasmc::ec::sim

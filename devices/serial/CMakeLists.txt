@@ -1,0 +1,76 @@
+# The serial backend: protocol codec (shared with the AVR firmware), host device on
+# QSerialPort, its Qt plugin, and the pseudo-terminal device simulator.
+# Protocol: docs/serial-protocol.md.
+
+# Codec and device-side protocol logic: Qt-free and STL-free (the firmware compiles the same
+# sources with avr-g++).
+add_library(riasmc_serial_codec STATIC
+  codec/crc16.cpp codec/crc16.h
+  codec/cobs.cpp codec/cobs.h
+  codec/frame_encoder.cpp codec/frame_encoder.h
+  codec/frame_decoder.cpp codec/frame_decoder.h
+  codec/messages.cpp codec/messages.h
+  codec/device_endpoint.cpp codec/device_endpoint.h
+  codec/device_hardware.h codec/byte_io.h codec/protocol.h
+)
+target_include_directories(riasmc_serial_codec PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_serial_codec PRIVATE riasmc_warnings)
+set_target_properties(riasmc_serial_codec PROPERTIES AUTOMOC OFF)
+
+# Host side: the Device on QSerialPort in its own I/O thread.
+add_library(riasmc_serial_host STATIC
+  host/serial_device.cpp host/serial_device.h
+  host/serial_link.cpp host/serial_link.h
+  host/latest_value.h
+)
+target_include_directories(riasmc_serial_host PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_serial_host PUBLIC riasmc_device riasmc_serial_codec Qt6::Core Qt6::SerialPort
+  PRIVATE riasmc_warnings)
+set_target_properties(riasmc_serial_host PROPERTIES AUTOMOC OFF)
+
+# The Qt plugin: a factory over SerialDevice.
+riasmc_add_device_plugin(riasmc_device_serial
+  SOURCES plugin/serial_plugin.cpp plugin/serial_plugin.h plugin/serial.json
+  LIBS riasmc_serial_host)
+target_include_directories(riasmc_device_serial PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
+
+# The device simulator on a pseudo-terminal (library for the tests, program for people).
+# Only core/plant.h (header) is needed; riasmc_core is linked by the program alone, and only
+# when it carries the SMA plant.
+add_library(riasmc_serial_sim STATIC
+  sim/serial_simulator.cpp sim/serial_simulator.h
+  sim/pseudo_terminal.cpp sim/pseudo_terminal.h
+  sim/lag_plant.cpp sim/lag_plant.h
+)
+target_include_directories(riasmc_serial_sim PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(Threads REQUIRED)
+target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec Threads::Threads PRIVATE riasmc_warnings)
+set_target_properties(riasmc_serial_sim PROPERTIES AUTOMOC OFF)
+
+add_executable(riasmc-serial-sim sim/sim_main.cpp)
+target_link_libraries(riasmc-serial-sim PRIVATE riasmc_serial_sim riasmc_warnings)
+set_target_properties(riasmc-serial-sim PROPERTIES AUTOMOC OFF)
+set(RIASMC_SERIAL_SIM_SMA OFF)
+if(TARGET riasmc_core)
+  get_target_property(_riasmc_core_sources riasmc_core SOURCES)
+  if(_riasmc_core_sources MATCHES "sma_plant\\.cpp")
+    set(RIASMC_SERIAL_SIM_SMA ON)
+  endif()
+endif()
+if(RIASMC_SERIAL_SIM_SMA)
+  target_compile_definitions(riasmc-serial-sim PRIVATE RIASMC_SERIAL_SIM_HAVE_SMA)
+  target_link_libraries(riasmc-serial-sim PRIVATE riasmc_core)
+  message(STATUS "riasmc-serial-sim: with the SMA plant (--plant sma)")
+else()
+  message(STATUS "riasmc-serial-sim: lag plant only (riasmc_core has no sma_plant.cpp yet)")
+endif()
+install(TARGETS riasmc-serial-sim RUNTIME DESTINATION bin)
+
+# The AVR firmware (devices/serial/firmware): built by a test when avr-g++ is installed.
+find_program(RIASMC_AVR_GXX avr-g++)
+find_program(RIASMC_AVR_OBJCOPY avr-objcopy)
+find_program(RIASMC_AVR_SIZE avr-size)
+set(RIASMC_SERIAL_FIRMWARE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/firmware CACHE INTERNAL "")
+# The repository root (this folder is devices/serial).
+get_filename_component(_riasmc_serial_repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
+set(RIASMC_SERIAL_REPO ${_riasmc_serial_repo} CACHE INTERNAL "")

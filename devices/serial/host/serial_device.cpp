@@ -1,0 +1,368 @@
+#include "devices/serial/host/serial_device.h"
+
+#include "devices/serial/host/serial_link.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace riasmc::dev {
+
+using namespace riasmc::serial;
+
+namespace {
+
+// MEASUREMENT on the wire: 3 header + 15 payload + 2 CRC = 20 bytes, +1 COBS, +2 delimiters.
+constexpr int kMeasurementWireBytes = 23;
+constexpr int kBitsPerByte8N1 = 10;
+
+std::string versionText(std::uint16_t v)
+{
+    return std::to_string(protocolMajor(v)) + "." + std::to_string(protocolMinor(v));
+}
+
+std::string number(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
+} // namespace
+
+SerialDevice::SerialDevice() : m_link(std::make_unique<SerialLink>()) {}
+
+SerialDevice::~SerialDevice()
+{
+    cleanup();
+}
+
+DeviceInfo SerialDevice::describe()
+{
+    DeviceInfo info;
+    info.name = "serial";
+    info.displayName = "Serial device (RIASMC serial protocol)";
+    info.version = "1.0 (protocol " + versionText(kProtocolVersion) + ")";
+    info.inputName = "y";
+    info.outputName = "u";
+    info.inputRange = {0.0, 1.0};
+    info.outputRange = {0.0, 1.0};
+    info.safeOutput = 0.0;
+    info.extraColumns = {"device_u", "device_status"};
+
+    SettingSpec port;
+    port.key = "port";
+    port.label = "Serial port";
+    port.type = SettingSpec::Type::String;
+    port.defaultValue = std::string("/dev/ttyACM0");
+    port.help = "device path, e.g. /dev/ttyACM0, /dev/ttyUSB0 or the PTY riasmc-serial-sim prints";
+
+    SettingSpec baud;
+    baud.key = "baud";
+    baud.label = "Baud rate";
+    baud.type = SettingSpec::Type::Int;
+    baud.defaultValue = 115200LL;
+    baud.min = 1200;
+    baud.max = 4000000;
+    baud.hasRange = true;
+    baud.unit = "bit/s";
+    baud.help = "line speed, 8N1, no flow control; must carry rate_hz measurements";
+
+    SettingSpec timeout;
+    timeout.key = "timeout_ms";
+    timeout.label = "Reply timeout";
+    timeout.type = SettingSpec::Type::Int;
+    timeout.defaultValue = 500LL;
+    timeout.min = 10;
+    timeout.max = 10000;
+    timeout.hasRange = true;
+    timeout.unit = "ms";
+    timeout.help = "how long configure and activate wait for the device's replies";
+
+    SettingSpec watchdog;
+    watchdog.key = "watchdog_ms";
+    watchdog.label = "Watchdog period";
+    watchdog.type = SettingSpec::Type::Int;
+    watchdog.defaultValue = 100LL;
+    watchdog.min = 10;
+    watchdog.max = 5000;
+    watchdog.hasRange = true;
+    watchdog.unit = "ms";
+    watchdog.help = "the device goes safe after this long without a frame from the host; the "
+                    "host reports an error after this long without a frame from the device";
+
+    SettingSpec rate;
+    rate.key = "rate_hz";
+    rate.label = "Sample rate";
+    rate.type = SettingSpec::Type::Int;
+    rate.defaultValue = 200LL;
+    rate.min = 1;
+    rate.max = 1000;
+    rate.hasRange = true;
+    rate.unit = "Hz";
+    rate.help = "device sample rate; one of the rates the device lists in its INFO";
+
+    info.settings = {port, baud, timeout, watchdog, rate};
+    return info;
+}
+
+DeviceInfo SerialDevice::info() const
+{
+    DeviceInfo info = describe();
+    if (!m_haveDeviceInfo)
+        return info;
+    const InfoMessage &d = m_deviceInfo;
+    info.displayName = std::string(d.name) + " (serial, " + m_port + ")";
+    info.inputUnit = d.inputUnit;
+    info.outputUnit = d.outputUnit;
+    info.inputRange = {d.inputMin, d.inputMax};
+    info.outputRange = {d.outputMin, d.outputMax};
+    info.safeOutput = d.safeOutput;
+    info.samplePeriods.clear();
+    for (std::uint8_t i = 0; i < d.rateCount; ++i)
+        if (d.rates[i] > 0)
+            info.samplePeriods.push_back(1.0 / d.rates[i]);
+    return info;
+}
+
+DeviceStats SerialDevice::stats() const
+{
+    DeviceStats s;
+    s.framesSent = m_link->framesSent();
+    s.framesReceived = m_link->framesReceived();
+    s.lostFrames = m_link->lostFrames();
+    s.lateFrames = m_link->lateFrames();
+    s.errorFrames = m_link->errorFrames();
+    s.staleCycles = m_staleShared.load(std::memory_order_relaxed);
+    return s;
+}
+
+Result SerialDevice::doConfigure(const Settings &settings)
+{
+    m_port = std::get<std::string>(settings.at("port"));
+    m_baud = static_cast<int>(std::get<long long>(settings.at("baud")));
+    m_timeoutMs = static_cast<int>(std::get<long long>(settings.at("timeout_ms")));
+    m_watchdogMs = static_cast<int>(std::get<long long>(settings.at("watchdog_ms")));
+    m_rateHz = static_cast<int>(std::get<long long>(settings.at("rate_hz")));
+    m_haveDeviceInfo = false;
+    m_faultReported = false;
+    m_staleCycles = 0;
+    m_staleShared = 0;
+    // Reserve room for a fault message so that the control thread can report it without
+    // allocating (see reportFault()).
+    m_faultText.reserve(512);
+    setError(std::string(512, ' '));
+    setError(std::string());
+
+    if (m_port.empty())
+        return Result::failure("device.port = \"\" is invalid: expected a serial port path such "
+                               "as /dev/ttyACM0");
+    const long long needed =
+        static_cast<long long>(m_rateHz) * kMeasurementWireBytes * kBitsPerByte8N1;
+    if (needed > m_baud) {
+        return Result::failure(
+            "device.rate_hz = " + std::to_string(m_rateHz) + " needs at least " +
+            std::to_string(needed) + " baud (" + std::to_string(kMeasurementWireBytes) +
+            "-byte measurement frames, 8N1), but device.baud = " + std::to_string(m_baud) +
+            " carries at most " +
+            std::to_string(m_baud / (kMeasurementWireBytes * kBitsPerByte8N1)) + " Hz");
+    }
+    if (Result r = m_link->open(m_port, m_baud); !r)
+        return r;
+    return handshake();
+}
+
+Result SerialDevice::handshake()
+{
+    using Clock = std::chrono::steady_clock;
+    std::uint8_t payload[kMaxPayload];
+    const std::size_t helloLength = packU16(kProtocolVersion, payload);
+    const auto deadline = Clock::now() + std::chrono::milliseconds(m_timeoutMs);
+    const int slice = std::max(10, m_timeoutMs / 3); // HELLO is resent up to three times
+    SerialReply reply;
+    bool gotInfo = false;
+    while (!gotInfo && Clock::now() < deadline) {
+        m_link->sendCommand(kMsgHello, payload, helloLength);
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        const int wait =
+            static_cast<int>(std::max<long long>(1, std::min<long long>(slice, left.count())));
+        gotInfo = m_link->waitReply([](const SerialReply &r) { return r.type == kMsgInfo; }, wait,
+                                    &reply);
+        if (m_link->fault() != SerialLink::kNoFault)
+            return Result::failure(m_link->faultMessage());
+    }
+    if (!gotInfo) {
+        const std::uint64_t bytes = m_link->bytesReceived();
+        std::string came = bytes == 0
+                               ? "received nothing (is the device connected, powered and running "
+                                 "the RIASMC firmware?)"
+                               : "received " + std::to_string(bytes) +
+                                     " bytes but no INFO frame (" + m_link->decoderSummary() +
+                                     "; wrong baud rate, or not a "
+                                     "RIASMC device?)";
+        return Result::failure("no reply from the device on " + m_port +
+                               ": expected INFO (RIASMC "
+                               "serial protocol " +
+                               std::to_string(protocolMajor(kProtocolVersion)) + ".x) within " +
+                               std::to_string(m_timeoutMs) + " ms after HELLO at " +
+                               std::to_string(m_baud) + " baud; " + came);
+    }
+    InfoMessage info;
+    if (!unpackInfo(reply.payload.data(), reply.payload.size(), &info))
+        return Result::failure("the device on " + m_port + " sent a malformed INFO (" +
+                               std::to_string(reply.payload.size()) + " bytes)");
+    if (protocolMajor(info.protocolVersion) != protocolMajor(kProtocolVersion)) {
+        return Result::failure("the device on " + m_port + " speaks RIASMC serial protocol " +
+                               versionText(info.protocolVersion) + "; this host expects " +
+                               std::to_string(protocolMajor(kProtocolVersion)) + ".x (" +
+                               versionText(kProtocolVersion) + ")");
+    }
+    const bool finite = std::isfinite(info.inputMin) && std::isfinite(info.inputMax) &&
+                        std::isfinite(info.outputMin) && std::isfinite(info.outputMax) &&
+                        std::isfinite(info.safeOutput);
+    if (!finite || !(info.inputMin < info.inputMax) || !(info.outputMin < info.outputMax) ||
+        info.safeOutput < info.outputMin || info.safeOutput > info.outputMax) {
+        return Result::failure("the device on " + m_port + " announced invalid ranges: input [" +
+                               number(info.inputMin) + ", " + number(info.inputMax) +
+                               "], output [" + number(info.outputMin) + ", " +
+                               number(info.outputMax) + "], safe output " +
+                               number(info.safeOutput) +
+                               " (expected min < max and the safe output inside the output range)");
+    }
+    if (info.rateCount > 0) {
+        bool supported = false;
+        std::string list;
+        for (std::uint8_t i = 0; i < info.rateCount; ++i) {
+            supported = supported || info.rates[i] == m_rateHz;
+            list += (i ? ", " : "") + std::to_string(info.rates[i]);
+        }
+        if (!supported)
+            return Result::failure("device.rate_hz = " + std::to_string(m_rateHz) +
+                                   " is not supported by the device '" + info.name + "' on " +
+                                   m_port + ": expected one of " + list + " Hz");
+    }
+    if (m_watchdogMs < info.minWatchdogMs || m_watchdogMs > info.maxWatchdogMs)
+        return Result::failure("device.watchdog_ms = " + std::to_string(m_watchdogMs) +
+                               " is not supported by the device '" + info.name + "' on " + m_port +
+                               ": expected " + std::to_string(info.minWatchdogMs) + ".." +
+                               std::to_string(info.maxWatchdogMs) + " ms");
+
+    std::uint8_t p[kMaxPayload];
+    if (Result r = command(kMsgSetWatchdog, p, packU16(static_cast<std::uint16_t>(m_watchdogMs), p),
+                           "SET_WATCHDOG");
+        !r)
+        return r;
+    if (Result r =
+            command(kMsgSetRate, p, packU16(static_cast<std::uint16_t>(m_rateHz), p), "SET_RATE");
+        !r)
+        return r;
+    m_deviceInfo = info;
+    m_haveDeviceInfo = true;
+    m_link->setMonitoring(m_watchdogMs, m_rateHz);
+    return Result::success();
+}
+
+Result SerialDevice::command(std::uint8_t type, const std::uint8_t *payload, std::size_t length,
+                             const char *what)
+{
+    // Commands are idempotent: on line noise the command (or its ACK) is lost, so it is sent
+    // again, up to three times within timeout_ms.
+    constexpr int kAttempts = 3;
+    const int slice = std::max(5, m_timeoutMs / kAttempts);
+    SerialReply reply;
+    bool got = false;
+    for (int attempt = 0; attempt < kAttempts && !got; ++attempt) {
+        const std::uint16_t seq = m_link->sendCommand(type, payload, length);
+        got = m_link->waitReply(
+            [seq](const SerialReply &r) {
+                return r.seq == seq && (r.type == kMsgAck || r.type == kMsgError);
+            },
+            slice, &reply);
+        if (m_link->fault() != SerialLink::kNoFault)
+            return Result::failure(m_link->faultMessage());
+    }
+    if (!got)
+        return Result::failure(std::string("no reply to ") + what + " from the device on " +
+                               m_port + " within " + std::to_string(m_timeoutMs) +
+                               " ms (device.timeout_ms; sent " + std::to_string(kAttempts) +
+                               " times)");
+    if (reply.type == kMsgError) {
+        ErrorMessage error;
+        unpackError(reply.payload.data(), reply.payload.size(), &error);
+        return Result::failure(std::string("the device on ") + m_port + " refused " + what + ": " +
+                               error.text + " (error code " + std::to_string(error.code) + ")");
+    }
+    return Result::success();
+}
+
+Result SerialDevice::doActivate()
+{
+    if (m_link->fault() != SerialLink::kNoFault)
+        return Result::failure(m_link->faultMessage());
+    m_link->clearReplies();
+    if (Result r = command(kMsgArm, nullptr, 0, "ARM"); !r)
+        return r;
+    m_link->setExpectArmed(true);
+    return Result::success();
+}
+
+Result SerialDevice::doDeactivate()
+{
+    m_link->setExpectArmed(false);
+    if (!m_link->isOpen() || m_link->fault() != SerialLink::kNoFault)
+        return Result::success(); // nothing to talk to; the device's watchdog goes safe
+    return command(kMsgDisarm, nullptr, 0, "DISARM");
+}
+
+void SerialDevice::doCleanup()
+{
+    m_link->setExpectArmed(false);
+    m_link->close();
+}
+
+IoStatus SerialDevice::reportFault()
+{
+    if (!m_faultReported) {
+        // No allocation: both strings have capacity reserved in doConfigure().
+        m_faultText.assign(m_link->faultText());
+        setError(m_faultText);
+        m_faultReported = true;
+    }
+    return IoStatus::Error;
+}
+
+IoStatus SerialDevice::doRead(double /*t*/, Measurement &out)
+{
+    if (m_link->fault() != SerialLink::kNoFault)
+        return reportFault();
+    SerialSample s;
+    const bool fresh = m_link->takeSample(s);
+    out.y = s.value;
+    out.deviceTime = s.deviceTime;
+    out.nExtra = 2;
+    out.extra[0] = s.appliedOutput;
+    out.extra[1] = static_cast<double>(s.status);
+    if (!fresh) {
+        m_staleShared.store(++m_staleCycles, std::memory_order_relaxed);
+        return IoStatus::Stale;
+    }
+    return IoStatus::Ok;
+}
+
+IoStatus SerialDevice::doWrite(double /*t*/, double u)
+{
+    if (m_link->fault() != SerialLink::kNoFault)
+        return reportFault();
+    m_link->sendOutput(std::isfinite(u) ? u : m_deviceInfo.safeOutput);
+    return IoStatus::Ok;
+}
+
+void SerialDevice::doSafeOutput()
+{
+    if (m_link->isOpen())
+        m_link->requestSafeOutput();
+}
+
+} // namespace riasmc::dev

@@ -1,0 +1,205 @@
+#pragma once
+// SerialLink: the I/O side of the serial backend. It owns a QThread with its own event loop
+// in which a QSerialPort talks the RIASMC serial protocol (docs/serial-protocol.md), and it
+// exchanges values with the control thread without locks:
+//
+//   control thread                     I/O thread (event loop)
+//   sendOutput(u) --LatestValue + eventfd wake--> SET_OUTPUT(seq, u) --> port
+//   takeSample()  <--LatestValue--------------- MEASUREMENT <-- port
+//   fault()       <--atomic (release/acquire)-- hang-up, silence, device watchdog trip
+//
+// Faults (raised once, in the I/O thread, until the next open()):
+//  - the port reports an error (a pseudo-terminal or USB adapter that hangs up makes the
+//    read fail: QSerialPort::ResourceError);
+//  - monitoring on and no valid frame for the watchdog period (a silent or babbling link);
+//  - monitoring on, the device armed, and a MEASUREMENT says it is no longer armed, or an
+//    ERROR says its watchdog tripped.
+// Lost frames are gaps in the MEASUREMENT sequence numbers. Late frames are measurements
+// whose transport delay (host arrival time minus device timestamp, relative to the smallest
+// delay seen over the last ~2000 frames) exceeds one sample period, and measurements that
+// arrive after a newer one (those are moved from the lost count to the late count; they are
+// not used).
+//
+// The I/O thread asks for SCHED_FIFO at kIoThreadPriority (below a control thread at 80) and
+// runs with the normal policy when that is refused.
+//
+// Threading: see each method. The owner thread (GUI/CLI) calls open/close/command methods;
+// the control thread calls the real-time methods; counters may be read from any thread.
+
+#include "devices/device.h"
+#include "devices/serial/host/latest_value.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "devices/serial/codec/frame_decoder.h"
+
+class QObject;
+class QThread;
+class QSerialPort;
+class QSocketNotifier;
+class QTimer;
+
+namespace riasmc::dev {
+
+/// One measurement as the I/O thread hands it to the control thread.
+struct SerialSample
+{
+    double value = 0.0;
+    double deviceTime = 0.0; ///< unwrapped device clock, seconds since the first sample
+    double appliedOutput = 0.0;
+    std::uint32_t status = 0;
+    std::uint16_t lastOutputSeq = 0;
+    std::uint16_t seq = 0;
+};
+
+/// An INFO, ACK or ERROR frame for the owner thread.
+struct SerialReply
+{
+    std::uint8_t type = 0;
+    std::uint16_t seq = 0;
+    std::vector<std::uint8_t> payload;
+};
+
+class SerialLink
+{
+public:
+    enum Fault : int
+    {
+        kNoFault = 0,
+        kFaultPort,
+        kFaultSilent,
+        kFaultDeviceDisarmed
+    };
+
+    SerialLink();
+    ~SerialLink();
+    SerialLink(const SerialLink &) = delete;
+    SerialLink &operator=(const SerialLink &) = delete;
+
+    // --- owner thread, non-real-time (may block, bounded) ---
+
+    /// Starts the I/O thread and opens `port` at `baud` (8N1, no flow control). On failure
+    /// the thread is stopped again and the message names the port and the reason.
+    Result open(const std::string &port, int baud);
+    /// Closes the port and stops the thread (idempotent).
+    void close();
+    bool isOpen() const { return m_thread != nullptr; }
+    /// Queues a command frame; returns its sequence number.
+    std::uint16_t sendCommand(std::uint8_t type, const std::uint8_t *payload, std::size_t length);
+    /// Waits up to `timeoutMs` for a reply accepted by `match` (replies not matched stay
+    /// queued). Returns false on timeout or when a fault is raised meanwhile.
+    bool waitReply(const std::function<bool(const SerialReply &)> &match, int timeoutMs,
+                   SerialReply *out);
+    void clearReplies();
+    /// Silence and disarm detection on (period = watchdog), with the sample rate for the
+    /// late-frame test; off with watchdogMs = 0.
+    void setMonitoring(int watchdogMs, int rateHz);
+    /// Whether the device is meant to be armed (set after ACK(ARM) arrives, cleared on DISARM).
+    void setExpectArmed(bool armed);
+    /// Bytes received since open() and the decoder's error counts (for messages).
+    std::uint64_t bytesReceived() const { return m_bytesReceived.load(std::memory_order_relaxed); }
+    std::string decoderSummary() const;
+    /// The fault message (valid once fault() != kNoFault).
+    std::string faultMessage() const;
+    const std::string &portName() const { return m_portName; }
+    /// Whether the I/O thread got SCHED_FIFO (priority kIoThreadPriority).
+    bool realtime() const { return m_realtime; }
+    static constexpr int kIoThreadPriority = 60;
+
+    // --- control thread, real-time safe (no allocation, no lock; wake = one eventfd write) ---
+
+    /// The newest measurement; true if it is new since the previous call.
+    bool takeSample(SerialSample &out) { return m_samples.take(out); }
+    /// Publishes the newest output (sequence numbers 1, 2, ...) and wakes the I/O thread.
+    void sendOutput(double value);
+    /// Asks the I/O thread to send DISARM (the device then applies its own safe output).
+    void requestSafeOutput();
+    Fault fault() const { return static_cast<Fault>(m_fault.load(std::memory_order_acquire)); }
+    /// NUL-terminated fault text, valid once fault() != kNoFault.
+    const char *faultText() const { return m_faultText; }
+
+    // --- counters, any thread ---
+    std::uint64_t framesSent() const { return m_framesSent.load(std::memory_order_relaxed); }
+    std::uint64_t framesReceived() const
+    {
+        return m_framesReceived.load(std::memory_order_relaxed);
+    }
+    std::uint64_t lostFrames() const { return m_lostFrames.load(std::memory_order_relaxed); }
+    std::uint64_t lateFrames() const { return m_lateFrames.load(std::memory_order_relaxed); }
+    std::uint64_t errorFrames() const { return m_errorFrames.load(std::memory_order_relaxed); }
+
+private:
+    struct Output
+    {
+        double value = 0.0;
+        std::uint16_t seq = 0;
+    };
+
+    // I/O thread only.
+    void setupInThread(const std::string &port, int baud, Result *result);
+    void teardownInThread();
+    void onReadyRead();
+    void onPortError(int error);
+    void onWake();
+    void onMonitorTick();
+    void handleFrame(const serial::Frame &frame);
+    void handleMeasurement(const serial::Frame &frame);
+    void writeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t *payload,
+                    std::size_t length);
+    void raiseFault(Fault kind, const std::string &text);
+    std::int64_t nowUs() const;
+
+    std::string m_portName;
+    QThread *m_thread = nullptr;
+    QObject *m_context = nullptr; // lives in m_thread; receiver of queued calls
+    QSerialPort *m_port = nullptr;
+    QSocketNotifier *m_wakeNotifier = nullptr;
+    QTimer *m_monitorTimer = nullptr;
+    int m_wakeFd = -1;
+    bool m_realtime = false;
+
+    serial::FrameDecoder m_decoder; // I/O thread
+    std::int64_t m_lastValidRxUs = 0;
+    bool m_haveMeasurement = false;
+    std::uint16_t m_lastMeasurementSeq = 0;
+    std::uint32_t m_lastDeviceTimeUs = 0;
+    std::int64_t m_deviceTimeUs = 0; // unwrapped
+    std::int64_t m_delayWindowMin = 0, m_delayPreviousMin = 0;
+    int m_delayWindowCount = 0;
+    bool m_delayHavePrevious = false;
+
+    std::atomic<int> m_watchdogMs{0};
+    std::atomic<int> m_rateHz{200};
+    std::atomic<bool> m_expectArmed{false};
+    std::atomic<bool> m_safeRequested{false};
+
+    LatestValue<SerialSample> m_samples; // I/O -> control
+    LatestValue<Output> m_outputs;       // control -> I/O
+    std::uint16_t m_outputSeq = 0;       // control thread
+    std::atomic<std::uint16_t> m_commandSeq{0};
+
+    std::atomic<int> m_fault{kNoFault};
+    char m_faultText[320] = {};
+
+    mutable std::mutex m_replyMutex;
+    std::condition_variable m_replyCondition;
+    std::deque<SerialReply> m_replies;
+
+    std::atomic<std::uint64_t> m_bytesReceived{0};
+    std::atomic<std::uint64_t> m_framesSent{0};
+    std::atomic<std::uint64_t> m_framesReceived{0};
+    std::atomic<std::uint64_t> m_lostFrames{0};
+    std::atomic<std::uint64_t> m_lateFrames{0};
+    std::atomic<std::uint64_t> m_errorFrames{0};
+    std::atomic<std::uint32_t> m_crcErrors{0}, m_cobsErrors{0}, m_otherDecodeErrors{0};
+};
+
+} // namespace riasmc::dev

@@ -1,0 +1,30 @@
+# EtherCAT backend tests: codec, virtual segment rules, mapping, master, device (UDP on
+# 127.0.0.1 only), raw transport in a private network namespace, the simulator program and
+# the plugin loader. Helpers: ethercat_test_rig.h (segment served over UDP), paced_loop.h.
+set(_ec_helpers ethercat_test_rig.h paced_loop.h)
+
+riasmc_add_qtest(tst_ec_frame SOURCES tst_ec_frame.cpp
+  LIBS riasmc_ethercat LABELS ethercat TIMEOUT 30)
+riasmc_add_qtest(tst_ec_process_mapping SOURCES tst_ec_process_mapping.cpp
+  LIBS riasmc_ethercat LABELS ethercat TIMEOUT 30)
+riasmc_add_qtest(tst_virtual_segment SOURCES tst_virtual_segment.cpp
+  LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 30)
+riasmc_add_qtest(tst_ec_master SOURCES tst_ec_master.cpp ${_ec_helpers}
+  LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 60)
+riasmc_add_qtest(tst_ethercat_device SOURCES tst_ethercat_device.cpp ${_ec_helpers}
+  LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 120)
+riasmc_add_qtest(tst_ec_raw_transport SOURCES tst_ec_raw_transport.cpp ${_ec_helpers}
+  LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 60)
+riasmc_add_qtest(tst_ethercat_sim_program SOURCES tst_ethercat_sim_program.cpp ${_ec_helpers}
+  LIBS riasmc_ethercat LABELS ethercat TIMEOUT 60)
+add_dependencies(tst_ethercat_sim_program riasmc-ethercat-sim)
+riasmc_add_qtest(tst_ethercat_plugin SOURCES tst_ethercat_plugin.cpp
+  LIBS riasmc_device_plugin LABELS ethercat TIMEOUT 30)
+add_dependencies(tst_ethercat_plugin riasmc_device_ethercat)
+
+# Benchmark: prints the cyclic round-trip percentiles (ctest -L bench).
+add_executable(bench_ethercat_cycle bench_ethercat_cycle.cpp ${_ec_helpers})
+target_link_libraries(bench_ethercat_cycle PRIVATE riasmc_ethercat_sim riasmc_warnings)
+set_target_properties(bench_ethercat_cycle PROPERTIES AUTOMOC OFF)
+add_test(NAME bench_ethercat_cycle COMMAND bench_ethercat_cycle)
+set_tests_properties(bench_ethercat_cycle PROPERTIES LABELS bench TIMEOUT 60)

@@ -1,0 +1,180 @@
+// The master against the virtual segment over UDP on 127.0.0.1: scan and SII parsing,
+// start-up to OP with the process image laid out as the protocol says, the configuration
+// check's messages, a refused transition reported with slave and AL status code, and a
+// segment that does not answer.
+
+#include "devices/ethercat/ec_master.h"
+#include "devices/ethercat/ec_udp_transport.h"
+#include "ethercat_test_rig.h"
+
+#include <QtTest>
+
+using namespace riasmc::ec;
+using namespace riasmc::ec::sim;
+using riasmc::ec::test::UdpSegmentRig;
+
+class TestEcMaster : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void scanFindsTerminalsAndParsesSii();
+    void startUpToOpLaysOutTheImage();
+    void configurationCheckListsFoundAgainstExpected();
+    void refusedTransitionNamesSlaveAndCode();
+    void silentSegmentGivesClearMessage();
+};
+
+void TestEcMaster::scanFindsTerminalsAndParsesSii()
+{
+    UdpSegmentRig rig;
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    const auto r = m.scan();
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.slaves().size(), std::size_t(3));
+    const std::uint32_t products[] = {kProductEK1100, kProductEL4102, kProductEL3102};
+    for (int i = 0; i < 3; ++i) {
+        const EcSlave &s = m.slaves()[static_cast<std::size_t>(i)];
+        QCOMPARE(s.position, i + 1);
+        QCOMPARE(s.station, std::uint16_t(0x1001 + i));
+        QCOMPARE(s.vendor, kVendorBeckhoff);
+        QCOMPARE(s.product, products[i]);
+        QCOMPARE(s.name, std::string(terminalName(products[i])));
+        QVERIFY(s.description.rfind(s.name, 0) == 0); // "EL4102 2Ch. Ana. Output 0-10V"
+        QCOMPARE(s.hasMailbox(), i > 0);
+    }
+    const EcSlave &el4102 = m.slaves()[1];
+    QCOMPARE(el4102.mailboxOutStart, std::uint16_t(0x1000));
+    QCOMPARE(el4102.mailboxOutSize, std::uint16_t(128));
+    QCOMPARE(el4102.mailboxInStart, std::uint16_t(0x1080));
+    QCOMPARE(el4102.syncManagers.size(), std::size_t(4));
+    QCOMPARE(el4102.outputSm, 2);
+    QCOMPARE(el4102.syncManagers[2].start, std::uint16_t(0x1100));
+    QCOMPARE(el4102.outputBytes(), 4); // 2 x INT16
+    QCOMPARE(el4102.inputBytes(), 0);
+    const EcSlave &el3102 = m.slaves()[2];
+    QCOMPARE(el3102.inputSm, 3);
+    QCOMPARE(el3102.inputBytes(), 6); // 2 x (U8 + INT16); the unassigned 0x1A02 is skipped
+    QCOMPARE(el3102.outputBytes(), 0);
+    // Every slave answered the station address it was given.
+    std::uint8_t st[2] = {};
+    QCOMPARE(m.command(Cmd::FPRD, 0x1003, reg::kStationAddress, st, 2), 1);
+    QCOMPARE(getU16(st), std::uint16_t(0x1003));
+}
+
+void TestEcMaster::startUpToOpLaysOutTheImage()
+{
+    UdpSegmentRig rig;
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    QVERIFY(m.scan());
+    QVERIFY(m.checkConfiguration({kProductEK1100, kProductEL4102, kProductEL3102}));
+    auto r = m.configureMailboxes();
+    QVERIFY2(r.ok, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStatePreOp));
+    r = m.mapProcessData();
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.outputSize(), 4);
+    QCOMPARE(m.inputSize(), 6);
+    QCOMPARE(m.expectedWkc(), 3); // 2 x 1 output slave + 1 input slave
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateSafeOp));
+    // Outputs from logical 0 (EL4102 FMMU0, write), then inputs (EL3102 FMMU0, read).
+    std::uint8_t f[16] = {};
+    QCOMPARE(m.command(Cmd::FPRD, 0x1002, reg::kFmmu0, f, 16), 1);
+    QCOMPARE(getU32(f), 0u);
+    QCOMPARE(getU16(f + 4), std::uint16_t(4));
+    QCOMPARE(getU16(f + 8), std::uint16_t(0x1100));
+    QCOMPARE(f[11], kFmmuWrite);
+    QCOMPARE(m.command(Cmd::FPRD, 0x1003, reg::kFmmu0, f, 16), 1);
+    QCOMPARE(getU32(f), 4u);
+    QCOMPARE(getU16(f + 4), std::uint16_t(6));
+    QCOMPARE(f[11], kFmmuRead);
+    r = m.goOperational();
+    QVERIFY2(r.ok, r.message.c_str());
+    const EcCycleResult c = m.exchange();
+    QVERIFY(c.ok());
+    QCOMPARE(c.wkc, std::uint16_t(3));
+    QVERIFY(c.alValid);
+    QCOMPARE(c.alStatusOr, std::uint8_t(kStateOp));
+    r = m.stop();
+    QVERIFY2(r.ok, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
+
+void TestEcMaster::configurationCheckListsFoundAgainstExpected()
+{
+    UdpSegmentRig rig;
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    QVERIFY(m.scan());
+    auto r = m.checkConfiguration({kProductEK1100, kProductEL4102, kProductEL3102, kProductEL3102});
+    QVERIFY(!r.ok);
+    QString msg = QString::fromStdString(r.message);
+    QVERIFY2(msg.contains("position 4: EL3102 (0x0C1E3052) is missing"), qPrintable(msg));
+    QVERIFY2(msg.contains("Found: 1: EK1100 (0x044C2C52), 2: EL4102 (0x10063052), 3: EL3102 "
+                          "(0x0C1E3052)."),
+             qPrintable(msg));
+    QVERIFY2(msg.contains("Expected: 1: EK1100"), qPrintable(msg));
+    r = m.checkConfiguration({kProductEK1100, kProductEL3102, kProductEL4102});
+    QVERIFY(!r.ok);
+    msg = QString::fromStdString(r.message);
+    QVERIFY2(msg.contains("position 2: found EL4102 (0x10063052), expected EL3102 (0x0C1E3052)"),
+             qPrintable(msg));
+    QVERIFY2(msg.contains("position 3: found EL3102 (0x0C1E3052), expected EL4102 (0x10063052)"),
+             qPrintable(msg));
+    r = m.checkConfiguration({kProductEK1100, kProductEL4102});
+    QVERIFY(!r.ok);
+    QVERIFY(QString::fromStdString(r.message).contains("position 3: unexpected EL3102"));
+}
+
+void TestEcMaster::refusedTransitionNamesSlaveAndCode()
+{
+    UdpSegmentRig rig;
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    QVERIFY(m.scan());
+    QVERIFY(m.configureMailboxes());
+    // The EL3102's input SM with 4 instead of 6 bytes and no FMMU, then SAFEOP.
+    std::uint8_t sm[8] = {0x80, 0x11, 4, 0, 0x20, 0, 1, 0};
+    QCOMPARE(m.command(Cmd::FPWR, 0x1003, reg::kSm0 + 24, sm, 8), 1);
+    const auto r = m.requestState(kStateSafeOp);
+    QVERIFY(!r.ok);
+    const QString msg = QString::fromStdString(r.message);
+    QVERIFY2(msg.contains("transition to SAFEOP was refused"), qPrintable(msg));
+    QVERIFY2(msg.contains("EL3102 at position 3 (station 0x1003, product 0x0C1E3052) is in "
+                          "PREOP+ERR, AL status code 0x001E (invalid input configuration)"),
+             qPrintable(msg));
+    // The EL4102's SM2 was cleared by the scan: wrong start -> 0x0017.
+    QVERIFY2(msg.contains("EL4102 at position 2") && msg.contains("0x0017"), qPrintable(msg));
+    QCOMPARE(rig.segment().alStatusCode(3), std::uint16_t(0x001E));
+}
+
+void TestEcMaster::silentSegmentGivesClearMessage()
+{
+    int port = 0;
+    {
+        EcUdpTransport probe; // find a free port, then leave it closed: nobody listens
+        QVERIFY(probe.openServer("127.0.0.1", 0));
+        port = probe.boundPort();
+    }
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", port));
+    EcMaster m(t);
+    m.setFrameTimeoutUs(3000);
+    const auto r = m.scan();
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains(
+                 QString("no reply from the segment over udp 127.0.0.1:%1").arg(port)),
+             r.message.c_str());
+}
+
+QTEST_GUILESS_MAIN(TestEcMaster)
+#include "tst_ec_master.moc"

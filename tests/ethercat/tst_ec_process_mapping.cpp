@@ -1,0 +1,148 @@
+// The mapping between controller units and terminal counts: scale factors checked against
+// the terminals' documented full scale, clamping to the EL4102's 0..10 V, channel layout in
+// the process image, and clear refusals of bad settings.
+
+#include "devices/ethercat/ec_process_mapping.h"
+#include "devices/ethercat/ec_protocol.h"
+
+#include <QtTest>
+
+#include <cmath>
+#include <random>
+
+using namespace riasmc::ec;
+
+class TestEcProcessMapping : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void fullScaleMatchesTerminalDocumentation();
+    void currentRoundTripWithinOneCount();
+    void displacementRoundTripWithinOneCount();
+    void outputsClampToTerminalRange();
+    void channelsLandAtTheirBytes();
+    void badSettingsAreRefusedWithTheValue_data();
+    void badSettingsAreRefusedWithTheValue();
+};
+
+void TestEcProcessMapping::fullScaleMatchesTerminalDocumentation()
+{
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.viGain = 0.04;
+    s.potGain = 0.001;
+    QVERIFY(m.configure(s));
+    // EL4102: 0x7FFF = 10 V -> 0.4 A through 0.04 A/V; 0x3FFF ~ 5 V.
+    QCOMPARE(m.currentToCounts(0.4), std::int16_t(0x7FFF));
+    QCOMPARE(m.currentToCounts(0.2), std::int16_t(0x4000)); // 16383.5 rounds up
+    QCOMPARE(m.maxCurrent(), 0.4);
+    // EL3102: 0x7FFF = +10 V -> 10 mm; 0x8000 = -10 V (one count beyond -0x7FFF).
+    QCOMPARE(m.countsToDisplacement(0x7FFF), 0.01);
+    QVERIFY(std::abs(m.countsToDisplacement(std::int16_t(-32768)) + 0.01 * 32768.0 / 32767.0) <
+            1e-15);
+    QCOMPARE(m.countsToDisplacement(0), 0.0);
+    s.potZeroVolts = 2.0; // y = 0 at 2 V
+    QVERIFY(m.configure(s));
+    QVERIFY(std::abs(m.countsToDisplacement(m.displacementToCounts(0.0))) < 0.001 * 10.0 / 32767);
+    QVERIFY(std::abs(m.countsToDisplacement(0x7FFF) - 0.008) < 1e-15);
+}
+
+void TestEcProcessMapping::currentRoundTripWithinOneCount()
+{
+    EcProcessMapping m;
+    QVERIFY(m.configure(EcMappingSettings()));
+    const double lsb = m.maxCurrent() / 0x7FFF;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.0, m.maxCurrent());
+    for (int i = 0; i < 10000; ++i) {
+        const double amps = u(rng);
+        const double back = m.countsToCurrent(m.currentToCounts(amps));
+        QVERIFY(std::abs(back - amps) <= 0.5 * lsb + 1e-15);
+    }
+}
+
+void TestEcProcessMapping::displacementRoundTripWithinOneCount()
+{
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.potGain = -0.002; // a potentiometer wired the other way round
+    QVERIFY(m.configure(s));
+    QVERIFY(m.minDisplacement() < m.maxDisplacement());
+    const double lsb = 0.002 * 10.0 / 0x7FFF;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> y(m.minDisplacement() + lsb, m.maxDisplacement() - lsb);
+    for (int i = 0; i < 10000; ++i) {
+        const double v = y(rng);
+        QVERIFY(std::abs(m.countsToDisplacement(m.displacementToCounts(v)) - v) <=
+                0.5 * lsb + 1e-15);
+    }
+}
+
+void TestEcProcessMapping::outputsClampToTerminalRange()
+{
+    EcProcessMapping m;
+    QVERIFY(m.configure(EcMappingSettings()));
+    QCOMPARE(m.currentToCounts(-1.0), std::int16_t(0)); // 0..10 V terminal
+    QCOMPARE(m.currentToCounts(5.0), std::int16_t(0x7FFF));
+    QCOMPARE(m.currentToCounts(std::nan("")), std::int16_t(0));
+    QCOMPARE(m.currentToCounts(INFINITY), std::int16_t(0));
+}
+
+void TestEcProcessMapping::channelsLandAtTheirBytes()
+{
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.outputChannel = 2;
+    s.inputChannel = 2;
+    QVERIFY(m.configure(s));
+    std::uint8_t out[4] = {0xAA, 0xAA, 0, 0};
+    m.writeOutput(out, 0.4);
+    QCOMPARE(out[0], std::uint8_t(0xAA)); // channel 1 untouched
+    QCOMPARE(getI16(out + 2), std::int16_t(0x7FFF));
+    // EL3102 image: ch1 status, ch1 value, ch2 status, ch2 value.
+    std::uint8_t in[6] = {0x00, 0x34, 0x12, kEl3102Overrange, 0xFF, 0x7F};
+    std::uint8_t status = 0;
+    QCOMPARE(m.readInput(in, &status), 0.01);
+    QCOMPARE(status, kEl3102Overrange);
+    s.inputChannel = 1;
+    QVERIFY(m.configure(s));
+    QCOMPARE(m.readInput(in, &status), m.countsToDisplacement(0x1234));
+    QCOMPARE(status, std::uint8_t(0));
+}
+
+void TestEcProcessMapping::badSettingsAreRefusedWithTheValue_data()
+{
+    QTest::addColumn<int>("outCh");
+    QTest::addColumn<int>("inCh");
+    QTest::addColumn<double>("vi");
+    QTest::addColumn<double>("pot");
+    QTest::addColumn<QString>("needle");
+    QTest::newRow("output channel 3")
+        << 3 << 1 << 0.04 << 0.001 << "output channel 3 is invalid (valid: 1..2)";
+    QTest::newRow("input channel 0")
+        << 1 << 0 << 0.04 << 0.001 << "input channel 0 is invalid (valid: 1..2)";
+    QTest::newRow("vi gain 0") << 1 << 1 << 0.0 << 0.001 << "V/I converter gain 0 A/V";
+    QTest::newRow("pot gain 0") << 1 << 1 << 0.04 << 0.0 << "potentiometer gain 0 m/V";
+}
+
+void TestEcProcessMapping::badSettingsAreRefusedWithTheValue()
+{
+    QFETCH(int, outCh);
+    QFETCH(int, inCh);
+    QFETCH(double, vi);
+    QFETCH(double, pot);
+    QFETCH(QString, needle);
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.outputChannel = outCh;
+    s.inputChannel = inCh;
+    s.viGain = vi;
+    s.potGain = pot;
+    const auto r = m.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains(needle), r.message.c_str());
+}
+
+QTEST_GUILESS_MAIN(TestEcProcessMapping)
+#include "tst_ec_process_mapping.moc"

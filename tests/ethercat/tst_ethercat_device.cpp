@@ -1,0 +1,451 @@
+// The EtherCAT Device against the virtual segment over UDP on 127.0.0.1: start-up to OP,
+// 3 s closed-loop exchanges at 200 Hz and 1 kHz (a paced loop calling the Device API), and
+// the faults: a missing terminal, a wrong product code, a slave dropping to SAFEOP+ERR
+// mid-run (SM watchdog after a gap in the frames, and forced), lost frames counted, and the
+// device watchdog tripping after the configured number of lost cycles.
+
+#include "devices/ethercat/ec_protocol.h"
+#include "devices/ethercat/ethercat_device.h"
+#include "devices/ethercat/sim/first_order_plant.h"
+#include "ethercat_test_rig.h"
+#include "paced_loop.h"
+
+#include <QtTest>
+
+#include <cmath>
+#include <limits>
+
+using namespace riasmc;
+using namespace riasmc::ec;
+using namespace riasmc::ec::sim;
+using riasmc::ec::test::LoopConfig;
+using riasmc::ec::test::LoopStats;
+using riasmc::ec::test::runPacedLoop;
+using riasmc::ec::test::UdpSegmentRig;
+
+namespace {
+
+constexpr double kPlantGain = 0.02; // m/A of the first-order test plant
+constexpr int kSimPriority = 60;
+constexpr long long kIoPriority = 50;
+// This shared 2-vCPU VM wakes even SCHED_FIFO threads several ms late under the other
+// builds' load (bench_ethercat_cycle: p99.9 ~2.5 ms, max ~8 ms; single replies beyond 20 ms
+// were seen), so the tests give a frame 100 ms to come back and the terminals' SM watchdog
+// 1 s: a late reply then delays its cycle but is not lost. With these settings every frame
+// must be answered. The fault tests set shorter times where lost frames are the point.
+constexpr long long kTestFrameTimeoutUs = 100000;
+constexpr long long kTestSmWatchdogMs = 1000;
+
+dev::Settings settingsFor(int port, double period)
+{
+    dev::Settings s;
+    s["transport"] = std::string("udp");
+    s["host"] = std::string("127.0.0.1");
+    s["port"] = static_cast<long long>(port);
+    s["cycle_period"] = period;
+    s["io_priority"] = kIoPriority;
+    s["frame_timeout_us"] = kTestFrameTimeoutUs;
+    s["sm_watchdog_ms"] = kTestSmWatchdogMs;
+    return s;
+}
+
+std::unique_ptr<riasmc::Plant> testPlant()
+{
+    return std::make_unique<FirstOrderPlant>(kPlantGain, 0.5, 0.001);
+}
+
+QString states(VirtualSegment &seg)
+{
+    QString out;
+    for (int p = 1; p <= seg.terminalCount(); ++p)
+        out += QString(" %1:0x%2").arg(p).arg(seg.alStatus(p), 2, 16, QChar('0'));
+    return out;
+}
+
+} // namespace
+
+class TestEthercatDevice : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void startUpToOpAndBack();
+    void closedLoop_data();
+    void closedLoop();
+    void missingTerminalIsRefused();
+    void wrongProductCodeIsRefused();
+    void badSettingsAreRefused();
+    void smWatchdogFaultMakesOutputsSafeAndRecovers();
+    void forcedSafeOpErrorIsReportedAndRecovered();
+    void randomLostFramesAreCounted();
+    void deviceWatchdogTripsAfterLostFrameLimit();
+    void terminalResetGivesWkcErrorsAndTrips();
+};
+
+void TestEthercatDevice::startUpToOpAndBack()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    QCOMPARE(d.info().name, std::string("ethercat"));
+    auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(d.state(), dev::DeviceState::Inactive);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateSafeOp));
+    // Outputs are not live before activate(): write is refused and nothing reaches the wire.
+    QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Refused);
+    r = d.activate();
+    QVERIFY2(r.ok, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateOp));
+    QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Ok);
+    QTest::qWait(100);
+    QCOMPARE(int(rig.segment().writtenOutput(2, 1)), int(std::lround(0.3 / 0.04 / 10.0 * 0x7FFF)));
+    r = d.deactivate();
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(int(rig.segment().writtenOutput(2, 1)), 0); // safe value on the wire
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateSafeOp));
+    d.cleanup();
+    QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(rig.segment().plantInput()) < 1e-12, 1000);
+}
+
+void TestEthercatDevice::closedLoop_data()
+{
+    QTest::addColumn<double>("period");
+    QTest::newRow("200 Hz") << 0.005;
+    QTest::newRow("1 kHz") << 0.001;
+}
+
+void TestEthercatDevice::closedLoop()
+{
+    QFETCH(double, period);
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    auto r = d.configure(settingsFor(rig.port(), period));
+    QVERIFY2(r.ok, r.message.c_str());
+    r = d.activate();
+    QVERIFY2(r.ok, r.message.c_str());
+    LoopConfig c;
+    c.period = period;
+    c.duration = 3.0;
+    c.reference = 0.005;
+    c.kp = 200.0;
+    const LoopStats s = runPacedLoop(d, c);
+    const dev::DeviceStats ds = d.stats();
+    const EthercatStats es = d.ethercatStats();
+    QVERIFY(d.deactivate());
+    const QString summary =
+        QString("cycles %1 ok %2 stale %3 err %4; sent %5 recv %6 lost %7 late %8 errFrames %9 "
+                "wkcErr %10 io cycles %11")
+            .arg(s.cycles)
+            .arg(s.ok)
+            .arg(s.stale)
+            .arg(s.error)
+            .arg(ds.framesSent)
+            .arg(ds.framesReceived)
+            .arg(ds.lostFrames)
+            .arg(ds.lateFrames)
+            .arg(ds.errorFrames)
+            .arg(es.wkcErrors)
+            .arg(es.cycles) +
+        QString(" overruns %1 max round trip %2 us").arg(es.overruns).arg(es.maxRoundTripUs);
+    qInfo("%s", qPrintable(summary));
+    QCOMPARE(s.cycles, static_cast<int>(3.0 / period + 0.5));
+    // Every cycle read a fresh value; the one excuse is a reply the host delayed by more than
+    // half the (100 ms) frame timeout, which the device rightly reports as stale.
+    QVERIFY2(s.ok == s.cycles || es.maxRoundTripUs > 0.5 * kTestFrameTimeoutUs,
+             qPrintable(summary));
+    QVERIFY2(ds.lostFrames == 0 && ds.errorFrames == 0 && es.wkcErrors == 0, qPrintable(summary));
+    QVERIFY2(ds.framesSent == ds.framesReceived, qPrintable(summary));
+    QVERIFY2(es.cycles >= static_cast<std::uint64_t>(0.9 * 3.0 / period), qPrintable(summary));
+    QCOMPARE(es.slaveFaults, std::uint64_t(0));
+    // Proportional control of K/(tau s + 1): y -> K kp r / (1 + K kp) (here 0.8 r). This
+    // checks the whole chain: A -> counts -> volts -> A and m -> volts -> counts -> m.
+    const double loopGain = kPlantGain * c.kp;
+    const double yExpected = loopGain * c.reference / (1.0 + loopGain);
+    QVERIFY2(std::abs(s.lastY - yExpected) < 0.01 * yExpected,
+             qPrintable(QString("y %1, expected %2").arg(s.lastY).arg(yExpected)));
+    d.cleanup();
+}
+
+void TestEthercatDevice::missingTerminalIsRefused()
+{
+    SegmentConfig cfg;
+    cfg.terminals = {TerminalKind::EK1100, TerminalKind::EL4102};
+    UdpSegmentRig rig(cfg, testPlant());
+    EthercatDevice d;
+    const auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY(!r.ok);
+    const QString msg = QString::fromStdString(r.message);
+    QVERIFY2(msg.contains("position 3: EL3102 (0x0C1E3052) is missing"), qPrintable(msg));
+    QVERIFY2(msg.contains("Found: 1: EK1100 (0x044C2C52), 2: EL4102 (0x10063052)."),
+             qPrintable(msg));
+    QVERIFY2(msg.contains("Expected: 1: EK1100 (0x044C2C52), 2: EL4102 (0x10063052), 3: EL3102 "
+                          "(0x0C1E3052)."),
+             qPrintable(msg));
+    QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    QCOMPARE(d.lastError(), r.message);
+    // Nothing was brought up.
+    QCOMPARE(rig.segment().alStatus(2) & kAlStateMask, int(kStateInit));
+}
+
+void TestEthercatDevice::wrongProductCodeIsRefused()
+{
+    SegmentConfig cfg;
+    cfg.productOverrides[3] = 0x0C1E3053;
+    UdpSegmentRig rig(cfg, testPlant());
+    EthercatDevice d;
+    const auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY(!r.ok);
+    const QString msg = QString::fromStdString(r.message);
+    QVERIFY2(msg.contains("position 3: found unknown terminal (0x0C1E3053), expected EL3102 "
+                          "(0x0C1E3052)"),
+             qPrintable(msg));
+    QVERIFY2(msg.contains("Found: 1: EK1100 (0x044C2C52), 2: EL4102 (0x10063052), 3: unknown "
+                          "terminal (0x0C1E3053)."),
+             qPrintable(msg));
+    QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+}
+
+void TestEthercatDevice::badSettingsAreRefused()
+{
+    EthercatDevice d;
+    dev::Settings s;
+    s["transport"] = std::string("ethernet");
+    auto r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains("\"udp\", \"raw\""), r.message.c_str());
+    s = {{"transport", std::string("raw")}};
+    r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains("device.interface is empty"),
+             r.message.c_str());
+    s = {{"terminals", std::string("EK1100,EL9999")}};
+    r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains("\"EL9999\" is not a known terminal"),
+             r.message.c_str());
+    s = {{"host", std::string("localhost.example")}};
+    r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains("is not an IPv4 address"),
+             r.message.c_str());
+    s = {{"cycle_period", 5.0}};
+    r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY2(QString::fromStdString(r.message).contains("device.cycle_period = 5"),
+             r.message.c_str());
+}
+
+void TestEthercatDevice::smWatchdogFaultMakesOutputsSafeAndRecovers()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["lost_frame_limit"] = 1000LL; // the gap must not trip the device watchdog
+    s["sm_watchdog_ms"] = 200LL;    // written by the master to 0x0420 of every terminal
+    s["frame_timeout_us"] = 3000LL; // lost frames are the point here: give up on them soon
+    QVERIFY(d.configure(s));
+    QVERIFY(d.activate());
+    const SegmentStats before = rig.segment().stats();
+    LoopConfig c;
+    c.duration = 4.0;
+    int staleDuringFault = 0;
+    bool sawSafeOpError = false;
+    const LoopStats ls = runPacedLoop(d, c, [&](int k, const LoopStats &) {
+        if (k == 200) { // 1 s: no frame reaches the segment for 500 ms (> 200 ms SM watchdog)
+            const double now = SegmentServer::monotonicNow();
+            rig.segment().setDropWindow(now, now + 0.5);
+        }
+        sawSafeOpError =
+            sawSafeOpError || rig.segment().alStatus(2) == (kStateSafeOp | kAlErrorFlag);
+    });
+    staleDuringFault = ls.stale;
+    const EthercatStats es = d.ethercatStats();
+    const dev::DeviceStats ds = d.stats();
+    const SegmentStats after = rig.segment().stats();
+    const QString fault = QString::fromStdString(d.lastFault());
+    qInfo("fault: %s", qPrintable(fault));
+    qInfo("loop ok %d stale %d error %d; lost %llu; faults %llu recoveries %llu", ls.ok, ls.stale,
+          ls.error, static_cast<unsigned long long>(ds.lostFrames),
+          static_cast<unsigned long long>(es.slaveFaults),
+          static_cast<unsigned long long>(es.recoveries));
+    QVERIFY(sawSafeOpError);
+    // At least the one trip provoked here (a >200 ms stall of this VM could add another).
+    QVERIFY(rig.segment().watchdogTrips(2) >= 1);
+    QCOMPARE(ls.error, 0);
+    QCOMPARE(d.state(), dev::DeviceState::Active);
+    QVERIFY2(es.slaveFaults >= 1 && es.recoveries == es.slaveFaults, qPrintable(fault));
+    QVERIFY2(fault.contains("EL4102 at position 2") && fault.contains("SAFEOP+ERR") &&
+                 fault.contains("0x001B (sync manager watchdog)") &&
+                 fault.contains("outputs set to 0") && fault.contains("recovered to OP"),
+             qPrintable(fault));
+    // Outputs safe: while the EL4102 was faulted the master wrote 0, except possibly in the
+    // one frame that discovered the fault (sent before its reply showed the error).
+    QVERIFY(rig.segment().writesInError(2) >= 1);
+    QVERIFY2(rig.segment().nonZeroWritesInError(2) <= 1,
+             qPrintable(QString("%1 of %2 frames in error carried non-zero outputs")
+                            .arg(rig.segment().nonZeroWritesInError(2))
+                            .arg(rig.segment().writesInError(2))));
+    QVERIFY(staleDuringFault > 0); // the engine is told the actuation is not applied
+    // Every frame the segment dropped was counted as lost by the device; a reply that came
+    // after its timeout is counted as lost and then as late.
+    const std::uint64_t dropped = after.framesDropped - before.framesDropped;
+    QVERIFY2(ds.lostFrames >= dropped && ds.lostFrames <= dropped + ds.lateFrames,
+             qPrintable(QString("lost %1 dropped %2 late %3")
+                            .arg(ds.lostFrames)
+                            .arg(dropped)
+                            .arg(ds.lateFrames)));
+    QVERIFY(ds.lostFrames >= 50);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateOp));
+    // Back in control: the loop settles again after the recovery.
+    const double loopGain = kPlantGain * c.kp;
+    const double yExpected = loopGain * c.reference / (1.0 + loopGain);
+    QVERIFY2(std::abs(ls.lastY - yExpected) < 0.02 * yExpected,
+             qPrintable(QString("y %1, expected %2").arg(ls.lastY).arg(yExpected)));
+    d.cleanup();
+}
+
+void TestEthercatDevice::forcedSafeOpErrorIsReportedAndRecovered()
+{
+    SegmentConfig cfg;
+    cfg.forceErrorPosition = 3; // the EL3102 this time
+    cfg.forceErrorAt = 0.5;
+    cfg.forceErrorCode = 0x001E;
+    UdpSegmentRig rig(cfg, testPlant(), kSimPriority);
+    EthercatDevice d;
+    QVERIFY(d.configure(settingsFor(rig.port(), 0.005)));
+    QVERIFY(d.activate());
+    LoopConfig c;
+    c.duration = 1.5;
+    const LoopStats ls = runPacedLoop(d, c);
+    const EthercatStats es = d.ethercatStats();
+    const QString fault = QString::fromStdString(d.lastFault());
+    qInfo("fault: %s", qPrintable(fault));
+    QCOMPARE(es.slaveFaults, std::uint64_t(1));
+    QCOMPARE(es.recoveries, std::uint64_t(1));
+    QVERIFY2(fault.contains("EL3102 at position 3") &&
+                 fault.contains("SAFEOP+ERR, AL status code 0x001E (invalid input configuration)"),
+             qPrintable(fault));
+    QCOMPARE(ls.error, 0);
+    QVERIFY(ls.stale > 0);
+    QCOMPARE(d.stats().lostFrames, std::uint64_t(0));
+    QCOMPARE(rig.segment().alStatus(3), std::uint8_t(kStateOp));
+    d.cleanup();
+}
+
+void TestEthercatDevice::randomLostFramesAreCounted()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["lost_frame_limit"] = 1000LL;
+    QVERIFY(d.configure(s));
+    QVERIFY(d.activate());
+    const SegmentStats before = rig.segment().stats();
+    rig.segment().setDropProbability(0.1);
+    LoopConfig c;
+    c.duration = 1.0;
+    const LoopStats ls = runPacedLoop(d, c);
+    rig.segment().setDropProbability(0.0);
+    QTest::qWait(50);
+    const SegmentStats after = rig.segment().stats();
+    const dev::DeviceStats ds = d.stats();
+    QCOMPARE(ls.error, 0);
+    QVERIFY(after.framesDropped > before.framesDropped);
+    const std::uint64_t dropped = after.framesDropped - before.framesDropped;
+    QVERIFY2(ds.lostFrames >= dropped && ds.lostFrames <= dropped + ds.lateFrames,
+             qPrintable(QString("lost %1 dropped %2 late %3")
+                            .arg(ds.lostFrames)
+                            .arg(dropped)
+                            .arg(ds.lateFrames)));
+    QCOMPARE(ds.framesSent - ds.framesReceived, ds.lostFrames);
+    QCOMPARE(d.state(), dev::DeviceState::Active);
+    QCOMPARE(d.ethercatStats().slaveFaults, std::uint64_t(0));
+    d.cleanup();
+}
+
+void TestEthercatDevice::deviceWatchdogTripsAfterLostFrameLimit()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["lost_frame_limit"] = 5LL;
+    s["frame_timeout_us"] = 3000LL;
+    QVERIFY(d.configure(s));
+    QVERIFY(d.activate());
+    LoopConfig c;
+    c.duration = 2.0;
+    int dropStart = -1;
+    const LoopStats ls = runPacedLoop(d, c, [&](int k, const LoopStats &) {
+        if (k == 100) {
+            dropStart = k;
+            rig.segment().setDropWindow(SegmentServer::monotonicNow(),
+                                        std::numeric_limits<double>::infinity());
+        }
+    });
+    QVERIFY(ls.firstErrorCycle > dropStart);
+    // 5 lost cycles of 5 ms (+ frame timeouts): the error shows within a few loop cycles.
+    QVERIFY2(
+        ls.firstErrorCycle - dropStart >= 4 && ls.firstErrorCycle - dropStart <= 20,
+        qPrintable(
+            QString("error at cycle %1, drops from %2").arg(ls.firstErrorCycle).arg(dropStart)));
+    QCOMPARE(d.state(), dev::DeviceState::Error);
+    const QString msg = QString::fromStdString(d.lastError());
+    QVERIFY2(msg.contains("EtherCAT watchdog: 5 consecutive cycles without a valid reply over udp "
+                          "127.0.0.1:") &&
+                 msg.contains("device.lost_frame_limit = 5") && msg.contains("frame lost"),
+             qPrintable(msg));
+    QVERIFY(d.stats().lostFrames >= 5);
+    QCOMPARE(d.write(3.0, 0.2), dev::IoStatus::Error);
+    dev::Measurement m;
+    QCOMPARE(d.read(3.0, m), dev::IoStatus::Error);
+    rig.segment().setDropWindow(0.0, 0.0);
+    d.deactivate();
+    QCOMPARE(d.state(), dev::DeviceState::Inactive);
+    d.cleanup();
+    Q_UNUSED(states);
+}
+
+void TestEthercatDevice::terminalResetGivesWkcErrorsAndTrips()
+{
+    // A power glitch of the EL3102: its FMMU and SM are gone, so the LRW comes back with
+    // WKC 2 instead of 3 and the AL status shows INIT. Every such cycle is invalid; the
+    // device's watchdog trips after the limit, naming the working counter.
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["lost_frame_limit"] = 10LL;
+    QVERIFY(d.configure(s));
+    QVERIFY(d.activate());
+    LoopConfig c;
+    c.duration = 2.0;
+    const LoopStats ls = runPacedLoop(d, c, [&](int k, const LoopStats &) {
+        if (k == 60)
+            rig.segment().powerCycle(3);
+    });
+    QCOMPARE(d.state(), dev::DeviceState::Error);
+    const QString msg = QString::fromStdString(d.lastError());
+    d.deactivate(); // stops the I/O thread: the counters hold still
+    const EthercatStats es = d.ethercatStats();
+    QVERIFY(ls.firstErrorCycle > 60);
+    QVERIFY2(msg.contains("10 consecutive cycles without a valid reply") &&
+                 msg.contains("working counter mismatch (WKC 2, expected 3)"),
+             qPrintable(msg));
+    QVERIFY(es.wkcErrors >= 10);
+    QCOMPARE(d.stats().errorFrames, es.wkcErrors);
+    QCOMPARE(d.stats().lostFrames, std::uint64_t(0));
+    // The supervision saw the terminal leave OP and made the outputs safe.
+    QVERIFY(es.slaveFaults >= 1);
+    QVERIFY2(QString::fromStdString(d.lastFault()).contains("outputs set to 0"),
+             d.lastFault().c_str());
+    d.cleanup();
+}
+
+QTEST_GUILESS_MAIN(TestEthercatDevice)
+#include "tst_ethercat_device.moc"

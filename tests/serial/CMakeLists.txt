@@ -1,0 +1,39 @@
+# Tests of the serial backend (devices/serial). The pseudo-terminal tests talk to a real pty.
+set(_codec riasmc_serial_codec)
+riasmc_add_qtest(tst_crc16 SOURCES tst_crc16.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
+riasmc_add_qtest(tst_serial_device SOURCES tst_serial_device.cpp serial_test_support.h
+  LIBS riasmc_serial_host riasmc_serial_sim LABELS serial TIMEOUT 120)
+riasmc_add_qtest(tst_cobs SOURCES tst_cobs.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
+riasmc_add_qtest(tst_frame_decoder SOURCES tst_frame_decoder.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
+riasmc_add_qtest(tst_frame_decoder_fuzz SOURCES tst_frame_decoder_fuzz.cpp LIBS ${_codec} LABELS serial TIMEOUT 120)
+riasmc_add_qtest(tst_messages SOURCES tst_messages.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
+riasmc_add_qtest(tst_device_endpoint SOURCES tst_device_endpoint.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
+riasmc_add_qtest(tst_latest_value SOURCES tst_latest_value.cpp LIBS riasmc_serial_host LABELS serial TIMEOUT 60)
+riasmc_add_qtest(tst_serial_plugin SOURCES tst_serial_plugin.cpp
+  LIBS riasmc_device_plugin riasmc_serial_sim LABELS serial TIMEOUT 60)
+add_dependencies(tst_serial_plugin riasmc_device_serial)
+riasmc_add_qtest(tst_serial_sim SOURCES tst_serial_sim.cpp LIBS riasmc_serial_host LABELS serial TIMEOUT 60)
+add_dependencies(tst_serial_sim riasmc-serial-sim)
+
+# The AVR firmware compiles with Debian's gcc-avr (skipped, with a message, without it).
+if(RIASMC_AVR_GXX AND RIASMC_AVR_OBJCOPY AND RIASMC_AVR_SIZE)
+  add_test(NAME serial_firmware_build COMMAND ${CMAKE_COMMAND}
+    -DAVR_GXX=${RIASMC_AVR_GXX} -DAVR_OBJCOPY=${RIASMC_AVR_OBJCOPY} -DAVR_SIZE=${RIASMC_AVR_SIZE}
+    -DREPO=${RIASMC_SERIAL_REPO} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware
+    -P ${RIASMC_SERIAL_FIRMWARE_DIR}/build_firmware.cmake)
+else()
+  add_test(NAME serial_firmware_build COMMAND sh -c
+    "echo 'avr-g++/avr-objcopy/avr-size not found: firmware build SKIPPED (apt-get install gcc-avr avr-libc binutils-avr, then re-run cmake)'; exit 77")
+  set_tests_properties(serial_firmware_build PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+set_tests_properties(serial_firmware_build PROPERTIES LABELS "serial;firmware" TIMEOUT 120)
+
+# Bonus: the decoder under libFuzzer (clang++), a fixed number of runs.
+find_program(RIASMC_CLANGXX NAMES clang++ clang++-14 clang++-15)
+add_test(NAME serial_decoder_libfuzzer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh
+  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000)
+set_tests_properties(serial_decoder_libfuzzer PROPERTIES SKIP_RETURN_CODE 77 LABELS "serial;fuzz" TIMEOUT 300)
+
+# The pty timing test (>= 99 % fresh cycles at 200 Hz) must not share the CPUs with other
+# tests: the pty's kernel worker runs at normal priority.
+set_tests_properties(tst_serial_device PROPERTIES RUN_SERIAL TRUE)
