@@ -149,6 +149,8 @@ int commandRun(const QStringList &args)
         status = kExitFault;
     }
     QString error;
+    if (!result.deviceNotice.isEmpty())
+        err() << "riasmc-tuner: device notice: " << result.deviceNotice << "\n";
     for (const QString &w : result.warnings) {
         err() << "riasmc-tuner: " << w << "\n";
         status = status ? status : kExitFault;
@@ -166,7 +168,7 @@ int commandRun(const QStringList &args)
             }
         }
     }
-    if (!a.plot.isEmpty()) {
+    if (!a.plot.isEmpty() && !result.samples.empty()) {
         PlotInfo info;
         info.title = config.presetName + QStringLiteral(" — ") + config.controllerType;
         info.timeUnit = result.timeUnit;
@@ -181,6 +183,11 @@ int commandRun(const QStringList &args)
     }
     QTextStream &summary = a.metrics == QLatin1String("-") ? err() : out();
     const Metrics &m = result.metrics;
+    if (result.samples.empty()) { // the run never started: its error said why
+        out().flush();
+        err().flush();
+        return status;
+    }
     summary << "run " << config.presetName << ": " << result.samples.size() << " samples, RMSE "
             << formatValue(m.rmse) << ", MAD " << formatValue(m.mad) << ", IAE "
             << formatValue(m.iae) << ", max overshoot " << formatValue(m.maxOvershootPct)
@@ -195,13 +202,19 @@ int commandRun(const QStringList &args)
                 << formatValue(l.p50Us) << " us, p99 " << formatValue(l.p99Us) << " us, max "
                 << formatValue(l.maxUs) << " us, overruns " << l.overruns << "; "
                 << result.realtimeStatus << "\n";
+        const dev::DeviceStats &d = result.deviceStats;
+        if (d.framesSent + d.framesReceived + d.staleCycles > 0)
+            summary << "device " << config.deviceType << ": frames sent " << d.framesSent
+                    << ", received " << d.framesReceived << ", lost " << d.lostFrames << ", late "
+                    << d.lateFrames << ", errors " << d.errorFrames << ", stale cycles "
+                    << d.staleCycles << "\n";
         if (result.droppedSamples)
             summary << "telemetry: " << result.droppedSamples
                     << " samples dropped by a slow consumer\n";
     }
     if (!a.csv.isEmpty() && status != kExitFault)
         summary << "csv: " << a.csv << "\n";
-    if (!a.plot.isEmpty())
+    if (!a.plot.isEmpty() && !result.samples.empty())
         summary << "plot: " << a.plot << "\n";
     summary.flush();
     out().flush();
@@ -219,11 +232,66 @@ int commandPresets(const QStringList &args)
     return kExitOk;
 }
 
+QString settingValueText(const dev::SettingValue &v)
+{
+    if (const bool *b = std::get_if<bool>(&v))
+        return *b ? QStringLiteral("true") : QStringLiteral("false");
+    if (const long long *i = std::get_if<long long>(&v))
+        return QString::number(*i);
+    if (const double *d = std::get_if<double>(&v))
+        return QString::number(*d, 'g', 10);
+    return QStringLiteral("\"") + QString::fromStdString(std::get<std::string>(v)) +
+           QStringLiteral("\"");
+}
+
+/// `devices NAME`: the backend's settings schema, one `device.KEY` per line.
+int describeDevice(const dev::PluginRegistry &registry, const QString &name)
+{
+    dev::DeviceFactory *factory = registry.factory(name);
+    if (!factory)
+        return usageError(QStringLiteral("devices: no backend '") + name +
+                          QStringLiteral("' (found: ") +
+                          registry.backendNames().join(QStringLiteral(", ")) + QLatin1Char(')'));
+    const dev::DeviceInfo info = factory->describe();
+    static const char *const kTypes[] = {"bool", "int", "real", "text", "choice"};
+    out() << QString::fromStdString(info.displayName) << " (device.type=" << name << ", version "
+          << QString::fromStdString(info.version) << ")\n"
+          << "  input  " << QString::fromStdString(info.inputName) << " ["
+          << QString::fromStdString(info.inputUnit) << "], output "
+          << QString::fromStdString(info.outputName) << " ["
+          << QString::fromStdString(info.outputUnit) << "], safe output " << info.safeOutput << "\n"
+          << "settings (--set device.KEY=VALUE):\n";
+    for (const dev::SettingSpec &s : info.settings) {
+        QString line = QStringLiteral("  device.") + QString::fromStdString(s.key);
+        line = line.leftJustified(26) + QLatin1Char(' ') +
+               QString::fromLatin1(kTypes[static_cast<int>(s.type)]).leftJustified(7) +
+               QStringLiteral(" default ") + settingValueText(s.defaultValue);
+        if (s.hasRange)
+            line += QStringLiteral(", %1..%2").arg(s.min, 0, 'g', 10).arg(s.max, 0, 'g', 10);
+        if (!s.choices.empty()) {
+            QStringList c;
+            for (const std::string &x : s.choices)
+                c << QString::fromStdString(x);
+            line += QStringLiteral(", one of ") + c.join(QLatin1Char('|'));
+        }
+        if (!s.unit.empty())
+            line += QLatin1Char(' ') + QString::fromStdString(s.unit);
+        out() << line << "\n      " << QString::fromStdString(s.label);
+        if (!s.help.empty())
+            out() << ": " << QString::fromStdString(s.help);
+        out() << "\n";
+    }
+    out().flush();
+    return kExitOk;
+}
+
 int commandDevices(const QStringList &args)
 {
-    if (!args.isEmpty())
-        return usageError(QStringLiteral("devices takes no arguments"));
+    if (args.size() > 1)
+        return usageError(QStringLiteral("devices takes at most one argument, a backend name"));
     const dev::PluginRegistry &registry = pluginRegistry();
+    if (args.size() == 1)
+        return describeDevice(registry, args.front());
     for (const dev::PluginRecord &r : registry.records()) {
         if (r.loaded)
             out() << r.name << "\t" << r.version << "\t"
@@ -250,10 +318,23 @@ QString helpText()
         "sliding-mode controller (RIASMC).\n"
         "\n"
         "Usage:\n"
-        "  riasmc-tuner                              the GUI\n"
+        "  riasmc-tuner [--gui] [--preset P]         the GUI (default preset sma-setpoint-500g)\n"
+        "  riasmc-tuner --gui-available              exit 0 if the GUI is built and can start "
+        "here\n"
+        "  riasmc-tuner --screenshot FILE.png --duration S [--preset P] [--size WxH]\n"
+        "                                            run P in the GUI for S s of simulated time,\n"
+        "                                            save the window to FILE.png and exit\n"
         "  riasmc-tuner run [options]                a run without any window\n"
+        "  riasmc-tuner identify FILE.csv [options]  theta(0) of an ARX model from recorded u, y "
+        "(JSON)\n"
+        "  riasmc-tuner identify --generate [opts]   the same on a PRBS excitation of the "
+        "simulated "
+        "rig\n"
+        "  riasmc-tuner compare --preset NAME|--all [options]\n"
+        "                                            controllers on the same scenario: table, "
+        "plots\n"
         "  riasmc-tuner presets                      built-in presets: name and description\n"
-        "  riasmc-tuner devices                      device backends found\n"
+        "  riasmc-tuner devices [NAME]               device backends found; NAME: its settings\n"
         "  riasmc-tuner --help | --version\n"
         "\n"
         "run options:\n"
@@ -266,11 +347,53 @@ QString helpText()
         "  --plot FILE.png           render the standard plots of the run\n"
         "  --pace realtime|fast|N    pacing of the loop (default fast for simulated plants)\n"
         "\n"
+        "identify options (RLS as in the paper's Section VI-C, and batch least squares):\n"
+        "  --na N --nb N             ARX orders, 1..6 (default 2, 2)\n"
+        "  --method rls|ls           which estimate is theta0 (default rls; both are reported)\n"
+        "  --u COL --y COL           columns of FILE.csv by header name or 1-based number "
+        "(default u, y)\n"
+        "  --remove-means            identify deviations from the mean operating point\n"
+        "  --p0 X --forgetting L     RLS P(0) = X I (default 1e6), forgetting factor in (0, 1] "
+        "(default 1)\n"
+        "  --generate                excite the simulated SMA rig of --preset (default "
+        "sma-setpoint-500g)\n"
+        "                            without its scenario events: PRBS current around a bias\n"
+        "  --bias A --amplitude A    PRBS levels bias +- amplitude (default 0.34, 0.02 A)\n"
+        "  --warm-up S --duration S  time at the bias before recording, time recorded (60, 60 s)\n"
+        "  --switch-period S --prbs-seed N   PRBS bit length (0.25 s) and seed (7)\n"
+        "  --set plant.KEY=VALUE     override the plant of --preset (repeatable)\n"
+        "  --csv FILE                write the generated u, y (identify FILE reads it back)\n"
+        "  --write-presets DIR       rewrite theta0 of every DIR/sma-*.json from an identification "
+        "on\n"
+        "                            its own plant (nothing else in the file changes):\n"
+        "                            riasmc-tuner identify --generate --write-presets "
+        "resources/presets\n"
+        "\n"
+        "compare options (every controller on the same scenario and plant seed):\n"
+        "  --preset NAME|FILE.json   a scenario (repeatable), or --all: every built-in sma-* one\n"
+        "  --controllers a,b,..      of riasmc, riasmc-fixed, riasmc-fixed-paper, "
+        "riasmc-fixed-placed,\n"
+        "                            flc, pid (default riasmc,riasmc-fixed,flc,pid); -placed: "
+        "fixed\n"
+        "                            weights of eq. 18 solved once from theta0 and gamma\n"
+        "  --set KEY=VALUE           override a value of every run (repeatable)\n"
+        "  --plot FILE.png           overlay plot of one scenario: y with y*, u of each "
+        "controller\n"
+        "  --out-dir DIR             one DIR/SCENARIO.png per scenario\n"
+        "  --csv-dir DIR             record every run to DIR/SCENARIO-CONTROLLER.csv\n"
+        "  --doc FILE.md             rewrite the generated section of FILE.md (table, command, "
+        "plots)\n"
+        "  --width PX --height PX    size of the plots\n"
+        "  The markdown table of the metrics (y in mm when it is in m) goes to standard output.\n"
+        "\n"
         "Keys: "
         "controller.{type,na,nb,epsilon,chi_bar,gamma,theta0,sigma0,r0,p_fixed,q_fixed,u_min,u_max}"
         ",\n"
         "      plant.{type,noise_std,seed}, scenario.{steps,duration_s,metrics_from_s,reference},\n"
         "      device.type and device.* (the backend's settings). See docs/presets.md.\n"
+        "\n"
+        "GUI keys: Esc E-STOP, F5 start, Shift+F5 stop, Ctrl+Return apply parameters, F6 pause "
+        "plots.\n"
         "\n"
         "Exit status: 0 done; 2 bad usage or invalid value (nothing run); 3 a device or runtime "
         "fault\n"
@@ -284,6 +407,14 @@ int runCommandLine(const QStringList &args)
             QStringLiteral("no command given (the GUI is not part of this build); see --help"));
     const QString command = args.first();
     const QStringList rest = args.mid(1);
+    // GUI commands reach here only when the GUI is not part of this build.
+    if (command == QLatin1String("--gui-available")) {
+        err() << "riasmc-tuner: the GUI is not part of this build\n";
+        err().flush();
+        return 1;
+    }
+    if (command == QLatin1String("--gui") || command.startsWith(QLatin1String("--screenshot")))
+        return usageError(command + QStringLiteral(": the GUI is not part of this build"));
     if (command == QLatin1String("--help") || command == QLatin1String("-h") ||
         command == QLatin1String("help")) {
         out() << helpText();

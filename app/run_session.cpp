@@ -4,6 +4,7 @@
 #include "core/device_io.h"
 
 #include <QJsonDocument>
+#include <algorithm>
 #include <cmath>
 #if RIASMC_HAVE_SMA
 #include "core/flc_controller.h"
@@ -62,9 +63,40 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         return fail(Failure::Fault, QStringLiteral("device ") + config.deviceType +
                                         QStringLiteral(": ") + QString::fromStdString(r.message));
     s->m_info = s->m_device->info();
-    s->m_samplePeriod = s->m_info.samplePeriods.empty() ? 0.005 : s->m_info.samplePeriods.front();
-    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
-        s->m_samplePeriod = config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    // The loop period: the scenario's, else the one the device is configured for, else the
+    // first it supports. A scenario period the device does not support is refused.
+    s->m_samplePeriod = s->m_info.samplePeriod > 0.0      ? s->m_info.samplePeriod
+                        : s->m_info.samplePeriods.empty() ? 0.005
+                                                          : s->m_info.samplePeriods.front();
+    if (config.scenarioJson.contains(QStringLiteral("sample_period_s"))) {
+        const double wanted =
+            config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+        const std::vector<double> &supported = s->m_info.samplePeriods;
+        const auto same = [wanted](double p) {
+            return std::abs(p - wanted) <= 1e-9 * std::max(1.0, p);
+        };
+        if (s->m_info.samplePeriod > 0.0 && !same(s->m_info.samplePeriod))
+            return fail(Failure::Invalid,
+                        QStringLiteral("scenario.sample_period_s = %1 differs from the %2 s device "
+                                       "%3 is configured for: change the device's rate setting, or "
+                                       "remove scenario.sample_period_s (--set "
+                                       "scenario.sample_period_s=null)")
+                            .arg(wanted, 0, 'g', 6)
+                            .arg(s->m_info.samplePeriod, 0, 'g', 6)
+                            .arg(config.deviceType));
+        const bool ok = supported.empty() || std::any_of(supported.begin(), supported.end(), same);
+        if (!ok) {
+            QStringList list;
+            for (double p : supported)
+                list << QString::number(p, 'g', 6);
+            return fail(Failure::Invalid,
+                        QStringLiteral("scenario.sample_period_s = %1 is not supported by device "
+                                       "%2: valid is one of %3 s")
+                            .arg(wanted, 0, 'g', 6)
+                            .arg(config.deviceType, list.join(QStringLiteral(", "))));
+        }
+        s->m_samplePeriod = wanted;
+    }
     s->m_cycles = cycleCount(config, s->m_samplePeriod);
 
     try {

@@ -121,6 +121,8 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.latency = session->engine().latency();
     result.droppedSamples = session->droppedSamples();
     result.recordedRows = session->recordedRows();
+    result.deviceStats = session->device().stats();
+    result.deviceNotice = QString::fromStdString(session->device().lastNotice());
     if (result.outcome.end == LoopOutcome::End::Fault) {
         result.status = RunResult::Status::Fault;
         result.message = QString::fromStdString(result.outcome.message);

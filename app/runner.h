@@ -56,6 +56,8 @@ struct RunResult
     std::uint64_t droppedSamples = 0;
     std::uint64_t recordedRows = 0;
     QStringList warnings;
+    dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
+    QString deviceNotice;         ///< the last fault the backend recovered from, if any
 };
 
 /// Number of loop cycles: scenario.steps + 1 (k = 0..steps), or duration / Ts + 1.

@@ -129,12 +129,13 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         if (readStatus == LoopIo::Status::Error) {
             sample.flags |= kFlagDeviceError | kFlagSafeOutput;
             sample.u = m_io.safeOutput();
+            // The cause first: going safe may fail too and replace the device's last error.
+            outcome.message =
+                "device read failed at k = " + std::to_string(k) + ": " + m_io.errorText();
             m_io.goSafe();
             m_sink.consume(sample);
             outcome.end = LoopOutcome::End::Fault;
             outcome.cycles = k + 1;
-            outcome.message =
-                "device read failed at k = " + std::to_string(k) + ": " + m_io.errorText();
             return outcome;
         }
         if (readStatus == LoopIo::Status::Stale)
@@ -170,12 +171,12 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         sample.computeUs = diffUs(done, woke);
         if (writeStatus == LoopIo::Status::Error) {
             sample.flags |= kFlagDeviceError | kFlagSafeOutput;
+            outcome.message =
+                "device write failed at k = " + std::to_string(k) + ": " + m_io.errorText();
             m_io.goSafe();
             m_sink.consume(sample);
             outcome.end = LoopOutcome::End::Fault;
             outcome.cycles = k + 1;
-            outcome.message =
-                "device write failed at k = " + std::to_string(k) + ": " + m_io.errorText();
             return outcome;
         }
         if (m_hooks)

@@ -76,6 +76,9 @@ struct DeviceInfo
     Range outputRange;
     double safeOutput = 0.0;
     std::vector<double> samplePeriods; ///< supported periods in seconds; empty: any
+    /// The period the configured device runs at (its rate setting), 0 when it has none:
+    /// the control loop runs at this period unless the scenario sets one.
+    double samplePeriod = 0.0;
     std::vector<SettingSpec> settings;
     std::vector<std::string> extraColumns; ///< names of Measurement::extra, for the CSV
 };
@@ -152,6 +155,9 @@ public:
     /// Message of the last failure (non-real-time).
     std::string lastError() const;
     virtual DeviceStats stats() const { return {}; }
+    /// The last fault the backend handled by itself without an error (e.g. a terminal that
+    /// dropped out of OP and was recovered); empty when there was none (non-real-time).
+    virtual std::string lastNotice() const { return {}; }
 
     /// Validates settings against the schema of info(): unknown keys, wrong types and values
     /// out of range are refused with a message naming the key, the value and what is valid.

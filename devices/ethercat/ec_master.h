@@ -65,6 +65,8 @@ public:
 
     /// Reply timeout of one frame in microseconds (SOEM: 2000). Non-real-time.
     void setFrameTimeoutUs(long us) { m_frameTimeoutUs = us; }
+    /// How long an SII (EEPROM) access may stay busy (SOEM: 20 ms).
+    void setEepromTimeoutMs(int ms) { m_eepromTimeoutMs = ms; }
     long frameTimeoutUs() const { return m_frameTimeoutUs; }
     /// Timeout of one state transition (SOEM: 4 x 2 s for SAFEOP). Non-real-time.
     void setStateTimeoutMs(int ms) { m_stateTimeoutMs = ms; }

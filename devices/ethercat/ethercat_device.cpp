@@ -176,6 +176,7 @@ dev::DeviceInfo EthercatDevice::info() const
     dev::DeviceInfo i = describe();
     i.inputRange = {m_mapping.minDisplacement(), m_mapping.maxDisplacement()};
     i.outputRange = {0.0, m_mapping.maxCurrent()};
+    i.samplePeriod = m_period;
     return i;
 }
 
@@ -228,7 +229,8 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
         m_transport = std::move(udp);
     }
     m_master = std::make_unique<EcMaster>(*m_transport);
-    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L)); // acyclic: SOEM's 2 ms
+    m_master->setFrameTimeoutUs(acyclicTimeoutUs());
+    m_master->setEepromTimeoutMs(m_transportKind == "raw" ? 20 : 200);
     m_master->setStateTimeoutMs(static_cast<int>(stateTimeout * 1000.0));
     m_master->setSmWatchdogMs(smWatchdogMs);
     if (dev::Result r = m_master->scan(); !r)
@@ -285,7 +287,7 @@ dev::Result EthercatDevice::doActivate()
     m_faultActive = false;
     m_consecutiveInvalid = 0;
     std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
-    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+    m_master->setFrameTimeoutUs(acyclicTimeoutUs());
     dev::Result r = m_master->goOperational();
     if (!r) {
         m_master->setFrameTimeoutUs(m_frameTimeoutUs);
@@ -317,7 +319,7 @@ dev::Result EthercatDevice::doDeactivate()
     stopIoThread();
     if (!m_master)
         return dev::Result::success();
-    m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+    m_master->setFrameTimeoutUs(acyclicTimeoutUs());
     std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
     m_master->exchange();
     m_master->acknowledgeErrors();
@@ -330,7 +332,7 @@ void EthercatDevice::doCleanup()
 {
     stopIoThread();
     if (m_master) {
-        m_master->setFrameTimeoutUs(std::max(m_frameTimeoutUs, 2000L));
+        m_master->setFrameTimeoutUs(acyclicTimeoutUs());
         if (!m_master->slaves().empty()) {
             m_master->acknowledgeErrors();
             m_master->stop();

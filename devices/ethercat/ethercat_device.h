@@ -32,6 +32,7 @@
 #include "devices/ethercat/ec_process_mapping.h"
 #include "devices/ethercat/ec_transport.h"
 
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -69,6 +70,7 @@ public:
     EthercatStats ethercatStats() const;
     /// Text of the last slave fault and recovery ("" if none). Non-real-time.
     std::string lastFault() const;
+    std::string lastNotice() const override { return lastFault(); }
     /// The master's view of the slaves after configure() (non-real-time, not while cycling).
     const EcMaster *master() const { return m_master.get(); }
 
@@ -105,6 +107,12 @@ private:
     std::string m_interface;
     double m_period = 0.005;
     long m_frameTimeoutUs = 0;
+    /// Reply timeout of start-up and shutdown (acyclic) frames: SOEM's 2 ms on a wire; 10 ms
+    /// over UDP, where the segment is a program the OS may not schedule for milliseconds.
+    long acyclicTimeoutUs() const
+    {
+        return std::max(m_frameTimeoutUs, m_transportKind == "raw" ? 2000L : 10000L);
+    }
     int m_lostFrameLimit = 10;
     double m_recoveryTimeout = 2.0;
     int m_ioPriority = 0;

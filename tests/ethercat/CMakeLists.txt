@@ -28,3 +28,8 @@ target_link_libraries(bench_ethercat_cycle PRIVATE riasmc_ethercat_sim riasmc_wa
 set_target_properties(bench_ethercat_cycle PROPERTIES AUTOMOC OFF)
 add_test(NAME bench_ethercat_cycle COMMAND bench_ethercat_cycle)
 set_tests_properties(bench_ethercat_cycle PROPERTIES LABELS bench TIMEOUT 60)
+
+# The command line against the simulator program over UDP (runs, refusals, faults).
+riasmc_add_qtest(tst_ethercat_cli SOURCES tst_ethercat_cli.cpp ../common/tuner_process.h
+  LABELS ethercat TIMEOUT 120)
+add_dependencies(tst_ethercat_cli riasmc-tuner riasmc-ethercat-sim riasmc_device_ethercat)

@@ -13,6 +13,10 @@ using namespace riasmc::ec;
 using namespace riasmc::ec::sim;
 using riasmc::ec::test::UdpSegmentRig;
 
+// Replies from the segment thread on a loaded 2-core machine can be several ms late: give
+// them 50 ms (SOEM's 2 ms is for a wire), except where a timeout is the point.
+constexpr long kPatientTimeoutUs = 50000;
+
 class TestEcMaster : public QObject
 {
     Q_OBJECT
@@ -31,6 +35,7 @@ void TestEcMaster::scanFindsTerminalsAndParsesSii()
     EcUdpTransport t;
     QVERIFY(t.openClient("127.0.0.1", rig.port()));
     EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
     const auto r = m.scan();
     QVERIFY2(r.ok, r.message.c_str());
     QCOMPARE(m.slaves().size(), std::size_t(3));
@@ -70,6 +75,7 @@ void TestEcMaster::startUpToOpLaysOutTheImage()
     EcUdpTransport t;
     QVERIFY(t.openClient("127.0.0.1", rig.port()));
     EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
     QVERIFY(m.scan());
     QVERIFY(m.checkConfiguration({kProductEK1100, kProductEL4102, kProductEL3102}));
     auto r = m.configureMailboxes();
@@ -113,6 +119,7 @@ void TestEcMaster::configurationCheckListsFoundAgainstExpected()
     EcUdpTransport t;
     QVERIFY(t.openClient("127.0.0.1", rig.port()));
     EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
     QVERIFY(m.scan());
     auto r = m.checkConfiguration({kProductEK1100, kProductEL4102, kProductEL3102, kProductEL3102});
     QVERIFY(!r.ok);
@@ -140,6 +147,7 @@ void TestEcMaster::refusedTransitionNamesSlaveAndCode()
     EcUdpTransport t;
     QVERIFY(t.openClient("127.0.0.1", rig.port()));
     EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
     QVERIFY(m.scan());
     QVERIFY(m.configureMailboxes());
     // The EL3102's input SM with 4 instead of 6 bytes and no FMMU, then SAFEOP.

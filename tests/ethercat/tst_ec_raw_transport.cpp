@@ -169,6 +169,7 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
     EcRawTransport t;
     QVERIFY(t.open(kMaster));
     EcMaster m(t);
+    m.setFrameTimeoutUs(50000); // a loaded machine can delay the segment's thread
     const auto r = m.scan();
     QVERIFY2(r.ok, r.message.c_str());
     QCOMPARE(m.slaves().size(), std::size_t(3));
@@ -184,6 +185,10 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
                                      reinterpret_cast<sockaddr *>(&from), &len);
         if (n <= 0)
             break;
+        // The kernel sends its own frames on a fresh link (IPv6 neighbour discovery):
+        // only EtherType 0x88A4 belongs to the master and the segment.
+        if (n >= 14 && !(buf[12] == 0x88 && buf[13] == 0xA4))
+            continue;
         const std::uint8_t *payload = nullptr;
         std::size_t size = 0;
         QVERIFY2(unwrapEthernet(buf, static_cast<std::size_t>(n), &payload, &size),

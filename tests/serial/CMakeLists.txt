@@ -37,3 +37,9 @@ set_tests_properties(serial_decoder_libfuzzer PROPERTIES SKIP_RETURN_CODE 77 LAB
 # The pty timing test (>= 99 % fresh cycles at 200 Hz) must not share the CPUs with other
 # tests: the pty's kernel worker runs at normal priority.
 set_tests_properties(tst_serial_device PROPERTIES RUN_SERIAL TRUE)
+
+# The command line against the simulator program on a pty (exit codes, the record, refusals).
+riasmc_add_qtest(tst_serial_cli SOURCES tst_serial_cli.cpp ../common/tuner_process.h
+  LABELS serial TIMEOUT 120)
+add_dependencies(tst_serial_cli riasmc-tuner riasmc-serial-sim riasmc_device_serial)
+set_tests_properties(tst_serial_cli PROPERTIES RUN_SERIAL TRUE)

@@ -194,7 +194,8 @@ private slots:
             QVERIFY2(r.ok, r.message.c_str());
             r = device.activate();
             QVERIFY2(r.ok, r.message.c_str());
-            QVERIFY(sim.armed());
+            QTRY_VERIFY_WITH_TIMEOUT(sim.armed(),
+                                     1000); // the simulator mirrors its state after the ACK
 
             const RunResult run = pacedRun(device, 3.0, 200, false);
             const DeviceStats stats = device.stats();
@@ -226,7 +227,7 @@ private slots:
                 qPrintable(QString("%1 of %2 outputs applied").arg(applied).arg(run.sent.size())));
             QVERIFY2(off.ok, off.message.c_str());
             // deactivate() went safe on the device side.
-            QVERIFY(!sim.armed());
+            QTRY_VERIFY_WITH_TIMEOUT(!sim.armed(), 1000);
             QCOMPARE(sim.currentOutput(), SimulatorOptions::defaultInfo().safeOutput);
             break;
         }

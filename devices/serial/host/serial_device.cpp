@@ -123,6 +123,7 @@ DeviceInfo SerialDevice::info() const
     for (std::uint8_t i = 0; i < d.rateCount; ++i)
         if (d.rates[i] > 0)
             info.samplePeriods.push_back(1.0 / d.rates[i]);
+    info.samplePeriod = 1.0 / m_rateHz;
     return info;
 }
 

@@ -1,0 +1,180 @@
+// The EtherCAT backend as a user drives it: the riasmc-ethercat-sim program serving a virtual
+// EK1100 + EL4102 + EL3102 segment (SMA plant) over UDP on 127.0.0.1, and
+// `riasmc-tuner run --set device.type=ethercat ...` beside it; the CSV is read back.
+#include "../common/csv_reader.h"
+#include "../common/tuner_process.h"
+
+#include <QFile>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <unistd.h>
+
+using namespace riasmc::test;
+
+namespace {
+
+const QString kSim = QStringLiteral(RIASMC_BIN_DIR "/riasmc-ethercat-sim");
+
+// A 2-core machine under other builds' load can wake even SCHED_FIFO threads (and the
+// loopback's softirq) tens of ms late: the clean runs give a reply 50 ms and the terminals'
+// SM watchdog 1 s, so that a late reply delays its cycle instead of being lost (as in
+// tst_ethercat_device). The fault tests keep the defaults (2 ms) where lost frames are the point.
+const QStringList kPatient = {"--set", "device.frame_timeout_us=50000", "--set",
+                              "device.sm_watchdog_ms=1000"};
+
+} // namespace
+
+class TestEthercatCli : public QObject
+{
+    Q_OBJECT
+    QTemporaryDir m_dir;
+    int m_nextPort = 41000 + static_cast<int>(::getpid() % 8000) * 2;
+
+    /// Starts a segment on a fresh UDP port; returns the port (0 on failure).
+    int startSegment(SimulatorProcess &sim, const QStringList &options)
+    {
+        for (int attempt = 0; attempt < 5; ++attempt) {
+            const int port = m_nextPort++;
+            const QString line =
+                sim.start(kSim,
+                          QStringList{"--plant", "sma", "--status", "0", "--priority", "40",
+                                      "--udp", QStringLiteral("127.0.0.1:%1").arg(port)} +
+                              options,
+                          "riasmc-ethercat-sim: serving");
+            if (!line.isEmpty())
+                return port;
+            sim.stop();
+        }
+        return 0;
+    }
+
+    static QStringList runArgs(int port, const QString &csv, double duration,
+                               const QStringList &extra = {})
+    {
+        return QStringList{"run",
+                           "--preset",
+                           "sma-setpoint-500g",
+                           "--set",
+                           "device.type=ethercat",
+                           "--set",
+                           QStringLiteral("device.port=%1").arg(port),
+                           "--set",
+                           QStringLiteral("scenario.duration_s=%1").arg(duration),
+                           "--set",
+                           "device.io_priority=45",
+                           "--pace",
+                           "realtime",
+                           "--csv",
+                           csv} +
+               extra;
+    }
+
+private slots:
+    void closedLoopAt200Hz()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {});
+        QVERIFY2(port, qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("ec200.csv");
+        const ProcessResult r = runTuner(runArgs(port, csv, 3.0, kPatient));
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QVERIFY2(r.out.contains("601 cycles at 200 Hz"), qPrintable(r.out));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 601);
+        QVERIFY(t.metadata.join('\n').contains("device ethercat"));
+        // Every cycle answered, with the full working counter, none lost.
+        QCOMPARE(t.number(t.rows.size() - 1, "ec_lost_frames"), 0.0);
+        for (int i = 0; i < t.rows.size(); ++i) {
+            QCOMPARE(t.number(i, "ec_wkc"), 3.0); // LRW: EL4102 writes, EL3102 reads
+            QVERIFY(!t.rows[i][t.column("flags")].contains("device_error"));
+            const double u = t.number(i, "u");
+            QVERIFY(u >= 0.0 && u <= 0.4);
+        }
+    }
+
+    void closedLoopAt1kHz()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {});
+        QVERIFY2(port, qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("ec1k.csv");
+        const ProcessResult r = runTuner(
+            runArgs(port, csv, 1.0, kPatient + QStringList{"--set", "device.cycle_period=0.001"}));
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QVERIFY2(r.out.contains("1001 cycles at 1000 Hz"), qPrintable(r.out));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 1001);
+        QCOMPARE(t.number(1000, "t"), 1.0);
+    }
+
+    void missingTerminalIsRefusedListingFoundAndExpected()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--remove", "EL3102"});
+        QVERIFY(port);
+        const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("missing.csv"), 1.0));
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("EL3102") && r.err.contains("missing") &&
+                     r.err.contains("Found: 1: EK1100") && r.err.contains("Expected:"),
+                 qPrintable(r.err));
+        QVERIFY2(!r.out.contains("samples, RMSE"), qPrintable(r.out));
+    }
+
+    void wrongProductCodeIsRefused()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--product", "3=0x0C1E3053"});
+        QVERIFY(port);
+        const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("product.csv"), 1.0));
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("0x0C1E3053") && r.err.contains("0x0C1E3052"), qPrintable(r.err));
+    }
+
+    void slaveFaultMidRunIsReportedAndRecovered()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--force-error", "2@0.5"});
+        QVERIFY(port);
+        const QString csv = m_dir.filePath("fault.csv");
+        const ProcessResult r = runTuner(runArgs(port, csv, 2.0));
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains("device notice") && r.err.contains("SAFEOP+ERR") &&
+                     r.err.contains("recovered to OP"),
+                 qPrintable(r.err));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(t.number(t.rows.size() - 1, "ec_slave_faults") >= 1.0);
+        QCOMPARE(t.number(t.rows.size() - 1, "ec_al_status"), 8.0); // back in OP
+        // While the slave was out of OP the cycles were flagged, not hidden.
+        int flagged = 0;
+        for (const QStringList &row : t.rows)
+            flagged += row[t.column("ec_al_status")] != QLatin1String("8") ? 1 : 0;
+        QVERIFY(flagged >= 1);
+    }
+
+    void lostFramesTripTheWatchdogKeepTheRecordAndExit3()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--drop-window", "0.5:5"});
+        QVERIFY(port);
+        const QString csv = m_dir.filePath("lost.csv");
+        const ProcessResult r = runTuner(runArgs(port, csv, 10.0));
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("10 consecutive cycles without a valid reply") &&
+                     r.err.contains("device.lost_frame_limit"),
+                 qPrintable(r.err));
+        QVERIFY2(r.err.contains("the record so far is kept"), qPrintable(r.err));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(t.rows.size() > 50);
+        const QString lastFlags = t.rows.back()[t.column("flags")];
+        QVERIFY2(lastFlags.contains("safe_output") && lastFlags.contains("device_error"),
+                 qPrintable(lastFlags));
+        QCOMPARE(t.number(t.rows.size() - 1, "u"), 0.0);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestEthercatCli)
+#include "tst_ethercat_cli.moc"

@@ -1,0 +1,157 @@
+// The serial backend as a user drives it: riasmc-serial-sim on a real pseudo-terminal, and
+// `riasmc-tuner run --set device.type=serial --set device.port=/dev/pts/N` beside it. The
+// recorded CSV is read back by the test's CSV parser.
+#include "../common/csv_reader.h"
+#include "../common/tuner_process.h"
+
+#include <QFile>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace riasmc::test;
+
+namespace {
+
+const QString kSim = QStringLiteral(RIASMC_BIN_DIR "/riasmc-serial-sim");
+
+/// The port the simulator printed ("PTY /dev/pts/N"), empty on failure.
+QString startSim(SimulatorProcess &sim, const QStringList &options)
+{
+    const QString line = sim.start(kSim, QStringList{"--plant", "sma"} + options, "PTY ");
+    return line.isEmpty() ? QString() : line.mid(4).trimmed();
+}
+
+QStringList runArgs(const QString &port, const QString &csv, double duration)
+{
+    return {"run",
+            "--preset",
+            "sma-setpoint-500g",
+            "--set",
+            "device.type=serial",
+            "--set",
+            "device.port=" + port,
+            "--set",
+            QStringLiteral("scenario.duration_s=%1").arg(duration),
+            "--pace",
+            "realtime",
+            "--csv",
+            csv};
+}
+
+int countFlag(const CsvTable &t, const QString &flag)
+{
+    const int c = t.column("flags");
+    int n = 0;
+    for (const QStringList &row : t.rows)
+        n += row[c].split('|').contains(flag) ? 1 : 0;
+    return n;
+}
+
+} // namespace
+
+class TestSerialCli : public QObject
+{
+    Q_OBJECT
+    QTemporaryDir m_dir;
+
+private slots:
+    void runOverPseudoTerminal()
+    {
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("serial-ok.csv");
+        // The device's watchdog at 1 s: this run is about the data, and on a loaded 2-core
+        // machine the serial I/O thread (normal priority) can be late by more than 100 ms.
+        const ProcessResult r =
+            runTuner(runArgs(port, csv, 2.0) + QStringList{"--set", "device.watchdog_ms=1000"});
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QVERIFY2(r.out.contains("at 200 Hz"), qPrintable(r.out)); // the device's rate
+        QVERIFY2(r.out.contains("device serial: frames sent"), qPrintable(r.out));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 401);
+        for (const char *c : {"k", "t", "y_ref", "y", "u", "flags"})
+            QVERIFY2(t.column(c) >= 0, c);
+        QVERIFY(t.metadata.join('\n').contains("device serial"));
+        // The wire is cold: y is the potentiometer's reading near 0 m, never NaN.
+        for (int i = 0; i < t.rows.size(); ++i) {
+            bool ok = false;
+            const double y = t.number(i, "y", &ok);
+            QVERIFY(ok && std::isfinite(y));
+            QVERIFY(std::abs(y) < 1e-3);
+        }
+        const int stale = countFlag(t, "stale_input");
+        QVERIFY2(stale <= 0.05 * t.rows.size(), qPrintable(QString::number(stale)));
+        QCOMPARE(countFlag(t, "device_error"), 0);
+    }
+
+    void hangUpMidRunGoesSafeKeepsTheRecordAndExits3()
+    {
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {"--hangup", "1.5"});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("serial-hangup.csv");
+        const ProcessResult r = runTuner(runArgs(port, csv, 20.0));
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("hung up") && r.err.contains(port), qPrintable(r.err));
+        QVERIFY2(r.err.contains("the record so far is kept"), qPrintable(r.err));
+        QVERIFY2(r.elapsedMs < 10000, qPrintable(QString::number(r.elapsedMs)));
+        QVERIFY(!QFile::exists(csv + ".part"));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(t.rows.size() > 100); // about 1.5 s of 200 Hz before the hang-up
+        const int flags = t.column("flags");
+        const QStringList last = t.rows.back()[flags].split('|');
+        QVERIFY2(last.contains("device_error") && last.contains("safe_output"),
+                 qPrintable(t.rows.back()[flags]));
+        QCOMPARE(t.number(t.rows.size() - 1, "u"), 0.0); // the device's safe output
+        // Safe within one watchdog period (device.watchdog_ms = 100 ms, 20 cycles): the
+        // cycles without a fresh measurement before the error are at most that many.
+        int staleRun = 0;
+        for (int i = t.rows.size() - 2; i >= 0 && t.rows[i][flags].contains("stale_input"); --i)
+            ++staleRun;
+        QVERIFY2(staleRun <= 21, qPrintable(QString::number(staleRun)));
+
+        // The device comes back (a new simulator on a new pty): the next run connects.
+        SimulatorProcess again;
+        const QString port2 = startSim(again, {});
+        QVERIFY(!port2.isEmpty());
+        const ProcessResult r2 = runTuner(runArgs(port2, m_dir.filePath("again.csv"), 0.5));
+        QVERIFY2(r2.code == 0, qPrintable(r2.err));
+    }
+
+    void wrongProtocolOrSilentDeviceIsRefused()
+    {
+        {
+            SimulatorProcess sim;
+            const QString port = startSim(sim, {"--protocol", "2.0"});
+            QVERIFY(!port.isEmpty());
+            const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("v2.csv"), 1.0));
+            QCOMPARE(r.code, 3);
+            QVERIFY2(r.err.contains("2.0") && r.err.contains("1."), qPrintable(r.err));
+            QVERIFY2(!r.out.contains("samples, RMSE"), qPrintable(r.out)); // never started
+        }
+        {
+            SimulatorProcess sim;
+            const QString port = startSim(sim, {"--mute"});
+            QVERIFY(!port.isEmpty());
+            const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("mute.csv"), 1.0) +
+                                             QStringList{"--set", "device.timeout_ms=300"});
+            QCOMPARE(r.code, 3);
+            QVERIFY2(r.err.contains(port), qPrintable(r.err));
+        }
+    }
+
+    void invalidSettingIsRefusedWithItsRange()
+    {
+        const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
+                                          "device.type=serial", "--set", "device.baud=5"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.baud") && r.err.contains("5") && r.err.contains("1200"),
+                 qPrintable(r.err));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestSerialCli)
+#include "tst_serial_cli.moc"
