@@ -1,21 +1,569 @@
 #include "app/commands_sma.h"
 
 #include "app/commands.h"
+#include "app/compare.h"
+#include "app/identify.h"
+#include "app/run_config.h"
 
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QMap>
+#include <QSaveFile>
 #include <QTextStream>
+#include <cmath>
+#include <optional>
+#include <tuple>
 
 namespace riasmc::app {
 
-int commandIdentify(const QStringList &)
+namespace {
+
+QTextStream &out()
 {
-    QTextStream(stderr) << "riasmc-tuner: identify is not implemented yet\n";
+    static QTextStream s(stdout);
+    return s;
+}
+
+QTextStream &err()
+{
+    static QTextStream s(stderr);
+    return s;
+}
+
+int usageError(const QString &message)
+{
+    err() << "riasmc-tuner: " << message << "\n";
+    err().flush();
     return kExitUsage;
 }
 
-int commandCompare(const QStringList &)
+/// "--name value" and "--name=value" options (repeatable ones keep every value), flags, and
+/// positional arguments.
+struct ParsedOptions
 {
-    QTextStream(stderr) << "riasmc-tuner: compare is not implemented yet\n";
-    return kExitUsage;
+    QMap<QString, QStringList> values;
+    QStringList flags;
+    QStringList positional;
+
+    bool has(const QString &name) const { return values.contains(name) || flags.contains(name); }
+    QString value(const QString &name, const QString &fallback = QString()) const
+    {
+        return values.contains(name) ? values.value(name).last() : fallback;
+    }
+};
+
+/// Parses args; an unknown option, a missing value or a repeated single option is an error.
+std::optional<QString> parseOptions(const QString &command, const QStringList &args,
+                                    const QStringList &valued, const QStringList &repeatable,
+                                    const QStringList &flags, ParsedOptions &o)
+{
+    for (int i = 0; i < args.size(); ++i) {
+        const QString &arg = args[i];
+        if (!arg.startsWith(QLatin1String("--")) || arg == QLatin1String("--")) {
+            o.positional << arg;
+            continue;
+        }
+        const int eq = arg.indexOf(QLatin1Char('='));
+        const QString name = eq > 0 ? arg.left(eq) : arg;
+        if (flags.contains(name)) {
+            if (eq > 0)
+                return command + QStringLiteral(": ") + name + QStringLiteral(" takes no value");
+            o.flags << name;
+            continue;
+        }
+        if (!valued.contains(name) && !repeatable.contains(name))
+            return command + QStringLiteral(": unknown option '") + arg +
+                   QStringLiteral("' (see --help)");
+        QString v;
+        if (eq > 0) {
+            v = arg.mid(eq + 1);
+        } else {
+            if (i + 1 >= args.size())
+                return command + QStringLiteral(": ") + name + QStringLiteral(" needs a value");
+            v = args[++i];
+        }
+        if (valued.contains(name) && o.values.contains(name))
+            return command + QStringLiteral(": ") + name + QStringLiteral(" is given twice");
+        o.values[name] << v;
+    }
+    return std::nullopt;
+}
+
+/// A number option in [lo, hi] (open at lo when loOpen); the message names it and the range.
+double numberOption(const ParsedOptions &o, const QString &name, double fallback, double lo,
+                    double hi, bool loOpen, const QString &unit)
+{
+    if (!o.values.contains(name))
+        return fallback;
+    const QString text = o.value(name);
+    bool ok = false;
+    const double v = text.toDouble(&ok);
+    if (!ok || !std::isfinite(v) || (loOpen ? v <= lo : v < lo) || v > hi)
+        throw ConfigError{name + QLatin1Char(' ') + text + QStringLiteral(" is invalid: valid ") +
+                          (loOpen ? QStringLiteral("(") : QStringLiteral("[")) +
+                          QString::number(lo) + QStringLiteral(", ") + QString::number(hi) +
+                          QStringLiteral("]") +
+                          (unit.isEmpty() ? QString() : QLatin1Char(' ') + unit)};
+    return v;
+}
+
+int orderOption(const ParsedOptions &o, const QString &name)
+{
+    const QString text = o.value(name, QStringLiteral("2"));
+    bool ok = false;
+    const int v = text.toInt(&ok);
+    if (!ok || v < 1 || v > kMaxOrder)
+        throw ConfigError{name + QLatin1Char(' ') + text +
+                          QStringLiteral(" is invalid: valid is an integer 1..") +
+                          QString::number(kMaxOrder)};
+    return v;
+}
+
+void writeJson(const QJsonObject &json)
+{
+    out() << QJsonDocument(json).toJson(QJsonDocument::Indented);
+    out().flush();
+}
+
+#if RIASMC_HAVE_SMA
+
+/// The excitation from the options, checked against the rig's input range.
+SmaExcitation excitationFrom(const ParsedOptions &o, double uMax)
+{
+    SmaExcitation e;
+    e.bias = numberOption(o, QStringLiteral("--bias"), e.bias, 0.0, uMax, false, "A");
+    e.amplitude = numberOption(o, QStringLiteral("--amplitude"), e.amplitude, 0.0,
+                               std::min(e.bias, uMax - e.bias), false,
+                               QStringLiteral("A (bias - amplitude >= 0, bias + amplitude <= ") +
+                                   QString::number(uMax) + QStringLiteral(" A)"));
+    e.warmUp = numberOption(o, QStringLiteral("--warm-up"), e.warmUp, 0.0, 3600.0, false, "s");
+    e.duration = numberOption(o, QStringLiteral("--duration"), e.duration, 0.0, 3600.0, true, "s");
+    e.switchingPeriod = numberOption(o, QStringLiteral("--switch-period"), e.switchingPeriod, 0.0,
+                                     e.duration, true, "s");
+    const double seed =
+        numberOption(o, QStringLiteral("--prbs-seed"), 7.0, 0.0, 9007199254740992.0, false, "");
+    if (seed != std::floor(seed))
+        throw ConfigError{QStringLiteral("--prbs-seed ") + o.value(QStringLiteral("--prbs-seed")) +
+                          QStringLiteral(" is invalid: valid is an integer >= 0")};
+    e.seed = static_cast<std::uint64_t>(seed);
+    if (e.bias - e.amplitude < 0.0 || e.bias + e.amplitude > uMax)
+        throw ConfigError{QStringLiteral("--bias %1 with --amplitude %2 leaves the rig's input "
+                                         "range: valid is 0 <= bias - amplitude and bias + "
+                                         "amplitude <= %3 A")
+                              .arg(e.bias)
+                              .arg(e.amplitude)
+                              .arg(uMax)};
+    return e;
+}
+
+/// The input range of the rig a preset describes: controller.u_max if finite, else 0.4 A.
+double presetInputMax(const QJsonObject &preset)
+{
+    const QJsonValue v = valueAt(preset, QStringLiteral("controller.u_max"));
+    return v.isDouble() && std::isfinite(v.toDouble()) && v.toDouble() > 0 ? v.toDouble() : 0.4;
+}
+
+struct Generated
+{
+    std::vector<double> u, y;
+    SmaParams plant;
+};
+
+Generated generate(const QJsonObject &preset, const SmaExcitation &excitation)
+{
+    Generated g;
+    g.plant = identificationPlant(preset);
+    if (excitation.bias + excitation.amplitude > g.plant.maxCurrent)
+        throw ConfigError{QStringLiteral("--bias + --amplitude = ") +
+                          QString::number(excitation.bias + excitation.amplitude) +
+                          QStringLiteral(" A exceeds the plant's maximum current ") +
+                          QString::number(g.plant.maxCurrent) + QStringLiteral(" A")};
+    if (excitation.switchingPeriod < g.plant.samplePeriod)
+        throw ConfigError{QStringLiteral("--switch-period %1 is invalid: valid [%2, %3] s (one "
+                                         "sample period at least, the duration at most)")
+                              .arg(excitation.switchingPeriod)
+                              .arg(g.plant.samplePeriod)
+                              .arg(excitation.duration)};
+    std::string error;
+    if (!exciteSmaPlant(g.plant, excitation, g.u, g.y, &error))
+        throw ConfigError{QString::fromStdString(error)};
+    return g;
+}
+
+int identifyWritePresets(const ParsedOptions &o, const IdentificationOptions &options,
+                         IdentifyMethod method)
+{
+    const QDir dir(o.value(QStringLiteral("--write-presets")));
+    const QStringList files =
+        dir.entryList({QStringLiteral("sma-*.json")}, QDir::Files, QDir::Name);
+    if (!dir.exists() || files.isEmpty())
+        return usageError(QStringLiteral("--write-presets ") + dir.path() +
+                          QStringLiteral(": no sma-*.json presets in this directory"));
+    struct Pending
+    {
+        QString path, text;
+        QJsonObject summary;
+    };
+    std::vector<Pending> pending;
+    try {
+        for (const QString &file : files) {
+            const QString path = dir.filePath(file);
+            const QJsonObject preset = loadPreset(path);
+            const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
+            const Generated g = generate(preset, excitation);
+            IdentificationResult result;
+            std::string error;
+            if (!identifyArx(g.u, g.y, options, result, &error))
+                throw ConfigError{path + QStringLiteral(": ") + QString::fromStdString(error)};
+            const ArxFit &fit = method == IdentifyMethod::Rls ? result.rls : result.batch;
+            QFile in(path);
+            if (!in.open(QIODevice::ReadOnly))
+                throw ConfigError{path + QStringLiteral(": ") + in.errorString()};
+            QString text = QString::fromUtf8(in.readAll());
+            QString why;
+            if (!replacePresetTheta0(text, fit.theta, &why))
+                throw ConfigError{path + QStringLiteral(": ") + why};
+            QJsonObject summary = identificationJson(result, method, int(g.u.size()));
+            summary.remove(QStringLiteral("estimators"));
+            summary.insert(QStringLiteral("file"), path);
+            summary.insert(QStringLiteral("load_kg"), g.plant.loadKg);
+            summary.insert(QStringLiteral("excitation"), excitationJson(excitation));
+            pending.push_back({path, text, summary});
+        }
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
+    // Every preset identified: only now are the files written.
+    QJsonArray written;
+    for (const Pending &p : pending) {
+        QSaveFile f(p.path);
+        const QByteArray bytes = p.text.toUtf8();
+        if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
+            err() << "riasmc-tuner: --write-presets: " << p.path << ": " << f.errorString() << "\n";
+            err().flush();
+            return kExitFault;
+        }
+        written.append(p.summary);
+        err() << "riasmc-tuner: theta0 rewritten in " << p.path << "\n";
+    }
+    err().flush();
+    writeJson({{QStringLiteral("presets"), written}});
+    return kExitOk;
+}
+
+#endif // RIASMC_HAVE_SMA
+
+/// The scenarios of --all: every built-in sma-* preset, in the paper's order (set-points,
+/// load changes, force pulses, stochastic), others after them by name.
+QStringList smaScenarios()
+{
+    static const QStringList order = {
+        QStringLiteral("sma-setpoint-500g"), QStringLiteral("sma-setpoint-700g"),
+        QStringLiteral("sma-load-200g"),     QStringLiteral("sma-load-500g"),
+        QStringLiteral("sma-force-pulses"),  QStringLiteral("sma-stochastic")};
+    QStringList builtin;
+    for (const auto &p : builtinPresets())
+        if (p.first.startsWith(QLatin1String("sma-")))
+            builtin << p.first;
+    QStringList result;
+    for (const QString &name : order)
+        if (builtin.contains(name))
+            result << name;
+    for (const QString &name : builtin)
+        if (!result.contains(name))
+            result << name;
+    return result;
+}
+
+/// A file-name-safe name of a scenario (a preset path gives its base name).
+QString scenarioFileName(const Comparison &c, const QString &presetArg)
+{
+    QString name = c.preset.isEmpty() ? QFileInfo(presetArg).completeBaseName() : c.preset;
+    for (QChar &ch : name)
+        if (!ch.isLetterOrNumber() && ch != QLatin1Char('-') && ch != QLatin1Char('_'))
+            ch = QLatin1Char('_');
+    return name;
+}
+
+bool ensureDir(const QString &option, const QString &path, QString *error)
+{
+    if (path.isEmpty() || QDir().mkpath(path))
+        return true;
+    *error = option + QLatin1Char(' ') + path + QStringLiteral(": cannot create the directory");
+    return false;
+}
+
+} // namespace
+
+int commandIdentify(const QStringList &args)
+{
+#if RIASMC_HAVE_SMA
+    ParsedOptions o;
+    if (auto e =
+            parseOptions(QStringLiteral("identify"), args,
+                         {"--na", "--nb", "--method", "--u", "--y", "--preset", "--csv",
+                          "--write-presets", "--bias", "--amplitude", "--warm-up", "--duration",
+                          "--switch-period", "--prbs-seed", "--p0", "--forgetting"},
+                         {"--set"}, {"--generate", "--remove-means"}, o))
+        return usageError(*e);
+    const bool generated = o.has(QStringLiteral("--generate"));
+    if (o.positional.size() > 1)
+        return usageError(QStringLiteral("identify: one FILE.csv at most (got ") +
+                          o.positional.join(QStringLiteral(", ")) + QLatin1Char(')'));
+    if (generated == !o.positional.isEmpty())
+        return usageError(QStringLiteral(
+            "identify: give either FILE.csv (recorded u, y) or --generate (see --help)"));
+    auto only = [&](const char *option, bool allowed, const char *why) -> std::optional<int> {
+        if (o.has(QLatin1String(option)) && !allowed)
+            return usageError(QStringLiteral("identify: ") + QLatin1String(option) +
+                              QLatin1Char(' ') + QLatin1String(why));
+        return std::nullopt;
+    };
+    const bool writePresets = o.has(QStringLiteral("--write-presets"));
+    for (const auto &[option, allowed, why] :
+         {std::tuple<const char *, bool, const char *>{"--u", !generated, "needs FILE.csv"},
+          {"--y", !generated, "needs FILE.csv"},
+          {"--preset", generated && !writePresets,
+           "needs --generate (and no --write-presets: each preset is identified on its own "
+           "plant)"},
+          {"--set", generated && !writePresets, "needs --generate and no --write-presets"},
+          {"--csv", generated && !writePresets, "needs --generate and no --write-presets"},
+          {"--write-presets", generated, "needs --generate"},
+          {"--bias", generated, "needs --generate"},
+          {"--amplitude", generated, "needs --generate"},
+          {"--warm-up", generated, "needs --generate"},
+          {"--duration", generated, "needs --generate"},
+          {"--switch-period", generated, "needs --generate"},
+          {"--prbs-seed", generated, "needs --generate"}})
+        if (auto r = only(option, allowed, why))
+            return *r;
+
+    IdentificationOptions options;
+    IdentifyMethod method = IdentifyMethod::Rls;
+    try {
+        options.na = orderOption(o, QStringLiteral("--na"));
+        options.nb = orderOption(o, QStringLiteral("--nb"));
+        const QString m = o.value(QStringLiteral("--method"), QStringLiteral("rls"));
+        if (m == QLatin1String("ls"))
+            method = IdentifyMethod::Ls;
+        else if (m != QLatin1String("rls"))
+            throw ConfigError{QStringLiteral("--method ") + m +
+                              QStringLiteral(" is invalid: valid is rls or ls")};
+        options.removeMeans = o.has(QStringLiteral("--remove-means"));
+        options.rls.p0 =
+            numberOption(o, QStringLiteral("--p0"), options.rls.p0, 0.0, 1e300, true, QString());
+        options.rls.forgetting = numberOption(o, QStringLiteral("--forgetting"),
+                                              options.rls.forgetting, 0.0, 1.0, true, QString());
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
+    if (writePresets)
+        return identifyWritePresets(o, options, method);
+
+    std::vector<double> u, y;
+    QJsonObject source;
+    try {
+        if (generated) {
+            QJsonObject preset = loadPreset(
+                o.value(QStringLiteral("--preset"), QStringLiteral("sma-setpoint-500g")));
+            for (const QString &s : o.values.value(QStringLiteral("--set"))) {
+                if (!s.startsWith(QLatin1String("plant.")))
+                    throw ConfigError{QStringLiteral("--set ") + s +
+                                      QStringLiteral(": identify --generate takes plant.* keys "
+                                                     "only (the excitation has its own options)")};
+                applyOverride(preset, s);
+            }
+            const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
+            Generated g = generate(preset, excitation);
+            u = std::move(g.u);
+            y = std::move(g.y);
+            source = {{QStringLiteral("type"), QStringLiteral("generated")},
+                      {QStringLiteral("preset"), preset.value(QStringLiteral("name"))},
+                      {QStringLiteral("load_kg"), g.plant.loadKg},
+                      {QStringLiteral("plant_seed"), static_cast<double>(g.plant.seed)},
+                      {QStringLiteral("sample_period_s"), g.plant.samplePeriod},
+                      {QStringLiteral("units"),
+                       QJsonObject{{QStringLiteral("u"), "A"}, {QStringLiteral("y"), "m"}}},
+                      {QStringLiteral("excitation"), excitationJson(excitation)}};
+            const QString csv = o.value(QStringLiteral("--csv"));
+            if (!csv.isEmpty()) {
+                QString error;
+                const QStringList metadata = {
+                    QStringLiteral("riasmc-tuner identify --generate: PRBS current around a bias "
+                                   "on the simulated SMA rig"),
+                    QStringLiteral("preset ") + preset.value(QStringLiteral("name")).toString(),
+                    QStringLiteral("excitation ") +
+                        QString::fromUtf8(QJsonDocument(excitationJson(excitation))
+                                              .toJson(QJsonDocument::Compact)),
+                    QStringLiteral("u in A, y in m; u(k) is applied after y(k) is measured")};
+                if (!writeUyCsv(csv, u, y, g.plant.samplePeriod, metadata, &error)) {
+                    err() << "riasmc-tuner: --csv " << error << "\n";
+                    err().flush();
+                    return kExitFault;
+                }
+                source.insert(QStringLiteral("csv"), csv);
+            }
+        } else {
+            const QString file = o.positional.first();
+            const QString uCol = o.value(QStringLiteral("--u"), QStringLiteral("u"));
+            const QString yCol = o.value(QStringLiteral("--y"), QStringLiteral("y"));
+            std::string error;
+            if (!readUyCsv(file.toStdString(), uCol.toStdString(), yCol.toStdString(), u, y,
+                           &error))
+                throw ConfigError{QString::fromStdString(error)};
+            source = {{QStringLiteral("type"), QStringLiteral("file")},
+                      {QStringLiteral("file"), file},
+                      {QStringLiteral("columns"),
+                       QJsonObject{{QStringLiteral("u"), uCol}, {QStringLiteral("y"), yCol}}}};
+        }
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
+    IdentificationResult result;
+    std::string error;
+    if (!identifyArx(u, y, options, result, &error))
+        return usageError(QStringLiteral("identify: ") + QString::fromStdString(error));
+    QJsonObject json = identificationJson(result, method, int(u.size()));
+    json.insert(QStringLiteral("source"), source);
+    writeJson(json);
+    return kExitOk;
+#else
+    Q_UNUSED(args);
+    return usageError(QStringLiteral("identify is not available in this build (no SMA model)"));
+#endif
+}
+
+int commandCompare(const QStringList &args)
+{
+    ParsedOptions o;
+    if (auto e = parseOptions(
+            QStringLiteral("compare"), args,
+            {"--controllers", "--plot", "--out-dir", "--csv-dir", "--doc", "--width", "--height"},
+            {"--preset", "--set"}, {"--all"}, o))
+        return usageError(*e);
+    if (!o.positional.isEmpty())
+        return usageError(QStringLiteral("compare: unexpected argument '") + o.positional.first() +
+                          QStringLiteral("' (see --help)"));
+    const bool all = o.has(QStringLiteral("--all"));
+    QStringList presets = o.values.value(QStringLiteral("--preset"));
+    if (all && !presets.isEmpty())
+        return usageError(QStringLiteral("compare: give --preset NAME or --all, not both"));
+    if (all)
+        presets = smaScenarios();
+    if (presets.isEmpty())
+        return usageError(
+            QStringLiteral("compare: give --preset NAME (repeatable) or --all (every sma-* "
+                           "scenario)"));
+    const QString plot = o.value(QStringLiteral("--plot"));
+    if (!plot.isEmpty() && presets.size() != 1)
+        return usageError(QStringLiteral("compare: --plot FILE.png is for one scenario; with ") +
+                          QString::number(presets.size()) +
+                          QStringLiteral(" use --out-dir DIR (one DIR/SCENARIO.png each)"));
+    QStringList controllers =
+        o.value(QStringLiteral("--controllers"), QStringLiteral("riasmc,riasmc-fixed,flc,pid"))
+            .split(QLatin1Char(','), Qt::SkipEmptyParts);
+    for (QString &c : controllers)
+        c = c.trimmed();
+    if (controllers.isEmpty())
+        return usageError(QStringLiteral("compare: --controllers needs at least one of ") +
+                          comparisonControllers().join(QStringLiteral(", ")));
+    for (int i = 0; i < controllers.size(); ++i)
+        if (controllers.indexOf(controllers[i]) != i)
+            return usageError(QStringLiteral("--controllers: '") + controllers[i] +
+                              QStringLiteral("' is listed twice"));
+    const QStringList sets = o.values.value(QStringLiteral("--set"));
+    int width = 1400, height = comparisonPlotHeight(int(controllers.size()));
+    try {
+        width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));
+        height = int(numberOption(o, QStringLiteral("--height"), height, 300, 8000, false, "px"));
+        // Everything is checked before anything runs.
+        for (const QString &preset : presets) {
+            QJsonObject base = loadPreset(preset);
+            for (const QString &s : sets)
+                applyOverride(base, s);
+            for (const QString &c : controllers)
+                buildRunConfig(controllerPreset(base, c));
+        }
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
+    const QString outDir = o.value(QStringLiteral("--out-dir"));
+    const QString csvDir = o.value(QStringLiteral("--csv-dir"));
+    const QString doc = o.value(QStringLiteral("--doc"));
+    QString error;
+    if (!ensureDir(QStringLiteral("--out-dir"), outDir, &error) ||
+        !ensureDir(QStringLiteral("--csv-dir"), csvDir, &error))
+        return usageError(error);
+
+    std::vector<Comparison> comparisons;
+    QStringList plots;
+    int status = kExitOk;
+    for (const QString &preset : presets) {
+        Comparison c;
+        try {
+            c = runComparison(preset, controllers, sets, csvDir);
+        } catch (const ConfigError &e) {
+            return usageError(e.message);
+        }
+        for (const ComparisonRun &r : c.runs) {
+            if (r.result.status == RunResult::Status::Fault) {
+                err() << "riasmc-tuner: " << c.preset << " / " << r.controller
+                      << ": the run ended by a fault: " << r.result.message << "\n";
+                status = kExitFault;
+            }
+            for (const QString &w : r.result.warnings)
+                err() << "riasmc-tuner: " << c.preset << " / " << r.controller << ": " << w << "\n";
+        }
+        QStringList targets;
+        if (!plot.isEmpty())
+            targets << plot;
+        if (!outDir.isEmpty())
+            targets << QDir(outDir).filePath(scenarioFileName(c, preset) + QStringLiteral(".png"));
+        for (const QString &target : targets) {
+            if (!renderComparisonPlot(c, target, &error, width, height)) {
+                err() << "riasmc-tuner: plot " << target << ": " << error << "\n";
+                status = kExitFault;
+            } else {
+                err() << "riasmc-tuner: plot: " << target << "\n";
+                plots << target;
+            }
+        }
+        comparisons.push_back(std::move(c));
+    }
+    const QString table = comparisonTable(comparisons);
+    out() << table;
+    out().flush();
+
+    if (!doc.isEmpty()) {
+        QString section;
+        section += QStringLiteral("Regenerate this section (from the repository root, after a "
+                                  "build) with:\n\n```sh\nriasmc-tuner compare ") +
+                   args.join(QLatin1Char(' ')) + QStringLiteral("\n```\n\n");
+        section += QStringLiteral("Scenarios:\n\n");
+        for (const Comparison &c : comparisons)
+            section += QStringLiteral("- `") + c.preset + QStringLiteral("`: ") + c.description +
+                       QLatin1Char('\n');
+        section += QLatin1Char('\n') + table + QLatin1Char('\n');
+        const QDir docDir = QFileInfo(doc).absoluteDir();
+        for (size_t i = 0; i < comparisons.size() && !outDir.isEmpty(); ++i) {
+            const QString png = QDir(outDir).filePath(
+                scenarioFileName(comparisons[i], presets[int(i)]) + QStringLiteral(".png"));
+            section += QStringLiteral("![") + comparisons[i].preset + QStringLiteral("](") +
+                       docDir.relativeFilePath(QFileInfo(png).absoluteFilePath()) +
+                       QStringLiteral(")\n\n");
+        }
+        if (!writeGeneratedSection(doc, section, &error)) {
+            err() << "riasmc-tuner: --doc " << error << "\n";
+            status = kExitFault;
+        } else {
+            err() << "riasmc-tuner: doc: " << doc << " (generated section)\n";
+        }
+    }
+    err().flush();
+    return status;
 }
 
 } // namespace riasmc::app

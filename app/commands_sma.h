@@ -6,9 +6,13 @@
 
 namespace riasmc::app {
 
-/// riasmc-tuner identify FILE.csv --na N --nb N [--generate ...]: theta(0) and the fit as JSON.
+/// riasmc-tuner identify FILE.csv [--na N --nb N --method rls|ls --u COL --y COL ...], or
+/// identify --generate [--preset P --csv OUT | --write-presets DIR ...]: theta(0) and the fit
+/// as JSON on stdout (identify.h; the options are in helpText()).
 int commandIdentify(const QStringList &args);
-/// riasmc-tuner compare --preset NAME --controllers a,b,..: metrics table and overlay plots.
+/// riasmc-tuner compare --preset NAME.. | --all [--controllers a,b,.. --plot PNG --out-dir DIR
+/// --csv-dir DIR --doc FILE.md --set K=V]: markdown table on stdout, plots (compare.h). Every
+/// option and preset is checked before anything runs.
 int commandCompare(const QStringList &args);
 
 } // namespace riasmc::app

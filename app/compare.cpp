@@ -2,10 +2,12 @@
 
 #include "app/plot_common.h"
 #include "app/run_config.h"
+#include "core/diophantine.h"
 
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QJsonArray>
 #include <QSaveFile>
 #include <cmath>
 
@@ -38,12 +40,46 @@ QString cell(double v, int digits = 4)
     return std::isfinite(v) ? QString::number(v, 'g', digits) : QStringLiteral("—");
 }
 
+/// What the metrics do not say: the largest |y - y*| over the metrics window, and whether the
+/// window is a regulation (y* constant, y within 10 % of it at the start: no step to analyse).
+struct WindowFigures
+{
+    double peakError = 0.0;
+    bool regulation = false;
+};
+
+WindowFigures windowFigures(const std::vector<Sample> &samples, double from)
+{
+    WindowFigures w;
+    bool first = true, constant = true, startsNear = false;
+    double ref = 0.0;
+    for (const Sample &s : samples) {
+        if (s.t < from - 1e-9)
+            continue;
+        if (first) {
+            ref = s.yRef;
+            startsNear = std::abs(s.y - s.yRef) <= 0.1 * std::abs(s.yRef);
+            first = false;
+        }
+        constant = constant && s.yRef == ref;
+        const double e = std::abs(s.y - s.yRef);
+        if (std::isfinite(e))
+            w.peakError = std::max(w.peakError, e);
+    }
+    w.regulation = !first && constant && startsNear;
+    return w;
+}
+
 } // namespace
 
 QStringList comparisonControllers()
 {
-    return {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed"),
-            QStringLiteral("riasmc-fixed-paper"), QStringLiteral("flc"), QStringLiteral("pid")};
+    return {QStringLiteral("riasmc"),
+            QStringLiteral("riasmc-fixed"),
+            QStringLiteral("riasmc-fixed-paper"),
+            QStringLiteral("riasmc-fixed-placed"),
+            QStringLiteral("flc"),
+            QStringLiteral("pid")};
 }
 
 QStringList controllerOverrides(const QString &controller)
@@ -51,6 +87,8 @@ QStringList controllerOverrides(const QString &controller)
     if (controller == QLatin1String("riasmc-fixed-paper"))
         return {QStringLiteral("controller.type=riasmc-fixed"), QLatin1String(kPaperFixedP),
                 QLatin1String(kPaperFixedQ)};
+    if (controller == QLatin1String("riasmc-fixed-placed"))
+        return {QStringLiteral("controller.type=riasmc-fixed")}; // weights: controllerPreset()
     if (!comparisonControllers().contains(controller))
         throw ConfigError{QStringLiteral("--controllers: '") + controller +
                           QStringLiteral("' is not a controller (known: ") +
@@ -58,25 +96,61 @@ QStringList controllerOverrides(const QString &controller)
     return {QStringLiteral("controller.type=") + controller};
 }
 
+QJsonObject controllerPreset(const QJsonObject &base, const QString &controller)
+{
+    QJsonObject json = base;
+    for (const QString &s : controllerOverrides(controller))
+        applyOverride(json, s);
+    if (controller != QLatin1String("riasmc-fixed-placed"))
+        return json;
+    const RunConfig config = buildRunConfig(json); // validates theta0, gamma, orders
+    const RiasmcParams &p = config.riasmc;
+    std::vector<double> av(1, 1.0), bv;
+    for (int i = 0; i < p.nb; ++i)
+        bv.push_back(p.theta0[i]);
+    for (int i = 0; i < p.na; ++i)
+        av.push_back(p.theta0[p.nb + i]);
+    const DiophantineSolution d =
+        solveDiophantine(Poly::fromVector(av), Poly::fromVector(bv), p.gamma);
+    if (!d.ok)
+        throw ConfigError{QStringLiteral("riasmc-fixed-placed: eq. 18 has no well-conditioned "
+                                         "solution for controller.theta0 = ") +
+                          jsonText(valueAt(json, QStringLiteral("controller.theta0"))) +
+                          QStringLiteral(" and controller.gamma = ") +
+                          jsonText(valueAt(json, QStringLiteral("controller.gamma")))};
+    QJsonArray pFixed, qFixed;
+    for (int i = 0; i < d.p.size(); ++i)
+        pFixed.append(d.p[i]);
+    for (int i = 0; i < d.qPrime.size(); ++i)
+        qFixed.append(d.qPrime[i]);
+    setValueAt(json, QStringLiteral("controller.p_fixed"), pFixed);
+    setValueAt(json, QStringLiteral("controller.q_fixed"), qFixed);
+    return json;
+}
+
 Comparison runComparison(const QString &preset, const QStringList &controllers,
-                         const QStringList &sets)
+                         const QStringList &sets, const QString &csvDir)
 {
     QJsonObject base = loadPreset(preset);
     for (const QString &s : sets)
         applyOverride(base, s);
     Comparison c;
     for (const QString &name : controllers) {
-        QJsonObject json = base;
-        for (const QString &s : controllerOverrides(name))
-            applyOverride(json, s);
-        const RunConfig config = buildRunConfig(json);
+        const RunConfig config = buildRunConfig(controllerPreset(base, name));
         if (c.runs.empty()) {
             c.preset = config.presetName;
             c.description = config.presetDescription;
             c.uMin = std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : -1e300;
             c.uMax = std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : 1e300;
+            c.metricsFromS = config.metricsFromS;
         }
-        RunOptions options; // fast pacing, samples collected, no record
+        RunOptions options; // fast pacing, samples collected
+        if (!csvDir.isEmpty()) {
+            const QString stem = config.presetName.isEmpty() ? QFileInfo(preset).completeBaseName()
+                                                             : config.presetName;
+            options.csvPath =
+                QDir(csvDir).filePath(stem + QLatin1Char('-') + name + QStringLiteral(".csv"));
+        }
         ComparisonRun run{name, executeRun(config, options)};
         if (run.result.status == RunResult::Status::Invalid)
             throw ConfigError{run.result.message};
@@ -102,28 +176,41 @@ QString comparisonTable(const std::vector<Comparison> &comparisons)
                             QStringLiteral("·") + timeUnit + ']';
     QString t;
     t += QStringLiteral("| scenario | controller | RMSE") + yu + QStringLiteral(" | MAD") + yu +
-         QStringLiteral(" | IAE") + iaeUnit +
+         QStringLiteral(" | IAE") + iaeUnit + QStringLiteral(" | peak error") + yu +
          QStringLiteral(" | max overshoot [%] | settling time [") + timeUnit +
          QStringLiteral("] | TV(u)") + uu + QStringLiteral(" | u range") + uu +
          QStringLiteral(" | non-finite |\n");
-    t += QStringLiteral("|---|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
+    t += QStringLiteral("|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|\n");
     for (const Comparison &c : comparisons)
         for (const ComparisonRun &r : c.runs) {
             const Metrics &m = r.result.metrics;
+            const WindowFigures w = windowFigures(r.result.samples, c.metricsFromS);
             QString name = r.controller;
             if (r.result.status == RunResult::Status::Fault)
-                name += QStringLiteral(" (fault: ") + r.result.message + ')';
+                name += QStringLiteral(" (fault: ") +
+                        QString(r.result.message).replace(QLatin1Char('|'), QStringLiteral("\\|")) +
+                        ')';
+            const QString overshoot =
+                w.regulation ? QStringLiteral("—") : cell(m.maxOvershootPct, 3);
+            const QString settling = w.regulation ? QStringLiteral("—")
+                                     : std::isfinite(m.settlingTime)
+                                         ? cell(m.settlingTime, 3)
+                                         : QStringLiteral("not settled");
             t += QStringLiteral("| ") + c.preset + QStringLiteral(" | ") + name +
                  QStringLiteral(" | ") + cell(m.rmse * scale.factor) + QStringLiteral(" | ") +
                  cell(m.mad * scale.factor) + QStringLiteral(" | ") + cell(m.iae * scale.factor) +
-                 QStringLiteral(" | ") + cell(m.maxOvershootPct, 3) + QStringLiteral(" | ") +
-                 (std::isfinite(m.settlingTime) ? cell(m.settlingTime, 3)
-                                                : QStringLiteral("not settled")) +
-                 QStringLiteral(" | ") + cell(m.totalVariationU) + QStringLiteral(" | ") +
-                 cell(m.uMin, 3) + QStringLiteral(" … ") + cell(m.uMax, 3) + QStringLiteral(" | ") +
+                 QStringLiteral(" | ") + cell(w.peakError * scale.factor) + QStringLiteral(" | ") +
+                 overshoot + QStringLiteral(" | ") + settling + QStringLiteral(" | ") +
+                 cell(m.totalVariationU) + QStringLiteral(" | ") + cell(m.uMin, 3) +
+                 QStringLiteral(" … ") + cell(m.uMax, 3) + QStringLiteral(" | ") +
                  QString::number(m.nonFinite) + QStringLiteral(" |\n");
         }
     return t;
+}
+
+int comparisonPlotHeight(int controllers)
+{
+    return 40 + 480 + 200 * std::max(1, controllers);
 }
 
 bool renderComparisonPlot(const Comparison &comparison, const QString &path, QString *error,
@@ -134,34 +221,46 @@ bool renderComparisonPlot(const Comparison &comparison, const QString &path, QSt
             *error = QStringLiteral("no samples to plot");
         return false;
     }
+    if (height <= 0)
+        height = comparisonPlotHeight(static_cast<int>(comparison.runs.size()));
     const RunResult &first = comparison.runs.front().result;
     const OutputScale scale = outputScale(first);
     const double factor = scale.factor;
     const std::vector<QColor> &palette = plotPalette();
+    // y of every controller over y* (the paper's overlays), then u of each controller in its
+    // own panel with the limits: overlaid, a chattering input would hide the others.
     PlotPanel output{
         QStringLiteral("Output y and reference y*"),
         QStringLiteral("y [") + scale.unit + ']',
         {{QStringLiteral("y*"), palette[7], [factor](const Sample &s) { return s.yRef * factor; },
           true, &first.samples}},
-        {}};
-    PlotPanel input{
-        QStringLiteral("Applied input u"), QStringLiteral("u [") + first.inputUnit + ']', {}, {}};
-    if (comparison.uMin > -1e299)
-        input.hLines.push_back({comparison.uMin, QStringLiteral("u_min")});
-    if (comparison.uMax < 1e299)
-        input.hLines.push_back({comparison.uMax, QStringLiteral("u_max")});
+        {},
+        2.4};
+    std::vector<PlotPanel> panels;
     for (size_t i = 0; i < comparison.runs.size(); ++i) {
         const ComparisonRun &r = comparison.runs[i];
         const QColor color = palette[i % 7]; // grey is the reference's
         output.series.push_back({r.controller, color,
                                  [factor](const Sample &s) { return s.y * factor; }, false,
                                  &r.result.samples});
-        input.series.push_back(
-            {r.controller, color, [](const Sample &s) { return s.u; }, false, &r.result.samples});
+        PlotPanel input{
+            QStringLiteral("Applied input u: ") + r.controller,
+            QStringLiteral("u [") + r.result.inputUnit + ']',
+            {{r.controller, color, [](const Sample &s) { return s.u; }, false, &r.result.samples}},
+            {},
+            1.0};
+        if (comparison.uMin > -1e299)
+            input.hLines.push_back({comparison.uMin, QStringLiteral("u_min")});
+        if (comparison.uMax < 1e299)
+            input.hLines.push_back({comparison.uMax, QStringLiteral("u_max")});
+        panels.push_back(std::move(input));
     }
-    return renderPlotPanels({output, input}, first.samples, first.samples.front().t,
-                            first.samples.back().t, comparison.preset, first.timeUnit, width,
-                            height, path, error);
+    panels.insert(panels.begin(), std::move(output));
+    const QString title = comparison.description.isEmpty()
+                              ? comparison.preset
+                              : comparison.preset + QStringLiteral(": ") + comparison.description;
+    return renderPlotPanels(panels, first.samples, first.samples.front().t, first.samples.back().t,
+                            title, first.timeUnit, width, height, path, error);
 }
 
 bool writeGeneratedSection(const QString &path, const QString &content, QString *error)
@@ -179,6 +278,14 @@ bool writeGeneratedSection(const QString &path, const QString &content, QString 
     }
     const int b = page.indexOf(begin);
     const int e = b < 0 ? -1 : page.indexOf(end, b);
+    if ((b >= 0) != (e >= 0) || (b < 0 && page.contains(end))) {
+        // One marker without the other: replacing would eat or duplicate hand-written text.
+        if (error)
+            *error = path + QStringLiteral(": has one of the markers '") + begin +
+                     QStringLiteral("' and '") + end +
+                     QStringLiteral("' without the other (or in the wrong order): fix the page");
+        return false;
+    }
     const QString section = begin + '\n' + content + end;
     if (b >= 0 && e >= 0)
         page = page.left(b) + section + page.mid(e + end.size());

@@ -91,7 +91,8 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
 
     // Grid and ticks.
     p.setFont(small);
-    const double ys = niceStep(hi - lo, 6);
+    // About one tick per 30 px of height, 3..6 of them: small panels stay legible.
+    const double ys = niceStep(hi - lo, std::clamp(static_cast<int>(plot.height() / 30.0), 3, 6));
     for (double v = std::ceil(lo / ys) * ys; v <= hi; v += ys) {
         const double y = Y(v);
         p.setPen(QPen(QColor(225, 225, 225), 1));
@@ -171,7 +172,16 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
     p.setPen(QPen(Qt::black, 1));
     p.drawRect(plot);
 
-    // Legend, top right inside the frame.
+    // Legend, top right inside the frame, on a white box so that curves do not hide it.
+    double legendWidth = 0;
+    for (const PlotSeries &s : panel.series)
+        legendWidth += fm.horizontalAdvance(s.name) + 34;
+    if (!panel.series.empty()) {
+        p.setPen(QPen(QColor(200, 200, 200), 1));
+        p.setBrush(QColor(255, 255, 255, 225));
+        p.drawRect(QRectF(plot.right() - 8 - legendWidth, plot.top() + 3, legendWidth + 4, 18));
+        p.setBrush(Qt::NoBrush);
+    }
     double lx = plot.right() - 8;
     for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
         const double w = fm.horizontalAdvance(it->name) + 34;
@@ -206,11 +216,17 @@ bool renderPlotPanels(const std::vector<PlotPanel> &panels, const std::vector<Sa
     }
     if (t1 <= t0)
         t1 = t0 + 1;
-    const double h = (height - titleH) / static_cast<double>(std::max<size_t>(1, panels.size()));
+    double totalWeight = 0.0;
+    for (const PlotPanel &panel : panels)
+        totalWeight += panel.weight > 0.0 ? panel.weight : 1.0;
+    const double unit = (height - titleH) / std::max(1.0, totalWeight);
     const QString timeLabel = QStringLiteral("time [") + timeUnit + QLatin1Char(']');
-    for (size_t i = 0; i < panels.size(); ++i)
-        drawPlotPanel(p, QRectF(0, titleH + h * i, width, h), panels[i], samples, t0, t1,
-                      timeLabel);
+    double top = titleH;
+    for (const PlotPanel &panel : panels) {
+        const double h = unit * (panel.weight > 0.0 ? panel.weight : 1.0);
+        drawPlotPanel(p, QRectF(0, top, width, h), panel, samples, t0, t1, timeLabel);
+        top += h;
+    }
     p.end();
     if (!image.save(path, "PNG")) {
         if (error)

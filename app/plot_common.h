@@ -34,6 +34,7 @@ struct PlotPanel
     QString yLabel;
     std::vector<PlotSeries> series;
     std::vector<std::pair<double, QString>> hLines; ///< limits, drawn dashed
+    double weight = 1.0; ///< share of the page height relative to the other panels (> 0)
 };
 
 /// The tableau palette (blue, orange, green, red, purple, brown, pink, grey).
@@ -49,7 +50,8 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
                    const std::vector<Sample> &samples, double t0, double t1,
                    const QString &timeLabel);
 
-/// Renders the panels stacked vertically under a title into a width x height PNG.
+/// Renders the panels stacked vertically under a title into a width x height PNG, each panel
+/// as tall as its weight's share.
 /// t1 <= t0 is widened to t0 + 1. False with a message when the file cannot be written.
 bool renderPlotPanels(const std::vector<PlotPanel> &panels, const std::vector<Sample> &samples,
                       double t0, double t1, const QString &title, const QString &timeUnit,

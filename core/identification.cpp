@@ -356,19 +356,45 @@ std::string lowered(std::string s)
     return s;
 }
 
+/// A positive decimal integer (a 1-based column number), else 0.
+int columnNumber(const std::string &spec)
+{
+    const std::string t = trimmed(spec);
+    if (t.empty() || t.size() > 6 ||
+        !std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return 0;
+    return std::stoi(t);
+}
+
+std::string joined(const std::vector<std::string> &fields)
+{
+    std::string s;
+    for (const std::string &f : fields)
+        s += (s.empty() ? "" : ", ") + trimmed(f);
+    return s;
+}
+
 } // namespace
 
 bool readUyCsv(const std::string &path, std::vector<double> &u, std::vector<double> &y,
                std::string *error)
+{
+    return readUyCsv(path, "u", "y", u, y, error);
+}
+
+bool readUyCsv(const std::string &path, const std::string &uColumn, const std::string &yColumn,
+               std::vector<double> &u, std::vector<double> &y, std::string *error)
 {
     u.clear();
     y.clear();
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return fail(error, path + ": cannot open the file");
+    const std::string specs[2] = {uColumn, yColumn};
+    const char *const roles[2] = {"u", "y"};
     std::string line;
     long lineNo = 0;
-    int uCol = -1, yCol = -1;
+    int cols[2] = {-1, -1};
     bool haveLayout = false;
     while (std::getline(in, line)) {
         ++lineNo;
@@ -376,47 +402,52 @@ bool readUyCsv(const std::string &path, std::vector<double> &u, std::vector<doub
         if (t.empty() || t[0] == '#')
             continue;
         const std::vector<std::string> fields = splitCsv(line);
+        const std::string where = path + ": line " + std::to_string(lineNo);
         if (!haveLayout) {
             haveLayout = true;
             bool allNumbers = true;
             double dummy = 0.0;
             for (const std::string &f : fields)
                 allNumbers = allNumbers && parseNumber(f, dummy);
-            if (allNumbers) {
-                if (fields.size() < 2)
-                    return fail(error, path + ": line " + std::to_string(lineNo) +
-                                           ", column 2: missing column y (a data row needs u, y)");
-                uCol = 0;
-                yCol = 1;
-            } else {
-                for (std::size_t c = 0; c < fields.size(); ++c) {
-                    const std::string name = lowered(trimmed(fields[c]));
-                    if (name == "u" && uCol < 0)
-                        uCol = static_cast<int>(c);
-                    if (name == "y" && yCol < 0)
-                        yCol = static_cast<int>(c);
+            for (int which = 0; which < 2; ++which) {
+                const std::string name = lowered(trimmed(specs[which]));
+                const int number = columnNumber(specs[which]);
+                if (allNumbers) {
+                    // No header: column numbers, or the default u = 1, y = 2.
+                    if (number > 0)
+                        cols[which] = number - 1;
+                    else if (name == roles[which])
+                        cols[which] = which;
+                    else
+                        return fail(error, where + ": the file has no header, so the " +
+                                               roles[which] + " column '" + specs[which] +
+                                               "' must be given as a column number (1-based)");
+                    continue;
                 }
-                if (uCol < 0 || yCol < 0)
-                    return fail(error, path + ": line " + std::to_string(lineNo) +
-                                           ": the header has no column named '" +
-                                           (uCol < 0 ? "u" : "y") + "'");
-                continue;
+                for (std::size_t c = 0; c < fields.size() && cols[which] < 0; ++c)
+                    if (lowered(trimmed(fields[c])) == name)
+                        cols[which] = static_cast<int>(c);
+                if (cols[which] < 0 && number > 0 && number <= static_cast<int>(fields.size()))
+                    cols[which] = number - 1;
+                if (cols[which] < 0)
+                    return fail(error, where + ": the header has no column named '" + specs[which] +
+                                           "' for " + roles[which] +
+                                           " (columns: " + joined(fields) + ")");
             }
+            if (!allNumbers)
+                continue;
         }
         for (int which = 0; which < 2; ++which) {
-            const int col = which == 0 ? uCol : yCol;
-            const char *name = which == 0 ? "u" : "y";
+            const int col = cols[which];
             if (col >= static_cast<int>(fields.size()))
-                return fail(error, path + ": line " + std::to_string(lineNo) + ", column " +
-                                       std::to_string(col + 1) + ": missing column " + name +
-                                       " (the row has " + std::to_string(fields.size()) +
-                                       " fields)");
+                return fail(error, where + ", column " + std::to_string(col + 1) +
+                                       ": missing column " + roles[which] + " (the row has " +
+                                       std::to_string(fields.size()) + " fields)");
             double v = 0.0;
             if (!parseNumber(fields[static_cast<std::size_t>(col)], v))
-                return fail(error, path + ": line " + std::to_string(lineNo) + ", column " +
-                                       std::to_string(col + 1) + ": '" +
+                return fail(error, where + ", column " + std::to_string(col + 1) + ": '" +
                                        trimmed(fields[static_cast<std::size_t>(col)]) +
-                                       "' is not a number (" + name + ")");
+                                       "' is not a number (" + roles[which] + ")");
             (which == 0 ? u : y).push_back(v);
         }
     }

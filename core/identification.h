@@ -116,5 +116,10 @@ bool exciteSmaPlant(const SmaParams &params, const SmaExcitation &excitation,
 /// missing column, text in a number, empty file.
 bool readUyCsv(const std::string &path, std::vector<double> &u, std::vector<double> &y,
                std::string *error);
+/// The same with other columns: uColumn and yColumn name header columns (case-insensitive);
+/// a positive integer that names no column is a 1-based column number (the only way to pick
+/// columns of a file without a header). Errors as above.
+bool readUyCsv(const std::string &path, const std::string &uColumn, const std::string &yColumn,
+               std::vector<double> &u, std::vector<double> &y, std::string *error);
 
 } // namespace riasmc

@@ -14,13 +14,10 @@ namespace riasmc::dev {
 
 PluginRegistry::PluginRegistry() = default;
 
-PluginRegistry::~PluginRegistry()
-{
-    // Factories live in the plugins: keep the libraries loaded until the process ends, as
-    // devices created from them may outlive the registry's owner in static teardown order.
-    for (auto &loader : m_loaders)
-        loader.release();
-}
+// Factories live in the plugins, and devices created from them may outlive the registry in
+// static teardown order: the libraries stay loaded until the process ends. Destroying a
+// QPluginLoader does not unload its library (only unload() does), so the loaders are freed.
+PluginRegistry::~PluginRegistry() = default;
 
 QStringList PluginRegistry::defaultSearchPath()
 {

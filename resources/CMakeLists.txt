@@ -4,3 +4,7 @@ file(GLOB RIASMC_PRESET_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEP
 add_library(riasmc_resources STATIC resources.cpp)
 target_link_libraries(riasmc_resources PUBLIC Qt6::Core)
 qt_add_resources(riasmc_resources "riasmc_presets" PREFIX "/" FILES ${RIASMC_PRESET_FILES})
+qt_add_resources(riasmc_resources "riasmc_desktop" PREFIX "/" FILES icons/riasmc-tuner.svg
+                 riasmc-tuner.desktop)
+install(FILES riasmc-tuner.desktop DESTINATION share/applications)
+install(FILES icons/riasmc-tuner.svg DESTINATION share/icons/hicolor/scalable/apps)
