@@ -1,1 +1,20 @@
-# filled by later issues
+# The Qt Widgets GUI: main window, live plots, parameter editor, device panel.
+# Left out with -DRIASMC_BUILD_GUI=OFF or RIASMC_EXCLUDE containing "ui"; app/ then builds
+# the command line alone (RIASMC_HAVE_GUI=0).
+if("ui" IN_LIST RIASMC_EXCLUDE)
+  return()
+endif()
+add_library(riasmc_ui STATIC
+  series_store.cpp series_store.h
+  min_max_decimation.cpp min_max_decimation.h
+  plot_view.cpp plot_view.h
+  dashboard.cpp dashboard.h
+  param_editor.cpp param_editor.h
+  device_panel.cpp device_panel.h
+  run_csv.cpp run_csv.h
+  app_icon.cpp app_icon.h
+  main_window.cpp main_window.h
+  gui_main.cpp gui_main.h
+)
+target_include_directories(riasmc_ui PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_ui PUBLIC riasmc_app Qt6::Widgets Qt6::Charts PRIVATE riasmc_warnings)

@@ -1,0 +1,30 @@
+# GUI tests (offscreen) and the GUI benchmarks. Absent when the GUI is not built.
+if(NOT TARGET riasmc_ui)
+  return()
+endif()
+set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
+
+riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+target_include_directories(tst_main_window PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tst_main_window PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
+add_dependencies(tst_main_window riasmc_device_sim)
+if(TARGET riasmc_test_fake_plugin) # tests/devices: the device-fault test needs its fake backend
+  add_dependencies(tst_main_window riasmc_test_fake_plugin)
+  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_FAKE_PLUGIN=1)
+endif()
+
+# The hardware backends in the device panel (and a serial hang-up against the simulator).
+if(TARGET riasmc_device_serial)
+  add_dependencies(tst_main_window riasmc_device_serial riasmc-serial-sim)
+  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_SERIAL_PLUGIN=1)
+endif()
+if(TARGET riasmc_device_ethercat)
+  add_dependencies(tst_main_window riasmc_device_ethercat)
+  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
+endif()
+
+riasmc_add_qtest(tst_plot_widgets SOURCES tst_plot_widgets.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
+
+riasmc_add_qtest(bench_dashboard SOURCES bench_dashboard.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
+riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
+add_dependencies(bench_gui_latency riasmc_device_sim)

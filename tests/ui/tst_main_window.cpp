@@ -1,0 +1,382 @@
+// The main window driven as a user would (offscreen): real widgets, real clicks and keys,
+// a real run of the simulated SMA rig (10x real time) and of the fake device plugin.
+#include "app/run_session.h"
+#include "tests/common/csv_reader.h"
+#include "tests/common/tuner_process.h"
+#include "ui/dashboard.h"
+#include "ui/device_panel.h"
+#include "ui/main_window.h"
+#include "ui/param_editor.h"
+#include "ui/series_store.h"
+
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace riasmc;
+using riasmc::ui::MainWindow;
+
+class TstMainWindow : public QObject
+{
+    Q_OBJECT
+
+    QTemporaryDir m_runs;
+
+    template <typename T> static T *child(QWidget *w, const char *name)
+    {
+        T *c = w->findChild<T *>(QLatin1String(name));
+        if (!c)
+            qFatal("no child %s", name);
+        return c;
+    }
+
+    /// Replaces a line edit's text by typing, as a user would.
+    static void typeInto(QLineEdit *edit, const QString &text)
+    {
+        edit->setFocus();
+        QTest::keyClick(edit, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClick(edit, Qt::Key_Backspace);
+        QTest::keyClicks(edit, text);
+    }
+
+    std::unique_ptr<MainWindow> makeWindow(MainWindow::PaceChoice pace)
+    {
+        auto w = std::make_unique<MainWindow>();
+        w->setRunsFolder(m_runs.path());
+        QString error;
+        if (!w->selectPreset(QStringLiteral("sma-setpoint-500g"), &error))
+            qFatal("preset: %s", qPrintable(error));
+        w->setPace(pace);
+        w->resize(1280, 800);
+        w->show();
+        return w;
+    }
+
+    static void startByClick(MainWindow &w)
+    {
+        QTest::mouseClick(child<QPushButton>(&w, "start"), Qt::LeftButton);
+        QCOMPARE(w.state(), MainWindow::RunState::Running);
+    }
+
+    static void stopAndWait(MainWindow &w)
+    {
+        QTest::mouseClick(child<QPushButton>(&w, "stop"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w.state() == MainWindow::RunState::Stopped, 5000);
+    }
+
+private slots:
+    void initTestCase()
+    {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
+        QCoreApplication::setApplicationName(QStringLiteral("tst_main_window"));
+        // The fake backend (tests/devices) beside the built-in ones.
+        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
+        qputenv("RIASMC_PLUGIN_PATH",
+                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        QVERIFY(m_runs.isValid());
+    }
+
+    void startDataReachesPlotsThenStop()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        startByClick(*w);
+        QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("RUNNING")));
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->store().size() > 200, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->pointsDrawn() > 100, 2000);
+        // Every plot got points: y with y*, u, theta (4 components), sigma, zeta, chi/lambda/s.
+        for (ui::PlotView *p : w->dashboard()->plots())
+            QVERIFY2(p->pointsDrawn() > 0, qPrintable(p->objectName()));
+        QVERIFY(w->metrics().samples > 0);
+        stopAndWait(*w);
+        QVERIFY(QFile::exists(w->runCsvPath()));
+        QVERIFY(child<QPushButton>(w.get(), "start")->isEnabled());
+        QVERIFY(!child<QPushButton>(w.get(), "stop")->isEnabled());
+    }
+
+    void closingTheWindowEndsTheRunAndKeepsTheRecord()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 5000);
+        const QString csv = w->runCsvPath();
+        QVERIFY(w->close());
+        QVERIFY(!w->session());
+        QVERIFY(QFile::exists(csv)); // closed and renamed, not left as .part
+        QVERIFY(!QFile::exists(csv + QStringLiteral(".part")));
+        QVERIFY(test::readCsvFile(csv).rows.size() > 100);
+    }
+
+    void eStopHoldsTheSafeOutput()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        startByClick(*w);
+        // The SMA controller drives the heating current hard from the start.
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100 && w->lastOutput() > 0.05, 5000);
+        QTest::keyClick(w.get(), Qt::Key_Escape); // the E-STOP shortcut
+        QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("E-STOP")));
+        const long at = w->samplesSeen();
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 400, 5000);
+        // The last 300 samples shown: all at the safe output (0 A), the run still recording.
+        const ui::SeriesStore &store = w->dashboard()->store();
+        for (std::size_t i = store.size() - 300; i < store.size(); ++i)
+            QCOMPARE(store.value(ui::SeriesStore::U, i), 0.0f);
+        QCOMPARE(w->state(), MainWindow::RunState::Running);
+        QTRY_VERIFY(w->dashboard()->markerCount() >= 1); // "E-STOP" marker
+        QTest::mouseClick(child<QPushButton>(w.get(), "resetEStop"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w->lastOutput() > 0.0, 5000);
+        stopAndWait(*w);
+    }
+
+    void invalidEpsilonShowsWhyAndDisablesApply()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        startByClick(*w);
+        auto *epsilon = child<QLineEdit>(w.get(), "epsilon");
+        auto *apply = child<QPushButton>(w.get(), "applyParams");
+        typeInto(epsilon, QStringLiteral("0.5"));
+        QVERIFY(apply->isEnabled());
+        typeInto(epsilon, QStringLiteral("2.5"));
+        const QString message = child<QLabel>(w.get(), "paramMessage")->text();
+        QVERIFY2(message.contains(QLatin1String("epsilon = 2.5 is invalid")), qPrintable(message));
+        QVERIFY2(message.contains(QLatin1String("0 < epsilon <= 2")), qPrintable(message));
+        QVERIFY(!apply->isEnabled());
+        QTest::keyClick(w.get(), Qt::Key_Return, Qt::ControlModifier); // the Apply shortcut
+        QCOMPARE(w->paramEditor()->applied().epsilon, 0.3);
+        // The running loop keeps its value.
+        QTest::qWait(100);
+        QVERIFY(w->session());
+        QCOMPARE(w->session()->engine().currentParams().epsilon, 0.3);
+        QVERIFY(!w->paramEditor()->edited().has_value());
+        QTest::mouseClick(child<QPushButton>(w.get(), "revertParams"), Qt::LeftButton);
+        QCOMPARE(epsilon->text(), QStringLiteral("0.3"));
+        stopAndWait(*w);
+    }
+
+    void gammaAsPolesReachesTheController()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 5000);
+        auto *poles = child<QLineEdit>(w.get(), "gammaPoles");
+        auto *coefficients = child<QLineEdit>(w.get(), "gammaCoefficients");
+        QCOMPARE(poles->text(), QStringLiteral("0.97"));
+        typeInto(poles, QStringLiteral("0.9, 0.8"));
+        QCOMPARE(coefficients->text(), QStringLiteral("1, -1.7, 0.72"));
+        QVERIFY(child<QLabel>(w.get(), "gammaRoots")->text().contains(QLatin1String("stable")));
+        // An unstable pole is refused with the reason, Apply disabled.
+        typeInto(poles, QStringLiteral("1.2, 0.5"));
+        QVERIFY(!child<QPushButton>(w.get(), "applyParams")->isEnabled());
+        QVERIFY(child<QLabel>(w.get(), "paramMessage")->text().contains(QLatin1String("gamma")));
+        typeInto(poles, QStringLiteral("0.9, 0.8"));
+        QTest::mouseClick(child<QPushButton>(w.get(), "applyParams"), Qt::LeftButton);
+        QCOMPARE(w->paramEditor()->applied().gamma.size(), 3);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 5000);
+        stopAndWait(*w);
+
+        const test::CsvTable events = test::readCsvFile(w->runEventsPath());
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        const int kind = events.column(QStringLiteral("kind"));
+        const int key = events.column(QStringLiteral("key"));
+        const int now = events.column(QStringLiteral("new"));
+        QVERIFY(kind >= 0 && key >= 0 && now >= 0);
+        bool found = false;
+        for (const QStringList &row : events.rows)
+            if (row[kind] == QLatin1String("param_applied") &&
+                row[key] == QLatin1String("controller.gamma") &&
+                row[now] == QLatin1String("[1, -1.7, 0.72]"))
+                found = true;
+        QVERIFY2(found, "the applied Γ is not in the run's event log");
+    }
+
+    void exportCsvAndOverlay()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        w->setDuration(2.0);
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 10000);
+        const QString path = m_runs.filePath(QStringLiteral("export/run.csv"));
+        QDir().mkpath(QFileInfo(path).path());
+        QString error;
+        QVERIFY2(w->exportCsv(path, &error), qPrintable(error));
+        const test::CsvTable t = test::readCsvFile(path);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        for (const char *c : {"k", "t", "y_ref", "y", "u", "e", "lambda", "sigma_hat", "zeta_hat",
+                              "chi", "s", "b1", "b2", "a1", "a2", "p0", "q0", "R", "flags"})
+            QVERIFY2(t.column(QLatin1String(c)) >= 0, c);
+        QCOMPARE(t.rows.size(), 401); // 2 s at 200 Hz, k = 0..400
+        bool ok = false;
+        QCOMPARE(t.number(400, QStringLiteral("t"), &ok), 2.0);
+        QVERIFY(ok);
+        QVERIFY(QFile::exists(m_runs.filePath(QStringLiteral("export/run.events.csv"))));
+
+        const int seriesBefore = w->dashboard()->seriesCount();
+        QVERIFY2(w->openOverlay(path, &error), qPrintable(error));
+        QCOMPARE(w->dashboard()->overlayCount(), 1);
+        QVERIFY(w->dashboard()->seriesCount() > seriesBefore + 5);
+        w->dashboard()->replot();
+        QVERIFY(w->dashboard()->pointsDrawn() > 0);
+        // A new run keeps the overlay for comparison.
+        const int withOverlay = w->dashboard()->seriesCount();
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 10000);
+        QCOMPARE(w->dashboard()->overlayCount(), 1);
+        QCOMPARE(w->dashboard()->seriesCount(), withOverlay);
+        QVERIFY(!w->openOverlay(m_runs.filePath(QStringLiteral("missing.csv")), &error));
+        QVERIFY(error.contains(QLatin1String("missing.csv")));
+    }
+
+    void presetSaveAndLoadRoundTrip()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        // No run: Apply keeps the edited values for the next start and the saved preset.
+        typeInto(child<QLineEdit>(w.get(), "epsilon"), QStringLiteral("0.45"));
+        QTest::mouseClick(child<QPushButton>(w.get(), "applyParams"), Qt::LeftButton);
+        QCOMPARE(w->paramEditor()->applied().epsilon, 0.45);
+        const QString path = m_runs.filePath(QStringLiteral("my-preset.json"));
+        QString error;
+        QVERIFY2(w->savePresetFile(path, &error), qPrintable(error));
+        auto other = makeWindow(MainWindow::PaceChoice::Fast);
+        QCOMPARE(other->paramEditor()->applied().epsilon, 0.3);
+        QVERIFY2(other->loadPresetFile(path, &error), qPrintable(error));
+        QCOMPARE(other->paramEditor()->applied().epsilon, 0.45);
+        QCOMPARE(child<QLineEdit>(other.get(), "epsilon")->text(), QStringLiteral("0.45"));
+        QVERIFY(!other->loadPresetFile(m_runs.filePath(QStringLiteral("none.json")), &error));
+        QVERIFY(error.contains(QLatin1String("none.json")));
+    }
+
+    void devicePanelConnectAndDisconnect()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        QVERIFY(backend->findData(QStringLiteral("sim")) >= 0);
+        QVERIFY(w->findChild<QLineEdit *>(QStringLiteral("device_plant_json"))); // from the schema
+        QTest::mouseClick(child<QPushButton>(w.get(), "deviceConnect"), Qt::LeftButton);
+        QCOMPARE(w->state(), MainWindow::RunState::Connected);
+        QVERIFY(child<QLabel>(w.get(), "deviceState")
+                    ->text()
+                    .contains(QLatin1String("inactive"), Qt::CaseInsensitive));
+        QVERIFY(!backend->isEnabled()); // the form is locked while connected
+        const QString csv = w->runCsvPath();
+        QTest::mouseClick(child<QPushButton>(w.get(), "deviceDisconnect"), Qt::LeftButton);
+        QCOMPARE(w->state(), MainWindow::RunState::Idle);
+        QVERIFY(!QFile::exists(csv)); // nothing was recorded: no empty file left
+        QVERIFY(backend->isEnabled());
+        // A malformed setting is refused with the reason, nothing connects.
+        auto *plant = child<QLineEdit>(w.get(), "device_plant_json");
+        typeInto(plant, QStringLiteral("{not json"));
+        QTest::mouseClick(child<QPushButton>(w.get(), "deviceConnect"), Qt::LeftButton);
+        QCOMPARE(w->state(), MainWindow::RunState::Idle);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("device.plant_json is invalid")),
+                 qPrintable(w->lastMessage()));
+    }
+
+    void deviceErrorShowsMessageAndStopsSafely()
+    {
+#ifndef RIASMC_HAVE_FAKE_PLUGIN
+        QSKIP("tests/devices (the fake device plugin) is not part of this build");
+#endif
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        const int fake = backend->findData(QStringLiteral("fake"));
+        QVERIFY2(fake >= 0, "the fake device plugin was not found");
+        backend->setCurrentIndex(fake);
+        auto *failAt = child<QSpinBox>(w.get(), "device_fail_at");
+        failAt->setFocus();
+        QTest::keyClick(failAt, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(failAt, QStringLiteral("500"));
+        QCOMPARE(failAt->value(), 500);
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 5000);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("link lost")),
+                 qPrintable(w->lastMessage()));
+        QVERIFY(w->lastMessage().contains(QLatin1String("record so far is kept")));
+        QVERIFY(child<QLabel>(w.get(), "runMessage")->text().contains(QLatin1String("link lost")));
+        QVERIFY(!child<QLabel>(w.get(), "deviceError")->text().isEmpty());
+        QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("FAULT")));
+        // Safe and stopped: nothing runs, Start is available again, the record is kept.
+        QVERIFY(child<QPushButton>(w.get(), "start")->isEnabled());
+        QVERIFY(!child<QPushButton>(w.get(), "stop")->isEnabled());
+        const test::CsvTable t = test::readCsvFile(w->runCsvPath());
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(t.rows.size() >= 400);
+        const QString lastFlags = t.rows.last()[t.column(QStringLiteral("flags"))];
+        QVERIFY2(lastFlags.contains(QLatin1String("safe_output")) ||
+                     lastFlags.contains(QLatin1String("device_error")),
+                 qPrintable(lastFlags));
+    }
+    void hardwareBackendsListedWithTheirSettingsForms()
+    {
+#if !defined(RIASMC_HAVE_SERIAL_PLUGIN) || !defined(RIASMC_HAVE_ETHERCAT_PLUGIN)
+        QSKIP("the serial or EtherCAT backend is not part of this build");
+#endif
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        const int ec = backend->findData(QStringLiteral("ethercat"));
+        QVERIFY2(ec >= 0, "the EtherCAT plugin is not in the device list");
+        backend->setCurrentIndex(ec);
+        // The form is the backend's schema: every setting has its field, with its default.
+        for (const char *key : {"device_transport", "device_host", "device_port",
+                                "device_interface", "device_cycle_period", "device_terminals",
+                                "device_vi_gain", "device_pot_gain", "device_lost_frame_limit"})
+            QVERIFY2(w->findChild<QWidget *>(QLatin1String(key)), key);
+        QVERIFY(!w->findChild<QWidget *>(QStringLiteral("device_plant_json"))); // sim's is gone
+        QCOMPARE(child<QLineEdit>(w.get(), "device_host")->text(), QStringLiteral("127.0.0.1"));
+        const int serial = backend->findData(QStringLiteral("serial"));
+        QVERIFY2(serial >= 0, "the serial plugin is not in the device list");
+        backend->setCurrentIndex(serial);
+        for (const char *key :
+             {"device_port", "device_baud", "device_watchdog_ms", "device_rate_hz"})
+            QVERIFY2(w->findChild<QWidget *>(QLatin1String(key)), key);
+        QVERIFY(!w->findChild<QWidget *>(QStringLiteral("device_cycle_period")));
+    }
+
+    void serialHangUpShowsMessageThenReconnects()
+    {
+#ifndef RIASMC_HAVE_SERIAL_PLUGIN
+        QSKIP("the serial backend is not part of this build");
+#else
+        auto startSim = [](test::SimulatorProcess &sim, const QStringList &options) {
+            const QString line = sim.start(QStringLiteral(RIASMC_BIN_DIR "/riasmc-serial-sim"),
+                                           QStringList{"--plant", "sma"} + options, "PTY ");
+            return line.isEmpty() ? QString() : line.mid(4).trimmed();
+        };
+        auto w = makeWindow(MainWindow::PaceChoice::RealTime);
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        backend->setCurrentIndex(backend->findData(QStringLiteral("serial")));
+        test::SimulatorProcess sim;
+        const QString port = startSim(sim, {"--hangup", "1.5"});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        typeInto(child<QLineEdit>(w.get(), "device_port"), port);
+        startByClick(*w);
+        // The cable is pulled: a visible message, the FAULT state, outputs safe, the record kept.
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 10000);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("hung up")), qPrintable(w->lastMessage()));
+        QVERIFY(child<QLabel>(w.get(), "runMessage")->text().contains(QLatin1String("hung up")));
+        QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("FAULT")));
+        const test::CsvTable t = test::readCsvFile(w->runCsvPath());
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(t.rows.size() > 100);
+        QVERIFY(t.rows.last()[t.column(QStringLiteral("flags"))].contains(
+            QLatin1String("safe_output")));
+        QCOMPARE(t.number(t.rows.size() - 1, QStringLiteral("u")), 0.0);
+        // Plugged back in (a new simulator, a new pty): Start again, without a restart.
+        test::SimulatorProcess again;
+        const QString port2 = startSim(again, {});
+        QVERIFY(!port2.isEmpty());
+        typeInto(child<QLineEdit>(w.get(), "device_port"), port2);
+        startByClick(*w);
+        QTest::qWait(500);
+        QCOMPARE(w->state(), MainWindow::RunState::Running);
+        stopAndWait(*w);
+#endif
+    }
+};
+
+QTEST_MAIN(TstMainWindow)
+#include "tst_main_window.moc"

@@ -1,0 +1,459 @@
+#include "ui/dashboard.h"
+
+#include <QChart>
+#include <QComboBox>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QImage>
+#include <QLabel>
+#include <QLineSeries>
+#include <QPainter>
+#include <QPushButton>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace riasmc::ui {
+
+namespace {
+
+// Tableau palette: blue, orange, green, red, purple, brown, pink, grey, olive, cyan.
+const QColor kPalette[] = {QColor(31, 119, 180),  QColor(255, 127, 14),  QColor(44, 160, 44),
+                           QColor(214, 39, 40),   QColor(148, 103, 189), QColor(140, 86, 75),
+                           QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                           QColor(23, 190, 207)};
+
+QColor paletteColor(int i)
+{
+    return kPalette[static_cast<std::size_t>(i) % (sizeof kPalette / sizeof kPalette[0])];
+}
+
+QColor faded(QColor c)
+{
+    c.setAlpha(150);
+    return c.lighter(115);
+}
+
+QString unitSuffix(const QString &unit)
+{
+    return unit.isEmpty() ? QStringLiteral(" [–]") : QStringLiteral(" [") + unit + QLatin1Char(']');
+}
+
+std::size_t capacityFor(double samplePeriod)
+{
+    // At least ten minutes of the run (the "all" window beyond that shows the newest ten).
+    const double want = samplePeriod > 0 ? 600.0 / samplePeriod : 65536.0;
+    return static_cast<std::size_t>(std::clamp(want, 65536.0, 1048576.0));
+}
+
+QString number(double v)
+{
+    if (!std::isfinite(v))
+        return QStringLiteral("–");
+    return QString::number(v, 'g', 5);
+}
+
+} // namespace
+
+Dashboard::Dashboard(QWidget *parent)
+    : QWidget(parent), m_store(capacityFor(m_setup.samplePeriod)),
+      m_cursorT(std::numeric_limits<double>::quiet_NaN())
+{
+    auto *top = new QHBoxLayout;
+    top->setContentsMargins(4, 2, 4, 2);
+    top->addWidget(new QLabel(tr("Time window:")));
+    m_windowBox = new QComboBox;
+    m_windowBox->setObjectName(QStringLiteral("timeWindow"));
+    m_windowBox->addItem(tr("10 s"));
+    m_windowBox->addItem(tr("60 s"));
+    m_windowBox->addItem(tr("all"));
+    m_windowBox->setCurrentIndex(1);
+    top->addWidget(m_windowBox);
+    m_pauseButton = new QPushButton(tr("Pause plots"));
+    m_pauseButton->setObjectName(QStringLiteral("pausePlots"));
+    m_pauseButton->setCheckable(true);
+    m_pauseButton->setToolTip(tr("Freeze the plots (recording goes on); then drag to zoom, "
+                                 "right-drag or arrow keys to pan, double-click to fit"));
+    top->addWidget(m_pauseButton);
+    m_fitButton = new QPushButton(tr("Fit"));
+    m_fitButton->setObjectName(QStringLiteral("fitPlots"));
+    top->addWidget(m_fitButton);
+    m_readout = new QLabel;
+    m_readout->setObjectName(QStringLiteral("cursorReadout"));
+    m_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_readout->setTextFormat(Qt::RichText);
+    m_readout->setWordWrap(true);
+    m_readout->setMinimumWidth(200);
+    QFont mono = m_readout->font();
+    mono.setPointSize(9);
+    m_readout->setFont(mono);
+    top->addWidget(m_readout, 1);
+
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(2);
+    layout->addLayout(top);
+    m_grid = new QWidget;
+    layout->addWidget(m_grid, 1);
+
+    connect(m_windowBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this](int i) { setWindow(static_cast<Window>(i)); });
+    connect(m_pauseButton, &QPushButton::toggled, this, &Dashboard::setPaused);
+    connect(m_fitButton, &QPushButton::clicked, this, &Dashboard::fit);
+    buildPlots();
+    configure(m_setup);
+}
+
+Dashboard::~Dashboard() = default;
+
+void Dashboard::buildPlots()
+{
+    auto *grid = new QGridLayout(m_grid);
+    grid->setContentsMargins(0, 0, 0, 0);
+    grid->setSpacing(2);
+    m_yPlot = new PlotView(tr("Output"), QString());
+    m_uPlot = new PlotView(tr("Input"), QString());
+    m_thetaPlot = new PlotView(tr("Parameter estimates θ̂"), QString());
+    m_sigmaPlot = new PlotView(tr("Dead-zone bound σ̂ and model error |e|"), QString());
+    m_zetaPlot = new PlotView(tr("Unmodelled dynamics ζ̂ and model error e"), QString());
+    m_switchPlot = new PlotView(tr("Switch χ, weight λ and sliding variable s"), QString());
+    m_plots = {m_yPlot, m_uPlot, m_thetaPlot, m_sigmaPlot, m_zetaPlot, m_switchPlot};
+    const char *names[] = {"plotY", "plotU", "plotTheta", "plotSigma", "plotZeta", "plotSwitch"};
+    for (int i = 0; i < m_plots.size(); ++i) {
+        PlotView *p = m_plots[i];
+        p->setObjectName(QLatin1String(names[i]));
+        p->setMarkers(&m_markers);
+        grid->addWidget(p, i / 2, i % 2);
+        connect(p, &PlotView::cursorMoved, this, &Dashboard::setCursorTime);
+        connect(p, &PlotView::userRangeChanged, this, &Dashboard::setRange);
+        connect(p, &PlotView::fitRequested, this, &Dashboard::fit);
+    }
+    for (int r = 0; r < 3; ++r)
+        grid->setRowStretch(r, 1);
+}
+
+void Dashboard::configure(const PlotSetup &setup)
+{
+    m_setup = setup;
+    if (setup.outputUnit == QLatin1String("m")) {
+        m_scale = 1000.0;
+        m_displayUnit = QStringLiteral("mm");
+    } else {
+        m_scale = 1.0;
+        m_displayUnit = setup.outputUnit;
+    }
+    const std::size_t cap = capacityFor(setup.samplePeriod);
+    if (cap != m_store.capacity())
+        m_store = SeriesStore(cap);
+    m_store.clear();
+    m_store.setOrders(setup.nb, setup.na);
+    m_markers.clear();
+    for (PlotView *p : m_plots)
+        p->clearTraces();
+
+    const QString out = unitSuffix(m_displayUnit);
+    const QString in = unitSuffix(setup.inputUnit);
+    const QString time = tr("time t") + unitSuffix(setup.timeUnit);
+    for (PlotView *p : m_plots)
+        p->setTimeLabel(time);
+    auto named = [](const QString &name, const char *symbol) {
+        return name.isEmpty() || name == QLatin1String(symbol)
+                   ? QLatin1String(symbol)
+                   : name + QLatin1Char(' ') + QLatin1String(symbol);
+    };
+    const bool limited = setup.uMin > -1e299 || setup.uMax < 1e299;
+    m_yPlot->setTitle(tr("Output %1 and reference y*").arg(named(setup.outputName, "y")));
+    m_yPlot->setValueLabel(tr("y, y*") + out);
+    m_uPlot->setTitle(limited ? tr("Input %1 with its limits").arg(named(setup.inputName, "u"))
+                              : tr("Input %1").arg(named(setup.inputName, "u")));
+    m_uPlot->setValueLabel(tr("u") + in);
+    m_uPlot->setLimits(setup.uMin > -1e299 ? setup.uMin : kNaN,
+                       setup.uMax < 1e299 ? setup.uMax : kNaN);
+    m_thetaPlot->setValueLabel(tr("â") + unitSuffix(QString()));
+    QString bUnit;
+    if (!m_displayUnit.isEmpty() || !setup.inputUnit.isEmpty())
+        bUnit = (m_displayUnit.isEmpty() ? QStringLiteral("1") : m_displayUnit) + QLatin1Char('/') +
+                (setup.inputUnit.isEmpty() ? QStringLiteral("1") : setup.inputUnit);
+    m_thetaPlot->setRightLabel(tr("b̂") + unitSuffix(bUnit));
+    m_sigmaPlot->setValueLabel(tr("σ̂, |e|") + out);
+    m_zetaPlot->setValueLabel(tr("ζ̂, e") + out);
+    m_switchPlot->setValueLabel(tr("χ, λ") + unitSuffix(QString()));
+    m_switchPlot->setRightLabel(tr("s") + out);
+    addLiveTraces();
+    // Overlaid runs stay for comparison with the new run.
+    for (std::size_t i = 0; i < m_overlays.size(); ++i)
+        addOverlayTraces(m_overlays[i].store.get(), m_overlays[i].name, static_cast<int>(i));
+    m_t0 = 0.0;
+    m_t1 = windowSeconds() > 0 ? windowSeconds() : 10.0;
+    updateReadout();
+}
+
+void Dashboard::addLiveTraces()
+{
+    using C = SeriesStore::Channel;
+    m_yPlot->addTrace(&m_store, C::YRef, tr("y*"), paletteColor(1), m_scale, false, Qt::DashLine);
+    m_yPlot->addTrace(&m_store, C::Y, tr("y"), paletteColor(0), m_scale);
+    m_uPlot->addTrace(&m_store, C::U, tr("u"), paletteColor(0));
+    // The output and the input: the traces one reads first, a little bolder.
+    m_yPlot->setTraceWidth(1, 1.6);
+    m_uPlot->setTraceWidth(0, 1.6);
+    for (int i = 0; i < m_setup.nb + m_setup.na; ++i)
+        m_thetaPlot->setTraceWidth(i, 1.4); // smooth: cheap to draw wide
+    m_sigmaPlot->setTraceWidth(1, 1.6);
+    int colour = 0;
+    for (int i = 0; i < m_setup.nb; ++i)
+        m_thetaPlot->addTrace(&m_store, C::Theta + i, QStringLiteral("b̂%1").arg(i + 1),
+                              paletteColor(colour++), m_scale, true, Qt::DashLine);
+    for (int i = 0; i < m_setup.na; ++i)
+        m_thetaPlot->addTrace(&m_store, C::Theta + m_setup.nb + i, QStringLiteral("â%1").arg(i + 1),
+                              paletteColor(colour++));
+    m_sigmaPlot->addTrace(&m_store, C::AbsE, tr("|e|"), paletteColor(7), m_scale);
+    m_sigmaPlot->addTrace(&m_store, C::SigmaHat, tr("σ̂"), paletteColor(3), m_scale);
+    m_zetaPlot->addTrace(&m_store, C::E, tr("e"), paletteColor(7), m_scale);
+    m_zetaPlot->addTrace(&m_store, C::ZetaHat, tr("ζ̂"), paletteColor(2), m_scale);
+    m_switchPlot->addTrace(&m_store, C::Chi, tr("χ"), paletteColor(4));
+    m_switchPlot->addTrace(&m_store, C::Lambda, tr("λ"), paletteColor(5));
+    m_switchPlot->addTrace(&m_store, C::SlidingS, tr("s"), paletteColor(9), m_scale, true);
+}
+
+void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, int n)
+{
+    using C = SeriesStore::Channel;
+    const QColor c = faded(paletteColor(6 + n));
+    const QString tag = QStringLiteral(" (") + name + QLatin1Char(')');
+    m_yPlot->addTrace(store, C::Y, tr("y") + tag, c, m_scale, false, Qt::DashDotLine, true);
+    m_uPlot->addTrace(store, C::U, tr("u") + tag, c, 1.0, false, Qt::DashDotLine, true);
+    for (int i = 0; i < store->nb() + store->na(); ++i) {
+        const bool b = i < store->nb();
+        m_thetaPlot->addTrace(store, C::Theta + i,
+                              (b ? QStringLiteral("b̂%1") : QStringLiteral("â%1"))
+                                      .arg(b ? i + 1 : i - store->nb() + 1) +
+                                  tag,
+                              faded(paletteColor(i)), b ? m_scale : 1.0, b, Qt::DotLine, true);
+    }
+    m_sigmaPlot->addTrace(store, C::SigmaHat, tr("σ̂") + tag, c, m_scale, false, Qt::DashDotLine,
+                          true);
+    m_zetaPlot->addTrace(store, C::ZetaHat, tr("ζ̂") + tag, c, m_scale, false, Qt::DashDotLine,
+                         true);
+    m_switchPlot->addTrace(store, C::SlidingS, tr("s") + tag, c, m_scale, true, Qt::DashDotLine,
+                           true);
+}
+
+int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store)
+{
+    const SeriesStore *raw = store.get();
+    addOverlayTraces(raw, name, static_cast<int>(m_overlays.size()));
+    m_overlays.push_back(Overlay{name, std::move(store)});
+    replot();
+    return static_cast<int>(m_overlays.size()) - 1;
+}
+
+void Dashboard::clearOverlays()
+{
+    for (PlotView *p : m_plots)
+        p->removeOverlayTraces();
+    m_overlays.clear();
+}
+
+void Dashboard::clearData()
+{
+    m_store.clear();
+    m_markers.clear();
+    replot();
+}
+
+void Dashboard::addMarker(double t, const QString &label, const QColor &color)
+{
+    m_markers.append(PlotMarker{t, label, color});
+}
+
+double Dashboard::windowSeconds() const
+{
+    switch (m_window) {
+    case Window::Seconds10:
+        return 10.0;
+    case Window::Seconds60:
+        return 60.0;
+    case Window::All:
+        break;
+    }
+    return 0.0;
+}
+
+void Dashboard::liveRange(double &t0, double &t1) const
+{
+    const double w = windowSeconds();
+    const double first = m_store.firstTime(), last = m_store.lastTime();
+    if (w > 0) {
+        // The window moves in steps of 4 pixels, not every frame: each move re-lays out every
+        // time axis (a third of a frame's cost), and at 1 kHz in a 60 s window the data
+        // advances half a pixel per frame.
+        const double px = m_plots.isEmpty() ? 0.0 : m_plots.first()->chart()->plotArea().width();
+        const double step = px > 16 ? 4.0 * w / px : 0.0;
+        t1 = std::max(last, first + w);
+        if (step > 0 && last > first + w)
+            t1 = first + w + std::ceil((last - first - w) / step) * step;
+        t0 = t1 - w;
+        return;
+    }
+    t0 = first;
+    t1 = last;
+    for (const Overlay &o : m_overlays) {
+        if (o.store->empty())
+            continue;
+        if (m_store.empty()) {
+            t0 = o.store->firstTime();
+            t1 = o.store->lastTime();
+        }
+        t0 = std::min(t0, o.store->firstTime());
+        t1 = std::max(t1, o.store->lastTime());
+    }
+    if (!(t1 > t0))
+        t1 = t0 + 1.0;
+}
+
+void Dashboard::replot()
+{
+    if (!m_paused)
+        liveRange(m_t0, m_t1);
+    for (PlotView *p : m_plots)
+        p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom);
+    if (!m_paused && std::isnan(m_cursorT))
+        updateReadout();
+}
+
+void Dashboard::setWindow(Window window)
+{
+    m_window = window;
+    if (m_windowBox->currentIndex() != static_cast<int>(window))
+        m_windowBox->setCurrentIndex(static_cast<int>(window));
+    if (m_paused) {
+        double t0, t1;
+        liveRange(t0, t1);
+        m_t0 = t0;
+        m_t1 = t1;
+    }
+    replot();
+}
+
+void Dashboard::setPaused(bool paused)
+{
+    if (m_paused == paused)
+        return;
+    m_paused = paused;
+    m_userValueZoom = false;
+    if (m_pauseButton->isChecked() != paused)
+        m_pauseButton->setChecked(paused);
+    m_pauseButton->setText(paused ? tr("Resume plots") : tr("Pause plots"));
+    for (PlotView *p : m_plots)
+        p->setPaused(paused);
+    if (!paused)
+        m_cursorT = kNaN;
+    replot();
+    emit pausedChanged(paused);
+}
+
+void Dashboard::setRange(double t0, double t1)
+{
+    if (!m_paused || !(t1 > t0))
+        return;
+    m_t0 = t0;
+    m_t1 = t1;
+    m_userValueZoom = true;
+    replot();
+}
+
+void Dashboard::fit()
+{
+    double t0, t1;
+    const Window saved = m_window;
+    m_window = Window::All;
+    liveRange(t0, t1);
+    m_window = saved;
+    m_userValueZoom = false;
+    if (m_paused) {
+        m_t0 = t0;
+        m_t1 = t1;
+    } else {
+        setWindow(Window::All);
+        return;
+    }
+    replot();
+}
+
+void Dashboard::setCursorTime(double t)
+{
+    m_cursorT = t;
+    for (PlotView *p : m_plots)
+        p->setCursorTime(t);
+    updateReadout();
+}
+
+QString Dashboard::cursorText() const
+{
+    QString plain = m_readout->text();
+    return plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
+}
+
+void Dashboard::updateReadout()
+{
+    if (m_store.empty()) {
+        m_readout->setText(tr("no data yet"));
+        return;
+    }
+    const double t = std::isfinite(m_cursorT) ? m_cursorT : m_store.lastTime();
+    const std::size_t i = m_store.nearest(t);
+    using C = SeriesStore::Channel;
+    auto v = [&](int c, double scale = 1.0) {
+        return number(static_cast<double>(m_store.value(c, i)) * scale);
+    };
+    // Symbols in bold: the hat of σ̂, ζ̂ only shows in the bold face of small fonts.
+    QString text =
+        (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
+        QStringLiteral("<b>t</b> = %1 %2").arg(number(m_store.time(i)), m_setup.timeUnit);
+    const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
+    const QString iu =
+        m_setup.inputUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.inputUnit;
+    text += QStringLiteral(" | <b>y*</b> %1%2 | <b>y</b> %3%2 | <b>u</b> %4%5 | <b>e</b> %6%2 | "
+                           "<b>σ̂</b> %7%2 | <b>ζ̂</b> %8%2")
+                .arg(v(C::YRef, m_scale), ou, v(C::Y, m_scale), v(C::U), iu, v(C::E, m_scale),
+                     v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
+    text += QStringLiteral(" | <b>χ</b> %1 | <b>λ</b> %2 | <b>s</b> %3%4")
+                .arg(v(C::Chi), v(C::Lambda), v(C::SlidingS, m_scale), ou);
+    for (int k = 0; k < m_store.nb(); ++k)
+        text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
+    for (int k = 0; k < m_store.na(); ++k)
+        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + m_store.nb() + k));
+    m_readout->setText(text);
+}
+
+bool Dashboard::savePng(const QString &path, QString *error) const
+{
+    const QImage image = const_cast<Dashboard *>(this)->grab().toImage();
+    if (image.isNull() || !image.save(path, "PNG")) {
+        if (error)
+            *error = tr("cannot write %1").arg(path);
+        return false;
+    }
+    return true;
+}
+
+int Dashboard::seriesCount() const
+{
+    int n = 0;
+    for (const PlotView *p : m_plots)
+        n += p->seriesCount();
+    return n;
+}
+
+int Dashboard::pointsDrawn() const
+{
+    int n = 0;
+    for (const PlotView *p : m_plots)
+        n += p->pointsDrawn();
+    return n;
+}
+
+} // namespace riasmc::ui

@@ -1,0 +1,136 @@
+#pragma once
+// The live plots of a run: y with y*; u with its limits; every component of θ̂; σ̂ with |e|;
+// ζ̂ with e; χ, λ and s. The dashboard owns the data store (a bounded ring of the drained
+// samples, SeriesStore) and replots once per frame when its owner calls replot(), never per
+// sample. Above the plots: the time window (10 s, 60 s, all), pause / resume (recording goes
+// on while paused; zoom and pan are then free), fit, PNG export, and the cursor read-out of
+// every signal at the time under the mouse. Previous runs can be overlaid (dashed).
+//
+// Display units: an output in metres is shown in millimetres (σ̂, |e|, ζ̂, e and s with it).
+//
+// Threading: GUI thread only.
+
+#include "ui/plot_view.h"
+#include "ui/series_store.h"
+
+#include <QList>
+#include <QString>
+#include <QWidget>
+#include <memory>
+#include <vector>
+
+class QComboBox;
+class QLabel;
+class QPushButton;
+
+namespace riasmc::ui {
+
+/// What the plots need to know about the run: names, units and limits.
+struct PlotSetup
+{
+    QString timeUnit = QStringLiteral("s");
+    QString outputName = QStringLiteral("y"); ///< e.g. "displacement"
+    QString outputUnit;                       ///< of y as recorded (e.g. "m")
+    QString inputName = QStringLiteral("u");  ///< e.g. "current"
+    QString inputUnit;                        ///< e.g. "A"
+    double uMin = -1e300, uMax = 1e300;
+    int nb = 2, na = 2;
+    double samplePeriod = 0.005;
+};
+
+class Dashboard : public QWidget
+{
+    Q_OBJECT
+public:
+    enum class Window
+    {
+        Seconds10,
+        Seconds60,
+        All
+    };
+    explicit Dashboard(QWidget *parent = nullptr);
+    ~Dashboard() override;
+
+    /// Sets names, units and limits, and sizes the store; clears the data and markers (the
+    /// overlaid runs stay).
+    void configure(const PlotSetup &setup);
+    const PlotSetup &setup() const { return m_setup; }
+    /// Appends one drained sample (cheap: no drawing).
+    void append(const Sample &sample) { m_store.append(sample); }
+    /// Redraws every plot (decimated to the pixel width). Call once per frame.
+    void replot();
+    void clearData();
+
+    void addMarker(double t, const QString &label, const QColor &color);
+    int markerCount() const { return static_cast<int>(m_markers.size()); }
+
+    /// Overlays a previous run (its own store) on the plots; returns its index.
+    int addOverlay(const QString &name, std::unique_ptr<SeriesStore> store);
+    void clearOverlays();
+    int overlayCount() const { return static_cast<int>(m_overlays.size()); }
+
+    void setWindow(Window window);
+    Window window() const { return m_window; }
+    void setPaused(bool paused);
+    bool paused() const { return m_paused; }
+    /// The time range shown (while paused: the user's).
+    double rangeStart() const { return m_t0; }
+    double rangeEnd() const { return m_t1; }
+    void setRange(double t0, double t1); ///< paused only
+    /// Fits the time range to all the data (switches a live view to the "all" window).
+    void fit();
+
+    /// Cursor at time t: a line on every plot and the read-out of every signal there.
+    void setCursorTime(double t);
+    QString cursorText() const;
+
+    bool savePng(const QString &path, QString *error) const;
+
+    const SeriesStore &store() const { return m_store; }
+    /// Display scale of the output (1000 for m -> mm) and its unit.
+    double displayScale() const { return m_scale; }
+    QString displayUnit() const { return m_displayUnit; }
+    QList<PlotView *> plots() const { return m_plots; }
+    /// Series in all plots (traces and limit lines).
+    int seriesCount() const;
+    /// Points handed to the charts by the last replot (all plots).
+    int pointsDrawn() const;
+
+signals:
+    void pausedChanged(bool paused);
+
+private:
+    void buildPlots();
+    void addLiveTraces();
+    void addOverlayTraces(const SeriesStore *store, const QString &name, int index);
+    void updateReadout();
+    double windowSeconds() const; ///< 0: all
+    void liveRange(double &t0, double &t1) const;
+
+    PlotSetup m_setup;
+    double m_scale = 1.0;  ///< output display scale (1000 for m -> mm)
+    QString m_displayUnit; ///< output display unit
+    SeriesStore m_store;
+    struct Overlay
+    {
+        QString name;
+        std::unique_ptr<SeriesStore> store;
+    };
+    std::vector<Overlay> m_overlays;
+    QList<PlotMarker> m_markers;
+    QList<PlotView *> m_plots;
+    PlotView *m_yPlot = nullptr, *m_uPlot = nullptr, *m_thetaPlot = nullptr, *m_sigmaPlot = nullptr,
+             *m_zetaPlot = nullptr, *m_switchPlot = nullptr;
+    QWidget *m_grid = nullptr;
+    QComboBox *m_windowBox = nullptr;
+    QPushButton *m_pauseButton = nullptr;
+    QPushButton *m_fitButton = nullptr;
+    QLabel *m_readout = nullptr;
+    Window m_window = Window::Seconds60;
+    bool m_paused = false;
+    bool m_userValueZoom = false; ///< paused and zoomed: keep the value axes
+    double m_t0 = 0.0, m_t1 = 10.0;
+    double m_cursorT;
+};
+
+} // namespace riasmc::ui

@@ -1,0 +1,237 @@
+#include "ui/gui_main.h"
+
+#include "ui/app_icon.h"
+#include "ui/dashboard.h"
+#include "ui/main_window.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QElapsedTimer>
+#include <QImage>
+#include <QTemporaryDir>
+#include <QTextStream>
+#include <QThread>
+#include <cstdio>
+
+namespace riasmc::ui {
+
+namespace {
+
+int usage(const QString &message)
+{
+    QTextStream(stderr) << "riasmc-tuner: " << message << "\n";
+    return 2;
+}
+
+bool haveDisplay()
+{
+    return !qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") ||
+           !qEnvironmentVariableIsEmpty("DISPLAY") ||
+           !qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY");
+}
+
+void setNames()
+{
+    QApplication::setApplicationName(QStringLiteral("riasmc-tuner"));
+    QApplication::setOrganizationName(QStringLiteral("riasmc"));
+    QApplication::setApplicationDisplayName(QStringLiteral("RIASMC Tuner"));
+    QApplication::setDesktopFileName(QStringLiteral("riasmc-tuner"));
+}
+
+struct GuiArgs
+{
+    QString preset;
+    QString overlay;
+    QString screenshot;
+    double duration = 0.0;
+    bool haveDuration = false;
+    int width = 1440, height = 900;
+    bool available = false;
+};
+
+bool parse(const QStringList &args, GuiArgs &a, QString *error)
+{
+    for (int i = 0; i < args.size(); ++i) {
+        const QString &arg = args[i];
+        auto value = [&](const char *name, QString &out) {
+            if (arg == QLatin1String(name)) {
+                if (i + 1 >= args.size()) {
+                    *error = QStringLiteral("%1 needs a value").arg(QLatin1String(name));
+                    return false;
+                }
+                out = args[++i];
+                return true;
+            }
+            out = arg.mid(static_cast<int>(qstrlen(name)) + 1);
+            return true;
+        };
+        auto is = [&](const char *name) {
+            return arg == QLatin1String(name) ||
+                   arg.startsWith(QLatin1String(name) + QLatin1Char('='));
+        };
+        QString v;
+        if (arg == QLatin1String("--gui")) {
+            continue;
+        } else if (arg == QLatin1String("--gui-available")) {
+            a.available = true;
+        } else if (is("--preset")) {
+            if (!value("--preset", a.preset))
+                return false;
+        } else if (is("--overlay")) {
+            if (!value("--overlay", a.overlay))
+                return false;
+        } else if (is("--screenshot")) {
+            if (!value("--screenshot", a.screenshot))
+                return false;
+        } else if (is("--duration")) {
+            if (!value("--duration", v))
+                return false;
+            bool ok = false;
+            a.duration = v.toDouble(&ok);
+            if (!ok || !(a.duration > 0) || a.duration > 1e6) {
+                *error = QStringLiteral("--duration %1 is invalid: valid is a number of seconds, "
+                                        "0 < S <= 1e6")
+                             .arg(v);
+                return false;
+            }
+            a.haveDuration = true;
+        } else if (is("--size")) {
+            if (!value("--size", v))
+                return false;
+            const QStringList wh = v.split(QLatin1Char('x'));
+            bool ok1 = false, ok2 = false;
+            if (wh.size() == 2) {
+                a.width = wh[0].toInt(&ok1);
+                a.height = wh[1].toInt(&ok2);
+            }
+            if (!ok1 || !ok2 || a.width < 640 || a.height < 400 || a.width > 8000 ||
+                a.height > 8000) {
+                *error = QStringLiteral("--size %1 is invalid: valid is WxH with 640 <= W <= 8000, "
+                                        "400 <= H <= 8000")
+                             .arg(v);
+                return false;
+            }
+        } else {
+            *error = QStringLiteral("unknown GUI option '%1' (see --help)").arg(arg);
+            return false;
+        }
+    }
+    if (!a.screenshot.isEmpty() && !a.haveDuration) {
+        *error = QStringLiteral("--screenshot needs --duration S (seconds of simulated time)");
+        return false;
+    }
+    if (a.screenshot.isEmpty() && a.haveDuration) {
+        *error = QStringLiteral("--duration is for --screenshot (a run's length is "
+                                "scenario.duration_s in the GUI)");
+        return false;
+    }
+    return true;
+}
+
+int screenshot(const GuiArgs &a)
+{
+    QTemporaryDir runs;
+    MainWindow w;
+    if (qEnvironmentVariableIsEmpty("RIASMC_RUNS_DIR"))
+        w.setRunsFolder(runs.path());
+    QString error;
+    const QString preset = a.preset.isEmpty() ? QStringLiteral("sma-setpoint-500g") : a.preset;
+    if (!w.selectPreset(preset, &error))
+        return usage(QStringLiteral("--preset %1: %2").arg(preset, error));
+    if (!a.overlay.isEmpty() && !w.openOverlay(a.overlay, &error))
+        return usage(QStringLiteral("--overlay: %1").arg(error));
+    w.setDuration(a.duration);
+    w.setPace(MainWindow::PaceChoice::Fast);
+    w.dashboard()->setWindow(Dashboard::Window::All);
+    w.resize(a.width, a.height);
+    w.show();
+    QApplication::processEvents();
+    if (!w.startRun()) {
+        QTextStream(stderr) << "riasmc-tuner: --screenshot: the run did not start: "
+                            << w.lastMessage() << "\n";
+        return 3;
+    }
+    QElapsedTimer clock;
+    clock.start();
+    while (w.state() == MainWindow::RunState::Running ||
+           w.state() == MainWindow::RunState::Stopping) {
+        QApplication::processEvents(QEventLoop::AllEvents, 20);
+        QThread::msleep(5);
+        if (clock.elapsed() > 300000) {
+            w.stopRun();
+            QTextStream(stderr) << "riasmc-tuner: --screenshot: the run took over 300 s; stopped\n";
+        }
+    }
+    const bool faulted = w.state() == MainWindow::RunState::Fault;
+    w.dashboard()->replot();
+    for (int i = 0; i < 5; ++i)
+        QApplication::processEvents();
+    const QImage image = w.grab().toImage();
+    if (image.isNull() || !image.save(a.screenshot, "PNG")) {
+        QTextStream(stderr) << "riasmc-tuner: --screenshot " << a.screenshot
+                            << ": cannot write the image\n";
+        return 3;
+    }
+    QTextStream out(stdout);
+    out << "screenshot: " << a.screenshot << " (" << image.width() << "x" << image.height() << ", "
+        << w.samplesSeen() << " samples, " << a.duration << " s simulated)\n";
+    if (faulted) {
+        QTextStream(stderr) << "riasmc-tuner: the run ended by a fault: " << w.lastMessage()
+                            << "\n";
+        return 3;
+    }
+    return 0;
+}
+
+} // namespace
+
+bool isGuiCommand(const QStringList &args)
+{
+    if (args.isEmpty())
+        return true;
+    const QString &first = args.first();
+    return first == QLatin1String("--gui") || first == QLatin1String("--gui-available") ||
+           first.startsWith(QLatin1String("--screenshot")) ||
+           first.startsWith(QLatin1String("--preset")) ||
+           first.startsWith(QLatin1String("--overlay"));
+}
+
+int guiMain(int argc, char **argv, const QStringList &args)
+{
+    GuiArgs a;
+    QString error;
+    if (!parse(args, a, &error))
+        return usage(error);
+    if (a.available) {
+        if (!haveDisplay()) {
+            QTextStream(stderr) << "riasmc-tuner: no display (DISPLAY, WAYLAND_DISPLAY or "
+                                   "QT_QPA_PLATFORM) for the GUI\n";
+            return 1;
+        }
+        QApplication app(argc, argv);
+        QTextStream(stdout) << "GUI available (platform " << QApplication::platformName() << ")\n";
+        return 0;
+    }
+    if (!a.screenshot.isEmpty() && !haveDisplay())
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    if (!haveDisplay())
+        return usage(QStringLiteral("no display for the GUI (set DISPLAY, or "
+                                    "QT_QPA_PLATFORM=offscreen, or give a command: see --help)"));
+    QApplication app(argc, argv);
+    setNames();
+    QApplication::setWindowIcon(appIcon());
+    if (!a.screenshot.isEmpty()) {
+        // Settings of its own: a screenshot neither depends on nor changes the user's layout.
+        QApplication::setApplicationName(QStringLiteral("riasmc-tuner-screenshot"));
+        return screenshot(a);
+    }
+    MainWindow w;
+    if (!a.preset.isEmpty() && !w.selectPreset(a.preset, &error))
+        return usage(QStringLiteral("--preset %1: %2").arg(a.preset, error));
+    if (!a.overlay.isEmpty() && !w.openOverlay(a.overlay, &error))
+        return usage(QStringLiteral("--overlay: %1").arg(error));
+    w.show();
+    return QApplication::exec();
+}
+
+} // namespace riasmc::ui

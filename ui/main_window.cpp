@@ -1,0 +1,1063 @@
+#include "ui/main_window.h"
+
+#include "app/run_session.h"
+#include "app/runner.h"
+#include "core/recorder.h"
+#include "ui/app_icon.h"
+#include "ui/dashboard.h"
+#include "ui/device_panel.h"
+#include "ui/param_editor.h"
+#include "ui/run_csv.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QLabel>
+#include <QListWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSettings>
+#include <QShortcut>
+#include <QSplitter>
+#include <QStandardPaths>
+#include <QStatusBar>
+#include <QTabWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <cmath>
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+namespace riasmc::ui {
+
+namespace {
+
+constexpr int kFrameMs = 30; // 33 frames per second
+
+QJsonArray toArray(const Poly &p)
+{
+    QJsonArray a;
+    for (int i = 0; i < p.size(); ++i)
+        a.append(p[i]);
+    return a;
+}
+
+QString fmt(double v, int digits = 4)
+{
+    return std::isfinite(v) ? QString::number(v, 'g', digits) : QStringLiteral("–");
+}
+
+/// "controller.epsilon" -> "ε" for the plot markers.
+QString shortKey(const std::string &key)
+{
+    static const QList<QPair<QString, QString>> names = {
+        {QStringLiteral("controller.epsilon"), QStringLiteral("ε")},
+        {QStringLiteral("controller.chi_bar"), QStringLiteral("χ̄")},
+        {QStringLiteral("controller.gamma"), QStringLiteral("Γ")},
+        {QStringLiteral("controller.theta0"), QStringLiteral("θ̂(0)")},
+        {QStringLiteral("controller.sigma0"), QStringLiteral("σ̂(0)")},
+        {QStringLiteral("controller.r0"), QStringLiteral("r(0)")},
+        {QStringLiteral("controller.p_fixed"), QStringLiteral("P̂")},
+        {QStringLiteral("controller.q_fixed"), QStringLiteral("Q̂′")},
+        {QStringLiteral("controller.u_min"), QStringLiteral("u_min")},
+        {QStringLiteral("controller.u_max"), QStringLiteral("u_max")},
+        {QStringLiteral("controller.type"), QStringLiteral("weights")}};
+    const QString k = QString::fromStdString(key);
+    for (const auto &[full, symbol] : names)
+        if (full == k)
+            return symbol;
+    return k.section(QLatin1Char('.'), -1);
+}
+
+/// While a run is on, the GUI thread leaves the last CPU to the control thread: the loop's
+/// threads are started with every CPU allowed (threads inherit their creator's mask), and the
+/// GUI thread then keeps to the others, so that the scheduler can wake the control thread
+/// where the GUI is not painting. allCpus = true gives the GUI thread every CPU back.
+void placeGuiThread(bool allCpus)
+{
+    const int n = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+    if (n < 2 || n > CPU_SETSIZE || qEnvironmentVariableIsSet("RIASMC_GUI_NO_PIN"))
+        return;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int i = 0; i < (allCpus ? n : n - 1); ++i)
+        CPU_SET(i, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+} // namespace
+
+MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
+{
+    setWindowTitle(tr("RIASMC Tuner"));
+    setWindowIcon(appIcon());
+    buildUi();
+    buildMenus();
+    const QByteArray env = qgetenv("RIASMC_RUNS_DIR");
+    m_runsFolder =
+        !env.isEmpty()
+            ? QString::fromLocal8Bit(env)
+            : QSettings()
+                  .value(QStringLiteral("runs/folder"),
+                         QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) +
+                             QStringLiteral("/runs"))
+                  .toString();
+    m_devicePanel->setBackends(app::pluginRegistry());
+    restoreSettings();
+    m_timer = new QTimer(this);
+    m_timer->setTimerType(Qt::PreciseTimer);
+    connect(m_timer, &QTimer::timeout, this, &MainWindow::frame);
+    m_timer->start(kFrameMs);
+    updateStatus();
+}
+
+MainWindow::~MainWindow()
+{
+    if (m_session) {
+        m_session->requestStop();
+        m_session->finish(nullptr);
+    }
+}
+
+void MainWindow::buildUi()
+{
+    m_dashboard = new Dashboard;
+    m_editor = new ParamEditor;
+    m_devicePanel = new DevicePanel;
+
+    // Run control: always visible above the tabs.
+    m_stateLabel = new QLabel;
+    m_stateLabel->setObjectName(QStringLiteral("runState"));
+    m_stateLabel->setAlignment(Qt::AlignCenter);
+    m_stateLabel->setMinimumHeight(30);
+    QFont big = m_stateLabel->font();
+    big.setPointSize(big.pointSize() + 2);
+    big.setBold(true);
+    m_stateLabel->setFont(big);
+    m_eStopButton = new QPushButton(tr("E-STOP  (Esc)"));
+    m_eStopButton->setObjectName(QStringLiteral("eStop"));
+    m_eStopButton->setMinimumHeight(56);
+    m_eStopButton->setFont(big);
+    m_eStopButton->setStyleSheet(
+        QStringLiteral("QPushButton { background: #c62828; color: white; border: 3px solid #7f0000;"
+                       " border-radius: 6px; font-size: 18pt; font-weight: bold; }"
+                       " QPushButton:pressed { background: #8e0000; }"));
+    m_eStopButton->setToolTip(tr("Emergency stop: hold the device's safe output (recording goes "
+                                 "on). Shortcut: Esc, anywhere in the window."));
+    m_startButton = new QPushButton(tr("Start (F5)"));
+    m_startButton->setObjectName(QStringLiteral("start"));
+    m_stopButton = new QPushButton(tr("Stop (Shift+F5)"));
+    m_stopButton->setObjectName(QStringLiteral("stop"));
+    m_resetEStopButton = new QPushButton(tr("Reset E-STOP"));
+    m_resetEStopButton->setObjectName(QStringLiteral("resetEStop"));
+    m_resetEstimatorButton = new QPushButton(tr("Reset estimator"));
+    m_resetEstimatorButton->setObjectName(QStringLiteral("resetEstimator"));
+    m_resetEstimatorButton->setToolTip(tr("θ̂, σ̂, r back to θ̂(0), σ̂(0), r(0) at the next cycle"));
+    m_presetBox = new QComboBox;
+    m_presetBox->setObjectName(QStringLiteral("preset"));
+    for (const auto &[name, description] : app::builtinPresets()) {
+        m_presetBox->addItem(name, name);
+        m_presetBox->setItemData(m_presetBox->count() - 1, description, Qt::ToolTipRole);
+    }
+    m_scenarioBox = new QComboBox;
+    m_scenarioBox->setObjectName(QStringLiteral("scenario"));
+    m_paceBox = new QComboBox;
+    m_paceBox->setObjectName(QStringLiteral("pace"));
+    m_paceBox->addItem(tr("real time"));
+    m_paceBox->addItem(tr("10× real time"));
+    m_paceBox->addItem(tr("as fast as possible"));
+    m_durationBox = new QDoubleSpinBox;
+    m_durationBox->setObjectName(QStringLiteral("duration"));
+    m_durationBox->setRange(0.0, 1e6);
+    m_durationBox->setDecimals(1);
+    m_durationBox->setSuffix(tr(" s"));
+    m_durationBox->setSpecialValueText(tr("as in preset"));
+    m_messageLabel = new QLabel;
+    m_messageLabel->setObjectName(QStringLiteral("runMessage"));
+    m_messageLabel->setWordWrap(true);
+    m_messageLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_metricsLabel = new QLabel;
+    m_metricsLabel->setObjectName(QStringLiteral("metrics"));
+    m_metricsLabel->setWordWrap(true);
+
+    auto *runBox = new QGroupBox(tr("Run"));
+    auto *runLayout = new QVBoxLayout(runBox);
+    runLayout->addWidget(m_stateLabel);
+    runLayout->addWidget(m_eStopButton);
+    auto *buttons = new QGridLayout;
+    buttons->addWidget(m_startButton, 0, 0);
+    buttons->addWidget(m_stopButton, 0, 1);
+    buttons->addWidget(m_resetEstimatorButton, 1, 0);
+    buttons->addWidget(m_resetEStopButton, 1, 1);
+    runLayout->addLayout(buttons);
+    auto *choose = new QFormLayout;
+    choose->addRow(tr("Preset"), m_presetBox);
+    choose->addRow(tr("Scenario"), m_scenarioBox);
+    choose->addRow(tr("Duration"), m_durationBox);
+    choose->addRow(tr("Pacing"), m_paceBox);
+    runLayout->addLayout(choose);
+    runLayout->addWidget(m_metricsLabel);
+    runLayout->addWidget(m_messageLabel);
+
+    // Files and event log tab.
+    m_eventList = new QListWidget;
+    m_eventList->setObjectName(QStringLiteral("eventLog"));
+    m_filesLabel = new QLabel;
+    m_filesLabel->setWordWrap(true);
+    m_filesLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    auto *filesTab = new QWidget;
+    auto *filesLayout = new QVBoxLayout(filesTab);
+    auto *fileButtons = new QGridLayout;
+    auto addFileButton = [&](const QString &text, const char *name, int row, int column,
+                             auto slot) {
+        auto *b = new QPushButton(text);
+        b->setObjectName(QLatin1String(name));
+        fileButtons->addWidget(b, row, column);
+        connect(b, &QPushButton::clicked, this, slot);
+        return b;
+    };
+    addFileButton(tr("Export CSV…"), "exportCsv", 0, 0, [this] {
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Export run CSV"), QString(), tr("CSV (*.csv)"));
+        QString error;
+        if (!path.isEmpty() && !exportCsv(path, &error))
+            showMessage(error, true);
+    });
+    addFileButton(tr("Plots to PNG…"), "savePng", 0, 1, [this] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Save plots"), QString(),
+                                                          tr("PNG image (*.png)"));
+        QString error;
+        if (!path.isEmpty() && !savePlotsPng(path, &error))
+            showMessage(error, true);
+    });
+    addFileButton(tr("Overlay a run…"), "openOverlay", 1, 0, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Overlay a previous run"),
+                                                          m_runsFolder, tr("Run CSV (*.csv)"));
+        QString error;
+        if (!path.isEmpty() && !openOverlay(path, &error))
+            showMessage(error, true);
+    });
+    addFileButton(tr("Clear overlays"), "clearOverlays", 1, 1, [this] {
+        m_dashboard->clearOverlays();
+        m_dashboard->replot();
+    });
+    filesLayout->addLayout(fileButtons);
+    filesLayout->addWidget(m_filesLabel);
+    filesLayout->addWidget(new QLabel(tr("Event log of the run (also in NAME.events.csv):")));
+    filesLayout->addWidget(m_eventList, 1);
+
+    auto scrolled = [](QWidget *w) {
+        auto *area = new QScrollArea;
+        area->setWidget(w);
+        area->setWidgetResizable(true);
+        area->setFrameShape(QFrame::NoFrame);
+        return area;
+    };
+    m_tabs = new QTabWidget;
+    m_tabs->addTab(scrolled(m_editor), tr("Parameters"));
+    m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
+    m_tabs->addTab(filesTab, tr("Files && events"));
+
+    auto *side = new QWidget;
+    auto *sideLayout = new QVBoxLayout(side);
+    sideLayout->setContentsMargins(4, 4, 4, 4);
+    sideLayout->addWidget(runBox);
+    sideLayout->addWidget(m_tabs, 1);
+    side->setMinimumWidth(340);
+
+    m_splitter = new QSplitter(Qt::Horizontal);
+    m_splitter->setObjectName(QStringLiteral("mainSplitter"));
+    m_splitter->addWidget(m_dashboard);
+    m_splitter->addWidget(side);
+    m_splitter->setStretchFactor(0, 1);
+    m_splitter->setStretchFactor(1, 0);
+    m_splitter->setSizes({1000, 380});
+    setCentralWidget(m_splitter);
+
+    m_statusRun = new QLabel;
+    statusBar()->addPermanentWidget(m_statusRun);
+
+    connect(m_startButton, &QPushButton::clicked, this, [this] { startRun(); });
+    connect(m_stopButton, &QPushButton::clicked, this, &MainWindow::stopRun);
+    connect(m_eStopButton, &QPushButton::clicked, this, &MainWindow::eStop);
+    connect(m_resetEStopButton, &QPushButton::clicked, this, &MainWindow::resetEStop);
+    connect(m_resetEstimatorButton, &QPushButton::clicked, this, &MainWindow::resetEstimator);
+    connect(m_editor, &ParamEditor::applyRequested, this, &MainWindow::onApplyRequested);
+    connect(m_presetBox, qOverload<int>(&QComboBox::activated), this, &MainWindow::onPresetChosen);
+    connect(m_scenarioBox, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
+        if (i >= 0)
+            m_scenario = m_scenarioBox->itemData(i).toJsonObject();
+    });
+    connect(m_paceBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this](int i) { m_pace = static_cast<PaceChoice>(i); });
+    connect(m_durationBox, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double v) { m_duration = v; });
+    connect(m_devicePanel, &DevicePanel::connectRequested, this, [this] { connectDevice(); });
+    connect(m_devicePanel, &DevicePanel::disconnectRequested, this, &MainWindow::disconnectDevice);
+
+    auto *eStopKey = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    eStopKey->setContext(Qt::ApplicationShortcut);
+    connect(eStopKey, &QShortcut::activated, this, &MainWindow::eStop);
+}
+
+void MainWindow::buildMenus()
+{
+    QMenu *file = menuBar()->addMenu(tr("&File"));
+    file->addAction(tr("&Load preset…"), QKeySequence::Open, this, [this] {
+        const QString path =
+            QFileDialog::getOpenFileName(this, tr("Load preset"), QString(), tr("Preset (*.json)"));
+        QString error;
+        if (!path.isEmpty() && !loadPresetFile(path, &error))
+            showMessage(error, true);
+    });
+    file->addAction(tr("&Save preset…"), QKeySequence::Save, this, [this] {
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Save preset"), QString(), tr("Preset (*.json)"));
+        QString error;
+        if (!path.isEmpty() && !savePresetFile(path, &error))
+            showMessage(error, true);
+    });
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+    QMenu *run = menuBar()->addMenu(tr("&Run"));
+    run->addAction(tr("&Start"), QKeySequence(Qt::Key_F5), this, [this] { startRun(); });
+    run->addAction(tr("S&top"), QKeySequence(Qt::SHIFT | Qt::Key_F5), this, &MainWindow::stopRun);
+    run->addAction(tr("&Reset estimator"), this, &MainWindow::resetEstimator);
+    run->addAction(tr("Reset &E-STOP"), this, &MainWindow::resetEStop);
+    run->addAction(tr("&Connect device"), this, [this] { connectDevice(); });
+    run->addAction(tr("&Disconnect device"), this, &MainWindow::disconnectDevice);
+    QMenu *view = menuBar()->addMenu(tr("&View"));
+    view->addAction(tr("&Pause / resume plots"), QKeySequence(Qt::Key_F6), this,
+                    [this] { m_dashboard->setPaused(!m_dashboard->paused()); });
+    view->addAction(tr("Window 10 s"), QKeySequence(Qt::CTRL | Qt::Key_1), this,
+                    [this] { m_dashboard->setWindow(Dashboard::Window::Seconds10); });
+    view->addAction(tr("Window 60 s"), QKeySequence(Qt::CTRL | Qt::Key_2), this,
+                    [this] { m_dashboard->setWindow(Dashboard::Window::Seconds60); });
+    view->addAction(tr("Window: all"), QKeySequence(Qt::CTRL | Qt::Key_3), this,
+                    [this] { m_dashboard->setWindow(Dashboard::Window::All); });
+    QMenu *help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&Shortcuts"), this, [this] {
+        QMessageBox::information(
+            this, tr("Shortcuts"),
+            tr("Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
+               "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
+               "Ctrl+1/2/3\tTime window 10 s / 60 s / all\n\nWhile paused: drag to zoom, "
+               "wheel zooms time (Shift+wheel: value), right-drag or arrows pan, double-click "
+               "fits."));
+    });
+}
+
+void MainWindow::restoreSettings()
+{
+    QSettings s;
+    restoreGeometry(s.value(QStringLiteral("window/geometry")).toByteArray());
+    restoreState(s.value(QStringLiteral("window/state")).toByteArray());
+    m_splitter->restoreState(s.value(QStringLiteral("window/splitter")).toByteArray());
+    m_paceBox->setCurrentIndex(s.value(QStringLiteral("run/pace"), 0).toInt());
+    m_dashboard->setWindow(
+        static_cast<Dashboard::Window>(s.value(QStringLiteral("plots/window"), 1).toInt()));
+    const QString last =
+        s.value(QStringLiteral("preset/last"), QStringLiteral("sma-setpoint-500g")).toString();
+    if (!selectPreset(last))
+        selectPreset(QStringLiteral("sma-setpoint-500g"));
+}
+
+void MainWindow::saveSettings()
+{
+    QSettings s;
+    s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    s.setValue(QStringLiteral("window/state"), saveState());
+    s.setValue(QStringLiteral("window/splitter"), m_splitter->saveState());
+    s.setValue(QStringLiteral("run/pace"), m_paceBox->currentIndex());
+    s.setValue(QStringLiteral("plots/window"), static_cast<int>(m_dashboard->window()));
+    s.setValue(QStringLiteral("preset/last"), m_presetName);
+}
+
+void MainWindow::closeEvent(QCloseEvent *event)
+{
+    saveSettings();
+    if (m_session) {
+        m_session->requestStop();
+        closeSession();
+    }
+    event->accept();
+}
+
+bool MainWindow::selectPreset(const QString &nameOrPath, QString *error)
+{
+    QJsonObject preset;
+    try {
+        preset = app::loadPreset(nameOrPath);
+        app::buildRunConfig(preset); // validates
+    } catch (const app::ConfigError &e) {
+        if (error)
+            *error = e.message;
+        return false;
+    }
+    m_preset = preset;
+    m_presetName = nameOrPath;
+    int i = m_presetBox->findData(nameOrPath);
+    if (i < 0) {
+        m_presetBox->addItem(QFileInfo(nameOrPath).fileName(), nameOrPath);
+        i = m_presetBox->count() - 1;
+    }
+    m_presetBox->setCurrentIndex(i);
+    applyPresetToUi();
+    return true;
+}
+
+void MainWindow::onPresetChosen(int index)
+{
+    QString error;
+    if (!selectPreset(m_presetBox->itemData(index).toString(), &error))
+        showMessage(error, true);
+}
+
+void MainWindow::applyPresetToUi()
+{
+    const app::RunConfig config = app::buildRunConfig(m_preset);
+    m_controllerType = config.controllerType;
+    const bool riasmc = m_controllerType.startsWith(QLatin1String("riasmc"));
+    m_editor->setParams(config.riasmc);
+    m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply (edit "
+                                     "its preset instead).")
+                                      .arg(m_controllerType));
+    // Scenarios: the preset's own, and those of the built-ins for the same plant.
+    const QSignalBlocker block(m_scenarioBox);
+    m_scenarioBox->clear();
+    m_scenario = m_preset.value(QStringLiteral("scenario")).toObject();
+    m_scenarioBox->addItem(tr("as in the preset"), m_scenario);
+    const QString plant =
+        m_preset.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type")).toString();
+    for (const auto &[name, description] : app::builtinPresets()) {
+        if (name == m_presetName)
+            continue;
+        try {
+            const QJsonObject other = app::loadPreset(name);
+            if (other.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type")) !=
+                plant)
+                continue;
+            const QJsonObject scenario = other.value(QStringLiteral("scenario")).toObject();
+            if (scenario == m_scenario)
+                continue;
+            m_scenarioBox->addItem(tr("scenario of %1").arg(name), scenario);
+            m_scenarioBox->setItemData(m_scenarioBox->count() - 1, description, Qt::ToolTipRole);
+        } catch (const app::ConfigError &) {
+        }
+    }
+    m_devicePanel->selectBackend(config.deviceType, app::deviceSettings(config));
+    setWindowTitle(tr("RIASMC Tuner — %1").arg(QFileInfo(m_presetName).fileName()));
+}
+
+void MainWindow::setPace(PaceChoice pace)
+{
+    m_paceBox->setCurrentIndex(static_cast<int>(pace));
+    m_pace = pace;
+}
+
+void MainWindow::setDuration(double seconds)
+{
+    m_durationBox->setValue(seconds > 0 ? seconds : 0.0);
+    m_duration = seconds;
+}
+
+void MainWindow::setRunsFolder(const QString &folder)
+{
+    m_runsFolder = folder;
+}
+
+QJsonObject MainWindow::effectivePreset() const
+{
+    QJsonObject p = m_preset;
+    QJsonObject c = p.value(QStringLiteral("controller")).toObject();
+    if (m_controllerType.startsWith(QLatin1String("riasmc"))) {
+        const RiasmcParams r = m_editor->applied();
+        c[QStringLiteral("type")] =
+            r.fixedWeights ? QStringLiteral("riasmc-fixed") : QStringLiteral("riasmc");
+        c[QStringLiteral("na")] = r.na;
+        c[QStringLiteral("nb")] = r.nb;
+        c[QStringLiteral("epsilon")] = r.epsilon;
+        c[QStringLiteral("chi_bar")] = r.chiBar;
+        c[QStringLiteral("gamma")] = toArray(r.gamma);
+        c[QStringLiteral("theta0")] = toArray(r.theta0);
+        c[QStringLiteral("sigma0")] = r.sigma0;
+        c[QStringLiteral("r0")] = r.r0;
+        c[QStringLiteral("p_fixed")] = toArray(r.pFixed);
+        c[QStringLiteral("q_fixed")] = toArray(r.qFixed);
+        if (std::isfinite(r.uMin))
+            c[QStringLiteral("u_min")] = r.uMin;
+        else
+            c.remove(QStringLiteral("u_min"));
+        if (std::isfinite(r.uMax))
+            c[QStringLiteral("u_max")] = r.uMax;
+        else
+            c.remove(QStringLiteral("u_max"));
+        p[QStringLiteral("controller")] = c;
+    }
+    QJsonObject scenario = m_scenario;
+    if (m_duration > 0) {
+        scenario[QStringLiteral("duration_s")] = m_duration;
+        scenario.remove(QStringLiteral("steps"));
+    }
+    p[QStringLiteral("scenario")] = scenario;
+    QJsonObject device;
+    device[QStringLiteral("type")] = m_devicePanel->backend();
+    for (const auto &[key, value] : m_devicePanel->settings()) {
+        const QString k = QString::fromStdString(key);
+        if (m_devicePanel->backend() == QLatin1String("sim") && k == QLatin1String("plant_json")) {
+            const QJsonDocument d =
+                QJsonDocument::fromJson(QByteArray::fromStdString(std::get<std::string>(value)));
+            if (d.isObject())
+                p[QStringLiteral("plant")] = d.object();
+            continue;
+        }
+        if (const bool *b = std::get_if<bool>(&value))
+            device[k] = *b;
+        else if (const long long *i = std::get_if<long long>(&value))
+            device[k] = static_cast<double>(*i);
+        else if (const double *d = std::get_if<double>(&value))
+            device[k] = *d;
+        else
+            device[k] = QString::fromStdString(std::get<std::string>(value));
+    }
+    if (!m_devicePanel->backend().isEmpty())
+        p[QStringLiteral("device")] = device;
+    return p;
+}
+
+QString MainWindow::newRunPath() const
+{
+    const QString base = QFileInfo(m_presetName).completeBaseName();
+    return QDir(m_runsFolder)
+        .filePath(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")) +
+                  QLatin1Char('_') + base + QStringLiteral(".csv"));
+}
+
+QString MainWindow::runEventsPath() const
+{
+    QString base = m_csvPath;
+    if (base.endsWith(QLatin1String(".csv")))
+        base.chop(4);
+    return base + QStringLiteral(".events.csv");
+}
+
+bool MainWindow::connectDevice()
+{
+    if (m_session && !m_started)
+        return true; // already connected
+    if (m_state == RunState::Running || m_state == RunState::Stopping)
+        return false;
+    m_session.reset();
+    if (m_devicePanel->backend() == QLatin1String("sim")) {
+        const dev::Settings settings = m_devicePanel->settings();
+        const auto it = settings.find("plant_json");
+        QJsonParseError perr{};
+        if (it != settings.end() &&
+            !QJsonDocument::fromJson(QByteArray::fromStdString(std::get<std::string>(it->second)),
+                                     &perr)
+                 .isObject()) {
+            const QString why = tr("device.plant_json is invalid: valid is a JSON object (the "
+                                   "plant section), at offset %1: %2")
+                                    .arg(perr.offset)
+                                    .arg(perr.errorString());
+            m_devicePanel->setError(why);
+            showMessage(why, true);
+            return false;
+        }
+    }
+    app::RunConfig config;
+    try {
+        config = app::buildRunConfig(effectivePreset());
+    } catch (const app::ConfigError &e) {
+        showMessage(e.message, true);
+        return false;
+    }
+    if (!QDir().mkpath(m_runsFolder)) {
+        showMessage(tr("runs folder %1 cannot be created").arg(m_runsFolder), true);
+        return false;
+    }
+    app::SessionOptions options;
+    switch (m_pace) {
+    case PaceChoice::RealTime:
+        options.pacing.mode = Pacing::Mode::RealTime;
+        break;
+    case PaceChoice::TenTimes:
+        options.pacing.mode = Pacing::Mode::Scaled;
+        options.pacing.factor = 10.0;
+        break;
+    case PaceChoice::Fast:
+        options.pacing.mode = Pacing::Mode::Fast;
+        break;
+    }
+    options.csvPath = newRunPath();
+    options.extraEventChannel = true;
+    QString error;
+    app::RunSession::Failure failure = app::RunSession::Failure::None;
+    m_session = app::RunSession::create(config, options, &error, &failure);
+    if (!m_session) {
+        m_devicePanel->setError(error);
+        showMessage(error, true);
+        setState(failure == app::RunSession::Failure::Fault ? RunState::Fault : RunState::Idle);
+        return false;
+    }
+    m_started = false;
+    m_csvPath = options.csvPath;
+    const dev::DeviceInfo &info = m_session->deviceInfo();
+    PlotSetup setup;
+    setup.timeUnit =
+        config.plantType == QLatin1String("paper-section5") && m_session->samplePeriod() == 1.0
+            ? tr("samples")
+            : QStringLiteral("s");
+    setup.outputName = QString::fromStdString(info.inputName);
+    setup.outputUnit = QString::fromStdString(info.inputUnit);
+    setup.inputName = QString::fromStdString(info.outputName);
+    setup.inputUnit = QString::fromStdString(info.outputUnit);
+    const bool riasmc = m_controllerType.startsWith(QLatin1String("riasmc"));
+    setup.uMin =
+        riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.outputRange.min;
+    setup.uMax =
+        riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.outputRange.max;
+    setup.nb = m_session->layout().nb;
+    setup.na = m_session->layout().na;
+    setup.samplePeriod = m_session->samplePeriod();
+    m_dashboard->configure(setup);
+    m_metrics = MetricsAccumulator(m_session->samplePeriod(), config.metricsFromS);
+    m_samplesSeen = 0;
+    m_lastU = info.safeOutput;
+    m_staleCycles = m_overruns = 0;
+    m_latencyMax = m_computeMax = m_latencySum = 0.0;
+    m_latencyCount = 0;
+    m_eventList->clear();
+    m_devicePanel->setError(QString());
+    for (const QString &w : config.warnings)
+        m_eventList->addItem(tr("warning: %1").arg(w));
+    showMessage(tr("Connected: %1 (%2 Hz). Recording to %3")
+                    .arg(QString::fromStdString(info.displayName))
+                    .arg(1.0 / m_session->samplePeriod(), 0, 'g', 4)
+                    .arg(m_csvPath),
+                false);
+    setState(RunState::Connected);
+    return true;
+}
+
+void MainWindow::disconnectDevice()
+{
+    if (!m_session || m_state == RunState::Running || m_state == RunState::Stopping)
+        return;
+    const bool unused = !m_started;
+    m_session->finish(nullptr);
+    m_session.reset();
+    if (unused) { // nothing was recorded: leave no empty files behind
+        QFile::remove(m_csvPath);
+        QFile::remove(runEventsPath());
+        m_csvPath.clear();
+    }
+    m_started = false;
+    showMessage(tr("Disconnected."), false);
+    setState(RunState::Idle);
+}
+
+bool MainWindow::startRun()
+{
+    if (m_state == RunState::Running || m_state == RunState::Stopping)
+        return false;
+    if (!connectDevice())
+        return false;
+    QString error;
+    placeGuiThread(true); // the loop's threads may run anywhere
+    const bool ok = m_session->start(&error);
+    placeGuiThread(false);
+    if (!ok) {
+        m_session.reset();
+        m_devicePanel->setError(error);
+        showMessage(error, true);
+        setState(RunState::Fault);
+        return false;
+    }
+    m_started = true;
+    m_editor->setLive(true);
+    showMessage(tr("Running; recording to %1").arg(m_csvPath), false);
+    setState(RunState::Running);
+    return true;
+}
+
+void MainWindow::stopRun()
+{
+    if (m_state != RunState::Running || !m_session)
+        return;
+    m_session->requestStop(); // the session closes on the first frame after the loop ended
+    setState(RunState::Stopping);
+}
+
+void MainWindow::eStop()
+{
+    if (m_session && m_started && m_state == RunState::Running) {
+        m_session->engine().eStop();
+        showMessage(tr("E-STOP: the safe output is held; the run goes on recording. Reset "
+                       "E-STOP to resume control, or Stop."),
+                    true);
+    } else {
+        showMessage(tr("E-STOP: no run is active; the outputs are at their safe value."), true);
+    }
+    updateStatus();
+}
+
+void MainWindow::resetEStop()
+{
+    if (m_session && m_started && m_session->engine().eStopLatched()) {
+        m_session->engine().resetEStop();
+        showMessage(tr("E-STOP reset: the controller drives the output again."), false);
+    }
+    updateStatus();
+}
+
+void MainWindow::resetEstimator()
+{
+    if (m_session && m_started && m_state == RunState::Running)
+        m_session->engine().requestEstimatorReset();
+}
+
+void MainWindow::onApplyRequested(const RiasmcParams &params)
+{
+    if (m_session && m_started && m_state == RunState::Running) {
+        if (!m_session->riasmc()) {
+            m_editor->showRefusal(tr("the running controller is not RIASMC"));
+            return;
+        }
+        if (const std::optional<ParamError> e = m_session->engine().submitParams(params)) {
+            m_editor->showRefusal(QString::fromStdString(e->message()));
+            return;
+        }
+    }
+    m_editor->markApplied(params);
+}
+
+void MainWindow::drainEvents()
+{
+    Engine::EventChannel *channel = m_session ? m_session->extraEvents() : nullptr;
+    if (!channel)
+        return;
+    EngineEvent ev;
+    while (channel->pop(ev)) {
+        QString label, line;
+        QColor colour(90, 90, 90);
+        const QString where = QStringLiteral("t = %1 s, k = %2: ").arg(fmt(ev.t, 6)).arg(ev.k);
+        switch (ev.kind) {
+        case EngineEvent::Kind::ParamsApplied:
+        case EngineEvent::Kind::ParamsRefused: {
+            const auto changes = Recorder::diffParams(ev.before, ev.after);
+            QStringList keys, details;
+            for (const auto &c : changes) {
+                keys << shortKey(c[0]);
+                details << QString::fromStdString(c[0] + " " + c[1] + " → " + c[2]);
+            }
+            const bool applied = ev.kind == EngineEvent::Kind::ParamsApplied;
+            line = where + (applied ? tr("applied ") : tr("refused ")) +
+                   (details.isEmpty() ? tr("(no change)") : details.join(QStringLiteral("; ")));
+            if (!applied && ev.text[0])
+                line += QStringLiteral(" — ") + QString::fromUtf8(ev.text);
+            if (applied) {
+                label = keys.size() <= 2 ? keys.join(QStringLiteral(", ")) + tr(" applied")
+                                         : tr("%1 parameters applied").arg(keys.size());
+                colour = QColor(27, 127, 55);
+            }
+            break;
+        }
+        case EngineEvent::Kind::EStop:
+            label = tr("E-STOP");
+            colour = QColor(198, 40, 40);
+            line = where + tr("E-STOP latched (safe output)");
+            break;
+        case EngineEvent::Kind::EStopReset:
+            label = tr("E-STOP reset");
+            colour = QColor(230, 120, 0);
+            line = where + tr("E-STOP reset");
+            break;
+        case EngineEvent::Kind::EstimatorReset:
+            label = tr("estimator reset");
+            colour = QColor(90, 60, 160);
+            line = where + tr("estimator reset");
+            break;
+        case EngineEvent::Kind::Fault:
+            label = tr("fault");
+            colour = QColor(198, 40, 40);
+            line = where + tr("fault: %1").arg(QString::fromUtf8(ev.text));
+            break;
+        case EngineEvent::Kind::Info:
+            line = where + QString::fromUtf8(ev.text);
+            break;
+        }
+        if (!label.isEmpty())
+            m_dashboard->addMarker(ev.t, label, colour);
+        m_eventList->addItem(line);
+    }
+    m_eventList->scrollToBottom();
+}
+
+void MainWindow::closeSession()
+{
+    if (!m_session)
+        return;
+    QStringList warnings;
+    const LoopOutcome outcome = m_session->finish(&warnings);
+    // The loop has ended: its counters may be read now.
+    m_session->poll([](const Sample &) {});
+    drainEvents();
+    const dev::DeviceStats st = m_session->device().stats();
+    m_lastLatency = m_session->engine().latency();
+    const std::uint64_t rows = m_session->recordedRows();
+    m_devicePanel->setStats(
+        tr("frames sent %1, received %2, lost %3, late %4, corrupt %5; stale cycles %6, "
+           "overruns %7; wake-up latency mean %8 µs, p99 %10 µs, max %9 µs")
+            .arg(st.framesSent)
+            .arg(st.framesReceived)
+            .arg(st.lostFrames)
+            .arg(st.lateFrames)
+            .arg(st.errorFrames)
+            .arg(m_staleCycles)
+            .arg(m_overruns)
+            .arg(fmt(m_latencyCount ? m_latencySum / m_latencyCount : 0.0, 3))
+            .arg(fmt(m_latencyMax, 3))
+            .arg(fmt(m_lastLatency.p99Us, 3)));
+    m_session.reset();
+    m_started = false;
+    placeGuiThread(true);
+    m_editor->setLive(false);
+    for (const QString &w : warnings)
+        m_eventList->addItem(tr("warning: %1").arg(w));
+    if (outcome.end == LoopOutcome::End::Fault) {
+        const QString text =
+            tr("Run ended by a fault: %1. The safe output was driven; the record so far is "
+               "kept: %2 (%3 samples).")
+                .arg(QString::fromStdString(outcome.message), m_csvPath)
+                .arg(rows);
+        m_devicePanel->setError(QString::fromStdString(outcome.message));
+        showMessage(text, true);
+        setState(RunState::Fault);
+    } else {
+        showMessage(
+            (outcome.end == LoopOutcome::End::Completed ? tr("Run completed") : tr("Run stopped")) +
+                tr(" after %1 samples; recorded to %2").arg(rows).arg(m_csvPath),
+            false);
+        setState(RunState::Stopped);
+    }
+}
+
+void MainWindow::frame()
+{
+    bool fresh = false;
+    if (m_session && m_started) {
+        auto onSample = [this](const Sample &s) {
+            m_dashboard->append(s);
+            m_metrics.add(s);
+            m_lastU = s.u;
+            ++m_samplesSeen;
+            if (s.flags & kFlagStaleInput)
+                ++m_staleCycles;
+            if (s.flags & kFlagOverrun)
+                ++m_overruns;
+            if (s.wakeLatencyUs > 0) {
+                m_latencySum += s.wakeLatencyUs;
+                ++m_latencyCount;
+                m_latencyMax = std::max(m_latencyMax, s.wakeLatencyUs);
+            }
+            m_computeMax = std::max(m_computeMax, s.computeUs);
+        };
+        fresh = m_session->poll(onSample) > 0;
+        drainEvents();
+        if (!m_session->running() && m_session->engine().finished()) {
+            m_session->poll(onSample);
+            closeSession();
+            fresh = true;
+        }
+    }
+    if (fresh)
+        m_dashboard->replot();
+    updateStatus();
+}
+
+void MainWindow::setState(RunState state)
+{
+    m_state = state;
+    updateStatus();
+}
+
+QString MainWindow::stateText() const
+{
+    switch (m_state) {
+    case RunState::Idle:
+        return tr("IDLE — no device");
+    case RunState::Connected:
+        return tr("CONNECTED — outputs safe");
+    case RunState::Running:
+        if (m_session && m_session->engine().eStopLatched())
+            return tr("E-STOP — safe output held");
+        return tr("RUNNING");
+    case RunState::Stopping:
+        return tr("STOPPING…");
+    case RunState::Stopped:
+        return tr("STOPPED — outputs safe");
+    case RunState::Fault:
+        return tr("FAULT — stopped, outputs safe");
+    }
+    return QString();
+}
+
+void MainWindow::showMessage(const QString &text, bool error)
+{
+    m_message = text;
+    m_messageLabel->setText(text);
+    m_messageLabel->setStyleSheet(error ? QStringLiteral("color: #b00020;") : QString());
+    statusBar()->showMessage(text, error ? 0 : 8000);
+}
+
+void MainWindow::updateStatus()
+{
+    const bool running = m_state == RunState::Running;
+    const bool latched = running && m_session && m_session->engine().eStopLatched();
+    m_stateLabel->setText(stateText());
+    QString colour = QStringLiteral("#546e7a");
+    if (running)
+        colour = latched ? QStringLiteral("#c62828") : QStringLiteral("#2e7d32");
+    else if (m_state == RunState::Fault)
+        colour = QStringLiteral("#c62828");
+    else if (m_state == RunState::Connected || m_state == RunState::Stopping)
+        colour = QStringLiteral("#ef6c00");
+    m_stateLabel->setStyleSheet(
+        QStringLiteral("background: %1; color: white; border-radius: 4px;").arg(colour));
+    m_startButton->setEnabled(!running && m_state != RunState::Stopping);
+    m_stopButton->setEnabled(running);
+    m_resetEStopButton->setEnabled(latched);
+    m_resetEstimatorButton->setEnabled(running && m_session && m_session->riasmc());
+    m_presetBox->setEnabled(!running && m_state != RunState::Stopping);
+    m_scenarioBox->setEnabled(m_presetBox->isEnabled());
+    m_paceBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
+    m_durationBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
+
+    const Metrics m = m_metrics.result();
+    const double scale = m_dashboard->displayScale();
+    const QString unit = m_dashboard->displayUnit();
+    m_metricsLabel->setText(
+        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3 · max overshoot %5 % · "
+           "settling %6")
+            .arg(m_samplesSeen)
+            .arg(fmt(m.rmse * scale))
+            .arg(unit)
+            .arg(fmt(m.mad * scale))
+            .arg(fmt(m.maxOvershootPct, 3))
+            .arg(std::isfinite(m.settlingTime) ? fmt(m.settlingTime) + QStringLiteral(" s")
+                                               : tr("not settled")));
+
+    const bool connected = m_session != nullptr;
+    QString deviceState = tr("not connected");
+    if (m_session)
+        deviceState = QString::fromLatin1(dev::toString(m_session->device().state())) +
+                      QStringLiteral(" — ") +
+                      QString::fromStdString(m_session->deviceInfo().displayName);
+    m_devicePanel->setConnection(deviceState, connected, m_started);
+    if (m_session && m_started)
+        m_devicePanel->setStats(
+            tr("cycles %1, stale %2, overruns %3; wake-up latency mean %4 µs, max %5 µs; "
+               "compute max %6 µs; telemetry dropped %7")
+                .arg(m_samplesSeen)
+                .arg(m_staleCycles)
+                .arg(m_overruns)
+                .arg(fmt(m_latencyCount ? m_latencySum / m_latencyCount : 0.0, 3))
+                .arg(fmt(m_latencyMax, 3))
+                .arg(fmt(m_computeMax, 3))
+                .arg(m_session->droppedSamples()));
+    m_filesLabel->setText(
+        tr("Runs folder: %1\nThis run: %2")
+            .arg(m_runsFolder, m_csvPath.isEmpty() ? tr("(none yet)") : m_csvPath));
+    m_statusRun->setText(stateText());
+}
+
+bool MainWindow::exportCsv(const QString &path, QString *error)
+{
+    if (m_csvPath.isEmpty() || (m_session && m_started)) {
+        if (error)
+            *error = m_csvPath.isEmpty() ? tr("Export CSV: no run recorded yet")
+                                         : tr("Export CSV: stop the run first (it is still "
+                                              "being recorded to %1)")
+                                               .arg(m_csvPath);
+        return false;
+    }
+    auto copy = [&](const QString &from, const QString &to) {
+        if (QFileInfo(to).absoluteFilePath() == QFileInfo(from).absoluteFilePath())
+            return true;
+        QFile::remove(to);
+        if (!QFile::copy(from, to)) {
+            if (error)
+                *error = tr("Export CSV: cannot copy %1 to %2").arg(from, to);
+            return false;
+        }
+        return true;
+    };
+    if (!copy(m_csvPath, path))
+        return false;
+    QString eventsTo = path;
+    if (eventsTo.endsWith(QLatin1String(".csv")))
+        eventsTo.chop(4);
+    eventsTo += QStringLiteral(".events.csv");
+    if (QFile::exists(runEventsPath()) && !copy(runEventsPath(), eventsTo))
+        return false;
+    showMessage(tr("Exported %1").arg(path), false);
+    return true;
+}
+
+bool MainWindow::openOverlay(const QString &path, QString *error)
+{
+    std::unique_ptr<SeriesStore> store = loadRunCsv(path, error);
+    if (!store)
+        return false;
+    m_dashboard->addOverlay(QFileInfo(path).completeBaseName(), std::move(store));
+    showMessage(tr("Overlaid %1").arg(path), false);
+    return true;
+}
+
+bool MainWindow::savePlotsPng(const QString &path, QString *error)
+{
+    return m_dashboard->savePng(path, error);
+}
+
+bool MainWindow::loadPresetFile(const QString &path, QString *error)
+{
+    if (m_state == RunState::Running || m_state == RunState::Stopping) {
+        if (error)
+            *error = tr("Load preset: stop the run first");
+        return false;
+    }
+    return selectPreset(path, error);
+}
+
+bool MainWindow::savePresetFile(const QString &path, QString *error)
+{
+    QJsonObject p = effectivePreset();
+    p[QStringLiteral("name")] = QFileInfo(path).completeBaseName();
+    QFile f(path);
+    const QByteArray json = QJsonDocument(p).toJson(QJsonDocument::Indented);
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(json) != json.size()) {
+        if (error)
+            *error = tr("Save preset %1: %2").arg(path, f.errorString());
+        return false;
+    }
+    showMessage(tr("Saved preset %1").arg(path), false);
+    return true;
+}
+
+} // namespace riasmc::ui

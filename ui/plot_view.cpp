@@ -1,0 +1,589 @@
+#include "ui/plot_view.h"
+
+#include "ui/min_max_decimation.h"
+
+#include <QChart>
+#include <QGraphicsLayout>
+#include <QGraphicsLineItem>
+#include <QGraphicsSimpleTextItem>
+#include <QKeyEvent>
+#include <QLegendMarker>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QStyleOptionGraphicsItem>
+#include <QValueAxis>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace riasmc::ui {
+
+namespace {
+
+constexpr int kMaxMarkersShown = 64;
+
+QFont smallFont(int pointSize, bool bold = false)
+{
+    QFont f;
+    f.setPointSize(pointSize);
+    f.setBold(bold);
+    return f;
+}
+
+QValueAxis *makeAxis(const QString &title)
+{
+    auto *axis = new QValueAxis;
+    axis->setTitleText(title);
+    axis->setTitleFont(smallFont(9, true));
+    axis->setLabelsFont(smallFont(8));
+    axis->setLabelFormat(QStringLiteral("%.4g"));
+    axis->setTickCount(5);
+    axis->setMinorTickCount(0);
+    return axis;
+}
+
+/// 1-2-5 step giving about `target` intervals over span.
+double niceStep(double span, int target)
+{
+    const double raw = span / std::max(1, target);
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    const double f = raw / mag;
+    return (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 2.5 ? 2.5 : f <= 5.0 ? 5.0 : 10.0) * mag;
+}
+
+/// printf format with as many decimals as the step needs ("%.2f" for 0.01, "%.1f" for 2.5).
+QString formatFor(double step)
+{
+    int decimals = 0;
+    while (decimals < 12 && std::abs(step * std::pow(10.0, decimals) -
+                                     std::round(step * std::pow(10.0, decimals))) > 1e-6)
+        ++decimals;
+    return QStringLiteral("%.") + QString::number(decimals) + QLatin1Char('f');
+}
+
+/// Ticks every step, anchored at 0, labelled with the decimals the step needs.
+void setTicks(QValueAxis *axis, double step)
+{
+    if (!(step > 0) || !std::isfinite(step))
+        return;
+    if (axis->tickType() != QValueAxis::TicksDynamic)
+        axis->setTickType(QValueAxis::TicksDynamic);
+    if (axis->tickAnchor() != 0.0)
+        axis->setTickAnchor(0.0);
+    if (axis->tickInterval() != step) {
+        axis->setTickInterval(step);
+        axis->setLabelFormat(formatFor(step));
+    }
+}
+
+/// Range widened to whole steps, ticks anchored at 0 (so that 0 reads "0", never 1e-17).
+void setNiceRange(QValueAxis *axis, double lo, double hi, int target)
+{
+    const double step = niceStep(hi - lo, target);
+    if (!(step > 0) || !std::isfinite(step)) {
+        axis->setRange(lo, hi);
+        return;
+    }
+    setTicks(axis, step);
+    axis->setRange(std::floor(lo / step + 1e-9) * step, std::ceil(hi / step - 1e-9) * step);
+}
+
+} // namespace
+
+/// Draws the decimated traces in the plot area: one polyline per trace, mapped through the
+/// current axis ranges at paint time (so a zoom or pan only needs a repaint). QLineSeries would
+/// recompute a stroked hit-test outline of every point on each replace(), which costs more
+/// than the drawing itself.
+class PlotView::TraceLayer : public QGraphicsItem
+{
+    static constexpr int kPiece = 32;
+
+public:
+    TraceLayer(PlotView *view, QGraphicsItem *parent) : QGraphicsItem(parent), m_view(view)
+    {
+        setZValue(5);
+        setAcceptedMouseButtons(Qt::NoButton);
+    }
+    QRectF boundingRect() const override { return m_area; }
+    void setArea(const QRectF &area)
+    {
+        prepareGeometryChange();
+        m_area = area;
+    }
+    void paint(QPainter *painter, const QStyleOptionGraphicsItem *, QWidget *) override
+    {
+        const QRectF area = m_area;
+        if (area.width() <= 0 || area.height() <= 0)
+            return;
+        painter->save();
+        painter->setClipRect(area);
+        const bool antialias = m_view->renderHints() & QPainter::Antialiasing;
+        const double t0 = m_view->m_timeAxis->min(), t1 = m_view->m_timeAxis->max();
+        const double sx = area.width() / std::max(1e-300, t1 - t0);
+        for (const Trace &tr : m_view->m_traces) {
+            if (!tr.visible || tr.points.size() < 1)
+                continue;
+            const QValueAxis *axis = tr.right ? m_view->m_rightAxis : m_view->m_valueAxis;
+            const double lo = axis->min(), hi = axis->max();
+            const double sy = area.height() / std::max(1e-300, hi - lo);
+            m_pixels.resize(tr.points.size());
+            double travel = 0.0; // vertical pixels the trace runs through
+            for (qsizetype i = 0; i < tr.points.size(); ++i) {
+                const QPointF &p = tr.points[i];
+                // Clamped far outside the area: the clip cuts them, the rasteriser stays exact.
+                const double x = std::clamp(area.left() + (p.x() - t0) * sx, -1e5, 1e5);
+                const double y = std::clamp(area.bottom() - (p.y() - lo) * sy, -1e5, 1e5);
+                if (i > 0)
+                    travel += std::abs(y - m_pixels[i - 1].y());
+                m_pixels[i] = QPointF(x, y);
+            }
+            painter->setPen(tr.pen);
+            // A noisy trace (many points, each far from the last) is a band of vertical
+            // strokes: antialiasing cannot be seen there, and it triples the cost of drawing.
+            const bool noisy = m_pixels.size() > area.width() / 2 &&
+                               travel > 3.0 * static_cast<double>(m_pixels.size());
+            painter->setRenderHint(QPainter::Antialiasing, antialias && !noisy);
+            if (m_pixels.size() == 1) {
+                painter->drawPoint(m_pixels[0]);
+                continue;
+            }
+            // In short pieces: a wide pen strokes a polyline as one outline polygon, and a
+            // long, self-overlapping outline rasterises in time quadratic in its length.
+            const int n = static_cast<int>(m_pixels.size());
+            for (int from = 0; from < n - 1; from += kPiece)
+                painter->drawPolyline(m_pixels.constData() + from, std::min(kPiece + 1, n - from));
+        }
+        painter->restore();
+    }
+
+private:
+    PlotView *m_view;
+    QRectF m_area;
+    QPolygonF m_pixels;
+};
+
+PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *parent)
+    : QChartView(parent), m_lo(std::numeric_limits<double>::quiet_NaN()),
+      m_hi(std::numeric_limits<double>::quiet_NaN()),
+      m_cursorT(std::numeric_limits<double>::quiet_NaN())
+{
+    auto *c = new QChart;
+    c->setAnimationOptions(QChart::NoAnimation);
+    c->setTitle(title);
+    c->setTitleFont(smallFont(9, true));
+    c->setMargins(QMargins(2, 2, 2, 2));
+    c->layout()->setContentsMargins(0, 0, 0, 0);
+    c->setBackgroundRoundness(0);
+    c->legend()->setAlignment(Qt::AlignTop);
+    c->legend()->setFont(smallFont(9, true));
+    m_timeAxis = makeAxis(QStringLiteral("time t [s]"));
+    m_valueAxis = makeAxis(valueLabel);
+    c->addAxis(m_timeAxis, Qt::AlignBottom);
+    c->addAxis(m_valueAxis, Qt::AlignLeft);
+    setChart(c);
+    setRenderHint(QPainter::Antialiasing, true);
+    setMouseTracking(true);
+    setFocusPolicy(Qt::ClickFocus);
+    setMinimumSize(200, 140);
+    connect(m_timeAxis, &QValueAxis::rangeChanged, this, &PlotView::onTimeRangeChanged);
+
+    m_layer = new TraceLayer(this, c);
+    m_layer->setArea(c->plotArea());
+    connect(c, &QChart::plotAreaChanged, this, [this](const QRectF &area) {
+        m_layer->setArea(area);
+        placeOverlayItems();
+    });
+    auto repaintTraces = [this] { m_layer->update(); };
+    connect(m_valueAxis, &QValueAxis::rangeChanged, this, repaintTraces);
+    connect(m_timeAxis, &QValueAxis::rangeChanged, this, repaintTraces);
+
+    m_cursorLine = new QGraphicsLineItem(c);
+    m_cursorLine->setPen(QPen(QColor(40, 40, 40), 1, Qt::DashLine));
+    m_cursorLine->setZValue(20);
+    m_cursorLine->hide();
+}
+
+PlotView::~PlotView() = default;
+
+QLineSeries *PlotView::addTrace(const SeriesStore *store, int channel, const QString &name,
+                                const QColor &color, double scale, bool rightAxis,
+                                Qt::PenStyle style, bool overlay)
+{
+    auto *series = new QLineSeries;
+    series->setName(name);
+    QPen pen(color, 1.0, style);
+    // One device pixel, cosmetic: the raster engine's fast (cosmetic) stroker draws it; a wider
+    // pen is outlined and filled, ten times slower for dense traces.
+    pen.setCosmetic(true);
+    series->setPen(pen); // the series carries the legend entry; the layer draws the data
+    chart()->addSeries(series);
+    series->attachAxis(m_timeAxis);
+    if (rightAxis && !m_rightAxis)
+        setRightLabel(QString());
+    series->attachAxis(rightAxis ? m_rightAxis : m_valueAxis);
+    m_traces.push_back(Trace{store, channel, scale, rightAxis, overlay, true, series, pen, {}});
+    return series;
+}
+
+void PlotView::removeOverlayTraces()
+{
+    for (auto it = m_traces.begin(); it != m_traces.end();) {
+        if (it->overlay) {
+            chart()->removeSeries(it->series);
+            delete it->series;
+            it = m_traces.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+void PlotView::clearTraces()
+{
+    for (Trace &t : m_traces) {
+        chart()->removeSeries(t.series);
+        delete t.series;
+    }
+    m_traces.clear();
+}
+
+void PlotView::setTraceWidth(int traceIndex, double width)
+{
+    if (traceIndex < 0 || traceIndex >= traceCount())
+        return;
+    Trace &t = m_traces[static_cast<std::size_t>(traceIndex)];
+    t.pen.setWidthF(width);
+    t.pen.setCosmetic(width <= 1.0);
+    QPen legend = t.series->pen();
+    legend.setWidthF(width);
+    t.series->setPen(legend);
+    m_layer->update();
+}
+
+void PlotView::setTraceVisible(int traceIndex, bool visible)
+{
+    if (traceIndex < 0 || traceIndex >= traceCount())
+        return;
+    Trace &t = m_traces[static_cast<std::size_t>(traceIndex)];
+    t.visible = visible;
+    t.series->setVisible(visible);
+    m_layer->update();
+    // A hidden series keeps no legend entry.
+    const auto markers = chart()->legend()->markers(t.series);
+    for (QLegendMarker *m : markers)
+        m->setVisible(visible);
+}
+
+int PlotView::seriesCount() const
+{
+    return static_cast<int>(chart()->series().size());
+}
+
+void PlotView::setTitle(const QString &title)
+{
+    chart()->setTitle(title);
+}
+
+void PlotView::setValueLabel(const QString &label)
+{
+    m_valueAxis->setTitleText(label);
+}
+
+void PlotView::setRightLabel(const QString &label)
+{
+    if (!m_rightAxis) {
+        m_rightAxis = makeAxis(label);
+        chart()->addAxis(m_rightAxis, Qt::AlignRight);
+        connect(m_rightAxis, &QValueAxis::rangeChanged, this, [this] { m_layer->update(); });
+    }
+    m_rightAxis->setTitleText(label);
+}
+
+void PlotView::setTimeLabel(const QString &label)
+{
+    m_timeAxis->setTitleText(label);
+}
+
+void PlotView::setLimits(double lo, double hi)
+{
+    m_lo = lo;
+    m_hi = hi;
+    auto ensure = [&](QLineSeries *&line, double v, const QString &name) {
+        if (!std::isfinite(v)) {
+            if (line) {
+                chart()->removeSeries(line);
+                delete line;
+                line = nullptr;
+            }
+            return;
+        }
+        if (!line) {
+            line = new QLineSeries;
+            line->setPen(QPen(QColor(200, 30, 30), 1.0, Qt::DashLine));
+            chart()->addSeries(line);
+            line->attachAxis(m_timeAxis);
+            line->attachAxis(m_valueAxis);
+        }
+        line->setName(name);
+    };
+    ensure(m_limitLo, lo, QStringLiteral("u_min"));
+    ensure(m_limitHi, hi, QStringLiteral("u_max"));
+    // One legend entry is enough for both limits.
+    if (m_limitLo && m_limitHi) {
+        m_limitHi->setName(QStringLiteral("limits"));
+        for (QLegendMarker *m : chart()->legend()->markers(m_limitLo))
+            m->setVisible(false);
+    }
+}
+
+void PlotView::fitValueAxis(QValueAxis *axis, double lo, double hi)
+{
+    if (!axis)
+        return;
+    if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+        lo = -1.0;
+        hi = 1.0;
+    }
+    double span = hi - lo;
+    if (span <= 1e-12 * std::max(1.0, std::abs(hi))) {
+        const double pad = std::max(std::abs(hi) * 0.05, 1e-9);
+        lo -= pad;
+        hi += pad;
+        span = hi - lo;
+    }
+    lo -= 0.06 * span;
+    hi += 0.06 * span;
+    // Do not re-layout the chart for changes it cannot show: keep the axis if it still
+    // holds the data with less than 25 % to spare.
+    const double curLo = axis->min(), curHi = axis->max(), cur = curHi - curLo;
+    if (curLo <= lo && curHi >= hi && cur <= 1.6 * (hi - lo))
+        return;
+    setNiceRange(axis, lo, hi, 5);
+}
+
+void PlotView::refresh(double t0, double t1, bool autoValue)
+{
+    if (!(t1 > t0))
+        t1 = t0 + 1.0;
+    const int width = std::max(16, static_cast<int>(chart()->plotArea().width()));
+    m_settingRange = true;
+    setTicks(m_timeAxis, niceStep(t1 - t0, std::max(2, width / 90)));
+    if (m_timeAxis->min() != t0 || m_timeAxis->max() != t1)
+        m_timeAxis->setRange(t0, t1);
+    m_settingRange = false;
+    const double inf = std::numeric_limits<double>::infinity();
+    double lo = inf, hi = -inf, rLo = inf, rHi = -inf;
+    const SeriesStore *edgesOf = nullptr;
+    m_pointsDrawn = 0;
+    for (Trace &tr : m_traces) {
+        if (!tr.visible)
+            continue;
+        if (tr.store != edgesOf) {
+            bucketEdges(*tr.store, t0, t1, width, m_edges);
+            edgesOf = tr.store;
+        }
+        double &a = tr.right ? rLo : lo;
+        double &b = tr.right ? rHi : hi;
+        decimateMinMax(*tr.store, tr.channel, m_edges, tr.scale, tr.points, a, b);
+        m_pointsDrawn += static_cast<int>(tr.points.size());
+    }
+    m_layer->update();
+    for (QLineSeries *line : {m_limitLo, m_limitHi}) {
+        if (!line)
+            continue;
+        const double v = line == m_limitLo ? m_lo : m_hi;
+        line->replace(QList<QPointF>{QPointF(t0, v), QPointF(t1, v)});
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    if (autoValue) {
+        fitValueAxis(m_valueAxis, lo, hi);
+        if (m_rightAxis)
+            fitValueAxis(m_rightAxis, rLo, rHi);
+    } else { // zoomed by the user: keep the range, keep about five ticks on it
+        for (QValueAxis *axis : {m_valueAxis, m_rightAxis})
+            if (axis)
+                setTicks(axis, niceStep(axis->max() - axis->min(), 5));
+    }
+    placeOverlayItems();
+}
+
+void PlotView::setCursorTime(double t)
+{
+    m_cursorT = t;
+    placeOverlayItems();
+}
+
+void PlotView::setPaused(bool paused)
+{
+    m_paused = paused;
+    setRubberBand(paused ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
+}
+
+double PlotView::timeAt(double xPixel) const
+{
+    const QRectF area = chart()->plotArea();
+    if (area.width() <= 0)
+        return m_timeAxis->min();
+    return m_timeAxis->min() +
+           (xPixel - area.left()) / area.width() * (m_timeAxis->max() - m_timeAxis->min());
+}
+
+double PlotView::pixelAt(double t) const
+{
+    const QRectF area = chart()->plotArea();
+    const double span = m_timeAxis->max() - m_timeAxis->min();
+    if (span <= 0)
+        return area.left();
+    return area.left() + (t - m_timeAxis->min()) / span * area.width();
+}
+
+void PlotView::placeOverlayItems()
+{
+    const QRectF area = chart()->plotArea();
+    const double t0 = m_timeAxis->min(), t1 = m_timeAxis->max();
+    std::size_t used = 0;
+    if (m_markers) {
+        const int n = static_cast<int>(m_markers->size());
+        for (int i = std::max(0, n - kMaxMarkersShown); i < n; ++i) {
+            const PlotMarker &m = m_markers->at(i);
+            if (m.t < t0 || m.t > t1)
+                continue;
+            if (used == m_markerLines.size()) {
+                auto *line = new QGraphicsLineItem(chart());
+                line->setZValue(10);
+                auto *text = new QGraphicsSimpleTextItem(chart());
+                text->setFont(smallFont(8, true));
+                text->setZValue(11);
+                m_markerLines.push_back(line);
+                m_markerLabels.push_back(text);
+            }
+            const double x = pixelAt(m.t);
+            QGraphicsLineItem *line = m_markerLines[used];
+            line->setPen(QPen(m.color, 1.0, Qt::DashDotLine));
+            line->setLine(x, area.top(), x, area.bottom());
+            line->show();
+            QGraphicsSimpleTextItem *text = m_markerLabels[used];
+            text->setText(m.label);
+            text->setBrush(m.color);
+            text->setPos(x + 2, area.top() + 1);
+            text->show();
+            ++used;
+        }
+    }
+    for (std::size_t i = used; i < m_markerLines.size(); ++i) {
+        m_markerLines[i]->hide();
+        m_markerLabels[i]->hide();
+    }
+    if (std::isfinite(m_cursorT) && m_cursorT >= t0 && m_cursorT <= t1) {
+        const double x = pixelAt(m_cursorT);
+        m_cursorLine->setLine(x, area.top(), x, area.bottom());
+        m_cursorLine->show();
+    } else {
+        m_cursorLine->hide();
+    }
+}
+
+void PlotView::onTimeRangeChanged(double t0, double t1)
+{
+    if (m_settingRange || !m_paused)
+        return;
+    emit userRangeChanged(t0, t1);
+}
+
+void PlotView::wheelEvent(QWheelEvent *event)
+{
+    if (!m_paused) {
+        event->ignore();
+        return;
+    }
+    const double factor = event->angleDelta().y() > 0 ? 0.8 : 1.25;
+    if (event->modifiers() & Qt::ShiftModifier) {
+        const double mid = 0.5 * (m_valueAxis->min() + m_valueAxis->max());
+        const double half = 0.5 * (m_valueAxis->max() - m_valueAxis->min()) * factor;
+        m_valueAxis->setRange(mid - half, mid + half);
+    } else {
+        const double at = timeAt(event->position().x());
+        const double t0 = at - (at - m_timeAxis->min()) * factor;
+        const double t1 = at + (m_timeAxis->max() - at) * factor;
+        m_timeAxis->setRange(t0, t1);
+    }
+    event->accept();
+}
+
+void PlotView::mousePressEvent(QMouseEvent *event)
+{
+    if (m_paused && (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton)) {
+        m_panning = true;
+        m_panFrom = event->position();
+        event->accept();
+        return;
+    }
+    QChartView::mousePressEvent(event);
+}
+
+void PlotView::mouseMoveEvent(QMouseEvent *event)
+{
+    if (m_panning) {
+        const QPointF d = event->position() - m_panFrom;
+        m_panFrom = event->position();
+        chart()->scroll(-d.x(), d.y());
+        event->accept();
+        return;
+    }
+    if (chart()->plotArea().contains(event->position()))
+        emit cursorMoved(timeAt(event->position().x()));
+    QChartView::mouseMoveEvent(event);
+}
+
+void PlotView::mouseReleaseEvent(QMouseEvent *event)
+{
+    if (m_panning) {
+        m_panning = false;
+        event->accept();
+        return;
+    }
+    // The right button of the rubber band would zoom out: panning owns it here.
+    if (event->button() == Qt::RightButton) {
+        event->accept();
+        return;
+    }
+    QChartView::mouseReleaseEvent(event);
+}
+
+void PlotView::mouseDoubleClickEvent(QMouseEvent *event)
+{
+    emit fitRequested();
+    event->accept();
+}
+
+void PlotView::keyPressEvent(QKeyEvent *event)
+{
+    if (!m_paused) {
+        QChartView::keyPressEvent(event);
+        return;
+    }
+    const double step = chart()->plotArea().width() / 10.0;
+    switch (event->key()) {
+    case Qt::Key_Left:
+        chart()->scroll(-step, 0);
+        break;
+    case Qt::Key_Right:
+        chart()->scroll(step, 0);
+        break;
+    case Qt::Key_Plus:
+        chart()->zoom(1.25);
+        break;
+    case Qt::Key_Minus:
+        chart()->zoom(0.8);
+        break;
+    default:
+        QChartView::keyPressEvent(event);
+        return;
+    }
+    event->accept();
+}
+
+} // namespace riasmc::ui

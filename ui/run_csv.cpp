@@ -1,0 +1,151 @@
+#include "ui/run_csv.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QHash>
+#include <QTextStream>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace riasmc::ui {
+
+namespace {
+
+QStringList splitRecord(const QString &line)
+{
+    QStringList fields;
+    QString current;
+    bool quoted = false;
+    for (int i = 0; i < line.size(); ++i) {
+        const QChar c = line[i];
+        if (quoted) {
+            if (c == QLatin1Char('"')) {
+                if (i + 1 < line.size() && line[i + 1] == QLatin1Char('"')) {
+                    current += c;
+                    ++i;
+                } else {
+                    quoted = false;
+                }
+            } else {
+                current += c;
+            }
+        } else if (c == QLatin1Char('"')) {
+            quoted = true;
+        } else if (c == QLatin1Char(',')) {
+            fields << current;
+            current.clear();
+        } else {
+            current += c;
+        }
+    }
+    fields << current;
+    return fields;
+}
+
+double toNumber(const QString &text)
+{
+    bool ok = false;
+    const double v = text.toDouble(&ok);
+    return ok ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+} // namespace
+
+std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
+{
+    auto fail = [&](const QString &why) -> std::unique_ptr<SeriesStore> {
+        if (error)
+            *error = path + QStringLiteral(": ") + why;
+        return nullptr;
+    };
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
+        return fail(file.errorString());
+    QTextStream in(&file);
+    QStringList header;
+    int lineNo = 0;
+    while (!in.atEnd()) {
+        const QString line = in.readLine();
+        ++lineNo;
+        if (line.startsWith(QLatin1Char('#')) || line.trimmed().isEmpty())
+            continue;
+        header = splitRecord(line);
+        break;
+    }
+    if (header.isEmpty())
+        return fail(QStringLiteral("no header line (not a run CSV)"));
+    QHash<QString, int> col;
+    for (int i = 0; i < header.size(); ++i)
+        col.insert(header[i].trimmed(), i);
+    for (const char *required : {"t", "y", "u"})
+        if (!col.contains(QLatin1String(required)))
+            return fail(QStringLiteral("line %1: no column '%2' (not a run CSV)")
+                            .arg(lineNo)
+                            .arg(QLatin1String(required)));
+    int nb = 0, na = 0;
+    while (col.contains(QStringLiteral("b%1").arg(nb + 1)) && nb < kMaxOrder)
+        ++nb;
+    while (col.contains(QStringLiteral("a%1").arg(na + 1)) && na < kMaxOrder)
+        ++na;
+    using C = SeriesStore::Channel;
+    std::vector<std::pair<int, int>> map; // channel, column
+    auto link = [&](int channel, const char *name) {
+        if (col.contains(QLatin1String(name)))
+            map.emplace_back(channel, col.value(QLatin1String(name)));
+    };
+    link(C::YRef, "y_ref");
+    link(C::Y, "y");
+    link(C::U, "u");
+    link(C::E, "e");
+    link(C::SigmaHat, "sigma_hat");
+    link(C::ZetaHat, "zeta_hat");
+    link(C::Chi, "chi");
+    link(C::Lambda, "lambda");
+    link(C::SlidingS, "s");
+    for (int i = 0; i < nb; ++i)
+        map.emplace_back(C::Theta + i, col.value(QStringLiteral("b%1").arg(i + 1)));
+    for (int i = 0; i < na; ++i)
+        map.emplace_back(C::Theta + nb + i, col.value(QStringLiteral("a%1").arg(i + 1)));
+    const int tCol = col.value(QStringLiteral("t"));
+    const int eCol = col.value(QStringLiteral("e"), -1);
+
+    struct Row
+    {
+        double t;
+        std::vector<double> v;
+    };
+    std::vector<Row> rows;
+    double lastT = -std::numeric_limits<double>::infinity();
+    while (!in.atEnd()) {
+        const QString line = in.readLine();
+        ++lineNo;
+        if (line.isEmpty())
+            continue;
+        const QStringList f = splitRecord(line);
+        if (f.size() < header.size())
+            continue; // an incomplete last line of a crashed run
+        Row r;
+        r.t = toNumber(f[tCol]);
+        if (!std::isfinite(r.t) || r.t < lastT)
+            return fail(QStringLiteral("line %1: time '%2' is not a number or goes backwards")
+                            .arg(lineNo)
+                            .arg(f[tCol]));
+        lastT = r.t;
+        r.v.assign(SeriesStore::kChannelCount, std::numeric_limits<double>::quiet_NaN());
+        for (const auto &[channel, c] : map)
+            r.v[static_cast<std::size_t>(channel)] = toNumber(f[c]);
+        if (eCol >= 0)
+            r.v[C::AbsE] = std::abs(toNumber(f[eCol]));
+        rows.push_back(std::move(r));
+    }
+    if (rows.empty())
+        return fail(QStringLiteral("no samples"));
+    auto store = std::make_unique<SeriesStore>(rows.size());
+    store->setOrders(nb, na);
+    for (const Row &r : rows)
+        store->appendRow(r.t, r.v.data());
+    return store;
+}
+
+} // namespace riasmc::ui

@@ -1,0 +1,18 @@
+#pragma once
+// Reading a recorded run CSV (core/csv_format.h: '#' metadata lines, a header, one row per
+// sample) back into a SeriesStore, to overlay a previous run on the live plots.
+//
+// Threading: GUI thread (plain function).
+
+#include "ui/series_store.h"
+
+#include <QString>
+#include <memory>
+
+namespace riasmc::ui {
+
+/// Loads the run's t, y_ref, y, u, e, sigma_hat, zeta_hat, chi, lambda, s and b*/a* columns.
+/// Null with a message naming the file (and the line) when it cannot be read.
+std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error);
+
+} // namespace riasmc::ui
