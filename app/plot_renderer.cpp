@@ -14,22 +14,31 @@ bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, con
             *error = QStringLiteral("no samples to plot");
         return false;
     }
-    const QString yu = info.outputUnit.isEmpty()
-                           ? QString()
-                           : QStringLiteral(" [") + info.outputUnit + QLatin1Char(']');
+    // An output in metres is shown in millimetres (and σ, e, ζ and b with it), as the GUI does.
+    const bool metres = info.outputUnit == QLatin1String("m");
+    const double k = metres ? 1000.0 : 1.0;
+    const QString outUnit = metres ? QStringLiteral("mm") : info.outputUnit;
+    const QString yu =
+        outUnit.isEmpty() ? QString() : QStringLiteral(" [") + outUnit + QLatin1Char(']');
     const QString uu = info.inputUnit.isEmpty()
                            ? QString()
                            : QStringLiteral(" [") + info.inputUnit + QLatin1Char(']');
+    QString bu;
+    if (!outUnit.isEmpty() || !info.inputUnit.isEmpty())
+        bu = QStringLiteral(" [") + (outUnit.isEmpty() ? QStringLiteral("1") : outUnit) +
+             (info.inputUnit.isEmpty() ? QString() : QLatin1Char('/') + info.inputUnit) +
+             QLatin1Char(']');
     const std::vector<QColor> &palette = plotPalette();
     const QColor &blue = palette[0], &orange = palette[1], &green = palette[2], &red = palette[3],
                  &grey = palette[7];
 
     std::vector<PlotPanel> panels;
-    panels.push_back({QStringLiteral("Output y and reference y*"),
-                      QStringLiteral("y") + yu,
-                      {{QStringLiteral("y*"), grey, [](const Sample &s) { return s.yRef; }, true},
-                       {QStringLiteral("y"), blue, [](const Sample &s) { return s.y; }}},
-                      {}});
+    panels.push_back(
+        {QStringLiteral("Output y and reference y*"),
+         QStringLiteral("y") + yu,
+         {{QStringLiteral("y*"), grey, [k](const Sample &s) { return k * s.yRef; }, true},
+          {QStringLiteral("y"), blue, [k](const Sample &s) { return k * s.y; }}},
+         {}});
     PlotPanel input{QStringLiteral("Applied input u"),
                     QStringLiteral("u") + uu,
                     {{QStringLiteral("u"), orange, [](const Sample &s) { return s.u; }}},
@@ -42,29 +51,37 @@ bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, con
 
     const Sample &first = samples.front();
     if (first.nb + first.na > 0) {
-        PlotPanel theta{QStringLiteral("Estimated parameters θ = [b1..bnb, a1..ana]"),
-                        QStringLiteral("θ estimate"),
-                        {},
-                        {}};
-        for (int i = 0; i < first.nb + first.na; ++i) {
-            const QString name = i < first.nb ? QStringLiteral("b%1").arg(i + 1)
-                                              : QStringLiteral("a%1").arg(i - first.nb + 1);
-            theta.series.push_back(
-                {name, palette[i % 8], [i](const Sample &s) { return s.theta[i]; }});
-        }
-        panels.push_back(theta);
+        // b and a differ by orders of magnitude on a real plant: one panel each.
+        PlotPanel b{QStringLiteral("Estimated parameters b1..bnb (numerator B)"),
+                    QStringLiteral("b estimate") + bu,
+                    {},
+                    {}};
+        for (int i = 0; i < first.nb; ++i)
+            b.series.push_back({QStringLiteral("b%1").arg(i + 1), palette[i % 8],
+                                [i, k](const Sample &s) { return k * s.theta[i]; }});
+        PlotPanel a{QStringLiteral("Estimated parameters a1..ana (denominator A)"),
+                    QStringLiteral("a estimate"),
+                    {},
+                    {}};
+        for (int i = 0; i < first.na; ++i)
+            a.series.push_back({QStringLiteral("a%1").arg(i + 1), palette[(first.nb + i) % 8],
+                                [i, nb = first.nb](const Sample &s) { return s.theta[nb + i]; }});
+        if (first.nb > 0)
+            panels.push_back(b);
+        if (first.na > 0)
+            panels.push_back(a);
         panels.push_back(
             {QStringLiteral("Estimated bound σ and model error |e|"),
              QStringLiteral("σ, |e|") + yu,
-             {{QStringLiteral("|e|"), grey, [](const Sample &s) { return std::abs(s.e); }},
-              {QStringLiteral("σ estimate"), red, [](const Sample &s) { return s.sigmaHat; }}},
+             {{QStringLiteral("|e|"), grey, [k](const Sample &s) { return k * std::abs(s.e); }},
+              {QStringLiteral("σ estimate"), red, [k](const Sample &s) { return k * s.sigmaHat; }}},
              {}});
-        panels.push_back(
-            {QStringLiteral("Estimated unmodeled dynamics ζ and model error e"),
-             QStringLiteral("ζ, e") + yu,
-             {{QStringLiteral("e"), grey, [](const Sample &s) { return s.e; }},
-              {QStringLiteral("ζ estimate"), green, [](const Sample &s) { return s.zetaHat; }}},
-             {}});
+        panels.push_back({QStringLiteral("Estimated unmodeled dynamics ζ and model error e"),
+                          QStringLiteral("ζ, e") + yu,
+                          {{QStringLiteral("e"), grey, [k](const Sample &s) { return k * s.e; }},
+                           {QStringLiteral("ζ estimate"), green,
+                            [k](const Sample &s) { return k * s.zetaHat; }, true}},
+                          {}});
     }
 
     const double t0 = samples.front().t;

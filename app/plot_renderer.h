@@ -20,7 +20,7 @@ struct PlotInfo
     QString inputUnit;  ///< of u
     double uMin = -1e300, uMax = 1e300;
     int width = 1400;
-    int height = 1600;
+    int height = 1800;
 };
 
 /// Writes the PNG; false with a message on failure.
