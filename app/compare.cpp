@@ -10,6 +10,7 @@
 #include <QJsonArray>
 #include <QSaveFile>
 #include <cmath>
+#include <complex>
 
 namespace riasmc::app {
 
@@ -78,6 +79,7 @@ QStringList comparisonControllers()
             QStringLiteral("riasmc-fixed"),
             QStringLiteral("riasmc-fixed-paper"),
             QStringLiteral("riasmc-fixed-placed"),
+            QStringLiteral("riasmc-fixed-model"),
             QStringLiteral("flc"),
             QStringLiteral("pid")};
 }
@@ -87,7 +89,8 @@ QStringList controllerOverrides(const QString &controller)
     if (controller == QLatin1String("riasmc-fixed-paper"))
         return {QStringLiteral("controller.type=riasmc-fixed"), QLatin1String(kPaperFixedP),
                 QLatin1String(kPaperFixedQ)};
-    if (controller == QLatin1String("riasmc-fixed-placed"))
+    if (controller == QLatin1String("riasmc-fixed-placed") ||
+        controller == QLatin1String("riasmc-fixed-model"))
         return {QStringLiteral("controller.type=riasmc-fixed")}; // weights: controllerPreset()
     if (!comparisonControllers().contains(controller))
         throw ConfigError{QStringLiteral("--controllers: '") + controller +
@@ -101,7 +104,8 @@ QJsonObject controllerPreset(const QJsonObject &base, const QString &controller)
     QJsonObject json = base;
     for (const QString &s : controllerOverrides(controller))
         applyOverride(json, s);
-    if (controller != QLatin1String("riasmc-fixed-placed"))
+    const bool model = controller == QLatin1String("riasmc-fixed-model");
+    if (controller != QLatin1String("riasmc-fixed-placed") && !model)
         return json;
     const RunConfig config = buildRunConfig(json); // validates theta0, gamma, orders
     const RiasmcParams &p = config.riasmc;
@@ -110,10 +114,37 @@ QJsonObject controllerPreset(const QJsonObject &base, const QString &controller)
         bv.push_back(p.theta0[i]);
     for (int i = 0; i < p.na; ++i)
         av.push_back(p.theta0[p.nb + i]);
-    const DiophantineSolution d =
-        solveDiophantine(Poly::fromVector(av), Poly::fromVector(bv), p.gamma);
+    const Poly aHat = Poly::fromVector(av);
+    Poly gamma = p.gamma;
+    if (model) {
+        // Keep the model's fast poles (|z| < 0.9) where they are and put the others, up to
+        // order na + 1, at kModelPole (critically damped): no large gain is spent on moving
+        // a fast pole. See docs/sma-results.md.
+        constexpr double kModelPole = 0.985;
+        gamma = Poly{1.0};
+        int kept = 0;
+        std::vector<std::complex<double>> fast;
+        for (const std::complex<double> &r : aHat.roots())
+            if (std::abs(r) < 0.9)
+                fast.push_back(r);
+        // Real factors: a real root alone, a complex pair (r, conj r) as one quadratic.
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+            const std::complex<double> r = fast[i];
+            if (std::abs(r.imag()) < 1e-12) {
+                gamma = gamma * Poly{1.0, -r.real()};
+                ++kept;
+            } else if (r.imag() > 0.0) {
+                gamma = gamma * Poly{1.0, -2.0 * r.real(), std::norm(r)};
+                kept += 2;
+            }
+        }
+        for (int i = kept; i < p.na + 1; ++i)
+            gamma = gamma * Poly{1.0, -kModelPole};
+    }
+    const DiophantineSolution d = solveDiophantine(aHat, Poly::fromVector(bv), gamma);
     if (!d.ok)
-        throw ConfigError{QStringLiteral("riasmc-fixed-placed: eq. 18 has no well-conditioned "
+        throw ConfigError{controller +
+                          QStringLiteral(": eq. 18 has no well-conditioned "
                                          "solution for controller.theta0 = ") +
                           jsonText(valueAt(json, QStringLiteral("controller.theta0"))) +
                           QStringLiteral(" and controller.gamma = ") +

@@ -6,7 +6,9 @@
 // Controllers are named by controller.type (riasmc, riasmc-fixed, flc, pid) or by a variant:
 // riasmc-fixed-paper: riasmc-fixed with the paper's weights P = [1.035, -0.5125, -0.5144],
 // Q' = [0.01] instead of the preset's; riasmc-fixed-placed: riasmc-fixed with the weights of
-// eq. 18 solved once from the preset's theta0 and gamma.
+// eq. 18 solved once from the preset's theta0 and gamma; riasmc-fixed-model: the same with
+// a Gamma that keeps theta0's fast poles (|z| < 0.9) and puts the others, up to order na + 1,
+// at 0.985 (smooth weights: no gain spent on moving a fast pole).
 //
 // Threading: CLI thread only (each run is a headless executeRun()).
 

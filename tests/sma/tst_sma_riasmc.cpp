@@ -9,6 +9,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <complex>
 
 using namespace riasmc;
 
@@ -87,6 +88,7 @@ class TestSmaRiasmc : public QObject
 private slots:
     void fixedWeightsRegulateAndRejectALoadStep();
     void poleplacedFixedWeightsRejectTheLoadStepByChattering();
+    void modelBasedSmoothFixedWeightsRejectTheLoadStep();
 };
 
 void TestSmaRiasmc::fixedWeightsRegulateAndRejectALoadStep()
@@ -121,7 +123,8 @@ void TestSmaRiasmc::fixedWeightsRegulateAndRejectALoadStep()
     // theta0 from RLS, batch LS, the paper's, other plant seeds and epsilon (0.05..1) all give
     // 0.32..0.45 mm; PI-like weights with other integral and derivative parts give 0.04 to
     // 1.2 mm with no setting good both before and after the step. Pole-placed weights (next
-    // test) do return within 0.1 mm, by switching the current 0..0.4 A. Reported, not loosened.
+    // test) do return within 0.1 mm, by switching the current 0..0.4 A; weights that keep the
+    // model's fast pole (last test) do so with a smooth current. Reported, not loosened.
     QEXPECT_FAIL("",
                  "RIASMC-fixed with the paper's weights does not return within 0.1 mm after "
                  "+200 g (hysteresis limit cycle, 0.33 mm seen)",
@@ -155,6 +158,45 @@ void TestSmaRiasmc::poleplacedFixedWeightsRejectTheLoadStepByChattering()
           run.totalVariation);
     QVERIFY2(run.holdDev < 0.1e-3, qPrintable(QString("%1 mm").arg(run.holdDev * 1e3)));
     QVERIFY2(run.afterLoadDev < 0.1e-3, qPrintable(QString("%1 mm").arg(run.afterLoadDev * 1e3)));
+}
+
+void TestSmaRiasmc::modelBasedSmoothFixedWeightsRejectTheLoadStep()
+{
+    // Fixed weights designed from the identified model without moving its fast pole: Ahat
+    // factors as (1 - z1 z^-1)(1 - z2 z^-1) with z1 ~ 1 (the wire's thermal integrator) and
+    // z2 ~ -0.5; eq. 18 solved once with the third-order Gamma = (1 - z2 z^-1)(1 - g z^-1)^2,
+    // g = 0.985 (a critically damped pair, time constant ~0.33 s at 200 Hz), keeps z2 and
+    // places the slow pair at g. The paper's weights place that pair at ~0.9988 on this model
+    // (a ~4 s time constant: too slow for the 17 K hysteresis gap, hence their limit cycle);
+    // Gamma = 1 - 0.97 z^-1 (previous test) must move z2 and needs |P| ~ 2.5e4, which turns
+    // the potentiometer's noise into 0..0.4 A switching. These weights need ~1.5e3.
+    std::vector<double> theta;
+    std::string err;
+    QVERIFY2(identifiedTheta(theta, &err), err.c_str());
+    const Poly a{1.0, theta[2], theta[3]};
+    const Poly b{theta[0], theta[1]};
+    double fast = 0.0;
+    for (const std::complex<double> &r : a.roots())
+        if (r.real() < 0.0)
+            fast = r.real();
+    QVERIFY2(fast < -0.3 && fast > -0.7, qPrintable(QString::number(fast)));
+    const double g = 0.985;
+    const Poly gamma = Poly{1.0, -fast} * Poly{1.0, -g} * Poly{1.0, -g};
+    const DiophantineSolution d = solveDiophantine(a, b, gamma);
+    QVERIFY(d.ok);
+    const RiasmcParams rp = fixedWeights(theta, d.p, d.qPrime); // preset epsilon and chi_bar
+    const auto invalid = validate(rp);
+    QVERIFY2(!invalid, invalid ? invalid->message().c_str() : "");
+    const LoadStepRun run = regulateThroughALoadStep(rp);
+    QVERIFY(run.inLimits);
+    qInfo("Gamma roots %g, %g, %g: P = [%g, %g, %g], Q' = [%g]; max |y - 5 mm|: %.3f mm "
+          "(25..40 s), %.3f mm (65..80 s, after +200 g at 40 s); TV(u) %.1f A",
+          fast, g, g, d.p[0], d.p[1], d.p[2], d.qPrime[0], run.holdDev * 1e3,
+          run.afterLoadDev * 1e3, run.totalVariation);
+    QVERIFY2(run.holdDev < 0.1e-3, qPrintable(QString("%1 mm").arg(run.holdDev * 1e3)));
+    QVERIFY2(run.afterLoadDev < 0.1e-3, qPrintable(QString("%1 mm").arg(run.afterLoadDev * 1e3)));
+    // Smooth: no bang-bang (the pole-placed weights above switch 0..0.4 A, TV ~1000 A).
+    QVERIFY2(run.totalVariation < 100.0, qPrintable(QString("TV(u) %1 A").arg(run.totalVariation)));
 }
 
 QTEST_GUILESS_MAIN(TestSmaRiasmc)
