@@ -84,7 +84,19 @@ public:
     {
         const EngineConfig &c = m_e.m_config;
         double out = u;
-        if (m_e.m_eStop.load(std::memory_order_acquire)) {
+        // The e-stop state of this cycle was sampled in beginCycle(): a reset takes effect at
+        // the next cycle boundary (as its event says), but an e-stop pressed since then acts
+        // on this cycle's output at once, and is logged at this k.
+        if (!m_lastEStop && m_e.m_eStop.load(std::memory_order_acquire)) {
+            EngineEvent ev;
+            ev.kind = EngineEvent::Kind::EStop;
+            ev.k = m_k;
+            ev.t = m_t;
+            std::snprintf(ev.text, sizeof ev.text, "%s", "e-stop latched: safe output held");
+            m_e.pushLoopEvent(ev);
+            m_lastEStop = true;
+        }
+        if (m_lastEStop) {
             out = m_e.m_io.safeOutput();
             sample.flags |= kFlagEStop | kFlagSafeOutput;
         } else {

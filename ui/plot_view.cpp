@@ -182,7 +182,10 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     m_valueAxis = makeAxis(valueLabel);
     c->addAxis(m_timeAxis, Qt::AlignBottom);
     c->addAxis(m_valueAxis, Qt::AlignLeft);
+    // setChart() releases the default chart of QChartView's constructor without deleting it.
+    QChart *defaultChart = chart();
     setChart(c);
+    delete defaultChart;
     setRenderHint(QPainter::Antialiasing, true);
     setMouseTracking(true);
     setFocusPolicy(Qt::ClickFocus);

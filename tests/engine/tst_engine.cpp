@@ -140,13 +140,18 @@ private slots:
         // compute part of every cycle stayed far below the period.
         QVERIFY2(wall < 11.0, qPrintable(QString::number(wall)));
         double worstCompute = 0;
-        for (const Sample &s : samples)
+        int longCycles = 0;
+        for (const Sample &s : samples) {
             worstCompute = std::max(worstCompute, s.computeUs);
+            longCycles += s.computeUs >= 1000.0 ? 1 : 0;
+        }
         qInfo("slow consumer: got %ld, dropped %llu; worst compute %.1f us; wall %.2f s; latency "
               "p99 %.1f us",
               slowGot, static_cast<unsigned long long>(slow.drops()), worstCompute, wall,
               engine.latency().p99Us);
-        QVERIFY(worstCompute < 1000.0);
+        // A push that waited for the consumer (5 ms a sample) would make every cycle long; a
+        // preempted cycle on a loaded machine (or under ASan) is the odd one.
+        QVERIFY2(longCycles <= 100, qPrintable(QString("%1 cycles >= 1 ms").arg(longCycles)));
         QCOMPARE(engine.latency().count, std::uint64_t(10000));
     }
 
@@ -170,15 +175,20 @@ private slots:
             if (e.kind == EngineEvent::Kind::EStopReset)
                 reset = e.k;
         QVERIFY(reset > 100);
-        for (long k = 0; k < reset; ++k) {
-            QCOMPARE(samples[k].u, -0.25);
-            QVERIFY(samples[k].flags & kFlagEStop);
-        }
-        for (long k = reset; k < long(samples.size()); ++k)
-            QVERIFY(!(samples[k].flags & kFlagEStop));
+        // By the sample's own k: a slow drain (ASan, a loaded machine) may drop some samples.
+        long held = 0;
         bool live = false;
-        for (long k = reset; k < long(samples.size()); ++k)
-            live = live || samples[k].u != -0.25;
+        for (const Sample &s : samples) {
+            if (s.k < reset) {
+                QCOMPARE(s.u, -0.25);
+                QVERIFY(s.flags & kFlagEStop);
+                ++held;
+            } else {
+                QVERIFY(!(s.flags & kFlagEStop));
+                live = live || s.u != -0.25;
+            }
+        }
+        QVERIFY(held > 50);
         QVERIFY(live);
     }
 

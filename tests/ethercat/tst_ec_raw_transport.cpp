@@ -154,6 +154,11 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
     // A capture socket (all protocols) on the master's end sees both directions.
     const int cap = ::socket(AF_PACKET, SOCK_RAW, htons(0x0003 /* ETH_P_ALL */));
     QVERIFY(cap >= 0);
+    // The scan is read back afterwards: ~900 frames must fit in the capture's buffer
+    // (the default, ~200 kB, holds about 250 of them).
+    const int wanted = 8 << 20;
+    if (::setsockopt(cap, SOL_SOCKET, SO_RCVBUFFORCE, &wanted, sizeof wanted) != 0)
+        ::setsockopt(cap, SOL_SOCKET, SO_RCVBUF, &wanted, sizeof wanted);
     sockaddr_ll sll{};
     sll.sll_family = AF_PACKET;
     sll.sll_protocol = htons(0x0003);
@@ -173,6 +178,7 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
     const auto r = m.scan();
     QVERIFY2(r.ok, r.message.c_str());
     QCOMPARE(m.slaves().size(), std::size_t(3));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100)); // the last reply on the wire
     server.stop();
 
     int outgoing = 0;
@@ -208,9 +214,22 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
             ++incoming;
         }
     }
+    tpacket_stats stats{};
+    socklen_t statsLen = sizeof stats;
+    const bool haveStats = ::getsockopt(cap, SOL_PACKET, PACKET_STATISTICS, &stats, &statsLen) == 0;
     ::close(cap);
+    if (haveStats && stats.tp_drops > 0)
+        QSKIP(qPrintable(QString("the capture socket dropped %1 frames (its buffer could not be "
+                                 "enlarged): the count below would be partial")
+                             .arg(stats.tp_drops)));
     QVERIFY(outgoing > 10);
-    QCOMPARE(incoming, outgoing); // every request came back
+    // The wire agrees with the master's own accounting: every frame it sent is on the wire,
+    // and every reply on the wire reached it. (Under load a request can go unanswered and be
+    // retried: seen once in ~10 parallel runs, the master's counters then show it too.)
+    QCOMPARE(std::uint64_t(outgoing), m.framesSent());
+    QCOMPARE(std::uint64_t(incoming), m.framesReceived());
+    QVERIFY2(incoming >= outgoing - 2,
+             qPrintable(QString("%1 of %2 answered").arg(incoming).arg(outgoing)));
 }
 
 void TestEcRawTransport::closedLoopOverVeth()
