@@ -1,6 +1,7 @@
 // The command line as scripts use it: the real binary in a QProcess; its CSV read back by
 // a real parser and checked column by column against an in-process run of the same preset.
 #include "../common/csv_reader.h"
+#include "../common/tuner_process.h"
 #include "app/run_config.h"
 #include "app/runner.h"
 
@@ -15,25 +16,11 @@ using namespace riasmc;
 
 namespace {
 
-struct Result
-{
-    int code = -1;
-    QString out, err;
-};
+using Result = test::ProcessResult;
 
 Result tuner(const QStringList &args)
 {
-    QProcess p;
-    p.setProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"));
-    p.setArguments(args);
-    p.start();
-    if (!p.waitForFinished(60000)) {
-        p.kill();
-        return {};
-    }
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-            QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
+    return test::runTuner(args, 60000);
 }
 
 } // namespace

@@ -2,6 +2,7 @@
 // QProcess; their JSON, markdown tables, CSVs and PNGs read back by real parsers (QJsonDocument,
 // tests/common/csv_reader.h, QImage) and checked against what they must mean.
 #include "../common/csv_reader.h"
+#include "../common/tuner_process.h"
 #include "app/compare.h"
 #include "app/identify.h"
 
@@ -21,25 +22,11 @@ using namespace riasmc;
 
 namespace {
 
-struct Result
-{
-    int code = -1;
-    QString out, err;
-};
+using Result = test::ProcessResult;
 
 Result tuner(const QStringList &args)
 {
-    QProcess p;
-    p.setProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"));
-    p.setArguments(args);
-    p.start();
-    if (!p.waitForFinished(120000)) {
-        p.kill();
-        return {};
-    }
-    return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1,
-            QString::fromUtf8(p.readAllStandardOutput()),
-            QString::fromUtf8(p.readAllStandardError())};
+    return test::runTuner(args, 120000);
 }
 
 QJsonObject json(const QString &text)
