@@ -15,6 +15,25 @@
 
 namespace riasmc::app {
 
+QTextStream &out()
+{
+    static QTextStream s(stdout);
+    return s;
+}
+
+QTextStream &err()
+{
+    static QTextStream s(stderr);
+    return s;
+}
+
+int usageError(const QString &message)
+{
+    err() << "riasmc-tuner: " << message << "\n";
+    err().flush();
+    return kExitUsage;
+}
+
 namespace {
 
 std::atomic<bool> g_stopRequested{false};
@@ -33,25 +52,6 @@ void installStopHandler()
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-}
-
-QTextStream &out()
-{
-    static QTextStream s(stdout);
-    return s;
-}
-
-QTextStream &err()
-{
-    static QTextStream s(stderr);
-    return s;
-}
-
-int usageError(const QString &message)
-{
-    err() << "riasmc-tuner: " << message << "\n";
-    err().flush();
-    return kExitUsage;
 }
 
 struct RunArgs

@@ -5,6 +5,8 @@
 
 #include <QStringList>
 
+class QTextStream;
+
 namespace riasmc::app {
 
 constexpr int kExitOk = 0;
@@ -14,5 +16,12 @@ constexpr int kExitFault = 3;
 /// args without the program name. Output goes to stdout / stderr.
 int runCommandLine(const QStringList &args);
 QString helpText();
+
+/// The command line's standard output and error streams (one of each for every command, so
+/// that what they print stays in order). CLI thread only.
+QTextStream &out();
+QTextStream &err();
+/// Prints "riasmc-tuner: MESSAGE" on standard error; returns kExitUsage.
+int usageError(const QString &message);
 
 } // namespace riasmc::app

@@ -21,25 +21,6 @@ namespace riasmc::app {
 
 namespace {
 
-QTextStream &out()
-{
-    static QTextStream s(stdout);
-    return s;
-}
-
-QTextStream &err()
-{
-    static QTextStream s(stderr);
-    return s;
-}
-
-int usageError(const QString &message)
-{
-    err() << "riasmc-tuner: " << message << "\n";
-    err().flush();
-    return kExitUsage;
-}
-
 /// "--name value" and "--name=value" options (repeatable ones keep every value), flags, and
 /// positional arguments.
 struct ParsedOptions
