@@ -71,8 +71,14 @@ private slots:
         const CsvTable t = readCsvFile(csv);
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
         QCOMPARE(t.rows.size(), 401);
-        for (const char *c : {"k", "t", "y_ref", "y", "u", "flags"})
+        for (const char *c : {"k", "t", "y_ref", "y", "u", "flags", "device_u", "device_status",
+                              "serial_lost", "serial_late", "serial_errors"})
             QVERIFY2(t.column(c) >= 0, c);
+        // The link's counters are recorded per row: running counts, never decreasing.
+        for (int i = 1; i < t.rows.size(); ++i)
+            for (const char *c : {"serial_lost", "serial_late", "serial_errors"})
+                QVERIFY(t.number(i, c) >= t.number(i - 1, c));
+        QCOMPARE(t.number(t.rows.size() - 1, "serial_errors"), 0.0); // a clean line
         QVERIFY(t.metadata.join('\n').contains("device serial"));
         // The wire is cold: y is the potentiometer's reading near 0 m, never NaN.
         for (int i = 0; i < t.rows.size(); ++i) {

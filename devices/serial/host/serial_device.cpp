@@ -49,7 +49,10 @@ DeviceInfo SerialDevice::describe()
     info.inputRange = {0.0, 1.0};
     info.outputRange = {0.0, 1.0};
     info.safeOutput = 0.0;
-    info.extraColumns = {"device_u", "device_status"};
+    // Per row: the device's echo of the applied output and its status, then the link's
+    // running counts of lost, late and corrupt frames (atomics: real-time safe to read).
+    info.extraColumns = {"device_u", "device_status", "serial_lost", "serial_late",
+                         "serial_errors"};
 
     SettingSpec port;
     port.key = "port";
@@ -342,9 +345,12 @@ IoStatus SerialDevice::doRead(double /*t*/, Measurement &out)
     const bool fresh = m_link->takeSample(s);
     out.y = s.value;
     out.deviceTime = s.deviceTime;
-    out.nExtra = 2;
+    out.nExtra = 5;
     out.extra[0] = s.appliedOutput;
     out.extra[1] = static_cast<double>(s.status);
+    out.extra[2] = static_cast<double>(m_link->lostFrames());
+    out.extra[3] = static_cast<double>(m_link->lateFrames());
+    out.extra[4] = static_cast<double>(m_link->errorFrames());
     if (!fresh) {
         m_staleShared.store(++m_staleCycles, std::memory_order_relaxed);
         return IoStatus::Stale;
