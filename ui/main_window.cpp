@@ -592,7 +592,10 @@ bool MainWindow::connectDevice()
         return false;
     }
     app::SessionOptions options;
-    switch (m_pace) {
+    // A device samples on its own clock: only a simulated plant can run faster than real time.
+    const bool hardware = m_devicePanel->backend() != QLatin1String("sim");
+    const PaceChoice pace = hardware ? PaceChoice::RealTime : m_pace;
+    switch (pace) {
     case PaceChoice::RealTime:
         options.pacing.mode = Pacing::Mode::RealTime;
         break;
@@ -646,6 +649,9 @@ bool MainWindow::connectDevice()
     m_devicePanel->setError(QString());
     for (const QString &w : config.warnings)
         m_eventList->addItem(tr("warning: %1").arg(w));
+    if (hardware && m_pace != PaceChoice::RealTime)
+        m_eventList->addItem(tr("pacing: device %1 runs in real time (the device sets the rate)")
+                                 .arg(m_devicePanel->backend()));
     showMessage(tr("Connected: %1 (%2 Hz). Recording to %3")
                     .arg(QString::fromStdString(info.displayName))
                     .arg(1.0 / m_session->samplePeriod(), 0, 'g', 4)

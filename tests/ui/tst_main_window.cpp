@@ -12,6 +12,7 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QStandardPaths>
@@ -292,6 +293,11 @@ private slots:
         QTest::keyClicks(failAt, QStringLiteral("500"));
         QCOMPARE(failAt->value(), 500);
         startByClick(*w);
+        // A device is paced by its own clock: the window's 10x choice is not applied to it.
+        auto *log = child<QListWidget>(w.get(), "eventLog");
+        QVERIFY(!log->findItems(QStringLiteral("pacing: device fake runs in real time"),
+                                Qt::MatchStartsWith)
+                     .isEmpty());
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 5000);
         QVERIFY2(w->lastMessage().contains(QLatin1String("link lost")),
                  qPrintable(w->lastMessage()));
