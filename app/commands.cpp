@@ -232,16 +232,13 @@ int commandPresets(const QStringList &args)
     return kExitOk;
 }
 
+/// A default as dev::toText() writes it, reals with 10 significant digits (0.005, not
+/// 0.0050000000000000001).
 QString settingValueText(const dev::SettingValue &v)
 {
-    if (const bool *b = std::get_if<bool>(&v))
-        return *b ? QStringLiteral("true") : QStringLiteral("false");
-    if (const long long *i = std::get_if<long long>(&v))
-        return QString::number(*i);
     if (const double *d = std::get_if<double>(&v))
         return QString::number(*d, 'g', 10);
-    return QStringLiteral("\"") + QString::fromStdString(std::get<std::string>(v)) +
-           QStringLiteral("\"");
+    return QString::fromStdString(dev::toText(v));
 }
 
 /// `devices NAME`: the backend's settings schema, one `device.KEY` per line.

@@ -38,6 +38,24 @@ std::string toText(const SettingValue &value)
     return std::visit(Visitor{}, value);
 }
 
+SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type type,
+                        SettingValue defaultValue, std::string unit, std::string help, double min,
+                        double max, bool hasRange, std::vector<std::string> choices)
+{
+    SettingSpec s;
+    s.key = std::move(key);
+    s.label = std::move(label);
+    s.type = type;
+    s.defaultValue = std::move(defaultValue);
+    s.unit = std::move(unit);
+    s.help = std::move(help);
+    s.min = min;
+    s.max = max;
+    s.hasRange = hasRange;
+    s.choices = std::move(choices);
+    return s;
+}
+
 Result Device::configure(const Settings &settings)
 {
     const DeviceState s = state();

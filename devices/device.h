@@ -185,4 +185,10 @@ private:
 /// Text form of a setting value (for messages and CSV headers).
 std::string toText(const SettingValue &value);
 
+/// One schema entry in a single expression (for a backend's DeviceInfo::settings).
+SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type type,
+                        SettingValue defaultValue, std::string unit, std::string help,
+                        double min = 0.0, double max = 0.0, bool hasRange = false,
+                        std::vector<std::string> choices = {});
+
 } // namespace riasmc::dev

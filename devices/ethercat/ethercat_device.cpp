@@ -80,25 +80,6 @@ dev::Result parseTerminals(const std::string &text, std::vector<std::uint32_t> *
     return dev::Result::success();
 }
 
-dev::SettingSpec spec(std::string key, std::string label, dev::SettingSpec::Type type,
-                      dev::SettingValue def, std::string unit, std::string help, double min = 0.0,
-                      double max = 0.0, bool hasRange = false,
-                      std::vector<std::string> choices = {})
-{
-    dev::SettingSpec s;
-    s.key = std::move(key);
-    s.label = std::move(label);
-    s.type = type;
-    s.defaultValue = std::move(def);
-    s.unit = std::move(unit);
-    s.help = std::move(help);
-    s.min = min;
-    s.max = max;
-    s.hasRange = hasRange;
-    s.choices = std::move(choices);
-    return s;
-}
-
 } // namespace
 
 EthercatDevice::EthercatDevice()
@@ -126,45 +107,51 @@ dev::DeviceInfo EthercatDevice::describe()
     i.safeOutput = 0.0;
     i.extraColumns = {"ec_wkc", "ec_al_status", "ec_slave_faults", "ec_lost_frames"};
     i.settings = {
-        spec("transport", "Transport", T::Choice, std::string("udp"), "",
-             "udp: EtherCAT over UDP (port 34980); raw: Ethernet frames on an interface "
-             "(needs CAP_NET_RAW)",
-             0, 0, false, {"udp", "raw"}),
-        spec("host", "UDP host", T::String, std::string("127.0.0.1"), "",
-             "IPv4 address of the UDP segment (transport udp)"),
-        spec("port", "UDP port", T::Int, 34980LL, "", "UDP port of the segment", 1, 65535, true),
-        spec("interface", "Network interface", T::String, std::string(""), "",
-             "interface of the segment (transport raw), e.g. eth1"),
-        spec("cycle_period", "Cycle period", T::Double, 0.005, "s",
-             "period of the cyclic process-data exchange", 0.0002, 0.1, true),
-        spec("frame_timeout_us", "Frame timeout", T::Int, 0LL, "us",
-             "reply timeout of one frame; 0: two cycles, at most 2000 us (SOEM's default)", 0,
-             100000, true),
-        spec("terminals", "Expected terminals", T::String, std::string("EK1100,EL4102,EL3102"), "",
-             "terminals in segment order: names or product codes, comma separated"),
-        spec("output_channel", "EL4102 channel", T::Int, 1LL, "",
-             "analog output channel driving the V/I converter", 1, 2, true),
-        spec("input_channel", "EL3102 channel", T::Int, 1LL, "",
-             "analog input channel reading the potentiometer", 1, 2, true),
-        spec("vi_gain", "V/I converter gain", T::Double, 0.04, "A/V",
-             "current per volt of the converter (10 V -> 0.4 A)", 1e-6, 10.0, true),
-        spec("pot_gain", "Potentiometer gain", T::Double, 0.001, "m/V",
-             "displacement per volt of the potentiometer", -1.0, 1.0, true),
-        spec("pot_zero", "Potentiometer zero", T::Double, 0.0, "V",
-             "potentiometer voltage at zero displacement", -10.0, 10.0, true),
-        spec("lost_frame_limit", "Lost-frame limit", T::Int, 10LL, "cycles",
-             "consecutive lost or invalid cycles before the device reports an error", 1, 100000,
-             true),
-        spec("recovery_timeout", "Recovery timeout", T::Double, 2.0, "s",
-             "time allowed to bring a faulted slave back to OP", 0.05, 60.0, true),
-        spec("state_timeout", "State timeout", T::Double, 2.0, "s",
-             "time allowed for one state transition at start-up", 0.05, 60.0, true),
-        spec("sm_watchdog_ms", "SM watchdog", T::Int, 0LL, "ms",
-             "sync manager watchdog of the terminals: outputs fall to 0 after this time "
-             "without process data (0: the terminals' default, 100 ms)",
-             0, 6553, true),
-        spec("io_priority", "I/O thread priority", T::Int, 0LL, "",
-             "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99, true),
+        dev::makeSetting(
+            "transport", "Transport", T::Choice, std::string("udp"), "",
+            "udp: EtherCAT over UDP (port 34980); raw: Ethernet frames on an interface "
+            "(needs CAP_NET_RAW)",
+            0, 0, false, {"udp", "raw"}),
+        dev::makeSetting("host", "UDP host", T::String, std::string("127.0.0.1"), "",
+                         "IPv4 address of the UDP segment (transport udp)"),
+        dev::makeSetting("port", "UDP port", T::Int, 34980LL, "", "UDP port of the segment", 1,
+                         65535, true),
+        dev::makeSetting("interface", "Network interface", T::String, std::string(""), "",
+                         "interface of the segment (transport raw), e.g. eth1"),
+        dev::makeSetting("cycle_period", "Cycle period", T::Double, 0.005, "s",
+                         "period of the cyclic process-data exchange", 0.0002, 0.1, true),
+        dev::makeSetting(
+            "frame_timeout_us", "Frame timeout", T::Int, 0LL, "us",
+            "reply timeout of one frame; 0: two cycles, at most 2000 us (SOEM's default)", 0,
+            100000, true),
+        dev::makeSetting("terminals", "Expected terminals", T::String,
+                         std::string("EK1100,EL4102,EL3102"), "",
+                         "terminals in segment order: names or product codes, comma separated"),
+        dev::makeSetting("output_channel", "EL4102 channel", T::Int, 1LL, "",
+                         "analog output channel driving the V/I converter", 1, 2, true),
+        dev::makeSetting("input_channel", "EL3102 channel", T::Int, 1LL, "",
+                         "analog input channel reading the potentiometer", 1, 2, true),
+        dev::makeSetting("vi_gain", "V/I converter gain", T::Double, 0.04, "A/V",
+                         "current per volt of the converter (10 V -> 0.4 A)", 1e-6, 10.0, true),
+        dev::makeSetting("pot_gain", "Potentiometer gain", T::Double, 0.001, "m/V",
+                         "displacement per volt of the potentiometer", -1.0, 1.0, true),
+        dev::makeSetting("pot_zero", "Potentiometer zero", T::Double, 0.0, "V",
+                         "potentiometer voltage at zero displacement", -10.0, 10.0, true),
+        dev::makeSetting("lost_frame_limit", "Lost-frame limit", T::Int, 10LL, "cycles",
+                         "consecutive lost or invalid cycles before the device reports an error", 1,
+                         100000, true),
+        dev::makeSetting("recovery_timeout", "Recovery timeout", T::Double, 2.0, "s",
+                         "time allowed to bring a faulted slave back to OP", 0.05, 60.0, true),
+        dev::makeSetting("state_timeout", "State timeout", T::Double, 2.0, "s",
+                         "time allowed for one state transition at start-up", 0.05, 60.0, true),
+        dev::makeSetting(
+            "sm_watchdog_ms", "SM watchdog", T::Int, 0LL, "ms",
+            "sync manager watchdog of the terminals: outputs fall to 0 after this time "
+            "without process data (0: the terminals' default, 100 ms)",
+            0, 6553, true),
+        dev::makeSetting("io_priority", "I/O thread priority", T::Int, 0LL, "",
+                         "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99,
+                         true),
     };
     i.inputRange = {-10.0 * 0.001, 10.0 * 0.001};
     i.outputRange = {0.0, 0.04 * 10.0};

@@ -18,13 +18,10 @@ dev::DeviceInfo simDescription()
     info.inputRange = {-1e300, 1e300};
     info.outputRange = {-1e300, 1e300};
     info.safeOutput = 0.0;
-    dev::SettingSpec plant;
-    plant.key = "plant_json";
-    plant.label = "Plant (JSON of the preset's plant section)";
-    plant.type = dev::SettingSpec::Type::String;
-    plant.defaultValue = std::string(R"({"type":"paper-section5"})");
-    plant.help = "type paper-section5 or sma, with its parameters (docs/presets.md)";
-    info.settings.push_back(plant);
+    info.settings.push_back(dev::makeSetting(
+        "plant_json", "Plant (JSON of the preset's plant section)", dev::SettingSpec::Type::String,
+        std::string(R"({"type":"paper-section5"})"), "",
+        "type paper-section5 or sma, with its parameters (docs/presets.md)"));
     return info;
 }
 

@@ -1,20 +1,24 @@
 #pragma once
 // Replaces the global allocation functions by counting ones, for the tests that prove a
 // real-time path never touches the heap: set g_counting, run the path, read g_allocations.
-// Every replaceable form is replaced, so that all of them pair malloc with free.
+// To count one thread's allocations only, set g_countedThread and g_oneThread before
+// g_counting. Every replaceable form is replaced, so that all of them pair malloc with free.
 // Include it in exactly one translation unit of a test executable.
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <thread>
 
 static std::atomic<long> g_allocations{0};
 static std::atomic<bool> g_counting{false};
+static bool g_oneThread = false;        // written before g_counting is set
+static std::thread::id g_countedThread; // with g_oneThread: the thread counted
 
-// Counting allocator: every replaceable form, so that all of them pair malloc with free.
 static void *countedAlloc(std::size_t size)
 {
-    if (g_counting.load(std::memory_order_relaxed))
+    if (g_counting.load(std::memory_order_acquire) &&
+        (!g_oneThread || std::this_thread::get_id() == g_countedThread))
         g_allocations.fetch_add(1, std::memory_order_relaxed);
     return std::malloc(size ? size : 1);
 }

@@ -5,41 +5,8 @@
 #include "core/section5_plant.h"
 
 #include <QtTest>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void *operator new(std::size_t size)
-{
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void *p = std::malloc(size ? size : 1))
-        return p;
-    throw std::bad_alloc();
-}
-void *operator new[](std::size_t size)
-{
-    return operator new(size);
-}
-void operator delete(void *p) noexcept
-{
-    std::free(p);
-}
-void operator delete[](void *p) noexcept
-{
-    std::free(p);
-}
-void operator delete(void *p, std::size_t) noexcept
-{
-    std::free(p);
-}
-void operator delete[](void *p, std::size_t) noexcept
-{
-    std::free(p);
-}
+#include "../common/counting_allocator.h"
 
 using namespace riasmc;
 
@@ -47,6 +14,7 @@ class TestNoAlloc : public QObject
 {
     Q_OBJECT
 private slots:
+    void initTestCase() { g_counting = true; } // every thread, for the whole run
     void counterWorks()
     {
         const long before = g_allocations.load();

@@ -7,50 +7,9 @@
 #include "engine_test_util.h"
 
 #include <QtTest>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <thread>
 
-namespace {
-std::atomic<long> g_controlAllocations{0};
-std::atomic<bool> g_watching{false};
-std::thread::id g_controlThread;
-
-void countIfControl()
-{
-    if (g_watching.load(std::memory_order_acquire) && std::this_thread::get_id() == g_controlThread)
-        g_controlAllocations.fetch_add(1, std::memory_order_relaxed);
-}
-} // namespace
-
-void *operator new(std::size_t size)
-{
-    countIfControl();
-    if (void *p = std::malloc(size ? size : 1))
-        return p;
-    throw std::bad_alloc();
-}
-void *operator new[](std::size_t size)
-{
-    return operator new(size);
-}
-void operator delete(void *p) noexcept
-{
-    std::free(p);
-}
-void operator delete[](void *p) noexcept
-{
-    std::free(p);
-}
-void operator delete(void *p, std::size_t) noexcept
-{
-    std::free(p);
-}
-void operator delete[](void *p, std::size_t) noexcept
-{
-    std::free(p);
-}
+#include "../common/counting_allocator.h"
 
 using namespace riasmc;
 
@@ -62,9 +21,10 @@ public:
     const char *typeName() const override { return inner.typeName(); }
     double step(double y, double r) override
     {
-        if (!g_watching.load(std::memory_order_relaxed)) {
-            g_controlThread = std::this_thread::get_id();
-            g_watching.store(true, std::memory_order_release);
+        if (!g_counting.load(std::memory_order_relaxed)) {
+            g_countedThread = std::this_thread::get_id();
+            g_oneThread = true;
+            g_counting.store(true, std::memory_order_release);
         }
         return inner.step(y, r);
     }
@@ -108,9 +68,9 @@ private slots:
         const auto samples = test::drainUntilDone(engine, ring);
         (void)small;
         QCOMPARE(int(samples.size()), 800);
-        QVERIFY(g_watching.load());
+        QVERIFY(g_counting.load());
         QVERIFY(test::allEvents(events).size() >= 4);
-        QCOMPARE(g_controlAllocations.load(), 0L);
+        QCOMPARE(g_allocations.load(), 0L);
     }
 };
 

@@ -54,59 +54,25 @@ DeviceInfo SerialDevice::describe()
     info.extraColumns = {"device_u", "device_status", "serial_lost", "serial_late",
                          "serial_errors"};
 
-    SettingSpec port;
-    port.key = "port";
-    port.label = "Serial port";
-    port.type = SettingSpec::Type::String;
-    port.defaultValue = std::string("/dev/ttyACM0");
-    port.help = "device path, e.g. /dev/ttyACM0, /dev/ttyUSB0 or the PTY riasmc-serial-sim prints";
-
-    SettingSpec baud;
-    baud.key = "baud";
-    baud.label = "Baud rate";
-    baud.type = SettingSpec::Type::Int;
-    baud.defaultValue = 115200LL;
-    baud.min = 1200;
-    baud.max = 4000000;
-    baud.hasRange = true;
-    baud.unit = "bit/s";
-    baud.help = "line speed, 8N1, no flow control; must carry rate_hz measurements";
-
-    SettingSpec timeout;
-    timeout.key = "timeout_ms";
-    timeout.label = "Reply timeout";
-    timeout.type = SettingSpec::Type::Int;
-    timeout.defaultValue = 500LL;
-    timeout.min = 10;
-    timeout.max = 10000;
-    timeout.hasRange = true;
-    timeout.unit = "ms";
-    timeout.help = "how long configure and activate wait for the device's replies";
-
-    SettingSpec watchdog;
-    watchdog.key = "watchdog_ms";
-    watchdog.label = "Watchdog period";
-    watchdog.type = SettingSpec::Type::Int;
-    watchdog.defaultValue = 100LL;
-    watchdog.min = 10;
-    watchdog.max = 5000;
-    watchdog.hasRange = true;
-    watchdog.unit = "ms";
-    watchdog.help = "the device goes safe after this long without a frame from the host; the "
-                    "host reports an error after this long without a frame from the device";
-
-    SettingSpec rate;
-    rate.key = "rate_hz";
-    rate.label = "Sample rate";
-    rate.type = SettingSpec::Type::Int;
-    rate.defaultValue = 200LL;
-    rate.min = 1;
-    rate.max = 1000;
-    rate.hasRange = true;
-    rate.unit = "Hz";
-    rate.help = "device sample rate; one of the rates the device lists in its INFO";
-
-    info.settings = {port, baud, timeout, watchdog, rate};
+    using T = SettingSpec::Type;
+    info.settings = {
+        makeSetting("port", "Serial port", T::String, std::string("/dev/ttyACM0"), "",
+                    "device path, e.g. /dev/ttyACM0, /dev/ttyUSB0 or the PTY riasmc-serial-sim "
+                    "prints"),
+        makeSetting("baud", "Baud rate", T::Int, 115200LL, "bit/s",
+                    "line speed, 8N1, no flow control; must carry rate_hz measurements", 1200,
+                    4000000, true),
+        makeSetting("timeout_ms", "Reply timeout", T::Int, 500LL, "ms",
+                    "how long configure and activate wait for the device's replies", 10, 10000,
+                    true),
+        makeSetting("watchdog_ms", "Watchdog period", T::Int, 100LL, "ms",
+                    "the device goes safe after this long without a frame from the host; the "
+                    "host reports an error after this long without a frame from the device",
+                    10, 5000, true),
+        makeSetting("rate_hz", "Sample rate", T::Int, 200LL, "Hz",
+                    "device sample rate; one of the rates the device lists in its INFO", 1, 1000,
+                    true),
+    };
     return info;
 }
 
