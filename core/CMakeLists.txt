@@ -10,6 +10,7 @@ add_library(riasmc_core STATIC
   metrics.cpp metrics.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
+  minmax_history.h
   controller.h plant.h sample.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})

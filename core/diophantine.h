@@ -11,7 +11,15 @@
 //
 // whose column j <= na is B shifted down by j rows and whose column na+1+i is Abar
 // shifted down by i rows. M is singular exactly when B and Abar share a root (for
-// example B(1) = 0). Real-time safe: fixed-capacity Eigen matrices, no heap.
+// example B(1) = 0).
+//
+// The system is solved by Gaussian elimination with partial pivoting (LU), templated on n
+// so that the small sizes are unrolled; its conditioning is measured by the reciprocal
+// condition number in the 1-norm, rcond = 1 / (||M||_1 ||M^-1||_1), with ||M^-1||_1
+// computed exactly from the factors (n triangular solves). It is within a factor n of the
+// 2-norm ratio of singular values, so kMinRcond keeps its meaning: below it the matrix is
+// numerically singular (B and Abar have a common or nearly common factor) and the weights
+// are held. Real-time safe: fixed-size arrays on the stack, no heap.
 
 #include "core/poly.h"
 
@@ -30,7 +38,7 @@ struct DiophantineSolution
     Poly p;             ///< P, na + 1 coefficients
     Poly qPrime;        ///< Q', deg Q' + 1 coefficients
     Poly q;             ///< Q = Q' (1 - z^-1)
-    double rcond = 0.0; ///< smallest / largest singular value of M
+    double rcond = 0.0; ///< 1 / (||M||_1 ||M^-1||_1); 0 when singular
     bool ok = false;    ///< false: singular or ill-conditioned, or a non-finite result
 };
 

@@ -3,12 +3,37 @@
 #include "core/diophantine.h"
 #include "core/riasmc_controller.h"
 
+#include <Eigen/SVD>
 #include <QtTest>
 #include <random>
 
 using namespace riasmc;
 
 namespace {
+
+/// The Sylvester matrix of diophantine.h, built here independently of the solver.
+Eigen::MatrixXd sylvester(const Poly &a, const Poly &b)
+{
+    const int na = a.size() - 1, nb = b.size(), dq = nb > 2 ? nb - 2 : 0;
+    const int n = sylvesterSize(na, nb);
+    const Poly aBar = a * Poly{1.0, -1.0};
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+    for (int j = 0; j <= na; ++j)
+        for (int i = 0; i < nb && i + j < n; ++i)
+            m(i + j, j) = b[i];
+    for (int c = 0; c <= dq; ++c)
+        for (int i = 0; i < aBar.size() && i + c < n; ++i)
+            m(i + c, na + 1 + c) = aBar[i];
+    return m;
+}
+
+/// sigma_min / sigma_max: the 2-norm reciprocal condition number (the solver's former test).
+double svdRcond(const Eigen::MatrixXd &m)
+{
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(m);
+    const auto &sv = svd.singularValues();
+    return sv(sv.size() - 1) / sv(0);
+}
 
 /// Monic-in-z polynomial c0 (z - r1)(z - r2).. as coefficients of z^-i.
 Poly fromRoots(const std::vector<double> &roots, double lead)
@@ -104,6 +129,73 @@ private slots:
         const Poly a2 = Poly{1.0, -0.5} * Poly{1.0, 0.3};
         const Poly b2 = Poly{0.2} * Poly{1.0, -0.5};
         QVERIFY(!solveDiophantine(a2, b2, gamma).ok);
+    }
+
+    void nearlyCommonFactorTripsTheConditioningCheck()
+    {
+        // B = b0 (1 - (r + delta) z^-1) against A with the root r: a common factor as delta
+        // goes to 0. The solver's 1-norm rcond must follow the SVD's sigma_min / sigma_max
+        // within the factor n that separates the two norms, stay solvable while the matrix
+        // is comfortably regular, and refuse (weights held) once it is numerically singular:
+        // the threshold kMinRcond keeps its meaning.
+        for (int na : {1, 2, 4}) {
+            for (int nb : {2, 3, 5}) {
+                const int n = sylvesterSize(na, nb);
+                bool tripped = false, solvedClose = false;
+                for (int e = 1; e <= 15; ++e) {
+                    const double delta = std::pow(10.0, -e);
+                    const double r = 0.6;
+                    std::vector<double> ra{r}, rb{r + delta};
+                    for (int i = 1; i < na; ++i)
+                        ra.push_back(-0.3 - 0.25 * i);
+                    for (int i = 1; i < nb - 1; ++i)
+                        rb.push_back(0.2 + 0.3 * i);
+                    const Poly a = fromRoots(ra, 1.0), b = fromRoots(rb, 0.8);
+                    const Poly gamma{1.0, -0.8, 0.16};
+                    const DiophantineSolution s = solveDiophantine(a, b, gamma);
+                    const double reference = svdRcond(sylvester(a, b));
+                    const QString where = QString("na=%1 nb=%2 delta=1e-%3: rcond %4, svd %5")
+                                              .arg(na)
+                                              .arg(nb)
+                                              .arg(e)
+                                              .arg(s.rcond)
+                                              .arg(reference);
+                    if (reference > 1e-14) // below, the SVD itself is at rounding level
+                        QVERIFY2(s.rcond >= reference / (4.0 * n) && s.rcond <= reference * n,
+                                 qPrintable(where));
+                    if (reference > n * kMinRcond * 10.0) {
+                        QVERIFY2(s.ok, qPrintable(where));
+                        const Poly lhs = s.p * b + s.q * a;
+                        QVERIFY2(Poly::maxAbsDifference(lhs, gamma) <= 1e-6, qPrintable(where));
+                        solvedClose = solvedClose || delta <= 1e-4;
+                    }
+                    if (reference < kMinRcond / (10.0 * n)) {
+                        QVERIFY2(!s.ok && s.rcond < kMinRcond, qPrintable(where));
+                        tripped = true;
+                    }
+                }
+                QVERIFY2(tripped, qPrintable(QString("na=%1 nb=%2 never tripped").arg(na).arg(nb)));
+                QVERIFY(solvedClose);
+            }
+        }
+    }
+
+    void controllerHoldsWeightsOnNearlyCommonFactor()
+    {
+        // theta0 with B = 0.3 (1 - (0.5 + 1e-13) z^-1) and a root of A at 0.5: the first
+        // solve is numerically singular, the weights are held and nothing is NaN.
+        RiasmcParams p;
+        const Poly b = Poly{0.3} * Poly{1.0, -(0.5 + 1e-13)};
+        const Poly a = Poly{1.0, -0.5} * Poly{1.0, 0.2};
+        p.theta0 = Poly{b[0], b[1], a[1], a[2]};
+        RiasmcController c(p);
+        QVERIFY(!c.state().haveWeights);
+        QVERIFY(c.state().rcond < kMinRcond);
+        c.step(0.0, 1.0);
+        Sample s;
+        c.fillSample(s);
+        QVERIFY(s.flags & kFlagWeightsHeld);
+        QVERIFY(std::isfinite(s.u));
     }
 
     void controllerHoldsWeightsOnCommonFactor()

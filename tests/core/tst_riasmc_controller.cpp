@@ -1,5 +1,6 @@
 // The RIASMC controller in closed loop with the paper's Section V plant, and the algebra
 // of its control law.
+#include "core/csv_format.h"
 #include "core/diophantine.h"
 #include "core/metrics.h"
 #include "core/riasmc_controller.h"
@@ -8,6 +9,8 @@
 
 #include <QtTest>
 #include <vector>
+
+#include "../common/csv_reader.h"
 
 using namespace riasmc;
 
@@ -65,6 +68,64 @@ class TestRiasmcController : public QObject
 {
     Q_OBJECT
 private slots:
+    void sectionVRunMatchesTheReferenceRun()
+    {
+        // Conformance: 1000 steps of the Section V run (noise, adaptation, held dead zone)
+        // against a reference recorded with the former SVD-based Diophantine solve. Every
+        // recorded value must agree to 1e-12 (relative above 1), the flags exactly.
+        const test::CsvTable ref = test::readCsvFile(
+            QStringLiteral(RIASMC_SOURCE_DIR "/tests/core/data/section5_reference.csv"));
+        QVERIFY2(ref.error.isEmpty(), qPrintable(ref.error));
+        QCOMPARE(ref.rows.size(), 1001);
+        RiasmcParams p;
+        p.epsilon = 1.5;
+        p.chiBar = 1.05;
+        p.gamma = Poly{1.0, -0.8, 0.16};
+        p.theta0 = Poly{0.2, 0.2, -1.5, 0.5};
+        p.sigma0 = 0.0;
+        p.r0 = 1.0;
+        const auto samples = runSection5(0.05, 1, p, 1000);
+        QCOMPARE(int(samples.size()), 1001);
+        double worst = 0.0;
+        for (int k = 0; k < 1001; ++k) {
+            const Sample &s = samples[k];
+            const std::vector<std::pair<QString, double>> values{{"y_ref", s.yRef},
+                                                                 {"y", s.y},
+                                                                 {"u", s.u},
+                                                                 {"e", s.e},
+                                                                 {"lambda", s.lambda},
+                                                                 {"sigma_hat", s.sigmaHat},
+                                                                 {"zeta_hat", s.zetaHat},
+                                                                 {"chi", s.chi},
+                                                                 {"s", s.s},
+                                                                 {"b1", s.theta[0]},
+                                                                 {"b2", s.theta[1]},
+                                                                 {"a1", s.theta[2]},
+                                                                 {"a2", s.theta[3]},
+                                                                 {"p0", s.p[0]},
+                                                                 {"p1", s.p[1]},
+                                                                 {"p2", s.p[2]},
+                                                                 {"q0", s.q[0]},
+                                                                 {"q1", s.q[1]},
+                                                                 {"R", s.R}};
+            for (const auto &[name, v] : values) {
+                bool ok = false;
+                const double r = ref.number(k, name, &ok);
+                QVERIFY2(ok, qPrintable(QString("k=%1 %2 unreadable").arg(k).arg(name)));
+                const double d = std::abs(v - r) / std::max(1.0, std::abs(r));
+                worst = std::max(worst, d);
+                QVERIFY2(d <= 1e-12, qPrintable(QString("k=%1 %2: %3 vs reference %4")
+                                                    .arg(k)
+                                                    .arg(name)
+                                                    .arg(v, 0, 'g', 17)
+                                                    .arg(r, 0, 'g', 17)));
+            }
+            QCOMPARE(QString::fromStdString(flagsText(s.flags)),
+                     ref.rows[k][ref.column(QStringLiteral("flags"))]);
+        }
+        qInfo("largest deviation from the reference run: %.3g", worst);
+    }
+
     void noiseFreeErrorVanishesInEveryHalfPeriod()
     {
         // With w = 0 (only the bounded nonlinear zeta remains) the loop must settle to zero
