@@ -13,9 +13,10 @@ namespace {
 template <int N> struct SylvesterLu
 {
     double m[N][N];
-    int perm[N];   ///< row perm[i] of M is row i of P M
-    double norm1;  ///< ||M||_1 (largest column sum), before the factorisation
-    bool singular; ///< an exactly zero (or non-finite) pivot
+    int perm[N];        ///< row perm[i] of M is row i of P M
+    double invPivot[N]; ///< 1 / U_ii
+    double norm1;       ///< ||M||_1 (largest column sum), before the factorisation
+    bool singular;      ///< an exactly zero (or non-finite) pivot
 
     void factor()
     {
@@ -51,6 +52,7 @@ template <int N> struct SylvesterLu
                 std::swap(perm[c], perm[best]);
             }
             const double inv = 1.0 / m[c][c];
+            invPivot[c] = inv;
             for (int i = c + 1; i < N; ++i) {
                 const double f = m[i][c] * inv;
                 m[i][c] = f;
@@ -73,27 +75,48 @@ template <int N> struct SylvesterLu
             double v = x[i];
             for (int j = i + 1; j < N; ++j)
                 v -= m[i][j] * x[j];
-            x[i] = v / m[i][i];
+            x[i] = v * invPivot[i];
         }
     }
 
-    /// 1 / (||M||_1 ||M^-1||_1), with ||M^-1||_1 computed exactly, column by column of the
-    /// inverse (N solves: cheap at these sizes, and no estimate that can be fooled).
+    /// 1 / (||M||_1 ||M^-1||_1), with ||M^-1||_1 computed exactly from the inverse (all N
+    /// columns solved at once, row by row, so that the inner loops run over contiguous
+    /// columns: cheap at these sizes, and no estimate that could be fooled).
     double rcond() const
     {
         if (singular)
             return 0.0;
-        double invNorm = 0.0;
-        double unit[N], col[N];
-        for (int j = 0; j < N; ++j) {
-            for (int i = 0; i < N; ++i)
-                unit[i] = i == j ? 1.0 : 0.0;
-            solve(unit, col);
-            double sum = 0.0;
-            for (int i = 0; i < N; ++i)
-                sum += std::abs(col[i]);
-            invNorm = sum > invNorm ? sum : invNorm;
+        double inv[N][N]; // M^-1 = U^-1 L^-1 P, by forward then backward substitution
+        // Forward: L Y = P I, row i of Y = row i of P - sum_j<i L_ij Y_j.
+        double y[N][N];
+        for (int i = 0; i < N; ++i) {
+            for (int c = 0; c < N; ++c)
+                y[i][c] = perm[i] == c ? 1.0 : 0.0;
+            for (int j = 0; j < i; ++j) {
+                const double l = m[i][j];
+                for (int c = 0; c < N; ++c)
+                    y[i][c] -= l * y[j][c];
+            }
         }
+        // Backward: U X = Y.
+        for (int i = N - 1; i >= 0; --i) {
+            for (int c = 0; c < N; ++c)
+                inv[i][c] = y[i][c];
+            for (int j = i + 1; j < N; ++j) {
+                const double u = m[i][j];
+                for (int c = 0; c < N; ++c)
+                    inv[i][c] -= u * inv[j][c];
+            }
+            for (int c = 0; c < N; ++c)
+                inv[i][c] *= invPivot[i];
+        }
+        double colSum[N] = {};
+        for (int i = 0; i < N; ++i)
+            for (int c = 0; c < N; ++c)
+                colSum[c] += std::abs(inv[i][c]);
+        double invNorm = 0.0;
+        for (int c = 0; c < N; ++c)
+            invNorm = colSum[c] > invNorm ? colSum[c] : invNorm;
         const double r = 1.0 / (norm1 * invNorm);
         return std::isfinite(r) ? r : 0.0;
     }
@@ -140,12 +163,20 @@ void solveOrder(const Poly &b, const Poly &aBar, const Poly &gamma, int na, int 
 DiophantineSolution solveDiophantine(const Poly &a, const Poly &b, const Poly &gamma)
 {
     DiophantineSolution out;
+    solveDiophantine(a, b, gamma, out);
+    return out;
+}
+
+void solveDiophantine(const Poly &a, const Poly &b, const Poly &gamma, DiophantineSolution &out)
+{
+    out.ok = false;
+    out.rcond = 0.0;
     const int na = a.size() - 1;
     const int nb = b.size();
     const int dq = nb > 2 ? nb - 2 : 0;
     const int n = (na + 1) + (dq + 1);
     if (na < 1 || nb < 1 || n > kMaxSylvester || gamma.size() > n)
-        return out;
+        return;
     // Abar = A (1 - z^-1)
     Poly aBar;
     aBar.resize(na + 2);
@@ -192,7 +223,6 @@ DiophantineSolution solveDiophantine(const Poly &a, const Poly &b, const Poly &g
     default:
         break; // n < 3 cannot occur (na >= 1)
     }
-    return out;
 }
 
 } // namespace riasmc

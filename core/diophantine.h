@@ -48,5 +48,7 @@ constexpr double kMinRcond = 1e-10;
 /// Solves the equation above. gamma is padded with zeros to n coefficients; it must have
 /// at most n. a and b must have na + 1 and nb coefficients.
 DiophantineSolution solveDiophantine(const Poly &a, const Poly &b, const Poly &gamma);
+/// The same into an existing solution (no copy of the result; the loop's form).
+void solveDiophantine(const Poly &a, const Poly &b, const Poly &gamma, DiophantineSolution &out);
 
 } // namespace riasmc

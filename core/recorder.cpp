@@ -192,7 +192,9 @@ bool Recorder::drain()
 {
     bool any = false;
     Sample s;
-    while (m_samples.pop(s)) {
+    // Bounded: in an unpaced run the ring never empties, and the buffer must still go out
+    // to the file (every 1 MB), not grow with the run.
+    while (m_buffer.size() < (1u << 20) && m_samples.pop(s)) {
         appendCsvRow(m_buffer, s, m_config.layout);
         m_rows.fetch_add(1, std::memory_order_relaxed);
         any = true;
@@ -234,7 +236,7 @@ void Recorder::threadMain()
     const auto flushEvery = std::chrono::duration<double>(m_config.flushIntervalS);
     const auto syncEvery = std::chrono::duration<double>(m_config.syncIntervalS);
     while (!m_stop.load(std::memory_order_acquire)) {
-        drain();
+        const bool busy = drain(); // then more may be waiting: no pause
         const auto now = clock::now();
         const bool sync = now - lastSync >= syncEvery;
         if (now - lastFlush >= flushEvery || m_buffer.size() > (1u << 20) || sync) {
@@ -243,7 +245,8 @@ void Recorder::threadMain()
             if (sync)
                 lastSync = now;
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!busy)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
 }
 
@@ -252,7 +255,8 @@ bool Recorder::finish(std::string *error)
     m_stop.store(true, std::memory_order_release);
     if (m_thread.joinable())
         m_thread.join();
-    drain();
+    while (drain())
+        writeOut(false);
     writeOut(true);
     bool ok = m_error.empty();
     if (!ok && error)

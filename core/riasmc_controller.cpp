@@ -41,6 +41,8 @@ void RiasmcController::applyValidated(const RiasmcParams &params)
     m_params = params;
     if (reshape)
         reset();
+    else
+        m_state.weightsStale = true; // Gamma or the mode may have changed: solve at the next step
 }
 
 void RiasmcController::reset()
@@ -52,7 +54,7 @@ void RiasmcController::reset()
     m_state = s;
     m_estimator.reset(m_params.theta0, m_params.sigma0, m_params.r0);
     // Weights from theta(0), so that the first step has a "last good" set to fall back on.
-    computeWeights();
+    computeWeights(true);
     m_state.flags = 0;
 }
 
@@ -67,10 +69,17 @@ int RiasmcController::recordedQ() const
     return std::max(dq + 2, m_params.qFixed.size() + 1);
 }
 
-void RiasmcController::computeWeights()
+void RiasmcController::computeWeights(bool thetaChanged)
 {
     RiasmcState &st = m_state;
     const int nb = m_params.nb, na = m_params.na;
+    if (!thetaChanged && !st.weightsStale && !m_params.fixedWeights) {
+        // Same theta, same Gamma: the solve would give the last result again.
+        if (!st.lastSolveOk)
+            st.flags |= kFlagWeightsHeld;
+        return;
+    }
+    st.weightsStale = false;
     if (m_params.fixedWeights) {
         st.p = m_params.pFixed;
         st.qPrime = m_params.qFixed;
@@ -84,8 +93,10 @@ void RiasmcController::computeWeights()
         for (int j = 0; j < na; ++j)
             a.coef(j + 1) = st.theta[nb + j];
         Poly b = Poly::fromArray(st.theta.data(), nb);
-        const DiophantineSolution sol = solveDiophantine(a, b, m_params.gamma);
+        DiophantineSolution &sol = m_solution;
+        solveDiophantine(a, b, m_params.gamma, sol);
         st.rcond = sol.rcond;
+        st.lastSolveOk = sol.ok;
         if (sol.ok) {
             st.p = sol.p;
             st.qPrime = sol.qPrime;
@@ -127,6 +138,9 @@ double RiasmcController::step(double y, double yRefNext)
     // 2-8. Dead-zone estimator (eqs. 12-17, 21).
     const DeadZoneEstimator::Step est =
         m_estimator.update(phi, y, m_params.epsilon, m_params.chiBar);
+    bool thetaChanged = false; // (any NaN counts as a change)
+    for (int i = 0; i < nb + na; ++i)
+        thetaChanged = thetaChanged || !(m_estimator.theta()[i] == st.theta[i]);
     st.theta = m_estimator.theta();
     st.sigmaHat = m_estimator.sigmaHat();
     st.r = m_estimator.r();
@@ -136,7 +150,7 @@ double RiasmcController::step(double y, double yRefNext)
     st.chi = est.chi;
 
     // 9. Weights (eq. 18).
-    computeWeights();
+    computeWeights(thetaChanged);
 
     // 10-11. Control law (eq. 20).
     double u = st.uHist[0];

@@ -21,14 +21,17 @@
 // weights of step k-1 (s(0) = 0).
 //
 // If the solve of step 9 is singular or ill-conditioned (rcond < kMinRcond) the last good
-// P, Q are kept and kFlagWeightsHeld is raised; if |t1| is negligible the previous input is
-// held (kFlagInputHeld). Nothing here ever emits NaN or Inf.
+// P, Q are kept and kFlagWeightsHeld is raised. Step 9 depends only on theta and Gamma: when
+// the dead zone left theta unchanged (lambda = 0) its result is the last one, and the solve
+// is skipped (the same weights, flag and rcond as solving again would give); if |t1| is negligible
+// the previous input is held (kFlagInputHeld). Nothing here ever emits NaN or Inf.
 //
 // Threading: construction, validate(), setParams() off the loop; applyValidated(), step(),
 // reset(), fillSample() are real-time safe (no heap, no locks).
 
 #include "core/controller.h"
 #include "core/deadzone_estimator.h"
+#include "core/diophantine.h"
 #include "core/params.h"
 #include "core/poly.h"
 #include "core/sample.h"
@@ -56,7 +59,9 @@ struct RiasmcState
     double yRefPrev = 0.0;       ///< y*(k) as given at step k-1
     double u = 0.0;              ///< last applied input
     std::uint32_t flags = 0;
-    double rcond = 0.0; ///< of the last Diophantine solve
+    double rcond = 0.0;       ///< of the last Diophantine solve
+    bool lastSolveOk = false; ///< the last solve succeeded (its result is in p, q)
+    bool weightsStale = true; ///< parameters changed since the last solve
 };
 
 class RiasmcController final : public Controller
@@ -84,9 +89,10 @@ public:
     int recordedQ() const;
 
 private:
-    void computeWeights();
+    void computeWeights(bool thetaChanged);
     RiasmcParams m_params;
     RiasmcState m_state;
+    DiophantineSolution m_solution; ///< scratch of step 9
     DeadZoneEstimator m_estimator;
 };
 
