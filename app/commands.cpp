@@ -135,6 +135,8 @@ int commandRun(const QStringList &args)
     RunOptions options;
     options.pacing = pacing;
     options.csvPath = a.csv;
+    options.collect = false;           // streamed: memory does not grow with the run
+    options.plot = !a.plot.isEmpty(); // a bounded min/max envelope for the plot
     options.stop = &g_stopRequested;
     installStopHandler();
     const RunResult result = executeRun(config, options);
@@ -168,7 +170,7 @@ int commandRun(const QStringList &args)
             }
         }
     }
-    if (!a.plot.isEmpty() && !result.samples.empty()) {
+    if (!a.plot.isEmpty() && result.cycles > 0) {
         PlotInfo info;
         info.title = config.presetName + QStringLiteral(" — ") + config.controllerType;
         info.timeUnit = result.timeUnit;
@@ -176,19 +178,19 @@ int commandRun(const QStringList &args)
         info.inputUnit = result.inputUnit;
         info.uMin = std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : -1e300;
         info.uMax = std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : 1e300;
-        if (!renderRunPlot(result.samples, info, a.plot, &error)) {
+        if (!renderRunPlot(envelopeOf(result.plot), info, a.plot, &error)) {
             err() << "riasmc-tuner: --plot " << a.plot << ": " << error << "\n";
             status = status ? status : kExitFault;
         }
     }
     QTextStream &summary = a.metrics == QLatin1String("-") ? err() : out();
     const Metrics &m = result.metrics;
-    if (result.samples.empty()) { // the run never started: its error said why
+    if (result.cycles == 0) { // the run never started: its error said why
         out().flush();
         err().flush();
         return status;
     }
-    summary << "run " << config.presetName << ": " << result.samples.size() << " samples, RMSE "
+    summary << "run " << config.presetName << ": " << result.cycles << " samples, RMSE "
             << formatValue(m.rmse) << ", MAD " << formatValue(m.mad) << ", IAE "
             << formatValue(m.iae) << ", max overshoot " << formatValue(m.maxOvershootPct)
             << " %, settling time "
@@ -214,7 +216,7 @@ int commandRun(const QStringList &args)
     }
     if (!a.csv.isEmpty() && status != kExitFault)
         summary << "csv: " << a.csv << "\n";
-    if (!a.plot.isEmpty() && !result.samples.empty())
+    if (!a.plot.isEmpty() && result.cycles > 0)
         summary << "plot: " << a.plot << "\n";
     summary.flush();
     out().flush();

@@ -129,10 +129,16 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
     }
     const int columns = std::max(1, static_cast<int>(plot.width()));
     for (const PlotSeries &s : panel.series) {
+        // One pixel column at a time: the line from the previous column to this one's first
+        // value, then the column's min..max as a vertical stroke. Dense data (several samples
+        // per column) is drawn as separate segments: one path through a long zigzag is
+        // stroked as a single self-overlapping polygon, which takes seconds for a noisy
+        // signal over a long run.
         QPainterPath path;
-        bool started = false;
-        int column = -1;
-        double cmin = 0, cmax = 0, cfirst = 0, clast = 0;
+        std::vector<QLineF> lines;
+        bool started = false, dense = false;
+        int column = -1, inColumn = 0;
+        double cmin = 0, cmax = 0, cfirst = 0, clast = 0, prevX = 0, prevY = 0;
         auto flush = [&]() {
             if (column < 0)
                 return;
@@ -142,10 +148,16 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
                 started = true;
             } else {
                 path.lineTo(x, Y(cfirst));
+                lines.emplace_back(prevX, prevY, x, Y(cfirst));
             }
             path.lineTo(x, Y(cmin));
             path.lineTo(x, Y(cmax));
             path.lineTo(x, Y(clast));
+            if (cmax > cmin)
+                lines.emplace_back(x, Y(cmin), x, Y(cmax));
+            dense = dense || inColumn > 1;
+            prevX = x;
+            prevY = Y(clast);
         };
         for (const Sample &x : s.samples ? *s.samples : samples) {
             const double v = s.value(x);
@@ -156,17 +168,22 @@ void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
             if (c != column) {
                 flush();
                 column = c;
+                inColumn = 1;
                 cmin = cmax = cfirst = clast = v;
             } else {
+                ++inColumn;
                 cmin = std::min(cmin, v);
                 cmax = std::max(cmax, v);
                 clast = v;
             }
         }
         flush();
-        p.setPen(QPen(s.color, 1.6, s.dashed ? Qt::DashLine : Qt::SolidLine));
+        p.setPen(QPen(s.color, 1.6, s.dashed && !dense ? Qt::DashLine : Qt::SolidLine));
         p.setBrush(Qt::NoBrush);
-        p.drawPath(path);
+        if (dense)
+            p.drawLines(lines.data(), static_cast<int>(lines.size()));
+        else
+            p.drawPath(path);
     }
     p.setClipping(false);
     p.setPen(QPen(Qt::black, 1));

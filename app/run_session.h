@@ -30,6 +30,8 @@ struct SessionOptions
 {
     Pacing pacing;
     QString csvPath; ///< empty: no recording
+    /// Samples per telemetry ring; 0: sized from the rate (4096 unpaced, where the loop
+    /// waits for its consumers; else two seconds of samples at the paced rate, 4096..65536).
     std::size_t ringCapacity = 1u << 16;
     bool extraEventChannel = false; ///< a second event consumer (the GUI's markers)
 };

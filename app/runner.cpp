@@ -75,6 +75,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     SessionOptions so;
     so.pacing = options.pacing;
     so.csvPath = options.csvPath;
+    so.ringCapacity = 0; // sized by the session from the rate: not 39 MB per ring
     QString error;
     RunSession::Failure failure = RunSession::Failure::None;
     std::unique_ptr<RunSession> session = RunSession::create(config, so, &error, &failure);
@@ -95,12 +96,13 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
                           ? QStringLiteral("samples")
                           : QStringLiteral("s");
     MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
-    if (options.collect)
-        result.samples.reserve(static_cast<size_t>(std::max(0L, session->cycles())));
     auto take = [&](const Sample &s) {
         metrics.add(s);
+        ++result.cycles;
+        if (options.plot)
+            result.plot.append(s);
         if (options.collect)
-            result.samples.push_back(s);
+            result.samples.push_back(s); // grows as needed: nothing reserved (or locked) up front
     };
     if (!session->start(&error)) {
         result.status = RunResult::Status::Fault;

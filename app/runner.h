@@ -1,7 +1,9 @@
 #pragma once
 // The headless runner: builds the controller, the device (a plugin: the simulated plant or
 // hardware) and the reference of a RunConfig, runs them in the control engine with the
-// recorder, and collects the samples for metrics and plots.
+// recorder, and streams the samples into the online metrics and (if asked) a bounded
+// min/max plot history: a run's memory does not depend on its length (the CSV on disk
+// holds every row). Collecting every sample is opt-in, for short runs that need them.
 //
 // Threading: CLI / GUI thread; the loop runs on the engine's control thread.
 
@@ -10,6 +12,7 @@
 #include "core/csv_format.h"
 #include "core/engine.h"
 #include "core/metrics.h"
+#include "core/minmax_history.h"
 #include "core/run_loop.h"
 #include "devices/plugin_loader.h"
 
@@ -31,7 +34,8 @@ struct RunOptions
 {
     Pacing pacing;
     QString csvPath;                   ///< empty: no recording
-    bool collect = true;               ///< keep every sample in RunResult::samples
+    bool collect = true; ///< keep every sample in RunResult::samples (memory grows with the run)
+    bool plot = false;   ///< fill RunResult::plot (bounded: about 1.2 MB for any length)
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
 };
 
@@ -45,7 +49,9 @@ struct RunResult
     };
     Status status = Status::Ok;
     QString message; ///< what went wrong (Invalid: exit 2, Fault: exit 3)
-    std::vector<Sample> samples;
+    std::vector<Sample> samples; ///< every sample, only with RunOptions::collect
+    SampleHistory plot{1024};    ///< min/max envelope of the run (about the plot's pixel width)
+    long cycles = 0;             ///< samples received from the loop
     Metrics metrics;
     LoopOutcome outcome;
     CsvLayout layout;

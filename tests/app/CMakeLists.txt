@@ -7,3 +7,6 @@ if(NOT sma IN_LIST RIASMC_EXCLUDE)
     TIMEOUT 300)
   add_dependencies(tst_sma_cli riasmc-tuner)
 endif()
+# The streaming runner: flat RSS, runs larger than memory, SIGKILL at any time.
+riasmc_add_qtest(tst_streaming SOURCES tst_streaming.cpp LIBS riasmc_core LABELS app TIMEOUT 300)
+add_dependencies(tst_streaming riasmc-tuner riasmc_device_sim)
