@@ -10,3 +10,11 @@ endif()
 # The streaming runner: flat RSS, runs larger than memory, SIGKILL at any time.
 riasmc_add_qtest(tst_streaming SOURCES tst_streaming.cpp LIBS riasmc_core LABELS app TIMEOUT 300)
 add_dependencies(tst_streaming riasmc-tuner riasmc_device_sim)
+# Benchmark: whole-process steps/s with and without CSV, peak RSS 10^5..10^7 steps.
+add_executable(bench_run bench_run.cpp)
+target_link_libraries(bench_run PRIVATE riasmc_warnings)
+target_compile_definitions(bench_run PRIVATE RIASMC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(bench_run riasmc-tuner riasmc_device_sim)
+add_test(NAME bench_run COMMAND bench_run)
+set_tests_properties(bench_run PROPERTIES LABELS bench TIMEOUT 600
+  ENVIRONMENT "RIASMC_PLUGIN_PATH=${RIASMC_PLUGIN_OUTPUT_DIR}")
