@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 namespace riasmc {
 
@@ -102,48 +103,67 @@ std::string csvHeader(const CsvLayout &l)
     return h + "\n";
 }
 
+namespace {
+
+/// Writes ",v" at p (at most 1 + 32 characters: the shortest round-trip form of any double,
+/// or nan / inf / -inf); returns the end.
+char *putNumber(char *p, double v)
+{
+    *p++ = ',';
+    if (std::isnan(v)) {
+        std::memcpy(p, "nan", 3);
+        return p + 3;
+    }
+    if (std::isinf(v)) {
+        if (v < 0)
+            *p++ = '-';
+        std::memcpy(p, "inf", 3);
+        return p + 3;
+    }
+    return std::to_chars(p, p + 32, v).ptr;
+}
+
+} // namespace
+
 void appendCsvRow(std::string &out, const Sample &s, const CsvLayout &l)
 {
-    char buf[24];
-    const auto res = std::to_chars(buf, buf + sizeof buf, s.k);
-    out.append(buf, res.ptr);
+    // Formatted straight into the string's storage, sized once for the longest row (every
+    // number at its longest, every flag named), then cut to what was written.
+    const std::size_t numbers = 10 + static_cast<std::size_t>(l.nb + l.na + l.np + l.nq + 1) +
+                                l.extraNames.size() + (l.timing ? 2 : 0);
+    const std::size_t start = out.size();
+    out.resize(start + 24 + 33 * numbers + 160);
+    char *const begin = &out[start];
+    char *p = std::to_chars(begin, begin + 24, s.k).ptr;
     const double head[] = {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s};
-    for (double v : head) {
-        out += ',';
-        appendNumber(out, v);
-    }
-    for (int i = 0; i < l.nb + l.na; ++i) {
-        out += ',';
-        appendNumber(out, i < s.nb + s.na ? s.theta[i] : kNaN);
-    }
-    for (int i = 0; i < l.np; ++i) {
-        out += ',';
-        appendNumber(out, i < s.np ? s.p[i] : kNaN);
-    }
-    for (int i = 0; i < l.nq; ++i) {
-        out += ',';
-        appendNumber(out, i < s.nq ? s.q[i] : kNaN);
-    }
-    out += ',';
-    appendNumber(out, s.R);
-    out += ',';
+    for (double v : head)
+        p = putNumber(p, v);
+    for (int i = 0; i < l.nb + l.na; ++i)
+        p = putNumber(p, i < s.nb + s.na ? s.theta[i] : kNaN);
+    for (int i = 0; i < l.np; ++i)
+        p = putNumber(p, i < s.np ? s.p[i] : kNaN);
+    for (int i = 0; i < l.nq; ++i)
+        p = putNumber(p, i < s.nq ? s.q[i] : kNaN);
+    p = putNumber(p, s.R);
+    *p++ = ',';
+    bool firstFlag = true;
     for (const FlagName &f : kFlagNames)
         if (s.flags & f.bit) {
-            if (out.back() != ',')
-                out += '|';
-            out += f.name;
+            if (!firstFlag)
+                *p++ = '|';
+            firstFlag = false;
+            const std::size_t n = std::strlen(f.name);
+            std::memcpy(p, f.name, n);
+            p += n;
         }
-    for (size_t i = 0; i < l.extraNames.size(); ++i) {
-        out += ',';
-        appendNumber(out, static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN);
-    }
+    for (size_t i = 0; i < l.extraNames.size(); ++i)
+        p = putNumber(p, static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN);
     if (l.timing) {
-        out += ',';
-        appendNumber(out, s.wakeLatencyUs);
-        out += ',';
-        appendNumber(out, s.computeUs);
+        p = putNumber(p, s.wakeLatencyUs);
+        p = putNumber(p, s.computeUs);
     }
-    out += '\n';
+    *p++ = '\n';
+    out.resize(start + static_cast<std::size_t>(p - begin));
 }
 
 } // namespace riasmc

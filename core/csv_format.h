@@ -9,7 +9,7 @@
 // nothing happened). Header lines starting with '#' come first (metadata), then the
 // column names.
 //
-// Threading: appendRow() does not allocate once the string has reserved capacity.
+// Threading: appendCsvRow() does not allocate while the string has 2 kB of spare capacity.
 
 #include "core/sample.h"
 

@@ -129,7 +129,7 @@ bool Recorder::open(std::string *error)
         if (!writeAll(m_eventsFd, "t,k,kind,key,old,new,message\n", error))
             return false;
     }
-    m_buffer.reserve(1 << 20);
+    m_buffer.reserve(2 << 20); // a batch (1 MB) plus a row: no reallocation while running
     return true;
 }
 

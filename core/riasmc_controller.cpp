@@ -73,6 +73,8 @@ void RiasmcController::computeWeights(bool thetaChanged)
 {
     RiasmcState &st = m_state;
     const int nb = m_params.nb, na = m_params.na;
+    if (m_params.fixedWeights && !st.weightsStale)
+        return; // the fixed P, Q' are in place since the last parameter change
     if (!thetaChanged && !st.weightsStale && !m_params.fixedWeights) {
         // Same theta, same Gamma: the solve would give the last result again.
         if (!st.lastSolveOk)

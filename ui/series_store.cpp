@@ -5,9 +5,10 @@
 
 namespace riasmc::ui {
 
-SeriesStore::SeriesStore(std::size_t capacity)
+SeriesStore::SeriesStore(std::size_t capacity, std::size_t historyBuckets)
     : m_capacity(std::max<std::size_t>(1, capacity)), m_t(m_capacity, 0.0),
-      m_values(m_capacity * kChannelCount, 0.0f)
+      m_values(m_capacity * kChannelCount, 0.0f), m_history(std::max<std::size_t>(2, historyBuckets)),
+      m_keepHistory(historyBuckets > 0)
 {
 }
 
@@ -16,6 +17,7 @@ void SeriesStore::clear()
     m_head = 0;
     m_size = 0;
     m_appended = 0;
+    m_history.clear();
 }
 
 void SeriesStore::append(const Sample &s)
@@ -48,6 +50,13 @@ void SeriesStore::appendRow(double t, const double *values)
         ++m_size;
     } else {
         slot = m_head;
+        if (m_keepHistory) { // the oldest sample leaves the window for the history
+            Row old;
+            old.t = m_t[slot];
+            for (int c = 0; c < kChannelCount; ++c)
+                old.v[c] = m_values[static_cast<std::size_t>(c) * m_capacity + slot];
+            m_history.append(old);
+        }
         m_head = m_head + 1 == m_capacity ? 0 : m_head + 1;
     }
     m_t[slot] = t;
@@ -58,7 +67,7 @@ void SeriesStore::appendRow(double t, const double *values)
 
 std::size_t SeriesStore::lowerBound(double t) const
 {
-    std::size_t lo = 0, hi = m_size;
+    std::size_t lo = 0, hi = size();
     while (lo < hi) {
         const std::size_t mid = lo + (hi - lo) / 2;
         if (time(mid) < t)
@@ -71,13 +80,14 @@ std::size_t SeriesStore::lowerBound(double t) const
 
 std::size_t SeriesStore::nearest(double t) const
 {
-    if (m_size == 0)
+    const std::size_t n = size();
+    if (n == 0)
         return 0;
     const std::size_t i = lowerBound(t);
     if (i == 0)
         return 0;
-    if (i >= m_size)
-        return m_size - 1;
+    if (i >= n)
+        return n - 1;
     return (t - time(i - 1) <= time(i) - t) ? i - 1 : i;
 }
 

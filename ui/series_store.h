@@ -6,12 +6,20 @@
 // time with a binary search.
 //
 // The live run appends every sample it drains; an overlaid previous run is loaded into a
-// store of its own size. When the ring is full the oldest sample is overwritten.
+// store of its own size. The ring keeps the recent window at full rate (its capacity, e.g.
+// ten minutes); a sample leaving it goes into a bounded min/max history (core/
+// minmax_history.h: a fixed number of buckets, each the min and the max of every channel
+// over its span), so that the store always spans the whole run in bounded memory and the
+// "all" view still shows every peak of an 8 h session. Logical indices run over the
+// history's points (two per bucket: its minima at its first time, its maxima at its last)
+// then the ring's samples; times stay non-decreasing.
 //
 // Threading: GUI thread only (plain value type, no locks).
 
+#include "core/minmax_history.h"
 #include "core/sample.h"
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -37,13 +45,18 @@ public:
         kChannelCount = Theta + kMaxTheta
     };
 
-    explicit SeriesStore(std::size_t capacity = 1);
+    /// capacity: samples kept at full rate (the recent window); historyBuckets: buckets of
+    /// the min/max history of older samples (0: none, the oldest are dropped).
+    explicit SeriesStore(std::size_t capacity = 1, std::size_t historyBuckets = 4096);
 
     void clear();
-    /// Capacity in samples (the oldest are dropped beyond it).
+    /// Capacity of the full-rate window in samples.
     std::size_t capacity() const { return m_capacity; }
-    std::size_t size() const { return m_size; }
-    bool empty() const { return m_size == 0; }
+    /// Points: the history's (2 per bucket) and the window's samples.
+    std::size_t size() const { return historyPoints() + m_size; }
+    bool empty() const { return size() == 0; }
+    /// Points of the min/max history before the full-rate window.
+    std::size_t historyPoints() const { return 2 * m_history.size(); }
     /// Total samples ever appended (including the overwritten ones).
     std::size_t appended() const { return m_appended; }
 
@@ -51,14 +64,21 @@ public:
     /// One row: time and every channel's value (kChannelCount values, NaN if absent).
     void appendRow(double t, const double *values);
 
-    /// Logical index: 0 is the oldest sample kept.
-    double time(std::size_t i) const { return m_t[physical(i)]; }
+    /// Logical index: 0 is the oldest point kept.
+    double time(std::size_t i) const
+    {
+        const std::size_t h = historyPoints();
+        return i < h ? m_history.point(i).t : m_t[physical(i - h)];
+    }
     float value(int channel, std::size_t i) const
     {
-        return m_values[static_cast<std::size_t>(channel) * m_capacity + physical(i)];
+        const std::size_t h = historyPoints();
+        if (i < h)
+            return m_history.point(i).v[channel];
+        return m_values[static_cast<std::size_t>(channel) * m_capacity + physical(i - h)];
     }
-    double firstTime() const { return m_size ? time(0) : 0.0; }
-    double lastTime() const { return m_size ? time(m_size - 1) : 0.0; }
+    double firstTime() const { return empty() ? 0.0 : time(0); }
+    double lastTime() const { return empty() ? 0.0 : time(size() - 1); }
     /// First logical index whose time is >= t (size() if none).
     std::size_t lowerBound(double t) const;
     /// The sample nearest in time to t (size() if empty).
@@ -74,6 +94,28 @@ public:
     }
 
 private:
+    struct Row
+    {
+        double t = 0.0;
+        float v[kChannelCount] = {};
+    };
+    struct RowMinMax
+    {
+        static double time(const Row &r) { return r.t; }
+        static void setTime(Row &r, double t) { r.t = t; }
+        static void lower(Row &into, const Row &o)
+        {
+            for (int c = 0; c < kChannelCount; ++c)
+                if (std::isnan(into.v[c]) || o.v[c] < into.v[c])
+                    into.v[c] = o.v[c];
+        }
+        static void raise(Row &into, const Row &o)
+        {
+            for (int c = 0; c < kChannelCount; ++c)
+                if (std::isnan(into.v[c]) || o.v[c] > into.v[c])
+                    into.v[c] = o.v[c];
+        }
+    };
     std::size_t physical(std::size_t i) const
     {
         const std::size_t p = m_head + i;
@@ -85,6 +127,8 @@ private:
     std::size_t m_appended = 0;
     std::vector<double> m_t;
     std::vector<float> m_values; ///< channel-major: channel c at [c * capacity, ...)
+    MinMaxHistory<Row, RowMinMax> m_history;
+    bool m_keepHistory;
     int m_nb = 0, m_na = 0;
 };
 

@@ -28,3 +28,6 @@ riasmc_add_qtest(tst_plot_widgets SOURCES tst_plot_widgets.cpp LIBS riasmc_ui LA
 riasmc_add_qtest(bench_dashboard SOURCES bench_dashboard.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 add_dependencies(bench_gui_latency riasmc_device_sim)
+# The bounded GUI history (issue 13) and its 8 h benchmark.
+riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
