@@ -10,6 +10,7 @@ add_library(riasmc_app STATIC
   compare.cpp compare.h
   identify.cpp identify.h
   commands.cpp commands.h
+  output_paths.cpp output_paths.h
   commands_sma.cpp commands_sma.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)

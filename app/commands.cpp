@@ -1,6 +1,7 @@
 #include "app/commands.h"
 
 #include "app/commands_sma.h"
+#include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
 #include "app/runner.h"
@@ -27,9 +28,21 @@ QTextStream &err()
     return s;
 }
 
+QString cutMessage(const QString &message)
+{
+    // A message may echo a bad value of any size (a megabyte preset string, a long
+    // argument): keep its beginning (the key) and its end (what is valid).
+    constexpr int kHead = 600, kTail = 300;
+    if (message.size() <= kHead + kTail + 100)
+        return message;
+    return message.left(kHead) +
+           QStringLiteral(" …(%1 characters cut)… ").arg(message.size() - kHead - kTail) +
+           message.right(kTail);
+}
+
 int usageError(const QString &message)
 {
-    err() << "riasmc-tuner: " << message << "\n";
+    err() << "riasmc-tuner: " << cutMessage(message) << "\n";
     err().flush();
     return kExitUsage;
 }
@@ -37,21 +50,46 @@ int usageError(const QString &message)
 namespace {
 
 std::atomic<bool> g_stopRequested{false};
+volatile std::sig_atomic_t g_stopSignal = 0;
 
-extern "C" void onStopSignal(int)
+extern "C" void onStopSignal(int signal)
 {
+    g_stopSignal = signal;
     g_stopRequested.store(true);
 }
 
-void installStopHandler()
+/// SIGINT, SIGTERM and SIGHUP end a run the same way: the loop stops at the next cycle
+/// boundary (or within 20 ms of a paced wait), the record is closed, exit kExitInterrupted.
+/// A second one of the same signal kills at once (the handler resets itself).
+void installStopHandlers()
 {
     struct sigaction sa
     {
     };
     sa.sa_handler = onStopSignal;
+    sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    for (int s : {SIGINT, SIGTERM, SIGHUP})
+        sigaction(s, &sa, nullptr);
+}
+
+void restoreDefaultSignals()
+{
+    for (int s : {SIGINT, SIGTERM, SIGHUP})
+        std::signal(s, SIG_DFL);
+}
+
+QString signalName(int signal)
+{
+    switch (signal) {
+    case SIGINT:
+        return QStringLiteral("SIGINT");
+    case SIGTERM:
+        return QStringLiteral("SIGTERM");
+    case SIGHUP:
+        return QStringLiteral("SIGHUP");
+    }
+    return QStringLiteral("signal %1").arg(signal);
 }
 
 struct RunArgs
@@ -104,15 +142,16 @@ int commandRun(const QStringList &args)
             matched = true;
         }
         if (!matched)
-            return usageError(QStringLiteral("run: unknown option '") + arg +
+            return usageError(QStringLiteral("run: unknown option '") + elided(arg) +
                               QStringLiteral("' (see --help)"));
     }
 
     RunConfig config;
+    QStringList notes;
     try {
         QJsonObject preset = loadPreset(a.preset);
         for (const QString &s : a.sets)
-            applyOverride(preset, s);
+            applyOverride(preset, s, &notes);
         config = buildRunConfig(preset);
     } catch (const ConfigError &e) {
         return usageError(e.message);
@@ -121,13 +160,22 @@ int commandRun(const QStringList &args)
     if (!a.pace.isEmpty()) {
         auto p = Pacing::parse(a.pace.toStdString());
         if (!p)
-            return usageError(
-                QStringLiteral("--pace ") + a.pace +
-                QStringLiteral(" is invalid: expected realtime, fast or a factor > 0"));
+            return usageError(QStringLiteral("--pace ") + elided(a.pace) +
+                              QStringLiteral(" is invalid: expected realtime, fast or a factor "
+                                             "from %1 to %2 (times real time)")
+                                  .arg(Pacing::kMinFactor, 0, 'g', 6)
+                                  .arg(Pacing::kMaxFactor, 0, 'g', 6));
         pacing = *p;
     } else if (config.deviceType != QLatin1String("sim")) {
         pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
+    if (const QString problem = checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
+                                                  {QStringLiteral("--metrics"), a.metrics, true, {}},
+                                                  {QStringLiteral("--plot"), a.plot, false, {}}});
+        !problem.isEmpty())
+        return usageError(problem);
+    for (const QString &n : notes)
+        err() << "riasmc-tuner: note: " << n << "\n";
     for (const QString &w : config.warnings)
         err() << "riasmc-tuner: warning: " << w << "\n";
     err().flush();
@@ -136,36 +184,48 @@ int commandRun(const QStringList &args)
     options.pacing = pacing;
     options.csvPath = a.csv;
     options.stop = &g_stopRequested;
-    installStopHandler();
+    options.stopReason = [] {
+        return "interrupted by " + signalName(g_stopSignal).toStdString();
+    };
+    installStopHandlers();
     const RunResult result = executeRun(config, options);
+    restoreDefaultSignals();
     if (result.status == RunResult::Status::Invalid)
         return usageError(result.message);
     int status = kExitOk;
+    const QString record = result.recordPath.isEmpty() ? a.csv : result.recordPath;
     if (result.status == RunResult::Status::Fault) {
-        err() << "riasmc-tuner: run ended by a fault: " << result.message << "\n";
+        err() << "riasmc-tuner: run ended by a fault: " << cutMessage(result.message) << "\n";
         if (!a.csv.isEmpty() && result.recordedRows > 0)
-            err() << "riasmc-tuner: the record so far is kept: " << a.csv << " ("
-                  << result.recordedRows << " samples)\n";
+            err() << "riasmc-tuner: the record so far is kept: " << record << " ("
+                  << result.recordedRows << " samples"
+                  << (result.unrecordedSamples
+                          ? QStringLiteral(", %1 more not recorded").arg(result.unrecordedSamples)
+                          : QString())
+                  << ")\n";
         status = kExitFault;
+    } else if (result.outcome.end == LoopOutcome::End::Stopped && g_stopSignal != 0) {
+        err() << "riasmc-tuner: run " << QString::fromStdString(result.outcome.message)
+              << " at k = " << result.outcome.cycles << "; the device was stopped";
+        if (!a.csv.isEmpty())
+            err() << ", the record is kept: " << record << " (" << result.recordedRows
+                  << " samples)";
+        err() << "\n";
+        status = kExitInterrupted;
     }
     QString error;
     if (!result.deviceNotice.isEmpty())
         err() << "riasmc-tuner: device notice: " << result.deviceNotice << "\n";
     for (const QString &w : result.warnings) {
-        err() << "riasmc-tuner: " << w << "\n";
+        err() << "riasmc-tuner: " << cutMessage(w) << "\n";
         status = status ? status : kExitFault;
     }
     const QJsonObject metrics = metricsJson(result.metrics);
     if (!a.metrics.isEmpty()) {
         const QByteArray json = QJsonDocument(metrics).toJson(QJsonDocument::Indented);
-        if (a.metrics == QLatin1String("-")) {
-            out() << json;
-        } else {
-            QFile f(a.metrics);
-            if (!f.open(QIODevice::WriteOnly) || f.write(json) != json.size()) {
-                err() << "riasmc-tuner: --metrics " << a.metrics << ": " << f.errorString() << "\n";
-                status = status ? status : kExitFault;
-            }
+        if (!writeOutputFile(a.metrics, json, &error)) {
+            err() << "riasmc-tuner: --metrics: " << error << "\n";
+            status = status ? status : kExitFault;
         }
     }
     if (!a.plot.isEmpty() && !result.samples.empty()) {
@@ -213,12 +273,17 @@ int commandRun(const QStringList &args)
                     << " samples dropped by a slow consumer\n";
     }
     if (!a.csv.isEmpty() && status != kExitFault)
-        summary << "csv: " << a.csv << "\n";
+        summary << "csv: " << record << "\n";
     if (!a.plot.isEmpty() && !result.samples.empty())
         summary << "plot: " << a.plot << "\n";
     summary.flush();
     out().flush();
     err().flush();
+    if (out().status() != QTextStream::Ok) { // e.g. standard output on a full disk
+        err() << "riasmc-tuner: writing to standard output failed\n";
+        err().flush();
+        status = status ? status : kExitFault;
+    }
     return status;
 }
 
@@ -399,7 +464,8 @@ QString helpText()
         "\n"
         "Exit status: 0 done; 2 bad usage or invalid value (nothing run); 3 a device or runtime "
         "fault\n"
-        "ended the run (the record so far is kept).\n");
+        "ended the run (the record so far is kept); 4 SIGINT, SIGTERM or SIGHUP ended the run (the\n"
+        "record is kept). See docs/guarantees.md.\n");
 }
 
 int runCommandLine(const QStringList &args)

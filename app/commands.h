@@ -1,7 +1,8 @@
 #pragma once
 // The command line (shared/spec/cli.md): run, presets, devices, identify, --help, --version.
 // Exit status: 0 done; 2 bad usage or an invalid value (nothing is run); 3 the run started
-// but a device or runtime fault ended it (the record so far is kept).
+// but a device or runtime fault ended it (the record so far is kept); 4 SIGINT, SIGTERM or
+// SIGHUP ended the run (the record is kept, closed under its name). docs/guarantees.md.
 
 #include <QStringList>
 
@@ -12,6 +13,7 @@ namespace riasmc::app {
 constexpr int kExitOk = 0;
 constexpr int kExitUsage = 2;
 constexpr int kExitFault = 3;
+constexpr int kExitInterrupted = 4;
 
 /// args without the program name. Output goes to stdout / stderr.
 int runCommandLine(const QStringList &args);
@@ -21,7 +23,9 @@ QString helpText();
 /// that what they print stays in order). CLI thread only.
 QTextStream &out();
 QTextStream &err();
-/// Prints "riasmc-tuner: MESSAGE" on standard error; returns kExitUsage.
+/// A message cut to a readable size (a bad value it echoes may be megabytes long).
+QString cutMessage(const QString &message);
+/// Prints "riasmc-tuner: MESSAGE" (cut) on standard error; returns kExitUsage.
 int usageError(const QString &message);
 
 } // namespace riasmc::app

@@ -3,6 +3,7 @@
 #include "app/commands.h"
 #include "app/compare.h"
 #include "app/identify.h"
+#include "app/output_paths.h"
 #include "app/run_config.h"
 
 #include <QDir>
@@ -11,7 +12,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QMap>
-#include <QSaveFile>
 #include <QTextStream>
 #include <cmath>
 #include <optional>
@@ -220,10 +220,9 @@ int identifyWritePresets(const ParsedOptions &o, const IdentificationOptions &op
     // Every preset identified: only now are the files written.
     QJsonArray written;
     for (const Pending &p : pending) {
-        QSaveFile f(p.path);
-        const QByteArray bytes = p.text.toUtf8();
-        if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
-            err() << "riasmc-tuner: --write-presets: " << p.path << ": " << f.errorString() << "\n";
+        QString why;
+        if (!writeOutputFile(p.path, p.text.toUtf8(), &why)) {
+            err() << "riasmc-tuner: --write-presets: " << why << "\n";
             err().flush();
             return kExitFault;
         }
@@ -355,7 +354,10 @@ int commandIdentify(const QStringList &args)
                     throw ConfigError{QStringLiteral("--set ") + s +
                                       QStringLiteral(": identify --generate takes plant.* keys "
                                                      "only (the excitation has its own options)")};
-                applyOverride(preset, s);
+                QStringList notes;
+                applyOverride(preset, s, &notes);
+                for (const QString &n : notes)
+                    err() << "riasmc-tuner: note: " << n << "\n";
             }
             const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
             Generated g = generate(preset, excitation);
@@ -461,13 +463,18 @@ int commandCompare(const QStringList &args)
         width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));
         height = int(numberOption(o, QStringLiteral("--height"), height, 300, 8000, false, "px"));
         // Everything is checked before anything runs.
+        QStringList notes;
         for (const QString &preset : presets) {
             QJsonObject base = loadPreset(preset);
             for (const QString &s : sets)
-                applyOverride(base, s);
+                applyOverride(base, s, &notes);
             for (const QString &c : controllers)
                 buildRunConfig(controllerPreset(base, c));
         }
+        notes.removeDuplicates();
+        for (const QString &n : notes)
+            err() << "riasmc-tuner: note: " << n << "\n";
+        err().flush();
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }

@@ -1,5 +1,6 @@
 #include "app/compare.h"
 
+#include "app/output_paths.h"
 #include "app/plot_common.h"
 #include "app/run_config.h"
 #include "core/diophantine.h"
@@ -8,7 +9,6 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
-#include <QSaveFile>
 #include <cmath>
 #include <complex>
 
@@ -323,14 +323,7 @@ bool writeGeneratedSection(const QString &path, const QString &content, QString 
     else
         page += (page.isEmpty() || page.endsWith('\n') ? QString() : QStringLiteral("\n")) +
                 section + '\n';
-    QSaveFile out(path);
-    const QByteArray bytes = page.toUtf8();
-    if (!out.open(QIODevice::WriteOnly) || out.write(bytes) != bytes.size() || !out.commit()) {
-        if (error)
-            *error = path + QStringLiteral(": ") + out.errorString();
-        return false;
-    }
-    return true;
+    return writeOutputFile(path, page.toUtf8(), error);
 }
 
 } // namespace riasmc::app

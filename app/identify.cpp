@@ -2,6 +2,7 @@
 
 #if RIASMC_HAVE_SMA
 
+#include "app/output_paths.h"
 #include "app/run_config.h"
 #include "core/sma_plant.h"
 #include "devices/sim/plant_factory.h"
@@ -9,7 +10,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QRegularExpression>
-#include <QSaveFile>
 #include <cmath>
 
 namespace riasmc::app {
@@ -128,14 +128,7 @@ bool writeUyCsv(const QString &path, const std::vector<double> &u, const std::ve
                 QString::number(static_cast<double>(k) * samplePeriod, 'g', 17) + QLatin1Char(',') +
                 QString::number(u[k], 'g', 17) + QLatin1Char(',') + QString::number(y[k], 'g', 17) +
                 QLatin1Char('\n');
-    QSaveFile f(path);
-    const QByteArray bytes = text.toUtf8();
-    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
-        if (error)
-            *error = path + QStringLiteral(": ") + f.errorString();
-        return false;
-    }
-    return true;
+    return writeOutputFile(path, text.toUtf8(), error);
 }
 
 bool replacePresetTheta0(QString &text, const std::vector<double> &theta, QString *error)

@@ -1,5 +1,6 @@
 #include "app/run_config.h"
 
+#include "app/output_paths.h"
 #include "core/diophantine.h"
 #include "devices/sim/plant_factory.h"
 #if RIASMC_HAVE_SMA
@@ -308,17 +309,31 @@ void removeValueAt(QJsonObject &root, const QString &dottedKey)
     root.insert(head, child);
 }
 
-void applyOverride(QJsonObject &preset, const QString &assignment)
+const QStringList &requiredKeys()
+{
+    // Keys whose default is the paper's Section V example (or no limit at all): removing
+    // one from a preset would silently run another plant's model or an unlimited input.
+    static const QStringList keys = {
+        QStringLiteral("controller.na"),    QStringLiteral("controller.nb"),
+        QStringLiteral("controller.gamma"), QStringLiteral("controller.theta0"),
+        QStringLiteral("controller.u_min"), QStringLiteral("controller.u_max"),
+        QStringLiteral("plant.type"),       QStringLiteral("device.type"),
+    };
+    return keys;
+}
+
+void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *notes)
 {
     const int eq = assignment.indexOf(QLatin1Char('='));
     if (eq <= 0)
-        fail(QStringLiteral("--set ") + assignment + QStringLiteral(": expected KEY=VALUE"));
+        fail(QStringLiteral("--set ") + elided(assignment) +
+             QStringLiteral(": expected KEY=VALUE"));
     const QString key = assignment.left(eq).trimmed();
     const QString text = assignment.mid(eq + 1);
     static const QRegularExpression keyPattern(QStringLiteral("^[a-z0-9_]+(\\.[a-z0-9_]+)+$"));
     if (!keyPattern.match(key).hasMatch())
-        fail(QStringLiteral("--set ") + assignment + QStringLiteral(": '") + key +
-             QStringLiteral("' is not a key of the form section.name"));
+        fail(QStringLiteral("--set ") + elided(assignment) + QStringLiteral(": '") +
+             elided(key) + QStringLiteral("' is not a key of the form section.name"));
     if (!findSpec(key) && !key.startsWith(QLatin1String("device.")) &&
         !key.startsWith(QLatin1String("plant.")) &&
         !key.startsWith(QLatin1String("scenario.reference.")))
@@ -331,7 +346,19 @@ void applyOverride(QJsonObject &preset, const QString &assignment)
         value = doc.array().at(0);
     else
         value = text;
-    if (value.isNull()) { // KEY=null removes the key: its default applies again
+    if (value.isNull()) { // KEY=null removes the key: its default applies again (said)
+        if (requiredKeys().contains(key))
+            fail(QStringLiteral("--set ") + key + QStringLiteral("=null is refused: ") + key +
+                 QStringLiteral(" cannot be removed (its default belongs to another plant or "
+                                "sets no limit); give its value instead"));
+        const QJsonValue old = valueAt(preset, key);
+        if (notes)
+            *notes << (old.isUndefined()
+                           ? QStringLiteral("--set ") + key + QStringLiteral("=null: ") + key +
+                                 QStringLiteral(" is not in the preset; nothing removed")
+                           : QStringLiteral("--set ") + key + QStringLiteral("=null removed ") +
+                                 key + QStringLiteral(" (it was ") + jsonText(old) +
+                                 QStringLiteral("): its default applies"));
         removeValueAt(preset, key);
         return;
     }

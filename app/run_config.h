@@ -67,9 +67,12 @@ QList<QPair<QString, QString>> builtinPresets();
 /// @throws ConfigError naming the file and the JSON error position, or the unknown name.
 QJsonObject loadPreset(const QString &nameOrPath);
 
-/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset; KEY=null removes it.
-/// @throws ConfigError for a malformed assignment or an unknown key.
-void applyOverride(QJsonObject &preset, const QString &assignment);
+/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset. KEY=null removes
+/// the key so that its default applies, said in *notes ("removed KEY (it was V)"); refused
+/// for the keys a run must not lose (the model: na, nb, gamma, theta0; the limits u_min,
+/// u_max; plant.type, device.type).
+/// @throws ConfigError for a malformed assignment, an unknown key or a refused removal.
+void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *notes = nullptr);
 
 /// Validates every key and value and builds the configuration.
 /// @throws ConfigError naming the key.

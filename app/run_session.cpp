@@ -131,6 +131,11 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         for (const QString &line : csvMetadata(config, &s->m_info))
             rc.headerLines.push_back(line.toStdString());
         rc.layout = s->m_layout;
+        // A record that cannot be written is a fault: the run ends with the safe output.
+        Engine *engine = s->m_engine.get();
+        rc.onWriteError = [engine](const std::string &message) {
+            engine->requestFault(message + "; outputs driven to the safe value");
+        };
         s->m_recorder = std::make_unique<Recorder>(s->m_engine->addSampleConsumer(),
                                                    &s->m_engine->addEventConsumer(), rc);
         std::string why;

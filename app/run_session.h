@@ -56,6 +56,8 @@ public:
     /// Hands every new sample to the callback (owner thread); returns how many.
     int poll(const std::function<void(const Sample &)> &onSample);
     void requestStop() { m_engine->requestStop(); }
+    /// A stop with a reason, logged as an event (e.g. "interrupted by SIGTERM").
+    void requestStop(const std::string &reason) { m_engine->requestStop(reason); }
     /// Waits for the loop, drains, drives the device safe and closes it, closes the record.
     /// Returns the outcome; warnings (e.g. a record that could not be renamed) go to *warnings.
     LoopOutcome finish(QStringList *warnings);
@@ -72,6 +74,13 @@ public:
     /// The GUI's event consumer (SessionOptions::extraEventChannel), else null.
     Engine::EventChannel *extraEvents() { return m_extraEvents; }
     std::uint64_t recordedRows() const { return m_recorder ? m_recorder->rows() : 0; }
+    /// Samples lost to a failed write of the record (the run then ends as a fault).
+    std::uint64_t unrecordedSamples() const { return m_recorder ? m_recorder->unrecorded() : 0; }
+    /// After finish(): the record's file (NAME, or NAME.part when it could not be completed).
+    QString recordPath() const
+    {
+        return m_recorder ? QString::fromStdString(m_recorder->keptPath()) : QString();
+    }
     std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
 
 private:

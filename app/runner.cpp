@@ -111,7 +111,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     const bool paced = options.pacing.mode != Pacing::Mode::Fast;
     while (session->running()) {
         if (options.stop && options.stop->load())
-            session->requestStop();
+            session->requestStop(options.stopReason ? options.stopReason() : std::string());
         if (session->poll(take) == 0)
             std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
     }
@@ -121,6 +121,8 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.latency = session->engine().latency();
     result.droppedSamples = session->droppedSamples();
     result.recordedRows = session->recordedRows();
+    result.unrecordedSamples = session->unrecordedSamples();
+    result.recordPath = session->recordPath();
     result.deviceStats = session->device().stats();
     result.deviceNotice = QString::fromStdString(session->device().lastNotice());
     if (result.outcome.end == LoopOutcome::End::Fault) {

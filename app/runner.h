@@ -33,6 +33,8 @@ struct RunOptions
     QString csvPath;                   ///< empty: no recording
     bool collect = true;               ///< keep every sample in RunResult::samples
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
+    /// With stop: why the run was stopped, logged as an event ("interrupted by SIGTERM").
+    std::function<std::string()> stopReason;
 };
 
 struct RunResult
@@ -55,6 +57,8 @@ struct RunResult
     QString realtimeStatus;
     std::uint64_t droppedSamples = 0;
     std::uint64_t recordedRows = 0;
+    std::uint64_t unrecordedSamples = 0; ///< lost to a failed write of the record
+    QString recordPath; ///< the record kept: csvPath, or csvPath.part if it could not be completed
     QStringList warnings;
     dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
     QString deviceNotice;         ///< the last fault the backend recovered from, if any

@@ -243,6 +243,13 @@ void Engine::threadMain()
         ev.t = ev.k * m_config.samplePeriod;
         copyText(ev.text, m_outcome.message);
         pushLoopEvent(ev);
+    } else if (m_outcome.end == LoopOutcome::End::Stopped && !m_outcome.message.empty()) {
+        EngineEvent ev; // a stop with a reason (an interrupting signal): said in the log
+        ev.kind = EngineEvent::Kind::Info;
+        ev.k = m_outcome.cycles;
+        ev.t = ev.k * m_config.samplePeriod;
+        copyText(ev.text, m_outcome.message);
+        pushLoopEvent(ev);
     }
 #if !defined(__SANITIZE_ADDRESS__)
     if (paced && m_config.requestRealtime)

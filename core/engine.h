@@ -106,6 +106,11 @@ public:
     void start();
     /// Asks the loop to stop at the next cycle boundary (any thread).
     void requestStop() { m_loop.requestStop(); }
+    /// The same, logged as an info event with reason (e.g. "interrupted by SIGTERM").
+    void requestStop(const std::string &reason) { m_loop.requestStop(reason); }
+    /// Any thread: ends the run as a fault at the next cycle boundary (safe output driven,
+    /// fault event logged), e.g. when the record can no longer be written.
+    void requestFault(const std::string &message) { m_loop.requestFault(message); }
     /// Waits for the control thread; returns how the run ended.
     LoopOutcome wait();
     bool running() const { return m_running.load(std::memory_order_acquire); }

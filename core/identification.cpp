@@ -8,7 +8,9 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <cstdio>
 #include <sstream>
+#include <sys/stat.h>
 
 namespace riasmc {
 
@@ -19,6 +21,15 @@ bool fail(std::string *error, const std::string &message)
     if (error)
         *error = message;
     return false;
+}
+
+constexpr double kSmallestIdentifiable = 1e-150;
+
+std::string formatShort(double v)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return text;
 }
 
 bool checkData(const std::vector<double> &u, const std::vector<double> &y, int na, int nb,
@@ -39,10 +50,24 @@ bool checkData(const std::vector<double> &u, const std::vector<double> &y, int n
         return fail(error, "the record has " + std::to_string(u.size()) + " samples: at least " +
                                std::to_string(need) + " are needed for na = " + std::to_string(na) +
                                ", nb = " + std::to_string(nb));
+    double uMax = 0.0, yMax = 0.0;
     for (std::size_t k = 0; k < u.size(); ++k) {
         if (!std::isfinite(u[k]) || !std::isfinite(y[k]))
             return fail(error, "sample " + std::to_string(k) + " is not finite");
+        uMax = std::max(uMax, std::abs(u[k]));
+        yMax = std::max(yMax, std::abs(y[k]));
     }
+    // Below about 1e-150 the products of the regression underflow: the estimate would be
+    // 0 with a "perfect" fit. Say so instead (and how to fix it: other units).
+    for (const auto &[name, largest] : {std::pair<const char *, double>{"u", uMax}, {"y", yMax}})
+        if (!(largest >= kSmallestIdentifiable))
+            return fail(error, std::string("every ") + name + " is " +
+                                   (largest == 0.0 ? std::string("0")
+                                                   : "below " + formatShort(kSmallestIdentifiable) +
+                                                         " in magnitude (largest |" + name +
+                                                         "| = " + formatShort(largest) + ")") +
+                                   ": there is nothing to identify; check the column, or record "
+                                   "it in other units");
     return true;
 }
 
@@ -328,6 +353,31 @@ std::vector<std::string> splitCsv(const std::string &line)
     return fields;
 }
 
+constexpr std::size_t kMaxLineBytes = 1u << 20;
+
+/// std::getline with a bound: reads up to '\n' (or the end), keeping at most max bytes; a
+/// longer line sets tooLong (the rest of it is not read). False at the end of the input.
+bool readBoundedLine(std::istream &in, std::string &line, std::size_t max, bool &tooLong)
+{
+    line.clear();
+    tooLong = false;
+    std::streambuf *sb = in.rdbuf();
+    bool any = false;
+    for (;;) {
+        const int c = sb->sbumpc();
+        if (c == std::char_traits<char>::eof())
+            return any;
+        any = true;
+        if (c == '\n')
+            return true;
+        if (line.size() >= max) {
+            tooLong = true;
+            return true;
+        }
+        line += static_cast<char>(c);
+    }
+}
+
 std::string trimmed(const std::string &s)
 {
     std::size_t b = 0, e = s.size();
@@ -387,6 +437,11 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
 {
     u.clear();
     y.clear();
+    struct stat st
+    {
+    };
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        return fail(error, path + ": is a directory, not a CSV file");
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return fail(error, path + ": cannot open the file");
@@ -396,8 +451,15 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
     long lineNo = 0;
     int cols[2] = {-1, -1};
     bool haveLayout = false;
-    while (std::getline(in, line)) {
+    std::size_t fieldCount = 0; // of the header (or of the first row of a headerless file)
+    bool headerless = false;
+    bool tooLong = false;
+    while (readBoundedLine(in, line, kMaxLineBytes, tooLong)) {
         ++lineNo;
+        if (tooLong)
+            return fail(error, path + ": line " + std::to_string(lineNo) + " is longer than " +
+                                   std::to_string(kMaxLineBytes / 1024) +
+                                   " KiB: not a CSV file of samples");
         const std::string t = trimmed(line);
         if (t.empty() || t[0] == '#')
             continue;
@@ -405,10 +467,16 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
         const std::string where = path + ": line " + std::to_string(lineNo);
         if (!haveLayout) {
             haveLayout = true;
+            fieldCount = fields.size();
             bool allNumbers = true;
             double dummy = 0.0;
             for (const std::string &f : fields)
                 allNumbers = allNumbers && parseNumber(f, dummy);
+            headerless = allNumbers;
+            if (allNumbers && columnNumber(specs[0]) == 0 && columnNumber(specs[1]) == 0)
+                return fail(error, where + ": the first line is data, not a header naming the "
+                                           "columns (e.g. k,t,u,y): add a header line, or give "
+                                           "the columns by number (--u 1 --y 2)");
             for (int which = 0; which < 2; ++which) {
                 const std::string name = lowered(trimmed(specs[which]));
                 const int number = columnNumber(specs[which]);
@@ -437,6 +505,11 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
             if (!allNumbers)
                 continue;
         }
+        if (fields.size() > fieldCount)
+            return fail(error, where + ", column " + std::to_string(fieldCount + 1) + ": " +
+                                   std::to_string(fields.size()) + " fields where the " +
+                                   (headerless ? "first row" : "header") + " has " +
+                                   std::to_string(fieldCount) + ": an extra field");
         for (int which = 0; which < 2; ++which) {
             const int col = cols[which];
             if (col >= static_cast<int>(fields.size()))

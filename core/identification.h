@@ -111,9 +111,11 @@ bool exciteSmaPlant(const SmaParams &params, const SmaExcitation &excitation,
 
 /// Reads u and y from a CSV file. The first non-empty, non-'#' line is a header naming the
 /// columns "u" and "y" (any order, case-insensitive, other columns ignored: a recorded run
-/// works as it is) or, if every field of it is a number, data with u in column 1 and y in
-/// column 2. Fields may be double-quoted. Errors name the line and the column (1-based):
-/// missing column, text in a number, empty file.
+/// works as it is). A file whose first line is data (every field a number) is refused unless
+/// both columns are given by number (the overload below). Fields may be double-quoted. Errors
+/// name the line and the column (1-based): missing column, extra field (more fields than the
+/// header), text in a number, empty file, a directory, a line longer than 1 MiB (a line's
+/// memory is bounded: /dev/zero is refused at once).
 bool readUyCsv(const std::string &path, std::vector<double> &u, std::vector<double> &y,
                std::string *error);
 /// The same with other columns: uColumn and yColumn name header columns (case-insensitive);

@@ -2,6 +2,7 @@
 
 #include "core/params.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -16,9 +17,11 @@ namespace riasmc {
 
 namespace {
 
-bool writeAll(int fd, const std::string &data, std::string *error)
+/// Writes all of data; on failure *done says how much of it reached the file.
+bool writeAll(int fd, const std::string &data, std::string *error, size_t *doneOut = nullptr)
 {
     size_t done = 0;
+    bool ok = true;
     while (done < data.size()) {
         const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
         if (n < 0) {
@@ -26,11 +29,35 @@ bool writeAll(int fd, const std::string &data, std::string *error)
                 continue;
             if (error)
                 *error = std::strerror(errno);
-            return false;
+            ok = false;
+            break;
+        }
+        if (n == 0) { // no progress and no error: treat as a full device
+            if (error)
+                *error = std::strerror(ENOSPC);
+            ok = false;
+            break;
         }
         done += static_cast<size_t>(n);
     }
-    return true;
+    if (doneOut)
+        *doneOut = done;
+    return ok;
+}
+
+const char *fileKind(mode_t mode)
+{
+    if (S_ISDIR(mode))
+        return "a directory";
+    if (S_ISLNK(mode))
+        return "a symbolic link";
+    if (S_ISFIFO(mode))
+        return "a FIFO (named pipe)";
+    if (S_ISSOCK(mode))
+        return "a socket";
+    if (S_ISCHR(mode) || S_ISBLK(mode))
+        return "a device node";
+    return "not a regular file";
 }
 
 int createExclusive(const std::string &path, std::string *error)
@@ -83,6 +110,27 @@ const char *kindName(EngineEvent::Kind kind)
 
 } // namespace
 
+std::string outputFileProblem(const std::string &path)
+{
+    struct stat st
+    {
+    };
+    if (::lstat(path.c_str(), &st) == 0) {
+        if (S_ISREG(st.st_mode))
+            return {};
+        return path + " is " + fileKind(st.st_mode) +
+               ": the tool writes regular files only and never replaces anything else; give "
+               "the name of a new or regular file";
+    }
+    if (errno != ENOENT)
+        return path + ": " + std::strerror(errno);
+    const std::string::size_type slash = path.rfind('/');
+    const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+    if (::stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+        return path + ": the folder " + folder + " does not exist";
+    return {};
+}
+
 Recorder::Recorder(SpscRing<Sample> &samples, Engine::EventChannel *events, RecorderConfig config)
     : m_samples(samples), m_eventChannel(events), m_config(std::move(config))
 {
@@ -99,9 +147,9 @@ Recorder::~Recorder()
         ::close(m_eventsFd);
 }
 
-std::string Recorder::eventsPath() const
+std::string Recorder::eventsPathFor(const std::string &csvPath)
 {
-    std::string base = m_config.path;
+    std::string base = csvPath;
     if (base.size() > 4 && base.compare(base.size() - 4, 4, ".csv") == 0)
         base.resize(base.size() - 4);
     return base + ".events.csv";
@@ -109,6 +157,15 @@ std::string Recorder::eventsPath() const
 
 bool Recorder::open(std::string *error)
 {
+    const bool sidecar = m_eventChannel && m_config.eventsSidecar;
+    for (const std::string &path : {m_config.path, sidecar ? eventsPath() : m_config.path}) {
+        const std::string problem = outputFileProblem(path);
+        if (!problem.empty()) {
+            if (error)
+                *error = problem;
+            return false;
+        }
+    }
     m_fd = createExclusive(partPath(), error);
     if (m_fd < 0)
         return false;
@@ -116,8 +173,16 @@ bool Recorder::open(std::string *error)
     for (const std::string &line : m_config.headerLines)
         header += "# " + line + "\n";
     header += csvHeader(m_config.layout);
-    if (!writeAll(m_fd, header, error))
+    std::string why;
+    if (!writeAll(m_fd, header, &why)) {
+        if (error)
+            *error = "cannot write " + partPath() + ": " + why;
+        ::close(m_fd);
+        m_fd = -1;
+        ::unlink(partPath().c_str());
         return false;
+    }
+    m_offset = static_cast<off_t>(header.size());
     if (m_eventChannel && m_config.eventsSidecar) {
         m_eventsFd = createExclusive(eventsPath() + ".part", error);
         if (m_eventsFd < 0) {
@@ -126,8 +191,19 @@ bool Recorder::open(std::string *error)
             ::unlink(partPath().c_str());
             return false;
         }
-        if (!writeAll(m_eventsFd, "t,k,kind,key,old,new,message\n", error))
+        const std::string eventsHeader = "t,k,kind,key,old,new,message\n";
+        if (!writeAll(m_eventsFd, eventsHeader, &why)) {
+            if (error)
+                *error = "cannot write " + eventsPath() + ".part: " + why;
+            for (int *fd : {&m_fd, &m_eventsFd}) {
+                ::close(*fd);
+                *fd = -1;
+            }
+            ::unlink(partPath().c_str());
+            ::unlink((eventsPath() + ".part").c_str());
             return false;
+        }
+        m_eventsOffset = static_cast<off_t>(eventsHeader.size());
     }
     m_buffer.reserve(1 << 20);
     return true;
@@ -192,36 +268,85 @@ bool Recorder::drain()
 {
     bool any = false;
     Sample s;
+    const bool failed = m_failed.load(std::memory_order_relaxed);
     while (m_samples.pop(s)) {
-        appendCsvRow(m_buffer, s, m_config.layout);
-        m_rows.fetch_add(1, std::memory_order_relaxed);
+        if (failed) {
+            m_unrecorded.fetch_add(1, std::memory_order_relaxed);
+        } else {
+            appendCsvRow(m_buffer, s, m_config.layout);
+            ++m_bufferRows;
+        }
         any = true;
     }
     if (m_eventChannel) {
         EngineEvent ev;
         while (m_eventChannel->pop(ev)) {
-            m_eventBuffer += eventLines(ev);
-            m_eventRows.fetch_add(1, std::memory_order_relaxed);
+            if (!m_eventsFailed)
+                m_eventBuffer += eventLines(ev);
             any = true;
         }
     }
     return any;
 }
 
+void Recorder::fail(const std::string &message)
+{
+    if (m_failed.exchange(true, std::memory_order_acq_rel))
+        return;
+    m_error = message;
+    if (m_config.onWriteError)
+        m_config.onWriteError(message);
+}
+
+std::uint64_t Recorder::writeLines(int fd, const std::string &buffer, off_t &offset,
+                                   const std::string &path)
+{
+    std::string why;
+    size_t done = 0;
+    if (writeAll(fd, buffer, &why, &done)) {
+        offset += static_cast<off_t>(buffer.size());
+        return static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.end(), '\n'));
+    }
+    // Keep complete lines only: cut what reached the file back to its last newline.
+    const std::string::size_type lastNewline = done ? buffer.rfind('\n', done - 1) : std::string::npos;
+    const size_t keep = lastNewline == std::string::npos ? 0 : lastNewline + 1;
+    offset += static_cast<off_t>(keep);
+    if (::ftruncate(fd, offset) != 0)
+        why += std::string("; cutting it back to complete rows failed too: ") + std::strerror(errno);
+    ::lseek(fd, offset, SEEK_SET);
+    const auto lines =
+        static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(keep), '\n'));
+    fail("cannot write the record " + path + ": " + why);
+    return lines;
+}
+
 void Recorder::writeOut(bool sync)
 {
-    if (m_fd >= 0 && !m_buffer.empty()) {
-        if (!writeAll(m_fd, m_buffer, &m_error) && m_error.empty())
-            m_error = "write failed";
-        m_buffer.clear();
+    if (m_fd >= 0 && !m_buffer.empty() && !m_failed.load(std::memory_order_relaxed)) {
+        const std::uint64_t lines = writeLines(m_fd, m_buffer, m_offset, partPath());
+        m_rowsWritten.fetch_add(lines, std::memory_order_relaxed);
+        if (lines < m_bufferRows)
+            m_unrecorded.fetch_add(m_bufferRows - lines, std::memory_order_relaxed);
     }
-    if (m_eventsFd >= 0 && !m_eventBuffer.empty()) {
-        writeAll(m_eventsFd, m_eventBuffer, &m_error);
-        m_eventBuffer.clear();
+    m_buffer.clear();
+    m_bufferRows = 0;
+    if (m_eventsFd >= 0 && !m_eventBuffer.empty() && !m_eventsFailed) {
+        const bool before = m_failed.load(std::memory_order_relaxed);
+        const std::uint64_t lines =
+            writeLines(m_eventsFd, m_eventBuffer, m_eventsOffset, eventsPath() + ".part");
+        m_eventRows.fetch_add(lines, std::memory_order_relaxed);
+        // The sample file may have failed already: the event log still takes the fault event
+        // while it can; it stops at its own first failure.
+        if (!before && m_failed.load(std::memory_order_relaxed))
+            m_eventsFailed = true;
+        else if (lines != static_cast<std::uint64_t>(
+                              std::count(m_eventBuffer.begin(), m_eventBuffer.end(), '\n')))
+            m_eventsFailed = true;
     }
+    m_eventBuffer.clear();
     if (sync) {
-        if (m_fd >= 0)
-            ::fdatasync(m_fd);
+        if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
+            fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
         if (m_eventsFd >= 0)
             ::fdatasync(m_eventsFd);
     }
@@ -254,23 +379,38 @@ bool Recorder::finish(std::string *error)
         m_thread.join();
     drain();
     writeOut(true);
-    bool ok = m_error.empty();
-    if (!ok && error)
-        *error = m_config.path + ": " + m_error;
-    auto closeAndRename = [&](int &fd, const std::string &part, const std::string &final) {
+    bool ok = true;
+    std::string message;
+    auto closeAndRename = [&](int &fd, const std::string &part, const std::string &final,
+                              bool keepPart) -> std::string {
         if (fd < 0)
-            return;
+            return final;
         ::fsync(fd);
         ::close(fd);
         fd = -1;
-        if (::rename(part.c_str(), final.c_str()) != 0) {
-            ok = false;
-            if (error)
-                *error = "cannot rename " + part + " to " + final + ": " + std::strerror(errno);
-        }
+        if (keepPart)
+            return part;
+        // Never rename over something that became a non-regular file during the run.
+        std::string problem = outputFileProblem(final);
+        if (problem.empty() && ::rename(part.c_str(), final.c_str()) != 0)
+            problem = "cannot rename " + part + " to " + final + ": " + std::strerror(errno);
+        if (problem.empty())
+            return final;
+        ok = false;
+        message += (message.empty() ? "" : "; ") + problem + "; the record is kept as " + part;
+        return part;
     };
-    closeAndRename(m_fd, partPath(), m_config.path);
-    closeAndRename(m_eventsFd, eventsPath() + ".part", eventsPath());
+    const bool failed = m_failed.load(std::memory_order_acquire);
+    m_keptPath = closeAndRename(m_fd, partPath(), m_config.path, failed);
+    closeAndRename(m_eventsFd, eventsPath() + ".part", eventsPath(), failed);
+    if (failed) {
+        ok = false;
+        message = m_error + "; the record is kept as " + partPath() + " with its " +
+                  std::to_string(rows()) + " complete rows; " + std::to_string(unrecorded()) +
+                  " samples were not recorded" + (message.empty() ? "" : "; " + message);
+    }
+    if (!ok && error)
+        *error = message;
     return ok;
 }
 

@@ -6,7 +6,13 @@
 // 100 ms (so a killed process loses at most that much), fdatasync'ed about once a second
 // (so a power cut loses at most about a second), and renamed to NAME when the run closes.
 // A NAME.part that already exists was left by a run that crashed: it is kept, reported,
-// and never overwritten (open() refuses).
+// and never overwritten (open() refuses). Nor is anything at NAME (or NAME.events.csv)
+// that is not a regular file: a directory, a device node, a FIFO, a socket or a symbolic
+// link is refused by open() and never renamed over.
+//
+// A write that fails (a full disk, an I/O error) ends the recording: the file is cut back
+// to its last complete row and kept as NAME.part, later samples are counted as unrecorded,
+// and RecorderConfig::onWriteError is called once (the run should end as a fault).
 //
 // Threading: open()/start()/finish() on the owner thread; the rest is internal.
 
@@ -16,7 +22,9 @@
 #include "core/spsc_ring.h"
 
 #include <atomic>
+#include <functional>
 #include <string>
+#include <sys/types.h>
 #include <thread>
 #include <vector>
 
@@ -30,7 +38,14 @@ struct RecorderConfig
     bool eventsSidecar = true; ///< NAME.events.csv (when events are given)
     double flushIntervalS = 0.1;
     double syncIntervalS = 1.0;
+    /// Called once, on the recorder's thread (or in finish()), when a write fails.
+    std::function<void(const std::string &message)> onWriteError;
 };
+
+/// Why path cannot be an output the tool writes (replaces or renames over), or empty when it
+/// can: it exists and is not a regular file (directory, device, FIFO, socket, symbolic link),
+/// or its folder does not exist.
+std::string outputFileProblem(const std::string &path);
 
 class Recorder
 {
@@ -48,10 +63,19 @@ public:
     /// Drains what is left, syncs, closes and renames. Call after the engine stopped.
     bool finish(std::string *error);
 
-    std::uint64_t rows() const { return m_rows.load(std::memory_order_relaxed); }
+    /// Rows handed to the file so far (complete rows only).
+    std::uint64_t rows() const { return m_rowsWritten.load(std::memory_order_relaxed); }
+    /// Samples that reached the recorder but not the file, because a write failed.
+    std::uint64_t unrecorded() const { return m_unrecorded.load(std::memory_order_relaxed); }
+    /// True once a write failed (the record stays NAME.part).
+    bool failed() const { return m_failed.load(std::memory_order_acquire); }
     std::uint64_t events() const { return m_eventRows.load(std::memory_order_relaxed); }
     std::string partPath() const { return m_config.path + ".part"; }
-    std::string eventsPath() const;
+    std::string eventsPath() const { return eventsPathFor(m_config.path); }
+    /// The record's file after finish(): NAME, or NAME.part when it could not be completed.
+    std::string keptPath() const { return m_keptPath; }
+    /// The event sidecar of a CSV path: NAME.csv -> NAME.events.csv.
+    static std::string eventsPathFor(const std::string &csvPath);
 
     /// "*.part" files in a folder (leftovers of crashed runs).
     static std::vector<std::string> findLeftovers(const std::string &directory);
@@ -63,6 +87,11 @@ private:
     void threadMain();
     bool drain();
     void writeOut(bool sync);
+    /// Writes buffer to fd at the end of what is there; on failure cuts the file back to its
+    /// last complete line and records the failure. Returns the complete lines written.
+    std::uint64_t writeLines(int fd, const std::string &buffer, off_t &offset,
+                             const std::string &path);
+    void fail(const std::string &message);
     std::string eventLines(const EngineEvent &event) const;
 
     SpscRing<Sample> &m_samples;
@@ -72,8 +101,12 @@ private:
     std::string m_buffer, m_eventBuffer;
     std::thread m_thread;
     std::atomic<bool> m_stop{false};
-    std::atomic<std::uint64_t> m_rows{0}, m_eventRows{0};
-    std::string m_error;
+    std::atomic<std::uint64_t> m_rowsWritten{0}, m_unrecorded{0}, m_eventRows{0};
+    std::uint64_t m_bufferRows = 0;
+    off_t m_offset = 0, m_eventsOffset = 0;
+    bool m_eventsFailed = false;
+    std::atomic<bool> m_failed{false};
+    std::string m_error, m_keptPath;
 };
 
 } // namespace riasmc

@@ -2,8 +2,10 @@
 
 #include "core/params.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 
@@ -22,7 +24,8 @@ std::optional<Pacing> Pacing::parse(const std::string &text)
     }
     char *end = nullptr;
     const double f = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || !(f > 0.0) || !std::isfinite(f))
+    if (text.empty() || end != text.c_str() + text.size() || !(f >= kMinFactor) ||
+        !(f <= kMaxFactor))
         return std::nullopt;
     p.mode = Mode::Scaled;
     p.factor = f;
@@ -80,6 +83,20 @@ timespec addNs(timespec t, long long ns)
     return t;
 }
 
+/// The deadline of cycle k: start + k periodNs, saturated far in the future instead of
+/// overflowing (a run that slow never gets there).
+timespec deadlineOf(const timespec &start, long long periodNs, long k)
+{
+    constexpr long long kFar = 1'000'000'000'000'000'000LL; // ~31 years
+    const long long offset = k > 0 && periodNs > kFar / k ? kFar : periodNs * k;
+    return addNs(start, offset);
+}
+
+bool earlier(const timespec &a, const timespec &b)
+{
+    return a.tv_sec < b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec < b.tv_nsec);
+}
+
 double diffUs(const timespec &a, const timespec &b)
 {
     return static_cast<double>(a.tv_sec - b.tv_sec) * 1e6 +
@@ -88,13 +105,28 @@ double diffUs(const timespec &a, const timespec &b)
 
 } // namespace
 
+void ControlLoop::requestEnd(const std::string &text, bool fault)
+{
+    int expected = 0;
+    if (m_endState.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+        std::snprintf(m_endText, sizeof m_endText, "%s", text.c_str());
+        m_endFault = fault;
+        m_endState.store(2, std::memory_order_release);
+    }
+    requestStop();
+}
+
 LoopOutcome ControlLoop::run(const LoopOptions &options)
 {
     LoopOutcome outcome;
     const double ts = options.samplePeriod;
     const bool paced = options.pacing.mode != Pacing::Mode::Fast;
     const double factor = options.pacing.mode == Pacing::Mode::Scaled ? options.pacing.factor : 1.0;
-    const long long periodNs = static_cast<long long>(std::llround(ts / factor * 1e9));
+    // Bounded before the conversion: llround of a period beyond long long is undefined.
+    constexpr double kMaxPeriodNs = 1e18;
+    const double periodD = ts / factor * 1e9;
+    const long long periodNs =
+        periodD > 0.0 ? static_cast<long long>(std::llround(std::min(periodD, kMaxPeriodNs))) : 0;
     timespec start{};
     clock_gettime(CLOCK_MONOTONIC, &start);
 
@@ -104,9 +136,27 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             break;
         }
         Sample sample;
-        const timespec deadline = addNs(start, periodNs * k);
+        const timespec deadline = deadlineOf(start, periodNs, k);
         if (paced) {
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
+            // Up to the deadline in slices of kStopPollNs, so that a stop is seen in time.
+            bool stopped = false;
+            for (;;) {
+                timespec now{};
+                clock_gettime(CLOCK_MONOTONIC, &now);
+                const timespec slice = addNs(now, kStopPollNs);
+                const timespec until = earlier(slice, deadline) ? slice : deadline;
+                while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr) == EINTR) {
+                }
+                if (!earlier(until, deadline))
+                    break;
+                if (stopRequested()) {
+                    stopped = true;
+                    break;
+                }
+            }
+            if (stopped) {
+                outcome.end = LoopOutcome::End::Stopped;
+                break;
             }
         }
         timespec woke{};
@@ -183,6 +233,14 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             m_hooks->endCycle(sample);
         m_sink.consume(sample);
         outcome.cycles = k + 1;
+    }
+    if (outcome.end == LoopOutcome::End::Stopped &&
+        m_endState.load(std::memory_order_acquire) == 2) {
+        outcome.message = m_endText;
+        if (m_endFault) {
+            outcome.end = LoopOutcome::End::Fault;
+            m_io.goSafe();
+        }
     }
     return outcome;
 }

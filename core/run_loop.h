@@ -11,7 +11,8 @@
 //   io.write(t, u);  sink.consume(sample k)
 //
 // Threading: run() executes on the calling thread (the control thread) and does not
-// allocate; requestStop() may be called from any thread.
+// allocate; requestStop() may be called from any thread. A paced loop waits for a deadline
+// in slices of at most kStopPollNs, so a stop ends even a slow-motion run within that time.
 
 #include "core/controller.h"
 #include "core/plant.h"
@@ -35,7 +36,11 @@ struct Pacing
     };
     Mode mode = Mode::Fast;
     double factor = 1.0; ///< Scaled: this many times real time
-    /// "fast", "realtime" or a positive factor ("10" = ten times real time).
+    /// The factors parse() accepts: from a thousandth of real time (a 1 s sample lasts
+    /// 1000 s) to a million times real time.
+    static constexpr double kMinFactor = 1e-3, kMaxFactor = 1e6;
+    /// "fast", "realtime" or a factor in [kMinFactor, kMaxFactor] ("10" = ten times real
+    /// time); nullopt for anything else.
     static std::optional<Pacing> parse(const std::string &text);
     std::string toString() const;
 };
@@ -129,12 +134,21 @@ struct LoopOutcome
 class ControlLoop
 {
 public:
+    /// The longest a paced loop sleeps before it looks at a stop request again.
+    static constexpr long long kStopPollNs = 20'000'000;
     ControlLoop(Controller &controller, LoopIo &io, const Reference &reference, SampleSink &sink,
                 LoopHooks *hooks = nullptr);
     /// Runs on the calling thread until the steps are done, a stop is requested, or the
     /// I/O fails (then the safe output is driven and the outcome says why).
     LoopOutcome run(const LoopOptions &options);
     void requestStop() { m_stop.store(true, std::memory_order_release); }
+    /// Any thread: ends the run at the next cycle boundary (or during a paced wait) with
+    /// outcome Stopped and reason as its message (e.g. "interrupted by SIGTERM"). The first
+    /// reason given counts.
+    void requestStop(const std::string &reason) { requestEnd(reason, false); }
+    /// Any thread: ends the run at the next cycle boundary as a fault (e.g. the record can no
+    /// longer be written): the safe output is driven, the outcome is Fault with this message.
+    void requestFault(const std::string &message) { requestEnd(message, true); }
     bool stopRequested() const { return m_stop.load(std::memory_order_acquire); }
 
 private:
@@ -144,6 +158,11 @@ private:
     SampleSink &m_sink;
     LoopHooks *m_hooks;
     std::atomic<bool> m_stop{false};
+    void requestEnd(const std::string &text, bool fault);
+    /// The stop or fault request's text: m_endState 0 none, 1 being written, 2 ready.
+    std::atomic<int> m_endState{0};
+    bool m_endFault = false;
+    char m_endText[200] = {};
 };
 
 } // namespace riasmc

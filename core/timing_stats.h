@@ -1,6 +1,7 @@
 #pragma once
 // Wake-up latency histogram of the control loop: 1 us bins up to 50 ms, then one overflow
-// bin. Written by the control thread only (relaxed atomics), read by anyone.
+// bin. Written by the control thread only (relaxed atomics), read by anyone. Any input is
+// safe: NaN and values <= 0 count in the first bin, huge ones (and +inf) in the overflow bin.
 
 #include <array>
 #include <atomic>
@@ -20,12 +21,16 @@ class LatencyHistogram
 public:
     static constexpr int kBins = 50000;
 
-    /// Real-time safe.
+    /// Real-time safe, for any value (NaN, infinities, negative, huge).
     void add(double latencyUs, bool overrun)
     {
-        int bin = latencyUs <= 0.0 ? 0 : static_cast<int>(latencyUs);
-        if (bin >= kBins)
+        // Compare in double before any conversion: casting NaN or a value beyond int's
+        // range to int is undefined (it gave a negative index).
+        int bin = 0;
+        if (latencyUs >= static_cast<double>(kBins))
             bin = kBins;
+        else if (latencyUs > 0.0)
+            bin = static_cast<int>(latencyUs);
         m_bins[static_cast<std::size_t>(bin)].fetch_add(1, std::memory_order_relaxed);
         m_count.fetch_add(1, std::memory_order_relaxed);
         if (overrun)
@@ -34,8 +39,11 @@ public:
         while (latencyUs > seen &&
                !m_max.compare_exchange_weak(seen, latencyUs, std::memory_order_relaxed)) {
         }
-        // Sum in nanoseconds as an integer: exact and lock-free.
-        m_sumNs.fetch_add(static_cast<std::uint64_t>(latencyUs > 0 ? latencyUs * 1000.0 : 0.0),
+        // Sum in nanoseconds as an integer: exact and lock-free. One cycle adds at most
+        // about 3 years (kMaxAddNs), so neither the conversion nor the sum can overflow.
+        constexpr double kMaxAddNs = 1e17;
+        const double ns = latencyUs > 0.0 ? latencyUs * 1000.0 : 0.0;
+        m_sumNs.fetch_add(static_cast<std::uint64_t>(ns < kMaxAddNs ? ns : kMaxAddNs),
                           std::memory_order_relaxed);
     }
 

@@ -6,10 +6,14 @@
 #include "core/section5_plant.h"
 #include "engine_test_util.h"
 
+#include <QDir>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <thread>
 
 using namespace riasmc;
@@ -29,7 +33,14 @@ private slots:
                     {"run", "--pace", "realtime", "--set", "plant.sample_period_s=0.001", "--set",
                      "scenario.steps=1000000", "--csv", csv});
         QVERIFY(child.waitForStarted());
+        // At least 2 s, and until 1200 lines are on disk (a loaded machine starts slowly).
         QThread::msleep(2000);
+        for (int i = 0; i < 300; ++i) {
+            QFile part(csv + ".part");
+            if (part.open(QIODevice::ReadOnly) && part.readAll().count('\n') > 1200)
+                break;
+            QThread::msleep(100);
+        }
         child.kill(); // SIGKILL
         QVERIFY(child.waitForFinished());
         QCOMPARE(child.exitStatus(), QProcess::CrashExit);
@@ -127,6 +138,108 @@ private slots:
         }
         QVERIFY(applied);
         QVERIFY(refused);
+    }
+
+    void nonRegularTargetsAreRefused()
+    {
+        // A FIFO, a folder, a symbolic link or a device at the final name (or at the event
+        // log's) is never renamed over: open() refuses and creates nothing.
+        const QString fifo = m_dir.filePath("fifo.csv"), folder = m_dir.filePath("folder.csv"),
+                      link = m_dir.filePath("link.csv"), target = m_dir.filePath("target");
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+        QVERIFY(QDir().mkpath(folder));
+        QVERIFY(QFile(target).open(QIODevice::WriteOnly));
+        QVERIFY(QFile::link(target, link));
+        QCOMPARE(::mkfifo(QFile::encodeName(m_dir.filePath("side.events.csv")).constData(), 0600),
+                 0);
+        const struct
+        {
+            QString path, says;
+        } cases[] = {{fifo, "FIFO"},
+                     {folder, "directory"},
+                     {link, "symbolic link"},
+                     {"/dev/null", "device node"},
+                     {m_dir.filePath("side.csv"), "FIFO"},
+                     {m_dir.filePath("no/such/folder/x.csv"), "does not exist"}};
+        for (const auto &c : cases) {
+            RiasmcController ctl;
+            Section5Plant plant(0.0, 1);
+            PlantIo io(plant);
+            const Reference ref = Reference::paperSquare();
+            EngineConfig ec;
+            Engine engine(ctl, io, ref, ec);
+            RecorderConfig rc;
+            rc.path = c.path.toStdString();
+            Recorder recorder(engine.addSampleConsumer(), &engine.addEventConsumer(), rc);
+            std::string error;
+            QVERIFY2(!recorder.open(&error), qPrintable(c.path));
+            QVERIFY2(QString::fromStdString(error).contains(c.says), error.c_str());
+            QVERIFY2(!QFile::exists(c.path + ".part"), qPrintable(c.path));
+        }
+        QVERIFY(QFileInfo(folder).isDir());
+        QVERIFY(QFileInfo(link).isSymLink());
+        QCOMPARE(QFileInfo(target).size(), 0);
+    }
+
+    void writeFailureKeepsCompleteRowsAndEndsTheRun()
+    {
+        // A real write error from the kernel: the process's file size limit (EFBIG), as a
+        // full disk would give ENOSPC. The record is cut back to complete rows, kept as
+        // .part, the rest counted, and the run ends as a fault.
+        RiasmcController c;
+        Section5Plant plant(0.05, 1);
+        PlantIo io(plant);
+        const Reference ref = Reference::paperSquare();
+        EngineConfig ec;
+        ec.cycles = 1000000;
+        Engine engine(c, io, ref, ec);
+        RecorderConfig rc;
+        rc.path = m_dir.filePath("limited.csv").toStdString();
+        rc.headerLines = {"riasmc-tuner test"};
+        Sample first;
+        c.fillSample(first);
+        rc.layout = layoutFor(first, {}, false);
+        int calls = 0;
+        rc.onWriteError = [&](const std::string &message) {
+            ++calls;
+            engine.requestFault(message);
+        };
+        Recorder recorder(engine.addSampleConsumer(), &engine.addEventConsumer(), rc);
+        std::string error;
+        QVERIFY2(recorder.open(&error), error.c_str());
+        rlimit old{};
+        QCOMPARE(::getrlimit(RLIMIT_FSIZE, &old), 0);
+        rlimit small = old;
+        small.rlim_cur = 100000;
+        std::signal(SIGXFSZ, SIG_IGN);
+        QCOMPARE(::setrlimit(RLIMIT_FSIZE, &small), 0);
+        recorder.start();
+        engine.start();
+        const LoopOutcome out = engine.wait();
+        const bool finished = recorder.finish(&error);
+        ::setrlimit(RLIMIT_FSIZE, &old);
+        std::signal(SIGXFSZ, SIG_DFL);
+        QVERIFY(!finished);
+        QCOMPARE(calls, 1);
+        QCOMPARE(int(out.end), int(LoopOutcome::End::Fault));
+        QVERIFY2(QString::fromStdString(out.message).contains("File too large"),
+                 out.message.c_str());
+        QVERIFY(out.cycles < ec.cycles); // the loop did not go on unrecorded to the end
+        const QString e = QString::fromStdString(error);
+        QVERIFY2(e.contains("kept as " + QString::fromStdString(recorder.partPath())), qPrintable(e));
+        QVERIFY2(e.contains(QString::number(recorder.unrecorded()) + " samples were not recorded"),
+                 qPrintable(e));
+        QVERIFY(recorder.unrecorded() > 0);
+        QCOMPARE(QString::fromStdString(recorder.keptPath()),
+                 QString::fromStdString(recorder.partPath()));
+        QVERIFY(!QFile::exists(QString::fromStdString(rc.path)));
+        const test::CsvTable t = test::readCsvFile(QString::fromStdString(recorder.partPath()));
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QVERIFY(!t.lastLineIncomplete);
+        QCOMPARE(std::uint64_t(t.rows.size()), recorder.rows());
+        QVERIFY(t.rows.size() > 100);
+        QVERIFY(QFileInfo(QString::fromStdString(recorder.partPath())).size() <= 100000);
+        QCOMPARE(std::int64_t(recorder.rows() + recorder.unrecorded()), std::int64_t(out.cycles));
     }
 };
 

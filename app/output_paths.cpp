@@ -1,0 +1,133 @@
+#include "app/output_paths.h"
+
+#include "app/commands.h"
+#include "core/recorder.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QSaveFile>
+#include <QTextStream>
+#include <cerrno>
+#include <cstring>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace riasmc::app {
+
+namespace {
+
+/// Two paths name the same file when they have the same inode (existing files, hard links
+/// included) or the same canonical folder and name (files still to be created).
+QString identity(const QString &path)
+{
+    struct stat st
+    {
+    };
+    if (::stat(QFile::encodeName(path).constData(), &st) == 0)
+        return QStringLiteral("inode %1 %2")
+            .arg(static_cast<qulonglong>(st.st_dev))
+            .arg(static_cast<qulonglong>(st.st_ino));
+    const QFileInfo info(path);
+    return QStringLiteral("path ") + QDir(info.absolutePath()).canonicalPath() +
+           QLatin1Char('/') + info.fileName();
+}
+
+QString folderProblem(const QString &path)
+{
+    const QString folder = QFileInfo(path).absolutePath();
+    if (::access(QFile::encodeName(folder).constData(), W_OK | X_OK) != 0)
+        return path + QStringLiteral(": cannot write in the folder ") + folder +
+               QStringLiteral(": ") + QString::fromLocal8Bit(std::strerror(errno));
+    return {};
+}
+
+} // namespace
+
+OutputFile recordOutput(const QString &option, const QString &csvPath)
+{
+    const QString events = QString::fromStdString(Recorder::eventsPathFor(csvPath.toStdString()));
+    return {option, csvPath, false,
+            {csvPath + QStringLiteral(".part"), events, events + QStringLiteral(".part")}};
+}
+
+QString checkOutputFiles(const QList<OutputFile> &files)
+{
+    QList<QPair<QString, QString>> seen; // identity, "OPTION PATH"
+    for (const OutputFile &f : files) {
+        if (f.path.isEmpty())
+            continue;
+        const QString what = f.option + QLatin1Char(' ') + elided(f.path);
+        if (f.path == QLatin1String("-")) {
+            if (!f.stdoutAllowed)
+                return what + QStringLiteral(
+                                  ": standard output is not available for this output; give a "
+                                  "file name");
+            continue;
+        }
+        QStringList paths{f.path};
+        if (!f.path.endsWith(QLatin1Char('/')))
+            paths << f.alsoWrites;
+        for (const QString &p : paths) {
+            if (p.endsWith(QLatin1String(".part")) && p != f.path)
+                continue; // a leftover .part is the recorder's to report (kept, never touched)
+            const std::string problem = outputFileProblem(p.toStdString());
+            if (!problem.empty())
+                return f.option + QStringLiteral(": ") + elided(QString::fromStdString(problem), 400);
+        }
+        if (f.path.endsWith(QLatin1Char('/')))
+            return what + QStringLiteral(": names a folder; give a file name");
+        if (const QString problem = folderProblem(f.path); !problem.isEmpty())
+            return f.option + QStringLiteral(": ") + problem;
+        for (const QString &p : paths) {
+            const QString id = identity(p);
+            for (const auto &[otherId, other] : seen)
+                if (otherId == id)
+                    return what + QStringLiteral(" and ") + other +
+                           QStringLiteral(" are the same file (") + elided(p) +
+                           QStringLiteral("): give each output its own file");
+            seen.append({id, what});
+        }
+    }
+    return {};
+}
+
+bool writeOutputFile(const QString &path, const QByteArray &data, QString *error)
+{
+    if (path == QLatin1String("-")) {
+        QTextStream &s = out();
+        s << data;
+        s.flush();
+        if (s.status() != QTextStream::Ok) {
+            if (error)
+                *error = QStringLiteral("standard output: the write failed");
+            s.resetStatus();
+            return false;
+        }
+        return true;
+    }
+    QSaveFile f(path);
+    // flush() before commit(): Qt 6.4's commit() does not see an error of the flush it does
+    // when closing (a full disk), and would rename an empty file into place.
+    if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size() || !f.flush()) {
+        if (error)
+            *error = path + QStringLiteral(": ") + f.errorString();
+        f.cancelWriting();
+        return false;
+    }
+    if (!f.commit()) {
+        if (error)
+            *error = path + QStringLiteral(": ") + f.errorString();
+        return false;
+    }
+    return true;
+}
+
+QString elided(const QString &value, int max)
+{
+    if (value.size() <= max)
+        return value;
+    return value.left(max) +
+           QStringLiteral("… (%1 more characters)").arg(value.size() - max);
+}
+
+} // namespace riasmc::app
