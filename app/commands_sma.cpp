@@ -407,8 +407,12 @@ int commandIdentify(const QStringList &args)
     }
     IdentificationResult result;
     std::string error;
-    if (!identifyArx(u, y, options, result, &error))
-        return usageError(QStringLiteral("identify: ") + QString::fromStdString(error));
+    if (!identifyArx(u, y, options, result, &error)) {
+        const QString file = source.value(QStringLiteral("file")).toString();
+        return usageError(QStringLiteral("identify: ") +
+                          (file.isEmpty() ? QString() : file + QStringLiteral(": ")) +
+                          QString::fromStdString(error));
+    }
     QJsonObject json = identificationJson(result, method, int(u.size()));
     json.insert(QStringLiteral("source"), source);
     writeJson(json);

@@ -476,7 +476,7 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
             if (allNumbers && columnNumber(specs[0]) == 0 && columnNumber(specs[1]) == 0)
                 return fail(error, where + ": the first line is data, not a header naming the "
                                            "columns (e.g. k,t,u,y): add a header line, or give "
-                                           "the columns by number (--u 1 --y 2)");
+                                           "both columns by column number (--u 1 --y 2)");
             for (int which = 0; which < 2; ++which) {
                 const std::string name = lowered(trimmed(specs[which]));
                 const int number = columnNumber(specs[which]);

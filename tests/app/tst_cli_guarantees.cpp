@@ -300,7 +300,7 @@ private slots:
                          "--set", "scenario.steps=200000", "--csv", csv});
         QVERIFY(p.waitForStarted());
         // Wait until rows are on disk (a loaded machine may take its time).
-        for (int i = 0; i < 300 && QFileInfo(csv + ".part").size() < 20000; ++i)
+        for (int i = 0; i < 300 && QFileInfo(csv + ".part").size() < 100000; ++i)
             QThread::msleep(100);
         QVERIFY(::kill(static_cast<pid_t>(p.processId()), signal) == 0);
         QVERIFY(p.waitForFinished(60000));

@@ -167,6 +167,31 @@ private slots:
         QTest::newRow("no header, a name")
             << QByteArray("0.1,0.2\n0.3,0.4\n") << QStringList{"--u", "current"}
             << QStringList{"line 1", "column number"};
+        // Issue 11 item 8: read without error before.
+        QTest::newRow("extra field")
+            << QByteArray("k,u,y\n0,0.1,0.2\n1,0.3,0.4,0.5\n") << QStringList()
+            << QStringList{"line 3", "column 4", "an extra field"};
+        QTest::newRow("no header")
+            << QByteArray("0.1,0.2\n0.3,0.4\n0.5,0.6\n") << QStringList()
+            << QStringList{"line 1", "the first line is data", "--u 1 --y 2"};
+        QByteArray tiny = "u,y\n";
+        for (int k = 0; k < 60; ++k)
+            tiny += QByteArray::number((k * 7 % 5) * 1e-300) + ',' +
+                    QByteArray::number(((k * 3 % 7) + 1) * 1e-300) + '\n';
+        QTest::newRow("degenerate scale")
+            << tiny << QStringList() << QStringList{"every u is below 1e-150", "other units"};
+    }
+
+    void identifyRefusesFilesThatAreNotCsv()
+    {
+        // A directory was "the file is empty"; /dev/zero grew to 1.35 GB: both refused at
+        // once (a line's memory is bounded at 1 MiB).
+        Result r = tuner({"identify", m_dir.path()});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("is a directory"), qPrintable(r.err));
+        r = tuner({"identify", "/dev/zero"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("/dev/zero: line 1 is longer than 1024 KiB"), qPrintable(r.err));
     }
     void malformedCsvExits2NamingLineAndColumn()
     {

@@ -323,10 +323,18 @@ void TestIdentification::csvReadsHeaderedAndBareFiles()
     QVERIFY2(readUyCsv(run.toStdString(), u, y, &err), err.c_str());
     QCOMPARE(u, (std::vector<double>{0.3, 0.31, 0.32}));
     QCOMPARE(y, (std::vector<double>{0.001, 0.0011, 1.2e-3}));
+    // A file without a header is read only when both columns are given by number.
     const QString bare = writeFile(dir, "bare.csv", "0.1, 2\n0.2,3\n");
-    QVERIFY2(readUyCsv(bare.toStdString(), u, y, &err), err.c_str());
+    QVERIFY(!readUyCsv(bare.toStdString(), u, y, &err));
+    QVERIFY2(QString::fromStdString(err).contains("line 1: the first line is data"), err.c_str());
+    QVERIFY2(readUyCsv(bare.toStdString(), "1", "2", u, y, &err), err.c_str());
     QCOMPARE(u, (std::vector<double>{0.1, 0.2}));
     QCOMPARE(y, (std::vector<double>{2.0, 3.0}));
+    // A directory is not "an empty file"; an endless line is refused at its bound.
+    QVERIFY(!readUyCsv(dir.path().toStdString(), u, y, &err));
+    QVERIFY2(QString::fromStdString(err).contains("is a directory"), err.c_str());
+    QVERIFY(!readUyCsv("/dev/zero", u, y, &err));
+    QVERIFY2(QString::fromStdString(err).contains("line 1 is longer than 1024 KiB"), err.c_str());
 }
 
 void TestIdentification::csvErrorsNameLineAndColumn_data()
@@ -352,7 +360,9 @@ void TestIdentification::csvErrorsNameLineAndColumn_data()
     QTest::newRow("header only") << "u,y\n"
                                  << "no data rows";
     QTest::newRow("bare one column") << "0.1\n0.2\n"
-                                     << "line 1, column 2: missing column y";
+                                     << "line 1: the first line is data";
+    QTest::newRow("extra field") << "k,u,y\n0,0.1,0.2\n1,0.3,0.4,5\n"
+                                 << "line 3, column 4: 4 fields where the header has 3";
     QTest::newRow("not finite") << "u,y\n0.1,inf\n"
                                 << "line 2, column 2";
 }
