@@ -169,9 +169,10 @@ int commandRun(const QStringList &args)
     } else if (config.deviceType != QLatin1String("sim")) {
         pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
-    if (const QString problem = checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
-                                                  {QStringLiteral("--metrics"), a.metrics, true, {}},
-                                                  {QStringLiteral("--plot"), a.plot, false, {}}});
+    if (const QString problem =
+            checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
+                              {QStringLiteral("--metrics"), a.metrics, true, {}},
+                              {QStringLiteral("--plot"), a.plot, false, {}}});
         !problem.isEmpty())
         return usageError(problem);
     for (const QString &n : notes)
@@ -184,9 +185,7 @@ int commandRun(const QStringList &args)
     options.pacing = pacing;
     options.csvPath = a.csv;
     options.stop = &g_stopRequested;
-    options.stopReason = [] {
-        return "interrupted by " + signalName(g_stopSignal).toStdString();
-    };
+    options.stopReason = [] { return "interrupted by " + signalName(g_stopSignal).toStdString(); };
     installStopHandlers();
     const RunResult result = executeRun(config, options);
     restoreDefaultSignals();
@@ -206,7 +205,8 @@ int commandRun(const QStringList &args)
         status = kExitFault;
     } else if (result.outcome.end == LoopOutcome::End::Stopped && g_stopSignal != 0) {
         err() << "riasmc-tuner: run " << QString::fromStdString(result.outcome.message)
-              << " at k = " << result.outcome.cycles << "; the device was stopped";
+              << " at k = " << result.outcome.cycles
+              << "; the device was driven to its safe output";
         if (!a.csv.isEmpty())
             err() << ", the record is kept: " << record << " (" << result.recordedRows
                   << " samples)";
@@ -464,7 +464,8 @@ QString helpText()
         "\n"
         "Exit status: 0 done; 2 bad usage or invalid value (nothing run); 3 a device or runtime "
         "fault\n"
-        "ended the run (the record so far is kept); 4 SIGINT, SIGTERM or SIGHUP ended the run (the\n"
+        "ended the run (the record so far is kept); 4 SIGINT, SIGTERM or SIGHUP ended the run "
+        "(the\n"
         "record is kept). See docs/guarantees.md.\n");
 }
 

@@ -28,8 +28,8 @@ QString identity(const QString &path)
             .arg(static_cast<qulonglong>(st.st_dev))
             .arg(static_cast<qulonglong>(st.st_ino));
     const QFileInfo info(path);
-    return QStringLiteral("path ") + QDir(info.absolutePath()).canonicalPath() +
-           QLatin1Char('/') + info.fileName();
+    return QStringLiteral("path ") + QDir(info.absolutePath()).canonicalPath() + QLatin1Char('/') +
+           info.fileName();
 }
 
 QString folderProblem(const QString &path)
@@ -46,7 +46,9 @@ QString folderProblem(const QString &path)
 OutputFile recordOutput(const QString &option, const QString &csvPath)
 {
     const QString events = QString::fromStdString(Recorder::eventsPathFor(csvPath.toStdString()));
-    return {option, csvPath, false,
+    return {option,
+            csvPath,
+            false,
             {csvPath + QStringLiteral(".part"), events, events + QStringLiteral(".part")}};
 }
 
@@ -59,9 +61,9 @@ QString checkOutputFiles(const QList<OutputFile> &files)
         const QString what = f.option + QLatin1Char(' ') + elided(f.path);
         if (f.path == QLatin1String("-")) {
             if (!f.stdoutAllowed)
-                return what + QStringLiteral(
-                                  ": standard output is not available for this output; give a "
-                                  "file name");
+                return what +
+                       QStringLiteral(": standard output is not available for this output; give a "
+                                      "file name");
             continue;
         }
         QStringList paths{f.path};
@@ -72,7 +74,8 @@ QString checkOutputFiles(const QList<OutputFile> &files)
                 continue; // a leftover .part is the recorder's to report (kept, never touched)
             const std::string problem = outputFileProblem(p.toStdString());
             if (!problem.empty())
-                return f.option + QStringLiteral(": ") + elided(QString::fromStdString(problem), 400);
+                return f.option + QStringLiteral(": ") +
+                       elided(QString::fromStdString(problem), 400);
         }
         if (f.path.endsWith(QLatin1Char('/')))
             return what + QStringLiteral(": names a folder; give a file name");
@@ -126,8 +129,7 @@ QString elided(const QString &value, int max)
 {
     if (value.size() <= max)
         return value;
-    return value.left(max) +
-           QStringLiteral("… (%1 more characters)").arg(value.size() - max);
+    return value.left(max) + QStringLiteral("… (%1 more characters)").arg(value.size() - max);
 }
 
 } // namespace riasmc::app

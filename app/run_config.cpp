@@ -332,8 +332,8 @@ void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *
     const QString text = assignment.mid(eq + 1);
     static const QRegularExpression keyPattern(QStringLiteral("^[a-z0-9_]+(\\.[a-z0-9_]+)+$"));
     if (!keyPattern.match(key).hasMatch())
-        fail(QStringLiteral("--set ") + elided(assignment) + QStringLiteral(": '") +
-             elided(key) + QStringLiteral("' is not a key of the form section.name"));
+        fail(QStringLiteral("--set ") + elided(assignment) + QStringLiteral(": '") + elided(key) +
+             QStringLiteral("' is not a key of the form section.name"));
     if (!findSpec(key) && !key.startsWith(QLatin1String("device.")) &&
         !key.startsWith(QLatin1String("plant.")) &&
         !key.startsWith(QLatin1String("scenario.reference.")))

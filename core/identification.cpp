@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <sys/stat.h>
 

@@ -308,14 +308,16 @@ std::uint64_t Recorder::writeLines(int fd, const std::string &buffer, off_t &off
         return static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.end(), '\n'));
     }
     // Keep complete lines only: cut what reached the file back to its last newline.
-    const std::string::size_type lastNewline = done ? buffer.rfind('\n', done - 1) : std::string::npos;
+    const std::string::size_type lastNewline =
+        done ? buffer.rfind('\n', done - 1) : std::string::npos;
     const size_t keep = lastNewline == std::string::npos ? 0 : lastNewline + 1;
     offset += static_cast<off_t>(keep);
     if (::ftruncate(fd, offset) != 0)
-        why += std::string("; cutting it back to complete rows failed too: ") + std::strerror(errno);
+        why +=
+            std::string("; cutting it back to complete rows failed too: ") + std::strerror(errno);
     ::lseek(fd, offset, SEEK_SET);
-    const auto lines =
-        static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(keep), '\n'));
+    const auto lines = static_cast<std::uint64_t>(
+        std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(keep), '\n'));
     fail("cannot write the record " + path + ": " + why);
     return lines;
 }

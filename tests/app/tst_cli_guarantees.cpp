@@ -16,6 +16,7 @@
 #include <QtTest>
 #include <csignal>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 using namespace riasmc;
@@ -51,7 +52,8 @@ mode_t fileType(const QString &path)
 /// its own: nothing stays mounted), first filled with fillKb KiB (-1: until full); what the
 /// run left there is copied to copyTo. code 90: the tmpfs could not be mounted here.
 Result runOnTmpfs(const QString &mountDir, int sizeKb, int fillKb, const QStringList &args,
-                  const QString &copyTo, QProcess::ProcessChannelMode mode = QProcess::SeparateChannels,
+                  const QString &copyTo,
+                  QProcess::ProcessChannelMode mode = QProcess::SeparateChannels,
                   const QString &stdoutFile = QString())
 {
     const QString script = QStringLiteral(
@@ -117,11 +119,19 @@ private slots:
     // Item 1: nothing but regular files is replaced; two outputs are never the same file.
     void deviceNodeIsNeverReplaced()
     {
-        // /dev/null is a real character device; as root the old code replaced it with a file.
-        expectRefused({"--csv", "/dev/null"}, "/dev/null is a device node");
-        QCOMPARE(fileType("/dev/null"), mode_t(S_IFCHR));
-        QVERIFY(!QFile::exists("/dev/null.part"));
-        expectRefused({"--metrics", "/dev/null"}, "device node");
+        // As root the old code replaced /dev/null with a regular file. Root makes a device
+        // node of its own (the null device, 1:3) so that the machine's /dev/null is never at
+        // stake; others use /dev/null itself, which they could not replace anyway.
+        QString node = QStringLiteral("/dev/null");
+        if (::getuid() == 0) {
+            node = path("null-device.csv");
+            QCOMPARE(::mknod(QFile::encodeName(node).constData(), S_IFCHR | 0666, makedev(1, 3)),
+                     0);
+        }
+        expectRefused({"--csv", node}, node + " is a device node", node);
+        QCOMPARE(fileType(node), mode_t(S_IFCHR));
+        expectRefused({"--metrics", node}, "device node");
+        QCOMPARE(fileType(node), mode_t(S_IFCHR));
         expectRefused({"--plot", "/dev/full"}, "device node");
     }
 
@@ -203,8 +213,8 @@ private slots:
     {
         const QString csv = path("again.csv"), metrics = path("again.json");
         for (int i = 0; i < 2; ++i) {
-            const Result r = tuner({"run", "--set", "scenario.steps=20", "--csv", csv,
-                                    "--metrics", metrics});
+            const Result r =
+                tuner({"run", "--set", "scenario.steps=20", "--csv", csv, "--metrics", metrics});
             QVERIFY2(r.code == 0, qPrintable(r.err));
         }
         QCOMPARE(test::readCsvFile(csv).rows.size(), 21);
@@ -219,8 +229,7 @@ private slots:
         const QString csv = mount + "/full.csv";
         // 2 M fast samples (~200 MB of CSV) into 128 KiB.
         const Result r = runOnTmpfs(mount, 128, 0,
-                                    {"run", "--set", "scenario.steps=2000000", "--csv", csv},
-                                    kept);
+                                    {"run", "--set", "scenario.steps=2000000", "--csv", csv}, kept);
         if (r.code == 90)
             QSKIP("no tmpfs mount possible here (needs root or user namespaces)");
         QVERIFY2(r.code == 3, qPrintable(QString::number(r.code) + ": " + r.err));
@@ -258,14 +267,14 @@ private slots:
     {
         const QString mount = path("tmpfs-metrics"), kept = path("tmpfs-metrics-kept");
         QVERIFY(QDir().mkpath(mount) && QDir().mkpath(kept));
-        const Result r = runOnTmpfs(mount, 64, -1,
-                                    {"run", "--set", "scenario.steps=50", "--metrics",
-                                     mount + "/m.json"},
-                                    kept);
+        const Result r =
+            runOnTmpfs(mount, 64, -1,
+                       {"run", "--set", "scenario.steps=50", "--metrics", mount + "/m.json"}, kept);
         if (r.code == 90)
             QSKIP("no tmpfs mount possible here (needs root or user namespaces)");
         QVERIFY2(r.code == 3, qPrintable(QString::number(r.code) + ": " + r.err));
-        QVERIFY2(r.err.contains("--metrics") && r.err.contains(mount + "/m.json"), qPrintable(r.err));
+        QVERIFY2(r.err.contains("--metrics") && r.err.contains(mount + "/m.json"),
+                 qPrintable(r.err));
         QVERIFY(!QFile::exists(kept + "/m.json")); // no empty or partial file left
     }
 
@@ -325,7 +334,8 @@ private slots:
     {
         for (const char *bad : {"1e-13", "1e-300", "0.0009", "2e6", "inf", "nan", "0", "-1"}) {
             const Result r = tuner({"run", "--pace", bad});
-            QVERIFY2(r.code == 2, qPrintable(QString(bad) + ": " + QString::number(r.code) + r.err));
+            QVERIFY2(r.code == 2,
+                     qPrintable(QString(bad) + ": " + QString::number(r.code) + r.err));
             QVERIFY2(r.err.contains("--pace") && r.err.contains("0.001") && r.err.contains("1e+06"),
                      qPrintable(r.err));
         }
@@ -354,8 +364,8 @@ private slots:
     // Item 7: deleting a key is explicit and reported, refused for the keys a run needs.
     void setNullIsReportedOrRefused()
     {
-        for (const char *key : {"controller.theta0", "controller.gamma", "controller.u_max",
-                                "plant.type"}) {
+        for (const char *key :
+             {"controller.theta0", "controller.gamma", "controller.u_max", "plant.type"}) {
             const Result r = tuner({"run", "--preset", "sma-setpoint-500g", "--set",
                                     QString(key) + "=null", "--set", "scenario.duration_s=1"});
             QVERIFY2(r.code == 2, qPrintable(QString(key) + ": " + r.err));
@@ -393,8 +403,8 @@ private slots:
         const QString preset = path("huge.json");
         QFile f(preset);
         QVERIFY(f.open(QIODevice::WriteOnly));
-        f.write("{\"name\": \"huge\", \"controller\": {\"epsilon\": \"" +
-                QByteArray(1 << 20, 'y') + "\"}}");
+        f.write("{\"name\": \"huge\", \"controller\": {\"epsilon\": \"" + QByteArray(1 << 20, 'y') +
+                "\"}}");
         f.close();
         r = tuner({"run", "--preset", preset});
         QCOMPARE(r.code, 2);

@@ -118,8 +118,8 @@ private slots:
         // Bounded: tiny factors overflowed the period (llround) and crashed the loop.
         QCOMPARE(Pacing::parse("1e-3")->factor, 1e-3);
         QCOMPARE(Pacing::parse("1e6")->factor, 1e6);
-        for (const char *bad : {"1e-13", "1e-300", "5e-324", "0.0009", "1.1e6", "1e300", "inf",
-                                "nan", "0"})
+        for (const char *bad :
+             {"1e-13", "1e-300", "5e-324", "0.0009", "1.1e6", "1e300", "inf", "nan", "0"})
             QVERIFY2(!Pacing::parse(bad), bad);
     }
     void stopEndsALongPacedWait()
@@ -194,9 +194,8 @@ private slots:
     {
         // NaN, infinities and values beyond int's range gave a negative or huge bin index.
         LatencyHistogram h;
-        const double inputs[] = {std::nan(""), INFINITY, -INFINITY, -1e300, 1e300,
-                                 3e9,          2.5e9,    -0.5,      7.2,    49999.9,
-                                 50000.0,      1e17,     1e19};
+        const double inputs[] = {std::nan(""), INFINITY, -INFINITY, -1e300,  1e300, 3e9, 2.5e9,
+                                 -0.5,         7.2,      49999.9,   50000.0, 1e17,  1e19};
         for (double v : inputs)
             h.add(v, false);
         const LatencySummary s = h.summary();

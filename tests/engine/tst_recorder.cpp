@@ -226,7 +226,8 @@ private slots:
                  out.message.c_str());
         QVERIFY(out.cycles < ec.cycles); // the loop did not go on unrecorded to the end
         const QString e = QString::fromStdString(error);
-        QVERIFY2(e.contains("kept as " + QString::fromStdString(recorder.partPath())), qPrintable(e));
+        QVERIFY2(e.contains("kept as " + QString::fromStdString(recorder.partPath())),
+                 qPrintable(e));
         QVERIFY2(e.contains(QString::number(recorder.unrecorded()) + " samples were not recorded"),
                  qPrintable(e));
         QVERIFY(recorder.unrecorded() > 0);
