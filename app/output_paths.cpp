@@ -108,6 +108,13 @@ bool writeOutputFile(const QString &path, const QByteArray &data, QString *error
         }
         return true;
     }
+    // Checked again here: every writer goes through this function, whether or not its
+    // command checked its outputs before it ran.
+    if (const std::string problem = outputFileProblem(path.toStdString()); !problem.empty()) {
+        if (error)
+            *error = QString::fromStdString(problem);
+        return false;
+    }
     QSaveFile f(path);
     // flush() before commit(): Qt 6.4's commit() does not see an error of the flush it does
     // when closing (a full disk), and would rename an empty file into place.
