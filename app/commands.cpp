@@ -190,10 +190,13 @@ int commandRun(const QStringList &args)
     }
     summary << "run " << config.presetName << ": " << result.samples.size() << " samples, RMSE "
             << formatValue(m.rmse) << ", MAD " << formatValue(m.mad) << ", IAE "
-            << formatValue(m.iae) << ", max overshoot " << formatValue(m.maxOvershootPct)
-            << " %, settling time "
-            << (std::isfinite(m.settlingTime) ? formatValue(m.settlingTime)
-                                              : QStringLiteral("not settled"))
+            << formatValue(m.iae) << ", max overshoot "
+            << (m.segments > 0 ? formatValue(m.maxOvershootPct) + QStringLiteral(" %")
+                               : QStringLiteral("— (no set-point step)"))
+            << ", settling time "
+            << (m.segments == 0                 ? QStringLiteral("—")
+                : std::isfinite(m.settlingTime) ? formatValue(m.settlingTime)
+                                                : QStringLiteral("not settled"))
             << ", TV(u) " << formatValue(m.totalVariationU) << "\n";
     if (pacing.mode != Pacing::Mode::Fast) {
         const LatencySummary &l = result.latency;

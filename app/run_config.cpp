@@ -568,6 +568,41 @@ RunConfig buildRunConfig(const QJsonObject &preset)
     return c;
 }
 
+QStringList experimentPlantKeys()
+{
+    return {QStringLiteral("load_events"), QStringLiteral("force_pulses"),
+            QStringLiteral("lateral")};
+}
+
+QJsonObject experimentOf(const QJsonObject &preset)
+{
+    const QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
+    QJsonObject events;
+    for (const QString &k : experimentPlantKeys())
+        if (plant.contains(k))
+            events.insert(k, plant.value(k));
+    QJsonObject e;
+    e.insert(QStringLiteral("scenario"), preset.value(QStringLiteral("scenario")).toObject());
+    e.insert(QStringLiteral("plant"), events);
+    return e;
+}
+
+QJsonObject withExperiment(QJsonObject preset, const QJsonObject &experiment)
+{
+    preset.insert(QStringLiteral("scenario"),
+                  experiment.value(QStringLiteral("scenario")).toObject());
+    QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
+    const QJsonObject events = experiment.value(QStringLiteral("plant")).toObject();
+    for (const QString &k : experimentPlantKeys()) {
+        if (events.contains(k))
+            plant.insert(k, events.value(k));
+        else
+            plant.remove(k);
+    }
+    preset.insert(QStringLiteral("plant"), plant);
+    return preset;
+}
+
 QStringList flattenedParameters(const QJsonObject &preset)
 {
     QStringList keys;

@@ -86,6 +86,15 @@ Reference buildReference(const QJsonObject &referenceJson, const QString &keyPre
 /// Text of a JSON value for messages ("2.5", "[1, -0.8]", "\"abc\"").
 QString jsonText(const QJsonValue &value);
 
+/// An experiment is everything that defines a run's scenario: the "scenario" section and
+/// the plant's disturbances (plant.load_events, plant.force_pulses, plant.lateral), as
+/// {"scenario": {..}, "plant": {only those keys}}.
+QStringList experimentPlantKeys();
+QJsonObject experimentOf(const QJsonObject &preset);
+/// preset with the experiment given: its scenario section replaced, and its plant's
+/// disturbance keys replaced by the experiment's (those the experiment lacks removed).
+QJsonObject withExperiment(QJsonObject preset, const QJsonObject &experiment);
+
 /// Every "KEY = VALUE" line of the effective configuration (for CSV headers), sorted.
 QStringList flattenedParameters(const QJsonObject &preset);
 

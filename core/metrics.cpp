@@ -45,6 +45,9 @@ void MetricsAccumulator::add(const Sample &s)
         m_inSegment = true;
         m_segStart = s.t;
         m_segStep = (m_n == 1 ? s.yRef - s.y : s.yRef - m_refPrev);
+        // The first segment is a step only when y starts away from y* (not a regulation).
+        if (m_n == 1 && std::abs(m_segStep) <= 0.1 * std::abs(s.yRef))
+            m_segStep = 0.0;
         m_segPeak = 0.0;
         m_everOutside = false;
         m_lastOutside = s.t;
@@ -91,8 +94,11 @@ Metrics MetricsAccumulator::result() const
     MetricsAccumulator copy = *this;
     copy.closeSegment();
     m.segments = copy.m_segments;
-    m.maxOvershootPct = 100.0 * copy.m_maxOvershoot;
-    m.settlingTime = copy.m_unsettled ? std::numeric_limits<double>::quiet_NaN() : copy.m_maxSettle;
+    if (copy.m_segments > 0) { // else no set-point step: both stay NaN
+        m.maxOvershootPct = 100.0 * copy.m_maxOvershoot;
+        m.settlingTime =
+            copy.m_unsettled ? std::numeric_limits<double>::quiet_NaN() : copy.m_maxSettle;
+    }
     return m;
 }
 

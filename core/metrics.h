@@ -10,9 +10,13 @@
 //   overshoot of a segment = max(0, max over the segment of (y - y*_new) sign(h)) / |h|;
 //   settling time of a segment = time from the segment start until |y - y*| stays within
 //   2 % of |h| to the end of the segment (unsettled if it is outside at the segment's end).
-// The run's maximum overshoot is the largest over the segments (in percent); its settling
-// time is the largest over the segments, or NaN if any segment never settled. Segments
-// whose |h| is below minStep are ignored for both.
+// Overshoot and settling apply to set-point steps only: a segment started by a change of y*,
+// or the first segment when y(first) is more than 10 % of |y*(first)| away from y*(first)
+// (a start that is already at the set point, as in a regulation run, is no step). The run's
+// maximum overshoot is the largest over the step segments (in percent); its settling time
+// is the largest over them, or NaN if any never settled. Segments whose |h| is below
+// minStep are ignored for both. A run without a set-point step has no overshoot and no
+// settling time: both NaN (null in JSON, "—" on screen), and segments = 0.
 //
 // Threading: add() is real-time safe.
 
@@ -29,9 +33,11 @@ struct Metrics
     double rmse = std::numeric_limits<double>::quiet_NaN();
     double mad = std::numeric_limits<double>::quiet_NaN();
     double iae = 0.0;
-    double maxOvershootPct = 0.0;
-    double settlingTime = std::numeric_limits<double>::quiet_NaN(); ///< s; NaN: not settled
-    int segments = 0;
+    /// NaN when the run has no set-point step (segments == 0)
+    double maxOvershootPct = std::numeric_limits<double>::quiet_NaN();
+    /// s; NaN: not settled, or no set-point step (segments == 0)
+    double settlingTime = std::numeric_limits<double>::quiet_NaN();
+    int segments = 0; ///< set-point steps analysed
     double totalVariationU = 0.0;
     double uMin = std::numeric_limits<double>::quiet_NaN();
     double uMax = std::numeric_limits<double>::quiet_NaN();

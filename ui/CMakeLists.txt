@@ -13,6 +13,7 @@ add_library(riasmc_ui STATIC
   device_panel.cpp device_panel.h
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h
+  operator_guard.cpp operator_guard.h
   main_window.cpp main_window.h
   gui_main.cpp gui_main.h
 )

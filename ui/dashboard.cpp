@@ -399,20 +399,31 @@ QString Dashboard::cursorText() const
 
 void Dashboard::updateReadout()
 {
+    // The live run's data, else (before a run) the first overlaid run's.
+    const SeriesStore *src = &m_store;
+    QString from;
     if (m_store.empty()) {
+        for (const Overlay &o : m_overlays)
+            if (!o.store->empty()) {
+                src = o.store.get();
+                from = tr("overlay %1: ").arg(o.name);
+                break;
+            }
+    }
+    if (src->empty()) {
         m_readout->setText(tr("no data yet"));
         return;
     }
-    const double t = std::isfinite(m_cursorT) ? m_cursorT : m_store.lastTime();
-    const std::size_t i = m_store.nearest(t);
+    const SeriesStore &store = *src;
+    const double t = std::isfinite(m_cursorT) ? m_cursorT : store.lastTime();
+    const std::size_t i = store.nearest(t);
     using C = SeriesStore::Channel;
     auto v = [&](int c, double scale = 1.0) {
-        return number(static_cast<double>(m_store.value(c, i)) * scale);
+        return number(static_cast<double>(store.value(c, i)) * scale);
     };
     // Symbols in bold: the hat of σ̂, ζ̂ only shows in the bold face of small fonts.
-    QString text =
-        (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
-        QStringLiteral("<b>t</b> = %1 %2").arg(number(m_store.time(i)), m_setup.timeUnit);
+    QString text = from + (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
+                   QStringLiteral("<b>t</b> = %1 %2").arg(number(store.time(i)), m_setup.timeUnit);
     const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
     const QString iu =
         m_setup.inputUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.inputUnit;
@@ -422,16 +433,21 @@ void Dashboard::updateReadout()
                      v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
     text += QStringLiteral(" | <b>χ</b> %1 | <b>λ</b> %2 | <b>s</b> %3%4")
                 .arg(v(C::Chi), v(C::Lambda), v(C::SlidingS, m_scale), ou);
-    for (int k = 0; k < m_store.nb(); ++k)
+    for (int k = 0; k < store.nb(); ++k)
         text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
-    for (int k = 0; k < m_store.na(); ++k)
-        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + m_store.nb() + k));
+    for (int k = 0; k < store.na(); ++k)
+        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + store.nb() + k));
     m_readout->setText(text);
 }
 
 bool Dashboard::savePng(const QString &path, QString *error) const
 {
-    const QImage image = const_cast<Dashboard *>(this)->grab().toImage();
+    // The plots only: not the controls above them, and without the mouse cursor's line.
+    for (PlotView *p : m_plots)
+        p->setCursorTime(kNaN);
+    const QImage image = m_grid->grab().toImage();
+    for (PlotView *p : m_plots)
+        p->setCursorTime(m_cursorT);
     if (image.isNull() || !image.save(path, "PNG")) {
         if (error)
             *error = tr("cannot write %1").arg(path);

@@ -24,6 +24,26 @@ QString q(const std::string &s)
     return QString::fromStdString(s);
 }
 
+/// Device settings scale what reaches the hardware: they change only by typing (no wheel,
+/// no arrow keys, no step buttons), and take effect at Connect.
+class TypedSpinBox : public QSpinBox
+{
+public:
+    TypedSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
+
+class TypedDoubleSpinBox : public QDoubleSpinBox
+{
+public:
+    TypedDoubleSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
+
 } // namespace
 
 DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
@@ -148,7 +168,7 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::Int: {
-            auto *s = new QSpinBox;
+            auto *s = new TypedSpinBox;
             s->setRange(spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
                         spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
             if (const long long *v = std::get_if<long long>(&value))
@@ -159,7 +179,7 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::Double: {
-            auto *s = new QDoubleSpinBox;
+            auto *s = new TypedDoubleSpinBox;
             s->setDecimals(6);
             s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
             if (const double *v = std::get_if<double>(&value))

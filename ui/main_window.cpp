@@ -3,9 +3,11 @@
 #include "app/run_session.h"
 #include "app/runner.h"
 #include "core/recorder.h"
+#include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
+#include "ui/operator_guard.h"
 #include "ui/param_editor.h"
 #include "ui/run_csv.h"
 
@@ -22,6 +24,7 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QLabel>
@@ -106,7 +109,11 @@ MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
 {
     setWindowTitle(tr("RIASMC Tuner"));
     setWindowIcon(appIcon());
+    // First, so that it sees every widget polished (wheel focus) and every key press.
+    m_guard = new OperatorGuard(this);
+    connect(m_guard, &OperatorGuard::eStopRequested, this, &MainWindow::eStop);
     buildUi();
+    m_guard->setEStopButton(m_eStopButton);
     buildMenus();
     const QByteArray env = qgetenv("RIASMC_RUNS_DIR");
     m_runsFolder =
@@ -157,8 +164,10 @@ void MainWindow::buildUi()
         QStringLiteral("QPushButton { background: #c62828; color: white; border: 3px solid #7f0000;"
                        " border-radius: 6px; font-size: 18pt; font-weight: bold; }"
                        " QPushButton:pressed { background: #8e0000; }"));
-    m_eStopButton->setToolTip(tr("Emergency stop: hold the device's safe output (recording goes "
-                                 "on). Shortcut: Esc, anywhere in the window."));
+    m_eStopButton->setToolTip(
+        tr("Emergency stop: hold the device's safe output (recording goes "
+           "on). Acts on the press. Shortcut: Esc, in every window of the application, "
+           "also with a menu, pop-up or dialog open."));
     m_startButton = new QPushButton(tr("Start (F5)"));
     m_startButton->setObjectName(QStringLiteral("start"));
     m_stopButton = new QPushButton(tr("Stop (Shift+F5)"));
@@ -167,13 +176,18 @@ void MainWindow::buildUi()
     m_resetEStopButton->setObjectName(QStringLiteral("resetEStop"));
     m_resetEstimatorButton = new QPushButton(tr("Reset estimator"));
     m_resetEstimatorButton->setObjectName(QStringLiteral("resetEstimator"));
-    m_resetEstimatorButton->setToolTip(tr("θ̂, σ̂, r back to θ̂(0), σ̂(0), r(0) at the next cycle"));
+    m_resetEstimatorButton->setToolTip(
+        tr("Puts θ̂, σ̂, r back to θ̂(0), σ̂(0), r(0) at the next cycle: the controller "
+           "re-adapts from there, and u may drop (on the SMA rig to 0 for about 0.3 s). "
+           "Asks first while a run is on."));
     m_presetBox = new QComboBox;
     m_presetBox->setObjectName(QStringLiteral("preset"));
     for (const auto &[name, description] : app::builtinPresets()) {
         m_presetBox->addItem(name, name);
         m_presetBox->setItemData(m_presetBox->count() - 1, description, Qt::ToolTipRole);
     }
+    m_modifiedLabel = new QLabel;
+    m_modifiedLabel->setObjectName(QStringLiteral("presetModified"));
     m_scenarioBox = new QComboBox;
     m_scenarioBox->setObjectName(QStringLiteral("scenario"));
     m_paceBox = new QComboBox;
@@ -194,6 +208,15 @@ void MainWindow::buildUi()
     m_metricsLabel = new QLabel;
     m_metricsLabel->setObjectName(QStringLiteral("metrics"));
     m_metricsLabel->setWordWrap(true);
+    // Fixed heights, and no say in the panel's width: a long message (a path) neither moves
+    // the buttons below nor widens the panel. The whole text is in the tooltip.
+    const int line = m_messageLabel->fontMetrics().lineSpacing();
+    for (QLabel *l : {m_messageLabel, m_metricsLabel}) {
+        l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        l->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    }
+    m_messageLabel->setFixedHeight(3 * line + 4);
+    m_metricsLabel->setFixedHeight(2 * line + 4);
 
     auto *runBox = new QGroupBox(tr("Run"));
     auto *runLayout = new QVBoxLayout(runBox);
@@ -206,7 +229,10 @@ void MainWindow::buildUi()
     buttons->addWidget(m_resetEStopButton, 1, 1);
     runLayout->addLayout(buttons);
     auto *choose = new QFormLayout;
-    choose->addRow(tr("Preset"), m_presetBox);
+    auto *presetRow = new QHBoxLayout;
+    presetRow->addWidget(m_presetBox, 1);
+    presetRow->addWidget(m_modifiedLabel);
+    choose->addRow(tr("Preset"), presetRow);
     choose->addRow(tr("Scenario"), m_scenarioBox);
     choose->addRow(tr("Duration"), m_durationBox);
     choose->addRow(tr("Pacing"), m_paceBox);
@@ -232,25 +258,28 @@ void MainWindow::buildUi()
         return b;
     };
     addFileButton(tr("Export CSV…"), "exportCsv", 0, 0, [this] {
-        const QString path =
-            QFileDialog::getSaveFileName(this, tr("Export run CSV"), QString(), tr("CSV (*.csv)"));
-        QString error;
-        if (!path.isEmpty() && !exportCsv(path, &error))
-            showMessage(error, true);
+        openFileDialog(tr("Export run CSV"), QString(), tr("CSV (*.csv)"), true,
+                       [this](const QString &path) {
+                           QString error;
+                           if (!exportCsv(path, &error))
+                               showMessage(error, true);
+                       });
     });
     addFileButton(tr("Plots to PNG…"), "savePng", 0, 1, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Save plots"), QString(),
-                                                          tr("PNG image (*.png)"));
-        QString error;
-        if (!path.isEmpty() && !savePlotsPng(path, &error))
-            showMessage(error, true);
+        openFileDialog(tr("Save plots"), QString(), tr("PNG image (*.png)"), true,
+                       [this](const QString &path) {
+                           QString error;
+                           if (!savePlotsPng(path, &error))
+                               showMessage(error, true);
+                       });
     });
     addFileButton(tr("Overlay a run…"), "openOverlay", 1, 0, [this] {
-        const QString path = QFileDialog::getOpenFileName(this, tr("Overlay a previous run"),
-                                                          m_runsFolder, tr("Run CSV (*.csv)"));
-        QString error;
-        if (!path.isEmpty() && !openOverlay(path, &error))
-            showMessage(error, true);
+        openFileDialog(tr("Overlay a previous run"), m_runsFolder, tr("Run CSV (*.csv)"), false,
+                       [this](const QString &path) {
+                           QString error;
+                           if (!openOverlay(path, &error))
+                               showMessage(error, true);
+                       });
     });
     addFileButton(tr("Clear overlays"), "clearOverlays", 1, 1, [this] {
         m_dashboard->clearOverlays();
@@ -269,7 +298,8 @@ void MainWindow::buildUi()
         return area;
     };
     m_tabs = new QTabWidget;
-    m_tabs->addTab(scrolled(m_editor), tr("Parameters"));
+    m_tabs->setObjectName(QStringLiteral("sideTabs"));
+    m_tabs->addTab(m_editor, tr("Parameters")); // scrolls its fields, keeps Apply in view
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
     m_tabs->addTab(filesTab, tr("Files && events"));
 
@@ -294,50 +324,62 @@ void MainWindow::buildUi()
 
     connect(m_startButton, &QPushButton::clicked, this, [this] { startRun(); });
     connect(m_stopButton, &QPushButton::clicked, this, &MainWindow::stopRun);
-    connect(m_eStopButton, &QPushButton::clicked, this, &MainWindow::eStop);
+    connect(m_eStopButton, &QPushButton::pressed, this, &MainWindow::eStop); // on the press
     connect(m_resetEStopButton, &QPushButton::clicked, this, &MainWindow::resetEStop);
-    connect(m_resetEstimatorButton, &QPushButton::clicked, this, &MainWindow::resetEstimator);
+    connect(m_resetEstimatorButton, &QPushButton::clicked, this,
+            &MainWindow::requestEstimatorReset);
     connect(m_editor, &ParamEditor::applyRequested, this, &MainWindow::onApplyRequested);
     connect(m_presetBox, qOverload<int>(&QComboBox::activated), this, &MainWindow::onPresetChosen);
-    connect(m_scenarioBox, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
-        if (i >= 0)
-            m_scenario = m_scenarioBox->itemData(i).toJsonObject();
-    });
+    connect(m_scenarioBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            &MainWindow::onScenarioChosen);
     connect(m_paceBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
             [this](int i) { m_pace = static_cast<PaceChoice>(i); });
     connect(m_durationBox, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double v) { m_duration = v; });
     connect(m_devicePanel, &DevicePanel::connectRequested, this, [this] { connectDevice(); });
+    connect(m_devicePanel, &DevicePanel::backendChanged, this, [this] {
+        // The last backend's error and fault are not this one's.
+        m_devicePanel->setError(QString());
+        m_devicePanel->setStats(QString());
+        if (m_state == RunState::Fault) {
+            showMessage(QString(), false);
+            setState(RunState::Idle);
+        }
+        refreshPlotSetup();
+    });
     connect(m_devicePanel, &DevicePanel::disconnectRequested, this, &MainWindow::disconnectDevice);
-
-    auto *eStopKey = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-    eStopKey->setContext(Qt::ApplicationShortcut);
-    connect(eStopKey, &QShortcut::activated, this, &MainWindow::eStop);
+    // Esc: the OperatorGuard (no QShortcut: a menu bar in keyboard mode would swallow it).
 }
 
 void MainWindow::buildMenus()
 {
     QMenu *file = menuBar()->addMenu(tr("&File"));
     file->addAction(tr("&Load preset…"), QKeySequence::Open, this, [this] {
-        const QString path =
-            QFileDialog::getOpenFileName(this, tr("Load preset"), QString(), tr("Preset (*.json)"));
-        QString error;
-        if (!path.isEmpty() && !loadPresetFile(path, &error))
-            showMessage(error, true);
+        if (const QString why = presetLoadRefusal(); !why.isEmpty()) {
+            showMessage(why, true); // refused before any dialog opens
+            return;
+        }
+        openFileDialog(tr("Load preset"), QString(), tr("Preset (*.json)"), false,
+                       [this](const QString &path) {
+                           QString error;
+                           if (!loadPresetFile(path, &error))
+                               showMessage(error, true);
+                       });
     });
     file->addAction(tr("&Save preset…"), QKeySequence::Save, this, [this] {
-        const QString path =
-            QFileDialog::getSaveFileName(this, tr("Save preset"), QString(), tr("Preset (*.json)"));
-        QString error;
-        if (!path.isEmpty() && !savePresetFile(path, &error))
-            showMessage(error, true);
+        openFileDialog(tr("Save preset"), QString(), tr("Preset (*.json)"), true,
+                       [this](const QString &path) {
+                           QString error;
+                           if (!savePresetFile(path, &error))
+                               showMessage(error, true);
+                       });
     });
     file->addSeparator();
     file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
     QMenu *run = menuBar()->addMenu(tr("&Run"));
     run->addAction(tr("&Start"), QKeySequence(Qt::Key_F5), this, [this] { startRun(); });
     run->addAction(tr("S&top"), QKeySequence(Qt::SHIFT | Qt::Key_F5), this, &MainWindow::stopRun);
-    run->addAction(tr("&Reset estimator"), this, &MainWindow::resetEstimator);
+    run->addAction(tr("&Reset estimator…"), this, &MainWindow::requestEstimatorReset);
     run->addAction(tr("Reset &E-STOP"), this, &MainWindow::resetEStop);
     run->addAction(tr("&Connect device"), this, [this] { connectDevice(); });
     run->addAction(tr("&Disconnect device"), this, &MainWindow::disconnectDevice);
@@ -352,13 +394,12 @@ void MainWindow::buildMenus()
                     [this] { m_dashboard->setWindow(Dashboard::Window::All); });
     QMenu *help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&Shortcuts"), this, [this] {
-        QMessageBox::information(
-            this, tr("Shortcuts"),
-            tr("Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
-               "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
-               "Ctrl+1/2/3\tTime window 10 s / 60 s / all\n\nWhile paused: drag to zoom, "
-               "wheel zooms time (Shift+wheel: value), right-drag or arrows pan, double-click "
-               "fits."));
+        showNote(tr("Shortcuts"),
+                 tr("Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
+                    "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
+                    "Ctrl+1/2/3\tTime window 10 s / 60 s / all\n\nWhile paused: drag to zoom, "
+                    "wheel zooms time (Shift+wheel: value), right-drag or arrows pan, double-click "
+                    "fits."));
     });
 }
 
@@ -424,8 +465,11 @@ bool MainWindow::selectPreset(const QString &nameOrPath, QString *error)
 void MainWindow::onPresetChosen(int index)
 {
     QString error;
-    if (!selectPreset(m_presetBox->itemData(index).toString(), &error))
+    const QString name = m_presetBox->itemData(index).toString();
+    if (!selectPreset(name, &error))
         showMessage(error, true);
+    else
+        showMessage(tr("Loaded preset %1").arg(name), false);
 }
 
 void MainWindow::applyPresetToUi()
@@ -437,10 +481,11 @@ void MainWindow::applyPresetToUi()
     m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply (edit "
                                      "its preset instead).")
                                       .arg(m_controllerType));
-    // Scenarios: the preset's own, and those of the built-ins for the same plant.
+    // Scenarios (experiments: the scenario section with the plant's disturbances): the
+    // preset's own, and those of the built-ins for the same plant.
     const QSignalBlocker block(m_scenarioBox);
     m_scenarioBox->clear();
-    m_scenario = m_preset.value(QStringLiteral("scenario")).toObject();
+    m_scenario = app::experimentOf(m_preset);
     m_scenarioBox->addItem(tr("as in the preset"), m_scenario);
     const QString plant =
         m_preset.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type")).toString();
@@ -452,7 +497,7 @@ void MainWindow::applyPresetToUi()
             if (other.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type")) !=
                 plant)
                 continue;
-            const QJsonObject scenario = other.value(QStringLiteral("scenario")).toObject();
+            const QJsonObject scenario = app::experimentOf(other);
             if (scenario == m_scenario)
                 continue;
             m_scenarioBox->addItem(tr("scenario of %1").arg(name), scenario);
@@ -462,6 +507,139 @@ void MainWindow::applyPresetToUi()
     }
     m_devicePanel->selectBackend(config.deviceType, app::deviceSettings(config));
     setWindowTitle(tr("RIASMC Tuner — %1").arg(QFileInfo(m_presetName).fileName()));
+    m_baseline = app::flattenedParameters(effectivePreset());
+    refreshPlotSetup();
+    // A plant sampled once a second (paper-section5: k counts samples) is not watched in
+    // real time: 10x, with the whole run in view.
+    if (m_dashboard->setup().timeUnit != QLatin1String("s")) {
+        setPace(PaceChoice::TenTimes);
+        m_dashboard->setWindow(Dashboard::Window::All);
+    }
+    updateModified();
+}
+
+PlotSetup MainWindow::plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
+                                   double samplePeriod) const
+{
+    PlotSetup setup;
+    setup.timeUnit = config.plantType == QLatin1String("paper-section5") && samplePeriod == 1.0
+                         ? tr("samples")
+                         : QStringLiteral("s");
+    setup.outputName = QString::fromStdString(info.inputName);
+    setup.outputUnit = QString::fromStdString(info.inputUnit);
+    setup.inputName = QString::fromStdString(info.outputName);
+    setup.inputUnit = QString::fromStdString(info.outputUnit);
+    const bool riasmc = config.controllerType.startsWith(QLatin1String("riasmc"));
+    setup.uMin =
+        riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.outputRange.min;
+    setup.uMax =
+        riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.outputRange.max;
+    setup.nb = config.riasmc.nb;
+    setup.na = config.riasmc.na;
+    setup.samplePeriod = samplePeriod;
+    return setup;
+}
+
+void MainWindow::refreshPlotSetup()
+{
+    // Names and units before the first run: the backend's description, and for the
+    // simulated plant the plant itself (configured here, nothing started).
+    if (m_session)
+        return;
+    app::RunConfig config;
+    try {
+        config = app::buildRunConfig(effectivePreset());
+    } catch (const app::ConfigError &) {
+        return;
+    }
+    const dev::DeviceFactory *f = app::pluginRegistry().factory(m_devicePanel->backend());
+    if (!f)
+        return;
+    dev::DeviceInfo info = f->describe();
+    if (m_devicePanel->backend() == QLatin1String("sim")) {
+        std::unique_ptr<dev::Device> d = f->create();
+        if (d && d->configure(m_devicePanel->settings()).ok)
+            info = d->info();
+    }
+    const double ts = !info.samplePeriods.empty() ? info.samplePeriods.front() : 0.005;
+    const PlotSetup setup = plotSetupFor(config, info, ts);
+    const PlotSetup &now = m_dashboard->setup();
+    if (setup.timeUnit != now.timeUnit || setup.outputName != now.outputName ||
+        setup.outputUnit != now.outputUnit || setup.inputName != now.inputName ||
+        setup.inputUnit != now.inputUnit || setup.uMin != now.uMin || setup.uMax != now.uMax ||
+        setup.nb != now.nb || setup.na != now.na || setup.samplePeriod != now.samplePeriod)
+        m_dashboard->configure(setup);
+}
+
+void MainWindow::updateModified()
+{
+    const QStringList now = app::flattenedParameters(effectivePreset());
+    QMap<QString, QString> before, after;
+    for (const QString &line : m_baseline)
+        before.insert(line.section(QStringLiteral(" = "), 0, 0),
+                      line.section(QStringLiteral(" = "), 1));
+    for (const QString &line : now)
+        after.insert(line.section(QStringLiteral(" = "), 0, 0),
+                     line.section(QStringLiteral(" = "), 1));
+    QStringList diff;
+    QStringList keys = before.keys() + after.keys();
+    keys.removeDuplicates();
+    keys.sort();
+    for (const QString &k : keys)
+        if (before.value(k, tr("(none)")) != after.value(k, tr("(none)")))
+            diff << QStringLiteral("%1: %2 → %3")
+                        .arg(k, before.value(k, tr("(none)")), after.value(k, tr("(none)")));
+    m_modifiedDiff = diff;
+    if (diff.isEmpty()) {
+        m_modifiedLabel->setText(QString());
+        m_modifiedLabel->setToolTip(QString());
+    } else {
+        m_modifiedLabel->setText(tr("<b>modified</b> (%1)").arg(diff.size()));
+        m_modifiedLabel->setStyleSheet(QStringLiteral("color: #b35c00;"));
+        m_modifiedLabel->setToolTip(
+            tr("Differs from preset %1:\n%2")
+                .arg(QFileInfo(m_presetName).fileName(), diff.join(QLatin1Char('\n'))));
+    }
+}
+
+QString MainWindow::startRefusal() const
+{
+    if (!m_controllerType.startsWith(QLatin1String("riasmc")))
+        return QString();
+    if (!m_editor->reason().isEmpty())
+        return tr("Start refused: %1. Correct the field or Revert.").arg(m_editor->reason());
+    if (m_editor->canApply())
+        return tr("Start refused: the parameter editor has edits not applied. Apply or Revert "
+                  "them first (the run would not use them).");
+    return QString();
+}
+
+void MainWindow::requestEstimatorReset()
+{
+    if (!(m_session && m_started && m_state == RunState::Running))
+        return;
+    confirm(tr("Reset estimator"),
+            tr("Reset the estimator of the running controller?\n\nθ̂, σ̂ and r go back to θ̂(0), "
+               "σ̂(0) and r(0) at the next cycle and the controller re-adapts from there: u may "
+               "drop (on the SMA rig to 0 for about 0.3 s) and y sag meanwhile."),
+            tr("Reset estimator"), [this] { resetEstimator(); });
+}
+
+void MainWindow::onScenarioChosen(int index)
+{
+    if (index < 0)
+        return;
+    m_scenario = m_scenarioBox->itemData(index).toJsonObject();
+    // The simulated plant's form shows the disturbances that will run.
+    if (m_devicePanel->backend() == QLatin1String("sim")) {
+        try {
+            const app::RunConfig config = app::buildRunConfig(effectivePreset());
+            m_devicePanel->selectBackend(config.deviceType, app::deviceSettings(config));
+        } catch (const app::ConfigError &e) {
+            showMessage(e.message, true);
+        }
+    }
+    updateModified();
 }
 
 void MainWindow::setPace(PaceChoice pace)
@@ -509,12 +687,6 @@ QJsonObject MainWindow::effectivePreset() const
             c.remove(QStringLiteral("u_max"));
         p[QStringLiteral("controller")] = c;
     }
-    QJsonObject scenario = m_scenario;
-    if (m_duration > 0) {
-        scenario[QStringLiteral("duration_s")] = m_duration;
-        scenario.remove(QStringLiteral("steps"));
-    }
-    p[QStringLiteral("scenario")] = scenario;
     QJsonObject device;
     device[QStringLiteral("type")] = m_devicePanel->backend();
     for (const auto &[key, value] : m_devicePanel->settings()) {
@@ -537,6 +709,14 @@ QJsonObject MainWindow::effectivePreset() const
     }
     if (!m_devicePanel->backend().isEmpty())
         p[QStringLiteral("device")] = device;
+    // The chosen experiment: its scenario and the plant's disturbances (over plant_json's).
+    p = app::withExperiment(p, m_scenario);
+    if (m_duration > 0) {
+        QJsonObject scenario = p.value(QStringLiteral("scenario")).toObject();
+        scenario[QStringLiteral("duration_s")] = m_duration;
+        scenario.remove(QStringLiteral("steps"));
+        p[QStringLiteral("scenario")] = scenario;
+    }
     return p;
 }
 
@@ -581,8 +761,9 @@ bool MainWindow::connectDevice()
         }
     }
     app::RunConfig config;
+    const QJsonObject effective = effectivePreset();
     try {
-        config = app::buildRunConfig(effectivePreset());
+        config = app::buildRunConfig(effective);
     } catch (const app::ConfigError &e) {
         showMessage(e.message, true);
         return false;
@@ -619,25 +800,12 @@ bool MainWindow::connectDevice()
         return false;
     }
     m_started = false;
+    m_connectedPreset = effective;
     m_csvPath = options.csvPath;
     const dev::DeviceInfo &info = m_session->deviceInfo();
-    PlotSetup setup;
-    setup.timeUnit =
-        config.plantType == QLatin1String("paper-section5") && m_session->samplePeriod() == 1.0
-            ? tr("samples")
-            : QStringLiteral("s");
-    setup.outputName = QString::fromStdString(info.inputName);
-    setup.outputUnit = QString::fromStdString(info.inputUnit);
-    setup.inputName = QString::fromStdString(info.outputName);
-    setup.inputUnit = QString::fromStdString(info.outputUnit);
-    const bool riasmc = m_controllerType.startsWith(QLatin1String("riasmc"));
-    setup.uMin =
-        riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.outputRange.min;
-    setup.uMax =
-        riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.outputRange.max;
+    PlotSetup setup = plotSetupFor(config, info, m_session->samplePeriod());
     setup.nb = m_session->layout().nb;
     setup.na = m_session->layout().na;
-    setup.samplePeriod = m_session->samplePeriod();
     m_dashboard->configure(setup);
     m_metrics = MetricsAccumulator(m_session->samplePeriod(), config.metricsFromS);
     m_samplesSeen = 0;
@@ -682,6 +850,14 @@ bool MainWindow::startRun()
 {
     if (m_state == RunState::Running || m_state == RunState::Stopping)
         return false;
+    if (const QString why = startRefusal(); !why.isEmpty()) {
+        showMessage(why, true);
+        return false;
+    }
+    // Connected from another set (parameters applied since): configure the device afresh, so
+    // that the run is what the screen shows.
+    if (m_session && !m_started && effectivePreset() != m_connectedPreset)
+        disconnectDevice();
     if (!connectDevice())
         return false;
     QString error;
@@ -751,6 +927,7 @@ void MainWindow::onApplyRequested(const RiasmcParams &params)
         }
     }
     m_editor->markApplied(params);
+    updateModified();
 }
 
 void MainWindow::drainEvents()
@@ -928,6 +1105,7 @@ void MainWindow::showMessage(const QString &text, bool error)
 {
     m_message = text;
     m_messageLabel->setText(text);
+    m_messageLabel->setToolTip(text);
     m_messageLabel->setStyleSheet(error ? QStringLiteral("color: #b00020;") : QString());
     statusBar()->showMessage(text, error ? 0 : 8000);
 }
@@ -950,24 +1128,30 @@ void MainWindow::updateStatus()
     m_stopButton->setEnabled(running);
     m_resetEStopButton->setEnabled(latched);
     m_resetEstimatorButton->setEnabled(running && m_session && m_session->riasmc());
-    m_presetBox->setEnabled(!running && m_state != RunState::Stopping);
-    m_scenarioBox->setEnabled(m_presetBox->isEnabled());
-    m_paceBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
-    m_durationBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
+    // What the device was configured from stays as it is while a session is open.
+    const bool configurable = !m_session && m_state != RunState::Stopping;
+    m_presetBox->setEnabled(configurable);
+    m_scenarioBox->setEnabled(configurable);
+    m_paceBox->setEnabled(configurable);
+    m_durationBox->setEnabled(configurable);
 
+    if (!m_started)
+        updateModified(); // the forms may have changed (not while a run is drawn)
     const Metrics m = m_metrics.result();
     const double scale = m_dashboard->displayScale();
     const QString unit = m_dashboard->displayUnit();
     m_metricsLabel->setText(
-        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3 · max overshoot %5 % · "
+        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3 · max overshoot %5 · "
            "settling %6")
             .arg(m_samplesSeen)
             .arg(fmt(m.rmse * scale))
             .arg(unit)
             .arg(fmt(m.mad * scale))
-            .arg(fmt(m.maxOvershootPct, 3))
-            .arg(std::isfinite(m.settlingTime) ? fmt(m.settlingTime) + QStringLiteral(" s")
-                                               : tr("not settled")));
+            .arg(m.segments > 0 ? fmt(m.maxOvershootPct, 3) + QStringLiteral(" %")
+                                : QStringLiteral("—"))
+            .arg(m.segments == 0                 ? QStringLiteral("—")
+                 : std::isfinite(m.settlingTime) ? fmt(m.settlingTime) + QStringLiteral(" s")
+                                                 : tr("not settled")));
 
     const bool connected = m_session != nullptr;
     QString deviceState = tr("not connected");
@@ -1041,14 +1225,77 @@ bool MainWindow::savePlotsPng(const QString &path, QString *error)
     return m_dashboard->savePng(path, error);
 }
 
+QString MainWindow::presetLoadRefusal() const
+{
+    if (m_state == RunState::Running || m_state == RunState::Stopping)
+        return tr("Load preset: stop the run first (the running preset cannot change)");
+    if (m_session)
+        return tr("Load preset: disconnect the device first (it is configured from the current "
+                  "preset)");
+    return QString();
+}
+
 bool MainWindow::loadPresetFile(const QString &path, QString *error)
 {
-    if (m_state == RunState::Running || m_state == RunState::Stopping) {
+    if (const QString why = presetLoadRefusal(); !why.isEmpty()) {
         if (error)
-            *error = tr("Load preset: stop the run first");
+            *error = why;
         return false;
     }
-    return selectPreset(path, error);
+    if (!selectPreset(path, error))
+        return false;
+    showMessage(tr("Loaded preset %1").arg(path), false);
+    return true;
+}
+
+void MainWindow::openFileDialog(const QString &title, const QString &folder, const QString &filter,
+                                bool save, std::function<void(const QString &)> done)
+{
+    // Never modal: the E-STOP button and every control stay reachable while it is open.
+    auto *d = new QFileDialog(this, title, folder, filter);
+    d->setObjectName(QStringLiteral("fileDialog"));
+    d->setOption(QFileDialog::DontUseNativeDialog); // a platform dialog may be modal
+    // Its overwrite question would be a modal message box: asked here, non-modally.
+    d->setOption(QFileDialog::DontConfirmOverwrite);
+    d->setAcceptMode(save ? QFileDialog::AcceptSave : QFileDialog::AcceptOpen);
+    d->setFileMode(save ? QFileDialog::AnyFile : QFileDialog::ExistingFile);
+    d->setWindowModality(Qt::NonModal);
+    d->setAttribute(Qt::WA_DeleteOnClose);
+    connect(d, &QFileDialog::fileSelected, this, [this, save, done](const QString &path) {
+        if (path.isEmpty())
+            return;
+        if (save && QFileInfo::exists(path))
+            confirm(tr("Replace file"), tr("%1 exists. Replace it?").arg(path), tr("Replace"),
+                    [done, path] { done(path); });
+        else
+            done(path);
+    });
+    d->show();
+}
+
+void MainWindow::confirm(const QString &title, const QString &text, const QString &yes,
+                         std::function<void()> onYes)
+{
+    auto *box = new QMessageBox(QMessageBox::Question, title, text, QMessageBox::Cancel, this);
+    box->setObjectName(QStringLiteral("confirmBox"));
+    QPushButton *ok = box->addButton(yes, QMessageBox::AcceptRole);
+    box->setDefaultButton(QMessageBox::Cancel);
+    box->setWindowModality(Qt::NonModal);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    connect(box, &QMessageBox::buttonClicked, this, [box, ok, onYes](QAbstractButton *b) {
+        if (b == ok)
+            onYes();
+    });
+    box->show();
+}
+
+void MainWindow::showNote(const QString &title, const QString &text)
+{
+    auto *box = new QMessageBox(QMessageBox::Information, title, text, QMessageBox::Ok, this);
+    box->setObjectName(QStringLiteral("noteBox"));
+    box->setWindowModality(Qt::NonModal);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->show();
 }
 
 bool MainWindow::savePresetFile(const QString &path, QString *error)

@@ -24,10 +24,13 @@
 #include "core/metrics.h"
 #include "core/params.h"
 #include "core/timing_stats.h"
+#include "devices/device.h"
+#include "ui/dashboard.h"
 
 #include <QJsonObject>
 #include <QMainWindow>
 #include <QString>
+#include <functional>
 #include <memory>
 
 class QComboBox;
@@ -47,6 +50,7 @@ namespace riasmc::ui {
 
 class Dashboard;
 class DevicePanel;
+class OperatorGuard;
 class ParamEditor;
 
 class MainWindow : public QMainWindow
@@ -99,6 +103,8 @@ public:
     QString runCsvPath() const { return m_csvPath; }
     QString runEventsPath() const;
     Metrics metrics() const { return m_metrics.result(); }
+    /// Differences of the effective preset from the selected one ("key: preset → now").
+    QStringList modifications() const { return m_modifiedDiff; }
     /// Wake-up latency of the control loop of the last finished run.
     LatencySummary lastLatency() const { return m_lastLatency; }
     long samplesSeen() const { return m_samplesSeen; }
@@ -132,6 +138,17 @@ private:
     void applyPresetToUi();
     void onApplyRequested(const riasmc::RiasmcParams &params);
     void onPresetChosen(int index);
+    void onScenarioChosen(int index);
+    /// Why Start is refused now (empty: allowed): an invalid or unapplied parameter field.
+    QString startRefusal() const;
+    /// Reset estimator from the button or menu: asks first (non-modally) while a run is on.
+    void requestEstimatorReset();
+    /// "modified" beside the preset, with the differences from it on hover.
+    void updateModified();
+    PlotSetup plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
+                           double samplePeriod) const;
+    /// Plot names and units from the selected backend and plant (before any run).
+    void refreshPlotSetup();
     void drainEvents();
     void closeSession();
     void setState(RunState state);
@@ -140,13 +157,26 @@ private:
     QString newRunPath() const;
     void restoreSettings();
     void saveSettings();
+    /// Why loading a preset is refused now (empty: allowed): not while a device is live.
+    QString presetLoadRefusal() const;
+    /// A non-modal file dialog; done(path) when a file is chosen (a save asks before it
+    /// replaces a file, non-modally).
+    void openFileDialog(const QString &title, const QString &folder, const QString &filter,
+                        bool save, std::function<void(const QString &)> done);
+    /// A non-modal question: onYes() when the yes button is clicked.
+    void confirm(const QString &title, const QString &text, const QString &yes,
+                 std::function<void()> onYes);
+    void showNote(const QString &title, const QString &text);
 
     // preset
     QJsonObject m_preset; ///< as loaded (before the editor's changes)
     QString m_presetName; ///< built-in name or file path
     QString m_controllerType;
-    QJsonObject m_scenario;  ///< the chosen scenario section
-    double m_duration = 0.0; ///< override; <= 0: as in the preset
+    QJsonObject m_scenario;        ///< the chosen experiment (app::experimentOf)
+    QStringList m_baseline;        ///< the preset's flattened keys, as selected
+    QStringList m_modifiedDiff;    ///< "key: preset → now" lines
+    QJsonObject m_connectedPreset; ///< the effective preset the session was configured from
+    double m_duration = 0.0;       ///< override; <= 0: as in the preset
     PaceChoice m_pace = PaceChoice::RealTime;
     QString m_runsFolder;
 
@@ -165,13 +195,14 @@ private:
     LatencySummary m_lastLatency;
 
     // widgets
+    OperatorGuard *m_guard;
     QTimer *m_timer;
     QSplitter *m_splitter;
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
     QTabWidget *m_tabs;
-    QLabel *m_stateLabel, *m_messageLabel, *m_metricsLabel, *m_statusRun;
+    QLabel *m_stateLabel, *m_messageLabel, *m_metricsLabel, *m_statusRun, *m_modifiedLabel;
     QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,
         *m_resetEstimatorButton;
     QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox;

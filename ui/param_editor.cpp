@@ -9,6 +9,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -209,6 +210,7 @@ ParamEditor::ParamEditor(QWidget *parent) : QWidget(parent)
         auto *e = new QLineEdit;
         e->setObjectName(QLatin1String(name));
         e->setToolTip(tip);
+        e->setProperty("usedTip", tip);
         connect(e, &QLineEdit::textEdited, this, &ParamEditor::revalidate);
         return e;
     };
@@ -249,10 +251,13 @@ ParamEditor::ParamEditor(QWidget *parent) : QWidget(parent)
     m_message = new QLabel;
     m_message->setObjectName(QStringLiteral("paramMessage"));
     m_message->setWordWrap(true);
-    m_message->setMinimumHeight(36);
     m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_target = new QLabel;
     m_target->setWordWrap(true);
+    m_usage = new QLabel;
+    m_usage->setObjectName(QStringLiteral("paramUsage"));
+    m_usage->setWordWrap(true);
+    m_usage->setStyleSheet(QStringLiteral("color: #555;"));
     m_applyButton = new QPushButton(tr("Apply"));
     m_applyButton->setObjectName(QStringLiteral("applyParams"));
     m_applyButton->setToolTip(tr("Send the edited parameters to the running loop (Ctrl+Return)"));
@@ -285,16 +290,32 @@ ParamEditor::ParamEditor(QWidget *parent) : QWidget(parent)
     form->addRow(tr("fixed Q̂′"), m_qFixed);
     form->addRow(tr("u_min"), m_uMin);
     form->addRow(tr("u_max"), m_uMax);
+    form->addRow(QString(), m_usage);
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_applyButton);
     buttons->addWidget(m_revertButton);
     buttons->addStretch(1);
+    // The fields scroll; the message, Apply and Revert stay in view below them, at a fixed
+    // height (a longer message does not move the buttons).
+    auto *fields = new QWidget;
+    auto *fieldsLayout = new QVBoxLayout(fields);
+    fieldsLayout->setContentsMargins(0, 0, 0, 0);
+    fieldsLayout->addLayout(form);
+    fieldsLayout->addWidget(m_target);
+    fieldsLayout->addStretch(1);
+    auto *scroll = new QScrollArea;
+    scroll->setObjectName(QStringLiteral("paramScroll"));
+    scroll->setWidget(fields);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    m_message->setFixedHeight(3 * m_message->fontMetrics().lineSpacing() + 4);
+    m_message->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    m_message->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     auto *layout = new QVBoxLayout(this);
-    layout->addLayout(form);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(scroll, 1);
     layout->addWidget(m_message);
     layout->addLayout(buttons);
-    layout->addWidget(m_target);
-    layout->addStretch(1);
     setParams(RiasmcParams{});
     setLive(false);
 }
@@ -349,7 +370,10 @@ void ParamEditor::showRefusal(const QString &message)
 
 void ParamEditor::setLive(bool live)
 {
+    const bool ended = m_live && !live;
     m_live = live;
+    if (ended && m_editable)
+        revalidate(); // "Applied: sent to the running loop" ends with the run
     m_target->setText(live ? tr("Apply sends the change to the running loop; it takes effect at "
                                 "a cycle boundary and is logged as an event.")
                            : tr("No run: Apply keeps the values for the next start."));
@@ -359,14 +383,46 @@ void ParamEditor::setEditable(bool editable, const QString &why)
 {
     m_editable = editable;
     for (QWidget *w : findChildren<QWidget *>())
-        if (w != m_message && w != m_target)
+        if (w != m_message && w != m_target && w != m_usage)
             w->setEnabled(editable);
     if (!editable) {
         m_message->setStyleSheet(QString());
         m_message->setText(why);
+        m_usage->clear();
     } else {
         revalidate();
     }
+}
+
+QString ParamEditor::unusedReason(const QWidget *field) const
+{
+    const bool fixed = m_weights->currentIndex() == 1;
+    if (fixed && (field == m_gammaCoefficients || field == m_gammaPoles))
+        return tr("Γ is not used with fixed weights: it only shapes the online (Diophantine) "
+                  "weights. Choose online weights to use it.");
+    if (!fixed && (field == m_pFixed || field == m_qFixed))
+        return tr("P̂ and Q̂′ are not used with online weights: they are solved from Γ each "
+                  "cycle. Choose fixed weights to set them.");
+    return QString();
+}
+
+void ParamEditor::updateUsage()
+{
+    if (!m_editable)
+        return;
+    const bool fixed = m_weights->currentIndex() == 1;
+    for (QWidget *f :
+         std::initializer_list<QWidget *>{m_gammaCoefficients, m_gammaPoles, m_pFixed, m_qFixed}) {
+        const QString why = unusedReason(f);
+        f->setEnabled(why.isEmpty());
+        f->setProperty("unusedWhy", why);
+        f->setToolTip(why.isEmpty() ? f->property("usedTip").toString() : why);
+    }
+    m_roots->setEnabled(!fixed);
+    m_usage->setText(fixed ? tr("Fixed weights: the controller uses ε, χ̄, θ̂(0), σ̂(0), r(0), "
+                                "P̂, Q̂′ and the limits; Γ is not used (greyed).")
+                           : tr("Online weights: the controller uses ε, χ̄, Γ, θ̂(0), σ̂(0), "
+                                "r(0) and the limits; P̂, Q̂′ are solved each cycle (greyed)."));
 }
 
 bool ParamEditor::canApply() const
@@ -424,6 +480,7 @@ void ParamEditor::showRoots(const Poly &gamma)
 
 void ParamEditor::revalidate()
 {
+    updateUsage();
     RiasmcParams p = m_applied;
     QString error;
     QWidget *badField = nullptr;

@@ -63,6 +63,8 @@ public:
     void setLive(bool live);
     /// Whether the controller of the preset is RIASMC at all (flc/pid: nothing to edit).
     void setEditable(bool editable, const QString &why = QString());
+    /// Why a field is disabled (empty: it is used and editable), e.g. Γ with fixed weights.
+    QString unusedReason(const QWidget *field) const;
 
 public slots:
     void apply();
@@ -78,6 +80,8 @@ private:
     void showRoots(const Poly &gamma);
     void writeFields(const RiasmcParams &p);
     void markField(QWidget *field, bool bad);
+    /// Enables only what the chosen weights use: Γ for online weights, P̂ and Q̂′ for fixed.
+    void updateUsage();
 
     RiasmcParams m_applied;
     std::optional<RiasmcParams> m_edited;
@@ -89,7 +93,7 @@ private:
     QLineEdit *m_epsilon, *m_chiBar, *m_gammaCoefficients, *m_gammaPoles, *m_theta0, *m_sigma0,
         *m_r0, *m_pFixed, *m_qFixed, *m_uMin, *m_uMax;
     QComboBox *m_weights;
-    QLabel *m_roots, *m_message, *m_target;
+    QLabel *m_roots, *m_message, *m_target, *m_usage;
     QPushButton *m_applyButton, *m_revertButton;
     QString m_polesError; ///< the poles field does not parse / is not real
 };

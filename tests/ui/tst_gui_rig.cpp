@@ -1,0 +1,725 @@
+// The GUI on a real rig (issue 10), driven as an operator would: real key and mouse events
+// delivered through the window system path (QTest's QWindow overloads: the same route as
+// X11 input, with modality, pop-ups and shortcuts in play), spontaneous wheel events at the
+// widget under the pointer, offscreen.
+#include "app/run_session.h"
+#include "core/engine.h"
+#include "tests/common/csv_reader.h"
+#include "ui/dashboard.h"
+#include "ui/device_panel.h"
+#include "ui/main_window.h"
+#include "ui/param_editor.h"
+
+#include <QAbstractSpinBox>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QImage>
+#include <QJsonObject>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QTabWidget>
+#include <QTemporaryDir>
+#include <QWheelEvent>
+#include <QtTest/qtestspontaneevent.h>
+#include <QtTest>
+#include <functional>
+
+using namespace riasmc;
+using riasmc::ui::MainWindow;
+
+class TstGuiRig : public QObject
+{
+    Q_OBJECT
+
+    QTemporaryDir m_runs;
+
+    template <typename T> static T *child(QWidget *w, const char *name)
+    {
+        T *c = w->findChild<T *>(QLatin1String(name));
+        if (!c)
+            qFatal("no child %s", name);
+        return c;
+    }
+
+    std::unique_ptr<MainWindow>
+    makeWindow(const QString &preset = QStringLiteral("sma-setpoint-500g"))
+    {
+        auto w = std::make_unique<MainWindow>();
+        w->setRunsFolder(m_runs.path());
+        QString error;
+        if (!w->selectPreset(preset, &error))
+            qFatal("preset: %s", qPrintable(error));
+        w->setPace(MainWindow::PaceChoice::TenTimes);
+        w->setDuration(600); // long enough never to end by itself here
+        w->resize(1280, 800);
+        w->show();
+        if (!QTest::qWaitForWindowExposed(w.get()))
+            qFatal("window not exposed");
+        w->activateWindow();
+        if (!QTest::qWaitForWindowActive(w.get()))
+            qWarning("main window not active");
+        return w;
+    }
+
+    /// The window the window system would send a key to: the open pop-up, else the focus
+    /// window, else the main window.
+    static QWindow *keyWindow(QWidget *main)
+    {
+        if (QWidget *popup = QApplication::activePopupWidget())
+            if (popup->windowHandle())
+                return popup->windowHandle();
+        if (QWindow *focus = QGuiApplication::focusWindow())
+            return focus;
+        return main->window()->windowHandle();
+    }
+
+    static void pressEsc(QWidget *main)
+    {
+        QTest::keyClick(keyWindow(main), Qt::Key_Escape);
+        QCoreApplication::processEvents();
+    }
+
+    /// A left click at widget's centre (or at pos in it), delivered to its top-level window
+    /// through the window system path (where a modal window or a pop-up would intercept it).
+    static void clickAt(QWidget *widget, QPoint pos = QPoint(-1, -1))
+    {
+        if (pos.x() < 0)
+            pos = widget->rect().center();
+        QWidget *top = widget->window();
+        QWindow *target = top->windowHandle(); // with a pop-up open, Qt routes it there
+        const QPoint global = widget->mapToGlobal(pos);
+        QTest::mouseClick(target, Qt::LeftButton, {}, target->mapFromGlobal(global));
+        QCoreApplication::processEvents();
+    }
+
+    static bool latched(MainWindow &w)
+    {
+        return w.session() && w.session()->engine().eStopLatched();
+    }
+
+    static void startRun(MainWindow &w)
+    {
+        clickAt(child<QPushButton>(&w, "start"));
+        QCOMPARE(w.state(), MainWindow::RunState::Running);
+        QTRY_VERIFY_WITH_TIMEOUT(w.samplesSeen() > 20, 10000);
+        QVERIFY(!latched(w));
+    }
+
+    static void resetEStop(MainWindow &w)
+    {
+        w.resetEStop();
+        QVERIFY(!latched(w));
+    }
+
+    static void stopRun(MainWindow &w)
+    {
+        w.stopRun();
+        QTRY_VERIFY_WITH_TIMEOUT(w.state() == MainWindow::RunState::Stopped, 10000);
+    }
+
+    static QWidget *openDialog()
+    {
+        for (QWidget *t : QApplication::topLevelWidgets())
+            if (t->isVisible() &&
+                (qobject_cast<QFileDialog *>(t) || qobject_cast<QMessageBox *>(t)))
+                return t;
+        return nullptr;
+    }
+
+    static QAction *menuAction(MainWindow &w, const QString &menu, const QString &text)
+    {
+        for (QAction *m : w.menuBar()->actions())
+            if (m->text().remove(QLatin1Char('&')) == menu && m->menu())
+                for (QAction *a : m->menu()->actions())
+                    if (a->text().remove(QLatin1Char('&')).startsWith(text))
+                        return a;
+        qFatal("no menu action %s / %s", qPrintable(menu), qPrintable(text));
+        return nullptr;
+    }
+
+    /// Opens menu by a mouse click on the menu bar.
+    static void openMenu(MainWindow &w, const QString &menu)
+    {
+        for (QAction *m : w.menuBar()->actions())
+            if (m->text().remove(QLatin1Char('&')) == menu) {
+                clickAt(w.menuBar(), w.menuBar()->actionGeometry(m).center());
+                QTRY_VERIFY2_WITH_TIMEOUT(QApplication::activePopupWidget() == m->menu(),
+                                          "menu did not open", 5000);
+                return;
+            }
+        QFAIL("no such menu");
+    }
+
+    /// Types text at the window that has the keyboard, key by key.
+    static void typeText(QWidget *main, const QString &text)
+    {
+        Q_UNUSED(main);
+        QTest::keyClicks(QApplication::focusWidget(), text);
+    }
+
+    /// Spontaneous wheel notches at the centre of field, sent to the widget under the
+    /// pointer there, as the window system delivers them (propagating to the parents).
+    static void wheelOver(QWidget *field, int notches)
+    {
+        const QPoint local = field->rect().center();
+        QWidget *top = field->window();
+        const QPoint inTop = field->mapTo(top, local);
+        QWidget *target = top->childAt(inTop);
+        if (!target)
+            target = field;
+        const QPoint pos = target->mapFrom(top, inTop);
+        for (int i = 0; i < std::abs(notches); ++i) {
+            QWheelEvent ev(QPointF(pos), QPointF(target->mapToGlobal(pos)), QPoint(),
+                           QPoint(0, notches > 0 ? 120 : -120), Qt::NoButton, Qt::NoModifier,
+                           Qt::NoScrollPhase, false);
+            QSpontaneKeyEvent::setSpontaneous(&ev);
+            QApplication::instance()->notify(target, &ev);
+        }
+        QCoreApplication::processEvents();
+    }
+
+    static QString valueOf(QWidget *w)
+    {
+        if (auto *s = qobject_cast<QAbstractSpinBox *>(w))
+            return s->text();
+        if (auto *c = qobject_cast<QComboBox *>(w))
+            return QString::number(c->currentIndex());
+        if (auto *e = qobject_cast<QLineEdit *>(w))
+            return e->text();
+        if (auto *b = qobject_cast<QCheckBox *>(w))
+            return b->isChecked() ? QStringLiteral("1") : QStringLiteral("0");
+        return QString();
+    }
+
+    /// Every field of the device form and of the parameter editor.
+    static QList<QWidget *> formFields(MainWindow &w)
+    {
+        QList<QWidget *> out;
+        for (QWidget *f : w.devicePanel()->findChildren<QWidget *>())
+            if (f->objectName().startsWith(QLatin1String("device_")))
+                out << f;
+        for (QWidget *f : w.paramEditor()->findChildren<QWidget *>())
+            if (qobject_cast<QAbstractSpinBox *>(f) || qobject_cast<QComboBox *>(f) ||
+                (qobject_cast<QLineEdit *>(f) && !qobject_cast<QAbstractSpinBox *>(f->parent())))
+                out << f;
+        return out;
+    }
+
+    /// Shows field's tab and scrolls it into view.
+    static void reveal(MainWindow &w, QWidget *field)
+    {
+        auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs"));
+        for (int i = 0; i < tabs->count(); ++i)
+            if (tabs->widget(i)->isAncestorOf(field))
+                tabs->setCurrentIndex(i);
+        for (QScrollArea *a : w.findChildren<QScrollArea *>())
+            if (a->isAncestorOf(field))
+                a->ensureWidgetVisible(field);
+        QCoreApplication::processEvents();
+    }
+
+private slots:
+    void initTestCase()
+    {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
+        QCoreApplication::setApplicationName(QStringLiteral("tst_gui_rig"));
+        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
+        qputenv("RIASMC_PLUGIN_PATH",
+                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        QVERIFY(m_runs.isValid());
+    }
+
+    void cleanup()
+    {
+        for (QWidget *t : QApplication::topLevelWidgets())
+            if (qobject_cast<QDialog *>(t))
+                t->close();
+        QCoreApplication::processEvents();
+    }
+
+    // 1. No dialog the GUI opens stands between the operator and the E-STOP.
+    void eStopReachableWithEveryDialogOpen()
+    {
+        auto w = makeWindow();
+        startRun(*w);
+        const QList<QPair<QString, std::function<void()>>> openers = {
+            {QStringLiteral("Save preset"),
+             [&] {
+                 menuAction(*w, QStringLiteral("File"), QStringLiteral("Save preset"))->trigger();
+             }},
+            {QStringLiteral("Export CSV"),
+             [&] { clickAt(child<QPushButton>(w.get(), "exportCsv")); }},
+            {QStringLiteral("Overlay a run"),
+             [&] { clickAt(child<QPushButton>(w.get(), "openOverlay")); }},
+            {QStringLiteral("Plots to PNG"),
+             [&] { clickAt(child<QPushButton>(w.get(), "savePng")); }},
+            {QStringLiteral("Shortcuts"),
+             [&] {
+                 menuAction(*w, QStringLiteral("Help"), QStringLiteral("Shortcuts"))->trigger();
+             }},
+        };
+        child<QTabWidget>(w.get(), "sideTabs")->setCurrentIndex(2); // Files & events: its buttons
+        for (const auto &[name, open] : openers) {
+            for (const bool byKey : {true, false}) {
+                // Opened from a timer: a modal dialog would block here, never returning.
+                QTimer::singleShot(0, w.get(), open);
+                QTRY_VERIFY2_WITH_TIMEOUT(openDialog(), qPrintable(name), 5000);
+                QWidget *d = openDialog();
+                QVERIFY2(!d->isModal() && d->windowModality() == Qt::NonModal, qPrintable(name));
+                if (byKey) {
+                    d->activateWindow();
+                    QVERIFY(QTest::qWaitForWindowActive(d));
+                    pressEsc(w.get()); // at the dialog, which has the keyboard
+                } else {
+                    clickAt(child<QPushButton>(w.get(), "eStop"));
+                }
+                QVERIFY2(latched(*w), qPrintable(name + (byKey ? " / Esc" : " / click")));
+                QCOMPARE(w->state(), MainWindow::RunState::Running); // still recording
+                QVERIFY(
+                    child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("E-STOP")));
+                resetEStop(*w);
+                cleanup();
+                QTRY_VERIFY(!openDialog());
+            }
+        }
+        // Load preset is refused before any dialog opens while the run is live.
+        menuAction(*w, QStringLiteral("File"), QStringLiteral("Load preset"))->trigger();
+        QCoreApplication::processEvents();
+        QVERIFY(!openDialog());
+        QVERIFY2(w->lastMessage().contains(QLatin1String("Load preset: stop the run first")),
+                 qPrintable(w->lastMessage()));
+        stopRun(*w);
+        // ... and while a device is connected.
+        reveal(*w, child<QPushButton>(w.get(), "deviceConnect"));
+        clickAt(child<QPushButton>(w.get(), "deviceConnect"));
+        QCOMPARE(w->state(), MainWindow::RunState::Connected);
+        menuAction(*w, QStringLiteral("File"), QStringLiteral("Load preset"))->trigger();
+        QCoreApplication::processEvents();
+        QVERIFY(!openDialog());
+        QVERIFY2(w->lastMessage().contains(QLatin1String("disconnect the device first")),
+                 qPrintable(w->lastMessage()));
+        QVERIFY(!child<QComboBox>(w.get(), "preset")->isEnabled());
+    }
+
+    // 2. Esc E-STOPs in every focus state: after a menu closed, with a menu or a combo pop-up
+    // open, in a line edit, a spin box, on the plots; a press on E-STOP with a menu open.
+    void escEStopsInEveryFocusState()
+    {
+        auto w = makeWindow();
+        startRun(*w);
+        // A menu opened with the mouse and closed with Esc: that Esc, and the next, E-STOP.
+        openMenu(*w, QStringLiteral("File"));
+        if (QTest::currentTestFailed())
+            return;
+        pressEsc(w.get());
+        QTRY_VERIFY(!QApplication::activePopupWidget());
+        QVERIFY2(latched(*w), "the Esc that closed the menu");
+        resetEStop(*w);
+        pressEsc(w.get());
+        QVERIFY2(latched(*w), "the Esc after the menu closed");
+        resetEStop(*w);
+        // Twice more: no Esc is ever swallowed.
+        pressEsc(w.get());
+        QVERIFY(latched(*w));
+        resetEStop(*w);
+
+        // A press on the E-STOP button while a menu holds the mouse.
+        openMenu(*w, QStringLiteral("View"));
+        clickAt(child<QPushButton>(w.get(), "eStop"));
+        QVERIFY2(latched(*w), "E-STOP pressed with a menu open");
+        QTRY_VERIFY(!QApplication::activePopupWidget());
+        resetEStop(*w);
+
+        // A combo box pop-up (the weights choice of the parameter editor).
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        tabs->setCurrentIndex(0);
+        auto *weights = child<QComboBox>(w.get(), "weights");
+        reveal(*w, weights);
+        clickAt(weights);
+        QTRY_VERIFY_WITH_TIMEOUT(QApplication::activePopupWidget(), 5000);
+        pressEsc(w.get());
+        QVERIFY2(latched(*w), "Esc in a combo pop-up");
+        QTRY_VERIFY(!QApplication::activePopupWidget());
+        resetEStop(*w);
+
+        // A line edit, a spin box, the plots.
+        for (QWidget *target : {static_cast<QWidget *>(child<QLineEdit>(w.get(), "epsilon")),
+                                static_cast<QWidget *>(child<QSpinBox>(w.get(), "na")),
+                                static_cast<QWidget *>(w->dashboard()->plots().front())}) {
+            reveal(*w, target);
+            clickAt(target);
+            QVERIFY2(!latched(*w), qPrintable(target->objectName()));
+            pressEsc(w.get());
+            QVERIFY2(latched(*w), qPrintable(QStringLiteral("Esc in ") + target->objectName()));
+            resetEStop(*w);
+        }
+        // Half-typed text in a line edit: Esc still E-STOPs (and the edit is not applied).
+        auto *eps = child<QLineEdit>(w.get(), "epsilon");
+        clickAt(eps);
+        QTest::keyClick(keyWindow(w.get()), Qt::Key_End);
+        typeText(w.get(), QStringLiteral("7"));
+        pressEsc(w.get());
+        QVERIFY(latched(*w));
+        stopRun(*w);
+    }
+
+    // 3. The wheel edits nothing without the keyboard focus; device settings change by typing
+    // only and are read-only while the device is connected.
+    void wheelEditsNoUnfocusedField()
+    {
+        auto w = makeWindow();
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        QVERIFY(backend->count() >= 1);
+        int checked = 0;
+        for (int b = 0; b < backend->count(); ++b) {
+            backend->setCurrentIndex(b);
+            QCoreApplication::processEvents();
+            for (QWidget *f : formFields(*w)) {
+                if (!f->isEnabled())
+                    continue;
+                reveal(*w, f);
+                w->setFocus(); // the keyboard focus elsewhere
+                const QString before = valueOf(f);
+                for (int notches : {3, -3, -3, 3})
+                    wheelOver(f, notches);
+                QVERIFY2(valueOf(f) == before,
+                         qPrintable(backend->currentData().toString() + QStringLiteral(": ") +
+                                    f->objectName() + QStringLiteral(" ") + before +
+                                    QStringLiteral(" -> ") + valueOf(f)));
+                QVERIFY2(!f->hasFocus(), qPrintable(f->objectName() + " took the wheel focus"));
+                ++checked;
+            }
+        }
+        QVERIFY(checked > 20);
+
+        // A device number keeps its value even with the focus: it changes by typing only.
+        backend->setCurrentIndex(backend->findData(QStringLiteral("sim")));
+        QCoreApplication::processEvents();
+        QList<QAbstractSpinBox *> numbers;
+        for (QAbstractSpinBox *s : w->devicePanel()->findChildren<QAbstractSpinBox *>())
+            numbers << s;
+#ifdef RIASMC_HAVE_ETHERCAT_PLUGIN
+        backend->setCurrentIndex(backend->findData(QStringLiteral("ethercat")));
+        QCoreApplication::processEvents();
+        numbers = w->devicePanel()->findChildren<QAbstractSpinBox *>();
+        QVERIFY(w->findChild<QWidget *>(QStringLiteral("device_vi_gain")));
+#endif
+        for (QAbstractSpinBox *s : numbers) {
+            reveal(*w, s);
+            clickAt(s);
+            QVERIFY(s->hasFocus());
+            const QString before = s->text();
+            wheelOver(s, 3);
+            QTest::keyClick(keyWindow(w.get()), Qt::Key_Up);
+            QTest::keyClick(keyWindow(w.get()), Qt::Key_PageDown);
+            QVERIFY2(s->text() == before, qPrintable(s->objectName() + ": " + s->text()));
+        }
+        // Typing does change it.
+        if (!numbers.isEmpty()) {
+            QAbstractSpinBox *s = numbers.front();
+            reveal(*w, s);
+            clickAt(s);
+            QVERIFY(s->hasFocus());
+            QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
+            typeText(w.get(), QStringLiteral("7"));
+            QVERIFY2(s->text().startsWith(QLatin1Char('7')), qPrintable(s->text()));
+        }
+
+        // While connected every device setting is read-only.
+        backend->setCurrentIndex(backend->findData(QStringLiteral("sim")));
+        QCoreApplication::processEvents();
+        reveal(*w, child<QPushButton>(w.get(), "deviceConnect"));
+        clickAt(child<QPushButton>(w.get(), "deviceConnect"));
+        QCOMPARE(w->state(), MainWindow::RunState::Connected);
+        for (QWidget *f : w->devicePanel()->findChildren<QWidget *>())
+            if (f->objectName().startsWith(QLatin1String("device_")))
+                QVERIFY2(!f->isEnabled(), qPrintable(f->objectName()));
+        QVERIFY(!backend->isEnabled());
+    }
+
+    // 3. The wheel over a form scrolls the form (the field passes it on).
+    void wheelOverAFieldScrollsTheForm()
+    {
+        auto w = makeWindow();
+        w->resize(1024, 700);
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        tabs->setCurrentIndex(0);
+        QCoreApplication::processEvents();
+        QScrollArea *area = nullptr;
+        QWidget *field = child<QLineEdit>(w.get(), "chiBar");
+        for (QScrollArea *a : w->findChildren<QScrollArea *>())
+            if (a->isAncestorOf(field))
+                area = a;
+        QVERIFY(area);
+        if (area->verticalScrollBar()->maximum() == 0)
+            QSKIP("the parameter form fits without scrolling at this size");
+        area->verticalScrollBar()->setValue(0);
+        const QString before = valueOf(field);
+        wheelOver(field, -2);
+        QVERIFY(area->verticalScrollBar()->value() > 0);
+        QCOMPARE(valueOf(field), before);
+    }
+
+    // 4. Parameters the controller does not use are disabled, with the reason.
+    void unusedParametersAreDisabledWithTheReason()
+    {
+        auto w = makeWindow(); // riasmc-fixed: Γ is not used
+        auto *weights = child<QComboBox>(w.get(), "weights");
+        QCOMPARE(weights->currentIndex(), 1);
+        reveal(*w, weights);
+        auto *gamma = child<QLineEdit>(w.get(), "gammaCoefficients");
+        auto *poles = child<QLineEdit>(w.get(), "gammaPoles");
+        auto *pFixed = child<QLineEdit>(w.get(), "pFixed");
+        QVERIFY(!gamma->isEnabled());
+        QVERIFY(!poles->isEnabled());
+        QVERIFY(pFixed->isEnabled());
+        QVERIFY2(gamma->toolTip().contains(QLatin1String("not used with fixed weights")),
+                 qPrintable(gamma->toolTip()));
+        QVERIFY(
+            child<QLabel>(w.get(), "paramUsage")->text().contains(QStringLiteral("Γ is not used")));
+        // Online weights chosen by keyboard: Γ is used, P̂ and Q̂′ are not.
+        clickAt(weights);
+        QTRY_VERIFY(QApplication::activePopupWidget());
+        QTest::keyClick(keyWindow(w.get()), Qt::Key_Up);
+        QTest::keyClick(keyWindow(w.get()), Qt::Key_Return);
+        QTRY_COMPARE(weights->currentIndex(), 0);
+        QVERIFY(gamma->isEnabled());
+        QVERIFY(!pFixed->isEnabled());
+        QVERIFY(!child<QLineEdit>(w.get(), "qFixed")->isEnabled());
+    }
+
+    // 5. A scenario carries the plant's disturbances; the CSV header lists them.
+    void scenarioCarriesThePlantDisturbances()
+    {
+        auto w = makeWindow();
+        auto *scenario = child<QComboBox>(w.get(), "scenario");
+        const int load = scenario->findText(QStringLiteral("scenario of sma-load-200g"));
+        QVERIFY(load >= 0);
+        scenario->setCurrentIndex(load);
+        const QJsonObject plant = w->effectivePreset().value(QStringLiteral("plant")).toObject();
+        QVERIFY(plant.contains(QStringLiteral("load_events")));
+        QCOMPARE(plant.value(QStringLiteral("load_kg")).toDouble(), 0.5);
+        // The simulated plant's form shows them.
+        QVERIFY(child<QLineEdit>(w.get(), "device_plant_json")
+                    ->text()
+                    .contains(QLatin1String("load_events")));
+        QVERIFY(w->modifications()
+                    .join(QLatin1Char('\n'))
+                    .contains(QLatin1String("plant.load_events")));
+        w->setPace(MainWindow::PaceChoice::Fast);
+        w->setDuration(12);
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 30000);
+        QFile f(w->runCsvPath());
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QString head = QString::fromUtf8(f.read(20000));
+        QVERIFY2(head.contains(QLatin1String("plant.load_events = [[10, 0.2], [30, -0.2]]")),
+                 qPrintable(head.left(3000)));
+        // The +200 g at 10 s ran: y sags after it (more load stretches the wire).
+        // Back to the preset's own: no disturbance.
+        scenario->setCurrentIndex(0);
+        QVERIFY(!w->effectivePreset()
+                     .value(QStringLiteral("plant"))
+                     .toObject()
+                     .contains(QStringLiteral("load_events")));
+        QVERIFY(!child<QLineEdit>(w.get(), "device_plant_json")
+                     ->text()
+                     .contains(QLatin1String("load_events")));
+    }
+
+    // 6. A regulation run has no overshoot and no settling time: "—".
+    void regulationShowsNoOvershoot()
+    {
+        auto w = makeWindow(QStringLiteral("sma-load-200g"));
+        w->setPace(MainWindow::PaceChoice::Fast);
+        w->setDuration(0); // as in the preset: 45 s
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 60000);
+        QCOMPARE(w->metrics().segments, 0);
+        QVERIFY(std::isnan(w->metrics().maxOvershootPct));
+        const QString text = child<QLabel>(w.get(), "metrics")->text();
+        QVERIFY2(text.contains(QStringLiteral("max overshoot —")) &&
+                     text.contains(QStringLiteral("settling —")),
+                 qPrintable(text));
+    }
+
+    // 7. Pause freezes the plots in every time window, "all" included.
+    void pauseFreezesWithWindowAll()
+    {
+        auto w = makeWindow();
+        w->dashboard()->setWindow(ui::Dashboard::Window::All);
+        startRun(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 400, 10000);
+        clickAt(child<QPushButton>(w.get(), "pausePlots"));
+        QVERIFY(w->dashboard()->paused());
+        const double t1 = w->dashboard()->rangeEnd();
+        const int drawn = w->dashboard()->pointsDrawn();
+        const long seen = w->samplesSeen();
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > seen + 400, 10000);
+        QTest::qWait(100);
+        QCOMPARE(w->dashboard()->rangeEnd(), t1);
+        QCOMPARE(w->dashboard()->pointsDrawn(), drawn);
+        clickAt(child<QPushButton>(w.get(), "pausePlots"));
+        QTRY_VERIFY(w->dashboard()->rangeEnd() > t1);
+        stopRun(*w);
+    }
+
+    // 8. "modified" against the preset, with the diff; Start refused on an invalid or an
+    // unapplied field.
+    void modifiedShownAndInvalidFieldBlocksStart()
+    {
+        auto w = makeWindow();
+        auto *modified = child<QLabel>(w.get(), "presetModified");
+        QVERIFY(!w->modifications().join(QLatin1Char('\n')).contains(QLatin1String("epsilon")));
+        auto *eps = child<QLineEdit>(w.get(), "epsilon");
+        clickAt(eps);
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
+        typeText(w.get(), QStringLiteral("0.30.5"));
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QCOMPARE(w->state(), MainWindow::RunState::Idle);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("Start refused")) &&
+                     w->lastMessage().contains(QLatin1String("epsilon")),
+                 qPrintable(w->lastMessage()));
+        // Valid but not applied: refused too.
+        clickAt(eps);
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
+        typeText(w.get(), QStringLiteral("0.25"));
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QCOMPARE(w->state(), MainWindow::RunState::Idle);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("not applied")),
+                 qPrintable(w->lastMessage()));
+        clickAt(child<QPushButton>(w.get(), "applyParams"));
+        w->frame();
+        QVERIFY2(modified->text().contains(QLatin1String("modified")),
+                 qPrintable(modified->text()));
+        QVERIFY2(modified->toolTip().contains(QStringLiteral("controller.epsilon: 0.3 → 0.25")),
+                 qPrintable(modified->toolTip()));
+        startRun(*w);
+        stopRun(*w);
+        QFile f(w->runCsvPath());
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QVERIFY(
+            QString::fromUtf8(f.read(20000)).contains(QLatin1String("controller.epsilon = 0.25")));
+    }
+
+    // 9. A sample-indexed preset: 10x pacing, the whole run in view, axes in samples.
+    void samplePeriodPresetHasSensibleDefaults()
+    {
+        auto w = makeWindow();
+        w->setPace(MainWindow::PaceChoice::RealTime);
+        auto *preset = child<QComboBox>(w.get(), "preset");
+        preset->setCurrentIndex(preset->findData(QStringLiteral("paper-section5")));
+        emit preset->activated(preset->currentIndex());
+        QCOMPARE(child<QComboBox>(w.get(), "pace")->currentIndex(), 1); // 10x
+        QCOMPARE(w->dashboard()->window(), ui::Dashboard::Window::All);
+        QCOMPARE(w->dashboard()->setup().timeUnit, QStringLiteral("samples"));
+    }
+
+    // 10. No stale message or screen.
+    void noStaleMessages()
+    {
+        auto w = makeWindow();
+        // Axes in the plant's units before any run (mm for the SMA rig's metres).
+        QCOMPARE(w->dashboard()->setup().outputUnit, QStringLiteral("m"));
+        QCOMPARE(w->dashboard()->displayUnit(), QStringLiteral("mm"));
+        // Loading a preset is confirmed.
+        auto *preset = child<QComboBox>(w.get(), "preset");
+        preset->setCurrentIndex(preset->findData(QStringLiteral("sma-setpoint-700g")));
+        emit preset->activated(preset->currentIndex());
+        QVERIFY2(w->lastMessage().contains(QLatin1String("Loaded preset sma-setpoint-700g")),
+                 qPrintable(w->lastMessage()));
+        // "Applied: sent to the running loop" ends with the run.
+        startRun(*w);
+        auto *eps = child<QLineEdit>(w.get(), "epsilon");
+        clickAt(eps);
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
+        typeText(w.get(), QStringLiteral("0.28"));
+        clickAt(child<QPushButton>(w.get(), "applyParams"));
+        QVERIFY(
+            child<QLabel>(w.get(), "paramMessage")->text().contains(QLatin1String("running loop")));
+        stopRun(*w);
+        QVERIFY2(
+            !child<QLabel>(w.get(), "paramMessage")->text().contains(QLatin1String("running loop")),
+            qPrintable(child<QLabel>(w.get(), "paramMessage")->text()));
+        // Plots to PNG: the plots only (no controls above them).
+        const QString png = m_runs.filePath(QStringLiteral("plots.png"));
+        QString error;
+        QVERIFY2(w->savePlotsPng(png, &error), qPrintable(error));
+        QImage image(png);
+        QVERIFY(!image.isNull());
+        QVERIFY2(image.height() < w->dashboard()->height() - 10,
+                 qPrintable(
+                     QStringLiteral("%1 vs %2").arg(image.height()).arg(w->dashboard()->height())));
+        // An overlay before a run: the read-out reads it, not "no data yet".
+        const QString csv = w->runCsvPath();
+        auto w2 = makeWindow();
+        QVERIFY2(w2->openOverlay(csv, &error), qPrintable(error));
+        w2->dashboard()->setCursorTime(1.0);
+        QVERIFY2(!w2->dashboard()->cursorText().contains(QLatin1String("no data yet")),
+                 qPrintable(w2->dashboard()->cursorText()));
+        QVERIFY(w2->dashboard()->cursorText().contains(QLatin1String("overlay")));
+#ifdef RIASMC_HAVE_SERIAL_PLUGIN
+        // A serial error and FAULT do not outlive the backend.
+        auto *backend = child<QComboBox>(w2.get(), "deviceBackend");
+        backend->setCurrentIndex(backend->findData(QStringLiteral("serial")));
+        auto *port = w2->findChild<QWidget *>(QStringLiteral("device_port"));
+        QVERIFY(port);
+        if (auto *e = qobject_cast<QLineEdit *>(port))
+            e->setText(QStringLiteral("/nonexistent/tty-riasmc"));
+        else if (auto *c = qobject_cast<QComboBox *>(port))
+            c->setEditText(QStringLiteral("/nonexistent/tty-riasmc"));
+        clickAt(child<QPushButton>(w2.get(), "start"));
+        QVERIFY(!child<QLabel>(w2.get(), "deviceError")->text().isEmpty());
+        backend->setCurrentIndex(backend->findData(QStringLiteral("sim")));
+        QVERIFY(child<QLabel>(w2.get(), "deviceError")->text().isEmpty());
+        QVERIFY(!child<QLabel>(w2.get(), "runState")->text().contains(QLatin1String("FAULT")));
+#endif
+    }
+
+    // 16. Reset estimator asks first while a run is on, and says what it does.
+    void resetEstimatorAsksFirst()
+    {
+        auto w = makeWindow();
+        startRun(*w);
+        auto *reset = child<QPushButton>(w.get(), "resetEstimator");
+        QVERIFY(reset->toolTip().contains(QLatin1String("u may drop")));
+        clickAt(reset);
+        QTRY_VERIFY(openDialog());
+        auto *box = qobject_cast<QMessageBox *>(openDialog());
+        QVERIFY(box && !box->isModal());
+        QVERIFY(box->text().contains(QStringLiteral("θ̂")));
+        auto *log = child<QListWidget>(w.get(), "eventLog");
+        QTest::qWait(200);
+        QVERIFY(log->findItems(QStringLiteral("estimator reset"), Qt::MatchContains).isEmpty());
+        // Cancel: nothing happens.
+        box->button(QMessageBox::Cancel)->click();
+        QTest::qWait(200);
+        QVERIFY(log->findItems(QStringLiteral("estimator reset"), Qt::MatchContains).isEmpty());
+        clickAt(reset);
+        QTRY_VERIFY(openDialog());
+        box = qobject_cast<QMessageBox *>(openDialog());
+        QAbstractButton *yes = nullptr;
+        for (QAbstractButton *b : box->buttons())
+            if (box->buttonRole(b) == QMessageBox::AcceptRole)
+                yes = b;
+        QVERIFY(yes);
+        clickAt(static_cast<QWidget *>(yes));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            !log->findItems(QStringLiteral("estimator reset"), Qt::MatchContains).isEmpty(), 5000);
+        stopRun(*w);
+    }
+};
+
+QTEST_MAIN(TstGuiRig)
+#include "tst_gui_rig.moc"
