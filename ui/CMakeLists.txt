@@ -14,8 +14,9 @@ add_library(riasmc_ui STATIC
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h
   operator_guard.cpp operator_guard.h
+  baseline_editor.cpp baseline_editor.h
   main_window.cpp main_window.h
   gui_main.cpp gui_main.h
 )
 target_include_directories(riasmc_ui PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(riasmc_ui PUBLIC riasmc_app Qt6::Widgets Qt6::Charts PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_ui PUBLIC riasmc_app Qt6::Widgets Qt6::Charts PRIVATE Qt6::SerialPort riasmc_warnings)

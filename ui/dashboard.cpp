@@ -52,7 +52,7 @@ QString number(double v)
 {
     if (!std::isfinite(v))
         return QStringLiteral("–");
-    return QString::number(v, 'g', 5);
+    return QString::number(v, 'g', 4);
 }
 
 } // namespace
@@ -85,16 +85,22 @@ Dashboard::Dashboard(QWidget *parent)
     m_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_readout->setTextFormat(Qt::RichText);
     m_readout->setWordWrap(true);
-    m_readout->setMinimumWidth(200);
     QFont mono = m_readout->font();
     mono.setPointSize(9);
     m_readout->setFont(mono);
-    top->addWidget(m_readout, 1);
+    // A line of its own, two text lines high whatever the width: the plots below do not move
+    // as the values change, and the read-out does not push the controls aside.
+    m_readout->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    m_readout->setFixedHeight(2 * QFontMetrics(mono).lineSpacing() + 2);
+    m_readout->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    m_readout->setContentsMargins(4, 0, 4, 0);
+    top->addStretch(1);
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(2);
     layout->addLayout(top);
+    layout->addWidget(m_readout);
     m_grid = new QWidget;
     layout->addWidget(m_grid, 1);
 

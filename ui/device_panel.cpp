@@ -10,6 +10,8 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSerialPortInfo>
+#include <QSettings>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <cmath>
@@ -201,9 +203,27 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::String: {
-            auto *e = new QLineEdit;
+            QString text;
             if (const std::string *v = std::get_if<std::string>(&value))
-                e->setText(q(*v));
+                text = q(*v);
+            if (isPortSetting(spec)) {
+                // The serial ports of this machine, and the last one connected (per backend)
+                // when the preset leaves the default.
+                auto *c = new QComboBox;
+                c->setEditable(true);
+                for (const QSerialPortInfo &port : QSerialPortInfo::availablePorts())
+                    c->addItem(port.systemLocation(),
+                               port.description().isEmpty() ? port.portName() : port.description());
+                const QString remembered = lastPort(backend());
+                const std::string *def = std::get_if<std::string>(&spec.defaultValue);
+                if (!remembered.isEmpty() && def && text == q(*def))
+                    text = remembered;
+                c->setEditText(text);
+                field = c;
+                break;
+            }
+            auto *e = new QLineEdit;
+            e->setText(text);
             e->setCursorPosition(0);
             field = e;
             break;
@@ -242,11 +262,33 @@ dev::Settings DevicePanel::settings() const
             out[spec.key] = static_cast<QComboBox *>(w)->currentText().toStdString();
             break;
         case dev::SettingSpec::Type::String:
-            out[spec.key] = static_cast<QLineEdit *>(w)->text().toStdString();
+            if (auto *c = qobject_cast<QComboBox *>(w))
+                out[spec.key] = c->currentText().toStdString();
+            else
+                out[spec.key] = static_cast<QLineEdit *>(w)->text().toStdString();
             break;
         }
     }
     return out;
+}
+
+bool DevicePanel::isPortSetting(const dev::SettingSpec &spec)
+{
+    return spec.type == dev::SettingSpec::Type::String && spec.key == "port";
+}
+
+QString DevicePanel::lastPort(const QString &backend)
+{
+    return QSettings().value(QStringLiteral("device/%1/last_port").arg(backend)).toString();
+}
+
+void DevicePanel::rememberConnected()
+{
+    for (const dev::SettingSpec &spec : m_info.settings)
+        if (isPortSetting(spec))
+            if (const auto *c = qobject_cast<QComboBox *>(m_fields[spec.key]))
+                QSettings().setValue(QStringLiteral("device/%1/last_port").arg(backend()),
+                                     c->currentText());
 }
 
 void DevicePanel::setConnection(const QString &stateText, bool connected, bool running)

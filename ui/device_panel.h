@@ -46,6 +46,10 @@ public:
     void setConnection(const QString &stateText, bool connected, bool running);
     void setError(const QString &message);
     void setStats(const QString &text);
+    /// Remembers the serial port of the form as the backend's last one (after a connect).
+    void rememberConnected();
+    /// The last serial port connected with backend (QSettings), or empty.
+    static QString lastPort(const QString &backend);
 
 signals:
     void connectRequested();
@@ -53,6 +57,7 @@ signals:
     void backendChanged(const QString &name);
 
 private:
+    static bool isPortSetting(const dev::SettingSpec &spec);
     void buildForm(const dev::Settings &values);
 
     const dev::PluginRegistry *m_registry = nullptr;

@@ -5,6 +5,7 @@
 #include "core/recorder.h"
 #include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
+#include "ui/baseline_editor.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
 #include "ui/operator_guard.h"
@@ -114,6 +115,8 @@ MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
     connect(m_guard, &OperatorGuard::eStopRequested, this, &MainWindow::eStop);
     buildUi();
     m_guard->setEStopButton(m_eStopButton);
+    // Everything usable (nothing overlapping or clipped) from 1024x700 up.
+    setMinimumSize(1024, 700);
     buildMenus();
     const QByteArray env = qgetenv("RIASMC_RUNS_DIR");
     m_runsFolder =
@@ -180,6 +183,10 @@ void MainWindow::buildUi()
         tr("Puts θ̂, σ̂, r back to θ̂(0), σ̂(0), r(0) at the next cycle: the controller "
            "re-adapts from there, and u may drop (on the SMA rig to 0 for about 0.3 s). "
            "Asks first while a run is on."));
+    m_controllerBox = new QComboBox;
+    m_controllerBox->setObjectName(QStringLiteral("controllerType"));
+    m_controllerBox->setToolTip(tr("The controller of the run; each has its own parameters in "
+                                   "the Parameters tab"));
     m_presetBox = new QComboBox;
     m_presetBox->setObjectName(QStringLiteral("preset"));
     for (const auto &[name, description] : app::builtinPresets()) {
@@ -215,11 +222,13 @@ void MainWindow::buildUi()
         l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
         l->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     }
-    m_messageLabel->setFixedHeight(3 * line + 4);
+    m_messageLabel->setFixedHeight(2 * line + 4);
     m_metricsLabel->setFixedHeight(2 * line + 4);
 
     auto *runBox = new QGroupBox(tr("Run"));
     auto *runLayout = new QVBoxLayout(runBox);
+    runLayout->setSpacing(4);
+    runLayout->setContentsMargins(6, 4, 6, 4);
     runLayout->addWidget(m_stateLabel);
     runLayout->addWidget(m_eStopButton);
     auto *buttons = new QGridLayout;
@@ -233,9 +242,13 @@ void MainWindow::buildUi()
     presetRow->addWidget(m_presetBox, 1);
     presetRow->addWidget(m_modifiedLabel);
     choose->addRow(tr("Preset"), presetRow);
+    choose->addRow(tr("Controller"), m_controllerBox);
     choose->addRow(tr("Scenario"), m_scenarioBox);
-    choose->addRow(tr("Duration"), m_durationBox);
-    choose->addRow(tr("Pacing"), m_paceBox);
+    auto *timing = new QHBoxLayout;
+    timing->addWidget(m_durationBox, 1);
+    timing->addWidget(new QLabel(tr("Pacing")));
+    timing->addWidget(m_paceBox, 2);
+    choose->addRow(tr("Duration"), timing);
     runLayout->addLayout(choose);
     runLayout->addWidget(m_metricsLabel);
     runLayout->addWidget(m_messageLabel);
@@ -299,7 +312,13 @@ void MainWindow::buildUi()
     };
     m_tabs = new QTabWidget;
     m_tabs->setObjectName(QStringLiteral("sideTabs"));
-    m_tabs->addTab(m_editor, tr("Parameters")); // scrolls its fields, keeps Apply in view
+    m_baselineEditor = new BaselineEditor;
+    auto *paramsTab = new QWidget;
+    auto *paramsLayout = new QVBoxLayout(paramsTab);
+    paramsLayout->setContentsMargins(0, 0, 0, 0);
+    paramsLayout->addWidget(m_baselineEditor);
+    paramsLayout->addWidget(m_editor, 1); // scrolls its fields, keeps Apply in view
+    m_tabs->addTab(paramsTab, tr("Parameters"));
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
     m_tabs->addTab(filesTab, tr("Files && events"));
 
@@ -332,6 +351,8 @@ void MainWindow::buildUi()
     connect(m_presetBox, qOverload<int>(&QComboBox::activated), this, &MainWindow::onPresetChosen);
     connect(m_scenarioBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
             &MainWindow::onScenarioChosen);
+    connect(m_controllerBox, qOverload<int>(&QComboBox::activated), this,
+            [this](int i) { setControllerType(m_controllerBox->itemData(i).toString()); });
     connect(m_paceBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
             [this](int i) { m_pace = static_cast<PaceChoice>(i); });
     connect(m_durationBox, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
@@ -475,12 +496,19 @@ void MainWindow::onPresetChosen(int index)
 void MainWindow::applyPresetToUi()
 {
     const app::RunConfig config = app::buildRunConfig(m_preset);
-    m_controllerType = config.controllerType;
-    const bool riasmc = m_controllerType.startsWith(QLatin1String("riasmc"));
     m_editor->setParams(config.riasmc);
-    m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply (edit "
-                                     "its preset instead).")
-                                      .arg(m_controllerType));
+    {
+        const QSignalBlocker blockController(m_controllerBox);
+        m_controllerBox->clear();
+        m_controllerBox->addItem(tr("RIASMC"), QStringLiteral("riasmc"));
+#if RIASMC_HAVE_SMA
+        if (config.plantType == QLatin1String("sma")) { // the baselines model the SMA rig
+            m_controllerBox->addItem(tr("PID (baseline)"), QStringLiteral("pid"));
+            m_controllerBox->addItem(tr("FLC (baseline)"), QStringLiteral("flc"));
+        }
+#endif
+    }
+    setControllerType(config.controllerType);
     // Scenarios (experiments: the scenario section with the plant's disturbances): the
     // preset's own, and those of the built-ins for the same plant.
     const QSignalBlocker block(m_scenarioBox);
@@ -516,6 +544,20 @@ void MainWindow::applyPresetToUi()
         m_dashboard->setWindow(Dashboard::Window::All);
     }
     updateModified();
+}
+
+void MainWindow::setControllerType(const QString &type)
+{
+    const bool riasmc = type.startsWith(QLatin1String("riasmc"));
+    m_controllerType = type;
+    const int i = m_controllerBox->findData(riasmc ? QStringLiteral("riasmc") : type);
+    if (i >= 0)
+        m_controllerBox->setCurrentIndex(i);
+    m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply; its "
+                                     "own are above.")
+                                      .arg(type));
+    m_baselineEditor->setController(riasmc ? QString() : type,
+                                    m_preset.value(QStringLiteral("controller")).toObject());
 }
 
 PlotSetup MainWindow::plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
@@ -604,8 +646,18 @@ void MainWindow::updateModified()
 
 QString MainWindow::startRefusal() const
 {
-    if (!m_controllerType.startsWith(QLatin1String("riasmc")))
+    if (!m_controllerType.startsWith(QLatin1String("riasmc"))) {
+        QJsonObject c = m_preset.value(QStringLiteral("controller")).toObject();
+        QString why;
+        if (!m_baselineEditor->apply(c, &why))
+            return tr("Start refused: %1.").arg(why);
+        try {
+            app::buildRunConfig(effectivePreset());
+        } catch (const app::ConfigError &e) {
+            return tr("Start refused: %1").arg(e.message);
+        }
         return QString();
+    }
     if (!m_editor->reason().isEmpty())
         return tr("Start refused: %1. Correct the field or Revert.").arg(m_editor->reason());
     if (m_editor->canApply())
@@ -685,6 +737,10 @@ QJsonObject MainWindow::effectivePreset() const
             c[QStringLiteral("u_max")] = r.uMax;
         else
             c.remove(QStringLiteral("u_max"));
+        p[QStringLiteral("controller")] = c;
+    } else {
+        c[QStringLiteral("type")] = m_controllerType;
+        m_baselineEditor->apply(c, nullptr); // a field that does not parse: startRefusal()
         p[QStringLiteral("controller")] = c;
     }
     QJsonObject device;
@@ -801,6 +857,7 @@ bool MainWindow::connectDevice()
     }
     m_started = false;
     m_connectedPreset = effective;
+    m_devicePanel->rememberConnected();
     m_csvPath = options.csvPath;
     const dev::DeviceInfo &info = m_session->deviceInfo();
     PlotSetup setup = plotSetupFor(config, info, m_session->samplePeriod());
@@ -823,7 +880,7 @@ bool MainWindow::connectDevice()
     showMessage(tr("Connected: %1 (%2 Hz). Recording to %3")
                     .arg(QString::fromStdString(info.displayName))
                     .arg(1.0 / m_session->samplePeriod(), 0, 'g', 4)
-                    .arg(m_csvPath),
+                    .arg(QFileInfo(m_csvPath).fileName()),
                 false);
     setState(RunState::Connected);
     return true;
@@ -873,7 +930,7 @@ bool MainWindow::startRun()
     }
     m_started = true;
     m_editor->setLive(true);
-    showMessage(tr("Running; recording to %1").arg(m_csvPath), false);
+    showMessage(tr("Running; recording to %1").arg(QFileInfo(m_csvPath).fileName()), false);
     setState(RunState::Running);
     return true;
 }
@@ -1027,7 +1084,7 @@ void MainWindow::closeSession()
         const QString text =
             tr("Run ended by a fault: %1. The safe output was driven; the record so far is "
                "kept: %2 (%3 samples).")
-                .arg(QString::fromStdString(outcome.message), m_csvPath)
+                .arg(QString::fromStdString(outcome.message), QFileInfo(m_csvPath).fileName())
                 .arg(rows);
         m_devicePanel->setError(QString::fromStdString(outcome.message));
         showMessage(text, true);
@@ -1035,7 +1092,9 @@ void MainWindow::closeSession()
     } else {
         showMessage(
             (outcome.end == LoopOutcome::End::Completed ? tr("Run completed") : tr("Run stopped")) +
-                tr(" after %1 samples; recorded to %2").arg(rows).arg(m_csvPath),
+                tr(" after %1 samples; recorded to %2")
+                    .arg(rows)
+                    .arg(QFileInfo(m_csvPath).fileName()),
             false);
         setState(RunState::Stopped);
     }
@@ -1131,6 +1190,8 @@ void MainWindow::updateStatus()
     // What the device was configured from stays as it is while a session is open.
     const bool configurable = !m_session && m_state != RunState::Stopping;
     m_presetBox->setEnabled(configurable);
+    m_controllerBox->setEnabled(configurable);
+    m_baselineEditor->setEnabled(configurable);
     m_scenarioBox->setEnabled(configurable);
     m_paceBox->setEnabled(configurable);
     m_durationBox->setEnabled(configurable);

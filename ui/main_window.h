@@ -50,6 +50,7 @@ namespace riasmc::ui {
 
 class Dashboard;
 class DevicePanel;
+class BaselineEditor;
 class OperatorGuard;
 class ParamEditor;
 
@@ -74,6 +75,8 @@ public:
     };
 
     explicit MainWindow(QWidget *parent = nullptr);
+    /// The controller type the next run uses (riasmc, riasmc-fixed, pid, flc).
+    QString controllerType() const { return m_controllerType; }
     ~MainWindow() override;
 
     /// Selects a built-in preset by name, or loads a preset file (.json). False with why.
@@ -139,6 +142,8 @@ private:
     void onApplyRequested(const riasmc::RiasmcParams &params);
     void onPresetChosen(int index);
     void onScenarioChosen(int index);
+    /// riasmc / riasmc-fixed (the editor's weights), pid or flc: the editors that apply.
+    void setControllerType(const QString &type);
     /// Why Start is refused now (empty: allowed): an invalid or unapplied parameter field.
     QString startRefusal() const;
     /// Reset estimator from the button or menu: asks first (non-modally) while a run is on.
@@ -205,7 +210,8 @@ private:
     QLabel *m_stateLabel, *m_messageLabel, *m_metricsLabel, *m_statusRun, *m_modifiedLabel;
     QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,
         *m_resetEstimatorButton;
-    QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox;
+    QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox, *m_controllerBox;
+    BaselineEditor *m_baselineEditor;
     QDoubleSpinBox *m_durationBox;
     QListWidget *m_eventList;
     QLabel *m_filesLabel;

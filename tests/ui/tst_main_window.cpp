@@ -162,6 +162,10 @@ private slots:
     void gammaAsPolesReachesTheController()
     {
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        // Γ is used by the online weights only (greyed with fixed weights): choose them.
+        child<QComboBox>(w.get(), "weights")->setCurrentIndex(0);
+        QTest::mouseClick(child<QPushButton>(w.get(), "applyParams"), Qt::LeftButton);
+        QVERIFY(!w->paramEditor()->applied().fixedWeights);
         startByClick(*w);
         QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 5000);
         auto *poles = child<QLineEdit>(w.get(), "gammaPoles");
@@ -358,7 +362,7 @@ private slots:
         test::SimulatorProcess sim;
         const QString port = startSim(sim, {"--hangup", "1.5"});
         QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
-        typeInto(child<QLineEdit>(w.get(), "device_port"), port);
+        typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port);
         startByClick(*w);
         // The cable is pulled: a visible message, the FAULT state, outputs safe, the record kept.
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 10000);
@@ -375,7 +379,7 @@ private slots:
         test::SimulatorProcess again;
         const QString port2 = startSim(again, {});
         QVERIFY(!port2.isEmpty());
-        typeInto(child<QLineEdit>(w.get(), "device_port"), port2);
+        typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port2);
         startByClick(*w);
         QTest::qWait(500);
         QCOMPARE(w->state(), MainWindow::RunState::Running);
