@@ -227,10 +227,13 @@ void Dashboard::addLiveTraces()
 void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, int n)
 {
     using C = SeriesStore::Channel;
-    const QColor c = faded(paletteColor(6 + n));
+    // y, y* and u of the old run in full colour (dash-dotted, y* dotted), the rest faded.
+    const QColor strong = paletteColor(6 + n);
+    const QColor c = faded(strong);
     const QString tag = QStringLiteral(" (") + name + QLatin1Char(')');
-    m_yPlot->addTrace(store, C::Y, tr("y") + tag, c, m_scale, false, Qt::DashDotLine, true);
-    m_uPlot->addTrace(store, C::U, tr("u") + tag, c, 1.0, false, Qt::DashDotLine, true);
+    m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale, false, Qt::DotLine, true);
+    m_yPlot->addTrace(store, C::Y, tr("y") + tag, strong, m_scale, false, Qt::DashDotLine, true);
+    m_uPlot->addTrace(store, C::U, tr("u") + tag, strong, 1.0, false, Qt::DashDotLine, true);
     for (int i = 0; i < store->nb() + store->na(); ++i) {
         const bool b = i < store->nb();
         m_thetaPlot->addTrace(store, C::Theta + i,

@@ -33,6 +33,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScrollArea>
 #include <QSettings>
 #include <QShortcut>
@@ -214,7 +215,7 @@ void MainWindow::buildUi()
     m_messageLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_metricsLabel = new QLabel;
     m_metricsLabel->setObjectName(QStringLiteral("metrics"));
-    m_metricsLabel->setWordWrap(true);
+    m_metricsLabel->setWordWrap(false); // two lines of its own (no height-for-width);
     // Fixed heights, and no say in the panel's width: a long message (a path) neither moves
     // the buttons below nor widens the panel. The whole text is in the tooltip.
     const int line = m_messageLabel->fontMetrics().lineSpacing();
@@ -325,6 +326,11 @@ void MainWindow::buildUi()
     auto *side = new QWidget;
     auto *sideLayout = new QVBoxLayout(side);
     sideLayout->setContentsMargins(4, 4, 4, 4);
+    // The run box keeps its full height (it has no word-wrapped text to trade height for
+    // width): the tabs below take what is left.
+    runBox->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+    runBox->ensurePolished(); // style sheet fonts applied: its real height
+    runBox->setMinimumHeight(runBox->minimumSizeHint().height());
     sideLayout->addWidget(runBox);
     sideLayout->addWidget(m_tabs, 1);
     side->setMinimumWidth(340);
@@ -1202,7 +1208,7 @@ void MainWindow::updateStatus()
     const double scale = m_dashboard->displayScale();
     const QString unit = m_dashboard->displayUnit();
     m_metricsLabel->setText(
-        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3 · max overshoot %5 · "
+        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3<br>max overshoot %5 · "
            "settling %6")
             .arg(m_samplesSeen)
             .arg(fmt(m.rmse * scale))
@@ -1276,7 +1282,14 @@ bool MainWindow::openOverlay(const QString &path, QString *error)
     std::unique_ptr<SeriesStore> store = loadRunCsv(path, error);
     if (!store)
         return false;
-    m_dashboard->addOverlay(QFileInfo(path).completeBaseName(), std::move(store));
+    // "20261212-053515-865_sma-setpoint-500g" (a recorded run) -> "sma-setpoint-500g 05:35:15"
+    QString name = QFileInfo(path).completeBaseName();
+    static const QRegularExpression recorded(
+        QStringLiteral("^\\d{8}-(\\d{2})(\\d{2})(\\d{2})-\\d{3}_(.+)$"));
+    if (const QRegularExpressionMatch m = recorded.match(name); m.hasMatch())
+        name = QStringLiteral("%1 %2:%3:%4")
+                   .arg(m.captured(4), m.captured(1), m.captured(2), m.captured(3));
+    m_dashboard->addOverlay(name, std::move(store));
     showMessage(tr("Overlaid %1").arg(path), false);
     return true;
 }

@@ -443,11 +443,26 @@ double PlotView::pixelAt(double t) const
     return area.left() + (t - m_timeAxis->min()) / span * area.width();
 }
 
+QList<QRectF> PlotView::markerLabelRects() const
+{
+    QList<QRectF> out;
+    for (const QGraphicsSimpleTextItem *t : m_markerLabels)
+        if (t->isVisible())
+            out << t->sceneBoundingRect();
+    return out;
+}
+
 void PlotView::placeOverlayItems()
 {
     const QRectF area = chart()->plotArea();
     const double t0 = m_timeAxis->min(), t1 = m_timeAxis->max();
     std::size_t used = 0;
+    // Labels in up to four rows: each goes to the first row where it does not overlap the
+    // previous label; near the right edge it is drawn left of its line (not clipped).
+    constexpr int kRows = 4;
+    double rowEnd[kRows];
+    for (double &e : rowEnd)
+        e = -1e300;
     if (m_markers) {
         const int n = static_cast<int>(m_markers->size());
         for (int i = std::max(0, n - kMaxMarkersShown); i < n; ++i) {
@@ -471,8 +486,20 @@ void PlotView::placeOverlayItems()
             QGraphicsSimpleTextItem *text = m_markerLabels[used];
             text->setText(m.label);
             text->setBrush(m.color);
-            text->setPos(x + 2, area.top() + 1);
-            text->show();
+            const QRectF box = text->boundingRect();
+            double left = x + 2;
+            if (left + box.width() > area.right())
+                left = x - 2 - box.width();
+            int row = 0;
+            while (row < kRows && left < rowEnd[row] + 3)
+                ++row;
+            if (row == kRows) { // all rows taken here: the line stays, the label is left out
+                text->hide();
+            } else {
+                rowEnd[row] = left + box.width();
+                text->setPos(left, area.top() + 1 + row * box.height());
+                text->show();
+            }
             ++used;
         }
     }

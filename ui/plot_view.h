@@ -81,6 +81,8 @@ public:
     QValueAxis *valueAxis() const { return m_valueAxis; }
     /// Points drawn by the last refresh (all traces).
     int pointsDrawn() const { return m_pointsDrawn; }
+    /// Scene rectangles of the marker labels shown (for tests: they must not overlap).
+    QList<QRectF> markerLabelRects() const;
 
 signals:
     /// The user zoomed or panned the time axis (paused only).

@@ -17,6 +17,7 @@
 #include <QImage>
 #include <QJsonObject>
 #include <QLabel>
+#include <QLayout>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QMenu>
@@ -27,6 +28,7 @@
 #include <QScrollBar>
 #include <QSpinBox>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QWheelEvent>
@@ -685,6 +687,98 @@ private slots:
         QVERIFY(child<QLabel>(w2.get(), "deviceError")->text().isEmpty());
         QVERIFY(!child<QLabel>(w2.get(), "runState")->text().contains(QLatin1String("FAULT")));
 #endif
+    }
+
+    // 11, 12. At 1024x700 nothing is squeezed below its minimum or outside the window; a long
+    // message moves nothing; Apply and Revert are in view.
+    void smallestWindowIsUsableAndStable()
+    {
+        auto w = makeWindow();
+        w->resize(800, 600); // below the minimum: held at 1024x700
+        QCoreApplication::processEvents();
+        QVERIFY(w->width() >= 1024 && w->height() >= 700);
+        w->resize(1024, 700);
+        QTRY_COMPARE(w->size(), QSize(1024, 700));
+        const QRect inside = w->rect();
+        auto check = [&](QWidget *root) {
+            for (QWidget *c : root->findChildren<QWidget *>()) {
+                if (!c->isVisible() || c->sizePolicy().verticalPolicy() == QSizePolicy::Ignored ||
+                    qobject_cast<QAbstractSpinBox *>(c->parentWidget()) ||
+                    qobject_cast<QComboBox *>(c->parentWidget()))
+                    continue; // (the parts of a spin box or a combo are its own business)
+                if (qobject_cast<QScrollArea *>(c->parentWidget()) ||
+                    qobject_cast<QScrollArea *>(
+                        c->parentWidget() ? c->parentWidget()->parentWidget() : nullptr))
+                    continue; // scrolled content
+                bool scrolled = false;
+                for (QWidget *p = c->parentWidget(); p; p = p->parentWidget())
+                    if (qobject_cast<QScrollArea *>(p))
+                        scrolled = true;
+                if (scrolled)
+                    continue;
+                const QSize min = c->minimumSizeHint();
+                if (min.isValid() && c->height() + 1 < min.height())
+                    return QStringLiteral("%1 (%2) squeezed: %3 < %4 px high")
+                        .arg(c->objectName(), c->metaObject()->className())
+                        .arg(c->height())
+                        .arg(min.height());
+            }
+            return QString();
+        };
+        QTest::qWait(200); // polished (style sheet fonts) and laid out
+        for (QWidget *root : {child<QWidget>(w.get(), "eStop")->parentWidget(),
+                              static_cast<QWidget *>(w->dashboard())}) {
+            const QString squeezed = check(root);
+            QVERIFY2(squeezed.isEmpty(), qPrintable(squeezed));
+        }
+        for (const char *name : {"eStop", "start", "stop", "applyParams", "revertParams", "preset",
+                                 "scenario", "controllerType", "pace", "duration"}) {
+            QWidget *c = child<QWidget>(w.get(), name);
+            const QRect r(c->mapTo(w.get(), QPoint(0, 0)), c->size());
+            QVERIFY2(inside.contains(r), name);
+        }
+        // A long message (a path without spaces) neither widens the panel nor moves a button.
+        auto *apply = child<QPushButton>(w.get(), "applyParams");
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        const QPoint applyAt = apply->mapTo(w.get(), QPoint(0, 0));
+        const QPoint tabsAt = tabs->mapTo(w.get(), QPoint(0, 0));
+        QString error;
+        w->openOverlay(QStringLiteral("/nonexistent/") + QString(200, QLatin1Char('x')) +
+                           QStringLiteral(".csv"),
+                       &error);
+        QVERIFY(!error.isEmpty());
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 10, 10000);
+        QCoreApplication::processEvents();
+        QCOMPARE(apply->mapTo(w.get(), QPoint(0, 0)), applyAt);
+        QCOMPARE(tabs->mapTo(w.get(), QPoint(0, 0)), tabsAt);
+        stopRun(*w);
+    }
+
+    // 13. Marker labels close in time do not overlap; an overlay brings its y*.
+    void markerLabelsDoNotCollide()
+    {
+        auto w = makeWindow();
+        startRun(*w);
+        for (int i = 0; i < 3; ++i) { // E-STOP and its reset, close together
+            clickAt(child<QPushButton>(w.get(), "eStop"));
+            QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 2 * i + 1, 5000);
+            w->resetEStop();
+            QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 2 * i + 2, 5000);
+        }
+        stopRun(*w);
+        w->frame();
+        QCoreApplication::processEvents();
+        QVERIFY(w->dashboard()->markerCount() >= 6);
+        const QList<QRectF> labels = w->dashboard()->plots().front()->markerLabelRects();
+        QVERIFY(labels.size() >= 2);
+        for (int i = 0; i < labels.size(); ++i)
+            for (int j = i + 1; j < labels.size(); ++j)
+                QVERIFY2(!labels[i].intersects(labels[j]), "marker labels overlap");
+        const int series = w->dashboard()->plots().front()->seriesCount();
+        QString error;
+        QVERIFY2(w->openOverlay(w->runCsvPath(), &error), qPrintable(error));
+        QCOMPARE(w->dashboard()->plots().front()->seriesCount(), series + 2); // y and y*
     }
 
     // 16. Reset estimator asks first while a run is on, and says what it does.
