@@ -164,8 +164,13 @@ int screenshot(const GuiArgs &a)
     }
     const bool faulted = w.state() == MainWindow::RunState::Fault;
     w.dashboard()->replot();
-    for (int i = 0; i < 5; ++i)
-        QApplication::processEvents();
+    // Let the last messages lay out (posted layout requests) before the window is grabbed.
+    QElapsedTimer settle;
+    settle.start();
+    while (settle.elapsed() < 300) {
+        QApplication::processEvents(QEventLoop::AllEvents, 20);
+        QThread::msleep(5);
+    }
     const QImage image = w.grab().toImage();
     if (image.isNull() || !image.save(a.screenshot, "PNG")) {
         QTextStream(stderr) << "riasmc-tuner: --screenshot " << a.screenshot

@@ -211,7 +211,7 @@ void MainWindow::buildUi()
     m_durationBox->setSpecialValueText(tr("as in preset"));
     m_messageLabel = new QLabel;
     m_messageLabel->setObjectName(QStringLiteral("runMessage"));
-    m_messageLabel->setWordWrap(true);
+    m_messageLabel->setWordWrap(false); // elided to two lines by showMessage()
     m_messageLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_metricsLabel = new QLabel;
     m_metricsLabel->setObjectName(QStringLiteral("metrics"));
@@ -330,9 +330,20 @@ void MainWindow::buildUi()
     // width): the tabs below take what is left.
     runBox->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
     runBox->ensurePolished(); // style sheet fonts applied: its real height
-    runBox->setMinimumHeight(runBox->minimumSizeHint().height());
-    sideLayout->addWidget(runBox);
-    sideLayout->addWidget(m_tabs, 1);
+    runBox->setFixedHeight(runBox->minimumSizeHint().height());
+    // The tabs take what is left (their pages scroll), never the run box's share: a
+    // vertical splitter holds both to their minimum heights (a box layout gave the run box
+    // less than its fixed height at 1024x700, the tabs covering its last lines).
+    m_tabs->setMinimumHeight(200);
+    auto *sideSplit = new QSplitter(Qt::Vertical);
+    sideSplit->setObjectName(QStringLiteral("sideSplitter"));
+    sideSplit->addWidget(runBox);
+    sideSplit->addWidget(m_tabs);
+    sideSplit->setCollapsible(0, false);
+    sideSplit->setCollapsible(1, false);
+    sideSplit->setStretchFactor(0, 0);
+    sideSplit->setStretchFactor(1, 1);
+    sideLayout->addWidget(sideSplit, 1);
     side->setMinimumWidth(340);
 
     m_splitter = new QSplitter(Qt::Horizontal);
@@ -1169,7 +1180,30 @@ QString MainWindow::stateText() const
 void MainWindow::showMessage(const QString &text, bool error)
 {
     m_message = text;
-    m_messageLabel->setText(text);
+    // Two lines at most, broken by hand (no word wrap: the run box's height is fixed), each
+    // elided to the label's width; the whole text on hover and in the status bar.
+    QString shown = text;
+    const int width = m_messageLabel->width() - 4;
+    if (width > 50) {
+        const QFontMetrics fm(m_messageLabel->font());
+        QStringList lines{QString()};
+        for (const QString &word : text.split(QLatin1Char(' '))) {
+            const QString next =
+                lines.last().isEmpty() ? word : lines.last() + QLatin1Char(' ') + word;
+            if (fm.horizontalAdvance(next) <= width || lines.last().isEmpty())
+                lines.last() = next;
+            else
+                lines << word;
+        }
+        if (lines.size() > 2) {
+            lines[1] = lines.mid(1).join(QLatin1Char(' '));
+            lines = lines.mid(0, 2);
+        }
+        for (QString &l : lines)
+            l = fm.elidedText(l, Qt::ElideRight, width); // the cause comes first
+        shown = lines.join(QLatin1Char('\n'));
+    }
+    m_messageLabel->setText(shown);
     m_messageLabel->setToolTip(text);
     m_messageLabel->setStyleSheet(error ? QStringLiteral("color: #b00020;") : QString());
     statusBar()->showMessage(text, error ? 0 : 8000);
@@ -1208,12 +1242,12 @@ void MainWindow::updateStatus()
     const double scale = m_dashboard->displayScale();
     const QString unit = m_dashboard->displayUnit();
     m_metricsLabel->setText(
-        tr("<b>Live metrics</b> (%1 samples): RMSE %2 %3 · MAD %4 %3<br>max overshoot %5 · "
-           "settling %6")
+        tr("<b>RMSE</b> %2 %3 · <b>MAD</b> %4 %3 · %1 samples<br><b>max overshoot</b> %5 · "
+           "<b>settling</b> %6")
             .arg(m_samplesSeen)
-            .arg(fmt(m.rmse * scale))
+            .arg(fmt(m.rmse * scale, 3))
             .arg(unit)
-            .arg(fmt(m.mad * scale))
+            .arg(fmt(m.mad * scale, 3))
             .arg(m.segments > 0 ? fmt(m.maxOvershootPct, 3) + QStringLiteral(" %")
                                 : QStringLiteral("—"))
             .arg(m.segments == 0                 ? QStringLiteral("—")

@@ -551,8 +551,8 @@ private slots:
         QCOMPARE(w->metrics().segments, 0);
         QVERIFY(std::isnan(w->metrics().maxOvershootPct));
         const QString text = child<QLabel>(w.get(), "metrics")->text();
-        QVERIFY2(text.contains(QStringLiteral("max overshoot —")) &&
-                     text.contains(QStringLiteral("settling —")),
+        QVERIFY2(text.contains(QStringLiteral("max overshoot</b> —")) &&
+                     text.contains(QStringLiteral("settling</b> —")),
                  qPrintable(text));
     }
 
@@ -716,6 +716,16 @@ private slots:
                         scrolled = true;
                 if (scrolled)
                     continue;
+                if (c->parentWidget() && !c->isWindow() &&
+                    !c->parentWidget()->rect().contains(c->geometry()))
+                    return QStringLiteral("%1 (%2) sticks out of its parent: %3,%4 %5x%6 in %7x%8")
+                        .arg(c->objectName(), c->metaObject()->className())
+                        .arg(c->x())
+                        .arg(c->y())
+                        .arg(c->width())
+                        .arg(c->height())
+                        .arg(c->parentWidget()->width())
+                        .arg(c->parentWidget()->height());
                 const QSize min = c->minimumSizeHint();
                 if (min.isValid() && c->height() + 1 < min.height())
                     return QStringLiteral("%1 (%2) squeezed: %3 < %4 px high")
@@ -726,6 +736,14 @@ private slots:
             return QString();
         };
         QTest::qWait(200); // polished (style sheet fonts) and laid out
+        {
+            QString why;
+            QVERIFY(!w->openOverlay(QStringLiteral("/nonexistent/a b c d e f g h i j k l m n o "
+                                                   "p q r s t u v w x y z.csv"),
+                                    &why));
+            w->frame();
+            QCoreApplication::processEvents();
+        }
         for (QWidget *root : {child<QWidget>(w.get(), "eStop")->parentWidget(),
                               static_cast<QWidget *>(w->dashboard())}) {
             const QString squeezed = check(root);
