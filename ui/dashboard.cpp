@@ -329,7 +329,7 @@ void Dashboard::replot()
         liveRange(m_t0, m_t1);
     for (PlotView *p : m_plots)
         p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom);
-    if (!m_paused && std::isnan(m_cursorT))
+    if (!m_paused) // also with the cursor resting on a plot: the data under it changes
         updateReadout();
 }
 

@@ -663,6 +663,19 @@ private slots:
         QVERIFY2(image.height() < w->dashboard()->height() - 10,
                  qPrintable(
                      QStringLiteral("%1 vs %2").arg(image.height()).arg(w->dashboard()->height())));
+        // The cursor resting on a plot from before the data came: the read-out follows the
+        // data, it does not keep "no data yet".
+        {
+            auto w3 = makeWindow();
+            w3->dashboard()->setCursorTime(1.0);
+            QVERIFY(w3->dashboard()->cursorText().contains(QLatin1String("no data yet")));
+            startRun(*w3);
+            QTRY_VERIFY_WITH_TIMEOUT(w3->samplesSeen() > 400, 10000);
+            w3->frame();
+            QVERIFY2(!w3->dashboard()->cursorText().contains(QLatin1String("no data yet")),
+                     qPrintable(w3->dashboard()->cursorText()));
+            stopRun(*w3);
+        }
         // An overlay before a run: the read-out reads it, not "no data yet".
         const QString csv = w->runCsvPath();
         auto w2 = makeWindow();
