@@ -23,6 +23,8 @@ constexpr FlagName kFlagNames[] = {
     {kFlagDeviceError, "device_error"},
     {kFlagOverrun, "overrun"},
     {kFlagRateLimited, "rate_limited"},
+    {kFlagRejectedInput, "rejected_input"},
+    {kFlagNonFinite, "non_finite"},
 };
 
 } // namespace

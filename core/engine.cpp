@@ -61,8 +61,33 @@ public:
         }
     }
 
-    const char *checkInput(int status, Sample &) override
+    const char *checkInput(int status, Sample &sample) override
     {
+        EngineEvent notice;
+        while (m_e.m_io.takeNotice(notice.text, sizeof notice.text)) {
+            notice.kind = EngineEvent::Kind::Info;
+            notice.k = m_k;
+            notice.t = m_t;
+            m_e.pushLoopEvent(notice);
+        }
+        if (sample.flags & kFlagRejectedInput) {
+            if (m_rejected++ == 0) {
+                double value = 0.0, lo = 0.0, hi = 0.0;
+                m_e.m_io.rejection(value, lo, hi);
+                EngineEvent ev;
+                ev.kind = EngineEvent::Kind::Info;
+                ev.k = m_k;
+                ev.t = m_t;
+                const char *why = std::isfinite(value) ? "outside" : "not finite, so not in";
+                std::snprintf(ev.text, sizeof ev.text,
+                              "measurement rejected at k = %ld: %.9g is %s the device's input "
+                              "range [%.9g, %.9g]; the controller holds the last valid "
+                              "measurement",
+                              m_k, value, why, lo, hi);
+                m_e.pushLoopEvent(ev);
+            }
+            m_e.m_rejected.store(m_rejected, std::memory_order_relaxed);
+        }
         if (status != static_cast<int>(LoopIo::Status::Stale)) {
             m_stale = 0;
             return nullptr;
@@ -78,6 +103,26 @@ public:
             return m_fault;
         }
         return nullptr;
+    }
+
+    const char *checkOutput(double u, Sample &sample) override
+    {
+        bool finite = std::isfinite(u);
+        const int nTheta = std::clamp(sample.nb + sample.na, 0, kMaxTheta);
+        for (int i = 0; i < nTheta; ++i)
+            finite = finite && std::isfinite(sample.theta[i]);
+        for (int i = 0; i < std::clamp(sample.np, 0, kMaxWeights); ++i)
+            finite = finite && std::isfinite(sample.p[i]);
+        for (int i = 0; i < std::clamp(sample.nq, 0, kMaxWeights); ++i)
+            finite = finite && std::isfinite(sample.q[i]);
+        if (finite)
+            return nullptr;
+        sample.flags |= kFlagNonFinite;
+        std::snprintf(m_fault, sizeof m_fault,
+                      "controller state went non-finite at k = %ld (u = %g, theta, P or Q NaN/Inf); "
+                      "outputs driven to the safe value",
+                      m_k, u);
+        return m_fault;
     }
 
     double filterOutput(double u, Sample &sample) override
@@ -135,6 +180,7 @@ private:
     long m_k = 0;
     double m_t = 0.0;
     int m_stale = 0;
+    std::uint64_t m_rejected = 0;
     bool m_lastEStop = false;
     double m_prev = 0.0;
     bool m_havePrev = false;
@@ -235,6 +281,18 @@ void Engine::threadMain()
     options.samplePeriod = m_config.samplePeriod;
     options.pacing = m_config.pacing;
     m_outcome = m_loop.run(options);
+
+    if (const std::uint64_t rejected = m_rejected.load(std::memory_order_relaxed)) {
+        EngineEvent ev;
+        ev.kind = EngineEvent::Kind::Info;
+        ev.k = m_outcome.cycles > 0 ? m_outcome.cycles - 1 : 0;
+        ev.t = ev.k * m_config.samplePeriod;
+        std::snprintf(ev.text, sizeof ev.text,
+                      "%llu measurement(s) rejected in all (not finite or outside the device's "
+                      "input range; flag rejected_input)",
+                      static_cast<unsigned long long>(rejected));
+        pushLoopEvent(ev);
+    }
 
     if (m_outcome.end == LoopOutcome::End::Fault) {
         EngineEvent ev;

@@ -125,6 +125,8 @@ public:
     /// "SCHED_FIFO 80 and mlockall" or why it was refused (set once the thread started).
     std::string realtimeStatus() const;
     long cyclesDone() const { return m_cycles.load(std::memory_order_relaxed); }
+    /// Measurements the input guard rejected so far (flag rejected_input; any thread).
+    std::uint64_t rejectedInputs() const { return m_rejected.load(std::memory_order_relaxed); }
     const EngineConfig &config() const { return m_config; }
     /// The parameters the loop runs with (as of the last applied change).
     RiasmcParams currentParams() const;
@@ -160,6 +162,7 @@ private:
     std::atomic<double> m_slewRate{0.0};
     std::atomic<bool> m_running{false}, m_finished{false};
     std::atomic<long> m_cycles{0};
+    std::atomic<std::uint64_t> m_rejected{0};
     LatencyHistogram m_latency;
     std::thread m_thread;
     LoopOutcome m_outcome;

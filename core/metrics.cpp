@@ -20,7 +20,7 @@ void MetricsAccumulator::add(const Sample &s)
 {
     if (s.t + 1e-12 < m_tStart)
         return;
-    if (!std::isfinite(s.y) || !std::isfinite(s.u)) {
+    if (!std::isfinite(s.y) || !std::isfinite(s.u) || (s.flags & kFlagNonFinite)) {
         ++m_nonFinite;
         return;
     }

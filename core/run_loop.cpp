@@ -158,6 +158,20 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         double u = m_controller.step(y, yRefNext);
         m_controller.fillSample(sample);
         if (m_hooks) {
+            if (const char *fault = m_hooks->checkOutput(u, sample)) {
+                sample.flags |= kFlagSafeOutput;
+                sample.u = m_io.safeOutput();
+                m_controller.overrideLastInput(sample.u);
+                m_io.write(t, sample.u);
+                m_io.goSafe();
+                m_sink.consume(sample);
+                outcome.end = LoopOutcome::End::Fault;
+                outcome.cycles = k + 1;
+                outcome.message = fault;
+                return outcome;
+            }
+        }
+        if (m_hooks) {
             const double filtered = m_hooks->filterOutput(u, sample);
             if (filtered != u) {
                 m_controller.overrideLastInput(filtered);
@@ -178,6 +192,12 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             outcome.end = LoopOutcome::End::Fault;
             outcome.cycles = k + 1;
             return outcome;
+        }
+        if (writeStatus == LoopIo::Status::Stale) {
+            // The device held its safe output instead: record (and remember) what was applied.
+            sample.u = m_io.safeOutput();
+            sample.flags |= kFlagSafeOutput;
+            m_controller.overrideLastInput(sample.u);
         }
         if (m_hooks)
             m_hooks->endCycle(sample);

@@ -7,6 +7,7 @@
 //   wait for the deadline t0 + k Ts / factor (not in Fast mode)
 //   y(k)   <- io.read(t)
 //   u(k)   <- controller.step(y(k), y*(k+1))
+//   hooks.checkOutput(u, sample)           (non-finite controller state: fault, safe output)
 //   u      <- hooks.filterOutput(u)         (safety layer: limits, rate, e-stop)
 //   io.write(t, u);  sink.consume(sample k)
 //
@@ -19,6 +20,7 @@
 #include "core/sample.h"
 
 #include <atomic>
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -53,7 +55,8 @@ public:
     virtual ~LoopIo() = default;
     /// Real-time: the measurement for cycle time t; may fill sample.extra / nExtra.
     virtual Status read(double t, double &y, Sample &sample) = 0;
-    /// Real-time: apply u for the cycle.
+    /// Real-time: apply u for the cycle. Stale: not applied, the device holds its safe
+    /// output (the loop then records the safe output as applied).
     virtual Status write(double t, double u) = 0;
     /// The output that is safe to hold (e.g. 0 A).
     virtual double safeOutput() const = 0;
@@ -61,6 +64,15 @@ public:
     virtual void goSafe() = 0;
     /// Non-real-time: what went wrong after an Error.
     virtual std::string errorText() const { return {}; }
+    /// Real-time: the oldest event the device reported and the loop has not logged yet (e.g.
+    /// a slave fault and its recovery), copied NUL-terminated into text; false if none.
+    virtual bool takeNotice(char * /*text*/, std::size_t /*capacity*/) { return false; }
+    /// Real-time: whether a measurement was rejected by the input guard (DeviceIo), with the
+    /// last rejected value and the accepted range (for the event log).
+    virtual bool rejection(double & /*value*/, double & /*min*/, double & /*max*/) const
+    {
+        return false;
+    }
 };
 
 /// A simulated plant as a LoopIo: write(u) advances the plant one sample.
@@ -99,6 +111,9 @@ public:
     {
         return nullptr;
     }
+    /// After the controller step (u and the controller's fields of the sample filled):
+    /// returns a fault text to end the run with the safe output driven, or nullptr.
+    virtual const char *checkOutput(double /*u*/, Sample & /*sample*/) { return nullptr; }
     /// The safety layer: returns the output to write; may set flags in the sample.
     virtual double filterOutput(double u, Sample & /*sample*/) { return u; }
     /// After the write, with the complete sample (timing statistics).

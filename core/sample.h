@@ -26,6 +26,12 @@ enum SampleFlag : std::uint32_t
     kFlagDeviceError = 1u << 6, ///< engine: device reported an error
     kFlagOverrun = 1u << 7,     ///< engine: the cycle missed its deadline
     kFlagRateLimited = 1u << 8, ///< engine: the slew-rate limit changed u
+    /// engine: the device's measurement was not finite or outside its declared input range;
+    /// the controller was given the last valid one (the y column holds that value)
+    kFlagRejectedInput = 1u << 9,
+    /// engine: the controller's output or state (theta, P, Q) went non-finite; the safe
+    /// output was driven and the run ended as a fault
+    kFlagNonFinite = 1u << 10,
 };
 
 struct Sample

@@ -1,5 +1,5 @@
 # The device interface (Qt-free) and one folder per backend plugin.
-add_library(riasmc_device STATIC device.cpp device.h)
+add_library(riasmc_device STATIC device.cpp device.h latest_value.h)
 target_include_directories(riasmc_device PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_device PRIVATE riasmc_warnings)
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 namespace riasmc::dev {
@@ -19,6 +20,63 @@ const char *toString(DeviceState state)
         return "error";
     }
     return "?";
+}
+
+std::string printableText(const char *text, std::size_t length, std::size_t maxBytes)
+{
+    std::string out;
+    const auto *p = reinterpret_cast<const unsigned char *>(text);
+    const std::size_t n = length < maxBytes ? length : maxBytes;
+    auto escape = [&out](unsigned char c) {
+        static const char hex[] = "0123456789abcdef";
+        out += "\\x";
+        out += hex[c >> 4];
+        out += hex[c & 15];
+    };
+    std::size_t i = 0;
+    while (i < n) {
+        const unsigned char c = p[i];
+        if (c < 0x80) {
+            if (c < 0x20 || c == 0x7f)
+                escape(c);
+            else
+                out += static_cast<char>(c);
+            ++i;
+            continue;
+        }
+        // A UTF-8 sequence: its length from the lead byte, continuation bytes 10xxxxxx,
+        // no overlong forms, no surrogates, at most U+10FFFF.
+        int len = 0;
+        std::uint32_t cp = 0;
+        if (c >= 0xc2 && c <= 0xdf) {
+            len = 2;
+            cp = c & 0x1f;
+        } else if (c >= 0xe0 && c <= 0xef) {
+            len = 3;
+            cp = c & 0x0f;
+        } else if (c >= 0xf0 && c <= 0xf4) {
+            len = 4;
+            cp = c & 0x07;
+        }
+        bool ok = len > 0 && i + static_cast<std::size_t>(len) <= n;
+        for (int j = 1; ok && j < len; ++j) {
+            const unsigned char cc = p[i + static_cast<std::size_t>(j)];
+            ok = (cc & 0xc0) == 0x80;
+            cp = (cp << 6) | (cc & 0x3f);
+        }
+        ok = ok && !(len == 3 && cp < 0x800) && !(len == 4 && (cp < 0x10000 || cp > 0x10ffff)) &&
+             !(cp >= 0xd800 && cp <= 0xdfff) && !(cp >= 0x80 && cp <= 0x9f);
+        if (!ok) {
+            escape(c);
+            ++i;
+            continue;
+        }
+        out.append(text + i, static_cast<std::size_t>(len));
+        i += static_cast<std::size_t>(len);
+    }
+    if (length > maxBytes)
+        out += "...";
+    return out;
 }
 
 std::string toText(const SettingValue &value)
@@ -56,6 +114,12 @@ SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type ty
     return s;
 }
 
+SettingSpec withCheck(SettingSpec spec, std::function<std::string(const SettingValue &)> check)
+{
+    spec.check = std::move(check);
+    return spec;
+}
+
 Result Device::configure(const Settings &settings)
 {
     const DeviceState s = state();
@@ -68,7 +132,7 @@ Result Device::configure(const Settings &settings)
         return v;
     Result r = doConfigure(full);
     if (!r) {
-        m_lastError = r.message;
+        setError(r.message);
         doCleanup();
         m_state.store(DeviceState::Unconfigured, std::memory_order_release);
         return r;
@@ -87,7 +151,7 @@ Result Device::activate()
                                ", it must be configured (inactive) first");
     Result r = doActivate();
     if (!r) {
-        m_lastError = r.message;
+        setError(r.message);
         return r;
     }
     m_state.store(DeviceState::Active, std::memory_order_release);
@@ -104,7 +168,7 @@ Result Device::deactivate()
     Result r = doDeactivate();
     m_state.store(DeviceState::Inactive, std::memory_order_release);
     if (!r)
-        m_lastError = r.message;
+        setError(r.message);
     return r;
 }
 
@@ -147,12 +211,41 @@ IoStatus Device::write(double t, double u)
 
 std::string Device::lastError() const
 {
-    return m_lastError;
+    char copy[kMaxErrorText + 1];
+    {
+        std::lock_guard<std::mutex> lock(m_errorMutex);
+        std::memcpy(copy, m_lastError, sizeof copy);
+    }
+    return copy;
 }
 
-void Device::setError(const std::string &message)
+namespace {
+
+/// printableText() into a fixed buffer, without allocating: control characters become '?'
+/// (the full \xHH escaping needs room to grow; this is for the real-time paths).
+void copyPrintable(char *dst, std::size_t capacity, const char *src)
 {
-    m_lastError = message;
+    std::size_t n = 0;
+    for (; src && src[n] && n + 1 < capacity; ++n) {
+        const auto c = static_cast<unsigned char>(src[n]);
+        dst[n] = (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
+    }
+    dst[n] = '\0';
+}
+
+} // namespace
+
+void Device::setError(const char *message)
+{
+    std::lock_guard<std::mutex> lock(m_errorMutex);
+    copyPrintable(m_lastError, sizeof m_lastError, message);
+}
+
+void Device::postNotice(const char *text)
+{
+    Notice n;
+    copyPrintable(n.text, sizeof n.text, text);
+    m_notices.tryPush(n);
 }
 
 namespace {
@@ -188,6 +281,12 @@ std::string describeValid(const SettingSpec &spec)
     return os.str();
 }
 
+/// A value as a message shows it: printable, at most 80 bytes of it.
+std::string shownValue(const SettingValue &value)
+{
+    return printableText(toText(value), 80);
+}
+
 } // namespace
 
 Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Settings *out)
@@ -204,10 +303,10 @@ Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Sett
             std::string known;
             for (const SettingSpec &candidate : info.settings)
                 known += (known.empty() ? "" : ", ") + candidate.key;
-            return Result::failure("device." + key + ": unknown setting of the '" + info.name +
+            return Result::failure("device." + printableText(key, 80) + ": unknown setting of the '" + info.name +
                                    "' backend (known: " + (known.empty() ? "none" : known) + ")");
         }
-        const std::string bad = "device." + key + " = " + toText(value) + " is invalid: expected " +
+        const std::string bad = "device." + key + " = " + shownValue(value) + " is invalid: expected " +
                                 describeValid(*spec);
         SettingValue v = value;
         switch (spec->type) {
@@ -253,6 +352,13 @@ Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Sett
                 return Result::failure(bad);
             break;
         }
+        }
+        if (spec->check) {
+            const std::string why = spec->check(v);
+            if (!why.empty()) {
+                return Result::failure("device." + key + " = " + shownValue(value) +
+                                       " is invalid: " + why);
+            }
         }
         full[key] = v;
     }

@@ -20,11 +20,16 @@
 //    I/O thread.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "core/spsc_ring.h"
 
 namespace riasmc::dev {
 
@@ -54,6 +59,10 @@ struct SettingSpec
     std::vector<std::string> choices; ///< Choice: the allowed strings
     std::string unit;
     std::string help;
+    /// Optional check of a value of the right type and range (e.g. "not empty", "an IPv4
+    /// address"): returns "" when valid, else why not ("expected ..."). validateSettings() runs it, so
+    /// such values are refused before anything runs, as invalid input.
+    std::function<std::string(const SettingValue &)> check;
 };
 
 struct Range
@@ -97,6 +106,9 @@ enum class IoStatus
     Ok,      ///< fresh value exchanged
     Stale,   ///< no fresh measurement this cycle; the value is the last one
     Refused, ///< not allowed in this lifecycle state (nothing reached the hardware)
+    /// write(): not applied; the device holds its safe output for now (e.g. while a slave
+    /// fault is being recovered). The loop records the safe output as what was applied.
+    Held,
     Error    ///< the device failed; the engine goes safe
 };
 
@@ -152,8 +164,21 @@ public:
     IoStatus write(double t, double u);
 
     DeviceState state() const { return m_state.load(std::memory_order_acquire); }
-    /// Message of the last failure (non-real-time).
+    /// Message of the last failure (non-real-time; any thread: published under a lock held
+    /// only for a copy of at most kMaxErrorText bytes).
     std::string lastError() const;
+    static constexpr std::size_t kMaxErrorText = 480;
+
+    /// An event the backend reports while running (e.g. a slave fault and its recovery),
+    /// for the run's event log.
+    struct Notice
+    {
+        char text[192] = {};
+    };
+    /// Real-time safe (control thread, the one consumer): the oldest notice not yet taken.
+    bool takeNotice(Notice &out) { return m_notices.pop(out); }
+    /// Notices lost because the consumer did not take them in time.
+    std::uint64_t droppedNotices() const { return m_notices.drops(); }
     virtual DeviceStats stats() const { return {}; }
     /// The last fault the backend handled by itself without an error (e.g. a terminal that
     /// dropped out of OP and was recovered); empty when there was none (non-real-time).
@@ -174,13 +199,30 @@ protected:
     virtual IoStatus doWrite(double t, double u) = 0;
     /// Called when read/write report Error: drive the safe output if the link allows.
     virtual void doSafeOutput() {}
-    /// For backends' I/O threads: record a failure message (non-real-time contexts only).
-    void setError(const std::string &message);
+    /// Records a failure message (sanitised, cut at kMaxErrorText). Any thread; does not
+    /// allocate (a fixed buffer under a briefly held lock), so a control thread may call it.
+    void setError(const char *message);
+    void setError(const std::string &message) { setError(message.c_str()); }
+    /// For one writer thread at a time (the backend's I/O thread): queue a notice (sanitised,
+    /// truncated to fit). Does not allocate.
+    void postNotice(const char *text);
 
 private:
     std::atomic<DeviceState> m_state{DeviceState::Unconfigured};
-    std::string m_lastError;
+    mutable std::mutex m_errorMutex;
+    char m_lastError[kMaxErrorText + 1] = {};
+    riasmc::SpscRing<Notice> m_notices{32};
 };
+
+/// Device-supplied text made safe for files and terminals: valid UTF-8 is kept, except
+/// control characters (C0 incl. CR, LF, TAB, ESC, BEL; DEL; C1), which, like bytes that are
+/// not valid UTF-8, are written as \xHH; at most maxBytes of input are kept (then "...").
+/// Every backend passes what a device says (names, units, error texts) through it.
+std::string printableText(const char *text, std::size_t length, std::size_t maxBytes = 256);
+inline std::string printableText(const std::string &text, std::size_t maxBytes = 256)
+{
+    return printableText(text.data(), text.size(), maxBytes);
+}
 
 /// Text form of a setting value (for messages and CSV headers).
 std::string toText(const SettingValue &value);
@@ -190,5 +232,7 @@ SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type ty
                         SettingValue defaultValue, std::string unit, std::string help,
                         double min = 0.0, double max = 0.0, bool hasRange = false,
                         std::vector<std::string> choices = {});
+/// The same with a check (SettingSpec::check).
+SettingSpec withCheck(SettingSpec spec, std::function<std::string(const SettingValue &)> check);
 
 } // namespace riasmc::dev

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <poll.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace riasmc::ec {
@@ -25,14 +26,6 @@ bool parseAddress(const std::string &host, int port, sockaddr_in *addr, std::str
         return false;
     }
     return true;
-}
-
-timespec toTimespec(long us)
-{
-    timespec ts{};
-    ts.tv_sec = us / 1000000;
-    ts.tv_nsec = (us % 1000000) * 1000;
-    return ts;
 }
 
 } // namespace
@@ -123,29 +116,45 @@ long EcUdpTransport::receive(std::uint8_t *buffer, std::size_t capacity, long ti
 {
     if (m_fd < 0)
         return -1;
-    pollfd pfd{m_fd, POLLIN, 0};
-    const timespec ts = toTimespec(timeoutUs < 0 ? 0 : timeoutUs);
-    const int r = ::ppoll(&pfd, 1, &ts, nullptr);
-    if (r == 0)
-        return 0;
-    if (r < 0)
-        return errno == EINTR ? 0 : -1;
-    sockaddr_in from{};
-    socklen_t fromLen = sizeof from;
-    const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
-                                 reinterpret_cast<sockaddr *>(&from), &fromLen);
-    if (n < 0) {
-        // ECONNREFUSED: nobody listens at the peer (an ICMP came back); report as timeout.
-        if (errno == EAGAIN || errno == ECONNREFUSED || errno == EINTR)
+    // Until the deadline: an empty datagram, a refused send's ICMP or a spurious wake-up is
+    // not a reply and not the end of the wait (a flood of empty datagrams must not look like
+    // lost frames).
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const long long deadlineNs = static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec +
+                                 static_cast<long long>(timeoutUs < 0 ? 0 : timeoutUs) * 1000LL;
+    for (;;) {
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        const long long leftNs =
+            deadlineNs - (static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec);
+        const timespec ts{static_cast<time_t>(leftNs > 0 ? leftNs / 1000000000LL : 0),
+                          static_cast<long>(leftNs > 0 ? leftNs % 1000000000LL : 0)};
+        pollfd pfd{m_fd, POLLIN, 0};
+        const int r = ::ppoll(&pfd, 1, &ts, nullptr);
+        if (r < 0 && errno != EINTR)
+            return -1;
+        if (r > 0) {
+            sockaddr_in from{};
+            socklen_t fromLen = sizeof from;
+            const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
+                                         reinterpret_cast<sockaddr *>(&from), &fromLen);
+            if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR) {
+                m_lastError = std::string("UDP receive: ") + std::strerror(errno);
+                return -1;
+            }
+            if (n > 0) {
+                if (m_server) {
+                    m_peer = from;
+                    m_havePeer = true;
+                }
+                return static_cast<long>(n);
+            }
+            if (n == 0)
+                ++m_emptyDatagrams; // skipped
+        }
+        if (leftNs <= 0)
             return 0;
-        m_lastError = std::string("UDP receive: ") + std::strerror(errno);
-        return -1;
     }
-    if (m_server) {
-        m_peer = from;
-        m_havePeer = true;
-    }
-    return static_cast<long>(n);
 }
 
 std::string EcUdpTransport::describe() const

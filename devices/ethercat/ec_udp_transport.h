@@ -26,6 +26,8 @@ public:
     dev::Result openClient(const std::string &host, int port);
     dev::Result openServer(const std::string &host, int port);
     int boundPort() const { return m_boundPort; }
+    /// Empty datagrams received and skipped (not replies, not timeouts).
+    std::uint64_t emptyDatagrams() const { return m_emptyDatagrams; }
 
     bool send(const std::uint8_t *payload, std::size_t size) override;
     long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) override;
@@ -41,6 +43,7 @@ private:
     std::string m_host;
     int m_port = 0;
     int m_boundPort = 0;
+    std::uint64_t m_emptyDatagrams = 0;
 };
 
 } // namespace riasmc::ec

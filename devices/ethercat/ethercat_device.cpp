@@ -3,6 +3,7 @@
 #include "devices/ethercat/ec_raw_transport.h"
 #include "devices/ethercat/ec_udp_transport.h"
 
+#include <arpa/inet.h>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -112,8 +113,14 @@ dev::DeviceInfo EthercatDevice::describe()
             "udp: EtherCAT over UDP (port 34980); raw: Ethernet frames on an interface "
             "(needs CAP_NET_RAW)",
             0, 0, false, {"udp", "raw"}),
-        dev::makeSetting("host", "UDP host", T::String, std::string("127.0.0.1"), "",
-                         "IPv4 address of the UDP segment (transport udp)"),
+        dev::withCheck(dev::makeSetting("host", "UDP host", T::String, std::string("127.0.0.1"),
+                                        "", "IPv4 address of the UDP segment (transport udp)"),
+                       [](const dev::SettingValue &v) {
+                           in_addr a{};
+                           return inet_pton(AF_INET, std::get<std::string>(v).c_str(), &a) == 1
+                                      ? std::string()
+                                      : std::string("expected an IPv4 address such as 127.0.0.1");
+                       }),
         dev::makeSetting("port", "UDP port", T::Int, 34980LL, "", "UDP port of the segment", 1,
                          65535, true),
         dev::makeSetting("interface", "Network interface", T::String, std::string(""), "",
@@ -124,9 +131,19 @@ dev::DeviceInfo EthercatDevice::describe()
             "frame_timeout_us", "Frame timeout", T::Int, 0LL, "us",
             "reply timeout of one frame; 0: two cycles, at most 2000 us (SOEM's default)", 0,
             100000, true),
-        dev::makeSetting("terminals", "Expected terminals", T::String,
-                         std::string("EK1100,EL4102,EL3102"), "",
-                         "terminals in segment order: names or product codes, comma separated"),
+        dev::withCheck(
+            dev::makeSetting("terminals", "Expected terminals", T::String,
+                             std::string("EK1100,EL4102,EL3102"), "",
+                             "terminals in segment order: names or product codes, comma separated"),
+            [](const dev::SettingValue &v) {
+                std::vector<std::uint32_t> list;
+                const dev::Result r = parseTerminals(std::get<std::string>(v), &list);
+                const std::string prefix = "device.terminals: ";
+                if (r)
+                    return std::string();
+                return r.message.rfind(prefix, 0) == 0 ? r.message.substr(prefix.size())
+                                                       : r.message;
+            }),
         dev::makeSetting("output_channel", "EL4102 channel", T::Int, 1LL, "",
                          "analog output channel driving the V/I converter", 1, 2, true),
         dev::makeSetting("input_channel", "EL3102 channel", T::Int, 1LL, "",
@@ -281,7 +298,7 @@ dev::Result EthercatDevice::doActivate()
         return r;
     }
     m_epoch = monotonicNow();
-    m_sampleMono = -1.0;
+    m_latest.publish(Published{}); // nothing fresh until the first exchange in OP
     // A first measurement in OP, so that the first read() after activate() is fresh.
     const EcCycleResult first = m_master->exchange();
     m_master->setFrameTimeoutUs(m_frameTimeoutUs);
@@ -333,45 +350,25 @@ void EthercatDevice::doCleanup()
 
 void EthercatDevice::publish(double y, double deviceTime, int wkc, int al)
 {
-    const std::uint32_t s = m_seq.load(std::memory_order_relaxed);
-    m_seq.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    m_y.store(y, std::memory_order_relaxed);
-    m_sampleTime.store(deviceTime, std::memory_order_relaxed);
-    m_sampleMono.store(monotonicNow(), std::memory_order_relaxed);
-    m_wkc.store(wkc, std::memory_order_relaxed);
-    m_al.store(al, std::memory_order_relaxed);
-    m_seq.store(s + 2, std::memory_order_release);
+    m_latest.publish(Published{y, deviceTime, monotonicNow(), wkc, al});
 }
 
 dev::IoStatus EthercatDevice::doRead(double /*t*/, dev::Measurement &out)
 {
     if (m_failed.load(std::memory_order_acquire))
         return dev::IoStatus::Error;
-    double y = 0.0, time = 0.0, mono = -1.0;
-    int wkc = 0, al = 0;
-    for (;;) {
-        const std::uint32_t s1 = m_seq.load(std::memory_order_acquire);
-        y = m_y.load(std::memory_order_relaxed);
-        time = m_sampleTime.load(std::memory_order_relaxed);
-        mono = m_sampleMono.load(std::memory_order_relaxed);
-        wkc = m_wkc.load(std::memory_order_relaxed);
-        al = m_al.load(std::memory_order_relaxed);
-        std::atomic_thread_fence(std::memory_order_acquire);
-        const std::uint32_t s2 = m_seq.load(std::memory_order_relaxed);
-        if (!(s1 & 1) && s1 == s2)
-            break;
-    }
-    out.y = y;
-    out.deviceTime = time;
+    m_latest.take(m_lastRead); // wait-free: the newest value, whatever the I/O thread does
+    const Published &p = m_lastRead;
+    out.y = p.y;
+    out.deviceTime = p.deviceTime;
     out.nExtra = 4;
-    out.extra[0] = wkc;
-    out.extra[1] = al;
+    out.extra[0] = p.wkc;
+    out.extra[1] = p.al;
     out.extra[2] = static_cast<double>(m_slaveFaults.load(std::memory_order_relaxed));
     out.extra[3] = static_cast<double>(m_lost.load(std::memory_order_relaxed));
     // Fresh: a valid reply within two cycles plus the frame timeout.
     const double maxAge = 2.0 * m_period + m_frameTimeoutUs * 1e-6;
-    const bool fresh = mono >= 0.0 && monotonicNow() - mono <= maxAge;
+    const bool fresh = p.mono >= 0.0 && monotonicNow() - p.mono <= maxAge;
     if (state() != dev::DeviceState::Active || m_faultActive.load(std::memory_order_acquire) ||
         !fresh) {
         m_staleReads.fetch_add(1, std::memory_order_relaxed);
@@ -385,7 +382,9 @@ dev::IoStatus EthercatDevice::doWrite(double /*t*/, double u)
     if (m_failed.load(std::memory_order_acquire))
         return dev::IoStatus::Error;
     m_command.store(std::isfinite(u) ? u : 0.0, std::memory_order_relaxed);
-    return dev::IoStatus::Ok;
+    // While a slave fault is recovered the I/O thread puts 0 on the wire, not u.
+    return m_faultActive.load(std::memory_order_acquire) ? dev::IoStatus::Held
+                                                         : dev::IoStatus::Ok;
 }
 
 void EthercatDevice::doSafeOutput()
@@ -426,6 +425,7 @@ void EthercatDevice::superviseAndRecover(const EcCycleResult &r, double now)
         m_master->readAlStatus();
         setFault("EtherCAT: slave fault during operation: " + m_master->describeStates() +
                  "; outputs set to 0, recovery started");
+        postNotice(lastFault().c_str());
         m_faultStart = now;
         m_phase = RecoveryPhase::Acknowledge;
         m_phaseStart = now;
@@ -436,6 +436,9 @@ void EthercatDevice::superviseAndRecover(const EcCycleResult &r, double now)
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.0f ms", (now - m_faultStart) * 1e3);
         setFault(lastFault() + "; recovered to OP after " + buf);
+        postNotice((std::string("EtherCAT: the segment recovered to OP after ") + buf +
+                    "; outputs live again")
+                       .c_str());
         return;
     }
     if (now - m_faultStart > m_recoveryTimeout) {
@@ -507,6 +510,10 @@ void EthercatDevice::ioLoop()
         default:
             break;
         }
+        // Supervision first: a measurement showing a slave out of OP is published after the
+        // fault flag is set, so that the cycle that reads it also finds its output held.
+        if (!m_failed.load(std::memory_order_relaxed) && r.status != EcCycleResult::Status::Lost)
+            superviseAndRecover(r, now);
         if (r.ok()) {
             m_consecutiveInvalid = 0;
             publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), now - m_epoch,
@@ -532,8 +539,6 @@ void EthercatDevice::ioLoop()
                      "; last: " + why + "); outputs are driven to 0");
             }
         }
-        if (!m_failed.load(std::memory_order_relaxed) && r.status != EcCycleResult::Status::Lost)
-            superviseAndRecover(r, now);
 
         next.tv_nsec += periodNs;
         while (next.tv_nsec >= 1000000000L) {

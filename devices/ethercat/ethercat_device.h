@@ -24,13 +24,17 @@
 //
 // Threading (see devices/device.h): configure/activate/deactivate/cleanup/info/lastFault are
 // non-real-time. read()/write()/stats() are real-time safe: they exchange the newest values
-// with the I/O thread through atomics (a sequence lock for the measurement), never block
-// and never allocate.
+// with the I/O thread through atomics and a wait-free latest-value slot (the measurement;
+// devices/latest_value.h, as the serial backend), never block, never retry and never
+// allocate. While a slave fault is being recovered write() returns IoStatus::Held (the
+// outputs are 0 on the wire, and the run records 0); the fault and its recovery are posted
+// as notices for the run's event log.
 
 #include "devices/device.h"
 #include "devices/ethercat/ec_master.h"
 #include "devices/ethercat/ec_process_mapping.h"
 #include "devices/ethercat/ec_transport.h"
+#include "devices/latest_value.h"
 
 #include <algorithm>
 #include <atomic>
@@ -131,13 +135,17 @@ private:
     std::atomic<bool> m_faultActive{false};
     double m_epoch = 0.0;
 
-    // Newest measurement (sequence lock).
-    std::atomic<std::uint32_t> m_seq{0};
-    std::atomic<double> m_y{0.0};
-    std::atomic<double> m_sampleTime{0.0};
-    std::atomic<double> m_sampleMono{-1.0};
-    std::atomic<int> m_wkc{0};
-    std::atomic<int> m_al{0};
+    // Newest measurement: I/O thread (or the owner at start-up) -> control thread.
+    struct Published
+    {
+        double y = 0.0;
+        double deviceTime = 0.0;
+        double mono = -1.0; ///< monotonic time of the reply; < 0: none yet
+        int wkc = 0;
+        int al = 0;
+    };
+    dev::LatestValue<Published> m_latest;
+    Published m_lastRead; ///< control thread: the newest value taken
 
     // Counters.
     std::atomic<std::uint64_t> m_framesSent{0};

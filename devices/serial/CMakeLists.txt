@@ -21,7 +21,7 @@ set_target_properties(riasmc_serial_codec PROPERTIES AUTOMOC OFF)
 add_library(riasmc_serial_host STATIC
   host/serial_device.cpp host/serial_device.h
   host/serial_link.cpp host/serial_link.h
-  host/latest_value.h
+  ../latest_value.h
 )
 target_include_directories(riasmc_serial_host PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_serial_host PUBLIC riasmc_device riasmc_serial_codec Qt6::Core Qt6::SerialPort

@@ -3,3 +3,4 @@ riasmc_add_qtest(tst_engine_noalloc SOURCES tst_engine_noalloc.cpp LIBS riasmc_e
 riasmc_add_qtest(tst_recorder SOURCES tst_recorder.cpp LIBS riasmc_engine LABELS engine TIMEOUT 120)
 add_dependencies(tst_recorder riasmc-tuner)
 riasmc_add_qtest(bench_latency SOURCES bench_latency.cpp LIBS riasmc_engine LABELS bench TIMEOUT 300)
+riasmc_add_qtest(tst_input_guard SOURCES tst_input_guard.cpp LIBS riasmc_engine LABELS engine TIMEOUT 60)

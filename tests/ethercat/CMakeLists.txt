@@ -33,3 +33,11 @@ set_tests_properties(bench_ethercat_cycle PROPERTIES LABELS bench TIMEOUT 60)
 riasmc_add_qtest(tst_ethercat_cli SOURCES tst_ethercat_cli.cpp ../common/tuner_process.h
   LABELS ethercat TIMEOUT 120)
 add_dependencies(tst_ethercat_cli riasmc-tuner riasmc-ethercat-sim riasmc_device_ethercat)
+
+# The frame parser under libFuzzer (clang++; skipped without it), a fixed number of runs.
+find_program(RIASMC_CLANGXX NAMES clang++ clang++-14 clang++-15)
+add_test(NAME ethercat_frame_libfuzzer COMMAND sh ${PROJECT_SOURCE_DIR}/tests/serial/run_libfuzzer.sh
+  "${RIASMC_CLANGXX}" ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000
+  tests/ethercat/fuzz_ec_frame.cpp devices/ethercat/ec_frame.cpp)
+set_tests_properties(ethercat_frame_libfuzzer PROPERTIES SKIP_RETURN_CODE 77
+  LABELS "ethercat;fuzz" TIMEOUT 300)

@@ -152,6 +152,44 @@ private slots:
         for (const QStringList &row : t.rows)
             flagged += row[t.column("ec_al_status")] != QLatin1String("8") ? 1 : 0;
         QVERIFY(flagged >= 1);
+        // What was really output: 0 while the outputs were forced to 0 (a cycle at the edge of
+        // the recovery may already be live again).
+        int liveWhileOut = 0, held = 0;
+        for (int i = 0; i < t.rows.size(); ++i)
+            if (t.rows[i][t.column("ec_al_status")] != QLatin1String("8")) {
+                liveWhileOut += t.number(i, "u") != 0.0 ? 1 : 0;
+                held += t.rows[i][t.column("flags")].contains("safe_output") ? 1 : 0;
+            }
+        QVERIFY2(liveWhileOut <= 1, qPrintable(QString::number(liveWhileOut)));
+        QVERIFY(held >= 1);
+        // The fault and its recovery are in the run's event log.
+        QFile events(m_dir.filePath("fault.events.csv"));
+        QVERIFY(events.open(QIODevice::ReadOnly));
+        const QString log = QString::fromUtf8(events.readAll());
+        QVERIFY2(log.contains("slave fault during operation") && log.contains("recovered to OP"),
+                 qPrintable(log));
+    }
+
+    void invalidHostIsRefusedBeforeAnythingRuns()
+    {
+        const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
+                                          "device.type=ethercat", "--set",
+                                          "device.host=not.a.host"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.host") && r.err.contains("not.a.host") &&
+                     r.err.contains("IPv4"),
+                 qPrintable(r.err));
+    }
+
+    void forcedErrorOnAMissingTerminalIsRefused()
+    {
+        SimulatorProcess sim;
+        const QString line = sim.start(kSim, {"--udp", "127.0.0.1:0", "--force-error", "9@1"},
+                                       "riasmc-ethercat-sim: serving", 3000);
+        QVERIFY(line.isEmpty());
+        sim.stop();
+        QVERIFY2(sim.output().contains("--force-error 9") && sim.output().contains("1..3"),
+                 qPrintable(sim.output()));
     }
 
     void lostFramesTripTheWatchdogKeepTheRecordAndExit3()

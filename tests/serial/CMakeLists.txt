@@ -30,9 +30,18 @@ set_tests_properties(serial_firmware_build PROPERTIES LABELS "serial;firmware" T
 
 # Bonus: the decoder under libFuzzer (clang++), a fixed number of runs.
 find_program(RIASMC_CLANGXX NAMES clang++ clang++-14 clang++-15)
-add_test(NAME serial_decoder_libfuzzer COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh
-  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000)
-set_tests_properties(serial_decoder_libfuzzer PROPERTIES SKIP_RETURN_CODE 77 LABELS "serial;fuzz" TIMEOUT 300)
+set(RIASMC_RUN_LIBFUZZER ${CMAKE_CURRENT_SOURCE_DIR}/run_libfuzzer.sh CACHE INTERNAL "")
+add_test(NAME serial_decoder_libfuzzer COMMAND sh ${RIASMC_RUN_LIBFUZZER}
+  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000
+  tests/serial/fuzz_frame_decoder.cpp devices/serial/codec/crc16.cpp devices/serial/codec/cobs.cpp
+  devices/serial/codec/frame_encoder.cpp devices/serial/codec/frame_decoder.cpp)
+# The message layer (INFO strings and ranges, MEASUREMENT, ERROR) and the host's sanitising of
+# device text.
+add_test(NAME serial_messages_libfuzzer COMMAND sh ${RIASMC_RUN_LIBFUZZER}
+  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000
+  tests/serial/fuzz_messages.cpp devices/serial/codec/messages.cpp devices/device.cpp)
+set_tests_properties(serial_decoder_libfuzzer serial_messages_libfuzzer PROPERTIES
+  SKIP_RETURN_CODE 77 LABELS "serial;fuzz" TIMEOUT 300)
 
 # The pty timing test (>= 99 % fresh cycles at 200 Hz) must not share the CPUs with other
 # tests: the pty's kernel worker runs at normal priority.
@@ -43,3 +52,8 @@ riasmc_add_qtest(tst_serial_cli SOURCES tst_serial_cli.cpp ../common/tuner_proce
   LABELS serial TIMEOUT 120)
 add_dependencies(tst_serial_cli riasmc-tuner riasmc-serial-sim riasmc_device_serial)
 set_tests_properties(tst_serial_cli PROPERTIES RUN_SERIAL TRUE)
+
+# The command line against a hostile device (tests/serial/hostile_device.h) on a real pty.
+riasmc_add_qtest(tst_serial_hostile SOURCES tst_serial_hostile.cpp hostile_device.h
+  ../common/tuner_process.h LIBS riasmc_serial_sim LABELS serial TIMEOUT 180)
+add_dependencies(tst_serial_hostile riasmc-tuner riasmc_device_serial)

@@ -1,6 +1,6 @@
 // LatestValue: across two threads the reader only ever sees whole values that were
 // published, in publication order, and it learns exactly when one is new.
-#include "devices/serial/host/latest_value.h"
+#include "devices/latest_value.h"
 
 #include <QTest>
 #include <atomic>

@@ -149,6 +149,49 @@ private slots:
         }
     }
 
+    void delayedStreamDoesNotLookLikeADisarmAtTheStart()
+    {
+        // Measurements taken before ARM arrive after its ACK when the link delays them: they
+        // say "not armed" and must not end the run at k = 0.
+        for (const char *delay : {"5", "30"}) {
+            SimulatorProcess sim;
+            const QString port = startSim(sim, {"--delay", delay});
+            QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+            const ProcessResult r =
+                runTuner(runArgs(port, m_dir.filePath(QStringLiteral("delay%1.csv").arg(delay)),
+                                 1.0) +
+                         QStringList{"--set", "device.watchdog_ms=1000"});
+            QVERIFY2(r.code == 0, qPrintable(QString(delay) + ": " + r.err + r.out));
+        }
+    }
+
+    void boardThatBootsAfterThePortOpensConnectsWithTheDefaults()
+    {
+        // An Arduino resets when its port opens; its bootloader runs before the firmware.
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {"--boot-delay", "1500"});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("boot.csv"), 0.5));
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        // Longer than boot_ms + timeout_ms: refused, saying how long it waited.
+        SimulatorProcess slow;
+        const QString port2 = startSim(slow, {"--boot-delay", "4000"});
+        QVERIFY(!port2.isEmpty());
+        const ProcessResult r2 = runTuner(runArgs(port2, m_dir.filePath("slow.csv"), 0.5) +
+                                          QStringList{"--set", "device.boot_ms=1000"});
+        QCOMPARE(r2.code, 3);
+        QVERIFY2(r2.err.contains("device.boot_ms 1000"), qPrintable(r2.err));
+    }
+
+    void emptyPortIsInvalidInputNotAFault()
+    {
+        const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
+                                          "device.type=serial", "--set", "device.port="});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.port") && r.err.contains("/dev/ttyACM0"),
+                 qPrintable(r.err));
+    }
+
     void invalidSettingIsRefusedWithItsRange()
     {
         const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",

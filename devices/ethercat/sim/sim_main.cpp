@@ -197,6 +197,17 @@ int main(int argc, char **argv)
             usageError("unknown option " + opt);
     }
 
+    if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
+        usageError("--force-error " + std::to_string(cfg.forceErrorPosition) +
+                   "@...: the segment has " + std::to_string(cfg.terminals.size()) +
+                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) +
+                   ")");
+    for (const auto &[pos, code] : cfg.productOverrides)
+        if (pos > static_cast<int>(cfg.terminals.size()))
+            usageError("--product " + std::to_string(pos) + "=...: the segment has " +
+                       std::to_string(cfg.terminals.size()) + " terminals (valid positions: 1.." +
+                       std::to_string(cfg.terminals.size()) + ")");
+
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
 #if defined(RIASMC_HAVE_SMA_PLANT)

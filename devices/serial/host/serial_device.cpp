@@ -56,15 +56,25 @@ DeviceInfo SerialDevice::describe()
 
     using T = SettingSpec::Type;
     info.settings = {
-        makeSetting("port", "Serial port", T::String, std::string("/dev/ttyACM0"), "",
-                    "device path, e.g. /dev/ttyACM0, /dev/ttyUSB0 or the PTY riasmc-serial-sim "
-                    "prints"),
+        withCheck(makeSetting("port", "Serial port", T::String, std::string("/dev/ttyACM0"), "",
+                              "device path, e.g. /dev/ttyACM0, /dev/ttyUSB0 or the PTY "
+                              "riasmc-serial-sim prints"),
+                  [](const SettingValue &v) {
+                      return std::get<std::string>(v).empty()
+                                 ? std::string("expected a serial port path such as /dev/ttyACM0")
+                                 : std::string();
+                  }),
         makeSetting("baud", "Baud rate", T::Int, 115200LL, "bit/s",
                     "line speed, 8N1, no flow control; must carry rate_hz measurements", 1200,
                     4000000, true),
         makeSetting("timeout_ms", "Reply timeout", T::Int, 500LL, "ms",
                     "how long configure and activate wait for the device's replies", 10, 10000,
                     true),
+        makeSetting("boot_ms", "Boot time", T::Int, 2500LL, "ms",
+                    "how long the device may take to start answering after the port opens (an "
+                    "Arduino resets when its port opens and runs its bootloader first): HELLO "
+                    "is repeated until then, plus timeout_ms",
+                    0, 30000, true),
         makeSetting("watchdog_ms", "Watchdog period", T::Int, 100LL, "ms",
                     "the device goes safe after this long without a frame from the host; the "
                     "host reports an error after this long without a frame from the device",
@@ -82,9 +92,9 @@ DeviceInfo SerialDevice::info() const
     if (!m_haveDeviceInfo)
         return info;
     const InfoMessage &d = m_deviceInfo;
-    info.displayName = std::string(d.name) + " (serial, " + m_port + ")";
-    info.inputUnit = d.inputUnit;
-    info.outputUnit = d.outputUnit;
+    info.displayName = m_deviceName + " (serial, " + printableText(m_port) + ")";
+    info.inputUnit = m_inputUnit;
+    info.outputUnit = m_outputUnit;
     info.inputRange = {d.inputMin, d.inputMax};
     info.outputRange = {d.outputMin, d.outputMax};
     info.safeOutput = d.safeOutput;
@@ -113,17 +123,14 @@ Result SerialDevice::doConfigure(const Settings &settings)
     m_port = std::get<std::string>(settings.at("port"));
     m_baud = static_cast<int>(std::get<long long>(settings.at("baud")));
     m_timeoutMs = static_cast<int>(std::get<long long>(settings.at("timeout_ms")));
+    m_bootMs = static_cast<int>(std::get<long long>(settings.at("boot_ms")));
     m_watchdogMs = static_cast<int>(std::get<long long>(settings.at("watchdog_ms")));
     m_rateHz = static_cast<int>(std::get<long long>(settings.at("rate_hz")));
     m_haveDeviceInfo = false;
     m_faultReported = false;
     m_staleCycles = 0;
     m_staleShared = 0;
-    // Reserve room for a fault message so that the control thread can report it without
-    // allocating (see reportFault()).
-    m_faultText.reserve(512);
-    setError(std::string(512, ' '));
-    setError(std::string());
+    setError("");
 
     if (m_port.empty())
         return Result::failure("device.port = \"\" is invalid: expected a serial port path such "
@@ -148,18 +155,35 @@ Result SerialDevice::handshake()
     using Clock = std::chrono::steady_clock;
     std::uint8_t payload[kMaxPayload];
     const std::size_t helloLength = packU16(kProtocolVersion, payload);
-    const auto deadline = Clock::now() + std::chrono::milliseconds(m_timeoutMs);
-    const int slice = std::max(10, m_timeoutMs / 3); // HELLO is resent up to three times
+    // The device may still be booting (an Arduino resets when its port opens): HELLO is
+    // repeated until it answers or boot_ms + timeout_ms have passed. Each HELLO resets the
+    // device, so the INFO used is the answer to the newest HELLO when that comes within one
+    // more slice (an older answer is followed by the reset of the newer HELLO).
+    const auto start = Clock::now();
+    const auto deadline = start + std::chrono::milliseconds(m_bootMs + m_timeoutMs);
+    const int slice = std::clamp(m_timeoutMs / 3, 10, 250);
     SerialReply reply;
     bool gotInfo = false;
+    int hellos = 0;
+    std::uint16_t newest = 0;
     while (!gotInfo && Clock::now() < deadline) {
-        m_link->sendCommand(kMsgHello, payload, helloLength);
+        newest = m_link->sendCommand(kMsgHello, payload, helloLength);
+        ++hellos;
         const auto left =
             std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
         const int wait =
             static_cast<int>(std::max<long long>(1, std::min<long long>(slice, left.count())));
         gotInfo = m_link->waitReply([](const SerialReply &r) { return r.type == kMsgInfo; }, wait,
                                     &reply);
+        if (m_link->fault() != SerialLink::kNoFault)
+            return Result::failure(m_link->faultMessage());
+    }
+    if (gotInfo && reply.seq != newest) {
+        SerialReply newer;
+        if (m_link->waitReply(
+                [newest](const SerialReply &r) { return r.type == kMsgInfo && r.seq == newest; },
+                slice, &newer))
+            reply = std::move(newer);
         if (m_link->fault() != SerialLink::kNoFault)
             return Result::failure(m_link->faultMessage());
     }
@@ -172,17 +196,20 @@ Result SerialDevice::handshake()
                                      " bytes but no INFO frame (" + m_link->decoderSummary() +
                                      "; wrong baud rate, or not a "
                                      "RIASMC device?)";
-        return Result::failure("no reply from the device on " + m_port +
-                               ": expected INFO (RIASMC "
-                               "serial protocol " +
-                               std::to_string(protocolMajor(kProtocolVersion)) + ".x) within " +
-                               std::to_string(m_timeoutMs) + " ms after HELLO at " +
-                               std::to_string(m_baud) + " baud; " + came);
+        return Result::failure(
+            "no reply from the device on " + m_port + ": expected INFO (RIASMC serial protocol " +
+            std::to_string(protocolMajor(kProtocolVersion)) + ".x) within " +
+            std::to_string(m_bootMs + m_timeoutMs) + " ms after the port opened (device.boot_ms " +
+            std::to_string(m_bootMs) + " + device.timeout_ms " + std::to_string(m_timeoutMs) +
+            "; HELLO sent " + std::to_string(hellos) + " times) at " + std::to_string(m_baud) +
+            " baud; " + came);
     }
     InfoMessage info;
     if (!unpackInfo(reply.payload.data(), reply.payload.size(), &info))
         return Result::failure("the device on " + m_port + " sent a malformed INFO (" +
                                std::to_string(reply.payload.size()) + " bytes)");
+    // Device-supplied text goes to files and terminals: control characters escaped.
+    const std::string name = printableText(info.name);
     if (protocolMajor(info.protocolVersion) != protocolMajor(kProtocolVersion)) {
         return Result::failure("the device on " + m_port + " speaks RIASMC serial protocol " +
                                versionText(info.protocolVersion) + "; this host expects " +
@@ -210,12 +237,12 @@ Result SerialDevice::handshake()
         }
         if (!supported)
             return Result::failure("device.rate_hz = " + std::to_string(m_rateHz) +
-                                   " is not supported by the device '" + info.name + "' on " +
-                                   m_port + ": expected one of " + list + " Hz");
+                                   " is not supported by the device '" + name + "' on " + m_port +
+                                   ": expected one of " + list + " Hz");
     }
     if (m_watchdogMs < info.minWatchdogMs || m_watchdogMs > info.maxWatchdogMs)
         return Result::failure("device.watchdog_ms = " + std::to_string(m_watchdogMs) +
-                               " is not supported by the device '" + info.name + "' on " + m_port +
+                               " is not supported by the device '" + name + "' on " + m_port +
                                ": expected " + std::to_string(info.minWatchdogMs) + ".." +
                                std::to_string(info.maxWatchdogMs) + " ms");
 
@@ -229,6 +256,9 @@ Result SerialDevice::handshake()
         !r)
         return r;
     m_deviceInfo = info;
+    m_deviceName = name;
+    m_inputUnit = printableText(info.inputUnit);
+    m_outputUnit = printableText(info.outputUnit);
     m_haveDeviceInfo = true;
     m_link->setMonitoring(m_watchdogMs, m_rateHz);
     return Result::success();
@@ -262,8 +292,18 @@ Result SerialDevice::command(std::uint8_t type, const std::uint8_t *payload, std
         ErrorMessage error;
         unpackError(reply.payload.data(), reply.payload.size(), &error);
         return Result::failure(std::string("the device on ") + m_port + " refused " + what + ": " +
-                               error.text + " (error code " + std::to_string(error.code) + ")");
+                               printableText(error.text) + " (error code " +
+                               std::to_string(error.code) + ")");
     }
+    std::uint8_t acked = 0;
+    if (!unpackAck(reply.payload.data(), reply.payload.size(), &acked) || acked != type)
+        return Result::failure(std::string("the device on ") + m_port + " answered " + what +
+                               " with an ACK of " +
+                               (reply.payload.empty() ? std::string("no type")
+                                                      : std::string(messageTypeName(acked)) +
+                                                            " (type " + std::to_string(acked) +
+                                                            ")") +
+                               " (protocol violation: refused)");
     return Result::success();
 }
 
@@ -295,9 +335,7 @@ void SerialDevice::doCleanup()
 IoStatus SerialDevice::reportFault()
 {
     if (!m_faultReported) {
-        // No allocation: both strings have capacity reserved in doConfigure().
-        m_faultText.assign(m_link->faultText());
-        setError(m_faultText);
+        setError(m_link->faultText()); // a fixed buffer: no allocation
         m_faultReported = true;
     }
     return IoStatus::Error;

@@ -7,6 +7,9 @@
 //   port        string  serial port path (e.g. /dev/ttyACM0, or the PTY riasmc-serial-sim prints)
 //   baud        int     1200..4000000 (default 115200); the rate must fit in it
 //   timeout_ms  int     10..10000 (default 500): how long configure/activate wait for replies
+//   boot_ms     int     0..30000 (default 2500): how long the device may take to boot after the
+//                       port opens (an Arduino resets then); HELLO is repeated until
+//                       boot_ms + timeout_ms
 //   watchdog_ms int     10..5000 (default 100): the device applies its safe output after this
 //                       long without a frame from the host; the host raises Error after this
 //                       long without a valid frame from the device
@@ -48,7 +51,8 @@ public:
     DeviceInfo info() const override;
     /// Real-time safe.
     DeviceStats stats() const override;
-    /// The device's INFO from the last successful configure() (non-real-time).
+    /// The device's INFO from the last successful configure() (non-real-time; raw texts:
+    /// info() has them sanitised).
     const serial::InfoMessage &deviceInfo() const { return m_deviceInfo; }
 
 protected:
@@ -69,13 +73,14 @@ private:
     std::unique_ptr<SerialLink> m_link;
     serial::InfoMessage m_deviceInfo;
     bool m_haveDeviceInfo = false;
+    std::string m_deviceName, m_inputUnit, m_outputUnit; ///< INFO's texts, sanitised
     std::string m_port;
     int m_baud = 115200;
     int m_timeoutMs = 500;
+    int m_bootMs = 2500;
     int m_watchdogMs = 100;
     int m_rateHz = 200;
     bool m_faultReported = false;    // control thread
-    std::string m_faultText;         // capacity reserved off the loop; control thread
     std::uint64_t m_staleCycles = 0; // control thread
     std::atomic<std::uint64_t> m_staleShared{0};
 };

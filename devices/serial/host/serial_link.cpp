@@ -16,6 +16,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/eventfd.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -221,6 +222,12 @@ void SerialLink::setMonitoring(int watchdogMs, int rateHz)
 
 void SerialLink::setExpectArmed(bool armed)
 {
+    if (armed) {
+        m_armFirstOutput.store(static_cast<std::uint16_t>(m_outputSeq + 1),
+                               std::memory_order_relaxed);
+        m_armedAtUs.store(nowUs(), std::memory_order_relaxed);
+        m_armEpoch.fetch_add(1, std::memory_order_release);
+    }
     m_expectArmed.store(armed, std::memory_order_release);
 }
 
@@ -341,7 +348,8 @@ void SerialLink::handleFrame(const Frame &frame)
         if (unpackError(frame.payload, frame.length, &error) && error.code == kErrWatchdogTripped &&
             m_expectArmed.load(std::memory_order_acquire))
             raiseFault(kFaultDeviceDisarmed, "the device on " + m_portName +
-                                                 " reports its watchdog tripped: " + error.text);
+                                                 " reports its watchdog tripped: " +
+                                                 printableText(error.text));
         [[fallthrough]];
     }
     case kMsgInfo:
@@ -384,8 +392,22 @@ void SerialLink::handleMeasurement(const Frame &frame)
             m_lateFrames.fetch_add(1, std::memory_order_relaxed);
             return;
         }
-        m_lostFrames.fetch_add(gap - 1u, std::memory_order_relaxed);
-        m_deviceTimeUs += static_cast<std::uint32_t>(m.deviceTimeUs - m_lastDeviceTimeUs);
+        // What the device clock says passed since the previous measurement, in periods.
+        const std::uint32_t dtUs = m.deviceTimeUs - m_lastDeviceTimeUs;
+        const std::int64_t periodUs =
+            1000000 / std::max(1, m_rateHz.load(std::memory_order_relaxed));
+        const std::int64_t byClock = (static_cast<std::int64_t>(dtUs) + periodUs / 2) / periodUs;
+        if (gap > byClock + 2 && gap > 2) {
+            // A sequence jump the clock does not explain: not thousands of lost frames.
+            m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+            const std::int64_t cap = 5LL * m_rateHz.load(std::memory_order_relaxed);
+            m_lostFrames.fetch_add(
+                static_cast<std::uint64_t>(std::clamp<std::int64_t>(byClock - 1, 0, cap)),
+                std::memory_order_relaxed);
+        } else {
+            m_lostFrames.fetch_add(gap - 1u, std::memory_order_relaxed);
+        }
+        m_deviceTimeUs += dtUs;
     } else {
         m_deviceTimeUs = 0;
         m_haveMeasurement = true;
@@ -417,15 +439,36 @@ void SerialLink::handleMeasurement(const Frame &frame)
     s.seq = frame.seq;
     m_samples.publish(s);
 
-    if (m_expectArmed.load(std::memory_order_acquire) && m_watchdogMs.load() > 0 &&
-        !(m.status & kStatusArmed)) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "status 0x%02x%s", m.status,
-                      (m.status & kStatusWatchdogTripped) ? ": its watchdog tripped" : "");
-        raiseFault(kFaultDeviceDisarmed, "the device on " + m_portName +
-                                             " disarmed itself and applied its safe output (" +
-                                             buf + ")");
+    checkArmed(m.status, m.lastOutputSeq);
+}
+
+void SerialLink::checkArmed(std::uint8_t status, std::uint16_t lastOutputSeq)
+{
+    if (!m_expectArmed.load(std::memory_order_acquire) || m_watchdogMs.load() <= 0)
+        return;
+    const std::uint32_t epoch = m_armEpoch.load(std::memory_order_acquire);
+    if (epoch != m_seenEpoch) {
+        m_seenEpoch = epoch;
+        m_epochConfirmed = false;
     }
+    if (status & kStatusArmed) {
+        m_epochConfirmed = true;
+        return;
+    }
+    // Not armed: a measurement from before ARM (ignored), or the device disarmed itself. It is
+    // of this epoch if ARMED was seen already, or if it echoes an output sent in this epoch
+    // (serial-number arithmetic: lastOutputSeq - first >= 0).
+    const std::uint16_t first = m_armFirstOutput.load(std::memory_order_relaxed);
+    const bool echoesThisEpoch =
+        lastOutputSeq != 0 && static_cast<std::int16_t>(lastOutputSeq - first) >= 0;
+    if (!m_epochConfirmed && !echoesThisEpoch)
+        return;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "status 0x%02x%s", status,
+                  (status & kStatusWatchdogTripped) ? ": its watchdog tripped" : "");
+    raiseFault(kFaultDeviceDisarmed, "the device on " + m_portName +
+                                         " disarmed itself and applied its safe output (" + buf +
+                                         ")");
 }
 
 void SerialLink::onPortError(int error)
@@ -461,7 +504,31 @@ void SerialLink::onMonitorTick()
     const int watchdogMs = m_watchdogMs.load();
     if (watchdogMs <= 0 || fault() != kNoFault)
         return;
-    const std::int64_t silentUs = nowUs() - m_lastValidRxUs;
+    if (m_expectArmed.load(std::memory_order_acquire) && !m_epochConfirmed &&
+        m_armEpoch.load(std::memory_order_acquire) == m_seenEpoch) {
+        const std::int64_t sinceArmUs = nowUs() - m_armedAtUs.load(std::memory_order_relaxed);
+        const std::int64_t limitUs = std::max<std::int64_t>(2LL * watchdogMs * 1000, 500000);
+        if (sinceArmUs > limitUs) {
+            raiseFault(kFaultDeviceDisarmed,
+                       "the device on " + m_portName + " acknowledged ARM but reported itself "
+                       "armed in no measurement for " + std::to_string(sinceArmUs / 1000) +
+                       " ms");
+            return;
+        }
+    }
+    std::int64_t silentUs = nowUs() - m_lastValidRxUs;
+    if (silentUs > static_cast<std::int64_t>(watchdogMs) * 1000 && m_port && m_port->isOpen()) {
+        // On a loaded machine this thread may wake with the timer before it handled the
+        // bytes that arrived meanwhile: read what the kernel holds before calling it silence.
+        int pending = 0;
+        if (::ioctl(static_cast<int>(m_port->handle()), FIONREAD, &pending) == 0 && pending > 0)
+            m_port->waitForReadyRead(0);
+        if (m_port->bytesAvailable() > 0)
+            onReadyRead();
+        silentUs = nowUs() - m_lastValidRxUs;
+    }
+    if (fault() != kNoFault)
+        return;
     if (silentUs > static_cast<std::int64_t>(watchdogMs) * 1000) {
         raiseFault(kFaultSilent, "no valid frame from the device on " + m_portName + " for " +
                                      std::to_string(silentUs / 1000) +

@@ -14,7 +14,10 @@
 //  - monitoring on and no valid frame for the watchdog period (a silent or babbling link);
 //  - monitoring on, the device armed, and a MEASUREMENT says it is no longer armed, or an
 //    ERROR says its watchdog tripped.
-// Lost frames are gaps in the MEASUREMENT sequence numbers. Late frames are measurements
+// Lost frames are gaps in the MEASUREMENT sequence numbers that the device clock agrees
+// with: a jump of the sequence number larger than the device time explains (a device that
+// restarted its counter, or garbage that passed the CRC) counts as one corrupt frame and as
+// at most the frames the device clock says passed, never as thousands of lost frames. Late frames are measurements
 // whose transport delay (host arrival time minus device timestamp, relative to the smallest
 // delay seen over the last ~2000 frames) exceeds one sample period, and measurements that
 // arrive after a newer one (those are moved from the lost count to the late count; they are
@@ -27,7 +30,7 @@
 // the control thread calls the real-time methods; counters may be read from any thread.
 
 #include "devices/device.h"
-#include "devices/serial/host/latest_value.h"
+#include "devices/latest_value.h"
 
 #include <atomic>
 #include <chrono>
@@ -103,6 +106,12 @@ public:
     /// late-frame test; off with watchdogMs = 0.
     void setMonitoring(int watchdogMs, int rateHz);
     /// Whether the device is meant to be armed (set after ACK(ARM) arrives, cleared on DISARM).
+    /// Setting it starts an ARM epoch: measurements the device took before it was armed may
+    /// still arrive after the ACK (a slow link, a delayed stream); they report "not armed"
+    /// and are told apart from a device that disarmed itself: a measurement belongs to the
+    /// epoch once one reported ARMED, or once its lastOutputSeq is an output of this epoch.
+    /// A device that reports ARMED in none within max(2 watchdog periods, 500 ms) of the
+    /// ACK is a fault. (Owner thread, while the control loop does not send outputs.)
     void setExpectArmed(bool armed);
     /// Bytes received since open() and the decoder's error counts (for messages).
     std::uint64_t bytesReceived() const { return m_bytesReceived.load(std::memory_order_relaxed); }
@@ -152,6 +161,7 @@ private:
     void onMonitorTick();
     void handleFrame(const serial::Frame &frame);
     void handleMeasurement(const serial::Frame &frame);
+    void checkArmed(std::uint8_t status, std::uint16_t lastOutputSeq);
     void writeFrame(std::uint8_t type, std::uint16_t seq, const std::uint8_t *payload,
                     std::size_t length);
     void raiseFault(Fault kind, const std::string &text);
@@ -179,6 +189,11 @@ private:
     std::atomic<int> m_watchdogMs{0};
     std::atomic<int> m_rateHz{200};
     std::atomic<bool> m_expectArmed{false};
+    std::atomic<std::uint32_t> m_armEpoch{0};         // +1 per setExpectArmed(true)
+    std::atomic<std::uint16_t> m_armFirstOutput{1};   // first output seq of the epoch
+    std::atomic<std::int64_t> m_armedAtUs{0};         // when the epoch began
+    std::uint32_t m_seenEpoch = 0;                    // I/O thread
+    bool m_epochConfirmed = false;                    // I/O thread: ARMED seen in this epoch
     std::atomic<bool> m_safeRequested{false};
 
     LatestValue<SerialSample> m_samples; // I/O -> control

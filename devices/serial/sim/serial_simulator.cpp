@@ -257,6 +257,8 @@ void SerialSimulator::run()
                         : INT64_MAX;
     std::uint32_t lastDecoderErrors = 0;
     std::uint8_t buffer[512];
+    std::int64_t bootStartUs = -1;
+    const auto bootDelayUs = static_cast<std::int64_t>(m_options.bootDelayMs * 1000.0);
 
     while (!m_stop.load()) {
         std::int64_t now = monotonicUs();
@@ -275,6 +277,10 @@ void SerialSimulator::run()
                 const ssize_t n = ::read(hw.pty.masterFd(), buffer, sizeof buffer);
                 if (n <= 0)
                     break; // EAGAIN (nothing more), or EIO while no host has the slave open
+                if (bootStartUs < 0)
+                    bootStartUs = now;
+                if (now - bootStartUs < bootDelayUs)
+                    continue; // still booting: the bytes are lost
                 hw.corrupt(buffer, static_cast<std::size_t>(n));
                 endpoint.receive(buffer, static_cast<std::size_t>(n), deviceTime);
             }

@@ -19,7 +19,9 @@
 //  - a silent period (no frame at all is sent, received frames are still handled);
 //  - a hang-up at a given time: the master side is closed, the host's port fails; the
 //    device keeps running and its watchdog applies the safe output;
-//  - a different protocol version in INFO, or no reply at all (mute).
+//  - a different protocol version in INFO, or no reply at all (mute);
+//  - a boot delay: deaf for a while after the host first talks to it (an Arduino's reset
+//    and bootloader when the port opens).
 //
 // Records for tests: every output the endpoint applied (value, seq, safe or host), and
 // counters. Threading: start()/stop() from one owner thread; the accessors are thread-safe
@@ -53,6 +55,9 @@ struct SimulatorOptions
     double silentStart = -1.0;         ///< s after start(); < 0: never
     double silentDuration = 0.0;       ///< s
     double hangupAt = -1.0;            ///< s after start(); < 0: never
+    /// A board that resets when its port opens (an Arduino): the device boots this long after
+    /// the first byte from the host arrives, and everything received before is lost.
+    double bootDelayMs = 0.0;
 
     /// INFO of the built-in lag plant: y and u normalised to [0, 1], safe output 0,
     /// rates 50/100/200/500/1000 Hz (default 200), watchdog 10..5000 ms (default 100).

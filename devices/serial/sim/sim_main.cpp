@@ -52,6 +52,8 @@ void usage(FILE *to)
                  "  --hangup T             close the pty master at T seconds (cable pulled)\n"
                  "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
                  "  --mute                 never answer (an absent device)\n"
+                 "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
+                 "                         reset and bootloader when its port opens)\n"
                  "  --help\n",
 #ifdef RIASMC_SERIAL_SIM_HAVE_SMA
                  "; sma = the SMA wire rig, output m, input A"
@@ -166,6 +168,9 @@ int main(int argc, char **argv)
                              v.c_str());
                 return 2;
             }
+        } else if (arg == "--boot-delay") {
+            if (!parseDouble("--boot-delay", value("--boot-delay"), 0, 60000, &options.bootDelayMs))
+                return 2;
         } else if (arg == "--hangup") {
             if (!parseDouble("--hangup", value("--hangup"), 0, 1e9, &options.hangupAt))
                 return 2;
