@@ -232,7 +232,7 @@ void TestEthercatDevice::badSettingsAreRefused()
     s = {{"host", std::string("localhost.example")}};
     r = d.configure(s);
     QVERIFY(!r.ok);
-    QVERIFY2(QString::fromStdString(r.message).contains("is not an IPv4 address"),
+    QVERIFY2(QString::fromStdString(r.message).contains("expected an IPv4 address"),
              r.message.c_str());
     s = {{"cycle_period", 5.0}};
     r = d.configure(s);

@@ -32,8 +32,8 @@ class HostileDevice
 public:
     riasmc::serial::InfoMessage info = defaultInfo();
     int rateHz = 200;
-    /// The value of measurement n (0, 1, ...).
-    std::function<float(std::uint32_t n)> value = [](std::uint32_t) { return 0.25f; };
+    /// The value of the measurement n samples after ARM (n = 0 while not armed).
+    std::function<float(std::uint32_t n)> value = [](std::uint32_t) { return 0.001f; };
     /// The sequence number of measurement n (default n + 1).
     std::function<std::uint16_t(std::uint32_t n)> seq = [](std::uint32_t n) {
         return static_cast<std::uint16_t>(n + 1);
@@ -128,6 +128,7 @@ private:
             return;
         case kMsgArm:
             m_armed = true;
+            m_sinceArm = 0;
             break;
         case kMsgDisarm:
             m_armed = false;
@@ -163,7 +164,7 @@ private:
                     continue;
                 MeasurementMessage m;
                 m.deviceTimeUs = static_cast<std::uint32_t>(nowUs() - t0);
-                m.value = value(n);
+                m.value = value(m_armed ? m_sinceArm++ : 0);
                 m.lastOutputSeq = m_lastOutputSeq;
                 m.status = m_armed ? kStatusArmed : 0;
                 std::uint8_t p[kMaxPayload];
@@ -180,6 +181,7 @@ private:
     std::atomic<bool> m_armed{false};
     bool m_streaming = false;
     std::uint16_t m_lastOutputSeq = 0;
+    std::uint32_t m_sinceArm = 0;
     std::atomic<std::uint32_t> m_sent{0}, m_outputs{0};
 };
 

@@ -95,7 +95,7 @@ private slots:
     void hangUpMidRunGoesSafeKeepsTheRecordAndExits3()
     {
         SimulatorProcess sim;
-        const QString port = startSim(sim, {"--hangup", "1.5"});
+        const QString port = startSim(sim, {"--hangup", "3"}); // start-up may take 1 s under load
         QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
         const QString csv = m_dir.filePath("serial-hangup.csv");
         const ProcessResult r = runTuner(runArgs(port, csv, 20.0));

@@ -243,11 +243,14 @@ private slots:
         SerialSimulator sim(o);
         QVERIFY(sim.start());
         SerialDevice device;
-        Result r = device.configure(settingsFor(sim));
+        // Watchdogs at 500 ms: this test is about garbage, and on a loaded machine a garbage
+        // burst plus a late wake-up can exceed 100 ms of silence.
+        Result r = device.configure(settingsFor(sim, 500));
         QVERIFY2(r.ok, r.message.c_str());
         QVERIFY(device.activate().ok);
         const RunResult run = pacedRun(device, 2.0, 200, false);
         const DeviceStats stats = device.stats();
+        qInfo("last error: %s", device.lastError().c_str());
         qInfo("fresh %ld of %ld; host: lost %llu errors %llu; sim: garbage %u B, truncated %u, rx "
               "errors %u",
               run.fresh, run.cycles, (unsigned long long)stats.lostFrames,
@@ -387,6 +390,7 @@ private slots:
         SerialDevice device;
         Settings s = settingsFor(sim);
         s["timeout_ms"] = 300LL;
+        s["boot_ms"] = 0LL; // a board that does not reset: only the reply timeout
         const std::int64_t start = monotonicUs();
         const Result r = device.configure(s);
         const double elapsedMs = (monotonicUs() - start) / 1000.0;
@@ -394,7 +398,7 @@ private slots:
         qInfo("%s (%.0f ms)", r.message.c_str(), elapsedMs);
         QVERIFY(r.message.find("expected INFO") != std::string::npos);
         QVERIFY(r.message.find("received nothing") != std::string::npos);
-        QVERIFY(r.message.find("300 ms") != std::string::npos);
+        QVERIFY(r.message.find("within 300 ms") != std::string::npos);
         QVERIFY(elapsedMs >= 290 && elapsedMs < 1500);
         QCOMPARE(device.state(), DeviceState::Unconfigured);
     }

@@ -134,7 +134,7 @@ private slots:
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
         QVERIFY(t.rows.back()[t.column("flags")].contains("safe_output"));
         QCOMPARE(t.number(t.rows.size() - 1, "u"), 0.0);
-        for (int i = 0; i < t.rows.size(); ++i)
+        for (int i = 0; i + 1 < t.rows.size(); ++i) // the fault row has no estimate
             QVERIFY(std::isfinite(t.number(i, "b1")));
     }
 

@@ -90,6 +90,8 @@ void SerialLink::setupInThread(const std::string &port, int baud, Result *result
     m_delayWindowCount = 0;
     m_delayHavePrevious = false;
     m_lastValidRxUs = nowUs();
+    m_sentOutputSeq = 0;
+    m_lastTxUs = 0;
 
     m_port = new QSerialPort;
     m_port->setPortName(QString::fromStdString(port));
@@ -287,8 +289,12 @@ void SerialLink::writeFrame(std::uint8_t type, std::uint16_t seq, const std::uin
     if (n == 0)
         return;
     if (m_port->write(reinterpret_cast<const char *>(wire), static_cast<qint64>(n)) ==
-        static_cast<qint64>(n))
+        static_cast<qint64>(n)) {
         m_framesSent.fetch_add(1, std::memory_order_relaxed);
+        m_lastTxUs = nowUs();
+        if (type == kMsgSetOutput)
+            m_sentOutputSeq = seq;
+    }
 }
 
 void SerialLink::onWake()
@@ -504,6 +510,17 @@ void SerialLink::onMonitorTick()
     const int watchdogMs = m_watchdogMs.load();
     if (watchdogMs <= 0 || fault() != kNoFault)
         return;
+    if (m_expectArmed.load(std::memory_order_acquire)) {
+        // Armed, no output of this epoch sent yet (the control loop is still starting): the
+        // device holds its safe output; keep its watchdog fed.
+        const std::uint16_t first = m_armFirstOutput.load(std::memory_order_relaxed);
+        const bool noOutputYet = static_cast<std::int16_t>(m_sentOutputSeq - first) < 0;
+        if (noOutputYet && nowUs() - m_lastTxUs > static_cast<std::int64_t>(watchdogMs) * 1000 / 3) {
+            std::uint8_t payload[kMaxPayload];
+            writeFrame(kMsgSetWatchdog, static_cast<std::uint16_t>(m_commandSeq.fetch_add(1) + 1),
+                       payload, packU16(static_cast<std::uint16_t>(watchdogMs), payload));
+        }
+    }
     if (m_expectArmed.load(std::memory_order_acquire) && !m_epochConfirmed &&
         m_armEpoch.load(std::memory_order_acquire) == m_seenEpoch) {
         const std::int64_t sinceArmUs = nowUs() - m_armedAtUs.load(std::memory_order_relaxed);
@@ -520,12 +537,16 @@ void SerialLink::onMonitorTick()
     if (silentUs > static_cast<std::int64_t>(watchdogMs) * 1000 && m_port && m_port->isOpen()) {
         // On a loaded machine this thread may wake with the timer before it handled the
         // bytes that arrived meanwhile: read what the kernel holds before calling it silence.
-        int pending = 0;
-        if (::ioctl(static_cast<int>(m_port->handle()), FIONREAD, &pending) == 0 && pending > 0)
-            m_port->waitForReadyRead(0);
+        // Bytes in the port's buffer are handled now; bytes still in the kernel's are handled
+        // by the next readyRead: not silence yet (for up to one more watchdog period, so that
+        // a babbling device is still caught).
         if (m_port->bytesAvailable() > 0)
             onReadyRead();
         silentUs = nowUs() - m_lastValidRxUs;
+        int pending = 0;
+        if (silentUs <= 2LL * watchdogMs * 1000 &&
+            ::ioctl(static_cast<int>(m_port->handle()), FIONREAD, &pending) == 0 && pending > 0)
+            return;
     }
     if (fault() != kNoFault)
         return;

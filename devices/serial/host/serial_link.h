@@ -23,6 +23,11 @@
 // arrive after a newer one (those are moved from the lost count to the late count; they are
 // not used).
 //
+// Between ARM and the control loop's first output (the engine's start: memory locking and
+// buffers can take longer than the device's watchdog on a loaded machine) the device holds
+// its safe output; the I/O thread keeps its watchdog fed meanwhile with SET_WATCHDOG (same
+// period, harmless). From the first output on only the control loop's frames feed it.
+//
 // The I/O thread asks for SCHED_FIFO at kIoThreadPriority (below a control thread at 80) and
 // runs with the normal policy when that is refused.
 //
@@ -194,6 +199,8 @@ private:
     std::atomic<std::int64_t> m_armedAtUs{0};         // when the epoch began
     std::uint32_t m_seenEpoch = 0;                    // I/O thread
     bool m_epochConfirmed = false;                    // I/O thread: ARMED seen in this epoch
+    std::uint16_t m_sentOutputSeq = 0;                // I/O thread: last SET_OUTPUT sent
+    std::int64_t m_lastTxUs = 0;                      // I/O thread: last frame sent
     std::atomic<bool> m_safeRequested{false};
 
     LatestValue<SerialSample> m_samples; // I/O -> control
