@@ -157,6 +157,17 @@ long EcUdpTransport::receive(std::uint8_t *buffer, std::size_t capacity, long ti
     }
 }
 
+int EcUdpTransport::localPort() const
+{
+    if (m_fd < 0)
+        return 0;
+    sockaddr_in local{};
+    socklen_t len = sizeof local;
+    if (::getsockname(m_fd, reinterpret_cast<sockaddr *>(&local), &len) != 0)
+        return 0;
+    return ntohs(local.sin_port);
+}
+
 std::string EcUdpTransport::describe() const
 {
     return "udp " + m_host + ":" + std::to_string(m_port);

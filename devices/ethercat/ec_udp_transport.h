@@ -26,6 +26,8 @@ public:
     dev::Result openClient(const std::string &host, int port);
     dev::Result openServer(const std::string &host, int port);
     int boundPort() const { return m_boundPort; }
+    /// The local UDP port of the socket (0 when closed).
+    int localPort() const;
     /// Empty datagrams received and skipped (not replies, not timeouts).
     std::uint64_t emptyDatagrams() const { return m_emptyDatagrams; }
 

@@ -9,6 +9,15 @@
 
 #include <QtTest>
 
+#include <arpa/inet.h>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <thread>
+#include <unistd.h>
+
 using namespace riasmc::ec;
 using namespace riasmc::ec::sim;
 using riasmc::ec::test::UdpSegmentRig;
@@ -27,7 +36,47 @@ private slots:
     void configurationCheckListsFoundAgainstExpected();
     void refusedTransitionNamesSlaveAndCode();
     void silentSegmentGivesClearMessage();
+    void emptyDatagramFloodIsNotATimeout();
 };
+
+// A UDP injector: a flood of empty datagrams, then a real payload, to a UDP endpoint (the
+// segment side, which accepts datagrams from anyone; the master's side shares the same
+// receive()). The empty ones are neither a reply nor a timeout.
+void TestEcMaster::emptyDatagramFloodIsNotATimeout()
+{
+    EcUdpTransport server;
+    QVERIFY(server.openServer("127.0.0.1", 0));
+    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    QVERIFY(fd >= 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(server.boundPort()));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    std::atomic<bool> stop{false};
+    std::thread flood([&] {
+        for (int i = 0; i < 2000 && !stop; ++i)
+            ::sendto(fd, "", 0, 0, reinterpret_cast<sockaddr *>(&to), sizeof to);
+        const std::uint8_t real[4] = {1, 2, 3, 4};
+        ::sendto(fd, real, sizeof real, 0, reinterpret_cast<sockaddr *>(&to), sizeof to);
+    });
+    std::uint8_t buffer[64];
+    const long n = server.receive(buffer, sizeof buffer, 2000000);
+    stop = true;
+    flood.join();
+    ::close(fd);
+    qInfo("%llu empty datagrams skipped", static_cast<unsigned long long>(server.emptyDatagrams()));
+    QCOMPARE(n, 4L);
+    QCOMPARE(buffer[3], std::uint8_t(4));
+    QVERIFY(server.emptyDatagrams() > 0);
+    // Only empty datagrams until the timeout: a timeout (0), after the whole wait.
+    const int fd2 = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    for (int i = 0; i < 50; ++i)
+        ::sendto(fd2, "", 0, 0, reinterpret_cast<sockaddr *>(&to), sizeof to);
+    const auto t0 = std::chrono::steady_clock::now();
+    QCOMPARE(server.receive(buffer, sizeof buffer, 100000), 0L);
+    QVERIFY(std::chrono::steady_clock::now() - t0 >= std::chrono::milliseconds(99));
+    ::close(fd2);
+}
 
 void TestEcMaster::scanFindsTerminalsAndParsesSii()
 {

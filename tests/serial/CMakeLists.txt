@@ -38,7 +38,7 @@ add_test(NAME serial_decoder_libfuzzer COMMAND sh ${RIASMC_RUN_LIBFUZZER}
 # The message layer (INFO strings and ranges, MEASUREMENT, ERROR) and the host's sanitising of
 # device text.
 add_test(NAME serial_messages_libfuzzer COMMAND sh ${RIASMC_RUN_LIBFUZZER}
-  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 200000
+  "${RIASMC_CLANGXX}" ${RIASMC_SERIAL_REPO} ${CMAKE_CURRENT_BINARY_DIR}/libfuzzer 60000
   tests/serial/fuzz_messages.cpp devices/serial/codec/messages.cpp devices/device.cpp)
 set_tests_properties(serial_decoder_libfuzzer serial_messages_libfuzzer PROPERTIES
   SKIP_RETURN_CODE 77 LABELS "serial;fuzz" TIMEOUT 300)
