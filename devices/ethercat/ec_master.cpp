@@ -25,7 +25,10 @@ std::string productText(std::uint32_t product)
     return std::string(name ? name : "unknown terminal") + " (" + hex(product, 8) + ")";
 }
 
-constexpr int kAcyclicRetries = 3;
+// Start-up and shutdown frames are resent when their reply is lost: with 5 % frame loss a
+// start-up sends thousands of them, and 3 tries failed one start-up in five; 8 tries make a
+// lost command about 4e-11 likely per command (each try is one frame timeout).
+constexpr int kAcyclicRetries = 8;
 constexpr int kMaxSiiWords = 2048;
 
 } // namespace
@@ -126,17 +129,22 @@ bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint
                             int *bytes)
 {
     const auto deadline = Clock::now() + std::chrono::milliseconds(m_eepromTimeoutMs);
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int attempt = 0; attempt < 5; ++attempt) {
         std::uint8_t status[2] = {};
         // Wait until not busy; clear error bits left by an earlier command.
+        bool lost = false;
         for (;;) {
-            if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1)
-                return false;
+            if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1) {
+                lost = true; // even after the retries: start the chunk again
+                break;
+            }
             if (!(getU16(status) & eeprom::kBusy))
                 break;
             if (Clock::now() > deadline)
                 return false;
         }
+        if (lost)
+            continue;
         if (getU16(status) & eeprom::kErrorMask) {
             std::uint8_t zero[2] = {};
             command(Cmd::FPWR, station, reg::kEepromControl, zero, 2);
@@ -145,11 +153,13 @@ bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint
         putU16(cmd, eeprom::kCmdRead);
         putU32(cmd + 2, word);
         if (command(Cmd::FPWR, station, reg::kEepromControl, cmd, 6) != 1)
-            return false;
+            continue;
         std::uint16_t st = 0;
         for (;;) {
-            if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1)
-                return false;
+            if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1) {
+                st = eeprom::kAckError; // unknown: start the chunk again
+                break;
+            }
             st = getU16(status);
             if (!(st & eeprom::kBusy))
                 break;
@@ -161,8 +171,9 @@ bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint
         if (st & eeprom::kErrorMask)
             return false;
         *bytes = (st & eeprom::kRead8Bytes) ? 8 : 4;
-        return command(Cmd::FPRD, station, reg::kEepromData, out,
-                       static_cast<std::uint16_t>(*bytes)) == 1;
+        if (command(Cmd::FPRD, station, reg::kEepromData, out,
+                    static_cast<std::uint16_t>(*bytes)) == 1)
+            return true;
     }
     return false;
 }

@@ -170,6 +170,21 @@ private slots:
                  qPrintable(log));
     }
 
+    void startUpSurvivesFivePercentFrameLoss()
+    {
+        // Seeds 1 and 2 failed start-up (an SII read lost 3 times in a row) before the
+        // start-up frames were retried enough.
+        for (int seed = 1; seed <= 5; ++seed) {
+            SimulatorProcess sim;
+            const int port =
+                startSegment(sim, {"--drop-prob", "0.05", "--seed", QString::number(seed)});
+            QVERIFY(port);
+            const ProcessResult r = runTuner(
+                runArgs(port, m_dir.filePath(QStringLiteral("loss%1.csv").arg(seed)), 0.3));
+            QVERIFY2(r.code == 0, qPrintable(QStringLiteral("seed %1: ").arg(seed) + r.err));
+        }
+    }
+
     void invalidHostIsRefusedBeforeAnythingRuns()
     {
         const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
