@@ -2,7 +2,7 @@
 
 #include "app/plot_common.h"
 #include "app/run_config.h"
-#include "core/diophantine.h"
+#include "app/weights.h"
 
 #include <QDir>
 #include <QFile>
@@ -10,7 +10,6 @@
 #include <QJsonArray>
 #include <QSaveFile>
 #include <cmath>
-#include <complex>
 
 namespace riasmc::app {
 
@@ -86,12 +85,22 @@ QStringList comparisonControllers()
 
 QStringList controllerOverrides(const QString &controller)
 {
+    const QString riasmc = QStringLiteral("controller.type=riasmc");
+    const QString noRadius = QStringLiteral("controller.placement_radius=null");
+    const QString noGamma = QStringLiteral("controller.placement_gamma=null");
+    if (controller == QLatin1String("riasmc"))
+        return {riasmc, QStringLiteral("controller.weights=online")};
+    if (controller == QLatin1String("riasmc-fixed"))
+        return {riasmc, QStringLiteral("controller.weights=fixed")};
     if (controller == QLatin1String("riasmc-fixed-paper"))
-        return {QStringLiteral("controller.type=riasmc-fixed"), QLatin1String(kPaperFixedP),
+        return {riasmc, QStringLiteral("controller.weights=fixed"), QLatin1String(kPaperFixedP),
                 QLatin1String(kPaperFixedQ)};
-    if (controller == QLatin1String("riasmc-fixed-placed") ||
-        controller == QLatin1String("riasmc-fixed-model"))
-        return {QStringLiteral("controller.type=riasmc-fixed")}; // weights: controllerPreset()
+    if (controller == QLatin1String("riasmc-fixed-placed"))
+        return {riasmc, QStringLiteral("controller.weights=placed"), noRadius, noGamma};
+    if (controller == QLatin1String("riasmc-fixed-model"))
+        return {riasmc, QStringLiteral("controller.weights=placed"), noGamma,
+                QStringLiteral("controller.placement_radius=") +
+                    QString::number(kModelPlacementRadius)};
     if (!comparisonControllers().contains(controller))
         throw ConfigError{QStringLiteral("--controllers: '") + controller +
                           QStringLiteral("' is not a controller (known: ") +
@@ -104,58 +113,6 @@ QJsonObject controllerPreset(const QJsonObject &base, const QString &controller)
     QJsonObject json = base;
     for (const QString &s : controllerOverrides(controller))
         applyOverride(json, s);
-    const bool model = controller == QLatin1String("riasmc-fixed-model");
-    if (controller != QLatin1String("riasmc-fixed-placed") && !model)
-        return json;
-    const RunConfig config = buildRunConfig(json); // validates theta0, gamma, orders
-    const RiasmcParams &p = config.riasmc;
-    std::vector<double> av(1, 1.0), bv;
-    for (int i = 0; i < p.nb; ++i)
-        bv.push_back(p.theta0[i]);
-    for (int i = 0; i < p.na; ++i)
-        av.push_back(p.theta0[p.nb + i]);
-    const Poly aHat = Poly::fromVector(av);
-    Poly gamma = p.gamma;
-    if (model) {
-        // Keep the model's fast poles (|z| < 0.9) where they are and put the others, up to
-        // order na + 1, at kModelPole (critically damped): no large gain is spent on moving
-        // a fast pole. See docs/sma-results.md.
-        constexpr double kModelPole = 0.985;
-        gamma = Poly{1.0};
-        int kept = 0;
-        std::vector<std::complex<double>> fast;
-        for (const std::complex<double> &r : aHat.roots())
-            if (std::abs(r) < 0.9)
-                fast.push_back(r);
-        // Real factors: a real root alone, a complex pair (r, conj r) as one quadratic.
-        for (std::size_t i = 0; i < fast.size(); ++i) {
-            const std::complex<double> r = fast[i];
-            if (std::abs(r.imag()) < 1e-12) {
-                gamma = gamma * Poly{1.0, -r.real()};
-                ++kept;
-            } else if (r.imag() > 0.0) {
-                gamma = gamma * Poly{1.0, -2.0 * r.real(), std::norm(r)};
-                kept += 2;
-            }
-        }
-        for (int i = kept; i < p.na + 1; ++i)
-            gamma = gamma * Poly{1.0, -kModelPole};
-    }
-    const DiophantineSolution d = solveDiophantine(aHat, Poly::fromVector(bv), gamma);
-    if (!d.ok)
-        throw ConfigError{controller +
-                          QStringLiteral(": eq. 18 has no well-conditioned "
-                                         "solution for controller.theta0 = ") +
-                          jsonText(valueAt(json, QStringLiteral("controller.theta0"))) +
-                          QStringLiteral(" and controller.gamma = ") +
-                          jsonText(valueAt(json, QStringLiteral("controller.gamma")))};
-    QJsonArray pFixed, qFixed;
-    for (int i = 0; i < d.p.size(); ++i)
-        pFixed.append(d.p[i]);
-    for (int i = 0; i < d.qPrime.size(); ++i)
-        qFixed.append(d.qPrime[i]);
-    setValueAt(json, QStringLiteral("controller.p_fixed"), pFixed);
-    setValueAt(json, QStringLiteral("controller.q_fixed"), qFixed);
     return json;
 }
 

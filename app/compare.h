@@ -5,10 +5,10 @@
 //
 // Controllers are named by controller.type (riasmc, riasmc-fixed, flc, pid) or by a variant:
 // riasmc-fixed-paper: riasmc-fixed with the paper's weights P = [1.035, -0.5125, -0.5144],
-// Q' = [0.01] instead of the preset's; riasmc-fixed-placed: riasmc-fixed with the weights of
-// eq. 18 solved once from the preset's theta0 and gamma; riasmc-fixed-model: the same with
-// a Gamma that keeps theta0's fast poles (|z| < 0.9) and puts the others, up to order na + 1,
-// at 0.985 (smooth weights: no gain spent on moving a fast pole).
+// Q' = [0.01] instead of the preset's; riasmc-fixed-placed: controller.weights = placed
+// (eq. 18 solved once from the preset's theta0 and gamma); riasmc-fixed-model: the same with
+// controller.placement_radius = 0.985 (a Gamma that keeps theta0's fast poles and puts the
+// others at 0.985: smooth weights, no gain spent on moving a fast pole). See app/weights.h.
 //
 // Threading: CLI thread only (each run is a headless executeRun()).
 
@@ -28,10 +28,9 @@ QStringList comparisonControllers();
 /// @throws ConfigError for an unknown name, listing the known ones.
 QStringList controllerOverrides(const QString &controller);
 
-/// The preset of one controller's run: base with the controller's overrides; for
-/// riasmc-fixed-placed also the fixed weights P, Q' of eq. 18 solved once from the preset's
-/// theta0 and gamma (the online mode's weights at k = 0, frozen).
-/// @throws ConfigError for an unknown controller, an invalid preset or no solution.
+/// The preset of one controller's run: base with the controller's overrides (the variants
+/// are weight modes, app/weights.h).
+/// @throws ConfigError for an unknown controller or an invalid override.
 QJsonObject controllerPreset(const QJsonObject &base, const QString &controller);
 
 struct ComparisonRun

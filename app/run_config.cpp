@@ -1,5 +1,7 @@
 #include "app/run_config.h"
 
+#include "app/weights.h"
+
 #include "core/diophantine.h"
 #include "devices/sim/plant_factory.h"
 #if RIASMC_HAVE_SMA
@@ -59,8 +61,16 @@ std::optional<QString> nonNegative(const QJsonValue &v)
     return std::nullopt;
 }
 
-const QStringList kControllerTypes = {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed"),
-                                      QStringLiteral("flc"), QStringLiteral("pid")};
+// riasmc-fixed, riasmc-fixed-placed and riasmc-fixed-model: riasmc with a weight mode
+// (app/weights.h), kept for old presets.
+const QStringList kControllerTypes = {QStringLiteral("riasmc"),
+                                      QStringLiteral("riasmc-fixed"),
+                                      QStringLiteral("riasmc-fixed-placed"),
+                                      QStringLiteral("riasmc-fixed-model"),
+                                      QStringLiteral("flc"),
+                                      QStringLiteral("pid")};
+const QStringList kWeightModes = {QStringLiteral("online"), QStringLiteral("fixed"),
+                                  QStringLiteral("placed")};
 
 const std::vector<KeySpec> &schema()
 {
@@ -79,6 +89,16 @@ const std::vector<KeySpec> &schema()
         {"controller.r0", Kind::Number, "initial normaliser", {}},
         {"controller.p_fixed", Kind::NumberArray, "fixed P", {}},
         {"controller.q_fixed", Kind::NumberArray, "fixed Q'", {}},
+        {"controller.weights", Kind::String, "weight mode",
+         [](const QJsonValue &v) { return oneOf(v, kWeightModes); }},
+        {"controller.placement_gamma", Kind::NumberArray, "Gamma of the placed weights", {}},
+        {"controller.placement_radius", Kind::Number,
+         "radius of the slow roots of a placement Gamma built from the model",
+         [](const QJsonValue &v) -> std::optional<QString> {
+             if (!(v.toDouble() >= 0.0 && v.toDouble() < 1.0))
+                 return QStringLiteral("a number in [0, 1)");
+             return std::nullopt;
+         }},
         {"controller.u_min", Kind::Number, "lower input limit", {}},
         {"controller.u_max", Kind::Number, "upper input limit", {}},
         {"controller.pid.kp", Kind::Number, "PID proportional gain", {}},
@@ -372,6 +392,67 @@ Reference buildReference(const QJsonObject &ref, const QString &prefix)
          QStringLiteral(" is invalid: one of paper-square, constant, steps"));
 }
 
+namespace {
+
+/// controller.weights (with the old controller.type values) into RiasmcParams: the weight
+/// mode, and for "placed" the weights of eq. 18 solved once (app/weights.h).
+void resolveWeights(RunConfig &c, const QJsonObject &ctrl)
+{
+    RiasmcParams &p = c.riasmc;
+    QString implied = QStringLiteral("online");
+    if (c.controllerType == QLatin1String("riasmc-fixed"))
+        implied = QStringLiteral("fixed");
+    else if (c.controllerType.startsWith(QLatin1String("riasmc-fixed-")))
+        implied = QStringLiteral("placed");
+    const QJsonValue given = ctrl.value(QStringLiteral("weights"));
+    if (!given.isUndefined() && c.controllerType != QLatin1String("riasmc") &&
+        c.controllerType.startsWith(QLatin1String("riasmc")) && given.toString() != implied)
+        throw ConfigError{QStringLiteral("controller.weights = \"") + given.toString() +
+                          QStringLiteral("\" contradicts controller.type = \"") +
+                          c.controllerType + QStringLiteral("\" (which means weights \"") +
+                          implied +
+                          QStringLiteral("\"): use controller.type = \"riasmc\" with "
+                                         "controller.weights")};
+    c.weights = given.isUndefined() ? implied : given.toString();
+    const QJsonValue gammaValue = ctrl.value(QStringLiteral("placement_gamma"));
+    QJsonValue radius = ctrl.value(QStringLiteral("placement_radius"));
+    if (radius.isUndefined() && c.controllerType == QLatin1String("riasmc-fixed-model"))
+        radius = kModelPlacementRadius;
+    if (!gammaValue.isUndefined() && !radius.isUndefined())
+        throw ConfigError{QStringLiteral(
+            "controller.placement_gamma and controller.placement_radius are both set: give one "
+            "of them (the radius builds the placement Gamma from the model)")};
+    p.fixedWeights = c.weights != QLatin1String("online");
+    if (c.weights != QLatin1String("placed"))
+        return;
+    Poly gamma = p.gamma;
+    QString what = QStringLiteral("controller.gamma = ") +
+                   jsonText(ctrl.value(QStringLiteral("gamma")));
+    if (!gammaValue.isUndefined()) {
+        gamma = toPoly(gammaValue, QStringLiteral("controller.placement_gamma"));
+        RiasmcParams probe = p;
+        probe.gamma = gamma;
+        if (auto error = validate(probe))
+            throw ConfigError{QString::fromStdString(error->message("controller."))
+                                  .replace(QStringLiteral("controller.gamma"),
+                                           QStringLiteral("controller.placement_gamma"))};
+        what = QStringLiteral("controller.placement_gamma = ") + jsonText(gammaValue);
+    } else if (!radius.isUndefined()) {
+        gamma = modelPlacementGamma(p, radius.toDouble());
+        what = QStringLiteral("controller.placement_radius = ") + jsonText(radius);
+    }
+    const std::optional<PlacedWeights> w = placeWeights(p, gamma);
+    if (!w)
+        throw ConfigError{QStringLiteral("controller.weights = \"placed\": eq. 18 has no "
+                                         "well-conditioned solution for controller.theta0 = ") +
+                          jsonText(ctrl.value(QStringLiteral("theta0"))) +
+                          QStringLiteral(" and ") + what};
+    p.pFixed = w->p;
+    p.qFixed = w->qPrime;
+}
+
+} // namespace
+
 RunConfig buildRunConfig(const QJsonObject &preset)
 {
     // 1. Every key known, every value of its kind.
@@ -436,11 +517,11 @@ RunConfig buildRunConfig(const QJsonObject &preset)
     poly("q_fixed", p.qFixed);
     num("u_min", p.uMin);
     num("u_max", p.uMax);
-    p.fixedWeights = c.controllerType == QLatin1String("riasmc-fixed");
     if (auto error = validate(p)) {
         QString msg = QString::fromStdString(error->message("controller."));
         fail(msg);
     }
+    resolveWeights(c, ctrl);
 #if RIASMC_HAVE_SMA
     {
         const QJsonObject pid = ctrl.value(QStringLiteral("pid")).toObject();

@@ -35,7 +35,8 @@ struct RunConfig
     QString presetDescription;
     QJsonObject json; ///< the effective preset (after overrides)
 
-    QString controllerType = QStringLiteral("riasmc"); ///< riasmc, riasmc-fixed, flc, pid
+    QString controllerType = QStringLiteral("riasmc"); ///< riasmc(-fixed(-placed|-model)), flc, pid
+    QString weights = QStringLiteral("online"); ///< RIASMC weight mode (app/weights.h)
     RiasmcParams riasmc;
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
 #if RIASMC_HAVE_SMA

@@ -487,8 +487,12 @@ QJsonObject MainWindow::effectivePreset() const
     QJsonObject c = p.value(QStringLiteral("controller")).toObject();
     if (m_controllerType.startsWith(QLatin1String("riasmc"))) {
         const RiasmcParams r = m_editor->applied();
-        c[QStringLiteral("type")] =
-            r.fixedWeights ? QStringLiteral("riasmc-fixed") : QStringLiteral("riasmc");
+        // The editor's weights are what runs: placed weights arrive as their P, Q'.
+        c[QStringLiteral("type")] = QStringLiteral("riasmc");
+        c[QStringLiteral("weights")] =
+            r.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
+        c.remove(QStringLiteral("placement_gamma"));
+        c.remove(QStringLiteral("placement_radius"));
         c[QStringLiteral("na")] = r.na;
         c[QStringLiteral("nb")] = r.nb;
         c[QStringLiteral("epsilon")] = r.epsilon;
