@@ -1,4 +1,5 @@
 # main(): the GUI, the headless runner and the command line.
+find_package(Pagmo REQUIRED)
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @ONLY)
 
 add_library(riasmc_app STATIC
@@ -11,10 +12,15 @@ add_library(riasmc_app STATIC
   identify.cpp identify.h
   commands.cpp commands.h
   commands_sma.cpp commands_sma.h
+  weights.cpp weights.h
+  tune_eval.cpp tune_eval.h
+  tune_space.cpp tune_space.h
+  tune.cpp tune.h
+  commands_tune.cpp commands_tune.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim
-  riasmc_resources Qt6::Core Qt6::Gui
+  riasmc_resources Qt6::Core Qt6::Gui Pagmo::pagmo
   PRIVATE riasmc_warnings)
 
 add_executable(riasmc-tuner main.cpp)

@@ -1,6 +1,7 @@
 #include "app/commands.h"
 
 #include "app/commands_sma.h"
+#include "app/commands_tune.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
 #include "app/runner.h"
@@ -332,6 +333,10 @@ QString helpText()
         "  riasmc-tuner compare --preset NAME|--all [options]\n"
         "                                            controllers on the same scenario: table, "
         "plots\n"
+        "  riasmc-tuner tune --preset P.. --budget N [options]\n"
+        "                                            search controller settings: Pareto front, "
+        "BEST.json\n"
+        "                                            (riasmc-tuner tune --help: its options)\n"
         "  riasmc-tuner presets                      built-in presets: name and description\n"
         "  riasmc-tuner devices [NAME]               device backends found; NAME: its settings\n"
         "  riasmc-tuner --help | --version\n"
@@ -438,6 +443,8 @@ int runCommandLine(const QStringList &args)
         return commandIdentify(rest);
     if (command == QLatin1String("compare"))
         return commandCompare(rest);
+    if (command == QLatin1String("tune"))
+        return commandTune(rest);
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));
 }

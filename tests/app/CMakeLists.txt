@@ -7,3 +7,9 @@ if(NOT sma IN_LIST RIASMC_EXCLUDE)
     TIMEOUT 300)
   add_dependencies(tst_sma_cli riasmc-tuner)
 endif()
+# The tuner: weight modes, evaluation, spaces, tune/plan/shard/merge as the real binary.
+if(NOT sma IN_LIST RIASMC_EXCLUDE)
+  riasmc_add_qtest(tst_tune SOURCES tst_tune.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
+    TIMEOUT 600)
+  add_dependencies(tst_tune riasmc-tuner)
+endif()

@@ -1,0 +1,406 @@
+#include "app/commands_tune.h"
+
+#include "app/commands.h"
+#include "app/run_config.h"
+#include "app/tune.h"
+
+#include <QCommandLineParser>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QSaveFile>
+#include <QTextStream>
+#include <atomic>
+#include <csignal>
+#include <cmath>
+#include <thread>
+
+namespace riasmc::app {
+
+namespace {
+
+std::atomic<bool> g_tuneStop{false};
+
+extern "C" void onTuneSignal(int)
+{
+    g_tuneStop.store(true);
+}
+
+QJsonObject readJsonFile(const QString &path, const QString &what)
+{
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": ") + f.errorString()};
+    QJsonParseError e{};
+    const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &e);
+    if (e.error != QJsonParseError::NoError || !doc.isObject())
+        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": not a JSON object (") +
+                          e.errorString() + QStringLiteral(" at offset ") +
+                          QString::number(e.offset) + ')'};
+    return doc.object();
+}
+
+QString readText(const QString &path, const QString &what)
+{
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly))
+        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": ") + f.errorString()};
+    return QString::fromUtf8(f.readAll());
+}
+
+bool save(const QString &path, const QByteArray &bytes, QString *error)
+{
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
+        *error = path + QStringLiteral(": ") + f.errorString();
+        return false;
+    }
+    return true;
+}
+
+int intOption(const QCommandLineParser &p, const QString &name, int fallback, int lo, int hi)
+{
+    if (!p.isSet(name))
+        return fallback;
+    bool ok = false;
+    const int v = p.value(name).toInt(&ok);
+    if (!ok || v < lo || v > hi)
+        throw ConfigError{QStringLiteral("--") + name + QLatin1Char(' ') + p.value(name) +
+                          QStringLiteral(" is invalid: valid is an integer %1 .. %2").arg(lo).arg(hi)};
+    return v;
+}
+
+QString durationText(double s)
+{
+    if (!std::isfinite(s) || s < 0)
+        return QStringLiteral("?");
+    if (s < 90)
+        return QString::number(std::lround(s)) + QStringLiteral(" s");
+    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
+}
+
+/// The plan file: the settings, the evaluations done, the batch to do next.
+QJsonObject planJson(const TuneSettings &s, const std::vector<TuneRow> &rows, const DriveResult &d)
+{
+    QJsonArray done, todo;
+    for (const TuneRow &r : rows)
+        done.append(evaluationsLine(s, r));
+    for (std::size_t i = 0; i < d.todo.size(); ++i) {
+        QJsonArray x;
+        for (double v : d.todo[i])
+            x.append(QString::number(v, 'g', 17));
+        todo.append(QJsonObject{{QStringLiteral("id"), static_cast<double>(d.todoIds[i])},
+                                {QStringLiteral("x"), x}});
+    }
+    return QJsonObject{{QStringLiteral("riasmc_tuner_plan"), 1},
+                       {QStringLiteral("settings"), s.toJson()},
+                       {QStringLiteral("generation"), d.generation},
+                       {QStringLiteral("done"), done},
+                       {QStringLiteral("todo"), todo}};
+}
+
+struct Plan
+{
+    TuneSettings settings;
+    std::vector<TuneRow> done;
+    std::vector<std::vector<double>> todo;
+    std::vector<long> todoIds;
+    int generation = 0;
+};
+
+Plan readPlan(const QString &path)
+{
+    const QJsonObject j = readJsonFile(path, QStringLiteral("--plan"));
+    if (j.value(QStringLiteral("riasmc_tuner_plan")).toInt() != 1)
+        throw ConfigError{QStringLiteral("--plan ") + path +
+                          QStringLiteral(": not a plan written by riasmc-tuner tune --write-plan")};
+    Plan p;
+    p.settings = TuneSettings::fromJson(j.value(QStringLiteral("settings")).toObject());
+    QString text = evaluationsHeader(p.settings) + QLatin1Char('\n');
+    for (const QJsonValue &v : j.value(QStringLiteral("done")).toArray())
+        text += v.toString() + QLatin1Char('\n');
+    p.done = readEvaluations(p.settings, text, path);
+    p.generation = j.value(QStringLiteral("generation")).toInt();
+    for (const QJsonValue &v : j.value(QStringLiteral("todo")).toArray()) {
+        const QJsonObject o = v.toObject();
+        std::vector<double> x;
+        for (const QJsonValue &e : o.value(QStringLiteral("x")).toArray())
+            x.push_back(e.toString().toDouble());
+        if (x.size() != p.settings.space.dims.size())
+            throw ConfigError{QStringLiteral("--plan ") + path + QStringLiteral(": a point of the wrong size")};
+        p.todo.push_back(x);
+        p.todoIds.push_back(static_cast<long>(o.value(QStringLiteral("id")).toDouble()));
+    }
+    return p;
+}
+
+} // namespace
+
+QString tuneHelpText()
+{
+    return QStringLiteral(
+        "  riasmc-tuner tune --preset NAME|FILE.json [--preset ...] --budget N [options]\n"
+        "                                            search controller settings (docs/tuning-guide.md)\n"
+        "  --space SPACE.json        the search space (default: built in per controller type)\n"
+        "  --variations K            plant variations per scenario in the search (default 3)\n"
+        "  --robust worst|Q          what counts over the variations: the worst (default) or a\n"
+        "                            quantile Q in (0, 1)\n"
+        "  --pick knee|accuracy|smooth   the point of the Pareto front to pick (default knee)\n"
+        "  --out BEST.json           the picked settings as a preset (run and the GUI load it)\n"
+        "  --report DIR              DIR/report.md, DIR/pareto.png, DIR/evaluations.csv\n"
+        "  --jobs N                  worker threads (default: the cores)\n"
+        "  --seed S                  the search's seed (default 1): same seed, same result\n"
+        "  --method nsga2|lhs        NSGA-II (pagmo2, default) or a Latin hypercube of --budget\n"
+        "  --population P            NSGA-II population (a multiple of 4; default from the budget)\n"
+        "  --rescore R               unseen variations for the pick (default max(K, 4))\n"
+        "  --set KEY=VALUE           override a value of every scenario (repeatable)\n"
+        "  --write-plan PLAN.json    write the first batch as a plan, run nothing\n"
+        "  --plan PLAN.json --shard I/N --out SHARD.csv   evaluate shard I of N of the plan's batch\n"
+        "  --plan PLAN.json --merge SHARD.csv ... [--write-plan NEXT.json] [--out BEST.json]\n"
+        "                            [--report DIR]   merge a batch; the next batch goes to NEXT.json\n"
+        "                            until the budget is spent, then the outputs are written\n");
+}
+
+int commandTune(const QStringList &args)
+{
+    QCommandLineParser p;
+    p.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+    const QStringList valued = {"preset", "set",  "budget", "space",      "variations", "robust",
+                                "pick",   "out",  "report", "jobs",       "seed",       "method",
+                                "population", "rescore", "write-plan", "plan", "shard", "merge"};
+    for (const QString &name : valued)
+        p.addOption(QCommandLineOption(name, name, QStringLiteral("value")));
+    p.addOption(QCommandLineOption(QStringLiteral("help")));
+    if (!p.parse(QStringList{QStringLiteral("riasmc-tuner tune")} + args))
+        return usageError(QStringLiteral("tune: ") + p.errorText() + QStringLiteral(" (see --help)"));
+    if (p.isSet(QStringLiteral("help"))) {
+        out() << tuneHelpText();
+        out().flush();
+        return kExitOk;
+    }
+    for (const QString &name : valued)
+        if (name != QLatin1String("preset") && name != QLatin1String("set") && p.values(name).size() > 1)
+            return usageError(QStringLiteral("tune: --") + name + QStringLiteral(" is given twice"));
+    const bool merge = p.isSet(QStringLiteral("merge"));
+    const bool shard = p.isSet(QStringLiteral("shard"));
+    const bool planIn = p.isSet(QStringLiteral("plan"));
+    if (!p.positionalArguments().isEmpty() && !merge)
+        return usageError(QStringLiteral("tune: unexpected argument '") + p.positionalArguments().first() +
+                          QStringLiteral("' (see --help)"));
+    const int cores = std::max(1u, std::thread::hardware_concurrency());
+    try {
+        const int jobs = intOption(p, QStringLiteral("jobs"), cores, 1, 1024);
+        if ((merge || shard) && !planIn)
+            throw ConfigError{QStringLiteral("tune: --shard and --merge need --plan PLAN.json")};
+        if (merge && shard)
+            throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
+        if (planIn) {
+            for (const char *o : {"preset", "budget", "space", "variations", "robust", "pick", "seed",
+                                  "method", "population", "rescore", "set"})
+                if (p.isSet(QLatin1String(o)))
+                    throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
+                                      QStringLiteral(" comes from the plan: not with --plan")};
+            if (!merge && !shard)
+                throw ConfigError{QStringLiteral("tune: --plan needs --shard I/N or --merge")};
+        }
+        std::signal(SIGINT, onTuneSignal);
+        std::signal(SIGTERM, onTuneSignal);
+
+        if (shard) {
+            const Plan plan = readPlan(p.value(QStringLiteral("plan")));
+            const QStringList parts = p.value(QStringLiteral("shard")).split(QLatin1Char('/'));
+            bool ok1 = false, ok2 = false;
+            const int i = parts.size() == 2 ? parts[0].toInt(&ok1) : -1;
+            const int n = parts.size() == 2 ? parts[1].toInt(&ok2) : 0;
+            if (!ok1 || !ok2 || n < 1 || i < 0 || i >= n)
+                throw ConfigError{QStringLiteral("--shard ") + p.value(QStringLiteral("shard")) +
+                                  QStringLiteral(" is invalid: expected I/N with 0 <= I < N")};
+            if (!p.isSet(QStringLiteral("out")))
+                throw ConfigError{QStringLiteral("tune: --shard needs --out SHARD.csv")};
+            std::vector<std::vector<double>> pts;
+            std::vector<long> ids;
+            for (std::size_t k = 0; k < plan.todo.size(); ++k)
+                if (static_cast<int>(k % static_cast<std::size_t>(n)) == i) {
+                    pts.push_back(plan.todo[k]);
+                    ids.push_back(plan.todoIds[k]);
+                }
+            TuneRunner runner(plan.settings);
+            const std::vector<TuneRow> rows = runner.evaluate(
+                pts, ids, plan.generation, variations(plan.settings, 0, plan.settings.variations), jobs,
+                &g_tuneStop);
+            if (g_tuneStop.load())
+                return usageError(QStringLiteral("tune: interrupted: shard not written"));
+            QString csv = evaluationsHeader(plan.settings) + QLatin1Char('\n');
+            for (const TuneRow &r : rows)
+                csv += evaluationsLine(plan.settings, r) + QLatin1Char('\n');
+            QString error;
+            if (!save(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
+                throw ConfigError{QStringLiteral("--out ") + error};
+            err() << "tune: shard " << i << "/" << n << ": " << rows.size() << " evaluations written to "
+                  << p.value(QStringLiteral("out")) << "\n";
+            err().flush();
+            return kExitOk;
+        }
+
+        TuneSettings settings;
+        std::vector<TuneRow> known;
+        if (merge) {
+            Plan plan = readPlan(p.value(QStringLiteral("plan")));
+            settings = plan.settings;
+            known = plan.done;
+            QStringList files = p.values(QStringLiteral("merge")) + p.positionalArguments();
+            std::map<long, TuneRow> got;
+            for (const QString &f : files)
+                for (TuneRow &r : readEvaluations(settings, readText(f, QStringLiteral("--merge")), f)) {
+                    if (got.count(r.id))
+                        throw ConfigError{QStringLiteral("--merge: evaluation %1 is in two shards").arg(r.id)};
+                    got[r.id] = r;
+                }
+            QStringList missing;
+            for (std::size_t k = 0; k < plan.todo.size(); ++k) {
+                auto it = got.find(plan.todoIds[k]);
+                if (it == got.end()) {
+                    missing << QString::number(plan.todoIds[k]);
+                    continue;
+                }
+                if (it->second.x != plan.todo[k])
+                    throw ConfigError{QStringLiteral("--merge: evaluation %1 is not this plan's point").arg(it->first)};
+                known.push_back(it->second);
+                got.erase(it);
+            }
+            if (!missing.isEmpty())
+                throw ConfigError{QStringLiteral("--merge: the shards lack evaluations ") +
+                                  missing.mid(0, 10).join(QStringLiteral(", ")) +
+                                  (missing.size() > 10 ? QStringLiteral(", …") : QString()) +
+                                  QStringLiteral(" (%1 of %2): a shard is missing").arg(missing.size()).arg(plan.todo.size())};
+            if (!got.empty())
+                throw ConfigError{QStringLiteral("--merge: evaluation %1 is not in this plan").arg(got.begin()->first)};
+        } else {
+            const QStringList presets = p.values(QStringLiteral("preset"));
+            if (presets.isEmpty())
+                throw ConfigError{QStringLiteral("tune: give at least one --preset")};
+            if (!p.isSet(QStringLiteral("budget")))
+                throw ConfigError{QStringLiteral("tune: --budget N is required")};
+            settings.budget = intOption(p, QStringLiteral("budget"), 200, 1, 1000000);
+            for (const QString &name : presets) {
+                QJsonObject preset = loadPreset(name);
+                for (const QString &s : p.values(QStringLiteral("set")))
+                    applyOverride(preset, s);
+                buildRunConfig(preset);
+                settings.scenarios.push_back(preset);
+                settings.scenarioNames << preset.value(QStringLiteral("name")).toString(QFileInfo(name).completeBaseName());
+            }
+            QJsonObject spaceJson;
+            if (p.isSet(QStringLiteral("space")))
+                spaceJson = readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
+            settings.space = parseSpace(
+                spaceJson, valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
+                               .toString(QStringLiteral("riasmc")));
+            settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
+            settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
+            settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);
+            settings.pick = p.value(QStringLiteral("pick")).isEmpty() ? QStringLiteral("knee")
+                                                                      : p.value(QStringLiteral("pick"));
+            settings.method = p.isSet(QStringLiteral("method")) ? p.value(QStringLiteral("method"))
+                                                                : QStringLiteral("nsga2");
+            if (p.isSet(QStringLiteral("seed"))) {
+                bool ok = false;
+                settings.seed = p.value(QStringLiteral("seed")).toULongLong(&ok);
+                if (!ok || settings.seed > 4000000000ULL)
+                    throw ConfigError{QStringLiteral("--seed ") + p.value(QStringLiteral("seed")) +
+                                      QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
+            }
+            if (p.isSet(QStringLiteral("robust"))) {
+                const QString r = p.value(QStringLiteral("robust"));
+                bool ok = false;
+                settings.quantile = r == QLatin1String("worst") ? 1.0 : r.toDouble(&ok);
+                if (r != QLatin1String("worst") && (!ok || !(settings.quantile > 0 && settings.quantile < 1)))
+                    throw ConfigError{QStringLiteral("--robust ") + r +
+                                      QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
+            }
+            settings.validate();
+        }
+        const QString writePlan = p.value(QStringLiteral("write-plan"));
+        if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
+            throw ConfigError{QStringLiteral("--write-plan ") + writePlan +
+                              QStringLiteral(": exists (a plan is never replaced: give a new name)")};
+
+        TuneRunner runner(settings);
+        if (!writePlan.isEmpty() || merge) {
+            const DriveResult d = driveTune(runner, known, 0, nullptr);
+            if (!d.complete) {
+                if (writePlan.isEmpty())
+                    throw ConfigError{QStringLiteral("tune: the budget is not spent: --merge needs "
+                                                     "--write-plan NEXT.json for the next batch")};
+                QString error;
+                if (!save(writePlan, QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact), &error))
+                    throw ConfigError{QStringLiteral("--write-plan ") + error};
+                out() << "plan " << writePlan << ": generation " << d.generation << ", "
+                      << d.todo.size() << " evaluations to do (" << d.rows.size() << " done of "
+                      << settings.budget << ")\n";
+                out().flush();
+                return kExitOk;
+            }
+            known = d.rows;
+        } else {
+            QElapsedTimer clock;
+            clock.start();
+            int lastShown = -1;
+            auto progress = [&](const std::vector<TuneRow> &rows) {
+                const int n = static_cast<int>(rows.size());
+                if (n == lastShown)
+                    return;
+                lastShown = n;
+                const int best = pickRow(rows, settings.pick);
+                const double elapsed = clock.elapsed() / 1000.0;
+                const double eta = elapsed / std::max(1, n) * std::max(0, settings.budget - n);
+                err() << "tune: " << n << "/" << settings.budget << " evaluations";
+                if (best >= 0)
+                    err() << ", best (" << settings.pick << "): accuracy "
+                          << QString::number(rows[static_cast<std::size_t>(best)].accuracy, 'g', 4)
+                          << " smoothness "
+                          << QString::number(rows[static_cast<std::size_t>(best)].smoothness, 'g', 4);
+                err() << ", " << durationText(elapsed) << " elapsed, ETA " << durationText(eta) << "\n";
+                err().flush();
+            };
+            const DriveResult d = driveTune(runner, {}, jobs, &g_tuneStop, progress);
+            known = d.rows;
+            if (d.interrupted) {
+                err() << "tune: interrupted: writing the report of the " << known.size()
+                      << " evaluations done\n";
+                err().flush();
+            }
+            TuneOutputs outputs;
+            outputs.bestPath = p.value(QStringLiteral("out"));
+            outputs.reportDir = p.value(QStringLiteral("report"));
+            outputs.interrupted = d.interrupted;
+            QString summary, error;
+            if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
+                err() << "riasmc-tuner: " << error << "\n";
+                err().flush();
+                return kExitFault;
+            }
+            out() << "tune: " << summary << "\n";
+            out().flush();
+            return d.interrupted ? kExitFault : kExitOk;
+        }
+        TuneOutputs outputs;
+        outputs.bestPath = p.value(QStringLiteral("out"));
+        outputs.reportDir = p.value(QStringLiteral("report"));
+        QString summary, error;
+        if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
+            err() << "riasmc-tuner: " << error << "\n";
+            err().flush();
+            return kExitFault;
+        }
+        out() << "tune: " << summary << "\n";
+        out().flush();
+        return kExitOk;
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
+}
+
+} // namespace riasmc::app

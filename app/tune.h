@@ -1,0 +1,182 @@
+#pragma once
+// The automatic tuner (riasmc-tuner tune; docs/tuning-guide.md).
+//
+// A candidate is a point of a TuneSpace. It is scored on every scenario (a preset) times K
+// plant variations; per scenario its RMSE over the metrics window and its TV(u) per second
+// count by their worst case over the variations (or a quantile, --robust 0.9). The two
+// objectives are relative to the paper's online settings (the scenario's preset with
+// controller.type riasmc and online weights) on the nominal plant, taken over the scenarios
+// by their maximum:
+//
+//   accuracy   = max over scenarios of RMSE / RMSE(paper, online)      (1 = as accurate)
+//   smoothness = max over scenarios of TV(u)/s / TV(u)/s(paper, online) (0.1 = ten times less)
+//
+// A candidate is infeasible if it is refused, a run fails, a value is non-finite, or a
+// set-point scenario does not settle. Variation i of the search (i >= 1; variation 0 is the
+// nominal plant) draws the plant seed, the load (± 10 %), the convection coefficient h
+// (± 20 %) and the sensor noise (× 1 .. 2) from the tune seed; the re-scoring of the pick uses
+// variations of another stream, never seen by the search.
+//
+// Methods: nsga2 (pagmo2's NSGA-II, generation by generation) and lhs (a Latin hypercube of
+// --budget points). Every method is a deterministic function of the settings and of the
+// evaluations done so far, so the work can be cut into plans: a plan holds the settings, the
+// evaluations done and the batch to do next (one generation); shards of a batch run anywhere;
+// the merge replays the method with the results and writes the next plan. The rows of a
+// merged run equal those of a one-process run.
+//
+// Threading: the driver on one thread; evaluations on --jobs worker threads.
+
+#include "app/tune_space.h"
+
+#include <QJsonObject>
+#include <QString>
+#include <QStringList>
+#include <atomic>
+#include <functional>
+#include <vector>
+
+namespace riasmc::app {
+
+struct TuneSettings
+{
+    QStringList scenarioNames;
+    std::vector<QJsonObject> scenarios; ///< the presets, --set applied
+    TuneSpace space;
+    int budget = 200;    ///< candidates evaluated
+    int variations = 3;  ///< K: plant variations per scenario in the search
+    int rescore = 0;     ///< unseen variations for the pick (0: max(K, 4))
+    double quantile = 1; ///< 1: the worst case counts; else this quantile over the variations
+    QString pick = QStringLiteral("knee"); ///< knee | accuracy | smooth
+    QString method = QStringLiteral("nsga2");
+    quint64 seed = 1;
+    int population = 0; ///< nsga2: 0 picks one from the budget
+
+    QJsonObject toJson() const;
+    /// @throws ConfigError for a bad value.
+    static TuneSettings fromJson(const QJsonObject &json);
+    /// Checks every option and that every scenario accepts the space's corners.
+    /// @throws ConfigError naming what is wrong.
+    void validate() const;
+    int populationSize() const;
+};
+
+/// The names of the methods.
+QStringList tuneMethods();
+
+struct Variation
+{
+    int index = 0;
+    quint64 seed = 1;
+    double load = 1.0, convection = 1.0, noise = 1.0; ///< scale factors
+    /// The overrides on a preset's plant section.
+    QStringList overrides(const QJsonObject &preset) const;
+};
+/// The search's variations (stream 0: variation 0 is the nominal plant) or the re-scoring's
+/// (stream 1).
+std::vector<Variation> variations(const TuneSettings &settings, int stream, int count);
+
+struct ScenarioScore
+{
+    double rmse = 0.0, tvPerS = 0.0; ///< aggregated over the variations
+    double rmseMedian = 0.0, tvMedian = 0.0;
+};
+
+struct TuneRow
+{
+    long id = 0;
+    int generation = 0;
+    std::vector<double> x;
+    QJsonObject params;
+    std::vector<ScenarioScore> scores;
+    double accuracy = 0.0, smoothness = 0.0;
+    bool feasible = false;
+    QString note;
+};
+
+/// The paper's settings on each scenario, nominal plant: the normalisers of the objectives.
+struct References
+{
+    std::vector<double> rmse, tvPerS;
+};
+
+class TuneRunner
+{
+public:
+    explicit TuneRunner(TuneSettings settings);
+    const TuneSettings &settings() const { return m_settings; }
+
+    /// The paper's online settings on the nominal plants (computed once, on first use).
+    const References &references();
+    /// One candidate over scenarios x variations (jobs threads); stop ends it early (empty
+    /// optional-like: feasible false, note "interrupted").
+    std::vector<TuneRow> evaluate(const std::vector<std::vector<double>> &points,
+                                  const std::vector<long> &ids, int generation,
+                                  const std::vector<Variation> &vars, int jobs,
+                                  std::atomic<bool> *stop,
+                                  const std::function<void(int done)> &progress = {});
+    /// A preset (scenario i) scored like a candidate: the paper's settings for the plot.
+    TuneRow evaluatePreset(const std::vector<QJsonObject> &presets,
+                           const std::vector<Variation> &vars, int jobs);
+    /// The overrides of a candidate's parameters.
+    QStringList overrides(const QJsonObject &params) const;
+
+private:
+    TuneSettings m_settings;
+    References m_refs;
+    bool m_haveRefs = false;
+};
+
+/// The result of driving a method over the evaluations known so far.
+struct DriveResult
+{
+    std::vector<TuneRow> rows;       ///< every evaluation, by id
+    std::vector<std::vector<double>> todo; ///< the next batch (plans), with its ids
+    std::vector<long> todoIds;
+    int generation = 0; ///< of the next batch
+    bool complete = false;
+    bool interrupted = false;
+};
+
+/// Replays the method over `known`; evaluates what is missing when jobs > 0 (in process), else
+/// stops at the first missing batch (plans).
+DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int jobs,
+                      std::atomic<bool> *stop,
+                      const std::function<void(const std::vector<TuneRow> &rows)> &progress = {});
+
+/// Indices of the rows on the Pareto front (feasible, non-dominated), by accuracy.
+std::vector<int> paretoFront(const std::vector<TuneRow> &rows);
+/// The pick among the rows (knee | accuracy | smooth); -1 when nothing is feasible.
+int pickRow(const std::vector<TuneRow> &rows, const QString &pick);
+
+/// evaluations.csv: a header and one line per row (every parameter and metric).
+QString evaluationsHeader(const TuneSettings &settings);
+QString evaluationsLine(const TuneSettings &settings, const TuneRow &row);
+/// Reads lines written by evaluationsLine (id, generation, x, objectives, feasibility kept;
+/// the parameters decoded again). @throws ConfigError naming the file and line.
+std::vector<TuneRow> readEvaluations(const TuneSettings &settings, const QString &text,
+                                     const QString &what);
+
+/// The preset of a picked row: scenario 0 with the row's parameters.
+QJsonObject bestPreset(const TuneRunner &runner, const TuneRow &row);
+
+struct TuneOutputs
+{
+    QString bestPath, reportDir;
+    bool interrupted = false;
+};
+/// Picks, re-scores on unseen variations and writes BEST.json, DIR/report.md,
+/// DIR/pareto.png, DIR/evaluations.csv. False with *error on an I/O failure.
+bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
+                      const TuneOutputs &outputs, QString *summary, QString *error);
+
+/// Renders the accuracy-smoothness scatter (log axes): every feasible evaluation, the front,
+/// the marked points (name, accuracy, smoothness) and the pick.
+struct MarkedPoint
+{
+    QString name;
+    double accuracy, smoothness;
+};
+bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks,
+                  int pick, const QString &path, QString *error);
+
+} // namespace riasmc::app

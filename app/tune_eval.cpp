@@ -1,0 +1,99 @@
+#include "app/tune_eval.h"
+
+#include "app/run_session.h"
+#include "app/runner.h"
+#include "core/device_io.h"
+#include "core/run_loop.h"
+#include "core/sample.h"
+#include "devices/sim/sim_device.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace riasmc::app {
+
+namespace {
+
+/// The engine's output layer without an operator: a non-finite u drives the safe output, u
+/// is clamped to the device's range (core/engine.cpp).
+class OutputLimits final : public LoopHooks
+{
+public:
+    OutputLimits(double lo, double hi, double safe) : m_lo(lo), m_hi(hi), m_safe(safe) {}
+    double filterOutput(double u, Sample &sample) override
+    {
+        if (!std::isfinite(u)) {
+            u = m_safe;
+            sample.flags |= kFlagSafeOutput;
+        }
+        if (u < m_lo || u > m_hi) {
+            u = std::clamp(u, m_lo, m_hi);
+            sample.flags |= kFlagClamped;
+        }
+        return u;
+    }
+
+private:
+    double m_lo, m_hi, m_safe;
+};
+
+class MetricsSink final : public SampleSink
+{
+public:
+    MetricsSink(double ts, double from) : metrics(ts, from) {}
+    void consume(const Sample &s) override { metrics.add(s); }
+    MetricsAccumulator metrics;
+};
+
+} // namespace
+
+Evaluation evaluateScenario(const RunConfig &config)
+{
+    Evaluation ev;
+    if (config.deviceType != QLatin1String("sim")) {
+        ev.message = QStringLiteral("device.type = \"") + config.deviceType +
+                     QStringLiteral("\": the tuner evaluates simulated plants only (sim)");
+        return ev;
+    }
+    sim::SimDevice device;
+    if (const dev::Result r = device.configure(deviceSettings(config)); !r) {
+        ev.message = QString::fromStdString(r.message);
+        return ev;
+    }
+    const dev::DeviceInfo info = device.info();
+    double ts = info.samplePeriods.empty() ? 0.005 : info.samplePeriods.front();
+    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
+        ts = config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    std::unique_ptr<Controller> controller;
+    try {
+        controller = makeController(config);
+    } catch (const std::exception &e) {
+        ev.message = QString::fromUtf8(e.what());
+        return ev;
+    }
+    const Reference reference =
+        buildReference(config.referenceJson, QStringLiteral("scenario.reference"));
+    if (const dev::Result r = device.activate(); !r) {
+        ev.message = QString::fromStdString(r.message);
+        return ev;
+    }
+    DeviceIo io(device);
+    OutputLimits limits(info.outputRange.min, info.outputRange.max, info.safeOutput);
+    MetricsSink sink(ts, config.metricsFromS);
+    ControlLoop loop(*controller, io, reference, sink, &limits);
+    LoopOptions lo;
+    lo.steps = cycleCount(config, ts);
+    lo.samplePeriod = ts;
+    const LoopOutcome outcome = loop.run(lo);
+    device.deactivate();
+    device.cleanup();
+    ev.metrics = sink.metrics.result();
+    const double window = (static_cast<double>(lo.steps) - 1.0) * ts - config.metricsFromS;
+    ev.durationS = std::max(ts, window);
+    ev.ok = outcome.end == LoopOutcome::End::Completed;
+    if (!ev.ok)
+        ev.message = QString::fromStdString(outcome.message);
+    return ev;
+}
+
+} // namespace riasmc::app

@@ -1,0 +1,431 @@
+// The tuner (app/tune.h) and the weight modes (app/weights.h): the modes as preset keys, the
+// in-process evaluation against a real `run`, the search spaces and their refusals, and the
+// real `riasmc-tuner tune` binary: deterministic for a seed, its outputs read back (JSON,
+// CSV, PNG), shards merged equal to one process, Ctrl-C keeping what was done.
+#include "../common/tuner_process.h"
+#include "app/compare.h"
+#include "app/run_config.h"
+#include "app/runner.h"
+#include "app/tune.h"
+#include "app/tune_eval.h"
+#include "app/tune_space.h"
+#include "app/weights.h"
+
+#include <QDir>
+#include <QFile>
+#include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <csignal>
+
+using namespace riasmc;
+using namespace riasmc::app;
+
+namespace {
+
+/// A short scenario (4 s, metrics from 1 s) so that a tune test stays small.
+QStringList shortScenario()
+{
+    return {QStringLiteral("--set"), QStringLiteral("scenario.duration_s=4"), QStringLiteral("--set"),
+            QStringLiteral("scenario.metrics_from_s=1")};
+}
+
+QByteArray readAll(const QString &path)
+{
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+bool writeFile(const QString &path, const QByteArray &bytes)
+{
+    QFile f(path);
+    return f.open(QIODevice::WriteOnly) && f.write(bytes) == bytes.size();
+}
+
+test::ProcessResult tuner(const QStringList &args)
+{
+    return test::runTuner(args, 300000);
+}
+
+} // namespace
+
+class TestTune : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void weightModesAsKeys();
+    void legacyTypesKeepWorking();
+    void weightModeConflictsRefused();
+    void evaluationMatchesRun();
+    void defaultSpaces();
+    void badSpacesRefused_data();
+    void badSpacesRefused();
+    void candidatesAreStable();
+    void badOptionsRefused();
+    void tuneDeterministicAndOutputs();
+    void shardsMergeToTheSameRows();
+    void interruptKeepsTheReport();
+};
+
+void TestTune::weightModesAsKeys()
+{
+    QJsonObject p = loadPreset(QStringLiteral("sma-load-200g"));
+    applyOverride(p, QStringLiteral("controller.type=riasmc"));
+    RunConfig online = buildRunConfig(p);
+    QCOMPARE(online.weights, QStringLiteral("online"));
+    QVERIFY(!online.riasmc.fixedWeights);
+
+    applyOverride(p, QStringLiteral("controller.weights=placed"));
+    RunConfig placed = buildRunConfig(p);
+    QVERIFY(placed.riasmc.fixedWeights);
+    // eq. 18 with theta0 and Gamma = 1 - 0.97 z^-1: P ~ [2.65e4, 85, -2.51e4] (sma-results.md)
+    QVERIFY2(std::abs(placed.riasmc.pFixed[0] - 2.65e4) < 0.01 * 2.65e4,
+             qPrintable(QString::number(placed.riasmc.pFixed[0])));
+    QVERIFY(std::abs(placed.riasmc.pFixed[2] + 2.51e4) < 0.01 * 2.51e4);
+
+    applyOverride(p, QStringLiteral("controller.placement_radius=0.985"));
+    RunConfig model = buildRunConfig(p);
+    // Gamma keeps the model's fast pole (-0.498) and puts the slow pair at 0.985; the weights
+    // solve eq. 18 with it: P B + Q' (1 - z^-1) A = Gamma.
+    const Poly g = modelPlacementGamma(model.riasmc, 0.985);
+    QCOMPARE(g.size(), 4);
+    int atRadius = 0;
+    bool fast = false;
+    for (const auto &r : g.roots()) {
+        fast = fast || std::abs(r.real() + 0.498) < 0.01;
+        atRadius += std::abs(r.real() - 0.985) < 1e-4 ? 1 : 0;
+    }
+    QVERIFY(fast);
+    QCOMPARE(atRadius, 2);
+    const Poly lhs = model.riasmc.pFixed * modelB(model.riasmc) +
+                     model.riasmc.qFixed * Poly{1.0, -1.0} * modelA(model.riasmc);
+    for (int i = 0; i < g.size(); ++i)
+        QVERIFY2(std::abs(lhs[i] - g[i]) < 1e-9, qPrintable(QString::number(i)));
+
+    // A given placement Gamma: the weights solve eq. 18 with it.
+    applyOverride(p, QStringLiteral("controller.placement_radius=null"));
+    applyOverride(p, QStringLiteral("controller.placement_gamma=[1,-1.48,-0.0099,0.49005]"));
+    RunConfig given = buildRunConfig(p);
+    const auto w = placeWeights(given.riasmc, Poly{1, -1.48, -0.0099, 0.49005});
+    QVERIFY(w.has_value());
+    QCOMPARE(given.riasmc.pFixed[0], w->p[0]);
+    // fixed: the preset's P, Q' as given
+    applyOverride(p, QStringLiteral("controller.weights=fixed"));
+    QCOMPARE(buildRunConfig(p).riasmc.pFixed[0], 1.035);
+}
+
+void TestTune::legacyTypesKeepWorking()
+{
+    const QJsonObject base = loadPreset(QStringLiteral("sma-load-200g"));
+    QJsonObject a = base, b = base;
+    applyOverride(a, QStringLiteral("controller.type=riasmc-fixed-model"));
+    for (const QString &o : controllerOverrides(QStringLiteral("riasmc-fixed-model")))
+        applyOverride(b, o);
+    const RunConfig ca = buildRunConfig(a), cb = buildRunConfig(b);
+    QCOMPARE(ca.weights, QStringLiteral("placed"));
+    QCOMPARE(ca.riasmc.pFixed[0], cb.riasmc.pFixed[0]);
+    QCOMPARE(ca.riasmc.qFixed[0], cb.riasmc.qFixed[0]);
+    QJsonObject c = base;
+    applyOverride(c, QStringLiteral("controller.type=riasmc-fixed"));
+    QVERIFY(buildRunConfig(c).riasmc.fixedWeights);
+    QCOMPARE(buildRunConfig(c).riasmc.pFixed[0], 1.035);
+    // `run` accepts the old names too
+    const test::ProcessResult r = tuner({QStringLiteral("run"), QStringLiteral("--preset"),
+                                         QStringLiteral("sma-load-200g"), QStringLiteral("--set"),
+                                         QStringLiteral("controller.type=riasmc-fixed-placed"),
+                                         QStringLiteral("--set"), QStringLiteral("scenario.duration_s=1")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+}
+
+void TestTune::weightModeConflictsRefused()
+{
+    QJsonObject p = loadPreset(QStringLiteral("sma-load-200g"));
+    applyOverride(p, QStringLiteral("controller.weights=online")); // type riasmc-fixed
+    try {
+        buildRunConfig(p);
+        QFAIL("a contradiction was accepted");
+    } catch (const ConfigError &e) {
+        QVERIFY2(e.message.contains(QStringLiteral("contradicts")), qPrintable(e.message));
+    }
+    applyOverride(p, QStringLiteral("controller.type=riasmc"));
+    applyOverride(p, QStringLiteral("controller.weights=placed"));
+    applyOverride(p, QStringLiteral("controller.placement_radius=0.99"));
+    applyOverride(p, QStringLiteral("controller.placement_gamma=[1,-0.9]"));
+    QVERIFY_THROWS_EXCEPTION(ConfigError, buildRunConfig(p));
+    applyOverride(p, QStringLiteral("controller.placement_gamma=null"));
+    applyOverride(p, QStringLiteral("controller.placement_radius=1.2"));
+    QVERIFY_THROWS_EXCEPTION(ConfigError, buildRunConfig(p));
+    applyOverride(p, QStringLiteral("controller.placement_radius=null"));
+    applyOverride(p, QStringLiteral("controller.weights=sometimes"));
+    QVERIFY_THROWS_EXCEPTION(ConfigError, buildRunConfig(p));
+}
+
+void TestTune::evaluationMatchesRun()
+{
+    // The tuner's in-process evaluation gives the metrics of a real run (engine thread,
+    // plugin device) of the same configuration, for online and placed weights and the FLC.
+    for (const QString &type : {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed-model"),
+                                QStringLiteral("flc")}) {
+        QJsonObject p = loadPreset(QStringLiteral("sma-load-200g"));
+        applyOverride(p, QStringLiteral("controller.type=") + type);
+        applyOverride(p, QStringLiteral("scenario.duration_s=12"));
+        const RunConfig config = buildRunConfig(p);
+        const Evaluation e = evaluateScenario(config);
+        QVERIFY2(e.ok, qPrintable(e.message));
+        RunOptions o;
+        o.collect = false;
+        const RunResult r = executeRun(config, o);
+        QVERIFY2(r.status == RunResult::Status::Ok, qPrintable(r.message));
+        QCOMPARE(e.metrics.samples, r.metrics.samples);
+        QCOMPARE(e.metrics.rmse, r.metrics.rmse);
+        QCOMPARE(e.metrics.totalVariationU, r.metrics.totalVariationU);
+        QCOMPARE(e.metrics.uMax, r.metrics.uMax);
+        QVERIFY(e.metrics.rmse > 0 && e.metrics.rmse < 0.01);
+    }
+    QJsonObject hw = loadPreset(QStringLiteral("sma-load-200g"));
+    applyOverride(hw, QStringLiteral("device.type=serial"));
+    QVERIFY(!evaluateScenario(buildRunConfig(hw)).ok);
+}
+
+void TestTune::defaultSpaces()
+{
+    const TuneSpace r = defaultSpace(QStringLiteral("riasmc"));
+    QStringList keys;
+    for (const SpaceDim &d : r.dims)
+        keys << d.key;
+    QCOMPARE(keys, (QStringList{"epsilon", "chi_bar", "weights", "gamma.real[0]",
+                                "gamma.pair[0].radius", "gamma.pair[0].angle", "placement_radius"}));
+    QCOMPARE(defaultSpace(QStringLiteral("flc")).dims.size(), std::size_t(5));
+    QCOMPARE(defaultSpace(QStringLiteral("pid")).dims.size(), std::size_t(3));
+    // the space's JSON reads back to the same space
+    const TuneSpace back = parseSpace(r.toJson(), QStringLiteral("riasmc"));
+    QCOMPARE(back.dims.size(), r.dims.size());
+    QCOMPARE(back.toJson(), r.toJson());
+    // a number fixes a parameter; one string fixes the weight mode
+    const TuneSpace fixedEps = parseSpace(
+        QJsonObject{{"epsilon", 0.3}, {"weights", "online"}}, QStringLiteral("riasmc-fixed"));
+    QCOMPARE(fixedEps.dims.size(), r.dims.size() - 2);
+    const QJsonObject d = decodePoint(fixedEps, std::vector<double>(fixedEps.dims.size(), 0.5));
+    QCOMPARE(d.value("epsilon").toDouble(), 0.3);
+    QCOMPARE(d.value("weights").toString(), QStringLiteral("online"));
+}
+
+void TestTune::badSpacesRefused_data()
+{
+    QTest::addColumn<QByteArray>("space");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("empty range") << QByteArray(R"({"epsilon": [1.5, 0.5]})") << "range is empty";
+    QTest::newRow("point range") << QByteArray(R"({"epsilon": [0.5, 0.5]})") << "range is empty";
+    QTest::newRow("epsilon above 2") << QByteArray(R"({"epsilon": [0.5, 2.5]})") << "epsilon <= 2";
+    QTest::newRow("unstable real pole")
+        << QByteArray(R"({"gamma": {"real": [[-0.5, 1.2]], "pairs": []}})") << "stable Gamma";
+    QTest::newRow("unstable radius")
+        << QByteArray(R"({"gamma": {"real": [], "pairs": [{"radius": [0.9, 1.0], "angle": [0, 1]}]}})")
+        << "stable Gamma";
+    QTest::newRow("unknown key") << QByteArray(R"({"epsilom": [0.1, 1]})") << "unknown key 'epsilom'";
+    QTest::newRow("unknown family") << QByteArray(R"({"controller": "lqr"})") << "riasmc, flc or pid";
+    QTest::newRow("negative gain")
+        << QByteArray(R"({"controller": "pid", "pid.kp": [-1, 10]})") << "gain >= 0";
+    QTest::newRow("bad weights") << QByteArray(R"({"weights": ["online", "maybe"]})") << "online, fixed or placed";
+    QTest::newRow("log range at 0")
+        << QByteArray(R"({"controller": "pid", "pid.kd": {"range": [0, 1], "log": true}})")
+        << "log range needs lo > 0";
+    QTest::newRow("nothing to tune")
+        << QByteArray(R"({"controller": "pid", "pid.kp": 1, "pid.ki": 1, "pid.kd": 0})") << "nothing to tune";
+}
+
+void TestTune::badSpacesRefused()
+{
+    QFETCH(QByteArray, space);
+    QFETCH(QString, message);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("space.json"));
+    QVERIFY(writeFile(path, space));
+    const test::ProcessResult r =
+        tuner(QStringList{QStringLiteral("tune"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g"),
+                          QStringLiteral("--budget"), QStringLiteral("8"), QStringLiteral("--space"), path,
+                          QStringLiteral("--report"), dir.filePath(QStringLiteral("r"))});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(message), qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("r")))); // nothing ran
+}
+
+void TestTune::candidatesAreStable()
+{
+    // Every point of the default space gives a valid (stable) controller on the SMA preset.
+    const TuneSpace s = defaultSpace(QStringLiteral("riasmc"));
+    const QJsonObject base = loadPreset(QStringLiteral("sma-setpoint-500g"));
+    for (int i = 0; i < 200; ++i) {
+        std::vector<double> x;
+        for (std::size_t j = 0; j < s.dims.size(); ++j)
+            x.push_back(std::fmod(0.6180339887 * (i + 1) * (j + 1), 1.0));
+        QJsonObject p = base;
+        for (const QString &o : pointOverrides(s, decodePoint(s, x)))
+            applyOverride(p, o);
+        try {
+            buildRunConfig(p);
+        } catch (const ConfigError &e) {
+            QFAIL(qPrintable(e.message));
+        }
+    }
+}
+
+void TestTune::badOptionsRefused()
+{
+    const QStringList base{QStringLiteral("tune"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g")};
+    struct Case
+    {
+        QStringList args;
+        QString message;
+    };
+    const std::vector<Case> cases = {
+        {{}, "--budget N is required"},
+        {{"--budget", "0"}, "--budget 0 is invalid"},
+        {{"--budget", "10", "--method", "annealing"}, "--method annealing is invalid"},
+        {{"--budget", "10", "--pick", "best"}, "--pick best is invalid"},
+        {{"--budget", "10", "--robust", "1.5"}, "--robust 1.5 is invalid"},
+        {{"--budget", "4"}, "at least one population"},
+        {{"--budget", "10", "--bogus"}, "Unknown option"},
+        {{"--budget", "10", "--shard", "0/2"}, "need --plan"},
+        {{"--budget", "10", "--set", "plant.load_kg=-1"}, "plant.load_kg"},
+    };
+    for (const Case &c : cases) {
+        const test::ProcessResult r = tuner(base + c.args);
+        QVERIFY2(r.code == 2, qPrintable(c.args.join(' ') + ": " + r.err));
+        QVERIFY2(r.err.contains(c.message, Qt::CaseInsensitive), qPrintable(r.err));
+    }
+}
+
+void TestTune::tuneDeterministicAndOutputs()
+{
+    QTemporaryDir dir;
+    const QStringList args = QStringList{QStringLiteral("tune"), QStringLiteral("--preset"),
+                                         QStringLiteral("sma-load-200g"), QStringLiteral("--preset"),
+                                         QStringLiteral("sma-stochastic"), QStringLiteral("--budget"),
+                                         QStringLiteral("16"), QStringLiteral("--population"),
+                                         QStringLiteral("8"), QStringLiteral("--variations"),
+                                         QStringLiteral("2"), QStringLiteral("--rescore"),
+                                         QStringLiteral("2"), QStringLiteral("--seed"), QStringLiteral("7")} +
+                             shortScenario();
+    const test::ProcessResult a =
+        tuner(args + QStringList{"--jobs", "2", "--out", dir.filePath("a.json"), "--report", dir.filePath("a")});
+    QVERIFY2(a.code == 0, qPrintable(a.err));
+    QVERIFY2(a.err.contains(QStringLiteral("16/16 evaluations")), qPrintable(a.err));
+    QVERIFY(a.err.contains(QStringLiteral("ETA")));
+    const test::ProcessResult b =
+        tuner(args + QStringList{"--jobs", "1", "--out", dir.filePath("b.json"), "--report", dir.filePath("b")});
+    QVERIFY2(b.code == 0, qPrintable(b.err));
+    const QByteArray csvA = readAll(dir.filePath("a/evaluations.csv"));
+    QCOMPARE(csvA, readAll(dir.filePath("b/evaluations.csv"))); // same seed, any threads
+    QCOMPARE(readAll(dir.filePath("a.json")), readAll(dir.filePath("b.json")));
+    const QList<QByteArray> lines = csvA.trimmed().split('\n');
+    QCOMPARE(lines.size(), 17); // header + 16 evaluations
+    QVERIFY(lines[0].startsWith("id,generation,x0,"));
+    QVERIFY(lines[0].contains("sma-stochastic rmse_m"));
+    QVERIFY(lines.last().startsWith("15,1,"));
+    // BEST.json is a preset `run` accepts
+    const test::ProcessResult run =
+        tuner({QStringLiteral("run"), QStringLiteral("--preset"), dir.filePath("a.json")});
+    QVERIFY2(run.code == 0, qPrintable(run.err));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("a/report.md")));
+    QVERIFY(report.contains(QStringLiteral("## Pick (knee)")));
+    QVERIFY(report.contains(QStringLiteral("unseen")));
+    QVERIFY(report.contains(QStringLiteral("## Pareto front")));
+    QImage png(dir.filePath("a/pareto.png"));
+    QVERIFY(!png.isNull());
+    QCOMPARE(png.width(), 1000);
+    // a different seed searches other points
+    QStringList other = args;
+    other[other.indexOf(QStringLiteral("--seed")) + 1] = QStringLiteral("8");
+    const test::ProcessResult c = tuner(other + QStringList{"--report", dir.filePath("c")});
+    QVERIFY2(c.code == 0, qPrintable(c.err));
+    QVERIFY(readAll(dir.filePath("c/evaluations.csv")) != csvA);
+}
+
+void TestTune::shardsMergeToTheSameRows()
+{
+    QTemporaryDir dir;
+    const QStringList search = QStringList{QStringLiteral("tune"), QStringLiteral("--preset"),
+                                           QStringLiteral("sma-setpoint-500g"), QStringLiteral("--budget"),
+                                           QStringLiteral("16"), QStringLiteral("--population"),
+                                           QStringLiteral("8"), QStringLiteral("--variations"),
+                                           QStringLiteral("1"), QStringLiteral("--rescore"),
+                                           QStringLiteral("1"), QStringLiteral("--seed"), QStringLiteral("3")} +
+                               shortScenario();
+    const test::ProcessResult one =
+        tuner(search + QStringList{"--jobs", "2", "--out", dir.filePath("one.json"), "--report", dir.filePath("one")});
+    QVERIFY2(one.code == 0, qPrintable(one.err));
+
+    QString plan = dir.filePath("plan-0.json");
+    const test::ProcessResult w = tuner(search + QStringList{"--write-plan", plan});
+    QVERIFY2(w.code == 0, qPrintable(w.err));
+    QVERIFY(w.out.contains(QStringLiteral("8 evaluations to do")));
+    // a plan is never replaced
+    QCOMPARE(tuner(search + QStringList{"--write-plan", plan}).code, 2);
+    for (int gen = 0;; ++gen) {
+        QStringList shards;
+        for (int i = 0; i < 3; ++i) { // 8 points in 3 shards: 3, 3, 2
+            const QString out = dir.filePath(QStringLiteral("shard-%1-%2.csv").arg(gen).arg(i));
+            const test::ProcessResult s = tuner({"tune", "--plan", plan, "--shard", QStringLiteral("%1/3").arg(i),
+                                                 "--jobs", "1", "--out", out});
+            QVERIFY2(s.code == 0, qPrintable(s.err));
+            shards << out;
+        }
+        // a shard missing is refused
+        const test::ProcessResult partial =
+            tuner(QStringList{"tune", "--plan", plan, "--merge"} + shards.mid(0, 2) +
+                  QStringList{"--write-plan", dir.filePath("x.json")});
+        QCOMPARE(partial.code, 2);
+        QVERIFY2(partial.err.contains(QStringLiteral("a shard is missing")), qPrintable(partial.err));
+        const QString next = dir.filePath(QStringLiteral("plan-%1.json").arg(gen + 1));
+        const test::ProcessResult m =
+            tuner(QStringList{"tune", "--plan", plan, "--merge"} + shards +
+                  QStringList{"--write-plan", next, "--out", dir.filePath("merged.json"), "--report", dir.filePath("merged")});
+        QVERIFY2(m.code == 0, qPrintable(m.err));
+        if (!QFileInfo::exists(next))
+            break;
+        QVERIFY(gen < 3);
+        plan = next;
+    }
+    QCOMPARE(readAll(dir.filePath("merged/evaluations.csv")), readAll(dir.filePath("one/evaluations.csv")));
+    QCOMPARE(readAll(dir.filePath("merged.json")), readAll(dir.filePath("one.json")));
+}
+
+void TestTune::interruptKeepsTheReport()
+{
+    QTemporaryDir dir;
+    QProcess p;
+    p.setProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"));
+    p.setArguments(QStringList{"tune", "--preset", "sma-load-200g", "--budget", "400", "--population", "8",
+                               "--variations", "1", "--rescore", "1", "--jobs", "1", "--report", dir.filePath("r")} +
+                   shortScenario());
+    p.setProcessChannelMode(QProcess::SeparateChannels);
+    p.start();
+    QVERIFY(p.waitForStarted());
+    // Wait for the first generation's progress line, then Ctrl-C.
+    QByteArray err;
+    QElapsedTimer clock;
+    clock.start();
+    while (!err.contains("evaluations") && clock.elapsed() < 240000) {
+        p.waitForReadyRead(500);
+        err += p.readAllStandardError();
+    }
+    QVERIFY2(err.contains("evaluations"), err.constData());
+    ::kill(static_cast<pid_t>(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(240000));
+    err += p.readAllStandardError();
+    QCOMPARE(p.exitCode(), 3);
+    QVERIFY2(err.contains("interrupted"), err.constData());
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    QVERIFY(report.contains(QStringLiteral("Interrupted")));
+    const QList<QByteArray> lines = readAll(dir.filePath("r/evaluations.csv")).trimmed().split('\n');
+    QVERIFY(lines.size() >= 9);  // at least the first generation
+    QVERIFY(lines.size() < 401); // not the whole budget
+}
+
+QTEST_GUILESS_MAIN(TestTune)
+#include "tst_tune.moc"
