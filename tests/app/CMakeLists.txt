@@ -13,3 +13,13 @@ if(NOT sma IN_LIST RIASMC_EXCLUDE)
     TIMEOUT 600)
   add_dependencies(tst_tune riasmc-tuner)
 endif()
+if(NOT sma IN_LIST RIASMC_EXCLUDE)
+  riasmc_add_qtest(bench_tune SOURCES bench_tune.cpp LIBS riasmc_app LABELS bench TIMEOUT 600)
+endif()
+# The launchers on GNU parallel and a real single-node Slurm started by the test (skipped,
+# with the reason, where the daemons cannot start).
+if(NOT sma IN_LIST RIASMC_EXCLUDE)
+  add_test(NAME tst_tune_launchers
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_slurm_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tst_tune_launchers PROPERTIES LABELS "app;sma" TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
