@@ -5,6 +5,7 @@
 #include "app/tune_eval.h"
 
 #include <QElapsedTimer>
+#include <ctime>
 #include <QtTest>
 #include <atomic>
 #include <thread>
@@ -12,6 +13,22 @@
 using namespace riasmc::app;
 
 namespace {
+
+/// CPU time of the calling thread / of the process, in seconds (the figures an idle machine
+/// would give as wall time; the wall time is printed too).
+double threadCpu()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+double processCpu()
+{
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec + t.tv_nsec * 1e-9;
+}
 
 RunConfig config(const QStringList &sets)
 {
@@ -43,10 +60,12 @@ private slots:
             const int n = 10;
             QElapsedTimer t;
             t.start();
+            const double cpu0 = threadCpu();
             for (int i = 0; i < n; ++i)
                 QVERIFY(evaluateScenario(cfg).ok);
-            qInfo("one evaluation of sma-load-200g (45 s, 9001 steps), %s: %.2f ms", qPrintable(c.first),
-                  t.nsecsElapsed() / 1e6 / n);
+            qInfo("one evaluation of sma-load-200g (45 s, 9001 steps), %s: %.2f ms CPU (%.2f ms "
+                  "wall)",
+                  qPrintable(c.first), (threadCpu() - cpu0) * 1e3 / n, t.nsecsElapsed() / 1e6 / n);
         }
     }
 
@@ -59,6 +78,7 @@ private slots:
         std::atomic<int> next{0};
         QElapsedTimer t;
         t.start();
+        const double cpu0 = processCpu();
         auto worker = [&] {
             for (int i; (i = next.fetch_add(1)) < total;)
                 evaluateScenario(i % 2 ? online : placed);
@@ -66,9 +86,10 @@ private slots:
         std::thread a(worker), b(worker);
         a.join();
         b.join();
+        const double cpu = processCpu() - cpu0;
         qInfo("%d runs of sma-load-200g (45 s each), half online half placed weights, 2 threads: "
-              "%.1f s wall",
-              total, t.nsecsElapsed() / 1e9);
+              "%.1f s wall, %.1f s CPU (%.1f s on 2 free cores)",
+              total, t.nsecsElapsed() / 1e9, cpu, cpu / 2);
     }
 };
 
