@@ -156,6 +156,7 @@ QString tuneHelpText()
         "  --population P            NSGA-II population (a multiple of 4; default from the budget)\n"
         "  --rescore R               unseen variations for the pick (default max(K, 4))\n"
         "  --set KEY=VALUE           override a value of every scenario (repeatable)\n"
+        "  --allow-unsettled         a set-point scenario need not settle (2 % band) to count\n"
         "  --write-plan PLAN.json    write the first batch as a plan, run nothing\n"
         "  --plan PLAN.json --shard I/N --out SHARD.csv   evaluate shard I of N of the plan's batch\n"
         "  --plan PLAN.json --merge SHARD.csv ... [--write-plan NEXT.json] [--out BEST.json]\n"
@@ -173,6 +174,7 @@ int commandTune(const QStringList &args)
     for (const QString &name : valued)
         p.addOption(QCommandLineOption(name, name, QStringLiteral("value")));
     p.addOption(QCommandLineOption(QStringLiteral("help")));
+    p.addOption(QCommandLineOption(QStringLiteral("allow-unsettled")));
     if (!p.parse(QStringList{QStringLiteral("riasmc-tuner tune")} + args))
         return usageError(QStringLiteral("tune: ") + p.errorText() + QStringLiteral(" (see --help)"));
     if (p.isSet(QStringLiteral("help"))) {
@@ -198,7 +200,7 @@ int commandTune(const QStringList &args)
             throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
         if (planIn) {
             for (const char *o : {"preset", "budget", "space", "variations", "robust", "pick", "seed",
-                                  "method", "population", "rescore", "set"})
+                                  "method", "population", "rescore", "set", "allow-unsettled"})
                 if (p.isSet(QLatin1String(o)))
                     throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
                                       QStringLiteral(" comes from the plan: not with --plan")};
@@ -320,6 +322,7 @@ int commandTune(const QStringList &args)
                     throw ConfigError{QStringLiteral("--robust ") + r +
                                       QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
             }
+            settings.requireSettling = !p.isSet(QStringLiteral("allow-unsettled"));
             settings.validate();
         }
         const QString writePlan = p.value(QStringLiteral("write-plan"));

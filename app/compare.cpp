@@ -83,6 +83,35 @@ QStringList comparisonControllers()
             QStringLiteral("pid")};
 }
 
+QStringList tunedControllers()
+{
+    return {QStringLiteral("tuned-riasmc"), QStringLiteral("tuned-flc"), QStringLiteral("tuned-pid")};
+}
+
+QStringList tunedOverrides(const QString &controller)
+{
+    // A tuned preset (riasmc-tuner tune --out): its controller section, but the scenario's
+    // own model (theta0, orders) and limits.
+    const QString source =
+        controller.startsWith(QLatin1String("tuned:")) ? controller.mid(6) : controller;
+    const QJsonObject tuned = loadPreset(source);
+    const QJsonObject ctrl = tuned.value(QStringLiteral("controller")).toObject();
+    const QStringList keep = {QStringLiteral("controller.theta0"), QStringLiteral("controller.na"),
+                              QStringLiteral("controller.nb"),     QStringLiteral("controller.sigma0"),
+                              QStringLiteral("controller.r0"),     QStringLiteral("controller.u_min"),
+                              QStringLiteral("controller.u_max"),  QStringLiteral("controller.pid.bias")};
+    QStringList o{QStringLiteral("controller.weights=null"),
+                  QStringLiteral("controller.placement_radius=null"),
+                  QStringLiteral("controller.placement_gamma=null")};
+    for (const QString &line : flattenedParameters(QJsonObject{{QStringLiteral("controller"), ctrl}})) {
+        const int eq = line.indexOf(QStringLiteral(" = "));
+        const QString key = line.left(eq);
+        if (!keep.contains(key))
+            o << key + QLatin1Char('=') + line.mid(eq + 3);
+    }
+    return o;
+}
+
 QStringList controllerOverrides(const QString &controller)
 {
     const QString riasmc = QStringLiteral("controller.type=riasmc");
@@ -101,6 +130,9 @@ QStringList controllerOverrides(const QString &controller)
         return {riasmc, QStringLiteral("controller.weights=placed"), noGamma,
                 QStringLiteral("controller.placement_radius=") +
                     QString::number(kModelPlacementRadius)};
+    if (controller.startsWith(QLatin1String("tuned-")) ||
+        controller.startsWith(QLatin1String("tuned:")))
+        return tunedOverrides(controller);
     if (!comparisonControllers().contains(controller))
         throw ConfigError{QStringLiteral("--controllers: '") + controller +
                           QStringLiteral("' is not a controller (known: ") +
@@ -253,7 +285,13 @@ bool renderComparisonPlot(const Comparison &comparison, const QString &path, QSt
 
 bool writeGeneratedSection(const QString &path, const QString &content, QString *error)
 {
-    const QString begin = QLatin1String(kGeneratedBegin), end = QLatin1String(kGeneratedEnd);
+    return writeGeneratedSection(path, content, QLatin1String(kGeneratedBegin),
+                                 QLatin1String(kGeneratedEnd), error);
+}
+
+bool writeGeneratedSection(const QString &path, const QString &content, const QString &begin,
+                           const QString &end, QString *error)
+{
     QString page;
     QFile in(path);
     if (in.exists()) {

@@ -24,6 +24,14 @@ namespace riasmc::app {
 /// The controller names compare understands, in table order.
 QStringList comparisonControllers();
 
+/// The built-in tuned presets (resources/presets/tuned-*.json, written by riasmc-tuner tune):
+/// compare --tuned adds them as controllers.
+QStringList tunedControllers();
+/// The overrides of a tuned preset ("tuned-NAME" built in, or "tuned:FILE.json"): its
+/// controller section, except the scenario's own model (theta0, na, nb, sigma0, r0), input
+/// limits and bias. @throws ConfigError for a preset that does not load.
+QStringList tunedOverrides(const QString &controller);
+
 /// The --set overrides that select a controller (e.g. controller.type=flc).
 /// @throws ConfigError for an unknown name, listing the known ones.
 QStringList controllerOverrides(const QString &controller);
@@ -77,5 +85,8 @@ extern const char *const kGeneratedEnd;
 /// section appended if the page has no markers). False with a message on failure, or when
 /// the page has only one of the markers (nothing is written then).
 bool writeGeneratedSection(const QString &path, const QString &content, QString *error);
+/// The same between other markers (e.g. compare --tuned's own section).
+bool writeGeneratedSection(const QString &path, const QString &content, const QString &begin,
+                           const QString &end, QString *error);
 
 } // namespace riasmc::app

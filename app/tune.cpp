@@ -84,7 +84,8 @@ struct JobResult
     bool ok = false;
     bool done = false;
     QString note;
-    double rmse = 0.0, tvPerS = 0.0;
+    double rmse = std::numeric_limits<double>::quiet_NaN(); ///< NaN: not run (refused)
+    double tvPerS = std::numeric_limits<double>::quiet_NaN();
 };
 
 } // namespace
@@ -112,7 +113,8 @@ QJsonObject TuneSettings::toJson() const
                        {QStringLiteral("pick"), pick},
                        {QStringLiteral("method"), method},
                        {QStringLiteral("seed"), g17(static_cast<double>(seed))},
-                       {QStringLiteral("population"), population}};
+                       {QStringLiteral("population"), population},
+                       {QStringLiteral("require_settling"), requireSettling}};
 }
 
 TuneSettings TuneSettings::fromJson(const QJsonObject &j)
@@ -134,6 +136,7 @@ TuneSettings TuneSettings::fromJson(const QJsonObject &j)
     s.method = j.value(QStringLiteral("method")).toString();
     s.seed = j.value(QStringLiteral("seed")).toString().toULongLong();
     s.population = j.value(QStringLiteral("population")).toInt();
+    s.requireSettling = j.value(QStringLiteral("require_settling")).toBool(true);
     s.validate();
     return s;
 }
@@ -381,7 +384,7 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
                 out.note = e.message;
             else if (m.nonFinite > 0 || !std::isfinite(m.rmse) || !std::isfinite(m.totalVariationU))
                 out.note = QStringLiteral("non-finite values");
-            else if (hasSetpoints(p) && !std::isfinite(m.settlingTime))
+            else if (m_settings.requireSettling && hasSetpoints(p) && !std::isfinite(m.settlingTime))
                 out.note = QStringLiteral("a set-point not settled");
             else
                 out.ok = true;
@@ -483,6 +486,11 @@ struct Oracle
 
     std::vector<double> fitness(const TuneRow &r) const
     {
+        // An infeasible point ranks behind every feasible one, but still by its objectives
+        // (so that a search whose first points all fail moves on).
+        if (!r.feasible && std::isfinite(r.accuracy) && std::isfinite(r.smoothness) &&
+            r.note != QLatin1String("interrupted"))
+            return {1e3 * (1.0 + r.accuracy), 1e3 * (1.0 + r.smoothness)};
         if (!r.feasible)
             return {kInfeasible, kInfeasible};
         return {r.accuracy, r.smoothness};

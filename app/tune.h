@@ -50,6 +50,7 @@ struct TuneSettings
     QString method = QStringLiteral("nsga2");
     quint64 seed = 1;
     int population = 0; ///< nsga2: 0 picks one from the budget
+    bool requireSettling = true; ///< set-point scenarios must settle (--allow-unsettled: no)
 
     QJsonObject toJson() const;
     /// @throws ConfigError for a bad value.
