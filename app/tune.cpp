@@ -889,6 +889,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     }
     TuneRow paperOn = runner.evaluatePreset(online, searchVars, jobs);
     TuneRow paperFixed = runner.evaluatePreset(fixedPresets, searchVars, jobs);
+    TuneRow paperUnseen = runner.evaluatePreset(online, unseen, jobs);
 
     TuneRow rescored;
     if (pick >= 0) {
@@ -943,8 +944,9 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
                       rescored.feasible ? QString() : QStringLiteral(" (infeasible: ") + rescored.note + ')');
         r += QStringLiteral("| scenario | search RMSE [mm] | search TV(u) [A/s] | unseen RMSE "
                             "[mm] worst / median | unseen TV(u) [A/s] worst / median | RMSE / "
-                            "paper | TV / paper | within 10 % and ≤ 1/10 |\n"
-                            "|---|---:|---:|---:|---:|---:|---:|---|\n");
+                            "paper | TV / paper | within 10 % and ≤ 1/10 | paper online, unseen: "
+                            "RMSE [mm] worst / median |\n"
+                            "|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
         met = rescored.feasible;
         for (int i = 0; i < ns; ++i) {
             const ScenarioScore &a = p.scores[static_cast<std::size_t>(i)];
@@ -953,13 +955,25 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             const double tr = b.tvPerS / refs.tvPerS[static_cast<std::size_t>(i)];
             const bool ok = rr <= 1.1 && tr <= 0.1;
             met = met && ok;
-            r += QStringLiteral("| %1 | %2 | %3 | %4 / %5 | %6 / %7 | %8 | %9 | %10 |\n")
+            const ScenarioScore &c = paperUnseen.scores[static_cast<std::size_t>(i)];
+            r += QStringLiteral("| %1 | %2 | %3 | %4 / %5 | %6 / %7 | %8 | %9 | %10 | %11 / %12 |\n")
                      .arg(s.scenarioNames[i], g6(a.rmse * 1e3), g6(a.tvPerS), g6(b.rmse * 1e3),
                           g6(b.rmseMedian * 1e3), g6(b.tvPerS), g6(b.tvMedian), g6(rr))
-                     .arg(g6(tr), ok ? QStringLiteral("yes") : QStringLiteral("no"));
+                     .arg(g6(tr), ok ? QStringLiteral("yes") : QStringLiteral("no"),
+                          g6(c.rmse * 1e3), g6(c.rmseMedian * 1e3));
         }
-        r += QStringLiteral("\nTarget (every scenario, worst unseen variation): %1.\n\n")
-                 .arg(met ? QStringLiteral("met") : QStringLiteral("not met"));
+        bool medianMet = rescored.feasible;
+        for (int i = 0; i < ns; ++i) {
+            const ScenarioScore &b = rescored.scores[static_cast<std::size_t>(i)];
+            medianMet = medianMet && b.rmseMedian <= 1.1 * refs.rmse[static_cast<std::size_t>(i)] &&
+                        b.tvMedian <= 0.1 * refs.tvPerS[static_cast<std::size_t>(i)];
+        }
+        r += QStringLiteral("\nRMSE / paper and TV / paper: the worst unseen variation against the "
+                            "paper's online settings on the nominal plant. Target (within 10 % "
+                            "of the paper's RMSE, at most a tenth of its TV(u), every scenario): "
+                            "worst unseen variation %1; median unseen variation %2.\n\n")
+                 .arg(met ? QStringLiteral("met") : QStringLiteral("not met"),
+                      medianMet ? QStringLiteral("met") : QStringLiteral("not met"));
     }
     r += QStringLiteral("## Pareto front\n\n| evaluation | accuracy | smoothness | parameters "
                         "|\n|---:|---:|---:|---|\n");
