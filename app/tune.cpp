@@ -837,7 +837,7 @@ QJsonObject bestPreset(const TuneRunner &runner, const TuneRow &row)
         applyOverride(p, o);
     p.insert(QStringLiteral("name"), QStringLiteral("tuned-") + s.scenarioNames.front());
     p.insert(QStringLiteral("description"),
-             QStringLiteral("%1 tuned by riasmc-tuner tune (%2 of %3 evaluations, pick %4) on %5")
+             QStringLiteral("%1 tuned by riasmc-tuner tune (evaluation %2 of %3, pick %4) on %5")
                  .arg(s.space.controller)
                  .arg(row.id + 1)
                  .arg(s.budget)
@@ -1073,8 +1073,15 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
         const double x = area.left() + (e - x0) / (x1 - x0) * area.width();
         p.drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
     }
-    const double ystep = (y1 - y0) > 1.0 ? 0.5 : 0.1;
-    for (double e = y0; e <= y1 + 1e-9; e += ystep) {
+    // y ticks at 1, 2, 5 times the powers of ten inside the range
+    std::vector<double> yticks;
+    for (int d = static_cast<int>(std::floor(y0)); d <= static_cast<int>(std::ceil(y1)); ++d)
+        for (double m : {1.0, 2.0, 5.0}) {
+            const double e = std::log10(m) + d;
+            if (e >= y0 - 1e-9 && e <= y1 + 1e-9)
+                yticks.push_back(e);
+        }
+    for (double e : yticks) {
         const double y = area.bottom() - (e - y0) / (y1 - y0) * area.height();
         p.drawLine(QPointF(area.left(), y), QPointF(area.right(), y));
     }
@@ -1085,7 +1092,7 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
         p.drawText(QRectF(x - 50, area.bottom() + 5, 100, 20), Qt::AlignCenter,
                    QString::number(std::pow(10.0, e), 'g', 3));
     }
-    for (double e = y0; e <= y1 + 1e-9; e += ystep) {
+    for (double e : yticks) {
         const double y = area.bottom() - (e - y0) / (y1 - y0) * area.height();
         p.drawText(QRectF(0, y - 10, left - 8, 20), Qt::AlignRight | Qt::AlignVCenter,
                    QString::number(std::pow(10.0, e), 'g', 3));
