@@ -119,11 +119,13 @@ QStringList controllerOverrides(const QString &controller)
     const QString noGamma = QStringLiteral("controller.placement_gamma=null");
     if (controller == QLatin1String("riasmc"))
         return {riasmc, QStringLiteral("controller.weights=online")};
+    // The old type name (as the presets and their CSV headers have it), which means fixed.
+    const QString fixed = QStringLiteral("controller.type=riasmc-fixed");
+    const QString noWeights = QStringLiteral("controller.weights=null");
     if (controller == QLatin1String("riasmc-fixed"))
-        return {riasmc, QStringLiteral("controller.weights=fixed")};
+        return {fixed, noWeights};
     if (controller == QLatin1String("riasmc-fixed-paper"))
-        return {riasmc, QStringLiteral("controller.weights=fixed"), QLatin1String(kPaperFixedP),
-                QLatin1String(kPaperFixedQ)};
+        return {fixed, noWeights, QLatin1String(kPaperFixedP), QLatin1String(kPaperFixedQ)};
     if (controller == QLatin1String("riasmc-fixed-placed"))
         return {riasmc, QStringLiteral("controller.weights=placed"), noRadius, noGamma};
     if (controller == QLatin1String("riasmc-fixed-model"))
