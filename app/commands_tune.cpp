@@ -13,8 +13,8 @@
 #include <QSaveFile>
 #include <QTextStream>
 #include <atomic>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <thread>
 
 namespace riasmc::app {
@@ -67,8 +67,9 @@ int intOption(const QCommandLineParser &p, const QString &name, int fallback, in
     bool ok = false;
     const int v = p.value(name).toInt(&ok);
     if (!ok || v < lo || v > hi)
-        throw ConfigError{QStringLiteral("--") + name + QLatin1Char(' ') + p.value(name) +
-                          QStringLiteral(" is invalid: valid is an integer %1 .. %2").arg(lo).arg(hi)};
+        throw ConfigError{
+            QStringLiteral("--") + name + QLatin1Char(' ') + p.value(name) +
+            QStringLiteral(" is invalid: valid is an integer %1 .. %2").arg(lo).arg(hi)};
     return v;
 }
 
@@ -129,7 +130,8 @@ Plan readPlan(const QString &path)
         for (const QJsonValue &e : o.value(QStringLiteral("x")).toArray())
             x.push_back(e.toString().toDouble());
         if (x.size() != p.settings.space.dims.size())
-            throw ConfigError{QStringLiteral("--plan ") + path + QStringLiteral(": a point of the wrong size")};
+            throw ConfigError{QStringLiteral("--plan ") + path +
+                              QStringLiteral(": a point of the wrong size")};
         p.todo.push_back(x);
         p.todoIds.push_back(static_cast<long>(o.value(QStringLiteral("id")).toDouble()));
     }
@@ -142,7 +144,8 @@ QString tuneHelpText()
 {
     return QStringLiteral(
         "  riasmc-tuner tune --preset NAME|FILE.json [--preset ...] --budget N [options]\n"
-        "                                            search controller settings (docs/tuning-guide.md)\n"
+        "                                            search controller settings "
+        "(docs/tuning-guide.md)\n"
         "  --space SPACE.json        the search space (default: built in per controller type)\n"
         "  --variations K            plant variations per scenario in the search (default 3)\n"
         "  --robust worst|Q          what counts over the variations: the worst (default) or a\n"
@@ -153,14 +156,17 @@ QString tuneHelpText()
         "  --jobs N                  worker threads (default: the cores)\n"
         "  --seed S                  the search's seed (default 1): same seed, same result\n"
         "  --method nsga2|lhs        NSGA-II (pagmo2, default) or a Latin hypercube of --budget\n"
-        "  --population P            NSGA-II population (a multiple of 4; default from the budget)\n"
+        "  --population P            NSGA-II population (a multiple of 4; default from the "
+        "budget)\n"
         "  --rescore R               unseen variations for the pick (default max(K, 4))\n"
         "  --set KEY=VALUE           override a value of every scenario (repeatable)\n"
         "  --allow-unsettled         a set-point scenario need not settle (2 % band) to count\n"
         "  --write-plan PLAN.json    write the first batch as a plan, run nothing\n"
-        "  --plan PLAN.json --shard I/N --out SHARD.csv   evaluate shard I of N of the plan's batch\n"
+        "  --plan PLAN.json --shard I/N --out SHARD.csv   evaluate shard I of N of the plan's "
+        "batch\n"
         "  --plan PLAN.json --merge SHARD.csv ... [--write-plan NEXT.json] [--out BEST.json]\n"
-        "                            [--report DIR]   merge a batch; the next batch goes to NEXT.json\n"
+        "                            [--report DIR]   merge a batch; the next batch goes to "
+        "NEXT.json\n"
         "                            until the budget is spent, then the outputs are written\n");
 }
 
@@ -168,29 +174,33 @@ int commandTune(const QStringList &args)
 {
     QCommandLineParser p;
     p.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QStringList valued = {"preset", "set",  "budget", "space",      "variations", "robust",
-                                "pick",   "out",  "report", "jobs",       "seed",       "method",
-                                "population", "rescore", "write-plan", "plan", "shard", "merge"};
+    const QStringList valued = {"preset", "set",    "budget",     "space",   "variations",
+                                "robust", "pick",   "out",        "report",  "jobs",
+                                "seed",   "method", "population", "rescore", "write-plan",
+                                "plan",   "shard",  "merge"};
     for (const QString &name : valued)
         p.addOption(QCommandLineOption(name, name, QStringLiteral("value")));
     p.addOption(QCommandLineOption(QStringLiteral("help")));
     p.addOption(QCommandLineOption(QStringLiteral("allow-unsettled")));
     if (!p.parse(QStringList{QStringLiteral("riasmc-tuner tune")} + args))
-        return usageError(QStringLiteral("tune: ") + p.errorText() + QStringLiteral(" (see --help)"));
+        return usageError(QStringLiteral("tune: ") + p.errorText() +
+                          QStringLiteral(" (see --help)"));
     if (p.isSet(QStringLiteral("help"))) {
         out() << tuneHelpText();
         out().flush();
         return kExitOk;
     }
     for (const QString &name : valued)
-        if (name != QLatin1String("preset") && name != QLatin1String("set") && p.values(name).size() > 1)
-            return usageError(QStringLiteral("tune: --") + name + QStringLiteral(" is given twice"));
+        if (name != QLatin1String("preset") && name != QLatin1String("set") &&
+            p.values(name).size() > 1)
+            return usageError(QStringLiteral("tune: --") + name +
+                              QStringLiteral(" is given twice"));
     const bool merge = p.isSet(QStringLiteral("merge"));
     const bool shard = p.isSet(QStringLiteral("shard"));
     const bool planIn = p.isSet(QStringLiteral("plan"));
     if (!p.positionalArguments().isEmpty() && !merge)
-        return usageError(QStringLiteral("tune: unexpected argument '") + p.positionalArguments().first() +
-                          QStringLiteral("' (see --help)"));
+        return usageError(QStringLiteral("tune: unexpected argument '") +
+                          p.positionalArguments().first() + QStringLiteral("' (see --help)"));
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     try {
         const int jobs = intOption(p, QStringLiteral("jobs"), cores, 1, 1024);
@@ -199,8 +209,9 @@ int commandTune(const QStringList &args)
         if (merge && shard)
             throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
         if (planIn) {
-            for (const char *o : {"preset", "budget", "space", "variations", "robust", "pick", "seed",
-                                  "method", "population", "rescore", "set", "allow-unsettled"})
+            for (const char *o :
+                 {"preset", "budget", "space", "variations", "robust", "pick", "seed", "method",
+                  "population", "rescore", "set", "allow-unsettled"})
                 if (p.isSet(QLatin1String(o)))
                     throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
                                       QStringLiteral(" comes from the plan: not with --plan")};
@@ -230,8 +241,8 @@ int commandTune(const QStringList &args)
                 }
             TuneRunner runner(plan.settings);
             const std::vector<TuneRow> rows = runner.evaluate(
-                pts, ids, plan.generation, variations(plan.settings, 0, plan.settings.variations), jobs,
-                &g_tuneStop);
+                pts, ids, plan.generation, variations(plan.settings, 0, plan.settings.variations),
+                jobs, &g_tuneStop);
             if (g_tuneStop.load())
                 return usageError(QStringLiteral("tune: interrupted: shard not written"));
             QString csv = evaluationsHeader(plan.settings) + QLatin1Char('\n');
@@ -240,8 +251,8 @@ int commandTune(const QStringList &args)
             QString error;
             if (!save(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
                 throw ConfigError{QStringLiteral("--out ") + error};
-            err() << "tune: shard " << i << "/" << n << ": " << rows.size() << " evaluations written to "
-                  << p.value(QStringLiteral("out")) << "\n";
+            err() << "tune: shard " << i << "/" << n << ": " << rows.size()
+                  << " evaluations written to " << p.value(QStringLiteral("out")) << "\n";
             err().flush();
             return kExitOk;
         }
@@ -255,9 +266,11 @@ int commandTune(const QStringList &args)
             QStringList files = p.values(QStringLiteral("merge")) + p.positionalArguments();
             std::map<long, TuneRow> got;
             for (const QString &f : files)
-                for (TuneRow &r : readEvaluations(settings, readText(f, QStringLiteral("--merge")), f)) {
+                for (TuneRow &r :
+                     readEvaluations(settings, readText(f, QStringLiteral("--merge")), f)) {
                     if (got.count(r.id))
-                        throw ConfigError{QStringLiteral("--merge: evaluation %1 is in two shards").arg(r.id)};
+                        throw ConfigError{
+                            QStringLiteral("--merge: evaluation %1 is in two shards").arg(r.id)};
                     got[r.id] = r;
                 }
             QStringList missing;
@@ -268,7 +281,9 @@ int commandTune(const QStringList &args)
                     continue;
                 }
                 if (it->second.x != plan.todo[k])
-                    throw ConfigError{QStringLiteral("--merge: evaluation %1 is not this plan's point").arg(it->first)};
+                    throw ConfigError{
+                        QStringLiteral("--merge: evaluation %1 is not this plan's point")
+                            .arg(it->first)};
                 known.push_back(it->second);
                 got.erase(it);
             }
@@ -276,9 +291,12 @@ int commandTune(const QStringList &args)
                 throw ConfigError{QStringLiteral("--merge: the shards lack evaluations ") +
                                   missing.mid(0, 10).join(QStringLiteral(", ")) +
                                   (missing.size() > 10 ? QStringLiteral(", …") : QString()) +
-                                  QStringLiteral(" (%1 of %2): a shard is missing").arg(missing.size()).arg(plan.todo.size())};
+                                  QStringLiteral(" (%1 of %2): a shard is missing")
+                                      .arg(missing.size())
+                                      .arg(plan.todo.size())};
             if (!got.empty())
-                throw ConfigError{QStringLiteral("--merge: evaluation %1 is not in this plan").arg(got.begin()->first)};
+                throw ConfigError{QStringLiteral("--merge: evaluation %1 is not in this plan")
+                                      .arg(got.begin()->first)};
         } else {
             const QStringList presets = p.values(QStringLiteral("preset"));
             if (presets.isEmpty())
@@ -292,43 +310,50 @@ int commandTune(const QStringList &args)
                     applyOverride(preset, s);
                 buildRunConfig(preset);
                 settings.scenarios.push_back(preset);
-                settings.scenarioNames << preset.value(QStringLiteral("name")).toString(QFileInfo(name).completeBaseName());
+                settings.scenarioNames << preset.value(QStringLiteral("name"))
+                                              .toString(QFileInfo(name).completeBaseName());
             }
             QJsonObject spaceJson;
             if (p.isSet(QStringLiteral("space")))
-                spaceJson = readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
+                spaceJson =
+                    readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
             settings.space = parseSpace(
                 spaceJson, valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
                                .toString(QStringLiteral("riasmc")));
             settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
             settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
             settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);
-            settings.pick = p.value(QStringLiteral("pick")).isEmpty() ? QStringLiteral("knee")
-                                                                      : p.value(QStringLiteral("pick"));
+            settings.pick = p.value(QStringLiteral("pick")).isEmpty()
+                                ? QStringLiteral("knee")
+                                : p.value(QStringLiteral("pick"));
             settings.method = p.isSet(QStringLiteral("method")) ? p.value(QStringLiteral("method"))
                                                                 : QStringLiteral("nsga2");
             if (p.isSet(QStringLiteral("seed"))) {
                 bool ok = false;
                 settings.seed = p.value(QStringLiteral("seed")).toULongLong(&ok);
                 if (!ok || settings.seed > 4000000000ULL)
-                    throw ConfigError{QStringLiteral("--seed ") + p.value(QStringLiteral("seed")) +
-                                      QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
+                    throw ConfigError{
+                        QStringLiteral("--seed ") + p.value(QStringLiteral("seed")) +
+                        QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
             }
             if (p.isSet(QStringLiteral("robust"))) {
                 const QString r = p.value(QStringLiteral("robust"));
                 bool ok = false;
                 settings.quantile = r == QLatin1String("worst") ? 1.0 : r.toDouble(&ok);
-                if (r != QLatin1String("worst") && (!ok || !(settings.quantile > 0 && settings.quantile < 1)))
-                    throw ConfigError{QStringLiteral("--robust ") + r +
-                                      QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
+                if (r != QLatin1String("worst") &&
+                    (!ok || !(settings.quantile > 0 && settings.quantile < 1)))
+                    throw ConfigError{
+                        QStringLiteral("--robust ") + r +
+                        QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
             }
             settings.requireSettling = !p.isSet(QStringLiteral("allow-unsettled"));
             settings.validate();
         }
         const QString writePlan = p.value(QStringLiteral("write-plan"));
         if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
-            throw ConfigError{QStringLiteral("--write-plan ") + writePlan +
-                              QStringLiteral(": exists (a plan is never replaced: give a new name)")};
+            throw ConfigError{
+                QStringLiteral("--write-plan ") + writePlan +
+                QStringLiteral(": exists (a plan is never replaced: give a new name)")};
 
         TuneRunner runner(settings);
         if (!writePlan.isEmpty() || merge) {
@@ -338,7 +363,10 @@ int commandTune(const QStringList &args)
                     throw ConfigError{QStringLiteral("tune: the budget is not spent: --merge needs "
                                                      "--write-plan NEXT.json for the next batch")};
                 QString error;
-                if (!save(writePlan, QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact), &error))
+                if (!save(
+                        writePlan,
+                        QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact),
+                        &error))
                     throw ConfigError{QStringLiteral("--write-plan ") + error};
                 out() << "plan " << writePlan << ": generation " << d.generation << ", "
                       << d.todo.size() << " evaluations to do (" << d.rows.size() << " done of "
@@ -364,8 +392,10 @@ int commandTune(const QStringList &args)
                     err() << ", best (" << settings.pick << "): accuracy "
                           << QString::number(rows[static_cast<std::size_t>(best)].accuracy, 'g', 4)
                           << " smoothness "
-                          << QString::number(rows[static_cast<std::size_t>(best)].smoothness, 'g', 4);
-                err() << ", " << durationText(elapsed) << " elapsed, ETA " << durationText(eta) << "\n";
+                          << QString::number(rows[static_cast<std::size_t>(best)].smoothness, 'g',
+                                             4);
+                err() << ", " << durationText(elapsed) << " elapsed, ETA " << durationText(eta)
+                      << "\n";
                 err().flush();
             };
             const DriveResult d = driveTune(runner, {}, jobs, &g_tuneStop, progress);

@@ -65,7 +65,8 @@ bool hasSetpoints(const QJsonObject &preset)
 QJsonObject paperOnline(const QJsonObject &preset)
 {
     QJsonObject p = preset;
-    if (controllerFamily(valueAt(p, QStringLiteral("controller.type")).toString(QStringLiteral("riasmc"))) ==
+    if (controllerFamily(
+            valueAt(p, QStringLiteral("controller.type")).toString(QStringLiteral("riasmc"))) ==
         QLatin1String("riasmc")) {
         applyOverride(p, QStringLiteral("controller.type=riasmc"));
         applyOverride(p, QStringLiteral("controller.weights=online"));
@@ -103,18 +104,19 @@ QJsonObject TuneSettings::toJson() const
     QJsonArray sc;
     for (const QJsonObject &s : scenarios)
         sc.append(s);
-    return QJsonObject{{QStringLiteral("scenario_names"), QJsonArray::fromStringList(scenarioNames)},
-                       {QStringLiteral("scenarios"), sc},
-                       {QStringLiteral("space"), space.toJson()},
-                       {QStringLiteral("budget"), budget},
-                       {QStringLiteral("variations"), variations},
-                       {QStringLiteral("rescore"), rescore},
-                       {QStringLiteral("quantile"), quantile},
-                       {QStringLiteral("pick"), pick},
-                       {QStringLiteral("method"), method},
-                       {QStringLiteral("seed"), g17(static_cast<double>(seed))},
-                       {QStringLiteral("population"), population},
-                       {QStringLiteral("require_settling"), requireSettling}};
+    return QJsonObject{
+        {QStringLiteral("scenario_names"), QJsonArray::fromStringList(scenarioNames)},
+        {QStringLiteral("scenarios"), sc},
+        {QStringLiteral("space"), space.toJson()},
+        {QStringLiteral("budget"), budget},
+        {QStringLiteral("variations"), variations},
+        {QStringLiteral("rescore"), rescore},
+        {QStringLiteral("quantile"), quantile},
+        {QStringLiteral("pick"), pick},
+        {QStringLiteral("method"), method},
+        {QStringLiteral("seed"), g17(static_cast<double>(seed))},
+        {QStringLiteral("population"), population},
+        {QStringLiteral("require_settling"), requireSettling}};
 }
 
 TuneSettings TuneSettings::fromJson(const QJsonObject &j)
@@ -124,10 +126,13 @@ TuneSettings TuneSettings::fromJson(const QJsonObject &j)
         s.scenarioNames << v.toString();
     for (const QJsonValue &v : j.value(QStringLiteral("scenarios")).toArray())
         s.scenarios.push_back(v.toObject());
-    if (s.scenarios.empty() || s.scenarios.size() != static_cast<std::size_t>(s.scenarioNames.size()))
-        throw ConfigError{QStringLiteral("plan: no scenarios (not a plan written by tune --write-plan)")};
-    s.space = parseSpace(j.value(QStringLiteral("space")).toObject(),
-                         valueAt(s.scenarios.front(), QStringLiteral("controller.type")).toString());
+    if (s.scenarios.empty() ||
+        s.scenarios.size() != static_cast<std::size_t>(s.scenarioNames.size()))
+        throw ConfigError{
+            QStringLiteral("plan: no scenarios (not a plan written by tune --write-plan)")};
+    s.space =
+        parseSpace(j.value(QStringLiteral("space")).toObject(),
+                   valueAt(s.scenarios.front(), QStringLiteral("controller.type")).toString());
     s.budget = j.value(QStringLiteral("budget")).toInt();
     s.variations = j.value(QStringLiteral("variations")).toInt();
     s.rescore = j.value(QStringLiteral("rescore")).toInt();
@@ -153,7 +158,8 @@ int TuneSettings::populationSize() const
 void TuneSettings::validate() const
 {
     if (budget < 1 || budget > 1000000)
-        throw ConfigError{QStringLiteral("--budget %1 is invalid: valid is 1 .. 1000000").arg(budget)};
+        throw ConfigError{
+            QStringLiteral("--budget %1 is invalid: valid is 1 .. 1000000").arg(budget)};
     if (variations < 1 || variations > 1000)
         throw ConfigError{
             QStringLiteral("--variations %1 is invalid: valid is 1 .. 1000").arg(variations)};
@@ -181,8 +187,9 @@ void TuneSettings::validate() const
     // Every scenario must accept the space: its corners and its centre.
     const std::size_t d = space.dims.size();
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
-        const QString fam = controllerFamily(
-            valueAt(scenarios[i], QStringLiteral("controller.type")).toString(QStringLiteral("riasmc")));
+        const QString fam =
+            controllerFamily(valueAt(scenarios[i], QStringLiteral("controller.type"))
+                                 .toString(QStringLiteral("riasmc")));
         Q_UNUSED(fam);
         if (valueAt(scenarios[i], QStringLiteral("device.type")).toString(QStringLiteral("sim")) !=
             QLatin1String("sim"))
@@ -197,8 +204,9 @@ void TuneSettings::validate() const
             try {
                 buildRunConfig(p);
             } catch (const ConfigError &e) {
-                throw ConfigError{scenarioNames[i] + QStringLiteral(": the space gives an invalid "
-                                                                    "controller: ") +
+                throw ConfigError{scenarioNames[i] +
+                                  QStringLiteral(": the space gives an invalid "
+                                                 "controller: ") +
                                   e.message};
             }
         }
@@ -274,7 +282,8 @@ const References &TuneRunner::references()
     std::vector<std::thread> threads;
     for (std::size_t i = 0; i < n; ++i)
         threads.emplace_back([this, i] {
-            const Evaluation e = evaluateScenario(buildRunConfig(paperOnline(m_settings.scenarios[i])));
+            const Evaluation e =
+                evaluateScenario(buildRunConfig(paperOnline(m_settings.scenarios[i])));
             if (e.ok && std::isfinite(e.metrics.rmse) && e.metrics.rmse > 0.0) {
                 m_refs.rmse[i] = e.metrics.rmse;
                 m_refs.tvPerS[i] = std::max(1e-12, e.metrics.totalVariationU / e.durationS);
@@ -374,7 +383,8 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
                 list.push_back({c, s, v});
     auto run = [&](const Job &j) {
         JobResult out;
-        QJsonObject p = presets[static_cast<std::size_t>(j.candidate)][static_cast<std::size_t>(j.scenario)];
+        QJsonObject p =
+            presets[static_cast<std::size_t>(j.candidate)][static_cast<std::size_t>(j.scenario)];
         try {
             for (const QString &a : vars[static_cast<std::size_t>(j.variation)].overrides(p))
                 applyOverride(p, a);
@@ -384,7 +394,8 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
                 out.note = e.message;
             else if (m.nonFinite > 0 || !std::isfinite(m.rmse) || !std::isfinite(m.totalVariationU))
                 out.note = QStringLiteral("non-finite values");
-            else if (m_settings.requireSettling && hasSetpoints(p) && !std::isfinite(m.settlingTime))
+            else if (m_settings.requireSettling && hasSetpoints(p) &&
+                     !std::isfinite(m.settlingTime))
                 out.note = QStringLiteral("a set-point not settled");
             else
                 out.ok = true;
@@ -427,7 +438,8 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
             sc.tvMedian = quantileOf(tv, 0.5);
             r.scores.push_back(sc);
             r.accuracy = std::max(r.accuracy, sc.rmse / refs.rmse[static_cast<std::size_t>(s)]);
-            r.smoothness = std::max(r.smoothness, sc.tvPerS / refs.tvPerS[static_cast<std::size_t>(s)]);
+            r.smoothness =
+                std::max(r.smoothness, sc.tvPerS / refs.tvPerS[static_cast<std::size_t>(s)]);
         }
         if (!complete) {
             r.feasible = false;
@@ -438,7 +450,8 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
             if (r.note.isEmpty())
                 r.note = QStringLiteral("non-finite values");
         }
-        r.note.replace(QLatin1Char(','), QLatin1Char(';')).replace(QLatin1Char('\n'), QLatin1Char(' '));
+        r.note.replace(QLatin1Char(','), QLatin1Char(';'))
+            .replace(QLatin1Char('\n'), QLatin1Char(' '));
         r.note.replace(QLatin1Char('"'), QLatin1Char('\''));
     }
     return rows;
@@ -514,12 +527,13 @@ struct Oracle
                 todoIds = ids;
                 throw NeedBatch{};
             }
-            std::vector<TuneRow> got = runner->evaluate(
-                missing, ids, generation, variations(runner->settings(), 0, runner->settings().variations),
-                jobs, stop, [this, n = missing.size()](int done) {
-                    Q_UNUSED(done);
-                    Q_UNUSED(n);
-                });
+            std::vector<TuneRow> got =
+                runner->evaluate(missing, ids, generation,
+                                 variations(runner->settings(), 0, runner->settings().variations),
+                                 jobs, stop, [this, n = missing.size()](int done) {
+                                     Q_UNUSED(done);
+                                     Q_UNUSED(n);
+                                 });
             if (stop && stop->load())
                 throw Interrupted{};
             for (TuneRow &r : got) {
@@ -560,7 +574,8 @@ struct TuneBfe
         const std::size_t d = p.get_nx();
         std::vector<std::vector<double>> points;
         for (std::size_t i = 0; i + d <= dvs.size(); i += d)
-            points.emplace_back(dvs.begin() + static_cast<long>(i), dvs.begin() + static_cast<long>(i + d));
+            points.emplace_back(dvs.begin() + static_cast<long>(i),
+                                dvs.begin() + static_cast<long>(i + d));
         pagmo::vector_double out;
         for (const std::vector<double> &f : oracle->batch(points))
             out.insert(out.end(), f.begin(), f.end());
@@ -573,7 +588,8 @@ std::vector<std::vector<double>> latinHypercube(int n, int d, quint64 seed)
 {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    std::vector<std::vector<double>> pts(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(d)));
+    std::vector<std::vector<double>> pts(static_cast<std::size_t>(n),
+                                         std::vector<double>(static_cast<std::size_t>(d)));
     for (int j = 0; j < d; ++j) {
         std::vector<int> perm(static_cast<std::size_t>(n));
         for (int i = 0; i < n; ++i)
@@ -664,7 +680,8 @@ std::vector<int> paretoFront(const std::vector<TuneRow> &rows)
             front.push_back(i);
     }
     std::sort(front.begin(), front.end(), [&](int a, int b) {
-        return rows[static_cast<std::size_t>(a)].accuracy < rows[static_cast<std::size_t>(b)].accuracy;
+        return rows[static_cast<std::size_t>(a)].accuracy <
+               rows[static_cast<std::size_t>(b)].accuracy;
     });
     return front;
 }
@@ -729,9 +746,9 @@ QString paramText(const QJsonValue &v)
 QStringList paramKeys(const TuneSpace &space)
 {
     if (space.controller == QLatin1String("riasmc"))
-        return {QStringLiteral("epsilon"), QStringLiteral("chi_bar"), QStringLiteral("weights"),
-                QStringLiteral("gamma"), QStringLiteral("gamma_poles"),
-                QStringLiteral("placement_radius")};
+        return {QStringLiteral("epsilon"),     QStringLiteral("chi_bar"),
+                QStringLiteral("weights"),     QStringLiteral("gamma"),
+                QStringLiteral("gamma_poles"), QStringLiteral("placement_radius")};
     if (space.controller == QLatin1String("flc"))
         return {QStringLiteral("flc.poles"), QStringLiteral("flc.observer_pole"),
                 QStringLiteral("flc.reference_pole")};
@@ -770,7 +787,8 @@ QString evaluationsLine(const TuneSettings &s, const TuneRow &r)
     return f.join(QLatin1Char(','));
 }
 
-std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text, const QString &what)
+std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text,
+                                     const QString &what)
 {
     std::vector<TuneRow> rows;
     const QStringList lines = text.split(QLatin1Char('\n'), Qt::SkipEmptyParts);
@@ -820,7 +838,8 @@ std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text,
         r.feasible = f[n - 2] == QLatin1String("1");
         r.note = f[n - 1];
         if (!ok)
-            throw ConfigError{what + QStringLiteral(": line %1: a number does not read").arg(li + 1)};
+            throw ConfigError{what +
+                              QStringLiteral(": line %1: a number does not read").arg(li + 1)};
         rows.push_back(r);
     }
     return rows;
@@ -914,7 +933,8 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
              .arg(rescoreCount);
     r += QStringLiteral("- Evaluations: %1 (%2 feasible), Pareto front: %3 points\n")
              .arg(rows.size())
-             .arg(std::count_if(rows.begin(), rows.end(), [](const TuneRow &x) { return x.feasible; }))
+             .arg(std::count_if(rows.begin(), rows.end(),
+                                [](const TuneRow &x) { return x.feasible; }))
              .arg(front.size());
     r += QStringLiteral("- Objectives relative to the paper's online settings on the nominal "
                         "plant: accuracy = max over scenarios of RMSE / RMSE(paper), smoothness "
@@ -935,13 +955,18 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         r += QStringLiteral("## Pick\n\nNo feasible candidate.\n");
     } else {
         const TuneRow &p = rows[static_cast<std::size_t>(pick)];
-        r += QStringLiteral("## Pick (%1): evaluation %2\n\n%3\n\n").arg(s.pick).arg(p.id).arg(paramsText(p.params));
-        r += QStringLiteral("Search: accuracy %1, smoothness %2. Re-scored on %3 unseen variations: "
-                            "accuracy %4, smoothness %5%6.\n\n")
-                 .arg(g6(p.accuracy), g6(p.smoothness))
-                 .arg(rescoreCount)
-                 .arg(g6(rescored.accuracy), g6(rescored.smoothness),
-                      rescored.feasible ? QString() : QStringLiteral(" (infeasible: ") + rescored.note + ')');
+        r += QStringLiteral("## Pick (%1): evaluation %2\n\n%3\n\n")
+                 .arg(s.pick)
+                 .arg(p.id)
+                 .arg(paramsText(p.params));
+        r +=
+            QStringLiteral("Search: accuracy %1, smoothness %2. Re-scored on %3 unseen variations: "
+                           "accuracy %4, smoothness %5%6.\n\n")
+                .arg(g6(p.accuracy), g6(p.smoothness))
+                .arg(rescoreCount)
+                .arg(g6(rescored.accuracy), g6(rescored.smoothness),
+                     rescored.feasible ? QString()
+                                       : QStringLiteral(" (infeasible: ") + rescored.note + ')');
         r += QStringLiteral("| scenario | search RMSE [mm] | search TV(u) [A/s] | unseen RMSE "
                             "[mm] worst / median | unseen TV(u) [A/s] worst / median | RMSE / "
                             "paper | TV / paper | within 10 % and ≤ 1/10 | paper online, unseen: "
@@ -956,11 +981,12 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             const bool ok = rr <= 1.1 && tr <= 0.1;
             met = met && ok;
             const ScenarioScore &c = paperUnseen.scores[static_cast<std::size_t>(i)];
-            r += QStringLiteral("| %1 | %2 | %3 | %4 / %5 | %6 / %7 | %8 | %9 | %10 | %11 / %12 |\n")
-                     .arg(s.scenarioNames[i], g6(a.rmse * 1e3), g6(a.tvPerS), g6(b.rmse * 1e3),
-                          g6(b.rmseMedian * 1e3), g6(b.tvPerS), g6(b.tvMedian), g6(rr))
-                     .arg(g6(tr), ok ? QStringLiteral("yes") : QStringLiteral("no"),
-                          g6(c.rmse * 1e3), g6(c.rmseMedian * 1e3));
+            r +=
+                QStringLiteral("| %1 | %2 | %3 | %4 / %5 | %6 / %7 | %8 | %9 | %10 | %11 / %12 |\n")
+                    .arg(s.scenarioNames[i], g6(a.rmse * 1e3), g6(a.tvPerS), g6(b.rmse * 1e3),
+                         g6(b.rmseMedian * 1e3), g6(b.tvPerS), g6(b.tvMedian), g6(rr))
+                    .arg(g6(tr), ok ? QStringLiteral("yes") : QStringLiteral("no"),
+                         g6(c.rmse * 1e3), g6(c.rmseMedian * 1e3));
         }
         bool medianMet = rescored.feasible;
         for (int i = 0; i < ns; ++i) {
@@ -994,15 +1020,16 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         QString csv = evaluationsHeader(s) + QLatin1Char('\n');
         for (const TuneRow &x : rows)
             csv += evaluationsLine(s, x) + QLatin1Char('\n');
-        if (!saveText(QDir(out.reportDir).filePath(QStringLiteral("evaluations.csv")), csv.toUtf8(), error))
+        if (!saveText(QDir(out.reportDir).filePath(QStringLiteral("evaluations.csv")), csv.toUtf8(),
+                      error))
             return false;
         if (!saveText(QDir(out.reportDir).filePath(QStringLiteral("report.md")), r.toUtf8(), error))
             return false;
-        std::vector<MarkedPoint> marks{{QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
-                                       {QStringLiteral("paper, fixed weights"), paperFixed.accuracy,
-                                        paperFixed.smoothness}};
-        if (!renderPareto(rows, marks, pick, QDir(out.reportDir).filePath(QStringLiteral("pareto.png")),
-                          error))
+        std::vector<MarkedPoint> marks{
+            {QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
+            {QStringLiteral("paper, fixed weights"), paperFixed.accuracy, paperFixed.smoothness}};
+        if (!renderPareto(rows, marks, pick,
+                          QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error))
             return false;
     }
     if (!out.bestPath.isEmpty() && pick >= 0) {
@@ -1013,7 +1040,8 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     }
     if (summary) {
         if (pick < 0)
-            *summary = QStringLiteral("no feasible candidate among %1 evaluations").arg(rows.size());
+            *summary =
+                QStringLiteral("no feasible candidate among %1 evaluations").arg(rows.size());
         else
             *summary = QStringLiteral("pick %1: evaluation %2, accuracy %3, smoothness %4 (unseen "
                                       "variations: %5, %6; target %7)")
@@ -1107,8 +1135,9 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     p.restore();
     font.setPixelSize(17);
     p.setFont(font);
-    p.drawText(QRectF(0, 10, w, 30), Qt::AlignCenter,
-               QStringLiteral("Tuning: accuracy against smoothness (worst case over the variations)"));
+    p.drawText(
+        QRectF(0, 10, w, 30), Qt::AlignCenter,
+        QStringLiteral("Tuning: accuracy against smoothness (worst case over the variations)"));
     font.setPixelSize(14);
     p.setFont(font);
     p.setClipRect(area.adjusted(-6, -6, 6, 6));
@@ -1145,7 +1174,8 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     for (std::size_t i = 0; i < marks.size(); ++i) {
         const MarkedPoint &m = marks[i];
         const QColor c = markColors[i % 3];
-        if (m.accuracy > 0 && m.smoothness > 0 && std::isfinite(m.accuracy) && std::isfinite(m.smoothness)) {
+        if (m.accuracy > 0 && m.smoothness > 0 && std::isfinite(m.accuracy) &&
+            std::isfinite(m.smoothness)) {
             p.setPen(QPen(Qt::black, 1));
             p.setBrush(c);
             const QPointF at = map(m.accuracy, m.smoothness);

@@ -49,7 +49,7 @@ struct TuneSettings
     QString pick = QStringLiteral("knee"); ///< knee | accuracy | smooth
     QString method = QStringLiteral("nsga2");
     quint64 seed = 1;
-    int population = 0; ///< nsga2: 0 picks one from the budget
+    int population = 0;          ///< nsga2: 0 picks one from the budget
     bool requireSettling = true; ///< set-point scenarios must settle (--allow-unsettled: no)
 
     QJsonObject toJson() const;
@@ -130,7 +130,7 @@ private:
 /// The result of driving a method over the evaluations known so far.
 struct DriveResult
 {
-    std::vector<TuneRow> rows;       ///< every evaluation, by id
+    std::vector<TuneRow> rows;             ///< every evaluation, by id
     std::vector<std::vector<double>> todo; ///< the next batch (plans), with its ids
     std::vector<long> todoIds;
     int generation = 0; ///< of the next batch
@@ -177,7 +177,7 @@ struct MarkedPoint
     QString name;
     double accuracy, smoothness;
 };
-bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks,
-                  int pick, const QString &path, QString *error);
+bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
+                  const QString &path, QString *error);
 
 } // namespace riasmc::app

@@ -67,9 +67,10 @@ bool readRange(const QString &key, const QJsonValue &v, const Allowed &allowed, 
         const QJsonObject o = v.toObject();
         for (auto it = o.begin(); it != o.end(); ++it)
             if (it.key() != QLatin1String("range") && it.key() != QLatin1String("log"))
-                refuse(key, v, QStringLiteral("unknown key '") + it.key() +
-                                   QStringLiteral("' (a range is [lo, hi] or {\"range\": [lo, "
-                                                  "hi], \"log\": true})"));
+                refuse(key, v,
+                       QStringLiteral("unknown key '") + it.key() +
+                           QStringLiteral("' (a range is [lo, hi] or {\"range\": [lo, "
+                                          "hi], \"log\": true})"));
         range = o.value(QStringLiteral("range")).toArray();
         log = o.value(QStringLiteral("log")).toBool(false);
     } else {
@@ -79,8 +80,9 @@ bool readRange(const QString &key, const QJsonValue &v, const Allowed &allowed, 
         refuse(key, v, QStringLiteral("expected a range [lo, hi] of two numbers"));
     const double lo = range[0].toDouble(), hi = range[1].toDouble();
     if (!(lo < hi))
-        refuse(key, v,
-               QStringLiteral("the range is empty (lo must be below hi; a number fixes the value)"));
+        refuse(
+            key, v,
+            QStringLiteral("the range is empty (lo must be below hi; a number fixes the value)"));
     if (!inside(lo, allowed) || !inside(hi, allowed))
         refuse(key, v, QStringLiteral("the range must lie within ") + allowed.text);
     if (log && !(lo > 0.0))
@@ -104,17 +106,18 @@ QJsonValue rangeJson(double lo, double hi, bool log = false)
 QJsonObject defaultJson(const QString &family)
 {
     if (family == QLatin1String("riasmc"))
-        return QJsonObject{
-            {QStringLiteral("controller"), family},
-            {QStringLiteral("epsilon"), rangeJson(0.005, 2.0, true)},
-            {QStringLiteral("chi_bar"), rangeJson(1.005, 10.0, true)},
-            {QStringLiteral("weights"), QJsonArray{QStringLiteral("online"), QStringLiteral("placed")}},
-            {QStringLiteral("gamma"),
-             QJsonObject{{QStringLiteral("real"), QJsonArray{QJsonArray{-0.9, 0.9}}},
-                         {QStringLiteral("pairs"),
-                          QJsonArray{QJsonObject{{QStringLiteral("radius"), QJsonArray{0.85, 0.999}},
-                                                 {QStringLiteral("angle"), QJsonArray{0.0, 0.6}}}}}}},
-            {QStringLiteral("placement_radius"), rangeJson(0.95, 0.999)}};
+        return QJsonObject{{QStringLiteral("controller"), family},
+                           {QStringLiteral("epsilon"), rangeJson(0.005, 2.0, true)},
+                           {QStringLiteral("chi_bar"), rangeJson(1.005, 10.0, true)},
+                           {QStringLiteral("weights"),
+                            QJsonArray{QStringLiteral("online"), QStringLiteral("placed")}},
+                           {QStringLiteral("gamma"),
+                            QJsonObject{{QStringLiteral("real"), QJsonArray{QJsonArray{-0.9, 0.9}}},
+                                        {QStringLiteral("pairs"),
+                                         QJsonArray{QJsonObject{
+                                             {QStringLiteral("radius"), QJsonArray{0.85, 0.999}},
+                                             {QStringLiteral("angle"), QJsonArray{0.0, 0.6}}}}}}},
+                           {QStringLiteral("placement_radius"), rangeJson(0.95, 0.999)}};
     if (family == QLatin1String("flc"))
         return QJsonObject{{QStringLiteral("controller"), family},
                            {QStringLiteral("flc.poles"),
@@ -190,7 +193,8 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
                 refuse(QStringLiteral("weights"), w,
                        QStringLiteral("expected online, fixed or placed, or a list of them"));
         if (choices.isEmpty())
-            refuse(QStringLiteral("weights"), w, QStringLiteral("expected at least one weight mode"));
+            refuse(QStringLiteral("weights"), w,
+                   QStringLiteral("expected at least one weight mode"));
         if (choices.size() == 1) {
             s.fixed.insert(QStringLiteral("weights"), choices.front());
         } else {
@@ -208,7 +212,8 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
         for (auto it = go.begin(); it != go.end(); ++it)
             if (it.key() != QLatin1String("real") && it.key() != QLatin1String("pairs"))
                 refuse(QStringLiteral("gamma"), g,
-                       QStringLiteral("unknown key '") + it.key() + QStringLiteral("' (real, pairs)"));
+                       QStringLiteral("unknown key '") + it.key() +
+                           QStringLiteral("' (real, pairs)"));
         const QJsonArray real = go.value(QStringLiteral("real")).toArray();
         const QJsonArray pairs = go.value(QStringLiteral("pairs")).toArray();
         if (real.size() + 2 * pairs.size() < 1 || real.size() + 2 * pairs.size() > 6)
@@ -233,8 +238,8 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
                 const QString key = base + QLatin1Char('.') + QLatin1String(part);
                 SpaceDim d;
                 double fixed = 0.0;
-                if (readRange(key, p.value(QLatin1String(part)),
-                              part[0] == 'r' ? kRadius : kAngle, d, &fixed))
+                if (readRange(key, p.value(QLatin1String(part)), part[0] == 'r' ? kRadius : kAngle,
+                              d, &fixed))
                     s.dims.push_back(d);
                 else
                     s.fixed.insert(key, fixed);
@@ -293,8 +298,9 @@ QJsonObject TuneSpace::toJson() const
             real.append(value(QStringLiteral("gamma.real[%1]").arg(i)));
         for (int i = 0; i < gammaPairs; ++i) {
             const QString b = QStringLiteral("gamma.pair[%1]").arg(i);
-            pairs.append(QJsonObject{{QStringLiteral("radius"), value(b + QStringLiteral(".radius"))},
-                                     {QStringLiteral("angle"), value(b + QStringLiteral(".angle"))}});
+            pairs.append(
+                QJsonObject{{QStringLiteral("radius"), value(b + QStringLiteral(".radius"))},
+                            {QStringLiteral("angle"), value(b + QStringLiteral(".angle"))}});
         }
         o.insert(QStringLiteral("gamma"),
                  QJsonObject{{QStringLiteral("real"), real}, {QStringLiteral("pairs"), pairs}});
@@ -350,7 +356,8 @@ QJsonObject decodePoint(const TuneSpace &space, const std::vector<double> &x)
                 const double r = flat.value(b + QStringLiteral(".radius")).toDouble();
                 const double a = flat.value(b + QStringLiteral(".angle")).toDouble();
                 g = g * Poly{1.0, -2.0 * r * std::cos(a), r * r};
-                poles.append(QJsonObject{{QStringLiteral("radius"), r}, {QStringLiteral("angle"), a}});
+                poles.append(
+                    QJsonObject{{QStringLiteral("radius"), r}, {QStringLiteral("angle"), a}});
             }
             QJsonArray coeffs;
             for (int i = 0; i < g.size(); ++i)
@@ -363,7 +370,8 @@ QJsonObject decodePoint(const TuneSpace &space, const std::vector<double> &x)
         for (int i = 0; i < 3; ++i)
             poles.append(flat.value(QStringLiteral("flc.poles[%1]").arg(i)));
         out.insert(QStringLiteral("flc.poles"), poles);
-        out.insert(QStringLiteral("flc.observer_pole"), flat.value(QStringLiteral("flc.observer_pole")));
+        out.insert(QStringLiteral("flc.observer_pole"),
+                   flat.value(QStringLiteral("flc.observer_pole")));
         out.insert(QStringLiteral("flc.reference_pole"),
                    flat.value(QStringLiteral("flc.reference_pole")));
     } else {

@@ -5,9 +5,9 @@
 #include "app/tune_eval.h"
 
 #include <QElapsedTimer>
-#include <ctime>
 #include <QtTest>
 #include <atomic>
+#include <ctime>
 #include <thread>
 
 using namespace riasmc::app;

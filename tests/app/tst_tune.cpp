@@ -29,8 +29,8 @@ namespace {
 /// A short scenario (4 s, metrics from 1 s) so that a tune test stays small.
 QStringList shortScenario()
 {
-    return {QStringLiteral("--set"), QStringLiteral("scenario.duration_s=4"), QStringLiteral("--set"),
-            QStringLiteral("scenario.metrics_from_s=1")};
+    return {QStringLiteral("--set"), QStringLiteral("scenario.duration_s=4"),
+            QStringLiteral("--set"), QStringLiteral("scenario.metrics_from_s=1")};
 }
 
 QByteArray readAll(const QString &path)
@@ -134,10 +134,10 @@ void TestTune::legacyTypesKeepWorking()
     QVERIFY(buildRunConfig(c).riasmc.fixedWeights);
     QCOMPARE(buildRunConfig(c).riasmc.pFixed[0], 1.035);
     // `run` accepts the old names too
-    const test::ProcessResult r = tuner({QStringLiteral("run"), QStringLiteral("--preset"),
-                                         QStringLiteral("sma-load-200g"), QStringLiteral("--set"),
-                                         QStringLiteral("controller.type=riasmc-fixed-placed"),
-                                         QStringLiteral("--set"), QStringLiteral("scenario.duration_s=1")});
+    const test::ProcessResult r =
+        tuner({QStringLiteral("run"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g"),
+               QStringLiteral("--set"), QStringLiteral("controller.type=riasmc-fixed-placed"),
+               QStringLiteral("--set"), QStringLiteral("scenario.duration_s=1")});
     QVERIFY2(r.code == 0, qPrintable(r.err));
 }
 
@@ -168,8 +168,8 @@ void TestTune::evaluationMatchesRun()
 {
     // The tuner's in-process evaluation gives the metrics of a real run (engine thread,
     // plugin device) of the same configuration, for online and placed weights and the FLC.
-    for (const QString &type : {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed-model"),
-                                QStringLiteral("flc")}) {
+    for (const QString &type :
+         {QStringLiteral("riasmc"), QStringLiteral("riasmc-fixed-model"), QStringLiteral("flc")}) {
         QJsonObject p = loadPreset(QStringLiteral("sma-load-200g"));
         applyOverride(p, QStringLiteral("controller.type=") + type);
         applyOverride(p, QStringLiteral("scenario.duration_s=12"));
@@ -197,8 +197,9 @@ void TestTune::defaultSpaces()
     QStringList keys;
     for (const SpaceDim &d : r.dims)
         keys << d.key;
-    QCOMPARE(keys, (QStringList{"epsilon", "chi_bar", "weights", "gamma.real[0]",
-                                "gamma.pair[0].radius", "gamma.pair[0].angle", "placement_radius"}));
+    QCOMPARE(keys,
+             (QStringList{"epsilon", "chi_bar", "weights", "gamma.real[0]", "gamma.pair[0].radius",
+                          "gamma.pair[0].angle", "placement_radius"}));
     QCOMPARE(defaultSpace(QStringLiteral("flc")).dims.size(), std::size_t(5));
     QCOMPARE(defaultSpace(QStringLiteral("pid")).dims.size(), std::size_t(3));
     // the space's JSON reads back to the same space
@@ -206,8 +207,8 @@ void TestTune::defaultSpaces()
     QCOMPARE(back.dims.size(), r.dims.size());
     QCOMPARE(back.toJson(), r.toJson());
     // a number fixes a parameter; one string fixes the weight mode
-    const TuneSpace fixedEps = parseSpace(
-        QJsonObject{{"epsilon", 0.3}, {"weights", "online"}}, QStringLiteral("riasmc-fixed"));
+    const TuneSpace fixedEps = parseSpace(QJsonObject{{"epsilon", 0.3}, {"weights", "online"}},
+                                          QStringLiteral("riasmc-fixed"));
     QCOMPARE(fixedEps.dims.size(), r.dims.size() - 2);
     const QJsonObject d = decodePoint(fixedEps, std::vector<double>(fixedEps.dims.size(), 0.5));
     QCOMPARE(d.value("epsilon").toDouble(), 0.3);
@@ -224,18 +225,23 @@ void TestTune::badSpacesRefused_data()
     QTest::newRow("unstable real pole")
         << QByteArray(R"({"gamma": {"real": [[-0.5, 1.2]], "pairs": []}})") << "stable Gamma";
     QTest::newRow("unstable radius")
-        << QByteArray(R"({"gamma": {"real": [], "pairs": [{"radius": [0.9, 1.0], "angle": [0, 1]}]}})")
+        << QByteArray(
+               R"({"gamma": {"real": [], "pairs": [{"radius": [0.9, 1.0], "angle": [0, 1]}]}})")
         << "stable Gamma";
-    QTest::newRow("unknown key") << QByteArray(R"({"epsilom": [0.1, 1]})") << "unknown key 'epsilom'";
-    QTest::newRow("unknown family") << QByteArray(R"({"controller": "lqr"})") << "riasmc, flc or pid";
+    QTest::newRow("unknown key") << QByteArray(R"({"epsilom": [0.1, 1]})")
+                                 << "unknown key 'epsilom'";
+    QTest::newRow("unknown family")
+        << QByteArray(R"({"controller": "lqr"})") << "riasmc, flc or pid";
     QTest::newRow("negative gain")
         << QByteArray(R"({"controller": "pid", "pid.kp": [-1, 10]})") << "gain >= 0";
-    QTest::newRow("bad weights") << QByteArray(R"({"weights": ["online", "maybe"]})") << "online, fixed or placed";
+    QTest::newRow("bad weights") << QByteArray(R"({"weights": ["online", "maybe"]})")
+                                 << "online, fixed or placed";
     QTest::newRow("log range at 0")
         << QByteArray(R"({"controller": "pid", "pid.kd": {"range": [0, 1], "log": true}})")
         << "log range needs lo > 0";
     QTest::newRow("nothing to tune")
-        << QByteArray(R"({"controller": "pid", "pid.kp": 1, "pid.ki": 1, "pid.kd": 0})") << "nothing to tune";
+        << QByteArray(R"({"controller": "pid", "pid.kp": 1, "pid.ki": 1, "pid.kd": 0})")
+        << "nothing to tune";
 }
 
 void TestTune::badSpacesRefused()
@@ -245,10 +251,10 @@ void TestTune::badSpacesRefused()
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("space.json"));
     QVERIFY(writeFile(path, space));
-    const test::ProcessResult r =
-        tuner(QStringList{QStringLiteral("tune"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g"),
-                          QStringLiteral("--budget"), QStringLiteral("8"), QStringLiteral("--space"), path,
-                          QStringLiteral("--report"), dir.filePath(QStringLiteral("r"))});
+    const test::ProcessResult r = tuner(QStringList{
+        QStringLiteral("tune"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g"),
+        QStringLiteral("--budget"), QStringLiteral("8"), QStringLiteral("--space"), path,
+        QStringLiteral("--report"), dir.filePath(QStringLiteral("r"))});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains(message), qPrintable(r.err));
     QVERIFY(!QFileInfo::exists(dir.filePath(QStringLiteral("r")))); // nothing ran
@@ -276,7 +282,8 @@ void TestTune::candidatesAreStable()
 
 void TestTune::badOptionsRefused()
 {
-    const QStringList base{QStringLiteral("tune"), QStringLiteral("--preset"), QStringLiteral("sma-load-200g")};
+    const QStringList base{QStringLiteral("tune"), QStringLiteral("--preset"),
+                           QStringLiteral("sma-load-200g")};
     struct Case
     {
         QStringList args;
@@ -303,21 +310,31 @@ void TestTune::badOptionsRefused()
 void TestTune::tuneDeterministicAndOutputs()
 {
     QTemporaryDir dir;
-    const QStringList args = QStringList{QStringLiteral("tune"), QStringLiteral("--preset"),
-                                         QStringLiteral("sma-load-200g"), QStringLiteral("--preset"),
-                                         QStringLiteral("sma-stochastic"), QStringLiteral("--budget"),
-                                         QStringLiteral("16"), QStringLiteral("--population"),
-                                         QStringLiteral("8"), QStringLiteral("--variations"),
-                                         QStringLiteral("2"), QStringLiteral("--rescore"),
-                                         QStringLiteral("2"), QStringLiteral("--seed"), QStringLiteral("7")} +
+    const QStringList args = QStringList{QStringLiteral("tune"),
+                                         QStringLiteral("--preset"),
+                                         QStringLiteral("sma-load-200g"),
+                                         QStringLiteral("--preset"),
+                                         QStringLiteral("sma-stochastic"),
+                                         QStringLiteral("--budget"),
+                                         QStringLiteral("16"),
+                                         QStringLiteral("--population"),
+                                         QStringLiteral("8"),
+                                         QStringLiteral("--variations"),
+                                         QStringLiteral("2"),
+                                         QStringLiteral("--rescore"),
+                                         QStringLiteral("2"),
+                                         QStringLiteral("--seed"),
+                                         QStringLiteral("7")} +
                              shortScenario();
     const test::ProcessResult a =
-        tuner(args + QStringList{"--jobs", "2", "--out", dir.filePath("a.json"), "--report", dir.filePath("a")});
+        tuner(args + QStringList{"--jobs", "2", "--out", dir.filePath("a.json"), "--report",
+                                 dir.filePath("a")});
     QVERIFY2(a.code == 0, qPrintable(a.err));
     QVERIFY2(a.err.contains(QStringLiteral("16/16 evaluations")), qPrintable(a.err));
     QVERIFY(a.err.contains(QStringLiteral("ETA")));
     const test::ProcessResult b =
-        tuner(args + QStringList{"--jobs", "1", "--out", dir.filePath("b.json"), "--report", dir.filePath("b")});
+        tuner(args + QStringList{"--jobs", "1", "--out", dir.filePath("b.json"), "--report",
+                                 dir.filePath("b")});
     QVERIFY2(b.code == 0, qPrintable(b.err));
     const QByteArray csvA = readAll(dir.filePath("a/evaluations.csv"));
     QCOMPARE(csvA, readAll(dir.filePath("b/evaluations.csv"))); // same seed, any threads
@@ -349,15 +366,23 @@ void TestTune::tuneDeterministicAndOutputs()
 void TestTune::shardsMergeToTheSameRows()
 {
     QTemporaryDir dir;
-    const QStringList search = QStringList{QStringLiteral("tune"), QStringLiteral("--preset"),
-                                           QStringLiteral("sma-setpoint-500g"), QStringLiteral("--budget"),
-                                           QStringLiteral("16"), QStringLiteral("--population"),
-                                           QStringLiteral("8"), QStringLiteral("--variations"),
-                                           QStringLiteral("1"), QStringLiteral("--rescore"),
-                                           QStringLiteral("1"), QStringLiteral("--seed"), QStringLiteral("3")} +
+    const QStringList search = QStringList{QStringLiteral("tune"),
+                                           QStringLiteral("--preset"),
+                                           QStringLiteral("sma-setpoint-500g"),
+                                           QStringLiteral("--budget"),
+                                           QStringLiteral("16"),
+                                           QStringLiteral("--population"),
+                                           QStringLiteral("8"),
+                                           QStringLiteral("--variations"),
+                                           QStringLiteral("1"),
+                                           QStringLiteral("--rescore"),
+                                           QStringLiteral("1"),
+                                           QStringLiteral("--seed"),
+                                           QStringLiteral("3")} +
                                shortScenario();
     const test::ProcessResult one =
-        tuner(search + QStringList{"--jobs", "2", "--out", dir.filePath("one.json"), "--report", dir.filePath("one")});
+        tuner(search + QStringList{"--jobs", "2", "--out", dir.filePath("one.json"), "--report",
+                                   dir.filePath("one")});
     QVERIFY2(one.code == 0, qPrintable(one.err));
 
     QString plan = dir.filePath("plan-0.json");
@@ -370,8 +395,9 @@ void TestTune::shardsMergeToTheSameRows()
         QStringList shards;
         for (int i = 0; i < 3; ++i) { // 8 points in 3 shards: 3, 3, 2
             const QString out = dir.filePath(QStringLiteral("shard-%1-%2.csv").arg(gen).arg(i));
-            const test::ProcessResult s = tuner({"tune", "--plan", plan, "--shard", QStringLiteral("%1/3").arg(i),
-                                                 "--jobs", "1", "--out", out});
+            const test::ProcessResult s =
+                tuner({"tune", "--plan", plan, "--shard", QStringLiteral("%1/3").arg(i), "--jobs",
+                       "1", "--out", out});
             QVERIFY2(s.code == 0, qPrintable(s.err));
             shards << out;
         }
@@ -380,18 +406,21 @@ void TestTune::shardsMergeToTheSameRows()
             tuner(QStringList{"tune", "--plan", plan, "--merge"} + shards.mid(0, 2) +
                   QStringList{"--write-plan", dir.filePath("x.json")});
         QCOMPARE(partial.code, 2);
-        QVERIFY2(partial.err.contains(QStringLiteral("a shard is missing")), qPrintable(partial.err));
+        QVERIFY2(partial.err.contains(QStringLiteral("a shard is missing")),
+                 qPrintable(partial.err));
         const QString next = dir.filePath(QStringLiteral("plan-%1.json").arg(gen + 1));
         const test::ProcessResult m =
             tuner(QStringList{"tune", "--plan", plan, "--merge"} + shards +
-                  QStringList{"--write-plan", next, "--out", dir.filePath("merged.json"), "--report", dir.filePath("merged")});
+                  QStringList{"--write-plan", next, "--out", dir.filePath("merged.json"),
+                              "--report", dir.filePath("merged")});
         QVERIFY2(m.code == 0, qPrintable(m.err));
         if (!QFileInfo::exists(next))
             break;
         QVERIFY(gen < 3);
         plan = next;
     }
-    QCOMPARE(readAll(dir.filePath("merged/evaluations.csv")), readAll(dir.filePath("one/evaluations.csv")));
+    QCOMPARE(readAll(dir.filePath("merged/evaluations.csv")),
+             readAll(dir.filePath("one/evaluations.csv")));
     QCOMPARE(readAll(dir.filePath("merged.json")), readAll(dir.filePath("one.json")));
 }
 
@@ -400,8 +429,9 @@ void TestTune::interruptKeepsTheReport()
     QTemporaryDir dir;
     QProcess p;
     p.setProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"));
-    p.setArguments(QStringList{"tune", "--preset", "sma-load-200g", "--budget", "400", "--population", "8",
-                               "--variations", "1", "--rescore", "1", "--jobs", "1", "--report", dir.filePath("r")} +
+    p.setArguments(QStringList{"tune", "--preset", "sma-load-200g", "--budget", "400",
+                               "--population", "8", "--variations", "1", "--rescore", "1", "--jobs",
+                               "1", "--report", dir.filePath("r")} +
                    shortScenario());
     p.setProcessChannelMode(QProcess::SeparateChannels);
     p.start();
@@ -422,7 +452,8 @@ void TestTune::interruptKeepsTheReport()
     QVERIFY2(err.contains("interrupted"), err.constData());
     const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
     QVERIFY(report.contains(QStringLiteral("Interrupted")));
-    const QList<QByteArray> lines = readAll(dir.filePath("r/evaluations.csv")).trimmed().split('\n');
+    const QList<QByteArray> lines =
+        readAll(dir.filePath("r/evaluations.csv")).trimmed().split('\n');
     QVERIFY(lines.size() >= 9);  // at least the first generation
     QVERIFY(lines.size() < 401); // not the whole budget
 }
