@@ -1,6 +1,7 @@
 #include "app/commands.h"
 
 #include "app/commands_sma.h"
+#include "app/commands_tune.h"
 #include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
@@ -184,7 +185,7 @@ int commandRun(const QStringList &args)
     RunOptions options;
     options.pacing = pacing;
     options.csvPath = a.csv;
-    options.collect = false;           // streamed: memory does not grow with the run
+    options.collect = false;          // streamed: memory does not grow with the run
     options.plot = !a.plot.isEmpty(); // a bounded min/max envelope for the plot
     options.stop = &g_stopRequested;
     options.stopReason = [] { return "interrupted by " + signalName(g_stopSignal).toStdString(); };
@@ -402,6 +403,10 @@ QString helpText()
         "  riasmc-tuner compare --preset NAME|--all [options]\n"
         "                                            controllers on the same scenario: table, "
         "plots\n"
+        "  riasmc-tuner tune --preset P.. --budget N [options]\n"
+        "                                            search controller settings: Pareto front, "
+        "BEST.json\n"
+        "                                            (riasmc-tuner tune --help: its options)\n"
         "  riasmc-tuner presets                      built-in presets: name and description\n"
         "  riasmc-tuner devices [NAME]               device backends found; NAME: its settings\n"
         "  riasmc-tuner --help | --version\n"
@@ -448,6 +453,12 @@ QString helpText()
         "and gamma;\n"
         "                            -model: the same with gamma keeping theta0's fast poles, "
         "the rest at 0.985\n"
+        "                            tuned-riasmc, tuned-flc, tuned-pid: the built-in tuned "
+        "presets;\n"
+        "                            tuned:FILE.json: a tuned preset (tune --out)\n"
+        "  --tuned                   add every controller at its tuned best (tuned-*); with "
+        "--doc,\n"
+        "                            the page's tuned section\n"
         "  --set KEY=VALUE           override a value of every run (repeatable)\n"
         "  --plot FILE.png           overlay plot of one scenario: y with y*, u of each "
         "controller\n"
@@ -510,6 +521,8 @@ int runCommandLine(const QStringList &args)
         return commandIdentify(rest);
     if (command == QLatin1String("compare"))
         return commandCompare(rest);
+    if (command == QLatin1String("tune"))
+        return commandTune(rest);
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));
 }

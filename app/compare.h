@@ -5,10 +5,10 @@
 //
 // Controllers are named by controller.type (riasmc, riasmc-fixed, flc, pid) or by a variant:
 // riasmc-fixed-paper: riasmc-fixed with the paper's weights P = [1.035, -0.5125, -0.5144],
-// Q' = [0.01] instead of the preset's; riasmc-fixed-placed: riasmc-fixed with the weights of
-// eq. 18 solved once from the preset's theta0 and gamma; riasmc-fixed-model: the same with
-// a Gamma that keeps theta0's fast poles (|z| < 0.9) and puts the others, up to order na + 1,
-// at 0.985 (smooth weights: no gain spent on moving a fast pole).
+// Q' = [0.01] instead of the preset's; riasmc-fixed-placed: controller.weights = placed
+// (eq. 18 solved once from the preset's theta0 and gamma); riasmc-fixed-model: the same with
+// controller.placement_radius = 0.985 (a Gamma that keeps theta0's fast poles and puts the
+// others at 0.985: smooth weights, no gain spent on moving a fast pole). See app/weights.h.
 //
 // Threading: CLI thread only (each run is a headless executeRun()).
 
@@ -24,14 +24,21 @@ namespace riasmc::app {
 /// The controller names compare understands, in table order.
 QStringList comparisonControllers();
 
+/// The built-in tuned presets (resources/presets/tuned-*.json, written by riasmc-tuner tune):
+/// compare --tuned adds them as controllers.
+QStringList tunedControllers();
+/// The overrides of a tuned preset ("tuned-NAME" built in, or "tuned:FILE.json"): its
+/// controller section, except the scenario's own model (theta0, na, nb, sigma0, r0), input
+/// limits and bias. @throws ConfigError for a preset that does not load.
+QStringList tunedOverrides(const QString &controller);
+
 /// The --set overrides that select a controller (e.g. controller.type=flc).
 /// @throws ConfigError for an unknown name, listing the known ones.
 QStringList controllerOverrides(const QString &controller);
 
-/// The preset of one controller's run: base with the controller's overrides; for
-/// riasmc-fixed-placed also the fixed weights P, Q' of eq. 18 solved once from the preset's
-/// theta0 and gamma (the online mode's weights at k = 0, frozen).
-/// @throws ConfigError for an unknown controller, an invalid preset or no solution.
+/// The preset of one controller's run: base with the controller's overrides (the variants
+/// are weight modes, app/weights.h).
+/// @throws ConfigError for an unknown controller or an invalid override.
 QJsonObject controllerPreset(const QJsonObject &base, const QString &controller);
 
 struct ComparisonRun
@@ -78,5 +85,8 @@ extern const char *const kGeneratedEnd;
 /// section appended if the page has no markers). False with a message on failure, or when
 /// the page has only one of the markers (nothing is written then).
 bool writeGeneratedSection(const QString &path, const QString &content, QString *error);
+/// The same between other markers (e.g. compare --tuned's own section).
+bool writeGeneratedSection(const QString &path, const QString &content, const QString &begin,
+                           const QString &end, QString *error);
 
 } // namespace riasmc::app
