@@ -61,7 +61,7 @@ class TstMainWindow : public QObject
     static void startByClick(MainWindow &w)
     {
         QTest::mouseClick(child<QPushButton>(&w, "start"), Qt::LeftButton);
-        QCOMPARE(w.state(), MainWindow::RunState::Running);
+        QVERIFY2(w.state() == MainWindow::RunState::Running, qPrintable(w.lastMessage()));
     }
 
     static void stopAndWait(MainWindow &w)
