@@ -33,7 +33,7 @@ riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LA
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
 
 # Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
-riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
+riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
 target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_gui_rig riasmc_device_sim)

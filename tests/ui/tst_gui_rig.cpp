@@ -26,6 +26,8 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QScrollBar>
+#include <QSerialPortInfo>
+#include <QSettings>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -810,6 +812,56 @@ private slots:
         QString error;
         QVERIFY2(w->openOverlay(w->runCsvPath(), &error), qPrintable(error));
         QCOMPARE(w->dashboard()->plots().front()->seriesCount(), series + 2); // y and y*
+    }
+
+    // 14. The serial port is a list of this machine's ports, with the last one connected.
+    void serialPortListedAndRemembered()
+    {
+        QSettings().setValue(QStringLiteral("device/serial/last_port"),
+                             QStringLiteral("/dev/ttyRIASMC-last"));
+        auto w = makeWindow();
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        const int serial = backend->findData(QStringLiteral("serial"));
+        if (serial < 0)
+            QSKIP("the serial backend is not part of this build");
+        backend->setCurrentIndex(serial);
+        auto *port = w->findChild<QComboBox *>(QStringLiteral("device_port"));
+        QVERIFY2(port && port->isEditable(), "the port is an editable list");
+        QCOMPARE(port->count(), static_cast<int>(QSerialPortInfo::availablePorts().size()));
+        QCOMPARE(port->currentText(), QStringLiteral("/dev/ttyRIASMC-last"));
+        QSettings().remove(QStringLiteral("device/serial/last_port"));
+    }
+
+    // 15. The controller type is chosen in the GUI, each with its own parameters.
+    void controllerSwitchWithItsOwnParameters()
+    {
+        auto w = makeWindow();
+        auto *type = child<QComboBox>(w.get(), "controllerType");
+        const int pid = type->findData(QStringLiteral("pid"));
+        QVERIFY(pid >= 0 && type->findData(QStringLiteral("flc")) >= 0);
+        type->setCurrentIndex(pid);
+        emit type->activated(pid);
+        QCOMPARE(w->controllerType(), QStringLiteral("pid"));
+        QVERIFY(!child<QLineEdit>(w.get(), "epsilon")->isEnabled()); // RIASMC's: not used
+        auto *kp = child<QLineEdit>(w.get(), "pid_kp");
+        QCOMPARE(kp->text(), QStringLiteral("15"));
+        kp->setFocus();
+        QTest::keyClick(kp, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(kp, QStringLiteral("1x"));
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QCOMPARE(w->state(), MainWindow::RunState::Idle);
+        QVERIFY2(w->lastMessage().contains(QLatin1String("controller.pid.kp")),
+                 qPrintable(w->lastMessage()));
+        QTest::keyClick(kp, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(kp, QStringLiteral("12"));
+        startRun(*w);
+        stopRun(*w);
+        QFile f(w->runCsvPath());
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QString head = QString::fromUtf8(f.read(20000));
+        QVERIFY2(head.contains(QLatin1String("controller.type = \"pid\"")) &&
+                     head.contains(QLatin1String("controller.pid.kp = 12")),
+                 qPrintable(head.left(2000)));
     }
 
     // 16. Reset estimator asks first while a run is on, and says what it does.
