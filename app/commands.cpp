@@ -135,7 +135,7 @@ int commandRun(const QStringList &args)
     RunOptions options;
     options.pacing = pacing;
     options.csvPath = a.csv;
-    options.collect = false;           // streamed: memory does not grow with the run
+    options.collect = false;          // streamed: memory does not grow with the run
     options.plot = !a.plot.isEmpty(); // a bounded min/max envelope for the plot
     options.stop = &g_stopRequested;
     installStopHandler();

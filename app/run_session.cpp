@@ -119,9 +119,10 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         const double perSecond = options.pacing.mode == Pacing::Mode::Scaled
                                      ? options.pacing.factor / s->m_samplePeriod
                                      : 1.0 / s->m_samplePeriod;
-        ec.ringCapacity = options.pacing.mode == Pacing::Mode::Fast
-                              ? 4096
-                              : static_cast<std::size_t>(std::clamp(2.0 * perSecond, 4096.0, 65536.0));
+        ec.ringCapacity =
+            options.pacing.mode == Pacing::Mode::Fast
+                ? 4096
+                : static_cast<std::size_t>(std::clamp(2.0 * perSecond, 4096.0, 65536.0));
     }
     s->m_engine = std::make_unique<Engine>(*s->m_controller, *s->m_io, *s->m_reference, ec);
     s->m_collector = &s->m_engine->addSampleConsumer();

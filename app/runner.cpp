@@ -139,6 +139,7 @@ QJsonObject metricsJson(const Metrics &m)
     o.insert(QStringLiteral("rmse"), jsonNumber(m.rmse));
     o.insert(QStringLiteral("mad"), jsonNumber(m.mad));
     o.insert(QStringLiteral("iae"), jsonNumber(m.iae));
+    o.insert(QStringLiteral("peak_error"), jsonNumber(m.peakError));
     o.insert(QStringLiteral("max_overshoot_pct"), jsonNumber(m.maxOvershootPct));
     o.insert(QStringLiteral("settling_time"), jsonNumber(m.settlingTime));
     o.insert(QStringLiteral("segments"), m.segments);

@@ -33,7 +33,7 @@ dev::Settings deviceSettings(const RunConfig &config);
 struct RunOptions
 {
     Pacing pacing;
-    QString csvPath;                   ///< empty: no recording
+    QString csvPath;     ///< empty: no recording
     bool collect = true; ///< keep every sample in RunResult::samples (memory grows with the run)
     bool plot = false;   ///< fill RunResult::plot (bounded: about 1.2 MB for any length)
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
@@ -48,7 +48,7 @@ struct RunResult
         Fault
     };
     Status status = Status::Ok;
-    QString message; ///< what went wrong (Invalid: exit 2, Fault: exit 3)
+    QString message;             ///< what went wrong (Invalid: exit 2, Fault: exit 3)
     std::vector<Sample> samples; ///< every sample, only with RunOptions::collect
     SampleHistory plot{1024};    ///< min/max envelope of the run (about the plot's pixel width)
     long cycles = 0;             ///< samples received from the loop

@@ -28,6 +28,7 @@ void MetricsAccumulator::add(const Sample &s)
     ++m_n;
     m_sumSq += err * err;
     m_sumAbs += std::abs(err);
+    m_peak = std::max(m_peak, std::abs(err));
     if (m_haveU) {
         m_tv += std::abs(s.u - m_uPrev);
         m_uMin = std::min(m_uMin, s.u);
@@ -83,6 +84,7 @@ Metrics MetricsAccumulator::result() const
         m.rmse = std::sqrt(m_sumSq / static_cast<double>(m_n));
         m.mad = m_sumAbs / static_cast<double>(m_n);
         m.iae = m_sumAbs * m_ts;
+        m.peakError = m_peak;
         m.uMin = m_uMin;
         m.uMax = m_uMax;
     }

@@ -3,7 +3,8 @@
 // that the GUI's live figures and the CLI's final ones come from the same code:
 //
 //   RMSE = sqrt(mean((y - y*)^2)),  MAD = mean(|y - y*|),  IAE = sum |y - y*| Ts,
-//   total variation of u = sum |u(k) - u(k-1)|.
+//   peak error = max |y - y*|,  total variation of u = sum |u(k) - u(k-1)|.
+// Every figure is O(1) memory: the accumulator's size does not depend on the run's length.
 //
 // Step analysis: every change of y* starts a segment, with step size
 // h = y*_new - y*_old (the first segment steps from y(first) to y*(first)).
@@ -29,6 +30,7 @@ struct Metrics
     double rmse = std::numeric_limits<double>::quiet_NaN();
     double mad = std::numeric_limits<double>::quiet_NaN();
     double iae = 0.0;
+    double peakError = std::numeric_limits<double>::quiet_NaN(); ///< max |y - y*|
     double maxOvershootPct = 0.0;
     double settlingTime = std::numeric_limits<double>::quiet_NaN(); ///< s; NaN: not settled
     int segments = 0;
@@ -52,7 +54,7 @@ private:
     void closeSegment();
     double m_ts, m_tStart, m_minStep;
     long m_n = 0;
-    double m_sumSq = 0.0, m_sumAbs = 0.0;
+    double m_sumSq = 0.0, m_sumAbs = 0.0, m_peak = 0.0;
     double m_tv = 0.0, m_uPrev = 0.0;
     bool m_haveU = false;
     double m_uMin = 0.0, m_uMax = 0.0;

@@ -56,20 +56,7 @@ void decimateMinMax(const SeriesStore &store, int channel, const std::vector<std
         }
         std::size_t iMin = hi, iMax = hi;
         float vMin = 0.0f, vMax = 0.0f;
-        for (std::size_t i = lo; i < hi; ++i) {
-            const float v = store.value(channel, i);
-            if (!std::isfinite(v))
-                continue;
-            if (iMin == hi || v < vMin) {
-                vMin = v;
-                iMin = i;
-            }
-            if (iMax == hi || v > vMax) {
-                vMax = v;
-                iMax = i;
-            }
-        }
-        if (iMin == hi)
+        if (!store.minMax(channel, lo, hi, iMin, vMin, iMax, vMax))
             continue;
         if (iMin == iMax) {
             put(iMin, vMin);

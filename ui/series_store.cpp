@@ -7,7 +7,8 @@ namespace riasmc::ui {
 
 SeriesStore::SeriesStore(std::size_t capacity, std::size_t historyBuckets)
     : m_capacity(std::max<std::size_t>(1, capacity)), m_t(m_capacity, 0.0),
-      m_values(m_capacity * kChannelCount, 0.0f), m_history(std::max<std::size_t>(2, historyBuckets)),
+      m_values(m_capacity * kChannelCount, 0.0f), m_blockCount(m_capacity / kBlock + 3),
+      m_blocks(m_blockCount * kChannelCount), m_history(std::max<std::size_t>(2, historyBuckets)),
       m_keepHistory(historyBuckets > 0)
 {
 }
@@ -60,9 +61,78 @@ void SeriesStore::appendRow(double t, const double *values)
         m_head = m_head + 1 == m_capacity ? 0 : m_head + 1;
     }
     m_t[slot] = t;
-    for (int c = 0; c < kChannelCount; ++c)
-        m_values[static_cast<std::size_t>(c) * m_capacity + slot] = static_cast<float>(values[c]);
+    const std::uint64_t seq = m_appended;
+    for (int c = 0; c < kChannelCount; ++c) {
+        const float v = static_cast<float>(values[c]);
+        m_values[static_cast<std::size_t>(c) * m_capacity + slot] = v;
+        BlockStat &b = block(seq, c);
+        if (seq % kBlock == 0)
+            b = BlockStat{};
+        if (!std::isfinite(v))
+            continue;
+        if (b.sMin == ~0ull || v < b.vMin) {
+            b.vMin = v;
+            b.sMin = seq;
+        }
+        if (b.sMax == ~0ull || v > b.vMax) {
+            b.vMax = v;
+            b.sMax = seq;
+        }
+    }
     ++m_appended;
+}
+
+bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_t &iMin,
+                         float &vMin, std::size_t &iMax, float &vMax) const
+{
+    bool any = false;
+    auto take = [&](std::size_t i, float v, std::size_t j, float w) {
+        if (!any || v < vMin) {
+            vMin = v;
+            iMin = i;
+        }
+        if (!any || w > vMax) {
+            vMax = w;
+            iMax = j;
+        }
+        any = true;
+    };
+    auto scan = [&](std::size_t a, std::size_t b) {
+        for (std::size_t i = a; i < b; ++i) {
+            const float v = value(channel, i);
+            if (std::isfinite(v))
+                take(i, v, i, v);
+        }
+    };
+    const std::size_t h = historyPoints();
+    hi = std::min(hi, size());
+    if (lo >= hi)
+        return false;
+    if (lo < h) {
+        scan(lo, std::min(hi, h));
+        lo = h;
+    }
+    if (lo >= hi)
+        return any;
+    // Window part: sequence numbers of logical indices lo..hi-1.
+    const std::uint64_t first = m_appended - m_size; // sequence of logical index h
+    std::uint64_t s = first + (lo - h);
+    const std::uint64_t end = first + (hi - h);
+    auto index = [&](std::uint64_t seq) { return h + static_cast<std::size_t>(seq - first); };
+    while (s < end) {
+        const std::uint64_t blockEnd = (s / kBlock + 1) * kBlock;
+        if (s % kBlock == 0 && blockEnd <= end) { // a whole block inside the range
+            const BlockStat &b = block(s, channel);
+            if (b.sMin != ~0ull)
+                take(index(b.sMin), b.vMin, index(b.sMax), b.vMax);
+            s = blockEnd;
+        } else {
+            const std::uint64_t stop = std::min(blockEnd, end);
+            scan(index(s), index(stop));
+            s = stop;
+        }
+    }
+    return any;
 }
 
 std::size_t SeriesStore::lowerBound(double t) const

@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace riasmc::ui {
@@ -79,6 +80,11 @@ public:
     }
     double firstTime() const { return empty() ? 0.0 : time(0); }
     double lastTime() const { return empty() ? 0.0 : time(size() - 1); }
+    /// The smallest and largest finite value of a channel over logical indices [lo, hi), with
+    /// their indices (lo..hi-1), in time O(blocks) rather than O(samples): full-rate samples
+    /// are summarised per block of kBlock. False if every value there is NaN.
+    bool minMax(int channel, std::size_t lo, std::size_t hi, std::size_t &iMin, float &vMin,
+                std::size_t &iMax, float &vMax) const;
     /// First logical index whose time is >= t (size() if none).
     std::size_t lowerBound(double t) const;
     /// The sample nearest in time to t (size() if empty).
@@ -116,6 +122,22 @@ private:
                     into.v[c] = o.v[c];
         }
     };
+    static constexpr std::uint64_t kBlock = 512; ///< samples per min/max block of the window
+    struct BlockStat
+    {
+        float vMin = 0.0f, vMax = 0.0f;
+        std::uint64_t sMin = ~0ull, sMax = ~0ull; ///< sequence numbers; ~0: no finite value
+    };
+    BlockStat &block(std::uint64_t seq, int channel)
+    {
+        return m_blocks[((seq / kBlock) % m_blockCount) * kChannelCount +
+                        static_cast<std::size_t>(channel)];
+    }
+    const BlockStat &block(std::uint64_t seq, int channel) const
+    {
+        return m_blocks[((seq / kBlock) % m_blockCount) * kChannelCount +
+                        static_cast<std::size_t>(channel)];
+    }
     std::size_t physical(std::size_t i) const
     {
         const std::size_t p = m_head + i;
@@ -127,6 +149,8 @@ private:
     std::size_t m_appended = 0;
     std::vector<double> m_t;
     std::vector<float> m_values; ///< channel-major: channel c at [c * capacity, ...)
+    std::size_t m_blockCount;
+    std::vector<BlockStat> m_blocks; ///< per block of the window, per channel
     MinMaxHistory<Row, RowMinMax> m_history;
     bool m_keepHistory;
     int m_nb = 0, m_na = 0;

@@ -23,12 +23,9 @@ struct Figures
 
 Figures runTuner(long steps, const std::string &csv)
 {
-    std::vector<std::string> args{RIASMC_BIN_DIR "/riasmc-tuner",
-                                  "run",
-                                  "--preset",
-                                  "paper-section5",
-                                  "--set",
-                                  "scenario.steps=" + std::to_string(steps)};
+    std::vector<std::string> args{
+        RIASMC_BIN_DIR "/riasmc-tuner",           "run", "--preset", "paper-section5", "--set",
+        "scenario.steps=" + std::to_string(steps)};
     if (!csv.empty()) {
         args.push_back("--csv");
         args.push_back(csv);

@@ -24,10 +24,10 @@ const char *const kTuner = RIASMC_BIN_DIR "/riasmc-tuner";
 
 struct Measured
 {
-    int code = -1;      ///< exit code, -1 if killed by a signal
-    int signal = 0;     ///< the signal that ended it
-    long maxRssKb = 0;  ///< ru_maxrss of the child
-    QString err;        ///< its standard error
+    int code = -1;     ///< exit code, -1 if killed by a signal
+    int signal = 0;    ///< the signal that ended it
+    long maxRssKb = 0; ///< ru_maxrss of the child
+    QString err;       ///< its standard error
 };
 
 /// fork + exec of riasmc-tuner with stdout/stderr to files, optionally under RLIMIT_AS.
@@ -146,12 +146,12 @@ private slots:
         const long steps[2] = {10000, 1000000};
         for (int i = 0; i < 2; ++i) {
             const QString csv = dir.filePath(QStringLiteral("run%1.csv").arg(i));
-            const Measured m = runTuner(
-                {QStringLiteral("run"), QStringLiteral("--preset"), QStringLiteral("paper-section5"),
-                 QStringLiteral("--set"), QStringLiteral("scenario.steps=%1").arg(steps[i]),
-                 QStringLiteral("--csv"), csv, QStringLiteral("--plot"),
-                 dir.filePath(QStringLiteral("run%1.png").arg(i))},
-                dir.path());
+            const Measured m = runTuner({QStringLiteral("run"), QStringLiteral("--preset"),
+                                         QStringLiteral("paper-section5"), QStringLiteral("--set"),
+                                         QStringLiteral("scenario.steps=%1").arg(steps[i]),
+                                         QStringLiteral("--csv"), csv, QStringLiteral("--plot"),
+                                         dir.filePath(QStringLiteral("run%1.png").arg(i))},
+                                        dir.path());
             QVERIFY2(m.code == 0, qPrintable(m.err));
             const RowScan scan = scanRows(csv);
             QCOMPARE(scan.rows, steps[i] + 1);
@@ -176,14 +176,15 @@ private slots:
         QVERIFY(dir.isValid());
         const QStringList base{QStringLiteral("run"), QStringLiteral("--preset"),
                                QStringLiteral("paper-section5"), QStringLiteral("--set")};
-        const pid_t probe = spawnTuner(base + QStringList{QStringLiteral("scenario.steps=100000000"),
-                                                          QStringLiteral("--csv"),
-                                                          dir.filePath(QStringLiteral("probe.csv"))},
-                                       dir.path());
+        const pid_t probe = spawnTuner(
+            base + QStringList{QStringLiteral("scenario.steps=100000000"), QStringLiteral("--csv"),
+                               dir.filePath(QStringLiteral("probe.csv"))},
+            dir.path());
         long vmPeak = -1;
         QElapsedTimer clock;
         clock.start();
-        while (clock.elapsed() < 60000 && scanRows(dir.filePath(QStringLiteral("probe.csv.part"))).rows < 20000)
+        while (clock.elapsed() < 60000 &&
+               scanRows(dir.filePath(QStringLiteral("probe.csv.part"))).rows < 20000)
             QThread::msleep(50);
         vmPeak = vmKb(probe, "VmPeak:");
         ::kill(probe, SIGKILL);
@@ -199,7 +200,8 @@ private slots:
                      dir.path(), limit);
         qInfo("address space limited to %ld MB: exit %d, peak RSS %ld kB", long(limit >> 20),
               m.code, m.maxRssKb);
-        QVERIFY2(m.code == 0, qPrintable(QString("exit %1 signal %2: %3").arg(m.code).arg(m.signal).arg(m.err)));
+        QVERIFY2(m.code == 0,
+                 qPrintable(QString("exit %1 signal %2: %3").arg(m.code).arg(m.signal).arg(m.err)));
         const RowScan scan = scanRows(csv);
         QCOMPARE(scan.rows, steps + 1);
         QVERIFY(scan.contiguous);
@@ -214,11 +216,12 @@ private slots:
             QTemporaryDir dir;
             QVERIFY(dir.isValid());
             const QString csv = dir.filePath(QStringLiteral("short.csv"));
-            const pid_t pid = spawnTuner(
-                {QStringLiteral("run"), QStringLiteral("--preset"), QStringLiteral("paper-section5"),
-                 QStringLiteral("--set"), QStringLiteral("scenario.steps=10000"),
-                 QStringLiteral("--pace"), QStringLiteral("2000"), QStringLiteral("--csv"), csv},
-                dir.path());
+            const pid_t pid =
+                spawnTuner({QStringLiteral("run"), QStringLiteral("--preset"),
+                            QStringLiteral("paper-section5"), QStringLiteral("--set"),
+                            QStringLiteral("scenario.steps=10000"), QStringLiteral("--pace"),
+                            QStringLiteral("2000"), QStringLiteral("--csv"), csv},
+                           dir.path());
             QElapsedTimer clock;
             clock.start();
             while (clock.elapsed() < 60000 && scanRows(csv + QStringLiteral(".part")).rows == 0)
@@ -239,11 +242,12 @@ private slots:
             QTemporaryDir dir;
             QVERIFY(dir.isValid());
             const QString csv = dir.filePath(QStringLiteral("killed.csv"));
-            const pid_t pid = spawnTuner(
-                {QStringLiteral("run"), QStringLiteral("--preset"), QStringLiteral("paper-section5"),
-                 QStringLiteral("--set"), QStringLiteral("scenario.steps=100000000"),
-                 QStringLiteral("--pace"), QStringLiteral("2000"), QStringLiteral("--csv"), csv},
-                dir.path());
+            const pid_t pid =
+                spawnTuner({QStringLiteral("run"), QStringLiteral("--preset"),
+                            QStringLiteral("paper-section5"), QStringLiteral("--set"),
+                            QStringLiteral("scenario.steps=100000000"), QStringLiteral("--pace"),
+                            QStringLiteral("2000"), QStringLiteral("--csv"), csv},
+                           dir.path());
             QElapsedTimer clock;
             clock.start();
             while (clock.elapsed() < 60000 && scanRows(csv + QStringLiteral(".part")).rows == 0)
@@ -267,12 +271,13 @@ private slots:
                                     .arg(scan.rows)
                                     .arg(computedAtLeast)));
             // Nothing per sample kept or locked up front: the memory of a 10^4-step run.
-            QVERIFY2(rssKb > 0 && rssKb < shortRss + 8 * 1024,
-                     qPrintable(QString("RSS %1 kB, %2 kB for 10^4 steps").arg(rssKb).arg(shortRss)));
-            QVERIFY2(lockedKb <= shortLocked + 8 * 1024,
-                     qPrintable(QString("locked %1 kB, %2 kB for 10^4 steps")
-                                    .arg(lockedKb)
-                                    .arg(shortLocked)));
+            QVERIFY2(
+                rssKb > 0 && rssKb < shortRss + 8 * 1024,
+                qPrintable(QString("RSS %1 kB, %2 kB for 10^4 steps").arg(rssKb).arg(shortRss)));
+            QVERIFY2(
+                lockedKb <= shortLocked + 8 * 1024,
+                qPrintable(
+                    QString("locked %1 kB, %2 kB for 10^4 steps").arg(lockedKb).arg(shortLocked)));
         }
     }
 };

@@ -23,6 +23,16 @@ class TestMetrics : public QObject
 {
     Q_OBJECT
 private slots:
+    void peakErrorIsTheLargestDeviation()
+    {
+        MetricsAccumulator m(1.0);
+        const double errors[] = {0.1, -0.7, 0.3, 0.65};
+        for (int k = 0; k < 4; ++k)
+            m.add(at(k, k, 0.0, errors[k], 0.0));
+        QCOMPARE(m.result().peakError, 0.7);
+        QVERIFY(std::isnan(MetricsAccumulator().result().peakError)); // no sample, no figure
+    }
+
     void rmseMadIaeTotalVariation()
     {
         MetricsAccumulator m(0.5);
@@ -34,6 +44,7 @@ private slots:
         QCOMPARE(r.rmse, 1.0);
         QCOMPARE(r.mad, 1.0);
         QCOMPARE(r.iae, 2.0); // sum |e| Ts = 4 * 0.5
+        QCOMPARE(r.peakError, 1.0);
         QCOMPARE(r.totalVariationU, 3.0);
         QCOMPARE(r.uMin, 0.0);
         QCOMPARE(r.uMax, 1.0);

@@ -50,7 +50,7 @@ class TstPlotWidgets : public QObject
 private slots:
     void storeIsARingSearchedByTime()
     {
-        SeriesStore store(100);
+        SeriesStore store(100, 0); // no min/max history: the oldest are dropped
         for (long k = 0; k < 250; ++k)
             store.append(sampleAt(k, 0.01, static_cast<double>(k)));
         QCOMPARE(store.size(), std::size_t(100));

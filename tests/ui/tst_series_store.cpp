@@ -5,6 +5,7 @@
 #include "ui/series_store.h"
 
 #include <QtTest>
+#include <random>
 
 using namespace riasmc;
 using namespace riasmc::ui;
@@ -63,6 +64,52 @@ private slots:
         store.clear();
         QVERIFY(store.empty());
         QCOMPARE(store.historyPoints(), std::size_t(0));
+    }
+
+    void blockMinMaxEqualsAScanOfEverySample()
+    {
+        // The per-block summaries of the window (used by the decimation) give exactly what
+        // a scan of every sample gives, for ranges across history, window and block edges.
+        SeriesStore store(5000, 16);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> noise(-1.0, 1.0);
+        for (long k = 0; k < 23456; ++k) {
+            Sample s = sampleAt(k);
+            s.u = noise(rng);
+            s.e = k % 777 == 0 ? kNaN : noise(rng);
+            store.append(s);
+        }
+        std::uniform_int_distribution<std::size_t> pick(0, store.size());
+        for (int trial = 0; trial < 2000; ++trial) {
+            std::size_t lo = pick(rng), hi = pick(rng);
+            if (lo > hi)
+                std::swap(lo, hi);
+            for (int c : {int(SeriesStore::U), int(SeriesStore::E)}) {
+                std::size_t iMin = 0, iMax = 0, jMin = hi, jMax = hi;
+                float vMin = 0, vMax = 0, wMin = 0, wMax = 0;
+                const bool any = store.minMax(c, lo, hi, iMin, vMin, iMax, vMax);
+                for (std::size_t i = lo; i < hi; ++i) {
+                    const float v = store.value(c, i);
+                    if (!std::isfinite(v))
+                        continue;
+                    if (jMin == hi || v < wMin) {
+                        wMin = v;
+                        jMin = i;
+                    }
+                    if (jMax == hi || v > wMax) {
+                        wMax = v;
+                        jMax = i;
+                    }
+                }
+                QCOMPARE(any, jMin != hi);
+                if (any) {
+                    QCOMPARE(iMin, jMin);
+                    QCOMPARE(iMax, jMax);
+                    QCOMPARE(vMin, wMin);
+                    QCOMPARE(vMax, wMax);
+                }
+            }
+        }
     }
 
     void withoutHistoryTheOldestAreDropped()
