@@ -37,6 +37,8 @@ struct RunOptions
     bool collect = true; ///< keep every sample in RunResult::samples (memory grows with the run)
     bool plot = false;   ///< fill RunResult::plot (bounded: about 1.2 MB for any length)
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
+    /// With stop: why the run was stopped, logged as an event ("interrupted by SIGTERM").
+    std::function<std::string()> stopReason;
 };
 
 struct RunResult
@@ -61,6 +63,8 @@ struct RunResult
     QString realtimeStatus;
     std::uint64_t droppedSamples = 0;
     std::uint64_t recordedRows = 0;
+    std::uint64_t unrecordedSamples = 0; ///< lost to a failed write of the record
+    QString recordPath; ///< the record kept: csvPath, or csvPath.part if it could not be completed
     QStringList warnings;
     dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
     QString deviceNotice;         ///< the last fault the backend recovered from, if any

@@ -10,6 +10,8 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSerialPortInfo>
+#include <QSettings>
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <cmath>
@@ -23,6 +25,26 @@ QString q(const std::string &s)
 {
     return QString::fromStdString(s);
 }
+
+/// Device settings scale what reaches the hardware: they change only by typing (no wheel,
+/// no arrow keys, no step buttons), and take effect at Connect.
+class TypedSpinBox : public QSpinBox
+{
+public:
+    TypedSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
+
+class TypedDoubleSpinBox : public QDoubleSpinBox
+{
+public:
+    TypedDoubleSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
 
 } // namespace
 
@@ -148,7 +170,7 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::Int: {
-            auto *s = new QSpinBox;
+            auto *s = new TypedSpinBox;
             s->setRange(spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
                         spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
             if (const long long *v = std::get_if<long long>(&value))
@@ -159,7 +181,7 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::Double: {
-            auto *s = new QDoubleSpinBox;
+            auto *s = new TypedDoubleSpinBox;
             s->setDecimals(6);
             s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
             if (const double *v = std::get_if<double>(&value))
@@ -181,9 +203,27 @@ void DevicePanel::buildForm(const dev::Settings &values)
             break;
         }
         case dev::SettingSpec::Type::String: {
-            auto *e = new QLineEdit;
+            QString text;
             if (const std::string *v = std::get_if<std::string>(&value))
-                e->setText(q(*v));
+                text = q(*v);
+            if (isPortSetting(spec)) {
+                // The serial ports of this machine, and the last one connected (per backend)
+                // when the preset leaves the default.
+                auto *c = new QComboBox;
+                c->setEditable(true);
+                for (const QSerialPortInfo &port : QSerialPortInfo::availablePorts())
+                    c->addItem(port.systemLocation(),
+                               port.description().isEmpty() ? port.portName() : port.description());
+                const QString remembered = lastPort(backend());
+                const std::string *def = std::get_if<std::string>(&spec.defaultValue);
+                if (!remembered.isEmpty() && def && text == q(*def))
+                    text = remembered;
+                c->setEditText(text);
+                field = c;
+                break;
+            }
+            auto *e = new QLineEdit;
+            e->setText(text);
             e->setCursorPosition(0);
             field = e;
             break;
@@ -222,11 +262,33 @@ dev::Settings DevicePanel::settings() const
             out[spec.key] = static_cast<QComboBox *>(w)->currentText().toStdString();
             break;
         case dev::SettingSpec::Type::String:
-            out[spec.key] = static_cast<QLineEdit *>(w)->text().toStdString();
+            if (auto *c = qobject_cast<QComboBox *>(w))
+                out[spec.key] = c->currentText().toStdString();
+            else
+                out[spec.key] = static_cast<QLineEdit *>(w)->text().toStdString();
             break;
         }
     }
     return out;
+}
+
+bool DevicePanel::isPortSetting(const dev::SettingSpec &spec)
+{
+    return spec.type == dev::SettingSpec::Type::String && spec.key == "port";
+}
+
+QString DevicePanel::lastPort(const QString &backend)
+{
+    return QSettings().value(QStringLiteral("device/%1/last_port").arg(backend)).toString();
+}
+
+void DevicePanel::rememberConnected()
+{
+    for (const dev::SettingSpec &spec : m_info.settings)
+        if (isPortSetting(spec))
+            if (const auto *c = qobject_cast<QComboBox *>(m_fields[spec.key]))
+                QSettings().setValue(QStringLiteral("device/%1/last_port").arg(backend()),
+                                     c->currentText());
 }
 
 void DevicePanel::setConnection(const QString &stateText, bool connected, bool running)
