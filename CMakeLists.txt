@@ -20,6 +20,7 @@ set(RIASMC_EXCLUDE "" CACHE STRING "Parts left out of the build (any of: sma ser
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(RIASMC_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/bin/plugins)
 
+include(GNUInstallDirs)
 include(cmake/riasmc.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -39,3 +40,4 @@ add_subdirectory(app)
 if(RIASMC_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+include(cmake/packaging.cmake)

@@ -5,7 +5,9 @@
 #include "app/run_config.h"
 #include "app/runner.h"
 #include "app/version.h"
+#include "core/cli_args.h"
 
+#include <QDateTime>
 #include <QFile>
 #include <QJsonDocument>
 #include <QTextStream>
@@ -58,7 +60,8 @@ struct RunArgs
 {
     QString preset = QStringLiteral("paper-section5");
     QStringList sets;
-    QString csv, metrics, plot, pace;
+    QString csv, metrics, plot, pace, stream, streamRate;
+    bool csvComments = false;
 };
 
 QString formatValue(double v)
@@ -87,7 +90,9 @@ int commandRun(const QStringList &args)
               {QStringLiteral("--csv"), &a.csv},
               {QStringLiteral("--metrics"), &a.metrics},
               {QStringLiteral("--plot"), &a.plot},
-              {QStringLiteral("--pace"), &a.pace}}) {
+              {QStringLiteral("--pace"), &a.pace},
+              {QStringLiteral("--stream"), &a.stream},
+              {QStringLiteral("--stream-rate"), &a.streamRate}}) {
             if (arg == name || arg.startsWith(name + QLatin1Char('='))) {
                 auto v = value(name);
                 if (!v)
@@ -95,6 +100,10 @@ int commandRun(const QStringList &args)
                 *field = *v;
                 matched = true;
             }
+        }
+        if (arg == QLatin1String("--csv-comments")) {
+            a.csvComments = true;
+            matched = true;
         }
         if (arg == QLatin1String("--set") || arg.startsWith(QLatin1String("--set="))) {
             auto v = value(QStringLiteral("--set"));
@@ -114,9 +123,22 @@ int commandRun(const QStringList &args)
         for (const QString &s : a.sets)
             applyOverride(preset, s);
         config = buildRunConfig(preset);
+        config.overrides = a.sets;
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }
+    double streamRate = 50.0;
+    if (!a.streamRate.isEmpty()) {
+        const std::optional<double> v = cli::parseNumber(a.streamRate.toStdString());
+        if (!v || !(*v > 0.0) || *v > 1e6)
+            return usageError(QStringLiteral("--stream-rate ") + a.streamRate +
+                              QStringLiteral(" is invalid: expected samples per second, > 0"));
+        streamRate = *v;
+    }
+    if (!a.streamRate.isEmpty() && a.stream.isEmpty())
+        return usageError(QStringLiteral("--stream-rate needs --stream udp://HOST:PORT"));
+    if (a.csvComments && a.csv.isEmpty())
+        return usageError(QStringLiteral("--csv-comments needs --csv FILE"));
     Pacing pacing;
     if (!a.pace.isEmpty()) {
         auto p = Pacing::parse(a.pace.toStdString());
@@ -135,6 +157,10 @@ int commandRun(const QStringList &args)
     RunOptions options;
     options.pacing = pacing;
     options.csvPath = a.csv;
+    options.csvComments = a.csvComments;
+    options.startUtc = QDateTime::currentDateTimeUtc();
+    options.streamUrl = a.stream;
+    options.streamRateHz = streamRate;
     options.stop = &g_stopRequested;
     installStopHandler();
     const RunResult result = executeRun(config, options);
@@ -155,7 +181,7 @@ int commandRun(const QStringList &args)
         err() << "riasmc-tuner: " << w << "\n";
         status = status ? status : kExitFault;
     }
-    const QJsonObject metrics = metricsJson(result.metrics);
+    const QJsonObject metrics = metricsJson(result.metrics, &config, options.startUtc);
     if (!a.metrics.isEmpty()) {
         const QByteArray json = QJsonDocument(metrics).toJson(QJsonDocument::Indented);
         if (a.metrics == QLatin1String("-")) {
@@ -212,6 +238,9 @@ int commandRun(const QStringList &args)
             summary << "telemetry: " << result.droppedSamples
                     << " samples dropped by a slow consumer\n";
     }
+    if (!a.stream.isEmpty())
+        summary << "stream: " << result.streamSent << " samples sent to " << a.stream << ", "
+                << result.streamDropped << " dropped\n";
     if (!a.csv.isEmpty() && status != kExitFault)
         summary << "csv: " << a.csv << "\n";
     if (!a.plot.isEmpty() && !result.samples.empty())
@@ -226,7 +255,7 @@ int commandPresets(const QStringList &args)
 {
     if (!args.isEmpty())
         return usageError(QStringLiteral("presets takes no arguments"));
-    for (const auto &[name, description] : builtinPresets())
+    for (const auto &[name, description] : availablePresets())
         out() << name << "\t" << description << "\n";
     out().flush();
     return kExitOk;
@@ -334,17 +363,25 @@ QString helpText()
         "plots\n"
         "  riasmc-tuner presets                      built-in presets: name and description\n"
         "  riasmc-tuner devices [NAME]               device backends found; NAME: its settings\n"
-        "  riasmc-tuner --help | --version\n"
+        "  riasmc-tuner --help | --version            (and COMMAND --help)\n"
         "\n"
         "run options:\n"
         "  --preset NAME|FILE.json   a built-in preset by name, or a preset file (default "
         "paper-section5)\n"
         "  --set KEY=VALUE           override one preset value (repeatable); VALUE is JSON or a "
         "bare string\n"
-        "  --csv FILE                write the run, one row per sample\n"
+        "  --csv FILE                write the run, one row per sample, the column names on line "
+        "1;\n"
+        "                            units, parameters, device: FILE's NAME.meta.json, events: "
+        "NAME.events.csv\n"
+        "  --csv-comments            also put the metadata as '#' lines before the header (the "
+        "old layout)\n"
         "  --metrics FILE            write the metrics as JSON ('-' = standard output)\n"
         "  --plot FILE.png           render the standard plots of the run\n"
         "  --pace realtime|fast|N    pacing of the loop (default fast for simulated plants)\n"
+        "  --stream udp://HOST:PORT  send the samples live as JSON datagrams (PlotJuggler's UDP "
+        "server)\n"
+        "  --stream-rate HZ          samples per second of run time in the stream (default 50)\n"
         "\n"
         "identify options (RLS as in the paper's Section VI-C, and batch least squares):\n"
         "  --na N --nb N             ARX orders, 1..6 (default 2, 2)\n"
@@ -397,6 +434,10 @@ QString helpText()
         "GUI keys: Esc E-STOP, F5 start, Shift+F5 stop, Ctrl+Return apply parameters, F6 pause "
         "plots.\n"
         "\n"
+        "Every option is also accepted as --option=value.\n"
+        "User presets: JSON files in $XDG_DATA_HOME/riasmc-tuner/presets (default\n"
+        "~/.local/share/riasmc-tuner/presets) are listed by `presets` and found by name.\n"
+        "\n"
         "Exit status: 0 done; 2 bad usage or invalid value (nothing run); 3 a device or runtime "
         "fault\n"
         "ended the run (the record so far is kept).\n");
@@ -409,6 +450,15 @@ int runCommandLine(const QStringList &args)
             QStringLiteral("no command given (the GUI is not part of this build); see --help"));
     const QString command = args.first();
     const QStringList rest = args.mid(1);
+    static const QStringList kCommands = {QStringLiteral("run"), QStringLiteral("presets"),
+                                          QStringLiteral("devices"), QStringLiteral("identify"),
+                                          QStringLiteral("compare")};
+    if (kCommands.contains(command) &&
+        (rest.contains(QLatin1String("--help")) || rest.contains(QLatin1String("-h")))) {
+        out() << helpText();
+        out().flush();
+        return kExitOk;
+    }
     // GUI commands reach here only when the GUI is not part of this build.
     if (command == QLatin1String("--gui-available")) {
         err() << "riasmc-tuner: the GUI is not part of this build\n";

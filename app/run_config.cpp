@@ -210,18 +210,49 @@ QString jsonText(const QJsonValue &value)
     return text;
 }
 
-QList<QPair<QString, QString>> builtinPresets()
+QString userPresetFolder()
+{
+    QString base = qEnvironmentVariable("XDG_DATA_HOME");
+    if (base.isEmpty() || !QDir::isAbsolutePath(base)) // the XDG rule: relative is ignored
+        base = QDir::homePath() + QStringLiteral("/.local/share");
+    return base + QStringLiteral("/riasmc-tuner/presets");
+}
+
+namespace {
+
+QList<QPair<QString, QString>> presetsIn(const QString &folder, const QString &suffix)
 {
     QList<QPair<QString, QString>> list;
-    const QDir dir(QStringLiteral(":/presets"));
+    const QDir dir(folder);
     for (const QString &file : dir.entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name)) {
         QFile f(dir.filePath(file));
         if (!f.open(QIODevice::ReadOnly))
             continue;
         const QJsonObject obj = QJsonDocument::fromJson(f.readAll()).object();
-        list.append({QFileInfo(file).completeBaseName(),
-                     obj.value(QStringLiteral("description")).toString()});
+        QString description = obj.value(QStringLiteral("description")).toString();
+        if (description.isEmpty())
+            description = QStringLiteral("(no description)");
+        list.append({QFileInfo(file).completeBaseName(), description + suffix});
     }
+    return list;
+}
+
+} // namespace
+
+QList<QPair<QString, QString>> builtinPresets()
+{
+    return presetsIn(QStringLiteral(":/presets"), QString());
+}
+
+QList<QPair<QString, QString>> availablePresets()
+{
+    QList<QPair<QString, QString>> list = builtinPresets();
+    QStringList names;
+    for (const auto &p : list)
+        names << p.first;
+    for (const auto &p : presetsIn(userPresetFolder(), QStringLiteral(" [user preset]")))
+        if (!names.contains(p.first)) // a built-in name wins (loadPreset takes the built-in)
+            list.append(p);
     return list;
 }
 
@@ -234,13 +265,15 @@ QJsonObject loadPreset(const QString &nameOrPath)
         path = nameOrPath;
     } else {
         path = QStringLiteral(":/presets/") + nameOrPath + QStringLiteral(".json");
+        if (!QFile::exists(path))
+            path = userPresetFolder() + QLatin1Char('/') + nameOrPath + QStringLiteral(".json");
         if (!QFile::exists(path)) {
             QStringList names;
-            for (const auto &p : builtinPresets())
+            for (const auto &p : availablePresets())
                 names << p.first;
             fail(QStringLiteral("--preset ") + nameOrPath +
-                 QStringLiteral(": no such built-in preset (built-in: ") +
-                 names.join(QStringLiteral(", ")) +
+                 QStringLiteral(": no such preset (known: ") + names.join(QStringLiteral(", ")) +
+                 QStringLiteral("; user presets go in ") + userPresetFolder() +
                  QStringLiteral("; or give a path to a .json file)"));
         }
     }

@@ -33,7 +33,8 @@ struct RunConfig
 {
     QString presetName;
     QString presetDescription;
-    QJsonObject json; ///< the effective preset (after overrides)
+    QJsonObject json;      ///< the effective preset (after overrides)
+    QStringList overrides; ///< the --set KEY=VALUE assignments, in order (set by the caller)
 
     QString controllerType = QStringLiteral("riasmc"); ///< riasmc, riasmc-fixed, flc, pid
     RiasmcParams riasmc;
@@ -62,6 +63,11 @@ struct RunConfig
 
 /// Built-in preset names with their descriptions (from the Qt resources).
 QList<QPair<QString, QString>> builtinPresets();
+/// The user's own presets: $XDG_DATA_HOME/riasmc-tuner/presets (default
+/// ~/.local/share/riasmc-tuner/presets); loadPreset() finds them by name.
+QString userPresetFolder();
+/// The built-in presets, then the user's (description marked "[user preset]").
+QList<QPair<QString, QString>> availablePresets();
 
 /// Loads a built-in preset by name, or a file if nameOrPath ends in .json or exists.
 /// @throws ConfigError naming the file and the JSON error position, or the unknown name.

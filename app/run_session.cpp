@@ -125,11 +125,29 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     s->m_layout =
         layoutFor(first, s->m_info.extraColumns, options.pacing.mode != Pacing::Mode::Fast);
 
+    if (!options.streamUrl.isEmpty()) {
+        std::string why;
+        const std::optional<StreamTarget> target =
+            parseStreamUrl(options.streamUrl.toStdString(), &why);
+        if (!target)
+            return fail(Failure::Invalid, QString::fromStdString(why));
+        StreamConfig sc;
+        sc.target = *target;
+        sc.rateHz = options.streamRateHz;
+        sc.layout = s->m_layout;
+        s->m_stream = std::make_unique<SampleStream>(s->m_engine->addSampleConsumer(), sc);
+        if (!s->m_stream->open(&why))
+            return fail(Failure::Invalid, QString::fromStdString(why));
+    }
     if (!options.csvPath.isEmpty()) {
         RecorderConfig rc;
         rc.path = options.csvPath.toStdString();
-        for (const QString &line : csvMetadata(config, &s->m_info))
-            rc.headerLines.push_back(line.toStdString());
+        const QJsonObject meta =
+            runMetadata(config, options.startUtc, &s->m_info, &s->m_layout, s->m_samplePeriod);
+        rc.metadataJson = QJsonDocument(meta).toJson(QJsonDocument::Indented).toStdString();
+        if (options.csvComments)
+            for (const QString &line : csvMetadata(meta))
+                rc.headerLines.push_back(line.toStdString());
         rc.layout = s->m_layout;
         s->m_recorder = std::make_unique<Recorder>(s->m_engine->addSampleConsumer(),
                                                    &s->m_engine->addEventConsumer(), rc);
@@ -160,6 +178,8 @@ bool RunSession::start(QString *error)
         m_finished = true;
         return false;
     }
+    if (m_stream)
+        m_stream->start();
     m_engine->start();
     m_started = true;
     return true;
@@ -194,6 +214,8 @@ LoopOutcome RunSession::finish(QStringList *warnings)
         }
         outcome = m_engine->wait();
     }
+    if (m_stream)
+        m_stream->finish(); // after the loop: an unpaced loop waits for every consumer
     m_device->deactivate();
     m_device->cleanup();
     if (m_recorder) {

@@ -11,8 +11,10 @@
 #include "core/metrics.h"
 #include "core/recorder.h"
 #include "core/riasmc_controller.h"
+#include "core/udp_stream.h"
 #include "devices/device.h"
 
+#include <QDateTime>
 #include <QString>
 #include <QStringList>
 #include <functional>
@@ -29,7 +31,11 @@ std::unique_ptr<Controller> makeController(const RunConfig &config);
 struct SessionOptions
 {
     Pacing pacing;
-    QString csvPath; ///< empty: no recording
+    QString csvPath;          ///< empty: no recording
+    bool csvComments = false; ///< metadata as '#' lines before the CSV header too
+    QDateTime startUtc;       ///< the run's start time in its metadata (invalid: now)
+    QString streamUrl;        ///< udp://HOST:PORT: a live stream of the samples (empty: none)
+    double streamRateHz = 50; ///< samples per second of run time in the stream (<= 0: all)
     std::size_t ringCapacity = 1u << 16;
     bool extraEventChannel = false; ///< a second event consumer (the GUI's markers)
 };
@@ -73,6 +79,8 @@ public:
     Engine::EventChannel *extraEvents() { return m_extraEvents; }
     std::uint64_t recordedRows() const { return m_recorder ? m_recorder->rows() : 0; }
     std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
+    /// The live stream (SessionOptions::streamUrl), else null.
+    const SampleStream *stream() const { return m_stream.get(); }
 
 private:
     RunSession() = default;
@@ -84,6 +92,7 @@ private:
     std::unique_ptr<Reference> m_reference;
     std::unique_ptr<Engine> m_engine;
     std::unique_ptr<Recorder> m_recorder;
+    std::unique_ptr<SampleStream> m_stream;
     SpscRing<Sample> *m_collector = nullptr;
     Engine::EventChannel *m_extraEvents = nullptr;
     CsvLayout m_layout;

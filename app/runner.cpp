@@ -5,6 +5,7 @@
 
 #include <QDateTime>
 #include <QFile>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <chrono>
 #include <cmath>
@@ -48,24 +49,153 @@ long cycleCount(const RunConfig &config, double samplePeriod)
     return config.steps + 1;
 }
 
-QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device)
+QString timeUnitFor(const RunConfig &config, double samplePeriod)
+{
+    return config.plantType == QLatin1String("paper-section5") && samplePeriod == 1.0 &&
+                   config.deviceType == QLatin1String("sim")
+               ? QStringLiteral("samples")
+               : QStringLiteral("s");
+}
+
+namespace {
+
+/// The unit of a column: y's for outputs and estimates in y, u's for u, ratios for the
+/// model and weight coefficients (B maps u to y; P, R map y to u), "" when dimensionless.
+QString columnUnit(const QString &name, const QString &t, const QString &y, const QString &u)
+{
+    auto ratio = [](const QString &num, const QString &den) {
+        if (num.isEmpty() && den.isEmpty())
+            return QString();
+        return (num.isEmpty() ? QStringLiteral("1") : num) + QLatin1Char('/') +
+               (den.isEmpty() ? QStringLiteral("1") : den);
+    };
+    static const QStringList inY = {QStringLiteral("y_ref"),      QStringLiteral("y"),
+                                    QStringLiteral("e"),          QStringLiteral("sigma_hat"),
+                                    QStringLiteral("zeta_hat"),   QStringLiteral("s"),
+                                    QStringLiteral("plant_zeta"), QStringLiteral("plant_w")};
+    if (name == QLatin1String("t"))
+        return t;
+    if (inY.contains(name))
+        return y;
+    if (name == QLatin1String("u") || name == QLatin1String("device_u"))
+        return u;
+    if (name.endsWith(QLatin1String("_us")))
+        return QStringLiteral("us");
+    if (name.size() >= 2 && name[1].isDigit()) {
+        if (name[0] == QLatin1Char('b'))
+            return ratio(y, u);
+        if (name[0] == QLatin1Char('p'))
+            return ratio(u, y);
+    }
+    if (name == QLatin1String("R"))
+        return ratio(u, y);
+    return QString();
+}
+
+} // namespace
+
+QJsonObject runIdentity(const RunConfig &config, const QDateTime &startUtc)
+{
+    QJsonObject o;
+    o.insert(QStringLiteral("program"), QStringLiteral("riasmc-tuner"));
+    o.insert(QStringLiteral("version"), QStringLiteral(RIASMC_VERSION));
+    o.insert(QStringLiteral("preset"), config.presetName);
+    o.insert(QStringLiteral("controller"), config.controllerType);
+    o.insert(QStringLiteral("overrides"), QJsonArray::fromStringList(config.overrides));
+    QJsonObject byKey;
+    for (const QString &assignment : config.overrides) {
+        const int eq = assignment.indexOf(QLatin1Char('='));
+        if (eq > 0)
+            byKey.insert(assignment.left(eq).trimmed(),
+                         valueAt(config.json, assignment.left(eq).trimmed()));
+    }
+    o.insert(QStringLiteral("override_values"), byKey);
+    o.insert(QStringLiteral("plant_seed"), static_cast<double>(config.seed));
+    o.insert(QStringLiteral("start_time"),
+             (startUtc.isValid() ? startUtc : QDateTime::currentDateTimeUtc())
+                 .toUTC()
+                 .toString(Qt::ISODateWithMs));
+    return o;
+}
+
+QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
+                        const dev::DeviceInfo *device, const CsvLayout *layout, double samplePeriod)
+{
+    QJsonObject o;
+    o.insert(QStringLiteral("format"), QStringLiteral("riasmc-run"));
+    o.insert(QStringLiteral("format_version"), 1);
+    const QJsonObject id = runIdentity(config, startUtc);
+    for (auto it = id.begin(); it != id.end(); ++it)
+        o.insert(it.key(), it.value());
+    o.insert(QStringLiteral("preset_description"), config.presetDescription);
+    QJsonObject params;
+    for (const QString &line : flattenedParameters(config.json)) {
+        const QString key = line.section(QStringLiteral(" = "), 0, 0);
+        params.insert(key, valueAt(config.json, key));
+    }
+    o.insert(QStringLiteral("parameters"), params);
+    o.insert(QStringLiteral("sample_period"), samplePeriod);
+    const QString timeUnit = timeUnitFor(config, samplePeriod);
+    o.insert(QStringLiteral("time_unit"), timeUnit);
+    QString yUnit, uUnit;
+    if (device) {
+        yUnit = QString::fromStdString(device->inputUnit);
+        uUnit = QString::fromStdString(device->outputUnit);
+        QJsonObject d;
+        d.insert(QStringLiteral("type"), QString::fromStdString(device->name));
+        d.insert(QStringLiteral("version"), QString::fromStdString(device->version));
+        d.insert(QStringLiteral("name"), QString::fromStdString(device->displayName));
+        d.insert(QStringLiteral("input"), QString::fromStdString(device->inputName));
+        d.insert(QStringLiteral("input_unit"), yUnit);
+        d.insert(QStringLiteral("output"), QString::fromStdString(device->outputName));
+        d.insert(QStringLiteral("output_unit"), uUnit);
+        d.insert(QStringLiteral("safe_output"), device->safeOutput);
+        o.insert(QStringLiteral("device"), d);
+    }
+    if (layout) {
+        QJsonArray columns;
+        QJsonObject units;
+        for (const std::string &n : csvColumnNames(*layout)) {
+            const QString name = QString::fromStdString(n);
+            const QString unit = columnUnit(name, timeUnit, yUnit, uUnit);
+            columns.append(name);
+            units.insert(name, unit);
+        }
+        o.insert(QStringLiteral("columns"), columns);
+        o.insert(QStringLiteral("units"), units);
+    }
+    return o;
+}
+
+QStringList csvMetadata(const QJsonObject &meta)
 {
     QStringList lines;
-    lines << QStringLiteral("riasmc-tuner ") + QStringLiteral(RIASMC_VERSION);
-    lines << QStringLiteral("date ") + QDateTime::currentDateTimeUtc().toString(Qt::ISODate);
-    lines << QStringLiteral("preset ") + config.presetName;
-    for (const QString &line : flattenedParameters(config.json))
-        lines << QStringLiteral("param ") + line;
-    if (device) {
-        lines << QStringLiteral("device ") + QString::fromStdString(device->name) +
-                     QLatin1Char(' ') + QString::fromStdString(device->version) +
-                     QStringLiteral(": ") + QString::fromStdString(device->displayName);
-        lines << QStringLiteral("device input ") + QString::fromStdString(device->inputName) +
-                     QStringLiteral(" [") + QString::fromStdString(device->inputUnit) +
-                     QStringLiteral("], output ") + QString::fromStdString(device->outputName) +
-                     QStringLiteral(" [") + QString::fromStdString(device->outputUnit) +
-                     QStringLiteral("], safe output ") + QString::number(device->safeOutput);
+    lines << meta.value(QStringLiteral("program")).toString() + QLatin1Char(' ') +
+                 meta.value(QStringLiteral("version")).toString();
+    lines << QStringLiteral("date ") + meta.value(QStringLiteral("start_time")).toString();
+    lines << QStringLiteral("preset ") + meta.value(QStringLiteral("preset")).toString();
+    const QJsonObject params = meta.value(QStringLiteral("parameters")).toObject();
+    for (auto it = params.begin(); it != params.end(); ++it) // QJsonObject keys are sorted
+        lines << QStringLiteral("param ") + it.key() + QStringLiteral(" = ") + jsonText(it.value());
+    if (meta.contains(QStringLiteral("device"))) {
+        const QJsonObject d = meta.value(QStringLiteral("device")).toObject();
+        auto text = [&d](const char *key) { return d.value(QLatin1String(key)).toString(); };
+        lines << QStringLiteral("device ") + text("type") + QLatin1Char(' ') + text("version") +
+                     QStringLiteral(": ") + text("name");
+        lines << QStringLiteral("device input ") + text("input") + QStringLiteral(" [") +
+                     text("input_unit") + QStringLiteral("], output ") + text("output") +
+                     QStringLiteral(" [") + text("output_unit") +
+                     QStringLiteral("], safe output ") +
+                     QString::number(d.value(QStringLiteral("safe_output")).toDouble());
     }
+    const QJsonObject units = meta.value(QStringLiteral("units")).toObject();
+    QStringList withUnits;
+    for (const QJsonValue &c : meta.value(QStringLiteral("columns")).toArray())
+        if (!units.value(c.toString()).toString().isEmpty())
+            withUnits << c.toString() + QStringLiteral(" [") +
+                             units.value(c.toString()).toString() + QLatin1Char(']');
+    if (!withUnits.isEmpty())
+        lines << QStringLiteral("units ") + withUnits.join(QStringLiteral(", "));
     return lines;
 }
 
@@ -75,6 +205,10 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     SessionOptions so;
     so.pacing = options.pacing;
     so.csvPath = options.csvPath;
+    so.csvComments = options.csvComments;
+    so.startUtc = options.startUtc;
+    so.streamUrl = options.streamUrl;
+    so.streamRateHz = options.streamRateHz;
     QString error;
     RunSession::Failure failure = RunSession::Failure::None;
     std::unique_ptr<RunSession> session = RunSession::create(config, so, &error, &failure);
@@ -89,11 +223,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.layout = session->layout();
     result.outputUnit = QString::fromStdString(info.inputUnit);
     result.inputUnit = QString::fromStdString(info.outputUnit);
-    result.timeUnit = config.plantType == QLatin1String("paper-section5") &&
-                              result.samplePeriod == 1.0 &&
-                              config.deviceType == QLatin1String("sim")
-                          ? QStringLiteral("samples")
-                          : QStringLiteral("s");
+    result.timeUnit = timeUnitFor(config, result.samplePeriod);
     MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
     if (options.collect)
         result.samples.reserve(static_cast<size_t>(std::max(0L, session->cycles())));
@@ -121,6 +251,10 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.latency = session->engine().latency();
     result.droppedSamples = session->droppedSamples();
     result.recordedRows = session->recordedRows();
+    if (const SampleStream *stream = session->stream()) {
+        result.streamSent = stream->sent();
+        result.streamDropped = stream->dropped();
+    }
     result.deviceStats = session->device().stats();
     result.deviceNotice = QString::fromStdString(session->device().lastNotice());
     if (result.outcome.end == LoopOutcome::End::Fault) {
@@ -130,9 +264,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     return result;
 }
 
-QJsonObject metricsJson(const Metrics &m)
+QJsonObject metricsJson(const Metrics &m, const RunConfig *config, const QDateTime &startUtc)
 {
-    QJsonObject o;
+    QJsonObject o = config ? runIdentity(*config, startUtc) : QJsonObject();
     o.insert(QStringLiteral("samples"), static_cast<double>(m.samples));
     o.insert(QStringLiteral("rmse"), jsonNumber(m.rmse));
     o.insert(QStringLiteral("mad"), jsonNumber(m.mad));

@@ -13,6 +13,7 @@
 #include "core/run_loop.h"
 #include "devices/plugin_loader.h"
 
+#include <QDateTime>
 #include <QJsonObject>
 #include <atomic>
 #include <functional>
@@ -31,6 +32,10 @@ struct RunOptions
 {
     Pacing pacing;
     QString csvPath;                   ///< empty: no recording
+    bool csvComments = false;          ///< metadata as '#' lines before the CSV header too
+    QDateTime startUtc;                ///< the run's start time in its metadata (invalid: now)
+    QString streamUrl;                 ///< udp://HOST:PORT live stream (empty: none)
+    double streamRateHz = 50.0;        ///< stream rate in samples per second of run time
     bool collect = true;               ///< keep every sample in RunResult::samples
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
 };
@@ -55,6 +60,7 @@ struct RunResult
     QString realtimeStatus;
     std::uint64_t droppedSamples = 0;
     std::uint64_t recordedRows = 0;
+    std::uint64_t streamSent = 0, streamDropped = 0; ///< the live stream's datagrams
     QStringList warnings;
     dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
     QString deviceNotice;         ///< the last fault the backend recovered from, if any
@@ -65,8 +71,26 @@ long cycleCount(const RunConfig &config, double samplePeriod);
 
 RunResult executeRun(const RunConfig &config, const RunOptions &options);
 
-/// '#' metadata lines: tool version, date, preset, every parameter, the device.
-QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device = nullptr);
-QJsonObject metricsJson(const Metrics &metrics);
+/// "samples" for the paper's Section V plant at its unit sample period, else "s".
+QString timeUnitFor(const RunConfig &config, double samplePeriod);
+
+/// What identifies a run in the metrics JSON and the CSV sidecar: program, version,
+/// preset, controller, overrides (as given, and their values), plant_seed, start_time.
+QJsonObject runIdentity(const RunConfig &config, const QDateTime &startUtc);
+
+/// The run's sidecar NAME.meta.json: runIdentity, every parameter, sample period and time
+/// unit, the device, the columns with their units (docs/csv-format.md).
+QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
+                        const dev::DeviceInfo *device, const CsvLayout *layout,
+                        double samplePeriod);
+
+/// The same as '#' lines (--csv-comments): tool version, date, preset, every parameter,
+/// the device, the units.
+QStringList csvMetadata(const QJsonObject &metadata);
+
+/// The metrics; with a configuration, its runIdentity keys too (so a folder of results
+/// joins on columns).
+QJsonObject metricsJson(const Metrics &metrics, const RunConfig *config = nullptr,
+                        const QDateTime &startUtc = QDateTime());
 
 } // namespace riasmc::app

@@ -10,7 +10,7 @@ add_library(riasmc_core STATIC
   metrics.cpp metrics.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
-  controller.h plant.h sample.h
+  controller.h plant.h sample.h cli_args.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)
@@ -23,6 +23,7 @@ add_library(riasmc_engine STATIC
   engine.cpp engine.h
   device_io.cpp device_io.h
   recorder.cpp recorder.h
+  udp_stream.cpp udp_stream.h
   spsc_ring.h timing_stats.h
 )
 target_link_libraries(riasmc_engine PUBLIC riasmc_core riasmc_device PRIVATE riasmc_warnings)

@@ -83,23 +83,55 @@ CsvLayout layoutFor(const Sample &first, std::vector<std::string> extraNames, bo
     return l;
 }
 
+std::vector<std::string> csvColumnNames(const CsvLayout &l)
+{
+    std::vector<std::string> names = {"k",      "t",         "y_ref",    "y",   "u", "e",
+                                      "lambda", "sigma_hat", "zeta_hat", "chi", "s"};
+    for (int i = 1; i <= l.nb; ++i)
+        names.push_back("b" + std::to_string(i));
+    for (int i = 1; i <= l.na; ++i)
+        names.push_back("a" + std::to_string(i));
+    for (int i = 0; i < l.np; ++i)
+        names.push_back("p" + std::to_string(i));
+    for (int i = 0; i < l.nq; ++i)
+        names.push_back("q" + std::to_string(i));
+    names.push_back("R");
+    names.push_back("flags");
+    names.insert(names.end(), l.extraNames.begin(), l.extraNames.end());
+    if (l.timing) {
+        names.push_back("wake_latency_us");
+        names.push_back("compute_us");
+    }
+    return names;
+}
+
 std::string csvHeader(const CsvLayout &l)
 {
-    std::string h = "k,t,y_ref,y,u,e,lambda,sigma_hat,zeta_hat,chi,s";
-    for (int i = 1; i <= l.nb; ++i)
-        h += ",b" + std::to_string(i);
-    for (int i = 1; i <= l.na; ++i)
-        h += ",a" + std::to_string(i);
-    for (int i = 0; i < l.np; ++i)
-        h += ",p" + std::to_string(i);
-    for (int i = 0; i < l.nq; ++i)
-        h += ",q" + std::to_string(i);
-    h += ",R,flags";
-    for (const std::string &name : l.extraNames)
-        h += "," + name;
-    if (l.timing)
-        h += ",wake_latency_us,compute_us";
+    std::string h;
+    for (const std::string &name : csvColumnNames(l))
+        h += (h.empty() ? "" : ",") + name;
     return h + "\n";
+}
+
+void csvRowValues(const Sample &s, const CsvLayout &l, double *out)
+{
+    *out++ = static_cast<double>(s.k);
+    for (double v : {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s})
+        *out++ = v;
+    for (int i = 0; i < l.nb + l.na; ++i)
+        *out++ = i < s.nb + s.na ? s.theta[i] : kNaN;
+    for (int i = 0; i < l.np; ++i)
+        *out++ = i < s.np ? s.p[i] : kNaN;
+    for (int i = 0; i < l.nq; ++i)
+        *out++ = i < s.nq ? s.q[i] : kNaN;
+    *out++ = s.R;
+    *out++ = static_cast<double>(s.flags);
+    for (size_t i = 0; i < l.extraNames.size(); ++i)
+        *out++ = static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN;
+    if (l.timing) {
+        *out++ = s.wakeLatencyUs;
+        *out++ = s.computeUs;
+    }
 }
 
 void appendCsvRow(std::string &out, const Sample &s, const CsvLayout &l)

@@ -6,8 +6,9 @@
 //
 // Numbers are written in the shortest form that reads back to the same double
 // (std::to_chars); NaN as "nan". flags is a '|'-separated list of flag names (empty when
-// nothing happened). Header lines starting with '#' come first (metadata), then the
-// column names.
+// nothing happened). The column names are the first line; the run's metadata (units,
+// parameters, device) goes to a sidecar NAME.meta.json (recorder.h). With the older layout
+// (--csv-comments) '#' metadata lines come before the column names: readers skip them.
 //
 // Threading: appendRow() does not allocate once the string has reserved capacity.
 
@@ -29,7 +30,13 @@ struct CsvLayout
 /// Layout from a first sample (its nb, na, np, nq, nExtra) and the extra names.
 CsvLayout layoutFor(const Sample &first, std::vector<std::string> extraNames, bool timing);
 
+/// The column names, in file order.
+std::vector<std::string> csvColumnNames(const CsvLayout &layout);
+/// The header line: csvColumnNames joined by ',' with a trailing '\n'.
 std::string csvHeader(const CsvLayout &layout);
+/// The number of every column of csvColumnNames, in the same order (flags as its bit mask);
+/// out must hold csvColumnNames(layout).size() values.
+void csvRowValues(const Sample &sample, const CsvLayout &layout, double *out);
 /// Appends one row (with a trailing '\n').
 void appendCsvRow(std::string &out, const Sample &sample, const CsvLayout &layout);
 /// "weights_held|clamped"

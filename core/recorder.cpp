@@ -99,12 +99,27 @@ Recorder::~Recorder()
         ::close(m_eventsFd);
 }
 
+std::string Recorder::sidecarPath(const std::string &csvPath, const std::string &suffix)
+{
+    std::string base = csvPath;
+    auto chop = [&base](const char *ending) {
+        const size_t n = std::strlen(ending);
+        if (base.size() > n && base.compare(base.size() - n, n, ending) == 0)
+            base.resize(base.size() - n);
+    };
+    chop(".part");
+    chop(".csv");
+    return base + suffix;
+}
+
 std::string Recorder::eventsPath() const
 {
-    std::string base = m_config.path;
-    if (base.size() > 4 && base.compare(base.size() - 4, 4, ".csv") == 0)
-        base.resize(base.size() - 4);
-    return base + ".events.csv";
+    return sidecarPath(m_config.path, ".events.csv");
+}
+
+std::string Recorder::metadataPath() const
+{
+    return sidecarPath(m_config.path, ".meta.json");
 }
 
 bool Recorder::open(std::string *error)
@@ -128,6 +143,26 @@ bool Recorder::open(std::string *error)
         }
         if (!writeAll(m_eventsFd, "t,k,kind,key,old,new,message\n", error))
             return false;
+    }
+    if (!m_config.metadataJson.empty()) {
+        // Complete at once; NAME.meta.json.part until the run closes, like the CSV.
+        const int fd = createExclusive(metadataPath() + ".part", error);
+        if (fd < 0) { // nothing of this run is left behind
+            ::close(m_fd);
+            m_fd = -1;
+            ::unlink(partPath().c_str());
+            if (m_eventsFd >= 0) {
+                ::close(m_eventsFd);
+                m_eventsFd = -1;
+                ::unlink((eventsPath() + ".part").c_str());
+            }
+            return false;
+        }
+        const bool ok = writeAll(fd, m_config.metadataJson, error);
+        ::close(fd);
+        if (!ok)
+            return false;
+        m_metadataWritten = true;
     }
     m_buffer.reserve(1 << 20);
     return true;
@@ -271,6 +306,11 @@ bool Recorder::finish(std::string *error)
     };
     closeAndRename(m_fd, partPath(), m_config.path);
     closeAndRename(m_eventsFd, eventsPath() + ".part", eventsPath());
+    if (m_metadataWritten) {
+        int fd = ::open((metadataPath() + ".part").c_str(), O_RDONLY | O_CLOEXEC);
+        closeAndRename(fd, metadataPath() + ".part", metadataPath());
+        m_metadataWritten = false;
+    }
     return ok;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The recorder: its own thread drains a telemetry ring into the run CSV (csv_format.h) and
-// the event log into a sidecar NAME.events.csv.
+// the event log into a sidecar NAME.events.csv; the run's metadata (written once, at open)
+// goes to a sidecar NAME.meta.json (NAME: the CSV path without ".csv").
 //
 // Crash safety: both files are written as NAME.part, handed to the kernel at least every
 // 100 ms (so a killed process loses at most that much), fdatasync'ed about once a second
@@ -25,7 +26,8 @@ namespace riasmc {
 struct RecorderConfig
 {
     std::string path;                     ///< final CSV path
-    std::vector<std::string> headerLines; ///< metadata, written as "# line"
+    std::vector<std::string> headerLines; ///< metadata, written as "# line" before the header
+    std::string metadataJson;             ///< NAME.meta.json (empty: no metadata sidecar)
     CsvLayout layout;
     bool eventsSidecar = true; ///< NAME.events.csv (when events are given)
     double flushIntervalS = 0.1;
@@ -52,6 +54,11 @@ public:
     std::uint64_t events() const { return m_eventRows.load(std::memory_order_relaxed); }
     std::string partPath() const { return m_config.path + ".part"; }
     std::string eventsPath() const;
+    std::string metadataPath() const;
+
+    /// The sidecar of a run CSV: csvPath without ".csv" (and ".part") plus suffix
+    /// (".events.csv", ".meta.json").
+    static std::string sidecarPath(const std::string &csvPath, const std::string &suffix);
 
     /// "*.part" files in a folder (leftovers of crashed runs).
     static std::vector<std::string> findLeftovers(const std::string &directory);
@@ -69,6 +76,7 @@ private:
     Engine::EventChannel *m_eventChannel;
     RecorderConfig m_config;
     int m_fd = -1, m_eventsFd = -1;
+    bool m_metadataWritten = false;
     std::string m_buffer, m_eventBuffer;
     std::thread m_thread;
     std::atomic<bool> m_stop{false};

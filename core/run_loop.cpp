@@ -1,5 +1,6 @@
 #include "core/run_loop.h"
 
+#include "core/cli_args.h"
 #include "core/params.h"
 
 #include <cerrno>
@@ -20,9 +21,11 @@ std::optional<Pacing> Pacing::parse(const std::string &text)
         p.mode = Mode::RealTime;
         return p;
     }
-    char *end = nullptr;
-    const double f = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || !(f > 0.0) || !std::isfinite(f))
+    // Not std::strtod: under a locale with a decimal comma (Qt sets the user's), it would
+    // refuse "2.5" and take "2,5".
+    const std::optional<double> parsed = cli::parseNumber(text);
+    const double f = parsed ? *parsed : 0.0;
+    if (!parsed || !(f > 0.0) || !std::isfinite(f))
         return std::nullopt;
     p.mode = Mode::Scaled;
     p.factor = f;

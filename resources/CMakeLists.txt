@@ -6,5 +6,5 @@ target_link_libraries(riasmc_resources PUBLIC Qt6::Core)
 qt_add_resources(riasmc_resources "riasmc_presets" PREFIX "/" FILES ${RIASMC_PRESET_FILES})
 qt_add_resources(riasmc_resources "riasmc_desktop" PREFIX "/" FILES icons/riasmc-tuner.svg
                  riasmc-tuner.desktop)
-install(FILES riasmc-tuner.desktop DESTINATION share/applications)
-install(FILES icons/riasmc-tuner.svg DESTINATION share/icons/hicolor/scalable/apps)
+install(FILES riasmc-tuner.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES icons/riasmc-tuner.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)

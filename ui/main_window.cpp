@@ -11,6 +11,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDateTime>
@@ -22,9 +23,11 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QHBoxLayout>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -181,6 +184,19 @@ void MainWindow::buildUi()
     m_paceBox->addItem(tr("real time"));
     m_paceBox->addItem(tr("10× real time"));
     m_paceBox->addItem(tr("as fast as possible"));
+    // The live stream (PlotJuggler's UDP server, a notebook): off unless ticked.
+    m_streamBox = new QCheckBox(tr("Stream"));
+    m_streamBox->setObjectName(QStringLiteral("stream"));
+    m_streamBox->setToolTip(tr("Send every sample (decimated to the rate) as JSON over UDP, "
+                               "e.g. to PlotJuggler's UDP server (JSON protocol)"));
+    m_streamUrl = new QLineEdit(QStringLiteral("udp://127.0.0.1:9870"));
+    m_streamUrl->setObjectName(QStringLiteral("streamUrl"));
+    m_streamRate = new QDoubleSpinBox;
+    m_streamRate->setObjectName(QStringLiteral("streamRate"));
+    m_streamRate->setRange(1.0, 10000.0);
+    m_streamRate->setDecimals(0);
+    m_streamRate->setValue(50.0);
+    m_streamRate->setSuffix(tr(" Hz"));
     m_durationBox = new QDoubleSpinBox;
     m_durationBox->setObjectName(QStringLiteral("duration"));
     m_durationBox->setRange(0.0, 1e6);
@@ -210,6 +226,11 @@ void MainWindow::buildUi()
     choose->addRow(tr("Scenario"), m_scenarioBox);
     choose->addRow(tr("Duration"), m_durationBox);
     choose->addRow(tr("Pacing"), m_paceBox);
+    auto *streamRow = new QHBoxLayout;
+    streamRow->addWidget(m_streamBox);
+    streamRow->addWidget(m_streamUrl, 1);
+    streamRow->addWidget(m_streamRate);
+    choose->addRow(tr("Live data"), streamRow);
     runLayout->addLayout(choose);
     runLayout->addWidget(m_metricsLabel);
     runLayout->addWidget(m_messageLabel);
@@ -550,10 +571,12 @@ QString MainWindow::newRunPath() const
 
 QString MainWindow::runEventsPath() const
 {
-    QString base = m_csvPath;
-    if (base.endsWith(QLatin1String(".csv")))
-        base.chop(4);
-    return base + QStringLiteral(".events.csv");
+    return QString::fromStdString(Recorder::sidecarPath(m_csvPath.toStdString(), ".events.csv"));
+}
+
+QString MainWindow::runMetadataPath() const
+{
+    return QString::fromStdString(Recorder::sidecarPath(m_csvPath.toStdString(), ".meta.json"));
 }
 
 bool MainWindow::connectDevice()
@@ -609,6 +632,10 @@ bool MainWindow::connectDevice()
     }
     options.csvPath = newRunPath();
     options.extraEventChannel = true;
+    if (m_streamBox->isChecked()) {
+        options.streamUrl = m_streamUrl->text().trimmed();
+        options.streamRateHz = m_streamRate->value();
+    }
     QString error;
     app::RunSession::Failure failure = app::RunSession::Failure::None;
     m_session = app::RunSession::create(config, options, &error, &failure);
@@ -649,6 +676,10 @@ bool MainWindow::connectDevice()
     m_devicePanel->setError(QString());
     for (const QString &w : config.warnings)
         m_eventList->addItem(tr("warning: %1").arg(w));
+    if (!options.streamUrl.isEmpty())
+        m_eventList->addItem(tr("live stream: every sample at %1 Hz as JSON to %2")
+                                 .arg(options.streamRateHz)
+                                 .arg(options.streamUrl));
     if (hardware && m_pace != PaceChoice::RealTime)
         m_eventList->addItem(tr("pacing: device %1 runs in real time (the device sets the rate)")
                                  .arg(m_devicePanel->backend()));
@@ -671,6 +702,7 @@ void MainWindow::disconnectDevice()
     if (unused) { // nothing was recorded: leave no empty files behind
         QFile::remove(m_csvPath);
         QFile::remove(runEventsPath());
+        QFile::remove(runMetadataPath());
         m_csvPath.clear();
     }
     m_started = false;
@@ -954,6 +986,9 @@ void MainWindow::updateStatus()
     m_scenarioBox->setEnabled(m_presetBox->isEnabled());
     m_paceBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
     m_durationBox->setEnabled(m_presetBox->isEnabled() && m_state != RunState::Connected);
+    for (QWidget *w : {static_cast<QWidget *>(m_streamBox), static_cast<QWidget *>(m_streamUrl),
+                       static_cast<QWidget *>(m_streamRate)})
+        w->setEnabled(m_paceBox->isEnabled()); // the screen shows what is streaming
 
     const Metrics m = m_metrics.result();
     const double scale = m_dashboard->displayScale();
@@ -1016,11 +1051,13 @@ bool MainWindow::exportCsv(const QString &path, QString *error)
     };
     if (!copy(m_csvPath, path))
         return false;
-    QString eventsTo = path;
-    if (eventsTo.endsWith(QLatin1String(".csv")))
-        eventsTo.chop(4);
-    eventsTo += QStringLiteral(".events.csv");
+    const QString eventsTo =
+        QString::fromStdString(Recorder::sidecarPath(path.toStdString(), ".events.csv"));
     if (QFile::exists(runEventsPath()) && !copy(runEventsPath(), eventsTo))
+        return false;
+    const QString metaTo =
+        QString::fromStdString(Recorder::sidecarPath(path.toStdString(), ".meta.json"));
+    if (QFile::exists(runMetadataPath()) && !copy(runMetadataPath(), metaTo))
         return false;
     showMessage(tr("Exported %1").arg(path), false);
     return true;

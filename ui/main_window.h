@@ -30,7 +30,9 @@
 #include <QString>
 #include <memory>
 
+class QCheckBox;
 class QComboBox;
+class QLineEdit;
 class QLabel;
 class QListWidget;
 class QPushButton;
@@ -98,6 +100,7 @@ public:
     /// The current (or last) run's CSV and its event log.
     QString runCsvPath() const { return m_csvPath; }
     QString runEventsPath() const;
+    QString runMetadataPath() const; ///< its sidecar NAME.meta.json
     Metrics metrics() const { return m_metrics.result(); }
     /// Wake-up latency of the control loop of the last finished run.
     LatencySummary lastLatency() const { return m_lastLatency; }
@@ -175,6 +178,9 @@ private:
     QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,
         *m_resetEstimatorButton;
     QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox;
+    QCheckBox *m_streamBox;
+    QLineEdit *m_streamUrl;
+    QDoubleSpinBox *m_streamRate;
     QDoubleSpinBox *m_durationBox;
     QListWidget *m_eventList;
     QLabel *m_filesLabel;

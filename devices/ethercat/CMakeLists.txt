@@ -34,6 +34,7 @@ set_target_properties(riasmc_ethercat_sim PROPERTIES AUTOMOC OFF)
 add_executable(riasmc-ethercat-sim sim/sim_main.cpp)
 target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_warnings)
 set_target_properties(riasmc-ethercat-sim PROPERTIES AUTOMOC OFF)
+target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
 # --plant sma: the SMA model of core/sma_plant.h, when riasmc_core carries it. Only the
 # program links riasmc_core; the libraries and tests need nothing but core/plant.h.
 set(RIASMC_ETHERCAT_SIM_SMA OFF)
@@ -50,7 +51,7 @@ if(RIASMC_ETHERCAT_SIM_SMA)
 else()
   message(STATUS "riasmc-ethercat-sim: first-order plant only (riasmc_core has no sma_plant.cpp)")
 endif()
-install(TARGETS riasmc-ethercat-sim RUNTIME DESTINATION bin)
+install(TARGETS riasmc-ethercat-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 riasmc_add_device_plugin(riasmc_device_ethercat
   SOURCES ethercat_plugin.cpp ethercat_plugin.h ethercat.json

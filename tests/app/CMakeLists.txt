@@ -7,3 +7,16 @@ if(NOT sma IN_LIST RIASMC_EXCLUDE)
     TIMEOUT 300)
   add_dependencies(tst_sma_cli riasmc-tuner)
 endif()
+# Run files (CSV + sidecar) read by pandas, Octave and the loaders of resources/tools.
+riasmc_add_qtest(tst_run_files SOURCES tst_run_files.cpp LIBS riasmc_app LABELS app TIMEOUT 300)
+add_dependencies(tst_run_files riasmc-tuner)
+# The command-line conventions of every program: --help, --version, --opt=value, locales,
+# and the live UDP stream.
+riasmc_add_qtest(tst_cli_conventions SOURCES tst_cli_conventions.cpp LIBS riasmc_app Qt6::Network
+  LABELS app TIMEOUT 300)
+add_dependencies(tst_cli_conventions riasmc-tuner)
+foreach(sim riasmc-serial-sim riasmc-ethercat-sim)
+  if(TARGET ${sim})
+    add_dependencies(tst_cli_conventions ${sim})
+  endif()
+endforeach()

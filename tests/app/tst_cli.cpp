@@ -133,9 +133,9 @@ private slots:
             "p1",       "p2",  "q0",    "q1", "R",  "flags", "plant_zeta", "plant_w"};
         QCOMPARE(t.columns, expected);
         QCOMPARE(t.rows.size(), 201);
-        QVERIFY(t.metadata.contains("preset paper-section5"));
-        QVERIFY(t.metadata.contains("param plant.seed = 5"));
-        QVERIFY(t.metadata.first().startsWith("riasmc-tuner "));
+        QCOMPARE(t.meta.value("preset").toString(), QString("paper-section5")); // the sidecar
+        QCOMPARE(t.meta.value("parameters").toObject().value("plant.seed").toDouble(), 5.0);
+        QCOMPARE(t.meta.value("program").toString(), QString("riasmc-tuner"));
 
         // The same run in-process: every number of the file must read back bit for bit.
         QJsonObject preset = app::loadPreset("paper-section5");

@@ -488,7 +488,7 @@ private slots:
                     test::readCsvFile(QDir(csvDir).filePath(s + '-' + c + ".csv"));
                 QVERIFY2(t.error.isEmpty(), qPrintable(tag + ": " + t.error));
                 QVERIFY2(t.rows.size() >= 40 * 200, qPrintable(tag)); // >= 40 s at 200 Hz
-                QVERIFY(t.metadata.contains("param controller.type = \"" + c + "\""));
+                QCOMPARE(t.meta.value("controller").toString(), c);
                 for (int k = 0; k < t.rows.size(); ++k) {
                     bool okU = false, okY = false;
                     const double u = t.number(k, "u", &okU), y = t.number(k, "y", &okY);

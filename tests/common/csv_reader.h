@@ -1,13 +1,17 @@
 #pragma once
 // A small, strict CSV reader for tests (RFC 4180 quoting; lines starting with '#' before
-// the header are metadata). Used to read back what the program wrote: a real parser, not
-// a string comparison.
+// the header are metadata, the layout of --csv-comments). Used to read back what the program
+// wrote: a real parser, not a string comparison. readCsvFile() also reads the run's sidecar
+// NAME.meta.json (or NAME.meta.json.part of a run that did not finish) into meta.
 
 #include <QFile>
 #include <QHash>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QString>
 #include <QStringList>
 #include <QVector>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 
@@ -16,6 +20,8 @@ namespace riasmc::test {
 struct CsvTable
 {
     QStringList metadata; ///< '#' lines without the '# '
+    QJsonObject meta;     ///< the sidecar NAME.meta.json (empty when there is none)
+    QString metaPath;     ///< where meta was read from
     QStringList columns;
     QVector<QStringList> rows;
     QString error;                   ///< empty when the file parsed
@@ -32,10 +38,11 @@ struct CsvTable
             return NAN;
         }
         const QByteArray text = rows[r][c].toUtf8();
-        char *end = nullptr;
-        const double v = std::strtod(text.constData(), &end);
+        double v = NAN; // from_chars: the same in every locale, unlike strtod
+        const auto res = std::from_chars(text.constData(), text.constData() + text.size(), v);
         if (ok)
-            *ok = !text.isEmpty() && end == text.constData() + text.size();
+            *ok = !text.isEmpty() && res.ec == std::errc() &&
+                  res.ptr == text.constData() + text.size();
         return v;
     }
 };
@@ -113,6 +120,17 @@ inline CsvTable parseCsvText(const QString &text)
     return t;
 }
 
+/// The sidecar of a run CSV: NAME.meta.json for NAME.csv (and NAME.csv.part).
+inline QString metaPathFor(const QString &csvPath, bool part = false)
+{
+    QString base = csvPath;
+    if (base.endsWith(QLatin1String(".part")))
+        base.chop(5);
+    if (base.endsWith(QLatin1String(".csv")))
+        base.chop(4);
+    return base + (part ? QStringLiteral(".meta.json.part") : QStringLiteral(".meta.json"));
+}
+
 inline CsvTable readCsvFile(const QString &path)
 {
     QFile f(path);
@@ -121,7 +139,16 @@ inline CsvTable readCsvFile(const QString &path)
         t.error = QStringLiteral("cannot open ") + path;
         return t;
     }
-    return parseCsvText(QString::fromUtf8(f.readAll()));
+    CsvTable t = parseCsvText(QString::fromUtf8(f.readAll()));
+    for (const bool part : {false, true}) {
+        QFile m(metaPathFor(path, part));
+        if (m.open(QIODevice::ReadOnly)) {
+            t.meta = QJsonDocument::fromJson(m.readAll()).object();
+            t.metaPath = m.fileName();
+            break;
+        }
+    }
+    return t;
 }
 
 } // namespace riasmc::test

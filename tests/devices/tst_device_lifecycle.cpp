@@ -140,7 +140,8 @@ private slots:
         QCOMPARE(t.rows.size(), 121);
         QVERIFY(t.rows.last()[t.column("flags")].contains("device_error"));
         QVERIFY(t.column("fake_state") > t.column("flags")); // device columns after the spec's
-        QVERIFY(t.metadata.join('\n').contains("device fake 0.9"));
+        QCOMPARE(t.meta.value("device").toObject().value("type").toString(), QString("fake"));
+        QCOMPARE(t.meta.value("device").toObject().value("version").toString(), QString("0.9"));
     }
 
     void stalledDeviceTripsWatchdog()

@@ -37,9 +37,11 @@ private slots:
         QVERIFY(QFile::exists(csv + ".part"));
         const test::CsvTable t = test::readCsvFile(csv + ".part");
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error)); // every kept line is complete
-        QVERIFY(t.metadata.size() > 5);
-        QVERIFY(t.metadata.first().startsWith("riasmc-tuner "));
-        QVERIFY(t.metadata.contains("preset paper-section5"));
+        // The sidecar of an unfinished run: NAME.meta.json.part, complete from the start.
+        QCOMPARE(t.metaPath, m_dir.filePath("killed.meta.json.part"));
+        QCOMPARE(t.meta.value("program").toString(), QString("riasmc-tuner"));
+        QCOMPARE(t.meta.value("preset").toString(), QString("paper-section5"));
+        QVERIFY(t.meta.value("units").toObject().contains("wake_latency_us"));
         QVERIFY(t.columns.contains("wake_latency_us"));
         qInfo("kept %lld samples (%s a partial last line)", static_cast<long long>(t.rows.size()),
               t.lastLineIncomplete ? "after dropping" : "without");
@@ -90,6 +92,7 @@ private slots:
         RecorderConfig rc;
         rc.path = m_dir.filePath("events.csv").toStdString();
         rc.headerLines = {"riasmc-tuner test", "preset test"};
+        rc.metadataJson = "{\"preset\": \"test\"}\n";
         Sample first;
         c.fillSample(first);
         rc.layout = layoutFor(first, {"plant_zeta", "plant_w"}, true);
@@ -110,6 +113,11 @@ private slots:
         engine.wait();
         QVERIFY2(recorder.finish(&error), error.c_str());
         QVERIFY(!QFile::exists(QString::fromStdString(recorder.partPath())));
+        // The metadata sidecar: written whole at open() as .part, renamed with the CSV.
+        QVERIFY(!QFile::exists(m_dir.filePath("events.meta.json.part")));
+        QFile meta(m_dir.filePath("events.meta.json"));
+        QVERIFY(meta.open(QIODevice::ReadOnly));
+        QCOMPARE(meta.readAll(), QByteArray("{\"preset\": \"test\"}\n"));
         const test::CsvTable t = test::readCsvFile(QString::fromStdString(rc.path));
         QVERIFY(t.error.isEmpty());
         QCOMPARE(t.rows.size(), 400);

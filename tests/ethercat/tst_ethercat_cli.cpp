@@ -82,7 +82,7 @@ private slots:
         const CsvTable t = readCsvFile(csv);
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
         QCOMPARE(t.rows.size(), 601);
-        QVERIFY(t.metadata.join('\n').contains("device ethercat"));
+        QCOMPARE(t.meta.value("device").toObject().value("type").toString(), QString("ethercat"));
         // Every cycle answered, with the full working counter, none lost.
         QCOMPARE(t.number(t.rows.size() - 1, "ec_lost_frames"), 0.0);
         for (int i = 0; i < t.rows.size(); ++i) {

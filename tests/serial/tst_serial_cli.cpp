@@ -79,7 +79,7 @@ private slots:
             for (const char *c : {"serial_lost", "serial_late", "serial_errors"})
                 QVERIFY(t.number(i, c) >= t.number(i - 1, c));
         QCOMPARE(t.number(t.rows.size() - 1, "serial_errors"), 0.0); // a clean line
-        QVERIFY(t.metadata.join('\n').contains("device serial"));
+        QCOMPARE(t.meta.value("device").toObject().value("type").toString(), QString("serial"));
         // The wire is cold: y is the potentiometer's reading near 0 m, never NaN.
         for (int i = 0; i < t.rows.size(); ++i) {
             bool ok = false;

@@ -4,7 +4,9 @@ if(NOT TARGET riasmc_ui)
 endif()
 set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
 
-riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui Qt6::Network LABELS ui
+  TIMEOUT 120)
+add_dependencies(tst_main_window riasmc-tuner)
 target_include_directories(tst_main_window PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_main_window PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_main_window riasmc_device_sim)

@@ -9,7 +9,12 @@
 #include "ui/param_editor.h"
 #include "ui/series_store.h"
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHostAddress>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
@@ -17,6 +22,7 @@
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTemporaryDir>
+#include <QUdpSocket>
 #include <QtTest>
 
 using namespace riasmc;
@@ -215,6 +221,10 @@ private slots:
         QCOMPARE(t.number(400, QStringLiteral("t"), &ok), 2.0);
         QVERIFY(ok);
         QVERIFY(QFile::exists(m_runs.filePath(QStringLiteral("export/run.events.csv"))));
+        const test::CsvTable exported = test::readCsvFile(path); // with its sidecar
+        QCOMPARE(exported.metaPath, m_runs.filePath(QStringLiteral("export/run.meta.json")));
+        QCOMPARE(exported.meta.value(QStringLiteral("preset")).toString(),
+                 QStringLiteral("sma-setpoint-500g"));
 
         const int seriesBefore = w->dashboard()->seriesCount();
         QVERIFY2(w->openOverlay(path, &error), qPrintable(error));
@@ -230,6 +240,65 @@ private slots:
         QCOMPARE(w->dashboard()->seriesCount(), withOverlay);
         QVERIFY(!w->openOverlay(m_runs.filePath(QStringLiteral("missing.csv")), &error));
         QVERIFY(error.contains(QLatin1String("missing.csv")));
+    }
+
+    void overlayReadsBothCsvLayouts()
+    {
+        // A run recorded by the command line in either layout overlays the same way.
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        for (const bool comments : {false, true}) {
+            const QString csv = m_runs.filePath(comments ? QStringLiteral("layout-comments.csv")
+                                                         : QStringLiteral("layout-plain.csv"));
+            QStringList args = {
+                "run",   "--preset", "sma-setpoint-500g", "--set", "scenario.duration_s=1",
+                "--csv", csv};
+            if (comments)
+                args << "--csv-comments";
+            const test::ProcessResult r = test::runTuner(args);
+            QVERIFY2(r.code == 0, qPrintable(r.err));
+            QString error;
+            QVERIFY2(w->openOverlay(csv, &error), qPrintable(error));
+        }
+        QCOMPARE(w->dashboard()->overlayCount(), 2);
+    }
+
+    void streamToggleSendsTheRunLive()
+    {
+        QUdpSocket listener;
+        QVERIFY(listener.bind(QHostAddress::LocalHost, 0));
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        w->setDuration(1.0);
+        auto *box = child<QCheckBox>(w.get(), "stream");
+        QVERIFY(!box->isChecked()); // off unless asked for
+        QTest::mouseClick(box, Qt::LeftButton, {}, QPoint(5, box->height() / 2));
+        QVERIFY(box->isChecked());
+        typeInto(child<QLineEdit>(w.get(), "streamUrl"),
+                 QStringLiteral("udp://127.0.0.1:%1").arg(listener.localPort()));
+        auto *rate = child<QDoubleSpinBox>(w.get(), "streamRate");
+        rate->setFocus();
+        rate->selectAll();
+        QTest::keyClicks(rate, QStringLiteral("20"));
+        QTest::keyClick(rate, Qt::Key_Tab);
+        QCOMPARE(rate->value(), 20.0);
+        startByClick(*w);
+        QVERIFY(!box->isEnabled()); // what streams is what the screen shows
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 10000);
+        int count = 0;
+        double lastT = -1.0;
+        while (listener.hasPendingDatagrams() || listener.waitForReadyRead(500)) {
+            while (listener.hasPendingDatagrams()) {
+                QByteArray d(static_cast<int>(listener.pendingDatagramSize()), '\0');
+                listener.readDatagram(d.data(), d.size());
+                const QJsonObject o = QJsonDocument::fromJson(d).object();
+                QVERIFY(o.contains(QStringLiteral("y")) && o.contains(QStringLiteral("u")));
+                const double t = o.value(QStringLiteral("timestamp")).toDouble();
+                QVERIFY(t > lastT);
+                lastT = t;
+                ++count;
+            }
+        }
+        QCOMPARE(count, 21); // 1 s of run time at 20 samples per second: t = 0, 0.05, .., 1
+        QVERIFY(box->isEnabled());
     }
 
     void presetSaveAndLoadRoundTrip()

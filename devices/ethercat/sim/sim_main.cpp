@@ -2,6 +2,7 @@
 // plant) served over UDP on loopback or raw Ethernet on one end of a veth pair.
 // Run `riasmc-ethercat-sim --help` for the options.
 
+#include "core/cli_args.h"
 #include "devices/ethercat/ec_protocol.h"
 #include "devices/ethercat/ec_raw_transport.h"
 #include "devices/ethercat/ec_udp_transport.h"
@@ -59,7 +60,7 @@ const char *kUsage =
     "  --priority N           SCHED_FIFO priority of the serving thread (default 0: normal)\n"
     "  --duration S           stop after S seconds (default: run until SIGINT/SIGTERM)\n"
     "  --status S             print the terminals' states every S seconds (default 1, 0: never)\n"
-    "  --help\n";
+    "  --help, --version      (every option also as --opt=value)\n";
 
 [[noreturn]] void usageError(const std::string &message)
 {
@@ -112,10 +113,17 @@ int main(int argc, char **argv)
     double duration = 0.0;
     double statusEvery = 1.0;
     int priority = 0;
+    riasmc::cli::Argv split(argc, argv); // "--opt=value" is "--opt value"
+    argc = split.argc();
+    argv = split.argv();
     for (int i = 1; i < argc; ++i) {
         const std::string opt = argv[i];
         if (opt == "--help" || opt == "-h") {
             std::fputs(kUsage, stdout);
+            return 0;
+        }
+        if (opt == "--version") {
+            std::printf("riasmc-ethercat-sim %s\n", RIASMC_VERSION);
             return 0;
         }
         if (i + 1 >= argc)

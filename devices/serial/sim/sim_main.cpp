@@ -3,6 +3,7 @@
 // The first line on standard output is "PTY /dev/pts/N": open that path as the serial port
 // (device.port). The device runs until SIGINT/SIGTERM or --duration, then prints a summary.
 
+#include "core/cli_args.h"
 #include "devices/serial/sim/lag_plant.h"
 #include "devices/serial/sim/serial_simulator.h"
 
@@ -52,7 +53,7 @@ void usage(FILE *to)
                  "  --hangup T             close the pty master at T seconds (cable pulled)\n"
                  "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
                  "  --mute                 never answer (an absent device)\n"
-                 "  --help\n",
+                 "  --help, --version      (every option also as --opt=value)\n",
 #ifdef RIASMC_SERIAL_SIM_HAVE_SMA
                  "; sma = the SMA wire rig, output m, input A"
 #else
@@ -82,6 +83,9 @@ int main(int argc, char **argv)
     std::string plantType = "lag";
     double tau = 0.1;
     double duration = -1.0;
+    riasmc::cli::Argv split(argc, argv); // "--opt=value" is "--opt value"
+    argc = split.argc();
+    argv = split.argv();
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         auto value = [&](const char *name) -> const char * {
@@ -94,6 +98,9 @@ int main(int argc, char **argv)
         double d = 0.0;
         if (arg == "--help" || arg == "-h") {
             usage(stdout);
+            return 0;
+        } else if (arg == "--version") {
+            std::printf("riasmc-serial-sim %s\n", RIASMC_VERSION);
             return 0;
         } else if (arg == "--plant") {
             plantType = value("--plant");
