@@ -1,5 +1,6 @@
 #pragma once
-// The command line (shared/spec/cli.md): run, presets, devices, identify, --help, --version.
+// The command line (README, "The command line"; forms scripts rely on): run, presets, devices,
+// identify, compare, --help, --version.
 // Exit status: 0 done; 2 bad usage or an invalid value (nothing is run); 3 the run started
 // but a device or runtime fault ended it (the record so far is kept).
 

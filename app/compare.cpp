@@ -167,7 +167,8 @@ Comparison runComparison(const QString &preset, const QStringList &controllers,
         applyOverride(base, s);
     Comparison c;
     for (const QString &name : controllers) {
-        const RunConfig config = buildRunConfig(controllerPreset(base, name));
+        RunConfig config = buildRunConfig(controllerPreset(base, name));
+        config.overrides = sets; // named in each run's NAME.meta.json
         if (c.runs.empty()) {
             c.preset = config.presetName;
             c.description = config.presetDescription;

@@ -1,6 +1,7 @@
 #pragma once
-// Reading a recorded run CSV (core/csv_format.h: '#' metadata lines, a header, one row per
-// sample) back into a SeriesStore, to overlay a previous run on the live plots.
+// Reading a recorded run CSV (core/csv_format.h: the header on line 1, or after '#'
+// metadata lines in the --csv-comments layout; one row per sample) back into a SeriesStore,
+// to overlay a previous run on the live plots.
 //
 // Threading: GUI thread (plain function).
 

@@ -18,29 +18,10 @@ using namespace riasmc;
 
 namespace {
 
-test::ProcessResult
-runProgram(const QString &program, const QStringList &args,
-           const QProcessEnvironment &env = QProcessEnvironment::systemEnvironment(),
-           int timeoutMs = 60000)
+test::ProcessResult runProgram(const QString &program, const QStringList &args,
+                               const QProcessEnvironment &env = QProcessEnvironment())
 {
-    QProcess p;
-    p.setProcessEnvironment(env);
-    p.start(program, args);
-    test::ProcessResult r;
-    if (!p.waitForStarted(10000)) {
-        r.err = program + QStringLiteral(": cannot start: ") + p.errorString();
-        return r;
-    }
-    if (!p.waitForFinished(timeoutMs)) {
-        p.kill();
-        p.waitForFinished(2000);
-        r.err = program + QStringLiteral(" timed out");
-        return r;
-    }
-    r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
-    r.out = QString::fromUtf8(p.readAllStandardOutput());
-    r.err = QString::fromUtf8(p.readAllStandardError());
-    return r;
+    return test::runProgram(program, args, 60000, env);
 }
 
 const QString kTuner = QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner");

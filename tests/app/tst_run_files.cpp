@@ -21,27 +21,9 @@ using namespace riasmc;
 
 namespace {
 
-test::ProcessResult runProgram(const QString &program, const QStringList &args,
-                               int timeoutMs = 120000)
+test::ProcessResult runProgram(const QString &program, const QStringList &args)
 {
-    QProcess p;
-    p.start(program, args);
-    test::ProcessResult r;
-    if (!p.waitForStarted(10000)) {
-        r.err =
-            program + QStringLiteral(": cannot start (") + p.errorString() + QStringLiteral(")");
-        return r;
-    }
-    if (!p.waitForFinished(timeoutMs)) {
-        p.kill();
-        p.waitForFinished(2000);
-        r.err = program + QStringLiteral(" timed out");
-        return r;
-    }
-    r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
-    r.out = QString::fromUtf8(p.readAllStandardOutput());
-    r.err = QString::fromUtf8(p.readAllStandardError());
-    return r;
+    return test::runProgram(program, args, 120000);
 }
 
 QString readText(const QString &path)

@@ -16,19 +16,28 @@ struct ProcessResult
     qint64 elapsedMs = 0;
 };
 
-inline ProcessResult runTuner(const QStringList &args, int timeoutMs = 60000)
+/// Any program to its end (the environment: this process's unless given).
+inline ProcessResult runProgram(const QString &program, const QStringList &args,
+                                int timeoutMs = 60000,
+                                const QProcessEnvironment &env = QProcessEnvironment())
 {
     QProcess p;
-    p.setProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"));
+    p.setProgram(program);
     p.setArguments(args);
+    if (!env.isEmpty())
+        p.setProcessEnvironment(env);
     QElapsedTimer clock;
     clock.start();
     p.start();
     ProcessResult r;
+    if (!p.waitForStarted(10000)) {
+        r.err = program + QStringLiteral(": cannot start: ") + p.errorString();
+        return r;
+    }
     if (!p.waitForFinished(timeoutMs)) {
         p.kill();
         p.waitForFinished(2000);
-        r.err = QStringLiteral("riasmc-tuner timed out after %1 ms").arg(timeoutMs);
+        r.err = program + QStringLiteral(" timed out after %1 ms").arg(timeoutMs);
         return r;
     }
     r.elapsedMs = clock.elapsed();
@@ -36,6 +45,11 @@ inline ProcessResult runTuner(const QStringList &args, int timeoutMs = 60000)
     r.out = QString::fromUtf8(p.readAllStandardOutput());
     r.err = QString::fromUtf8(p.readAllStandardError());
     return r;
+}
+
+inline ProcessResult runTuner(const QStringList &args, int timeoutMs = 60000)
+{
+    return runProgram(QStringLiteral(RIASMC_BIN_DIR "/riasmc-tuner"), args, timeoutMs);
 }
 
 /// A simulator program; killed (SIGTERM, then SIGKILL) when it goes out of scope.
