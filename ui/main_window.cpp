@@ -872,6 +872,10 @@ void MainWindow::closeSession()
             .arg(fmt(m_latencyCount ? m_latencySum / m_latencyCount : 0.0, 3))
             .arg(fmt(m_latencyMax, 3))
             .arg(fmt(m_lastLatency.p99Us, 3)));
+    if (const SampleStream *stream = m_session->stream())
+        m_eventList->addItem(tr("live stream: %1 samples sent, %2 dropped")
+                                 .arg(stream->sent())
+                                 .arg(stream->dropped()));
     m_session.reset();
     m_started = false;
     placeGuiThread(true);

@@ -18,7 +18,7 @@ function run = riasmc_load_run (file)
 
   text = fileread (file);
   lines = regexp (text, '\r?\n', 'split');
-  if (! isempty (lines) && isempty (lines{end}))
+  if (~isempty (lines) && isempty (lines{end}))
     lines(end) = [];
   end
   comments = {};
@@ -37,7 +37,7 @@ function run = riasmc_load_run (file)
   keep = true (numel (body), 1);
   for i = 1:numel (body)
     f = strsplit (body{i}, ',');
-    if (numel (f) != ncol)
+    if (numel (f) ~= ncol)
       keep(i) = false;   % an incomplete last line of a run that did not finish
       continue;
     end
@@ -77,7 +77,7 @@ function run = riasmc_load_run (file)
   run.events = struct ('t', zeros (0, 1), 'k', zeros (0, 1), 'kind', {{}}, 'key', {{}}, ...
                        'old', {{}}, 'new', {{}}, 'message', {{}});
   events = [base '.events.csv'];
-  if (! exist (events, 'file') && exist ([events '.part'], 'file'))
+  if (~exist (events, 'file') && exist ([events '.part'], 'file'))
     events = [events '.part'];
   end
   if (exist (events, 'file'))

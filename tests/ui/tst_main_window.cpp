@@ -298,6 +298,10 @@ private slots:
             }
         }
         QCOMPARE(count, 21); // 1 s of run time at 20 samples per second: t = 0, 0.05, .., 1
+        QVERIFY(!w->findChild<QListWidget *>(QStringLiteral("eventLog"))
+                     ->findItems(QStringLiteral("live stream: 21 samples sent, 0 dropped"),
+                                 Qt::MatchExactly)
+                     .isEmpty());
         QVERIFY(box->isEnabled());
     }
 
