@@ -135,7 +135,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         sc.target = *target;
         sc.rateHz = options.streamRateHz;
         sc.layout = s->m_layout;
-        s->m_stream = std::make_unique<SampleStream>(s->m_engine->addSampleConsumer(), sc);
+        // A ring of its own, smaller than the recorder's: the stream thread drains it every 5 ms.
+        s->m_stream = std::make_unique<SampleStream>(s->m_engine->addSampleConsumer(8192), sc);
         if (!s->m_stream->open(&why))
             return fail(Failure::Invalid, QString::fromStdString(why));
     }
