@@ -649,10 +649,9 @@ bool MainWindow::connectDevice()
     m_csvPath = options.csvPath;
     const dev::DeviceInfo &info = m_session->deviceInfo();
     PlotSetup setup;
-    setup.timeUnit =
-        config.plantType == QLatin1String("paper-section5") && m_session->samplePeriod() == 1.0
-            ? tr("samples")
-            : QStringLiteral("s");
+    setup.timeUnit = app::timeUnitFor(config, m_session->samplePeriod()) == QLatin1String("s")
+                         ? QStringLiteral("s")
+                         : tr("samples");
     setup.outputName = QString::fromStdString(info.inputName);
     setup.outputUnit = QString::fromStdString(info.inputUnit);
     setup.inputName = QString::fromStdString(info.outputName);
