@@ -79,8 +79,19 @@ QString columnUnit(const QString &name, const QString &t, const QString &y, cons
         return y;
     if (name == QLatin1String("u") || name == QLatin1String("device_u"))
         return u;
-    if (name.endsWith(QLatin1String("_us")))
-        return QStringLiteral("us");
+    // Plant and device columns that carry their unit in the name (T_C, stress_MPa, i_A, ..).
+    static const QList<QPair<QString, QString>> kSuffixes = {
+        {QStringLiteral("_us"), QStringLiteral("us")},
+        {QStringLiteral("_C"), QStringLiteral("°C")},
+        {QStringLiteral("_MPa"), QStringLiteral("MPa")},
+        {QStringLiteral("_kg"), QStringLiteral("kg")},
+        {QStringLiteral("_m"), QStringLiteral("m")},
+        {QStringLiteral("_A"), QStringLiteral("A")},
+        {QStringLiteral("_V"), QStringLiteral("V")},
+        {QStringLiteral("_s"), QStringLiteral("s")}};
+    for (const auto &[suffix, unit] : kSuffixes)
+        if (name.endsWith(suffix))
+            return unit;
     if (name.size() >= 2 && name[1].isDigit()) {
         if (name[0] == QLatin1Char('b'))
             return ratio(y, u);

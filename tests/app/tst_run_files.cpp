@@ -107,6 +107,10 @@ private slots:
         QCOMPARE(smaUnits.value("u").toString(), QString("A"));
         QCOMPARE(smaUnits.value("b1").toString(), QString("m/A"));
         QCOMPARE(smaUnits.value("lambda").toString(), QString());
+        QCOMPARE(smaUnits.value("T_C").toString(), QString("°C"));
+        QCOMPARE(smaUnits.value("stress_MPa").toString(), QString("MPa"));
+        QCOMPARE(smaUnits.value("x_true_m").toString(), QString("m"));
+        QCOMPARE(smaUnits.value("xi").toString(), QString());
         QCOMPARE(sma.meta.value("device").toObject().value("output_unit").toString(), QString("A"));
     }
 
