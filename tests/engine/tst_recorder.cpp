@@ -6,6 +6,7 @@
 #include "core/section5_plant.h"
 #include "engine_test_util.h"
 
+#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -22,14 +23,22 @@ class TestRecorder : public QObject
 private slots:
     void killedRecordingLeavesReadablePart()
     {
-        // A child recording at 1 kHz, killed with SIGKILL after 2 s.
+        // A child recording at 1 kHz, killed with SIGKILL once its record holds over 1000
+        // rows (a loaded machine may take a second or more to start it).
         const QString csv = m_dir.filePath("killed.csv");
         QProcess child;
         child.start(RIASMC_BIN_DIR "/riasmc-tuner",
                     {"run", "--pace", "realtime", "--set", "plant.sample_period_s=0.001", "--set",
                      "scenario.steps=1000000", "--csv", csv});
         QVERIFY(child.waitForStarted());
-        QThread::msleep(2000);
+        QElapsedTimer clock;
+        clock.start();
+        auto lines = [&] {
+            QFile f(csv + ".part");
+            return f.open(QIODevice::ReadOnly) ? f.readAll().count('\n') : 0;
+        };
+        while (lines() < 1100 && clock.elapsed() < 30000)
+            QThread::msleep(50);
         child.kill(); // SIGKILL
         QVERIFY(child.waitForFinished());
         QCOMPARE(child.exitStatus(), QProcess::CrashExit);
