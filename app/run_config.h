@@ -73,9 +73,12 @@ QList<QPair<QString, QString>> availablePresets();
 /// @throws ConfigError naming the file and the JSON error position, or the unknown name.
 QJsonObject loadPreset(const QString &nameOrPath);
 
-/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset; KEY=null removes it.
-/// @throws ConfigError for a malformed assignment or an unknown key.
-void applyOverride(QJsonObject &preset, const QString &assignment);
+/// Applies "KEY=VALUE" (VALUE is JSON, or a bare string) to the preset. KEY=null removes
+/// the key so that its default applies, said in *notes ("removed KEY (it was V)"); refused
+/// for the keys a run must not lose (the model: na, nb, gamma, theta0; the limits u_min,
+/// u_max; plant.type, device.type).
+/// @throws ConfigError for a malformed assignment, an unknown key or a refused removal.
+void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *notes = nullptr);
 
 /// Validates every key and value and builds the configuration.
 /// @throws ConfigError naming the key.
@@ -91,6 +94,15 @@ Reference buildReference(const QJsonObject &referenceJson, const QString &keyPre
 
 /// Text of a JSON value for messages ("2.5", "[1, -0.8]", "\"abc\"").
 QString jsonText(const QJsonValue &value);
+
+/// An experiment is everything that defines a run's scenario: the "scenario" section and
+/// the plant's disturbances (plant.load_events, plant.force_pulses, plant.lateral), as
+/// {"scenario": {..}, "plant": {only those keys}}.
+QStringList experimentPlantKeys();
+QJsonObject experimentOf(const QJsonObject &preset);
+/// preset with the experiment given: its scenario section replaced, and its plant's
+/// disturbance keys replaced by the experiment's (those the experiment lacks removed).
+QJsonObject withExperiment(QJsonObject preset, const QJsonObject &experiment);
 
 /// Every "KEY = VALUE" line of the effective configuration (for CSV headers), sorted.
 QStringList flattenedParameters(const QJsonObject &preset);

@@ -220,6 +220,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     so.startUtc = options.startUtc;
     so.streamUrl = options.streamUrl;
     so.streamRateHz = options.streamRateHz;
+    so.ringCapacity = 0; // sized by the session from the rate: not 39 MB per ring
     QString error;
     RunSession::Failure failure = RunSession::Failure::None;
     std::unique_ptr<RunSession> session = RunSession::create(config, so, &error, &failure);
@@ -236,12 +237,13 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.inputUnit = QString::fromStdString(info.outputUnit);
     result.timeUnit = timeUnitFor(config, result.samplePeriod);
     MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
-    if (options.collect)
-        result.samples.reserve(static_cast<size_t>(std::max(0L, session->cycles())));
     auto take = [&](const Sample &s) {
         metrics.add(s);
+        ++result.cycles;
+        if (options.plot)
+            result.plot.append(s);
         if (options.collect)
-            result.samples.push_back(s);
+            result.samples.push_back(s); // grows as needed: nothing reserved (or locked) up front
     };
     if (!session->start(&error)) {
         result.status = RunResult::Status::Fault;
@@ -252,7 +254,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     const bool paced = options.pacing.mode != Pacing::Mode::Fast;
     while (session->running()) {
         if (options.stop && options.stop->load())
-            session->requestStop();
+            session->requestStop(options.stopReason ? options.stopReason() : std::string());
         if (session->poll(take) == 0)
             std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
     }
@@ -266,6 +268,8 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
         result.streamSent = stream->sent();
         result.streamDropped = stream->dropped();
     }
+    result.unrecordedSamples = session->unrecordedSamples();
+    result.recordPath = session->recordPath();
     result.deviceStats = session->device().stats();
     result.deviceNotice = QString::fromStdString(session->device().lastNotice());
     if (result.outcome.end == LoopOutcome::End::Fault) {

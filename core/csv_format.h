@@ -10,7 +10,7 @@
 // parameters, device) goes to a sidecar NAME.meta.json (recorder.h). With the older layout
 // (--csv-comments) '#' metadata lines come before the column names: readers skip them.
 //
-// Threading: appendRow() does not allocate once the string has reserved capacity.
+// Threading: appendCsvRow() does not allocate while the string has 2 kB of spare capacity.
 
 #include "core/sample.h"
 

@@ -106,6 +106,11 @@ public:
     void start();
     /// Asks the loop to stop at the next cycle boundary (any thread).
     void requestStop() { m_loop.requestStop(); }
+    /// The same, logged as an info event with reason (e.g. "interrupted by SIGTERM").
+    void requestStop(const std::string &reason) { m_loop.requestStop(reason); }
+    /// Any thread: ends the run as a fault at the next cycle boundary (safe output driven,
+    /// fault event logged), e.g. when the record can no longer be written.
+    void requestFault(const std::string &message) { m_loop.requestFault(message); }
     /// Waits for the control thread; returns how the run ended.
     LoopOutcome wait();
     bool running() const { return m_running.load(std::memory_order_acquire); }
@@ -125,6 +130,8 @@ public:
     /// "SCHED_FIFO 80 and mlockall" or why it was refused (set once the thread started).
     std::string realtimeStatus() const;
     long cyclesDone() const { return m_cycles.load(std::memory_order_relaxed); }
+    /// Measurements the input guard rejected so far (flag rejected_input; any thread).
+    std::uint64_t rejectedInputs() const { return m_rejected.load(std::memory_order_relaxed); }
     const EngineConfig &config() const { return m_config; }
     /// The parameters the loop runs with (as of the last applied change).
     RiasmcParams currentParams() const;
@@ -160,6 +167,7 @@ private:
     std::atomic<double> m_slewRate{0.0};
     std::atomic<bool> m_running{false}, m_finished{false};
     std::atomic<long> m_cycles{0};
+    std::atomic<std::uint64_t> m_rejected{0};
     LatencyHistogram m_latency;
     std::thread m_thread;
     LoopOutcome m_outcome;

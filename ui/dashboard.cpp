@@ -52,7 +52,7 @@ QString number(double v)
 {
     if (!std::isfinite(v))
         return QStringLiteral("–");
-    return QString::number(v, 'g', 5);
+    return QString::number(v, 'g', 4);
 }
 
 } // namespace
@@ -85,16 +85,22 @@ Dashboard::Dashboard(QWidget *parent)
     m_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_readout->setTextFormat(Qt::RichText);
     m_readout->setWordWrap(true);
-    m_readout->setMinimumWidth(200);
     QFont mono = m_readout->font();
     mono.setPointSize(9);
     m_readout->setFont(mono);
-    top->addWidget(m_readout, 1);
+    // A line of its own, two text lines high whatever the width: the plots below do not move
+    // as the values change, and the read-out does not push the controls aside.
+    m_readout->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    m_readout->setFixedHeight(2 * QFontMetrics(mono).lineSpacing() + 2);
+    m_readout->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    m_readout->setContentsMargins(4, 0, 4, 0);
+    top->addStretch(1);
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->setSpacing(2);
     layout->addLayout(top);
+    layout->addWidget(m_readout);
     m_grid = new QWidget;
     layout->addWidget(m_grid, 1);
 
@@ -221,10 +227,13 @@ void Dashboard::addLiveTraces()
 void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, int n)
 {
     using C = SeriesStore::Channel;
-    const QColor c = faded(paletteColor(6 + n));
+    // y, y* and u of the old run in full colour (dash-dotted, y* dotted), the rest faded.
+    const QColor strong = paletteColor(6 + n);
+    const QColor c = faded(strong);
     const QString tag = QStringLiteral(" (") + name + QLatin1Char(')');
-    m_yPlot->addTrace(store, C::Y, tr("y") + tag, c, m_scale, false, Qt::DashDotLine, true);
-    m_uPlot->addTrace(store, C::U, tr("u") + tag, c, 1.0, false, Qt::DashDotLine, true);
+    m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale, false, Qt::DotLine, true);
+    m_yPlot->addTrace(store, C::Y, tr("y") + tag, strong, m_scale, false, Qt::DashDotLine, true);
+    m_uPlot->addTrace(store, C::U, tr("u") + tag, strong, 1.0, false, Qt::DashDotLine, true);
     for (int i = 0; i < store->nb() + store->na(); ++i) {
         const bool b = i < store->nb();
         m_thetaPlot->addTrace(store, C::Theta + i,
@@ -320,7 +329,7 @@ void Dashboard::replot()
         liveRange(m_t0, m_t1);
     for (PlotView *p : m_plots)
         p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom);
-    if (!m_paused && std::isnan(m_cursorT))
+    if (!m_paused) // also with the cursor resting on a plot: the data under it changes
         updateReadout();
 }
 
@@ -399,20 +408,31 @@ QString Dashboard::cursorText() const
 
 void Dashboard::updateReadout()
 {
+    // The live run's data, else (before a run) the first overlaid run's.
+    const SeriesStore *src = &m_store;
+    QString from;
     if (m_store.empty()) {
+        for (const Overlay &o : m_overlays)
+            if (!o.store->empty()) {
+                src = o.store.get();
+                from = tr("overlay %1: ").arg(o.name);
+                break;
+            }
+    }
+    if (src->empty()) {
         m_readout->setText(tr("no data yet"));
         return;
     }
-    const double t = std::isfinite(m_cursorT) ? m_cursorT : m_store.lastTime();
-    const std::size_t i = m_store.nearest(t);
+    const SeriesStore &store = *src;
+    const double t = std::isfinite(m_cursorT) ? m_cursorT : store.lastTime();
+    const std::size_t i = store.nearest(t);
     using C = SeriesStore::Channel;
     auto v = [&](int c, double scale = 1.0) {
-        return number(static_cast<double>(m_store.value(c, i)) * scale);
+        return number(static_cast<double>(store.value(c, i)) * scale);
     };
     // Symbols in bold: the hat of σ̂, ζ̂ only shows in the bold face of small fonts.
-    QString text =
-        (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
-        QStringLiteral("<b>t</b> = %1 %2").arg(number(m_store.time(i)), m_setup.timeUnit);
+    QString text = from + (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
+                   QStringLiteral("<b>t</b> = %1 %2").arg(number(store.time(i)), m_setup.timeUnit);
     const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
     const QString iu =
         m_setup.inputUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.inputUnit;
@@ -422,16 +442,21 @@ void Dashboard::updateReadout()
                      v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
     text += QStringLiteral(" | <b>χ</b> %1 | <b>λ</b> %2 | <b>s</b> %3%4")
                 .arg(v(C::Chi), v(C::Lambda), v(C::SlidingS, m_scale), ou);
-    for (int k = 0; k < m_store.nb(); ++k)
+    for (int k = 0; k < store.nb(); ++k)
         text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
-    for (int k = 0; k < m_store.na(); ++k)
-        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + m_store.nb() + k));
+    for (int k = 0; k < store.na(); ++k)
+        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + store.nb() + k));
     m_readout->setText(text);
 }
 
 bool Dashboard::savePng(const QString &path, QString *error) const
 {
-    const QImage image = const_cast<Dashboard *>(this)->grab().toImage();
+    // The plots only: not the controls above them, and without the mouse cursor's line.
+    for (PlotView *p : m_plots)
+        p->setCursorTime(kNaN);
+    const QImage image = m_grid->grab().toImage();
+    for (PlotView *p : m_plots)
+        p->setCursorTime(m_cursorT);
     if (image.isNull() || !image.save(path, "PNG")) {
         if (error)
             *error = tr("cannot write %1").arg(path);

@@ -30,3 +30,23 @@ riasmc_add_qtest(tst_plot_widgets SOURCES tst_plot_widgets.cpp LIBS riasmc_ui LA
 riasmc_add_qtest(bench_dashboard SOURCES bench_dashboard.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 add_dependencies(bench_gui_latency riasmc_device_sim)
+# The bounded GUI history (issue 13) and its 8 h benchmark.
+riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
+
+# Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
+riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
+target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
+add_dependencies(tst_gui_rig riasmc_device_sim)
+if(TARGET riasmc_test_fake_plugin)
+  add_dependencies(tst_gui_rig riasmc_test_fake_plugin)
+endif()
+if(TARGET riasmc_device_serial)
+  add_dependencies(tst_gui_rig riasmc_device_serial)
+  target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_SERIAL_PLUGIN=1)
+endif()
+if(TARGET riasmc_device_ethercat)
+  add_dependencies(tst_gui_rig riasmc_device_ethercat)
+  target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
+endif()
