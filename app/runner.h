@@ -16,6 +16,7 @@
 #include "core/run_loop.h"
 #include "devices/plugin_loader.h"
 
+#include <QDateTime>
 #include <QJsonObject>
 #include <atomic>
 #include <functional>
@@ -33,7 +34,11 @@ dev::Settings deviceSettings(const RunConfig &config);
 struct RunOptions
 {
     Pacing pacing;
-    QString csvPath;     ///< empty: no recording
+    QString csvPath;            ///< empty: no recording
+    bool csvComments = false;   ///< metadata as '#' lines before the CSV header too
+    QDateTime startUtc;         ///< the run's start time in its metadata (invalid: now)
+    QString streamUrl;          ///< udp://HOST:PORT live stream (empty: none)
+    double streamRateHz = 50.0; ///< stream rate in samples per second of run time
     bool collect = true; ///< keep every sample in RunResult::samples (memory grows with the run)
     bool plot = false;   ///< fill RunResult::plot (bounded: about 1.2 MB for any length)
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
@@ -63,7 +68,8 @@ struct RunResult
     QString realtimeStatus;
     std::uint64_t droppedSamples = 0;
     std::uint64_t recordedRows = 0;
-    std::uint64_t unrecordedSamples = 0; ///< lost to a failed write of the record
+    std::uint64_t streamSent = 0, streamDropped = 0; ///< the live stream's datagrams
+    std::uint64_t unrecordedSamples = 0;             ///< lost to a failed write of the record
     QString recordPath; ///< the record kept: csvPath, or csvPath.part if it could not be completed
     QStringList warnings;
     dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
@@ -75,8 +81,26 @@ long cycleCount(const RunConfig &config, double samplePeriod);
 
 RunResult executeRun(const RunConfig &config, const RunOptions &options);
 
-/// '#' metadata lines: tool version, date, preset, every parameter, the device.
-QStringList csvMetadata(const RunConfig &config, const dev::DeviceInfo *device = nullptr);
-QJsonObject metricsJson(const Metrics &metrics);
+/// "samples" for the paper's Section V plant at its unit sample period, else "s".
+QString timeUnitFor(const RunConfig &config, double samplePeriod);
+
+/// What identifies a run in the metrics JSON and the CSV sidecar: program, version,
+/// preset, controller, overrides (as given, and their values), plant_seed, start_time.
+QJsonObject runIdentity(const RunConfig &config, const QDateTime &startUtc);
+
+/// The run's sidecar NAME.meta.json: runIdentity, every parameter, sample period and time
+/// unit, the device, the columns with their units (docs/csv-format.md).
+QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
+                        const dev::DeviceInfo *device, const CsvLayout *layout,
+                        double samplePeriod);
+
+/// The same as '#' lines (--csv-comments): tool version, date, preset, every parameter,
+/// the device, the units.
+QStringList csvMetadata(const QJsonObject &metadata);
+
+/// The metrics; with a configuration, its runIdentity keys too (so a folder of results
+/// joins on columns).
+QJsonObject metricsJson(const Metrics &metrics, const RunConfig *config = nullptr,
+                        const QDateTime &startUtc = QDateTime());
 
 } // namespace riasmc::app

@@ -147,18 +147,30 @@ Recorder::~Recorder()
         ::close(m_eventsFd);
 }
 
-std::string Recorder::eventsPathFor(const std::string &csvPath)
+std::string Recorder::sidecarPath(const std::string &csvPath, const std::string &suffix)
 {
     std::string base = csvPath;
-    if (base.size() > 4 && base.compare(base.size() - 4, 4, ".csv") == 0)
-        base.resize(base.size() - 4);
-    return base + ".events.csv";
+    auto chop = [&base](const char *ending) {
+        const size_t n = std::strlen(ending);
+        if (base.size() > n && base.compare(base.size() - n, n, ending) == 0)
+            base.resize(base.size() - n);
+    };
+    chop(".part");
+    chop(".csv");
+    return base + suffix;
+}
+
+std::string Recorder::eventsPathFor(const std::string &csvPath)
+{
+    return sidecarPath(csvPath, ".events.csv");
 }
 
 bool Recorder::open(std::string *error)
 {
     const bool sidecar = m_eventChannel && m_config.eventsSidecar;
-    for (const std::string &path : {m_config.path, sidecar ? eventsPath() : m_config.path}) {
+    const bool meta = !m_config.metadataJson.empty();
+    for (const std::string &path : {m_config.path, sidecar ? eventsPath() : m_config.path,
+                                    meta ? metadataPath() : m_config.path}) {
         const std::string problem = outputFileProblem(path);
         if (!problem.empty()) {
             if (error)
@@ -204,6 +216,29 @@ bool Recorder::open(std::string *error)
             return false;
         }
         m_eventsOffset = static_cast<off_t>(eventsHeader.size());
+    }
+    if (!m_config.metadataJson.empty()) {
+        // Complete at once; NAME.meta.json.part until the run closes, like the CSV.
+        const int fd = createExclusive(metadataPath() + ".part", error);
+        const bool ok = fd >= 0 && writeAll(fd, m_config.metadataJson, &why);
+        if (fd >= 0)
+            ::close(fd);
+        if (!ok) { // nothing of this run is left behind
+            if (fd >= 0 && error)
+                *error = "cannot write " + metadataPath() + ".part: " + why;
+            for (int *open : {&m_fd, &m_eventsFd})
+                if (*open >= 0) {
+                    ::close(*open);
+                    *open = -1;
+                }
+            ::unlink(partPath().c_str());
+            if (sidecar)
+                ::unlink((eventsPath() + ".part").c_str());
+            if (fd >= 0)
+                ::unlink((metadataPath() + ".part").c_str());
+            return false;
+        }
+        m_metadataWritten = true;
     }
     m_buffer.reserve(2 << 20); // a batch (1 MB) plus a row: no reallocation while running
     return true;
@@ -409,6 +444,11 @@ bool Recorder::finish(std::string *error)
     const bool failed = m_failed.load(std::memory_order_acquire);
     m_keptPath = closeAndRename(m_fd, partPath(), m_config.path, failed);
     closeAndRename(m_eventsFd, eventsPath() + ".part", eventsPath(), failed);
+    if (m_metadataWritten) {
+        int fd = ::open((metadataPath() + ".part").c_str(), O_RDONLY | O_CLOEXEC);
+        closeAndRename(fd, metadataPath() + ".part", metadataPath(), failed);
+        m_metadataWritten = false;
+    }
     if (failed) {
         ok = false;
         message = m_error + "; the record is kept as " + partPath() + " with its " +

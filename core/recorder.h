@@ -1,6 +1,7 @@
 #pragma once
 // The recorder: its own thread drains a telemetry ring into the run CSV (csv_format.h) and
-// the event log into a sidecar NAME.events.csv.
+// the event log into a sidecar NAME.events.csv; the run's metadata (written once, at open)
+// goes to a sidecar NAME.meta.json (NAME: the CSV path without ".csv").
 //
 // Crash safety: both files are written as NAME.part, handed to the kernel at least every
 // 100 ms (so a killed process loses at most that much), fdatasync'ed about once a second
@@ -33,7 +34,8 @@ namespace riasmc {
 struct RecorderConfig
 {
     std::string path;                     ///< final CSV path
-    std::vector<std::string> headerLines; ///< metadata, written as "# line"
+    std::vector<std::string> headerLines; ///< metadata, written as "# line" before the header
+    std::string metadataJson;             ///< NAME.meta.json (empty: no metadata sidecar)
     CsvLayout layout;
     bool eventsSidecar = true; ///< NAME.events.csv (when events are given)
     double flushIntervalS = 0.1;
@@ -76,6 +78,10 @@ public:
     std::string keptPath() const { return m_keptPath; }
     /// The event sidecar of a CSV path: NAME.csv -> NAME.events.csv.
     static std::string eventsPathFor(const std::string &csvPath);
+    std::string metadataPath() const { return sidecarPath(m_config.path, ".meta.json"); }
+    /// The sidecar of a run CSV: csvPath without ".csv" (and ".part") plus suffix
+    /// (".events.csv", ".meta.json").
+    static std::string sidecarPath(const std::string &csvPath, const std::string &suffix);
 
     /// "*.part" files in a folder (leftovers of crashed runs).
     static std::vector<std::string> findLeftovers(const std::string &directory);
@@ -98,6 +104,7 @@ private:
     Engine::EventChannel *m_eventChannel;
     RecorderConfig m_config;
     int m_fd = -1, m_eventsFd = -1;
+    bool m_metadataWritten = false;
     std::string m_buffer, m_eventBuffer;
     std::thread m_thread;
     std::atomic<bool> m_stop{false};

@@ -33,7 +33,9 @@
 #include <functional>
 #include <memory>
 
+class QCheckBox;
 class QComboBox;
+class QLineEdit;
 class QLabel;
 class QListWidget;
 class QPushButton;
@@ -105,6 +107,7 @@ public:
     /// The current (or last) run's CSV and its event log.
     QString runCsvPath() const { return m_csvPath; }
     QString runEventsPath() const;
+    QString runMetadataPath() const; ///< its sidecar NAME.meta.json
     Metrics metrics() const { return m_metrics.result(); }
     /// Differences of the effective preset from the selected one ("key: preset → now").
     QStringList modifications() const { return m_modifiedDiff; }
@@ -212,6 +215,9 @@ private:
         *m_resetEstimatorButton;
     QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox, *m_controllerBox;
     BaselineEditor *m_baselineEditor;
+    QCheckBox *m_streamBox;
+    QLineEdit *m_streamUrl;
+    QDoubleSpinBox *m_streamRate;
     QDoubleSpinBox *m_durationBox;
     QListWidget *m_eventList;
     QLabel *m_filesLabel;

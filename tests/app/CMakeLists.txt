@@ -37,3 +37,16 @@ if(NOT sma IN_LIST RIASMC_EXCLUDE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_slurm_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
   set_tests_properties(tst_tune_launchers PROPERTIES LABELS "app;sma" TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()
+# Run files (CSV + sidecar) read by pandas, Octave and the loaders of resources/tools.
+riasmc_add_qtest(tst_run_files SOURCES tst_run_files.cpp LIBS riasmc_app LABELS app TIMEOUT 300)
+add_dependencies(tst_run_files riasmc-tuner)
+# The command-line conventions of every program: --help, --version, --opt=value, locales,
+# and the live UDP stream.
+riasmc_add_qtest(tst_cli_conventions SOURCES tst_cli_conventions.cpp LIBS riasmc_app Qt6::Network
+  LABELS app TIMEOUT 300)
+add_dependencies(tst_cli_conventions riasmc-tuner)
+foreach(sim riasmc-serial-sim riasmc-ethercat-sim)
+  if(TARGET ${sim})
+    add_dependencies(tst_cli_conventions ${sim})
+  endif()
+endforeach()

@@ -26,7 +26,8 @@ class TestRecorder : public QObject
 private slots:
     void killedRecordingLeavesReadablePart()
     {
-        // A child recording at 1 kHz, killed with SIGKILL after 2 s.
+        // A child recording at 1 kHz, killed with SIGKILL once its record holds over 1000
+        // rows (a loaded machine may take a second or more to start it).
         const QString csv = m_dir.filePath("killed.csv");
         QProcess child;
         child.start(RIASMC_BIN_DIR "/riasmc-tuner",
@@ -48,9 +49,11 @@ private slots:
         QVERIFY(QFile::exists(csv + ".part"));
         const test::CsvTable t = test::readCsvFile(csv + ".part");
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error)); // every kept line is complete
-        QVERIFY(t.metadata.size() > 5);
-        QVERIFY(t.metadata.first().startsWith("riasmc-tuner "));
-        QVERIFY(t.metadata.contains("preset paper-section5"));
+        // The sidecar of an unfinished run: NAME.meta.json.part, complete from the start.
+        QCOMPARE(t.metaPath, m_dir.filePath("killed.meta.json.part"));
+        QCOMPARE(t.meta.value("program").toString(), QString("riasmc-tuner"));
+        QCOMPARE(t.meta.value("preset").toString(), QString("paper-section5"));
+        QVERIFY(t.meta.value("units").toObject().contains("wake_latency_us"));
         QVERIFY(t.columns.contains("wake_latency_us"));
         qInfo("kept %lld samples (%s a partial last line)", static_cast<long long>(t.rows.size()),
               t.lastLineIncomplete ? "after dropping" : "without");
@@ -101,6 +104,7 @@ private slots:
         RecorderConfig rc;
         rc.path = m_dir.filePath("events.csv").toStdString();
         rc.headerLines = {"riasmc-tuner test", "preset test"};
+        rc.metadataJson = "{\"preset\": \"test\"}\n";
         Sample first;
         c.fillSample(first);
         rc.layout = layoutFor(first, {"plant_zeta", "plant_w"}, true);
@@ -121,6 +125,11 @@ private slots:
         engine.wait();
         QVERIFY2(recorder.finish(&error), error.c_str());
         QVERIFY(!QFile::exists(QString::fromStdString(recorder.partPath())));
+        // The metadata sidecar: written whole at open() as .part, renamed with the CSV.
+        QVERIFY(!QFile::exists(m_dir.filePath("events.meta.json.part")));
+        QFile meta(m_dir.filePath("events.meta.json"));
+        QVERIFY(meta.open(QIODevice::ReadOnly));
+        QCOMPARE(meta.readAll(), QByteArray("{\"preset\": \"test\"}\n"));
         const test::CsvTable t = test::readCsvFile(QString::fromStdString(rc.path));
         QVERIFY(t.error.isEmpty());
         QCOMPARE(t.rows.size(), 400);
