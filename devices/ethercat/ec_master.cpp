@@ -331,6 +331,14 @@ dev::Result EcMaster::scan()
     command(Cmd::BWR, 0, reg::kRxErrorCounters, zeros, 8);
     command(Cmd::BWR, 0, reg::kFmmu0, zeros, 48);
     command(Cmd::BWR, 0, reg::kSm0, zeros, 32);
+    // Distributed clocks back to their defaults: a previous master may have left SYNC0/1
+    // active (0x0981), which would keep firing the terminals' sync events.
+    command(Cmd::BWR, 0, reg::kDcSyncActivation, zeros, 1);
+    command(Cmd::BWR, 0, reg::kDcSystemTime, zeros, 8);
+    putU16(w2, 0x1000);
+    command(Cmd::BWR, 0, reg::kDcSpeedCounterStart, w2, 2);
+    putU16(w2, 0x0C00);
+    command(Cmd::BWR, 0, reg::kDcTimeFilterDepth, w2, 2);
     putU16(w2, kStateInit | kAlErrorFlag);
     command(Cmd::BWR, 0, reg::kAlControl, w2, 2);
     std::uint8_t eep[1] = {2};

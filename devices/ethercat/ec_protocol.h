@@ -76,6 +76,9 @@ constexpr std::uint16_t kEepromData = 0x0508;
 constexpr std::uint16_t kFmmu0 = 0x0600; ///< FMMU n at 0x0600 + 16 n
 constexpr std::uint16_t kSm0 = 0x0800;   ///< SM n at 0x0800 + 8 n
 constexpr std::uint16_t kDcSystemTime = 0x0910;
+constexpr std::uint16_t kDcSpeedCounterStart = 0x0930;
+constexpr std::uint16_t kDcTimeFilterDepth = 0x0934;
+constexpr std::uint16_t kDcSyncActivation = 0x0981;
 constexpr std::size_t kFmmuSize = 16;
 constexpr std::size_t kSmSize = 8;
 } // namespace reg

@@ -80,8 +80,15 @@ bool EcRawTransport::send(const std::uint8_t *payload, std::size_t size)
         m_lastError = "raw transport is not open";
         return false;
     }
-    const std::size_t n = wrapEthernet(payload, size, m_srcMac.data(), kBroadcast,
-                                       m_txBuffer.data(), m_txBuffer.size());
+    std::array<std::uint8_t, 6> src = m_srcMac;
+    const std::uint8_t *dst = kBroadcast;
+    if (m_answerLikeEsc) {
+        src = m_lastSrc;
+        src[0] |= 0x02;
+        dst = m_lastDst.data();
+    }
+    const std::size_t n =
+        wrapEthernet(payload, size, src.data(), dst, m_txBuffer.data(), m_txBuffer.size());
     if (n == 0) {
         m_lastError = "EtherCAT payload too large for one Ethernet frame";
         return false;
@@ -91,7 +98,7 @@ bool EcRawTransport::send(const std::uint8_t *payload, std::size_t size)
     to.sll_protocol = htons(kEtherType);
     to.sll_ifindex = m_ifIndex;
     to.sll_halen = 6;
-    std::memcpy(to.sll_addr, kBroadcast, 6);
+    std::memcpy(to.sll_addr, dst, 6);
     const ssize_t sent = ::sendto(m_fd, m_txBuffer.data(), n, MSG_DONTWAIT,
                                   reinterpret_cast<const sockaddr *>(&to), sizeof to);
     if (sent != static_cast<ssize_t>(n)) {
@@ -148,6 +155,8 @@ long EcRawTransport::receive(std::uint8_t *buffer, std::size_t capacity, long ti
             continue;
         if (size > capacity)
             size = capacity;
+        std::memcpy(m_lastDst.data(), m_rxBuffer.data(), 6);
+        std::memcpy(m_lastSrc.data(), m_rxBuffer.data() + 6, 6);
         std::memcpy(buffer, payload, size);
         return static_cast<long>(size);
     }

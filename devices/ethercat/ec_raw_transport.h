@@ -26,6 +26,13 @@ public:
     /// Opens interfaceName (e.g. "eth1"). srcMac: 6 bytes, default 01:01:01:01:01:01.
     dev::Result open(const std::string &interfaceName, const std::uint8_t *srcMac = nullptr);
 
+    /// The segment side (a simulator): answer as a real ESC does, to the destination of the
+    /// frame last received (unchanged) from that frame's source MAC with bit 1 of its first
+    /// byte (locally administered) set, e.g. 01:01:01:01:01:01 -> 03:01:01:01:01:01.
+    void setAnswerLikeEsc(bool on) { m_answerLikeEsc = on; }
+    /// Source MAC of the last frame received (valid after a receive() that returned > 0).
+    const std::array<std::uint8_t, 6> &lastSourceMac() const { return m_lastSrc; }
+
     bool send(const std::uint8_t *payload, std::size_t size) override;
     long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) override;
     std::string describe() const override { return "raw " + m_interface; }
@@ -37,6 +44,9 @@ private:
     int m_ifIndex = 0;
     std::string m_interface;
     std::array<std::uint8_t, 6> m_srcMac{{1, 1, 1, 1, 1, 1}};
+    bool m_answerLikeEsc = false;
+    std::array<std::uint8_t, 6> m_lastSrc{};
+    std::array<std::uint8_t, 6> m_lastDst{{0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF}};
     std::array<std::uint8_t, kEthernetMaxFrame> m_txBuffer{};
     std::array<std::uint8_t, kEthernetMaxFrame + 4> m_rxBuffer{};
 };

@@ -37,7 +37,27 @@ private slots:
     void refusedTransitionNamesSlaveAndCode();
     void silentSegmentGivesClearMessage();
     void emptyDatagramFloodIsNotATimeout();
+    void startUpResetsDistributedClocks();
 };
+
+void TestEcMaster::startUpResetsDistributedClocks()
+{
+    UdpSegmentRig rig;
+    for (int p = 1; p <= 3; ++p) {
+        rig.segment().setRegisterByte(p, reg::kDcSyncActivation, 0x07); // SYNC0+1 left active
+        rig.segment().setRegisterByte(p, reg::kDcSystemTime, 0x55);
+    }
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
+    QVERIFY(m.scan());
+    for (int p = 1; p <= 3; ++p) {
+        QCOMPARE(rig.segment().registerByte(p, reg::kDcSyncActivation), std::uint8_t(0));
+        QCOMPARE(rig.segment().registerByte(p, reg::kDcSystemTime), std::uint8_t(0));
+        QCOMPARE(rig.segment().registerByte(p, reg::kDcSpeedCounterStart + 1), std::uint8_t(0x10));
+    }
+}
 
 // A UDP injector: a flood of empty datagrams, then a real payload, to a UDP endpoint (the
 // segment side, which accepts datagrams from anyone; the master's side shares the same

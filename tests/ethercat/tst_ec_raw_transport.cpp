@@ -169,6 +169,7 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
     auto serverTransport = std::make_unique<EcRawTransport>();
     const std::uint8_t mac[6] = {0x02, 0, 0, 0, 0, 0x02};
     QVERIFY(serverTransport->open(kSegment, mac));
+    serverTransport->setAnswerLikeEsc(true);
     SegmentServer server(segment, std::move(serverTransport));
     server.start();
     EcRawTransport t;
@@ -212,6 +213,13 @@ void TestEcRawTransport::framesOnTheWireArePaddedEtherCat()
             QCOMPARE(buf[6], std::uint8_t(0x01));     // SOEM's source 01:01:01:01:01:01
         } else {
             ++incoming;
+            // As a real ESC: the destination unchanged, the master's source MAC with the
+            // locally administered bit set.
+            for (int i = 0; i < 6; ++i)
+                QCOMPARE(buf[i], std::uint8_t(0xFF));
+            QCOMPARE(buf[6], std::uint8_t(0x03));
+            for (int i = 7; i < 12; ++i)
+                QCOMPARE(buf[i], std::uint8_t(0x01));
         }
     }
     tpacket_stats stats{};

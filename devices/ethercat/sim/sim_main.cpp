@@ -237,6 +237,7 @@ int main(int argc, char **argv)
             std::fprintf(stderr, "riasmc-ethercat-sim: %s\n", r.message.c_str());
             return 1;
         }
+        t->setAnswerLikeEsc(true); // the master's source MAC with bit 1 set, as an ESC does
         where = t->describe();
         transport = std::move(t);
     } else {

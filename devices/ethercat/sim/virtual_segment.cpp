@@ -246,6 +246,19 @@ int VirtualSegment::terminalCount() const
     return static_cast<int>(m_terminals.size());
 }
 
+std::uint8_t VirtualSegment::registerByte(int position, std::uint16_t address) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).esc().memory()[address & 0x1FFF];
+}
+
+void VirtualSegment::setRegisterByte(int position, std::uint16_t address, std::uint8_t value)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_terminals.at(static_cast<std::size_t>(position - 1)).esc().memory()[address & 0x1FFF] =
+        value;
+}
+
 std::uint8_t VirtualSegment::alStatus(int position) const
 {
     std::lock_guard<std::mutex> lock(m_mutex);

@@ -85,6 +85,9 @@ public:
 
     int terminalCount() const;
     std::uint8_t alStatus(int position) const; ///< state | error bit, as register 0x0130
+    /// A register byte of the terminal at `position` (tests: what a previous master left).
+    std::uint8_t registerByte(int position, std::uint16_t address) const;
+    void setRegisterByte(int position, std::uint16_t address, std::uint8_t value);
     std::uint16_t alStatusCode(int position) const;
     int watchdogTrips(int position) const;
     /// The INT16 the master last wrote into an EL4102's outputs SM for channel 1..2 (what
