@@ -256,7 +256,7 @@ void EcMaster::parseSii(EcSlave &s, const std::vector<std::uint16_t> &w)
                 std::string str;
                 for (std::size_t k = 0; k < len && b < bytes; ++k)
                     str.push_back(static_cast<char>(byteAt(base, b++)));
-                strings.push_back(str);
+                strings.push_back(dev::printableText(str)); // device text: escaped
             }
         } else if (type == sii::kCatGeneral && bytes >= 4) {
             orderIndex = byteAt(base, 2); // group, image, order, name string indexes
