@@ -115,6 +115,14 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     ec.outputMin = s->m_info.outputRange.min;
     ec.outputMax = s->m_info.outputRange.max;
     ec.ringCapacity = options.ringCapacity;
+    if (ec.ringCapacity == 0) {
+        const double perSecond = options.pacing.mode == Pacing::Mode::Scaled
+                                     ? options.pacing.factor / s->m_samplePeriod
+                                     : 1.0 / s->m_samplePeriod;
+        ec.ringCapacity = options.pacing.mode == Pacing::Mode::Fast
+                              ? 4096
+                              : static_cast<std::size_t>(std::clamp(2.0 * perSecond, 4096.0, 65536.0));
+    }
     s->m_engine = std::make_unique<Engine>(*s->m_controller, *s->m_io, *s->m_reference, ec);
     s->m_collector = &s->m_engine->addSampleConsumer();
     if (options.extraEventChannel)
@@ -131,6 +139,11 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         for (const QString &line : csvMetadata(config, &s->m_info))
             rc.headerLines.push_back(line.toStdString());
         rc.layout = s->m_layout;
+        // A record that cannot be written is a fault: the run ends with the safe output.
+        Engine *engine = s->m_engine.get();
+        rc.onWriteError = [engine](const std::string &message) {
+            engine->requestFault(message + "; outputs driven to the safe value");
+        };
         s->m_recorder = std::make_unique<Recorder>(s->m_engine->addSampleConsumer(),
                                                    &s->m_engine->addEventConsumer(), rc);
         std::string why;

@@ -30,6 +30,8 @@ struct SessionOptions
 {
     Pacing pacing;
     QString csvPath; ///< empty: no recording
+    /// Samples per telemetry ring; 0: sized from the rate (4096 unpaced, where the loop
+    /// waits for its consumers; else two seconds of samples at the paced rate, 4096..65536).
     std::size_t ringCapacity = 1u << 16;
     bool extraEventChannel = false; ///< a second event consumer (the GUI's markers)
 };
@@ -56,6 +58,8 @@ public:
     /// Hands every new sample to the callback (owner thread); returns how many.
     int poll(const std::function<void(const Sample &)> &onSample);
     void requestStop() { m_engine->requestStop(); }
+    /// A stop with a reason, logged as an event (e.g. "interrupted by SIGTERM").
+    void requestStop(const std::string &reason) { m_engine->requestStop(reason); }
     /// Waits for the loop, drains, drives the device safe and closes it, closes the record.
     /// Returns the outcome; warnings (e.g. a record that could not be renamed) go to *warnings.
     LoopOutcome finish(QStringList *warnings);
@@ -72,6 +76,13 @@ public:
     /// The GUI's event consumer (SessionOptions::extraEventChannel), else null.
     Engine::EventChannel *extraEvents() { return m_extraEvents; }
     std::uint64_t recordedRows() const { return m_recorder ? m_recorder->rows() : 0; }
+    /// Samples lost to a failed write of the record (the run then ends as a fault).
+    std::uint64_t unrecordedSamples() const { return m_recorder ? m_recorder->unrecorded() : 0; }
+    /// After finish(): the record's file (NAME, or NAME.part when it could not be completed).
+    QString recordPath() const
+    {
+        return m_recorder ? QString::fromStdString(m_recorder->keptPath()) : QString();
+    }
     std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
 
 private:
