@@ -118,10 +118,11 @@ public:
         if (finite)
             return nullptr;
         sample.flags |= kFlagNonFinite;
-        std::snprintf(m_fault, sizeof m_fault,
-                      "controller state went non-finite at k = %ld (u = %g, theta, P or Q NaN/Inf); "
-                      "outputs driven to the safe value",
-                      m_k, u);
+        std::snprintf(
+            m_fault, sizeof m_fault,
+            "controller state went non-finite at k = %ld (u = %g, theta, P or Q NaN/Inf); "
+            "outputs driven to the safe value",
+            m_k, u);
         return m_fault;
     }
 

@@ -41,7 +41,8 @@ struct Metrics
     double totalVariationU = 0.0;
     double uMin = std::numeric_limits<double>::quiet_NaN();
     double uMax = std::numeric_limits<double>::quiet_NaN();
-    long nonFinite = 0; ///< samples whose y or u was NaN/Inf, or whose controller state was (flag non_finite)
+    long nonFinite =
+        0; ///< samples whose y or u was NaN/Inf, or whose controller state was (flag non_finite)
 };
 
 class MetricsAccumulator

@@ -303,11 +303,12 @@ Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Sett
             std::string known;
             for (const SettingSpec &candidate : info.settings)
                 known += (known.empty() ? "" : ", ") + candidate.key;
-            return Result::failure("device." + printableText(key, 80) + ": unknown setting of the '" + info.name +
+            return Result::failure("device." + printableText(key, 80) +
+                                   ": unknown setting of the '" + info.name +
                                    "' backend (known: " + (known.empty() ? "none" : known) + ")");
         }
-        const std::string bad = "device." + key + " = " + shownValue(value) + " is invalid: expected " +
-                                describeValid(*spec);
+        const std::string bad = "device." + key + " = " + shownValue(value) +
+                                " is invalid: expected " + describeValid(*spec);
         SettingValue v = value;
         switch (spec->type) {
         case SettingSpec::Type::Bool:

@@ -60,8 +60,8 @@ struct SettingSpec
     std::string unit;
     std::string help;
     /// Optional check of a value of the right type and range (e.g. "not empty", "an IPv4
-    /// address"): returns "" when valid, else why not ("expected ..."). validateSettings() runs it, so
-    /// such values are refused before anything runs, as invalid input.
+    /// address"): returns "" when valid, else why not ("expected ..."). validateSettings() runs it,
+    /// so such values are refused before anything runs, as invalid input.
     std::function<std::string(const SettingValue &)> check;
 };
 
@@ -109,7 +109,7 @@ enum class IoStatus
     /// write(): not applied; the device holds its safe output for now (e.g. while a slave
     /// fault is being recovered). The loop records the safe output as what was applied.
     Held,
-    Error    ///< the device failed; the engine goes safe
+    Error ///< the device failed; the engine goes safe
 };
 
 /// Result of a non-real-time call: ok, or a message saying what went wrong.

@@ -113,8 +113,8 @@ dev::DeviceInfo EthercatDevice::describe()
             "udp: EtherCAT over UDP (port 34980); raw: Ethernet frames on an interface "
             "(needs CAP_NET_RAW)",
             0, 0, false, {"udp", "raw"}),
-        dev::withCheck(dev::makeSetting("host", "UDP host", T::String, std::string("127.0.0.1"),
-                                        "", "IPv4 address of the UDP segment (transport udp)"),
+        dev::withCheck(dev::makeSetting("host", "UDP host", T::String, std::string("127.0.0.1"), "",
+                                        "IPv4 address of the UDP segment (transport udp)"),
                        [](const dev::SettingValue &v) {
                            in_addr a{};
                            return inet_pton(AF_INET, std::get<std::string>(v).c_str(), &a) == 1
@@ -383,8 +383,7 @@ dev::IoStatus EthercatDevice::doWrite(double /*t*/, double u)
         return dev::IoStatus::Error;
     m_command.store(std::isfinite(u) ? u : 0.0, std::memory_order_relaxed);
     // While a slave fault is recovered the I/O thread puts 0 on the wire, not u.
-    return m_faultActive.load(std::memory_order_acquire) ? dev::IoStatus::Held
-                                                         : dev::IoStatus::Ok;
+    return m_faultActive.load(std::memory_order_acquire) ? dev::IoStatus::Held : dev::IoStatus::Ok;
 }
 
 void EthercatDevice::doSafeOutput()

@@ -26,7 +26,7 @@ private slots:
         QCOMPARE(printableText(std::string("a\r\nb\x1b[2J\x07\x7f")),
                  std::string("a\\x0d\\x0ab\\x1b[2J\\x07\\x7f"));
         QCOMPARE(printableText(std::string("5 \xc2\xb5m")), std::string("5 \xc2\xb5m")); // µ kept
-        QCOMPARE(printableText(std::string("\xc2\x9b")), std::string("\\xc2\\x9b")); // C1 CSI
+        QCOMPARE(printableText(std::string("\xc2\x9b")), std::string("\\xc2\\x9b"));     // C1 CSI
         QCOMPARE(printableText(std::string("\xff\xc0\x80")), std::string("\\xff\\xc0\\x80"));
         QCOMPARE(printableText(std::string(300, 'x'), 10), std::string(10, 'x') + "...");
     }

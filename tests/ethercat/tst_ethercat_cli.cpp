@@ -187,9 +187,9 @@ private slots:
 
     void invalidHostIsRefusedBeforeAnythingRuns()
     {
-        const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
-                                          "device.type=ethercat", "--set",
-                                          "device.host=not.a.host"});
+        const ProcessResult r =
+            runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "device.type=ethercat",
+                      "--set", "device.host=not.a.host"});
         QCOMPARE(r.code, 2);
         QVERIFY2(r.err.contains("device.host") && r.err.contains("not.a.host") &&
                      r.err.contains("IPv4"),

@@ -15,9 +15,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <poll.h>
 #include <string>

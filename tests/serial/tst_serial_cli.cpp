@@ -157,10 +157,9 @@ private slots:
             SimulatorProcess sim;
             const QString port = startSim(sim, {"--delay", delay});
             QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
-            const ProcessResult r =
-                runTuner(runArgs(port, m_dir.filePath(QStringLiteral("delay%1.csv").arg(delay)),
-                                 1.0) +
-                         QStringList{"--set", "device.watchdog_ms=1000"});
+            const ProcessResult r = runTuner(
+                runArgs(port, m_dir.filePath(QStringLiteral("delay%1.csv").arg(delay)), 1.0) +
+                QStringList{"--set", "device.watchdog_ms=1000"});
             QVERIFY2(r.code == 0, qPrintable(QString(delay) + ": " + r.err + r.out));
         }
     }

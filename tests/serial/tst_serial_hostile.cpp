@@ -166,8 +166,8 @@ private slots:
         e.refuseType = riasmc::serial::kMsgArm;
         e.refuseText = "no\x1b]0;pwned\x07 way";
         QVERIFY2(e.start(&error), error.c_str());
-        const ProcessResult r2 =
-            runTuner(runArgs(QString::fromStdString(e.slavePath()), m_dir.filePath("err.csv"), 0.5));
+        const ProcessResult r2 = runTuner(
+            runArgs(QString::fromStdString(e.slavePath()), m_dir.filePath("err.csv"), 0.5));
         QCOMPARE(r2.code, 3);
         QVERIFY2(r2.err.contains("no\\x1b]0;pwned\\x07 way"), qPrintable(r2.err));
         QVERIFY2(!hasControlCharacters(r2.out + r2.err), qPrintable(r2.err));
@@ -201,8 +201,8 @@ private slots:
         };
         std::string error;
         QVERIFY2(d.start(&error), error.c_str());
-        const ProcessResult r =
-            runTuner(runArgs(QString::fromStdString(d.slavePath()), m_dir.filePath("ack.csv"), 0.5));
+        const ProcessResult r = runTuner(
+            runArgs(QString::fromStdString(d.slavePath()), m_dir.filePath("ack.csv"), 0.5));
         QCOMPARE(r.code, 3);
         QVERIFY2(r.err.contains("SET_RATE") && r.err.contains("ACK of ARM"), qPrintable(r.err));
         QVERIFY(!d.armed());

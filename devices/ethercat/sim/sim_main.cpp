@@ -200,8 +200,7 @@ int main(int argc, char **argv)
     if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
         usageError("--force-error " + std::to_string(cfg.forceErrorPosition) +
                    "@...: the segment has " + std::to_string(cfg.terminals.size()) +
-                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) +
-                   ")");
+                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) + ")");
     for (const auto &[pos, code] : cfg.productOverrides)
         if (pos > static_cast<int>(cfg.terminals.size()))
             usageError("--product " + std::to_string(pos) + "=...: the segment has " +

@@ -255,8 +255,7 @@ std::uint8_t VirtualSegment::registerByte(int position, std::uint16_t address) c
 void VirtualSegment::setRegisterByte(int position, std::uint16_t address, std::uint8_t value)
 {
     std::lock_guard<std::mutex> lock(m_mutex);
-    m_terminals.at(static_cast<std::size_t>(position - 1)).esc().memory()[address & 0x1FFF] =
-        value;
+    m_terminals.at(static_cast<std::size_t>(position - 1)).esc().memory()[address & 0x1FFF] = value;
 }
 
 std::uint8_t VirtualSegment::alStatus(int position) const

@@ -297,13 +297,12 @@ Result SerialDevice::command(std::uint8_t type, const std::uint8_t *payload, std
     }
     std::uint8_t acked = 0;
     if (!unpackAck(reply.payload.data(), reply.payload.size(), &acked) || acked != type)
-        return Result::failure(std::string("the device on ") + m_port + " answered " + what +
-                               " with an ACK of " +
-                               (reply.payload.empty() ? std::string("no type")
-                                                      : std::string(messageTypeName(acked)) +
-                                                            " (type " + std::to_string(acked) +
-                                                            ")") +
-                               " (protocol violation: refused)");
+        return Result::failure(
+            std::string("the device on ") + m_port + " answered " + what + " with an ACK of " +
+            (reply.payload.empty()
+                 ? std::string("no type")
+                 : std::string(messageTypeName(acked)) + " (type " + std::to_string(acked) + ")") +
+            " (protocol violation: refused)");
     return Result::success();
 }
 

@@ -353,9 +353,9 @@ void SerialLink::handleFrame(const Frame &frame)
         ErrorMessage error;
         if (unpackError(frame.payload, frame.length, &error) && error.code == kErrWatchdogTripped &&
             m_expectArmed.load(std::memory_order_acquire))
-            raiseFault(kFaultDeviceDisarmed, "the device on " + m_portName +
-                                                 " reports its watchdog tripped: " +
-                                                 printableText(error.text));
+            raiseFault(kFaultDeviceDisarmed,
+                       "the device on " + m_portName +
+                           " reports its watchdog tripped: " + printableText(error.text));
         [[fallthrough]];
     }
     case kMsgInfo:
@@ -515,7 +515,8 @@ void SerialLink::onMonitorTick()
         // device holds its safe output; keep its watchdog fed.
         const std::uint16_t first = m_armFirstOutput.load(std::memory_order_relaxed);
         const bool noOutputYet = static_cast<std::int16_t>(m_sentOutputSeq - first) < 0;
-        if (noOutputYet && nowUs() - m_lastTxUs > static_cast<std::int64_t>(watchdogMs) * 1000 / 3) {
+        if (noOutputYet &&
+            nowUs() - m_lastTxUs > static_cast<std::int64_t>(watchdogMs) * 1000 / 3) {
             std::uint8_t payload[kMaxPayload];
             writeFrame(kMsgSetWatchdog, static_cast<std::uint16_t>(m_commandSeq.fetch_add(1) + 1),
                        payload, packU16(static_cast<std::uint16_t>(watchdogMs), payload));
@@ -526,10 +527,10 @@ void SerialLink::onMonitorTick()
         const std::int64_t sinceArmUs = nowUs() - m_armedAtUs.load(std::memory_order_relaxed);
         const std::int64_t limitUs = std::max<std::int64_t>(2LL * watchdogMs * 1000, 500000);
         if (sinceArmUs > limitUs) {
-            raiseFault(kFaultDeviceDisarmed,
-                       "the device on " + m_portName + " acknowledged ARM but reported itself "
-                       "armed in no measurement for " + std::to_string(sinceArmUs / 1000) +
-                       " ms");
+            raiseFault(kFaultDeviceDisarmed, "the device on " + m_portName +
+                                                 " acknowledged ARM but reported itself "
+                                                 "armed in no measurement for " +
+                                                 std::to_string(sinceArmUs / 1000) + " ms");
             return;
         }
     }

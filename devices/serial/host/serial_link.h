@@ -17,9 +17,9 @@
 // Lost frames are gaps in the MEASUREMENT sequence numbers that the device clock agrees
 // with: a jump of the sequence number larger than the device time explains (a device that
 // restarted its counter, or garbage that passed the CRC) counts as one corrupt frame and as
-// at most the frames the device clock says passed, never as thousands of lost frames. Late frames are measurements
-// whose transport delay (host arrival time minus device timestamp, relative to the smallest
-// delay seen over the last ~2000 frames) exceeds one sample period, and measurements that
+// at most the frames the device clock says passed, never as thousands of lost frames. Late frames
+// are measurements whose transport delay (host arrival time minus device timestamp, relative to the
+// smallest delay seen over the last ~2000 frames) exceeds one sample period, and measurements that
 // arrive after a newer one (those are moved from the lost count to the late count; they are
 // not used).
 //
@@ -194,13 +194,13 @@ private:
     std::atomic<int> m_watchdogMs{0};
     std::atomic<int> m_rateHz{200};
     std::atomic<bool> m_expectArmed{false};
-    std::atomic<std::uint32_t> m_armEpoch{0};         // +1 per setExpectArmed(true)
-    std::atomic<std::uint16_t> m_armFirstOutput{1};   // first output seq of the epoch
-    std::atomic<std::int64_t> m_armedAtUs{0};         // when the epoch began
-    std::uint32_t m_seenEpoch = 0;                    // I/O thread
-    bool m_epochConfirmed = false;                    // I/O thread: ARMED seen in this epoch
-    std::uint16_t m_sentOutputSeq = 0;                // I/O thread: last SET_OUTPUT sent
-    std::int64_t m_lastTxUs = 0;                      // I/O thread: last frame sent
+    std::atomic<std::uint32_t> m_armEpoch{0};       // +1 per setExpectArmed(true)
+    std::atomic<std::uint16_t> m_armFirstOutput{1}; // first output seq of the epoch
+    std::atomic<std::int64_t> m_armedAtUs{0};       // when the epoch began
+    std::uint32_t m_seenEpoch = 0;                  // I/O thread
+    bool m_epochConfirmed = false;                  // I/O thread: ARMED seen in this epoch
+    std::uint16_t m_sentOutputSeq = 0;              // I/O thread: last SET_OUTPUT sent
+    std::int64_t m_lastTxUs = 0;                    // I/O thread: last frame sent
     std::atomic<bool> m_safeRequested{false};
 
     LatestValue<SerialSample> m_samples; // I/O -> control

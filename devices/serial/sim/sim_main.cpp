@@ -32,33 +32,34 @@ void onSignal(int)
 
 void usage(FILE *to)
 {
-    std::fprintf(to,
-                 "usage: riasmc-serial-sim [options]\n"
-                 "A RIASMC serial-protocol device on a pseudo-terminal. The first output line is\n"
-                 "'PTY /dev/pts/N', the port to open.\n\n"
-                 "  --plant lag|sma        plant model (default lag%s)\n"
-                 "  --tau S                lag time constant in s (default 0.1)\n"
-                 "  --rate HZ              default sample rate announced in INFO (default 200)\n"
-                 "  --duration S           exit after S seconds (default: run until a signal)\n"
-                 "  --seed N               random seed of the fault injection (default 1)\n"
-                 "  --garbage RATE         bursts of random bytes per second (default 0)\n"
-                 "  --garbage-bytes N      longest burst (default 24)\n"
-                 "  --drop P               probability of dropping a MEASUREMENT (default 0)\n"
-                 "  --truncate P           probability of truncating a MEASUREMENT (default 0)\n"
-                 "  --delay MS             delay MEASUREMENT frames by MS milliseconds\n"
-                 "  --delay-probability P  probability that a MEASUREMENT is delayed (default 1)\n"
-                 "  --corrupt-rx P         per received byte, probability of a flipped bit\n"
-                 "  --silent START,DUR     send nothing from START for DUR seconds\n"
-                 "  --hangup T             close the pty master at T seconds (cable pulled)\n"
-                 "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
-                 "  --mute                 never answer (an absent device)\n"
-                 "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
-                 "                         reset and bootloader when its port opens)\n"
-                 "  --help\n",
+    std::fprintf(
+        to,
+        "usage: riasmc-serial-sim [options]\n"
+        "A RIASMC serial-protocol device on a pseudo-terminal. The first output line is\n"
+        "'PTY /dev/pts/N', the port to open.\n\n"
+        "  --plant lag|sma        plant model (default lag%s)\n"
+        "  --tau S                lag time constant in s (default 0.1)\n"
+        "  --rate HZ              default sample rate announced in INFO (default 200)\n"
+        "  --duration S           exit after S seconds (default: run until a signal)\n"
+        "  --seed N               random seed of the fault injection (default 1)\n"
+        "  --garbage RATE         bursts of random bytes per second (default 0)\n"
+        "  --garbage-bytes N      longest burst (default 24)\n"
+        "  --drop P               probability of dropping a MEASUREMENT (default 0)\n"
+        "  --truncate P           probability of truncating a MEASUREMENT (default 0)\n"
+        "  --delay MS             delay MEASUREMENT frames by MS milliseconds\n"
+        "  --delay-probability P  probability that a MEASUREMENT is delayed (default 1)\n"
+        "  --corrupt-rx P         per received byte, probability of a flipped bit\n"
+        "  --silent START,DUR     send nothing from START for DUR seconds\n"
+        "  --hangup T             close the pty master at T seconds (cable pulled)\n"
+        "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
+        "  --mute                 never answer (an absent device)\n"
+        "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
+        "                         reset and bootloader when its port opens)\n"
+        "  --help\n",
 #ifdef RIASMC_SERIAL_SIM_HAVE_SMA
-                 "; sma = the SMA wire rig, output m, input A"
+        "; sma = the SMA wire rig, output m, input A"
 #else
-                 "; sma not built in this configuration"
+        "; sma not built in this configuration"
 #endif
     );
 }
