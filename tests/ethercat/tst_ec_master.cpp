@@ -74,7 +74,7 @@ void TestEcMaster::emptyDatagramFloodIsNotATimeout()
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     std::atomic<bool> stop{false};
     std::thread flood([&] {
-        for (int i = 0; i < 2000 && !stop; ++i)
+        for (int i = 0; i < 150 && !stop; ++i) // fewer than the socket buffer holds
             ::sendto(fd, "", 0, 0, reinterpret_cast<sockaddr *>(&to), sizeof to);
         const std::uint8_t real[4] = {1, 2, 3, 4};
         ::sendto(fd, real, sizeof real, 0, reinterpret_cast<sockaddr *>(&to), sizeof to);

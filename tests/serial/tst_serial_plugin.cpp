@@ -39,8 +39,8 @@ private slots:
         std::vector<std::string> keys;
         for (const SettingSpec &s : info.settings)
             keys.push_back(s.key);
-        QCOMPARE(keys, (std::vector<std::string>{"port", "baud", "timeout_ms", "watchdog_ms",
-                                                 "rate_hz"}));
+        QCOMPARE(keys, (std::vector<std::string>{"port", "baud", "timeout_ms", "boot_ms",
+                                                 "watchdog_ms", "rate_hz"}));
         // Every default is valid under its own schema.
         Settings defaults;
         QVERIFY(Device::validateSettings(info, {}, &defaults).ok);
