@@ -208,8 +208,7 @@ int main(int argc, char **argv)
     if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
         usageError("--force-error " + std::to_string(cfg.forceErrorPosition) +
                    "@...: the segment has " + std::to_string(cfg.terminals.size()) +
-                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) +
-                   ")");
+                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) + ")");
     for (const auto &[pos, code] : cfg.productOverrides)
         if (pos > static_cast<int>(cfg.terminals.size()))
             usageError("--product " + std::to_string(pos) + "=...: the segment has " +
@@ -245,6 +244,7 @@ int main(int argc, char **argv)
             std::fprintf(stderr, "riasmc-ethercat-sim: %s\n", r.message.c_str());
             return 1;
         }
+        t->setAnswerLikeEsc(true); // the master's source MAC with bit 1 set, as an ESC does
         where = t->describe();
         transport = std::move(t);
     } else {
