@@ -152,7 +152,13 @@ private slots:
         QVERIFY2(!hasControlCharacters(r.out + r.err), qPrintable(r.out + r.err));
         const QString text = readAll(csv);
         QVERIFY2(!hasControlCharacters(text), qPrintable(text.left(2000)));
-        QVERIFY2(text.contains("ev\\x0d\\x0ail\\x1b[2J\\x07"), qPrintable(text.left(2000)));
+        // The device's name is in the metadata sidecar, escaped (JSON doubles the backslash).
+        const QString meta = readAll(metaPathFor(csv));
+        QVERIFY2(!hasControlCharacters(meta), qPrintable(meta.left(2000)));
+        QVERIFY2(QString(meta)
+                     .replace(QLatin1String("\\\\"), QLatin1String("\\"))
+                     .contains("ev\\x0d\\x0ail\\x1b[2J\\x07"),
+                 qPrintable(meta.left(2000)));
         const CsvTable t = readCsvFile(csv);
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
         // Every line is a comment, the header or a data row: the name split none.

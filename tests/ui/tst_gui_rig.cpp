@@ -15,6 +15,8 @@
 #include <QComboBox>
 #include <QFileDialog>
 #include <QImage>
+#include <QJsonArray>
+#include <QJsonDocument>
 #include <QJsonObject>
 #include <QLabel>
 #include <QLayout>
@@ -40,6 +42,22 @@
 
 using namespace riasmc;
 using riasmc::ui::MainWindow;
+
+namespace {
+
+// The parameters a run ran with, from its metadata sidecar (NAME.meta.json).
+QJsonObject ranParameters(const QString &csvPath)
+{
+    QFile f(riasmc::test::metaPathFor(csvPath));
+    if (!f.open(QIODevice::ReadOnly))
+        return {};
+    return QJsonDocument::fromJson(f.readAll())
+        .object()
+        .value(QLatin1String("parameters"))
+        .toObject();
+}
+
+} // namespace
 
 class TstGuiRig : public QObject
 {
@@ -525,11 +543,10 @@ private slots:
         w->setDuration(12);
         clickAt(child<QPushButton>(w.get(), "start"));
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 30000);
-        QFile f(w->runCsvPath());
-        QVERIFY(f.open(QIODevice::ReadOnly));
-        const QString head = QString::fromUtf8(f.read(20000));
-        QVERIFY2(head.contains(QLatin1String("plant.load_events = [[10, 0.2], [30, -0.2]]")),
-                 qPrintable(head.left(3000)));
+        const QJsonObject ran = ranParameters(w->runCsvPath());
+        QVERIFY2(ran.value(QLatin1String("plant.load_events")) ==
+                     QJsonArray({QJsonArray({10, 0.2}), QJsonArray({30, -0.2})}),
+                 qPrintable(QJsonDocument(ran).toJson()));
         // The +200 g at 10 s ran: y sags after it (more load stretches the wire).
         // Back to the preset's own: no disturbance.
         scenario->setCurrentIndex(0);
@@ -611,10 +628,9 @@ private slots:
                  qPrintable(modified->toolTip()));
         startRun(*w);
         stopRun(*w);
-        QFile f(w->runCsvPath());
-        QVERIFY(f.open(QIODevice::ReadOnly));
-        QVERIFY(
-            QString::fromUtf8(f.read(20000)).contains(QLatin1String("controller.epsilon = 0.25")));
+        QCOMPARE(
+            ranParameters(w->runCsvPath()).value(QLatin1String("controller.epsilon")).toDouble(),
+            0.25);
     }
 
     // 9. A sample-indexed preset: 10x pacing, the whole run in view, axes in samples.
@@ -856,12 +872,10 @@ private slots:
         QTest::keyClicks(kp, QStringLiteral("12"));
         startRun(*w);
         stopRun(*w);
-        QFile f(w->runCsvPath());
-        QVERIFY(f.open(QIODevice::ReadOnly));
-        const QString head = QString::fromUtf8(f.read(20000));
-        QVERIFY2(head.contains(QLatin1String("controller.type = \"pid\"")) &&
-                     head.contains(QLatin1String("controller.pid.kp = 12")),
-                 qPrintable(head.left(2000)));
+        const QJsonObject ran = ranParameters(w->runCsvPath());
+        QVERIFY2(ran.value(QLatin1String("controller.type")).toString() == QLatin1String("pid") &&
+                     ran.value(QLatin1String("controller.pid.kp")).toDouble() == 12.0,
+                 qPrintable(QJsonDocument(ran).toJson()));
     }
 
     // 16. Reset estimator asks first while a run is on, and says what it does.
