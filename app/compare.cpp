@@ -85,7 +85,8 @@ QStringList comparisonControllers()
 
 QStringList tunedControllers()
 {
-    return {QStringLiteral("tuned-riasmc"), QStringLiteral("tuned-flc"), QStringLiteral("tuned-pid")};
+    return {QStringLiteral("tuned-riasmc"), QStringLiteral("tuned-flc"),
+            QStringLiteral("tuned-pid")};
 }
 
 QStringList tunedOverrides(const QString &controller)
@@ -96,14 +97,16 @@ QStringList tunedOverrides(const QString &controller)
         controller.startsWith(QLatin1String("tuned:")) ? controller.mid(6) : controller;
     const QJsonObject tuned = loadPreset(source);
     const QJsonObject ctrl = tuned.value(QStringLiteral("controller")).toObject();
-    const QStringList keep = {QStringLiteral("controller.theta0"), QStringLiteral("controller.na"),
-                              QStringLiteral("controller.nb"),     QStringLiteral("controller.sigma0"),
-                              QStringLiteral("controller.r0"),     QStringLiteral("controller.u_min"),
-                              QStringLiteral("controller.u_max"),  QStringLiteral("controller.pid.bias")};
+    const QStringList keep = {
+        QStringLiteral("controller.theta0"), QStringLiteral("controller.na"),
+        QStringLiteral("controller.nb"),     QStringLiteral("controller.sigma0"),
+        QStringLiteral("controller.r0"),     QStringLiteral("controller.u_min"),
+        QStringLiteral("controller.u_max"),  QStringLiteral("controller.pid.bias")};
     QStringList o{QStringLiteral("controller.weights=null"),
                   QStringLiteral("controller.placement_radius=null"),
                   QStringLiteral("controller.placement_gamma=null")};
-    for (const QString &line : flattenedParameters(QJsonObject{{QStringLiteral("controller"), ctrl}})) {
+    for (const QString &line :
+         flattenedParameters(QJsonObject{{QStringLiteral("controller"), ctrl}})) {
         const int eq = line.indexOf(QStringLiteral(" = "));
         const QString key = line.left(eq);
         if (!keep.contains(key))

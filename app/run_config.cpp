@@ -468,9 +468,8 @@ void resolveWeights(RunConfig &c, const QJsonObject &ctrl)
     if (!given.isUndefined() && c.controllerType != QLatin1String("riasmc") &&
         c.controllerType.startsWith(QLatin1String("riasmc")) && given.toString() != implied)
         throw ConfigError{QStringLiteral("controller.weights = \"") + given.toString() +
-                          QStringLiteral("\" contradicts controller.type = \"") +
-                          c.controllerType + QStringLiteral("\" (which means weights \"") +
-                          implied +
+                          QStringLiteral("\" contradicts controller.type = \"") + c.controllerType +
+                          QStringLiteral("\" (which means weights \"") + implied +
                           QStringLiteral("\"): use controller.type = \"riasmc\" with "
                                          "controller.weights")};
     c.weights = given.isUndefined() ? implied : given.toString();
@@ -486,8 +485,8 @@ void resolveWeights(RunConfig &c, const QJsonObject &ctrl)
     if (c.weights != QLatin1String("placed"))
         return;
     Poly gamma = p.gamma;
-    QString what = QStringLiteral("controller.gamma = ") +
-                   jsonText(ctrl.value(QStringLiteral("gamma")));
+    QString what =
+        QStringLiteral("controller.gamma = ") + jsonText(ctrl.value(QStringLiteral("gamma")));
     if (!gammaValue.isUndefined()) {
         gamma = toPoly(gammaValue, QStringLiteral("controller.placement_gamma"));
         RiasmcParams probe = p;
@@ -505,8 +504,8 @@ void resolveWeights(RunConfig &c, const QJsonObject &ctrl)
     if (!w)
         throw ConfigError{QStringLiteral("controller.weights = \"placed\": eq. 18 has no "
                                          "well-conditioned solution for controller.theta0 = ") +
-                          jsonText(ctrl.value(QStringLiteral("theta0"))) +
-                          QStringLiteral(" and ") + what};
+                          jsonText(ctrl.value(QStringLiteral("theta0"))) + QStringLiteral(" and ") +
+                          what};
     p.pFixed = w->p;
     p.qFixed = w->qPrime;
 }

@@ -37,7 +37,7 @@ struct RunConfig
     QStringList overrides; ///< the --set KEY=VALUE assignments, in order (set by the caller)
 
     QString controllerType = QStringLiteral("riasmc"); ///< riasmc(-fixed(-placed|-model)), flc, pid
-    QString weights = QStringLiteral("online"); ///< RIASMC weight mode (app/weights.h)
+    QString weights = QStringLiteral("online");        ///< RIASMC weight mode (app/weights.h)
     RiasmcParams riasmc;
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
 #if RIASMC_HAVE_SMA
