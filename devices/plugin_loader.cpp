@@ -1,10 +1,15 @@
 #include "devices/plugin_loader.h"
 
+#include <algorithm>
+
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
 #include <QJsonObject>
 #include <QPluginLoader>
+
+#include <sys/auxv.h>
+#include <sys/stat.h>
 
 #ifndef RIASMC_INSTALL_PLUGIN_DIR
 #define RIASMC_INSTALL_PLUGIN_DIR "/usr/local/lib/riasmc-tuner/plugins"
@@ -19,12 +24,47 @@ PluginRegistry::PluginRegistry() = default;
 // QPluginLoader does not unload its library (only unload() does), so the loaders are freed.
 PluginRegistry::~PluginRegistry() = default;
 
+bool PluginRegistry::privileged()
+{
+    // AT_SECURE: the kernel ran this process setuid, setgid or with file capabilities
+    // (setcap cap_net_raw+ep for the EtherCAT raw transport).
+    return ::getauxval(AT_SECURE) != 0;
+}
+
+namespace {
+
+// A folder only root can write into, on a path only root can change: owned by root, not
+// writable by group or others, and so is every folder above it.
+bool rootOwnedFolder(const QString &folder)
+{
+    QString path = QDir::cleanPath(QFileInfo(folder).absoluteFilePath());
+    for (;;) {
+        struct stat st
+        {
+        };
+        if (::lstat(path.toLocal8Bit().constData(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+            st.st_uid != 0 || (st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
+            return false;
+        if (path == QLatin1String("/"))
+            return true;
+        path = QFileInfo(path).path();
+    }
+}
+
+} // namespace
+
 QStringList PluginRegistry::defaultSearchPath()
 {
     QStringList folders;
-    const QString env = qEnvironmentVariable("RIASMC_PLUGIN_PATH");
-    for (const QString &f : env.split(QLatin1Char(':'), Qt::SkipEmptyParts))
-        folders << f;
+    const bool secure = privileged();
+    // With privileges from setuid or file capabilities, a user's environment must not choose
+    // the code that runs with them: RIASMC_PLUGIN_PATH is ignored, and only root-owned
+    // installed folders are searched.
+    if (!secure) {
+        const QString env = qEnvironmentVariable("RIASMC_PLUGIN_PATH");
+        for (const QString &f : env.split(QLatin1Char(':'), Qt::SkipEmptyParts))
+            folders << f;
+    }
     const QString exe = QCoreApplication::applicationDirPath();
     if (!exe.isEmpty()) {
         folders << exe + QStringLiteral("/plugins");
@@ -32,6 +72,10 @@ QStringList PluginRegistry::defaultSearchPath()
     }
     folders << QStringLiteral(RIASMC_INSTALL_PLUGIN_DIR);
     folders.removeDuplicates();
+    if (secure)
+        folders.erase(std::remove_if(folders.begin(), folders.end(),
+                                     [](const QString &f) { return !rootOwnedFolder(f); }),
+                      folders.end());
     return folders;
 }
 

@@ -36,7 +36,13 @@ public:
     PluginRegistry(const PluginRegistry &) = delete;
     PluginRegistry &operator=(const PluginRegistry &) = delete;
 
+    /// RIASMC_PLUGIN_PATH, the executable's plugins/ and ../lib/riasmc-tuner/plugins, the
+    /// installed folder. When privileged(), the environment is ignored and only folders that
+    /// root owns and alone can write (up to /) are kept.
     static QStringList defaultSearchPath();
+    /// True when the process runs with privileges a user's environment must not steer
+    /// (setuid, setgid, file capabilities: AT_SECURE).
+    static bool privileged();
     /// Scans the folders (default: defaultSearchPath()).
     void scan(const QStringList &folders = defaultSearchPath());
     /// Loads one file; the record says what happened.
