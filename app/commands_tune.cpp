@@ -356,6 +356,22 @@ int commandTune(const QStringList &args)
                 QStringLiteral(": exists (a plan is never replaced: give a new name)")};
 
         TuneRunner runner(settings);
+        // BEST.json and the report from every row known so far; an interrupted search says so.
+        auto writeOutputs = [&](bool interrupted) {
+            TuneOutputs outputs;
+            outputs.bestPath = p.value(QStringLiteral("out"));
+            outputs.reportDir = p.value(QStringLiteral("report"));
+            outputs.interrupted = interrupted;
+            QString summary, error;
+            if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
+                err() << "riasmc-tuner: " << error << "\n";
+                err().flush();
+                return kExitFault;
+            }
+            out() << "tune: " << summary << "\n";
+            out().flush();
+            return interrupted ? kExitFault : kExitOk;
+        };
         if (!writePlan.isEmpty() || merge) {
             const DriveResult d = driveTune(runner, known, 0, nullptr);
             if (!d.complete) {
@@ -405,32 +421,9 @@ int commandTune(const QStringList &args)
                       << " evaluations done\n";
                 err().flush();
             }
-            TuneOutputs outputs;
-            outputs.bestPath = p.value(QStringLiteral("out"));
-            outputs.reportDir = p.value(QStringLiteral("report"));
-            outputs.interrupted = d.interrupted;
-            QString summary, error;
-            if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
-                err() << "riasmc-tuner: " << error << "\n";
-                err().flush();
-                return kExitFault;
-            }
-            out() << "tune: " << summary << "\n";
-            out().flush();
-            return d.interrupted ? kExitFault : kExitOk;
+            return writeOutputs(d.interrupted);
         }
-        TuneOutputs outputs;
-        outputs.bestPath = p.value(QStringLiteral("out"));
-        outputs.reportDir = p.value(QStringLiteral("report"));
-        QString summary, error;
-        if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
-            err() << "riasmc-tuner: " << error << "\n";
-            err().flush();
-            return kExitFault;
-        }
-        out() << "tune: " << summary << "\n";
-        out().flush();
-        return kExitOk;
+        return writeOutputs(false);
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }

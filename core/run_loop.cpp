@@ -192,18 +192,21 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         }
         if (readStatus == LoopIo::Status::Stale)
             sample.flags |= kFlagStaleInput;
+        // A guard refused this cycle: the safe output goes out and is recorded, the run ends.
+        auto endInFault = [&](std::uint32_t flags, const char *fault) {
+            sample.flags |= flags | kFlagSafeOutput;
+            sample.u = m_io.safeOutput();
+            m_io.write(t, sample.u);
+            m_io.goSafe();
+            m_sink.consume(sample);
+            outcome.end = LoopOutcome::End::Fault;
+            outcome.cycles = k + 1;
+            outcome.message = fault;
+            return outcome;
+        };
         if (m_hooks) {
-            if (const char *fault = m_hooks->checkInput(static_cast<int>(readStatus), sample)) {
-                sample.flags |= kFlagDeviceError | kFlagSafeOutput;
-                sample.u = m_io.safeOutput();
-                m_io.write(t, sample.u);
-                m_io.goSafe();
-                m_sink.consume(sample);
-                outcome.end = LoopOutcome::End::Fault;
-                outcome.cycles = k + 1;
-                outcome.message = fault;
-                return outcome;
-            }
+            if (const char *fault = m_hooks->checkInput(static_cast<int>(readStatus), sample))
+                return endInFault(kFlagDeviceError, fault);
         }
 
         const double yRefNext = m_reference.at(k + 1, t + ts);
@@ -211,16 +214,8 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         m_controller.fillSample(sample);
         if (m_hooks) {
             if (const char *fault = m_hooks->checkOutput(u, sample)) {
-                sample.flags |= kFlagSafeOutput;
-                sample.u = m_io.safeOutput();
-                m_controller.overrideLastInput(sample.u);
-                m_io.write(t, sample.u);
-                m_io.goSafe();
-                m_sink.consume(sample);
-                outcome.end = LoopOutcome::End::Fault;
-                outcome.cycles = k + 1;
-                outcome.message = fault;
-                return outcome;
+                m_controller.overrideLastInput(m_io.safeOutput());
+                return endInFault(0, fault);
             }
         }
         if (m_hooks) {
