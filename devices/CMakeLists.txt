@@ -3,6 +3,15 @@ add_library(riasmc_device STATIC device.cpp device.h latest_value.h)
 target_include_directories(riasmc_device PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_device PRIVATE riasmc_warnings)
 
+# Shared by the device simulators and the Qt-free device programs: the one first-order test
+# plant (needs only the header core/plant.h) and the one option parser.
+add_library(riasmc_device_common STATIC
+  common/first_order_plant.cpp common/first_order_plant.h
+  common/option_parser.cpp common/option_parser.h)
+target_include_directories(riasmc_device_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_device_common PRIVATE riasmc_warnings)
+set_target_properties(riasmc_device_common PROPERTIES AUTOMOC OFF)
+
 # The Qt plugin interface (header only) for backends and the loader.
 add_library(riasmc_device_plugin INTERFACE)
 target_link_libraries(riasmc_device_plugin INTERFACE riasmc_device Qt6::Core)

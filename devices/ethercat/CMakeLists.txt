@@ -24,15 +24,14 @@ add_library(riasmc_ethercat_sim STATIC
   sim/virtual_esc.cpp sim/virtual_esc.h
   sim/sii_image.cpp sim/sii_image.h
   sim/virtual_terminal.cpp sim/virtual_terminal.h
-  sim/first_order_plant.cpp sim/first_order_plant.h
   sim/virtual_segment.cpp sim/virtual_segment.h
   sim/segment_server.cpp sim/segment_server.h
 )
-target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat riasmc_device_common PRIVATE riasmc_warnings)
 set_target_properties(riasmc_ethercat_sim PROPERTIES AUTOMOC OFF)
 
 add_executable(riasmc-ethercat-sim sim/sim_main.cpp)
-target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_warnings)
+target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_device_common riasmc_warnings)
 set_target_properties(riasmc-ethercat-sim PROPERTIES AUTOMOC OFF)
 target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
 # --plant sma: the SMA model of core/sma_plant.h, when riasmc_core carries it. Only the

@@ -40,15 +40,15 @@ target_include_directories(riasmc_device_serial PRIVATE ${CMAKE_CURRENT_SOURCE_D
 add_library(riasmc_serial_sim STATIC
   sim/serial_simulator.cpp sim/serial_simulator.h
   sim/pseudo_terminal.cpp sim/pseudo_terminal.h
-  sim/lag_plant.cpp sim/lag_plant.h
 )
 target_include_directories(riasmc_serial_sim PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec Threads::Threads PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec riasmc_device_common Threads::Threads
+  PRIVATE riasmc_warnings)
 set_target_properties(riasmc_serial_sim PROPERTIES AUTOMOC OFF)
 
 add_executable(riasmc-serial-sim sim/sim_main.cpp)
-target_link_libraries(riasmc-serial-sim PRIVATE riasmc_serial_sim riasmc_warnings)
+target_link_libraries(riasmc-serial-sim PRIVATE riasmc_serial_sim riasmc_device_common riasmc_warnings)
 set_target_properties(riasmc-serial-sim PROPERTIES AUTOMOC OFF)
 target_compile_definitions(riasmc-serial-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
 set(RIASMC_SERIAL_SIM_SMA OFF)

@@ -28,3 +28,7 @@ add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)
 add_test(NAME tst_plugin_path_secure
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${FAKE_PLUGIN_DIR})
 set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+# devices/common: the one first-order test plant and the option parser of the simulators.
+riasmc_add_qtest(tst_device_common SOURCES tst_device_common.cpp LIBS riasmc_device_common
+  LABELS devices TIMEOUT 30)

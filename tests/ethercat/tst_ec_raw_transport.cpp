@@ -4,11 +4,11 @@
 // pair with it, disappear when the process exits; nothing is sent anywhere else. Without the
 // privileges for that (or without iproute2) the tests skip and say why.
 
+#include "devices/common/first_order_plant.h"
 #include "devices/ethercat/ec_ethernet.h"
 #include "devices/ethercat/ec_master.h"
 #include "devices/ethercat/ec_raw_transport.h"
 #include "devices/ethercat/ethercat_device.h"
-#include "devices/ethercat/sim/first_order_plant.h"
 #include "devices/ethercat/sim/segment_server.h"
 #include "devices/ethercat/sim/virtual_segment.h"
 #include "paced_loop.h"
@@ -244,7 +244,8 @@ void TestEcRawTransport::closedLoopOverVeth()
 {
     if (!m_skip.isEmpty())
         QSKIP(qPrintable(m_skip));
-    VirtualSegment segment(SegmentConfig(), std::make_unique<FirstOrderPlant>(0.02, 0.5, 0.001));
+    VirtualSegment segment(SegmentConfig(), std::make_unique<riasmc::dev::FirstOrderPlant>(
+                                                0.02, 0.5, 0.001, 0.0, "m", "A"));
     auto serverTransport = std::make_unique<EcRawTransport>();
     QVERIFY(serverTransport->open(kSegment));
     SegmentServer server(segment, std::move(serverTransport));

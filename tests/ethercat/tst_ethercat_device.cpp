@@ -4,9 +4,9 @@
 // mid-run (SM watchdog after a gap in the frames, and forced), lost frames counted, and the
 // device watchdog tripping after the configured number of lost cycles.
 
+#include "devices/common/first_order_plant.h"
 #include "devices/ethercat/ec_protocol.h"
 #include "devices/ethercat/ethercat_device.h"
-#include "devices/ethercat/sim/first_order_plant.h"
 #include "ethercat_test_rig.h"
 #include "paced_loop.h"
 
@@ -51,7 +51,7 @@ dev::Settings settingsFor(int port, double period)
 
 std::unique_ptr<riasmc::Plant> testPlant()
 {
-    return std::make_unique<FirstOrderPlant>(kPlantGain, 0.5, 0.001);
+    return std::make_unique<riasmc::dev::FirstOrderPlant>(kPlantGain, 0.5, 0.001, 0.0, "m", "A");
 }
 
 QString states(VirtualSegment &seg)

@@ -3,9 +3,9 @@
 // with its refusal codes, the SM watchdog, and the coupling EL4102 -> plant -> EL3102.
 // Time is passed explicitly, so nothing here depends on the wall clock.
 
+#include "devices/common/first_order_plant.h"
 #include "devices/ethercat/ec_frame.h"
 #include "devices/ethercat/ec_protocol.h"
-#include "devices/ethercat/sim/first_order_plant.h"
 #include "devices/ethercat/sim/virtual_segment.h"
 
 #include <QtTest>
@@ -573,7 +573,8 @@ void TestVirtualSegment::outputsDrivePlantAndInputsReadIt()
     SegmentConfig cfg;
     cfg.viGain = 0.04;
     cfg.potGain = 0.001;
-    VirtualSegment seg(cfg, std::make_unique<FirstOrderPlant>(0.02, 0.5, 0.001));
+    VirtualSegment seg(
+        cfg, std::make_unique<riasmc::dev::FirstOrderPlant>(0.02, 0.5, 0.001, 0.0, "m", "A"));
     configureGood(seg);
     for (std::uint16_t target : {kStatePreOp, kStateSafeOp, kStateOp})
         write16(seg, Cmd::BWR, 0, reg::kAlControl, target, 0.0);

@@ -2,11 +2,11 @@
 // plant) served over UDP on loopback or raw Ethernet on one end of a veth pair.
 // Run `riasmc-ethercat-sim --help` for the options.
 
-#include "core/cli_args.h"
+#include "devices/common/first_order_plant.h"
+#include "devices/common/option_parser.h"
 #include "devices/ethercat/ec_protocol.h"
 #include "devices/ethercat/ec_raw_transport.h"
 #include "devices/ethercat/ec_udp_transport.h"
-#include "devices/ethercat/sim/first_order_plant.h"
 #include "devices/ethercat/sim/segment_server.h"
 #include "devices/ethercat/sim/virtual_segment.h"
 
@@ -20,12 +20,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 using namespace riasmc::ec;
 using namespace riasmc::ec::sim;
+using riasmc::dev::OptionParser;
 
 namespace {
 
@@ -62,41 +64,14 @@ const char *kUsage =
     "  --status S             print the terminals' states every S seconds (default 1, 0: never)\n"
     "  --help, --version      (every option also as --opt=value)\n";
 
-[[noreturn]] void usageError(const std::string &message)
+std::string kindOf(const std::string &name, TerminalKind *kind)
 {
-    std::fprintf(stderr, "riasmc-ethercat-sim: %s\n(see --help)\n", message.c_str());
-    std::exit(2);
-}
-
-double number(const std::string &opt, const std::string &text, double lo, double hi)
-{
-    char *end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end || !(v >= lo && v <= hi))
-        usageError(opt + " " + text + " is invalid: expected a number in [" + std::to_string(lo) +
-                   ", " + std::to_string(hi) + "]");
-    return v;
-}
-
-long integer(const std::string &opt, const std::string &text, long lo, long hi)
-{
-    char *end = nullptr;
-    const long v = std::strtol(text.c_str(), &end, 0);
-    if (text.empty() || *end || v < lo || v > hi)
-        usageError(opt + " " + text + " is invalid: expected an integer in " + std::to_string(lo) +
-                   ".." + std::to_string(hi));
-    return v;
-}
-
-TerminalKind kindOf(const std::string &opt, const std::string &name)
-{
-    if (name == "EK1100")
-        return TerminalKind::EK1100;
-    if (name == "EL4102")
-        return TerminalKind::EL4102;
-    if (name == "EL3102")
-        return TerminalKind::EL3102;
-    usageError(opt + " " + name + " is invalid: expected EK1100, EL4102 or EL3102");
+    for (TerminalKind k : {TerminalKind::EK1100, TerminalKind::EL4102, TerminalKind::EL3102})
+        if (name == toString(k)) {
+            *kind = k;
+            return {};
+        }
+    return "expected EK1100, EL4102 or EL3102";
 }
 
 } // namespace
@@ -113,107 +88,91 @@ int main(int argc, char **argv)
     double duration = 0.0;
     double statusEvery = 1.0;
     int priority = 0;
-    riasmc::cli::Argv split(argc, argv); // "--opt=value" is "--opt value"
-    argc = split.argc();
-    argv = split.argv();
-    for (int i = 1; i < argc; ++i) {
-        const std::string opt = argv[i];
-        if (opt == "--help" || opt == "-h") {
-            std::fputs(kUsage, stdout);
-            return 0;
-        }
-        if (opt == "--version") {
-            std::printf("riasmc-ethercat-sim %s\n", RIASMC_VERSION);
-            return 0;
-        }
-        if (i + 1 >= argc)
-            usageError(opt == "" ? "empty option" : opt + " needs a value or is unknown");
-        const std::string val = argv[++i];
-        if (opt == "--udp")
-            udp = val;
-        else if (opt == "--raw")
-            raw = val;
-        else if (opt == "--plant") {
-            if (val != "first-order" && val != "sma")
-                usageError("--plant " + val + " is invalid: expected first-order or sma");
-            plantType = val;
-        } else if (opt == "--plant-gain")
-            plantGain = number(opt, val, -10.0, 10.0);
-        else if (opt == "--plant-tau")
-            plantTau = number(opt, val, 1e-4, 1e4);
-        else if (opt == "--load-kg")
-            loadKg = number(opt, val, 0.0, 10.0);
-        else if (opt == "--vi-gain")
-            cfg.viGain = number(opt, val, 1e-6, 10.0);
-        else if (opt == "--pot-gain")
-            cfg.potGain = number(opt, val, -1.0, 1.0);
-        else if (opt == "--pot-zero")
-            cfg.potZeroVolts = number(opt, val, -10.0, 10.0);
-        else if (opt == "--output-channel")
-            cfg.outputChannel = static_cast<int>(integer(opt, val, 1, 2));
-        else if (opt == "--input-channel")
-            cfg.inputChannel = static_cast<int>(integer(opt, val, 1, 2));
-        else if (opt == "--remove") {
-            const TerminalKind k = kindOf(opt, val);
-            bool removed = false;
-            for (auto it = cfg.terminals.begin(); it != cfg.terminals.end(); ++it)
-                if (*it == k) {
-                    cfg.terminals.erase(it);
-                    removed = true;
-                    break;
-                }
-            if (!removed)
-                usageError("--remove " + val + ": no such terminal left on the segment");
-        } else if (opt == "--product") {
-            const auto eq = val.find('=');
-            if (eq == std::string::npos)
-                usageError("--product " + val +
-                           " is invalid: expected POS=CODE, e.g. 3=0x0C1E3053");
-            const int pos = static_cast<int>(integer(opt, val.substr(0, eq), 1, 64));
-            cfg.productOverrides[pos] =
-                static_cast<std::uint32_t>(integer(opt, val.substr(eq + 1), 1, 0xFFFFFFFFL));
-        } else if (opt == "--drop-prob")
-            cfg.dropProbability = number(opt, val, 0.0, 1.0);
-        else if (opt == "--drop-window") {
-            const auto c = val.find(':');
-            if (c == std::string::npos)
-                usageError("--drop-window " + val + " is invalid: expected T0:T1 in seconds");
-            cfg.dropWindowStart = number(opt, val.substr(0, c), 0.0, 1e6);
-            cfg.dropWindowEnd = number(opt, val.substr(c + 1), cfg.dropWindowStart, 1e6);
-        } else if (opt == "--force-error") {
-            const auto at = val.find('@');
-            if (at == std::string::npos)
-                usageError("--force-error " + val + " is invalid: expected POS@T[:CODE]");
-            cfg.forceErrorPosition = static_cast<int>(integer(opt, val.substr(0, at), 1, 64));
-            std::string rest = val.substr(at + 1);
-            const auto c = rest.find(':');
-            if (c != std::string::npos) {
-                cfg.forceErrorCode =
-                    static_cast<std::uint16_t>(integer(opt, rest.substr(c + 1), 1, 0xFFFF));
-                rest = rest.substr(0, c);
+    OptionParser parser("riasmc-ethercat-sim", kUsage, RIASMC_VERSION);
+    parser.text("--udp", &udp);
+    parser.text("--raw", &raw);
+    parser.choice("--plant", {"first-order", "sma"}, &plantType);
+    parser.number("--plant-gain", -10.0, 10.0, &plantGain);
+    parser.number("--plant-tau", 1e-4, 1e4, &plantTau);
+    parser.number("--load-kg", 0.0, 10.0, &loadKg);
+    parser.number("--vi-gain", 1e-6, 10.0, &cfg.viGain);
+    parser.number("--pot-gain", -1.0, 1.0, &cfg.potGain);
+    parser.number("--pot-zero", -10.0, 10.0, &cfg.potZeroVolts);
+    parser.integer("--output-channel", 1, 2, [&](long long n) { cfg.outputChannel = int(n); });
+    parser.integer("--input-channel", 1, 2, [&](long long n) { cfg.inputChannel = int(n); });
+    parser.custom("--remove", [&](const std::string &val) {
+        TerminalKind k{};
+        if (std::string error = kindOf(val, &k); !error.empty())
+            return error;
+        for (auto it = cfg.terminals.begin(); it != cfg.terminals.end(); ++it)
+            if (*it == k) {
+                cfg.terminals.erase(it);
+                return std::string();
             }
-            cfg.forceErrorAt = number(opt, rest, 0.0, 1e6);
-        } else if (opt == "--seed")
-            cfg.seed = static_cast<std::uint32_t>(integer(opt, val, 0, 0x7FFFFFFF));
-        else if (opt == "--priority")
-            priority = static_cast<int>(integer(opt, val, 0, 99));
-        else if (opt == "--duration")
-            duration = number(opt, val, 0.0, 1e7);
-        else if (opt == "--status")
-            statusEvery = number(opt, val, 0.0, 3600.0);
-        else
-            usageError("unknown option " + opt);
-    }
+        return std::string("no such terminal left on the segment");
+    });
+    parser.custom("--product", [&](const std::string &val) {
+        const auto eq = val.find('=');
+        long long pos = 0, code = 0;
+        if (eq == std::string::npos ||
+            !OptionParser::checkInteger(val.substr(0, eq), 1, 64, &pos).empty() ||
+            !OptionParser::checkInteger(val.substr(eq + 1), 1, 0xFFFFFFFFLL, &code).empty())
+            return std::string("expected POS=CODE (POS 1..64, CODE 1..0xFFFFFFFF), e.g. "
+                               "3=0x0C1E3053");
+        cfg.productOverrides[static_cast<int>(pos)] = static_cast<std::uint32_t>(code);
+        return std::string();
+    });
+    parser.number("--drop-prob", 0.0, 1.0, &cfg.dropProbability);
+    parser.custom("--drop-window", [&](const std::string &val) {
+        const auto c = val.find(':');
+        double t0 = 0.0, t1 = 0.0;
+        if (c == std::string::npos ||
+            !OptionParser::checkNumber(val.substr(0, c), 0.0, 1e6, &t0).empty() ||
+            !OptionParser::checkNumber(val.substr(c + 1), t0, 1e6, &t1).empty())
+            return std::string("expected T0:T1 in seconds, 0 <= T0 <= T1 <= 1e+06");
+        cfg.dropWindowStart = t0;
+        cfg.dropWindowEnd = t1;
+        return std::string();
+    });
+    parser.custom("--force-error", [&](const std::string &val) {
+        const auto at = val.find('@');
+        const std::string syntax =
+            "expected POS@T[:CODE] (POS 1..64, T in [0, 1e+06] s, CODE 1..0xFFFF)";
+        long long pos = 0, code = cfg.forceErrorCode;
+        if (at == std::string::npos ||
+            !OptionParser::checkInteger(val.substr(0, at), 1, 64, &pos).empty())
+            return syntax;
+        std::string rest = val.substr(at + 1);
+        const auto c = rest.find(':');
+        if (c != std::string::npos) {
+            if (!OptionParser::checkInteger(rest.substr(c + 1), 1, 0xFFFF, &code).empty())
+                return syntax;
+            rest = rest.substr(0, c);
+        }
+        if (!OptionParser::checkNumber(rest, 0.0, 1e6, &cfg.forceErrorAt).empty())
+            return syntax;
+        cfg.forceErrorPosition = static_cast<int>(pos);
+        cfg.forceErrorCode = static_cast<std::uint16_t>(code);
+        return std::string();
+    });
+    parser.integer("--seed", 0, 0x7FFFFFFF, [&](long long n) { cfg.seed = std::uint32_t(n); });
+    parser.integer("--priority", 0, 99, [&](long long n) { priority = int(n); });
+    parser.number("--duration", 0.0, 1e7, &duration);
+    parser.number("--status", 0.0, 3600.0, &statusEvery);
+    if (const std::optional<int> status = parser.parse(argc, argv))
+        return *status;
 
     if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
-        usageError("--force-error " + std::to_string(cfg.forceErrorPosition) +
-                   "@...: the segment has " + std::to_string(cfg.terminals.size()) +
-                   " terminals (valid positions: 1.." + std::to_string(cfg.terminals.size()) + ")");
+        return parser.fail("--force-error " + std::to_string(cfg.forceErrorPosition) +
+                           "@...: the segment has " + std::to_string(cfg.terminals.size()) +
+                           " terminals (valid positions: 1.." +
+                           std::to_string(cfg.terminals.size()) + ")");
     for (const auto &[pos, code] : cfg.productOverrides)
         if (pos > static_cast<int>(cfg.terminals.size()))
-            usageError("--product " + std::to_string(pos) + "=...: the segment has " +
-                       std::to_string(cfg.terminals.size()) + " terminals (valid positions: 1.." +
-                       std::to_string(cfg.terminals.size()) + ")");
+            return parser.fail("--product " + std::to_string(pos) + "=...: the segment has " +
+                               std::to_string(cfg.terminals.size()) +
+                               " terminals (valid positions: 1.." +
+                               std::to_string(cfg.terminals.size()) + ")");
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
@@ -224,14 +183,16 @@ int main(int argc, char **argv)
         try {
             plant = std::make_unique<riasmc::SmaPlant>(params);
         } catch (const std::exception &e) {
-            usageError(std::string("--plant sma: ") + e.what());
+            return parser.fail(std::string("--plant sma: ") + e.what());
         }
 #else
-        usageError("--plant sma: this build has no SMA plant (core/sma_plant.h was not built "
-                   "into riasmc_core); use --plant first-order");
+        return parser.fail(
+            "--plant sma: this build has no SMA plant (core/sma_plant.h was not built "
+            "into riasmc_core); use --plant first-order");
 #endif
     } else {
-        plant = std::make_unique<FirstOrderPlant>(plantGain, plantTau, 0.001);
+        plant = std::make_unique<riasmc::dev::FirstOrderPlant>(plantGain, plantTau, 0.001, 0.0, "m",
+                                                               "A");
     }
     VirtualSegment segment(cfg, std::move(plant));
 
@@ -250,11 +211,15 @@ int main(int argc, char **argv)
     } else {
         const auto c = udp.rfind(':');
         if (c == std::string::npos)
-            usageError("--udp " + udp + " is invalid: expected HOST:PORT, e.g. 127.0.0.1:34980");
+            return parser.fail("--udp " + OptionParser::quoted(udp) +
+                               " is invalid: expected HOST:PORT, e.g. 127.0.0.1:34980");
         const std::string host = udp.substr(0, c);
-        const int port = static_cast<int>(integer("--udp", udp.substr(c + 1), 0, 65535));
+        long long port = 0;
+        if (std::string e = OptionParser::checkInteger(udp.substr(c + 1), 0, 65535, &port);
+            !e.empty())
+            return parser.fail("--udp " + OptionParser::quoted(udp) + " is invalid: port " + e);
         auto t = std::make_unique<EcUdpTransport>();
-        if (auto r = t->openServer(host, port); !r) {
+        if (auto r = t->openServer(host, static_cast<int>(port)); !r) {
             std::fprintf(stderr, "riasmc-ethercat-sim: %s\n", r.message.c_str());
             return 1;
         }

@@ -1,6 +1,6 @@
 #include "devices/ethercat/sim/virtual_segment.h"
 
-#include "devices/ethercat/sim/first_order_plant.h"
+#include "devices/common/first_order_plant.h"
 
 #include <array>
 #include <cstring>
@@ -11,7 +11,7 @@ VirtualSegment::VirtualSegment(SegmentConfig config, std::unique_ptr<riasmc::Pla
     : m_config(std::move(config)), m_plant(std::move(plant)), m_rng(m_config.seed)
 {
     if (!m_plant)
-        m_plant = std::make_unique<FirstOrderPlant>();
+        m_plant = std::make_unique<riasmc::dev::FirstOrderPlant>(0.02, 0.5, 0.001, 0.0, "m", "A");
     m_terminals.reserve(m_config.terminals.size());
     for (std::size_t i = 0; i < m_config.terminals.size(); ++i) {
         const auto it = m_config.productOverrides.find(static_cast<int>(i + 1));

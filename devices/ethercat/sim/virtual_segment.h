@@ -64,7 +64,8 @@ struct SegmentStats
 class VirtualSegment
 {
 public:
-    /// plant: null gives FirstOrderPlant with its defaults.
+    /// plant: null gives the first-order stand-in for the SMA wire (devices/common/
+    /// first_order_plant.h): K = 0.02 m/A (0.4 A -> 8 mm), tau = 0.5 s, period 1 ms.
     explicit VirtualSegment(SegmentConfig config = SegmentConfig(),
                             std::unique_ptr<riasmc::Plant> plant = nullptr);
 

@@ -1,7 +1,7 @@
 #include "devices/serial/sim/serial_simulator.h"
 
+#include "devices/common/first_order_plant.h"
 #include "devices/serial/codec/device_endpoint.h"
-#include "devices/serial/sim/lag_plant.h"
 #include "devices/serial/sim/pseudo_terminal.h"
 
 #include <algorithm>
@@ -197,7 +197,7 @@ SerialSimulator::SerialSimulator(SimulatorOptions options, std::unique_ptr<riasm
     : m_options(std::move(options)), m_plant(std::move(plant))
 {
     if (!m_plant)
-        m_plant = std::make_unique<LagPlant>(0.1, 1.0, 0.005, 0.0);
+        m_plant = std::make_unique<riasmc::dev::FirstOrderPlant>(1.0, 0.1, 0.005);
     m_output.store(m_options.info.safeOutput);
 }
 

@@ -5,9 +5,10 @@
 // It opens a pty pair (PseudoTerminal), runs the device side of the protocol
 // (DeviceEndpoint, the same code as the AVR firmware) in its own thread with a poll(2) loop
 // on absolute CLOCK_MONOTONIC deadlines (SCHED_FIFO when allowed), and drives a plant
-// (riasmc::Plant; the built-in LagPlant unless another is given) with the output the endpoint
-// applies: the plant advances once per plant sample period, and a MEASUREMENT of plant.output()
-// goes out once per device sample period (default 200 Hz, changed by SET_RATE).
+// (riasmc::Plant; unless another is given, the first-order lag of
+// devices/common/first_order_plant.h) with the output the endpoint applies: the plant
+// advances once per plant sample period, and a MEASUREMENT of plant.output() goes out once
+// per device sample period (default 200 Hz, changed by SET_RATE).
 //
 // Fault injection (SimulatorOptions), to test a host against a bad link:
 //  - garbage bursts of random bytes (may contain 0x00) written between frames;
@@ -76,7 +77,7 @@ struct AppliedOutput
 class SerialSimulator
 {
 public:
-    /// `plant` may be null: a LagPlant (tau 0.1 s, gain 1, 5 ms) is used.
+    /// `plant` may be null: a first-order lag (tau 0.1 s, gain 1, 5 ms) is used.
     explicit SerialSimulator(SimulatorOptions options = {},
                              std::unique_ptr<riasmc::Plant> plant = nullptr);
     ~SerialSimulator();

@@ -3,8 +3,8 @@
 // The first line on standard output is "PTY /dev/pts/N": open that path as the serial port
 // (device.port). The device runs until SIGINT/SIGTERM or --duration, then prints a summary.
 
-#include "core/cli_args.h"
-#include "devices/serial/sim/lag_plant.h"
+#include "devices/common/first_order_plant.h"
+#include "devices/common/option_parser.h"
 #include "devices/serial/sim/serial_simulator.h"
 
 #ifdef RIASMC_SERIAL_SIM_HAVE_SMA
@@ -17,10 +17,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
 using namespace riasmc::serial;
+using riasmc::dev::FirstOrderPlant;
+using riasmc::dev::OptionParser;
 
 namespace {
 
@@ -31,52 +34,35 @@ void onSignal(int)
     g_stop.store(true);
 }
 
-void usage(FILE *to)
-{
-    std::fprintf(
-        to,
-        "usage: riasmc-serial-sim [options]\n"
-        "A RIASMC serial-protocol device on a pseudo-terminal. The first output line is\n"
-        "'PTY /dev/pts/N', the port to open.\n\n"
-        "  --plant lag|sma        plant model (default lag%s)\n"
-        "  --tau S                lag time constant in s (default 0.1)\n"
-        "  --rate HZ              default sample rate announced in INFO (default 200)\n"
-        "  --duration S           exit after S seconds (default: run until a signal)\n"
-        "  --seed N               random seed of the fault injection (default 1)\n"
-        "  --garbage RATE         bursts of random bytes per second (default 0)\n"
-        "  --garbage-bytes N      longest burst (default 24)\n"
-        "  --drop P               probability of dropping a MEASUREMENT (default 0)\n"
-        "  --truncate P           probability of truncating a MEASUREMENT (default 0)\n"
-        "  --delay MS             delay MEASUREMENT frames by MS milliseconds\n"
-        "  --delay-probability P  probability that a MEASUREMENT is delayed (default 1)\n"
-        "  --corrupt-rx P         per received byte, probability of a flipped bit\n"
-        "  --silent START,DUR     send nothing from START for DUR seconds\n"
-        "  --hangup T             close the pty master at T seconds (cable pulled)\n"
-        "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
-        "  --mute                 never answer (an absent device)\n"
-        "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
-        "                         reset and bootloader when its port opens)\n"
-        "  --help, --version      (every option also as --opt=value)\n",
+const char *const kUsage =
+    "usage: riasmc-serial-sim [options]\n"
+    "A RIASMC serial-protocol device on a pseudo-terminal. The first output line is\n"
+    "'PTY /dev/pts/N', the port to open.\n\n"
+    "  --plant lag|sma        plant model (default lag"
 #ifdef RIASMC_SERIAL_SIM_HAVE_SMA
-        "; sma = the SMA wire rig, output m, input A"
+    "; sma = the SMA wire rig, output m, input A"
 #else
-        "; sma not built in this configuration"
+    "; sma not built in this configuration"
 #endif
-    );
-}
-
-bool parseDouble(const char *option, const char *text, double min, double max, double *out)
-{
-    char *end = nullptr;
-    const double v = std::strtod(text, &end);
-    if (!end || *end != '\0' || !(v >= min && v <= max)) {
-        std::fprintf(stderr, "riasmc-serial-sim: %s %s is invalid: expected a number in [%g, %g]\n",
-                     option, text, min, max);
-        return false;
-    }
-    *out = v;
-    return true;
-}
+    ")\n"
+    "  --tau S                lag time constant in s (default 0.1)\n"
+    "  --rate HZ              default sample rate announced in INFO (default 200)\n"
+    "  --duration S           exit after S seconds (default: run until a signal)\n"
+    "  --seed N               random seed of the fault injection (default 1)\n"
+    "  --garbage RATE         bursts of random bytes per second (default 0)\n"
+    "  --garbage-bytes N      longest burst (default 24)\n"
+    "  --drop P               probability of dropping a MEASUREMENT (default 0)\n"
+    "  --truncate P           probability of truncating a MEASUREMENT (default 0)\n"
+    "  --delay MS             delay MEASUREMENT frames by MS milliseconds\n"
+    "  --delay-probability P  probability that a MEASUREMENT is delayed (default 1)\n"
+    "  --corrupt-rx P         per received byte, probability of a flipped bit\n"
+    "  --silent START,DUR     send nothing from START for DUR seconds\n"
+    "  --hangup T             close the pty master at T seconds (cable pulled)\n"
+    "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
+    "  --mute                 never answer (an absent device)\n"
+    "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
+    "                         reset and bootloader when its port opens)\n"
+    "  --help, --version      (every option also as --opt=value)\n";
 
 } // namespace
 
@@ -86,122 +72,58 @@ int main(int argc, char **argv)
     std::string plantType = "lag";
     double tau = 0.1;
     double duration = -1.0;
-    riasmc::cli::Argv split(argc, argv); // "--opt=value" is "--opt value"
-    argc = split.argc();
-    argv = split.argv();
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        auto value = [&](const char *name) -> const char * {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "riasmc-serial-sim: %s needs a value\n", name);
-                std::exit(2);
+    OptionParser parser("riasmc-serial-sim", kUsage, RIASMC_VERSION);
+    parser.choice("--plant", {"lag", "sma"}, &plantType);
+    parser.number("--tau", 1e-4, 1e4, &tau);
+    parser.custom("--rate", [&](const std::string &v) {
+        InfoMessage &info = options.info;
+        long long hz = 0;
+        const bool integer = OptionParser::checkInteger(v, 1, 1000, &hz).empty();
+        for (std::uint8_t r = 0; integer && r < info.rateCount; ++r)
+            if (info.rates[r] == hz) {
+                info.defaultRateHz = static_cast<std::uint16_t>(hz);
+                return std::string();
             }
-            return argv[++i];
-        };
-        double d = 0.0;
-        if (arg == "--help" || arg == "-h") {
-            usage(stdout);
-            return 0;
-        } else if (arg == "--version") {
-            std::printf("riasmc-serial-sim %s\n", RIASMC_VERSION);
-            return 0;
-        } else if (arg == "--plant") {
-            plantType = value("--plant");
-            if (plantType != "lag" && plantType != "sma") {
-                std::fprintf(stderr,
-                             "riasmc-serial-sim: --plant %s is invalid: expected lag or sma\n",
-                             plantType.c_str());
-                return 2;
-            }
-        } else if (arg == "--tau") {
-            if (!parseDouble("--tau", value("--tau"), 1e-4, 1e4, &tau))
-                return 2;
-        } else if (arg == "--rate") {
-            if (!parseDouble("--rate", value("--rate"), 1, 1000, &d))
-                return 2;
-            options.info.defaultRateHz = static_cast<std::uint16_t>(d);
-            bool listed = false;
-            for (std::uint8_t r = 0; r < options.info.rateCount; ++r)
-                listed = listed || options.info.rates[r] == options.info.defaultRateHz;
-            if (!listed || d != static_cast<double>(options.info.defaultRateHz)) {
-                std::fprintf(stderr,
-                             "riasmc-serial-sim: --rate %g is invalid: expected one of 50, 100, "
-                             "200, 500, 1000\n",
-                             d);
-                return 2;
-            }
-        } else if (arg == "--duration") {
-            if (!parseDouble("--duration", value("--duration"), 0, 1e9, &duration))
-                return 2;
-        } else if (arg == "--seed") {
-            if (!parseDouble("--seed", value("--seed"), 0, 4294967295.0, &d))
-                return 2;
-            options.seed = static_cast<std::uint32_t>(d);
-        } else if (arg == "--garbage") {
-            if (!parseDouble("--garbage", value("--garbage"), 0, 10000,
-                             &options.garbageBurstsPerSecond))
-                return 2;
-        } else if (arg == "--garbage-bytes") {
-            if (!parseDouble("--garbage-bytes", value("--garbage-bytes"), 1, 256, &d))
-                return 2;
-            options.garbageBurstMaxBytes = static_cast<int>(d);
-        } else if (arg == "--drop") {
-            if (!parseDouble("--drop", value("--drop"), 0, 1, &options.dropProbability))
-                return 2;
-        } else if (arg == "--truncate") {
-            if (!parseDouble("--truncate", value("--truncate"), 0, 1, &options.truncateProbability))
-                return 2;
-        } else if (arg == "--delay") {
-            if (!parseDouble("--delay", value("--delay"), 0, 60000, &options.delayMs))
-                return 2;
-        } else if (arg == "--delay-probability") {
-            if (!parseDouble("--delay-probability", value("--delay-probability"), 0, 1,
-                             &options.delayProbability))
-                return 2;
-        } else if (arg == "--corrupt-rx") {
-            if (!parseDouble("--corrupt-rx", value("--corrupt-rx"), 0, 1,
-                             &options.rxCorruptProbability))
-                return 2;
-        } else if (arg == "--silent") {
-            const std::string v = value("--silent");
-            const auto comma = v.find(',');
-            if (comma == std::string::npos ||
-                !parseDouble("--silent START", v.substr(0, comma).c_str(), 0, 1e9,
-                             &options.silentStart) ||
-                !parseDouble("--silent DUR", v.substr(comma + 1).c_str(), 0, 1e9,
-                             &options.silentDuration)) {
-                std::fprintf(stderr,
-                             "riasmc-serial-sim: --silent %s is invalid: expected START,DURATION "
-                             "in seconds\n",
-                             v.c_str());
-                return 2;
-            }
-        } else if (arg == "--boot-delay") {
-            if (!parseDouble("--boot-delay", value("--boot-delay"), 0, 60000, &options.bootDelayMs))
-                return 2;
-        } else if (arg == "--hangup") {
-            if (!parseDouble("--hangup", value("--hangup"), 0, 1e9, &options.hangupAt))
-                return 2;
-        } else if (arg == "--protocol") {
-            const std::string v = value("--protocol");
-            unsigned major = 0, minor = 0;
-            if (std::sscanf(v.c_str(), "%u.%u", &major, &minor) != 2 || major > 255 ||
-                minor > 255) {
-                std::fprintf(stderr,
-                             "riasmc-serial-sim: --protocol %s is invalid: expected MAJOR.MINOR, "
-                             "each 0..255\n",
-                             v.c_str());
-                return 2;
-            }
-            options.info.protocolVersion = static_cast<std::uint16_t>(major << 8 | minor);
-        } else if (arg == "--mute") {
-            options.mute = true;
-        } else {
-            std::fprintf(stderr, "riasmc-serial-sim: unknown option %s (see --help)\n",
-                         arg.c_str());
-            return 2;
-        }
-    }
+        std::string list;
+        for (std::uint8_t r = 0; r < info.rateCount; ++r)
+            list += (r ? ", " : "") + std::to_string(info.rates[r]);
+        return "expected one of " + list;
+    });
+    parser.number("--duration", 0, 1e9, &duration);
+    parser.integer("--seed", 0, 4294967295LL,
+                   [&](long long n) { options.seed = static_cast<std::uint32_t>(n); });
+    parser.number("--garbage", 0, 10000, &options.garbageBurstsPerSecond);
+    parser.integer("--garbage-bytes", 1, 256,
+                   [&](long long n) { options.garbageBurstMaxBytes = static_cast<int>(n); });
+    parser.number("--drop", 0, 1, &options.dropProbability);
+    parser.number("--truncate", 0, 1, &options.truncateProbability);
+    parser.number("--delay", 0, 60000, &options.delayMs);
+    parser.number("--delay-probability", 0, 1, &options.delayProbability);
+    parser.number("--corrupt-rx", 0, 1, &options.rxCorruptProbability);
+    parser.custom("--silent", [&](const std::string &v) {
+        const auto comma = v.find(',');
+        if (comma == std::string::npos ||
+            !OptionParser::checkNumber(v.substr(0, comma), 0, 1e9, &options.silentStart).empty() ||
+            !OptionParser::checkNumber(v.substr(comma + 1), 0, 1e9, &options.silentDuration)
+                 .empty())
+            return std::string("expected START,DURATION in seconds, each in [0, 1e+09]");
+        return std::string();
+    });
+    parser.number("--boot-delay", 0, 60000, &options.bootDelayMs);
+    parser.number("--hangup", 0, 1e9, &options.hangupAt);
+    parser.custom("--protocol", [&](const std::string &v) {
+        const auto dot = v.find('.');
+        long long major = 0, minor = 0;
+        if (dot == std::string::npos ||
+            !OptionParser::checkInteger(v.substr(0, dot), 0, 255, &major).empty() ||
+            !OptionParser::checkInteger(v.substr(dot + 1), 0, 255, &minor).empty())
+            return std::string("expected MAJOR.MINOR, each 0..255");
+        options.info.protocolVersion = static_cast<std::uint16_t>(major << 8 | minor);
+        return std::string();
+    });
+    parser.flag("--mute", &options.mute);
+    if (const std::optional<int> status = parser.parse(argc, argv))
+        return *status;
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
@@ -218,17 +140,11 @@ int main(int argc, char **argv)
         std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", "m");
         std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", "A");
 #else
-        std::fprintf(stderr, "riasmc-serial-sim: --plant sma is not available in this build "
-                             "(core/sma_plant was not part of riasmc_core); use --plant lag\n");
-        return 2;
+        return parser.fail("--plant sma is not available in this build (core/sma_plant was not "
+                           "part of riasmc_core); use --plant lag");
 #endif
     } else {
-        try {
-            plant = std::make_unique<LagPlant>(tau, 1.0, 0.005, 0.0);
-        } catch (const std::exception &e) {
-            std::fprintf(stderr, "riasmc-serial-sim: %s\n", e.what());
-            return 2;
-        }
+        plant = std::make_unique<FirstOrderPlant>(1.0, tau, 0.005); // tau checked above
     }
 
     SerialSimulator sim(options, std::move(plant));
