@@ -57,3 +57,24 @@ set_tests_properties(tst_serial_cli PROPERTIES RUN_SERIAL TRUE)
 riasmc_add_qtest(tst_serial_hostile SOURCES tst_serial_hostile.cpp hostile_device.h
   ../common/tuner_process.h LIBS riasmc_serial_sim LABELS serial TIMEOUT 180)
 add_dependencies(tst_serial_hostile riasmc-tuner riasmc_device_serial)
+
+# The firmware itself in simavr (Debian libsimavr-dev): tests/serial/avr_board.* is the
+# harness, the ELF comes from serial_firmware_build (a fixture), the host is the plugin.
+find_path(RIASMC_SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
+find_library(RIASMC_SIMAVR_LIBRARY simavr)
+if(RIASMC_SIMAVR_INCLUDE_DIR AND RIASMC_SIMAVR_LIBRARY AND RIASMC_AVR_GXX AND RIASMC_AVR_OBJCOPY
+   AND RIASMC_AVR_SIZE)
+  riasmc_add_qtest(tst_serial_avr SOURCES tst_serial_avr.cpp avr_board.cpp avr_board.h
+    LIBS riasmc_device_plugin riasmc_serial_sim ${RIASMC_SIMAVR_LIBRARY}
+    LABELS "serial;firmware" TIMEOUT 180)
+  target_include_directories(tst_serial_avr SYSTEM PRIVATE ${RIASMC_SIMAVR_INCLUDE_DIR})
+  target_compile_definitions(tst_serial_avr PRIVATE
+    RIASMC_AVR_FIRMWARE_ELF="${CMAKE_CURRENT_BINARY_DIR}/firmware/riasmc_serial_fw.elf")
+  add_dependencies(tst_serial_avr riasmc_device_serial)
+  set_tests_properties(serial_firmware_build PROPERTIES FIXTURES_SETUP avr_firmware)
+  set_tests_properties(tst_serial_avr PROPERTIES FIXTURES_REQUIRED avr_firmware RUN_SERIAL TRUE)
+else()
+  add_test(NAME tst_serial_avr COMMAND sh -c
+    "echo 'simavr or avr-g++ not found: firmware-in-simavr test SKIPPED (apt-get install libsimavr-dev gcc-avr avr-libc binutils-avr, then re-run cmake)'; exit 77")
+  set_tests_properties(tst_serial_avr PROPERTIES SKIP_RETURN_CODE 77 LABELS "serial;firmware")
+endif()
