@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <poll.h>
@@ -55,6 +56,7 @@ void errorsOnly(avr_t *, const int level, const char *format, va_list ap)
 struct AvrBoard::Sim
 {
     avr_t *avr = nullptr;
+    elf_firmware_t firmware{}; // what elf_read_firmware allocated, freed with the board
     riasmc::serial::PseudoTerminal pty;
     int inotifyFd = -1;
     std::unique_ptr<riasmc::dev::FirstOrderPlant> plant;
@@ -66,6 +68,21 @@ struct AvrBoard::Sim
     double plantTime = 0.0;           // board time the plant has reached (this boot)
     avr_irq_t *uartInput = nullptr;
     avr_irq_t *adc0 = nullptr;
+
+    ~Sim()
+    {
+        if (avr) {
+            avr_terminate(avr);
+            std::free(avr); // simavr 1.6 has no avr_free(): the instance is one malloc
+        }
+        std::free(firmware.flash);
+        std::free(firmware.eeprom);
+        std::free(firmware.fuse);
+        std::free(firmware.lockbits);
+        for (std::uint32_t i = 0; firmware.symbol && i < firmware.symbolcount; ++i)
+            std::free(firmware.symbol[i]);
+        std::free(firmware.symbol);
+    }
 
     double boardTime() const
     {
@@ -135,8 +152,7 @@ bool AvrBoard::start(std::string *error)
     m_sim = std::make_unique<Sim>();
     Sim &s = *m_sim;
     avr_global_logger_set(errorsOnly);
-    elf_firmware_t firmware;
-    std::memset(&firmware, 0, sizeof firmware);
+    elf_firmware_t &firmware = s.firmware;
     std::vector<char> path(m_options.firmware.begin(), m_options.firmware.end());
     path.push_back('\0');
     if (elf_read_firmware(path.data(), &firmware) != 0)
@@ -192,10 +208,6 @@ void AvrBoard::stop()
         if (m_sim->inotifyFd >= 0)
             ::close(m_sim->inotifyFd);
         m_sim->pty.close();
-        if (m_sim->avr) {
-            avr_terminate(m_sim->avr);
-            // simavr 1.6 has no avr_free(); the MCU instance stays allocated until exit.
-        }
         m_sim.reset();
     }
 }
