@@ -12,6 +12,7 @@
 #include <arpa/inet.h>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -38,7 +39,70 @@ private slots:
     void silentSegmentGivesClearMessage();
     void emptyDatagramFloodIsNotATimeout();
     void startUpResetsDistributedClocks();
+    void startUpWaitsForSlowSlaves();
 };
+
+// Terminals far slower than the defaults: the master must poll the EEPROM busy bit and AL
+// status rather than assume instant transitions (the simulator refuses a request made before
+// the previous one was carried out, and shows stale EEPROM data while busy:
+// tst_virtual_segment's requestWithoutWaitingIsRefused and eepromStaysBusyForItsReadTime).
+void TestEcMaster::startUpWaitsForSlowSlaves()
+{
+    SegmentConfig cfg;
+    cfg.timing.eepromRead = 0.002;
+    cfg.timing.initToPreOp = 0.100;
+    cfg.timing.preOpToSafeOp = 0.300;
+    cfg.timing.safeOpToOp = 0.200;
+    cfg.timing.stepDown = 0.050;
+    UdpSegmentRig rig(cfg);
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
+    m.setEepromTimeoutMs(200);
+    using Clock = std::chrono::steady_clock;
+    auto seconds = [](Clock::time_point since) {
+        return std::chrono::duration<double>(Clock::now() - since).count();
+    };
+    auto r = m.scan();
+    QVERIFY2(r.ok, r.message.c_str());
+    const std::uint32_t products[] = {kProductEK1100, kProductEL4102, kProductEL3102};
+    for (int i = 0; i < 3; ++i) {
+        const EcSlave &s = m.slaves()[static_cast<std::size_t>(i)];
+        QCOMPARE(s.vendor, kVendorBeckhoff);
+        QCOMPARE(s.product, products[i]); // the SII read right despite the slow EEPROM
+        QCOMPARE(s.name, std::string(terminalName(products[i])));
+        QVERIFY2(rig.segment().eepromBusyReads(i + 1) > 0, "the master polled the busy bit");
+    }
+    QCOMPARE(m.slaves()[2].inputBytes(), 6);
+    auto t0 = Clock::now();
+    r = m.configureMailboxes();
+    QVERIFY2(r.ok, r.message.c_str());
+    const double preop = seconds(t0);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStatePreOp));
+    t0 = Clock::now();
+    r = m.mapProcessData();
+    QVERIFY2(r.ok, r.message.c_str());
+    const double safeop = seconds(t0);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateSafeOp));
+    t0 = Clock::now();
+    r = m.goOperational();
+    QVERIFY2(r.ok, r.message.c_str());
+    const double op = seconds(t0);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateOp));
+    // It waited as long as the terminals took (and returned only when they were there).
+    QVERIFY2(preop >= 0.100 && safeop >= 0.300 && op >= 0.200,
+             qPrintable(QString("%1 %2 %3").arg(preop).arg(safeop).arg(op)));
+    qInfo("PREOP after %.0f ms, SAFEOP after %.0f ms, OP after %.0f ms", preop * 1e3, safeop * 1e3,
+          op * 1e3);
+    r = m.stop();
+    QVERIFY2(r.ok, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
 
 void TestEcMaster::startUpResetsDistributedClocks()
 {

@@ -1,7 +1,9 @@
 // The virtual segment's datagram engine and terminal firmware, frame by frame:
 // hand-computed frames for the ADP and WKC rules, the EEPROM interface, the AL state machine
 // with its refusal codes, the SM watchdog, and the coupling EL4102 -> plant -> EL3102.
-// Time is passed explicitly, so nothing here depends on the wall clock.
+// Time is passed explicitly, so nothing here depends on the wall clock. Most tests run the
+// terminals with zero-time firmware; the timed model (state changes and EEPROM reads that
+// take milliseconds) has its own tests.
 
 #include "devices/common/first_order_plant.h"
 #include "devices/ethercat/ec_frame.h"
@@ -17,6 +19,15 @@ using namespace riasmc::ec;
 using namespace riasmc::ec::sim;
 
 namespace {
+
+/// The default segment with zero-time firmware: each request is carried out within its
+/// frame, each EEPROM read with the next frame (the timed model has tests of its own).
+SegmentConfig instantConfig()
+{
+    SegmentConfig c;
+    c.timing = SlaveTiming::instant();
+    return c;
+}
 
 QByteArray run(VirtualSegment &seg, QByteArray frame, double t = 0.0)
 {
@@ -49,10 +60,10 @@ int write16(VirtualSegment &seg, Cmd cmd, std::uint16_t adp, std::uint16_t ado, 
     return dg(seg, cmd, adp, ado, d, t);
 }
 
-std::uint16_t read16(VirtualSegment &seg, std::uint16_t station, std::uint16_t ado)
+std::uint16_t read16(VirtualSegment &seg, std::uint16_t station, std::uint16_t ado, double t = 0.0)
 {
     std::vector<std::uint8_t> d(2);
-    dg(seg, Cmd::FPRD, station, ado, d);
+    dg(seg, Cmd::FPRD, station, ado, d, t);
     return getU16(d.data());
 }
 
@@ -130,11 +141,14 @@ private slots:
     void smWatchdogDropsToSafeOpError();
     void outputsDrivePlantAndInputsReadIt();
     void faultInjection();
+    void stateChangesTakeTheirTime();
+    void requestWithoutWaitingIsRefused();
+    void eepromStaysBusyForItsReadTime();
 };
 
 void TestVirtualSegment::broadcastReadCountsSlavesAndIncrementsAdp()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     // BRD 0x0000, 2 bytes: header 0x100E | 07 01 0000 0000 0200 0000 | 0000 | 0000
     const QByteArray out = run(seg, QByteArray::fromHex("0e10"
                                                         "0701"
@@ -153,7 +167,9 @@ void TestVirtualSegment::broadcastReadCountsSlavesAndIncrementsAdp()
                                      "0000"
                                      "1100"
                                      "0300"));
-    VirtualSegment two(SegmentConfig{{TerminalKind::EK1100, TerminalKind::EL3102}, {}});
+    SegmentConfig twoTerminals = instantConfig();
+    twoTerminals.terminals = {TerminalKind::EK1100, TerminalKind::EL3102};
+    VirtualSegment two(twoTerminals);
     const QByteArray out2 = run(two, QByteArray::fromHex("0e10"
                                                          "0701"
                                                          "0000"
@@ -174,7 +190,7 @@ void TestVirtualSegment::broadcastReadCountsSlavesAndIncrementsAdp()
 
 void TestVirtualSegment::autoIncrementAddressesTheSlaveAtItsPosition()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     // APWR ADP = -1 (position 2), 0x0010 = 0x1002
     const QByteArray out = run(seg, QByteArray::fromHex("0e10"
                                                         "0202"
@@ -232,7 +248,7 @@ void TestVirtualSegment::autoIncrementAddressesTheSlaveAtItsPosition()
 
 void TestVirtualSegment::fixedAddressMatchesStationOnly()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     // FPRD 0x1003 @0x0010: ADP unchanged, WKC 1, data = 0x1003
     QCOMPARE(run(seg, QByteArray::fromHex("0e10"
@@ -277,7 +293,7 @@ void TestVirtualSegment::fixedAddressMatchesStationOnly()
 
 void TestVirtualSegment::readWriteCommandCountsThree()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     // FPRW 0x1002 @0x0012: returns the old alias (0) and writes 0x0077; WKC +1 read +2 write.
     QCOMPARE(run(seg, QByteArray::fromHex("0e10"
@@ -321,7 +337,7 @@ void TestVirtualSegment::readWriteCommandCountsThree()
 
 void TestVirtualSegment::readOnlyRegistersIgnoreWrites()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     const std::uint16_t before = read16(seg, 0x1002, reg::kAlStatus);
     QCOMPARE(write16(seg, Cmd::FPWR, 0x1002, reg::kAlStatus, 0x0008), 1);
@@ -339,7 +355,7 @@ void TestVirtualSegment::readOnlyRegistersIgnoreWrites()
 
 void TestVirtualSegment::logicalReadWriteThroughFmmus()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     configureGood(seg);
     // LRW logical 0, 10 bytes: EL4102 writes 0..3 (+2), EL3102 reads 4..9 (+1) -> WKC 3.
     const QByteArray lrw = QByteArray::fromHex("1610"
@@ -374,7 +390,7 @@ void TestVirtualSegment::logicalReadWriteThroughFmmus()
 
 void TestVirtualSegment::severalDatagramsInOneFrame()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     // FPRD 0x1001 @0x0010 (M bit) + BRD 0x0130 (AL status of all, INIT = 1)
     const QByteArray out = run(seg, QByteArray::fromHex("1c10"
@@ -411,7 +427,7 @@ void TestVirtualSegment::severalDatagramsInOneFrame()
 
 void TestVirtualSegment::eepromReadsTheSiiImage()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     for (const auto &[station, product] : std::vector<std::pair<std::uint16_t, std::uint32_t>>{
              {0x1001, kProductEK1100}, {0x1002, kProductEL4102}, {0x1003, kProductEL3102}}) {
@@ -438,7 +454,7 @@ void TestVirtualSegment::eepromReadsTheSiiImage()
 
 void TestVirtualSegment::invalidStateChangesAreRefused()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     // INIT -> SAFEOP directly: refused, INIT + ERR, code 0x0011.
     write16(seg, Cmd::FPWR, 0x1001, reg::kAlControl, kStateSafeOp);
@@ -460,7 +476,7 @@ void TestVirtualSegment::invalidStateChangesAreRefused()
 
 void TestVirtualSegment::mailboxConfigurationIsChecked()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     // EL4102 without mailbox SMs: INIT -> PREOP refused with 0x0016.
     write16(seg, Cmd::FPWR, 0x1002, reg::kAlControl, kStatePreOp);
@@ -509,7 +525,7 @@ void TestVirtualSegment::processDataConfigurationIsChecked()
     QFETCH(int, smControl);
     QFETCH(bool, fmmu);
     QFETCH(int, expectedCode);
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     assignStations(seg);
     const auto st = static_cast<std::uint16_t>(station);
     auto sm0 = smBytes(0x1000, 128, 0x26, true);
@@ -540,7 +556,7 @@ void TestVirtualSegment::processDataConfigurationIsChecked()
 
 void TestVirtualSegment::smWatchdogDropsToSafeOpError()
 {
-    VirtualSegment seg;
+    VirtualSegment seg(instantConfig());
     configureGood(seg);
     for (std::uint16_t target : {kStatePreOp, kStateSafeOp, kStateOp})
         QCOMPARE(write16(seg, Cmd::BWR, 0, reg::kAlControl, target, 1.0), 3);
@@ -570,7 +586,7 @@ void TestVirtualSegment::smWatchdogDropsToSafeOpError()
 
 void TestVirtualSegment::outputsDrivePlantAndInputsReadIt()
 {
-    SegmentConfig cfg;
+    SegmentConfig cfg = instantConfig();
     cfg.viGain = 0.04;
     cfg.potGain = 0.001;
     VirtualSegment seg(
@@ -602,7 +618,7 @@ void TestVirtualSegment::outputsDrivePlantAndInputsReadIt()
 
 void TestVirtualSegment::faultInjection()
 {
-    SegmentConfig cfg;
+    SegmentConfig cfg = instantConfig();
     cfg.productOverrides[3] = 0x0C1E3099;
     cfg.terminals = {TerminalKind::EK1100, TerminalKind::EL4102, TerminalKind::EL3102};
     VirtualSegment seg(cfg);
@@ -621,7 +637,7 @@ void TestVirtualSegment::faultInjection()
     QCOMPARE(dg(seg, Cmd::BRD, 0, 0, d, 3.0), 3);
     QCOMPARE(seg.stats().framesDropped, std::uint64_t(1));
     // Forced error at 0.5 s after the first OP.
-    SegmentConfig forced;
+    SegmentConfig forced = instantConfig();
     forced.forceErrorPosition = 2;
     forced.forceErrorAt = 0.5;
     forced.forceErrorCode = alcode::kSmWatchdog;
@@ -645,6 +661,78 @@ void TestVirtualSegment::faultInjection()
     QCOMPARE(dg(f, Cmd::LRW, 0, 0, img, 10.52), 2);
     std::vector<std::uint8_t> st(2);
     QCOMPARE(dg(f, Cmd::FPRD, 0x1003, reg::kAlStatus, st, 10.52), 0);
+}
+
+void TestVirtualSegment::stateChangesTakeTheirTime()
+{
+    SegmentConfig cfg; // the default, realistic timing
+    const SlaveTiming t = cfg.timing;
+    QVERIFY(t.initToPreOp >= 0.001 && t.preOpToSafeOp >= 0.01 && t.safeOpToOp >= 0.005);
+    VirtualSegment seg(cfg);
+    configureGood(seg);
+    write16(seg, Cmd::BWR, 0, reg::kAlControl, kStatePreOp, 1.0);
+    // Until the firmware is done, AL status shows the old state.
+    QCOMPARE(read16(seg, 0x1002, reg::kAlStatus, 1.0), std::uint16_t(kStateInit));
+    QCOMPARE(read16(seg, 0x1002, reg::kAlStatus, 1.0 + 0.9 * t.initToPreOp),
+             std::uint16_t(kStateInit));
+    QCOMPARE(read16(seg, 0x1002, reg::kAlStatus, 1.0 + 1.1 * t.initToPreOp),
+             std::uint16_t(kStatePreOp));
+    write16(seg, Cmd::BWR, 0, reg::kAlControl, kStateSafeOp, 2.0);
+    QCOMPARE(read16(seg, 0x1003, reg::kAlStatus, 2.0 + 0.9 * t.preOpToSafeOp),
+             std::uint16_t(kStatePreOp));
+    // Time passing without frames counts too (advance()).
+    seg.advance(2.0 + 1.1 * t.preOpToSafeOp);
+    QCOMPARE(seg.alStatus(3), std::uint8_t(kStateSafeOp));
+    write16(seg, Cmd::BWR, 0, reg::kAlControl, kStateOp, 3.0);
+    QCOMPARE(read16(seg, 0x1002, reg::kAlStatus, 3.0 + 0.9 * t.safeOpToOp),
+             std::uint16_t(kStateSafeOp));
+    QCOMPARE(read16(seg, 0x1002, reg::kAlStatus, 3.0 + 1.1 * t.safeOpToOp),
+             std::uint16_t(kStateOp));
+    QCOMPARE(seg.firstOpTime(), 3.0 + 1.1 * t.safeOpToOp);
+}
+
+void TestVirtualSegment::requestWithoutWaitingIsRefused()
+{
+    // A master that assumes INIT -> PREOP is instant asks for SAFEOP right away: the newer
+    // request replaces the pending one, and INIT -> SAFEOP is refused (0x0011).
+    VirtualSegment seg{SegmentConfig()};
+    configureGood(seg);
+    write16(seg, Cmd::BWR, 0, reg::kAlControl, kStatePreOp, 1.0);
+    write16(seg, Cmd::BWR, 0, reg::kAlControl, kStateSafeOp, 1.0001);
+    seg.advance(1.1);
+    QCOMPARE(seg.alStatus(2), std::uint8_t(kStateInit | kAlErrorFlag));
+    QCOMPARE(seg.alStatusCode(2), alcode::kInvalidStateChange);
+}
+
+void TestVirtualSegment::eepromStaysBusyForItsReadTime()
+{
+    SegmentConfig cfg;
+    cfg.timing.eepromRead = 0.002;
+    VirtualSegment seg(cfg);
+    assignStations(seg);
+    auto command = [&](std::uint32_t word, double t) {
+        std::vector<std::uint8_t> c(6, 0);
+        putU16(c.data(), eeprom::kCmdRead);
+        putU32(c.data() + 2, word);
+        return dg(seg, Cmd::FPWR, 0x1003, reg::kEepromControl, c, t);
+    };
+    auto data32 = [&](double t) {
+        std::vector<std::uint8_t> d(4);
+        dg(seg, Cmd::FPRD, 0x1003, reg::kEepromData, d, t);
+        return getU32(d.data());
+    };
+    QCOMPARE(command(sii::kVendor, 1.0), 1);
+    QVERIFY(read16(seg, 0x1003, reg::kEepromControl, 1.001) & eeprom::kBusy);
+    QCOMPARE(data32(1.001), 0u); // not there yet: a master must wait for the busy bit
+    QCOMPARE(command(sii::kProduct, 1.0015), 1); // while busy: ignored
+    QVERIFY(!(read16(seg, 0x1003, reg::kEepromControl, 1.0021) & eeprom::kBusy));
+    QCOMPARE(data32(1.0021), kVendorBeckhoff);
+    QVERIFY(seg.eepromBusyReads(3) >= 1);
+    // The next read, waited for: the product code.
+    QCOMPARE(command(sii::kProduct, 1.003), 1);
+    QVERIFY(read16(seg, 0x1003, reg::kEepromControl, 1.004) & eeprom::kBusy);
+    QVERIFY(!(read16(seg, 0x1003, reg::kEepromControl, 1.0051) & eeprom::kBusy));
+    QCOMPARE(data32(1.0051), kProductEL3102);
 }
 
 QTEST_GUILESS_MAIN(TestVirtualSegment)

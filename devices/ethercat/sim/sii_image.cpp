@@ -83,6 +83,24 @@ const char *toString(TerminalKind kind)
     return "?";
 }
 
+const char *toString(El3102Pdo pdo)
+{
+    switch (pdo) {
+    case El3102Pdo::Legacy:
+        return "legacy";
+    case El3102Pdo::Standard:
+        return "standard";
+    case El3102Pdo::Unknown:
+        return "unknown";
+    }
+    return "?";
+}
+
+int el3102BytesPerChannel(El3102Pdo pdo)
+{
+    return pdo == El3102Pdo::Legacy ? 3 : 4;
+}
+
 std::uint32_t productCodeOf(TerminalKind kind)
 {
     switch (kind) {
@@ -109,7 +127,7 @@ std::uint8_t siiChecksum(const std::vector<std::uint16_t> &words)
 }
 
 std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t productCode,
-                                         const TerminalLayout &layout)
+                                         const TerminalLayout &layout, El3102Pdo pdoLayout)
 {
     if (productCode == 0)
         productCode = productCodeOf(kind);
@@ -178,9 +196,24 @@ std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t produc
 
     if (kind == TerminalKind::EL3102) {
         Category tx{sii::kCatTxPdo, {}};
-        pdo(tx, 0x1A00, 3, {{0x3101, 1, 5, 8}, {0x3101, 2, 3, 16}});
-        pdo(tx, 0x1A01, 3, {{0x3102, 1, 5, 8}, {0x3102, 2, 3, 16}});
-        pdo(tx, 0x1A02, 0xFF, {{0x6000, 1, 6, 16}, {0x6000, 0x11, 3, 16}}); // not assigned
+        auto standard = [](std::uint16_t object) {
+            // BOOL (1) bits, BIT2 (0x31) limits, a 7-bit gap (index 0), INT16 value.
+            return std::vector<PdoEntry>{
+                {object, 0x01, 1, 1},    {object, 0x02, 1, 1}, {object, 0x03, 0x31, 2},
+                {object, 0x05, 0x31, 2}, {object, 0x07, 1, 1}, {0x0000, 0x00, 0, 7},
+                {object, 0x0F, 1, 1},    {object, 0x10, 1, 1}, {object, 0x11, 3, 16}};
+        };
+        if (pdoLayout == El3102Pdo::Legacy) {
+            pdo(tx, 0x1A00, 3, {{0x3101, 1, 5, 8}, {0x3101, 2, 3, 16}});
+            pdo(tx, 0x1A01, 3, {{0x3102, 1, 5, 8}, {0x3102, 2, 3, 16}});
+            pdo(tx, 0x1A02, 0xFF, standard(0x6000)); // listed, not assigned
+        } else if (pdoLayout == El3102Pdo::Standard) {
+            pdo(tx, 0x1A00, 0xFF, {{0x3101, 1, 5, 8}, {0x3101, 2, 3, 16}}); // not assigned
+            pdo(tx, 0x1A02, 3, standard(0x6000));
+            pdo(tx, 0x1A04, 3, standard(0x6010));
+        } else {
+            pdo(tx, 0x1A10, 3, {{0x2000, 1, 7, 32}, {0x2000, 2, 7, 32}}); // UDINT, vendor
+        }
         append(w, tx);
     } else {
         Category rx{sii::kCatRxPdo, {}};

@@ -20,10 +20,15 @@ VirtualEsc::VirtualEsc(std::vector<std::uint16_t> sii) : m_sii(std::move(sii))
     setU16(reg::kEepromControl, eeprom::kRead8Bytes);
 }
 
-void VirtualEsc::beginFrame()
+void VirtualEsc::beginFrame(double now)
 {
-    if (m_eepromBusy) {
+    m_frameTime = now;
+    if (m_eepromBusy && now >= m_eepromDoneAt) {
         m_eepromBusy = false;
+        for (std::uint32_t i = 0; m_eepromWord < m_sii.size() && i < 4; ++i) {
+            const std::uint32_t w = m_eepromWord + i;
+            putU16(m_mem.data() + reg::kEepromData + 2 * i, w < m_sii.size() ? m_sii[w] : 0xFFFF);
+        }
         setU16(reg::kEepromControl,
                static_cast<std::uint16_t>(u16(reg::kEepromControl) & ~eeprom::kBusy));
     }
@@ -91,6 +96,9 @@ bool VirtualEsc::writableByEcat(std::uint32_t a) const
 
 void VirtualEsc::ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const
 {
+    if (m_eepromBusy && address <= reg::kEepromControl + 1u &&
+        address + length > reg::kEepromControl)
+        ++m_eepromBusyReads;
     for (std::uint32_t i = 0; i < length; ++i) {
         const std::uint32_t a = address + i;
         out[i] = a < kMemorySize ? m_mem[a] : 0;
@@ -186,6 +194,12 @@ int VirtualEsc::ecatLogical(std::uint32_t address, std::uint8_t *data, std::uint
 
 void VirtualEsc::eepromCommand(std::uint16_t value)
 {
+    if (m_eepromBusy) {
+        ++m_eepromIgnoredCommands; // a command while busy: ignored, as by a real ESC
+        setU16(reg::kEepromControl,
+               static_cast<std::uint16_t>(eeprom::kRead8Bytes | eeprom::kBusy));
+        return;
+    }
     std::uint16_t status = eeprom::kRead8Bytes;
     if ((value & eeprom::kCmdMask) == 0) {
         setU16(reg::kEepromControl, status); // clears the error bits
@@ -193,19 +207,18 @@ void VirtualEsc::eepromCommand(std::uint16_t value)
     }
     if ((value & eeprom::kCmdMask) == eeprom::kCmdRead) {
         const std::uint32_t word = getU32(m_mem.data() + reg::kEepromAddress);
-        if (word >= m_sii.size()) {
+        if (word >= m_sii.size())
             status |= eeprom::kAckError;
-        } else {
-            for (std::uint32_t i = 0; i < 4; ++i) {
-                const std::uint16_t w = word + i < m_sii.size() ? m_sii[word + i] : 0xFFFF;
-                putU16(m_mem.data() + reg::kEepromData + 2 * i, w);
-            }
-        }
+        else
+            m_eepromWord = word; // the words appear in 0x0508 when the read is done
     } else {
         status |= eeprom::kAckError; // write/reload are not supported by this emulation
     }
     status |= eeprom::kBusy;
     m_eepromBusy = true;
+    m_eepromDoneAt = m_frameTime + m_eepromReadTime;
+    if (status & eeprom::kAckError)
+        m_eepromWord = 0x7FFFFFFF; // nothing to load: the data registers keep the old words
     setU16(reg::kEepromControl, status);
 }
 

@@ -8,9 +8,11 @@
 //    EEPROM data 0x0508-0x050F, SM status byte (offset 5) and PDI control byte (offset 7);
 //  - SM start/length/control (offsets 0-5) are writable only while the SM is disabled
 //    (activate bit 0 clear before the datagram);
-//  - EEPROM: a write of cmd 0x0100 to 0x0502 loads 4 words (8 bytes, status bit 6) from the
-//    word address at 0x0504 into 0x0508; busy (bit 15) stays set until the next frame; an
-//    address beyond the image sets the ACK/command error bit 13; writing 0 clears errors;
+//  - EEPROM: a write of cmd 0x0100 to 0x0502 reads 4 words (8 bytes, status bit 6) from the
+//    word address at 0x0504; busy (bit 15) stays set for the read time (setEepromReadTime(),
+//    at least until the next frame) and only then do the words appear in 0x0508 (until
+//    then it holds the previous read's); a command while busy is ignored; an address beyond
+//    the image sets the ACK/command error bit 13; writing 0 clears errors;
 //  - logical access goes through active FMMUs (byte granular) and reaches the physical
 //    memory only inside an enabled SM of the right direction (outputs: ECAT writes, inputs:
 //    ECAT reads), so a wrongly configured SM gives a lower working counter.
@@ -32,8 +34,14 @@ public:
 
     explicit VirtualEsc(std::vector<std::uint16_t> sii);
 
-    /// Start of a frame: EEPROM commands of the previous frame complete.
-    void beginFrame();
+    /// Start of a frame at time `now` (s): an EEPROM read whose time has passed completes.
+    void beginFrame(double now);
+    /// How long one EEPROM read keeps the busy bit set (s; 0: until the next frame).
+    void setEepromReadTime(double seconds) { m_eepromReadTime = seconds; }
+    /// Reads of 0x0502 that saw the EEPROM busy (a master polling it), and commands written
+    /// while it was busy (ignored).
+    int eepromBusyReads() const { return m_eepromBusyReads; }
+    int eepromIgnoredCommands() const { return m_eepromIgnoredCommands; }
 
     /// ECAT reads/writes of physical memory (APxx, FPxx, Bxx). Out-of-range bytes read 0.
     void ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const;
@@ -84,6 +92,12 @@ private:
     std::array<std::uint8_t, kMemorySize> m_mem{};
     std::vector<std::uint16_t> m_sii;
     bool m_eepromBusy = false;
+    double m_frameTime = 0.0;
+    double m_eepromReadTime = 0.0;
+    double m_eepromDoneAt = 0.0;
+    std::uint32_t m_eepromWord = 0;
+    mutable int m_eepromBusyReads = 0;
+    int m_eepromIgnoredCommands = 0;
     bool m_alControlWritten = false;
     bool m_outputsWritten = false;
 };

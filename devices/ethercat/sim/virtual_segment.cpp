@@ -16,7 +16,8 @@ VirtualSegment::VirtualSegment(SegmentConfig config, std::unique_ptr<riasmc::Pla
     for (std::size_t i = 0; i < m_config.terminals.size(); ++i) {
         const auto it = m_config.productOverrides.find(static_cast<int>(i + 1));
         m_terminals.emplace_back(m_config.terminals[i],
-                                 it == m_config.productOverrides.end() ? 0u : it->second);
+                                 it == m_config.productOverrides.end() ? 0u : it->second,
+                                 TerminalLayout(), m_config.timing, m_config.el3102Pdo);
     }
     for (VirtualTerminal &t : m_terminals) {
         if (!m_out && t.kind() == TerminalKind::EL4102)
@@ -173,7 +174,7 @@ bool VirtualSegment::processFrame(std::uint8_t *payload, std::size_t size, doubl
         return false;
     }
     for (VirtualTerminal &t : m_terminals)
-        t.beginFrame();
+        t.beginFrame(now);
     for (int i = 0; i < count; ++i)
         processDatagram(payload, views[static_cast<std::size_t>(i)], now);
     if (m_firstOp < 0.0 && !m_terminals.empty()) {
@@ -275,6 +276,12 @@ int VirtualSegment::watchdogTrips(int position) const
 {
     std::lock_guard<std::mutex> lock(m_mutex);
     return m_terminals.at(static_cast<std::size_t>(position - 1)).watchdogTrips();
+}
+
+int VirtualSegment::eepromBusyReads(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).esc().eepromBusyReads();
 }
 
 double VirtualSegment::firstOpTime() const

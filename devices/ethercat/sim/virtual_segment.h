@@ -17,7 +17,8 @@
 // time. Times given in SegmentConfig are seconds since the segment first reached OP.
 //
 // Time: every call passes `now` in seconds on one monotonic clock; the plant advances in
-// steps of its sample period to follow it; the SM watchdog runs on it.
+// steps of its sample period to follow it; the SM watchdog, EEPROM reads and state changes
+// (SegmentConfig::timing) run on it.
 //
 // Threading: all public methods are thread-safe (one mutex): a server thread processes frames
 // while a test or the program's main thread injects faults and reads the plant.
@@ -52,6 +53,8 @@ struct SegmentConfig
     double forceErrorAt = -1.0; ///< seconds since first OP
     std::uint16_t forceErrorCode = 0x001B;
     std::uint32_t seed = 1;
+    SlaveTiming timing;                      ///< how long EEPROM reads and state changes take
+    El3102Pdo el3102Pdo = El3102Pdo::Legacy; ///< the EL3102's PDO layout in its SII
 };
 
 struct SegmentStats
@@ -91,6 +94,8 @@ public:
     void setRegisterByte(int position, std::uint16_t address, std::uint8_t value);
     std::uint16_t alStatusCode(int position) const;
     int watchdogTrips(int position) const;
+    /// Reads of the EEPROM control register that found it busy (see VirtualEsc).
+    int eepromBusyReads(int position) const;
     /// The INT16 the master last wrote into an EL4102's outputs SM for channel 1..2 (what
     /// is on the wire, whether or not the terminal applies it).
     std::int16_t writtenOutput(int position, int channel) const;

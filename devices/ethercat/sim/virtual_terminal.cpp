@@ -7,10 +7,18 @@
 namespace riasmc::ec::sim {
 
 VirtualTerminal::VirtualTerminal(TerminalKind kind, std::uint32_t productOverride,
-                                 const TerminalLayout &layout)
-    : m_kind(kind), m_layout(layout), m_esc(buildSiiImage(kind, productOverride, layout))
+                                 const TerminalLayout &layout, const SlaveTiming &timing,
+                                 El3102Pdo pdo)
+    : m_kind(kind), m_layout(layout), m_timing(timing), m_pdo(pdo),
+      m_esc(buildSiiImage(kind, productOverride, layout, pdo))
 {
+    m_esc.setEepromReadTime(timing.eepromRead);
     publishStatus();
+}
+
+int VirtualTerminal::inputBytes() const
+{
+    return m_kind == TerminalKind::EL3102 ? kEl3102Channels * el3102BytesPerChannel(m_pdo) : 0;
 }
 
 void VirtualTerminal::publishStatus()
@@ -26,12 +34,13 @@ double VirtualTerminal::watchdogSeconds() const
     return m_esc.u16(reg::kSmWatchdogTime) * tick;
 }
 
-void VirtualTerminal::beginFrame()
+void VirtualTerminal::beginFrame(double now)
 {
-    m_esc.beginFrame();
+    m_esc.beginFrame(now);
     if (m_kind == TerminalKind::EL3102) {
-        std::uint8_t *p = m_esc.memory() + m_layout.inputs;
+        const int stride = el3102BytesPerChannel(m_pdo);
         for (int ch = 0; ch < 2; ++ch) {
+            std::uint8_t *p = m_esc.memory() + m_layout.inputs + stride * ch;
             const double v = m_inputVolts[ch];
             std::uint8_t status = 0;
             double c = std::round(v / kEl3102FullScaleVolts * kAnalogFullScaleCounts);
@@ -47,8 +56,16 @@ void VirtualTerminal::beginFrame()
                 c = 0.0;
                 status |= kEl3102Error;
             }
-            p[3 * ch] = status;
-            putI16(p + 3 * ch + 1, static_cast<std::int16_t>(c));
+            if (m_pdo == El3102Pdo::Legacy) {
+                p[0] = status;
+                putI16(p + 1, static_cast<std::int16_t>(c));
+            } else if (m_pdo == El3102Pdo::Standard) {
+                // 16 status bits: 0 underrange, 1 overrange, 6 error (0x6000:07).
+                putU16(p, status);
+                putI16(p + 2, static_cast<std::int16_t>(c));
+            } else {
+                putU32(p, static_cast<std::uint32_t>(static_cast<std::int32_t>(c) * 65536));
+            }
         }
     }
 }
@@ -76,6 +93,10 @@ void VirtualTerminal::afterAccess(double now)
 
 void VirtualTerminal::tick(double now)
 {
+    if (m_pending && now >= m_pendingAt) {
+        m_pending = false;
+        carryOut(m_pendingTarget, now);
+    }
     if (m_kind == TerminalKind::EL4102 && m_state == kStateOp && !m_error &&
         now - m_lastOutputWrite > watchdogSeconds()) {
         ++m_watchdogTrips;
@@ -90,6 +111,7 @@ void VirtualTerminal::forceError(std::uint16_t code)
         m_error = true;
         m_code = code;
         m_outputCounts[0] = m_outputCounts[1] = 0; // "default output" 0x80n0:13 = 0
+        m_pending = false;
         publishStatus();
     }
 }
@@ -98,6 +120,8 @@ void VirtualTerminal::powerCycle()
 {
     const VirtualEsc fresh(m_esc.sii());
     m_esc = fresh;
+    m_esc.setEepromReadTime(m_timing.eepromRead);
+    m_pending = false;
     m_state = kStateInit;
     m_error = false;
     m_code = alcode::kNoError;
@@ -164,6 +188,19 @@ std::uint16_t VirtualTerminal::checkProcessData() const
     return covered ? alcode::kNoError : wrongSize;
 }
 
+double VirtualTerminal::transitionTime(std::uint8_t target) const
+{
+    if (target == m_state)
+        return 0.0;
+    if (m_state == kStateInit && target == kStatePreOp)
+        return m_timing.initToPreOp;
+    if (m_state == kStatePreOp && target == kStateSafeOp)
+        return m_timing.preOpToSafeOp;
+    if (m_state == kStateSafeOp && target == kStateOp)
+        return m_timing.safeOpToOp;
+    return m_timing.stepDown; // a step down, or a refusal
+}
+
 void VirtualTerminal::request(std::uint16_t control, double now)
 {
     const std::uint8_t target = control & kAlStateMask;
@@ -174,6 +211,16 @@ void VirtualTerminal::request(std::uint16_t control, double now)
         publishStatus();
         return; // an error must be acknowledged first
     }
+    publishStatus();
+    // The firmware takes its time; a newer request replaces one not carried out yet.
+    m_pending = true;
+    m_pendingTarget = target;
+    m_pendingAt = now + transitionTime(target);
+    tick(now);
+}
+
+void VirtualTerminal::carryOut(std::uint8_t target, double now)
+{
     std::uint16_t refusal = alcode::kNoError;
     if (target == m_state) {
         // nothing to do

@@ -3,7 +3,10 @@
 // the AL state machine, the checks of the master's SM/FMMU settings on state requests, the
 // SM watchdog, and the copy of process data between the SM buffers and the analog I/O.
 //
-// State machine (AL control 0x0120 -> AL status 0x0130 / code 0x0134):
+// State machine (AL control 0x0120 -> AL status 0x0130 / code 0x0134). A real terminal's
+// firmware takes milliseconds to change state, so do these (SlaveTiming): a request is
+// carried out, or refused, only when its time has passed; until then AL status shows the old
+// state, and a newer request replaces a pending one. A master must poll AL status.
 //  - bit 4 of AL control (Error Ind Ack) clears the error bit and the code; while the error
 //    bit is set, requests without the acknowledge are ignored;
 //  - allowed: INIT->PREOP, PREOP->SAFEOP, SAFEOP->OP and any step down; other steps up are
@@ -20,8 +23,10 @@
 //    drops to SAFEOP+ERR (0x14) with code 0x001B.
 //
 // Analog I/O: EL4102 INT16 per channel, 0x7FFF = 10 V, negative values give 0 V (0..10 V
-// terminal); outputs are 0 V outside OP. EL3102: status U8 + INT16 per channel, 0x7FFF = 10 V,
-// under/overrange bits when the voltage leaves -10..+10 V.
+// terminal); outputs are 0 V outside OP. EL3102: per channel a status and an INT16 (0x7FFF =
+// 10 V), under/overrange bits when the voltage leaves -10..+10 V, laid out as its SII's
+// PDOs say (El3102Pdo: the legacy U8 status, the standard 16 status bits, or an unknown
+// vendor layout that carries no value a master knows).
 //
 // Threading: not thread-safe; the owning VirtualSegment serialises access.
 
@@ -33,22 +38,39 @@
 
 namespace riasmc::ec::sim {
 
+/// How long the terminal's firmware takes (s). The defaults are of the order real EtherCAT
+/// I/O terminals show: an EEPROM (I2C) read of 8 bytes in about a quarter millisecond, state
+/// changes in a few to a few tens of milliseconds. instant() is the old zero-time model for
+/// frame-by-frame tests (then EEPROM reads still end only with the next frame).
+struct SlaveTiming
+{
+    double eepromRead = 250e-6;
+    double initToPreOp = 0.005;
+    double preOpToSafeOp = 0.020;
+    double safeOpToOp = 0.010;
+    double stepDown = 0.002; ///< any request to a lower state, and a refusal
+    static SlaveTiming instant() { return {0.0, 0.0, 0.0, 0.0, 0.0}; }
+};
+
 class VirtualTerminal
 {
 public:
     VirtualTerminal(TerminalKind kind, std::uint32_t productOverride = 0,
-                    const TerminalLayout &layout = TerminalLayout());
+                    const TerminalLayout &layout = TerminalLayout(),
+                    const SlaveTiming &timing = SlaveTiming(), El3102Pdo pdo = El3102Pdo::Legacy);
 
     TerminalKind kind() const { return m_kind; }
     VirtualEsc &esc() { return m_esc; }
     const VirtualEsc &esc() const { return m_esc; }
 
-    /// Before the frame passes: inputs into the SM buffer, EEPROM completion.
-    void beginFrame();
+    /// Before the frame passes at time `now`: inputs into the SM buffer, EEPROM completion.
+    void beginFrame(double now);
     /// After each datagram touched this ESC: AL control requests, output latching.
     void afterAccess(double now);
-    /// Time-driven work: the SM watchdog.
+    /// Time-driven work: a pending state change whose time has come, the SM watchdog.
     void tick(double now);
+    /// Whether a state change is under way (requested, not yet carried out).
+    bool transitionPending() const { return m_pending; }
     /// Fault injection: the terminal drops to SAFEOP+ERR with the given code (if it was in
     /// SAFEOP or OP), outputs to 0.
     void forceError(std::uint16_t code);
@@ -61,7 +83,7 @@ public:
     std::uint16_t alStatusCode() const { return m_code; }
 
     int outputBytes() const { return m_kind == TerminalKind::EL4102 ? 4 : 0; }
-    int inputBytes() const { return m_kind == TerminalKind::EL3102 ? 6 : 0; }
+    int inputBytes() const;
     /// EL4102: the voltage at channel ch (1..2) now (0 outside OP or after the watchdog).
     double outputVolts(int channel) const;
     /// EL3102: the voltage seen by channel ch (1..2).
@@ -75,6 +97,8 @@ public:
 
 private:
     void request(std::uint16_t control, double now);
+    void carryOut(std::uint8_t target, double now);
+    double transitionTime(std::uint8_t target) const;
     std::uint16_t checkMailbox() const;
     std::uint16_t checkProcessData() const;
     void publishStatus();
@@ -82,6 +106,11 @@ private:
 
     TerminalKind m_kind;
     TerminalLayout m_layout;
+    SlaveTiming m_timing;
+    El3102Pdo m_pdo;
+    bool m_pending = false;
+    std::uint8_t m_pendingTarget = 0;
+    double m_pendingAt = 0.0;
     VirtualEsc m_esc;
     std::uint8_t m_state = kStateInit;
     bool m_error = false;
