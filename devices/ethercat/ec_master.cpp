@@ -66,6 +66,30 @@ std::string EcSlave::describeState() const
     return s;
 }
 
+std::string EcSlave::describePdos(bool inputs) const
+{
+    const std::vector<EcPdoEntry> &list = inputs ? inputEntries : outputEntries;
+    std::string out;
+    std::uint16_t pdo = 0;
+    bool open = false;
+    char buf[48];
+    for (const EcPdoEntry &e : list) {
+        if (!open || e.pdo != pdo) {
+            if (open)
+                out += "}, ";
+            std::snprintf(buf, sizeof buf, "%s 0x%04X {", inputs ? "TxPDO" : "RxPDO", e.pdo);
+            out += buf;
+            pdo = e.pdo;
+            open = true;
+        } else {
+            out += ", ";
+        }
+        std::snprintf(buf, sizeof buf, "0x%04X:%02X %d bit", e.index, e.subIndex, e.bits);
+        out += buf;
+    }
+    return open ? out + "}" : std::string("no PDO");
+}
+
 EcMaster::EcMaster(EcTransport &transport) : m_transport(transport) {}
 
 int EcMaster::transact(long timeoutUs, int *lateReplies)
@@ -231,6 +255,8 @@ void EcMaster::parseSii(EcSlave &s, const std::vector<std::uint16_t> &w)
     s.mailboxProtocols = w[sii::kMailboxProtocols];
     s.syncManagers.clear();
     s.outputBits = s.inputBits = 0;
+    s.outputEntries.clear();
+    s.inputEntries.clear();
     s.outputSm = s.inputSm = -1;
     std::vector<std::string> strings;
     int nameIndex = 0;
@@ -278,16 +304,29 @@ void EcMaster::parseSii(EcSlave &s, const std::vector<std::uint16_t> &w)
                 s.syncManagers.push_back(sm);
             }
         } else if (type == sii::kCatTxPdo || type == sii::kCatRxPdo) {
+            const bool tx = type == sii::kCatTxPdo;
+            int &totalBits = tx ? s.inputBits : s.outputBits;
+            std::vector<EcPdoEntry> &list = tx ? s.inputEntries : s.outputEntries;
             std::size_t b = 0;
             while (b + 8 <= bytes) {
+                const auto pdoIndex =
+                    static_cast<std::uint16_t>(byteAt(base, b) | (byteAt(base, b + 1) << 8));
                 const int entries = byteAt(base, b + 2);
-                const int sm = byteAt(base, b + 3);
+                const bool assigned = byteAt(base, b + 3) != 0xFF; // 0xFF: not assigned to an SM
                 b += 8;
-                int bits = 0;
-                for (int e = 0; e < entries && b + 8 <= bytes; ++e, b += 8)
-                    bits += byteAt(base, b + 5);
-                if (sm != 0xFF) // 0xFF: PDO not assigned to any SM
-                    (type == sii::kCatTxPdo ? s.inputBits : s.outputBits) += bits;
+                for (int e = 0; e < entries && b + 8 <= bytes; ++e, b += 8) {
+                    EcPdoEntry entry;
+                    entry.pdo = pdoIndex;
+                    entry.index =
+                        static_cast<std::uint16_t>(byteAt(base, b) | (byteAt(base, b + 1) << 8));
+                    entry.subIndex = byteAt(base, b + 2);
+                    entry.bits = byteAt(base, b + 5);
+                    entry.bitOffset = totalBits;
+                    if (assigned) {
+                        totalBits += entry.bits;
+                        list.push_back(entry);
+                    }
+                }
             }
         }
         pos = base + words;
@@ -599,7 +638,15 @@ dev::Result EcMaster::stop()
         std::fill(m_outputs.begin(), m_outputs.end(), 0);
         exchange(); // zero outputs on the wire before leaving OP
     }
-    dev::Result r = requestState(kStateSafeOp, false);
+    // Down through SAFEOP only from above it: a request for SAFEOP from INIT or PREOP is an
+    // invalid step up, which a terminal refuses with its error bit set, and then ignores the
+    // INIT request that follows (it would stay in INIT+ERR).
+    readAlStatus();
+    bool aboveSafeOp = false;
+    for (const EcSlave &s : m_slaves)
+        aboveSafeOp = aboveSafeOp || (s.alStatus & kAlStateMask) > kStateSafeOp;
+    dev::Result r = aboveSafeOp ? requestState(kStateSafeOp, false) : dev::Result::success();
+    acknowledgeErrors();
     dev::Result r2 = requestState(kStateInit, false);
     m_mapped = false;
     return r ? r2 : r;

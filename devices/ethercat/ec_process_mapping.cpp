@@ -3,6 +3,7 @@
 #include "devices/ethercat/ec_protocol.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace riasmc::ec {
@@ -38,6 +39,85 @@ dev::Result EcProcessMapping::configure(const EcMappingSettings &s)
         return dev::Result::failure("potentiometer zero " + num(s.potZeroVolts) +
                                     " V is invalid (valid: a finite number)");
     m_settings = s;
+    useLegacyLayout();
+    return dev::Result::success();
+}
+
+void EcProcessMapping::useLegacyLayout()
+{
+    m_outValueByte = kEl4102BytesPerChannel * (m_settings.outputChannel - 1);
+    m_inStatusByte = kEl3102BytesPerChannel * (m_settings.inputChannel - 1);
+    m_inValueByte = m_inStatusByte + 1;
+    m_inStatusBits[0] = m_inStatusBits[1] = m_inStatusBits[2] = -1;
+}
+
+namespace {
+
+const EcPdoEntry *findEntry(const std::vector<EcPdoEntry> &entries, std::uint16_t index,
+                            std::uint8_t subIndex)
+{
+    for (const EcPdoEntry &e : entries)
+        if (e.index == index && e.subIndex == subIndex)
+            return &e;
+    return nullptr;
+}
+
+bool isByteInt16(const EcPdoEntry *e)
+{
+    return e && e->bits == 16 && e->bitOffset % 8 == 0;
+}
+
+std::string hex4(unsigned v)
+{
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "0x%04X", v);
+    return buf;
+}
+
+} // namespace
+
+dev::Result EcProcessMapping::bind(const EcSlave &el4102, const EcSlave &el3102)
+{
+    const int oc = m_settings.outputChannel - 1;
+    const auto outIndex = static_cast<std::uint16_t>(0x7000 + 0x10 * oc);
+    const EcPdoEntry *out = findEntry(el4102.outputEntries, outIndex, 0x01);
+    if (!isByteInt16(out))
+        return dev::Result::failure("EtherCAT: " + el4102.describe() +
+                                    ": unknown process-data mapping for output channel " +
+                                    std::to_string(m_settings.outputChannel) +
+                                    ": its SII assigns " + el4102.describePdos(false) +
+                                    "; expected the channel's value " + hex4(outIndex) +
+                                    ":01 as a byte-aligned INT16 (RxPDO " +
+                                    hex4(0x1600u + static_cast<unsigned>(oc)) + ")");
+    const int ic = m_settings.inputChannel - 1;
+    const auto legacyIndex = static_cast<std::uint16_t>(0x3101 + ic);
+    const auto standardIndex = static_cast<std::uint16_t>(0x6000 + 0x10 * ic);
+    const EcPdoEntry *legacy = findEntry(el3102.inputEntries, legacyIndex, 0x02);
+    const EcPdoEntry *standard = findEntry(el3102.inputEntries, standardIndex, 0x11);
+    if (!isByteInt16(legacy) && !isByteInt16(standard))
+        return dev::Result::failure(
+            "EtherCAT: " + el3102.describe() + ": unknown process-data mapping for input channel " +
+            std::to_string(m_settings.inputChannel) + ": its SII assigns " +
+            el3102.describePdos(true) + "; expected the channel's value as a byte-aligned INT16, " +
+            hex4(legacyIndex) + ":02 (the default PDOs 0x1A00/0x1A01) or " + hex4(standardIndex) +
+            ":11 (the standard PDOs 0x1A02/0x1A04)");
+    m_outValueByte = out->bitOffset / 8;
+    m_inStatusByte = -1;
+    m_inStatusBits[0] = m_inStatusBits[1] = m_inStatusBits[2] = -1;
+    if (isByteInt16(legacy)) {
+        m_inValueByte = legacy->bitOffset / 8;
+        const EcPdoEntry *status = findEntry(el3102.inputEntries, legacyIndex, 0x01);
+        if (status && status->bits == 8 && status->bitOffset % 8 == 0)
+            m_inStatusByte = status->bitOffset / 8;
+    } else {
+        m_inValueByte = standard->bitOffset / 8;
+        const std::uint8_t subs[3] = {0x01, 0x02, 0x07}; // underrange, overrange, error
+        for (int k = 0; k < 3; ++k) {
+            const EcPdoEntry *bit = findEntry(el3102.inputEntries, standardIndex, subs[k]);
+            if (bit && bit->bits == 1)
+                m_inStatusBits[k] = bit->bitOffset;
+        }
+    }
     return dev::Result::success();
 }
 
@@ -96,16 +176,21 @@ std::int16_t EcProcessMapping::displacementToCounts(double metres) const
 
 void EcProcessMapping::writeOutput(std::uint8_t *el4102Outputs, double amps) const
 {
-    putI16(el4102Outputs + kEl4102BytesPerChannel * (m_settings.outputChannel - 1),
-           currentToCounts(amps));
+    putI16(el4102Outputs + m_outValueByte, currentToCounts(amps));
 }
 
 double EcProcessMapping::readInput(const std::uint8_t *el3102Inputs, std::uint8_t *status) const
 {
-    const std::uint8_t *ch = el3102Inputs + kEl3102BytesPerChannel * (m_settings.inputChannel - 1);
-    if (status)
-        *status = ch[0];
-    return countsToDisplacement(getI16(ch + 1));
+    if (status) {
+        *status = m_inStatusByte >= 0 ? el3102Inputs[m_inStatusByte] : 0;
+        const std::uint8_t flags[3] = {kEl3102Underrange, kEl3102Overrange, kEl3102Error};
+        for (int k = 0; k < 3; ++k) {
+            const int bit = m_inStatusBits[k];
+            if (bit >= 0 && (el3102Inputs[bit / 8] >> (bit % 8)) & 1)
+                *status = static_cast<std::uint8_t>(*status | flags[k]);
+        }
+    }
+    return countsToDisplacement(getI16(el3102Inputs + m_inValueByte));
 }
 
 } // namespace riasmc::ec

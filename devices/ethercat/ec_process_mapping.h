@@ -8,13 +8,20 @@
 //           -> V = c * inputFullScaleVolts / 0x7FFF
 //           -> displacement y [m] = potGain * (V - potZeroVolts)  [potGain in m/V]
 //
-// The EL4102 output image holds INT16 per channel (bytes 2(ch-1)..2(ch-1)+1); the EL3102
-// input image holds per channel a status byte (bit 0 underrange, 1 overrange, 6 error) and
-// an INT16 value (bytes 3(ch-1) .. 3(ch-1)+2).
+// Where the channels sit in the terminals' process data is read from their SII PDO entries
+// (bind()): the EL4102 channel's value is object 0x7000 (0x7010 for channel 2) :01, INT16;
+// the EL3102 channel's value is 0x3101:02 (0x3102 for channel 2) with its status byte
+// 0x3101:01 (the legacy PDOs 0x1A00/0x1A01, 3 bytes per channel), or 0x6000:11 (0x6010)
+// with the status bits :01 underrange, :02 overrange, :07 error (the standard PDOs
+// 0x1A02/0x1A04, 4 bytes per channel). Values must be 16 bits and byte-aligned. A terminal
+// whose PDOs carry neither is refused, naming what its SII maps. Until bind(), the legacy
+// layout: EL4102 bytes 2(ch-1)..+1; EL3102 status byte 3(ch-1), value 3(ch-1)+1..+2.
+// Status as readInput() reports it: bit 0 underrange, 1 overrange, 6 error.
 //
 // Threading: configure() is non-real-time; the conversions are pure and real-time safe.
 
 #include "devices/device.h"
+#include "devices/ethercat/ec_slave.h"
 
 #include <cstdint>
 
@@ -37,6 +44,13 @@ public:
     /// Validates the settings; the message names the value and the valid range.
     dev::Result configure(const EcMappingSettings &settings);
     const EcMappingSettings &settings() const { return m_settings; }
+    /// Finds the configured channels in the terminals' PDO entries (after the scan, before
+    /// any state change); a layout without them is refused with a message naming the
+    /// terminal and its mapping. Non-real-time.
+    dev::Result bind(const EcSlave &el4102, const EcSlave &el3102);
+    /// The byte offsets found (within the terminal's outputs / inputs).
+    int outputValueByte() const { return m_outValueByte; }
+    int inputValueByte() const { return m_inValueByte; }
 
     /// Largest current the output can command: viGain * outputFullScaleVolts.
     double maxCurrent() const { return m_settings.viGain * m_settings.outputFullScaleVolts; }
@@ -55,7 +69,13 @@ public:
     double readInput(const std::uint8_t *el3102Inputs, std::uint8_t *status) const;
 
 private:
+    void useLegacyLayout();
+
     EcMappingSettings m_settings;
+    int m_outValueByte = 0;
+    int m_inValueByte = 1;
+    int m_inStatusByte = 0;               ///< legacy status U8, -1 none
+    int m_inStatusBits[3] = {-1, -1, -1}; ///< standard: under, over, error bit offsets
 };
 
 } // namespace riasmc::ec

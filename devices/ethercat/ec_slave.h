@@ -1,7 +1,8 @@
 #pragma once
 // What the master knows about one slave after the scan: identity and mailbox from the SII
-// words 0x08-0x1C, sync managers from SII category 41, process data sizes from the PDO
-// categories 50 (TxPDO, inputs) and 51 (RxPDO, outputs), and its place in the process image.
+// words 0x08-0x1C, sync managers from SII category 41, the process data layout (entries and
+// sizes) from the PDO categories 50 (TxPDO, inputs) and 51 (RxPDO, outputs), and its place
+// in the process image.
 //
 // Threading: plain data; written by the master while it configures, read afterwards.
 
@@ -21,6 +22,17 @@ struct EcSmConfig
     std::uint8_t type = 0; ///< sii::kSmMailboxOut .. sii::kSmInputs, 0 unused
 };
 
+/// One entry of a PDO assigned to a sync manager (SII category 50 TxPDO or 51 RxPDO), at
+/// its place in the slave's process data.
+struct EcPdoEntry
+{
+    std::uint16_t pdo = 0;   ///< the PDO it belongs to (e.g. 0x1A00)
+    std::uint16_t index = 0; ///< object index; 0 is a gap
+    std::uint8_t subIndex = 0;
+    std::uint8_t bits = 0;
+    int bitOffset = 0; ///< from the first bit of the slave's inputs (TxPDO) or outputs (RxPDO)
+};
+
 struct EcSlave
 {
     int position = 0;          ///< 1-based position on the segment
@@ -36,11 +48,13 @@ struct EcSlave
     std::uint16_t mailboxInStart = 0;  ///< SII 0x1A: slave -> master mailbox (SM1)
     std::uint16_t mailboxInSize = 0;   ///< SII 0x1B
     std::uint16_t mailboxProtocols = 0;
-    std::vector<EcSmConfig> syncManagers; ///< SII category 41, index = SM number
-    int outputBits = 0;                   ///< sum of the RxPDO entries assigned to an SM
-    int inputBits = 0;                    ///< sum of the TxPDO entries assigned to an SM
-    int outputSm = -1;                    ///< SM number carrying the outputs (type 3), -1 none
-    int inputSm = -1;                     ///< SM number carrying the inputs (type 4), -1 none
+    std::vector<EcSmConfig> syncManagers;  ///< SII category 41, index = SM number
+    int outputBits = 0;                    ///< sum of the RxPDO entries assigned to an SM
+    int inputBits = 0;                     ///< sum of the TxPDO entries assigned to an SM
+    std::vector<EcPdoEntry> outputEntries; ///< the assigned RxPDOs' entries, in order
+    std::vector<EcPdoEntry> inputEntries;  ///< the assigned TxPDOs' entries, in order
+    int outputSm = -1;                     ///< SM number carrying the outputs (type 3), -1 none
+    int inputSm = -1;                      ///< SM number carrying the inputs (type 4), -1 none
     int outputOffset = 0; ///< byte offset of its outputs in the output image (= logical address)
     int inputOffset = 0;  ///< byte offset of its inputs in the input image
     std::uint8_t alStatus = 0;
@@ -53,6 +67,9 @@ struct EcSlave
     std::string describe() const;
     /// "SAFEOP+ERR, AL status code 0x001B (sync manager watchdog)" or "OP".
     std::string describeState() const;
+    /// "TxPDO 0x1A00 {0x3101:01 8 bit, 0x3101:02 16 bit}, TxPDO 0x1A01 {...}" (inputs) or
+    /// the RxPDOs (outputs); "no PDO" when none is assigned.
+    std::string describePdos(bool inputs) const;
 };
 
 } // namespace riasmc::ec

@@ -255,17 +255,18 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
             "device.terminals: the segment needs an EL4102 (output) and an EL3102 (input); "
             "found " +
             m_master->describeStates());
+    // The channels' places in the process data, from the terminals' SII PDO entries: an
+    // unknown layout is refused before any state change.
+    if (dev::Result r = m_mapping.bind(m_master->slaves()[static_cast<std::size_t>(out)],
+                                       m_master->slaves()[static_cast<std::size_t>(in)]);
+        !r)
+        return r;
     if (dev::Result r = m_master->configureMailboxes(); !r)
         return r;
     if (dev::Result r = m_master->mapProcessData(); !r)
         return r;
     const EcSlave &o = m_master->slaves()[static_cast<std::size_t>(out)];
     const EcSlave &i = m_master->slaves()[static_cast<std::size_t>(in)];
-    if (o.outputBytes() < 2 * ms.outputChannel || i.inputBytes() < 3 * ms.inputChannel)
-        return dev::Result::failure("EtherCAT: process data too small for the chosen channels (" +
-                                    o.describe() + ": " + std::to_string(o.outputBytes()) +
-                                    " output bytes; " + i.describe() + ": " +
-                                    std::to_string(i.inputBytes()) + " input bytes)");
     m_outOffset = o.outputOffset;
     m_inOffset = i.inputOffset;
     // Zero outputs, one round trip: the inputs are valid in SAFEOP.

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
+#include <vector>
 
 using namespace riasmc::ec;
 
@@ -24,7 +26,107 @@ private slots:
     void channelsLandAtTheirBytes();
     void badSettingsAreRefusedWithTheValue_data();
     void badSettingsAreRefusedWithTheValue();
+    void standardPdosGiveValueAndStatusBits();
+    void misalignedValueIsRefused();
 };
+
+namespace {
+
+/// Entries laid out one after the other, as the master's SII parser does.
+std::vector<EcPdoEntry> layout(std::uint16_t pdo,
+                               std::vector<std::tuple<std::uint16_t, std::uint8_t, int>> items,
+                               int startBit = 0)
+{
+    std::vector<EcPdoEntry> out;
+    int bit = startBit;
+    for (const auto &[index, sub, bits] : items) {
+        EcPdoEntry e;
+        e.pdo = pdo;
+        e.index = index;
+        e.subIndex = sub;
+        e.bits = static_cast<std::uint8_t>(bits);
+        e.bitOffset = bit;
+        bit += bits;
+        out.push_back(e);
+    }
+    return out;
+}
+
+EcSlave el4102()
+{
+    EcSlave s;
+    s.position = 2;
+    s.name = "EL4102";
+    s.outputEntries = layout(0x1600, {{0x7000, 1, 16}});
+    auto ch2 = layout(0x1601, {{0x7010, 1, 16}}, 16);
+    s.outputEntries.insert(s.outputEntries.end(), ch2.begin(), ch2.end());
+    return s;
+}
+
+} // namespace
+
+void TestEcProcessMapping::standardPdosGiveValueAndStatusBits()
+{
+    // 0x1A02 and 0x1A04: 16 status bits (:01 under, :02 over, :03/:05 limits, :07 error,
+    // a 7-bit gap, :0F, :10) then :11 INT16 per channel: 4 bytes each.
+    auto channel = [](std::uint16_t pdo, std::uint16_t obj, int start) {
+        return layout(pdo,
+                      {{obj, 0x01, 1},
+                       {obj, 0x02, 1},
+                       {obj, 0x03, 2},
+                       {obj, 0x05, 2},
+                       {obj, 0x07, 1},
+                       {0, 0, 7},
+                       {obj, 0x0F, 1},
+                       {obj, 0x10, 1},
+                       {obj, 0x11, 16}},
+                      start);
+    };
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    in.inputEntries = channel(0x1A02, 0x6000, 0);
+    auto ch2 = channel(0x1A04, 0x6010, 32);
+    in.inputEntries.insert(in.inputEntries.end(), ch2.begin(), ch2.end());
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.inputChannel = 2;
+    s.outputChannel = 2;
+    QVERIFY(m.configure(s));
+    const auto r = m.bind(el4102(), in);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.inputValueByte(), 6);
+    QCOMPARE(m.outputValueByte(), 2);
+    std::uint8_t img[8] = {0, 0, 0x00, 0x00, 0x42, 0x00, 0x34, 0x12};
+    img[4] = 0x01 | 0x40; // channel 2: underrange (bit 0) and error (bit 6 = :07)
+    std::uint8_t status = 0;
+    QCOMPARE(m.readInput(img, &status), m.countsToDisplacement(0x1234));
+    QCOMPARE(status, std::uint8_t(kEl3102Underrange | kEl3102Error));
+    img[4] = 0x02;
+    m.readInput(img, &status);
+    QCOMPARE(status, kEl3102Overrange);
+}
+
+void TestEcProcessMapping::misalignedValueIsRefused()
+{
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    // 0x3101:02 after a 4-bit status: not byte-aligned.
+    in.inputEntries = layout(0x1A00, {{0x3101, 1, 4}, {0x3101, 2, 16}});
+    EcProcessMapping m;
+    QVERIFY(m.configure(EcMappingSettings()));
+    const auto r = m.bind(el4102(), in);
+    QVERIFY(!r.ok);
+    QVERIFY2(r.message.find("TxPDO 0x1A00 {0x3101:01 4 bit, 0x3101:02 16 bit}") !=
+                 std::string::npos,
+             r.message.c_str());
+    EcSlave noOutputs = el4102();
+    noOutputs.outputEntries.clear();
+    const auto r2 = m.bind(noOutputs, in);
+    QVERIFY(!r2.ok);
+    QVERIFY2(r2.message.find("no PDO") != std::string::npos, r2.message.c_str());
+}
 
 void TestEcProcessMapping::fullScaleMatchesTerminalDocumentation()
 {

@@ -80,7 +80,74 @@ private slots:
     void randomLostFramesAreCounted();
     void deviceWatchdogTripsAfterLostFrameLimit();
     void terminalResetGivesWkcErrorsAndTrips();
+    void el3102MappingIsReadFromItsSii_data();
+    void el3102MappingIsReadFromItsSii();
+    void unknownEl3102MappingIsRefused();
 };
+
+// The EL3102's process data where its SII's PDO entries say: the legacy 3-byte and the
+// standard 4-byte layout, on either channel, read the plant's displacement.
+void TestEthercatDevice::el3102MappingIsReadFromItsSii_data()
+{
+    QTest::addColumn<int>("pdo");
+    QTest::addColumn<int>("channel");
+    QTest::newRow("legacy, channel 1") << int(El3102Pdo::Legacy) << 1;
+    QTest::newRow("legacy, channel 2") << int(El3102Pdo::Legacy) << 2;
+    QTest::newRow("standard, channel 1") << int(El3102Pdo::Standard) << 1;
+    QTest::newRow("standard, channel 2") << int(El3102Pdo::Standard) << 2;
+}
+
+void TestEthercatDevice::el3102MappingIsReadFromItsSii()
+{
+    QFETCH(int, pdo);
+    QFETCH(int, channel);
+    SegmentConfig cfg;
+    cfg.el3102Pdo = static_cast<El3102Pdo>(pdo);
+    cfg.inputChannel = channel;
+    UdpSegmentRig rig(cfg, testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["input_channel"] = static_cast<long long>(channel);
+    auto r = d.configure(s);
+    QVERIFY2(r.ok, r.message.c_str());
+    r = d.activate();
+    QVERIFY2(r.ok, r.message.c_str());
+    // 0.3 A for a while: y rises; the measurement follows the plant within a count or two.
+    dev::Measurement m;
+    const double lsb = 0.001 * 10.0 / 0x7FFF; // potGain x volts per count
+    bool followed = false;
+    for (int k = 0; k < 200 && !followed; ++k) {
+        QCOMPARE(d.write(0.0, 0.3), dev::IoStatus::Ok);
+        QTest::qWait(5);
+        if (d.read(0.0, m) == dev::IoStatus::Ok && m.y > 0.001)
+            followed = std::abs(m.y - rig.segment().plantOutput()) < 0.0002;
+    }
+    QVERIFY2(followed, qPrintable(QString("y %1, plant %2 (1 count = %3 m)")
+                                      .arg(m.y)
+                                      .arg(rig.segment().plantOutput())
+                                      .arg(lsb)));
+    QVERIFY(d.deactivate().ok);
+    d.cleanup();
+}
+
+// A terminal whose PDOs carry no value this master knows is refused at configure(), naming
+// what its SII maps, before any state change.
+void TestEthercatDevice::unknownEl3102MappingIsRefused()
+{
+    SegmentConfig cfg;
+    cfg.el3102Pdo = El3102Pdo::Unknown;
+    UdpSegmentRig rig(cfg, testPlant(), kSimPriority);
+    EthercatDevice d;
+    const auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY(!r.ok);
+    for (const char *part :
+         {"EL3102 at position 3", "unknown process-data mapping",
+          "TxPDO 0x1A10 {0x2000:01 32 bit, 0x2000:02 32 bit}", "0x3101:02", "0x6000:11"})
+        QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
+    QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
 
 void TestEthercatDevice::startUpToOpAndBack()
 {

@@ -54,6 +54,11 @@ const char *kUsage =
     "  --output-channel N     EL4102 channel of the converter, 1..2 (default 1)\n"
     "  --input-channel N      EL3102 channel of the potentiometer, 1..2 (default 1)\n"
     "  --remove NAME          leave out a terminal (EK1100, EL4102 or EL3102)\n"
+    "  --el3102-pdo LAYOUT    EL3102 process data in its SII: legacy (0x1A00/0x1A01, 3 bytes\n"
+    "                         per channel, the default), standard (0x1A02/0x1A04, 4 bytes)\n"
+    "                         or unknown (a vendor layout a master must refuse)\n"
+    "  --slow-slaves F        EEPROM reads and state changes take F times their usual time\n"
+    "                         (default 1: 0.25 ms per SII read, 5/20/10 ms to PREOP/SAFEOP/OP)\n"
     "  --product POS=CODE     replace the product code of the terminal at POS (1-based)\n"
     "  --drop-prob P          drop each frame with probability P (0..1)\n"
     "  --drop-window T0:T1    drop every frame between T0 and T1 s\n"
@@ -122,6 +127,10 @@ int main(int argc, char **argv)
         cfg.productOverrides[static_cast<int>(pos)] = static_cast<std::uint32_t>(code);
         return std::string();
     });
+    std::string el3102Pdo = "legacy";
+    parser.choice("--el3102-pdo", {"legacy", "standard", "unknown"}, &el3102Pdo);
+    double slowSlaves = 1.0;
+    parser.number("--slow-slaves", 0.0, 1000.0, &slowSlaves);
     parser.number("--drop-prob", 0.0, 1.0, &cfg.dropProbability);
     parser.custom("--drop-window", [&](const std::string &val) {
         const auto c = val.find(':');
@@ -161,6 +170,12 @@ int main(int argc, char **argv)
     parser.number("--status", 0.0, 3600.0, &statusEvery);
     if (const std::optional<int> status = parser.parse(argc, argv))
         return *status;
+    cfg.el3102Pdo = el3102Pdo == "standard"  ? El3102Pdo::Standard
+                    : el3102Pdo == "unknown" ? El3102Pdo::Unknown
+                                             : El3102Pdo::Legacy;
+    for (double *t : {&cfg.timing.eepromRead, &cfg.timing.initToPreOp, &cfg.timing.preOpToSafeOp,
+                      &cfg.timing.safeOpToOp, &cfg.timing.stepDown})
+        *t *= slowSlaves;
 
     if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
         return parser.fail("--force-error " + std::to_string(cfg.forceErrorPosition) +
