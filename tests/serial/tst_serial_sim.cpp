@@ -117,6 +117,14 @@ private slots:
                               << "--rate 300 is invalid: expected one of 50, 100, 200, 500, 1000";
         QTest::newRow("plant") << QStringList{"--plant", "steam"} << "--plant steam is invalid";
         QTest::newRow("unknown") << QStringList{"--frobnicate"} << "unknown option --frobnicate";
+        QTest::newRow("tau") << QStringList{"--tau=0"}
+                             << "--tau 0 is invalid: expected a number in [0.0001, 10000]";
+        QTest::newRow("silent") << QStringList{"--silent", "1"}
+                                << "--silent 1 is invalid: expected START,DURATION";
+        QTest::newRow("protocol") << QStringList{"--protocol", "1.x"}
+                                  << "--protocol 1.x is invalid: expected MAJOR.MINOR";
+        QTest::newRow("decimal comma") << QStringList{"--drop", "0,5"}
+                                       << "--drop 0,5 is invalid: expected a number in [0, 1]";
     }
     void badOptionsAreRefused()
     {
