@@ -1,4 +1,6 @@
-# main(): the GUI, the headless runner and the command line.
+# The run logic under the GUI and the command line: run configuration, sessions, commands,
+# compare, identify and the tuner. The executable (main/) sits above both this and ui/.
+add_subdirectory(engine)
 find_package(Pagmo REQUIRED)
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @ONLY)
 
@@ -24,15 +26,4 @@ target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device 
   riasmc_resources Qt6::Core Qt6::Gui Pagmo::pagmo
   PRIVATE riasmc_warnings)
 
-add_executable(riasmc-tuner main.cpp)
-# The built-in backend plugins must exist for a run: build them with the executable.
-add_dependencies(riasmc-tuner riasmc_device_sim)
-target_link_libraries(riasmc-tuner PRIVATE riasmc_app riasmc_warnings)
-# The GUI (ui/) when it is part of the build: main() starts it with no command.
-if(TARGET riasmc_ui)
-  target_link_libraries(riasmc-tuner PRIVATE riasmc_ui)
-  target_compile_definitions(riasmc-tuner PRIVATE RIASMC_HAVE_GUI=1)
-else()
-  target_compile_definitions(riasmc-tuner PRIVATE RIASMC_HAVE_GUI=0)
-endif()
-install(TARGETS riasmc-tuner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_subdirectory(main)

@@ -1,7 +1,7 @@
 #include "app/output_paths.h"
 
 #include "app/commands.h"
-#include "core/recorder.h"
+#include "app/engine/recorder.h"
 
 #include <QDir>
 #include <QFileInfo>

@@ -3,7 +3,7 @@
 // regular file, in an existing folder the tool can write to; "-" is standard output where
 // the option allows it; no two outputs may be the same file. Nothing the tool writes
 // replaces a directory, a device node, a FIFO, a socket or a symbolic link
-// (outputFileProblem() in core/recorder.h, which the recorder applies too).
+// (outputFileProblem() in app/engine/recorder.h, which the recorder applies too).
 //
 // Threading: CLI thread only.
 

@@ -10,7 +10,7 @@
 #include "app/run_config.h"
 #include "core/controller.h"
 #include "core/csv_format.h"
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "core/metrics.h"
 #include "core/minmax_history.h"
 #include "core/run_loop.h"

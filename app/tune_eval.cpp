@@ -2,7 +2,7 @@
 
 #include "app/run_session.h"
 #include "app/runner.h"
-#include "core/device_io.h"
+#include "app/engine/device_io.h"
 #include "core/run_loop.h"
 #include "core/sample.h"
 #include "devices/sim/sim_device.h"

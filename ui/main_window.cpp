@@ -2,7 +2,7 @@
 
 #include "app/run_session.h"
 #include "app/runner.h"
-#include "core/recorder.h"
+#include "app/engine/recorder.h"
 #include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
 #include "ui/baseline_editor.h"

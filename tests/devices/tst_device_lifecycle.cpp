@@ -1,6 +1,6 @@
 // The device lifecycle and what the engine does when a device fails mid-run.
-#include "core/device_io.h"
-#include "core/engine.h"
+#include "app/engine/device_io.h"
+#include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
 #include "devices/sim/sim_device.h"
 #include "fake_device.h"

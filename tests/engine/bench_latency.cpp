@@ -2,7 +2,7 @@
 // beside the same figures of a bare clock_nanosleep loop measured in the same program.
 // Target (issue 4): the engine's p99 within 1.5x the bare loop's. Prints; asserts nothing.
 // Run: ./quickstart bench   (or build/dev/bin/bench_latency [seconds])
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "core/timing_stats.h"

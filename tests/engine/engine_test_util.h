@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the engine tests.
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "core/run_loop.h"
 #include "core/section5_plant.h"
 

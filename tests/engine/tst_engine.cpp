@@ -1,5 +1,5 @@
 // The engine's mailbox, rings and safety layer under real pacing.
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "engine_test_util.h"

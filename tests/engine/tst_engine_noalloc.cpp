@@ -1,7 +1,7 @@
 // No heap allocation in the control thread after start: the global allocation functions
 // count the calls made from the control thread (identified by the controller on its first
 // step), while the run exercises the mailbox, the e-stop, the event log and the rings.
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "engine_test_util.h"

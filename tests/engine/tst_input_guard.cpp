@@ -2,8 +2,8 @@
 // out-of-range measurement never reaches the estimator; a controller whose state goes
 // non-finite drives the safe output and ends the run as a fault; an output the device held
 // safe is recorded as the safe output.
-#include "core/device_io.h"
-#include "core/engine.h"
+#include "app/engine/device_io.h"
+#include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
 #include "devices/device.h"
 #include "engine_test_util.h"

@@ -1,7 +1,7 @@
 // Crash safety of the recorder, the leftover rule and the event sidecar.
 #include "../common/csv_reader.h"
-#include "core/engine.h"
-#include "core/recorder.h"
+#include "app/engine/engine.h"
+#include "app/engine/recorder.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "engine_test_util.h"

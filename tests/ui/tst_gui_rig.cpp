@@ -3,7 +3,7 @@
 // X11 input, with modality, pop-ups and shortcuts in play), spontaneous wheel events at the
 // widget under the pointer, offscreen.
 #include "app/run_session.h"
-#include "core/engine.h"
+#include "app/engine/engine.h"
 #include "tests/common/csv_reader.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"

@@ -1,4 +1,4 @@
-#include "core/device_io.h"
+#include "app/engine/device_io.h"
 
 #include "core/sample.h"
 

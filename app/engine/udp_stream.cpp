@@ -1,4 +1,4 @@
-#include "core/udp_stream.h"
+#include "app/engine/udp_stream.h"
 
 #include <cerrno>
 #include <chrono>

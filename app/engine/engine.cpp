@@ -1,4 +1,4 @@
-#include "core/engine.h"
+#include "app/engine/engine.h"
 
 #include "core/riasmc_controller.h"
 

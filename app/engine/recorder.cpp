@@ -1,4 +1,4 @@
-#include "core/recorder.h"
+#include "app/engine/recorder.h"
 
 #include "core/params.h"
 
