@@ -1,7 +1,7 @@
 #include "app/run_session.h"
 
-#include "app/runner.h"
 #include "app/engine/device_io.h"
+#include "app/runner.h"
 
 #include <QJsonDocument>
 #include <algorithm>

@@ -6,12 +6,12 @@
 //
 // Threading: owner thread only (GUI or CLI); the loop runs on the engine's thread.
 
-#include "app/run_config.h"
 #include "app/engine/engine.h"
-#include "core/metrics.h"
 #include "app/engine/recorder.h"
-#include "core/riasmc_controller.h"
 #include "app/engine/udp_stream.h"
+#include "app/run_config.h"
+#include "core/metrics.h"
+#include "core/riasmc_controller.h"
 #include "devices/device.h"
 
 #include <QDateTime>

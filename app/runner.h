@@ -7,10 +7,10 @@
 //
 // Threading: CLI / GUI thread; the loop runs on the engine's control thread.
 
+#include "app/engine/engine.h"
 #include "app/run_config.h"
 #include "core/controller.h"
 #include "core/csv_format.h"
-#include "app/engine/engine.h"
 #include "core/metrics.h"
 #include "core/minmax_history.h"
 #include "core/run_loop.h"

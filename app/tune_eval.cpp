@@ -1,8 +1,8 @@
 #include "app/tune_eval.h"
 
+#include "app/engine/device_io.h"
 #include "app/run_session.h"
 #include "app/runner.h"
-#include "app/engine/device_io.h"
 #include "core/run_loop.h"
 #include "core/sample.h"
 #include "devices/sim/sim_device.h"

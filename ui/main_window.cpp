@@ -1,8 +1,8 @@
 #include "ui/main_window.h"
 
+#include "app/engine/recorder.h"
 #include "app/run_session.h"
 #include "app/runner.h"
-#include "app/engine/recorder.h"
 #include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
 #include "ui/baseline_editor.h"

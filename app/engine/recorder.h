@@ -17,8 +17,8 @@
 //
 // Threading: open()/start()/finish() on the owner thread; the rest is internal.
 
-#include "core/csv_format.h"
 #include "app/engine/engine.h"
+#include "core/csv_format.h"
 #include "core/sample.h"
 #include "core/spsc_ring.h"
 

@@ -2,8 +2,8 @@
 // delivered through the window system path (QTest's QWindow overloads: the same route as
 // X11 input, with modality, pop-ups and shortcuts in play), spontaneous wheel events at the
 // widget under the pointer, offscreen.
-#include "app/run_session.h"
 #include "app/engine/engine.h"
+#include "app/run_session.h"
 #include "tests/common/csv_reader.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
