@@ -11,10 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(RIASMC_BUILD_TESTS "Build the QtTest suites and benchmarks" ON)
-option(RIASMC_BUILD_GUI "Build the Qt Widgets GUI" ON)
+option(RIASMC_BUILD_GUI "Build the Qt Widgets GUI (OFF: the command line alone, no Qt Widgets/Charts)" ON)
 option(RIASMC_WERROR "Treat warnings as errors" OFF)
 option(RIASMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-set(RIASMC_EXCLUDE "" CACHE STRING "Parts left out of the build (any of: sma serial ethercat ui)")
 
 # Every binary lands in one folder, so plugins sit beside the executable and tests find both.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -24,7 +23,16 @@ include(GNUInstallDirs)
 include(cmake/riasmc.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets Charts SerialPort Network Test)
+# Qt: only the modules of what is built. Gui draws the plots (PNG) of the command line too;
+# SerialPort is the serial backend's; Network (a UDP listener) and Test are the tests'.
+set(RIASMC_QT_COMPONENTS Core Gui SerialPort)
+if(RIASMC_BUILD_GUI)
+  list(APPEND RIASMC_QT_COMPONENTS Widgets Charts)
+endif()
+if(RIASMC_BUILD_TESTS)
+  list(APPEND RIASMC_QT_COMPONENTS Network Test)
+endif()
+find_package(Qt6 6.2 REQUIRED COMPONENTS ${RIASMC_QT_COMPONENTS})
 set(CMAKE_AUTOMOC ON)
 set(CMAKE_AUTORCC ON)
 

@@ -109,8 +109,6 @@ void writeJson(const QJsonObject &json)
     out().flush();
 }
 
-#if RIASMC_HAVE_SMA
-
 /// The excitation from the options, checked against the rig's input range.
 SmaExcitation excitationFrom(const ParsedOptions &o, double uMax)
 {
@@ -234,8 +232,6 @@ int identifyWritePresets(const ParsedOptions &o, const IdentificationOptions &op
     return kExitOk;
 }
 
-#endif // RIASMC_HAVE_SMA
-
 /// The scenarios of --all: every built-in sma-* preset, in the paper's order (set-points,
 /// load changes, force pulses, stochastic), others after them by name.
 QStringList smaScenarios()
@@ -280,7 +276,6 @@ bool ensureDir(const QString &option, const QString &path, QString *error)
 
 int commandIdentify(const QStringList &args)
 {
-#if RIASMC_HAVE_SMA
     ParsedOptions o;
     if (auto e =
             parseOptions(QStringLiteral("identify"), args,
@@ -417,10 +412,6 @@ int commandIdentify(const QStringList &args)
     json.insert(QStringLiteral("source"), source);
     writeJson(json);
     return kExitOk;
-#else
-    Q_UNUSED(args);
-    return usageError(QStringLiteral("identify is not available in this build (no SMA model)"));
-#endif
 }
 
 int commandCompare(const QStringList &args)

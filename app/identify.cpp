@@ -1,7 +1,5 @@
 #include "app/identify.h"
 
-#if RIASMC_HAVE_SMA
-
 #include "app/output_paths.h"
 #include "app/run_config.h"
 #include "core/sma_plant.h"
@@ -189,5 +187,3 @@ bool replacePresetTheta0(QString &text, const std::vector<double> &theta, QStrin
 }
 
 } // namespace riasmc::app
-
-#endif // RIASMC_HAVE_SMA

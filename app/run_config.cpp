@@ -4,10 +4,8 @@
 #include "app/weights.h"
 
 #include "core/diophantine.h"
-#include "devices/sim/plant_factory.h"
-#if RIASMC_HAVE_SMA
 #include "core/sma_plant.h"
-#endif
+#include "devices/sim/plant_factory.h"
 
 #include <QDir>
 #include <QFile>
@@ -581,7 +579,6 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         fail(msg);
     }
     resolveWeights(c, ctrl);
-#if RIASMC_HAVE_SMA
     {
         const QJsonObject pid = ctrl.value(QStringLiteral("pid")).toObject();
         PidParams &pp = c.pid;
@@ -619,11 +616,6 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         if (ctrl.contains(QStringLiteral("u_max")) && std::isfinite(p.uMax))
             fp.currentMax = p.uMax;
     }
-#else
-    if (c.controllerType == QLatin1String("flc") || c.controllerType == QLatin1String("pid"))
-        fail(QStringLiteral("controller.type = \"") + c.controllerType +
-             QStringLiteral("\" is not available in this build (no SMA model)"));
-#endif
 
     // 3. Plant.
     const QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
@@ -644,7 +636,6 @@ RunConfig buildRunConfig(const QJsonObject &preset)
             c.warnings << warning;
     }
 
-#if RIASMC_HAVE_SMA
     if (c.plantType == QLatin1String("sma")) {
         // The FLC's nominal model is the simulated rig's, at the nominal 500 g load and
         // nominal convection, without the scenario's events: it degrades under load changes
@@ -668,7 +659,6 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         if (auto error = validateFlcParams(c.flc))
             fail(QStringLiteral("controller.") + QString::fromStdString(*error));
     }
-#endif
 
     // 4. Scenario.
     const QJsonObject scenario = preset.value(QStringLiteral("scenario")).toObject();

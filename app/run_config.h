@@ -8,11 +8,9 @@
 //
 // Threading: GUI / CLI thread only.
 
-#include "core/params.h"
-#if RIASMC_HAVE_SMA
 #include "core/flc_controller.h"
+#include "core/params.h"
 #include "core/pid_controller.h"
-#endif
 #include "core/reference.h"
 #include "devices/device.h"
 
@@ -40,10 +38,8 @@ struct RunConfig
     QString weights = QStringLiteral("online");        ///< RIASMC weight mode (app/weights.h)
     RiasmcParams riasmc;
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
-#if RIASMC_HAVE_SMA
-    FlcParams flc; ///< controller.flc.* (nominal model: the plant's, at 500 g)
-    PidParams pid; ///< controller.pid.* with controller.u_min/u_max
-#endif
+    FlcParams flc;              ///< controller.flc.* (nominal model: the plant's, at 500 g)
+    PidParams pid;              ///< controller.pid.* with controller.u_min/u_max
 
     QString plantType = QStringLiteral("paper-section5");
     double noiseStd = 0.05;

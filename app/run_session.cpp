@@ -3,24 +3,20 @@
 #include "app/engine/device_io.h"
 #include "app/runner.h"
 
+#include "core/flc_controller.h"
+#include "core/pid_controller.h"
 #include <QJsonDocument>
 #include <algorithm>
 #include <cmath>
-#if RIASMC_HAVE_SMA
-#include "core/flc_controller.h"
-#include "core/pid_controller.h"
-#endif
 
 namespace riasmc::app {
 
 std::unique_ptr<Controller> makeController(const RunConfig &config)
 {
-#if RIASMC_HAVE_SMA
     if (config.controllerType == QLatin1String("flc"))
         return std::make_unique<FlcController>(config.flc);
     if (config.controllerType == QLatin1String("pid"))
         return std::make_unique<PidController>(config.pid);
-#endif
     return std::make_unique<RiasmcController>(config.riasmc);
 }
 

@@ -1,4 +1,6 @@
-# The maths and the loop: C++17 + Eigen, no Qt.
+# The maths and the loop: C++17 + Eigen, no Qt. The plants (the paper's Section V example and
+# the simulated SMA rig), the controllers (RIASMC and the FLC and PID baselines) and ARX
+# identification (paper Section VI).
 add_library(riasmc_core STATIC
   poly.cpp poly.h
   diophantine.cpp diophantine.h
@@ -10,6 +12,10 @@ add_library(riasmc_core STATIC
   metrics.cpp metrics.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
+  sma_plant.cpp sma_plant.h
+  flc_controller.cpp flc_controller.h
+  pid_controller.cpp pid_controller.h
+  identification.cpp identification.h
   minmax_history.h spsc_ring.h timing_stats.h
   controller.h plant.h sample.h cli_args.h
 )
@@ -18,10 +24,3 @@ target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(riasmc_core PUBLIC Threads::Threads)
 
-# The SMA rig model, the baselines and identification (issue 3) add their sources here.
-if(NOT sma IN_LIST RIASMC_EXCLUDE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sma.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/sma.cmake)
-  target_compile_definitions(riasmc_core PUBLIC RIASMC_HAVE_SMA=1)
-else()
-  target_compile_definitions(riasmc_core PUBLIC RIASMC_HAVE_SMA=0)
-endif()

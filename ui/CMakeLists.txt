@@ -1,9 +1,6 @@
 # The Qt Widgets GUI: main window, live plots, parameter editor, device panel.
-# Left out with -DRIASMC_BUILD_GUI=OFF or RIASMC_EXCLUDE containing "ui"; app/ then builds
-# the command line alone (RIASMC_HAVE_GUI=0).
-if("ui" IN_LIST RIASMC_EXCLUDE)
-  return()
-endif()
+# Left out with -DRIASMC_BUILD_GUI=OFF (the top-level CMakeLists.txt then skips this folder
+# and Qt Widgets/Charts); app/main/ then builds the command line alone (RIASMC_HAVE_GUI=0).
 add_library(riasmc_ui STATIC
   series_store.cpp series_store.h
   min_max_decimation.cpp min_max_decimation.h

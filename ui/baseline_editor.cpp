@@ -79,7 +79,6 @@ void BaselineEditor::setController(const QString &type, const QJsonObject &contr
         if (type != QLatin1String(k.type))
             continue;
         QString value;
-#if RIASMC_HAVE_SMA
         const QString key = QLatin1String(k.key);
         if (type == QLatin1String("pid")) {
             const PidParams &p = config.pid;
@@ -99,7 +98,6 @@ void BaselineEditor::setController(const QString &type, const QJsonObject &contr
             value = number(key == QLatin1String("observer_pole") ? config.flc.observerPole
                                                                  : config.flc.referencePole);
         }
-#endif
         auto *e = new QLineEdit(value);
         e->setObjectName(type + QLatin1Char('_') + QLatin1String(k.key));
         e->setToolTip(tr("controller.%1.%2 in %3 (taken at the next Start)")

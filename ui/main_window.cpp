@@ -538,12 +538,10 @@ void MainWindow::applyPresetToUi()
         const QSignalBlocker blockController(m_controllerBox);
         m_controllerBox->clear();
         m_controllerBox->addItem(tr("RIASMC"), QStringLiteral("riasmc"));
-#if RIASMC_HAVE_SMA
         if (config.plantType == QLatin1String("sma")) { // the baselines model the SMA rig
             m_controllerBox->addItem(tr("PID (baseline)"), QStringLiteral("pid"));
             m_controllerBox->addItem(tr("FLC (baseline)"), QStringLiteral("flc"));
         }
-#endif
     }
     setControllerType(config.controllerType);
     // Scenarios (experiments: the scenario section with the plant's disturbances): the

@@ -4,7 +4,7 @@ add_executable(riasmc-tuner main.cpp)
 add_dependencies(riasmc-tuner riasmc_device_sim)
 target_link_libraries(riasmc-tuner PRIVATE riasmc_app riasmc_warnings)
 # The GUI (ui/) when it is part of the build: main() starts it with no command.
-if(TARGET riasmc_ui)
+if(RIASMC_BUILD_GUI)
   target_link_libraries(riasmc-tuner PRIVATE riasmc_ui)
   target_compile_definitions(riasmc-tuner PRIVATE RIASMC_HAVE_GUI=1)
 else()

@@ -35,22 +35,9 @@ add_executable(riasmc-ethercat-sim sim/sim_main.cpp)
 target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_warnings)
 set_target_properties(riasmc-ethercat-sim PROPERTIES AUTOMOC OFF)
 target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
-# --plant sma: the SMA model of core/sma_plant.h, when riasmc_core carries it. Only the
-# program links riasmc_core; the libraries and tests need nothing but core/plant.h.
-set(RIASMC_ETHERCAT_SIM_SMA OFF)
-if(TARGET riasmc_core)
-  get_target_property(_riasmc_ec_core_sources riasmc_core SOURCES)
-  if(_riasmc_ec_core_sources MATCHES "sma_plant\\.cpp")
-    set(RIASMC_ETHERCAT_SIM_SMA ON)
-  endif()
-endif()
-if(RIASMC_ETHERCAT_SIM_SMA)
-  target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_core)
-  target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_HAVE_SMA_PLANT=1)
-  message(STATUS "riasmc-ethercat-sim: with the SMA plant (--plant sma)")
-else()
-  message(STATUS "riasmc-ethercat-sim: first-order plant only (riasmc_core has no sma_plant.cpp)")
-endif()
+# --plant sma: the SMA model of core/sma_plant.h. Only the program links riasmc_core; the
+# libraries and tests need nothing but core/plant.h.
+target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_core)
 install(TARGETS riasmc-ethercat-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 riasmc_add_device_plugin(riasmc_device_ethercat

@@ -35,8 +35,7 @@ riasmc_add_device_plugin(riasmc_device_serial
 target_include_directories(riasmc_device_serial PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
 
 # The device simulator on a pseudo-terminal (library for the tests, program for people).
-# Only core/plant.h (header) is needed; riasmc_core is linked by the program alone, and only
-# when it carries the SMA plant.
+# The library needs only core/plant.h (header); the program links riasmc_core for --plant sma.
 add_library(riasmc_serial_sim STATIC
   sim/serial_simulator.cpp sim/serial_simulator.h
   sim/pseudo_terminal.cpp sim/pseudo_terminal.h
@@ -51,20 +50,7 @@ add_executable(riasmc-serial-sim sim/sim_main.cpp)
 target_link_libraries(riasmc-serial-sim PRIVATE riasmc_serial_sim riasmc_warnings)
 set_target_properties(riasmc-serial-sim PROPERTIES AUTOMOC OFF)
 target_compile_definitions(riasmc-serial-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
-set(RIASMC_SERIAL_SIM_SMA OFF)
-if(TARGET riasmc_core)
-  get_target_property(_riasmc_core_sources riasmc_core SOURCES)
-  if(_riasmc_core_sources MATCHES "sma_plant\\.cpp")
-    set(RIASMC_SERIAL_SIM_SMA ON)
-  endif()
-endif()
-if(RIASMC_SERIAL_SIM_SMA)
-  target_compile_definitions(riasmc-serial-sim PRIVATE RIASMC_SERIAL_SIM_HAVE_SMA)
-  target_link_libraries(riasmc-serial-sim PRIVATE riasmc_core)
-  message(STATUS "riasmc-serial-sim: with the SMA plant (--plant sma)")
-else()
-  message(STATUS "riasmc-serial-sim: lag plant only (riasmc_core has no sma_plant.cpp yet)")
-endif()
+target_link_libraries(riasmc-serial-sim PRIVATE riasmc_core)
 install(TARGETS riasmc-serial-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The AVR firmware (devices/serial/firmware): built by a test when avr-g++ is installed.

@@ -1,9 +1,7 @@
 #include "devices/sim/plant_factory.h"
 
 #include "core/section5_plant.h"
-#if RIASMC_HAVE_SMA
 #include "core/sma_plant.h"
-#endif
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -53,7 +51,6 @@ QStringList commonKeys()
             QStringLiteral("sample_period_s")};
 }
 
-#if RIASMC_HAVE_SMA
 QStringList smaKeys()
 {
     return {QStringLiteral("load_kg"),     QStringLiteral("convection"),
@@ -154,17 +151,12 @@ QString buildSma(const QJsonObject &o, SmaParams &p, QString *warning)
         *warning = QString::fromStdString(w);
     return {};
 }
-#endif
 
 } // namespace
 
 QStringList plantTypes()
 {
-#if RIASMC_HAVE_SMA
     return {QStringLiteral("paper-section5"), QStringLiteral("sma")};
-#else
-    return {QStringLiteral("paper-section5")};
-#endif
 }
 
 QString validatePlantJson(const QJsonObject &plant, QString *warning)
@@ -172,12 +164,10 @@ QString validatePlantJson(const QJsonObject &plant, QString *warning)
     QString error;
     makePlant(plant, &error);
     if (warning && error.isEmpty()) {
-#if RIASMC_HAVE_SMA
         if (plant.value(QStringLiteral("type")).toString() == QLatin1String("sma")) {
             SmaParams p;
             buildSma(plant, p, warning);
         }
-#endif
     }
     return error;
 }
@@ -196,10 +186,8 @@ std::unique_ptr<Plant> makePlant(const QJsonObject &o, QString *error)
         return fail(bad(QStringLiteral("type"), typeValue,
                         QStringLiteral("one of ") + plantTypes().join(QStringLiteral(", "))));
     QStringList known = commonKeys();
-#if RIASMC_HAVE_SMA
     if (type == QLatin1String("sma"))
         known += smaKeys();
-#endif
     for (auto it = o.begin(); it != o.end(); ++it)
         if (!known.contains(it.key()))
             return fail(QStringLiteral("plant.") + it.key() +
@@ -222,14 +210,10 @@ std::unique_ptr<Plant> makePlant(const QJsonObject &o, QString *error)
         const auto seed = static_cast<std::uint64_t>(o.value(QStringLiteral("seed")).toDouble(1));
         return std::make_unique<Section5Plant>(noise, seed, period);
     }
-#if RIASMC_HAVE_SMA
     SmaParams p;
     if (const QString e = buildSma(o, p, nullptr); !e.isEmpty())
         return fail(e);
     return std::make_unique<SmaPlant>(p);
-#else
-    return fail(QStringLiteral("plant.type: not available"));
-#endif
 }
 
 } // namespace riasmc::sim

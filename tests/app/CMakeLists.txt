@@ -4,12 +4,10 @@ riasmc_add_qtest(tst_cli_guarantees SOURCES tst_cli_guarantees.cpp LIBS Qt6::Cor
   TIMEOUT 300)
 add_dependencies(tst_cli_guarantees riasmc-tuner riasmc_device_sim)
 riasmc_add_qtest(tst_run_config SOURCES tst_run_config.cpp LIBS riasmc_app LABELS app)
-# identify and compare (the SMA rig's commands): only with the SMA model in the build.
-if(NOT sma IN_LIST RIASMC_EXCLUDE)
-  riasmc_add_qtest(tst_sma_cli SOURCES tst_sma_cli.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
-    TIMEOUT 300)
-  add_dependencies(tst_sma_cli riasmc-tuner)
-endif()
+# identify and compare (the SMA rig's commands).
+riasmc_add_qtest(tst_sma_cli SOURCES tst_sma_cli.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
+  TIMEOUT 300)
+add_dependencies(tst_sma_cli riasmc-tuner)
 # The streaming runner: flat RSS, runs larger than memory, SIGKILL at any time.
 riasmc_add_qtest(tst_streaming SOURCES tst_streaming.cpp LIBS riasmc_core LABELS app TIMEOUT 300)
 add_dependencies(tst_streaming riasmc-tuner riasmc_device_sim)
@@ -22,21 +20,15 @@ add_test(NAME bench_run COMMAND bench_run)
 set_tests_properties(bench_run PROPERTIES LABELS bench TIMEOUT 600
   ENVIRONMENT "RIASMC_PLUGIN_PATH=${RIASMC_PLUGIN_OUTPUT_DIR}")
 # The tuner: weight modes, evaluation, spaces, tune/plan/shard/merge as the real binary.
-if(NOT sma IN_LIST RIASMC_EXCLUDE)
-  riasmc_add_qtest(tst_tune SOURCES tst_tune.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
-    TIMEOUT 600)
-  add_dependencies(tst_tune riasmc-tuner)
-endif()
-if(NOT sma IN_LIST RIASMC_EXCLUDE)
-  riasmc_add_qtest(bench_tune SOURCES bench_tune.cpp LIBS riasmc_app LABELS bench TIMEOUT 600)
-endif()
+riasmc_add_qtest(tst_tune SOURCES tst_tune.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
+  TIMEOUT 600)
+add_dependencies(tst_tune riasmc-tuner)
+riasmc_add_qtest(bench_tune SOURCES bench_tune.cpp LIBS riasmc_app LABELS bench TIMEOUT 600)
 # The launchers on GNU parallel and a real single-node Slurm started by the test (skipped,
 # with the reason, where the daemons cannot start).
-if(NOT sma IN_LIST RIASMC_EXCLUDE)
-  add_test(NAME tst_tune_launchers
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_slurm_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-  set_tests_properties(tst_tune_launchers PROPERTIES LABELS "app;sma" TIMEOUT 600 SKIP_RETURN_CODE 77)
-endif()
+add_test(NAME tst_tune_launchers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tune_slurm_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(tst_tune_launchers PROPERTIES LABELS "app;sma" TIMEOUT 600 SKIP_RETURN_CODE 77)
 # Run files (CSV + sidecar) read by pandas, Octave and the loaders of resources/tools.
 riasmc_add_qtest(tst_run_files SOURCES tst_run_files.cpp LIBS riasmc_app LABELS app TIMEOUT 300)
 add_dependencies(tst_run_files riasmc-tuner)
@@ -44,9 +36,4 @@ add_dependencies(tst_run_files riasmc-tuner)
 # and the live UDP stream.
 riasmc_add_qtest(tst_cli_conventions SOURCES tst_cli_conventions.cpp LIBS riasmc_app Qt6::Network
   LABELS app TIMEOUT 300)
-add_dependencies(tst_cli_conventions riasmc-tuner)
-foreach(sim riasmc-serial-sim riasmc-ethercat-sim)
-  if(TARGET ${sim})
-    add_dependencies(tst_cli_conventions ${sim})
-  endif()
-endforeach()
+add_dependencies(tst_cli_conventions riasmc-tuner riasmc-serial-sim riasmc-ethercat-sim)

@@ -79,13 +79,7 @@ private slots:
         p.start(kProgram, {"--plant", "sma", "--duration", "20"});
         QVERIFY(p.waitForStarted());
         const QString pty = readPty(p);
-        if (pty.isEmpty()) {
-            QVERIFY(p.state() == QProcess::NotRunning || p.waitForFinished(3000));
-            QCOMPARE(p.exitCode(), 2);
-            const QString err = QString::fromUtf8(p.readAllStandardError());
-            QVERIFY2(err.contains("not available in this build"), qPrintable(err));
-            QSKIP("riasmc-serial-sim was built without the SMA plant (riasmc_core lacks it)");
-        }
+        QVERIFY2(!pty.isEmpty(), p.readAllStandardError().constData());
         SerialDevice device;
         const Result r = device.configure({{"port", pty.toStdString()}});
         QVERIFY2(r.ok, r.message.c_str());

@@ -1,8 +1,6 @@
 # The SMA rig in simulation: plant physics, baselines, identification; and its benchmark.
 foreach(unit sma_plant identification flc_controller pid_controller sma_riasmc)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tst_${unit}.cpp)
-    riasmc_add_qtest(tst_${unit} SOURCES tst_${unit}.cpp LIBS riasmc_core TIMEOUT 60)
-  endif()
+  riasmc_add_qtest(tst_${unit} SOURCES tst_${unit}.cpp LIBS riasmc_core TIMEOUT 60)
 endforeach()
 
 # Benchmark: prints its figures, asserts nothing about time.

@@ -1,7 +1,5 @@
-# GUI tests (offscreen) and the GUI benchmarks. Absent when the GUI is not built.
-if(NOT TARGET riasmc_ui)
-  return()
-endif()
+# GUI tests (offscreen) and the GUI benchmarks (tests/CMakeLists.txt adds this folder with
+# the GUI only).
 set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
 
 riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui Qt6::Network LABELS ui
@@ -9,21 +7,10 @@ riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui Qt6:
 add_dependencies(tst_main_window riasmc-tuner)
 target_include_directories(tst_main_window PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_main_window PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
-add_dependencies(tst_main_window riasmc_device_sim)
-if(TARGET riasmc_test_fake_plugin) # tests/devices: the device-fault test needs its fake backend
-  add_dependencies(tst_main_window riasmc_test_fake_plugin)
-  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_FAKE_PLUGIN=1)
-endif()
-
-# The hardware backends in the device panel (and a serial hang-up against the simulator).
-if(TARGET riasmc_device_serial)
-  add_dependencies(tst_main_window riasmc_device_serial riasmc-serial-sim)
-  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_SERIAL_PLUGIN=1)
-endif()
-if(TARGET riasmc_device_ethercat)
-  add_dependencies(tst_main_window riasmc_device_ethercat)
-  target_compile_definitions(tst_main_window PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
-endif()
+# The device-fault test's fake backend (tests/devices), the hardware backends in the device
+# panel (and a serial hang-up against the simulator).
+add_dependencies(tst_main_window riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
+  riasmc-serial-sim riasmc_device_ethercat)
 
 riasmc_add_qtest(tst_plot_widgets SOURCES tst_plot_widgets.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
 
@@ -38,15 +25,5 @@ riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_u
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
 target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
-add_dependencies(tst_gui_rig riasmc_device_sim)
-if(TARGET riasmc_test_fake_plugin)
-  add_dependencies(tst_gui_rig riasmc_test_fake_plugin)
-endif()
-if(TARGET riasmc_device_serial)
-  add_dependencies(tst_gui_rig riasmc_device_serial)
-  target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_SERIAL_PLUGIN=1)
-endif()
-if(TARGET riasmc_device_ethercat)
-  add_dependencies(tst_gui_rig riasmc_device_ethercat)
-  target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
-endif()
+add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
+  riasmc_device_ethercat)

@@ -431,12 +431,10 @@ private slots:
         QList<QAbstractSpinBox *> numbers;
         for (QAbstractSpinBox *s : w->devicePanel()->findChildren<QAbstractSpinBox *>())
             numbers << s;
-#ifdef RIASMC_HAVE_ETHERCAT_PLUGIN
         backend->setCurrentIndex(backend->findData(QStringLiteral("ethercat")));
         QCoreApplication::processEvents();
         numbers = w->devicePanel()->findChildren<QAbstractSpinBox *>();
         QVERIFY(w->findChild<QWidget *>(QStringLiteral("device_vi_gain")));
-#endif
         for (QAbstractSpinBox *s : numbers) {
             reveal(*w, s);
             clickAt(s);
@@ -702,7 +700,6 @@ private slots:
         QVERIFY2(!w2->dashboard()->cursorText().contains(QLatin1String("no data yet")),
                  qPrintable(w2->dashboard()->cursorText()));
         QVERIFY(w2->dashboard()->cursorText().contains(QLatin1String("overlay")));
-#ifdef RIASMC_HAVE_SERIAL_PLUGIN
         // A serial error and FAULT do not outlive the backend.
         auto *backend = child<QComboBox>(w2.get(), "deviceBackend");
         backend->setCurrentIndex(backend->findData(QStringLiteral("serial")));
@@ -717,7 +714,6 @@ private slots:
         backend->setCurrentIndex(backend->findData(QStringLiteral("sim")));
         QVERIFY(child<QLabel>(w2.get(), "deviceError")->text().isEmpty());
         QVERIFY(!child<QLabel>(w2.get(), "runState")->text().contains(QLatin1String("FAULT")));
-#endif
     }
 
     // 11, 12. At 1024x700 nothing is squeezed below its minimum or outside the window; a long

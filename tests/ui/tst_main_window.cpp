@@ -356,9 +356,6 @@ private slots:
 
     void deviceErrorShowsMessageAndStopsSafely()
     {
-#ifndef RIASMC_HAVE_FAKE_PLUGIN
-        QSKIP("tests/devices (the fake device plugin) is not part of this build");
-#endif
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         const int fake = backend->findData(QStringLiteral("fake"));
@@ -395,9 +392,6 @@ private slots:
     }
     void hardwareBackendsListedWithTheirSettingsForms()
     {
-#if !defined(RIASMC_HAVE_SERIAL_PLUGIN) || !defined(RIASMC_HAVE_ETHERCAT_PLUGIN)
-        QSKIP("the serial or EtherCAT backend is not part of this build");
-#endif
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         const int ec = backend->findData(QStringLiteral("ethercat"));
@@ -421,9 +415,6 @@ private slots:
 
     void serialHangUpShowsMessageThenReconnects()
     {
-#ifndef RIASMC_HAVE_SERIAL_PLUGIN
-        QSKIP("the serial backend is not part of this build");
-#else
         auto startSim = [](test::SimulatorProcess &sim, const QStringList &options) {
             const QString line = sim.start(QStringLiteral(RIASMC_BIN_DIR "/riasmc-serial-sim"),
                                            QStringList{"--plant", "sma"} + options, "PTY ");
@@ -457,7 +448,6 @@ private slots:
         QTest::qWait(500);
         QCOMPARE(w->state(), MainWindow::RunState::Running);
         stopAndWait(*w);
-#endif
     }
 };
 

@@ -10,9 +10,7 @@
 #include "devices/ethercat/sim/segment_server.h"
 #include "devices/ethercat/sim/virtual_segment.h"
 
-#if defined(RIASMC_HAVE_SMA_PLANT)
 #include "core/sma_plant.h"
-#endif
 
 #include <atomic>
 #include <chrono>
@@ -217,7 +215,6 @@ int main(int argc, char **argv)
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
-#if defined(RIASMC_HAVE_SMA_PLANT)
         riasmc::SmaParams params;
         params.loadKg = loadKg;
         params.seed = cfg.seed;
@@ -226,10 +223,6 @@ int main(int argc, char **argv)
         } catch (const std::exception &e) {
             usageError(std::string("--plant sma: ") + e.what());
         }
-#else
-        usageError("--plant sma: this build has no SMA plant (core/sma_plant.h was not built "
-                   "into riasmc_core); use --plant first-order");
-#endif
     } else {
         plant = std::make_unique<FirstOrderPlant>(plantGain, plantTau, 0.001);
     }

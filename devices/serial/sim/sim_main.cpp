@@ -7,9 +7,7 @@
 #include "devices/serial/sim/lag_plant.h"
 #include "devices/serial/sim/serial_simulator.h"
 
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
 #include "core/sma_plant.h"
-#endif
 
 #include <atomic>
 #include <chrono>
@@ -57,12 +55,7 @@ void usage(FILE *to)
         "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
         "                         reset and bootloader when its port opens)\n"
         "  --help, --version      (every option also as --opt=value)\n",
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
-        "; sma = the SMA wire rig, output m, input A"
-#else
-        "; sma not built in this configuration"
-#endif
-    );
+        "; sma = the SMA wire rig, output m, input A");
 }
 
 bool parseDouble(const char *option, const char *text, double min, double max, double *out)
@@ -205,7 +198,6 @@ int main(int argc, char **argv)
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
         riasmc::SmaParams params;
         plant = std::make_unique<riasmc::SmaPlant>(params);
         InfoMessage &info = options.info;
@@ -217,11 +209,6 @@ int main(int argc, char **argv)
         std::snprintf(info.name, sizeof info.name, "%s", "riasmc-serial-sim (sma)");
         std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", "m");
         std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", "A");
-#else
-        std::fprintf(stderr, "riasmc-serial-sim: --plant sma is not available in this build "
-                             "(core/sma_plant was not part of riasmc_core); use --plant lag\n");
-        return 2;
-#endif
     } else {
         try {
             plant = std::make_unique<LagPlant>(tau, 1.0, 0.005, 0.0);
