@@ -7,9 +7,7 @@
 #include "devices/common/option_parser.h"
 #include "devices/serial/sim/serial_simulator.h"
 
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
 #include "core/sma_plant.h"
-#endif
 
 #include <atomic>
 #include <chrono>
@@ -38,13 +36,8 @@ const char *const kUsage =
     "usage: riasmc-serial-sim [options]\n"
     "A RIASMC serial-protocol device on a pseudo-terminal. The first output line is\n"
     "'PTY /dev/pts/N', the port to open.\n\n"
-    "  --plant lag|sma        plant model (default lag"
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
-    "; sma = the SMA wire rig, output m, input A"
-#else
-    "; sma not built in this configuration"
-#endif
-    ")\n"
+    "  --plant lag|sma        plant model (default lag; sma = the SMA wire rig, output m,\n"
+    "                         input A)\n"
     "  --tau S                lag time constant in s (default 0.1)\n"
     "  --rate HZ              default sample rate announced in INFO (default 200)\n"
     "  --duration S           exit after S seconds (default: run until a signal)\n"
@@ -127,7 +120,6 @@ int main(int argc, char **argv)
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
-#ifdef RIASMC_SERIAL_SIM_HAVE_SMA
         riasmc::SmaParams params;
         plant = std::make_unique<riasmc::SmaPlant>(params);
         InfoMessage &info = options.info;
@@ -139,10 +131,6 @@ int main(int argc, char **argv)
         std::snprintf(info.name, sizeof info.name, "%s", "riasmc-serial-sim (sma)");
         std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", "m");
         std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", "A");
-#else
-        return parser.fail("--plant sma is not available in this build (core/sma_plant was not "
-                           "part of riasmc_core); use --plant lag");
-#endif
     } else {
         plant = std::make_unique<FirstOrderPlant>(1.0, tau, 0.005); // tau checked above
     }
