@@ -73,6 +73,9 @@ if(RIASMC_SIMAVR_INCLUDE_DIR AND RIASMC_SIMAVR_LIBRARY AND RIASMC_AVR_GXX AND RI
   add_dependencies(tst_serial_avr riasmc_device_serial)
   set_tests_properties(serial_firmware_build PROPERTIES FIXTURES_SETUP avr_firmware)
   set_tests_properties(tst_serial_avr PROPERTIES FIXTURES_REQUIRED avr_firmware RUN_SERIAL TRUE)
+  # Under the asan preset: what simavr itself never frees (see simavr.supp).
+  set_property(TEST tst_serial_avr APPEND PROPERTY ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/simavr.supp:print_suppressions=0")
 else()
   add_test(NAME tst_serial_avr COMMAND sh -c
     "echo 'simavr or avr-g++ not found: firmware-in-simavr test SKIPPED (apt-get install libsimavr-dev gcc-avr avr-libc binutils-avr, then re-run cmake)'; exit 77")

@@ -12,6 +12,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QHostAddress>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -423,12 +424,35 @@ private slots:
         auto w = makeWindow(MainWindow::PaceChoice::RealTime);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         backend->setCurrentIndex(backend->findData(QStringLiteral("serial")));
+        // Waits for conditions, not for wall-clock times: a loaded lab PC is normal. The run
+        // must stream `count` samples more while it stays RUNNING (a fault fails at once).
+        auto streams = [&](long count) {
+            const long target = w->samplesSeen() + count;
+            QElapsedTimer clock;
+            clock.start();
+            while (w->state() == MainWindow::RunState::Running && w->samplesSeen() < target &&
+                   clock.elapsed() < 30000)
+                QTest::qWait(20);
+            return w->state() == MainWindow::RunState::Running && w->samplesSeen() >= target;
+        };
+        // The pty's kernel worker runs at normal priority: on a loaded machine it can hold
+        // frames longer than the default 100 ms watchdog. This test is about the hang-up and
+        // the reconnect, so it gives the link 1 s (typed, as a user would).
+        auto *watchdog = child<QSpinBox>(w.get(), "device_watchdog_ms");
+        watchdog->setFocus();
+        QTest::keyClick(watchdog, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(watchdog, QStringLiteral("1000"));
+        QTest::keyClick(watchdog, Qt::Key_Tab);
+        QCOMPARE(watchdog->value(), 1000);
         test::SimulatorProcess sim;
-        const QString port = startSim(sim, {"--hangup", "1.5"});
+        const QString port = startSim(sim, {});
         QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
         typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port);
         startByClick(*w);
-        // The cable is pulled: a visible message, the FAULT state, outputs safe, the record kept.
+        QVERIFY2(streams(200), qPrintable(w->lastMessage()));
+        // The cable is pulled (the simulator goes, and its pty with it): a visible message,
+        // the FAULT state, outputs safe, the record kept.
+        sim.stop();
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 10000);
         QVERIFY2(w->lastMessage().contains(QLatin1String("hung up")), qPrintable(w->lastMessage()));
         QVERIFY(child<QLabel>(w.get(), "runMessage")->text().contains(QLatin1String("hung up")));
@@ -445,8 +469,7 @@ private slots:
         QVERIFY(!port2.isEmpty());
         typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port2);
         startByClick(*w);
-        QTest::qWait(500);
-        QCOMPARE(w->state(), MainWindow::RunState::Running);
+        QVERIFY2(streams(200), qPrintable(w->lastMessage()));
         stopAndWait(*w);
     }
 };
