@@ -118,7 +118,9 @@ private slots:
         auto board = startBoard();
         QVERIFY(board);
         std::unique_ptr<Device> device = m_factory->create();
-        const Result r = device->configure({{"port", board->portPath()}}); // the defaults
+        // The defaults, but a wide watchdog: on a loaded machine the pty's kernel worker (normal
+        // priority) can hold frames longer than 100 ms; the watchdog has its own test.
+        const Result r = device->configure({{"port", board->portPath()}, {"watchdog_ms", 1000LL}});
         QVERIFY2(r.ok, r.message.c_str());
         const DeviceInfo info = device->info();
         QVERIFY2(info.displayName.find("riasmc-avr328p") == 0, info.displayName.c_str());
@@ -303,9 +305,10 @@ private slots:
         QVERIFY(!r.ok);
         QVERIFY2(r.message.find("no reply") != std::string::npos, r.message.c_str());
         device->cleanup();
-        // The defaults (boot_ms 2500) wait for it: HELLO is repeated until it answers.
+        // The defaults (boot_ms 2500, timeout_ms 500) wait for it: HELLO is repeated until it
+        // answers. (A wide watchdog for the output check that follows, as above.)
         const auto before = board->events().size();
-        r = device->configure({{"port", board->portPath()}});
+        r = device->configure({{"port", board->portPath()}, {"watchdog_ms", 1000LL}});
         QVERIFY2(r.ok, r.message.c_str());
         const auto events = board->events();
         double opened = -1.0, started = -1.0;
