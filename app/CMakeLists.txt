@@ -6,6 +6,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @O
 
 add_library(riasmc_app STATIC
   run_config.cpp run_config.h
+  param_json.cpp param_json.h
   runner.cpp runner.h
   run_session.cpp run_session.h
   plot_common.cpp plot_common.h

@@ -1,6 +1,7 @@
 #include "app/run_config.h"
 
 #include "app/output_paths.h"
+#include "app/param_json.h"
 #include "app/weights.h"
 
 #include "core/diophantine.h"
@@ -16,6 +17,7 @@
 #include <QJsonDocument>
 #include <QRegularExpression>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <memory>
 
@@ -73,47 +75,39 @@ const QStringList kControllerTypes = {QStringLiteral("riasmc"),
 const QStringList kWeightModes = {QStringLiteral("online"), QStringLiteral("fixed"),
                                   QStringLiteral("placed")};
 
+/// The controller's parameters: one key per row of each controller's table.
+void addTableKeys(std::vector<KeySpec> &specs)
+{
+    for (const ParamTable *table : paramTables()) {
+        for (const ParamSpec &row : table->specs()) {
+            const std::string key = "controller." + row.key;
+            bool known = false;
+            for (const KeySpec &s : specs)
+                known = known || key == s.key;
+            if (known) // u_min, u_max: the same key in several tables; weights: above
+                continue;
+            static std::deque<std::string> texts; // KeySpec's pointers point into it
+            texts.push_back(key);
+            const char *name = texts.back().c_str();
+            texts.push_back(row.help);
+            const char *help = texts.back().c_str();
+            const Kind kind = row.kind == ParamKind::Int      ? Kind::Int
+                              : row.kind == ParamKind::Number ? Kind::Number
+                              : row.kind == ParamKind::List   ? Kind::NumberArray
+                                                              : Kind::String;
+            specs.push_back({name, kind, help, {}});
+        }
+    }
+}
+
 const std::vector<KeySpec> &schema()
 {
-    static const std::vector<KeySpec> specs = {
+    static const std::vector<KeySpec> specs = [] {
+        std::vector<KeySpec> list = {
         {"name", Kind::String, "preset name", {}},
         {"description", Kind::String, "one-line description", {}},
         {"controller.type", Kind::String, "controller",
          [](const QJsonValue &v) { return oneOf(v, kControllerTypes); }},
-        {"controller.na", Kind::Int, "model order na", {}},
-        {"controller.nb", Kind::Int, "model order nb", {}},
-        {"controller.epsilon", Kind::Number, "adaptation gain", {}},
-        {"controller.chi_bar", Kind::Number, "compensation threshold", {}},
-        {"controller.gamma", Kind::NumberArray, "desired closed-loop polynomial", {}},
-        {"controller.theta0", Kind::NumberArray, "initial estimate [b1..bnb, a1..ana]", {}},
-        {"controller.sigma0", Kind::Number, "initial bound estimate", {}},
-        {"controller.r0", Kind::Number, "initial normaliser", {}},
-        {"controller.p_fixed", Kind::NumberArray, "fixed P", {}},
-        {"controller.q_fixed", Kind::NumberArray, "fixed Q'", {}},
-        {"controller.weights", Kind::String, "weight mode",
-         [](const QJsonValue &v) { return oneOf(v, kWeightModes); }},
-        {"controller.placement_gamma", Kind::NumberArray, "Gamma of the placed weights", {}},
-        {"controller.placement_radius", Kind::Number,
-         "radius of the slow roots of a placement Gamma built from the model",
-         [](const QJsonValue &v) -> std::optional<QString> {
-             if (!(v.toDouble() >= 0.0 && v.toDouble() < 1.0))
-                 return QStringLiteral("a number in [0, 1)");
-             return std::nullopt;
-         }},
-        {"controller.u_min", Kind::Number, "lower input limit", {}},
-        {"controller.u_max", Kind::Number, "upper input limit", {}},
-        {"controller.pid.kp", Kind::Number, "PID proportional gain", {}},
-        {"controller.pid.ki", Kind::Number, "PID integral gain", {}},
-        {"controller.pid.kd", Kind::Number, "PID derivative gain", {}},
-        {"controller.pid.derivative_tau", Kind::Number, "PID derivative filter time constant", {}},
-        {"controller.pid.tracking_time",
-         Kind::Number,
-         "PID anti-windup tracking time (0: conditional)",
-         {}},
-        {"controller.pid.bias", Kind::Number, "PID feed-forward bias", {}},
-        {"controller.flc.poles", Kind::NumberArray, "FLC closed-loop poles (rad/s)", {}},
-        {"controller.flc.observer_pole", Kind::Number, "FLC observer pole (rad/s)", {}},
-        {"controller.flc.reference_pole", Kind::Number, "FLC reference-model pole (rad/s)", {}},
         {"scenario.steps", Kind::Int, "run length in samples", positive},
         {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
         {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
@@ -122,7 +116,14 @@ const std::vector<KeySpec> &schema()
         {"scenario.sample_period_s", Kind::Number, "sample period of the loop (hardware)",
          positive},
         {"device.type", Kind::String, "device backend (a plugin: see riasmc-tuner devices)", {}},
+        {"safety.slew_rate", Kind::Number,
+         "largest change of the output per second (0: no limit)", nonNegative},
+        {"safety.watchdog_cycles", Kind::Int,
+         "stale measurements in a row that end the run (0: no watchdog)", nonNegative},
     };
+        addTableKeys(list);
+        return list;
+    }();
     return specs;
 }
 
@@ -183,13 +184,6 @@ bool hasKind(const QJsonValue &v, Kind kind)
 [[noreturn]] void fail(const QString &message)
 {
     throw ConfigError{message};
-}
-
-double number(const QJsonValue &v)
-{
-    if (v.isString())
-        return v.toString().startsWith(QLatin1Char('-')) ? -INFINITY : INFINITY;
-    return v.toDouble();
 }
 
 Poly toPoly(const QJsonValue &v, const QString &key)
@@ -547,77 +541,27 @@ RunConfig buildRunConfig(const QJsonObject &preset)
     c.controllerJson = ctrl;
     c.controllerType = ctrl.value(QStringLiteral("type")).toString(QStringLiteral("riasmc"));
     RiasmcParams &p = c.riasmc;
-    auto num = [&](const char *name, double &field) {
-        const QJsonValue v = ctrl.value(QLatin1String(name));
-        if (!v.isUndefined())
-            field = number(v);
-    };
-    auto integer = [&](const char *name, int &field) {
-        const QJsonValue v = ctrl.value(QLatin1String(name));
-        if (!v.isUndefined()) {
-            const double d = v.toDouble();
-            field = d > 1e6 ? 1000000 : (d < -1e6 ? -1000000 : static_cast<int>(d));
-        }
-    };
-    auto poly = [&](const char *name, Poly &field) {
-        const QJsonValue v = ctrl.value(QLatin1String(name));
-        if (!v.isUndefined())
-            field = toPoly(v, QStringLiteral("controller.") + QLatin1String(name));
-    };
-    integer("na", p.na);
-    integer("nb", p.nb);
-    num("epsilon", p.epsilon);
-    num("chi_bar", p.chiBar);
-    poly("gamma", p.gamma);
-    poly("theta0", p.theta0);
-    num("sigma0", p.sigma0);
-    num("r0", p.r0);
-    poly("p_fixed", p.pFixed);
-    poly("q_fixed", p.qFixed);
-    num("u_min", p.uMin);
-    num("u_max", p.uMax);
-    if (auto error = validate(p)) {
-        QString msg = QString::fromStdString(error->message("controller."));
-        fail(msg);
+    {
+        // The weight mode as the table's row sees it: placed weights run as fixed ones
+        // (resolveWeights below solves them), and so do the old controller.type values.
+        QJsonObject rows = ctrl;
+        const QString weights = ctrl.value(QStringLiteral("weights")).toString();
+        if (weights == QLatin1String("placed") ||
+            (!ctrl.contains(QStringLiteral("weights")) &&
+             c.controllerType.startsWith(QLatin1String("riasmc-fixed"))))
+            rows[QStringLiteral("weights")] = QStringLiteral("fixed");
+        const ParamTableOf<RiasmcParams> &table = riasmcParamTable();
+        p = table.toParams(readParams(table, rows, table.values(p)), p);
     }
+    if (auto error = validate(p))
+        fail(QString::fromStdString(error->message("controller.")));
     resolveWeights(c, ctrl);
 #if RIASMC_HAVE_SMA
     {
-        const QJsonObject pid = ctrl.value(QStringLiteral("pid")).toObject();
-        PidParams &pp = c.pid;
-        auto pnum = [&](const char *key, double &field) {
-            if (pid.contains(QLatin1String(key)))
-                field = pid.value(QLatin1String(key)).toDouble();
-        };
-        pnum("kp", pp.kp);
-        pnum("ki", pp.ki);
-        pnum("kd", pp.kd);
-        pnum("derivative_tau", pp.derivativeTau);
-        pnum("tracking_time", pp.trackingTime);
-        pnum("bias", pp.bias);
-        if (ctrl.contains(QStringLiteral("u_min")))
-            pp.uMin = p.uMin;
-        if (ctrl.contains(QStringLiteral("u_max")))
-            pp.uMax = p.uMax;
-        const QJsonObject flc = ctrl.value(QStringLiteral("flc")).toObject();
-        FlcParams &fp = c.flc;
-        const QJsonArray poles = flc.value(QStringLiteral("poles")).toArray();
-        if (flc.contains(QStringLiteral("poles"))) {
-            if (poles.size() != 3)
-                fail(QStringLiteral("controller.flc.poles = ") +
-                     jsonText(flc.value(QStringLiteral("poles"))) +
-                     QStringLiteral(" is invalid: expected three poles [p1, p2, p3] in rad/s"));
-            for (int i = 0; i < 3; ++i)
-                fp.poles[i] = poles[i].toDouble();
-        }
-        if (flc.contains(QStringLiteral("observer_pole")))
-            fp.observerPole = flc.value(QStringLiteral("observer_pole")).toDouble();
-        if (flc.contains(QStringLiteral("reference_pole")))
-            fp.referencePole = flc.value(QStringLiteral("reference_pole")).toDouble();
-        if (ctrl.contains(QStringLiteral("u_min")) && std::isfinite(p.uMin))
-            fp.currentMin = p.uMin;
-        if (ctrl.contains(QStringLiteral("u_max")) && std::isfinite(p.uMax))
-            fp.currentMax = p.uMax;
+        c.pid = pidParamTable().toParams(
+            readParams(pidParamTable(), ctrl, pidParamTable().values(c.pid)), c.pid);
+        c.flc = flcParamTable().toParams(
+            readParams(flcParamTable(), ctrl, flcParamTable().values(c.flc)), c.flc);
     }
 #else
     if (c.controllerType == QLatin1String("flc") || c.controllerType == QLatin1String("pid"))
@@ -683,7 +627,12 @@ RunConfig buildRunConfig(const QJsonObject &preset)
     c.referenceJson = scenario.value(QStringLiteral("reference")).toObject();
     buildReference(c.referenceJson, QStringLiteral("scenario.reference")); // validates
 
-    // 5. Device.
+    // 5. Safety layer of the engine.
+    const QJsonObject safety = preset.value(QStringLiteral("safety")).toObject();
+    c.slewRate = safety.value(QStringLiteral("slew_rate")).toDouble(0.0);
+    c.watchdogCycles = safety.value(QStringLiteral("watchdog_cycles")).toInt(c.watchdogCycles);
+
+    // 6. Device.
     const QJsonObject device = preset.value(QStringLiteral("device")).toObject();
     c.deviceType = device.value(QStringLiteral("type")).toString(QStringLiteral("sim"));
     for (auto it = device.begin(); it != device.end(); ++it) {

@@ -2,7 +2,8 @@
 // A run's configuration: a preset (JSON) with --set overrides, validated key by key.
 //
 // Preset files are JSON objects with the sections "controller", "plant", "scenario",
-// "device" (and "name", "description"). Every key is known to a schema; an unknown key, a
+// "device", "safety" (and "name", "description"). The controller's parameters are the rows
+// of its table (core/param_table.h, read and written by app/param_json.h). Every key is known to a schema; an unknown key, a
 // value of the wrong type or out of its range is refused with a message naming the key,
 // the value and what is valid (docs/presets.md lists the keys).
 //
@@ -57,6 +58,9 @@ struct RunConfig
     QJsonObject scenarioJson;
 
     QStringList warnings; ///< valid but worth saying (e.g. a load above 172 MPa)
+
+    double slewRate = 0.0;   ///< safety.slew_rate: max |du/dt|, output units per s (0: off)
+    int watchdogCycles = 50; ///< safety.watchdog_cycles: stale reads that end the run (0: off)
 
     QString deviceType = QStringLiteral("sim");
     dev::Settings deviceSettings; ///< device.* other than type

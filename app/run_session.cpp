@@ -114,6 +114,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     ec.pacing = options.pacing;
     ec.outputMin = s->m_info.outputRange.min;
     ec.outputMax = s->m_info.outputRange.max;
+    ec.slewRate = config.slewRate;
+    ec.watchdogCycles = config.watchdogCycles;
     ec.ringCapacity = options.ringCapacity;
     if (ec.ringCapacity == 0) {
         const double perSecond = options.pacing.mode == Pacing::Mode::Scaled

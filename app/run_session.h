@@ -72,7 +72,6 @@ public:
 
     Engine &engine() { return *m_engine; }
     Controller &controller() { return *m_controller; }
-    RiasmcController *riasmc() { return dynamic_cast<RiasmcController *>(m_controller.get()); }
     dev::Device &device() { return *m_device; }
     const dev::DeviceInfo &deviceInfo() const { return m_info; }
     const CsvLayout &layout() const { return m_layout; }

@@ -5,6 +5,7 @@ add_library(riasmc_core STATIC
   deadzone_estimator.cpp deadzone_estimator.h
   riasmc_controller.cpp riasmc_controller.h
   params.cpp params.h
+  param_table.cpp param_table.h
   section5_plant.cpp section5_plant.h
   reference.cpp reference.h
   metrics.cpp metrics.h

@@ -2,9 +2,17 @@
 // The controller interface every scenario can run: RIASMC (online or fixed weights) and
 // the baselines (FLC, PID).
 //
-// Threading: construction, setParams-like calls and reset() happen off the loop or at a
-// cycle boundary on the control thread; step() and fillSample() are real-time safe (no
-// allocation, no locks, no I/O).
+// Every controller is tunable through its parameter table (core/param_table.h): the engine
+// knows controllers only through this interface, whatever their type.
+//
+// Threading: construction, checkParams() and reset() happen off the loop (checkParams from
+// any thread, while the loop runs); applyParams() at a cycle boundary on the control thread;
+// step(), fillSample(), paramValues() and applyParams() are real-time safe (no allocation,
+// no locks, no I/O).
+
+#include "core/param_table.h"
+
+#include <optional>
 
 namespace riasmc {
 
@@ -27,6 +35,24 @@ public:
     /// Tell the controller which input was really applied at the last step (after the
     /// engine's safety layer), so that its histories hold what the plant received.
     virtual void overrideLastInput(double applied) = 0;
+
+    /// The table of the parameters that can be changed while running; nullptr: none.
+    virtual const ParamTable *paramTable() const { return nullptr; }
+    /// The parameters in use, as the table's values (real-time safe; the loop's thread, or
+    /// before the loop runs).
+    virtual ParamValues paramValues() const { return {}; }
+    /// Whether values may be applied: every row's range and the controller's own checks,
+    /// on top of the parameters it was built with (not real-time safe; any thread: it reads
+    /// nothing the loop changes).
+    virtual std::optional<ParamError> checkParams(const ParamValues &values) const
+    {
+        if (const ParamTable *t = paramTable())
+            return t->validate(values);
+        return ParamError{"controller", typeName(), "a controller with live parameters",
+                          "this controller has no parameters to change while running"};
+    }
+    /// Applies values that checkParams() accepted (real-time safe, at a cycle boundary).
+    virtual void applyParams(const ParamValues &values) { (void)values; }
 };
 
 } // namespace riasmc

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
 
 namespace riasmc {
@@ -15,48 +15,114 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string rangeError(const std::string &name, double value, const char *range)
+} // namespace
+
+namespace {
+
+/// The checks across rows (the observer's and the reference model's poles against the
+/// sample period, the current limits against the model), and of the members no row covers.
+std::optional<ParamError> flcCrossCheck(const FlcParams &p)
 {
-    std::ostringstream s;
-    s.precision(6);
-    s << "flc." << name << " = " << value << " is out of range: valid " << range;
-    return s.str();
+    auto err = [](const std::string &name, double value, const std::string &valid) {
+        return ParamError{"flc." + name, formatNumber(value), valid, {}};
+    };
+    const double nyquist = kPi / p.nominal.samplePeriod;
+    if (!(p.observerPole < nyquist))
+        return err("observer_pole", p.observerPole, "(0, pi/sample_period) rad/s");
+    if (!(p.referencePole < nyquist))
+        return err("reference_pole", p.referencePole,
+                   "[0, pi/sample_period) rad/s (0 = no reference model)");
+    if (!(std::isfinite(p.currentMin) && p.currentMin >= 0.0))
+        return err("current_min", p.currentMin, "[0, current_max) A");
+    if (!(std::isfinite(p.currentMax) && p.currentMax > p.currentMin &&
+          p.currentMax <= p.nominal.maxCurrent))
+        return err("current_max", p.currentMax, "(current_min, nominal.max_current] A");
+    if (!(std::isfinite(p.betaFloorFraction) && p.betaFloorFraction > 0.0 &&
+          p.betaFloorFraction <= 1.0))
+        return err("beta_floor_fraction", p.betaFloorFraction, "(0, 1]");
+    if (!(std::isfinite(p.fallbackGain) && p.fallbackGain > 0.0 && p.fallbackGain <= 100.0))
+        return err("fallback_gain", p.fallbackGain, "(0, 100] 1/s");
+    if (!(std::isfinite(p.fallbackDeadband) && p.fallbackDeadband >= 0.0 &&
+          p.fallbackDeadband <= 0.1))
+        return err("fallback_deadband", p.fallbackDeadband, "[0, 0.1] m");
+    return std::nullopt;
+}
+
+ParamTableOf<FlcParams> *buildFlcTable()
+{
+    using P = FlcParams;
+    auto *t = new ParamTableOf<P>("flc", P{}, flcCrossCheck);
+    const double inf = std::numeric_limits<double>::infinity();
+    t->array("flc.poles", "closed-loop poles p1, p2, p3", &P::poles)
+        .range(0.0, 1000.0, true, false)
+        .validText("three poles, each in (0, 1000] rad/s (a stable real pole s = -p)")
+        .inUnit("rad/s")
+        .helpText("closed-loop poles of the linearised chain: s = -p_i");
+    t->number("flc.observer_pole", "observer pole", &P::observerPole)
+        .range(0.0, inf, true, false)
+        .validText("(0, pi/sample_period) rad/s")
+        .inUnit("rad/s")
+        .helpText("triple pole of the velocity/acceleration observer");
+    t->number("flc.reference_pole", "reference-model pole (0: none)", &P::referencePole)
+        .range(0.0, inf)
+        .validText("[0, pi/sample_period) rad/s (0 = no reference model)")
+        .inUnit("rad/s")
+        .helpText("triple pole of the reference model (0: the set-point as it is)");
+    // The limits are the preset's controller.u_min / u_max when finite (the RIASMC's keys).
+    t->row(
+         "u_min", "u_min (current)", ParamKind::Number,
+         [](const P &p, ParamValues &v) { v.append(p.currentMin); },
+         [](P &p, const double *x, int n) {
+             if (n > 0 && std::isfinite(x[0]))
+                 p.currentMin = x[0];
+         })
+        .range(0.0, inf)
+        .infinite()
+        .inUnit("A")
+        .helpText("lowest current (-inf: the default 0 A)");
+    t->row(
+         "u_max", "u_max (current)", ParamKind::Number,
+         [](const P &p, ParamValues &v) { v.append(p.currentMax); },
+         [](P &p, const double *x, int n) {
+             if (n > 0 && std::isfinite(x[0]))
+                 p.currentMax = x[0];
+         })
+        .range(-inf, inf)
+        .infinite()
+        .inUnit("A")
+        .helpText("highest current, at most the model's maximum (inf: the default 0.4 A)");
+    return t;
 }
 
 } // namespace
+
+const ParamTableOf<FlcParams> &flcParamTable()
+{
+    static const ParamTableOf<FlcParams> *table = buildFlcTable();
+    return *table;
+}
 
 std::optional<std::string> validateFlcParams(const FlcParams &p)
 {
     if (auto err = validateSmaParams(p.nominal, nullptr))
         return "flc.nominal: " + *err;
-    for (int i = 0; i < 3; ++i) {
-        if (!(std::isfinite(p.poles[i]) && p.poles[i] > 0.0 && p.poles[i] <= 1000.0))
-            return rangeError("poles[" + std::to_string(i) + "]", p.poles[i],
-                              "(0, 1000] rad/s (a stable real pole s = -p)");
-    }
-    const double nyquist = kPi / p.nominal.samplePeriod;
-    if (!(std::isfinite(p.observerPole) && p.observerPole > 0.0 && p.observerPole < nyquist))
-        return rangeError("observer_pole", p.observerPole, "(0, pi/sample_period) rad/s");
-    if (!(std::isfinite(p.referencePole) && p.referencePole >= 0.0 && p.referencePole < nyquist))
-        return rangeError("reference_pole", p.referencePole,
-                          "[0, pi/sample_period) rad/s (0 = no reference model)");
-    if (!(std::isfinite(p.currentMin) && p.currentMin >= 0.0))
-        return rangeError("current_min", p.currentMin, "[0, current_max) A");
-    if (!(std::isfinite(p.currentMax) && p.currentMax > p.currentMin &&
-          p.currentMax <= p.nominal.maxCurrent))
-        return rangeError("current_max", p.currentMax, "(current_min, nominal.max_current] A");
-    if (!(std::isfinite(p.betaFloorFraction) && p.betaFloorFraction > 0.0 &&
-          p.betaFloorFraction <= 1.0))
-        return rangeError("beta_floor_fraction", p.betaFloorFraction, "(0, 1]");
-    if (!(std::isfinite(p.fallbackGain) && p.fallbackGain > 0.0 && p.fallbackGain <= 100.0))
-        return rangeError("fallback_gain", p.fallbackGain, "(0, 100] 1/s");
-    if (!(std::isfinite(p.fallbackDeadband) && p.fallbackDeadband >= 0.0 &&
-          p.fallbackDeadband <= 0.1))
-        return rangeError("fallback_deadband", p.fallbackDeadband, "[0, 0.1] m");
+    if (auto e = flcParamTable().validateParams(p))
+        return e->message();
     return std::nullopt;
 }
 
-FlcController::FlcController(const FlcParams &params) : m_params(params)
+std::optional<ParamError> FlcController::checkParams(const ParamValues &values) const
+{
+    return flcParamTable().validate(values, m_base);
+}
+
+void FlcController::applyParams(const ParamValues &values)
+{
+    flcParamTable().apply(values, m_params);
+    configureGains(); // the observer's and the reference model's states carry over
+}
+
+FlcController::FlcController(const FlcParams &params) : m_params(params), m_base(params)
 {
     if (auto err = validateFlcParams(m_params))
         throw std::invalid_argument(*err);
@@ -70,6 +136,24 @@ FlcController::FlcController(const FlcParams &params) : m_params(params)
     m_stress0 = m_mass * n.gravity / m_areaCross;
     m_temps = smaShiftedTemperatures(n, m_stress0);
 
+    configureGains();
+
+    // beta_peak: nominal major heating branch (xi_M = 1) at the middle of the band.
+    {
+        const SmaBranch major{true, 1.0};
+        const double tMid = 0.5 * (m_temps.as + m_temps.af);
+        m_branch = major;
+        m_temperature = tMid;
+        double alpha = 0.0, beta = 0.0;
+        evaluateModel(0.0, 0.0, &alpha, &beta);
+        m_betaMin = m_params.betaFloorFraction * beta;
+    }
+    reset();
+}
+
+void FlcController::configureGains()
+{
+    const SmaParams &n = m_params.nominal;
     const double p1 = m_params.poles[0], p2 = m_params.poles[1], p3 = m_params.poles[2];
     m_k[2] = p1 + p2 + p3;
     m_k[1] = p1 * p2 + p1 * p3 + p2 * p3;
@@ -98,18 +182,6 @@ FlcController::FlcController(const FlcParams &params) : m_params(params)
         for (int j = 0; j < 3; ++j)
             m_phi[i][j] = phi(i, j);
     }
-
-    // beta_peak: nominal major heating branch (xi_M = 1) at the middle of the band.
-    {
-        const SmaBranch major{true, 1.0};
-        const double tMid = 0.5 * (m_temps.as + m_temps.af);
-        m_branch = major;
-        m_temperature = tMid;
-        double alpha = 0.0, beta = 0.0;
-        evaluateModel(0.0, 0.0, &alpha, &beta);
-        m_betaMin = m_params.betaFloorFraction * beta;
-    }
-    reset();
 }
 
 void FlcController::reset()

@@ -84,7 +84,12 @@ struct FlcParams
     double fallbackDeadband = 0.15e-3; ///< m, |y* - y| below which the fallback holds T
 };
 
-/// Refusal naming the parameter, its value and the valid range, or nullopt. Not real-time safe.
+/// The FLC's parameter table (core/param_table.h): the poles and the current limits; the
+/// nominal model and the fallback's constants are not rows (they come with the plant).
+const ParamTableOf<FlcParams> &flcParamTable();
+
+/// Refusal naming the parameter, its value and the valid range, or nullopt: the nominal
+/// model, the table's rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validateFlcParams(const FlcParams &params);
 
 class FlcController : public Controller
@@ -103,6 +108,11 @@ public:
     void fillSample(Sample &sample) const override;
     /// Real-time safe: the observer is driven by this value from the next step on.
     void overrideLastInput(double applied) override;
+    const ParamTable *paramTable() const override { return &flcParamTable(); }
+    ParamValues paramValues() const override { return flcParamTable().values(m_params); }
+    std::optional<ParamError> checkParams(const ParamValues &values) const override;
+    /// Real-time safe: new poles recompute the gains; the observer's state carries over.
+    void applyParams(const ParamValues &values) override;
 
     /// Monitoring (real-time safe): observer temperature, martensite fraction, beta, z^.
     double observedTemperature() const { return m_temperature; }
@@ -114,10 +124,12 @@ public:
     double referenceEstimate() const { return m_ref[0]; }
 
 private:
+    void configureGains(); ///< the law's and the observer's gains from the poles (RT safe)
     void propagateTemperature(double current);
     void evaluateModel(double velocity, double acceleration, double *alpha, double *beta);
 
     FlcParams m_params;
+    const FlcParams m_base; ///< as constructed: what checkParams() builds on (any thread)
     // Nominal constants.
     double m_areaCross = 0.0, m_perimeter = 0.0, m_heatCapacity = 0.0;
     double m_lengthAustenite = 0.0, m_damping = 0.0, m_mass = 0.0, m_stress0 = 0.0;

@@ -22,7 +22,8 @@ struct ParamError
     std::string message(const std::string &prefix = "") const;
 };
 
-/// Trivially copyable (fixed-capacity polynomials) so that a change can be handed to the
+/// The paper's Section V values are the defaults. Each member is a row of
+/// riasmcParamTable() (core/param_table.h). Trivially copyable (fixed-capacity polynomials) so that a change can be handed to the
 /// control thread without allocation.
 struct RiasmcParams
 {
@@ -41,10 +42,8 @@ struct RiasmcParams
     double uMax = std::numeric_limits<double>::infinity();
 };
 
-/// Paper Section V defaults (the values above).
-RiasmcParams paperSection5Params();
-
-/// Full validation (not real-time safe: computes polynomial roots).
+/// Full validation (not real-time safe: computes polynomial roots): each row of
+/// riasmcParamTable() (core/param_table.h), then the checks across rows.
 std::optional<ParamError> validate(const RiasmcParams &params);
 
 /// Shortest text that reads back to the same double ("0.1", "1e-05", "inf", "nan").

@@ -4,47 +4,79 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
 
 namespace riasmc {
 
 namespace {
 
-std::string rangeError(const char *name, double value, const char *range)
+/// The checks across rows, and of the members no row covers.
+std::optional<ParamError> pidCrossCheck(const PidParams &p)
 {
-    std::ostringstream s;
-    s.precision(6);
-    s << "pid." << name << " = " << value << " is out of range: valid " << range;
-    return s.str();
+    if (!(std::isfinite(p.samplePeriod) && p.samplePeriod > 0.0 && p.samplePeriod <= 10.0))
+        return ParamError{"pid.sample_period", formatNumber(p.samplePeriod), "(0, 10] s", {}};
+    if (!(p.uMax > p.uMin))
+        return ParamError{"pid.u_max", formatNumber(p.uMax),
+                          "u_max > u_min (u_min = " + formatNumber(p.uMin) + ")", {}};
+    if (!(p.bias >= p.uMin && p.bias <= p.uMax))
+        return ParamError{"pid.bias", formatNumber(p.bias), "[u_min, u_max]", {}};
+    return std::nullopt;
+}
+
+ParamTableOf<PidParams> *buildPidTable()
+{
+    using P = PidParams;
+    auto *t = new ParamTableOf<P>("pid", P{}, pidCrossCheck);
+    const double inf = std::numeric_limits<double>::infinity();
+    t->number("pid.kp", "K_p (proportional gain)", &P::kp)
+        .range(0.0, inf)
+        .inUnit("u/y")
+        .helpText("proportional gain (output units per measurement unit; SMA rig: A/m)");
+    t->number("pid.ki", "K_i (integral gain)", &P::ki)
+        .range(0.0, inf)
+        .inUnit("1/s · K_p units")
+        .helpText("integral gain");
+    t->number("pid.kd", "K_d (derivative gain)", &P::kd)
+        .range(0.0, inf)
+        .inUnit("s · K_p units")
+        .helpText("derivative gain (derivative on the measurement)");
+    t->number("pid.derivative_tau", "T_f (derivative filter)", &P::derivativeTau)
+        .range(0.0, 1e4)
+        .inUnit("s")
+        .helpText("derivative filter time constant (0: plain difference)");
+    t->number("pid.tracking_time", "T_t (anti-windup, 0: conditional)", &P::trackingTime)
+        .range(0.0, 1e4)
+        .inUnit("s")
+        .helpText("back-calculation tracking time (0: conditional integration)");
+    t->number("pid.bias", "bias (feed-forward)", &P::bias)
+        .inUnit("u")
+        .helpText("feed-forward added to the output (e.g. a bias current), in [u_min, u_max]");
+    t->number("u_min", "u_min", &P::uMin)
+        .inUnit("u")
+        .helpText("lower output limit (SMA rig default 0 A)");
+    t->number("u_max", "u_max", &P::uMax)
+        .inUnit("u")
+        .helpText("upper output limit (SMA rig default 0.4 A), > u_min");
+    return t;
 }
 
 } // namespace
 
+const ParamTableOf<PidParams> &pidParamTable()
+{
+    static const ParamTableOf<PidParams> *table = buildPidTable();
+    return *table;
+}
+
 std::optional<std::string> validatePidParams(const PidParams &p)
 {
-    if (!(std::isfinite(p.kp) && p.kp >= 0.0))
-        return rangeError("kp", p.kp, "[0, inf)");
-    if (!(std::isfinite(p.ki) && p.ki >= 0.0))
-        return rangeError("ki", p.ki, "[0, inf)");
-    if (!(std::isfinite(p.kd) && p.kd >= 0.0))
-        return rangeError("kd", p.kd, "[0, inf)");
-    if (!(std::isfinite(p.samplePeriod) && p.samplePeriod > 0.0 && p.samplePeriod <= 10.0))
-        return rangeError("sample_period", p.samplePeriod, "(0, 10] s");
-    if (!(std::isfinite(p.derivativeTau) && p.derivativeTau >= 0.0 && p.derivativeTau <= 1e4))
-        return rangeError("derivative_tau", p.derivativeTau, "[0, 1e4] s");
-    if (!(std::isfinite(p.trackingTime) && p.trackingTime >= 0.0 && p.trackingTime <= 1e4))
-        return rangeError("tracking_time", p.trackingTime, "[0, 1e4] s (0 = conditional)");
-    if (!std::isfinite(p.uMin))
-        return rangeError("u_min", p.uMin, "finite, < u_max");
-    if (!(std::isfinite(p.uMax) && p.uMax > p.uMin))
-        return rangeError("u_max", p.uMax, "finite, > u_min");
-    if (!(std::isfinite(p.bias) && p.bias >= p.uMin && p.bias <= p.uMax))
-        return rangeError("bias", p.bias, "[u_min, u_max]");
+    if (auto e = pidParamTable().validateParams(p))
+        return e->message();
     return std::nullopt;
 }
 
-PidController::PidController(const PidParams &params) : m_params(params)
+PidController::PidController(const PidParams &params) : m_params(params), m_base(params)
 {
     if (auto err = validatePidParams(m_params))
         throw std::invalid_argument(*err);
@@ -112,6 +144,20 @@ void PidController::overrideLastInput(double applied)
 {
     if (std::isfinite(applied))
         m_lastApplied = applied;
+}
+
+} // namespace riasmc
+
+namespace riasmc {
+
+std::optional<ParamError> PidController::checkParams(const ParamValues &values) const
+{
+    return pidParamTable().validate(values, m_base);
+}
+
+void PidController::applyParams(const ParamValues &values)
+{
+    pidParamTable().apply(values, m_params); // the state carries over: a bumpless change
 }
 
 } // namespace riasmc

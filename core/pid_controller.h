@@ -39,7 +39,12 @@ struct PidParams
     double samplePeriod = 0.005; ///< s
 };
 
-/// Refusal naming the parameter, its value and the valid range, or nullopt. Not real-time safe.
+/// The PID's parameter table (core/param_table.h): the gains, the filter, the anti-windup
+/// and the limits (controller.u_min, controller.u_max); samplePeriod comes from the plant.
+const ParamTableOf<PidParams> &pidParamTable();
+
+/// Refusal naming the parameter, its value and the valid range, or nullopt: the table's
+/// rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validatePidParams(const PidParams &params);
 
 class PidController : public Controller
@@ -58,12 +63,18 @@ public:
     void fillSample(Sample &sample) const override;
     /// Real-time safe.
     void overrideLastInput(double applied) override;
+    const ParamTable *paramTable() const override { return &pidParamTable(); }
+    ParamValues paramValues() const override { return pidParamTable().values(m_params); }
+    std::optional<ParamError> checkParams(const ParamValues &values) const override;
+    /// Real-time safe: the new gains act from the next step, the integral carries over.
+    void applyParams(const ParamValues &values) override;
 
     /// Integral term I(k) of the last step (monitoring). Real-time safe.
     double integral() const { return m_integral; }
 
 private:
     PidParams m_params;
+    const PidParams m_base; ///< as constructed: what checkParams() builds on (any thread)
     bool m_started = false;
     double m_integral = 0.0;
     double m_derivative = 0.0;

@@ -35,6 +35,18 @@ std::optional<ParamError> RiasmcController::setParams(const RiasmcParams &params
     return std::nullopt;
 }
 
+std::optional<ParamError> RiasmcController::checkParams(const ParamValues &values) const
+{
+    return riasmcParamTable().validate(values); // every member is a row: nothing else read
+}
+
+void RiasmcController::applyParams(const ParamValues &values)
+{
+    RiasmcParams p = m_params;
+    riasmcParamTable().apply(values, p);
+    applyValidated(p);
+}
+
 void RiasmcController::applyValidated(const RiasmcParams &params)
 {
     const bool reshape = params.na != m_params.na || params.nb != m_params.nb;

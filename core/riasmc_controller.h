@@ -75,6 +75,10 @@ public:
     void reset() override;
     void fillSample(Sample &sample) const override;
     void overrideLastInput(double applied) override;
+    const ParamTable *paramTable() const override { return &riasmcParamTable(); }
+    ParamValues paramValues() const override { return riasmcParamTable().values(m_params); }
+    std::optional<ParamError> checkParams(const ParamValues &values) const override;
+    void applyParams(const ParamValues &values) override;
 
     /// Validates and applies; on refusal the controller keeps its previous parameters.
     std::optional<ParamError> setParams(const RiasmcParams &params);

@@ -14,7 +14,6 @@ add_library(riasmc_ui STATIC
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h
   operator_guard.cpp operator_guard.h
-  baseline_editor.cpp baseline_editor.h
   main_window.cpp main_window.h
   gui_main.cpp gui_main.h
 )

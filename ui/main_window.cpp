@@ -1,11 +1,11 @@
 #include "ui/main_window.h"
 
 #include "app/engine/recorder.h"
+#include "app/param_json.h"
 #include "app/run_session.h"
 #include "app/runner.h"
 #include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
-#include "ui/baseline_editor.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
 #include "ui/operator_guard.h"
@@ -55,14 +55,6 @@ namespace riasmc::ui {
 namespace {
 
 constexpr int kFrameMs = 30; // 33 frames per second
-
-QJsonArray toArray(const Poly &p)
-{
-    QJsonArray a;
-    for (int i = 0; i < p.size(); ++i)
-        a.append(p[i]);
-    return a;
-}
 
 QString fmt(double v, int digits = 4)
 {
@@ -333,11 +325,12 @@ void MainWindow::buildUi()
     };
     m_tabs = new QTabWidget;
     m_tabs->setObjectName(QStringLiteral("sideTabs"));
-    m_baselineEditor = new BaselineEditor;
+    m_baselineEditor = new ParamEditor;
+    m_baselineEditor->hide();
     auto *paramsTab = new QWidget;
     auto *paramsLayout = new QVBoxLayout(paramsTab);
     paramsLayout->setContentsMargins(0, 0, 0, 0);
-    paramsLayout->addWidget(m_baselineEditor);
+    paramsLayout->addWidget(m_baselineEditor, 1);
     paramsLayout->addWidget(m_editor, 1); // scrolls its fields, keeps Apply in view
     m_tabs->addTab(paramsTab, tr("Parameters"));
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
@@ -384,7 +377,9 @@ void MainWindow::buildUi()
     connect(m_resetEStopButton, &QPushButton::clicked, this, &MainWindow::resetEStop);
     connect(m_resetEstimatorButton, &QPushButton::clicked, this,
             &MainWindow::requestEstimatorReset);
-    connect(m_editor, &ParamEditor::applyRequested, this, &MainWindow::onApplyRequested);
+    for (ParamEditor *editor : {m_editor, m_baselineEditor})
+        connect(editor, &ParamEditor::applyRequested, this,
+                [this, editor](const ParamValues &v) { onApplyRequested(editor, v); });
     connect(m_presetBox, qOverload<int>(&QComboBox::activated), this, &MainWindow::onPresetChosen);
     connect(m_scenarioBox, qOverload<int>(&QComboBox::currentIndexChanged), this,
             &MainWindow::onScenarioChosen);
@@ -593,8 +588,9 @@ void MainWindow::setControllerType(const QString &type)
     m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply; its "
                                      "own are above.")
                                       .arg(type));
-    m_baselineEditor->setController(riasmc ? QString() : type,
-                                    m_preset.value(QStringLiteral("controller")).toObject());
+    m_baselineEditor->setVisible(!riasmc);
+    if (!riasmc)
+        m_baselineEditor->setController(type, m_preset.value(QStringLiteral("controller")).toObject());
 }
 
 PlotSetup MainWindow::plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
@@ -684,10 +680,12 @@ void MainWindow::updateModified()
 QString MainWindow::startRefusal() const
 {
     if (!m_controllerType.startsWith(QLatin1String("riasmc"))) {
-        QJsonObject c = m_preset.value(QStringLiteral("controller")).toObject();
-        QString why;
-        if (!m_baselineEditor->apply(c, &why))
-            return tr("Start refused: %1.").arg(why);
+        if (!m_baselineEditor->reason().isEmpty())
+            return tr("Start refused: %1. Correct the field or Revert.")
+                .arg(m_baselineEditor->reason());
+        if (m_baselineEditor->canApply())
+            return tr("Start refused: the parameter editor has edits not applied. Apply or "
+                      "Revert them first (the run would not use them).");
         try {
             app::buildRunConfig(effectivePreset());
         } catch (const app::ConfigError &e) {
@@ -753,35 +751,15 @@ QJsonObject MainWindow::effectivePreset() const
     QJsonObject p = m_preset;
     QJsonObject c = p.value(QStringLiteral("controller")).toObject();
     if (m_controllerType.startsWith(QLatin1String("riasmc"))) {
-        const RiasmcParams r = m_editor->applied();
         // The editor's weights are what runs: placed weights arrive as their P, Q'.
         c[QStringLiteral("type")] = QStringLiteral("riasmc");
-        c[QStringLiteral("weights")] =
-            r.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
         c.remove(QStringLiteral("placement_gamma"));
         c.remove(QStringLiteral("placement_radius"));
-        c[QStringLiteral("na")] = r.na;
-        c[QStringLiteral("nb")] = r.nb;
-        c[QStringLiteral("epsilon")] = r.epsilon;
-        c[QStringLiteral("chi_bar")] = r.chiBar;
-        c[QStringLiteral("gamma")] = toArray(r.gamma);
-        c[QStringLiteral("theta0")] = toArray(r.theta0);
-        c[QStringLiteral("sigma0")] = r.sigma0;
-        c[QStringLiteral("r0")] = r.r0;
-        c[QStringLiteral("p_fixed")] = toArray(r.pFixed);
-        c[QStringLiteral("q_fixed")] = toArray(r.qFixed);
-        if (std::isfinite(r.uMin))
-            c[QStringLiteral("u_min")] = r.uMin;
-        else
-            c.remove(QStringLiteral("u_min"));
-        if (std::isfinite(r.uMax))
-            c[QStringLiteral("u_max")] = r.uMax;
-        else
-            c.remove(QStringLiteral("u_max"));
+        app::writeParams(m_editor->table(), m_editor->appliedValues(), c);
         p[QStringLiteral("controller")] = c;
     } else {
         c[QStringLiteral("type")] = m_controllerType;
-        m_baselineEditor->apply(c, nullptr); // a field that does not parse: startRefusal()
+        app::writeParams(m_baselineEditor->table(), m_baselineEditor->appliedValues(), c);
         p[QStringLiteral("controller")] = c;
     }
     QJsonObject device;
@@ -1020,22 +998,24 @@ void MainWindow::resetEStop()
 void MainWindow::resetEstimator()
 {
     if (m_session && m_started && m_state == RunState::Running)
-        m_session->engine().requestEstimatorReset();
+        if (const auto refused = m_session->engine().requestEstimatorReset())
+            showMessage(QString::fromStdString(*refused), true);
 }
 
-void MainWindow::onApplyRequested(const RiasmcParams &params)
+void MainWindow::onApplyRequested(ParamEditor *editor, const ParamValues &values)
 {
     if (m_session && m_started && m_state == RunState::Running) {
-        if (!m_session->riasmc()) {
-            m_editor->showRefusal(tr("the running controller is not RIASMC"));
+        if (&editor->table() != m_session->engine().paramTable()) {
+            editor->showRefusal(tr("the running controller is %1")
+                                    .arg(QString::fromUtf8(m_session->controller().typeName())));
             return;
         }
-        if (const std::optional<ParamError> e = m_session->engine().submitParams(params)) {
-            m_editor->showRefusal(QString::fromStdString(e->message()));
+        if (const std::optional<ParamError> e = m_session->engine().submitParams(values)) {
+            editor->showRefusal(QString::fromStdString(e->message("controller.")));
             return;
         }
     }
-    m_editor->markApplied(params);
+    editor->markApplied(values);
     updateModified();
 }
 
@@ -1052,7 +1032,7 @@ void MainWindow::drainEvents()
         switch (ev.kind) {
         case EngineEvent::Kind::ParamsApplied:
         case EngineEvent::Kind::ParamsRefused: {
-            const auto changes = Recorder::diffParams(ev.before, ev.after);
+            const auto changes = Recorder::diffParams(ev);
             QStringList keys, details;
             for (const auto &c : changes) {
                 keys << shortKey(c[0]);
@@ -1265,12 +1245,12 @@ void MainWindow::updateStatus()
     m_startButton->setEnabled(!running && m_state != RunState::Stopping);
     m_stopButton->setEnabled(running);
     m_resetEStopButton->setEnabled(latched);
-    m_resetEstimatorButton->setEnabled(running && m_session && m_session->riasmc());
+    m_resetEstimatorButton->setEnabled(running && m_session &&
+                                       m_session->engine().paramTable() == &riasmcParamTable());
     // What the device was configured from stays as it is while a session is open.
     const bool configurable = !m_session && m_state != RunState::Stopping;
     m_presetBox->setEnabled(configurable);
     m_controllerBox->setEnabled(configurable);
-    m_baselineEditor->setEnabled(configurable);
     m_scenarioBox->setEnabled(configurable);
     m_paceBox->setEnabled(configurable);
     m_durationBox->setEnabled(configurable);

@@ -52,7 +52,6 @@ namespace riasmc::ui {
 
 class Dashboard;
 class DevicePanel;
-class BaselineEditor;
 class OperatorGuard;
 class ParamEditor;
 
@@ -142,7 +141,7 @@ private:
     void buildUi();
     void buildMenus();
     void applyPresetToUi();
-    void onApplyRequested(const riasmc::RiasmcParams &params);
+    void onApplyRequested(ParamEditor *editor, const riasmc::ParamValues &values);
     void onPresetChosen(int index);
     void onScenarioChosen(int index);
     /// riasmc / riasmc-fixed (the editor's weights), pid or flc: the editors that apply.
@@ -214,7 +213,7 @@ private:
     QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,
         *m_resetEstimatorButton;
     QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox, *m_controllerBox;
-    BaselineEditor *m_baselineEditor;
+    ParamEditor *m_baselineEditor; ///< the PID's or the FLC's table
     QCheckBox *m_streamBox;
     QLineEdit *m_streamUrl;
     QDoubleSpinBox *m_streamRate;

@@ -1,5 +1,6 @@
 #include "ui/param_editor.h"
 
+#include "app/param_json.h"
 #include "core/sample.h"
 
 #include <QComboBox>
@@ -50,19 +51,6 @@ QStringList listEntries(const QString &text)
 QString num(double v)
 {
     return QString::fromStdString(formatNumber(v));
-}
-
-bool samePoly(const Poly &a, const Poly &b)
-{
-    return a.size() == b.size() && Poly::maxAbsDifference(a, b) == 0.0;
-}
-
-bool sameParams(const RiasmcParams &a, const RiasmcParams &b)
-{
-    return a.na == b.na && a.nb == b.nb && a.epsilon == b.epsilon && a.chiBar == b.chiBar &&
-           samePoly(a.gamma, b.gamma) && samePoly(a.theta0, b.theta0) && a.sigma0 == b.sigma0 &&
-           a.r0 == b.r0 && a.fixedWeights == b.fixedWeights && samePoly(a.pFixed, b.pFixed) &&
-           samePoly(a.qFixed, b.qFixed) && a.uMin == b.uMin && a.uMax == b.uMax;
 }
 
 QString shortNum(double v)
@@ -206,155 +194,280 @@ QString formatComplexList(const std::vector<std::complex<double>> &roots)
 
 ParamEditor::ParamEditor(QWidget *parent) : QWidget(parent)
 {
-    auto line = [this](const char *name, const QString &tip) {
-        auto *e = new QLineEdit;
-        e->setObjectName(QLatin1String(name));
-        e->setToolTip(tip);
-        e->setProperty("usedTip", tip);
-        connect(e, &QLineEdit::textEdited, this, &ParamEditor::revalidate);
-        return e;
-    };
-    m_na = new QSpinBox;
-    m_na->setObjectName(QStringLiteral("na"));
-    m_nb = new QSpinBox;
-    m_nb->setObjectName(QStringLiteral("nb"));
-    for (QSpinBox *s : {m_na, m_nb}) {
-        s->setRange(1, kMaxOrder);
-        s->setToolTip(tr("model order, 1..6 (a change resets the controller)"));
-        connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &ParamEditor::revalidate);
-    }
-    m_epsilon = line("epsilon", tr("adaptation gain ε, 0 < ε ≤ 2 (Lemma 1)"));
-    m_chiBar = line("chiBar", tr("compensation threshold χ̄ > 1 (eq. 21)"));
-    m_gammaCoefficients =
-        line("gammaCoefficients", tr("Γ(z⁻¹) = g0 + g1 z⁻¹ + …: coefficients g0, g1, …"));
-    m_gammaPoles = line("gammaPoles", tr("poles of Γ: roots of zⁿ Γ(z⁻¹), e.g. 0.4, 0.4 or "
-                                         "0.3+0.2i, 0.3-0.2i; all must lie inside |z| < 1"));
-    connect(m_gammaCoefficients, &QLineEdit::textEdited, this,
-            &ParamEditor::onGammaCoefficientsEdited);
-    connect(m_gammaPoles, &QLineEdit::textEdited, this, &ParamEditor::onGammaPolesEdited);
-    m_theta0 = line("theta0", tr("θ̂(0) = b1..bnb, a1..ana (takes effect at the next reset)"));
-    m_sigma0 = line("sigma0", tr("σ̂(0) ≥ 0 (takes effect at the next reset)"));
-    m_r0 = line("r0", tr("r(0) > 0 (takes effect at the next reset)"));
-    m_weights = new QComboBox;
-    m_weights->setObjectName(QStringLiteral("weights"));
-    m_weights->addItem(tr("online (Diophantine, eq. 18)"));
-    m_weights->addItem(tr("fixed P̂, Q̂′ (Section VI-C)"));
-    connect(m_weights, qOverload<int>(&QComboBox::currentIndexChanged), this,
-            &ParamEditor::revalidate);
-    m_pFixed = line("pFixed", tr("fixed P̂ = p0, p1, …"));
-    m_qFixed = line("qFixed", tr("fixed Q̂′ = q0, … (Q̂ = Q̂′ (1 − z⁻¹))"));
-    m_uMin = line("uMin", tr("lower input limit (empty or -inf: none)"));
-    m_uMax = line("uMax", tr("upper input limit (empty or inf: none)"));
-    m_roots = new QLabel;
-    m_roots->setObjectName(QStringLiteral("gammaRoots"));
-    m_roots->setWordWrap(true);
     m_message = new QLabel;
-    m_message->setObjectName(QStringLiteral("paramMessage"));
     m_message->setWordWrap(true);
     m_message->setTextInteractionFlags(Qt::TextSelectableByMouse);
     m_target = new QLabel;
     m_target->setWordWrap(true);
     m_usage = new QLabel;
-    m_usage->setObjectName(QStringLiteral("paramUsage"));
     m_usage->setWordWrap(true);
     m_usage->setStyleSheet(QStringLiteral("color: #555;"));
     m_applyButton = new QPushButton(tr("Apply"));
-    m_applyButton->setObjectName(QStringLiteral("applyParams"));
     m_applyButton->setToolTip(tr("Send the edited parameters to the running loop (Ctrl+Return)"));
     m_applyButton->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Return));
     m_revertButton = new QPushButton(tr("Revert"));
-    m_revertButton->setObjectName(QStringLiteral("revertParams"));
     m_revertButton->setToolTip(tr("Back to the applied parameters"));
     connect(m_applyButton, &QPushButton::clicked, this, &ParamEditor::apply);
     connect(m_revertButton, &QPushButton::clicked, this, &ParamEditor::revert);
 
-    auto *form = new QFormLayout;
-    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-    auto *orders = new QHBoxLayout;
-    orders->addWidget(new QLabel(tr("na")));
-    orders->addWidget(m_na);
-    orders->addWidget(new QLabel(tr("nb")));
-    orders->addWidget(m_nb);
-    orders->addStretch(1);
-    form->addRow(tr("Orders"), orders);
-    form->addRow(tr("ε (gain)"), m_epsilon);
-    form->addRow(tr("χ̄ (threshold)"), m_chiBar);
-    form->addRow(tr("Γ coefficients"), m_gammaCoefficients);
-    form->addRow(tr("Γ poles"), m_gammaPoles);
-    form->addRow(QString(), m_roots);
-    form->addRow(tr("θ̂(0)"), m_theta0);
-    form->addRow(tr("σ̂(0)"), m_sigma0);
-    form->addRow(tr("r(0)"), m_r0);
-    form->addRow(tr("Weights"), m_weights);
-    form->addRow(tr("fixed P̂"), m_pFixed);
-    form->addRow(tr("fixed Q̂′"), m_qFixed);
-    form->addRow(tr("u_min"), m_uMin);
-    form->addRow(tr("u_max"), m_uMax);
-    form->addRow(QString(), m_usage);
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_applyButton);
     buttons->addWidget(m_revertButton);
     buttons->addStretch(1);
     // The fields scroll; the message, Apply and Revert stay in view below them, at a fixed
     // height (a longer message does not move the buttons).
-    auto *fields = new QWidget;
-    auto *fieldsLayout = new QVBoxLayout(fields);
-    fieldsLayout->setContentsMargins(0, 0, 0, 0);
-    fieldsLayout->addLayout(form);
-    fieldsLayout->addWidget(m_target);
-    fieldsLayout->addStretch(1);
-    auto *scroll = new QScrollArea;
-    scroll->setObjectName(QStringLiteral("paramScroll"));
-    scroll->setWidget(fields);
-    scroll->setWidgetResizable(true);
-    scroll->setFrameShape(QFrame::NoFrame);
+    m_scroll = new QScrollArea;
+    m_scroll->setWidgetResizable(true);
+    m_scroll->setFrameShape(QFrame::NoFrame);
     m_message->setFixedHeight(3 * m_message->fontMetrics().lineSpacing() + 4);
     m_message->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     m_message->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
-    layout->addWidget(scroll, 1);
+    layout->addWidget(m_scroll, 1);
     layout->addWidget(m_message);
     layout->addLayout(buttons);
-    setParams(RiasmcParams{});
+    setTable(riasmcParamTable());
     setLive(false);
 }
 
-void ParamEditor::writeFields(const RiasmcParams &p)
+QString ParamEditor::widgetName(const std::string &key) const
 {
-    const QSignalBlocker b1(m_na), b2(m_nb), b3(m_weights);
-    m_na->setValue(p.na);
-    m_nb->setValue(p.nb);
-    m_epsilon->setText(num(p.epsilon));
-    m_chiBar->setText(num(p.chiBar));
-    m_gammaCoefficients->setText(formatList(p.gamma));
-    m_polesError.clear();
-    if (p.gamma.size() > 1 && p.gamma[0] != 0.0 && p.gamma.isFinite())
-        m_gammaPoles->setText(formatComplexList(p.gamma.roots()));
-    else
-        m_gammaPoles->clear();
-    m_theta0->setText(formatList(p.theta0));
-    m_sigma0->setText(num(p.sigma0));
-    m_r0->setText(num(p.r0));
-    m_weights->setCurrentIndex(p.fixedWeights ? 1 : 0);
-    m_pFixed->setText(formatList(p.pFixed));
-    m_qFixed->setText(formatList(p.qFixed));
-    m_uMin->setText(std::isfinite(p.uMin) ? num(p.uMin) : QString());
-    m_uMax->setText(std::isfinite(p.uMax) ? num(p.uMax) : QString());
+    const QString k = QString::fromStdString(key);
+    if (m_table->name() != "riasmc") {
+        QString n = k;
+        n.replace(QLatin1Char('.'), QLatin1Char('_'));
+        const QString prefix = QString::fromStdString(m_table->name()) + QLatin1Char('_');
+        return n.startsWith(prefix) ? n : prefix + n;
+    }
+    QString n;
+    bool upper = false;
+    for (const QChar c : k) {
+        if (c == QLatin1Char('_') || c == QLatin1Char('.')) {
+            upper = true;
+            continue;
+        }
+        n += upper ? c.toUpper() : c;
+        upper = false;
+    }
+    return n;
+}
+
+void ParamEditor::setTable(const ParamTable &table)
+{
+    m_table = &table;
+    buildForm();
+    setValues(table.defaults());
+}
+
+void ParamEditor::buildForm()
+{
+    const ParamTable &t = *m_table;
+    const QString prefix =
+        t.name() == "riasmc" ? QString() : QString::fromStdString(t.name()) + QLatin1Char('_');
+    m_message->setObjectName(prefix + QStringLiteral("paramMessage"));
+    m_usage->setObjectName(prefix + QStringLiteral("paramUsage"));
+    m_applyButton->setObjectName(prefix + QStringLiteral("applyParams"));
+    m_revertButton->setObjectName(prefix + QStringLiteral("revertParams"));
+    m_scroll->setObjectName(prefix + QStringLiteral("paramScroll"));
+
+    auto *fields = new QWidget;
+    auto *form = new QFormLayout;
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    m_rows.assign(static_cast<std::size_t>(t.size()), Row{});
+    for (int i = 0; i < t.size(); ++i) {
+        const ParamSpec &spec = t.spec(i);
+        Row &row = m_rows[static_cast<std::size_t>(i)];
+        QString tip = QString::fromStdString(spec.help);
+        if (!spec.unit.empty())
+            tip += QStringLiteral(" [%1]").arg(QString::fromStdString(spec.unit));
+        tip += QStringLiteral(" — controller.%1").arg(QString::fromStdString(spec.key));
+        const QString name = widgetName(spec.key);
+        const QString label = QString::fromStdString(spec.label);
+        switch (spec.kind) {
+        case ParamKind::Int: {
+            auto *box = new QSpinBox;
+            box->setRange(static_cast<int>(std::max(spec.lo, -1e9)),
+                          static_cast<int>(std::min(spec.hi, 1e9)));
+            connect(box, qOverload<int>(&QSpinBox::valueChanged), this, &ParamEditor::revalidate);
+            row.field = box;
+            form->addRow(label, box);
+            break;
+        }
+        case ParamKind::Choice: {
+            auto *box = new QComboBox;
+            const auto &texts = spec.choiceLabels.empty() ? spec.choices : spec.choiceLabels;
+            for (const std::string &c : texts)
+                box->addItem(QString::fromStdString(c));
+            connect(box, qOverload<int>(&QComboBox::currentIndexChanged), this,
+                    &ParamEditor::revalidate);
+            row.field = box;
+            form->addRow(label, box);
+            break;
+        }
+        case ParamKind::Number:
+        case ParamKind::List: {
+            auto *edit = new QLineEdit;
+            connect(edit, &QLineEdit::textEdited, this, &ParamEditor::revalidate);
+            row.field = edit;
+            if (spec.polynomial) {
+                connect(edit, &QLineEdit::textEdited, this, [this, i] { onCoefficientsEdited(i); });
+                row.poles = new QLineEdit;
+                row.poles->setObjectName(name + QStringLiteral("Poles"));
+                const QString polesTip =
+                    tr("poles of %1: roots of zⁿ %1(z⁻¹), e.g. 0.4, 0.4 or 0.3+0.2i, 0.3-0.2i; "
+                       "all must lie inside |z| < 1")
+                        .arg(label);
+                row.poles->setToolTip(polesTip);
+                row.poles->setProperty("usedTip", polesTip);
+                connect(row.poles, &QLineEdit::textEdited, this, [this, i] { onPolesEdited(i); });
+                row.roots = new QLabel;
+                row.roots->setObjectName(name + QStringLiteral("Roots"));
+                row.roots->setWordWrap(true);
+                form->addRow(tr("%1 coefficients").arg(label), edit);
+                form->addRow(tr("%1 poles").arg(label), row.poles);
+                form->addRow(QString(), row.roots);
+            } else {
+                form->addRow(label, edit);
+            }
+            break;
+        }
+        }
+        row.field->setObjectName(spec.polynomial ? name + QStringLiteral("Coefficients") : name);
+        row.field->setToolTip(tip);
+        row.field->setProperty("usedTip", tip);
+    }
+    form->addRow(QString(), m_usage);
+    auto *fieldsLayout = new QVBoxLayout(fields);
+    fieldsLayout->setContentsMargins(0, 0, 0, 0);
+    fieldsLayout->addLayout(form);
+    fieldsLayout->addWidget(m_target);
+    fieldsLayout->addStretch(1);
+    // m_usage and m_target move to the new form before the old one goes.
+    m_scroll->setWidget(fields);
+}
+
+int ParamEditor::rowOf(const QWidget *field) const
+{
+    for (std::size_t i = 0; i < m_rows.size(); ++i)
+        if (m_rows[i].field == field || (field && m_rows[i].poles == field))
+            return static_cast<int>(i);
+    return -1;
+}
+
+QWidget *ParamEditor::field(const QString &key) const
+{
+    const int i = m_table->find(key.toStdString());
+    return i < 0 ? nullptr : m_rows[static_cast<std::size_t>(i)].field;
+}
+
+void ParamEditor::writeFields(const ParamValues &v)
+{
+    for (int i = 0; i < m_table->size() && i < v.rows; ++i) {
+        const ParamSpec &spec = m_table->spec(i);
+        Row &row = m_rows[static_cast<std::size_t>(i)];
+        const QSignalBlocker block(row.field);
+        switch (spec.kind) {
+        case ParamKind::Int:
+            static_cast<QSpinBox *>(row.field)->setValue(static_cast<int>(v.number(i)));
+            break;
+        case ParamKind::Choice:
+            static_cast<QComboBox *>(row.field)->setCurrentIndex(static_cast<int>(v.number(i)));
+            break;
+        case ParamKind::Number: {
+            const double x = v.number(i);
+            static_cast<QLineEdit *>(row.field)
+                ->setText(std::isinf(x) && spec.allowInfinite ? QString() : num(x));
+            break;
+        }
+        case ParamKind::List: {
+            const Poly p = Poly::fromArray(v.at(i), std::min(v.length(i), Poly::kCapacity));
+            static_cast<QLineEdit *>(row.field)->setText(formatList(p));
+            if (row.poles) {
+                row.polesError.clear();
+                if (p.size() > 1 && p[0] != 0.0 && p.isFinite())
+                    row.poles->setText(formatComplexList(p.roots()));
+                else
+                    row.poles->clear();
+            }
+            break;
+        }
+        }
+    }
     for (QLineEdit *e : findChildren<QLineEdit *>())
         e->setCursorPosition(0); // long lists read from their start
 }
 
+void ParamEditor::setValues(const ParamValues &values)
+{
+    m_applied = values;
+    writeFields(values);
+    revalidate();
+}
+
+bool ParamEditor::setController(const QString &type, const QJsonObject &controller, QString *why)
+{
+    const ParamTable &t = app::paramTableFor(type);
+    if (&t != m_table) {
+        m_table = &t;
+        buildForm();
+    }
+    try {
+        setValues(t.normalised(app::readParams(t, controller, t.defaults())));
+    } catch (const app::ConfigError &e) {
+        setValues(t.defaults());
+        if (why)
+            *why = e.message;
+        return false;
+    }
+    return true;
+}
+
+void ParamEditor::loadValues(const ParamValues &values)
+{
+    writeFields(values);
+    revalidate();
+}
+
+bool ParamEditor::loadJson(const QJsonObject &controller, QString *why)
+{
+    try {
+        loadValues(m_table->normalised(app::readParams(*m_table, controller, m_applied)));
+    } catch (const app::ConfigError &e) {
+        if (why)
+            *why = e.message;
+        return false;
+    }
+    return true;
+}
+
 void ParamEditor::setParams(const RiasmcParams &params)
 {
-    m_applied = params;
-    writeFields(params);
-    revalidate();
+    if (m_table != &riasmcParamTable())
+        setTable(riasmcParamTable());
+    setValues(riasmcParamTable().values(params));
+}
+
+RiasmcParams ParamEditor::applied() const
+{
+    return riasmcParamTable().toParams(m_applied);
+}
+
+std::optional<RiasmcParams> ParamEditor::edited() const
+{
+    if (!m_edited || m_table != &riasmcParamTable())
+        return std::nullopt;
+    return riasmcParamTable().toParams(*m_edited);
 }
 
 void ParamEditor::markApplied(const RiasmcParams &params)
 {
-    m_applied = params;
+    markApplied(riasmcParamTable().values(params));
+}
+
+void ParamEditor::markApplied(const ParamValues &values)
+{
+    m_applied = values;
     revalidate();
     m_message->setStyleSheet(QStringLiteral("color: #1a7f37;"));
     m_message->setText(m_live ? tr("Applied: sent to the running loop (a marker shows when it "
@@ -394,35 +507,69 @@ void ParamEditor::setEditable(bool editable, const QString &why)
     }
 }
 
+ParamValues ParamEditor::modeProbe() const
+{
+    ParamValues v = m_applied;
+    const int modeRow = m_table->modeRow();
+    if (modeRow >= 0 && modeRow < v.rows)
+        v.set(modeRow, static_cast<QComboBox *>(m_rows[static_cast<std::size_t>(modeRow)].field)
+                           ->currentIndex());
+    return v;
+}
+
 QString ParamEditor::unusedReason(const QWidget *field) const
 {
-    const bool fixed = m_weights->currentIndex() == 1;
-    if (fixed && (field == m_gammaCoefficients || field == m_gammaPoles))
-        return tr("Γ is not used with fixed weights: it only shapes the online (Diophantine) "
-                  "weights. Choose online weights to use it.");
-    if (!fixed && (field == m_pFixed || field == m_qFixed))
-        return tr("P̂ and Q̂′ are not used with online weights: they are solved from Γ each "
-                  "cycle. Choose fixed weights to set them.");
-    return QString();
+    const int i = rowOf(field);
+    if (i < 0 && field) { // a polynomial row's roots label
+        for (std::size_t r = 0; r < m_rows.size(); ++r)
+            if (m_rows[r].roots == field)
+                return unusedReason(m_rows[r].field);
+        return QString();
+    }
+    if (i < 0 || m_table->used(i, modeProbe()))
+        return QString();
+    return QString::fromStdString(m_table->spec(i).unusedWhy);
 }
 
 void ParamEditor::updateUsage()
 {
     if (!m_editable)
         return;
-    const bool fixed = m_weights->currentIndex() == 1;
-    for (QWidget *f :
-         std::initializer_list<QWidget *>{m_gammaCoefficients, m_gammaPoles, m_pFixed, m_qFixed}) {
-        const QString why = unusedReason(f);
-        f->setEnabled(why.isEmpty());
-        f->setProperty("unusedWhy", why);
-        f->setToolTip(why.isEmpty() ? f->property("usedTip").toString() : why);
+    const ParamValues probe = modeProbe();
+    QStringList usedLabels, unusedLabels;
+    for (int i = 0; i < m_table->size(); ++i) {
+        const Row &row = m_rows[static_cast<std::size_t>(i)];
+        const bool used = m_table->used(i, probe);
+        const QString why = used ? QString() : QString::fromStdString(m_table->spec(i).unusedWhy);
+        for (QWidget *f : {row.field, static_cast<QWidget *>(row.poles)}) {
+            if (!f)
+                continue;
+            f->setEnabled(used);
+            f->setProperty("unusedWhy", why);
+            f->setToolTip(used ? f->property("usedTip").toString() : why);
+        }
+        if (row.roots)
+            row.roots->setEnabled(used);
+        if (i != m_table->modeRow())
+            (used ? usedLabels : unusedLabels) << QString::fromStdString(m_table->spec(i).label);
     }
-    m_roots->setEnabled(!fixed);
-    m_usage->setText(fixed ? tr("Fixed weights: the controller uses ε, χ̄, θ̂(0), σ̂(0), r(0), "
-                                "P̂, Q̂′ and the limits; Γ is not used (greyed).")
-                           : tr("Online weights: the controller uses ε, χ̄, Γ, θ̂(0), σ̂(0), "
-                                "r(0) and the limits; P̂, Q̂′ are solved each cycle (greyed)."));
+    const int modeRow = m_table->modeRow();
+    if (modeRow < 0) {
+        m_usage->clear();
+        return;
+    }
+    const auto *box = static_cast<QComboBox *>(m_rows[static_cast<std::size_t>(modeRow)].field);
+    const QString mode = QString::fromStdString(
+        m_table->spec(modeRow).choices[static_cast<std::size_t>(std::max(0, box->currentIndex()))]);
+    QString text = tr("%1 %2: the controller uses %3")
+                       .arg(mode.left(1).toUpper() + mode.mid(1),
+                            QString::fromStdString(m_table->spec(modeRow).label).toLower(),
+                            usedLabels.join(QStringLiteral(", ")));
+    if (!unusedLabels.isEmpty())
+        text += tr("; %1 %2 not used (greyed)")
+                    .arg(unusedLabels.join(QStringLiteral(", ")),
+                         unusedLabels.size() == 1 ? tr("is") : tr("are"));
+    m_usage->setText(text + QLatin1Char('.'));
 }
 
 bool ParamEditor::canApply() const
@@ -435,150 +582,140 @@ void ParamEditor::markField(QWidget *field, bool bad)
     field->setStyleSheet(bad ? QStringLiteral("background: #ffd9d9;") : QString());
 }
 
-void ParamEditor::onGammaCoefficientsEdited()
+void ParamEditor::onCoefficientsEdited(int i)
 {
+    Row &row = m_rows[static_cast<std::size_t>(i)];
     std::vector<double> c;
-    m_polesError.clear();
-    if (parseNumberList(m_gammaCoefficients->text(), c, nullptr) && !c.empty() && c[0] != 0.0 &&
-        c.size() <= static_cast<std::size_t>(Poly::kCapacity)) {
+    row.polesError.clear();
+    if (parseNumberList(static_cast<QLineEdit *>(row.field)->text(), c, nullptr) && !c.empty() &&
+        c[0] != 0.0 && c.size() <= static_cast<std::size_t>(Poly::kCapacity)) {
         const Poly g = Poly::fromVector(c);
         if (g.isFinite())
-            m_gammaPoles->setText(g.size() > 1 ? formatComplexList(g.roots()) : QString());
+            row.poles->setText(g.size() > 1 ? formatComplexList(g.roots()) : QString());
     }
     revalidate();
 }
 
-void ParamEditor::onGammaPolesEdited()
+void ParamEditor::onPolesEdited(int i)
 {
+    Row &row = m_rows[static_cast<std::size_t>(i)];
     std::vector<std::complex<double>> poles;
     QString why;
     Poly g;
-    if (!parseComplexList(m_gammaPoles->text(), poles, &why) || !polyFromPoles(poles, g, &why)) {
-        m_polesError = tr("Γ poles: %1").arg(why);
+    if (!parseComplexList(row.poles->text(), poles, &why) || !polyFromPoles(poles, g, &why)) {
+        row.polesError = tr("%1 poles: %2")
+                             .arg(QString::fromStdString(m_table->spec(i).label), why);
     } else {
-        m_polesError.clear();
-        m_gammaCoefficients->setText(formatList(g));
+        row.polesError.clear();
+        static_cast<QLineEdit *>(row.field)->setText(formatList(g));
     }
     revalidate();
 }
 
-void ParamEditor::showRoots(const Poly &gamma)
+void ParamEditor::showRoots(const Row &row, const Poly &p)
 {
-    if (gamma.size() <= 1 || gamma[0] == 0.0 || !gamma.isFinite()) {
-        m_roots->setText(gamma.size() == 1 ? tr("Γ is a constant: no poles (stable)") : QString());
-        m_roots->setStyleSheet(QString());
+    if (p.size() <= 1 || p[0] == 0.0 || !p.isFinite()) {
+        row.roots->setText(p.size() == 1 ? tr("a constant: no poles (stable)") : QString());
+        row.roots->setStyleSheet(QString());
         return;
     }
     double maxModulus = 0.0;
-    const bool stable = gamma.isStable(&maxModulus);
-    m_roots->setText((stable ? tr("roots %1 — stable (max |z| = %2 < 1)")
-                             : tr("roots %1 — UNSTABLE (max |z| = %2 ≥ 1)"))
-                         .arg(formatComplexList(gamma.roots()), shortNum(maxModulus)));
-    m_roots->setStyleSheet(stable ? QStringLiteral("color: #1a7f37;")
-                                  : QStringLiteral("color: #b00020;"));
+    const bool stable = p.isStable(&maxModulus);
+    row.roots->setText((stable ? tr("roots %1 — stable (max |z| = %2 < 1)")
+                               : tr("roots %1 — UNSTABLE (max |z| = %2 ≥ 1)"))
+                           .arg(formatComplexList(p.roots()), shortNum(maxModulus)));
+    row.roots->setStyleSheet(stable ? QStringLiteral("color: #1a7f37;")
+                                    : QStringLiteral("color: #b00020;"));
 }
 
 void ParamEditor::revalidate()
 {
     updateUsage();
-    RiasmcParams p = m_applied;
     QString error;
     QWidget *badField = nullptr;
-    const QList<QWidget *> fields = {m_epsilon,    m_chiBar, m_gammaCoefficients,
-                                     m_gammaPoles, m_theta0, m_sigma0,
-                                     m_r0,         m_pFixed, m_qFixed,
-                                     m_uMin,       m_uMax,   m_na,
-                                     m_nb};
-    for (QWidget *f : fields)
-        markField(f, false);
-    auto number = [&](QLineEdit *field, const char *name, double &out, double ifEmpty) {
-        if (!error.isEmpty())
-            return;
-        if (field->text().trimmed().isEmpty() && !std::isnan(ifEmpty)) {
-            out = ifEmpty;
-            return;
+    ParamValues v;
+    const ParamValues defaults = m_table->defaults();
+    for (int i = 0; i < m_table->size(); ++i) {
+        const ParamSpec &spec = m_table->spec(i);
+        Row &row = m_rows[static_cast<std::size_t>(i)];
+        markField(row.field, false);
+        if (row.poles)
+            markField(row.poles, false);
+        const QString key = QStringLiteral("controller.") + QString::fromStdString(spec.key);
+        auto refuse = [&](const QString &text, QWidget *where) {
+            if (error.isEmpty()) {
+                error = text;
+                badField = where;
+            }
+        };
+        switch (spec.kind) {
+        case ParamKind::Int:
+            v.append(static_cast<double>(static_cast<QSpinBox *>(row.field)->value()));
+            break;
+        case ParamKind::Choice:
+            v.append(static_cast<double>(static_cast<QComboBox *>(row.field)->currentIndex()));
+            break;
+        case ParamKind::Number: {
+            const QString text = static_cast<QLineEdit *>(row.field)->text().trimmed();
+            double x = 0.0;
+            const double none = defaults.number(i);
+            if (text.isEmpty() && spec.allowInfinite && std::isinf(none))
+                x = none; // empty: no limit, as by default (u_min -inf, u_max inf)
+            else if (!parseNumber(text, x))
+                refuse(QStringLiteral("%1 = '%2' is invalid: not a number").arg(key, text),
+                       row.field);
+            v.append(x);
+            break;
         }
-        if (!parseNumber(field->text(), out)) {
-            error = QStringLiteral("%1 = '%2' is invalid: not a number")
-                        .arg(QLatin1String(name), field->text().trimmed());
-            badField = field;
+        case ParamKind::List: {
+            const QString text = static_cast<QLineEdit *>(row.field)->text().trimmed();
+            std::vector<double> list;
+            QString why;
+            if (row.poles && !row.polesError.isEmpty())
+                refuse(row.polesError, row.poles);
+            if (!parseNumberList(text, list, &why))
+                refuse(QStringLiteral("%1 = '%2' is invalid: %3").arg(key, text, why), row.field);
+            else if (list.size() > static_cast<std::size_t>(spec.maxCount))
+                refuse(QStringLiteral("%1: %2 values is too many (at most %3)")
+                           .arg(key)
+                           .arg(list.size())
+                           .arg(spec.maxCount),
+                       row.field);
+            if (list.size() > static_cast<std::size_t>(spec.maxCount))
+                list.resize(static_cast<std::size_t>(spec.maxCount));
+            v.append(list.data(), static_cast<int>(list.size()));
+            if (row.roots)
+                showRoots(row, Poly::fromVector(list));
+            break;
         }
-    };
-    auto list = [&](QLineEdit *field, const char *name, Poly &out) {
-        if (!error.isEmpty())
-            return;
-        std::vector<double> v;
-        QString why;
-        if (!parseNumberList(field->text(), v, &why)) {
-            error = QStringLiteral("%1 = '%2' is invalid: %3")
-                        .arg(QLatin1String(name), field->text().trimmed(), why);
-            badField = field;
-            return;
         }
-        if (v.size() > static_cast<std::size_t>(Poly::kCapacity)) {
-            error = QStringLiteral("%1: %2 values is too many (at most %3)")
-                        .arg(QLatin1String(name))
-                        .arg(v.size())
-                        .arg(Poly::kCapacity);
-            badField = field;
-            return;
-        }
-        out = Poly::fromVector(v);
-    };
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    const double inf = std::numeric_limits<double>::infinity();
-    p.na = m_na->value();
-    p.nb = m_nb->value();
-    number(m_epsilon, "epsilon", p.epsilon, nan);
-    number(m_chiBar, "chi_bar", p.chiBar, nan);
-    if (error.isEmpty() && !m_polesError.isEmpty()) {
-        error = m_polesError;
-        badField = m_gammaPoles;
     }
-    list(m_gammaCoefficients, "gamma", p.gamma);
-    list(m_theta0, "theta0", p.theta0);
-    number(m_sigma0, "sigma0", p.sigma0, nan);
-    number(m_r0, "r0", p.r0, nan);
-    p.fixedWeights = m_weights->currentIndex() == 1;
-    list(m_pFixed, "p_fixed", p.pFixed);
-    list(m_qFixed, "q_fixed", p.qFixed);
-    number(m_uMin, "u_min", p.uMin, -inf);
-    number(m_uMax, "u_max", p.uMax, inf);
-    if (error.isEmpty() && p.uMin == -inf && m_uMin->text().trimmed() == QLatin1String("inf")) {
-        error = QStringLiteral("u_min = inf is invalid: valid is u_min < u_max");
-        badField = m_uMin;
-    }
-    showRoots(p.gamma);
     if (error.isEmpty()) {
-        if (const std::optional<ParamError> e = validate(p)) {
-            error = QString::fromStdString(e->message());
-            const QString name = QString::fromStdString(e->name);
-            const QList<QPair<QString, QWidget *>> byName = {
-                {QStringLiteral("epsilon"), m_epsilon},
-                {QStringLiteral("chi_bar"), m_chiBar},
-                {QStringLiteral("gamma"), m_gammaCoefficients},
-                {QStringLiteral("theta0"), m_theta0},
-                {QStringLiteral("sigma0"), m_sigma0},
-                {QStringLiteral("r0"), m_r0},
-                {QStringLiteral("p_fixed"), m_pFixed},
-                {QStringLiteral("q_fixed"), m_qFixed},
-                {QStringLiteral("u_min"), m_uMin},
-                {QStringLiteral("u_max"), m_uMax},
-                {QStringLiteral("na"), m_na},
-                {QStringLiteral("nb"), m_nb}};
-            for (const auto &[key, widget] : byName)
-                if (name == key)
-                    badField = widget;
-            if (name == QLatin1String("gamma"))
-                markField(m_gammaPoles, true);
+        if (const std::optional<ParamError> e = m_table->validate(v)) {
+            error = QString::fromStdString(e->message("controller."));
+            // The row the refusal names ("pid.u_max" names the row u_max).
+            std::string name = e->name;
+            int row = m_table->find(name);
+            for (int i = 0; row < 0 && i < m_table->size(); ++i) {
+                const std::string &k = m_table->spec(i).key;
+                if (name.size() > k.size() &&
+                    name.compare(name.size() - k.size(), k.size(), k) == 0)
+                    row = i;
+            }
+            if (row >= 0) {
+                const Row &r = m_rows[static_cast<std::size_t>(row)];
+                badField = r.field;
+                if (r.poles)
+                    markField(r.poles, true);
+            }
         }
     }
     if (badField)
         markField(badField, true);
     m_reason = error;
     const bool valid = error.isEmpty();
-    m_edited = valid ? std::optional<RiasmcParams>(p) : std::nullopt;
-    const bool changed = valid && !sameParams(p, m_applied);
+    m_edited = valid ? std::optional<ParamValues>(v) : std::nullopt;
+    const bool changed = valid && v != m_applied;
     m_applyButton->setEnabled(m_editable && valid && changed);
     m_revertButton->setEnabled(m_editable && (!valid || changed));
     if (!valid) {

@@ -1,34 +1,42 @@
 #pragma once
-// The parameter editor of the RIASMC controller (riasmc-algorithm.md, "Parameters and their
-// valid ranges"): orders na, nb; ε; χ̄; Γ both as coefficients [1, γ1, ..] and as poles
-// (the roots of zⁿ Γ(z⁻¹)), kept in sync, with the roots and the stability shown; θ̂(0),
-// σ̂(0), r(0); online (Diophantine) or fixed weights with the fixed P̂ and Q̂′; and the input
-// limits u_min, u_max.
+// The parameter editor of a controller, built from its parameter table (core/param_table.h):
+// one field per row, labelled, with the row's help, unit and range as its tooltip. An integer
+// row is a spin box, a number or a list a text field, a choice a combo box; a polynomial row
+// (the RIASMC's Γ) is edited both as coefficients [1, γ1, ..] and as poles (the roots of
+// zⁿ Γ(z⁻¹)), kept in sync, with the roots and the stability shown. A row the chosen mode
+// does not use (the RIASMC's weights: Γ with fixed weights, P̂ and Q̂′ with online ones) is
+// greyed, with the reason as its tooltip.
 //
-// Every edit is parsed and validated at once (riasmc::validate, the same check the engine
-// makes): a refused value is named with the reason in the message line, its field turns
-// red and Apply is disabled. Apply emits applyRequested() with the edited set (the owner
-// sends it to the running loop, or keeps it for the next start); Revert puts the fields back
-// to the applied set.
+// Every edit is parsed and validated at once (ParamTable::validate, the same check the
+// engine makes): a refused value is named with the reason in the message line, its field
+// turns red and Apply is disabled. Apply emits applyRequested() with the edited set (the
+// owner sends it to the running loop, or keeps it for the next start); Revert puts the
+// fields back to the applied set.
+//
+// Widget names: a row of the RIASMC's table is named after its key in camel case ("chiBar";
+// a polynomial row: "gammaCoefficients", "gammaPoles", "gammaRoots"); a row of another table
+// "<table>_<key>" ("pid_kp", "pid_u_min"), and so are its buttons ("pid_applyParams").
 //
 // Γ from poles: Γ(z⁻¹) = Π (1 − p_i z⁻¹); complex poles are written a+bi and must come
 // with their conjugates (Γ has real coefficients).
 //
 // Threading: GUI thread only.
 
-#include "core/params.h"
+#include "core/param_table.h"
 
+#include <QHash>
+#include <QJsonObject>
 #include <QString>
 #include <QWidget>
 #include <complex>
 #include <optional>
 #include <vector>
 
-class QComboBox;
+class QFormLayout;
 class QLabel;
 class QLineEdit;
 class QPushButton;
-class QSpinBox;
+class QScrollArea;
 
 namespace riasmc::ui {
 
@@ -45,57 +53,90 @@ class ParamEditor : public QWidget
 {
     Q_OBJECT
 public:
+    /// An editor of the RIASMC's table, at its defaults.
     explicit ParamEditor(QWidget *parent = nullptr);
 
-    /// Shows params as the applied set (fields, baseline for Revert).
-    void setParams(const RiasmcParams &params);
-    const RiasmcParams &applied() const { return m_applied; }
+    /// Builds the form for table (its defaults as the applied set).
+    void setTable(const ParamTable &table);
+    const ParamTable &table() const { return *m_table; }
+    /// Shows values as the applied set (fields, baseline for Revert).
+    void setValues(const ParamValues &values);
+    /// The form of controller.type's table with the values of a preset's controller section
+    /// (missing keys: the defaults) as the applied set; false with why if a key is refused.
+    bool setController(const QString &type, const QJsonObject &controller, QString *why = nullptr);
+    /// Puts values into the fields as edits, not applied (Apply or Revert decide).
+    void loadValues(const ParamValues &values);
+    /// The same from a controller section (keys missing: the applied values); false with
+    /// why if a key is refused.
+    bool loadJson(const QJsonObject &controller, QString *why = nullptr);
+    const ParamValues &appliedValues() const { return m_applied; }
     /// The edited set if every field parses and it validates.
-    std::optional<RiasmcParams> edited() const { return m_edited; }
+    std::optional<ParamValues> editedValues() const { return m_edited; }
+
+    /// The RIASMC's view (the editor shows the RIASMC's table).
+    void setParams(const RiasmcParams &params);
+    RiasmcParams applied() const;
+    std::optional<RiasmcParams> edited() const;
+    void markApplied(const RiasmcParams &params);
+
     /// Why the edited set is refused (empty when valid).
     QString reason() const { return m_reason; }
     bool canApply() const;
     /// After the owner accepted the edited set: it becomes the applied one.
-    void markApplied(const RiasmcParams &params);
+    void markApplied(const ParamValues &values);
     /// The owner refused it (e.g. the loop refused): show why, keep the applied set.
     void showRefusal(const QString &message);
     /// "live": Apply reaches the running loop; otherwise it is kept for the next start.
     void setLive(bool live);
-    /// Whether the controller of the preset is RIASMC at all (flc/pid: nothing to edit).
+    /// Whether the table applies at all (another controller chosen: nothing to edit here).
     void setEditable(bool editable, const QString &why = QString());
     /// Why a field is disabled (empty: it is used and editable), e.g. Γ with fixed weights.
     QString unusedReason(const QWidget *field) const;
+    /// The field of a row ("epsilon"; a polynomial row: its coefficients), or nullptr.
+    QWidget *field(const QString &key) const;
 
 public slots:
     void apply();
     void revert();
 
 signals:
-    void applyRequested(const riasmc::RiasmcParams &params);
+    void applyRequested(const riasmc::ParamValues &values);
 
 private:
+    struct Row
+    {
+        QWidget *field = nullptr;    ///< spin box, line edit (coefficients) or combo box
+        QLineEdit *poles = nullptr;  ///< polynomial rows
+        QLabel *roots = nullptr;     ///< polynomial rows
+        QString polesError;          ///< the poles field does not parse / is not real
+    };
+    void buildForm();
     void revalidate();
-    void onGammaCoefficientsEdited();
-    void onGammaPolesEdited();
-    void showRoots(const Poly &gamma);
-    void writeFields(const RiasmcParams &p);
+    void onCoefficientsEdited(int row);
+    void onPolesEdited(int row);
+    void showRoots(const Row &row, const Poly &p);
+    void writeFields(const ParamValues &values);
     void markField(QWidget *field, bool bad);
-    /// Enables only what the chosen weights use: Γ for online weights, P̂ and Q̂′ for fixed.
+    /// Enables only the rows the chosen mode uses; says so in the usage line.
     void updateUsage();
+    /// The mode the fields show (the mode row's combo box), as ParamTable::mode would.
+    ParamValues modeProbe() const;
+    QString widgetName(const std::string &key) const;
+    int rowOf(const QWidget *field) const;
 
-    RiasmcParams m_applied;
-    std::optional<RiasmcParams> m_edited;
+    const ParamTable *m_table = nullptr;
+    std::vector<Row> m_rows;
+    ParamValues m_applied;
+    std::optional<ParamValues> m_edited;
     QString m_reason;
     bool m_live = false;
     bool m_editable = true;
 
-    QSpinBox *m_na, *m_nb;
-    QLineEdit *m_epsilon, *m_chiBar, *m_gammaCoefficients, *m_gammaPoles, *m_theta0, *m_sigma0,
-        *m_r0, *m_pFixed, *m_qFixed, *m_uMin, *m_uMax;
-    QComboBox *m_weights;
-    QLabel *m_roots, *m_message, *m_target, *m_usage;
+    QScrollArea *m_scroll;
+    QLabel *m_message, *m_target, *m_usage;
     QPushButton *m_applyButton, *m_revertButton;
-    QString m_polesError; ///< the poles field does not parse / is not real
 };
 
 } // namespace riasmc::ui
+
+Q_DECLARE_METATYPE(riasmc::ParamValues)

@@ -1,7 +1,5 @@
 #include "app/engine/engine.h"
 
-#include "core/riasmc_controller.h"
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -36,11 +34,12 @@ public:
             EngineEvent ev;
             ev.k = k;
             ev.t = t;
-            if (cmd.kind == Command::Kind::Params && m_e.m_riasmc) {
+            if (cmd.kind == Command::Kind::Params) {
                 ev.kind = EngineEvent::Kind::ParamsApplied;
-                ev.before = m_e.m_riasmc->params();
-                m_e.m_riasmc->applyValidated(cmd.params);
-                ev.after = m_e.m_riasmc->params();
+                ev.table = m_e.m_controller.paramTable();
+                ev.before = m_e.m_controller.paramValues();
+                m_e.m_controller.applyParams(cmd.values);
+                ev.after = m_e.m_controller.paramValues();
             } else {
                 ev.kind = EngineEvent::Kind::EstimatorReset;
                 m_e.m_controller.reset();
@@ -154,7 +153,7 @@ public:
                 out = std::clamp(out, c.outputMin, c.outputMax);
                 sample.flags |= kFlagClamped;
             }
-            const double rate = m_e.m_slewRate.load(std::memory_order_relaxed);
+            const double rate = c.slewRate;
             if (rate > 0.0 && m_havePrev) {
                 const double step = rate * c.samplePeriod;
                 const double limited = std::clamp(out, m_prev - step, m_prev + step);
@@ -208,16 +207,12 @@ private:
 };
 
 Engine::Engine(Controller &controller, LoopIo &io, const Reference &reference,
-               const EngineConfig &config, RiasmcController *tunable)
-    : m_controller(controller),
-      m_riasmc(tunable ? tunable : dynamic_cast<RiasmcController *>(&controller)), m_io(io),
-      m_reference(reference), m_config(config), m_hooks(std::make_unique<Hooks>(*this)),
-      m_sink(std::make_unique<Sink>(*this)),
-      m_loop(controller, io, reference, *m_sink, m_hooks.get()), m_mailbox(64)
+               const EngineConfig &config)
+    : m_controller(controller), m_io(io), m_reference(reference), m_config(config),
+      m_hooks(std::make_unique<Hooks>(*this)), m_sink(std::make_unique<Sink>(*this)),
+      m_loop(controller, io, reference, *m_sink, m_hooks.get()), m_mailbox(kMailboxCapacity)
 {
-    m_slewRate.store(config.slewRate);
-    if (m_riasmc)
-        m_submitted = m_riasmc->params();
+    m_submitted = controller.paramValues();
 }
 
 Engine::~Engine()
@@ -325,30 +320,26 @@ LoopOutcome Engine::wait()
     return m_outcome;
 }
 
-std::optional<ParamError> Engine::submitParams(const RiasmcParams &params)
+std::optional<ParamError> Engine::submitParams(const ParamValues &values)
 {
     EngineEvent ev;
     ev.k = cyclesDone();
     ev.t = ev.k * m_config.samplePeriod;
+    ev.table = m_controller.paramTable();
     ev.before = m_submitted;
-    ev.after = params;
-    std::optional<ParamError> error;
-    if (!m_riasmc)
-        error = ParamError{"controller", m_controller.typeName(),
-                           "a RIASMC controller (riasmc, riasmc-fixed)",
-                           "live parameter changes go to the RIASMC controller only"};
-    else
-        error = validate(params);
-    if (!error && !m_mailbox.tryPush(Command{Command::Kind::Params, params}))
-        error =
-            ParamError{"mailbox", "full", "at most 64 pending changes", "the loop is not cycling"};
+    ev.after = values;
+    std::optional<ParamError> error = m_controller.checkParams(values);
+    if (!error && !m_mailbox.tryPush(Command{Command::Kind::Params, values}))
+        error = ParamError{"mailbox", "full",
+                           "at most " + std::to_string(kMailboxCapacity) + " pending commands",
+                           "the loop is not cycling"};
     if (error) {
         ev.kind = EngineEvent::Kind::ParamsRefused;
         copyText(ev.text, error->message("controller."));
         logEvent(ev);
         return error;
     }
-    m_submitted = params;
+    m_submitted = values;
     return std::nullopt;
 }
 
@@ -385,9 +376,20 @@ bool Engine::EventChannel::pop(EngineEvent &out)
     return m_ring.pop(out);
 }
 
-void Engine::requestEstimatorReset()
+std::optional<std::string> Engine::requestEstimatorReset()
 {
-    m_mailbox.tryPush(Command{Command::Kind::ResetEstimator, {}});
+    if (m_mailbox.tryPush(Command{Command::Kind::ResetEstimator, {}}))
+        return std::nullopt;
+    const std::string why = "estimator reset refused: the command mailbox is full (" +
+                            std::to_string(kMailboxCapacity) +
+                            " pending commands; the loop is not cycling)";
+    EngineEvent ev;
+    ev.kind = EngineEvent::Kind::Info;
+    ev.k = cyclesDone();
+    ev.t = ev.k * m_config.samplePeriod;
+    copyText(ev.text, why);
+    logEvent(ev);
+    return why;
 }
 
 void Engine::eStop()
@@ -400,17 +402,12 @@ void Engine::resetEStop()
     m_eStop.store(false, std::memory_order_release);
 }
 
-void Engine::setSlewRate(double unitsPerSecond)
-{
-    m_slewRate.store(unitsPerSecond > 0 ? unitsPerSecond : 0.0, std::memory_order_relaxed);
-}
-
 std::string Engine::realtimeStatus() const
 {
     return m_rtDone.load(std::memory_order_acquire) ? m_realtimeStatus : std::string();
 }
 
-RiasmcParams Engine::currentParams() const
+ParamValues Engine::currentParams() const
 {
     return m_submitted;
 }

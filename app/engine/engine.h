@@ -4,11 +4,14 @@
 //
 //   GUI / CLI thread                    control thread                 consumers
 //   submitParams() --validate--> mailbox --applied at a cycle boundary--> events ring
+//   (the controller's table values: Controller::checkParams off the loop,
+//    Controller::applyParams on it; the engine names no controller type)
 //   eStop()/resetEStop() ------> atomics                                  samples rings
 //                                 read -> step -> safety -> write ------> (recorder, GUI)
 //
 // Safety layer, in order: e-stop latch (safe output until resetEStop()), output clamp to
-// [outputMin, outputMax], optional slew-rate limit (|du/dt| <= slewRate). Watchdog: a
+// [outputMin, outputMax], optional slew-rate limit (|du/dt| <= slewRate; preset key
+// safety.slew_rate). Watchdog (safety.watchdog_cycles): a
 // device read that fails, or that brings no fresh measurement for watchdogCycles cycles
 // in a row, ends the run with the safe output driven (outcome Fault; the record is kept).
 //
@@ -16,7 +19,7 @@
 // control thread allocates nothing after start() (buffers are sized in the constructor).
 
 #include "core/controller.h"
-#include "core/params.h"
+#include "core/param_table.h"
 #include "core/reference.h"
 #include "core/run_loop.h"
 #include "core/sample.h"
@@ -33,8 +36,6 @@
 #include <vector>
 
 namespace riasmc {
-
-class RiasmcController;
 
 struct EngineConfig
 {
@@ -65,17 +66,20 @@ struct EngineEvent
     Kind kind = Kind::Info;
     long k = 0;
     double t = 0.0;
-    RiasmcParams before, after; ///< ParamsApplied / ParamsRefused
+    /// ParamsApplied / ParamsRefused: the controller's table (static storage) and the values
+    /// before and after; ParamTable::diff names the changed keys.
+    const ParamTable *table = nullptr;
+    ParamValues before, after;
     char text[200] = {};
 };
 
 class Engine
 {
 public:
-    /// controller, io and reference must outlive the engine. tunable is the RIASMC
-    /// controller that submitParams() changes (default: controller itself, if it is one).
+    /// controller, io and reference must outlive the engine; submitParams() changes the
+    /// controller's parameters (Controller::paramTable()).
     Engine(Controller &controller, LoopIo &io, const Reference &reference,
-           const EngineConfig &config, RiasmcController *tunable = nullptr);
+           const EngineConfig &config);
     ~Engine();
     Engine(const Engine &) = delete;
     Engine &operator=(const Engine &) = delete;
@@ -116,15 +120,19 @@ public:
     bool running() const { return m_running.load(std::memory_order_acquire); }
     bool finished() const { return m_finished.load(std::memory_order_acquire); }
 
-    /// Validates (off the loop) and queues a parameter change for the RIASMC controller;
-    /// a refused one is logged as an event and never reaches the loop.
-    std::optional<ParamError> submitParams(const RiasmcParams &params);
-    void requestEstimatorReset();
+    /// Validates (off the loop, Controller::checkParams) and queues a parameter change, as
+    /// the values of the controller's table; the loop applies it at the next cycle boundary.
+    /// A refused one is logged as an event and never reaches the loop.
+    std::optional<ParamError> submitParams(const ParamValues &values);
+    /// The controller's table (nullptr: it has no live parameters).
+    const ParamTable *paramTable() const { return m_controller.paramTable(); }
+    /// Queues an estimator reset (Controller::reset at the next cycle boundary). Refused
+    /// (the reason returned and logged as an event) when the command mailbox is full.
+    std::optional<std::string> requestEstimatorReset();
     /// Any thread. Latches the safe output until resetEStop().
     void eStop();
     void resetEStop();
     bool eStopLatched() const { return m_eStop.load(std::memory_order_acquire); }
-    void setSlewRate(double unitsPerSecond);
 
     LatencySummary latency() const { return m_latency.summary(); }
     /// "SCHED_FIFO 80 and mlockall" or why it was refused (set once the thread started).
@@ -133,8 +141,8 @@ public:
     /// Measurements the input guard rejected so far (flag rejected_input; any thread).
     std::uint64_t rejectedInputs() const { return m_rejected.load(std::memory_order_relaxed); }
     const EngineConfig &config() const { return m_config; }
-    /// The parameters the loop runs with (as of the last applied change).
-    RiasmcParams currentParams() const;
+    /// The parameters the loop runs with, as of the last accepted change (owner thread).
+    ParamValues currentParams() const;
 
 private:
     class Hooks;
@@ -146,13 +154,12 @@ private:
             Params,
             ResetEstimator
         } kind = Kind::Params;
-        RiasmcParams params;
+        ParamValues values;
     };
     void threadMain();
     void logEvent(const EngineEvent &event);
 
     Controller &m_controller;
-    RiasmcController *m_riasmc; ///< m_controller if it is one
     LoopIo &m_io;
     const Reference &m_reference;
     EngineConfig m_config;
@@ -162,9 +169,9 @@ private:
     void pushLoopEvent(const EngineEvent &event); ///< control thread
     std::vector<std::unique_ptr<SpscRing<Sample>>> m_consumers;
     std::vector<std::unique_ptr<EventChannel>> m_eventChannels;
+    static constexpr int kMailboxCapacity = 64;
     SpscRing<Command> m_mailbox;
     std::atomic<bool> m_eStop{false};
-    std::atomic<double> m_slewRate{0.0};
     std::atomic<bool> m_running{false}, m_finished{false};
     std::atomic<long> m_cycles{0};
     std::atomic<std::uint64_t> m_rejected{0};
@@ -172,7 +179,7 @@ private:
     std::thread m_thread;
     LoopOutcome m_outcome;
     std::string m_realtimeStatus;
-    RiasmcParams m_submitted; ///< owner thread's view of the latest accepted parameters
+    ParamValues m_submitted; ///< owner thread's view of the latest accepted parameters
     std::atomic<bool> m_rtDone{false};
 };
 

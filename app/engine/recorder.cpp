@@ -1,6 +1,6 @@
 #include "app/engine/recorder.h"
 
-#include "core/params.h"
+#include "core/param_table.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -249,34 +249,11 @@ void Recorder::start()
     m_thread = std::thread([this] { threadMain(); });
 }
 
-std::vector<std::vector<std::string>> Recorder::diffParams(const RiasmcParams &a,
-                                                           const RiasmcParams &b)
+std::vector<std::vector<std::string>> Recorder::diffParams(const EngineEvent &event)
 {
-    std::vector<std::vector<std::string>> out;
-    auto num = [&](const char *key, double x, double y) {
-        if (x != y && !(std::isnan(x) && std::isnan(y)))
-            out.push_back({key, formatNumber(x), formatNumber(y)});
-    };
-    auto poly = [&](const char *key, const Poly &x, const Poly &y) {
-        if (x.size() != y.size() || Poly::maxAbsDifference(x, y) != 0.0)
-            out.push_back({key, formatPoly(x), formatPoly(y)});
-    };
-    num("controller.na", a.na, b.na);
-    num("controller.nb", a.nb, b.nb);
-    num("controller.epsilon", a.epsilon, b.epsilon);
-    num("controller.chi_bar", a.chiBar, b.chiBar);
-    poly("controller.gamma", a.gamma, b.gamma);
-    poly("controller.theta0", a.theta0, b.theta0);
-    num("controller.sigma0", a.sigma0, b.sigma0);
-    num("controller.r0", a.r0, b.r0);
-    if (a.fixedWeights != b.fixedWeights)
-        out.push_back({"controller.type", a.fixedWeights ? "riasmc-fixed" : "riasmc",
-                       b.fixedWeights ? "riasmc-fixed" : "riasmc"});
-    poly("controller.p_fixed", a.pFixed, b.pFixed);
-    poly("controller.q_fixed", a.qFixed, b.qFixed);
-    num("controller.u_min", a.uMin, b.uMin);
-    num("controller.u_max", a.uMax, b.uMax);
-    return out;
+    if (!event.table)
+        return {};
+    return event.table->diff(event.before, event.after);
 }
 
 std::string Recorder::eventLines(const EngineEvent &ev) const
@@ -287,7 +264,7 @@ std::string Recorder::eventLines(const EngineEvent &ev) const
     std::string lines;
     if (ev.kind == EngineEvent::Kind::ParamsApplied ||
         ev.kind == EngineEvent::Kind::ParamsRefused) {
-        const auto changes = diffParams(ev.before, ev.after);
+        const auto changes = diffParams(ev);
         for (const auto &c : changes)
             lines += prefix + c[0] + "," + csvQuote(c[1]) + "," + csvQuote(c[2]) + "," +
                      csvQuote(ev.text) + "\n";

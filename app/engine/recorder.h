@@ -85,9 +85,9 @@ public:
 
     /// "*.part" files in a folder (leftovers of crashed runs).
     static std::vector<std::string> findLeftovers(const std::string &directory);
-    /// One CSV line per changed parameter between two sets: {key, old, new}.
-    static std::vector<std::vector<std::string>> diffParams(const RiasmcParams &before,
-                                                            const RiasmcParams &after);
+    /// One CSV line per parameter a ParamsApplied / ParamsRefused event changes:
+    /// {key, old, new}, from the controller's table (ParamTable::diff).
+    static std::vector<std::vector<std::string>> diffParams(const EngineEvent &event);
 
 private:
     void threadMain();

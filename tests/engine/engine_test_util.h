@@ -26,6 +26,16 @@ inline std::vector<Sample> drainUntilDone(Engine &engine, SpscRing<Sample> &ring
     return out;
 }
 
+/// A RIASMC parameter set from / to the table's values the engine carries.
+inline RiasmcParams riasmcOf(const ParamValues &values)
+{
+    return riasmcParamTable().toParams(values);
+}
+inline ParamValues valuesOf(const RiasmcParams &params)
+{
+    return riasmcParamTable().values(params);
+}
+
 inline std::vector<EngineEvent> allEvents(Engine::EventChannel &channel)
 {
     std::vector<EngineEvent> out;

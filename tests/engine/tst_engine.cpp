@@ -45,9 +45,9 @@ private slots:
         engine.start();
         std::thread other([&] {
             std::this_thread::sleep_for(250ms);
-            RiasmcParams p = engine.currentParams();
+            RiasmcParams p = test::riasmcOf(engine.currentParams());
             p.uMax = 0.01;
-            QVERIFY(!engine.submitParams(p).has_value());
+            QVERIFY(!engine.submitParams(test::valuesOf(p)).has_value());
         });
         const std::vector<Sample> samples = test::drainUntilDone(engine, ring);
         other.join();
@@ -58,8 +58,8 @@ private slots:
             if (e.kind == EngineEvent::Kind::ParamsApplied) {
                 ++applied;
                 at = e.k;
-                QVERIFY(std::isinf(e.before.uMax));
-                QCOMPARE(e.after.uMax, 0.01);
+                QVERIFY(std::isinf(test::riasmcOf(e.before).uMax));
+                QCOMPARE(test::riasmcOf(e.after).uMax, 0.01);
             }
         }
         QCOMPARE(applied, 1);
@@ -84,9 +84,9 @@ private slots:
         SpscRing<Sample> &ring = engine.addSampleConsumer();
         Engine::EventChannel &events = engine.addEventConsumer();
         engine.start();
-        RiasmcParams bad = engine.currentParams();
+        RiasmcParams bad = test::riasmcOf(engine.currentParams());
         bad.epsilon = 2.5;
-        const auto error = engine.submitParams(bad);
+        const auto error = engine.submitParams(test::valuesOf(bad));
         QVERIFY(error.has_value());
         QVERIFY(QString::fromStdString(error->message("controller."))
                     .contains("controller.epsilon = 2.5"));
@@ -97,7 +97,7 @@ private slots:
             if (e.kind == EngineEvent::Kind::ParamsRefused) {
                 ++refused;
                 QVERIFY(QString(e.text).contains("0 < epsilon <= 2"));
-                QCOMPARE(e.after.epsilon, 2.5);
+                QCOMPARE(test::riasmcOf(e.after).epsilon, 2.5);
             }
             applied += e.kind == EngineEvent::Kind::ParamsApplied;
         }

@@ -31,6 +31,13 @@ public:
     void reset() override { inner.reset(); }
     void fillSample(Sample &s) const override { inner.fillSample(s); }
     void overrideLastInput(double u) override { inner.overrideLastInput(u); }
+    const ParamTable *paramTable() const override { return inner.paramTable(); }
+    ParamValues paramValues() const override { return inner.paramValues(); }
+    std::optional<ParamError> checkParams(const ParamValues &v) const override
+    {
+        return inner.checkParams(v);
+    }
+    void applyParams(const ParamValues &v) override { inner.applyParams(v); }
 };
 
 class TestEngineNoAlloc : public QObject
@@ -49,7 +56,7 @@ private slots:
         ec.pacing.mode = Pacing::Mode::RealTime;
         ec.requestRealtime = false;
         ec.slewRate = 50.0;
-        Engine engine(c, io, ref, ec, &c.inner);
+        Engine engine(c, io, ref, ec);
         SpscRing<Sample> &ring = engine.addSampleConsumer();
         SpscRing<Sample> &small = engine.addSampleConsumer(16); // overflows: the drop path too
         Engine::EventChannel &events = engine.addEventConsumer();
@@ -58,7 +65,7 @@ private slots:
         RiasmcParams p = c.inner.params();
         p.epsilon = 0.7;
         p.gamma = Poly{1.0, -0.5};
-        const auto error = engine.submitParams(p);
+        const auto error = engine.submitParams(test::valuesOf(p));
         QVERIFY2(!error, error ? error->message().c_str() : "");
         engine.requestEstimatorReset();
         std::this_thread::sleep_for(std::chrono::milliseconds(100));

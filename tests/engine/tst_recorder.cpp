@@ -117,11 +117,11 @@ private slots:
         // Flushed at least every 100 ms: rows are in the file while the run goes on.
         const qint64 size = QFileInfo(QString::fromStdString(recorder.partPath())).size();
         QVERIFY(size > 200);
-        RiasmcParams p = engine.currentParams();
+        RiasmcParams p = test::riasmcOf(engine.currentParams());
         p.epsilon = 0.7;
-        QVERIFY(!engine.submitParams(p).has_value());
+        QVERIFY(!engine.submitParams(test::valuesOf(p)).has_value());
         p.chiBar = 0.5;
-        QVERIFY(engine.submitParams(p).has_value()); // refused, logged
+        QVERIFY(engine.submitParams(test::valuesOf(p)).has_value()); // refused, logged
         engine.wait();
         QVERIFY2(recorder.finish(&error), error.c_str());
         QVERIFY(!QFile::exists(QString::fromStdString(recorder.partPath())));

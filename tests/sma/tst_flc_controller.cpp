@@ -177,7 +177,7 @@ void TestFlcController::validationNamesParameterValueAndRange()
     f.poles[1] = -2.0;
     auto err = validateFlcParams(f);
     QVERIFY(err.has_value());
-    QVERIFY2(QString::fromStdString(*err).contains("flc.poles[1] = -2"), err->c_str());
+    QVERIFY2(QString::fromStdString(*err).contains("flc.poles = [1, -2, 2]"), err->c_str());
     QVERIFY2(QString::fromStdString(*err).contains("valid"), err->c_str());
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, FlcController{f});
 

@@ -50,3 +50,7 @@ if(TARGET riasmc_device_ethercat)
   add_dependencies(tst_gui_rig riasmc_device_ethercat)
   target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
 endif()
+
+# Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
+riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
+target_compile_definitions(tst_param_table PRIVATE RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -870,6 +870,7 @@ private slots:
                  qPrintable(w->lastMessage()));
         QTest::keyClick(kp, Qt::Key_A, Qt::ControlModifier);
         QTest::keyClicks(kp, QStringLiteral("12"));
+        clickAt(child<QPushButton>(w.get(), "pid_applyParams")); // kept for the next start
         startRun(*w);
         stopRun(*w);
         const QJsonObject ran = ranParameters(w->runCsvPath());

@@ -158,7 +158,7 @@ private slots:
         // The running loop keeps its value.
         QTest::qWait(100);
         QVERIFY(w->session());
-        QCOMPARE(w->session()->engine().currentParams().epsilon, 0.3);
+        QCOMPARE(riasmcParamTable().toParams(w->session()->engine().currentParams()).epsilon, 0.3);
         QVERIFY(!w->paramEditor()->edited().has_value());
         QTest::mouseClick(child<QPushButton>(w.get(), "revertParams"), Qt::LeftButton);
         QCOMPARE(epsilon->text(), QStringLiteral("0.3"));
