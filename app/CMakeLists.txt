@@ -20,10 +20,11 @@ add_library(riasmc_app STATIC
   tune_space.cpp tune_space.h
   tune.cpp tune.h
   commands_tune.cpp commands_tune.h
+  cli_options.cpp cli_options.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim
-  riasmc_resources Qt6::Core Qt6::Gui Pagmo::pagmo
+target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader
+  riasmc_plant_section riasmc_resources Qt6::Core Qt6::Gui Pagmo::pagmo
   PRIVATE riasmc_warnings)
 
 add_subdirectory(main)

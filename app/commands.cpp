@@ -1,5 +1,6 @@
 #include "app/commands.h"
 
+#include "app/cli_options.h"
 #include "app/commands_sma.h"
 #include "app/commands_tune.h"
 #include "app/output_paths.h"
@@ -111,50 +112,25 @@ QString formatValue(double v)
 int commandRun(const QStringList &args)
 {
     RunArgs a;
-    for (int i = 0; i < args.size(); ++i) {
-        const QString &arg = args[i];
-        auto value = [&](const QString &name) -> std::optional<QString> {
-            if (arg.startsWith(name + QLatin1Char('=')))
-                return arg.mid(name.size() + 1);
-            if (arg == name) {
-                if (i + 1 >= args.size())
-                    return std::nullopt;
-                return args[++i];
-            }
-            return QString();
-        };
-        bool matched = false;
-        for (const auto &[name, field] :
-             {std::pair<QString, QString *>{QStringLiteral("--preset"), &a.preset},
-              {QStringLiteral("--csv"), &a.csv},
-              {QStringLiteral("--metrics"), &a.metrics},
-              {QStringLiteral("--plot"), &a.plot},
-              {QStringLiteral("--pace"), &a.pace},
-              {QStringLiteral("--stream"), &a.stream},
-              {QStringLiteral("--stream-rate"), &a.streamRate}}) {
-            if (arg == name || arg.startsWith(name + QLatin1Char('='))) {
-                auto v = value(name);
-                if (!v)
-                    return usageError(name + QStringLiteral(" needs a value"));
-                *field = *v;
-                matched = true;
-            }
-        }
-        if (arg == QLatin1String("--csv-comments")) {
-            a.csvComments = true;
-            matched = true;
-        }
-        if (arg == QLatin1String("--set") || arg.startsWith(QLatin1String("--set="))) {
-            auto v = value(QStringLiteral("--set"));
-            if (!v)
-                return usageError(QStringLiteral("--set needs KEY=VALUE"));
-            a.sets << *v;
-            matched = true;
-        }
-        if (!matched)
-            return usageError(QStringLiteral("run: unknown option '") + elided(arg) +
-                              QStringLiteral("' (see --help)"));
-    }
+    CommandOptions o(
+        QStringLiteral("run"),
+        {"--preset", "--csv", "--metrics", "--plot", "--pace", "--stream", "--stream-rate"},
+        {"--set"}, {"--csv-comments"});
+    o.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
+    if (!o.positional().isEmpty())
+        return usageError(QStringLiteral("run: unexpected argument '") +
+                          elided(o.positional().first()) + QStringLiteral("' (see --help)"));
+    a.preset = o.value(QStringLiteral("--preset"), a.preset);
+    a.sets = o.values(QStringLiteral("--set"));
+    for (const auto &[name, field] :
+         {std::pair<QString, QString *>{QStringLiteral("--csv"), &a.csv},
+          {QStringLiteral("--metrics"), &a.metrics},
+          {QStringLiteral("--plot"), &a.plot},
+          {QStringLiteral("--pace"), &a.pace},
+          {QStringLiteral("--stream"), &a.stream},
+          {QStringLiteral("--stream-rate"), &a.streamRate}})
+        *field = o.value(name);
+    a.csvComments = o.isSet(QStringLiteral("--csv-comments"));
 
     RunConfig config;
     QStringList notes;
@@ -561,18 +537,23 @@ int runCommandLine(const QStringList &args)
         out().flush();
         return kExitOk;
     }
-    if (command == QLatin1String("run"))
-        return commandRun(rest);
-    if (command == QLatin1String("presets"))
-        return commandPresets(rest);
-    if (command == QLatin1String("devices"))
-        return commandDevices(rest);
-    if (command == QLatin1String("identify"))
-        return commandIdentify(rest);
-    if (command == QLatin1String("compare"))
-        return commandCompare(rest);
-    if (command == QLatin1String("tune"))
-        return commandTune(rest);
+    // A refusal anywhere in a command (ConfigError, app/config_error.h) is bad usage: exit 2.
+    try {
+        if (command == QLatin1String("run"))
+            return commandRun(rest);
+        if (command == QLatin1String("presets"))
+            return commandPresets(rest);
+        if (command == QLatin1String("devices"))
+            return commandDevices(rest);
+        if (command == QLatin1String("identify"))
+            return commandIdentify(rest);
+        if (command == QLatin1String("compare"))
+            return commandCompare(rest);
+        if (command == QLatin1String("tune"))
+            return commandTune(rest);
+    } catch (const ConfigError &e) {
+        return usageError(e.message);
+    }
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));
 }

@@ -1,5 +1,6 @@
 #include "app/commands_sma.h"
 
+#include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/compare.h"
 #include "app/identify.h"
@@ -21,63 +22,11 @@ namespace riasmc::app {
 
 namespace {
 
-/// "--name value" and "--name=value" options (repeatable ones keep every value), flags, and
-/// positional arguments.
-struct ParsedOptions
-{
-    QMap<QString, QStringList> values;
-    QStringList flags;
-    QStringList positional;
-
-    bool has(const QString &name) const { return values.contains(name) || flags.contains(name); }
-    QString value(const QString &name, const QString &fallback = QString()) const
-    {
-        return values.contains(name) ? values.value(name).last() : fallback;
-    }
-};
-
-/// Parses args; an unknown option, a missing value or a repeated single option is an error.
-std::optional<QString> parseOptions(const QString &command, const QStringList &args,
-                                    const QStringList &valued, const QStringList &repeatable,
-                                    const QStringList &flags, ParsedOptions &o)
-{
-    for (int i = 0; i < args.size(); ++i) {
-        const QString &arg = args[i];
-        if (!arg.startsWith(QLatin1String("--")) || arg == QLatin1String("--")) {
-            o.positional << arg;
-            continue;
-        }
-        const int eq = arg.indexOf(QLatin1Char('='));
-        const QString name = eq > 0 ? arg.left(eq) : arg;
-        if (flags.contains(name)) {
-            if (eq > 0)
-                return command + QStringLiteral(": ") + name + QStringLiteral(" takes no value");
-            o.flags << name;
-            continue;
-        }
-        if (!valued.contains(name) && !repeatable.contains(name))
-            return command + QStringLiteral(": unknown option '") + arg +
-                   QStringLiteral("' (see --help)");
-        QString v;
-        if (eq > 0) {
-            v = arg.mid(eq + 1);
-        } else {
-            if (i + 1 >= args.size())
-                return command + QStringLiteral(": ") + name + QStringLiteral(" needs a value");
-            v = args[++i];
-        }
-        if (valued.contains(name) && o.values.contains(name))
-            return command + QStringLiteral(": ") + name + QStringLiteral(" is given twice");
-        o.values[name] << v;
-    }
-    return std::nullopt;
-}
-
 /// A number option in [lo, hi] (open at lo when loOpen); the message names it and the range.
-double numberOption(const ParsedOptions &o, const QString &name, double fallback, double lo,
+double numberOption(const CommandOptions &o, const QString &name, double fallback, double lo,
                     double hi, bool loOpen, const QString &unit)
 {
-    if (!o.values.contains(name))
+    if (!o.isSet(name))
         return fallback;
     const QString text = o.value(name);
     bool ok = false;
@@ -91,7 +40,7 @@ double numberOption(const ParsedOptions &o, const QString &name, double fallback
     return v;
 }
 
-int orderOption(const ParsedOptions &o, const QString &name)
+int orderOption(const CommandOptions &o, const QString &name)
 {
     const QString text = o.value(name, QStringLiteral("2"));
     bool ok = false;
@@ -110,7 +59,7 @@ void writeJson(const QJsonObject &json)
 }
 
 /// The excitation from the options, checked against the rig's input range.
-SmaExcitation excitationFrom(const ParsedOptions &o, double uMax)
+SmaExcitation excitationFrom(const CommandOptions &o, double uMax)
 {
     SmaExcitation e;
     e.bias = numberOption(o, QStringLiteral("--bias"), e.bias, 0.0, uMax, false, "A");
@@ -138,11 +87,14 @@ SmaExcitation excitationFrom(const ParsedOptions &o, double uMax)
     return e;
 }
 
-/// The input range of the rig a preset describes: controller.u_max if finite, else 0.4 A.
+/// The input range of the rig a preset describes: controller.u_max if finite, else the SMA
+/// rig's current driver's (0.4 A).
 double presetInputMax(const QJsonObject &preset)
 {
     const QJsonValue v = valueAt(preset, QStringLiteral("controller.u_max"));
-    return v.isDouble() && std::isfinite(v.toDouble()) && v.toDouble() > 0 ? v.toDouble() : 0.4;
+    return v.isDouble() && std::isfinite(v.toDouble()) && v.toDouble() > 0
+               ? v.toDouble()
+               : SmaParams().driverMaxCurrent;
 }
 
 struct Generated
@@ -172,7 +124,7 @@ Generated generate(const QJsonObject &preset, const SmaExcitation &excitation)
     return g;
 }
 
-int identifyWritePresets(const ParsedOptions &o, const IdentificationOptions &options,
+int identifyWritePresets(const CommandOptions &o, const IdentificationOptions &options,
                          IdentifyMethod method)
 {
     const QDir dir(o.value(QStringLiteral("--write-presets")));
@@ -276,28 +228,26 @@ bool ensureDir(const QString &option, const QString &path, QString *error)
 
 int commandIdentify(const QStringList &args)
 {
-    ParsedOptions o;
-    if (auto e =
-            parseOptions(QStringLiteral("identify"), args,
-                         {"--na", "--nb", "--method", "--u", "--y", "--preset", "--csv",
-                          "--write-presets", "--bias", "--amplitude", "--warm-up", "--duration",
-                          "--switch-period", "--prbs-seed", "--p0", "--forgetting"},
-                         {"--set"}, {"--generate", "--remove-means"}, o))
-        return usageError(*e);
-    const bool generated = o.has(QStringLiteral("--generate"));
-    if (o.positional.size() > 1)
+    CommandOptions o(QStringLiteral("identify"),
+                     {"--na", "--nb", "--method", "--u", "--y", "--preset", "--csv",
+                      "--write-presets", "--bias", "--amplitude", "--warm-up", "--duration",
+                      "--switch-period", "--prbs-seed", "--p0", "--forgetting"},
+                     {"--set"}, {"--generate", "--remove-means"});
+    o.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
+    const bool generated = o.isSet(QStringLiteral("--generate"));
+    if (o.positional().size() > 1)
         return usageError(QStringLiteral("identify: one FILE.csv at most (got ") +
-                          o.positional.join(QStringLiteral(", ")) + QLatin1Char(')'));
-    if (generated == !o.positional.isEmpty())
+                          o.positional().join(QStringLiteral(", ")) + QLatin1Char(')'));
+    if (generated == !o.positional().isEmpty())
         return usageError(QStringLiteral(
             "identify: give either FILE.csv (recorded u, y) or --generate (see --help)"));
     auto only = [&](const char *option, bool allowed, const char *why) -> std::optional<int> {
-        if (o.has(QLatin1String(option)) && !allowed)
+        if (o.isSet(QLatin1String(option)) && !allowed)
             return usageError(QStringLiteral("identify: ") + QLatin1String(option) +
                               QLatin1Char(' ') + QLatin1String(why));
         return std::nullopt;
     };
-    const bool writePresets = o.has(QStringLiteral("--write-presets"));
+    const bool writePresets = o.isSet(QStringLiteral("--write-presets"));
     for (const auto &[option, allowed, why] :
          {std::tuple<const char *, bool, const char *>{"--u", !generated, "needs FILE.csv"},
           {"--y", !generated, "needs FILE.csv"},
@@ -327,7 +277,7 @@ int commandIdentify(const QStringList &args)
         else if (m != QLatin1String("rls"))
             throw ConfigError{QStringLiteral("--method ") + m +
                               QStringLiteral(" is invalid: valid is rls or ls")};
-        options.removeMeans = o.has(QStringLiteral("--remove-means"));
+        options.removeMeans = o.isSet(QStringLiteral("--remove-means"));
         options.rls.p0 =
             numberOption(o, QStringLiteral("--p0"), options.rls.p0, 0.0, 1e300, true, QString());
         options.rls.forgetting = numberOption(o, QStringLiteral("--forgetting"),
@@ -344,7 +294,7 @@ int commandIdentify(const QStringList &args)
         if (generated) {
             QJsonObject preset = loadPreset(
                 o.value(QStringLiteral("--preset"), QStringLiteral("sma-setpoint-500g")));
-            for (const QString &s : o.values.value(QStringLiteral("--set"))) {
+            for (const QString &s : o.values(QStringLiteral("--set"))) {
                 if (!s.startsWith(QLatin1String("plant.")))
                     throw ConfigError{QStringLiteral("--set ") + s +
                                       QStringLiteral(": identify --generate takes plant.* keys "
@@ -385,7 +335,7 @@ int commandIdentify(const QStringList &args)
                 source.insert(QStringLiteral("csv"), csv);
             }
         } else {
-            const QString file = o.positional.first();
+            const QString file = o.positional().first();
             const QString uCol = o.value(QStringLiteral("--u"), QStringLiteral("u"));
             const QString yCol = o.value(QStringLiteral("--y"), QStringLiteral("y"));
             std::string error;
@@ -416,17 +366,16 @@ int commandIdentify(const QStringList &args)
 
 int commandCompare(const QStringList &args)
 {
-    ParsedOptions o;
-    if (auto e = parseOptions(
-            QStringLiteral("compare"), args,
-            {"--controllers", "--plot", "--out-dir", "--csv-dir", "--doc", "--width", "--height"},
-            {"--preset", "--set"}, {"--all", "--tuned"}, o))
-        return usageError(*e);
-    if (!o.positional.isEmpty())
-        return usageError(QStringLiteral("compare: unexpected argument '") + o.positional.first() +
-                          QStringLiteral("' (see --help)"));
-    const bool all = o.has(QStringLiteral("--all"));
-    QStringList presets = o.values.value(QStringLiteral("--preset"));
+    CommandOptions o(
+        QStringLiteral("compare"),
+        {"--controllers", "--plot", "--out-dir", "--csv-dir", "--doc", "--width", "--height"},
+        {"--preset", "--set"}, {"--all", "--tuned"});
+    o.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
+    if (!o.positional().isEmpty())
+        return usageError(QStringLiteral("compare: unexpected argument '") +
+                          o.positional().first() + QStringLiteral("' (see --help)"));
+    const bool all = o.isSet(QStringLiteral("--all"));
+    QStringList presets = o.values(QStringLiteral("--preset"));
     if (all && !presets.isEmpty())
         return usageError(QStringLiteral("compare: give --preset NAME or --all, not both"));
     if (all)
@@ -446,7 +395,7 @@ int commandCompare(const QStringList &args)
     for (QString &c : controllers)
         c = c.trimmed();
     // --tuned: every controller at its tuned best (the built-in tuned presets) beside them.
-    const bool tuned = o.has(QStringLiteral("--tuned"));
+    const bool tuned = o.isSet(QStringLiteral("--tuned"));
     if (tuned)
         for (const QString &t : tunedControllers())
             if (!controllers.contains(t))
@@ -458,7 +407,7 @@ int commandCompare(const QStringList &args)
         if (controllers.indexOf(controllers[i]) != i)
             return usageError(QStringLiteral("--controllers: '") + controllers[i] +
                               QStringLiteral("' is listed twice"));
-    const QStringList sets = o.values.value(QStringLiteral("--set"));
+    const QStringList sets = o.values(QStringLiteral("--set"));
     int width = 1400, height = comparisonPlotHeight(int(controllers.size()));
     try {
         width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));

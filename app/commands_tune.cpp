@@ -1,10 +1,10 @@
 #include "app/commands_tune.h"
 
+#include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/run_config.h"
 #include "app/tune.h"
 
-#include <QCommandLineParser>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
@@ -60,7 +60,7 @@ bool save(const QString &path, const QByteArray &bytes, QString *error)
     return true;
 }
 
-int intOption(const QCommandLineParser &p, const QString &name, int fallback, int lo, int hi)
+int intOption(const CommandOptions &p, const QString &name, int fallback, int lo, int hi)
 {
     if (!p.isSet(name))
         return fallback;
@@ -172,35 +172,23 @@ QString tuneHelpText()
 
 int commandTune(const QStringList &args)
 {
-    QCommandLineParser p;
-    p.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    const QStringList valued = {"preset", "set",    "budget",     "space",   "variations",
-                                "robust", "pick",   "out",        "report",  "jobs",
-                                "seed",   "method", "population", "rescore", "write-plan",
-                                "plan",   "shard",  "merge"};
-    for (const QString &name : valued)
-        p.addOption(QCommandLineOption(name, name, QStringLiteral("value")));
-    p.addOption(QCommandLineOption(QStringLiteral("help")));
-    p.addOption(QCommandLineOption(QStringLiteral("allow-unsettled")));
-    if (!p.parse(QStringList{QStringLiteral("riasmc-tuner tune")} + args))
-        return usageError(QStringLiteral("tune: ") + p.errorText() +
-                          QStringLiteral(" (see --help)"));
+    CommandOptions p(QStringLiteral("tune"),
+                     {"budget", "space", "variations", "robust", "pick", "out", "report", "jobs",
+                      "seed", "method", "population", "rescore", "write-plan", "plan", "shard",
+                      "merge"},
+                     {"preset", "set"}, {"help", "allow-unsettled"});
+    p.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (p.isSet(QStringLiteral("help"))) {
         out() << tuneHelpText();
         out().flush();
         return kExitOk;
     }
-    for (const QString &name : valued)
-        if (name != QLatin1String("preset") && name != QLatin1String("set") &&
-            p.values(name).size() > 1)
-            return usageError(QStringLiteral("tune: --") + name +
-                              QStringLiteral(" is given twice"));
     const bool merge = p.isSet(QStringLiteral("merge"));
     const bool shard = p.isSet(QStringLiteral("shard"));
     const bool planIn = p.isSet(QStringLiteral("plan"));
-    if (!p.positionalArguments().isEmpty() && !merge)
-        return usageError(QStringLiteral("tune: unexpected argument '") +
-                          p.positionalArguments().first() + QStringLiteral("' (see --help)"));
+    if (!p.positional().isEmpty() && !merge)
+        return usageError(QStringLiteral("tune: unexpected argument '") + p.positional().first() +
+                          QStringLiteral("' (see --help)"));
     const int cores = std::max(1u, std::thread::hardware_concurrency());
     try {
         const int jobs = intOption(p, QStringLiteral("jobs"), cores, 1, 1024);
@@ -263,7 +251,7 @@ int commandTune(const QStringList &args)
             Plan plan = readPlan(p.value(QStringLiteral("plan")));
             settings = plan.settings;
             known = plan.done;
-            QStringList files = p.values(QStringLiteral("merge")) + p.positionalArguments();
+            QStringList files = p.values(QStringLiteral("merge")) + p.positional();
             std::map<long, TuneRow> got;
             for (const QString &f : files)
                 for (TuneRow &r :

@@ -2,8 +2,7 @@
 
 #include "app/output_paths.h"
 #include "app/run_config.h"
-#include "core/sma_plant.h"
-#include "devices/sim/plant_factory.h"
+#include "devices/sim/plant_section.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -69,11 +68,10 @@ SmaParams identificationPlant(const QJsonObject &preset)
             QStringLiteral("plant.type = ") + jsonText(plant.value(QStringLiteral("type"))) +
             QStringLiteral(" cannot be excited by identify --generate: valid is \"sma\"")};
     QString error;
-    std::unique_ptr<Plant> probe = sim::makePlant(plant, &error);
-    auto *sma = dynamic_cast<SmaPlant *>(probe.get());
-    if (!sma)
-        throw ConfigError{error.isEmpty() ? QStringLiteral("plant: not an SMA plant") : error};
-    SmaParams p = sma->params();
+    const std::optional<PlantConfig> config = sim::readPlantSection(plant, &error);
+    if (!config)
+        throw ConfigError{error};
+    SmaParams p = config->sma;
     p.loadEvents.clear();
     p.forcePulses.clear();
     p.lateral = SmaLateralDisturbance{};

@@ -4,8 +4,7 @@
 #include "app/weights.h"
 
 #include "core/diophantine.h"
-#include "core/sma_plant.h"
-#include "devices/sim/plant_factory.h"
+#include "devices/sim/plant_section.h"
 
 #include <QDir>
 #include <QFile>
@@ -617,39 +616,44 @@ RunConfig buildRunConfig(const QJsonObject &preset)
             fp.currentMax = p.uMax;
     }
 
-    // 3. Plant.
+    // 3. Plant: read once into the typed configuration. The sim backend builds it, so a
+    // refusal there refuses the run; a hardware run uses it for the SMA baselines' nominal
+    // model only, and an unreadable section is said, not fatal.
     const QJsonObject plant = preset.value(QStringLiteral("plant")).toObject();
     c.plantJson = plant;
     c.plantType = plant.value(QStringLiteral("type")).toString(QStringLiteral("paper-section5"));
-    c.noiseStd = plant.value(QStringLiteral("noise_std")).toDouble(0.05);
     c.seed = static_cast<quint64>(plant.value(QStringLiteral("seed")).toDouble(1));
     const QString deviceTypeForPlant = preset.value(QStringLiteral("device"))
                                            .toObject()
                                            .value(QStringLiteral("type"))
                                            .toString(QStringLiteral("sim"));
-    if (deviceTypeForPlant == QLatin1String("sim")) {
-        QString warning;
-        const QString error = sim::validatePlantJson(plant, &warning);
-        if (!error.isEmpty())
-            fail(error);
-        if (!warning.isEmpty())
-            c.warnings << warning;
+    {
+        QString error, warning;
+        const std::optional<PlantConfig> typed = sim::readPlantSection(plant, &error, &warning);
+        if (typed)
+            c.plant = *typed;
+        if (deviceTypeForPlant == QLatin1String("sim")) {
+            if (!typed)
+                fail(error);
+            if (!warning.isEmpty())
+                c.warnings << warning;
+        } else if (!typed && c.plantType == QLatin1String("sma")) {
+            c.warnings << error + QStringLiteral(" (the baselines' nominal model takes the "
+                                                 "default SMA parameters)");
+        }
     }
 
     if (c.plantType == QLatin1String("sma")) {
         // The FLC's nominal model is the simulated rig's, at the nominal 500 g load and
         // nominal convection, without the scenario's events: it degrades under load changes
         // and model mismatch, as in the paper.
-        std::unique_ptr<Plant> probe = sim::makePlant(plant, nullptr);
-        if (auto *sma = dynamic_cast<SmaPlant *>(probe.get())) {
-            SmaParams nominal = sma->params();
-            nominal.loadKg = 0.5;
-            nominal.loadEvents.clear();
-            nominal.forcePulses.clear();
-            nominal.lateral = SmaLateralDisturbance{};
-            c.flc.nominal = nominal;
-            c.pid.samplePeriod = nominal.samplePeriod;
-        }
+        SmaParams nominal = c.plant.type == PlantConfig::Type::Sma ? c.plant.sma : SmaParams();
+        nominal.loadKg = 0.5;
+        nominal.loadEvents.clear();
+        nominal.forcePulses.clear();
+        nominal.lateral = SmaLateralDisturbance{};
+        c.flc.nominal = nominal;
+        c.pid.samplePeriod = nominal.samplePeriod;
     }
     if (c.controllerType == QLatin1String("pid")) {
         if (auto error = validatePidParams(c.pid))

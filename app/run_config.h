@@ -8,9 +8,11 @@
 //
 // Threading: GUI / CLI thread only.
 
+#include "app/config_error.h"
 #include "core/flc_controller.h"
 #include "core/params.h"
 #include "core/pid_controller.h"
+#include "core/plant_factory.h"
 #include "core/reference.h"
 #include "devices/device.h"
 
@@ -20,12 +22,6 @@
 #include <optional>
 
 namespace riasmc::app {
-
-/// Thrown for bad usage or an invalid value (exit status 2).
-struct ConfigError
-{
-    QString message;
-};
 
 struct RunConfig
 {
@@ -42,9 +38,12 @@ struct RunConfig
     PidParams pid;              ///< controller.pid.* with controller.u_min/u_max
 
     QString plantType = QStringLiteral("paper-section5");
-    double noiseStd = 0.05;
     quint64 seed = 1;
-    QJsonObject plantJson;
+    QJsonObject plantJson; ///< the plant section as given (the sim backend's plant_json)
+    /// The plant section, typed (core/plant_factory.h): what the sim backend builds, and the
+    /// SMA baselines' nominal model. Defaults when a hardware run's section is not readable
+    /// (said in warnings).
+    PlantConfig plant;
 
     long steps = 200;          ///< transitions: samples k = 0..steps
     double durationS = 0.0;    ///< alternative to steps (0: use steps)

@@ -24,13 +24,15 @@ QJsonValue jsonNumber(double v)
 
 dev::PluginRegistry &pluginRegistry()
 {
-    static dev::PluginRegistry registry;
-    static bool scanned = false;
-    if (!scanned) {
-        registry.scan();
-        scanned = true;
-    }
-    return registry;
+    // Scanned once, on first use, from whichever thread comes first (the tuner's workers
+    // create sim devices in parallel): a static's initialisation is thread-safe.
+    struct Scanned
+    {
+        Scanned() { registry.scan(); }
+        dev::PluginRegistry registry;
+    };
+    static Scanned scanned;
+    return scanned.registry;
 }
 
 dev::Settings deviceSettings(const RunConfig &config)

@@ -5,7 +5,6 @@
 #include "app/runner.h"
 #include "core/run_loop.h"
 #include "core/sample.h"
-#include "devices/sim/sim_device.h"
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +54,17 @@ Evaluation evaluateScenario(const RunConfig &config)
                      QStringLiteral("\": the tuner evaluates simulated plants only (sim)");
         return ev;
     }
-    sim::SimDevice device;
+    // The sim backend, as a run gets it (the plugin), in this thread.
+    dev::DeviceFactory *factory = pluginRegistry().factory(config.deviceType);
+    if (!factory) {
+        ev.message = QStringLiteral("device.type = \"sim\": the sim backend plugin was not found "
+                                    "(searched ") +
+                     dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) +
+                     QLatin1Char(')');
+        return ev;
+    }
+    const std::unique_ptr<dev::Device> owned = factory->create();
+    dev::Device &device = *owned;
     if (const dev::Result r = device.configure(deviceSettings(config)); !r) {
         ev.message = QString::fromStdString(r.message);
         return ev;

@@ -30,3 +30,15 @@ function(riasmc_add_qtest name)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()
 endfunction()
+
+# riasmc_add_simulator(NAME SOURCES src... LIBS lib...): a device simulator program (Qt-free),
+# with the version it reports, riasmc_core for its plants (--plant sma), installed beside
+# riasmc-tuner.
+function(riasmc_add_simulator name)
+  cmake_parse_arguments(S "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${S_SOURCES})
+  target_link_libraries(${name} PRIVATE ${S_LIBS} riasmc_core riasmc_warnings)
+  set_target_properties(${name} PROPERTIES AUTOMOC OFF)
+  target_compile_definitions(${name} PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()

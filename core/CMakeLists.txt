@@ -12,6 +12,8 @@ add_library(riasmc_core STATIC
   metrics.cpp metrics.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
+  csv_reader.cpp csv_reader.h
+  plant_factory.cpp plant_factory.h
   sma_plant.cpp sma_plant.h
   flc_controller.cpp flc_controller.h
   pid_controller.cpp pid_controller.h

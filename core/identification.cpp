@@ -1,5 +1,7 @@
 #include "core/identification.h"
 
+#include "core/csv_reader.h"
+#include "core/poly.h"
 #include "core/sample.h"
 
 #include <Eigen/Dense>
@@ -8,9 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <sys/stat.h>
 
 namespace riasmc {
 
@@ -80,23 +80,10 @@ void regressor(const std::vector<double> &u, const std::vector<double> &y, int n
         phi[nb + i] = -y[k - 1 - static_cast<std::size_t>(i)];
 }
 
-// Roots in z of c0 z^n + c1 z^(n-1) + .. + cn (companion-matrix eigenvalues).
-std::vector<std::complex<double>> polyRoots(std::vector<double> c)
+// Roots in z of c0 z^n + c1 z^(n-1) + .. + cn, largest modulus first.
+std::vector<std::complex<double>> polyRoots(const std::vector<double> &c)
 {
-    while (!c.empty() && c.front() == 0.0)
-        c.erase(c.begin());
-    std::vector<std::complex<double>> roots;
-    const int n = static_cast<int>(c.size()) - 1;
-    if (n < 1)
-        return roots;
-    Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(n, n);
-    for (int j = 0; j < n; ++j)
-        companion(0, j) = -c[static_cast<std::size_t>(j + 1)] / c[0];
-    for (int i = 1; i < n; ++i)
-        companion(i, i - 1) = 1.0;
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
-    for (int i = 0; i < n; ++i)
-        roots.push_back(solver.eigenvalues()(i));
+    std::vector<std::complex<double>> roots = polynomialRoots(c);
     std::sort(roots.begin(), roots.end(), [](const auto &a, const auto &b) {
         return std::abs(a) != std::abs(b) ? std::abs(a) > std::abs(b) : a.imag() > b.imag();
     });
@@ -326,77 +313,18 @@ bool exciteSmaPlant(const SmaParams &params, const SmaExcitation &ex, std::vecto
 
 namespace {
 
-// Splits one CSV line into fields; double quotes protect commas ("" is a literal quote).
-std::vector<std::string> splitCsv(const std::string &line)
-{
-    std::vector<std::string> fields(1);
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quoted) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-                fields.back() += '"';
-                ++i;
-            } else if (c == '"') {
-                quoted = false;
-            } else {
-                fields.back() += c;
-            }
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            fields.emplace_back();
-        } else if (c != '\r') {
-            fields.back() += c;
-        }
-    }
-    return fields;
-}
-
-constexpr std::size_t kMaxLineBytes = 1u << 20;
-
-/// std::getline with a bound: reads up to '\n' (or the end), keeping at most max bytes; a
-/// longer line sets tooLong (the rest of it is not read). False at the end of the input.
-bool readBoundedLine(std::istream &in, std::string &line, std::size_t max, bool &tooLong)
-{
-    line.clear();
-    tooLong = false;
-    std::streambuf *sb = in.rdbuf();
-    bool any = false;
-    for (;;) {
-        const int c = sb->sbumpc();
-        if (c == std::char_traits<char>::eof())
-            return any;
-        any = true;
-        if (c == '\n')
-            return true;
-        if (line.size() >= max) {
-            tooLong = true;
-            return true;
-        }
-        line += static_cast<char>(c);
-    }
-}
-
 std::string trimmed(const std::string &s)
 {
-    std::size_t b = 0, e = s.size();
-    while (b < e && std::isspace(static_cast<unsigned char>(s[b])))
-        ++b;
-    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1])))
-        --e;
-    return s.substr(b, e - b);
+    return trimmedField(s);
 }
 
 bool parseNumber(const std::string &text, double &value)
 {
-    const std::string t = trimmed(text);
-    if (t.empty())
+    const std::optional<double> v = csvNumber(text);
+    if (!v || !std::isfinite(*v))
         return false;
-    std::istringstream in(t);
-    in.imbue(std::locale::classic());
-    in >> value;
-    return !in.fail() && in.eof() && std::isfinite(value);
+    value = *v;
+    return true;
 }
 
 std::string lowered(std::string s)
@@ -437,33 +365,26 @@ bool readUyCsv(const std::string &path, const std::string &uColumn, const std::s
 {
     u.clear();
     y.clear();
-    struct stat st
-    {
-    };
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        return fail(error, path + ": is a directory, not a CSV file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return fail(error, path + ": cannot open the file");
+    CsvReader in;
+    if (!in.open(path, error))
+        return false;
     const std::string specs[2] = {uColumn, yColumn};
     const char *const roles[2] = {"u", "y"};
-    std::string line;
+    std::vector<std::string> fields;
     long lineNo = 0;
     int cols[2] = {-1, -1};
     bool haveLayout = false;
     std::size_t fieldCount = 0; // of the header (or of the first row of a headerless file)
     bool headerless = false;
-    bool tooLong = false;
-    while (readBoundedLine(in, line, kMaxLineBytes, tooLong)) {
-        ++lineNo;
-        if (tooLong)
+    for (;;) {
+        const CsvReader::Next next = in.next(fields);
+        lineNo = in.lineNumber();
+        if (next == CsvReader::Next::End)
+            break;
+        if (next == CsvReader::Next::TooLong)
             return fail(error, path + ": line " + std::to_string(lineNo) + " is longer than " +
-                                   std::to_string(kMaxLineBytes / 1024) +
+                                   std::to_string(CsvReader::kMaxLineBytes / 1024) +
                                    " KiB: not a CSV file of samples");
-        const std::string t = trimmed(line);
-        if (t.empty() || t[0] == '#')
-            continue;
-        const std::vector<std::string> fields = splitCsv(line);
         const std::string where = path + ": line " + std::to_string(lineNo);
         if (!haveLayout) {
             haveLayout = true;

@@ -7,6 +7,7 @@
 // Threading: configured off the loop; output()/advance()/extra*() are called by the control
 // thread only and must not allocate, lock or block.
 
+#include <limits>
 #include <string>
 
 namespace riasmc {
@@ -32,6 +33,13 @@ public:
     /// Units of the output and the input, for plots and CSV headers.
     virtual const char *outputUnit() const { return ""; }
     virtual const char *inputUnit() const { return ""; }
+    /// Names of the output and the input as a device reports them ("y", "u" by default).
+    virtual const char *outputName() const { return "y"; }
+    virtual const char *inputName() const { return "u"; }
+    /// The range of the input the plant's actuator takes (a device's output range: the
+    /// engine clamps u to it); unbounded by default.
+    virtual double inputMin() const { return -std::numeric_limits<double>::infinity(); }
+    virtual double inputMax() const { return std::numeric_limits<double>::infinity(); }
 
     /// Extra plant columns recorded after the controller's CSV columns (e.g. temperature).
     virtual int extraCount() const { return 0; }

@@ -100,16 +100,18 @@ double Poly::maxAbsDifference(const Poly &a, const Poly &b)
     return worst;
 }
 
-std::vector<std::complex<double>> Poly::roots() const
+std::vector<std::complex<double>> polynomialRoots(std::vector<double> c)
 {
-    // Companion matrix of c0 z^m + c1 z^(m-1) + ... + cm, normalised by c0.
+    while (!c.empty() && c.front() == 0.0)
+        c.erase(c.begin());
     std::vector<std::complex<double>> result;
-    if (m_size <= 1 || m_c[0] == 0.0)
+    const int m = static_cast<int>(c.size()) - 1;
+    if (m < 1)
         return result;
-    const int m = m_size - 1;
+    // Companion matrix of c0 z^m + c1 z^(m-1) + ... + cm, normalised by c0.
     Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(m, m);
     for (int j = 0; j < m; ++j)
-        companion(0, j) = -m_c[j + 1] / m_c[0];
+        companion(0, j) = -c[static_cast<std::size_t>(j + 1)] / c[0];
     for (int i = 1; i < m; ++i)
         companion(i, i - 1) = 1.0;
     Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, false);
@@ -117,6 +119,13 @@ std::vector<std::complex<double>> Poly::roots() const
     for (int i = 0; i < m; ++i)
         result.push_back(values(i));
     return result;
+}
+
+std::vector<std::complex<double>> Poly::roots() const
+{
+    if (m_size <= 1 || m_c[0] == 0.0)
+        return {};
+    return polynomialRoots(toVector());
 }
 
 bool Poly::isStable(double *maxModulus) const

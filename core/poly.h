@@ -59,4 +59,9 @@ private:
     int m_size = 0;
 };
 
+/// The one root finder: the roots in z of c[0] z^n + c[1] z^(n-1) + ... + c[n] (the
+/// eigenvalues of the companion matrix), any degree; leading zero coefficients are dropped
+/// (a lower degree). Not real-time safe (allocates).
+std::vector<std::complex<double>> polynomialRoots(std::vector<double> c);
+
 } // namespace riasmc

@@ -72,6 +72,8 @@ std::optional<std::string> validateSmaParams(const SmaParams &p, std::string *wa
         {"gravity", p.gravity, 0.0, 100.0, true, false, "m/s^2"},
         {"stress_filter_tau", p.stressFilterTau, 0.0, 1e4, false, false, "s"},
         {"max_current", p.maxCurrent, 0.0, 100.0, true, false, "A"},
+        {"driver_max_current", p.driverMaxCurrent, 0.0, p.maxCurrent, true, false,
+         "A (up to max_current)"},
         {"noise_std", p.noiseStd, 0.0, 0.01, false, false, "m"},
         {"quant_bits", static_cast<double>(p.quantBits), 0.0, 24.0, false, false,
          "(0 = no quantisation)"},

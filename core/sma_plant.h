@@ -106,7 +106,8 @@ struct SmaParams
     double dampingRatio = 0.2;             ///< zeta of the wire-mass mode (no published value)
     double gravity = 9.81;                 ///< m/s^2
     double stressFilterTau = 0.5;          ///< s; 0 = static load stress m(t) g / A_c
-    double maxCurrent = 2.0;               ///< A, input clamp (the rig's range is 0..0.4 A)
+    double maxCurrent = 2.0;               ///< A, input clamp of the model
+    double driverMaxCurrent = 0.4;         ///< A, the rig's current driver: u in 0..0.4 A
 
     double noiseStd = 2e-6;       ///< m, potentiometer white noise (0 = none)
     int quantBits = 12;           ///< ADC bits over the sensor stroke (0 = none)
@@ -192,6 +193,11 @@ public:
     double time() const override { return static_cast<double>(m_k) * m_params.samplePeriod; }
     const char *outputUnit() const override { return "m"; }
     const char *inputUnit() const override { return "A"; }
+    const char *outputName() const override { return "displacement"; }
+    const char *inputName() const override { return "current"; }
+    /// The current driver's range, 0 .. driverMaxCurrent.
+    double inputMin() const override { return 0.0; }
+    double inputMax() const override { return m_params.driverMaxCurrent; }
 
     /// Columns: T_C, xi, stress_MPa, load_kg, x_true_m, i_A. Real-time safe.
     int extraCount() const override;

@@ -1,5 +1,7 @@
 #include "ui/gui_main.h"
 
+#include "app/cli_options.h"
+#include "app/config_error.h"
 #include "ui/app_icon.h"
 #include "ui/dashboard.h"
 #include "ui/main_window.h"
@@ -51,68 +53,47 @@ struct GuiArgs
 
 bool parse(const QStringList &args, GuiArgs &a, QString *error)
 {
-    for (int i = 0; i < args.size(); ++i) {
-        const QString &arg = args[i];
-        auto value = [&](const char *name, QString &out) {
-            if (arg == QLatin1String(name)) {
-                if (i + 1 >= args.size()) {
-                    *error = QStringLiteral("%1 needs a value").arg(QLatin1String(name));
-                    return false;
-                }
-                out = args[++i];
-                return true;
-            }
-            out = arg.mid(static_cast<int>(qstrlen(name)) + 1);
-            return true;
-        };
-        auto is = [&](const char *name) {
-            return arg == QLatin1String(name) ||
-                   arg.startsWith(QLatin1String(name) + QLatin1Char('='));
-        };
-        QString v;
-        if (arg == QLatin1String("--gui")) {
-            continue;
-        } else if (arg == QLatin1String("--gui-available")) {
-            a.available = true;
-        } else if (is("--preset")) {
-            if (!value("--preset", a.preset))
-                return false;
-        } else if (is("--overlay")) {
-            if (!value("--overlay", a.overlay))
-                return false;
-        } else if (is("--screenshot")) {
-            if (!value("--screenshot", a.screenshot))
-                return false;
-        } else if (is("--duration")) {
-            if (!value("--duration", v))
-                return false;
-            bool ok = false;
-            a.duration = v.toDouble(&ok);
-            if (!ok || !(a.duration > 0) || a.duration > 1e6) {
-                *error = QStringLiteral("--duration %1 is invalid: valid is a number of seconds, "
-                                        "0 < S <= 1e6")
-                             .arg(v);
-                return false;
-            }
-            a.haveDuration = true;
-        } else if (is("--size")) {
-            if (!value("--size", v))
-                return false;
-            const QStringList wh = v.split(QLatin1Char('x'));
-            bool ok1 = false, ok2 = false;
-            if (wh.size() == 2) {
-                a.width = wh[0].toInt(&ok1);
-                a.height = wh[1].toInt(&ok2);
-            }
-            if (!ok1 || !ok2 || a.width < 640 || a.height < 400 || a.width > 8000 ||
-                a.height > 8000) {
-                *error = QStringLiteral("--size %1 is invalid: valid is WxH with 640 <= W <= 8000, "
-                                        "400 <= H <= 8000")
-                             .arg(v);
-                return false;
-            }
-        } else {
-            *error = QStringLiteral("unknown GUI option '%1' (see --help)").arg(arg);
+    app::CommandOptions o(QStringLiteral("gui"),
+                          {"--preset", "--overlay", "--screenshot", "--duration", "--size"}, {},
+                          {"--gui", "--gui-available"});
+    try {
+        o.parse(args);
+    } catch (const app::ConfigError &e) {
+        *error = e.message;
+        return false;
+    }
+    if (!o.positional().isEmpty()) {
+        *error = QStringLiteral("unknown GUI option '%1' (see --help)").arg(o.positional().first());
+        return false;
+    }
+    a.available = o.isSet(QStringLiteral("--gui-available"));
+    a.preset = o.value(QStringLiteral("--preset"));
+    a.overlay = o.value(QStringLiteral("--overlay"));
+    a.screenshot = o.value(QStringLiteral("--screenshot"));
+    if (o.isSet(QStringLiteral("--duration"))) {
+        const QString v = o.value(QStringLiteral("--duration"));
+        bool ok = false;
+        a.duration = v.toDouble(&ok);
+        if (!ok || !(a.duration > 0) || a.duration > 1e6) {
+            *error = QStringLiteral("--duration %1 is invalid: valid is a number of seconds, "
+                                    "0 < S <= 1e6")
+                         .arg(v);
+            return false;
+        }
+        a.haveDuration = true;
+    }
+    if (o.isSet(QStringLiteral("--size"))) {
+        const QString v = o.value(QStringLiteral("--size"));
+        const QStringList wh = v.split(QLatin1Char('x'));
+        bool ok1 = false, ok2 = false;
+        if (wh.size() == 2) {
+            a.width = wh[0].toInt(&ok1);
+            a.height = wh[1].toInt(&ok2);
+        }
+        if (!ok1 || !ok2 || a.width < 640 || a.height < 400 || a.width > 8000 || a.height > 8000) {
+            *error = QStringLiteral("--size %1 is invalid: valid is WxH with 640 <= W <= 8000, "
+                                    "400 <= H <= 8000")
+                         .arg(v);
             return false;
         }
     }

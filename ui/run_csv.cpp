@@ -1,56 +1,14 @@
 #include "ui/run_csv.h"
 
+#include "core/csv_reader.h"
+
 #include <QFile>
-#include <QFileInfo>
 #include <QHash>
-#include <QTextStream>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 namespace riasmc::ui {
-
-namespace {
-
-QStringList splitRecord(const QString &line)
-{
-    QStringList fields;
-    QString current;
-    bool quoted = false;
-    for (int i = 0; i < line.size(); ++i) {
-        const QChar c = line[i];
-        if (quoted) {
-            if (c == QLatin1Char('"')) {
-                if (i + 1 < line.size() && line[i + 1] == QLatin1Char('"')) {
-                    current += c;
-                    ++i;
-                } else {
-                    quoted = false;
-                }
-            } else {
-                current += c;
-            }
-        } else if (c == QLatin1Char('"')) {
-            quoted = true;
-        } else if (c == QLatin1Char(',')) {
-            fields << current;
-            current.clear();
-        } else {
-            current += c;
-        }
-    }
-    fields << current;
-    return fields;
-}
-
-double toNumber(const QString &text)
-{
-    bool ok = false;
-    const double v = text.toDouble(&ok);
-    return ok ? v : std::numeric_limits<double>::quiet_NaN();
-}
-
-} // namespace
 
 std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
 {
@@ -59,22 +17,34 @@ std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
             *error = path + QStringLiteral(": ") + why;
         return nullptr;
     };
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
-        return fail(file.errorString());
-    QTextStream in(&file);
+    // The one CSV reader (core/csv_reader.h): bounded lines, '#' metadata skipped, quotes.
+    CsvReader in;
+    std::string openError;
+    if (!in.open(QFile::encodeName(path).toStdString(), &openError)) {
+        if (error)
+            *error = QFile::decodeName(QByteArray::fromStdString(openError));
+        return nullptr;
+    }
+    std::vector<std::string> fields;
     QStringList header;
-    int lineNo = 0;
-    while (!in.atEnd()) {
-        const QString line = in.readLine();
-        ++lineNo;
-        if (line.startsWith(QLatin1Char('#')) || line.trimmed().isEmpty())
-            continue;
-        header = splitRecord(line);
+    auto tooLong = [&] {
+        return fail(QStringLiteral("line %1 is longer than %2 KiB (not a run CSV)")
+                        .arg(in.lineNumber())
+                        .arg(CsvReader::kMaxLineBytes / 1024));
+    };
+    switch (in.next(fields)) {
+    case CsvReader::Next::TooLong:
+        return tooLong();
+    case CsvReader::Next::End:
+        break;
+    case CsvReader::Next::Record:
+        for (const std::string &f : fields)
+            header << QString::fromStdString(f);
         break;
     }
     if (header.isEmpty())
         return fail(QStringLiteral("no header line (not a run CSV)"));
+    const long lineNo = in.lineNumber();
     QHash<QString, int> col;
     for (int i = 0; i < header.size(); ++i)
         col.insert(header[i].trimmed(), i);
@@ -117,26 +87,30 @@ std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
     };
     std::vector<Row> rows;
     double lastT = -std::numeric_limits<double>::infinity();
-    while (!in.atEnd()) {
-        const QString line = in.readLine();
-        ++lineNo;
-        if (line.isEmpty())
-            continue;
-        const QStringList f = splitRecord(line);
-        if (f.size() < header.size())
+    for (;;) {
+        const CsvReader::Next next = in.next(fields);
+        if (next == CsvReader::Next::End)
+            break;
+        if (next == CsvReader::Next::TooLong)
+            return tooLong();
+        if (fields.size() < static_cast<std::size_t>(header.size()))
             continue; // an incomplete last line of a crashed run
+        auto number = [&](int c) {
+            return csvNumber(fields[static_cast<std::size_t>(c)])
+                .value_or(std::numeric_limits<double>::quiet_NaN());
+        };
         Row r;
-        r.t = toNumber(f[tCol]);
+        r.t = number(tCol);
         if (!std::isfinite(r.t) || r.t < lastT)
             return fail(QStringLiteral("line %1: time '%2' is not a number or goes backwards")
-                            .arg(lineNo)
-                            .arg(f[tCol]));
+                            .arg(in.lineNumber())
+                            .arg(QString::fromStdString(fields[static_cast<std::size_t>(tCol)])));
         lastT = r.t;
         r.v.assign(SeriesStore::kChannelCount, std::numeric_limits<double>::quiet_NaN());
         for (const auto &[channel, c] : map)
-            r.v[static_cast<std::size_t>(channel)] = toNumber(f[c]);
+            r.v[static_cast<std::size_t>(channel)] = number(c);
         if (eCol >= 0)
-            r.v[C::AbsE] = std::abs(toNumber(f[eCol]));
+            r.v[C::AbsE] = std::abs(number(eCol));
         rows.push_back(std::move(r));
     }
     if (rows.empty())

@@ -31,14 +31,9 @@ add_library(riasmc_ethercat_sim STATIC
 target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat PRIVATE riasmc_warnings)
 set_target_properties(riasmc_ethercat_sim PROPERTIES AUTOMOC OFF)
 
-add_executable(riasmc-ethercat-sim sim/sim_main.cpp)
-target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_ethercat_sim riasmc_warnings)
-set_target_properties(riasmc-ethercat-sim PROPERTIES AUTOMOC OFF)
-target_compile_definitions(riasmc-ethercat-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
-# --plant sma: the SMA model of core/sma_plant.h. Only the program links riasmc_core; the
-# libraries and tests need nothing but core/plant.h.
-target_link_libraries(riasmc-ethercat-sim PRIVATE riasmc_core)
-install(TARGETS riasmc-ethercat-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The program (--plant sma: the SMA model of core/sma_plant.h). Only the program links
+# riasmc_core; the libraries and tests need nothing but core/plant.h.
+riasmc_add_simulator(riasmc-ethercat-sim SOURCES sim/sim_main.cpp LIBS riasmc_ethercat_sim)
 
 riasmc_add_device_plugin(riasmc_device_ethercat
   SOURCES ethercat_plugin.cpp ethercat_plugin.h ethercat.json

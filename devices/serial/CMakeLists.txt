@@ -46,12 +46,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec Threads::Threads PRIVATE riasmc_warnings)
 set_target_properties(riasmc_serial_sim PROPERTIES AUTOMOC OFF)
 
-add_executable(riasmc-serial-sim sim/sim_main.cpp)
-target_link_libraries(riasmc-serial-sim PRIVATE riasmc_serial_sim riasmc_warnings)
-set_target_properties(riasmc-serial-sim PROPERTIES AUTOMOC OFF)
-target_compile_definitions(riasmc-serial-sim PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
-target_link_libraries(riasmc-serial-sim PRIVATE riasmc_core)
-install(TARGETS riasmc-serial-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+riasmc_add_simulator(riasmc-serial-sim SOURCES sim/sim_main.cpp LIBS riasmc_serial_sim)
 
 # The AVR firmware (devices/serial/firmware): built by a test when avr-g++ is installed.
 find_program(RIASMC_AVR_GXX avr-g++)

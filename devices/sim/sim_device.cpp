@@ -1,9 +1,11 @@
 #include "devices/sim/sim_device.h"
 
-#include "devices/sim/plant_factory.h"
+#include "devices/sim/plant_section.h"
 
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <cmath>
+#include <stdexcept>
 
 namespace riasmc::sim {
 
@@ -40,11 +42,14 @@ dev::DeviceInfo SimDevice::info() const
     info.inputUnit = m_plant->outputUnit();
     info.outputUnit = m_plant->inputUnit();
     info.samplePeriods = {m_plant->samplePeriod()};
-    if (std::string(m_plant->typeName()) == "sma") {
-        info.inputName = "displacement";
-        info.outputName = "current";
-        info.outputRange = {0.0, 0.4};
-    }
+    // The device's input is the plant's output and its output the plant's input (range and
+    // all: the SMA rig's current driver, 0..0.4 A); an unbounded end stays the default's.
+    info.inputName = m_plant->outputName();
+    info.outputName = m_plant->inputName();
+    if (std::isfinite(m_plant->inputMin()))
+        info.outputRange.min = m_plant->inputMin();
+    if (std::isfinite(m_plant->inputMax()))
+        info.outputRange.max = m_plant->inputMax();
     for (int i = 0; i < m_plant->extraCount() && i < dev::kMaxDeviceExtra; ++i)
         info.extraColumns.emplace_back(m_plant->extraName(i));
     return info;
@@ -68,9 +73,14 @@ dev::Result SimDevice::doConfigure(const dev::Settings &settings)
         return dev::Result::failure("device.plant_json: not a JSON object (" +
                                     perr.errorString().toStdString() + ")");
     QString error;
-    m_plant = makePlant(doc.object(), &error);
-    if (!m_plant)
+    const std::optional<PlantConfig> config = readPlantSection(doc.object(), &error);
+    if (!config)
         return dev::Result::failure(error.toStdString());
+    try {
+        m_plant = makePlant(*config);
+    } catch (const std::invalid_argument &e) {
+        return dev::Result::failure(e.what());
+    }
     return dev::Result::success();
 }
 

@@ -4,6 +4,7 @@ riasmc_add_qtest(tst_cli_guarantees SOURCES tst_cli_guarantees.cpp LIBS Qt6::Cor
   TIMEOUT 300)
 add_dependencies(tst_cli_guarantees riasmc-tuner riasmc_device_sim)
 riasmc_add_qtest(tst_run_config SOURCES tst_run_config.cpp LIBS riasmc_app LABELS app)
+riasmc_add_qtest(tst_cli_options SOURCES tst_cli_options.cpp LIBS riasmc_app LABELS app)
 # identify and compare (the SMA rig's commands).
 riasmc_add_qtest(tst_sma_cli SOURCES tst_sma_cli.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
   TIMEOUT 300)

@@ -3,6 +3,8 @@
 // the header are metadata, the layout of --csv-comments). Used to read back what the program
 // wrote: a real parser, not a string comparison. readCsvFile() also reads the run's sidecar
 // NAME.meta.json (or NAME.meta.json.part of a run that did not finish) into meta.
+// Deliberately independent of the program's own reader (core/csv_reader.h): it checks what
+// the writer (core/csv_format.h) wrote, so it must not share the code under test.
 
 #include <QFile>
 #include <QHash>

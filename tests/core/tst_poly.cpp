@@ -5,6 +5,7 @@
 #include <algorithm>
 
 using riasmc::Poly;
+using riasmc::polynomialRoots;
 
 class TestPoly : public QObject
 {
@@ -39,6 +40,24 @@ private slots:
         // Complex pair: 1 - z^-1 + 0.5 z^-2, z = 0.5 +- 0.5i.
         roots = Poly{1.0, -1.0, 0.5}.roots();
         QVERIFY(std::abs(std::abs(roots[0]) - std::sqrt(0.5)) < 1e-12);
+    }
+    // The one root finder (Poly::roots and identification's poles and zeros): any degree,
+    // leading zeros dropped.
+    void polynomialRootsAnyDegree()
+    {
+        auto roots = polynomialRoots({0.0, 0.0, 1.0, -2.0, 0.8}); // = z^2 - 2 z + 0.8
+        QCOMPARE(int(roots.size()), 2);
+        for (const auto &z : roots)
+            QVERIFY(std::abs(z * z - 2.0 * z + 0.8) < 1e-12);
+        std::vector<double> c(31, 0.0); // z^30 - 0.5: beyond Poly::kCapacity
+        c.front() = 1.0;
+        c.back() = -0.5;
+        roots = polynomialRoots(c);
+        QCOMPARE(int(roots.size()), 30);
+        for (const auto &z : roots)
+            QVERIFY(std::abs(std::abs(z) - std::pow(0.5, 1.0 / 30.0)) < 1e-9);
+        QVERIFY(polynomialRoots({0.0, 3.0}).empty()); // a constant has none
+        QVERIFY(polynomialRoots({}).empty());
     }
     void stability()
     {

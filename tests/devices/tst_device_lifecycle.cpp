@@ -2,6 +2,7 @@
 #include "app/engine/device_io.h"
 #include "app/engine/engine.h"
 #include "core/riasmc_controller.h"
+#include "core/sma_plant.h"
 #include "devices/sim/sim_device.h"
 #include "fake_device.h"
 
@@ -94,6 +95,30 @@ private slots:
             sim::SimDevice().configure({{"plant_json", std::string(R"({"type":"nope"})")}});
         QVERIFY(!bad.ok);
         QVERIFY(QString::fromStdString(bad.message).contains("plant.type"));
+    }
+
+    // The device's output range and names are the plant's (issue 12): the SMA rig's current
+    // driver, 0..0.4 A, from core/sma_plant.h, not written into the backend.
+    void simDeviceRangeFromThePlant()
+    {
+        sim::SimDevice d;
+        QVERIFY(d.configure({{"plant_json", std::string(R"({"type":"sma"})")}}).ok);
+        dev::DeviceInfo info = d.info();
+        QCOMPARE(info.outputRange.min, 0.0);
+        QCOMPARE(info.outputRange.max, 0.4);
+        QCOMPARE(info.outputName, std::string("current"));
+        QCOMPARE(info.inputName, std::string("displacement"));
+        QCOMPARE(info.outputUnit, std::string("A"));
+        QVERIFY(d.configure({{"plant_json", std::string(R"({"type":"paper-section5"})")}}).ok);
+        info = d.info();
+        QCOMPARE(info.outputRange.max, 1e300); // unbounded: the description's
+        QCOMPARE(info.outputName, std::string("u"));
+        QCOMPARE(info.inputName, std::string("y"));
+        riasmc::SmaParams narrow;
+        narrow.driverMaxCurrent = 0.25;
+        QCOMPARE(riasmc::SmaPlant(narrow).inputMax(), 0.25);
+        narrow.driverMaxCurrent = 3.0; // above the model's clamp (max_current = 2 A)
+        QVERIFY(riasmc::validateSmaParams(narrow, nullptr).has_value());
     }
 
     void failingDeviceSendsEngineSafeAndKeepsRecord()

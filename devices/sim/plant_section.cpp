@@ -1,7 +1,4 @@
-#include "devices/sim/plant_factory.h"
-
-#include "core/section5_plant.h"
-#include "core/sma_plant.h"
+#include "devices/sim/plant_section.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -86,6 +83,12 @@ QString buildSma(const QJsonObject &o, SmaParams &p, QString *warning)
     num("quant_bits", 0.0, 24.0, false, bits);
     if (!e.isEmpty())
         return e;
+    // Counts are whole numbers: 2.5 substeps is refused, not cut to 2.
+    for (const auto &[key, v] :
+         {std::pair<const char *, double>{"substeps", substeps}, {"quant_bits", bits}})
+        if (std::floor(v) != v)
+            return bad(QLatin1String(key), o.value(QLatin1String(key)),
+                       QStringLiteral("a whole number"));
     p.substeps = static_cast<int>(substeps);
     p.quantBits = static_cast<int>(bits);
     if (o.contains(QStringLiteral("seed")))
@@ -131,6 +134,11 @@ QString buildSma(const QJsonObject &o, SmaParams &p, QString *warning)
                 return QStringLiteral("plant.lateral.") + it.key() +
                        QStringLiteral(": unknown key (known: start, end, std_m, filter_s, "
                                       "impulse_rate, impulse_m, impulse_s)");
+        // Every value a number: a string is refused, not replaced by the default.
+        for (auto it = l.begin(); it != l.end(); ++it)
+            if (!it.value().isDouble())
+                return bad(QStringLiteral("lateral.") + it.key(), it.value(),
+                           QStringLiteral("a number"));
         p.lateral.enabled = true;
         p.lateral.start = l.value(QStringLiteral("start")).toDouble(p.lateral.start);
         p.lateral.end = l.value(QStringLiteral("end")).toDouble(p.lateral.end);
@@ -154,44 +162,30 @@ QString buildSma(const QJsonObject &o, SmaParams &p, QString *warning)
 
 } // namespace
 
-QStringList plantTypes()
+std::optional<PlantConfig> readPlantSection(const QJsonObject &o, QString *error, QString *warning)
 {
-    return {QStringLiteral("paper-section5"), QStringLiteral("sma")};
-}
-
-QString validatePlantJson(const QJsonObject &plant, QString *warning)
-{
-    QString error;
-    makePlant(plant, &error);
-    if (warning && error.isEmpty()) {
-        if (plant.value(QStringLiteral("type")).toString() == QLatin1String("sma")) {
-            SmaParams p;
-            buildSma(plant, p, warning);
-        }
-    }
-    return error;
-}
-
-std::unique_ptr<Plant> makePlant(const QJsonObject &o, QString *error)
-{
-    auto fail = [&](const QString &message) -> std::unique_ptr<Plant> {
+    auto fail = [&](const QString &message) -> std::optional<PlantConfig> {
         if (error)
             *error = message;
-        return nullptr;
+        return std::nullopt;
     };
     const QJsonValue typeValue = o.value(QStringLiteral("type"));
-    const QString type =
+    const QString typeName =
         typeValue.isUndefined() ? QStringLiteral("paper-section5") : typeValue.toString();
-    if (!plantTypes().contains(type))
+    const std::optional<PlantConfig::Type> type = plantTypeFromName(typeName.toStdString());
+    QStringList types;
+    for (const std::string &t : plantTypeNames())
+        types << QString::fromStdString(t);
+    if (!type)
         return fail(bad(QStringLiteral("type"), typeValue,
-                        QStringLiteral("one of ") + plantTypes().join(QStringLiteral(", "))));
+                        QStringLiteral("one of ") + types.join(QStringLiteral(", "))));
     QStringList known = commonKeys();
-    if (type == QLatin1String("sma"))
+    if (*type == PlantConfig::Type::Sma)
         known += smaKeys();
     for (auto it = o.begin(); it != o.end(); ++it)
         if (!known.contains(it.key()))
             return fail(QStringLiteral("plant.") + it.key() +
-                        QStringLiteral(": unknown key for plant.type \"") + type +
+                        QStringLiteral(": unknown key for plant.type \"") + typeName +
                         QStringLiteral("\" (known: ") + known.join(QStringLiteral(", ")) +
                         QLatin1Char(')'));
     if (o.contains(QStringLiteral("seed"))) {
@@ -200,20 +194,21 @@ std::unique_ptr<Plant> makePlant(const QJsonObject &o, QString *error)
         if (!v.isDouble() || d < 0 || std::floor(d) != d || d > 9e15)
             return fail(bad(QStringLiteral("seed"), v, QStringLiteral("an integer >= 0")));
     }
-    if (type == QLatin1String("paper-section5")) {
-        double noise = 0.05, period = 1.0;
-        QString e = number(o, QStringLiteral("noise_std"), 0.0, 1e6, false, &noise);
+    PlantConfig config;
+    config.type = *type;
+    if (*type == PlantConfig::Type::Section5) {
+        Section5Params &p = config.section5;
+        QString e = number(o, QStringLiteral("noise_std"), 0.0, 1e6, false, &p.noiseStd);
         if (e.isEmpty())
-            e = number(o, QStringLiteral("sample_period_s"), 0.0, 3600.0, true, &period);
+            e = number(o, QStringLiteral("sample_period_s"), 0.0, 3600.0, true, &p.samplePeriod);
         if (!e.isEmpty())
             return fail(e);
-        const auto seed = static_cast<std::uint64_t>(o.value(QStringLiteral("seed")).toDouble(1));
-        return std::make_unique<Section5Plant>(noise, seed, period);
+        p.seed = static_cast<std::uint64_t>(o.value(QStringLiteral("seed")).toDouble(1));
+        return config;
     }
-    SmaParams p;
-    if (const QString e = buildSma(o, p, nullptr); !e.isEmpty())
+    if (const QString e = buildSma(o, config.sma, warning); !e.isEmpty())
         return fail(e);
-    return std::make_unique<SmaPlant>(p);
+    return config;
 }
 
 } // namespace riasmc::sim
