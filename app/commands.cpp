@@ -168,12 +168,9 @@ int commandRun(const QStringList &args)
     } else if (config.deviceType != QLatin1String("sim")) {
         pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
-    if (const QString problem =
-            checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
-                              {QStringLiteral("--metrics"), a.metrics, true, {}},
-                              {QStringLiteral("--plot"), a.plot, false, {}}});
-        !problem.isEmpty())
-        return usageError(problem);
+    checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
+                      {QStringLiteral("--metrics"), a.metrics, true, {}},
+                      {QStringLiteral("--plot"), a.plot, false, {}}}); // refusal: exit 2
     for (const QString &n : notes)
         err() << "riasmc-tuner: note: " << n << "\n";
     for (const QString &w : config.warnings)

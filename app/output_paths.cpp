@@ -1,6 +1,7 @@
 #include "app/output_paths.h"
 
 #include "app/commands.h"
+#include "app/config_error.h"
 #include "app/engine/recorder.h"
 
 #include <QDir>
@@ -52,7 +53,10 @@ OutputFile recordOutput(const QString &option, const QString &csvPath)
             {csvPath + QStringLiteral(".part"), events, events + QStringLiteral(".part")}};
 }
 
-QString checkOutputFiles(const QList<OutputFile> &files)
+namespace {
+
+/// The first problem, else empty.
+QString outputFilesProblem(const QList<OutputFile> &files)
 {
     QList<QPair<QString, QString>> seen; // identity, "OPTION PATH"
     for (const OutputFile &f : files) {
@@ -92,6 +96,14 @@ QString checkOutputFiles(const QList<OutputFile> &files)
         }
     }
     return {};
+}
+
+} // namespace
+
+void checkOutputFiles(const QList<OutputFile> &files)
+{
+    if (const QString problem = outputFilesProblem(files); !problem.isEmpty())
+        throw ConfigError{problem};
 }
 
 bool writeOutputFile(const QString &path, const QByteArray &data, QString *error)

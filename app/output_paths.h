@@ -25,8 +25,9 @@ struct OutputFile
 /// The outputs of a run record at csvPath: the CSV, its .part, the event log and its .part.
 OutputFile recordOutput(const QString &option, const QString &csvPath);
 
-/// Empty when every file can be written; else the message for the first problem.
-QString checkOutputFiles(const QList<OutputFile> &files);
+/// Returns when every file can be written. @throws ConfigError (app/config_error.h) with the
+/// message for the first problem.
+void checkOutputFiles(const QList<OutputFile> &files);
 
 /// Writes data to path through a temporary file renamed at the end, or to standard output
 /// for "-"; false with the reason when it could not be written completely (a full disk, an
