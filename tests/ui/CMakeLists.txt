@@ -27,3 +27,7 @@ target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
   riasmc_device_ethercat)
+
+# Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
+riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
+target_compile_definitions(tst_param_table PRIVATE RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
