@@ -14,6 +14,7 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QTextStream>
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -506,10 +507,15 @@ int runCommandLine(const QStringList &args)
             QStringLiteral("no command given (the GUI is not part of this build); see --help"));
     const QString command = args.first();
     const QStringList rest = args.mid(1);
-    static const QStringList kCommands = {QStringLiteral("run"), QStringLiteral("presets"),
-                                          QStringLiteral("devices"), QStringLiteral("identify"),
-                                          QStringLiteral("compare")};
-    if (kCommands.contains(command) &&
+    // The commands; tune has a help text of its own (tune --help).
+    using Command = int (*)(const QStringList &);
+    static const QList<QPair<QString, Command>> kCommands = {
+        {QStringLiteral("run"), commandRun},         {QStringLiteral("presets"), commandPresets},
+        {QStringLiteral("devices"), commandDevices}, {QStringLiteral("identify"), commandIdentify},
+        {QStringLiteral("compare"), commandCompare}, {QStringLiteral("tune"), commandTune}};
+    const auto found = std::find_if(kCommands.begin(), kCommands.end(),
+                                    [&](const auto &c) { return c.first == command; });
+    if (found != kCommands.end() && found->first != QLatin1String("tune") &&
         (rest.contains(QLatin1String("--help")) || rest.contains(QLatin1String("-h")))) {
         out() << helpText();
         out().flush();
@@ -535,21 +541,12 @@ int runCommandLine(const QStringList &args)
         return kExitOk;
     }
     // A refusal anywhere in a command (ConfigError, app/config_error.h) is bad usage: exit 2.
-    try {
-        if (command == QLatin1String("run"))
-            return commandRun(rest);
-        if (command == QLatin1String("presets"))
-            return commandPresets(rest);
-        if (command == QLatin1String("devices"))
-            return commandDevices(rest);
-        if (command == QLatin1String("identify"))
-            return commandIdentify(rest);
-        if (command == QLatin1String("compare"))
-            return commandCompare(rest);
-        if (command == QLatin1String("tune"))
-            return commandTune(rest);
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+    if (found != kCommands.end()) {
+        try {
+            return found->second(rest);
+        } catch (const ConfigError &e) {
+            return usageError(e.message);
+        }
     }
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));

@@ -2,6 +2,7 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/output_paths.h"
 #include "app/run_config.h"
 #include "app/tune.h"
 
@@ -10,7 +11,6 @@
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
-#include <QSaveFile>
 #include <QTextStream>
 #include <atomic>
 #include <cmath>
@@ -48,16 +48,6 @@ QString readText(const QString &path, const QString &what)
     if (!f.open(QIODevice::ReadOnly))
         throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": ") + f.errorString()};
     return QString::fromUtf8(f.readAll());
-}
-
-bool save(const QString &path, const QByteArray &bytes, QString *error)
-{
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
-        *error = path + QStringLiteral(": ") + f.errorString();
-        return false;
-    }
-    return true;
 }
 
 int intOption(const CommandOptions &p, const QString &name, int fallback, int lo, int hi)
@@ -237,7 +227,7 @@ int commandTune(const QStringList &args)
             for (const TuneRow &r : rows)
                 csv += evaluationsLine(plan.settings, r) + QLatin1Char('\n');
             QString error;
-            if (!save(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
+            if (!writeOutputFile(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
                 throw ConfigError{QStringLiteral("--out ") + error};
             err() << "tune: shard " << i << "/" << n << ": " << rows.size()
                   << " evaluations written to " << p.value(QStringLiteral("out")) << "\n";
@@ -367,7 +357,7 @@ int commandTune(const QStringList &args)
                     throw ConfigError{QStringLiteral("tune: the budget is not spent: --merge needs "
                                                      "--write-plan NEXT.json for the next batch")};
                 QString error;
-                if (!save(
+                if (!writeOutputFile(
                         writePlan,
                         QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact),
                         &error))

@@ -1,5 +1,8 @@
 #include "app/plot_common.h"
 
+#include "app/output_paths.h"
+
+#include <QBuffer>
 #include <QFont>
 #include <QFontMetricsF>
 #include <QImage>
@@ -245,12 +248,19 @@ bool renderPlotPanels(const std::vector<PlotPanel> &panels, const std::vector<Sa
         top += h;
     }
     p.end();
-    if (!image.save(path, "PNG")) {
+    return savePng(image, path, error);
+}
+
+bool savePng(const QImage &image, const QString &path, QString *error)
+{
+    QByteArray png;
+    QBuffer buffer(&png);
+    if (!buffer.open(QIODevice::WriteOnly) || !image.save(&buffer, "PNG")) {
         if (error)
-            *error = QStringLiteral("cannot write ") + path;
+            *error = path + QStringLiteral(": the image could not be encoded as PNG");
         return false;
     }
-    return true;
+    return writeOutputFile(path, png, error);
 }
 
 } // namespace riasmc::app

@@ -8,6 +8,7 @@
 #include "core/sample.h"
 
 #include <QColor>
+#include <QImage>
 #include <QRectF>
 #include <QString>
 #include <functional>
@@ -49,6 +50,10 @@ QString tickText(double v, double step);
 void drawPlotPanel(QPainter &p, const QRectF &area, const PlotPanel &panel,
                    const std::vector<Sample> &samples, double t0, double t1,
                    const QString &timeLabel);
+
+/// Writes the image as a PNG through the one output writer (writeOutputFile: a temporary file
+/// renamed at the end, never replacing what is not a regular file). False with the reason.
+bool savePng(const QImage &image, const QString &path, QString *error);
 
 /// Renders the panels stacked vertically under a title into a width x height PNG, each panel
 /// as tall as its weight's share.

@@ -1,5 +1,7 @@
 #include "app/tune.h"
 
+#include "app/output_paths.h"
+#include "app/plot_common.h"
 #include "app/run_config.h"
 #include "app/tune_eval.h"
 #include "core/sma_plant.h"
@@ -11,7 +13,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QPainter>
-#include <QSaveFile>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -866,17 +867,6 @@ QJsonObject bestPreset(const TuneRunner &runner, const TuneRow &row)
 
 namespace {
 
-bool saveText(const QString &path, const QByteArray &bytes, QString *error)
-{
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly) || f.write(bytes) != bytes.size() || !f.commit()) {
-        if (error)
-            *error = path + QStringLiteral(": ") + f.errorString();
-        return false;
-    }
-    return true;
-}
-
 QString paramsText(const QJsonObject &p)
 {
     QStringList parts;
@@ -1020,10 +1010,11 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         QString csv = evaluationsHeader(s) + QLatin1Char('\n');
         for (const TuneRow &x : rows)
             csv += evaluationsLine(s, x) + QLatin1Char('\n');
-        if (!saveText(QDir(out.reportDir).filePath(QStringLiteral("evaluations.csv")), csv.toUtf8(),
-                      error))
+        if (!writeOutputFile(QDir(out.reportDir).filePath(QStringLiteral("evaluations.csv")),
+                             csv.toUtf8(), error))
             return false;
-        if (!saveText(QDir(out.reportDir).filePath(QStringLiteral("report.md")), r.toUtf8(), error))
+        if (!writeOutputFile(QDir(out.reportDir).filePath(QStringLiteral("report.md")), r.toUtf8(),
+                             error))
             return false;
         std::vector<MarkedPoint> marks{
             {QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
@@ -1035,7 +1026,8 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     if (!out.bestPath.isEmpty() && pick >= 0) {
         const QJsonObject best = bestPreset(runner, rows[static_cast<std::size_t>(pick)]);
         buildRunConfig(best); // the preset is valid
-        if (!saveText(out.bestPath, QJsonDocument(best).toJson(QJsonDocument::Indented), error))
+        if (!writeOutputFile(out.bestPath, QJsonDocument(best).toJson(QJsonDocument::Indented),
+                             error))
             return false;
     }
     if (summary) {
@@ -1194,12 +1186,7 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     legendEntry(QColor(31, 119, 180), QStringLiteral("Pareto front"), false);
     legendEntry(QColor(160, 160, 160), QStringLiteral("feasible evaluations"), false);
     p.end();
-    if (!img.save(path, "PNG")) {
-        if (error)
-            *error = path + QStringLiteral(": cannot write the PNG");
-        return false;
-    }
-    return true;
+    return savePng(img, path, error);
 }
 
 } // namespace riasmc::app
