@@ -1,5 +1,7 @@
 // The engine's mailbox, rings and safety layer under real pacing.
 #include "app/engine/engine.h"
+#include "core/flc_controller.h"
+#include "core/pid_controller.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "engine_test_util.h"
@@ -239,6 +241,92 @@ private slots:
         // The step right after the reset starts from theta(0) with empty histories: e = y.
         QCOMPARE(s[at].e, s[at].y);
         QVERIFY(s[at - 1].e != s[at - 1].y);
+    }
+
+    // The engine tunes every controller through its table: a PID's gain changes live, is
+    // logged with its key, and a refused one never reaches the loop.
+    void pidTunedLive()
+    {
+        PidController c;
+        Section5Plant plant(0.0, 3, 0.001);
+        PlantIo io(plant);
+        const Reference ref = Reference::constant(0.1);
+        Engine engine(c, io, ref, paced1kHz(600));
+        QCOMPARE(engine.paramTable(), static_cast<const ParamTable *>(&pidParamTable()));
+        SpscRing<Sample> &ring = engine.addSampleConsumer();
+        Engine::EventChannel &events = engine.addEventConsumer();
+        engine.start();
+        std::this_thread::sleep_for(150ms);
+        const int kp = pidParamTable().find("pid.kp");
+        ParamValues v = engine.currentParams();
+        v.set(kp, -1.0);
+        const auto refused = engine.submitParams(v);
+        QVERIFY(refused && refused->name == "pid.kp");
+        v.set(kp, 4.0);
+        QVERIFY(!engine.submitParams(v));
+        test::drainUntilDone(engine, ring);
+        QCOMPARE(c.params().kp, 4.0);
+        int applied = 0, refusedLogged = 0;
+        for (const EngineEvent &e : test::allEvents(events)) {
+            if (e.kind == EngineEvent::Kind::ParamsApplied) {
+                ++applied;
+                const auto d = e.table->diff(e.before, e.after);
+                QCOMPARE(int(d.size()), 1);
+                QCOMPARE(QString::fromStdString(d[0][0]), QStringLiteral("controller.pid.kp"));
+                QCOMPARE(QString::fromStdString(d[0][1] + " " + d[0][2]), QStringLiteral("15 4"));
+            }
+            refusedLogged += e.kind == EngineEvent::Kind::ParamsRefused;
+        }
+        QCOMPARE(applied, 1);
+        QCOMPARE(refusedLogged, 1);
+    }
+
+    // The FLC too: its poles change live (the gains are recomputed at the boundary).
+    void flcPolesCheckedAndApplied()
+    {
+        FlcController c;
+        const int poles = flcParamTable().find("flc.poles");
+        ParamValues v = c.paramValues();
+        v.set(poles, std::vector<double>{1.0, -2.0, 2.0});
+        const auto e = c.checkParams(v);
+        QVERIFY(e && e->message().find("flc.poles = [1, -2, 2]") == 0);
+        v.set(poles, std::vector<double>{2.0, 2.5, 3.0});
+        QVERIFY(!c.checkParams(v));
+        c.applyParams(v);
+        QCOMPARE(c.params().poles[2], 3.0);
+        // The same as a controller built with those poles: the gains follow.
+        FlcParams fp;
+        fp.poles[0] = 2.0;
+        fp.poles[1] = 2.5;
+        fp.poles[2] = 3.0;
+        FlcController fresh(fp);
+        for (int k = 0; k < 50; ++k)
+            QCOMPARE(c.step(0.001 * k, 0.005), fresh.step(0.001 * k, 0.005));
+    }
+
+    // A full mailbox refuses an estimator reset, says so and logs it (it used to be dropped).
+    void estimatorResetRefusedWhenTheMailboxIsFull()
+    {
+        RiasmcController c;
+        Section5Plant plant(0.05, 3, 0.001);
+        PlantIo io(plant);
+        const Reference ref = Reference::paperSquare();
+        Engine engine(c, io, ref, paced1kHz(10));
+        Engine::EventChannel &events = engine.addEventConsumer();
+        // Not started: nothing drains the mailbox.
+        int accepted = 0;
+        std::optional<std::string> refused;
+        for (int i = 0; i < 100 && !refused; ++i) {
+            refused = engine.requestEstimatorReset();
+            accepted += !refused;
+        }
+        QVERIFY(accepted > 0);
+        QVERIFY(refused.has_value());
+        QVERIFY2(refused->find("mailbox is full") != std::string::npos, refused->c_str());
+        bool logged = false;
+        for (const EngineEvent &e : test::allEvents(events))
+            logged = logged || QString(e.text).contains("estimator reset refused");
+        QVERIFY(logged);
     }
 };
 
