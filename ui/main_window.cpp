@@ -326,6 +326,7 @@ void MainWindow::buildUi()
     m_tabs = new QTabWidget;
     m_tabs->setObjectName(QStringLiteral("sideTabs"));
     m_baselineEditor = new ParamEditor;
+    m_baselineEditor->setTable(app::paramTableFor(QStringLiteral("pid"))); // no RIASMC names
     m_baselineEditor->hide();
     auto *paramsTab = new QWidget;
     auto *paramsLayout = new QVBoxLayout(paramsTab);

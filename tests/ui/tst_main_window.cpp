@@ -205,6 +205,44 @@ private slots:
         QVERIFY2(found, "the applied Γ is not in the run's event log");
     }
 
+    // The baselines are tuned live too (issue 12): the PID's K_p edited and applied while it
+    // runs reaches the loop and the run's event log under its preset key.
+    void pidGainAppliedDuringTheRun()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        auto *type = child<QComboBox>(w.get(), "controllerType");
+        const int pid = type->findData(QStringLiteral("pid"));
+        QVERIFY(pid >= 0);
+        type->setCurrentIndex(pid);
+        emit type->activated(pid);
+        QCOMPARE(w->controllerType(), QStringLiteral("pid"));
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 5000);
+        auto *kp = child<QLineEdit>(w.get(), "pid_kp");
+        QVERIFY(kp->isEnabled());
+        typeInto(kp, QStringLiteral("-3"));
+        QVERIFY(!child<QPushButton>(w.get(), "pid_applyParams")->isEnabled()); // refused
+        QVERIFY(child<QLabel>(w.get(), "pid_paramMessage")
+                    ->text()
+                    .contains(QLatin1String("controller.pid.kp = -3 is invalid")));
+        typeInto(kp, QStringLiteral("12"));
+        QTest::mouseClick(child<QPushButton>(w.get(), "pid_applyParams"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 5000);
+        stopAndWait(*w);
+        const test::CsvTable events = test::readCsvFile(w->runEventsPath());
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        const int kind = events.column(QStringLiteral("kind"));
+        const int key = events.column(QStringLiteral("key"));
+        const int old = events.column(QStringLiteral("old"));
+        const int now = events.column(QStringLiteral("new"));
+        bool found = false;
+        for (const QStringList &row : events.rows)
+            found = found || (row[kind] == QLatin1String("param_applied") &&
+                              row[key] == QLatin1String("controller.pid.kp") &&
+                              row[old] == QLatin1String("15") && row[now] == QLatin1String("12"));
+        QVERIFY2(found, "the applied K_p is not in the run's event log");
+    }
+
     void exportCsvAndOverlay()
     {
         auto w = makeWindow(MainWindow::PaceChoice::Fast);
