@@ -48,8 +48,8 @@ namespace {
 [[noreturn]] void refuse(const ParamSpec &spec, const QJsonValue &v, const QString &expected)
 {
     throw ConfigError{QStringLiteral("controller.") + QString::fromStdString(spec.key) +
-                      QStringLiteral(" = ") + jsonText(v) + QStringLiteral(" is invalid: expected ") +
-                      expected};
+                      QStringLiteral(" = ") + jsonText(v) +
+                      QStringLiteral(" is invalid: expected ") + expected};
 }
 
 double numberOf(const ParamSpec &spec, const QJsonValue &v)
@@ -95,8 +95,7 @@ ParamValues readParams(const ParamTable &table, const QJsonObject &controller,
                 list.push_back(e.toDouble());
             }
             if (static_cast<int>(list.size()) > spec.maxCount)
-                refuse(spec, v,
-                       QStringLiteral("at most %1 numbers").arg(spec.maxCount));
+                refuse(spec, v, QStringLiteral("at most %1 numbers").arg(spec.maxCount));
             out.append(list.data(), static_cast<int>(list.size()));
             break;
         }

@@ -104,23 +104,37 @@ const std::vector<KeySpec> &schema()
 {
     static const std::vector<KeySpec> specs = [] {
         std::vector<KeySpec> list = {
-        {"name", Kind::String, "preset name", {}},
-        {"description", Kind::String, "one-line description", {}},
-        {"controller.type", Kind::String, "controller",
-         [](const QJsonValue &v) { return oneOf(v, kControllerTypes); }},
-        {"scenario.steps", Kind::Int, "run length in samples", positive},
-        {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
-        {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
-         nonNegative},
-        {"scenario.reference", Kind::Object, "reference signal", {}},
-        {"scenario.sample_period_s", Kind::Number, "sample period of the loop (hardware)",
-         positive},
-        {"device.type", Kind::String, "device backend (a plugin: see riasmc-tuner devices)", {}},
-        {"safety.slew_rate", Kind::Number,
-         "largest change of the output per second (0: no limit)", nonNegative},
-        {"safety.watchdog_cycles", Kind::Int,
-         "stale measurements in a row that end the run (0: no watchdog)", nonNegative},
-    };
+            {"name", Kind::String, "preset name", {}},
+            {"description", Kind::String, "one-line description", {}},
+            {"controller.type", Kind::String, "controller",
+             [](const QJsonValue &v) { return oneOf(v, kControllerTypes); }},
+            // The weight mode: the RIASMC table's "weights" row, and "placed" (solved once).
+            {"controller.weights", Kind::String, "weight mode",
+             [](const QJsonValue &v) { return oneOf(v, kWeightModes); }},
+            {"controller.placement_gamma", Kind::NumberArray, "Gamma of the placed weights", {}},
+            {"controller.placement_radius", Kind::Number,
+             "radius of the slow roots of a placement Gamma built from the model",
+             [](const QJsonValue &v) -> std::optional<QString> {
+                 if (!(v.toDouble() >= 0.0 && v.toDouble() < 1.0))
+                     return QStringLiteral("a number in [0, 1)");
+                 return std::nullopt;
+             }},
+            {"scenario.steps", Kind::Int, "run length in samples", positive},
+            {"scenario.duration_s", Kind::Number, "run length in seconds", positive},
+            {"scenario.metrics_from_s", Kind::Number, "metrics ignore samples before this time",
+             nonNegative},
+            {"scenario.reference", Kind::Object, "reference signal", {}},
+            {"scenario.sample_period_s", Kind::Number, "sample period of the loop (hardware)",
+             positive},
+            {"device.type",
+             Kind::String,
+             "device backend (a plugin: see riasmc-tuner devices)",
+             {}},
+            {"safety.slew_rate", Kind::Number,
+             "largest change of the output per second (0: no limit)", nonNegative},
+            {"safety.watchdog_cycles", Kind::Int,
+             "stale measurements in a row that end the run (0: no watchdog)", nonNegative},
+        };
         addTableKeys(list);
         return list;
     }();

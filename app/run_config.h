@@ -3,9 +3,9 @@
 //
 // Preset files are JSON objects with the sections "controller", "plant", "scenario",
 // "device", "safety" (and "name", "description"). The controller's parameters are the rows
-// of its table (core/param_table.h, read and written by app/param_json.h). Every key is known to a schema; an unknown key, a
-// value of the wrong type or out of its range is refused with a message naming the key,
-// the value and what is valid (docs/presets.md lists the keys).
+// of its table (core/param_table.h, read and written by app/param_json.h). Every key is known to a
+// schema; an unknown key, a value of the wrong type or out of its range is refused with a message
+// naming the key, the value and what is valid (docs/presets.md lists the keys).
 //
 // Threading: GUI / CLI thread only.
 

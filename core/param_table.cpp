@@ -207,8 +207,10 @@ std::optional<ParamError> ParamSpec::check(const double *v, int n) const
             minCount == maxCount ? std::to_string(minCount)
                                  : std::to_string(minCount) + " to " + std::to_string(maxCount);
         if (n < minCount || n > maxCount)
-            return ParamError{key, text(v, n),
-                              counts + " values" + (valid.empty() ? "" : " (" + valid + ")"), {}};
+            return ParamError{key,
+                              text(v, n),
+                              counts + " values" + (valid.empty() ? "" : " (" + valid + ")"),
+                              {}};
         for (int i = 0; i < n; ++i)
             if (!inRange(*this, v[i]))
                 return ParamError{key, text(v, n),

@@ -87,16 +87,16 @@ struct ParamSpec
     /// The range of the number (of each element of a list): lo < / <= v < / <= hi.
     double lo = -1e308, hi = 1e308;
     bool loOpen = false, hiOpen = false;
-    bool allowInfinite = false; ///< Number: -inf / inf accepted (a missing limit)
-    int minCount = 1, maxCount = 1; ///< List: number of elements
-    std::string unit;               ///< "rad/s", "A", "" (dimensionless)
-    std::string help;               ///< one line (tooltip, documentation)
-    std::string valid;              ///< what is valid, for refusals ("0 < epsilon <= 2")
-    std::vector<std::string> choices; ///< Choice: the JSON strings, in index order
+    bool allowInfinite = false;            ///< Number: -inf / inf accepted (a missing limit)
+    int minCount = 1, maxCount = 1;        ///< List: number of elements
+    std::string unit;                      ///< "rad/s", "A", "" (dimensionless)
+    std::string help;                      ///< one line (tooltip, documentation)
+    std::string valid;                     ///< what is valid, for refusals ("0 < epsilon <= 2")
+    std::vector<std::string> choices;      ///< Choice: the JSON strings, in index order
     std::vector<std::string> choiceLabels; ///< Choice: the editor's texts (default: choices)
-    unsigned modes = kModeAll;        ///< the modes that use the row
-    std::string unusedWhy;            ///< why it is greyed in the other modes
-    bool polynomial = false;          ///< List: also edited as its roots (poles)
+    unsigned modes = kModeAll;             ///< the modes that use the row
+    std::string unusedWhy;                 ///< why it is greyed in the other modes
+    bool polynomial = false;               ///< List: also edited as its roots (poles)
 
     // Builder, for readable table definitions.
     ParamSpec &range(double lo, double hi, bool loOpen = false, bool hiOpen = false);
@@ -164,8 +164,7 @@ private:
 };
 
 /// A table of the parameter struct P: each row reads and writes its member.
-template <class P>
-class ParamTableOf : public ParamTable
+template <class P> class ParamTableOf : public ParamTable
 {
 public:
     using Get = std::function<void(const P &, ParamValues &)>;
@@ -216,8 +215,7 @@ public:
                    [m](P &p, const double *x, int n) { p.*m = Poly::fromArray(x, n); })
             .elements(1, Poly::kCapacity);
     }
-    template <int N>
-    ParamSpec &array(std::string key, std::string label, double (P::*m)[N])
+    template <int N> ParamSpec &array(std::string key, std::string label, double (P::*m)[N])
     {
         return row(
                    std::move(key), std::move(label), ParamKind::List,

@@ -23,8 +23,8 @@ struct ParamError
 };
 
 /// The paper's Section V values are the defaults. Each member is a row of
-/// riasmcParamTable() (core/param_table.h). Trivially copyable (fixed-capacity polynomials) so that a change can be handed to the
-/// control thread without allocation.
+/// riasmcParamTable() (core/param_table.h). Trivially copyable (fixed-capacity polynomials) so that
+/// a change can be handed to the control thread without allocation.
 struct RiasmcParams
 {
     int na = 2;

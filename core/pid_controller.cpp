@@ -17,8 +17,10 @@ std::optional<ParamError> pidCrossCheck(const PidParams &p)
     if (!(std::isfinite(p.samplePeriod) && p.samplePeriod > 0.0 && p.samplePeriod <= 10.0))
         return ParamError{"pid.sample_period", formatNumber(p.samplePeriod), "(0, 10] s", {}};
     if (!(p.uMax > p.uMin))
-        return ParamError{"pid.u_max", formatNumber(p.uMax),
-                          "u_max > u_min (u_min = " + formatNumber(p.uMin) + ")", {}};
+        return ParamError{"pid.u_max",
+                          formatNumber(p.uMax),
+                          "u_max > u_min (u_min = " + formatNumber(p.uMin) + ")",
+                          {}};
     if (!(p.bias >= p.uMin && p.bias <= p.uMax))
         return ParamError{"pid.bias", formatNumber(p.bias), "[u_min, u_max]", {}};
     return std::nullopt;

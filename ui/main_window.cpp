@@ -591,7 +591,8 @@ void MainWindow::setControllerType(const QString &type)
                                       .arg(type));
     m_baselineEditor->setVisible(!riasmc);
     if (!riasmc)
-        m_baselineEditor->setController(type, m_preset.value(QStringLiteral("controller")).toObject());
+        m_baselineEditor->setController(type,
+                                        m_preset.value(QStringLiteral("controller")).toObject());
 }
 
 PlotSetup MainWindow::plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,

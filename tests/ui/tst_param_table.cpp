@@ -14,6 +14,7 @@
 
 #include <QComboBox>
 #include <QFile>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QLabel>
 #include <QLineEdit>
@@ -245,6 +246,16 @@ private slots:
         const app::RunConfig config = app::buildRunConfig(preset);
         QVERIFY(riasmcParamTable().values(config.riasmc) == v);
         QCOMPARE(config.weights, QStringLiteral("fixed"));
+        // The weight mode's keys beside the rows: placed weights from a model-built Γ.
+        QJsonObject placed = controller;
+        placed[QStringLiteral("weights")] = QStringLiteral("placed");
+        placed[QStringLiteral("placement_radius")] = 0.9;
+        preset[QStringLiteral("controller")] = placed;
+        QVERIFY(app::buildRunConfig(preset).riasmc.fixedWeights);
+        placed.remove(QStringLiteral("placement_radius"));
+        placed[QStringLiteral("placement_gamma")] = QJsonArray{1.0, -0.9};
+        preset[QStringLiteral("controller")] = placed;
+        QCOMPARE(app::buildRunConfig(preset).weights, QStringLiteral("placed"));
         // A table refusal reads the same in the preset reader.
         controller[QStringLiteral("epsilon")] = 2.5;
         preset[QStringLiteral("controller")] = controller;
@@ -270,11 +281,12 @@ private slots:
             const int next = doc.indexOf(QStringLiteral("\n## "), at + heading.size());
             const QString section = doc.mid(at, next < 0 ? -1 : next - at);
             for (const ParamSpec &row : table->specs()) {
-                const QString key = QStringLiteral("`controller.%1`")
-                                        .arg(QString::fromStdString(row.key));
+                const QString key =
+                    QStringLiteral("`controller.%1`").arg(QString::fromStdString(row.key));
                 const int line = section.indexOf(key);
                 QVERIFY2(line >= 0, qPrintable(heading + QStringLiteral(": ") + key));
-                const QString text = section.mid(line, section.indexOf(QLatin1Char('\n'), line) - line);
+                const QString text =
+                    section.mid(line, section.indexOf(QLatin1Char('\n'), line) - line);
                 if (!row.unit.empty())
                     QVERIFY2(text.contains(QString::fromStdString(row.unit)),
                              qPrintable(key + QStringLiteral(" unit ") +
