@@ -1,9 +1,7 @@
 #include "app/param_json.h"
 
-#if RIASMC_HAVE_SMA
 #include "core/flc_controller.h"
 #include "core/pid_controller.h"
-#endif
 
 #include <QJsonArray>
 #include <cmath>
@@ -13,33 +11,26 @@ namespace riasmc::app {
 
 const ParamTable &paramTableFor(const QString &type)
 {
-#if RIASMC_HAVE_SMA
     if (type == QLatin1String("pid"))
         return pidParamTable();
     if (type == QLatin1String("flc"))
         return flcParamTable();
-#endif
-    (void)type;
     return riasmcParamTable();
 }
 
 QList<const ParamTable *> paramTables()
 {
     QList<const ParamTable *> tables{&riasmcParamTable()};
-#if RIASMC_HAVE_SMA
     tables << &pidParamTable() << &flcParamTable();
-#endif
     return tables;
 }
 
 ParamValues paramValuesFor(const RunConfig &config)
 {
-#if RIASMC_HAVE_SMA
     if (config.controllerType == QLatin1String("pid"))
         return pidParamTable().values(config.pid);
     if (config.controllerType == QLatin1String("flc"))
         return flcParamTable().values(config.flc);
-#endif
     return riasmcParamTable().values(config.riasmc);
 }
 

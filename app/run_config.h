@@ -9,11 +9,11 @@
 //
 // Threading: GUI / CLI thread only.
 
-#include "core/params.h"
-#if RIASMC_HAVE_SMA
+#include "app/config_error.h"
 #include "core/flc_controller.h"
+#include "core/params.h"
 #include "core/pid_controller.h"
-#endif
+#include "core/plant_factory.h"
 #include "core/reference.h"
 #include "devices/device.h"
 
@@ -23,12 +23,6 @@
 #include <optional>
 
 namespace riasmc::app {
-
-/// Thrown for bad usage or an invalid value (exit status 2).
-struct ConfigError
-{
-    QString message;
-};
 
 struct RunConfig
 {
@@ -41,15 +35,16 @@ struct RunConfig
     QString weights = QStringLiteral("online");        ///< RIASMC weight mode (app/weights.h)
     RiasmcParams riasmc;
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
-#if RIASMC_HAVE_SMA
-    FlcParams flc; ///< controller.flc.* (nominal model: the plant's, at 500 g)
-    PidParams pid; ///< controller.pid.* with controller.u_min/u_max
-#endif
+    FlcParams flc;              ///< controller.flc.* (nominal model: the plant's, at 500 g)
+    PidParams pid;              ///< controller.pid.* with controller.u_min/u_max
 
     QString plantType = QStringLiteral("paper-section5");
-    double noiseStd = 0.05;
     quint64 seed = 1;
-    QJsonObject plantJson;
+    QJsonObject plantJson; ///< the plant section as given (the sim backend's plant_json)
+    /// The plant section, typed (core/plant_factory.h): what the sim backend builds, and the
+    /// SMA baselines' nominal model. Defaults when a hardware run's section is not readable
+    /// (said in warnings).
+    PlantConfig plant;
 
     long steps = 200;          ///< transitions: samples k = 0..steps
     double durationS = 0.0;    ///< alternative to steps (0: use steps)
