@@ -326,6 +326,7 @@ void MainWindow::buildUi()
     m_tabs = new QTabWidget;
     m_tabs->setObjectName(QStringLiteral("sideTabs"));
     m_baselineEditor = new ParamEditor;
+    m_baselineEditor->setTable(app::paramTableFor(QStringLiteral("pid"))); // no RIASMC names
     m_baselineEditor->hide();
     auto *paramsTab = new QWidget;
     auto *paramsLayout = new QVBoxLayout(paramsTab);
@@ -588,7 +589,8 @@ void MainWindow::setControllerType(const QString &type)
                                       .arg(type));
     m_baselineEditor->setVisible(!riasmc);
     if (!riasmc)
-        m_baselineEditor->setController(type, m_preset.value(QStringLiteral("controller")).toObject());
+        m_baselineEditor->setController(type,
+                                        m_preset.value(QStringLiteral("controller")).toObject());
 }
 
 PlotSetup MainWindow::plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
