@@ -19,11 +19,24 @@ add_library(riasmc_app STATIC
   tune_eval.cpp tune_eval.h
   tune_space.cpp tune_space.h
   tune.cpp tune.h
+  nsga2.cpp nsga2.h
   commands_tune.cpp commands_tune.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim
-  riasmc_resources Qt6::Core Qt6::Gui Pagmo::pagmo
+  riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
   PRIVATE riasmc_warnings)
+target_compile_definitions(riasmc_app PRIVATE
+  RIASMC_INSTALL_LIB_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner")
+
+# pagmo2's NSGA-II in a module that only `tune` loads (app/nsga2.h): linked into the
+# executable, libpagmo's load (about 35 MB of tables and relocations) costs every command.
+add_library(riasmc_nsga2 MODULE nsga2_module.cpp nsga2.h)
+target_include_directories(riasmc_nsga2 PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_nsga2 PRIVATE Pagmo::pagmo riasmc_warnings)
+set_target_properties(riasmc_nsga2 PROPERTIES PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+install(TARGETS riasmc_nsga2 LIBRARY DESTINATION lib/riasmc-tuner)
+add_dependencies(riasmc_app riasmc_nsga2)
 
 add_subdirectory(main)

@@ -265,7 +265,7 @@ int commandRun(const QStringList &args)
         info.inputUnit = result.inputUnit;
         info.uMin = std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : -1e300;
         info.uMax = std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : 1e300;
-        if (!renderRunPlot(envelopeOf(result.plot), info, a.plot, &error)) {
+        if (!renderRunPlot(result.plot, info, a.plot, &error)) {
             err() << "riasmc-tuner: --plot " << a.plot << ": " << error << "\n";
             status = status ? status : kExitFault;
         }

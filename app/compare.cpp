@@ -40,36 +40,6 @@ QString cell(double v, int digits = 4)
     return std::isfinite(v) ? QString::number(v, 'g', digits) : QStringLiteral("—");
 }
 
-/// What the metrics do not say: the largest |y - y*| over the metrics window, and whether the
-/// window is a regulation (y* constant, y within 10 % of it at the start: no step to analyse).
-struct WindowFigures
-{
-    double peakError = 0.0;
-    bool regulation = false;
-};
-
-WindowFigures windowFigures(const std::vector<Sample> &samples, double from)
-{
-    WindowFigures w;
-    bool first = true, constant = true, startsNear = false;
-    double ref = 0.0;
-    for (const Sample &s : samples) {
-        if (s.t < from - 1e-9)
-            continue;
-        if (first) {
-            ref = s.yRef;
-            startsNear = std::abs(s.y - s.yRef) <= 0.1 * std::abs(s.yRef);
-            first = false;
-        }
-        constant = constant && s.yRef == ref;
-        const double e = std::abs(s.y - s.yRef);
-        if (std::isfinite(e))
-            w.peakError = std::max(w.peakError, e);
-    }
-    w.regulation = !first && constant && startsNear;
-    return w;
-}
-
 } // namespace
 
 QStringList comparisonControllers()
@@ -170,7 +140,9 @@ Comparison runComparison(const QString &preset, const QStringList &controllers,
             c.uMax = std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : 1e300;
             c.metricsFromS = config.metricsFromS;
         }
-        RunOptions options; // fast pacing, samples collected
+        RunOptions options; // fast pacing, streamed: metrics online, a bounded plot history
+        options.collect = false;
+        options.plot = true;
         if (!csvDir.isEmpty()) {
             const QString stem = config.presetName.isEmpty() ? QFileInfo(preset).completeBaseName()
                                                              : config.presetName;
@@ -210,22 +182,22 @@ QString comparisonTable(const std::vector<Comparison> &comparisons)
     for (const Comparison &c : comparisons)
         for (const ComparisonRun &r : c.runs) {
             const Metrics &m = r.result.metrics;
-            const WindowFigures w = windowFigures(r.result.samples, c.metricsFromS);
+            // No set-point step in the window (a regulation: y* constant, y already near it).
+            const bool regulation = m.segments == 0;
             QString name = r.controller;
             if (r.result.status == RunResult::Status::Fault)
                 name += QStringLiteral(" (fault: ") +
                         QString(r.result.message).replace(QLatin1Char('|'), QStringLiteral("\\|")) +
                         ')';
-            const QString overshoot =
-                w.regulation ? QStringLiteral("—") : cell(m.maxOvershootPct, 3);
-            const QString settling = w.regulation ? QStringLiteral("—")
+            const QString overshoot = regulation ? QStringLiteral("—") : cell(m.maxOvershootPct, 3);
+            const QString settling = regulation ? QStringLiteral("—")
                                      : std::isfinite(m.settlingTime)
                                          ? cell(m.settlingTime, 3)
                                          : QStringLiteral("not settled");
             t += QStringLiteral("| ") + c.preset + QStringLiteral(" | ") + name +
                  QStringLiteral(" | ") + cell(m.rmse * scale.factor) + QStringLiteral(" | ") +
                  cell(m.mad * scale.factor) + QStringLiteral(" | ") + cell(m.iae * scale.factor) +
-                 QStringLiteral(" | ") + cell(w.peakError * scale.factor) + QStringLiteral(" | ") +
+                 QStringLiteral(" | ") + cell(m.peakError * scale.factor) + QStringLiteral(" | ") +
                  overshoot + QStringLiteral(" | ") + settling + QStringLiteral(" | ") +
                  cell(m.totalVariationU) + QStringLiteral(" | ") + cell(m.uMin, 3) +
                  QStringLiteral(" … ") + cell(m.uMax, 3) + QStringLiteral(" | ") +
@@ -242,37 +214,41 @@ int comparisonPlotHeight(int controllers)
 bool renderComparisonPlot(const Comparison &comparison, const QString &path, QString *error,
                           int width, int height)
 {
-    if (comparison.runs.empty() || comparison.runs.front().result.samples.empty()) {
+    if (comparison.runs.empty() || comparison.runs.front().result.plot.empty()) {
         if (error)
             *error = QStringLiteral("no samples to plot");
         return false;
     }
     if (height <= 0)
         height = comparisonPlotHeight(static_cast<int>(comparison.runs.size()));
+    // Each run's bounded min/max envelope (every peak kept, whatever the run's length).
+    std::vector<std::vector<Sample>> envelopes;
+    for (const ComparisonRun &r : comparison.runs)
+        envelopes.push_back(envelopeOf(r.result.plot));
     const RunResult &first = comparison.runs.front().result;
+    const std::vector<Sample> &firstSamples = envelopes.front();
     const OutputScale scale = outputScale(first);
     const double factor = scale.factor;
     const std::vector<QColor> &palette = plotPalette();
     // y of every controller over y* (the paper's overlays), then u of each controller in its
     // own panel with the limits: overlaid, a chattering input would hide the others.
-    PlotPanel output{
-        QStringLiteral("Output y and reference y*"),
-        QStringLiteral("y [") + scale.unit + ']',
-        {{QStringLiteral("y*"), palette[7], [factor](const Sample &s) { return s.yRef * factor; },
-          true, &first.samples}},
-        {},
-        2.4};
+    PlotPanel output{QStringLiteral("Output y and reference y*"),
+                     QStringLiteral("y [") + scale.unit + ']',
+                     {{QStringLiteral("y*"), palette[7],
+                       [factor](const Sample &s) { return s.yRef * factor; }, true, &firstSamples}},
+                     {},
+                     2.4};
     std::vector<PlotPanel> panels;
     for (size_t i = 0; i < comparison.runs.size(); ++i) {
         const ComparisonRun &r = comparison.runs[i];
         const QColor color = palette[i % 7]; // grey is the reference's
         output.series.push_back({r.controller, color,
                                  [factor](const Sample &s) { return s.y * factor; }, false,
-                                 &r.result.samples});
+                                 &envelopes[i]});
         PlotPanel input{
             QStringLiteral("Applied input u: ") + r.controller,
             QStringLiteral("u [") + r.result.inputUnit + ']',
-            {{r.controller, color, [](const Sample &s) { return s.u; }, false, &r.result.samples}},
+            {{r.controller, color, [](const Sample &s) { return s.u; }, false, &envelopes[i]}},
             {},
             1.0};
         if (comparison.uMin > -1e299)
@@ -285,7 +261,7 @@ bool renderComparisonPlot(const Comparison &comparison, const QString &path, QSt
     const QString title = comparison.description.isEmpty()
                               ? comparison.preset
                               : comparison.preset + QStringLiteral(": ") + comparison.description;
-    return renderPlotPanels(panels, first.samples, first.samples.front().t, first.samples.back().t,
+    return renderPlotPanels(panels, firstSamples, firstSamples.front().t, firstSamples.back().t,
                             title, first.timeUnit, width, height, path, error);
 }
 

@@ -6,8 +6,15 @@
 
 namespace riasmc::app {
 
-bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, const QString &path,
+bool renderRunPlot(const SampleHistory &history, const PlotInfo &info, const QString &path,
                    QString *error)
+{
+    const std::vector<Sample> absError = absErrorEnvelopeOf(history);
+    return renderRunPlot(envelopeOf(history), info, path, error, &absError);
+}
+
+bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, const QString &path,
+                   QString *error, const std::vector<Sample> *absError)
 {
     if (samples.empty()) {
         if (error)
@@ -70,10 +77,17 @@ bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, con
             panels.push_back(b);
         if (first.na > 0)
             panels.push_back(a);
+        // |e| of an envelope comes from its own envelope: |min e| is not the smallest |e|.
+        PlotSeries absE{QStringLiteral("|e|"), grey,
+                        [k](const Sample &s) { return k * std::abs(s.e); }};
+        if (absError) {
+            absE.value = [k](const Sample &s) { return k * s.e; }; // e holds |e| there
+            absE.samples = absError;
+        }
         panels.push_back(
             {QStringLiteral("Estimated bound σ and model error |e|"),
              QStringLiteral("σ, |e|") + yu,
-             {{QStringLiteral("|e|"), grey, [k](const Sample &s) { return k * std::abs(s.e); }},
+             {absE,
               {QStringLiteral("σ estimate"), red, [k](const Sample &s) { return k * s.sigmaHat; }}},
              {}});
         panels.push_back({QStringLiteral("Estimated unmodeled dynamics ζ and model error e"),

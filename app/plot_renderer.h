@@ -5,6 +5,7 @@
 //
 // Threading: any thread with a Q(Gui)Application present (fonts).
 
+#include "core/minmax_history.h"
 #include "core/sample.h"
 
 #include <QString>
@@ -23,8 +24,12 @@ struct PlotInfo
     int height = 1800;
 };
 
-/// Writes the PNG; false with a message on failure.
+/// Writes the PNG of every sample, or of an envelope (envelopeOf()) with absError, its |e|
+/// envelope (absErrorEnvelopeOf(): e holds |e|); false with a message on failure.
 bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, const QString &path,
+                   QString *error, const std::vector<Sample> *absError = nullptr);
+/// The PNG of a run's bounded plot history (RunResult::plot).
+bool renderRunPlot(const SampleHistory &history, const PlotInfo &info, const QString &path,
                    QString *error);
 
 } // namespace riasmc::app

@@ -256,7 +256,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
         if (options.stop && options.stop->load())
             session->requestStop(options.stopReason ? options.stopReason() : std::string());
         if (session->poll(take) == 0)
-            std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
+            // Unpaced: a fifth of the 4096-sample ring at 4 M steps/s (shorter sleeps cost
+            // more in wake-ups than they save).
+            std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 200));
     }
     session->poll(take);
     result.outcome = session->finish(&result.warnings);

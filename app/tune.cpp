@@ -1,5 +1,6 @@
 #include "app/tune.h"
 
+#include "app/nsga2.h"
 #include "app/run_config.h"
 #include "app/tune_eval.h"
 #include "core/sma_plant.h"
@@ -20,12 +21,6 @@
 #include <memory>
 #include <random>
 #include <thread>
-
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/bfe.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-#include <pagmo/utils/multi_objective.hpp>
 
 namespace riasmc::app {
 
@@ -472,7 +467,7 @@ TuneRow TuneRunner::evaluatePreset(const std::vector<QJsonObject> &presets,
 }
 
 // ---------------------------------------------------------------------------------------
-// Methods (pagmo2 for nsga2): replayed over the known evaluations
+// Methods (pagmo2 for nsga2, in its module: app/nsga2.h): replayed over the known evaluations
 
 namespace {
 
@@ -550,40 +545,6 @@ struct Oracle
     }
 };
 
-struct TuneProblem
-{
-    unsigned dim = 1;
-    std::shared_ptr<Oracle> oracle;
-    pagmo::vector_double fitness(const pagmo::vector_double &x) const
-    {
-        return oracle->batch({x}).front();
-    }
-    std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const
-    {
-        return {pagmo::vector_double(dim, 0.0), pagmo::vector_double(dim, 1.0)};
-    }
-    pagmo::vector_double::size_type get_nobj() const { return 2; }
-    std::string get_name() const { return "riasmc-tuner"; }
-};
-
-struct TuneBfe
-{
-    std::shared_ptr<Oracle> oracle;
-    pagmo::vector_double operator()(const pagmo::problem &p, const pagmo::vector_double &dvs) const
-    {
-        const std::size_t d = p.get_nx();
-        std::vector<std::vector<double>> points;
-        for (std::size_t i = 0; i + d <= dvs.size(); i += d)
-            points.emplace_back(dvs.begin() + static_cast<long>(i),
-                                dvs.begin() + static_cast<long>(i + d));
-        pagmo::vector_double out;
-        for (const std::vector<double> &f : oracle->batch(points))
-            out.insert(out.end(), f.begin(), f.end());
-        return out;
-    }
-    std::string get_name() const { return "riasmc-tuner batch"; }
-};
-
 std::vector<std::vector<double>> latinHypercube(int n, int d, quint64 seed)
 {
     std::mt19937_64 rng(seed);
@@ -628,19 +589,21 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
             oracle->batch(latinHypercube(s.budget, static_cast<int>(dim), s.seed));
         } else {
             const int pop = s.populationSize();
-            const int generations = s.budget / pop;
-            pagmo::problem prob{TuneProblem{dim, oracle}};
-            pagmo::bfe bfe{TuneBfe{oracle}};
+            const BatchFitness fitness = [&oracle](int generation,
+                                                   const std::vector<std::vector<double>> &x) {
+                oracle->generation = generation;
+                return oracle->batch(x);
+            };
+            Nsga2Search search;
+            search.dim = dim;
+            search.population = static_cast<unsigned>(pop);
+            search.generations = s.budget / pop;
+            search.seed = s.seed;
+            search.fitness = &fitness;
             oracle->generation = 0;
-            pagmo::population population(prob, bfe, static_cast<pagmo::population::size_type>(pop),
-                                         static_cast<unsigned>(s.seed));
-            for (int g = 1; g < generations; ++g) {
-                oracle->generation = g;
-                pagmo::nsga2 algo(1u, 0.95, 10.0, 1.0 / std::max(1u, dim), 50.0,
-                                  static_cast<unsigned>(s.seed + static_cast<quint64>(g)));
-                algo.set_bfe(bfe);
-                population = algo.evolve(population);
-            }
+            std::string why;
+            if (!runNsga2(search, &why))
+                throw ConfigError{QString::fromStdString(why)};
         }
         result.complete = true;
     } catch (const NeedBatch &) {

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace riasmc {
 
@@ -29,21 +30,6 @@ constexpr FlagName kFlagNames[] = {
 };
 
 } // namespace
-
-void appendNumber(std::string &out, double v)
-{
-    if (std::isnan(v)) {
-        out += "nan";
-        return;
-    }
-    if (std::isinf(v)) {
-        out += v > 0 ? "inf" : "-inf";
-        return;
-    }
-    char buf[40];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v);
-    out.append(buf, res.ptr);
-}
 
 std::string flagsText(std::uint32_t flags)
 {
@@ -139,11 +125,11 @@ void csvRowValues(const Sample &s, const CsvLayout &l, double *out)
 
 namespace {
 
-/// Writes ",v" at p (at most 1 + 32 characters: the shortest round-trip form of any double,
-/// or nan / inf / -inf); returns the end.
-char *putNumber(char *p, double v)
+/// The shortest round-trip text of v (as std::to_chars), with a short path for integral values
+/// below 1e15: their digits, unless the exponent form is shorter (to_chars picks the shorter of
+/// the fixed and exponent forms, the fixed one on a tie: 100000 is "1e+05", 10000 "10000").
+char *shortestNumber(char *p, double v)
 {
-    *p++ = ',';
     if (std::isnan(v)) {
         std::memcpy(p, "nan", 3);
         return p + 3;
@@ -154,50 +140,98 @@ char *putNumber(char *p, double v)
         std::memcpy(p, "inf", 3);
         return p + 3;
     }
+    if (v != 0.0 && std::abs(v) < 1e15 && v == std::trunc(v)) {
+        const long long n = static_cast<long long>(v);
+        char *const end = std::to_chars(p, p + 24, n).ptr;
+        const int digits = static_cast<int>(end - p) - (n < 0 ? 1 : 0);
+        int zeros = 0;
+        for (const char *q = end - 1; *q == '0'; --q)
+            ++zeros;
+        const int mantissa = digits - zeros;
+        // d.ddd e+XX: the exponent (digits - 1 <= 14) has two digits.
+        const int exponentForm = mantissa + (mantissa > 1 ? 1 : 0) + 4;
+        if (digits <= exponentForm)
+            return end;
+    }
     return std::to_chars(p, p + 32, v).ptr;
 }
 
 } // namespace
 
-void appendCsvRow(std::string &out, const Sample &s, const CsvLayout &l)
+void appendNumber(std::string &out, double v)
 {
-    // Formatted straight into the string's storage, sized once for the longest row (every
-    // number at its longest, every flag named), then cut to what was written.
-    const std::size_t numbers = 10 + static_cast<std::size_t>(l.nb + l.na + l.np + l.nq + 1) +
-                                l.extraNames.size() + (l.timing ? 2 : 0);
-    const std::size_t start = out.size();
-    out.resize(start + 24 + 33 * numbers + 160);
-    char *const begin = &out[start];
-    char *p = std::to_chars(begin, begin + 24, s.k).ptr;
-    const double head[] = {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s};
-    for (double v : head)
-        p = putNumber(p, v);
+    char buf[40];
+    out.append(buf, shortestNumber(buf, v));
+}
+
+CsvRowWriter::CsvRowWriter(const CsvLayout &layout) : m_layout(layout)
+{
+    const std::size_t numbers =
+        10 + static_cast<std::size_t>(layout.nb + layout.na + layout.np + layout.nq + 1) +
+        layout.extraNames.size() + (layout.timing ? 2 : 0);
+    std::size_t flags = 0;
+    for (const FlagName &f : kFlagNames)
+        flags += std::strlen(f.name) + 1;
+    // k, then ",number" for each (at most 1 + 32 characters), ",flags", '\n'.
+    m_maxRow = 24 + 33 * numbers + 1 + flags + 1;
+    m_columns.resize(numbers);
+}
+
+char *CsvRowWriter::number(char *p, Column &c, double v)
+{
+    *p++ = ',';
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    if (!c.valid || c.bits != bits) {
+        if (m_previous && m_previous->bits == bits) { // e.g. zeta_hat = e while theta is held
+            std::memcpy(c.text, m_previous->text, m_previous->length);
+            c.length = m_previous->length;
+        } else {
+            c.length = static_cast<unsigned char>(shortestNumber(c.text, v) - c.text);
+        }
+        c.bits = bits;
+        c.valid = true;
+    }
+    m_previous = &c;
+    std::memcpy(p, c.text, c.length);
+    return p + c.length;
+}
+
+char *CsvRowWriter::write(char *out, const Sample &s)
+{
+    const CsvLayout &l = m_layout;
+    Column *c = m_columns.data();
+    m_previous = nullptr;
+    char *p = std::to_chars(out, out + 24, s.k).ptr;
+    for (double v : {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s})
+        p = number(p, *c++, v);
     for (int i = 0; i < l.nb + l.na; ++i)
-        p = putNumber(p, i < s.nb + s.na ? s.theta[i] : kNaN);
+        p = number(p, *c++, i < s.nb + s.na ? s.theta[i] : kNaN);
     for (int i = 0; i < l.np; ++i)
-        p = putNumber(p, i < s.np ? s.p[i] : kNaN);
+        p = number(p, *c++, i < s.np ? s.p[i] : kNaN);
     for (int i = 0; i < l.nq; ++i)
-        p = putNumber(p, i < s.nq ? s.q[i] : kNaN);
-    p = putNumber(p, s.R);
+        p = number(p, *c++, i < s.nq ? s.q[i] : kNaN);
+    p = number(p, *c++, s.R);
     *p++ = ',';
     bool firstFlag = true;
-    for (const FlagName &f : kFlagNames)
-        if (s.flags & f.bit) {
-            if (!firstFlag)
-                *p++ = '|';
-            firstFlag = false;
-            const std::size_t n = std::strlen(f.name);
-            std::memcpy(p, f.name, n);
-            p += n;
-        }
+    if (s.flags)
+        for (const FlagName &f : kFlagNames)
+            if (s.flags & f.bit) {
+                if (!firstFlag)
+                    *p++ = '|';
+                firstFlag = false;
+                const std::size_t n = std::strlen(f.name);
+                std::memcpy(p, f.name, n);
+                p += n;
+            }
     for (size_t i = 0; i < l.extraNames.size(); ++i)
-        p = putNumber(p, static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN);
+        p = number(p, *c++, static_cast<int>(i) < s.nExtra ? s.extra[i] : kNaN);
     if (l.timing) {
-        p = putNumber(p, s.wakeLatencyUs);
-        p = putNumber(p, s.computeUs);
+        p = number(p, *c++, s.wakeLatencyUs);
+        p = number(p, *c++, s.computeUs);
     }
     *p++ = '\n';
-    out.resize(start + static_cast<std::size_t>(p - begin));
+    return p;
 }
 
 } // namespace riasmc

@@ -10,7 +10,7 @@
 // parameters, device) goes to a sidecar NAME.meta.json (recorder.h). With the older layout
 // (--csv-comments) '#' metadata lines come before the column names: readers skip them.
 //
-// Threading: appendCsvRow() does not allocate while the string has 2 kB of spare capacity.
+// Threading: CsvRowWriter::write() does not allocate.
 
 #include "core/sample.h"
 
@@ -37,8 +37,35 @@ std::string csvHeader(const CsvLayout &layout);
 /// The number of every column of csvColumnNames, in the same order (flags as its bit mask);
 /// out must hold csvColumnNames(layout).size() values.
 void csvRowValues(const Sample &sample, const CsvLayout &layout, double *out);
-/// Appends one row (with a trailing '\n').
-void appendCsvRow(std::string &out, const Sample &sample, const CsvLayout &layout);
+/// Writes rows (the recorder's), into a caller's buffer without touching the heap. It keeps the
+/// text of each column's last value, and a value bit-for-bit equal to the previous row's (the
+/// estimates and weights, held between adaptation steps) or to the number before it in the row is
+/// copied instead of formatted again; integral values (k, t in samples, a piecewise-constant y*)
+/// take a short path.
+class CsvRowWriter
+{
+public:
+    explicit CsvRowWriter(const CsvLayout &layout);
+    /// The longest a row can be, '\n' included.
+    std::size_t maxRowLength() const { return m_maxRow; }
+    /// Writes one row (with '\n') at out, which must have maxRowLength() bytes; returns the
+    /// end of what was written.
+    char *write(char *out, const Sample &sample);
+
+private:
+    struct Column
+    {
+        std::uint64_t bits = 0;
+        bool valid = false;
+        unsigned char length = 0;
+        char text[40] = {};
+    };
+    char *number(char *p, Column &column, double v);
+    CsvLayout m_layout;
+    std::size_t m_maxRow = 0;
+    std::vector<Column> m_columns;
+    const Column *m_previous = nullptr; ///< the row's last number (a neighbour's equal value)
+};
 /// "weights_held|clamped"
 std::string flagsText(std::uint32_t flags);
 /// Inverse of flagsText (unknown names ignored).

@@ -147,8 +147,40 @@ private:
     }
 };
 
+/// A row of the run's plot history: the sample and |e|. |e| is a history value of its own,
+/// because the extremes of |e| over a bucket are not |min e| and |max e|: where e changes
+/// sign the smallest |e| is near 0, not the smaller of |min e| and |max e|.
+struct PlotRow
+{
+    Sample sample;
+    double absE = kNaN;
+};
+
+struct PlotRowMinMax
+{
+    static double time(const PlotRow &r) { return r.sample.t; }
+    static void setTime(PlotRow &r, double t) { r.sample.t = t; }
+    static void lower(PlotRow &into, const PlotRow &o)
+    {
+        SampleMinMax::lower(into.sample, o.sample);
+        if (std::isnan(into.absE) || o.absE < into.absE)
+            into.absE = o.absE;
+    }
+    static void raise(PlotRow &into, const PlotRow &o)
+    {
+        SampleMinMax::raise(into.sample, o.sample);
+        if (std::isnan(into.absE) || o.absE > into.absE)
+            into.absE = o.absE;
+    }
+};
+
 /// The bounded plot history of a run (about 5 MB with the default 4096 buckets).
-using SampleHistory = MinMaxHistory<Sample, SampleMinMax>;
+class SampleHistory : public MinMaxHistory<PlotRow, PlotRowMinMax>
+{
+public:
+    using MinMaxHistory::MinMaxHistory;
+    void append(const Sample &s) { MinMaxHistory::append(PlotRow{s, std::abs(s.e)}); }
+};
 
 /// The envelope as samples in time order (lo, hi of each bucket; a bucket of one sample
 /// gives it once): what a plot draws.
@@ -157,9 +189,26 @@ inline std::vector<Sample> envelopeOf(const SampleHistory &history)
     std::vector<Sample> out;
     out.reserve(2 * history.size());
     for (const SampleHistory::Bucket &b : history.buckets()) {
-        out.push_back(b.lo);
+        out.push_back(b.lo.sample);
         if (b.count > 1)
-            out.push_back(b.hi);
+            out.push_back(b.hi.sample);
+    }
+    return out;
+}
+
+/// The envelope of |e|, point for point with envelopeOf(): each sample's e is the bucket's
+/// smallest |e| (lo) or largest |e| (hi).
+inline std::vector<Sample> absErrorEnvelopeOf(const SampleHistory &history)
+{
+    std::vector<Sample> out;
+    out.reserve(2 * history.size());
+    for (const SampleHistory::Bucket &b : history.buckets()) {
+        out.push_back(b.lo.sample);
+        out.back().e = b.lo.absE;
+        if (b.count > 1) {
+            out.push_back(b.hi.sample);
+            out.back().e = b.hi.absE;
+        }
     }
     return out;
 }

@@ -161,9 +161,11 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
                 break;
             }
         }
+        // Timing only when paced (sample.h: 0 in unpaced runs): two clock reads per cycle
+        // are a good part of an unpaced cycle.
         timespec woke{};
-        clock_gettime(CLOCK_MONOTONIC, &woke);
         if (paced) {
+            clock_gettime(CLOCK_MONOTONIC, &woke);
             sample.wakeLatencyUs = diffUs(woke, deadline);
             if (sample.wakeLatencyUs > periodNs * 1e-3)
                 sample.flags |= kFlagOverrun;
@@ -227,9 +229,11 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         }
         sample.u = u;
         const LoopIo::Status writeStatus = m_io.write(t, u);
-        timespec done{};
-        clock_gettime(CLOCK_MONOTONIC, &done);
-        sample.computeUs = diffUs(done, woke);
+        if (paced) {
+            timespec done{};
+            clock_gettime(CLOCK_MONOTONIC, &done);
+            sample.computeUs = diffUs(done, woke);
+        }
         if (writeStatus == LoopIo::Status::Error) {
             sample.flags |= kFlagDeviceError | kFlagSafeOutput;
             outcome.message =

@@ -31,10 +31,6 @@ bool PluginRegistry::privileged()
     return ::getauxval(AT_SECURE) != 0;
 }
 
-namespace {
-
-// A folder only root can write into, on a path only root can change: owned by root, not
-// writable by group or others, and so is every folder above it.
 bool rootOwnedFolder(const QString &folder)
 {
     QString path = QDir::cleanPath(QFileInfo(folder).absoluteFilePath());
@@ -50,8 +46,6 @@ bool rootOwnedFolder(const QString &folder)
         path = QFileInfo(path).path();
     }
 }
-
-} // namespace
 
 QStringList PluginRegistry::defaultSearchPath()
 {

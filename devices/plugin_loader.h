@@ -28,6 +28,11 @@ struct PluginRecord
     DeviceFactory *factory = nullptr;
 };
 
+/// A folder only root can write into, on a path only root can change: owned by root, not
+/// writable by group or others, and so is every folder above it (the folders a privileged
+/// process loads code from).
+bool rootOwnedFolder(const QString &folder);
+
 class PluginRegistry
 {
 public:

@@ -126,9 +126,31 @@ bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_
             if (b.sMin != ~0ull)
                 take(index(b.sMin), b.vMin, index(b.sMax), b.vMax);
             s = blockEnd;
-        } else {
+        } else { // part of a block: a straight scan of the column, then one take()
             const std::uint64_t stop = std::min(blockEnd, end);
-            scan(index(s), index(stop));
+            const float *column = m_values.data() + static_cast<std::size_t>(channel) * m_capacity;
+            std::size_t p = physical(static_cast<std::size_t>(s - first));
+            bool found = false;
+            float lo = 0.0f, hi = 0.0f;
+            std::uint64_t sLo = s, sHi = s;
+            for (std::uint64_t q = s; q < stop; ++q) {
+                const float v = column[p];
+                if (std::isfinite(v)) {
+                    if (!found || v < lo) {
+                        lo = v;
+                        sLo = q;
+                    }
+                    if (!found || v > hi) {
+                        hi = v;
+                        sHi = q;
+                    }
+                    found = true;
+                }
+                if (++p == m_capacity)
+                    p = 0;
+            }
+            if (found)
+                take(index(sLo), lo, index(sHi), hi);
             s = stop;
         }
     }

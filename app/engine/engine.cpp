@@ -31,7 +31,9 @@ public:
     {
         m_k = k;
         m_t = t;
-        Command cmd;
+        // m_cmd, not a local: a Command holds a whole RiasmcParams, too much to build and
+        // destroy every cycle for a mailbox that is nearly always empty.
+        Command &cmd = m_cmd;
         while (m_e.m_mailbox.pop(cmd)) {
             EngineEvent ev;
             ev.k = k;
@@ -63,8 +65,11 @@ public:
 
     const char *checkInput(int status, Sample &sample) override
     {
-        EngineEvent notice;
-        while (m_e.m_io.takeNotice(notice.text, sizeof notice.text)) {
+        // The text first: an EngineEvent (two RiasmcParams) is built only for a notice.
+        char text[sizeof EngineEvent::text];
+        while (m_e.m_io.takeNotice(text, sizeof text)) {
+            EngineEvent notice;
+            std::snprintf(notice.text, sizeof notice.text, "%s", text);
             notice.kind = EngineEvent::Kind::Info;
             notice.k = m_k;
             notice.t = m_t;
@@ -186,6 +191,7 @@ private:
     double m_prev = 0.0;
     bool m_havePrev = false;
     char m_fault[256] = {};
+    Command m_cmd;
 };
 
 class Engine::Sink final : public SampleSink

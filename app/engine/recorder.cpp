@@ -18,12 +18,12 @@ namespace riasmc {
 namespace {
 
 /// Writes all of data; on failure *done says how much of it reached the file.
-bool writeAll(int fd, const std::string &data, std::string *error, size_t *doneOut = nullptr)
+bool writeAll(int fd, const char *data, size_t size, std::string *error, size_t *doneOut = nullptr)
 {
     size_t done = 0;
     bool ok = true;
-    while (done < data.size()) {
-        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    while (done < size) {
+        const ssize_t n = ::write(fd, data + done, size - done);
         if (n < 0) {
             if (errno == EINTR)
                 continue;
@@ -43,6 +43,11 @@ bool writeAll(int fd, const std::string &data, std::string *error, size_t *doneO
     if (doneOut)
         *doneOut = done;
     return ok;
+}
+
+bool writeAll(int fd, const std::string &data, std::string *error)
+{
+    return writeAll(fd, data.data(), data.size(), error);
 }
 
 const char *fileKind(mode_t mode)
@@ -132,7 +137,8 @@ std::string outputFileProblem(const std::string &path)
 }
 
 Recorder::Recorder(SpscRing<Sample> &samples, Engine::EventChannel *events, RecorderConfig config)
-    : m_samples(samples), m_eventChannel(events), m_config(std::move(config))
+    : m_samples(samples), m_eventChannel(events), m_config(std::move(config)),
+      m_writer(m_config.layout)
 {
 }
 
@@ -240,7 +246,7 @@ bool Recorder::open(std::string *error)
         }
         m_metadataWritten = true;
     }
-    m_buffer.reserve(2 << 20); // a batch (1 MB) plus a row: no reallocation while running
+    m_rows = std::make_unique<char[]>(kBatch + m_writer.maxRowLength()); // no growth later
     return true;
 }
 
@@ -306,11 +312,12 @@ bool Recorder::drain()
     // Bounded: in an unpaced run the ring never empties, and the buffer must still go out
     // to the file (every 1 MB), not grow with the run.
     const bool failed = m_failed.load(std::memory_order_relaxed);
-    while (m_buffer.size() < (1u << 20) && m_samples.pop(s)) {
-        if (failed) {
+    while (m_rowsUsed < kBatch && m_samples.pop(s)) {
+        if (failed || !m_rows) {
             m_unrecorded.fetch_add(1, std::memory_order_relaxed);
         } else {
-            appendCsvRow(m_buffer, s, m_config.layout);
+            m_rowsUsed = static_cast<std::size_t>(m_writer.write(m_rows.get() + m_rowsUsed, s) -
+                                                  m_rows.get());
             ++m_bufferRows;
         }
         any = true;
@@ -335,59 +342,63 @@ void Recorder::fail(const std::string &message)
         m_config.onWriteError(message);
 }
 
-std::uint64_t Recorder::writeLines(int fd, const std::string &buffer, off_t &offset,
-                                   const std::string &path)
+std::uint64_t Recorder::writeLines(int fd, const char *data, std::size_t size, std::uint64_t lines,
+                                   off_t &offset, const std::string &path)
 {
     std::string why;
     size_t done = 0;
-    if (writeAll(fd, buffer, &why, &done)) {
-        offset += static_cast<off_t>(buffer.size());
-        return static_cast<std::uint64_t>(std::count(buffer.begin(), buffer.end(), '\n'));
+    if (writeAll(fd, data, size, &why, &done)) {
+        offset += static_cast<off_t>(size);
+        return lines; // all of them: no need to count
     }
     // Keep complete lines only: cut what reached the file back to its last newline.
-    const std::string::size_type lastNewline =
-        done ? buffer.rfind('\n', done - 1) : std::string::npos;
-    const size_t keep = lastNewline == std::string::npos ? 0 : lastNewline + 1;
+    size_t keep = done;
+    while (keep > 0 && data[keep - 1] != '\n')
+        --keep;
     offset += static_cast<off_t>(keep);
     if (::ftruncate(fd, offset) != 0)
         why +=
             std::string("; cutting it back to complete rows failed too: ") + std::strerror(errno);
     ::lseek(fd, offset, SEEK_SET);
-    const auto lines = static_cast<std::uint64_t>(
-        std::count(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(keep), '\n'));
+    const auto kept = static_cast<std::uint64_t>(std::count(data, data + keep, '\n'));
     fail("cannot write the record " + path + ": " + why);
-    return lines;
+    return kept;
 }
 
 void Recorder::writeOut(bool sync)
 {
-    if (m_fd >= 0 && !m_buffer.empty() && !m_failed.load(std::memory_order_relaxed)) {
-        const std::uint64_t lines = writeLines(m_fd, m_buffer, m_offset, partPath());
+    if (m_fd >= 0 && m_rowsUsed > 0 && !m_failed.load(std::memory_order_relaxed)) {
+        const std::uint64_t lines =
+            writeLines(m_fd, m_rows.get(), m_rowsUsed, m_bufferRows, m_offset, partPath());
         m_rowsWritten.fetch_add(lines, std::memory_order_relaxed);
         if (lines < m_bufferRows)
             m_unrecorded.fetch_add(m_bufferRows - lines, std::memory_order_relaxed);
     }
-    m_buffer.clear();
+    m_rowsUsed = 0;
     m_bufferRows = 0;
     if (m_eventsFd >= 0 && !m_eventBuffer.empty() && !m_eventsFailed) {
         const bool before = m_failed.load(std::memory_order_relaxed);
+        const auto eventLines = static_cast<std::uint64_t>(
+            std::count(m_eventBuffer.begin(), m_eventBuffer.end(), '\n'));
         const std::uint64_t lines =
-            writeLines(m_eventsFd, m_eventBuffer, m_eventsOffset, eventsPath() + ".part");
+            writeLines(m_eventsFd, m_eventBuffer.data(), m_eventBuffer.size(), eventLines,
+                       m_eventsOffset, eventsPath() + ".part");
         m_eventRows.fetch_add(lines, std::memory_order_relaxed);
+        m_eventsUnsynced = true;
         // The sample file may have failed already: the event log still takes the fault event
         // while it can; it stops at its own first failure.
         if (!before && m_failed.load(std::memory_order_relaxed))
             m_eventsFailed = true;
-        else if (lines != static_cast<std::uint64_t>(
-                              std::count(m_eventBuffer.begin(), m_eventBuffer.end(), '\n')))
+        else if (lines != eventLines)
             m_eventsFailed = true;
     }
     m_eventBuffer.clear();
     if (sync) {
         if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
             fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
-        if (m_eventsFd >= 0)
+        if (m_eventsFd >= 0 && m_eventsUnsynced) // nothing new: no need to wait for the disk
             ::fdatasync(m_eventsFd);
+        m_eventsUnsynced = false;
     }
 }
 
@@ -401,7 +412,7 @@ void Recorder::threadMain()
         const bool busy = drain(); // then more may be waiting: no pause
         const auto now = clock::now();
         const bool sync = now - lastSync >= syncEvery;
-        if (now - lastFlush >= flushEvery || m_buffer.size() > (1u << 20) || sync) {
+        if (now - lastFlush >= flushEvery || m_rowsUsed >= kBatch || sync) {
             writeOut(sync);
             lastFlush = now;
             if (sync)

@@ -24,6 +24,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <sys/types.h>
 #include <thread>
@@ -93,10 +94,11 @@ private:
     void threadMain();
     bool drain();
     void writeOut(bool sync);
-    /// Writes buffer to fd at the end of what is there; on failure cuts the file back to its
-    /// last complete line and records the failure. Returns the complete lines written.
-    std::uint64_t writeLines(int fd, const std::string &buffer, off_t &offset,
-                             const std::string &path);
+    /// Writes size bytes of data (lines complete lines) to fd at the end of what is there; on
+    /// failure cuts the file back to its last complete line and records the failure. Returns
+    /// the complete lines written.
+    std::uint64_t writeLines(int fd, const char *data, std::size_t size, std::uint64_t lines,
+                             off_t &offset, const std::string &path);
     void fail(const std::string &message);
     std::string eventLines(const EngineEvent &event) const;
 
@@ -105,13 +107,19 @@ private:
     RecorderConfig m_config;
     int m_fd = -1, m_eventsFd = -1;
     bool m_metadataWritten = false;
-    std::string m_buffer, m_eventBuffer;
+    /// Rows formatted and not yet written: kBatch bytes and one row more (sized in open()).
+    static constexpr std::size_t kBatch = 1u << 20;
+    CsvRowWriter m_writer;
+    std::unique_ptr<char[]> m_rows;
+    std::size_t m_rowsUsed = 0;
+    std::string m_eventBuffer;
     std::thread m_thread;
     std::atomic<bool> m_stop{false};
     std::atomic<std::uint64_t> m_rowsWritten{0}, m_unrecorded{0}, m_eventRows{0};
     std::uint64_t m_bufferRows = 0;
     off_t m_offset = 0, m_eventsOffset = 0;
     bool m_eventsFailed = false;
+    bool m_eventsUnsynced = true; ///< event lines written since the last fdatasync (the header)
     std::atomic<bool> m_failed{false};
     std::string m_error, m_keptPath;
 };

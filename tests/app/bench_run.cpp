@@ -2,6 +2,8 @@
 // possible): steps per second without a CSV, rows per second with one, and the peak RSS of
 // runs of 10^5, 10^6 and 10^7 steps (flat: the runner streams). Wall time from start to
 // exit (start-up included) and the process's CPU time. Prints; asserts nothing about time.
+// On a loaded machine the wall time includes the time other processes had the CPUs; the CPU
+// time of the process (all its threads) is printed beside it.
 // Run: build/release/bin/bench_run   (RIASMC_BENCH_SCALE=0.1 for shorter runs)
 #include <chrono>
 #include <cstdio>
@@ -75,9 +77,10 @@ int main()
     const long csvSteps = n(2e6);
     const std::string csv = dir + "/bench.csv";
     const Figures rec = runTuner(csvSteps, csv);
-    std::printf("  with CSV, %ld rows: %.2f s wall, %.2f s CPU: %.2f M rows/s"
-                "   target >= 1 M rows/s (exit %d)\n",
-                csvSteps, rec.wallS, rec.cpuS, csvSteps / rec.wallS / 1e6, rec.status);
+    std::printf("  with CSV, %ld rows: %.2f s wall, %.2f s CPU: %.2f M rows/s (%.2f M rows per CPU "
+                "second, all threads)   target >= 1 M rows/s (exit %d)\n",
+                csvSteps, rec.wallS, rec.cpuS, csvSteps / rec.wallS / 1e6,
+                csvSteps / rec.cpuS / 1e6, rec.status);
     std::remove(csv.c_str());
     std::remove((dir + "/bench.events.csv").c_str());
     for (double steps : {1e5, 1e6, 1e7}) {

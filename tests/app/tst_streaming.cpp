@@ -9,6 +9,7 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileInfo>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
@@ -166,6 +167,36 @@ private slots:
                  qPrintable(QString("peak RSS grew by %1 kB (sizeof(Sample) = %2)")
                                 .arg(rss[1] - rss[0])
                                 .arg(sizeof(riasmc::Sample))));
+    }
+
+    void compareMemoryDoesNotGrowWithTheRuns()
+    {
+        // compare streams each run as `run` does (metrics online, a bounded plot history):
+        // collecting the samples of two 10^6-step runs would take over a gigabyte.
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        long rss[2] = {0, 0};
+        const long steps[2] = {10000, 1000000};
+        for (int i = 0; i < 2; ++i) {
+            const QString png = dir.filePath(QStringLiteral("compare%1.png").arg(i));
+            const Measured m = runTuner(
+                {QStringLiteral("compare"), QStringLiteral("--preset"),
+                 QStringLiteral("paper-section5"), QStringLiteral("--set"),
+                 QStringLiteral("scenario.steps=%1").arg(steps[i]), QStringLiteral("--controllers"),
+                 QStringLiteral("riasmc,riasmc-fixed"), QStringLiteral("--plot"), png},
+                dir.path());
+            QVERIFY2(m.code == 0, qPrintable(m.err));
+            QVERIFY(QFileInfo(png).size() > 0);
+            QFile out(dir.filePath(QStringLiteral("stdout")));
+            QVERIFY(out.open(QIODevice::ReadOnly));
+            const QString table = QString::fromUtf8(out.readAll());
+            QVERIFY2(table.contains(QStringLiteral("| riasmc-fixed |")), qPrintable(table));
+            rss[i] = m.maxRssKb;
+        }
+        qInfo("compare peak RSS: %ld kB for 2 x 10^4 steps, %ld kB for 2 x 10^6 steps", rss[0],
+              rss[1]);
+        QVERIFY2(rss[1] - rss[0] < 8 * 1024,
+                 qPrintable(QString("peak RSS grew by %1 kB").arg(rss[1] - rss[0])));
     }
 
     void runLargerThanItsMemoryRecordsToTheEnd()

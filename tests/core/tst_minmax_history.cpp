@@ -110,6 +110,41 @@ private slots:
         for (std::size_t i = 1; i < env.size(); ++i)
             QVERIFY(env[i].t >= env[i - 1].t);
     }
+
+    void absoluteErrorKeepsItsOwnExtremes()
+    {
+        // e swings through zero: over a bucket the smallest |e| is the one near 0, not the
+        // smaller of |min e| and |max e| (what a plot of |e| through the e envelope drew).
+        SampleHistory h(4);
+        const double e[] = {-3.0, 2.0,  -0.01, 1.5, 0.5,  -0.05, 4.0,     -1.0,
+                            0.75, -2.5, 0.05,  1.0, -0.5, 3.5,   -0.0625, 2.0};
+        for (int k = 0; k < 16; ++k) {
+            Sample s;
+            s.k = k;
+            s.t = k;
+            s.e = e[k];
+            h.append(s);
+        }
+        QCOMPARE(h.width(), std::size_t(4)); // 4 buckets of 4 samples
+        const std::vector<Sample> env = envelopeOf(h);
+        const std::vector<Sample> absE = absErrorEnvelopeOf(h);
+        QCOMPARE(absE.size(), env.size());
+        QCOMPARE(absE.size(), std::size_t(8));
+        for (std::size_t b = 0; b < 4; ++b) {
+            double lo = 1e300, hi = 0.0;
+            for (std::size_t i = 4 * b; i < 4 * b + 4; ++i) {
+                lo = std::min(lo, std::abs(e[i]));
+                hi = std::max(hi, std::abs(e[i]));
+            }
+            QCOMPARE(absE[2 * b].e, lo);
+            QCOMPARE(absE[2 * b + 1].e, hi);
+            QCOMPARE(absE[2 * b].t, env[2 * b].t);
+            QCOMPARE(absE[2 * b + 1].t, env[2 * b + 1].t);
+            // The old plot: |e| of the e envelope's points, whose smaller is far from lo.
+            const double naiveLo = std::min(std::abs(env[2 * b].e), std::abs(env[2 * b + 1].e));
+            QVERIFY(naiveLo > 4 * lo);
+        }
+    }
 };
 
 QTEST_GUILESS_MAIN(TestMinMaxHistory)

@@ -33,6 +33,7 @@ add_dependencies(bench_gui_latency riasmc_device_sim)
 # The bounded GUI history (issue 13) and its 8 h benchmark.
 riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
+riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui LABELS bench TIMEOUT 900)
 
 # Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)

@@ -1,0 +1,173 @@
+// Benchmark: a simulated 8 h GUI session at 1 kHz, as fast as possible, through the real
+// dashboard (its SeriesStore: a ten-minute full-rate window plus the bounded min/max history,
+// and its six plot widgets, every trace), offscreen at 1280 x 800. 28.8 M samples are
+// appended in the frames' rhythm of a live run (a frame every 33 ms of run time would be
+// 870 000 frames: here one frame per 30 s of run time, 960 frames, each replot() + the paint
+// of every changed chart), first with the "all" window (the whole 8 h, decimated from the
+// history), the last hour with the 60 s window. Prints the process's peak and final RSS
+// (target: under 600 MB) and the frame times (target: 16 ms, the 60 Hz budget). Asserts
+// nothing. Run: build/release/bin/bench_gui_session   (RIASMC_BENCH_HOURS=H, default 8)
+#include "ui/dashboard.h"
+
+#include <QElapsedTimer>
+#include <QFile>
+#include <QtTest>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <random>
+#include <vector>
+
+using namespace riasmc;
+using namespace riasmc::ui;
+
+namespace {
+
+long statusKb(const char *field)
+{
+    QFile f(QStringLiteral("/proc/self/status"));
+    if (!f.open(QIODevice::ReadOnly))
+        return -1;
+    for (const QByteArray &line : f.readAll().split('\n'))
+        if (line.startsWith(field))
+            return line.mid(int(std::strlen(field))).trimmed().split(' ').first().toLong();
+    return -1;
+}
+
+/// A sample of an SMA-like run (set-point steps every 15 s, noise, adapting estimates).
+Sample synthetic(long k, std::mt19937 &rng)
+{
+    std::normal_distribution<double> noise(0.0, 1e-5);
+    const double t = k * 0.001;
+    Sample s;
+    s.k = k;
+    s.t = t;
+    s.yRef = (static_cast<long>(t / 15.0) % 2 ? 0.005 : 0.002);
+    s.y = s.yRef * (1.0 - std::exp(-std::fmod(t, 15.0))) + noise(rng);
+    s.u = std::clamp(0.2 + 0.2 * std::sin(t), 0.0, 0.4);
+    s.e = noise(rng) * 10;
+    s.sigmaHat = 1e-5 * (1 - std::exp(-t));
+    s.zetaHat = s.e * 0.9;
+    s.chi = std::abs(s.e) < 1e-4 ? 1 : 0;
+    s.lambda = s.chi ? 0 : 0.5;
+    s.s = noise(rng);
+    s.nb = 2;
+    s.na = 2;
+    s.theta[0] = -6e-6 + 1e-7 * std::sin(t);
+    s.theta[1] = 2.4e-5;
+    s.theta[2] = -0.5027 + 1e-4 * std::cos(t);
+    s.theta[3] = -0.4969;
+    return s;
+}
+
+/// CPU time of this thread in ms: on a loaded machine the wall time of a frame includes the
+/// time other processes had the CPU.
+double threadCpuMs()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+double percentile(std::vector<double> v, double p)
+{
+    if (v.empty())
+        return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+} // namespace
+
+class BenchGuiSession : public QObject
+{
+    Q_OBJECT
+private slots:
+    void eightHoursAtOneKilohertz()
+    {
+        const double hours = qEnvironmentVariableIsSet("RIASMC_BENCH_HOURS")
+                                 ? qEnvironmentVariable("RIASMC_BENCH_HOURS").toDouble()
+                                 : 8.0;
+        const long n = static_cast<long>(hours * 3600.0 * 1000.0);
+        const long perFrame = 30000; // 30 s of run time between the frames measured
+        const long lastHour = std::max(0L, n - 3600L * 1000L);
+        const long rssBefore = statusKb("VmRSS:");
+
+        Dashboard d;
+        PlotSetup setup;
+        setup.outputName = QStringLiteral("displacement");
+        setup.outputUnit = QStringLiteral("m");
+        setup.inputName = QStringLiteral("current");
+        setup.inputUnit = QStringLiteral("A");
+        setup.uMin = 0.0;
+        setup.uMax = 0.4;
+        setup.samplePeriod = 0.001;
+        setup.nb = 2;
+        setup.na = 2;
+        d.configure(setup);
+        d.setWindow(Dashboard::Window::All);
+        d.resize(1280, 800);
+        d.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&d));
+
+        std::mt19937 rng(1);
+        std::vector<double> allMs, recentMs, allCpuMs, recentCpuMs;
+        double appendS = 0.0;
+        QElapsedTimer clock, total;
+        total.start();
+        for (long k = 0; k < n;) {
+            clock.start();
+            const long end = std::min(n, k + perFrame);
+            for (; k < end; ++k)
+                d.append(synthetic(k, rng));
+            appendS += clock.nsecsElapsed() * 1e-9;
+            if (k >= lastHour && d.window() == Dashboard::Window::All)
+                d.setWindow(Dashboard::Window::Seconds60);
+            clock.start();
+            const double cpu0 = threadCpuMs();
+            d.replot();
+            QCoreApplication::processEvents();
+            d.repaint();
+            const double ms = clock.nsecsElapsed() * 1e-6, cpuMs = threadCpuMs() - cpu0;
+            const bool all = d.window() == Dashboard::Window::All;
+            (all ? allMs : recentMs).push_back(ms);
+            (all ? allCpuMs : recentCpuMs).push_back(cpuMs);
+        }
+        const double totalS = total.nsecsElapsed() * 1e-9;
+        const long rss = statusKb("VmRSS:"), hwm = statusKb("VmHWM:");
+        std::printf("\nbench_gui_session: %.1f h at 1 kHz = %ld samples through the dashboard "
+                    "(6 plots, %d traces, 1280x800 offscreen) in %.1f s (appending %.1f s, "
+                    "%.0f ns per sample)\n",
+                    hours, n, d.seriesCount(), totalS, appendS, appendS / n * 1e9);
+        std::printf("  store: %zu points (%zu of min/max history, %zu at full rate)\n",
+                    d.store().size(), d.store().historyPoints(),
+                    d.store().size() - d.store().historyPoints());
+        std::printf("  RSS: peak %.1f MB, at the end %.1f MB (%.1f MB before the dashboard)"
+                    "   target: under 600 MB\n",
+                    hwm / 1024.0, rss / 1024.0, rssBefore / 1024.0);
+        std::printf("  %-34s %7s %7s %7s %7s %7s\n", "ms per frame (replot + paint)", "frames",
+                    "mean", "p50", "p95", "max");
+        auto row = [](const char *name, const std::vector<double> &v) {
+            double sum = 0;
+            for (double x : v)
+                sum += x;
+            std::printf("  %-34s %7zu %7.2f %7.2f %7.2f %7.2f\n", name, v.size(),
+                        v.empty() ? 0.0 : sum / v.size(), percentile(v, 0.5), percentile(v, 0.95),
+                        percentile(v, 1.0));
+        };
+        row("window \"all\", wall", allMs);
+        row("window \"all\", CPU of the GUI thread", allCpuMs);
+        row("window 60 s (last hour), wall", recentMs);
+        row("window 60 s (last hour), CPU", recentCpuMs);
+        const double worst = std::max(percentile(allMs, 0.95), percentile(recentMs, 0.95));
+        const double worstCpu = std::max(percentile(allCpuMs, 0.95), percentile(recentCpuMs, 0.95));
+        std::printf("  target: <= 16 ms per frame; frame p95 %.2f ms wall (%s), %.2f ms CPU (%s)\n",
+                    worst, worst <= 16.0 ? "within budget" : "OVER budget", worstCpu,
+                    worstCpu <= 16.0 ? "within budget" : "OVER budget");
+        std::fflush(stdout);
+    }
+};
+
+QTEST_MAIN(BenchGuiSession)
+#include "bench_gui_session.moc"
