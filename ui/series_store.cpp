@@ -131,17 +131,17 @@ bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_
             const float *column = m_values.data() + static_cast<std::size_t>(channel) * m_capacity;
             std::size_t p = physical(static_cast<std::size_t>(s - first));
             bool found = false;
-            float lo = 0.0f, hi = 0.0f;
+            float partMin = 0.0f, partMax = 0.0f;
             std::uint64_t sLo = s, sHi = s;
             for (std::uint64_t q = s; q < stop; ++q) {
                 const float v = column[p];
                 if (std::isfinite(v)) {
-                    if (!found || v < lo) {
-                        lo = v;
+                    if (!found || v < partMin) {
+                        partMin = v;
                         sLo = q;
                     }
-                    if (!found || v > hi) {
-                        hi = v;
+                    if (!found || v > partMax) {
+                        partMax = v;
                         sHi = q;
                     }
                     found = true;
@@ -150,7 +150,7 @@ bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_
                     p = 0;
             }
             if (found)
-                take(index(sLo), lo, index(sHi), hi);
+                take(index(sLo), partMin, index(sHi), partMax);
             s = stop;
         }
     }
