@@ -6,6 +6,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @O
 
 add_library(riasmc_app STATIC
   run_config.cpp run_config.h
+  param_json.cpp param_json.h
   runner.cpp runner.h
   run_session.cpp run_session.h
   plot_common.cpp plot_common.h
@@ -21,10 +22,11 @@ add_library(riasmc_app STATIC
   tune.cpp tune.h
   nsga2.cpp nsga2.h
   commands_tune.cpp commands_tune.h
+  cli_options.cpp cli_options.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader riasmc_sim
-  riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
+target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader
+  riasmc_plant_section riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
   PRIVATE riasmc_warnings)
 target_compile_definitions(riasmc_app PRIVATE
   RIASMC_INSTALL_LIB_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner")
