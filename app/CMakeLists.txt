@@ -8,6 +8,7 @@ add_library(riasmc_app STATIC
   run_config.cpp run_config.h
   runner.cpp runner.h
   run_session.cpp run_session.h
+  run_controller.cpp run_controller.h
   plot_common.cpp plot_common.h
   plot_renderer.cpp plot_renderer.h
   compare.cpp compare.h

@@ -5,6 +5,7 @@
 #include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
+#include "app/run_controller.h"
 #include "app/runner.h"
 #include "app/version.h"
 #include "core/cli_args.h"
@@ -159,11 +160,10 @@ int commandRun(const QStringList &args)
     RunConfig config;
     QStringList notes;
     try {
-        QJsonObject preset = loadPreset(a.preset);
-        for (const QString &s : a.sets)
-            applyOverride(preset, s, &notes);
-        config = buildRunConfig(preset);
-        config.overrides = a.sets;
+        RunRequest request;
+        request.preset = loadPreset(a.preset);
+        request.overrides = a.sets;
+        config = RunController::compose(request, &notes);
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }
@@ -179,19 +179,22 @@ int commandRun(const QStringList &args)
         return usageError(QStringLiteral("--stream-rate needs --stream udp://HOST:PORT"));
     if (a.csvComments && a.csv.isEmpty())
         return usageError(QStringLiteral("--csv-comments needs --csv FILE"));
-    Pacing pacing;
+    std::optional<Pacing> asked;
     if (!a.pace.isEmpty()) {
-        auto p = Pacing::parse(a.pace.toStdString());
-        if (!p)
+        asked = Pacing::parse(a.pace.toStdString());
+        if (!asked)
             return usageError(QStringLiteral("--pace ") + elided(a.pace) +
                               QStringLiteral(" is invalid: expected realtime, fast or a factor "
                                              "from %1 to %2 (times real time)")
                                   .arg(Pacing::kMinFactor, 0, 'g', 6)
                                   .arg(Pacing::kMaxFactor, 0, 'g', 6));
-        pacing = *p;
-    } else if (config.deviceType != QLatin1String("sim")) {
-        pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
+    // Hardware runs in real time (the device sets the rate); the simulated plant as asked
+    // (default: as fast as possible).
+    QString paceNote;
+    const Pacing pacing = RunController::pacingFor(config.deviceType, asked, &paceNote);
+    if (!paceNote.isEmpty())
+        notes << paceNote;
     if (const QString problem =
             checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
                               {QStringLiteral("--metrics"), a.metrics, true, {}},

@@ -1,5 +1,6 @@
 #include "app/runner.h"
 
+#include "app/run_controller.h"
 #include "app/run_session.h"
 #include "app/version.h"
 
@@ -221,57 +222,54 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     so.streamUrl = options.streamUrl;
     so.streamRateHz = options.streamRateHz;
     so.ringCapacity = 0; // sized by the session from the rate: not 39 MB per ring
-    QString error;
-    RunSession::Failure failure = RunSession::Failure::None;
-    std::unique_ptr<RunSession> session = RunSession::create(config, so, &error, &failure);
-    if (!session) {
-        result.status = failure == RunSession::Failure::Invalid ? RunResult::Status::Invalid
-                                                                : RunResult::Status::Fault;
-        result.message = error;
-        return result;
-    }
-    const dev::DeviceInfo &info = session->deviceInfo();
-    result.samplePeriod = session->samplePeriod();
-    result.layout = session->layout();
-    result.outputUnit = QString::fromStdString(info.inputUnit);
-    result.inputUnit = QString::fromStdString(info.outputUnit);
-    result.timeUnit = timeUnitFor(config, result.samplePeriod);
-    MetricsAccumulator metrics(result.samplePeriod, config.metricsFromS);
-    auto take = [&](const Sample &s) {
-        metrics.add(s);
-        ++result.cycles;
+    RunController run;
+    run.setSampleSink([&](const Sample &s) {
         if (options.plot)
             result.plot.append(s);
         if (options.collect)
             result.samples.push_back(s); // grows as needed: nothing reserved (or locked) up front
-    };
-    if (!session->start(&error)) {
-        result.status = RunResult::Status::Fault;
-        result.message = error;
+    });
+    if (!run.open(config, so)) {
+        result.status = run.state() == RunController::State::Fault ? RunResult::Status::Fault
+                                                                   : RunResult::Status::Invalid;
+        result.message = run.lastMessage();
         return result;
     }
-    result.realtimeStatus = QString::fromStdString(session->engine().realtimeStatus());
+    const dev::DeviceInfo &info = run.session()->deviceInfo();
+    result.samplePeriod = run.session()->samplePeriod();
+    result.layout = run.session()->layout();
+    result.outputUnit = QString::fromStdString(info.inputUnit);
+    result.inputUnit = QString::fromStdString(info.outputUnit);
+    result.timeUnit = timeUnitFor(config, result.samplePeriod);
+    if (!run.start()) {
+        result.status = RunResult::Status::Fault;
+        result.message = run.lastMessage();
+        return result;
+    }
     const bool paced = options.pacing.mode != Pacing::Mode::Fast;
-    while (session->running()) {
-        if (options.stop && options.stop->load())
-            session->requestStop(options.stopReason ? options.stopReason() : std::string());
-        if (session->poll(take) == 0)
+    while (run.state() == RunController::State::Running ||
+           run.state() == RunController::State::Stopping) {
+        if (options.stop && options.stop->load() && run.state() == RunController::State::Running)
+            run.stop(options.stopReason ? options.stopReason() : std::string());
+        if (run.poll() == 0 && run.session())
             std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 50));
     }
-    session->poll(take);
-    result.outcome = session->finish(&result.warnings);
-    result.metrics = metrics.result();
-    result.latency = session->engine().latency();
-    result.droppedSamples = session->droppedSamples();
-    result.recordedRows = session->recordedRows();
-    if (const SampleStream *stream = session->stream()) {
-        result.streamSent = stream->sent();
-        result.streamDropped = stream->dropped();
-    }
-    result.unrecordedSamples = session->unrecordedSamples();
-    result.recordPath = session->recordPath();
-    result.deviceStats = session->device().stats();
-    result.deviceNotice = QString::fromStdString(session->device().lastNotice());
+    const RunEnd &end = run.lastEnd();
+    const RunStats stats = run.stats();
+    result.cycles = stats.samples;
+    result.outcome = end.outcome;
+    result.warnings = end.warnings;
+    result.metrics = stats.metrics;
+    result.latency = end.latency;
+    result.realtimeStatus = end.realtimeStatus;
+    result.droppedSamples = end.droppedSamples;
+    result.recordedRows = end.recordedRows;
+    result.streamSent = end.streamSent;
+    result.streamDropped = end.streamDropped;
+    result.unrecordedSamples = end.unrecordedSamples;
+    result.recordPath = end.recordPath;
+    result.deviceStats = end.deviceStats;
+    result.deviceNotice = end.deviceNotice;
     if (result.outcome.end == LoopOutcome::End::Fault) {
         result.status = RunResult::Status::Fault;
         result.message = QString::fromStdString(result.outcome.message);

@@ -4,6 +4,12 @@ riasmc_add_qtest(tst_cli_guarantees SOURCES tst_cli_guarantees.cpp LIBS Qt6::Cor
   TIMEOUT 300)
 add_dependencies(tst_cli_guarantees riasmc-tuner riasmc_device_sim)
 riasmc_add_qtest(tst_run_config SOURCES tst_run_config.cpp LIBS riasmc_app LABELS app)
+# The run controller headless: transitions, refusals, E-STOP, faults (the fake backend).
+riasmc_add_qtest(tst_run_controller SOURCES tst_run_controller.cpp LIBS riasmc_app LABELS app
+  TIMEOUT 180)
+target_compile_definitions(tst_run_controller PRIVATE
+  FAKE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bin/test-plugins")
+add_dependencies(tst_run_controller riasmc_device_sim) # the fake backend: tests/devices
 # identify and compare (the SMA rig's commands): only with the SMA model in the build.
 if(NOT sma IN_LIST RIASMC_EXCLUDE)
   riasmc_add_qtest(tst_sma_cli SOURCES tst_sma_cli.cpp LIBS riasmc_app Qt6::Gui LABELS app sma

@@ -28,3 +28,6 @@ add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)
 add_test(NAME tst_plugin_path_secure
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${FAKE_PLUGIN_DIR})
 set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60 SKIP_RETURN_CODE 77)
+if(TARGET tst_run_controller) # tests/app: the run controller's fault paths
+  add_dependencies(tst_run_controller riasmc_test_fake_plugin)
+endif()

@@ -1,0 +1,695 @@
+#include "app/run_controller.h"
+
+#include "app/engine/recorder.h"
+#include "app/runner.h"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QSettings>
+#include <QStandardPaths>
+#include <cmath>
+#include <pthread.h>
+#include <sched.h>
+#include <unistd.h>
+
+namespace riasmc::app {
+
+namespace {
+
+QJsonArray toArray(const Poly &p)
+{
+    QJsonArray a;
+    for (int i = 0; i < p.size(); ++i)
+        a.append(p[i]);
+    return a;
+}
+
+bool isRiasmc(const QString &type)
+{
+    return type.startsWith(QLatin1String("riasmc"));
+}
+
+QJsonObject deviceJson(const QString &type, const dev::Settings &settings)
+{
+    QJsonObject device;
+    device[QStringLiteral("type")] = type;
+    for (const auto &[key, value] : settings) {
+        const QString k = QString::fromStdString(key);
+        if (const bool *b = std::get_if<bool>(&value))
+            device[k] = *b;
+        else if (const long long *i = std::get_if<long long>(&value))
+            device[k] = static_cast<double>(*i);
+        else if (const double *d = std::get_if<double>(&value))
+            device[k] = *d;
+        else
+            device[k] = QString::fromStdString(std::get<std::string>(value));
+    }
+    return device;
+}
+
+/// The request's preset for validation (the preset's own controller section for RIASMC:
+/// the typed parameters are not parsed again) and the one recorded.
+struct Composition
+{
+    QJsonObject validated, recorded;
+};
+
+Composition composeJson(const RunRequest &r, QStringList *notes)
+{
+    QJsonObject p = r.preset;
+    for (const QString &o : r.overrides)
+        applyOverride(p, o, notes);
+    if (r.plant)
+        p[QStringLiteral("plant")] = *r.plant;
+    if (r.deviceType)
+        p[QStringLiteral("device")] = deviceJson(*r.deviceType, r.deviceSettings);
+    // The chosen experiment: its scenario and the plant's disturbances (over the plant's).
+    if (r.experiment)
+        p = withExperiment(p, *r.experiment);
+    if (r.durationS > 0) {
+        QJsonObject scenario = p.value(QStringLiteral("scenario")).toObject();
+        scenario[QStringLiteral("duration_s")] = r.durationS;
+        scenario.remove(QStringLiteral("steps"));
+        p[QStringLiteral("scenario")] = scenario;
+    }
+    Composition c{p, p};
+    const QString type = r.controllerType;
+    if (!type.isEmpty() && !isRiasmc(type)) {
+        QJsonObject ctrl = r.baselineController;
+        ctrl[QStringLiteral("type")] = type;
+        c.validated[QStringLiteral("controller")] = ctrl;
+        c.recorded = c.validated;
+    } else if (r.riasmc) {
+        QJsonObject ctrl = p.value(QStringLiteral("controller")).toObject();
+        RunController::writeRiasmc(ctrl, *r.riasmc);
+        c.recorded[QStringLiteral("controller")] = ctrl;
+    }
+    return c;
+}
+
+} // namespace
+
+RunController::RunController(QObject *parent, SessionPolicy policy)
+    : QObject(parent), m_policy(policy)
+{
+    if (m_policy.recordInRunsFolder)
+        m_runsFolder = defaultRunsFolder();
+}
+
+RunController::~RunController()
+{
+    if (m_session) {
+        m_session->requestStop();
+        m_session->finish(nullptr);
+    }
+}
+
+// --- composition and policy ---
+
+void RunController::writeRiasmc(QJsonObject &c, const RiasmcParams &r)
+{
+    c[QStringLiteral("type")] = QStringLiteral("riasmc");
+    c[QStringLiteral("weights")] =
+        r.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
+    c.remove(QStringLiteral("placement_gamma"));
+    c.remove(QStringLiteral("placement_radius"));
+    c[QStringLiteral("na")] = r.na;
+    c[QStringLiteral("nb")] = r.nb;
+    c[QStringLiteral("epsilon")] = r.epsilon;
+    c[QStringLiteral("chi_bar")] = r.chiBar;
+    c[QStringLiteral("gamma")] = toArray(r.gamma);
+    c[QStringLiteral("theta0")] = toArray(r.theta0);
+    c[QStringLiteral("sigma0")] = r.sigma0;
+    c[QStringLiteral("r0")] = r.r0;
+    c[QStringLiteral("p_fixed")] = toArray(r.pFixed);
+    c[QStringLiteral("q_fixed")] = toArray(r.qFixed);
+    if (std::isfinite(r.uMin))
+        c[QStringLiteral("u_min")] = r.uMin;
+    else
+        c.remove(QStringLiteral("u_min"));
+    if (std::isfinite(r.uMax))
+        c[QStringLiteral("u_max")] = r.uMax;
+    else
+        c.remove(QStringLiteral("u_max"));
+}
+
+QJsonObject RunController::composedPreset(const RunRequest &request)
+{
+    try {
+        return composeJson(request, nullptr).recorded;
+    } catch (const ConfigError &) {
+        return request.preset;
+    }
+}
+
+RunConfig RunController::compose(const RunRequest &request, QStringList *notes)
+{
+    const Composition json = composeJson(request, notes);
+    RunConfig config = buildRunConfig(json.validated);
+    if ((request.controllerType.isEmpty() || isRiasmc(request.controllerType)) && request.riasmc) {
+        const RiasmcParams &p = *request.riasmc;
+        if (const std::optional<ParamError> e = validate(p))
+            throw ConfigError{QString::fromStdString(e->message("controller."))};
+        config.controllerType = QStringLiteral("riasmc");
+        config.weights = p.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
+        config.riasmc = p;
+        config.controllerJson = json.recorded.value(QStringLiteral("controller")).toObject();
+    }
+    if (request.deviceType) {
+        config.deviceType = *request.deviceType;
+        config.deviceSettings = request.deviceSettings;
+    }
+    config.json = json.recorded;
+    config.overrides = request.overrides;
+    return config;
+}
+
+bool RunController::isHardware(const QString &deviceType)
+{
+    return deviceType != QLatin1String("sim");
+}
+
+Pacing RunController::pacingFor(const QString &deviceType, const std::optional<Pacing> &asked,
+                                QString *note)
+{
+    Pacing realTime;
+    realTime.mode = Pacing::Mode::RealTime;
+    if (!isHardware(deviceType))
+        return asked ? *asked : Pacing{};
+    // A device samples on its own clock: only a simulated plant can run faster or slower.
+    if (note && asked && asked->mode != Pacing::Mode::RealTime)
+        *note =
+            tr("pacing: device %1 runs in real time (the device sets the rate)").arg(deviceType);
+    return realTime;
+}
+
+Pacing RunController::pacingOf(Pace pace)
+{
+    Pacing p;
+    switch (pace) {
+    case Pace::RealTime:
+        p.mode = Pacing::Mode::RealTime;
+        break;
+    case Pace::TenTimes:
+        p.mode = Pacing::Mode::Scaled;
+        p.factor = 10.0;
+        break;
+    case Pace::Fast:
+        p.mode = Pacing::Mode::Fast;
+        break;
+    }
+    return p;
+}
+
+std::optional<RunController::Pace> RunController::presetPace(const RunConfig &config,
+                                                             double samplePeriod)
+{
+    // A plant sampled once a second (paper-section5: k counts samples) is not watched in
+    // real time: 10x.
+    if (timeUnitFor(config, samplePeriod) != QLatin1String("s"))
+        return Pace::TenTimes;
+    return std::nullopt;
+}
+
+QString RunController::defaultRunsFolder()
+{
+    const QByteArray env = qgetenv("RIASMC_RUNS_DIR");
+    if (!env.isEmpty())
+        return QString::fromLocal8Bit(env);
+    return QSettings()
+        .value(QStringLiteral("runs/folder"),
+               QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) +
+                   QStringLiteral("/runs"))
+        .toString();
+}
+
+// --- the selected preset ---
+
+QString RunController::loadRefusal() const
+{
+    if (m_state == State::Running || m_state == State::Stopping)
+        return tr("Load preset: stop the run first (the running preset cannot change)");
+    if (m_session)
+        return tr("Load preset: disconnect the device first (it is configured from the current "
+                  "preset)");
+    return QString();
+}
+
+bool RunController::selectPreset(const QString &nameOrPath, QString *error)
+{
+    QString why = loadRefusal();
+    QJsonObject preset;
+    if (why.isEmpty()) {
+        try {
+            preset = loadPreset(nameOrPath);
+            buildRunConfig(preset); // validates
+        } catch (const ConfigError &e) {
+            why = tr("Preset %1 not loaded: %2").arg(nameOrPath, e.message);
+        }
+    }
+    if (!why.isEmpty()) {
+        if (error)
+            *error = why;
+        return false;
+    }
+    m_preset = preset;
+    m_presetName = nameOrPath;
+    return true;
+}
+
+void RunController::setStream(const QString &url, double rateHz)
+{
+    m_streamUrl = url.trimmed();
+    m_streamRateHz = rateHz;
+}
+
+// --- the state machine ---
+
+bool RunController::loopRunning() const
+{
+    return m_session && m_started && m_session->running();
+}
+
+bool RunController::eStopLatched() const
+{
+    return m_session && m_started && m_session->engine().eStopLatched();
+}
+
+QString RunController::stateText() const
+{
+    switch (m_state) {
+    case State::Idle:
+        return tr("IDLE — no device");
+    case State::Connected:
+        return tr("CONNECTED — outputs safe");
+    case State::Running:
+        if (eStopLatched())
+            return tr("E-STOP — safe output held");
+        return tr("RUNNING");
+    case State::Stopping:
+        return tr("STOPPING…");
+    case State::Stopped:
+        return tr("STOPPED — outputs safe");
+    case State::Fault:
+        return tr("FAULT — stopped, outputs safe");
+    }
+    return QString();
+}
+
+void RunController::say(const QString &text, bool error)
+{
+    m_message = text;
+    emit message(text, error);
+}
+
+bool RunController::refuse(const QString &why)
+{
+    say(why, true);
+    return false;
+}
+
+void RunController::setState(State state)
+{
+    m_state = state;
+    emit stateChanged(state);
+}
+
+QString RunController::startRefusal(const RunRequest &request) const
+{
+    if (m_state == State::Running || m_state == State::Stopping)
+        return tr("Start refused: a run is on (stop it first)");
+    if (!request.invalidField.isEmpty())
+        return tr("Start refused: %1. Correct the field or Revert.").arg(request.invalidField);
+    if (request.unappliedEdits)
+        return tr("Start refused: the parameter editor has edits not applied. Apply or Revert "
+                  "them first (the run would not use them).");
+    if (!request.plantProblem.isEmpty())
+        return tr("Start refused: %1").arg(request.plantProblem);
+    try {
+        compose(request);
+    } catch (const ConfigError &e) {
+        return tr("Start refused: %1").arg(e.message);
+    }
+    return QString();
+}
+
+QString RunController::newRunPath() const
+{
+    const QString base = QFileInfo(m_presetName).completeBaseName();
+    return QDir(m_runsFolder)
+        .filePath(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz")) +
+                  QLatin1Char('_') + (base.isEmpty() ? QStringLiteral("run") : base) +
+                  QStringLiteral(".csv"));
+}
+
+QString RunController::eventsPath() const
+{
+    return QString::fromStdString(Recorder::sidecarPath(m_csvPath.toStdString(), ".events.csv"));
+}
+
+QString RunController::metadataPath() const
+{
+    return QString::fromStdString(Recorder::sidecarPath(m_csvPath.toStdString(), ".meta.json"));
+}
+
+bool RunController::connectDevice(const RunRequest &request)
+{
+    if (m_session && !m_started)
+        return true; // already connected
+    if (m_state == State::Running || m_state == State::Stopping)
+        return refuse(tr("Connect: stop the run first"));
+    if (!request.plantProblem.isEmpty()) {
+        emit deviceError(request.plantProblem);
+        return refuse(request.plantProblem);
+    }
+    RunConfig config;
+    try {
+        config = compose(request);
+    } catch (const ConfigError &e) {
+        return refuse(e.message);
+    }
+    SessionOptions options;
+    QString note;
+    options.pacing = pacingFor(config.deviceType, pacingOf(m_pace), &note);
+    if (m_policy.recordInRunsFolder) {
+        if (!QDir().mkpath(m_runsFolder))
+            return refuse(tr("runs folder %1 cannot be created").arg(m_runsFolder));
+        options.csvPath = newRunPath();
+    }
+    options.extraEventChannel = true;
+    options.streamUrl = m_streamUrl;
+    options.streamRateHz = m_streamRateHz;
+    if (!open(config, options))
+        return false;
+    if (!note.isEmpty())
+        emit logLine(note);
+    return true;
+}
+
+bool RunController::open(const RunConfig &config, const SessionOptions &options)
+{
+    if (m_session && !m_started)
+        return refuse(tr("Connect: a device is connected already (disconnect first)"));
+    if (m_state == State::Running || m_state == State::Stopping)
+        return refuse(tr("Connect: stop the run first"));
+    m_session.reset();
+    QString error;
+    RunSession::Failure failure = RunSession::Failure::None;
+    m_session = RunSession::create(config, options, &error, &failure);
+    if (!m_session) {
+        m_end = RunEnd{};
+        m_end.outcome.end = LoopOutcome::End::Fault;
+        m_end.outcome.message = error.toStdString();
+        emit deviceError(error);
+        say(error, true);
+        setState(failure == RunSession::Failure::Fault ? State::Fault : State::Idle);
+        return false;
+    }
+    m_started = false;
+    m_config = config;
+    m_connectedPreset = config.json;
+    m_csvPath = options.csvPath;
+    m_metrics = MetricsAccumulator(m_session->samplePeriod(), config.metricsFromS);
+    m_stats = RunStats{};
+    m_stats.lastU = m_session->deviceInfo().safeOutput;
+    m_end = RunEnd{};
+    emit deviceError(QString());
+    emit sessionOpened();
+    for (const QString &w : config.warnings)
+        emit logLine(tr("warning: %1").arg(w));
+    if (!options.streamUrl.isEmpty())
+        emit logLine(tr("live stream: every sample at %1 Hz as JSON to %2")
+                         .arg(options.streamRateHz)
+                         .arg(options.streamUrl));
+    say(tr("Connected: %1 (%2 Hz).")
+                .arg(QString::fromStdString(m_session->deviceInfo().displayName))
+                .arg(1.0 / m_session->samplePeriod(), 0, 'g', 4) +
+            (m_csvPath.isEmpty() ? QString()
+                                 : tr(" Recording to %1").arg(QFileInfo(m_csvPath).fileName())),
+        false);
+    setState(State::Connected);
+    return true;
+}
+
+bool RunController::disconnectDevice()
+{
+    if (m_state == State::Running || m_state == State::Stopping)
+        return refuse(tr("Disconnect: stop the run first"));
+    if (!m_session)
+        return false;
+    const bool unused = !m_started;
+    m_session->finish(nullptr);
+    m_session.reset();
+    if (unused && !m_csvPath.isEmpty()) { // nothing was recorded: leave no empty files behind
+        QFile::remove(m_csvPath);
+        QFile::remove(eventsPath());
+        QFile::remove(metadataPath());
+        m_csvPath.clear();
+    }
+    m_started = false;
+    say(tr("Disconnected."), false);
+    setState(State::Idle);
+    return true;
+}
+
+bool RunController::start(const RunRequest &request)
+{
+    if (const QString why = startRefusal(request); !why.isEmpty())
+        return refuse(why);
+    // Connected from another set (parameters applied since): configure the device afresh, so
+    // that the run is what the screen shows.
+    if (m_session && !m_started && compose(request).json != m_connectedPreset)
+        disconnectDevice();
+    if (!connectDevice(request))
+        return false;
+    return start();
+}
+
+bool RunController::start()
+{
+    if (m_state == State::Running || m_state == State::Stopping)
+        return refuse(tr("Start refused: a run is on (stop it first)"));
+    if (!m_session || m_started)
+        return refuse(tr("Start refused: no device is connected"));
+    QString error;
+    placeOwnerThread(true); // the loop's threads may run anywhere
+    const bool ok = m_session->start(&error);
+    placeOwnerThread(false);
+    if (!ok) {
+        m_session.reset();
+        m_end = RunEnd{};
+        m_end.outcome.end = LoopOutcome::End::Fault;
+        m_end.outcome.message = error.toStdString();
+        placeOwnerThread(true);
+        emit deviceError(error);
+        say(error, true);
+        setState(State::Fault);
+        return false;
+    }
+    m_started = true;
+    m_end.realtimeStatus = QString::fromStdString(m_session->engine().realtimeStatus());
+    say(m_csvPath.isEmpty() ? tr("Running")
+                            : tr("Running; recording to %1").arg(QFileInfo(m_csvPath).fileName()),
+        false);
+    setState(State::Running);
+    return true;
+}
+
+bool RunController::stop(const std::string &reason)
+{
+    if (m_state != State::Running || !m_session)
+        return refuse(tr("Stop: no run is on"));
+    if (reason.empty())
+        m_session->requestStop();
+    else
+        m_session->requestStop(reason);
+    setState(State::Stopping);
+    return true;
+}
+
+bool RunController::clearFault()
+{
+    if (m_state != State::Fault || m_session)
+        return false;
+    setState(State::Idle);
+    return true;
+}
+
+void RunController::eStop()
+{
+    if (loopRunning()) {
+        m_session->engine().eStop();
+        say(tr("E-STOP: the safe output is held; the run goes on recording. Reset "
+               "E-STOP to resume control, or Stop."),
+            true);
+    } else {
+        say(tr("E-STOP: no run is active; the outputs are at their safe value."), true);
+    }
+    emit stateChanged(m_state);
+}
+
+bool RunController::resetEStop()
+{
+    if (!eStopLatched())
+        return refuse(tr("Reset E-STOP: no E-STOP is latched"));
+    m_session->engine().resetEStop();
+    say(tr("E-STOP reset: the controller drives the output again."), false);
+    emit stateChanged(m_state);
+    return true;
+}
+
+bool RunController::canResetEstimator() const
+{
+    return m_state == State::Running && m_session && m_started && m_session->riasmc();
+}
+
+bool RunController::resetEstimator()
+{
+    if (!canResetEstimator())
+        return refuse(tr("Reset estimator: no RIASMC run is on"));
+    m_session->engine().requestEstimatorReset();
+    return true;
+}
+
+std::optional<QString> RunController::submitParams(const RiasmcParams &params)
+{
+    if (!(m_session && m_started && m_state == State::Running))
+        return std::nullopt; // the next run's: applied at Start
+    if (!m_session->riasmc())
+        return tr("the running controller is not RIASMC");
+    if (const std::optional<ParamError> e = m_session->engine().submitParams(params))
+        return QString::fromStdString(e->message());
+    return std::nullopt;
+}
+
+void RunController::take(const Sample &s)
+{
+    m_metrics.add(s);
+    m_stats.lastU = s.u;
+    ++m_stats.samples;
+    if (s.flags & kFlagStaleInput)
+        ++m_stats.staleCycles;
+    m_stats.computeMaxUs = std::max(m_stats.computeMaxUs, s.computeUs);
+    if (m_sampleSink)
+        m_sampleSink(s);
+}
+
+void RunController::drainEvents()
+{
+    Engine::EventChannel *channel = m_session ? m_session->extraEvents() : nullptr;
+    if (!channel)
+        return;
+    EngineEvent ev;
+    while (channel->pop(ev))
+        if (m_eventSink)
+            m_eventSink(ev);
+}
+
+int RunController::poll()
+{
+    if (!m_session || !m_started)
+        return 0;
+    auto onSample = [this](const Sample &s) { take(s); };
+    int n = m_session->poll(onSample);
+    drainEvents();
+    if (!m_session->running() && m_session->engine().finished()) {
+        n += m_session->poll(onSample);
+        closeSession();
+    }
+    return n;
+}
+
+void RunController::closeSession()
+{
+    if (!m_session)
+        return;
+    RunEnd end;
+    end.realtimeStatus = m_end.realtimeStatus;
+    end.outcome = m_session->finish(&end.warnings);
+    // The loop has ended: its counters may be read now.
+    m_session->poll([this](const Sample &s) { take(s); });
+    drainEvents();
+    end.deviceStats = m_session->device().stats();
+    end.deviceNotice = QString::fromStdString(m_session->device().lastNotice());
+    end.latency = m_session->engine().latency();
+    end.recordedRows = m_session->recordedRows();
+    end.unrecordedSamples = m_session->unrecordedSamples();
+    end.droppedSamples = m_session->droppedSamples();
+    end.recordPath = m_session->recordPath();
+    if (const SampleStream *stream = m_session->stream()) {
+        end.streamed = true;
+        end.streamSent = stream->sent();
+        end.streamDropped = stream->dropped();
+    }
+    m_stats.latency = end.latency;
+    m_stats.droppedSamples = end.droppedSamples;
+    m_stats.metrics = m_metrics.result();
+    m_end = end;
+    m_session.reset();
+    m_started = false;
+    placeOwnerThread(true);
+    emit sessionClosed();
+    for (const QString &w : end.warnings)
+        emit logLine(tr("warning: %1").arg(w));
+    const QString file = QFileInfo(m_csvPath).fileName();
+    if (end.outcome.end == LoopOutcome::End::Fault) {
+        emit deviceError(QString::fromStdString(end.outcome.message));
+        say(tr("Run ended by a fault: %1. The safe output was driven; the record so far is "
+               "kept: %2 (%3 samples).")
+                .arg(QString::fromStdString(end.outcome.message), file)
+                .arg(end.recordedRows),
+            true);
+        setState(State::Fault);
+    } else {
+        say((end.outcome.end == LoopOutcome::End::Completed ? tr("Run completed")
+                                                            : tr("Run stopped")) +
+                tr(" after %1 samples; recorded to %2").arg(end.recordedRows).arg(file),
+            false);
+        setState(State::Stopped);
+    }
+}
+
+void RunController::shutdown()
+{
+    if (!m_session)
+        return;
+    m_session->requestStop();
+    if (m_started)
+        closeSession();
+    else
+        disconnectDevice();
+}
+
+RunStats RunController::stats() const
+{
+    RunStats s = m_stats;
+    if (m_session && m_started) {
+        s.latency = m_session->engine().latency();
+        s.droppedSamples = m_session->droppedSamples();
+        s.metrics = m_metrics.result();
+    }
+    return s;
+}
+
+void RunController::placeOwnerThread(bool allCpus) const
+{
+    // While a run is on, the owner thread leaves the last CPU to the control thread: the
+    // loop's threads are started with every CPU allowed (threads inherit their creator's
+    // mask), and the owner then keeps to the others, so that the scheduler can wake the
+    // control thread where the GUI is not painting.
+    if (!m_policy.keepOffLastCpu)
+        return;
+    const int n = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+    if (n < 2 || n > CPU_SETSIZE || qEnvironmentVariableIsSet("RIASMC_GUI_NO_PIN"))
+        return;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int i = 0; i < (allCpus ? n : n - 1); ++i)
+        CPU_SET(i, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+} // namespace riasmc::app
