@@ -8,6 +8,8 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
+#include <QJsonDocument>
+#include <QMap>
 #include <QSettings>
 #include <QStandardPaths>
 #include <cmath>
@@ -165,6 +167,67 @@ RunConfig RunController::compose(const RunRequest &request, QStringList *notes)
     config.json = json.recorded;
     config.overrides = request.overrides;
     return config;
+}
+
+QList<RunController::Scenario> RunController::scenariosFor(const QJsonObject &preset,
+                                                           const QString &presetName,
+                                                           QStringList *problems)
+{
+    const QJsonValue plant =
+        preset.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type"));
+    QList<Scenario> list{{tr("as in the preset"), QString(), experimentOf(preset)}};
+    for (const auto &[name, description] : builtinPresets()) {
+        if (name == presetName)
+            continue;
+        QJsonObject other;
+        try {
+            other = loadPreset(name);
+        } catch (const ConfigError &e) {
+            if (problems)
+                *problems << e.message;
+            continue;
+        }
+        if (other.value(QStringLiteral("plant")).toObject().value(QStringLiteral("type")) != plant)
+            continue;
+        const QJsonObject experiment = experimentOf(other);
+        if (experiment != list.front().experiment)
+            list.append({tr("scenario of %1").arg(name), description, experiment});
+    }
+    return list;
+}
+
+bool RunController::savePreset(const QString &path, QJsonObject preset, QString *error)
+{
+    preset[QStringLiteral("name")] = QFileInfo(path).completeBaseName();
+    QFile f(path);
+    const QByteArray json = QJsonDocument(preset).toJson(QJsonDocument::Indented);
+    if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(json) != json.size()) {
+        if (error)
+            *error = tr("Save preset %1: %2").arg(path, f.errorString());
+        return false;
+    }
+    return true;
+}
+
+QStringList RunController::differences(const QJsonObject &before, const QJsonObject &after)
+{
+    auto byKey = [](const QJsonObject &preset) {
+        QMap<QString, QString> m;
+        for (const QString &line : flattenedParameters(preset))
+            m.insert(line.section(QStringLiteral(" = "), 0, 0),
+                     line.section(QStringLiteral(" = "), 1));
+        return m;
+    };
+    const QMap<QString, QString> from = byKey(before), to = byKey(after);
+    QStringList keys = from.keys() + to.keys();
+    keys.removeDuplicates();
+    keys.sort();
+    QStringList diff;
+    const QString none = tr("(none)");
+    for (const QString &k : keys)
+        if (from.value(k, none) != to.value(k, none))
+            diff << QStringLiteral("%1: %2 → %3").arg(k, from.value(k, none), to.value(k, none));
+    return diff;
 }
 
 bool RunController::isHardware(const QString &deviceType)

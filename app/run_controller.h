@@ -137,6 +137,20 @@ public:
     /// The controller section's RIASMC keys written from typed parameters (weights fixed
     /// or online: placed weights are their P, Q').
     static void writeRiasmc(QJsonObject &controller, const RiasmcParams &params);
+    /// A scenario the preset can run: everything that defines the experiment.
+    struct Scenario
+    {
+        QString name, description;
+        QJsonObject experiment; ///< experimentOf()
+    };
+    /// The preset's own experiment first, then those of the built-ins for the same plant
+    /// (each different one once). A built-in that does not load is refused in *problems.
+    static QList<Scenario> scenariosFor(const QJsonObject &preset, const QString &presetName,
+                                        QStringList *problems = nullptr);
+    /// Writes a preset file (named after the file); false with why.
+    static bool savePreset(const QString &path, QJsonObject preset, QString *error);
+    /// "key: before → after" for every key whose value differs (sorted; "(none)": absent).
+    static QStringList differences(const QJsonObject &before, const QJsonObject &after);
     static bool isHardware(const QString &deviceType);
     /// The pacing a device runs at: the one asked for with the simulated plant, real time
     /// for any other device (*note says so when something else was asked for).

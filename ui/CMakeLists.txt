@@ -15,6 +15,11 @@ add_library(riasmc_ui STATIC
   app_icon.cpp app_icon.h
   operator_guard.cpp operator_guard.h
   baseline_editor.cpp baseline_editor.h
+  run_panel.cpp run_panel.h
+  files_tab.cpp files_tab.h
+  nonmodal.cpp nonmodal.h
+  main_menus.cpp main_menus.h
+  plot_setup.cpp plot_setup.h
   main_window.cpp main_window.h
   gui_main.cpp gui_main.h
 )

@@ -1,26 +1,18 @@
 #pragma once
 // The main window of riasmc-tuner: the live dashboard (left), and on the right the run
-// control (state, E-STOP, start / stop / reset estimator, preset, scenario, pacing, live
+// panel (state, E-STOP, start / stop / reset estimator, preset, scenario, pacing, live
 // metrics) over three tabs: the parameter editor, the device panel and the run's files and
 // event log.
 //
-// A run is an app::RunSession, the same class the headless `run` command uses. The GUI
-// thread never waits for the control loop: a 30 ms timer (33 frames per second) drains the
-// telemetry ring and the GUI's event channel without blocking, feeds the plots and the live
-// metrics, and replots once. A stop is a request; the session is closed on the first frame
-// after the loop has ended. Every run is recorded to CSV (with its NAME.events.csv event
-// log) in the runs folder.
-//
-// While a run is on, the GUI thread keeps off the last CPU (the loop's threads are started
-// with every CPU allowed), so that its painting does not sit where the control thread wakes.
-//
-// Run states: Idle → (Connect) Connected → (Start) Running → (Stop) Stopping → Stopped, or
-// Fault when the device or the loop ended the run (safe output driven, record kept, the
-// message shown). E-STOP latches the device's safe output while the run goes on recording.
+// The window holds no run policy: an app::RunController (the class the headless `run`
+// command uses too) decides what runs, when, at which pace and where it is recorded; the
+// window hands it the forms' typed values (RunRequest), forwards the operator's actions and
+// shows its state. A 30 ms timer (33 frames per second) polls the controller without
+// blocking, feeds the plots and the live metrics, and replots once.
 //
 // Threading: GUI thread only.
 
-#include "app/run_config.h"
+#include "app/run_controller.h"
 #include "core/metrics.h"
 #include "core/params.h"
 #include "core/timing_stats.h"
@@ -30,91 +22,67 @@
 #include <QJsonObject>
 #include <QMainWindow>
 #include <QString>
-#include <functional>
-#include <memory>
 
-class QCheckBox;
-class QComboBox;
-class QLineEdit;
 class QLabel;
-class QListWidget;
-class QPushButton;
 class QSplitter;
 class QTabWidget;
 class QTimer;
-class QDoubleSpinBox;
-
-namespace riasmc::app {
-class RunSession;
-}
 
 namespace riasmc::ui {
 
 class Dashboard;
 class DevicePanel;
 class BaselineEditor;
+class FilesTab;
 class OperatorGuard;
 class ParamEditor;
+class RunPanel;
 
 class MainWindow : public QMainWindow
 {
     Q_OBJECT
 public:
-    enum class RunState
-    {
-        Idle,
-        Connected,
-        Running,
-        Stopping,
-        Stopped,
-        Fault
-    };
-    enum class PaceChoice
-    {
-        RealTime,
-        TenTimes,
-        Fast
-    };
+    using RunState = app::RunController::State;
+    using PaceChoice = app::RunController::Pace;
 
     explicit MainWindow(QWidget *parent = nullptr);
-    /// The controller type the next run uses (riasmc, riasmc-fixed, pid, flc).
-    QString controllerType() const { return m_controllerType; }
     ~MainWindow() override;
+    /// The controller type the next run uses (riasmc, pid, flc).
+    QString controllerType() const { return m_controllerType; }
 
     /// Selects a built-in preset by name, or loads a preset file (.json). False with why.
     bool selectPreset(const QString &nameOrPath, QString *error = nullptr);
-    QString presetName() const { return m_presetName; }
+    QString presetName() const { return m_run->presetName(); }
     void setPace(PaceChoice pace);
     /// Overrides the run length (scenario.duration_s); <= 0: as in the preset.
     void setDuration(double seconds);
-    /// Folder where every run is recorded (default: QSettings "runs/folder", or
-    /// $RIASMC_RUNS_DIR, or the application data folder + "/runs").
-    void setRunsFolder(const QString &folder);
-    QString runsFolder() const { return m_runsFolder; }
+    /// Folder where every run is recorded (app::RunController::defaultRunsFolder()).
+    void setRunsFolder(const QString &folder) { m_run->setRunsFolder(folder); }
+    QString runsFolder() const { return m_run->runsFolder(); }
 
     bool connectDevice();
-    void disconnectDevice();
+    void disconnectDevice() { m_run->disconnectDevice(); }
     bool startRun();
-    void stopRun();
-    void eStop();
-    void resetEStop();
-    void resetEstimator();
+    void stopRun() { m_run->stop(); }
+    void eStop() { m_run->eStop(); }
+    void resetEStop() { m_run->resetEStop(); }
+    void resetEstimator() { m_run->resetEstimator(); }
 
-    RunState state() const { return m_state; }
-    QString stateText() const;
+    RunState state() const { return m_run->state(); }
+    QString stateText() const { return m_run->stateText(); }
     /// The last error or fault message shown (empty: none).
     QString lastMessage() const { return m_message; }
     /// The current (or last) run's CSV and its event log.
-    QString runCsvPath() const { return m_csvPath; }
-    QString runEventsPath() const;
-    QString runMetadataPath() const; ///< its sidecar NAME.meta.json
-    Metrics metrics() const { return m_metrics.result(); }
+    QString runCsvPath() const { return m_run->csvPath(); }
+    QString runEventsPath() const { return m_run->eventsPath(); }
+    QString runMetadataPath() const { return m_run->metadataPath(); } ///< NAME.meta.json
+    Metrics metrics() const { return m_run->stats().metrics; }
     /// Differences of the effective preset from the selected one ("key: preset → now").
     QStringList modifications() const { return m_modifiedDiff; }
-    /// Wake-up latency of the control loop of the last finished run.
-    LatencySummary lastLatency() const { return m_lastLatency; }
-    long samplesSeen() const { return m_samplesSeen; }
-    double lastOutput() const { return m_lastU; }
+    /// Wake-up latency of the control loop of the last finished run (the engine's).
+    LatencySummary lastLatency() const { return m_run->lastEnd().latency; }
+    long samplesSeen() const { return m_run->stats().samples; }
+    double lastOutput() const { return m_run->stats().lastU; }
 
     /// Copies the last finished run's CSV (and event log beside it) to path.
     bool exportCsv(const QString &path, QString *error);
@@ -123,104 +91,72 @@ public:
     bool loadPresetFile(const QString &path, QString *error);
     bool savePresetFile(const QString &path, QString *error);
 
-    /// The effective preset: the selected one with the editor's parameters, the scenario,
-    /// duration and the device panel's backend and settings.
+    /// What the forms ask to run: the selected preset with the editor's parameters, the
+    /// scenario, duration and the device panel's backend and settings, typed.
+    app::RunRequest request() const;
+    /// The effective preset of request() (what the run records).
     QJsonObject effectivePreset() const;
 
+    app::RunController *runController() const { return m_run; }
     /// The run in progress (connected or running), else null.
-    app::RunSession *session() const { return m_session.get(); }
+    app::RunSession *session() const { return m_run->session(); }
     Dashboard *dashboard() const { return m_dashboard; }
     ParamEditor *paramEditor() const { return m_editor; }
     DevicePanel *devicePanel() const { return m_devicePanel; }
-    /// One frame: drain, update, replot (the timer calls it; tests may too).
+    /// One frame: poll, update, replot (the timer calls it; tests may too).
     void frame();
+    /// Reset estimator from the button or menu: asks first (non-modally) while a run is on.
+    void requestEstimatorReset();
+    /// File > Load preset: refused before the (non-modal) dialog opens while a device is live.
+    void loadPresetDialog();
+    void savePresetDialog();
 
 protected:
     void closeEvent(QCloseEvent *event) override;
 
 private:
     void buildUi();
-    void buildMenus();
+    void connectController();
     void applyPresetToUi();
     void onApplyRequested(const riasmc::RiasmcParams &params);
     void onPresetChosen(int index);
     void onScenarioChosen(int index);
-    /// riasmc / riasmc-fixed (the editor's weights), pid or flc: the editors that apply.
+    /// riasmc (the editor's weights), pid or flc: the editors that apply.
     void setControllerType(const QString &type);
-    /// Why Start is refused now (empty: allowed): an invalid or unapplied parameter field.
-    QString startRefusal() const;
-    /// Reset estimator from the button or menu: asks first (non-modally) while a run is on.
-    void requestEstimatorReset();
     /// "modified" beside the preset, with the differences from it on hover.
     void updateModified();
-    PlotSetup plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info,
-                           double samplePeriod) const;
     /// Plot names and units from the selected backend and plant (before any run).
     void refreshPlotSetup();
-    void drainEvents();
-    void closeSession();
-    void setState(RunState state);
+    void onSessionOpened();
+    void onSessionClosed();
     void showMessage(const QString &text, bool error);
     void updateStatus();
-    QString newRunPath() const;
     void restoreSettings();
     void saveSettings();
-    /// Why loading a preset is refused now (empty: allowed): not while a device is live.
-    QString presetLoadRefusal() const;
-    /// A non-modal file dialog; done(path) when a file is chosen (a save asks before it
-    /// replaces a file, non-modally).
-    void openFileDialog(const QString &title, const QString &folder, const QString &filter,
-                        bool save, std::function<void(const QString &)> done);
-    /// A non-modal question: onYes() when the yes button is clicked.
-    void confirm(const QString &title, const QString &text, const QString &yes,
-                 std::function<void()> onYes);
-    void showNote(const QString &title, const QString &text);
+    /// A file chosen in a non-modal dialog goes to action (its error shown).
+    void withFile(const QString &title, const QString &folder, const QString &filter, bool save,
+                  bool (MainWindow::*action)(const QString &, QString *));
 
-    // preset
-    QJsonObject m_preset; ///< as loaded (before the editor's changes)
-    QString m_presetName; ///< built-in name or file path
+    app::RunController *m_run;
     QString m_controllerType;
-    QJsonObject m_scenario;        ///< the chosen experiment (app::experimentOf)
-    QStringList m_baseline;        ///< the preset's flattened keys, as selected
-    QStringList m_modifiedDiff;    ///< "key: preset → now" lines
-    QJsonObject m_connectedPreset; ///< the effective preset the session was configured from
-    double m_duration = 0.0;       ///< override; <= 0: as in the preset
-    PaceChoice m_pace = PaceChoice::RealTime;
-    QString m_runsFolder;
-
-    // run
-    std::unique_ptr<app::RunSession> m_session;
-    RunState m_state = RunState::Idle;
-    bool m_started = false;
-    QString m_csvPath;
+    QJsonObject m_scenario;     ///< the chosen experiment (app::experimentOf)
+    QJsonObject m_baseline;     ///< the effective preset, as selected
+    QStringList m_modifiedDiff; ///< "key: preset → now" lines
+    double m_duration = 0.0;    ///< override; <= 0: as in the preset
     QString m_message;
-    MetricsAccumulator m_metrics;
-    long m_samplesSeen = 0;
-    double m_lastU = 0.0;
-    long m_staleCycles = 0, m_overruns = 0;
-    double m_latencyMax = 0.0, m_computeMax = 0.0, m_latencySum = 0.0;
-    long m_latencyCount = 0;
-    LatencySummary m_lastLatency;
+    bool m_fresh = false; ///< samples or an end since the last replot
 
-    // widgets
     OperatorGuard *m_guard;
     QTimer *m_timer;
     QSplitter *m_splitter;
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
-    QTabWidget *m_tabs;
-    QLabel *m_stateLabel, *m_messageLabel, *m_metricsLabel, *m_statusRun, *m_modifiedLabel;
-    QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,
-        *m_resetEstimatorButton;
-    QComboBox *m_presetBox, *m_scenarioBox, *m_paceBox, *m_controllerBox;
     BaselineEditor *m_baselineEditor;
-    QCheckBox *m_streamBox;
-    QLineEdit *m_streamUrl;
-    QDoubleSpinBox *m_streamRate;
-    QDoubleSpinBox *m_durationBox;
-    QListWidget *m_eventList;
-    QLabel *m_filesLabel;
+    RunPanel *m_panel;
+    FilesTab *m_files;
+    QTabWidget *m_tabs;
+    QLabel *m_statusRun;
 };
 
 } // namespace riasmc::ui
