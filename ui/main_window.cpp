@@ -276,11 +276,7 @@ void MainWindow::applyPresetToUi()
     const QJsonObject &preset = m_run->preset();
     const app::RunConfig config = app::buildRunConfig(preset); // validated by selectPreset
     m_editor->setParams(config.riasmc);
-#if RIASMC_HAVE_SMA
     m_panel->setControllerChoices(config.plantType == QLatin1String("sma"));
-#else
-    m_panel->setControllerChoices(false);
-#endif
     setControllerType(config.controllerType);
     // Scenarios (experiments: the scenario section with the plant's disturbances).
     QComboBox *scenarios = m_panel->scenarioBox();
