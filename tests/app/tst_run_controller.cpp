@@ -5,6 +5,7 @@
 #include "app/run_controller.h"
 #include "app/runner.h"
 #include "tests/common/csv_reader.h"
+#include "tests/common/tuner_process.h"
 
 #include <QDir>
 #include <QSignalSpy>
@@ -187,6 +188,24 @@ private slots:
         paper.deviceType = QStringLiteral("serial");
         QCOMPARE(timeUnitFor(paper, 1.0), QStringLiteral("s"));
         QVERIFY(!RunController::presetPace(paper, 1.0));
+    }
+
+    void theCommandLineRunsHardwareInRealTimeAndSaysSo()
+    {
+        // One rule for the CLI and the GUI: --pace fast with a device is real time (before,
+        // the CLI ran a device as fast as its reads returned), with a note.
+        if (!fakeAvailable())
+            QSKIP("the fake device plugin is not part of this build");
+        const test::ProcessResult r = test::runTuner(
+            {"run", "--preset", "paper-section5", "--set", "device.type=fake", "--set",
+             "scenario.duration_s=0.2", "--set", "scenario.steps=null", "--pace", "fast"});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY2(r.err.contains(QLatin1String("note: pacing: device fake runs in real time")),
+                 qPrintable(r.err));
+        // Paced: the timing line is there, at the device's rate.
+        QVERIFY2(r.out.contains(QLatin1String("timing: ")) &&
+                     r.out.contains(QLatin1String("(realtime)")),
+                 qPrintable(r.out));
     }
 
     // --- the selected preset ---

@@ -19,6 +19,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
+#include <QSettings>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -326,6 +327,51 @@ private slots:
         QCOMPARE(child<QLineEdit>(other.get(), "epsilon")->text(), QStringLiteral("0.45"));
         QVERIFY(!other->loadPresetFile(m_runs.filePath(QStringLiteral("none.json")), &error));
         QVERIFY(error.contains(QLatin1String("none.json")));
+    }
+
+    void aBadPresetIsSaidNotSilentlyReplaced()
+    {
+        // The last preset no longer loads: the window says so (it used to load the default
+        // without a word).
+        const QString bad = m_runs.filePath(QStringLiteral("gone-bad.json"));
+        {
+            QFile f(bad);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"name": "gone-bad", "controller": {"epsilon": 9}})");
+        }
+        QSettings().setValue(QStringLiteral("preset/last"), bad);
+        {
+            MainWindow w;
+            QCOMPARE(w.presetName(), QStringLiteral("sma-setpoint-500g"));
+            QVERIFY2(w.lastMessage().contains(QLatin1String("gone-bad.json")) &&
+                         w.lastMessage().contains(QLatin1String("controller.epsilon")) &&
+                         w.lastMessage().contains(QLatin1String("sma-setpoint-500g is loaded")),
+                     qPrintable(w.lastMessage()));
+            QVERIFY(child<QLabel>(&w, "runMessage")->text().contains(QLatin1String("gone-bad")));
+        }
+        QSettings().remove(QStringLiteral("preset/last"));
+        // A preset file that went bad after it was loaded, chosen again in the box: refused
+        // with the reason, and the box shows the preset that is loaded.
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        const QString file = m_runs.filePath(QStringLiteral("was-good.json"));
+        QString error;
+        QVERIFY2(w->savePresetFile(file, &error), qPrintable(error));
+        QVERIFY2(w->loadPresetFile(file, &error), qPrintable(error));
+        QVERIFY(w->selectPreset(QStringLiteral("sma-setpoint-500g"), &error));
+        {
+            QFile f(file);
+            QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            f.write("{not json");
+        }
+        auto *box = child<QComboBox>(w.get(), "preset");
+        const int i = box->findData(file);
+        QVERIFY(i >= 0);
+        box->setCurrentIndex(i);
+        emit box->activated(i); // as a pick in the pop-up does
+        QCOMPARE(w->presetName(), QStringLiteral("sma-setpoint-500g"));
+        QCOMPARE(box->currentData().toString(), QStringLiteral("sma-setpoint-500g"));
+        QVERIFY2(w->lastMessage().contains(QLatin1String("was-good.json")),
+                 qPrintable(w->lastMessage()));
     }
 
     void devicePanelConnectAndDisconnect()
