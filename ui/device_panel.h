@@ -4,8 +4,8 @@
 // box, a spin box, a line edit or a choice, with its unit, range and help), Connect and
 // Disconnect, and the device's state, last error, lost frames and timing.
 //
-// The panel holds no device: its owner (the main window) configures one through a
-// RunSession when the user connects, and reports state and statistics back here.
+// The panel holds no device: its owner (the main window) hands its settings to the
+// app::RunController when the user connects, and reports state and statistics back here.
 //
 // Threading: GUI thread only.
 
