@@ -1,6 +1,7 @@
 #include "app/run_controller.h"
 
 #include "app/engine/recorder.h"
+#include "app/param_json.h"
 #include "app/runner.h"
 
 #include <QDateTime>
@@ -20,14 +21,6 @@
 namespace riasmc::app {
 
 namespace {
-
-QJsonArray toArray(const Poly &p)
-{
-    QJsonArray a;
-    for (int i = 0; i < p.size(); ++i)
-        a.append(p[i]);
-    return a;
-}
 
 bool isRiasmc(const QString &type)
 {
@@ -78,15 +71,23 @@ Composition composeJson(const RunRequest &r, QStringList *notes)
         p[QStringLiteral("scenario")] = scenario;
     }
     Composition c{p, p};
-    const QString type = r.controllerType;
-    if (!type.isEmpty() && !isRiasmc(type)) {
-        QJsonObject ctrl = r.baselineController;
-        ctrl[QStringLiteral("type")] = type;
+    QJsonObject ctrl = p.value(QStringLiteral("controller")).toObject();
+    const QString presetType =
+        ctrl.value(QStringLiteral("type")).toString(QStringLiteral("riasmc"));
+    const QString type = r.controllerType.isEmpty() ? presetType : r.controllerType;
+    if (!isRiasmc(type) || !isRiasmc(presetType)) { // another controller than the preset's:
+        // validated with the preset's values of its keys (the typed ones come over them)
+        ctrl[QStringLiteral("type")] = isRiasmc(type) ? QStringLiteral("riasmc") : type;
         c.validated[QStringLiteral("controller")] = ctrl;
         c.recorded = c.validated;
-    } else if (r.riasmc) {
-        QJsonObject ctrl = p.value(QStringLiteral("controller")).toObject();
-        RunController::writeRiasmc(ctrl, *r.riasmc);
+    }
+    if (r.params) {           // recorded as they run: the typed values of the controller's table
+        if (isRiasmc(type)) { // placed weights arrive as their P, Q'
+            ctrl[QStringLiteral("type")] = QStringLiteral("riasmc");
+            ctrl.remove(QStringLiteral("placement_gamma"));
+            ctrl.remove(QStringLiteral("placement_radius"));
+        }
+        writeParams(paramTableFor(type), *r.params, ctrl);
         c.recorded[QStringLiteral("controller")] = ctrl;
     }
     return c;
@@ -111,33 +112,6 @@ RunController::~RunController()
 
 // --- composition and policy ---
 
-void RunController::writeRiasmc(QJsonObject &c, const RiasmcParams &r)
-{
-    c[QStringLiteral("type")] = QStringLiteral("riasmc");
-    c[QStringLiteral("weights")] =
-        r.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
-    c.remove(QStringLiteral("placement_gamma"));
-    c.remove(QStringLiteral("placement_radius"));
-    c[QStringLiteral("na")] = r.na;
-    c[QStringLiteral("nb")] = r.nb;
-    c[QStringLiteral("epsilon")] = r.epsilon;
-    c[QStringLiteral("chi_bar")] = r.chiBar;
-    c[QStringLiteral("gamma")] = toArray(r.gamma);
-    c[QStringLiteral("theta0")] = toArray(r.theta0);
-    c[QStringLiteral("sigma0")] = r.sigma0;
-    c[QStringLiteral("r0")] = r.r0;
-    c[QStringLiteral("p_fixed")] = toArray(r.pFixed);
-    c[QStringLiteral("q_fixed")] = toArray(r.qFixed);
-    if (std::isfinite(r.uMin))
-        c[QStringLiteral("u_min")] = r.uMin;
-    else
-        c.remove(QStringLiteral("u_min"));
-    if (std::isfinite(r.uMax))
-        c[QStringLiteral("u_max")] = r.uMax;
-    else
-        c.remove(QStringLiteral("u_max"));
-}
-
 QJsonObject RunController::composedPreset(const RunRequest &request)
 {
     try {
@@ -151,13 +125,23 @@ RunConfig RunController::compose(const RunRequest &request, QStringList *notes)
 {
     const Composition json = composeJson(request, notes);
     RunConfig config = buildRunConfig(json.validated);
-    if ((request.controllerType.isEmpty() || isRiasmc(request.controllerType)) && request.riasmc) {
-        const RiasmcParams &p = *request.riasmc;
-        if (const std::optional<ParamError> e = validate(p))
-            throw ConfigError{QString::fromStdString(e->message("controller."))};
-        config.controllerType = QStringLiteral("riasmc");
-        config.weights = p.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
-        config.riasmc = p;
+    if (request.params) {
+        // Typed: validated by the controller's own table, not parsed from JSON again.
+        auto typed = [&](const auto &table, auto &params) {
+            if (const std::optional<ParamError> e = table.validate(*request.params, params))
+                throw ConfigError{QString::fromStdString(e->message("controller."))};
+            params = table.toParams(*request.params, params);
+        };
+        if (isRiasmc(config.controllerType)) {
+            typed(riasmcParamTable(), config.riasmc);
+            config.controllerType = QStringLiteral("riasmc");
+            config.weights =
+                config.riasmc.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online");
+        } else if (config.controllerType == QLatin1String("pid")) {
+            typed(pidParamTable(), config.pid);
+        } else if (config.controllerType == QLatin1String("flc")) {
+            typed(flcParamTable(), config.flc);
+        }
         config.controllerJson = json.recorded.value(QStringLiteral("controller")).toObject();
     }
     if (request.deviceType) {
@@ -606,25 +590,29 @@ bool RunController::resetEStop()
 
 bool RunController::canResetEstimator() const
 {
-    return m_state == State::Running && m_session && m_started && m_session->riasmc();
+    return m_state == State::Running && m_session && m_started &&
+           m_session->engine().paramTable() == &riasmcParamTable();
 }
 
 bool RunController::resetEstimator()
 {
     if (!canResetEstimator())
         return refuse(tr("Reset estimator: no RIASMC run is on"));
-    m_session->engine().requestEstimatorReset();
+    if (const std::optional<std::string> refused = m_session->engine().requestEstimatorReset())
+        return refuse(QString::fromStdString(*refused));
     return true;
 }
 
-std::optional<QString> RunController::submitParams(const RiasmcParams &params)
+std::optional<QString> RunController::submitParams(const ParamTable &table,
+                                                   const ParamValues &values)
 {
     if (!(m_session && m_started && m_state == State::Running))
         return std::nullopt; // the next run's: applied at Start
-    if (!m_session->riasmc())
-        return tr("the running controller is not RIASMC");
-    if (const std::optional<ParamError> e = m_session->engine().submitParams(params))
-        return QString::fromStdString(e->message());
+    if (&table != m_session->engine().paramTable())
+        return tr("the running controller is %1")
+            .arg(QString::fromUtf8(m_session->controller().typeName()));
+    if (const std::optional<ParamError> e = m_session->engine().submitParams(values))
+        return QString::fromStdString(e->message("controller."));
     return std::nullopt;
 }
 

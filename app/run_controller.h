@@ -34,6 +34,7 @@
 #include "app/run_config.h"
 #include "app/run_session.h"
 #include "core/metrics.h"
+#include "core/param_table.h"
 #include "core/params.h"
 #include "core/timing_stats.h"
 #include "devices/device.h"
@@ -57,11 +58,11 @@ struct RunRequest
     std::optional<QJsonObject> experiment; ///< a scenario choice (experimentOf)
     double durationS = 0.0;                ///< > 0: scenario.duration_s (steps removed)
     QString controllerType;                ///< empty: the preset's; riasmc, pid, flc
-    std::optional<RiasmcParams> riasmc;    ///< the RIASMC parameters, typed (riasmc only)
-    QJsonObject baselineController;        ///< pid / flc: the controller section with their keys
-    std::optional<QString> deviceType;     ///< the backend
-    dev::Settings deviceSettings;          ///< its settings, typed (with deviceType)
-    std::optional<QJsonObject> plant;      ///< the simulated plant's section
+    /// The controller's parameters, typed: the values of its table (core/param_table.h).
+    std::optional<ParamValues> params;
+    std::optional<QString> deviceType; ///< the backend
+    dev::Settings deviceSettings;      ///< its settings, typed (with deviceType)
+    std::optional<QJsonObject> plant;  ///< the simulated plant's section
     /// Refusals from the forms: a field that does not parse (named), edits not applied.
     QString invalidField;
     QString plantProblem;
@@ -134,9 +135,6 @@ public:
     static RunConfig compose(const RunRequest &request, QStringList *notes = nullptr);
     /// The effective preset of a request (what compose() records), without validation.
     static QJsonObject composedPreset(const RunRequest &request);
-    /// The controller section's RIASMC keys written from typed parameters (weights fixed
-    /// or online: placed weights are their P, Q').
-    static void writeRiasmc(QJsonObject &controller, const RiasmcParams &params);
     /// A scenario the preset can run: everything that defines the experiment.
     struct Scenario
     {
@@ -211,7 +209,8 @@ public:
     bool canResetEstimator() const;
     bool resetEstimator();
     /// A parameter change: to the running loop when a run is on. A refusal's reason, or none.
-    std::optional<QString> submitParams(const RiasmcParams &params);
+    /// (table: the editor's; refused when another controller runs.)
+    std::optional<QString> submitParams(const ParamTable &table, const ParamValues &values);
     /// Hands new samples and events to the sinks; closes the session once the loop has
     /// ended (-> Stopped or Fault). Returns the number of samples handed on.
     int poll();

@@ -11,7 +11,6 @@ add_library(riasmc_ui STATIC
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h
   operator_guard.cpp operator_guard.h
-  baseline_editor.cpp baseline_editor.h
   run_panel.cpp run_panel.h
   files_tab.cpp files_tab.h
   nonmodal.cpp nonmodal.h

@@ -52,7 +52,7 @@ EventView describeEvent(const EngineEvent &ev)
     switch (ev.kind) {
     case EngineEvent::Kind::ParamsApplied:
     case EngineEvent::Kind::ParamsRefused: {
-        const auto changes = Recorder::diffParams(ev.before, ev.after);
+        const auto changes = Recorder::diffParams(ev);
         QStringList keys, details;
         for (const auto &c : changes) {
             keys << shortKey(c[0]);

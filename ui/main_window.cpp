@@ -1,9 +1,9 @@
 #include "ui/main_window.h"
 
+#include "app/param_json.h"
 #include "app/runner.h"
 #include "devices/plugin_loader.h"
 #include "ui/app_icon.h"
-#include "ui/baseline_editor.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
 #include "ui/files_tab.h"
@@ -79,7 +79,9 @@ void MainWindow::buildUi()
     m_devicePanel = new DevicePanel;
     m_panel = new RunPanel;
     m_files = new FilesTab;
-    m_baselineEditor = new BaselineEditor;
+    m_baselineEditor = new ParamEditor;
+    m_baselineEditor->setTable(app::paramTableFor(QStringLiteral("pid"))); // no RIASMC names
+    m_baselineEditor->hide();
 
     auto scrolled = [](QWidget *w) {
         auto *area = new QScrollArea;
@@ -93,7 +95,7 @@ void MainWindow::buildUi()
     auto *paramsTab = new QWidget;
     auto *paramsLayout = new QVBoxLayout(paramsTab);
     paramsLayout->setContentsMargins(0, 0, 0, 0);
-    paramsLayout->addWidget(m_baselineEditor);
+    paramsLayout->addWidget(m_baselineEditor, 1);
     paramsLayout->addWidget(m_editor, 1); // scrolls its fields, keeps Apply in view
     m_tabs->addTab(paramsTab, tr("Parameters"));
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
@@ -119,7 +121,9 @@ void MainWindow::buildUi()
     connect(m_panel->resetEStopButton(), &QPushButton::clicked, this, &MainWindow::resetEStop);
     connect(m_panel->resetEstimatorButton(), &QPushButton::clicked, this,
             &MainWindow::requestEstimatorReset);
-    connect(m_editor, &ParamEditor::applyRequested, this, &MainWindow::onApplyRequested);
+    for (ParamEditor *editor : {m_editor, m_baselineEditor})
+        connect(editor, &ParamEditor::applyRequested, this,
+                [this, editor](const ParamValues &v) { onApplyRequested(editor, v); });
     connect(m_panel->presetBox(), qOverload<int>(&QComboBox::activated), this,
             &MainWindow::onPresetChosen);
     connect(m_panel->scenarioBox(), qOverload<int>(&QComboBox::currentIndexChanged), this,
@@ -311,8 +315,10 @@ void MainWindow::setControllerType(const QString &type)
     m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply; its "
                                      "own are above.")
                                       .arg(type));
-    m_baselineEditor->setController(riasmc ? QString() : type,
-                                    m_run->preset().value(QStringLiteral("controller")).toObject());
+    m_baselineEditor->setVisible(!riasmc);
+    if (!riasmc)
+        m_baselineEditor->setController(
+            type, m_run->preset().value(QStringLiteral("controller")).toObject());
 }
 
 app::RunRequest MainWindow::request() const
@@ -322,16 +328,11 @@ app::RunRequest MainWindow::request() const
     r.experiment = m_scenario;
     r.durationS = m_duration;
     r.controllerType = m_controllerType;
-    if (isRiasmc(m_controllerType)) {
-        r.riasmc = m_editor->applied(); // typed: what the editor validated and applied
-        r.invalidField = m_editor->reason();
-        r.unappliedEdits = m_editor->canApply();
-    } else {
-        r.baselineController = r.preset.value(QStringLiteral("controller")).toObject();
-        QString why;
-        if (!m_baselineEditor->apply(r.baselineController, &why))
-            r.invalidField = why;
-    }
+    // Typed: the values the controller's editor validated and applied.
+    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+    r.params = editor->appliedValues();
+    r.invalidField = editor->reason();
+    r.unappliedEdits = editor->canApply();
     const QString backend = m_devicePanel->backend();
     if (backend.isEmpty())
         return r;
@@ -432,13 +433,13 @@ bool MainWindow::startRun()
     return m_run->start(request());
 }
 
-void MainWindow::onApplyRequested(const RiasmcParams &params)
+void MainWindow::onApplyRequested(ParamEditor *editor, const ParamValues &values)
 {
-    if (const std::optional<QString> refused = m_run->submitParams(params)) {
-        m_editor->showRefusal(*refused);
+    if (const std::optional<QString> refused = m_run->submitParams(editor->table(), values)) {
+        editor->showRefusal(*refused);
         return;
     }
-    m_editor->markApplied(params);
+    editor->markApplied(values);
     updateModified();
 }
 
@@ -485,7 +486,6 @@ void MainWindow::showMessage(const QString &text, bool error)
 void MainWindow::updateStatus()
 {
     m_panel->showState(*m_run, stateText());
-    m_baselineEditor->setEnabled(!session() && state() != RunState::Stopping);
     const bool running = m_run->hasRun();
     if (!running)
         updateModified(); // the forms may have changed (not while a run is drawn)

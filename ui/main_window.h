@@ -32,7 +32,6 @@ namespace riasmc::ui {
 
 class Dashboard;
 class DevicePanel;
-class BaselineEditor;
 class FilesTab;
 class OperatorGuard;
 class ParamEditor;
@@ -118,7 +117,7 @@ private:
     void buildUi();
     void connectController();
     void applyPresetToUi();
-    void onApplyRequested(const riasmc::RiasmcParams &params);
+    void onApplyRequested(ParamEditor *editor, const riasmc::ParamValues &values);
     void onPresetChosen(int index);
     void onScenarioChosen(int index);
     /// riasmc (the editor's weights), pid or flc: the editors that apply.
@@ -152,7 +151,7 @@ private:
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
-    BaselineEditor *m_baselineEditor;
+    ParamEditor *m_baselineEditor; ///< the PID's or the FLC's table
     RunPanel *m_panel;
     FilesTab *m_files;
     QTabWidget *m_tabs;

@@ -4,6 +4,7 @@
 // placement. Real runs of the simulated plant and of the fake device plugin.
 #include "app/run_controller.h"
 #include "app/runner.h"
+#include "core/pid_controller.h"
 #include "tests/common/csv_reader.h"
 #include "tests/common/tuner_process.h"
 
@@ -98,7 +99,7 @@ private slots:
         RiasmcParams p = buildRunConfig(r.preset).riasmc;
         p.epsilon = 0.3;
         p.fixedWeights = true;
-        r.riasmc = p;
+        r.params = riasmcParamTable().values(p);
         const RunConfig c = RunController::compose(r);
         QCOMPARE(c.riasmc.epsilon, 0.3);
         QVERIFY(c.riasmc.fixedWeights);
@@ -116,7 +117,7 @@ private slots:
         RunRequest r = requestFor(QStringLiteral("paper-section5"));
         RiasmcParams p;
         p.epsilon = 2.5;
-        r.riasmc = p;
+        r.params = riasmcParamTable().values(p);
         try {
             RunController::compose(r);
             QFAIL("an epsilon of 2.5 was accepted");
@@ -135,7 +136,7 @@ private slots:
         r.durationS = 12.0;
         const RunConfig c = RunController::compose(r);
         QCOMPARE(c.riasmc.epsilon, 0.7);
-        QCOMPARE(c.noiseStd, 0.0);
+        QCOMPARE(c.plant.section5.noiseStd, 0.0);
         QCOMPARE(c.durationS, 12.0);
         QVERIFY(
             !c.json.value(QStringLiteral("scenario")).toObject().contains(QStringLiteral("steps")));
@@ -303,11 +304,11 @@ private slots:
         RunRequest changed = request(*c);
         RiasmcParams p = buildRunConfig(changed.preset).riasmc;
         p.epsilon = 0.4;
-        changed.riasmc = p;
+        changed.params = riasmcParamTable().values(p);
         QTest::qWait(2);
         QVERIFY2(c->start(changed), qPrintable(c->lastMessage()));
         QCOMPARE(c->state(), State::Running);
-        QCOMPARE(c->session()->engine().currentParams().epsilon, 0.4);
+        QCOMPARE(riasmcParamTable().toParams(c->session()->engine().currentParams()).epsilon, 0.4);
         QVERIFY(c->csvPath() != connectedFile);
         QVERIFY(!QFile::exists(connectedFile)); // the unused connection left nothing
         c->shutdown();
@@ -362,9 +363,10 @@ private slots:
         QVERIFY(refused(c->connectDevice(request(*c)), "stop the run first"));
         QVERIFY(refused(c->disconnectDevice(), "stop the run first"));
         QVERIFY(refused(c->resetEStop(), "no E-STOP is latched"));
-        RiasmcParams bad = c->session()->engine().currentParams();
+        RiasmcParams bad = riasmcParamTable().toParams(c->session()->engine().currentParams());
         bad.epsilon = 3.0;
-        const std::optional<QString> why = c->submitParams(bad);
+        const std::optional<QString> why =
+            c->submitParams(riasmcParamTable(), riasmcParamTable().values(bad));
         QVERIFY(why && why->contains(QLatin1String("epsilon")));
         QVERIFY(c->canResetEstimator());
         QVERIFY(c->resetEstimator());
@@ -373,21 +375,30 @@ private slots:
         QVERIFY(refused(c->start(request(*c)), "a run is on"));
         QVERIFY(pollUntil(*c, State::Stopped));
         // The screen's parameters are the next run's when no run is on.
-        QVERIFY(!c->submitParams(bad)); // validated by the editor and at Start
+        // validated by the editor and at Start
+        QVERIFY(!c->submitParams(riasmcParamTable(), riasmcParamTable().values(bad)));
     }
 
-    void baselineControllerCannotTakeRiasmcParameters()
+    void aBaselineRunsItsTypedParametersAndRefusesRiasmcOnes()
     {
         auto c = make(QStringLiteral("sma-setpoint-500g"), RunController::Pace::TenTimes);
         RunRequest r = request(*c);
         r.controllerType = QStringLiteral("pid");
-        r.baselineController = r.preset.value(QStringLiteral("controller")).toObject();
+        PidParams pid = buildRunConfig(r.preset).pid;
+        pid.kp *= 0.5; // typed, and recorded as it runs
+        r.params = pidParamTable().values(pid);
         QVERIFY2(c->start(r), qPrintable(c->lastMessage()));
         QCOMPARE(c->config().controllerType, QStringLiteral("pid"));
+        QCOMPARE(c->config().pid.kp, pid.kp);
+        QCOMPARE(valueAt(c->config().json, QStringLiteral("controller.pid.kp")).toDouble(), pid.kp);
         QVERIFY(!c->canResetEstimator());
         QVERIFY(!c->resetEstimator());
-        const std::optional<QString> why = c->submitParams(RiasmcParams{});
-        QVERIFY(why && why->contains(QLatin1String("not RIASMC")));
+        const std::optional<QString> why =
+            c->submitParams(riasmcParamTable(), riasmcParamTable().defaults());
+        QVERIFY2(why && why->contains(QLatin1String("the running controller is")),
+                 qPrintable(why.value_or(QString())));
+        // Its own table reaches the loop (the baselines are tunable live).
+        QVERIFY(!c->submitParams(pidParamTable(), pidParamTable().values(pid)));
         c->shutdown();
         QCOMPARE(c->state(), State::Stopped);
     }
