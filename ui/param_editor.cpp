@@ -376,8 +376,8 @@ void ParamEditor::writeFields(const ParamValues &v)
             break;
         case ParamKind::Number: {
             const double x = v.number(i);
-            static_cast<QLineEdit *>(row.field)->setText(
-                std::isinf(x) && spec.allowInfinite ? QString() : num(x));
+            static_cast<QLineEdit *>(row.field)
+                ->setText(std::isinf(x) && spec.allowInfinite ? QString() : num(x));
             break;
         }
         case ParamKind::List: {
@@ -603,8 +603,8 @@ void ParamEditor::onPolesEdited(int i)
     QString why;
     Poly g;
     if (!parseComplexList(row.poles->text(), poles, &why) || !polyFromPoles(poles, g, &why)) {
-        row.polesError =
-            tr("%1 poles: %2").arg(QString::fromStdString(m_table->spec(i).label), why);
+        row.polesError = tr("%1 poles: %2")
+                             .arg(QString::fromStdString(m_table->spec(i).label), why);
     } else {
         row.polesError.clear();
         static_cast<QLineEdit *>(row.field)->setText(formatList(g));

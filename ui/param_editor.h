@@ -105,10 +105,10 @@ signals:
 private:
     struct Row
     {
-        QWidget *field = nullptr;   ///< spin box, line edit (coefficients) or combo box
-        QLineEdit *poles = nullptr; ///< polynomial rows
-        QLabel *roots = nullptr;    ///< polynomial rows
-        QString polesError;         ///< the poles field does not parse / is not real
+        QWidget *field = nullptr;    ///< spin box, line edit (coefficients) or combo box
+        QLineEdit *poles = nullptr;  ///< polynomial rows
+        QLabel *roots = nullptr;     ///< polynomial rows
+        QString polesError;          ///< the poles field does not parse / is not real
     };
     void buildForm();
     void revalidate();
