@@ -6,6 +6,7 @@
 #include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
+#include "app/run_controller.h"
 #include "app/runner.h"
 #include "app/version.h"
 #include "core/cli_args.h"
@@ -136,11 +137,10 @@ int commandRun(const QStringList &args)
     RunConfig config;
     QStringList notes;
     try {
-        QJsonObject preset = loadPreset(a.preset);
-        for (const QString &s : a.sets)
-            applyOverride(preset, s, &notes);
-        config = buildRunConfig(preset);
-        config.overrides = a.sets;
+        RunRequest request;
+        request.preset = loadPreset(a.preset);
+        request.overrides = a.sets;
+        config = RunController::compose(request, &notes);
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }
@@ -156,19 +156,22 @@ int commandRun(const QStringList &args)
         return usageError(QStringLiteral("--stream-rate needs --stream udp://HOST:PORT"));
     if (a.csvComments && a.csv.isEmpty())
         return usageError(QStringLiteral("--csv-comments needs --csv FILE"));
-    Pacing pacing;
+    std::optional<Pacing> asked;
     if (!a.pace.isEmpty()) {
-        auto p = Pacing::parse(a.pace.toStdString());
-        if (!p)
+        asked = Pacing::parse(a.pace.toStdString());
+        if (!asked)
             return usageError(QStringLiteral("--pace ") + elided(a.pace) +
                               QStringLiteral(" is invalid: expected realtime, fast or a factor "
                                              "from %1 to %2 (times real time)")
                                   .arg(Pacing::kMinFactor, 0, 'g', 6)
                                   .arg(Pacing::kMaxFactor, 0, 'g', 6));
-        pacing = *p;
-    } else if (config.deviceType != QLatin1String("sim")) {
-        pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
+    // Hardware runs in real time (the device sets the rate); the simulated plant as asked
+    // (default: as fast as possible).
+    QString paceNote;
+    const Pacing pacing = RunController::pacingFor(config.deviceType, asked, &paceNote);
+    if (!paceNote.isEmpty())
+        notes << paceNote;
     checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
                       {QStringLiteral("--metrics"), a.metrics, true, {}},
                       {QStringLiteral("--plot"), a.plot, false, {}}}); // refusal: exit 2
@@ -427,7 +430,9 @@ QString helpText()
         "old layout)\n"
         "  --metrics FILE            write the metrics as JSON ('-' = standard output)\n"
         "  --plot FILE.png           render the standard plots of the run\n"
-        "  --pace realtime|fast|N    pacing of the loop (default fast for simulated plants)\n"
+        "  --pace realtime|fast|N    pacing of the simulated plant (default fast); a device "
+        "always runs\n"
+        "                            in real time\n"
         "  --stream udp://HOST:PORT  send the samples live as JSON datagrams (PlotJuggler's UDP "
         "server)\n"
         "  --stream-rate HZ          samples per second of run time in the stream (default 50)\n"

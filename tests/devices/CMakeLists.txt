@@ -32,3 +32,7 @@ set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60
 # devices/common: the one first-order test plant and the option parser of the simulators.
 riasmc_add_qtest(tst_device_common SOURCES tst_device_common.cpp LIBS riasmc_device_common
   LABELS devices TIMEOUT 30)
+
+if(TARGET tst_run_controller) # tests/app: the run controller's fault paths
+  add_dependencies(tst_run_controller riasmc_test_fake_plugin)
+endif()
