@@ -203,6 +203,27 @@ private slots:
         QVERIFY(clamped > 0);
     }
 
+    // Issue 12: the engine's slew-rate limit is a preset key (safety.slew_rate): |du| per
+    // sample stays within rate * Ts, flagged rate_limited; a negative rate exits 2.
+    void slewRateFromThePreset()
+    {
+        const QString csv = m_dir.filePath("slew.csv");
+        const Result r = tuner({"run", "--csv", csv, "--set", "safety.slew_rate=0.05"});
+        QCOMPARE(r.code, 0);
+        const test::CsvTable t = test::readCsvFile(csv);
+        QVERIFY(t.error.isEmpty());
+        int limited = 0;
+        for (int k = 1; k < t.rows.size(); ++k) {
+            QVERIFY2(std::abs(t.number(k, "u") - t.number(k - 1, "u")) <= 0.05 + 1e-12,
+                     qPrintable(QString::number(k)));
+            limited += t.rows[k][t.column("flags")].split('|').contains("rate_limited");
+        }
+        QVERIFY(limited > 0);
+        const Result bad = tuner({"run", "--set", "safety.slew_rate=-1"});
+        QCOMPARE(bad.code, 2);
+        QVERIFY2(bad.err.contains("safety.slew_rate = -1 is invalid"), qPrintable(bad.err));
+    }
+
     void metricsToStdoutAndPlot()
     {
         const QString png = m_dir.filePath("run.png");
