@@ -6,6 +6,7 @@
 #include "app/runner.h"
 
 #include <QImage>
+#include <cmath>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
