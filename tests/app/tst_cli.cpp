@@ -6,12 +6,12 @@
 #include "app/runner.h"
 
 #include <QImage>
-#include <cmath>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <cmath>
 
 using namespace riasmc;
 
