@@ -12,6 +12,7 @@ add_library(riasmc_core STATIC
   csv_format.cpp csv_format.h
   minmax_history.h
   controller.h plant.h sample.h cli_args.h
+  setting_spec.h plant_schema.cpp plant_schema.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)

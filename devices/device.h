@@ -29,41 +29,16 @@
 #include <variant>
 #include <vector>
 
+#include "core/setting_spec.h"
 #include "core/spsc_ring.h"
 
 namespace riasmc::dev {
 
-/// A settings value: bool, integer, real number or text.
-using SettingValue = std::variant<bool, long long, double, std::string>;
-using Settings = std::map<std::string, SettingValue>;
-
-/// One entry of a backend's settings schema, enough for a GUI to build a form and for the
-/// command line to validate `--set device.KEY=VALUE`.
-struct SettingSpec
-{
-    enum class Type
-    {
-        Bool,
-        Int,
-        Double,
-        String,
-        Choice
-    };
-    std::string key;   ///< e.g. "port", "baud"
-    std::string label; ///< human label
-    Type type = Type::String;
-    SettingValue defaultValue;
-    double min = 0.0; ///< Int/Double: valid range (inclusive) when hasRange
-    double max = 0.0;
-    bool hasRange = false;
-    std::vector<std::string> choices; ///< Choice: the allowed strings
-    std::string unit;
-    std::string help;
-    /// Optional check of a value of the right type and range (e.g. "not empty", "an IPv4
-    /// address"): returns "" when valid, else why not ("expected ..."). validateSettings() runs it,
-    /// so such values are refused before anything runs, as invalid input.
-    std::function<std::string(const SettingValue &)> check;
-};
+// The settings schema type is core's (core/setting_spec.h), shared with the simulated
+// plants' schemas: one type for every settings form.
+using riasmc::Settings;
+using riasmc::SettingSpec;
+using riasmc::SettingValue;
 
 struct Range
 {

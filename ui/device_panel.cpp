@@ -1,12 +1,15 @@
 #include "ui/device_panel.h"
 
 #include "devices/plugin_loader.h"
+#include "ui/plant_form.h"
+#include "ui/settings_form.h"
 
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QJsonDocument>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -26,26 +29,6 @@ QString q(const std::string &s)
     return QString::fromStdString(s);
 }
 
-/// Device settings scale what reaches the hardware: they change only by typing (no wheel,
-/// no arrow keys, no step buttons), and take effect at Connect.
-class TypedSpinBox : public QSpinBox
-{
-public:
-    TypedSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
-
-protected:
-    StepEnabled stepEnabled() const override { return StepNone; }
-};
-
-class TypedDoubleSpinBox : public QDoubleSpinBox
-{
-public:
-    TypedDoubleSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
-
-protected:
-    StepEnabled stepEnabled() const override { return StepNone; }
-};
-
 } // namespace
 
 DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
@@ -55,6 +38,34 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
     m_describe = new QLabel;
     m_describe->setWordWrap(true);
     m_formHost = new QWidget;
+    auto *hostLayout = new QVBoxLayout(m_formHost);
+    hostLayout->setContentsMargins(0, 0, 0, 0);
+    m_form = new SettingsForm(QStringLiteral("device_"));
+    // The serial ports of this machine, and the last one connected (per backend) when the
+    // preset leaves the default.
+    m_form->setFieldHook(
+        [this](const dev::SettingSpec &spec, const dev::SettingValue &value) -> QWidget * {
+            if (!isPortSetting(spec))
+                return nullptr;
+            QString text;
+            if (const std::string *v = std::get_if<std::string>(&value))
+                text = q(*v);
+            auto *c = new QComboBox;
+            c->setEditable(true);
+            for (const QSerialPortInfo &port : QSerialPortInfo::availablePorts())
+                c->addItem(port.systemLocation(),
+                           port.description().isEmpty() ? port.portName() : port.description());
+            const QString remembered = lastPort(backend());
+            const std::string *def = std::get_if<std::string>(&spec.defaultValue);
+            if (!remembered.isEmpty() && def && text == q(*def))
+                text = remembered;
+            c->setEditText(text);
+            return c;
+        });
+    m_plantForm = new PlantForm;
+    m_plantForm->setObjectName(QStringLiteral("plantForm"));
+    hostLayout->addWidget(m_form);
+    hostLayout->addWidget(m_plantForm);
     m_connect = new QPushButton(tr("Connect"));
     m_connect->setObjectName(QStringLiteral("deviceConnect"));
     m_connect->setToolTip(tr("Configure the device with these settings (outputs stay safe until "
@@ -143,133 +154,50 @@ QString DevicePanel::backend() const
 
 void DevicePanel::buildForm(const dev::Settings &values)
 {
-    delete m_formHost->layout();
-    for (QWidget *w : m_formHost->findChildren<QWidget *>(QString(), Qt::FindDirectChildrenOnly))
-        delete w;
-    m_fields.clear();
-    m_form = new QFormLayout(m_formHost);
-    m_form->setContentsMargins(0, 0, 0, 0);
     m_info = dev::DeviceInfo{};
     const dev::DeviceFactory *f = m_registry ? m_registry->factory(backend()) : nullptr;
     if (!f) {
         m_describe->clear();
+        m_form->build({}, {});
+        m_plantForm->hide();
         return;
     }
     m_info = f->describe();
     m_describe->setText(tr("%1, version %2").arg(q(m_info.displayName), q(m_info.version)));
+    // The simulated plant's section (the sim backend's plant_json) has a form of its own,
+    // from the plant's schema; every other setting is a field of the backend's form.
+    std::vector<dev::SettingSpec> specs;
+    bool plant = false;
     for (const dev::SettingSpec &spec : m_info.settings) {
-        const auto given = values.find(spec.key);
-        const dev::SettingValue value = given != values.end() ? given->second : spec.defaultValue;
-        QWidget *field = nullptr;
-        switch (spec.type) {
-        case dev::SettingSpec::Type::Bool: {
-            auto *c = new QCheckBox;
-            if (const bool *b = std::get_if<bool>(&value))
-                c->setChecked(*b);
-            field = c;
-            break;
+        if (isPlantSetting(spec)) {
+            plant = true;
+            const auto given = values.find(spec.key);
+            const std::string *json = std::get_if<std::string>(
+                given != values.end() ? &given->second : &spec.defaultValue);
+            m_plantForm->setPlant(
+                json ? QJsonDocument::fromJson(QByteArray::fromStdString(*json)).object()
+                     : QJsonObject());
+            continue;
         }
-        case dev::SettingSpec::Type::Int: {
-            auto *s = new TypedSpinBox;
-            s->setRange(spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
-                        spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
-            if (const long long *v = std::get_if<long long>(&value))
-                s->setValue(static_cast<int>(*v));
-            if (!spec.unit.empty())
-                s->setSuffix(QLatin1Char(' ') + q(spec.unit));
-            field = s;
-            break;
-        }
-        case dev::SettingSpec::Type::Double: {
-            auto *s = new TypedDoubleSpinBox;
-            s->setDecimals(6);
-            s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
-            if (const double *v = std::get_if<double>(&value))
-                s->setValue(*v);
-            else if (const long long *i = std::get_if<long long>(&value))
-                s->setValue(static_cast<double>(*i));
-            if (!spec.unit.empty())
-                s->setSuffix(QLatin1Char(' ') + q(spec.unit));
-            field = s;
-            break;
-        }
-        case dev::SettingSpec::Type::Choice: {
-            auto *c = new QComboBox;
-            for (const std::string &choice : spec.choices)
-                c->addItem(q(choice));
-            if (const std::string *v = std::get_if<std::string>(&value))
-                c->setCurrentText(q(*v));
-            field = c;
-            break;
-        }
-        case dev::SettingSpec::Type::String: {
-            QString text;
-            if (const std::string *v = std::get_if<std::string>(&value))
-                text = q(*v);
-            if (isPortSetting(spec)) {
-                // The serial ports of this machine, and the last one connected (per backend)
-                // when the preset leaves the default.
-                auto *c = new QComboBox;
-                c->setEditable(true);
-                for (const QSerialPortInfo &port : QSerialPortInfo::availablePorts())
-                    c->addItem(port.systemLocation(),
-                               port.description().isEmpty() ? port.portName() : port.description());
-                const QString remembered = lastPort(backend());
-                const std::string *def = std::get_if<std::string>(&spec.defaultValue);
-                if (!remembered.isEmpty() && def && text == q(*def))
-                    text = remembered;
-                c->setEditText(text);
-                field = c;
-                break;
-            }
-            auto *e = new QLineEdit;
-            e->setText(text);
-            e->setCursorPosition(0);
-            field = e;
-            break;
-        }
-        }
-        field->setObjectName(QStringLiteral("device_") + q(spec.key));
-        QString tip = q(spec.help);
-        if (spec.hasRange)
-            tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) +
-                   tr("valid %1 .. %2").arg(spec.min).arg(spec.max);
-        field->setToolTip(tip);
-        m_form->addRow(q(spec.label.empty() ? spec.key : spec.label), field);
-        m_fields[spec.key] = field;
+        specs.push_back(spec);
     }
+    m_plantForm->setVisible(plant);
+    m_form->build(specs, values);
 }
 
 dev::Settings DevicePanel::settings() const
 {
-    dev::Settings out;
-    for (const dev::SettingSpec &spec : m_info.settings) {
-        const auto it = m_fields.find(spec.key);
-        if (it == m_fields.end())
-            continue;
-        QWidget *w = it->second;
-        switch (spec.type) {
-        case dev::SettingSpec::Type::Bool:
-            out[spec.key] = static_cast<QCheckBox *>(w)->isChecked();
-            break;
-        case dev::SettingSpec::Type::Int:
-            out[spec.key] = static_cast<long long>(static_cast<QSpinBox *>(w)->value());
-            break;
-        case dev::SettingSpec::Type::Double:
-            out[spec.key] = static_cast<QDoubleSpinBox *>(w)->value();
-            break;
-        case dev::SettingSpec::Type::Choice:
-            out[spec.key] = static_cast<QComboBox *>(w)->currentText().toStdString();
-            break;
-        case dev::SettingSpec::Type::String:
-            if (auto *c = qobject_cast<QComboBox *>(w))
-                out[spec.key] = c->currentText().toStdString();
-            else
-                out[spec.key] = static_cast<QLineEdit *>(w)->text().toStdString();
-            break;
-        }
-    }
+    dev::Settings out = m_form->values();
+    for (const dev::SettingSpec &spec : m_info.settings)
+        if (isPlantSetting(spec))
+            out[spec.key] =
+                QJsonDocument(m_plantForm->plant()).toJson(QJsonDocument::Compact).toStdString();
     return out;
+}
+
+bool DevicePanel::isPlantSetting(const dev::SettingSpec &spec)
+{
+    return spec.type == dev::SettingSpec::Type::String && spec.key == "plant_json";
 }
 
 bool DevicePanel::isPortSetting(const dev::SettingSpec &spec)
@@ -286,7 +214,7 @@ void DevicePanel::rememberConnected()
 {
     for (const dev::SettingSpec &spec : m_info.settings)
         if (isPortSetting(spec))
-            if (const auto *c = qobject_cast<QComboBox *>(m_fields[spec.key]))
+            if (const auto *c = qobject_cast<QComboBox *>(m_form->field(spec.key)))
                 QSettings().setValue(QStringLiteral("device/%1/last_port").arg(backend()),
                                      c->currentText());
 }

@@ -1,8 +1,10 @@
 #pragma once
 // The device panel: the backends the plugins provide (and the plugins that were skipped,
-// with why), a settings form built from the selected backend's schema (SettingSpec: a check
-// box, a spin box, a line edit or a choice, with its unit, range and help), Connect and
-// Disconnect, and the device's state, last error, lost frames and timing.
+// with why), a settings form built from the selected backend's schema (SettingSpec rendered
+// by ui/settings_form.h: a check box, a spin box, a line edit or a choice, with its unit,
+// range and help), for the simulated plant the plant's form (ui/plant_form.h, from the
+// plant's schema, rendered the same way), Connect and Disconnect, and the device's state,
+// last error, lost frames and timing.
 //
 // The panel holds no device: its owner (the main window) configures one through a
 // RunSession when the user connects, and reports state and statistics back here.
@@ -16,7 +18,6 @@
 #include <map>
 
 class QComboBox;
-class QFormLayout;
 class QLabel;
 class QPushButton;
 
@@ -25,6 +26,9 @@ class PluginRegistry;
 }
 
 namespace riasmc::ui {
+
+class PlantForm;
+class SettingsForm;
 
 class DevicePanel : public QWidget
 {
@@ -58,14 +62,15 @@ signals:
 
 private:
     static bool isPortSetting(const dev::SettingSpec &spec);
+    static bool isPlantSetting(const dev::SettingSpec &spec);
     void buildForm(const dev::Settings &values);
 
     const dev::PluginRegistry *m_registry = nullptr;
     dev::DeviceInfo m_info;
     QComboBox *m_backend;
     QWidget *m_formHost;
-    QFormLayout *m_form = nullptr;
-    std::map<std::string, QWidget *> m_fields;
+    SettingsForm *m_form = nullptr;
+    PlantForm *m_plantForm = nullptr;
     QLabel *m_describe, *m_state, *m_error, *m_stats, *m_skipped;
     QPushButton *m_connect, *m_disconnect;
 };

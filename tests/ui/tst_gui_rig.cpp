@@ -228,7 +228,8 @@ class TstGuiRig : public QObject
     {
         QList<QWidget *> out;
         for (QWidget *f : w.devicePanel()->findChildren<QWidget *>())
-            if (f->objectName().startsWith(QLatin1String("device_")))
+            if (f->objectName().startsWith(QLatin1String("device_")) ||
+                f->objectName().startsWith(QLatin1String("plant_"))) // the simulated plant's form
                 out << f;
         for (QWidget *f : w.paramEditor()->findChildren<QWidget *>())
             if (qobject_cast<QAbstractSpinBox *>(f) || qobject_cast<QComboBox *>(f) ||
@@ -465,7 +466,8 @@ private slots:
         clickAt(child<QPushButton>(w.get(), "deviceConnect"));
         QCOMPARE(w->state(), MainWindow::RunState::Connected);
         for (QWidget *f : w->devicePanel()->findChildren<QWidget *>())
-            if (f->objectName().startsWith(QLatin1String("device_")))
+            if (f->objectName().startsWith(QLatin1String("device_")) ||
+                f->objectName().startsWith(QLatin1String("plant_"))) // the simulated plant's form
                 QVERIFY2(!f->isEnabled(), qPrintable(f->objectName()));
         QVERIFY(!backend->isEnabled());
     }

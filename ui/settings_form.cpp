@@ -1,0 +1,168 @@
+#include "ui/settings_form.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <algorithm>
+
+namespace riasmc::ui {
+
+namespace {
+
+QString q(const std::string &s)
+{
+    return QString::fromStdString(s);
+}
+
+/// Numbers change only by typing (no wheel, no arrow keys, no step buttons).
+class TypedSpinBox : public QSpinBox
+{
+public:
+    TypedSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
+
+class TypedDoubleSpinBox : public QDoubleSpinBox
+{
+public:
+    TypedDoubleSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+
+protected:
+    StepEnabled stepEnabled() const override { return StepNone; }
+};
+
+} // namespace
+
+SettingsForm::SettingsForm(const QString &objectPrefix, QWidget *parent)
+    : QWidget(parent), m_prefix(objectPrefix)
+{
+    m_form = new QFormLayout(this);
+    m_form->setContentsMargins(0, 0, 0, 0);
+}
+
+QWidget *SettingsForm::makeField(const SettingSpec &spec, const SettingValue &value)
+{
+    if (m_hook)
+        if (QWidget *custom = m_hook(spec, value)) {
+            if (auto *c = qobject_cast<QComboBox *>(custom))
+                connect(c, &QComboBox::currentTextChanged, this, &SettingsForm::edited);
+            return custom;
+        }
+    switch (spec.type) {
+    case SettingSpec::Type::Bool: {
+        auto *c = new QCheckBox;
+        if (const bool *b = std::get_if<bool>(&value))
+            c->setChecked(*b);
+        connect(c, &QCheckBox::toggled, this, &SettingsForm::edited);
+        return c;
+    }
+    case SettingSpec::Type::Int: {
+        auto *s = new TypedSpinBox;
+        s->setRange(spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
+                    spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
+        if (const long long *v = std::get_if<long long>(&value))
+            s->setValue(static_cast<int>(*v));
+        else if (const double *d = std::get_if<double>(&value))
+            s->setValue(static_cast<int>(*d));
+        if (!spec.unit.empty())
+            s->setSuffix(QLatin1Char(' ') + q(spec.unit));
+        connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &SettingsForm::edited);
+        return s;
+    }
+    case SettingSpec::Type::Double: {
+        auto *s = new TypedDoubleSpinBox;
+        s->setDecimals(6);
+        s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
+        if (const double *v = std::get_if<double>(&value))
+            s->setValue(*v);
+        else if (const long long *i = std::get_if<long long>(&value))
+            s->setValue(static_cast<double>(*i));
+        if (!spec.unit.empty())
+            s->setSuffix(QLatin1Char(' ') + q(spec.unit));
+        connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &SettingsForm::edited);
+        return s;
+    }
+    case SettingSpec::Type::Choice: {
+        auto *c = new QComboBox;
+        for (const std::string &choice : spec.choices)
+            c->addItem(q(choice));
+        if (const std::string *v = std::get_if<std::string>(&value))
+            c->setCurrentText(q(*v));
+        connect(c, &QComboBox::currentTextChanged, this, &SettingsForm::edited);
+        return c;
+    }
+    case SettingSpec::Type::String:
+        break;
+    }
+    auto *e = new QLineEdit;
+    if (const std::string *v = std::get_if<std::string>(&value))
+        e->setText(q(*v));
+    e->setCursorPosition(0);
+    connect(e, &QLineEdit::textEdited, this, &SettingsForm::edited);
+    return e;
+}
+
+void SettingsForm::build(const std::vector<SettingSpec> &specs, const Settings &values)
+{
+    while (m_form->rowCount() > 0)
+        m_form->removeRow(0); // deletes the rows' widgets
+    m_fields.clear();
+    m_specs = specs;
+    for (const SettingSpec &spec : m_specs) {
+        const auto given = values.find(spec.key);
+        const SettingValue value = given != values.end() ? given->second : spec.defaultValue;
+        QWidget *field = makeField(spec, value);
+        field->setObjectName(m_prefix + q(spec.key));
+        QString tip = q(spec.help);
+        if (spec.hasRange)
+            tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) +
+                   tr("valid %1 .. %2").arg(spec.min).arg(spec.max);
+        field->setToolTip(tip);
+        m_form->addRow(q(spec.label.empty() ? spec.key : spec.label), field);
+        m_fields[spec.key] = field;
+    }
+}
+
+QWidget *SettingsForm::field(const std::string &key) const
+{
+    const auto it = m_fields.find(key);
+    return it == m_fields.end() ? nullptr : it->second;
+}
+
+Settings SettingsForm::values() const
+{
+    Settings out;
+    for (const SettingSpec &spec : m_specs) {
+        QWidget *w = field(spec.key);
+        if (!w)
+            continue;
+        switch (spec.type) {
+        case SettingSpec::Type::Bool:
+            out[spec.key] = static_cast<QCheckBox *>(w)->isChecked();
+            break;
+        case SettingSpec::Type::Int:
+            out[spec.key] = static_cast<long long>(static_cast<QSpinBox *>(w)->value());
+            break;
+        case SettingSpec::Type::Double:
+            out[spec.key] = static_cast<QDoubleSpinBox *>(w)->value();
+            break;
+        case SettingSpec::Type::Choice:
+            out[spec.key] = static_cast<QComboBox *>(w)->currentText().toStdString();
+            break;
+        case SettingSpec::Type::String:
+            if (auto *c = qobject_cast<QComboBox *>(w))
+                out[spec.key] = c->currentText().toStdString();
+            else if (auto *e = qobject_cast<QLineEdit *>(w))
+                out[spec.key] = e->text().toStdString();
+            break;
+        }
+    }
+    return out;
+}
+
+} // namespace riasmc::ui
