@@ -1,6 +1,7 @@
 #include "ui/dashboard.h"
 
 #include <QChart>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -80,6 +81,14 @@ Dashboard::Dashboard(QWidget *parent)
     m_fitButton = new QPushButton(tr("Fit"));
     m_fitButton->setObjectName(QStringLiteral("fitPlots"));
     top->addWidget(m_fitButton);
+    m_rawSwitchBox = new QCheckBox(tr("raw χ, λ, s"));
+    m_rawSwitchBox->setObjectName(QStringLiteral("rawSwitchTraces"));
+    m_rawSwitchBox->setToolTip(
+        tr("χ, λ and s are plotted as moving averages over %1 s (χ's average is its duty "
+           "cycle): on a chattering loop the raw values switch every sample and fill the plot. "
+           "Check to draw the raw values too.")
+            .arg(SeriesStore::kAverageSeconds));
+    top->addWidget(m_rawSwitchBox);
     m_readout = new QLabel;
     m_readout->setObjectName(QStringLiteral("cursorReadout"));
     m_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -108,6 +117,7 @@ Dashboard::Dashboard(QWidget *parent)
             [this](int i) { setWindow(static_cast<Window>(i)); });
     connect(m_pauseButton, &QPushButton::toggled, this, &Dashboard::setPaused);
     connect(m_fitButton, &QPushButton::clicked, this, &Dashboard::fit);
+    connect(m_rawSwitchBox, &QCheckBox::toggled, this, &Dashboard::setRawSwitchTraces);
     buildPlots();
     configure(m_setup);
 }
@@ -124,7 +134,8 @@ void Dashboard::buildPlots()
     m_thetaPlot = new PlotView(tr("Parameter estimates θ̂"), QString());
     m_sigmaPlot = new PlotView(tr("Dead-zone bound σ̂ and model error |e|"), QString());
     m_zetaPlot = new PlotView(tr("Unmodelled dynamics ζ̂ and model error e"), QString());
-    m_switchPlot = new PlotView(tr("Switch χ, weight λ and sliding variable s"), QString());
+    m_switchPlot = new PlotView(
+        tr("Switch χ (duty), weight λ and sliding variable s: moving averages"), QString());
     m_plots = {m_yPlot, m_uPlot, m_thetaPlot, m_sigmaPlot, m_zetaPlot, m_switchPlot};
     const char *names[] = {"plotY", "plotU", "plotTheta", "plotSigma", "plotZeta", "plotSwitch"};
     for (int i = 0; i < m_plots.size(); ++i) {
@@ -153,11 +164,10 @@ void Dashboard::configure(const PlotSetup &setup)
     const std::size_t cap = capacityFor(setup.samplePeriod);
     if (cap != m_store.capacity())
         m_store = SeriesStore(cap);
+    m_store.setAverageSamples(SeriesStore::averageSamplesFor(setup.samplePeriod));
     m_store.clear();
     m_store.setOrders(setup.nb, setup.na);
     m_markers.clear();
-    for (PlotView *p : m_plots)
-        p->clearTraces();
 
     const QString out = unitSuffix(m_displayUnit);
     const QString in = unitSuffix(setup.inputUnit);
@@ -187,13 +197,58 @@ void Dashboard::configure(const PlotSetup &setup)
     m_zetaPlot->setValueLabel(tr("ζ̂, e") + out);
     m_switchPlot->setValueLabel(tr("χ, λ") + unitSuffix(QString()));
     m_switchPlot->setRightLabel(tr("s") + out);
+    rebuildTraces();
+    m_t0 = 0.0;
+    m_t1 = windowSeconds() > 0 ? windowSeconds() : 10.0;
+    updateReadout();
+}
+
+void Dashboard::rebuildTraces()
+{
+    for (PlotView *p : m_plots)
+        p->clearTraces();
     addLiveTraces();
     // Overlaid runs stay for comparison with the new run.
     for (std::size_t i = 0; i < m_overlays.size(); ++i)
         addOverlayTraces(m_overlays[i].store.get(), m_overlays[i].name, static_cast<int>(i));
-    m_t0 = 0.0;
-    m_t1 = windowSeconds() > 0 ? windowSeconds() : 10.0;
-    updateReadout();
+}
+
+void Dashboard::setRawSwitchTraces(bool shown)
+{
+    if (m_rawSwitch == shown)
+        return;
+    m_rawSwitch = shown;
+    if (m_rawSwitchBox->isChecked() != shown)
+        m_rawSwitchBox->setChecked(shown);
+    rebuildTraces();
+    replot();
+}
+
+void Dashboard::addSwitchTraces(const SeriesStore *store, const QString &tag, const QColor *overlay)
+{
+    using C = SeriesStore::Channel;
+    // The moving averages (χ's: its duty cycle), solid; the raw values thin and pale under
+    // them when asked for.
+    const Qt::PenStyle style = overlay ? Qt::DashDotLine : Qt::SolidLine;
+    const bool isOverlay = overlay != nullptr;
+    auto colour = [&](int i) { return overlay ? *overlay : paletteColor(i); };
+    if (m_rawSwitch) {
+        m_switchPlot->addTrace(store, C::Chi, tr("χ raw") + tag, faded(colour(4)), 1.0, false,
+                               Qt::SolidLine, isOverlay);
+        m_switchPlot->addTrace(store, C::Lambda, tr("λ raw") + tag, faded(colour(5)), 1.0, false,
+                               Qt::SolidLine, isOverlay);
+        m_switchPlot->addTrace(store, C::SlidingS, tr("s raw") + tag, faded(colour(9)), m_scale,
+                               true, Qt::SolidLine, isOverlay);
+    }
+    const int first = m_switchPlot->traceCount();
+    m_switchPlot->addTrace(store, C::ChiMean, tr("χ duty") + tag, colour(4), 1.0, false, style,
+                           isOverlay);
+    m_switchPlot->addTrace(store, C::LambdaMean, tr("λ mean") + tag, colour(5), 1.0, false, style,
+                           isOverlay);
+    m_switchPlot->addTrace(store, C::SMean, tr("s mean") + tag, colour(9), m_scale, true, style,
+                           isOverlay);
+    for (int i = first; i < first + 3; ++i)
+        m_switchPlot->setTraceWidth(i, 1.4);
 }
 
 void Dashboard::addLiveTraces()
@@ -205,9 +260,6 @@ void Dashboard::addLiveTraces()
     // The output and the input: the traces one reads first, a little bolder.
     m_yPlot->setTraceWidth(1, 1.6);
     m_uPlot->setTraceWidth(0, 1.6);
-    for (int i = 0; i < m_setup.nb + m_setup.na; ++i)
-        m_thetaPlot->setTraceWidth(i, 1.4); // smooth: cheap to draw wide
-    m_sigmaPlot->setTraceWidth(1, 1.6);
     int colour = 0;
     for (int i = 0; i < m_setup.nb; ++i)
         m_thetaPlot->addTrace(&m_store, C::Theta + i, QStringLiteral("b̂%1").arg(i + 1),
@@ -215,13 +267,14 @@ void Dashboard::addLiveTraces()
     for (int i = 0; i < m_setup.na; ++i)
         m_thetaPlot->addTrace(&m_store, C::Theta + m_setup.nb + i, QStringLiteral("â%1").arg(i + 1),
                               paletteColor(colour++));
+    for (int i = 0; i < m_setup.nb + m_setup.na; ++i)
+        m_thetaPlot->setTraceWidth(i, 1.4); // smooth: cheap to draw wide
     m_sigmaPlot->addTrace(&m_store, C::AbsE, tr("|e|"), paletteColor(7), m_scale);
     m_sigmaPlot->addTrace(&m_store, C::SigmaHat, tr("σ̂"), paletteColor(3), m_scale);
+    m_sigmaPlot->setTraceWidth(1, 1.6);
     m_zetaPlot->addTrace(&m_store, C::E, tr("e"), paletteColor(7), m_scale);
     m_zetaPlot->addTrace(&m_store, C::ZetaHat, tr("ζ̂"), paletteColor(2), m_scale);
-    m_switchPlot->addTrace(&m_store, C::Chi, tr("χ"), paletteColor(4));
-    m_switchPlot->addTrace(&m_store, C::Lambda, tr("λ"), paletteColor(5));
-    m_switchPlot->addTrace(&m_store, C::SlidingS, tr("s"), paletteColor(9), m_scale, true);
+    addSwitchTraces(&m_store, QString(), nullptr);
 }
 
 void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, int n)
@@ -246,8 +299,7 @@ void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, 
                           true);
     m_zetaPlot->addTrace(store, C::ZetaHat, tr("ζ̂") + tag, c, m_scale, false, Qt::DashDotLine,
                          true);
-    m_switchPlot->addTrace(store, C::SlidingS, tr("s") + tag, c, m_scale, true, Qt::DashDotLine,
-                           true);
+    addSwitchTraces(store, tag, &c);
 }
 
 int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store)
@@ -440,8 +492,8 @@ void Dashboard::updateReadout()
                            "<b>σ̂</b> %7%2 | <b>ζ̂</b> %8%2")
                 .arg(v(C::YRef, m_scale), ou, v(C::Y, m_scale), v(C::U), iu, v(C::E, m_scale),
                      v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
-    text += QStringLiteral(" | <b>χ</b> %1 | <b>λ</b> %2 | <b>s</b> %3%4")
-                .arg(v(C::Chi), v(C::Lambda), v(C::SlidingS, m_scale), ou);
+    text += QStringLiteral(" | <b>χ</b> %1 (duty %2) | <b>λ</b> %3 | <b>s</b> %4%5")
+                .arg(v(C::Chi), v(C::ChiMean), v(C::Lambda), v(C::SlidingS, m_scale), ou);
     for (int k = 0; k < store.nb(); ++k)
         text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
     for (int k = 0; k < store.na(); ++k)

@@ -1,6 +1,8 @@
 #pragma once
 // The live plots of a run: y with y*; u with its limits; every component of θ̂; σ̂ with |e|;
-// ζ̂ with e; χ, λ and s. The dashboard owns the data store (a bounded ring of the drained
+// ζ̂ with e; χ, λ and s as moving averages (χ's is its duty cycle: the raw values switch
+// every sample on a chattering loop and would fill the plot; "raw χ, λ, s" adds them). The
+// dashboard owns the data store (a bounded ring of the drained
 // samples, SeriesStore) and replots once per frame when its owner calls replot(), never per
 // sample. Above the plots: the time window (10 s, 60 s, all), pause / resume (recording goes
 // on while paused; zoom and pan are then free), fit, PNG export, and the cursor read-out of
@@ -19,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -73,6 +76,9 @@ public:
     Window window() const { return m_window; }
     void setPaused(bool paused);
     bool paused() const { return m_paused; }
+    /// The raw χ, λ and s traces beside their moving averages (off by default).
+    void setRawSwitchTraces(bool shown);
+    bool rawSwitchTraces() const { return m_rawSwitch; }
     /// The time range shown (while paused: the user's).
     double rangeStart() const { return m_t0; }
     double rangeEnd() const { return m_t1; }
@@ -102,6 +108,9 @@ signals:
 private:
     void buildPlots();
     void addLiveTraces();
+    /// Every plot's traces again: the live run's, then the overlaid runs'.
+    void rebuildTraces();
+    void addSwitchTraces(const SeriesStore *store, const QString &tag, const QColor *overlay);
     void addOverlayTraces(const SeriesStore *store, const QString &name, int index);
     void updateReadout();
     double windowSeconds() const; ///< 0: all
@@ -125,6 +134,8 @@ private:
     QComboBox *m_windowBox = nullptr;
     QPushButton *m_pauseButton = nullptr;
     QPushButton *m_fitButton = nullptr;
+    QCheckBox *m_rawSwitchBox = nullptr;
+    bool m_rawSwitch = false;
     QLabel *m_readout = nullptr;
     Window m_window = Window::Seconds60;
     bool m_paused = false;

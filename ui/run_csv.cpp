@@ -143,6 +143,10 @@ std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
         return fail(QStringLiteral("no samples"));
     auto store = std::make_unique<SeriesStore>(rows.size());
     store->setOrders(nb, na);
+    // The moving averages of χ, λ, s over the same span as the live plots'.
+    const double period =
+        rows.size() > 1 ? (rows.back().t - rows.front().t) / double(rows.size() - 1) : 0.0;
+    store->setAverageSamples(SeriesStore::averageSamplesFor(period));
     for (const Row &r : rows)
         store->appendRow(r.t, r.v.data());
     return store;

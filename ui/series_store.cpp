@@ -11,6 +11,61 @@ SeriesStore::SeriesStore(std::size_t capacity, std::size_t historyBuckets)
       m_blocks(m_blockCount * kChannelCount), m_history(std::max<std::size_t>(2, historyBuckets)),
       m_keepHistory(historyBuckets > 0)
 {
+    resetAverages();
+}
+
+namespace {
+constexpr int kAveragedRaw[] = {SeriesStore::Chi, SeriesStore::Lambda, SeriesStore::SlidingS};
+constexpr int kAveragedMean[] = {SeriesStore::ChiMean, SeriesStore::LambdaMean, SeriesStore::SMean};
+} // namespace
+
+int SeriesStore::meanOf(int channel)
+{
+    for (int i = 0; i < kAveraged; ++i)
+        if (kAveragedRaw[i] == channel)
+            return kAveragedMean[i];
+    return -1;
+}
+
+std::size_t SeriesStore::averageSamplesFor(double samplePeriod)
+{
+    const double n = samplePeriod > 0 && std::isfinite(samplePeriod)
+                         ? std::round(kAverageSeconds / samplePeriod)
+                         : 0.0;
+    return static_cast<std::size_t>(std::clamp(n, static_cast<double>(kMinAverageSamples), 4096.0));
+}
+
+void SeriesStore::setAverageSamples(std::size_t n)
+{
+    m_avgLength = std::max<std::size_t>(1, n);
+    resetAverages();
+}
+
+void SeriesStore::resetAverages()
+{
+    m_avgWindow.assign(kAveraged * m_avgLength, kNaN);
+    m_avgPos = 0;
+    m_avgSinceResum = 0;
+    for (int i = 0; i < kAveraged; ++i) {
+        m_avgSum[i] = 0.0;
+        m_avgCount[i] = 0;
+    }
+}
+
+double SeriesStore::averageNext(int which, double raw)
+{
+    double *window = m_avgWindow.data() + static_cast<std::size_t>(which) * m_avgLength;
+    double &slot = window[m_avgPos];
+    if (std::isfinite(slot)) { // the value leaving the window
+        m_avgSum[which] -= slot;
+        --m_avgCount[which];
+    }
+    slot = std::isfinite(raw) ? raw : kNaN;
+    if (std::isfinite(slot)) {
+        m_avgSum[which] += slot;
+        ++m_avgCount[which];
+    }
+    return m_avgCount[which] > 0 ? m_avgSum[which] / static_cast<double>(m_avgCount[which]) : kNaN;
 }
 
 void SeriesStore::clear()
@@ -19,6 +74,7 @@ void SeriesStore::clear()
     m_size = 0;
     m_appended = 0;
     m_history.clear();
+    resetAverages();
 }
 
 void SeriesStore::append(const Sample &s)
@@ -43,8 +99,27 @@ void SeriesStore::append(const Sample &s)
     appendRow(s.t, v);
 }
 
-void SeriesStore::appendRow(double t, const double *values)
+void SeriesStore::appendRow(double t, const double *in)
 {
+    // The derived channels: the moving averages, advanced by this sample.
+    double values[kChannelCount];
+    std::copy(in, in + kChannelCount, values);
+    for (int i = 0; i < kAveraged; ++i)
+        values[kAveragedMean[i]] = averageNext(i, in[kAveragedRaw[i]]);
+    m_avgPos = m_avgPos + 1 == m_avgLength ? 0 : m_avgPos + 1;
+    // Sums of a long run drift by rounding: recompute them exactly once per window length
+    // (amortised O(1) per sample).
+    if (++m_avgSinceResum >= std::max<std::size_t>(m_avgLength, 256)) {
+        m_avgSinceResum = 0;
+        for (int i = 0; i < kAveraged; ++i) {
+            const double *window = m_avgWindow.data() + static_cast<std::size_t>(i) * m_avgLength;
+            double sum = 0.0;
+            for (std::size_t j = 0; j < m_avgLength; ++j)
+                if (std::isfinite(window[j]))
+                    sum += window[j];
+            m_avgSum[i] = sum;
+        }
+    }
     std::size_t slot;
     if (m_size < m_capacity) {
         slot = physical(m_size);

@@ -14,6 +14,13 @@
 // history's points (two per bucket: its minima at its first time, its maxima at its last)
 // then the ring's samples; times stay non-decreasing.
 //
+// Derived channels: χ, λ and s switch every sample on a chattering loop (the SMA rig's
+// 200 Hz), so their raw traces fill the plot as a solid block at any time window. ChiMean,
+// LambdaMean and SMean hold their moving averages over the last averageSamples() samples
+// (χ's mean is its duty cycle), computed here on append, so that they are decimated, kept in
+// the min/max history, paused and overlaid like every other channel. A non-finite value
+// (a controller without χ) does not count; a window with none is NaN.
+//
 // Threading: GUI thread only (plain value type, no locks).
 
 #include "core/minmax_history.h"
@@ -42,6 +49,9 @@ public:
         Chi,
         Lambda,
         SlidingS,
+        ChiMean,    ///< moving average of Chi (its duty cycle), derived
+        LambdaMean, ///< moving average of Lambda, derived
+        SMean,      ///< moving average of SlidingS, derived
         Theta,
         kChannelCount = Theta + kMaxTheta
     };
@@ -62,8 +72,22 @@ public:
     std::size_t appended() const { return m_appended; }
 
     void append(const Sample &sample);
-    /// One row: time and every channel's value (kChannelCount values, NaN if absent).
+    /// One row: time and every channel's value (kChannelCount values, NaN if absent). The
+    /// derived channels (ChiMean, LambdaMean, SMean) are computed here: their values given
+    /// are ignored.
     void appendRow(double t, const double *values);
+
+    /// Samples in the moving average of the derived channels (>= 1; 1: the raw value). Set it
+    /// before appending: a change restarts the averages.
+    void setAverageSamples(std::size_t n);
+    std::size_t averageSamples() const { return m_avgLength; }
+    /// The derived channel of a raw one (ChiMean of Chi, ...), or -1.
+    static int meanOf(int channel);
+    /// The averaging the plots use: kAverageSeconds of samples at samplePeriod, at least
+    /// kMinAverageSamples (a plant sampled once per time unit still averages a few samples).
+    static constexpr double kAverageSeconds = 0.25;
+    static constexpr std::size_t kMinAverageSamples = 5;
+    static std::size_t averageSamplesFor(double samplePeriod);
 
     /// Logical index: 0 is the oldest point kept.
     double time(std::size_t i) const
@@ -152,6 +176,16 @@ private:
     std::size_t m_blockCount;
     std::vector<BlockStat> m_blocks; ///< per block of the window, per channel
     MinMaxHistory<Row, RowMinMax> m_history;
+    /// The moving averages: the last m_avgLength raw values of each averaged channel.
+    static constexpr int kAveraged = 3;
+    void resetAverages();
+    double averageNext(int which, double raw);
+    std::size_t m_avgLength = 1;
+    std::size_t m_avgPos = 0;               ///< slot of the next value in every window
+    std::size_t m_avgSinceResum = 0;        ///< values since the sums were recomputed
+    std::vector<double> m_avgWindow;        ///< kAveraged x m_avgLength, non-finite stored as NaN
+    double m_avgSum[kAveraged] = {};        ///< sum of the finite values in each window
+    std::size_t m_avgCount[kAveraged] = {}; ///< finite values in each window
     bool m_keepHistory;
     int m_nb = 0, m_na = 0;
 };
