@@ -496,6 +496,7 @@ struct Oracle
     std::vector<std::vector<double>> todo;
     std::vector<long> todoIds;
     std::function<void(const std::vector<TuneRow> &)> progress;
+    std::function<void(int done, int batch)> evaluated;
 
     std::vector<double> fitness(const TuneRow &r) const
     {
@@ -531,8 +532,8 @@ struct Oracle
                 runner->evaluate(missing, ids, generation,
                                  variations(runner->settings(), 0, runner->settings().variations),
                                  jobs, stop, [this, n = missing.size()](int done) {
-                                     Q_UNUSED(done);
-                                     Q_UNUSED(n);
+                                     if (evaluated)
+                                         evaluated(done, static_cast<int>(n));
                                  });
             if (stop && stop->load())
                 throw Interrupted{};
@@ -608,7 +609,8 @@ std::vector<std::vector<double>> latinHypercube(int n, int d, quint64 seed)
 
 DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int jobs,
                       std::atomic<bool> *stop,
-                      const std::function<void(const std::vector<TuneRow> &rows)> &progress)
+                      const std::function<void(const std::vector<TuneRow> &rows)> &progress,
+                      const std::function<void(int done, int batch)> &evaluated)
 {
     const TuneSettings &s = runner.settings();
     auto oracle = std::make_shared<Oracle>();
@@ -616,6 +618,7 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
     oracle->jobs = jobs;
     oracle->stop = stop;
     oracle->progress = progress;
+    oracle->evaluated = evaluated;
     for (const TuneRow &r : known) {
         oracle->index[r.x] = oracle->rows.size();
         oracle->rows.push_back(r);

@@ -139,10 +139,12 @@ struct DriveResult
 };
 
 /// Replays the method over `known`; evaluates what is missing when jobs > 0 (in process), else
-/// stops at the first missing batch (plans).
+/// stops at the first missing batch (plans). progress: after each batch, every row so far;
+/// evaluated: within a batch, candidates done of the batch's size (for a progress bar).
 DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int jobs,
                       std::atomic<bool> *stop,
-                      const std::function<void(const std::vector<TuneRow> &rows)> &progress = {});
+                      const std::function<void(const std::vector<TuneRow> &rows)> &progress = {},
+                      const std::function<void(int done, int batch)> &evaluated = {});
 
 /// Indices of the rows on the Pareto front (feasible, non-dominated), by accuracy.
 std::vector<int> paretoFront(const std::vector<TuneRow> &rows);

@@ -8,3 +8,7 @@ qt_add_resources(riasmc_resources "riasmc_desktop" PREFIX "/" FILES icons/riasmc
                  riasmc-tuner.desktop)
 install(FILES riasmc-tuner.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES icons/riasmc-tuner.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+# The tuning guide, which the GUI's Tuning tab opens (with the plot it shows).
+install(FILES ${PROJECT_SOURCE_DIR}/docs/tuning-guide.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/docs/images/tuning/pareto.png
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/images/tuning)

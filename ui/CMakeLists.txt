@@ -11,6 +11,10 @@ add_library(riasmc_ui STATIC
   dashboard.cpp dashboard.h
   param_editor.cpp param_editor.h
   device_panel.cpp device_panel.h
+  settings_form.cpp settings_form.h
+  plant_form.cpp plant_form.h
+  apply_history.cpp apply_history.h
+  tuning_panel.cpp tuning_panel.h tuning_hooks.cpp
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h
   operator_guard.cpp operator_guard.h
@@ -20,3 +24,6 @@ add_library(riasmc_ui STATIC
 )
 target_include_directories(riasmc_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_ui PUBLIC riasmc_app Qt6::Widgets Qt6::Charts PRIVATE Qt6::SerialPort riasmc_warnings)
+# The Tuning tab links to docs/tuning-guide.md: installed beside the program, else (a build
+# tree) in the sources.
+target_compile_definitions(riasmc_ui PRIVATE RIASMC_DOCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}/docs")

@@ -11,6 +11,7 @@
 #include "ui/operator_guard.h"
 #include "ui/param_editor.h"
 #include "ui/run_csv.h"
+#include "ui/tuning_panel.h"
 
 #include <QAction>
 #include <QApplication>
@@ -118,6 +119,7 @@ MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
     connect(m_guard, &OperatorGuard::eStopRequested, this, &MainWindow::eStop);
     buildUi();
     m_guard->setEStopButton(m_eStopButton);
+    connectTuningPanel(*this, *m_tuningPanel);
     // Everything usable (nothing overlapping or clipped) from 1024x700 up.
     setMinimumSize(1024, 700);
     buildMenus();
@@ -342,6 +344,8 @@ void MainWindow::buildUi()
     m_tabs->addTab(paramsTab, tr("Parameters"));
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
     m_tabs->addTab(filesTab, tr("Files && events"));
+    m_tuningPanel = new TuningPanel; // the Tuning tab: its hooks in ui/tuning_hooks.cpp
+    m_tabs->addTab(m_tuningPanel, tr("Tuning"));
 
     auto *side = new QWidget;
     auto *sideLayout = new QVBoxLayout(side);
@@ -1035,6 +1039,7 @@ void MainWindow::onApplyRequested(const RiasmcParams &params)
             return;
         }
     }
+    m_tuningPanel->recordApplied(m_editor->applied(), params); // the history of applied sets
     m_editor->markApplied(params);
     updateModified();
 }

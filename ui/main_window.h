@@ -55,6 +55,7 @@ class DevicePanel;
 class BaselineEditor;
 class OperatorGuard;
 class ParamEditor;
+class TuningPanel;
 
 class MainWindow : public QMainWindow
 {
@@ -132,6 +133,7 @@ public:
     Dashboard *dashboard() const { return m_dashboard; }
     ParamEditor *paramEditor() const { return m_editor; }
     DevicePanel *devicePanel() const { return m_devicePanel; }
+    TuningPanel *tuningPanel() const { return m_tuningPanel; }
     /// One frame: drain, update, replot (the timer calls it; tests may too).
     void frame();
 
@@ -209,6 +211,7 @@ private:
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
+    TuningPanel *m_tuningPanel;
     QTabWidget *m_tabs;
     QLabel *m_stateLabel, *m_messageLabel, *m_metricsLabel, *m_statusRun, *m_modifiedLabel;
     QPushButton *m_startButton, *m_stopButton, *m_eStopButton, *m_resetEStopButton,

@@ -352,6 +352,12 @@ void ParamEditor::setParams(const RiasmcParams &params)
     revalidate();
 }
 
+void ParamEditor::loadEdit(const RiasmcParams &params)
+{
+    writeFields(params);
+    revalidate();
+}
+
 void ParamEditor::markApplied(const RiasmcParams &params)
 {
     m_applied = params;

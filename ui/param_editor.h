@@ -50,6 +50,9 @@ public:
     /// Shows params as the applied set (fields, baseline for Revert).
     void setParams(const RiasmcParams &params);
     const RiasmcParams &applied() const { return m_applied; }
+    /// Puts params into the fields as an edit, not applied (the tuning tab's "Load into
+    /// editor", undo): it reaches the run only through Apply.
+    void loadEdit(const RiasmcParams &params);
     /// The edited set if every field parses and it validates.
     std::optional<RiasmcParams> edited() const { return m_edited; }
     /// Why the edited set is refused (empty when valid).

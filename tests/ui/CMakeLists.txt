@@ -32,6 +32,7 @@ riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui 
 add_dependencies(bench_gui_latency riasmc_device_sim)
 # The bounded GUI history (issue 13) and its 8 h benchmark.
 riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+add_dependencies(tst_series_store riasmc_device_sim) # a real run of the simulated rig
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
 
 # Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
@@ -50,3 +51,17 @@ if(TARGET riasmc_device_ethercat)
   add_dependencies(tst_gui_rig riasmc_device_ethercat)
   target_compile_definitions(tst_gui_rig PRIVATE RIASMC_HAVE_ETHERCAT_PLUGIN=1)
 endif()
+
+# Issue 15 item 5: the Tuning tab (a real search, the Pareto scatter, Load into editor, undo).
+riasmc_add_qtest(tst_tuning_panel SOURCES tst_tuning_panel.cpp LIBS riasmc_ui LABELS ui TIMEOUT 400)
+target_include_directories(tst_tuning_panel PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tst_tuning_panel PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
+add_dependencies(tst_tuning_panel riasmc_device_sim)
+if(TARGET riasmc_test_fake_plugin)
+  add_dependencies(tst_tuning_panel riasmc_test_fake_plugin)
+endif()
+
+# Issue 10 item 14: the simulated plant's form from the plant's schema.
+riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
+target_include_directories(tst_plant_form PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(tst_plant_form riasmc_device_sim)

@@ -1,0 +1,349 @@
+// The Tuning tab (issue 15 item 5), driven as a user would: real mouse clicks and keys on the
+// main window's widgets (offscreen), a real search of the tuner (app/tune.h) on the simulated
+// SMA rig on its worker thread, a click on a point of the Pareto scatter, Load into editor,
+// Apply, Undo; a search refused beside a hardware device; Esc E-STOPs a run while a search
+// runs.
+#include "app/run_session.h"
+#include "app/tune.h"
+#include "core/engine.h"
+#include "ui/apply_history.h"
+#include "ui/dashboard.h"
+#include "ui/main_window.h"
+#include "ui/param_editor.h"
+#include "ui/tuning_panel.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QFile>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QTabWidget>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QToolButton>
+#include <QtTest>
+
+using namespace riasmc;
+using riasmc::ui::MainWindow;
+using riasmc::ui::TuningPanel;
+
+class TstTuningPanel : public QObject
+{
+    Q_OBJECT
+
+    QTemporaryDir m_runs;
+
+    template <typename T> static T *child(QWidget *w, const char *name)
+    {
+        T *c = w->findChild<T *>(QLatin1String(name));
+        if (!c)
+            qFatal("no child %s", name);
+        return c;
+    }
+
+    std::unique_ptr<MainWindow> makeWindow()
+    {
+        auto w = std::make_unique<MainWindow>();
+        w->setRunsFolder(m_runs.path());
+        QString error;
+        if (!w->selectPreset(QStringLiteral("sma-load-200g"), &error))
+            qFatal("preset: %s", qPrintable(error));
+        w->setPace(MainWindow::PaceChoice::TenTimes);
+        w->setDuration(600);
+        w->resize(1400, 900);
+        w->show();
+        if (!QTest::qWaitForWindowExposed(w.get()))
+            qFatal("window not exposed");
+        w->activateWindow();
+        if (!QTest::qWaitForWindowActive(w.get()))
+            qWarning("main window not active");
+        return w;
+    }
+
+    /// A left click at the widget's centre (or pos), through the window system path.
+    static void clickAt(QWidget *widget, QPoint pos = QPoint(-1, -1))
+    {
+        if (pos.x() < 0)
+            pos = widget->rect().center();
+        QWidget *top = widget->window();
+        QWindow *target = top->windowHandle();
+        const QPoint global = widget->mapToGlobal(pos);
+        QTest::mouseClick(target, Qt::LeftButton, {}, target->mapFromGlobal(global));
+        QCoreApplication::processEvents();
+    }
+
+    /// Shows the Tuning tab by clicking its tab, and a widget of it (scrolled into view).
+    static void showTuningTab(MainWindow &w)
+    {
+        auto *tabs = child<QTabWidget>(&w, "sideTabs");
+        const int index = tabs->indexOf(w.tuningPanel());
+        QVERIFY(index >= 0);
+        QTabBar *bar = tabs->tabBar();
+        clickAt(bar, bar->tabRect(index).center());
+        QCOMPARE(tabs->currentIndex(), index);
+    }
+
+    static void scrollTo(QWidget *widget)
+    {
+        for (QWidget *p = widget->parentWidget(); p; p = p->parentWidget())
+            if (auto *area = qobject_cast<QScrollArea *>(p)) {
+                area->ensureWidgetVisible(widget, 10, 10);
+                break;
+            }
+        QCoreApplication::processEvents();
+    }
+
+    static void clickButton(MainWindow &w, const char *name)
+    {
+        auto *b = child<QAbstractButton>(&w, name);
+        scrollTo(b);
+        QVERIFY2(b->isEnabled(), name);
+        clickAt(b);
+    }
+
+    /// A small real search: one scenario, one variation, a Latin hypercube of 12 points.
+    static void runSmallSearch(MainWindow &w)
+    {
+        TuningPanel *panel = w.tuningPanel();
+        showTuningTab(w);
+        panel->setScenarios({QStringLiteral("sma-load-200g")});
+        panel->setMethod(QStringLiteral("lhs"));
+        auto *budget = child<QSpinBox>(&w, "tuneBudget");
+        scrollTo(budget);
+        budget->setFocus();
+        QTest::keyClick(budget, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(budget, QStringLiteral("12"));
+        QTest::keyClick(budget, Qt::Key_Tab);
+        QCOMPARE(budget->value(), 12);
+        panel->setVariations(1);
+        QSignalSpy finished(panel, &TuningPanel::searchFinished);
+        clickButton(w, "tuneStart");
+        QVERIFY2(panel->searching() || finished.count() == 1, qPrintable(panel->statusText()));
+        QVERIFY(!child<QPushButton>(&w, "tuneStart")->isEnabled() || finished.count() == 1);
+        QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 240000);
+    }
+
+private slots:
+    void initTestCase()
+    {
+        QStandardPaths::setTestModeEnabled(true);
+        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
+        QCoreApplication::setApplicationName(QStringLiteral("tst_tuning_panel"));
+        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
+        qputenv("RIASMC_PLUGIN_PATH",
+                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        QVERIFY(m_runs.isValid());
+    }
+
+    // Start runs the tuner's own search on a worker; the progress, the scatter and the pick
+    // come from its rows; a click on a point shows its parameters and overlays its run.
+    void searchFillsTheScatterAndAClickOverlaysARun()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        runSmallSearch(*w);
+        const std::vector<app::TuneRow> &rows = panel->rows();
+        QCOMPARE(int(rows.size()), 12);
+        QCOMPARE(child<QProgressBar>(w.get(), "tuneProgress")->value(), 12);
+        QVERIFY2(panel->statusText().startsWith(QLatin1String("Done: 12 evaluations")),
+                 qPrintable(panel->statusText()));
+        int feasible = 0;
+        for (const app::TuneRow &r : rows)
+            feasible += r.feasible;
+        QVERIFY2(feasible > 0, "no feasible point in a small search of the SMA rig");
+        QCOMPARE(panel->pointSeries()->count(), feasible);
+        // The pick is selected at the end, and its run overlaid on the plots.
+        const int pick = app::pickRow(rows, QStringLiteral("knee"));
+        QCOMPARE(panel->selectedRow(), pick);
+        QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 1, 60000);
+        QCOMPARE(w->dashboard()->overlayCount(), 1);
+
+        // Click another feasible point of the scatter, where the chart draws it.
+        int other = -1;
+        for (int i = 0; i < int(rows.size()); ++i)
+            if (rows[std::size_t(i)].feasible && i != pick) {
+                other = i;
+                break;
+            }
+        if (other < 0)
+            QSKIP("only one feasible point");
+        QChartView *view = panel->chartView();
+        scrollTo(view);
+        const app::TuneRow &r = rows[std::size_t(other)];
+        const QPointF scene =
+            view->chart()->mapToPosition(QPointF(r.accuracy, r.smoothness), panel->pointSeries());
+        const QPoint at = view->mapFromScene(scene);
+        QVERIFY(view->viewport()->rect().contains(at));
+        QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
+        QCoreApplication::processEvents();
+        // Points may sit on top of each other: the one selected is at the click.
+        QVERIFY(panel->selectedRow() >= 0);
+        qInfo("%d feasible of %d; pick %d, clicked %d, selected %d", feasible, int(rows.size()),
+              pick, other, panel->selectedRow());
+        const app::TuneRow &chosen = rows[std::size_t(panel->selectedRow())];
+        QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
+        QVERIFY2(panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id + 1)),
+                 qPrintable(panel->detailsText()));
+        QVERIFY(panel->detailsText().contains(QLatin1String("epsilon")));
+        QVERIFY(panel->detailsText().contains(QLatin1String("sma-load-200g: RMSE")));
+        if (panel->selectedRow() != pick) {
+            QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 2, 60000);
+            QCOMPARE(w->dashboard()->overlayCount(), 2);
+        }
+    }
+
+    // Load into editor fills the fields, applies nothing; Apply applies it and the history
+    // records it; Undo puts the previous set back into the editor, Apply applies that.
+    void loadIntoEditorApplyAndUndo()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        runSmallSearch(*w);
+        const int pick = panel->selectedRow();
+        QVERIFY(pick >= 0);
+        const RiasmcParams before = w->paramEditor()->applied();
+        clickButton(*w, "tuneLoad");
+        // Nothing applied yet: the set waits in the editor, in the Parameters tab.
+        QCOMPARE(child<QTabWidget>(w.get(), "sideTabs")->currentIndex(), 0);
+        QVERIFY(ui::sameParams(w->paramEditor()->applied(), before));
+        QVERIFY(w->paramEditor()->canApply());
+        const QJsonObject tuned = panel->rows()[std::size_t(pick)].params;
+        const double epsilon = tuned.value(QLatin1String("epsilon")).toDouble();
+        QCOMPARE(child<QLineEdit>(w.get(), "epsilon")->text().toDouble(), epsilon);
+        QVERIFY(w->modifications().isEmpty() ||
+                !w->modifications().join(QLatin1Char(' ')).contains(QLatin1String("epsilon")));
+
+        clickButton(*w, "applyParams");
+        QCOMPARE(w->paramEditor()->applied().epsilon, epsilon);
+        ui::ApplyHistory *history = panel->history();
+        QCOMPARE(history->count(), 2); // the set before, and the tuned one
+        QVERIFY2(history->text(1).contains(QLatin1String("tuned evaluation")),
+                 qPrintable(history->text(1)));
+        QCOMPARE(history->current(), 1);
+
+        // Undo: the set before goes into the editor; Apply applies it.
+        showTuningTab(*w);
+        clickButton(*w, "applyHistoryUndo");
+        QVERIFY(w->paramEditor()->canApply());
+        QCOMPARE(w->paramEditor()->applied().epsilon, epsilon); // not applied by Undo itself
+        clickButton(*w, "applyParams");
+        QVERIFY(ui::sameParams(w->paramEditor()->applied(), before));
+        QCOMPARE(history->count(), 3);
+        QVERIFY2(history->text(2).contains(QLatin1String("undo")), qPrintable(history->text(2)));
+        QCOMPARE(history->current(), 0);
+        QVERIFY(!history->canUndo());
+        qInfo("history: %s | %s | %s", qPrintable(history->text(0)), qPrintable(history->text(1)),
+              qPrintable(history->text(2)));
+    }
+
+    // No search beside a connected hardware device.
+    void searchRefusedWhileHardwareIsConnected()
+    {
+        auto w = makeWindow();
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        const int fake = backend->findData(QStringLiteral("fake"));
+        if (fake < 0)
+            QSKIP("the fake device plugin (tests/devices) is not part of this build");
+        backend->setCurrentIndex(fake);
+        QVERIFY(w->connectDevice());
+        QVERIFY(w->session());
+        showTuningTab(*w);
+        w->tuningPanel()->setScenarios({QStringLiteral("sma-load-200g")});
+        clickButton(*w, "tuneStart");
+        QVERIFY(!w->tuningPanel()->searching());
+        QVERIFY2(w->tuningPanel()->statusText().contains(QLatin1String("hardware device (fake)")),
+                 qPrintable(w->tuningPanel()->statusText()));
+        w->disconnectDevice();
+    }
+
+    // Esc E-STOPs a run at once while a search keeps the other cores busy.
+    void eStopIsImmediateDuringASearch()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        showTuningTab(*w);
+        panel->setScenarios({QStringLiteral("sma-load-200g"), QStringLiteral("sma-stochastic")});
+        panel->setBudget(400);
+        clickButton(*w, "tuneStart");
+        QVERIFY2(panel->searching(), qPrintable(panel->statusText()));
+        clickAt(child<QPushButton>(w.get(), "start"));
+        QCOMPARE(w->state(), MainWindow::RunState::Running);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 20000);
+        // Focus in the Tuning tab's budget field, half-typed: Esc still stops.
+        auto *budget = child<QSpinBox>(w.get(), "tuneBudget");
+        scrollTo(budget);
+        budget->setFocus();
+        QTest::keyClicks(budget, QStringLiteral("9"));
+        QTest::keyClick(QGuiApplication::focusWindow() ? QGuiApplication::focusWindow()
+                                                       : w->windowHandle(),
+                        Qt::Key_Escape);
+        QCoreApplication::processEvents();
+        QVERIFY(w->session() && w->session()->engine().eStopLatched());
+        QVERIFY(panel->searching()); // the search goes on (it drives no hardware)
+        clickButton(*w, "tuneStop");
+        QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
+        QVERIFY2(panel->statusText().startsWith(QLatin1String("Stopped after")),
+                 qPrintable(panel->statusText()));
+        w->stopRun();
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 20000);
+    }
+
+    // Invalid ranges are refused before anything runs, naming the parameter.
+    void badRangeRefused()
+    {
+        auto w = makeWindow();
+        showTuningTab(*w);
+        auto *table = child<QTableWidget>(w.get(), "tuneRanges");
+        int row = -1;
+        for (int i = 0; i < table->rowCount(); ++i)
+            if (table->item(i, 0)->text() == QLatin1String("epsilon"))
+                row = i;
+        QVERIFY(row >= 0);
+        table->item(row, 2)->setText(QStringLiteral("5")); // epsilon <= 2 (Lemma 1)
+        clickButton(*w, "tuneStart");
+        QVERIFY(!w->tuningPanel()->searching());
+        QVERIFY2(w->tuningPanel()->statusText().contains(QLatin1String("epsilon")),
+                 qPrintable(w->tuningPanel()->statusText()));
+    }
+
+    // The "?" buttons open docs/tuning-guide.md at the section where the choice is made.
+    void guideLinksOpenTheGuideSections()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        QStringList opened;
+        TuningPanel::Hooks hooks;
+        hooks.openGuide = [&](const QString &path, const QString &anchor) {
+            opened << path + QLatin1Char('#') + anchor;
+        };
+        panel->setHooks(hooks);
+        showTuningTab(*w);
+        for (const char *name :
+             {"tuningGuide", "guideScenarios", "guideRanges", "guidePareto", "guideApply"})
+            clickButton(*w, name);
+        QCOMPARE(opened.size(), 5);
+        QFile f(TuningPanel::guidePath());
+        QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(TuningPanel::guidePath()));
+        // Every anchor is the slug of a heading of the guide.
+        QStringList slugs;
+        for (const QString &line : QString::fromUtf8(f.readAll()).split(QLatin1Char('\n')))
+            if (line.startsWith(QLatin1Char('#'))) {
+                QString s = line.section(QLatin1Char(' '), 1).toLower();
+                s.remove(QRegularExpression(QStringLiteral("[^a-z0-9 -]")));
+                slugs << s.replace(QLatin1Char(' '), QLatin1Char('-'));
+            }
+        for (const QString &o : opened) {
+            const QString anchor = o.section(QLatin1Char('#'), 1);
+            QVERIFY2(anchor.isEmpty() || slugs.contains(anchor), qPrintable(o));
+        }
+    }
+};
+
+QTEST_MAIN(TstTuningPanel)
+#include "tst_tuning_panel.moc"

@@ -1,0 +1,933 @@
+#include "ui/tuning_panel.h"
+
+#include "app/run_config.h"
+#include "app/runner.h"
+#include "app/tune_space.h"
+#include "ui/apply_history.h"
+#include "ui/series_store.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDesktopServices>
+#include <QDir>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QLabel>
+#include <QListWidget>
+#include <QLogValueAxis>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QScatterSeries>
+#include <QScrollArea>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QToolButton>
+#include <QUrl>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+namespace riasmc::ui {
+
+namespace {
+
+QString num(double v)
+{
+    return QString::number(v, 'g', 4);
+}
+
+QString durationText(double s)
+{
+    if (!std::isfinite(s) || s < 0)
+        return QStringLiteral("?");
+    if (s < 90)
+        return QString::number(std::lround(s)) + QStringLiteral(" s");
+    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
+}
+
+/// Where a dimension of the space sits in SPACE.json ("gamma.pair[0].radius" ->
+/// gamma.pairs[0].radius, "flc.poles[1]" -> "flc.poles"[1], others at the top).
+void setInSpace(QJsonObject &json, const QString &key, const QJsonValue &value)
+{
+    static const QRegularExpression real(QStringLiteral("^gamma\\.real\\[(\\d+)\\]$"));
+    static const QRegularExpression pair(
+        QStringLiteral("^gamma\\.pair\\[(\\d+)\\]\\.(radius|angle)$"));
+    static const QRegularExpression pole(QStringLiteral("^flc\\.poles\\[(\\d+)\\]$"));
+    if (const auto m = real.match(key); m.hasMatch()) {
+        QJsonObject g = json.value(QStringLiteral("gamma")).toObject();
+        QJsonArray a = g.value(QStringLiteral("real")).toArray();
+        a.replace(m.captured(1).toInt(), value);
+        g.insert(QStringLiteral("real"), a);
+        json.insert(QStringLiteral("gamma"), g);
+    } else if (const auto m2 = pair.match(key); m2.hasMatch()) {
+        QJsonObject g = json.value(QStringLiteral("gamma")).toObject();
+        QJsonArray a = g.value(QStringLiteral("pairs")).toArray();
+        const int i = m2.captured(1).toInt();
+        QJsonObject p = a.at(i).toObject();
+        p.insert(m2.captured(2), value);
+        a.replace(i, p);
+        g.insert(QStringLiteral("pairs"), a);
+        json.insert(QStringLiteral("gamma"), g);
+    } else if (const auto m3 = pole.match(key); m3.hasMatch()) {
+        QJsonArray a = json.value(QStringLiteral("flc.poles")).toArray();
+        a.replace(m3.captured(1).toInt(), value);
+        json.insert(QStringLiteral("flc.poles"), a);
+    } else {
+        json.insert(key, value);
+    }
+}
+
+/// The built-in presets that can be tuning scenarios: simulated ones (a tuner evaluation
+/// runs the simulated plant), the SMA rig's first.
+QStringList scenarioPresets()
+{
+    QStringList sma, other;
+    for (const auto &[name, description] : app::builtinPresets()) {
+        Q_UNUSED(description);
+        try {
+            const QJsonObject p = app::loadPreset(name);
+            const QString device = p.value(QStringLiteral("device"))
+                                       .toObject()
+                                       .value(QStringLiteral("type"))
+                                       .toString(QStringLiteral("sim"));
+            if (device != QLatin1String("sim"))
+                continue;
+            const QString plant = p.value(QStringLiteral("plant"))
+                                      .toObject()
+                                      .value(QStringLiteral("type"))
+                                      .toString();
+            (plant == QLatin1String("sma") ? sma : other) << name;
+        } catch (const app::ConfigError &) {
+        }
+    }
+    return sma + other;
+}
+
+} // namespace
+
+TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
+{
+    auto *content = new QWidget;
+    auto *layout = new QVBoxLayout(content);
+    layout->setContentsMargins(4, 4, 4, 4);
+    layout->setSpacing(4);
+
+    auto guideButton = [this](const char *name, const QString &anchor, const QString &tip) {
+        auto *b = new QToolButton;
+        b->setObjectName(QLatin1String(name));
+        b->setText(QStringLiteral("?"));
+        b->setToolTip(tip + tr(" (docs/tuning-guide.md)"));
+        connect(b, &QToolButton::clicked, this, [this, anchor] { openGuide(anchor); });
+        return b;
+    };
+    auto *head = new QHBoxLayout;
+    auto *guide = new QPushButton(tr("Tuning guide"));
+    guide->setObjectName(QStringLiteral("tuningGuide"));
+    guide->setToolTip(tr("Open docs/tuning-guide.md: what to tune, reading the Pareto plot, "
+                         "applying a set on the rig step by step"));
+    connect(guide, &QPushButton::clicked, this, [this] { openGuide(QString()); });
+    head->addWidget(new QLabel(tr("<b>Search controller settings</b>")), 1);
+    head->addWidget(guide);
+    layout->addLayout(head);
+
+    // What to tune on.
+    auto *scenarioHead = new QHBoxLayout;
+    scenarioHead->addWidget(new QLabel(tr("Scenarios (the score is the worst of them)")), 1);
+    scenarioHead->addWidget(guideButton("guideScenarios", QStringLiteral("2-choose-what-to-tune"),
+                                        tr("Choosing the scenarios and what to tune")));
+    layout->addLayout(scenarioHead);
+    m_scenarioList = new QListWidget;
+    m_scenarioList->setObjectName(QStringLiteral("tuneScenarios"));
+    for (const QString &name : scenarioPresets()) {
+        auto *item = new QListWidgetItem(name, m_scenarioList);
+        item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+        item->setCheckState(Qt::Unchecked);
+    }
+    m_scenarioList->setFixedHeight(4 * m_scenarioList->fontMetrics().lineSpacing() + 12);
+    layout->addWidget(m_scenarioList);
+    setScenarios({QStringLiteral("sma-load-200g"), QStringLiteral("sma-stochastic"),
+                  QStringLiteral("sma-setpoint-500g")});
+
+    auto *grid = new QGridLayout;
+    grid->setHorizontalSpacing(6);
+    m_familyBox = new QComboBox;
+    m_familyBox->setObjectName(QStringLiteral("tuneController"));
+    m_familyBox->addItem(tr("RIASMC"), QStringLiteral("riasmc"));
+    m_familyBox->addItem(tr("FLC"), QStringLiteral("flc"));
+    m_familyBox->addItem(tr("PID"), QStringLiteral("pid"));
+    m_methodBox = new QComboBox;
+    m_methodBox->setObjectName(QStringLiteral("tuneMethod"));
+    for (const QString &m : app::tuneMethods())
+        m_methodBox->addItem(m);
+    m_methodBox->setToolTip(tr("nsga2: NSGA-II (pagmo2), generation by generation; lhs: a Latin "
+                               "hypercube of the budget"));
+    m_budget = new QSpinBox;
+    m_budget->setObjectName(QStringLiteral("tuneBudget"));
+    m_budget->setRange(8, 100000);
+    m_budget->setValue(96);
+    m_budget->setToolTip(tr("Candidates evaluated (each on every scenario times every plant "
+                            "variation)"));
+    m_variations = new QSpinBox;
+    m_variations->setObjectName(QStringLiteral("tuneVariations"));
+    m_variations->setRange(1, 100);
+    m_variations->setValue(2);
+    m_variations->setToolTip(tr("Plant variations per scenario (seed, load ±10 %, convection "
+                                "±20 %, sensor noise ×1..2); the worst counts"));
+    m_seed = new QSpinBox;
+    m_seed->setObjectName(QStringLiteral("tuneSeed"));
+    m_seed->setRange(0, 1000000);
+    m_seed->setValue(1);
+    m_pickBox = new QComboBox;
+    m_pickBox->setObjectName(QStringLiteral("tunePick"));
+    m_pickBox->addItems(
+        {QStringLiteral("knee"), QStringLiteral("accuracy"), QStringLiteral("smooth")});
+    grid->addWidget(new QLabel(tr("Controller")), 0, 0);
+    grid->addWidget(m_familyBox, 0, 1);
+    grid->addWidget(new QLabel(tr("Method")), 0, 2);
+    grid->addWidget(m_methodBox, 0, 3);
+    grid->addWidget(new QLabel(tr("Budget")), 1, 0);
+    grid->addWidget(m_budget, 1, 1);
+    grid->addWidget(new QLabel(tr("Variations")), 1, 2);
+    grid->addWidget(m_variations, 1, 3);
+    grid->addWidget(new QLabel(tr("Seed")), 2, 0);
+    grid->addWidget(m_seed, 2, 1);
+    grid->addWidget(new QLabel(tr("Pick")), 2, 2);
+    grid->addWidget(m_pickBox, 2, 3);
+    grid->setColumnStretch(1, 1);
+    grid->setColumnStretch(3, 1);
+    layout->addLayout(grid);
+
+    auto *rangesHead = new QHBoxLayout;
+    rangesHead->addWidget(new QLabel(tr("Ranges searched (Γ by its poles: every candidate is "
+                                        "stable)")),
+                          1);
+    rangesHead->addWidget(guideButton("guideRanges", QStringLiteral("2-choose-what-to-tune"),
+                                      tr("What each parameter does and its range")));
+    layout->addLayout(rangesHead);
+    m_ranges = new QTableWidget(0, 4);
+    m_ranges->setObjectName(QStringLiteral("tuneRanges"));
+    m_ranges->setHorizontalHeaderLabels({tr("parameter"), tr("low"), tr("high"), tr("scale")});
+    m_ranges->verticalHeader()->hide();
+    m_ranges->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+    m_ranges->setMinimumHeight(8 * m_ranges->fontMetrics().lineSpacing());
+    layout->addWidget(m_ranges);
+
+    m_start = new QPushButton(tr("Start search"));
+    m_start->setObjectName(QStringLiteral("tuneStart"));
+    m_stopButton = new QPushButton(tr("Stop search"));
+    m_stopButton->setObjectName(QStringLiteral("tuneStop"));
+    m_stopButton->setEnabled(false);
+    auto *run = new QHBoxLayout;
+    run->addWidget(m_start);
+    run->addWidget(m_stopButton);
+    layout->addLayout(run);
+    m_progress = new QProgressBar;
+    m_progress->setObjectName(QStringLiteral("tuneProgress"));
+    m_progress->setRange(0, 1);
+    m_progress->setValue(0);
+    layout->addWidget(m_progress);
+    m_status = new QLabel(tr("No search yet."));
+    m_status->setObjectName(QStringLiteral("tuneStatus"));
+    m_status->setWordWrap(true);
+    m_status->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    layout->addWidget(m_status);
+
+    // The Pareto scatter.
+    auto *paretoHead = new QHBoxLayout;
+    paretoHead->addWidget(new QLabel(tr("Pareto plot: click a point")), 1);
+    paretoHead->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
+                                      tr("Reading the Pareto plot")));
+    layout->addLayout(paretoHead);
+    auto *chart = new QChart;
+    chart->legend()->setAlignment(Qt::AlignBottom);
+    chart->setMargins(QMargins(2, 2, 2, 2));
+    m_points = new QScatterSeries;
+    m_points->setName(tr("evaluated"));
+    m_points->setMarkerSize(7);
+    m_points->setColor(QColor(160, 160, 160));
+    m_points->setBorderColor(QColor(120, 120, 120));
+    m_front = new QScatterSeries;
+    m_front->setName(tr("Pareto front"));
+    m_front->setMarkerSize(9);
+    m_front->setColor(QColor(31, 119, 180));
+    m_pick = new QScatterSeries;
+    m_pick->setName(tr("pick"));
+    m_pick->setMarkerSize(13);
+    m_pick->setMarkerShape(QScatterSeries::MarkerShapeRectangle);
+    m_pick->setColor(QColor(44, 160, 44));
+    m_paper = new QScatterSeries;
+    m_paper->setName(tr("paper (online)"));
+    m_paper->setMarkerSize(11);
+    m_paper->setColor(QColor(0, 0, 0));
+    m_paper->append(1.0, 1.0);
+    m_chosen = new QScatterSeries;
+    m_chosen->setName(tr("selected"));
+    m_chosen->setMarkerSize(15);
+    m_chosen->setColor(QColor(214, 39, 40, 150));
+    auto *ax = new QLogValueAxis;
+    ax->setTitleText(tr("accuracy (RMSE / paper's)"));
+    ax->setLabelFormat(QStringLiteral("%.3g"));
+    auto *ay = new QLogValueAxis;
+    ay->setTitleText(tr("smoothness (TV(u) / paper's)"));
+    ay->setLabelFormat(QStringLiteral("%.2g"));
+    chart->addAxis(ax, Qt::AlignBottom);
+    chart->addAxis(ay, Qt::AlignLeft);
+    for (QScatterSeries *s : {m_points, m_front, m_pick, m_paper, m_chosen}) {
+        chart->addSeries(s);
+        s->attachAxis(ax);
+        s->attachAxis(ay);
+    }
+    ax->setRange(0.5, 2.0);
+    ay->setRange(0.01, 2.0);
+    m_chartView = new QChartView(chart);
+    m_chartView->setObjectName(QStringLiteral("tunePareto"));
+    m_chartView->setRenderHint(QPainter::Antialiasing);
+    m_chartView->setMinimumHeight(260);
+    layout->addWidget(m_chartView);
+    for (QScatterSeries *s : {m_points, m_front, m_pick}) {
+        connect(s, &QScatterSeries::clicked, this, [this](const QPointF &p) {
+            // The row nearest the clicked point (log axes: by ratios).
+            int best = -1;
+            double bestD = 1e300;
+            for (int i = 0; i < static_cast<int>(m_rows.size()); ++i) {
+                const app::TuneRow &r = m_rows[static_cast<std::size_t>(i)];
+                if (!r.feasible || !(r.accuracy > 0) || !(r.smoothness > 0))
+                    continue;
+                const double d =
+                    std::hypot(std::log(r.accuracy / p.x()), std::log(r.smoothness / p.y()));
+                if (d < bestD) {
+                    bestD = d;
+                    best = i;
+                }
+            }
+            if (best >= 0)
+                selectRow(best);
+        });
+    }
+
+    m_details = new QLabel(tr("Click a point for its parameters; its run is overlaid on the "
+                              "plots."));
+    m_details->setObjectName(QStringLiteral("tuneDetails"));
+    m_details->setWordWrap(true);
+    m_details->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    layout->addWidget(m_details);
+    auto *loadRow = new QHBoxLayout;
+    m_load = new QPushButton(tr("Load into editor"));
+    m_load->setObjectName(QStringLiteral("tuneLoad"));
+    m_load->setToolTip(tr("Put the selected set into the Parameters tab as an edit: it reaches "
+                          "the run only when you press Apply there"));
+    m_load->setEnabled(false);
+    loadRow->addWidget(m_load);
+    loadRow->addWidget(guideButton("guideApply",
+                                   QStringLiteral("7-apply-it-on-the-rig-step-by-step"),
+                                   tr("Applying a tuned set on the rig, step by step")));
+    loadRow->addStretch(1);
+    layout->addLayout(loadRow);
+
+    m_history = new ApplyHistory;
+    m_history->setObjectName(QStringLiteral("applyHistory"));
+    layout->addWidget(m_history);
+    layout->addStretch(1);
+
+    auto *area = new QScrollArea;
+    area->setWidget(content);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    auto *outer = new QVBoxLayout(this);
+    outer->setContentsMargins(0, 0, 0, 0);
+    outer->addWidget(area);
+
+    m_timer = new QTimer(this);
+    m_timer->setInterval(200);
+    connect(m_timer, &QTimer::timeout, this, &TuningPanel::poll);
+    connect(m_start, &QPushButton::clicked, this, [this] { startSearch(); });
+    connect(m_stopButton, &QPushButton::clicked, this, &TuningPanel::stopSearch);
+    connect(m_load, &QPushButton::clicked, this, &TuningPanel::loadSelected);
+    connect(m_familyBox, qOverload<int>(&QComboBox::activated), this,
+            [this](int i) { setFamily(m_familyBox->itemData(i).toString()); });
+    connect(m_history, &ApplyHistory::loadRequested, this,
+            [this](const RiasmcParams &p, const QString &what) {
+                if (!m_hooks.loadIntoEditor)
+                    return;
+                const QString note = m_hooks.loadIntoEditor(p, what);
+                showMessage(
+                    tr("%1 is in the parameter editor: press Apply there to apply it%2.")
+                        .arg(what, note.isEmpty() ? QString() : QStringLiteral(" (") + note + ')'),
+                    !note.isEmpty());
+            });
+    buildRanges();
+}
+
+TuningPanel::~TuningPanel()
+{
+    m_stop = true;
+    m_overlayStop = true;
+    if (m_worker.joinable())
+        m_worker.join();
+    if (m_overlayWorker.joinable())
+        m_overlayWorker.join();
+}
+
+void TuningPanel::setHooks(Hooks hooks)
+{
+    m_hooks = std::move(hooks);
+}
+
+void TuningPanel::setScenarios(const QStringList &names)
+{
+    for (int i = 0; i < m_scenarioList->count(); ++i) {
+        QListWidgetItem *item = m_scenarioList->item(i);
+        item->setCheckState(names.contains(item->text()) ? Qt::Checked : Qt::Unchecked);
+    }
+}
+
+QStringList TuningPanel::scenarios() const
+{
+    QStringList out;
+    for (int i = 0; i < m_scenarioList->count(); ++i)
+        if (m_scenarioList->item(i)->checkState() == Qt::Checked)
+            out << m_scenarioList->item(i)->text();
+    return out;
+}
+
+void TuningPanel::setFamily(const QString &family)
+{
+    m_family = family;
+    const int i = m_familyBox->findData(family);
+    if (i >= 0 && m_familyBox->currentIndex() != i)
+        m_familyBox->setCurrentIndex(i);
+    buildRanges();
+}
+
+void TuningPanel::setBudget(int budget)
+{
+    m_budget->setValue(budget);
+}
+
+void TuningPanel::setVariations(int k)
+{
+    m_variations->setValue(k);
+}
+
+void TuningPanel::setMethod(const QString &method)
+{
+    m_methodBox->setCurrentText(method);
+}
+
+void TuningPanel::buildRanges()
+{
+    m_ranges->setRowCount(0);
+    const app::TuneSpace space = app::defaultSpace(m_family);
+    for (const app::SpaceDim &d : space.dims) {
+        const int row = m_ranges->rowCount();
+        m_ranges->insertRow(row);
+        auto *key = new QTableWidgetItem(d.key);
+        key->setFlags(key->flags() & ~Qt::ItemIsEditable);
+        m_ranges->setItem(row, 0, key);
+        if (!d.choices.isEmpty()) {
+            m_ranges->setItem(row, 1, new QTableWidgetItem(d.choices.join(QStringLiteral(", "))));
+            auto *none = new QTableWidgetItem(tr("(choices)"));
+            none->setFlags(none->flags() & ~Qt::ItemIsEditable);
+            m_ranges->setItem(row, 2, none);
+            auto *scale = new QTableWidgetItem(QString());
+            scale->setFlags(scale->flags() & ~Qt::ItemIsEditable);
+            m_ranges->setItem(row, 3, scale);
+            continue;
+        }
+        m_ranges->setItem(row, 1, new QTableWidgetItem(QString::number(d.lo, 'g', 6)));
+        m_ranges->setItem(row, 2, new QTableWidgetItem(QString::number(d.hi, 'g', 6)));
+        auto *scale = new QTableWidgetItem(d.log ? tr("log") : tr("linear"));
+        scale->setFlags((scale->flags() | Qt::ItemIsUserCheckable) & ~Qt::ItemIsEditable);
+        scale->setCheckState(d.log ? Qt::Checked : Qt::Unchecked);
+        m_ranges->setItem(row, 3, scale);
+    }
+    m_ranges->resizeColumnsToContents();
+    m_ranges->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+}
+
+QJsonObject TuningPanel::spaceJson() const
+{
+    QJsonObject json = app::defaultSpace(m_family).toJson();
+    for (int row = 0; row < m_ranges->rowCount(); ++row) {
+        const QString key = m_ranges->item(row, 0)->text();
+        const QString low = m_ranges->item(row, 1)->text().trimmed();
+        if (m_ranges->item(row, 2)->flags() & Qt::ItemIsEditable) {
+            bool ok1 = false, ok2 = false;
+            const double lo = low.toDouble(&ok1);
+            const double hi = m_ranges->item(row, 2)->text().trimmed().toDouble(&ok2);
+            if (!ok1 || !ok2)
+                throw app::ConfigError{tr("range of %1: '%2' .. '%3' is not two numbers")
+                                           .arg(key, low, m_ranges->item(row, 2)->text())};
+            const bool log = m_ranges->item(row, 3)->checkState() == Qt::Checked;
+            // lo == hi fixes the parameter (SPACE.json: a number).
+            const QJsonValue v =
+                lo == hi ? QJsonValue(lo)
+                : log    ? QJsonValue(QJsonObject{{QStringLiteral("range"), QJsonArray{lo, hi}},
+                                               {QStringLiteral("log"), true}})
+                         : QJsonValue(QJsonArray{lo, hi});
+            setInSpace(json, key, v);
+        } else {
+            QJsonArray choices;
+            for (const QString &c : low.split(QLatin1Char(','), Qt::SkipEmptyParts))
+                choices.append(c.trimmed());
+            setInSpace(json, key, choices.size() == 1 ? choices.at(0) : QJsonValue(choices));
+        }
+    }
+    return json;
+}
+
+const app::TuneSettings *TuningPanel::searchSettings() const
+{
+    return m_runner ? &m_runner->settings() : nullptr;
+}
+
+bool TuningPanel::startSearch(QString *why)
+{
+    auto refuse = [&](const QString &text) {
+        showMessage(text, true);
+        if (why)
+            *why = text;
+        return false;
+    };
+    if (searching())
+        return refuse(tr("A search is running: stop it first."));
+    if (m_hooks.refusal)
+        if (const QString r = m_hooks.refusal(); !r.isEmpty())
+            return refuse(tr("Search refused: %1").arg(r));
+    app::TuneSettings settings;
+    try {
+        const QStringList names = scenarios();
+        if (names.isEmpty())
+            throw app::ConfigError{tr("choose at least one scenario")};
+        for (const QString &name : names) {
+            const QJsonObject preset = app::loadPreset(name);
+            app::buildRunConfig(preset);
+            settings.scenarios.push_back(preset);
+            settings.scenarioNames << name;
+        }
+        settings.space = app::parseSpace(spaceJson(), m_family);
+        settings.budget = m_budget->value();
+        settings.variations = m_variations->value();
+        settings.seed = static_cast<quint64>(m_seed->value());
+        settings.method = m_methodBox->currentText();
+        settings.pick = m_pickBox->currentText();
+        // Baselines with a set-point scenario: an unsettled point still counts (as `compare
+        // --tuned` does), else FLC and PID searches find nothing feasible.
+        settings.requireSettling = m_family == QLatin1String("riasmc");
+        settings.validate();
+    } catch (const app::ConfigError &e) {
+        return refuse(tr("Search refused: %1").arg(e.message));
+    }
+    m_runner = std::make_unique<app::TuneRunner>(settings);
+    m_rows.clear();
+    m_selected = -1;
+    m_shared.clear();
+    m_sharedNew = false;
+    m_result = app::DriveResult{};
+    m_stop = false;
+    m_done = false;
+    m_batchDone = 0;
+    m_batchSize = 0;
+    m_interrupted = false;
+    m_stopReason.clear();
+    updateScatter();
+    m_progress->setRange(0, settings.budget);
+    m_progress->setValue(0);
+    m_clock.start();
+    // Leave a core to the GUI (and to a simulated run).
+    const int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+    app::TuneRunner *runner = m_runner.get();
+    m_worker = std::thread([this, runner, jobs] {
+        app::DriveResult result = app::driveTune(
+            *runner, {}, jobs, &m_stop,
+            [this](const std::vector<app::TuneRow> &rows) {
+                const std::lock_guard<std::mutex> lock(m_mutex);
+                m_shared = rows;
+                m_sharedNew = true;
+                m_batchDone = 0;
+            },
+            [this](int done, int batch) {
+                m_batchSize = batch;
+                m_batchDone = done;
+            });
+        {
+            const std::lock_guard<std::mutex> lock(m_mutex);
+            m_result = std::move(result);
+        }
+        m_done = true;
+    });
+    m_start->setEnabled(false);
+    m_stopButton->setEnabled(true);
+    m_scenarioList->setEnabled(false);
+    m_ranges->setEnabled(false);
+    m_familyBox->setEnabled(false);
+    showMessage(
+        tr("Searching: %1 evaluations of %2 on %3 × %4 plant variations…")
+            .arg(settings.budget)
+            .arg(settings.space.controller, settings.scenarioNames.join(QStringLiteral(", ")))
+            .arg(settings.variations),
+        false);
+    m_timer->start();
+    return true;
+}
+
+void TuningPanel::stopSearch()
+{
+    if (!searching())
+        return;
+    m_stop = true;
+    m_stopButton->setEnabled(false);
+    showMessage(tr("Stopping the search (it keeps what was evaluated)…"), false);
+}
+
+void TuningPanel::checkRefusal()
+{
+    // A run on hardware started while searching: stop, so that the tuner's threads do not
+    // compete with the control loop.
+    if (!searching() || m_stop || !m_hooks.refusal)
+        return;
+    if (const QString r = m_hooks.refusal(); !r.isEmpty()) {
+        m_stopReason = r;
+        stopSearch();
+    }
+}
+
+void TuningPanel::poll()
+{
+    checkRefusal();
+    bool fresh = false;
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        if (m_sharedNew) {
+            m_rows = m_shared;
+            m_sharedNew = false;
+            fresh = true;
+        }
+    }
+    if (fresh)
+        updateScatter();
+    if (m_runner && searching()) {
+        const int budget = m_runner->settings().budget;
+        const int done = std::min(budget, static_cast<int>(m_rows.size()) + m_batchDone.load());
+        m_progress->setValue(done);
+        const double elapsed = m_clock.elapsed() / 1000.0;
+        const double eta = done > 0 ? elapsed / done * (budget - done) : NAN;
+        QString text = tr("%1 / %2 evaluations, %3 elapsed, ETA %4")
+                           .arg(done)
+                           .arg(budget)
+                           .arg(durationText(elapsed), done > 0 ? durationText(eta) : tr("?"));
+        const int best = app::pickRow(m_rows, m_runner->settings().pick);
+        if (best >= 0)
+            text += tr("; best so far (%1): accuracy %2, smoothness %3")
+                        .arg(m_runner->settings().pick)
+                        .arg(num(m_rows[static_cast<std::size_t>(best)].accuracy))
+                        .arg(num(m_rows[static_cast<std::size_t>(best)].smoothness));
+        if (m_stop)
+            text = tr("Stopping… ") + text;
+        m_status->setText(text);
+    }
+    if (m_done && m_worker.joinable())
+        finishSearch();
+    pollOverlay();
+    if (!searching() && !m_overlayWorker.joinable())
+        m_timer->stop();
+}
+
+void TuningPanel::finishSearch()
+{
+    m_worker.join(); // it has ended (m_done): no wait
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        m_rows = m_result.rows;
+        m_interrupted = m_result.interrupted;
+    }
+    m_start->setEnabled(true);
+    m_stopButton->setEnabled(false);
+    m_scenarioList->setEnabled(true);
+    m_ranges->setEnabled(true);
+    m_familyBox->setEnabled(true);
+    updateScatter();
+    const int pick = app::pickRow(m_rows, m_runner->settings().pick);
+    const double elapsed = m_clock.elapsed() / 1000.0;
+    QString text =
+        (m_interrupted ? tr("Stopped after %1 evaluations (%2)") : tr("Done: %1 evaluations in %2"))
+            .arg(m_rows.size())
+            .arg(durationText(elapsed));
+    if (!m_stopReason.isEmpty())
+        text += tr(": %1").arg(m_stopReason);
+    if (pick >= 0)
+        text += tr("; pick (%1): evaluation %2, accuracy %3, smoothness %4")
+                    .arg(m_runner->settings().pick)
+                    .arg(m_rows[static_cast<std::size_t>(pick)].id + 1)
+                    .arg(num(m_rows[static_cast<std::size_t>(pick)].accuracy))
+                    .arg(num(m_rows[static_cast<std::size_t>(pick)].smoothness));
+    else
+        text += tr("; no feasible point");
+    m_progress->setValue(static_cast<int>(m_rows.size()));
+    showMessage(text, false);
+    if (pick >= 0)
+        selectRow(pick);
+    emit searchFinished();
+}
+
+void TuningPanel::updateScatter()
+{
+    m_points->clear();
+    m_front->clear();
+    m_pick->clear();
+    double xMin = 1.0, xMax = 1.0, yMin = 1.0, yMax = 1.0;
+    QList<QPointF> all;
+    for (const app::TuneRow &r : m_rows) {
+        if (!r.feasible || !(r.accuracy > 0) || !(r.smoothness > 0) || !std::isfinite(r.accuracy) ||
+            !std::isfinite(r.smoothness))
+            continue;
+        all.append(QPointF(r.accuracy, r.smoothness));
+        xMin = std::min(xMin, r.accuracy);
+        xMax = std::max(xMax, r.accuracy);
+        yMin = std::min(yMin, r.smoothness);
+        yMax = std::max(yMax, r.smoothness);
+    }
+    m_points->replace(all);
+    QList<QPointF> front;
+    for (int i : app::paretoFront(m_rows))
+        front.append(QPointF(m_rows[static_cast<std::size_t>(i)].accuracy,
+                             m_rows[static_cast<std::size_t>(i)].smoothness));
+    m_front->replace(front);
+    if (m_runner) {
+        const int pick = app::pickRow(m_rows, m_runner->settings().pick);
+        if (pick >= 0)
+            m_pick->append(m_rows[static_cast<std::size_t>(pick)].accuracy,
+                           m_rows[static_cast<std::size_t>(pick)].smoothness);
+    }
+    const auto axes = m_chartView->chart()->axes();
+    if (axes.size() == 2) {
+        axes[0]->setRange(xMin / 1.3, xMax * 1.3);
+        axes[1]->setRange(yMin / 1.5, yMax * 1.5);
+    }
+    m_chosen->clear();
+    if (m_selected >= 0 && m_selected < static_cast<int>(m_rows.size()))
+        m_chosen->append(m_rows[static_cast<std::size_t>(m_selected)].accuracy,
+                         m_rows[static_cast<std::size_t>(m_selected)].smoothness);
+}
+
+void TuningPanel::selectRow(int i)
+{
+    if (i < 0 || i >= static_cast<int>(m_rows.size()) || !m_runner)
+        return;
+    m_selected = i;
+    const app::TuneRow &r = m_rows[static_cast<std::size_t>(i)];
+    m_chosen->clear();
+    m_chosen->append(r.accuracy, r.smoothness);
+    const app::TuneSettings &s = m_runner->settings();
+    QStringList params;
+    for (auto it = r.params.begin(); it != r.params.end(); ++it) {
+        if (it.key() == QLatin1String("gamma_poles"))
+            continue;
+        QString v;
+        if (it.value().isArray()) {
+            QStringList parts;
+            for (const QJsonValue &e : it.value().toArray())
+                parts << num(e.toDouble());
+            v = QLatin1Char('[') + parts.join(QStringLiteral(", ")) + QLatin1Char(']');
+        } else if (it.value().isDouble()) {
+            v = num(it.value().toDouble());
+        } else {
+            v = it.value().toString();
+        }
+        params << QStringLiteral("%1 = %2").arg(it.key(), v);
+    }
+    QStringList scores;
+    for (std::size_t k = 0;
+         k < r.scores.size() && k < static_cast<std::size_t>(s.scenarioNames.size()); ++k)
+        scores << tr("%1: RMSE %2, TV(u) %3/s")
+                      .arg(s.scenarioNames[static_cast<int>(k)])
+                      .arg(num(r.scores[k].rmse))
+                      .arg(num(r.scores[k].tvPerS));
+    m_details->setText(tr("<b>Evaluation %1</b> (generation %2): accuracy %3, smoothness %4%5<br>"
+                          "%6<br>%7")
+                           .arg(r.id + 1)
+                           .arg(r.generation)
+                           .arg(num(r.accuracy))
+                           .arg(num(r.smoothness))
+                           .arg(r.feasible ? QString() : tr(", infeasible: ") + r.note)
+                           .arg(params.join(QStringLiteral("; ")).toHtmlEscaped(),
+                                scores.join(QStringLiteral("<br>")).toHtmlEscaped()));
+    const bool riasmc = s.space.controller == QLatin1String("riasmc");
+    m_load->setEnabled(riasmc && static_cast<bool>(m_hooks.loadIntoEditor));
+    m_load->setToolTip(riasmc ? tr("Put this set into the Parameters tab as an edit: it reaches "
+                                   "the run only when you press Apply there")
+                              : tr("Only RIASMC sets go into the parameter editor; FLC and PID "
+                                   "sets are loaded as presets (riasmc-tuner tune --out)"));
+    runOverlay(i);
+}
+
+void TuningPanel::loadSelected()
+{
+    if (m_selected < 0 || !m_runner || !m_hooks.loadIntoEditor)
+        return;
+    const app::TuneRow &r = m_rows[static_cast<std::size_t>(m_selected)];
+    try {
+        const app::RunConfig tuned = app::buildRunConfig(app::bestPreset(*m_runner, r));
+        // The tuned keys over the set applied now: the rest (orders, θ̂(0), limits) stays the
+        // rig's own.
+        RiasmcParams p = m_hooks.applied ? m_hooks.applied() : tuned.riasmc;
+        p.epsilon = tuned.riasmc.epsilon;
+        p.chiBar = tuned.riasmc.chiBar;
+        p.fixedWeights = tuned.riasmc.fixedWeights;
+        if (p.fixedWeights) {
+            p.pFixed = tuned.riasmc.pFixed;
+            p.qFixed = tuned.riasmc.qFixed;
+        } else {
+            p.gamma = tuned.riasmc.gamma;
+        }
+        m_pendingLoad = tr("tuned evaluation %1").arg(r.id + 1);
+        m_pendingParams = p;
+        const QString note = m_hooks.loadIntoEditor(p, m_pendingLoad);
+        showMessage(tr("Evaluation %1 is in the parameter editor: check it, then press Apply "
+                       "there%2.")
+                        .arg(r.id + 1)
+                        .arg(note.isEmpty() ? QString() : QStringLiteral(" (") + note + ')'),
+                    !note.isEmpty());
+    } catch (const app::ConfigError &e) {
+        showMessage(tr("Load refused: %1").arg(e.message), true);
+    }
+}
+
+void TuningPanel::recordApplied(const RiasmcParams &before, const RiasmcParams &after)
+{
+    const bool tuned = !m_pendingLoad.isEmpty() && sameParams(after, m_pendingParams);
+    m_history->record(before, after, tuned ? m_pendingLoad : QString());
+    m_pendingLoad.clear();
+}
+
+void TuningPanel::runOverlay(int row)
+{
+    if (!m_hooks.overlay || m_overlayWorker.joinable())
+        return; // one at a time: a click while one runs is not queued
+    QJsonObject preset;
+    try {
+        preset = app::bestPreset(*m_runner, m_rows[static_cast<std::size_t>(row)]);
+    } catch (const app::ConfigError &e) {
+        showMessage(e.message, true);
+        return;
+    }
+    m_overlayRow = row;
+    m_overlayDone = false;
+    m_overlayStore.reset();
+    m_overlayError.clear();
+    m_overlayWorker = std::thread([this, preset] {
+        std::unique_ptr<SeriesStore> store;
+        QString error;
+        try {
+            const app::RunConfig config = app::buildRunConfig(preset);
+            app::RunOptions options;
+            options.pacing.mode = Pacing::Mode::Fast;
+            options.collect = true;
+            options.stop = &m_overlayStop;
+            const app::RunResult run = app::executeRun(config, options);
+            if (run.status != app::RunResult::Status::Ok) {
+                error = run.message;
+            } else if (!run.samples.empty()) {
+                store = std::make_unique<SeriesStore>(run.samples.size(), 0);
+                store->setAverageSamples(SeriesStore::averageSamplesFor(run.samplePeriod));
+                for (const Sample &s : run.samples)
+                    store->append(s);
+            }
+        } catch (const app::ConfigError &e) {
+            error = e.message;
+        }
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        m_overlayStore = std::move(store);
+        m_overlayError = error;
+        m_overlayDone = true;
+    });
+    m_timer->start();
+}
+
+void TuningPanel::pollOverlay()
+{
+    if (!m_overlayDone || !m_overlayWorker.joinable())
+        return;
+    m_overlayWorker.join();
+    std::unique_ptr<SeriesStore> store;
+    QString error;
+    {
+        const std::lock_guard<std::mutex> lock(m_mutex);
+        store = std::move(m_overlayStore);
+        error = m_overlayError;
+    }
+    if (!store) {
+        if (!error.isEmpty())
+            showMessage(tr("Overlay: %1").arg(error), true);
+        return;
+    }
+    const int row = m_overlayRow;
+    const QString name = tr("tuned #%1").arg(m_rows[static_cast<std::size_t>(row)].id + 1);
+    m_hooks.overlay(name, std::move(store));
+    ++m_overlaysLoaded;
+    emit overlayLoaded(row);
+    // A point clicked while this one ran: its overlay now.
+    if (m_selected != row && m_selected >= 0)
+        runOverlay(m_selected);
+}
+
+void TuningPanel::showMessage(const QString &text, bool error)
+{
+    m_status->setText(text);
+    m_status->setStyleSheet(error ? QStringLiteral("color: #b00020;") : QString());
+}
+
+QString TuningPanel::statusText() const
+{
+    return m_status->text();
+}
+
+QString TuningPanel::detailsText() const
+{
+    return m_details->text();
+}
+
+QString TuningPanel::guidePath()
+{
+    // Installed: PREFIX/share/doc/riasmc-tuner beside PREFIX/bin; in a build tree: the
+    // sources' docs/.
+    const QString bin = QCoreApplication::applicationDirPath();
+    const QStringList candidates = {
+        QDir(bin).filePath(QStringLiteral("../share/doc/riasmc-tuner/tuning-guide.md")),
+#ifdef RIASMC_DOCS_SOURCE_DIR
+        QStringLiteral(RIASMC_DOCS_SOURCE_DIR "/tuning-guide.md"),
+#endif
+    };
+    for (const QString &c : candidates)
+        if (QFileInfo(c).isFile())
+            return QFileInfo(c).canonicalFilePath();
+    return QString();
+}
+
+void TuningPanel::openGuide(const QString &anchor)
+{
+    const QString path = guidePath();
+    if (path.isEmpty()) {
+        showMessage(tr("The tuning guide (docs/tuning-guide.md) is not installed here."), true);
+        return;
+    }
+    if (m_hooks.openGuide) {
+        m_hooks.openGuide(path, anchor);
+        return;
+    }
+    QUrl url = QUrl::fromLocalFile(path);
+    if (!anchor.isEmpty())
+        url.setFragment(anchor);
+    QDesktopServices::openUrl(url); // hands over to the desktop: does not wait
+}
+
+} // namespace riasmc::ui
