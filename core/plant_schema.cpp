@@ -1,8 +1,6 @@
 #include "core/plant_schema.h"
 
-#if RIASMC_HAVE_SMA
 #include "core/sma_plant.h"
-#endif
 
 namespace riasmc {
 
@@ -46,11 +44,7 @@ constexpr double kAboveZero = 1e-6;
 
 std::vector<std::string> plantSchemaTypes()
 {
-#if RIASMC_HAVE_SMA
     return {"paper-section5", "sma"};
-#else
-    return {"paper-section5"};
-#endif
 }
 
 std::vector<SettingSpec> plantSettingSpecs(const std::string &type)
@@ -80,7 +74,6 @@ std::vector<SettingSpec> plantSettingSpecs(const std::string &type)
                            "the time unit of the benchmark (one sample)"));
         return out;
     }
-#if RIASMC_HAVE_SMA
     const SmaParams d;
     // Below 50 g the wire-mass mode needs more integration substeps than the default.
     out.push_back(real("load_kg", "Load", d.loadKg, 0.05, 20.0, "kg",
@@ -106,7 +99,6 @@ std::vector<SettingSpec> plantSettingSpecs(const std::string &type)
                        "the rig's sample period (200 Hz: 0.005 s)"));
     out.push_back(
         integer("substeps", "Integration substeps", d.substeps, 1, 100, "RK4 substeps per sample"));
-#endif
     return out;
 }
 

@@ -20,7 +20,7 @@
 
 namespace riasmc {
 
-/// The plant types of this build ("paper-section5", and "sma" with the SMA rig).
+/// The plant types: "paper-section5" and "sma".
 std::vector<std::string> plantSchemaTypes();
 /// The settings of plant.type = type, starting with "type" itself (a choice); empty for an
 /// unknown type.

@@ -1,6 +1,6 @@
 #include "ui/apply_history.h"
 
-#include "core/recorder.h"
+#include "app/engine/recorder.h"
 
 #include <QHBoxLayout>
 #include <QLabel>

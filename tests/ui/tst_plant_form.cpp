@@ -165,9 +165,6 @@ private slots:
     // of the run and keeps the scenario's disturbances; the form is locked while connected.
     void simulatedPlantEditedInItsForm()
     {
-#if !RIASMC_HAVE_SMA
-        QSKIP("the SMA rig is not part of this build");
-#endif
         auto w = makeWindow(QStringLiteral("sma-load-200g"));
         QCOMPARE(w->devicePanel()->backend(), QStringLiteral("sim"));
         QVERIFY(!w->findChild<QLineEdit *>(QStringLiteral("device_plant_json")));

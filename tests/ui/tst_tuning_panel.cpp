@@ -3,9 +3,9 @@
 // SMA rig on its worker thread, a click on a point of the Pareto scatter, Load into editor,
 // Apply, Undo; a search refused beside a hardware device; Esc E-STOPs a run while a search
 // runs.
+#include "app/engine/engine.h"
 #include "app/run_session.h"
 #include "app/tune.h"
-#include "core/engine.h"
 #include "ui/apply_history.h"
 #include "ui/dashboard.h"
 #include "ui/main_window.h"
