@@ -12,3 +12,5 @@ install(FILES icons/riasmc-tuner.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/
 install(FILES ${PROJECT_SOURCE_DIR}/docs/tuning-guide.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/docs/images/tuning/pareto.png
         DESTINATION ${CMAKE_INSTALL_DOCDIR}/images/tuning)
+install(FILES ${PROJECT_SOURCE_DIR}/docs/images/gui-tuning-1600x1000.png
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/images)

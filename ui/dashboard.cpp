@@ -7,6 +7,8 @@
 #include <QHBoxLayout>
 #include <QImage>
 #include <QLabel>
+#include <QLegend>
+#include <QLegendMarker>
 #include <QLineSeries>
 #include <QPainter>
 #include <QPushButton>
@@ -35,6 +37,12 @@ QColor faded(QColor c)
 {
     c.setAlpha(150);
     return c.lighter(115);
+}
+
+void hideFromLegend(PlotView *plot, QLineSeries *series)
+{
+    for (QLegendMarker *m : plot->chart()->legend()->markers(series))
+        m->setVisible(false);
 }
 
 QString unitSuffix(const QString &unit)
@@ -134,8 +142,7 @@ void Dashboard::buildPlots()
     m_thetaPlot = new PlotView(tr("Parameter estimates θ̂"), QString());
     m_sigmaPlot = new PlotView(tr("Dead-zone bound σ̂ and model error |e|"), QString());
     m_zetaPlot = new PlotView(tr("Unmodelled dynamics ζ̂ and model error e"), QString());
-    m_switchPlot = new PlotView(
-        tr("Switch χ (duty), weight λ and sliding variable s: moving averages"), QString());
+    m_switchPlot = new PlotView(tr("Means of χ (its duty), λ and s"), QString());
     m_plots = {m_yPlot, m_uPlot, m_thetaPlot, m_sigmaPlot, m_zetaPlot, m_switchPlot};
     const char *names[] = {"plotY", "plotU", "plotTheta", "plotSigma", "plotZeta", "plotSwitch"};
     for (int i = 0; i < m_plots.size(); ++i) {
@@ -228,26 +235,29 @@ void Dashboard::addSwitchTraces(const SeriesStore *store, const QString &tag, co
 {
     using C = SeriesStore::Channel;
     // The moving averages (χ's: its duty cycle), solid; the raw values thin and pale under
-    // them when asked for.
-    const Qt::PenStyle style = overlay ? Qt::DashDotLine : Qt::SolidLine;
+    // them when asked for. An overlaid run adds its χ duty alone: its λ would crowd the legend
+    // at 1024x700, and its s (another controller's scale) would flatten the live one.
     const bool isOverlay = overlay != nullptr;
-    auto colour = [&](int i) { return overlay ? *overlay : paletteColor(i); };
+    const Qt::PenStyle style = isOverlay ? Qt::DashDotLine : Qt::SolidLine;
+    auto colour = [&](int i) { return isOverlay ? *overlay : paletteColor(i); };
     if (m_rawSwitch) {
         m_switchPlot->addTrace(store, C::Chi, tr("χ raw") + tag, faded(colour(4)), 1.0, false,
                                Qt::SolidLine, isOverlay);
-        m_switchPlot->addTrace(store, C::Lambda, tr("λ raw") + tag, faded(colour(5)), 1.0, false,
-                               Qt::SolidLine, isOverlay);
-        m_switchPlot->addTrace(store, C::SlidingS, tr("s raw") + tag, faded(colour(9)), m_scale,
-                               true, Qt::SolidLine, isOverlay);
+        if (!isOverlay)
+            m_switchPlot->addTrace(store, C::Lambda, tr("λ raw"), faded(colour(5)), 1.0, false,
+                                   Qt::SolidLine, false);
+        if (!isOverlay)
+            m_switchPlot->addTrace(store, C::SlidingS, tr("s raw"), faded(colour(9)), m_scale, true,
+                                   Qt::SolidLine, false);
     }
     const int first = m_switchPlot->traceCount();
-    m_switchPlot->addTrace(store, C::ChiMean, tr("χ duty") + tag, colour(4), 1.0, false, style,
-                           isOverlay);
-    m_switchPlot->addTrace(store, C::LambdaMean, tr("λ mean") + tag, colour(5), 1.0, false, style,
-                           isOverlay);
-    m_switchPlot->addTrace(store, C::SMean, tr("s mean") + tag, colour(9), m_scale, true, style,
-                           isOverlay);
-    for (int i = first; i < first + 3; ++i)
+    m_switchPlot->addTrace(store, C::ChiMean, (isOverlay ? tr("χ") : tr("χ duty")) + tag, colour(4),
+                           1.0, false, style, isOverlay);
+    if (!isOverlay)
+        m_switchPlot->addTrace(store, C::LambdaMean, tr("λ"), colour(5), 1.0, false, style, false);
+    if (!isOverlay)
+        m_switchPlot->addTrace(store, C::SMean, tr("s"), colour(9), m_scale, true, style, false);
+    for (int i = first; i < m_switchPlot->traceCount(); ++i)
         m_switchPlot->setTraceWidth(i, 1.4);
 }
 
@@ -284,16 +294,21 @@ void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, 
     const QColor strong = paletteColor(6 + n);
     const QColor c = faded(strong);
     const QString tag = QStringLiteral(" (") + name + QLatin1Char(')');
-    m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale, false, Qt::DotLine, true);
+    // Legend entries the plots have room for at 1024x700: the old run's y* (dotted, in its
+    // y's colour) and θ̂ (dotted, in the live θ̂'s colours) draw without an entry of their own.
+    hideFromLegend(m_yPlot, m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale,
+                                              false, Qt::DotLine, true));
     m_yPlot->addTrace(store, C::Y, tr("y") + tag, strong, m_scale, false, Qt::DashDotLine, true);
     m_uPlot->addTrace(store, C::U, tr("u") + tag, strong, 1.0, false, Qt::DashDotLine, true);
     for (int i = 0; i < store->nb() + store->na(); ++i) {
         const bool b = i < store->nb();
-        m_thetaPlot->addTrace(store, C::Theta + i,
-                              (b ? QStringLiteral("b̂%1") : QStringLiteral("â%1"))
-                                      .arg(b ? i + 1 : i - store->nb() + 1) +
-                                  tag,
-                              faded(paletteColor(i)), b ? m_scale : 1.0, b, Qt::DotLine, true);
+        QLineSeries *theta =
+            m_thetaPlot->addTrace(store, C::Theta + i,
+                                  (b ? QStringLiteral("b̂%1") : QStringLiteral("â%1"))
+                                          .arg(b ? i + 1 : i - store->nb() + 1) +
+                                      tag,
+                                  faded(paletteColor(i)), b ? m_scale : 1.0, b, Qt::DotLine, true);
+        hideFromLegend(m_thetaPlot, theta);
     }
     m_sigmaPlot->addTrace(store, C::SigmaHat, tr("σ̂") + tag, c, m_scale, false, Qt::DashDotLine,
                           true);

@@ -159,6 +159,7 @@ void DevicePanel::buildForm(const dev::Settings &values)
     if (!f) {
         m_describe->clear();
         m_form->build({}, {});
+        m_plantForm->clear();
         m_plantForm->hide();
         return;
     }
@@ -181,6 +182,8 @@ void DevicePanel::buildForm(const dev::Settings &values)
         }
         specs.push_back(spec);
     }
+    if (!plant)
+        m_plantForm->clear(); // no hidden fields of another backend's plant
     m_plantForm->setVisible(plant);
     m_form->build(specs, values);
 }

@@ -3,11 +3,13 @@
 #include "ui/app_icon.h"
 #include "ui/dashboard.h"
 #include "ui/main_window.h"
+#include "ui/tuning_panel.h"
 
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
 #include <QImage>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTextStream>
 #include <QThread>
@@ -43,6 +45,8 @@ struct GuiArgs
     QString preset;
     QString overlay;
     QString screenshot;
+    QString tab;        ///< --tab NAME: the side tab shown in the screenshot
+    int tuneBudget = 0; ///< --tune N: a search of N evaluations in the Tuning tab first
     double duration = 0.0;
     bool haveDuration = false;
     int width = 1440, height = 900;
@@ -83,6 +87,19 @@ bool parse(const QStringList &args, GuiArgs &a, QString *error)
         } else if (is("--screenshot")) {
             if (!value("--screenshot", a.screenshot))
                 return false;
+        } else if (is("--tab")) {
+            if (!value("--tab", a.tab))
+                return false;
+        } else if (is("--tune")) {
+            if (!value("--tune", v))
+                return false;
+            bool ok = false;
+            a.tuneBudget = v.toInt(&ok);
+            if (!ok || a.tuneBudget < 8 || a.tuneBudget > 100000) {
+                *error =
+                    QStringLiteral("--tune %1 is invalid: valid is a budget 8 .. 100000").arg(v);
+                return false;
+            }
         } else if (is("--duration")) {
             if (!value("--duration", v))
                 return false;
@@ -118,6 +135,10 @@ bool parse(const QStringList &args, GuiArgs &a, QString *error)
     }
     if (!a.screenshot.isEmpty() && !a.haveDuration) {
         *error = QStringLiteral("--screenshot needs --duration S (seconds of simulated time)");
+        return false;
+    }
+    if (a.screenshot.isEmpty() && (!a.tab.isEmpty() || a.tuneBudget > 0)) {
+        *error = QStringLiteral("--tab and --tune are for --screenshot");
         return false;
     }
     if (a.screenshot.isEmpty() && a.haveDuration) {
@@ -163,6 +184,37 @@ int screenshot(const GuiArgs &a)
         }
     }
     const bool faulted = w.state() == MainWindow::RunState::Fault;
+    if (!a.tab.isEmpty()) {
+        auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs"));
+        int found = -1;
+        for (int i = 0; tabs && i < tabs->count(); ++i)
+            if (tabs->tabText(i)
+                    .replace(QStringLiteral("&&"), QStringLiteral("\x01"))
+                    .remove(QLatin1Char('&'))
+                    .replace(QLatin1Char('\x01'), QLatin1Char('&'))
+                    .compare(a.tab, Qt::CaseInsensitive) == 0)
+                found = i;
+        if (found < 0)
+            return usage(QStringLiteral("--tab %1: no such tab").arg(a.tab));
+        tabs->setCurrentIndex(found);
+    }
+    if (a.tuneBudget > 0) {
+        // A search of the default scenarios; its pick is selected and its run overlaid.
+        TuningPanel *panel = w.tuningPanel();
+        panel->setBudget(a.tuneBudget);
+        panel->setVariations(1);
+        if (!panel->startSearch(&error))
+            return usage(QStringLiteral("--tune: %1").arg(error));
+        QElapsedTimer tuneClock;
+        tuneClock.start();
+        while ((panel->searching() || panel->overlaysLoaded() == 0) &&
+               tuneClock.elapsed() < 600000) {
+            QApplication::processEvents(QEventLoop::AllEvents, 20);
+            QThread::msleep(5);
+            if (!panel->searching() && panel->selectedRow() < 0)
+                break; // nothing feasible: no overlay comes
+        }
+    }
     w.dashboard()->replot();
     // Let the last messages lay out (posted layout requests) before the window is grabbed.
     QElapsedTimer settle;

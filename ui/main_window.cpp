@@ -208,12 +208,15 @@ void MainWindow::buildUi()
     m_paceBox->addItem(tr("10× real time"));
     m_paceBox->addItem(tr("as fast as possible"));
     // The live stream (PlotJuggler's UDP server, a notebook): off unless ticked.
-    m_streamBox = new QCheckBox(tr("Stream"));
+    m_streamBox = new QCheckBox; // its row is labelled: the URL keeps the width (1024x700)
     m_streamBox->setObjectName(QStringLiteral("stream"));
     m_streamBox->setToolTip(tr("Send every sample (decimated to the rate) as JSON over UDP, "
                                "e.g. to PlotJuggler's UDP server (JSON protocol)"));
     m_streamUrl = new QLineEdit(QStringLiteral("udp://127.0.0.1:9870"));
     m_streamUrl->setObjectName(QStringLiteral("streamUrl"));
+    m_streamUrl->setMinimumWidth(
+        m_streamUrl->fontMetrics().horizontalAdvance(m_streamUrl->text() + QStringLiteral("  ")) +
+        12); // the default URL never clipped
     m_streamRate = new QDoubleSpinBox;
     m_streamRate->setObjectName(QStringLiteral("streamRate"));
     m_streamRate->setRange(1.0, 10000.0);
@@ -271,7 +274,7 @@ void MainWindow::buildUi()
     streamRow->addWidget(m_streamBox);
     streamRow->addWidget(m_streamUrl, 1);
     streamRow->addWidget(m_streamRate);
-    choose->addRow(tr("Live data"), streamRow);
+    choose->addRow(tr("Stream"), streamRow);
     runLayout->addLayout(choose);
     runLayout->addWidget(m_metricsLabel);
     runLayout->addWidget(m_messageLabel);

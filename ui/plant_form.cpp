@@ -86,6 +86,14 @@ void PlantForm::setPlant(const QJsonObject &plant)
     showSchedules();
 }
 
+void PlantForm::clear()
+{
+    m_given = QJsonObject();
+    m_type.clear();
+    m_form->build({}, {});
+    m_schedules->clear();
+}
+
 void PlantForm::rebuild(const QString &type, const QJsonObject &values)
 {
     m_type = type;

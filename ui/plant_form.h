@@ -30,6 +30,8 @@ public:
 
     /// Shows a plant section (an empty object: the default plant).
     void setPlant(const QJsonObject &plant);
+    /// No plant (a backend without one): no fields.
+    void clear();
     /// The section as edited.
     QJsonObject plant() const;
     SettingsForm *form() const { return m_form; }

@@ -5,8 +5,10 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLineEdit>
+#include <QRegularExpression>
 #include <QSpinBox>
 #include <algorithm>
+#include <cmath>
 
 namespace riasmc::ui {
 
@@ -27,13 +29,71 @@ protected:
     StepEnabled stepEnabled() const override { return StepNone; }
 };
 
+/// A real number shown as typed ("0.5 kg", "2e-06 m", "45 W/(m²K)"), not padded to a fixed
+/// number of decimals nor rounded to them: a physical setting spans many magnitudes (a wire
+/// diameter in metres, a sensor noise of micrometres).
 class TypedDoubleSpinBox : public QDoubleSpinBox
 {
 public:
-    TypedDoubleSpinBox() { setButtonSymbols(QAbstractSpinBox::NoButtons); }
+    TypedDoubleSpinBox()
+    {
+        setButtonSymbols(QAbstractSpinBox::NoButtons);
+        setDecimals(15); // the value is kept as given (the text shows 10 digits)
+    }
 
 protected:
     StepEnabled stepEnabled() const override { return StepNone; }
+    QString textFromValue(double v) const override { return locale().toString(v, 'g', 10); }
+    double valueFromText(const QString &text) const override
+    {
+        double v = 0.0;
+        parse(text, &v);
+        return v;
+    }
+    QValidator::State validate(QString &input, int &) const override
+    {
+        double v = 0.0;
+        if (parse(input, &v)) {
+            if (v >= minimum() && v <= maximum())
+                return QValidator::Acceptable;
+            // More digits only move it further out: refused at the key press (as a standard
+            // spin box does); below the range it may still become valid ("0.0" of "0.07").
+            if ((v > maximum() && v > 0) || (v < minimum() && v < 0))
+                return QValidator::Invalid;
+            return QValidator::Intermediate;
+        }
+        // A number being typed: "", "-", "1e", "0." ...
+        static const QRegularExpression partial(
+            QStringLiteral("^[-+]?[0-9]*[.,]?[0-9]*([eE][-+]?[0-9]*)?$"));
+        return partial.match(strip(input)).hasMatch() ? QValidator::Intermediate
+                                                      : QValidator::Invalid;
+    }
+
+    void fixup(QString &input) const override
+    {
+        input = prefix() + textFromValue(value()) + suffix(); // back to the value in use
+    }
+
+private:
+    QString strip(QString text) const
+    {
+        if (!suffix().isEmpty() && text.endsWith(suffix()))
+            text.chop(suffix().size());
+        if (!prefix().isEmpty() && text.startsWith(prefix()))
+            text.remove(0, prefix().size());
+        return text.trimmed();
+    }
+    bool parse(const QString &text, double *out) const
+    {
+        const QString t = strip(text);
+        bool ok = false;
+        double v = locale().toDouble(t, &ok);
+        if (!ok)
+            v = t.toDouble(&ok); // "0.5" in any locale
+        if (ok && std::isfinite(v))
+            *out = v;
+        return ok && std::isfinite(v);
+    }
 };
 
 } // namespace
@@ -76,7 +136,6 @@ QWidget *SettingsForm::makeField(const SettingSpec &spec, const SettingValue &va
     }
     case SettingSpec::Type::Double: {
         auto *s = new TypedDoubleSpinBox;
-        s->setDecimals(6);
         s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
         if (const double *v = std::get_if<double>(&value))
             s->setValue(*v);

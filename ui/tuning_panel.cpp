@@ -33,6 +33,7 @@
 #include <QToolButton>
 #include <QUrl>
 #include <QVBoxLayout>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 
@@ -112,6 +113,13 @@ QStringList scenarioPresets()
     return sma + other;
 }
 
+QLabel *wrapped(const QString &text)
+{
+    auto *l = new QLabel(text);
+    l->setWordWrap(true);
+    return l;
+}
+
 } // namespace
 
 TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
@@ -135,13 +143,15 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     guide->setToolTip(tr("Open docs/tuning-guide.md: what to tune, reading the Pareto plot, "
                          "applying a set on the rig step by step"));
     connect(guide, &QPushButton::clicked, this, [this] { openGuide(QString()); });
-    head->addWidget(new QLabel(tr("<b>Search controller settings</b>")), 1);
+    auto *title = new QLabel(tr("<b>Search controller settings</b>"));
+    title->setWordWrap(true);
+    head->addWidget(title, 1);
     head->addWidget(guide);
     layout->addLayout(head);
 
     // What to tune on.
     auto *scenarioHead = new QHBoxLayout;
-    scenarioHead->addWidget(new QLabel(tr("Scenarios (the score is the worst of them)")), 1);
+    scenarioHead->addWidget(wrapped(tr("Scenarios (the score is the worst of them)")), 1);
     scenarioHead->addWidget(guideButton("guideScenarios", QStringLiteral("2-choose-what-to-tune"),
                                         tr("Choosing the scenarios and what to tune")));
     layout->addLayout(scenarioHead);
@@ -204,12 +214,16 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     grid->addWidget(m_pickBox, 2, 3);
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
+    // Narrow enough for the side panel at 1024x700 (no horizontal scrolling).
+    for (QComboBox *c : {m_familyBox, m_methodBox, m_pickBox}) {
+        c->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        c->setMinimumContentsLength(6);
+    }
     layout->addLayout(grid);
 
     auto *rangesHead = new QHBoxLayout;
-    rangesHead->addWidget(new QLabel(tr("Ranges searched (Γ by its poles: every candidate is "
-                                        "stable)")),
-                          1);
+    rangesHead->addWidget(
+        wrapped(tr("Ranges searched (Γ by its poles: every candidate is stable)")), 1);
     rangesHead->addWidget(guideButton("guideRanges", QStringLiteral("2-choose-what-to-tune"),
                                       tr("What each parameter does and its range")));
     layout->addLayout(rangesHead);
@@ -243,12 +257,12 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
 
     // The Pareto scatter.
     auto *paretoHead = new QHBoxLayout;
-    paretoHead->addWidget(new QLabel(tr("Pareto plot: click a point")), 1);
+    paretoHead->addWidget(wrapped(tr("Pareto plot: click a point")), 1);
     paretoHead->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
                                       tr("Reading the Pareto plot")));
     layout->addLayout(paretoHead);
     auto *chart = new QChart;
-    chart->legend()->setAlignment(Qt::AlignBottom);
+    chart->legend()->hide(); // the key is a line of text below: a legend is cut in the side panel
     chart->setMargins(QMargins(2, 2, 2, 2));
     m_points = new QScatterSeries;
     m_points->setName(tr("evaluated"));
@@ -273,12 +287,15 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_chosen->setName(tr("selected"));
     m_chosen->setMarkerSize(15);
     m_chosen->setColor(QColor(214, 39, 40, 150));
-    auto *ax = new QLogValueAxis;
-    ax->setTitleText(tr("accuracy (RMSE / paper's)"));
-    ax->setLabelFormat(QStringLiteral("%.3g"));
+    // Accuracy spans a factor of a few (linear); smoothness decades (log).
+    auto *ax = new QValueAxis;
+    ax->setTitleText(tr("RMSE / paper's"));
+    ax->setLabelFormat(QStringLiteral("%.2f"));
+    ax->setTickCount(5);
     auto *ay = new QLogValueAxis;
-    ay->setTitleText(tr("smoothness (TV(u) / paper's)"));
+    ay->setTitleText(tr("TV(u) / paper's"));
     ay->setLabelFormat(QStringLiteral("%.2g"));
+    ay->setMinorTickCount(8);
     chart->addAxis(ax, Qt::AlignBottom);
     chart->addAxis(ay, Qt::AlignLeft);
     for (QScatterSeries *s : {m_points, m_front, m_pick, m_paper, m_chosen}) {
@@ -291,8 +308,16 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_chartView = new QChartView(chart);
     m_chartView->setObjectName(QStringLiteral("tunePareto"));
     m_chartView->setRenderHint(QPainter::Antialiasing);
-    m_chartView->setMinimumHeight(260);
+    m_chartView->setMinimumHeight(300);
     layout->addWidget(m_chartView);
+    auto *key = wrapped(tr("<span style='color:#a0a0a0'>●</span> evaluated "
+                           "<span style='color:#1f77b4'>●</span> Pareto front "
+                           "<span style='color:#2ca02c'>■</span> pick "
+                           "<span style='color:#000'>●</span> paper's online settings (1, 1) "
+                           "<span style='color:#d62728'>●</span> selected; lower left is "
+                           "better on both"));
+    key->setTextFormat(Qt::RichText);
+    layout->addWidget(key);
     for (QScatterSeries *s : {m_points, m_front, m_pick}) {
         connect(s, &QScatterSeries::clicked, this, [this](const QPointF &p) {
             // The row nearest the clicked point (log axes: by ratios).
@@ -338,10 +363,11 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     layout->addWidget(m_history);
     layout->addStretch(1);
 
-    auto *area = new QScrollArea;
+    auto *area = m_area = new QScrollArea;
     area->setWidget(content);
     area->setWidgetResizable(true);
     area->setFrameShape(QFrame::NoFrame);
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff); // the content fits the width
     auto *outer = new QVBoxLayout(this);
     outer->setContentsMargins(0, 0, 0, 0);
     outer->addWidget(area);
@@ -432,6 +458,7 @@ void TuningPanel::buildRanges()
         m_ranges->insertRow(row);
         auto *key = new QTableWidgetItem(d.key);
         key->setFlags(key->flags() & ~Qt::ItemIsEditable);
+        key->setToolTip(d.key);
         m_ranges->setItem(row, 0, key);
         if (!d.choices.isEmpty()) {
             m_ranges->setItem(row, 1, new QTableWidgetItem(d.choices.join(QStringLiteral(", "))));
@@ -445,13 +472,17 @@ void TuningPanel::buildRanges()
         }
         m_ranges->setItem(row, 1, new QTableWidgetItem(QString::number(d.lo, 'g', 6)));
         m_ranges->setItem(row, 2, new QTableWidgetItem(QString::number(d.hi, 'g', 6)));
-        auto *scale = new QTableWidgetItem(d.log ? tr("log") : tr("linear"));
+        auto *scale = new QTableWidgetItem(tr("log"));
+        scale->setToolTip(tr("ticked: a log scale (low > 0)"));
         scale->setFlags((scale->flags() | Qt::ItemIsUserCheckable) & ~Qt::ItemIsEditable);
         scale->setCheckState(d.log ? Qt::Checked : Qt::Unchecked);
         m_ranges->setItem(row, 3, scale);
     }
     m_ranges->resizeColumnsToContents();
     m_ranges->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+    m_ranges->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+    m_ranges->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+    m_ranges->horizontalHeader()->setSectionResizeMode(3, QHeaderView::ResizeToContents);
 }
 
 QJsonObject TuningPanel::spaceJson() const
@@ -672,10 +703,14 @@ void TuningPanel::finishSearch()
                     .arg(num(m_rows[static_cast<std::size_t>(pick)].smoothness));
     else
         text += tr("; no feasible point");
+    // Repeated points are evaluated once: the bar ends at the evaluations made.
+    m_progress->setRange(0, std::max(1, static_cast<int>(m_rows.size())));
     m_progress->setValue(static_cast<int>(m_rows.size()));
     showMessage(text, false);
     if (pick >= 0)
         selectRow(pick);
+    // The result in view: the Pareto plot (the pick's parameters below it).
+    m_area->ensureWidgetVisible(m_chartView, 0, 0);
     emit searchFinished();
 }
 
@@ -710,7 +745,8 @@ void TuningPanel::updateScatter()
     }
     const auto axes = m_chartView->chart()->axes();
     if (axes.size() == 2) {
-        axes[0]->setRange(xMin / 1.3, xMax * 1.3);
+        const double pad = 0.08 * (xMax - xMin) + 0.02;
+        axes[0]->setRange(std::max(0.0, xMin - pad), xMax + pad);
         axes[1]->setRange(yMin / 1.5, yMax * 1.5);
     }
     m_chosen->clear();

@@ -38,6 +38,7 @@ class QListWidget;
 class QProgressBar;
 class QPushButton;
 class QScatterSeries;
+class QScrollArea;
 class QSpinBox;
 class QTableWidget;
 class QTimer;
@@ -167,6 +168,7 @@ private:
     QChartView *m_chartView;
     QScatterSeries *m_points, *m_front, *m_pick, *m_paper, *m_chosen;
     QTimer *m_timer;
+    QScrollArea *m_area;
     ApplyHistory *m_history;
 };
 

@@ -245,6 +245,7 @@ class TstGuiRig : public QObject
         for (int i = 0; i < tabs->count(); ++i)
             if (tabs->widget(i)->isAncestorOf(field))
                 tabs->setCurrentIndex(i);
+        QCoreApplication::processEvents(); // the tab laid out: its scroll area has its size
         for (QScrollArea *a : w.findChildren<QScrollArea *>())
             if (a->isAncestorOf(field))
                 a->ensureWidgetVisible(field);
@@ -439,7 +440,7 @@ private slots:
         for (QAbstractSpinBox *s : numbers) {
             reveal(*w, s);
             clickAt(s);
-            QVERIFY(s->hasFocus());
+            QVERIFY2(s->hasFocus(), qPrintable(s->objectName()));
             const QString before = s->text();
             wheelOver(s, 3);
             QTest::keyClick(keyWindow(w.get()), Qt::Key_Up);
@@ -451,7 +452,7 @@ private slots:
             QAbstractSpinBox *s = numbers.front();
             reveal(*w, s);
             clickAt(s);
-            QVERIFY(s->hasFocus());
+            QVERIFY2(s->hasFocus(), qPrintable(s->objectName()));
             QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
             typeText(w.get(), QStringLiteral("7"));
             QVERIFY2(s->text().startsWith(QLatin1Char('7')), qPrintable(s->text()));
@@ -533,9 +534,10 @@ private slots:
         QVERIFY(plant.contains(QStringLiteral("load_events")));
         QCOMPARE(plant.value(QStringLiteral("load_kg")).toDouble(), 0.5);
         // The simulated plant's form shows them.
-        QVERIFY(child<QLineEdit>(w.get(), "device_plant_json")
-                    ->text()
-                    .contains(QLatin1String("load_events")));
+        QVERIFY2(child<QLabel>(w.get(), "plantSchedules")
+                     ->text()
+                     .contains(QLatin1String("load +0.2 kg at 10 s")),
+                 qPrintable(child<QLabel>(w.get(), "plantSchedules")->text()));
         QVERIFY(w->modifications()
                     .join(QLatin1Char('\n'))
                     .contains(QLatin1String("plant.load_events")));
@@ -554,9 +556,7 @@ private slots:
                      .value(QStringLiteral("plant"))
                      .toObject()
                      .contains(QStringLiteral("load_events")));
-        QVERIFY(!child<QLineEdit>(w.get(), "device_plant_json")
-                     ->text()
-                     .contains(QLatin1String("load_events")));
+        QVERIFY(!child<QLabel>(w.get(), "plantSchedules")->text().contains(QLatin1String("load")));
     }
 
     // 6. A regulation run has no overshoot and no settling time: "—".

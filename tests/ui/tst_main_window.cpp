@@ -333,7 +333,9 @@ private slots:
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         QVERIFY(backend->findData(QStringLiteral("sim")) >= 0);
-        QVERIFY(w->findChild<QLineEdit *>(QStringLiteral("device_plant_json"))); // from the schema
+        // The simulated plant: a form from its schema, no JSON line.
+        QVERIFY(!w->findChild<QLineEdit *>(QStringLiteral("device_plant_json")));
+        QVERIFY(w->findChild<QComboBox *>(QStringLiteral("plant_type")));
         QTest::mouseClick(child<QPushButton>(w.get(), "deviceConnect"), Qt::LeftButton);
         QCOMPARE(w->state(), MainWindow::RunState::Connected);
         QVERIFY(child<QLabel>(w.get(), "deviceState")
@@ -345,13 +347,21 @@ private slots:
         QCOMPARE(w->state(), MainWindow::RunState::Idle);
         QVERIFY(!QFile::exists(csv)); // nothing was recorded: no empty file left
         QVERIFY(backend->isEnabled());
-        // A malformed setting is refused with the reason, nothing connects.
-        auto *plant = child<QLineEdit>(w.get(), "device_plant_json");
-        typeInto(plant, QStringLiteral("{not json"));
-        QTest::mouseClick(child<QPushButton>(w.get(), "deviceConnect"), Qt::LeftButton);
-        QCOMPARE(w->state(), MainWindow::RunState::Idle);
-        QVERIFY2(w->lastMessage().contains(QLatin1String("device.plant_json is invalid")),
-                 qPrintable(w->lastMessage()));
+        // A value outside the field's range is not taken: the field keeps the last valid text
+        // ("5" of "50", the load's range ends at 20 kg), and that is what the run would use.
+        auto *load = child<QDoubleSpinBox>(w.get(), "plant_load_kg");
+        load->setFocus();
+        QTest::keyClick(load, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(load, QStringLiteral("50"));
+        QTest::keyClick(load, Qt::Key_Tab);
+        QCOMPARE(load->value(), 5.0);
+        QCOMPARE(load->text(), QStringLiteral("5 kg"));
+        QCOMPARE(w->effectivePreset()
+                     .value(QLatin1String("plant"))
+                     .toObject()
+                     .value(QLatin1String("load_kg"))
+                     .toDouble(),
+                 5.0);
     }
 
     void deviceErrorShowsMessageAndStopsSafely()

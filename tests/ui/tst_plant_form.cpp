@@ -184,6 +184,11 @@ private slots:
 
         typeInto(*w, load, QStringLiteral("0.7"));
         QCOMPARE(load->value(), 0.7);
+        QCOMPARE(load->text(), QStringLiteral("0.7 kg")); // as typed, not padded or rounded
+        // Below the range (50 g): not taken; the field shows the value in use again.
+        typeInto(*w, load, QStringLiteral("0.01"));
+        QCOMPARE(load->value(), 0.7);
+        QCOMPARE(load->text(), QStringLiteral("0.7 kg"));
         const QJsonObject plant = w->effectivePreset().value(QLatin1String("plant")).toObject();
         QCOMPARE(plant.value(QLatin1String("load_kg")).toDouble(), 0.7);
         QCOMPARE(plant.value(QLatin1String("load_events")),

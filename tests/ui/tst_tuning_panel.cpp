@@ -262,6 +262,27 @@ private slots:
         w->disconnectDevice();
     }
 
+    // A search that runs stops when a hardware device connects (its loop keeps its cores).
+    void searchStopsWhenHardwareConnects()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        auto *backend = child<QComboBox>(w.get(), "deviceBackend");
+        const int fake = backend->findData(QStringLiteral("fake"));
+        if (fake < 0)
+            QSKIP("the fake device plugin (tests/devices) is not part of this build");
+        showTuningTab(*w);
+        panel->setBudget(400);
+        clickButton(*w, "tuneStart");
+        QVERIFY2(panel->searching(), qPrintable(panel->statusText()));
+        backend->setCurrentIndex(fake);
+        QVERIFY(w->connectDevice());
+        QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
+        QVERIFY2(panel->statusText().contains(QLatin1String("hardware device (fake)")),
+                 qPrintable(panel->statusText()));
+        w->disconnectDevice();
+    }
+
     // Esc E-STOPs a run at once while a search keeps the other cores busy.
     void eStopIsImmediateDuringASearch()
     {
