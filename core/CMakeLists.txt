@@ -7,11 +7,14 @@ add_library(riasmc_core STATIC
   deadzone_estimator.cpp deadzone_estimator.h
   riasmc_controller.cpp riasmc_controller.h
   params.cpp params.h
+  param_table.cpp param_table.h
   section5_plant.cpp section5_plant.h
   reference.cpp reference.h
   metrics.cpp metrics.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
+  csv_reader.cpp csv_reader.h
+  plant_factory.cpp plant_factory.h
   sma_plant.cpp sma_plant.h
   flc_controller.cpp flc_controller.h
   pid_controller.cpp pid_controller.h

@@ -1,7 +1,5 @@
 #include "ui/apply_history.h"
 
-#include "app/engine/recorder.h"
-
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -10,15 +8,10 @@
 
 namespace riasmc::ui {
 
-bool sameParams(const RiasmcParams &a, const RiasmcParams &b)
-{
-    return Recorder::diffParams(a, b).empty();
-}
-
-QString paramsChange(const RiasmcParams &before, const RiasmcParams &after)
+QString paramsChange(const ParamValues &before, const ParamValues &after)
 {
     QStringList parts;
-    for (const auto &c : Recorder::diffParams(before, after))
+    for (const auto &c : riasmcParamTable().diff(before, after))
         parts << QString::fromStdString(c[0] + " " + c[1] + " → " + c[2]);
     return parts.join(QStringLiteral("; "));
 }
@@ -59,14 +52,14 @@ ApplyHistory::ApplyHistory(QWidget *parent) : QWidget(parent)
     refresh();
 }
 
-void ApplyHistory::record(const RiasmcParams &before, const RiasmcParams &after,
+void ApplyHistory::record(const ParamValues &before, const ParamValues &after,
                           const QString &source)
 {
     if (m_entries.empty()) // the set the session started from: what the first undo goes to
         m_entries.push_back(
             Entry{QDateTime::currentDateTime(), before, tr("before the first Apply"), QString()});
     const QString change = paramsChange(before, after);
-    if (m_pendingUndo >= 0 && sameParams(after, params(m_pendingUndo))) {
+    if (m_pendingUndo >= 0 && after == params(m_pendingUndo)) {
         m_entries.push_back(Entry{QDateTime::currentDateTime(), after,
                                   tr("undo (back to entry %1)").arg(m_pendingUndo + 1), change});
         m_current = m_pendingUndo;

@@ -1,14 +1,15 @@
 #pragma once
-// The history of the RIASMC parameter sets applied in this session, newest at the top: each
-// entry its time, where it came from (the editor, a tuned evaluation, an undo) and what it
-// changed. Undo puts the set applied before the current one into the parameter editor as an
-// edit (nothing reaches a run without the editor's Apply); applied, it becomes an "undo"
-// entry, and the next Undo goes one further back. "Load selected" puts any entry's set into
+// The history of the RIASMC parameter sets (rows of its parameter table) applied in this session,
+// newest at the top: each entry its time, where it came from (the editor, a tuned evaluation, an
+// undo) and what it changed. Undo puts the set applied before the current one into the parameter
+// editor as an edit (nothing reaches a run without the editor's Apply); applied, it becomes an
+// "undo" entry, and the next Undo goes one further back. "Load selected" puts any entry's set into
 // the editor the same way.
 //
 // Threading: GUI thread only.
 
-#include "core/params.h"
+#include "core/param_table.h"
+#include "ui/param_editor.h" // Q_DECLARE_METATYPE(ParamValues), for the signal
 
 #include <QDateTime>
 #include <QString>
@@ -27,11 +28,11 @@ public:
     explicit ApplyHistory(QWidget *parent = nullptr);
 
     /// A set was applied (after replaced before); source says from where ("" : the editor).
-    void record(const RiasmcParams &before, const RiasmcParams &after,
+    void record(const ParamValues &before, const ParamValues &after,
                 const QString &source = QString());
     int count() const { return static_cast<int>(m_entries.size()); }
     /// The set of entry i (0: the oldest).
-    const RiasmcParams &params(int i) const
+    const ParamValues &params(int i) const
     {
         return m_entries[static_cast<std::size_t>(i)].params;
     }
@@ -46,13 +47,13 @@ public slots:
     void undo();
 
 signals:
-    void loadRequested(const riasmc::RiasmcParams &params, const QString &what);
+    void loadRequested(const riasmc::ParamValues &params, const QString &what);
 
 private:
     struct Entry
     {
         QDateTime time;
-        RiasmcParams params;
+        ParamValues params;
         QString source, change;
     };
     void refresh();
@@ -64,9 +65,7 @@ private:
     QPushButton *m_undo, *m_loadSelected;
 };
 
-/// True when two sets are the same parameters.
-bool sameParams(const RiasmcParams &a, const RiasmcParams &b);
-/// "epsilon 1.5 → 0.3; chi_bar ..." (empty: no change).
-QString paramsChange(const RiasmcParams &before, const RiasmcParams &after);
+/// "controller.epsilon 1.5 → 0.3; ..." between two RIASMC sets (empty: no change).
+QString paramsChange(const ParamValues &before, const ParamValues &after);
 
 } // namespace riasmc::ui

@@ -25,16 +25,26 @@ void connectTuningPanel(MainWindow &w, TuningPanel &panel)
                            "would compete with its control loop)")
             .arg(session->config().deviceType);
     };
-    hooks.applied = [&w] { return w.paramEditor()->applied(); };
-    hooks.loadIntoEditor = [&w](const RiasmcParams &p, const QString &what) -> QString {
-        Q_UNUSED(what);
-        w.paramEditor()->loadEdit(p);
+    auto toParameters = [&w] {
         if (auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs")))
             tabs->setCurrentIndex(0); // the Parameters tab, where Apply is
-        if (!w.controllerType().startsWith(QLatin1String("riasmc")))
-            return QObject::tr("the controller is %1: choose RIASMC for the set to run")
-                .arg(w.controllerType());
-        return QString();
+        return w.controllerType().startsWith(QLatin1String("riasmc"))
+                   ? QString()
+                   : QObject::tr("the controller is %1: choose RIASMC for the set to run")
+                         .arg(w.controllerType());
+    };
+    hooks.loadJson = [&w, toParameters](const QJsonObject &controller,
+                                        ParamValues *edited) -> QString {
+        QString why;
+        if (!w.paramEditor()->loadJson(controller, &why))
+            return why;
+        if (edited)
+            *edited = w.paramEditor()->editedValues().value_or(w.paramEditor()->appliedValues());
+        return toParameters();
+    };
+    hooks.loadValues = [&w, toParameters](const ParamValues &values) -> QString {
+        w.paramEditor()->loadValues(values);
+        return toParameters();
     };
     hooks.overlay = [&w](const QString &name, std::unique_ptr<SeriesStore> store) {
         w.dashboard()->addOverlay(name, std::move(store));

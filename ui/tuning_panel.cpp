@@ -381,10 +381,10 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     connect(m_familyBox, qOverload<int>(&QComboBox::activated), this,
             [this](int i) { setFamily(m_familyBox->itemData(i).toString()); });
     connect(m_history, &ApplyHistory::loadRequested, this,
-            [this](const RiasmcParams &p, const QString &what) {
-                if (!m_hooks.loadIntoEditor)
+            [this](const ParamValues &p, const QString &what) {
+                if (!m_hooks.loadValues)
                     return;
-                const QString note = m_hooks.loadIntoEditor(p, what);
+                const QString note = m_hooks.loadValues(p);
                 showMessage(
                     tr("%1 is in the parameter editor: press Apply there to apply it%2.")
                         .arg(what, note.isEmpty() ? QString() : QStringLiteral(" (") + note + ')'),
@@ -798,7 +798,7 @@ void TuningPanel::selectRow(int i)
                            .arg(params.join(QStringLiteral("; ")).toHtmlEscaped(),
                                 scores.join(QStringLiteral("<br>")).toHtmlEscaped()));
     const bool riasmc = s.space.controller == QLatin1String("riasmc");
-    m_load->setEnabled(riasmc && static_cast<bool>(m_hooks.loadIntoEditor));
+    m_load->setEnabled(riasmc && static_cast<bool>(m_hooks.loadJson));
     m_load->setToolTip(riasmc ? tr("Put this set into the Parameters tab as an edit: it reaches "
                                    "the run only when you press Apply there")
                               : tr("Only RIASMC sets go into the parameter editor; FLC and PID "
@@ -808,26 +808,33 @@ void TuningPanel::selectRow(int i)
 
 void TuningPanel::loadSelected()
 {
-    if (m_selected < 0 || !m_runner || !m_hooks.loadIntoEditor)
+    if (m_selected < 0 || !m_runner || !m_hooks.loadJson)
         return;
     const app::TuneRow &r = m_rows[static_cast<std::size_t>(m_selected)];
     try {
-        const app::RunConfig tuned = app::buildRunConfig(app::bestPreset(*m_runner, r));
-        // The tuned keys over the set applied now: the rest (orders, θ̂(0), limits) stays the
-        // rig's own.
-        RiasmcParams p = m_hooks.applied ? m_hooks.applied() : tuned.riasmc;
-        p.epsilon = tuned.riasmc.epsilon;
-        p.chiBar = tuned.riasmc.chiBar;
-        p.fixedWeights = tuned.riasmc.fixedWeights;
-        if (p.fixedWeights) {
-            p.pFixed = tuned.riasmc.pFixed;
-            p.qFixed = tuned.riasmc.qFixed;
+        // The tuned keys only (placed weights as the P̂, Q̂′ they resolve to): the rest
+        // (orders, θ̂(0), limits) stays the rig's own.
+        const RiasmcParams t = app::buildRunConfig(app::bestPreset(*m_runner, r)).riasmc;
+        auto list = [](const Poly &p) {
+            QJsonArray a;
+            for (int i = 0; i < p.size(); ++i)
+                a.append(p[i]);
+            return a;
+        };
+        QJsonObject c{{QStringLiteral("epsilon"), t.epsilon},
+                      {QStringLiteral("chi_bar"), t.chiBar},
+                      {QStringLiteral("weights"),
+                       t.fixedWeights ? QStringLiteral("fixed") : QStringLiteral("online")}};
+        if (t.fixedWeights) {
+            c.insert(QStringLiteral("p_fixed"), list(t.pFixed));
+            c.insert(QStringLiteral("q_fixed"), list(t.qFixed));
         } else {
-            p.gamma = tuned.riasmc.gamma;
+            c.insert(QStringLiteral("gamma"), list(t.gamma));
         }
+        ParamValues edited;
+        const QString note = m_hooks.loadJson(c, &edited);
         m_pendingLoad = tr("tuned evaluation %1").arg(r.id + 1);
-        m_pendingParams = p;
-        const QString note = m_hooks.loadIntoEditor(p, m_pendingLoad);
+        m_pendingParams = edited;
         showMessage(tr("Evaluation %1 is in the parameter editor: check it, then press Apply "
                        "there%2.")
                         .arg(r.id + 1)
@@ -838,9 +845,9 @@ void TuningPanel::loadSelected()
     }
 }
 
-void TuningPanel::recordApplied(const RiasmcParams &before, const RiasmcParams &after)
+void TuningPanel::recordApplied(const ParamValues &before, const ParamValues &after)
 {
-    const bool tuned = !m_pendingLoad.isEmpty() && sameParams(after, m_pendingParams);
+    const bool tuned = !m_pendingLoad.isEmpty() && after == m_pendingParams;
     m_history->record(before, after, tuned ? m_pendingLoad : QString());
     m_pendingLoad.clear();
 }

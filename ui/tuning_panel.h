@@ -19,7 +19,7 @@
 // Threading: GUI thread; the search and the overlay runs on threads of their own.
 
 #include "app/tune.h"
-#include "core/params.h"
+#include "core/param_table.h"
 
 #include <QElapsedTimer>
 #include <QString>
@@ -57,11 +57,12 @@ public:
     {
         /// Why a search may not run now (empty: it may), e.g. a run on hardware is live.
         std::function<QString()> refusal;
-        /// The RIASMC parameters applied now (the base a tuned set is loaded over).
-        std::function<RiasmcParams()> applied;
-        /// Puts a set into the parameter editor as an edit (not applied); returns a note for
-        /// the user (empty: none).
-        std::function<QString(const RiasmcParams &, const QString &what)> loadIntoEditor;
+        /// Puts a RIASMC controller section (only the keys to change) into the parameter
+        /// editor as an edit, not applied; returns an error or a note for the user (empty:
+        /// none), and the set now in the editor in *edited.
+        std::function<QString(const QJsonObject &controller, ParamValues *edited)> loadJson;
+        /// Puts a RIASMC set into the parameter editor as an edit (the history's undo).
+        std::function<QString(const ParamValues &values)> loadValues;
         /// Overlays a run on the plots.
         std::function<void(const QString &name, std::unique_ptr<SeriesStore>)> overlay;
         /// Opens the tuning guide at a section (default: the desktop's viewer).
@@ -104,7 +105,7 @@ public:
     ApplyHistory *history() const { return m_history; }
     /// The owner applied a set (after replaced before): recorded in the history, named after
     /// the tuned evaluation when it is the one loaded last.
-    void recordApplied(const RiasmcParams &before, const RiasmcParams &after);
+    void recordApplied(const ParamValues &before, const ParamValues &after);
 
     /// docs/tuning-guide.md of this installation or source tree (empty when not found).
     static QString guidePath();
@@ -156,7 +157,7 @@ private:
 
     int m_selected = -1;
     QString m_pendingLoad; ///< what the last "Load into editor" was (for the history)
-    RiasmcParams m_pendingParams;
+    ParamValues m_pendingParams;
 
     QListWidget *m_scenarioList;
     QComboBox *m_familyBox, *m_methodBox, *m_pickBox;

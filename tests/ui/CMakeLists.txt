@@ -39,3 +39,7 @@ add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
 riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
 target_include_directories(tst_plant_form PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(tst_plant_form riasmc_device_sim)
+
+# Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
+riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
+target_compile_definitions(tst_param_table PRIVATE RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,7 +4,7 @@
 // The schema's ranges are checked against the plant factory's own checks.
 #include "app/run_session.h"
 #include "core/plant_schema.h"
-#include "devices/sim/plant_factory.h"
+#include "devices/sim/plant_section.h"
 #include "ui/device_panel.h"
 #include "ui/main_window.h"
 #include "ui/plant_form.h"
@@ -25,6 +25,19 @@
 
 using namespace riasmc;
 using riasmc::ui::MainWindow;
+
+namespace {
+
+/// The plant section's refusal ("" when valid), as the sim backend reads it.
+QString plantRefusal(const QJsonObject &plant)
+{
+    QString error;
+    if (!sim::readPlantSection(plant, &error))
+        return error.isEmpty() ? QStringLiteral("refused") : error;
+    return QString();
+}
+
+} // namespace
 
 class TstPlantForm : public QObject
 {
@@ -115,7 +128,7 @@ private slots:
                 const QString key = QString::fromStdString(spec.key);
                 QVERIFY2(spec.hasRange, qPrintable(key));
                 auto check = [&](double v) {
-                    return sim::validatePlantJson(
+                    return plantRefusal(
                         QJsonObject{{QStringLiteral("type"), t}, {key, v}});
                 };
                 const double def = spec.type == SettingSpec::Type::Int
@@ -144,7 +157,7 @@ private slots:
                     QVERIFY2(!check(below).isEmpty(), qPrintable(key + " below its min"));
             }
             // The factory lists the keys it knows when it refuses an unknown one.
-            const QString error = sim::validatePlantJson(
+            const QString error = plantRefusal(
                 QJsonObject{{QStringLiteral("type"), t}, {QStringLiteral("no_such_key"), 1}});
             const QRegularExpressionMatch m =
                 QRegularExpression(QStringLiteral("known: ([^)]*)\\)")).match(error);
@@ -226,7 +239,7 @@ private slots:
         const QJsonObject plant = w->effectivePreset().value(QLatin1String("plant")).toObject();
         QCOMPARE(plant.value(QLatin1String("type")).toString(), QStringLiteral("paper-section5"));
         QVERIFY(!plant.contains(QLatin1String("load_events")));
-        QVERIFY(sim::validatePlantJson(plant).isEmpty());
+        QVERIFY(plantRefusal(plant).isEmpty());
     }
 };
 

@@ -207,20 +207,22 @@ private slots:
         runSmallSearch(*w);
         const int pick = panel->selectedRow();
         QVERIFY(pick >= 0);
-        const RiasmcParams before = w->paramEditor()->applied();
+        const ParamValues before = w->paramEditor()->appliedValues();
         clickButton(*w, "tuneLoad");
         // Nothing applied yet: the set waits in the editor, in the Parameters tab.
         QCOMPARE(child<QTabWidget>(w.get(), "sideTabs")->currentIndex(), 0);
-        QVERIFY(ui::sameParams(w->paramEditor()->applied(), before));
+        QVERIFY(w->paramEditor()->appliedValues() == before);
         QVERIFY(w->paramEditor()->canApply());
         const QJsonObject tuned = panel->rows()[std::size_t(pick)].params;
         const double epsilon = tuned.value(QLatin1String("epsilon")).toDouble();
-        QCOMPARE(child<QLineEdit>(w.get(), "epsilon")->text().toDouble(), epsilon);
+        QVERIFY(
+            std::abs(w->paramEditor()->editedValues()->number(riasmcParamTable().find("epsilon")) -
+                     epsilon) <= 1e-12 * epsilon);
         QVERIFY(w->modifications().isEmpty() ||
                 !w->modifications().join(QLatin1Char(' ')).contains(QLatin1String("epsilon")));
 
         clickButton(*w, "applyParams");
-        QCOMPARE(w->paramEditor()->applied().epsilon, epsilon);
+        QVERIFY(std::abs(w->paramEditor()->applied().epsilon - epsilon) <= 1e-12 * epsilon);
         ui::ApplyHistory *history = panel->history();
         QCOMPARE(history->count(), 2); // the set before, and the tuned one
         QVERIFY2(history->text(1).contains(QLatin1String("tuned evaluation")),
@@ -231,9 +233,10 @@ private slots:
         showTuningTab(*w);
         clickButton(*w, "applyHistoryUndo");
         QVERIFY(w->paramEditor()->canApply());
-        QCOMPARE(w->paramEditor()->applied().epsilon, epsilon); // not applied by Undo itself
+        QVERIFY(std::abs(w->paramEditor()->applied().epsilon - epsilon) <=
+                1e-12 * epsilon); // not applied by Undo itself
         clickButton(*w, "applyParams");
-        QVERIFY(ui::sameParams(w->paramEditor()->applied(), before));
+        QVERIFY(w->paramEditor()->appliedValues() == before);
         QCOMPARE(history->count(), 3);
         QVERIFY2(history->text(2).contains(QLatin1String("undo")), qPrintable(history->text(2)));
         QCOMPARE(history->current(), 0);
