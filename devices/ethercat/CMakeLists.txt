@@ -24,16 +24,16 @@ add_library(riasmc_ethercat_sim STATIC
   sim/virtual_esc.cpp sim/virtual_esc.h
   sim/sii_image.cpp sim/sii_image.h
   sim/virtual_terminal.cpp sim/virtual_terminal.h
-  sim/first_order_plant.cpp sim/first_order_plant.h
   sim/virtual_segment.cpp sim/virtual_segment.h
   sim/segment_server.cpp sim/segment_server.h
 )
-target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_ethercat_sim PUBLIC riasmc_ethercat riasmc_device_common PRIVATE riasmc_warnings)
 set_target_properties(riasmc_ethercat_sim PROPERTIES AUTOMOC OFF)
 
 # The program (--plant sma: the SMA model of core/sma_plant.h). Only the program links
 # riasmc_core; the libraries and tests need nothing but core/plant.h.
-riasmc_add_simulator(riasmc-ethercat-sim SOURCES sim/sim_main.cpp LIBS riasmc_ethercat_sim)
+riasmc_add_simulator(riasmc-ethercat-sim SOURCES sim/sim_main.cpp
+  LIBS riasmc_ethercat_sim riasmc_device_common)
 
 riasmc_add_device_plugin(riasmc_device_ethercat
   SOURCES ethercat_plugin.cpp ethercat_plugin.h ethercat.json

@@ -39,14 +39,15 @@ target_include_directories(riasmc_device_serial PRIVATE ${CMAKE_CURRENT_SOURCE_D
 add_library(riasmc_serial_sim STATIC
   sim/serial_simulator.cpp sim/serial_simulator.h
   sim/pseudo_terminal.cpp sim/pseudo_terminal.h
-  sim/lag_plant.cpp sim/lag_plant.h
 )
 target_include_directories(riasmc_serial_sim PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec Threads::Threads PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_serial_sim PUBLIC riasmc_serial_codec riasmc_device_common Threads::Threads
+  PRIVATE riasmc_warnings)
 set_target_properties(riasmc_serial_sim PROPERTIES AUTOMOC OFF)
 
-riasmc_add_simulator(riasmc-serial-sim SOURCES sim/sim_main.cpp LIBS riasmc_serial_sim)
+riasmc_add_simulator(riasmc-serial-sim SOURCES sim/sim_main.cpp
+  LIBS riasmc_serial_sim riasmc_device_common)
 
 # The AVR firmware (devices/serial/firmware): built by a test when avr-g++ is installed.
 find_program(RIASMC_AVR_GXX avr-g++)

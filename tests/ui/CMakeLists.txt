@@ -21,6 +21,7 @@ add_dependencies(bench_gui_latency riasmc_device_sim)
 riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
 add_dependencies(tst_series_store riasmc_device_sim) # a real run of the simulated rig
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
+riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui LABELS bench TIMEOUT 900)
 
 # Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
