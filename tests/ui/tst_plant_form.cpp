@@ -128,8 +128,7 @@ private slots:
                 const QString key = QString::fromStdString(spec.key);
                 QVERIFY2(spec.hasRange, qPrintable(key));
                 auto check = [&](double v) {
-                    return plantRefusal(
-                        QJsonObject{{QStringLiteral("type"), t}, {key, v}});
+                    return plantRefusal(QJsonObject{{QStringLiteral("type"), t}, {key, v}});
                 };
                 const double def = spec.type == SettingSpec::Type::Int
                                        ? double(std::get<long long>(spec.defaultValue))

@@ -91,6 +91,7 @@ class TstTuningPanel : public QObject
 
     static void scrollTo(QWidget *widget)
     {
+        QCoreApplication::processEvents(); // pending layouts first: the geometry scrolled to
         for (QWidget *p = widget->parentWidget(); p; p = p->parentWidget())
             if (auto *area = qobject_cast<QScrollArea *>(p)) {
                 area->ensureWidgetVisible(widget, 10, 10);
@@ -210,7 +211,8 @@ private slots:
         const ParamValues before = w->paramEditor()->appliedValues();
         clickButton(*w, "tuneLoad");
         // Nothing applied yet: the set waits in the editor, in the Parameters tab.
-        QCOMPARE(child<QTabWidget>(w.get(), "sideTabs")->currentIndex(), 0);
+        QVERIFY2(child<QTabWidget>(w.get(), "sideTabs")->currentIndex() == 0,
+                 qPrintable(panel->statusText()));
         QVERIFY(w->paramEditor()->appliedValues() == before);
         QVERIFY(w->paramEditor()->canApply());
         const QJsonObject tuned = panel->rows()[std::size_t(pick)].params;
