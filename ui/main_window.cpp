@@ -14,6 +14,7 @@
 #include "ui/plot_setup.h"
 #include "ui/run_csv.h"
 #include "ui/run_panel.h"
+#include "ui/tuning_panel.h"
 
 #include <QCloseEvent>
 #include <QComboBox>
@@ -57,6 +58,7 @@ MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
     m_run = new app::RunController(this, app::SessionPolicy{true, true});
     buildUi();
     m_guard->setEStopButton(m_panel->eStopButton());
+    connectTuningPanel(*this, *m_tuningPanel);
     // Everything usable (nothing overlapping or clipped) from 1024x700 up.
     setMinimumSize(1024, 700);
     addMainMenus(*this);
@@ -100,6 +102,8 @@ void MainWindow::buildUi()
     m_tabs->addTab(paramsTab, tr("Parameters"));
     m_tabs->addTab(scrolled(m_devicePanel), tr("Device"));
     m_tabs->addTab(m_files, tr("Files && events"));
+    m_tuningPanel = new TuningPanel; // the Tuning tab: its hooks in ui/tuning_hooks.cpp
+    m_tabs->addTab(m_tuningPanel, tr("Tuning"));
 
     QWidget *side = sidePanel(m_panel, m_tabs);
     m_splitter = new QSplitter(Qt::Horizontal);
@@ -439,6 +443,8 @@ void MainWindow::onApplyRequested(ParamEditor *editor, const ParamValues &values
         editor->showRefusal(*refused);
         return;
     }
+    if (editor == m_editor) // the history of applied RIASMC sets (Tuning tab)
+        m_tuningPanel->recordApplied(m_editor->appliedValues(), values);
     editor->markApplied(values);
     updateModified();
 }

@@ -36,6 +36,7 @@ class FilesTab;
 class OperatorGuard;
 class ParamEditor;
 class RunPanel;
+class TuningPanel;
 
 class MainWindow : public QMainWindow
 {
@@ -102,6 +103,7 @@ public:
     Dashboard *dashboard() const { return m_dashboard; }
     ParamEditor *paramEditor() const { return m_editor; }
     DevicePanel *devicePanel() const { return m_devicePanel; }
+    TuningPanel *tuningPanel() const { return m_tuningPanel; }
     /// One frame: poll, update, replot (the timer calls it; tests may too).
     void frame();
     /// Reset estimator from the button or menu: asks first (non-modally) while a run is on.
@@ -151,6 +153,7 @@ private:
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
+    TuningPanel *m_tuningPanel;
     ParamEditor *m_baselineEditor; ///< the PID's or the FLC's table
     RunPanel *m_panel;
     FilesTab *m_files;

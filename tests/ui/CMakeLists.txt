@@ -19,6 +19,7 @@ riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui 
 add_dependencies(bench_gui_latency riasmc_device_sim)
 # The bounded GUI history (issue 13) and its 8 h benchmark.
 riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
+add_dependencies(tst_series_store riasmc_device_sim) # a real run of the simulated rig
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
 riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui LABELS bench TIMEOUT 900)
 
@@ -28,6 +29,17 @@ target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
   riasmc_device_ethercat)
+
+# Issue 15 item 5: the Tuning tab (a real search, the Pareto scatter, Load into editor, undo).
+riasmc_add_qtest(tst_tuning_panel SOURCES tst_tuning_panel.cpp LIBS riasmc_ui LABELS ui TIMEOUT 400)
+target_include_directories(tst_tuning_panel PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(tst_tuning_panel PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
+add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
+
+# Issue 10 item 14: the simulated plant's form from the plant's schema.
+riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
+target_include_directories(tst_plant_form PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(tst_plant_form riasmc_device_sim)
 
 # Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
 riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)

@@ -228,7 +228,8 @@ class TstGuiRig : public QObject
     {
         QList<QWidget *> out;
         for (QWidget *f : w.devicePanel()->findChildren<QWidget *>())
-            if (f->objectName().startsWith(QLatin1String("device_")))
+            if (f->objectName().startsWith(QLatin1String("device_")) ||
+                f->objectName().startsWith(QLatin1String("plant_"))) // the simulated plant's form
                 out << f;
         for (QWidget *f : w.paramEditor()->findChildren<QWidget *>())
             if (qobject_cast<QAbstractSpinBox *>(f) || qobject_cast<QComboBox *>(f) ||
@@ -244,6 +245,7 @@ class TstGuiRig : public QObject
         for (int i = 0; i < tabs->count(); ++i)
             if (tabs->widget(i)->isAncestorOf(field))
                 tabs->setCurrentIndex(i);
+        QCoreApplication::processEvents(); // the tab laid out: its scroll area has its size
         for (QScrollArea *a : w.findChildren<QScrollArea *>())
             if (a->isAncestorOf(field))
                 a->ensureWidgetVisible(field);
@@ -438,7 +440,7 @@ private slots:
         for (QAbstractSpinBox *s : numbers) {
             reveal(*w, s);
             clickAt(s);
-            QVERIFY(s->hasFocus());
+            QVERIFY2(s->hasFocus(), qPrintable(s->objectName()));
             const QString before = s->text();
             wheelOver(s, 3);
             QTest::keyClick(keyWindow(w.get()), Qt::Key_Up);
@@ -450,7 +452,7 @@ private slots:
             QAbstractSpinBox *s = numbers.front();
             reveal(*w, s);
             clickAt(s);
-            QVERIFY(s->hasFocus());
+            QVERIFY2(s->hasFocus(), qPrintable(s->objectName()));
             QTest::keyClick(QApplication::focusWidget(), Qt::Key_A, Qt::ControlModifier);
             typeText(w.get(), QStringLiteral("7"));
             QVERIFY2(s->text().startsWith(QLatin1Char('7')), qPrintable(s->text()));
@@ -463,7 +465,8 @@ private slots:
         clickAt(child<QPushButton>(w.get(), "deviceConnect"));
         QCOMPARE(w->state(), MainWindow::RunState::Connected);
         for (QWidget *f : w->devicePanel()->findChildren<QWidget *>())
-            if (f->objectName().startsWith(QLatin1String("device_")))
+            if (f->objectName().startsWith(QLatin1String("device_")) ||
+                f->objectName().startsWith(QLatin1String("plant_"))) // the simulated plant's form
                 QVERIFY2(!f->isEnabled(), qPrintable(f->objectName()));
         QVERIFY(!backend->isEnabled());
     }
@@ -531,9 +534,10 @@ private slots:
         QVERIFY(plant.contains(QStringLiteral("load_events")));
         QCOMPARE(plant.value(QStringLiteral("load_kg")).toDouble(), 0.5);
         // The simulated plant's form shows them.
-        QVERIFY(child<QLineEdit>(w.get(), "device_plant_json")
-                    ->text()
-                    .contains(QLatin1String("load_events")));
+        QVERIFY2(child<QLabel>(w.get(), "plantSchedules")
+                     ->text()
+                     .contains(QLatin1String("load +0.2 kg at 10 s")),
+                 qPrintable(child<QLabel>(w.get(), "plantSchedules")->text()));
         QVERIFY(w->modifications()
                     .join(QLatin1Char('\n'))
                     .contains(QLatin1String("plant.load_events")));
@@ -552,9 +556,7 @@ private slots:
                      .value(QStringLiteral("plant"))
                      .toObject()
                      .contains(QStringLiteral("load_events")));
-        QVERIFY(!child<QLineEdit>(w.get(), "device_plant_json")
-                     ->text()
-                     .contains(QLatin1String("load_events")));
+        QVERIFY(!child<QLabel>(w.get(), "plantSchedules")->text().contains(QLatin1String("load")));
     }
 
     // 6. A regulation run has no overshoot and no settling time: "—".
