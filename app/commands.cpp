@@ -6,6 +6,7 @@
 #include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
+#include "app/run_controller.h"
 #include "app/runner.h"
 #include "app/version.h"
 #include "core/cli_args.h"
@@ -14,6 +15,7 @@
 #include <QFile>
 #include <QJsonDocument>
 #include <QTextStream>
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -135,11 +137,10 @@ int commandRun(const QStringList &args)
     RunConfig config;
     QStringList notes;
     try {
-        QJsonObject preset = loadPreset(a.preset);
-        for (const QString &s : a.sets)
-            applyOverride(preset, s, &notes);
-        config = buildRunConfig(preset);
-        config.overrides = a.sets;
+        RunRequest request;
+        request.preset = loadPreset(a.preset);
+        request.overrides = a.sets;
+        config = RunController::compose(request, &notes);
     } catch (const ConfigError &e) {
         return usageError(e.message);
     }
@@ -155,19 +156,22 @@ int commandRun(const QStringList &args)
         return usageError(QStringLiteral("--stream-rate needs --stream udp://HOST:PORT"));
     if (a.csvComments && a.csv.isEmpty())
         return usageError(QStringLiteral("--csv-comments needs --csv FILE"));
-    Pacing pacing;
+    std::optional<Pacing> asked;
     if (!a.pace.isEmpty()) {
-        auto p = Pacing::parse(a.pace.toStdString());
-        if (!p)
+        asked = Pacing::parse(a.pace.toStdString());
+        if (!asked)
             return usageError(QStringLiteral("--pace ") + elided(a.pace) +
                               QStringLiteral(" is invalid: expected realtime, fast or a factor "
                                              "from %1 to %2 (times real time)")
                                   .arg(Pacing::kMinFactor, 0, 'g', 6)
                                   .arg(Pacing::kMaxFactor, 0, 'g', 6));
-        pacing = *p;
-    } else if (config.deviceType != QLatin1String("sim")) {
-        pacing.mode = Pacing::Mode::RealTime; // hardware runs in real time by default
     }
+    // Hardware runs in real time (the device sets the rate); the simulated plant as asked
+    // (default: as fast as possible).
+    QString paceNote;
+    const Pacing pacing = RunController::pacingFor(config.deviceType, asked, &paceNote);
+    if (!paceNote.isEmpty())
+        notes << paceNote;
     checkOutputFiles({recordOutput(QStringLiteral("--csv"), a.csv),
                       {QStringLiteral("--metrics"), a.metrics, true, {}},
                       {QStringLiteral("--plot"), a.plot, false, {}}}); // refusal: exit 2
@@ -426,7 +430,9 @@ QString helpText()
         "old layout)\n"
         "  --metrics FILE            write the metrics as JSON ('-' = standard output)\n"
         "  --plot FILE.png           render the standard plots of the run\n"
-        "  --pace realtime|fast|N    pacing of the loop (default fast for simulated plants)\n"
+        "  --pace realtime|fast|N    pacing of the simulated plant (default fast); a device "
+        "always runs\n"
+        "                            in real time\n"
         "  --stream udp://HOST:PORT  send the samples live as JSON datagrams (PlotJuggler's UDP "
         "server)\n"
         "  --stream-rate HZ          samples per second of run time in the stream (default 50)\n"
@@ -506,10 +512,15 @@ int runCommandLine(const QStringList &args)
             QStringLiteral("no command given (the GUI is not part of this build); see --help"));
     const QString command = args.first();
     const QStringList rest = args.mid(1);
-    static const QStringList kCommands = {QStringLiteral("run"), QStringLiteral("presets"),
-                                          QStringLiteral("devices"), QStringLiteral("identify"),
-                                          QStringLiteral("compare")};
-    if (kCommands.contains(command) &&
+    // The commands; tune has a help text of its own (tune --help).
+    using Command = int (*)(const QStringList &);
+    static const QList<QPair<QString, Command>> kCommands = {
+        {QStringLiteral("run"), commandRun},         {QStringLiteral("presets"), commandPresets},
+        {QStringLiteral("devices"), commandDevices}, {QStringLiteral("identify"), commandIdentify},
+        {QStringLiteral("compare"), commandCompare}, {QStringLiteral("tune"), commandTune}};
+    const auto found = std::find_if(kCommands.begin(), kCommands.end(),
+                                    [&](const auto &c) { return c.first == command; });
+    if (found != kCommands.end() && found->first != QLatin1String("tune") &&
         (rest.contains(QLatin1String("--help")) || rest.contains(QLatin1String("-h")))) {
         out() << helpText();
         out().flush();
@@ -535,21 +546,12 @@ int runCommandLine(const QStringList &args)
         return kExitOk;
     }
     // A refusal anywhere in a command (ConfigError, app/config_error.h) is bad usage: exit 2.
-    try {
-        if (command == QLatin1String("run"))
-            return commandRun(rest);
-        if (command == QLatin1String("presets"))
-            return commandPresets(rest);
-        if (command == QLatin1String("devices"))
-            return commandDevices(rest);
-        if (command == QLatin1String("identify"))
-            return commandIdentify(rest);
-        if (command == QLatin1String("compare"))
-            return commandCompare(rest);
-        if (command == QLatin1String("tune"))
-            return commandTune(rest);
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+    if (found != kCommands.end()) {
+        try {
+            return found->second(rest);
+        } catch (const ConfigError &e) {
+            return usageError(e.message);
+        }
     }
     return usageError(QStringLiteral("unknown command '") + command +
                       QStringLiteral("' (see --help)"));

@@ -12,6 +12,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QHostAddress>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -19,6 +20,7 @@
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
+#include <QSettings>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -205,6 +207,44 @@ private slots:
         QVERIFY2(found, "the applied Γ is not in the run's event log");
     }
 
+    // The baselines are tuned live too (issue 12): the PID's K_p edited and applied while it
+    // runs reaches the loop and the run's event log under its preset key.
+    void pidGainAppliedDuringTheRun()
+    {
+        auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
+        auto *type = child<QComboBox>(w.get(), "controllerType");
+        const int pid = type->findData(QStringLiteral("pid"));
+        QVERIFY(pid >= 0);
+        type->setCurrentIndex(pid);
+        emit type->activated(pid);
+        QCOMPARE(w->controllerType(), QStringLiteral("pid"));
+        startByClick(*w);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 5000);
+        auto *kp = child<QLineEdit>(w.get(), "pid_kp");
+        QVERIFY(kp->isEnabled());
+        typeInto(kp, QStringLiteral("-3"));
+        QVERIFY(!child<QPushButton>(w.get(), "pid_applyParams")->isEnabled()); // refused
+        QVERIFY(child<QLabel>(w.get(), "pid_paramMessage")
+                    ->text()
+                    .contains(QLatin1String("controller.pid.kp = -3 is invalid")));
+        typeInto(kp, QStringLiteral("12"));
+        QTest::mouseClick(child<QPushButton>(w.get(), "pid_applyParams"), Qt::LeftButton);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 5000);
+        stopAndWait(*w);
+        const test::CsvTable events = test::readCsvFile(w->runEventsPath());
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        const int kind = events.column(QStringLiteral("kind"));
+        const int key = events.column(QStringLiteral("key"));
+        const int old = events.column(QStringLiteral("old"));
+        const int now = events.column(QStringLiteral("new"));
+        bool found = false;
+        for (const QStringList &row : events.rows)
+            found = found || (row[kind] == QLatin1String("param_applied") &&
+                              row[key] == QLatin1String("controller.pid.kp") &&
+                              row[old] == QLatin1String("15") && row[now] == QLatin1String("12"));
+        QVERIFY2(found, "the applied K_p is not in the run's event log");
+    }
+
     void exportCsvAndOverlay()
     {
         auto w = makeWindow(MainWindow::PaceChoice::Fast);
@@ -328,6 +368,51 @@ private slots:
         QVERIFY(error.contains(QLatin1String("none.json")));
     }
 
+    void aBadPresetIsSaidNotSilentlyReplaced()
+    {
+        // The last preset no longer loads: the window says so (it used to load the default
+        // without a word).
+        const QString bad = m_runs.filePath(QStringLiteral("gone-bad.json"));
+        {
+            QFile f(bad);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"name": "gone-bad", "controller": {"epsilon": 9}})");
+        }
+        QSettings().setValue(QStringLiteral("preset/last"), bad);
+        {
+            MainWindow w;
+            QCOMPARE(w.presetName(), QStringLiteral("sma-setpoint-500g"));
+            QVERIFY2(w.lastMessage().contains(QLatin1String("gone-bad.json")) &&
+                         w.lastMessage().contains(QLatin1String("controller.epsilon")) &&
+                         w.lastMessage().contains(QLatin1String("sma-setpoint-500g is loaded")),
+                     qPrintable(w.lastMessage()));
+            QVERIFY(child<QLabel>(&w, "runMessage")->text().contains(QLatin1String("gone-bad")));
+        }
+        QSettings().remove(QStringLiteral("preset/last"));
+        // A preset file that went bad after it was loaded, chosen again in the box: refused
+        // with the reason, and the box shows the preset that is loaded.
+        auto w = makeWindow(MainWindow::PaceChoice::Fast);
+        const QString file = m_runs.filePath(QStringLiteral("was-good.json"));
+        QString error;
+        QVERIFY2(w->savePresetFile(file, &error), qPrintable(error));
+        QVERIFY2(w->loadPresetFile(file, &error), qPrintable(error));
+        QVERIFY(w->selectPreset(QStringLiteral("sma-setpoint-500g"), &error));
+        {
+            QFile f(file);
+            QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            f.write("{not json");
+        }
+        auto *box = child<QComboBox>(w.get(), "preset");
+        const int i = box->findData(file);
+        QVERIFY(i >= 0);
+        box->setCurrentIndex(i);
+        emit box->activated(i); // as a pick in the pop-up does
+        QCOMPARE(w->presetName(), QStringLiteral("sma-setpoint-500g"));
+        QCOMPARE(box->currentData().toString(), QStringLiteral("sma-setpoint-500g"));
+        QVERIFY2(w->lastMessage().contains(QLatin1String("was-good.json")),
+                 qPrintable(w->lastMessage()));
+    }
+
     void devicePanelConnectAndDisconnect()
     {
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
@@ -423,12 +508,35 @@ private slots:
         auto w = makeWindow(MainWindow::PaceChoice::RealTime);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         backend->setCurrentIndex(backend->findData(QStringLiteral("serial")));
+        // Waits for conditions, not for wall-clock times: a loaded lab PC is normal. The run
+        // must stream `count` samples more while it stays RUNNING (a fault fails at once).
+        auto streams = [&](long count) {
+            const long target = w->samplesSeen() + count;
+            QElapsedTimer clock;
+            clock.start();
+            while (w->state() == MainWindow::RunState::Running && w->samplesSeen() < target &&
+                   clock.elapsed() < 30000)
+                QTest::qWait(20);
+            return w->state() == MainWindow::RunState::Running && w->samplesSeen() >= target;
+        };
+        // The pty's kernel worker runs at normal priority: on a loaded machine it can hold
+        // frames longer than the default 100 ms watchdog. This test is about the hang-up and
+        // the reconnect, so it gives the link 1 s (typed, as a user would).
+        auto *watchdog = child<QSpinBox>(w.get(), "device_watchdog_ms");
+        watchdog->setFocus();
+        QTest::keyClick(watchdog, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(watchdog, QStringLiteral("1000"));
+        QTest::keyClick(watchdog, Qt::Key_Tab);
+        QCOMPARE(watchdog->value(), 1000);
         test::SimulatorProcess sim;
-        const QString port = startSim(sim, {"--hangup", "1.5"});
+        const QString port = startSim(sim, {});
         QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
         typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port);
         startByClick(*w);
-        // The cable is pulled: a visible message, the FAULT state, outputs safe, the record kept.
+        QVERIFY2(streams(200), qPrintable(w->lastMessage()));
+        // The cable is pulled (the simulator goes, and its pty with it): a visible message,
+        // the FAULT state, outputs safe, the record kept.
+        sim.stop();
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 10000);
         QVERIFY2(w->lastMessage().contains(QLatin1String("hung up")), qPrintable(w->lastMessage()));
         QVERIFY(child<QLabel>(w.get(), "runMessage")->text().contains(QLatin1String("hung up")));
@@ -445,8 +553,7 @@ private slots:
         QVERIFY(!port2.isEmpty());
         typeInto(child<QComboBox>(w.get(), "device_port")->lineEdit(), port2);
         startByClick(*w);
-        QTest::qWait(500);
-        QCOMPARE(w->state(), MainWindow::RunState::Running);
+        QVERIFY2(streams(200), qPrintable(w->lastMessage()));
         stopAndWait(*w);
     }
 };
