@@ -32,10 +32,7 @@ public:
                 const QString &source = QString());
     int count() const { return static_cast<int>(m_entries.size()); }
     /// The set of entry i (0: the oldest).
-    const ParamValues &params(int i) const
-    {
-        return m_entries[static_cast<std::size_t>(i)].params;
-    }
+    const ParamValues &params(int i) const { return m_entries[static_cast<std::size_t>(i)].params; }
     QString text(int i) const;
     /// The entry now applied (the last one, or the one an undo went back to).
     int current() const { return m_current; }

@@ -158,8 +158,8 @@ void TestEthercatSimProgram::badOptionsAreRefused_data()
     QTest::newRow("pdo layout") << QStringList{"--el3102-pdo", "compact"}
                                 << "--el3102-pdo compact is invalid: expected legacy, standard "
                                    "or unknown";
-    QTest::newRow("product syntax") << QStringList{"--product", "3"}
-                                    << "--product 3 is invalid: expected POS=CODE";
+    QTest::newRow("product syntax")
+        << QStringList{"--product", "3"} << "--product 3 is invalid: expected POS=CODE";
     QTest::newRow("missing value") << QStringList{"--seed"} << "--seed needs a value";
     QTest::newRow("force-error position")
         << QStringList{"--force-error", "9@1"} << "the segment has 3 terminals";

@@ -117,8 +117,8 @@ private slots:
                                 << "--silent 1 is invalid: expected START,DURATION";
         QTest::newRow("protocol") << QStringList{"--protocol", "1.x"}
                                   << "--protocol 1.x is invalid: expected MAJOR.MINOR";
-        QTest::newRow("decimal comma") << QStringList{"--drop", "0,5"}
-                                       << "--drop 0,5 is invalid: expected a number in [0, 1]";
+        QTest::newRow("decimal comma")
+            << QStringList{"--drop", "0,5"} << "--drop 0,5 is invalid: expected a number in [0, 1]";
     }
     void badOptionsAreRefused()
     {
