@@ -21,7 +21,7 @@ add_library(riasmc_app STATIC
   tune_eval.cpp tune_eval.h
   tune_space.cpp tune_space.h
   tune.cpp tune.h
-  nsga2.cpp nsga2.h
+  pagmo_search.cpp pagmo_search.h
   commands_tune.cpp commands_tune.h
   cli_options.cpp cli_options.h
 )
@@ -32,14 +32,15 @@ target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device 
 target_compile_definitions(riasmc_app PRIVATE
   RIASMC_INSTALL_LIB_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner")
 
-# pagmo2's NSGA-II in a module that only `tune` loads (app/nsga2.h): linked into the
-# executable, libpagmo's load (about 35 MB of tables and relocations) costs every command.
-add_library(riasmc_nsga2 MODULE nsga2_module.cpp nsga2.h)
-target_include_directories(riasmc_nsga2 PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(riasmc_nsga2 PRIVATE Pagmo::pagmo riasmc_warnings)
-set_target_properties(riasmc_nsga2 PROPERTIES PREFIX ""
+# pagmo2's NSGA-II, CMA-ES and MOEA/D in a module that only `tune` loads (app/pagmo_search.h):
+# linked into the executable, libpagmo's load (about 35 MB of tables and relocations) costs
+# every command.
+add_library(riasmc_pagmo MODULE pagmo_module.cpp pagmo_search.h)
+target_include_directories(riasmc_pagmo PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(riasmc_pagmo PRIVATE Pagmo::pagmo riasmc_warnings)
+set_target_properties(riasmc_pagmo PROPERTIES PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-install(TARGETS riasmc_nsga2 LIBRARY DESTINATION lib/riasmc-tuner)
-add_dependencies(riasmc_app riasmc_nsga2)
+install(TARGETS riasmc_pagmo LIBRARY DESTINATION lib/riasmc-tuner)
+add_dependencies(riasmc_app riasmc_pagmo)
 
 add_subdirectory(main)

@@ -145,9 +145,16 @@ QString tuneHelpText()
         "  --report DIR              DIR/report.md, DIR/pareto.png, DIR/evaluations.csv\n"
         "  --jobs N                  worker threads (default: the cores)\n"
         "  --seed S                  the search's seed (default 1): same seed, same result\n"
-        "  --method nsga2|lhs        NSGA-II (pagmo2, default) or a Latin hypercube of --budget\n"
-        "  --population P            NSGA-II population (a multiple of 4; default from the "
-        "budget)\n"
+        "  --method nsga2|cmaes|moead|lhs   the search: NSGA-II (pagmo2, default), CMA-ES\n"
+        "                            (pagmo2, on log(accuracy) + 0.25 log(smoothness)), MOEA/D\n"
+        "                            (pagmo2, one candidate at a time: no plans) or a Latin\n"
+        "                            hypercube of --budget points\n"
+        "  --population P            population of nsga2, cmaes, moead (a multiple of 4; default\n"
+        "                            from the budget)\n"
+        "  --max-accuracy A          bound: candidates with accuracy above A rank behind all\n"
+        "                            within the bounds, and the pick is made within them\n"
+        "  --max-smoothness S        the same for smoothness (e.g. 1.1 and 0.1: within 10 % of\n"
+        "                            the paper's RMSE at a tenth of its TV(u))\n"
         "  --rescore R               unseen variations for the pick (default max(K, 4))\n"
         "  --set KEY=VALUE           override a value of every scenario (repeatable)\n"
         "  --allow-unsettled         a set-point scenario need not settle (2 % band) to count\n"
@@ -165,7 +172,7 @@ int commandTune(const QStringList &args)
     CommandOptions p(QStringLiteral("tune"),
                      {"budget", "space", "variations", "robust", "pick", "out", "report", "jobs",
                       "seed", "method", "population", "rescore", "write-plan", "plan", "shard",
-                      "merge"},
+                      "merge", "max-accuracy", "max-smoothness"},
                      {"preset", "set"}, {"help", "allow-unsettled"});
     p.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (p.isSet(QStringLiteral("help"))) {
@@ -187,9 +194,9 @@ int commandTune(const QStringList &args)
         if (merge && shard)
             throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
         if (planIn) {
-            for (const char *o :
-                 {"preset", "budget", "space", "variations", "robust", "pick", "seed", "method",
-                  "population", "rescore", "set", "allow-unsettled"})
+            for (const char *o : {"preset", "budget", "space", "variations", "robust", "pick",
+                                  "seed", "method", "population", "rescore", "set",
+                                  "allow-unsettled", "max-accuracy", "max-smoothness"})
                 if (p.isSet(QLatin1String(o)))
                     throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
                                       QStringLiteral(" comes from the plan: not with --plan")};
@@ -325,7 +332,24 @@ int commandTune(const QStringList &args)
                         QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
             }
             settings.requireSettling = !p.isSet(QStringLiteral("allow-unsettled"));
+            for (const auto &[name, bound] :
+                 {std::pair{"max-accuracy", &settings.bounds.accuracy},
+                  std::pair{"max-smoothness", &settings.bounds.smoothness}}) {
+                if (!p.isSet(QLatin1String(name)))
+                    continue;
+                bool ok = false;
+                *bound = p.value(QLatin1String(name)).toDouble(&ok);
+                if (!ok || !(*bound > 0.0) || !std::isfinite(*bound))
+                    throw ConfigError{QStringLiteral("--") + QLatin1String(name) +
+                                      QLatin1Char(' ') + p.value(QLatin1String(name)) +
+                                      QStringLiteral(" is invalid: valid is a number > 0 "
+                                                     "(relative to the paper's online settings)")};
+            }
             settings.validate();
+            if (p.isSet(QStringLiteral("write-plan")) && !methodTakesPlans(settings.method))
+                throw ConfigError{QStringLiteral("--method ") + settings.method +
+                                  QStringLiteral(" evaluates one candidate after the other: "
+                                                 "--write-plan needs nsga2, cmaes or lhs")};
         }
         const QString writePlan = p.value(QStringLiteral("write-plan"));
         if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
@@ -378,7 +402,7 @@ int commandTune(const QStringList &args)
                 if (n == lastShown)
                     return;
                 lastShown = n;
-                const int best = pickRow(rows, settings.pick);
+                const int best = pickRow(rows, settings.pick, settings.bounds);
                 const double elapsed = clock.elapsed() / 1000.0;
                 const double eta = elapsed / std::max(1, n) * std::max(0, settings.budget - n);
                 err() << "tune: " << n << "/" << settings.budget << " evaluations";

@@ -1,7 +1,7 @@
 #include "app/tune.h"
 
-#include "app/nsga2.h"
 #include "app/output_paths.h"
+#include "app/pagmo_search.h"
 #include "app/plot_common.h"
 #include "app/run_config.h"
 #include "app/tune_eval.h"
@@ -92,7 +92,23 @@ struct JobResult
 
 QStringList tuneMethods()
 {
-    return {QStringLiteral("nsga2"), QStringLiteral("lhs")};
+    return {QStringLiteral("nsga2"), QStringLiteral("cmaes"), QStringLiteral("moead"),
+            QStringLiteral("lhs")};
+}
+
+bool methodTakesPlans(const QString &method)
+{
+    return method != QLatin1String("moead");
+}
+
+double TuneBounds::violation(double a, double s) const
+{
+    double v = 0.0;
+    if (accuracy > 0.0 && a > accuracy)
+        v += std::log(a / accuracy);
+    if (smoothness > 0.0 && s > smoothness)
+        v += std::log(s / smoothness);
+    return v;
 }
 
 QJsonObject TuneSettings::toJson() const
@@ -112,7 +128,9 @@ QJsonObject TuneSettings::toJson() const
         {QStringLiteral("method"), method},
         {QStringLiteral("seed"), g17(static_cast<double>(seed))},
         {QStringLiteral("population"), population},
-        {QStringLiteral("require_settling"), requireSettling}};
+        {QStringLiteral("require_settling"), requireSettling},
+        {QStringLiteral("max_accuracy"), bounds.accuracy},
+        {QStringLiteral("max_smoothness"), bounds.smoothness}};
 }
 
 TuneSettings TuneSettings::fromJson(const QJsonObject &j)
@@ -138,6 +156,8 @@ TuneSettings TuneSettings::fromJson(const QJsonObject &j)
     s.seed = j.value(QStringLiteral("seed")).toString().toULongLong();
     s.population = j.value(QStringLiteral("population")).toInt();
     s.requireSettling = j.value(QStringLiteral("require_settling")).toBool(true);
+    s.bounds.accuracy = j.value(QStringLiteral("max_accuracy")).toDouble(0.0);
+    s.bounds.smoothness = j.value(QStringLiteral("max_smoothness")).toDouble(0.0);
     s.validate();
     return s;
 }
@@ -175,11 +195,19 @@ void TuneSettings::validate() const
         throw ConfigError{QStringLiteral("--population %1 is invalid: valid is a multiple of 4, "
                                          ">= 8")
                               .arg(population)};
-    if (method == QLatin1String("nsga2") && budget < populationSize())
-        throw ConfigError{QStringLiteral("--budget %1 is invalid for nsga2: at least one "
-                                         "population (%2)")
+    if (method != QLatin1String("lhs") && budget < populationSize())
+        throw ConfigError{QStringLiteral("--budget %1 is invalid for %2: at least one "
+                                         "population (%3)")
                               .arg(budget)
+                              .arg(method)
                               .arg(populationSize())};
+    for (const auto &[name, v] : {std::pair{"--max-accuracy", bounds.accuracy},
+                                  std::pair{"--max-smoothness", bounds.smoothness}})
+        if (!(std::isfinite(v) && v >= 0.0))
+            throw ConfigError{QLatin1String(name) + QStringLiteral(" %1 is invalid: valid is a "
+                                                                   "number > 0 (relative to the "
+                                                                   "paper's online settings)")
+                                                        .arg(v)};
     // Every scenario must accept the space: its corners and its centre.
     const std::size_t d = space.dims.size();
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
@@ -251,6 +279,17 @@ std::vector<Variation> variations(const TuneSettings &s, int stream, int count)
         x.load = 1.0 + 0.1 * u(rng);
         x.convection = 1.0 + 0.2 * u(rng);
         x.noise = 1.5 + 0.5 * u(rng);
+        if (stream == 0 && i <= 8) {
+            // The search's first variations are the corners of the box, where a worst case
+            // usually lies: the doubled noise first, with the load and h at their extremes
+            // (the SMA rig's hardest: a light load with a high h, then both high).
+            static const int corner[8][3] = {{-1, 1, 1},  {1, 1, 1},  {1, -1, 1},  {-1, -1, 1},
+                                             {-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}};
+            const int *c = corner[i - 1];
+            x.load = 1.0 + 0.1 * c[0];
+            x.convection = 1.0 + 0.2 * c[1];
+            x.noise = c[2] > 0 ? 2.0 : 1.0;
+        }
         v.push_back(x);
     }
     return v;
@@ -468,7 +507,7 @@ TuneRow TuneRunner::evaluatePreset(const std::vector<QJsonObject> &presets,
 }
 
 // ---------------------------------------------------------------------------------------
-// Methods (pagmo2 for nsga2, in its module: app/nsga2.h): replayed over the known evaluations
+// Methods (pagmo2's, in their module: app/pagmo_search.h): replayed over the known evaluations
 
 namespace {
 
@@ -503,6 +542,10 @@ struct Oracle
             return {1e3 * (1.0 + r.accuracy), 1e3 * (1.0 + r.smoothness)};
         if (!r.feasible)
             return {kInfeasible, kInfeasible};
+        // Outside the bounds: behind every point within them, the farther the worse.
+        const double v = runner->settings().bounds.violation(r.accuracy, r.smoothness);
+        if (v > 0.0)
+            return {1e2 * (1.0 + v), 1e2 * (1.0 + v)};
         return {r.accuracy, r.smoothness};
     }
 
@@ -598,7 +641,10 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
                 oracle->generation = generation;
                 return oracle->batch(x);
             };
-            Nsga2Search search;
+            PagmoSearch search;
+            search.method = s.method == QLatin1String("cmaes")   ? PagmoMethod::Cmaes
+                            : s.method == QLatin1String("moead") ? PagmoMethod::Moead
+                                                                 : PagmoMethod::Nsga2;
             search.dim = dim;
             search.population = static_cast<unsigned>(pop);
             search.generations = s.budget / pop;
@@ -606,7 +652,7 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
             search.fitness = &fitness;
             oracle->generation = 0;
             std::string why;
-            if (!runNsga2(search, &why))
+            if (!runPagmoSearch(search, &why))
                 throw ConfigError{QString::fromStdString(why)};
         }
         result.complete = true;
@@ -653,8 +699,22 @@ std::vector<int> paretoFront(const std::vector<TuneRow> &rows)
     return front;
 }
 
-int pickRow(const std::vector<TuneRow> &rows, const QString &pick)
+int pickRow(const std::vector<TuneRow> &rows, const QString &pick, const TuneBounds &bounds)
 {
+    if (bounds.any()) {
+        // The front of the rows within the bounds, when there are any.
+        std::vector<TuneRow> within;
+        std::vector<int> at;
+        for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+            const TuneRow &r = rows[static_cast<std::size_t>(i)];
+            if (r.feasible && bounds.violation(r.accuracy, r.smoothness) == 0.0) {
+                within.push_back(r);
+                at.push_back(i);
+            }
+        }
+        if (!within.empty())
+            return at[static_cast<std::size_t>(pickRow(within, pick))];
+    }
     const std::vector<int> front = paretoFront(rows);
     if (front.empty())
         return -1;
@@ -849,7 +909,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
 {
     const TuneSettings &s = runner.settings();
     const References refs = runner.references();
-    const int pick = pickRow(rows, s.pick);
+    const int pick = pickRow(rows, s.pick, s.bounds);
     const std::vector<int> front = paretoFront(rows);
     const int ns = static_cast<int>(s.scenarios.size());
     const int rescoreCount = s.rescore > 0 ? s.rescore : std::max(s.variations, 4);
@@ -894,7 +954,18 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
              .arg(front.size());
     r += QStringLiteral("- Objectives relative to the paper's online settings on the nominal "
                         "plant: accuracy = max over scenarios of RMSE / RMSE(paper), smoothness "
-                        "= max of TV(u)/s / TV(u)/s(paper)\n\n");
+                        "= max of TV(u)/s / TV(u)/s(paper)\n");
+    if (s.bounds.any()) {
+        const long within = std::count_if(rows.begin(), rows.end(), [&](const TuneRow &x) {
+            return x.feasible && s.bounds.violation(x.accuracy, x.smoothness) == 0.0;
+        });
+        r += QStringLiteral("- Bounds: accuracy ≤ %1, smoothness ≤ %2 (%3 evaluations within; "
+                            "the pick is made among them)\n")
+                 .arg(s.bounds.accuracy > 0 ? g6(s.bounds.accuracy) : QStringLiteral("—"),
+                      s.bounds.smoothness > 0 ? g6(s.bounds.smoothness) : QStringLiteral("—"))
+                 .arg(within);
+    }
+    r += QLatin1Char('\n');
     r += QStringLiteral("## Reference: paper's online settings, nominal plant\n\n| scenario | RMSE "
                         "[mm] | TV(u) [A/s] |\n|---|---:|---:|\n");
     for (int i = 0; i < ns; ++i)
@@ -986,7 +1057,8 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             {QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
             {QStringLiteral("paper, fixed weights"), paperFixed.accuracy, paperFixed.smoothness}};
         if (!renderPareto(rows, marks, pick,
-                          QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error))
+                          QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error,
+                          s.bounds))
             return false;
     }
     if (!out.bestPath.isEmpty() && pick >= 0) {
@@ -1014,7 +1086,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
 }
 
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
-                  const QString &path, QString *error)
+                  const QString &path, QString *error, const TuneBounds &bounds)
 {
     const int w = 1000, h = 700, left = 90, right = 30, top = 50, bottom = 70;
     QImage img(w, h, QImage::Format_ARGB32);
@@ -1036,6 +1108,8 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
             take(r.accuracy, r.smoothness);
     for (const MarkedPoint &m : marks)
         take(m.accuracy, m.smoothness);
+    if (bounds.accuracy > 0.0 && bounds.smoothness > 0.0)
+        take(bounds.accuracy, bounds.smoothness);
     if (x0 > x1) {
         x0 = -3;
         x1 = 1;
@@ -1116,6 +1190,17 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
         p.drawEllipse(map(rows[static_cast<std::size_t>(i)].accuracy,
                           rows[static_cast<std::size_t>(i)].smoothness),
                       4, 4);
+    // The bounds: dashed lines, the region within them below and left of both.
+    p.setPen(QPen(QColor(214, 39, 40), 1.5, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    if (bounds.accuracy > 0.0) {
+        const double y = map(bounds.accuracy, 1.0).y();
+        p.drawLine(QPointF(area.left(), y), QPointF(area.right(), y));
+    }
+    if (bounds.smoothness > 0.0) {
+        const double x = map(1.0, bounds.smoothness).x();
+        p.drawLine(QPointF(x, area.top()), QPointF(x, area.bottom()));
+    }
     const QColor markColors[] = {QColor(255, 127, 14), QColor(44, 160, 44), QColor(148, 103, 189)};
     int legend = 0;
     auto legendEntry = [&](const QColor &c, const QString &text, bool square) {
@@ -1150,6 +1235,13 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
         legendEntry(QColor(214, 39, 40), QStringLiteral("the pick"), false);
     }
     legendEntry(QColor(31, 119, 180), QStringLiteral("Pareto front"), false);
+    if (bounds.any()) {
+        const QPointF at(area.right() - 260, area.top() + 20 + 22 * legend++);
+        p.setPen(QPen(QColor(214, 39, 40), 1.5, Qt::DashLine));
+        p.drawLine(QPointF(at.x() - 8, at.y()), QPointF(at.x() + 8, at.y()));
+        p.setPen(Qt::black);
+        p.drawText(QPointF(at.x() + 14, at.y() + 5), QStringLiteral("bounds of the pick"));
+    }
     legendEntry(QColor(160, 160, 160), QStringLiteral("feasible evaluations"), false);
     p.end();
     return savePng(img, path, error);

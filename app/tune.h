@@ -12,12 +12,20 @@
 //   smoothness = max over scenarios of TV(u)/s / TV(u)/s(paper, online) (0.1 = ten times less)
 //
 // A candidate is infeasible if it is refused, a run fails, a value is non-finite, or a
-// set-point scenario does not settle. Variation i of the search (i >= 1; variation 0 is the
-// nominal plant) draws the plant seed, the load (± 10 %), the convection coefficient h
-// (± 20 %) and the sensor noise (× 1 .. 2) from the tune seed; the re-scoring of the pick uses
-// variations of another stream, never seen by the search.
+// set-point scenario does not settle. The plant varies in a box: its seed, the load (± 10 %),
+// the convection coefficient h (± 20 %) and the sensor noise (× 1 .. 2). Variation 0 of the
+// search is the nominal plant, variations 1 .. 8 the box's corners (load, h and noise at their
+// extremes, each with a seed of its own), later ones random draws from the tune seed; the
+// re-scoring of the pick draws its variations at random in the same box from another stream,
+// never seen by the search.
 //
-// Methods: nsga2 (pagmo2's NSGA-II, generation by generation) and lhs (a Latin hypercube of
+// Bounds (--max-accuracy A, --max-smoothness S): a feasible candidate above either bound ranks
+// behind every candidate within them (by how far it is outside, in log ratio), and the pick is
+// made on the front of the candidates within the bounds (when there are any).
+//
+// Methods: nsga2 (pagmo2's NSGA-II, generation by generation), cmaes (pagmo2's CMA-ES on the
+// scalar log(accuracy) + 0.25 log(smoothness), generation by generation), moead (pagmo2's
+// MOEA/D-DE, one candidate after the other: in process only) and lhs (a Latin hypercube of
 // --budget points). Every method is a deterministic function of the settings and of the
 // evaluations done so far, so the work can be cut into plans: a plan holds the settings, the
 // evaluations done and the batch to do next (one generation); shards of a batch run anywhere;
@@ -37,6 +45,16 @@
 
 namespace riasmc::app {
 
+/// Upper bounds on the objectives (0: none).
+struct TuneBounds
+{
+    double accuracy = 0.0, smoothness = 0.0;
+    bool any() const { return accuracy > 0.0 || smoothness > 0.0; }
+    /// How far (accuracy, smoothness) lies outside the bounds: the sum of the log ratios above
+    /// them; 0 within.
+    double violation(double accuracy, double smoothness) const;
+};
+
 struct TuneSettings
 {
     QStringList scenarioNames;
@@ -51,6 +69,7 @@ struct TuneSettings
     quint64 seed = 1;
     int population = 0;          ///< nsga2: 0 picks one from the budget
     bool requireSettling = true; ///< set-point scenarios must settle (--allow-unsettled: no)
+    TuneBounds bounds;           ///< --max-accuracy, --max-smoothness
 
     QJsonObject toJson() const;
     /// @throws ConfigError for a bad value.
@@ -63,6 +82,8 @@ struct TuneSettings
 
 /// The names of the methods.
 QStringList tuneMethods();
+/// Whether a method's batches can go to plans and shards (moead: one candidate at a time, no).
+bool methodTakesPlans(const QString &method);
 
 struct Variation
 {
@@ -148,8 +169,9 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
 
 /// Indices of the rows on the Pareto front (feasible, non-dominated), by accuracy.
 std::vector<int> paretoFront(const std::vector<TuneRow> &rows);
-/// The pick among the rows (knee | accuracy | smooth); -1 when nothing is feasible.
-int pickRow(const std::vector<TuneRow> &rows, const QString &pick);
+/// The pick among the rows (knee | accuracy | smooth); -1 when nothing is feasible. With
+/// bounds, among the rows within them when there are any (else among all).
+int pickRow(const std::vector<TuneRow> &rows, const QString &pick, const TuneBounds &bounds = {});
 
 /// evaluations.csv: a header and one line per row (every parameter and metric).
 QString evaluationsHeader(const TuneSettings &settings);
@@ -180,6 +202,6 @@ struct MarkedPoint
     double accuracy, smoothness;
 };
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
-                  const QString &path, QString *error);
+                  const QString &path, QString *error, const TuneBounds &bounds = {});
 
 } // namespace riasmc::app

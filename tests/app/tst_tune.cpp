@@ -67,6 +67,11 @@ private slots:
     void candidatesAreStable();
     void badOptionsRefused();
     void tuneDeterministicAndOutputs();
+    void otherMethods_data();
+    void otherMethods();
+    void boundsRankAndPick();
+    void tunedRiasmcMeetsTheTargetOnUnseenVariations();
+    void shardsMergeToTheSameRows_data();
     void shardsMergeToTheSameRows();
     void interruptKeepsTheReport();
 };
@@ -293,6 +298,10 @@ void TestTune::badOptionsRefused()
         {{}, "--budget N is required"},
         {{"--budget", "0"}, "--budget 0 is invalid"},
         {{"--budget", "10", "--method", "annealing"}, "--method annealing is invalid"},
+        {{"--budget", "10", "--max-accuracy", "0"}, "--max-accuracy 0 is invalid"},
+        {{"--budget", "10", "--max-smoothness", "x"}, "--max-smoothness x is invalid"},
+        {{"--budget", "16", "--method", "moead", "--write-plan", "p.json"},
+         "--write-plan needs nsga2, cmaes or lhs"},
         {{"--budget", "10", "--pick", "best"}, "--pick best is invalid"},
         {{"--budget", "10", "--robust", "1.5"}, "--robust 1.5 is invalid"},
         {{"--budget", "4"}, "at least one population"},
@@ -363,10 +372,224 @@ void TestTune::tuneDeterministicAndOutputs()
     QVERIFY(readAll(dir.filePath("c/evaluations.csv")) != csvA);
 }
 
+void TestTune::otherMethods_data()
+{
+    QTest::addColumn<QString>("method");
+    QTest::newRow("cmaes") << QStringLiteral("cmaes");
+    QTest::newRow("moead") << QStringLiteral("moead");
+}
+
+// CMA-ES and MOEA/D through the module: the same seed gives the same evaluations on any
+// number of threads, a generation after the other within the budget, and the search improves
+// on its random initial population.
+void TestTune::otherMethods()
+{
+    QFETCH(QString, method);
+    QTemporaryDir dir;
+    const QStringList args = QStringList{"tune",
+                                         "--preset",
+                                         "sma-load-200g",
+                                         "--budget",
+                                         "32",
+                                         "--population",
+                                         "8",
+                                         "--method",
+                                         method,
+                                         "--variations",
+                                         "1",
+                                         "--rescore",
+                                         "1",
+                                         "--seed",
+                                         "5"}; // the whole
+    // scenario: in a few seconds every candidate saturates alike, and no search can improve
+    const test::ProcessResult a =
+        tuner(args + QStringList{"--jobs", "2", "--out", dir.filePath("a.json"), "--report",
+                                 dir.filePath("a")});
+    QVERIFY2(a.code == 0, qPrintable(a.err));
+    const test::ProcessResult b =
+        tuner(args + QStringList{"--jobs", "1", "--out", dir.filePath("b.json"), "--report",
+                                 dir.filePath("b")});
+    QVERIFY2(b.code == 0, qPrintable(b.err));
+    const QByteArray csv = readAll(dir.filePath("a/evaluations.csv"));
+    QCOMPARE(csv, readAll(dir.filePath("b/evaluations.csv")));
+    QCOMPARE(readAll(dir.filePath("a.json")), readAll(dir.filePath("b.json")));
+    QVERIFY(QString::fromUtf8(readAll(dir.filePath("a/report.md")))
+                .contains(QStringLiteral("method ") + method));
+
+    TuneSettings settings;
+    settings.scenarioNames << QStringLiteral("sma-load-200g");
+    settings.space = defaultSpace(QStringLiteral("riasmc"));
+    const std::vector<TuneRow> rows =
+        readEvaluations(settings, QString::fromUtf8(csv), QStringLiteral("a"));
+    // moead may breed a child twice (the cache answers it): at least the initial population
+    // and most of the budget, never more.
+    QVERIFY2(rows.size() >= 24 && rows.size() <= 32, qPrintable(QString::number(rows.size())));
+    int lastGeneration = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        QCOMPARE(rows[i].id, static_cast<long>(i));
+        QVERIFY(rows[i].generation >= lastGeneration); // generation after generation
+        lastGeneration = rows[i].generation;
+        for (double x : rows[i].x)
+            QVERIFY(x >= 0.0 && x <= 1.0);
+    }
+    QCOMPARE(lastGeneration, 3);
+    // Better than chance: the best point bred by the search beats the initial population's
+    // median (cmaes on its scalar; moead: a child on the final Pareto front).
+    auto scalar = [](const TuneRow &r) {
+        return r.feasible ? std::log(r.accuracy) + 0.25 * std::log(r.smoothness) : 1e9;
+    };
+    std::vector<double> initial;
+    double bred = 1e300;
+    for (const TuneRow &r : rows)
+        if (r.generation == 0)
+            initial.push_back(scalar(r));
+        else
+            bred = std::min(bred, scalar(r));
+    std::sort(initial.begin(), initial.end());
+    if (method == QLatin1String("cmaes")) {
+        QVERIFY2(bred < initial[initial.size() / 2],
+                 qPrintable(QStringLiteral("%1 against %2").arg(bred).arg(initial[4])));
+    } else {
+        bool childOnFront = false;
+        for (int i : paretoFront(rows))
+            childOnFront = childOnFront || rows[static_cast<std::size_t>(i)].generation > 0;
+        QVERIFY(childOnFront);
+    }
+    // BEST.json runs
+    const test::ProcessResult run =
+        tuner({QStringLiteral("run"), QStringLiteral("--preset"), dir.filePath("a.json")});
+    QVERIFY2(run.code == 0, qPrintable(run.err));
+}
+
+// --max-accuracy / --max-smoothness: a point outside ranks behind every point within, and the
+// pick is made among those within.
+void TestTune::boundsRankAndPick()
+{
+    TuneBounds none;
+    QCOMPARE(none.violation(5.0, 5.0), 0.0);
+    TuneBounds b;
+    b.accuracy = 1.1;
+    b.smoothness = 0.1;
+    QCOMPARE(b.violation(1.0, 0.05), 0.0);
+    QVERIFY(std::abs(b.violation(2.2, 0.05) - std::log(2.0)) < 1e-12);
+    QVERIFY(std::abs(b.violation(2.2, 0.4) - std::log(8.0)) < 1e-12);
+    auto row = [](long id, double a, double s) {
+        TuneRow r;
+        r.id = id;
+        r.accuracy = a;
+        r.smoothness = s;
+        r.feasible = true;
+        return r;
+    };
+    // A front of five points; only the middle two lie within the bounds.
+    const std::vector<TuneRow> rows{row(0, 0.5, 1.0), row(1, 0.8, 0.3), row(2, 1.0, 0.09),
+                                    row(3, 1.05, 0.02), row(4, 3.0, 0.001)};
+    QCOMPARE(pickRow(rows, QStringLiteral("accuracy")), 0);
+    QCOMPARE(pickRow(rows, QStringLiteral("accuracy"), b), 2);
+    QCOMPARE(pickRow(rows, QStringLiteral("smooth"), b), 3);
+    const int knee = pickRow(rows, QStringLiteral("knee"), b);
+    QVERIFY(knee == 2 || knee == 3);
+    // nothing within: the pick falls back to the whole front
+    TuneBounds tight;
+    tight.accuracy = 0.1;
+    QCOMPARE(pickRow(rows, QStringLiteral("accuracy"), tight), 0);
+
+    // In a search: with bounds, the points bred later crowd into them.
+    QTemporaryDir dir;
+    const QStringList args = QStringList{"tune",
+                                         "--preset",
+                                         "sma-load-200g",
+                                         "--budget",
+                                         "32",
+                                         "--population",
+                                         "8",
+                                         "--variations",
+                                         "1",
+                                         "--rescore",
+                                         "1",
+                                         "--seed",
+                                         "2",
+                                         "--jobs",
+                                         "2",
+                                         "--max-smoothness",
+                                         "0.1",
+                                         "--report",
+                                         dir.filePath("r")};
+    const test::ProcessResult r = tuner(args);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    QVERIFY2(report.contains(QStringLiteral("- Bounds: accuracy ≤ —, smoothness ≤ 0.1")),
+             qPrintable(report));
+    TuneSettings settings;
+    settings.scenarioNames << QStringLiteral("sma-load-200g");
+    settings.space = defaultSpace(QStringLiteral("riasmc"));
+    const std::vector<TuneRow> got = readEvaluations(
+        settings, QString::fromUtf8(readAll(dir.filePath("r/evaluations.csv"))), "r");
+    TuneBounds smooth;
+    smooth.smoothness = 0.1;
+    const int pick = pickRow(got, QStringLiteral("knee"), smooth);
+    QVERIFY(pick >= 0);
+    QVERIFY2(got[static_cast<std::size_t>(pick)].smoothness <= 0.1,
+             qPrintable(QString::number(got[static_cast<std::size_t>(pick)].smoothness)));
+    QVERIFY(report.contains(QStringLiteral("## Pick (knee): evaluation %1").arg(pick)));
+}
+
+// The target, on the shipped tuned-riasmc (the pick of the tune command in
+// docs/tuning-guide.md): re-scored as the tune report re-scores its pick, on 9 plant variations
+// the search never used (stream 1 of seed 1), the worst of them is within 10 % of the paper's
+// online RMSE (nominal plant) and at most a tenth of its TV(u), on each scenario of the tuning
+// set.
+void TestTune::tunedRiasmcMeetsTheTargetOnUnseenVariations()
+{
+    TuneSettings s;
+    s.seed = 1;
+    for (const char *name : {"sma-load-200g", "sma-stochastic", "sma-setpoint-500g"}) {
+        s.scenarioNames << QLatin1String(name);
+        s.scenarios.push_back(loadPreset(QLatin1String(name)));
+    }
+    s.space = defaultSpace(QStringLiteral("riasmc"));
+    TuneRunner runner(s);
+    const References refs = runner.references();
+    std::vector<QJsonObject> tuned;
+    for (QJsonObject p : s.scenarios) {
+        for (const QString &o : tunedOverrides(QStringLiteral("tuned-riasmc")))
+            applyOverride(p, o);
+        tuned.push_back(p);
+    }
+    const std::vector<Variation> unseen = variations(s, 1, 9);
+    for (const Variation &v : unseen) { // never the search's: other seeds, inside the box
+        QVERIFY(v.seed >= 200000);
+        QVERIFY(std::abs(v.load - 1.0) <= 0.1 && std::abs(v.convection - 1.0) <= 0.2);
+        QVERIFY(v.noise >= 1.0 && v.noise <= 2.0);
+    }
+    const TuneRow r = runner.evaluatePreset(tuned, unseen, 2);
+    QVERIFY2(r.feasible, qPrintable(r.note));
+    for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+        const double rr = r.scores[i].rmse / refs.rmse[i];
+        const double tr = r.scores[i].tvPerS / refs.tvPerS[i];
+        qInfo("%s: worst unseen RMSE %.4f mm (%.3f of the paper's %.4f), TV(u) %.3f A/s (%.3f of "
+              "%.3f)",
+              qPrintable(s.scenarioNames[static_cast<int>(i)]), r.scores[i].rmse * 1e3, rr,
+              refs.rmse[i] * 1e3, r.scores[i].tvPerS, tr, refs.tvPerS[i]);
+        QVERIFY(rr <= 1.1);
+        QVERIFY(tr <= 0.1);
+    }
+}
+
+void TestTune::shardsMergeToTheSameRows_data()
+{
+    QTest::addColumn<QString>("method");
+    QTest::newRow("nsga2") << QStringLiteral("nsga2");
+    QTest::newRow("cmaes") << QStringLiteral("cmaes");
+}
+
 void TestTune::shardsMergeToTheSameRows()
 {
+    QFETCH(QString, method);
     QTemporaryDir dir;
     const QStringList search = QStringList{QStringLiteral("tune"),
+                                           QStringLiteral("--method"),
+                                           method,
                                            QStringLiteral("--preset"),
                                            QStringLiteral("sma-setpoint-500g"),
                                            QStringLiteral("--budget"),

@@ -24,7 +24,7 @@ deb)
     dpkg-deb -c "$deb" >"$scratch/contents"
     for f in ./usr/bin/riasmc-tuner ./usr/bin/riasmc-serial-sim ./usr/bin/riasmc-ethercat-sim \
              ./usr/lib/riasmc-tuner/plugins/riasmc_device_sim.so \
-             ./usr/lib/riasmc-tuner/riasmc_nsga2.so \
+             ./usr/lib/riasmc-tuner/riasmc_pagmo.so \
              ./usr/share/doc/riasmc-tuner/LICENSE ./usr/share/doc/riasmc-tuner/README.md \
              ./usr/share/doc/riasmc-tuner/docs/csv-format.md \
              ./usr/share/riasmc-tuner/presets/sma-setpoint-500g.json \

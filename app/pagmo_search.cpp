@@ -1,4 +1,4 @@
-#include "app/nsga2.h"
+#include "app/pagmo_search.h"
 
 #include "devices/plugin_loader.h"
 
@@ -17,7 +17,7 @@ namespace riasmc::app {
 
 namespace {
 
-using SearchFn = void (*)(const Nsga2Search *);
+using SearchFn = void (*)(const PagmoSearch *);
 
 QStringList moduleFolders()
 {
@@ -48,7 +48,7 @@ SearchFn resolve(std::string *error)
     std::string tried;
     const QStringList folders = moduleFolders();
     for (const QString &folder : folders) {
-        const QString path = folder + QStringLiteral("/riasmc_nsga2.so");
+        const QString path = folder + QStringLiteral("/riasmc_pagmo.so");
         if (!QFileInfo::exists(path))
             continue;
         void *handle = ::dlopen(path.toLocal8Bit().constData(), RTLD_NOW | RTLD_LOCAL);
@@ -56,21 +56,22 @@ SearchFn resolve(std::string *error)
             tried += std::string("; ") + ::dlerror();
             continue;
         }
-        fn = reinterpret_cast<SearchFn>(::dlsym(handle, "riasmc_nsga2_search"));
+        fn = reinterpret_cast<SearchFn>(::dlsym(handle, "riasmc_pagmo_search"));
         if (fn)
             return fn;
-        tried += "; " + path.toStdString() + ": no riasmc_nsga2_search";
+        tried += "; " + path.toStdString() + ": no riasmc_pagmo_search";
     }
     if (error)
-        *error = "the NSGA-II module riasmc_nsga2.so (pagmo2) was not found in " +
-                 folders.join(QLatin1Char(':')).toStdString() + tried +
-                 ": reinstall riasmc-tuner, or use --method lhs";
+        *error =
+            "the search module riasmc_pagmo.so (pagmo2: nsga2, cmaes, moead) was not found in " +
+            folders.join(QLatin1Char(':')).toStdString() + tried +
+            ": reinstall riasmc-tuner, or use --method lhs";
     return nullptr;
 }
 
 } // namespace
 
-bool runNsga2(const Nsga2Search &search, std::string *error)
+bool runPagmoSearch(const PagmoSearch &search, std::string *error)
 {
     const SearchFn fn = resolve(error);
     if (!fn)
