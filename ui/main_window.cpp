@@ -25,6 +25,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QPushButton>
+#include <QResizeEvent>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -32,6 +33,7 @@
 #include <QTabWidget>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 namespace riasmc::ui {
@@ -114,6 +116,7 @@ void MainWindow::buildUi()
     m_splitter->setStretchFactor(1, 0);
     m_splitter->setSizes({1000, 380});
     setCentralWidget(m_splitter);
+    connect(m_tabs, &QTabWidget::currentChanged, this, [this] { fitSideToTab(); });
 
     m_statusRun = new QLabel;
     statusBar()->addPermanentWidget(m_statusRun);
@@ -233,9 +236,39 @@ void MainWindow::restoreSettings()
     }
 }
 
+void MainWindow::fitSideToTab()
+{
+    const QList<int> sizes = m_splitter->sizes();
+    if (sizes.size() != 2)
+        return;
+    const int total = sizes[0] + sizes[1];
+    if (m_tabs->currentWidget() != m_tuningPanel) {
+        if (!m_sizesBeforeTuning.isEmpty())
+            m_splitter->setSizes(m_sizesBeforeTuning);
+        m_sizesBeforeTuning.clear();
+        return;
+    }
+    // About 60 % of the width, at least 600 px, at most 1000; the plots keep 380 px.
+    const int want = std::min(std::clamp(total * 3 / 5, 600, 1000), total - 380);
+    if (total <= 0 || sizes[1] >= want)
+        return;
+    if (m_sizesBeforeTuning.isEmpty())
+        m_sizesBeforeTuning = sizes;
+    m_splitter->setSizes({total - want, want});
+}
+
+void MainWindow::resizeEvent(QResizeEvent *event)
+{
+    QMainWindow::resizeEvent(event);
+    if (m_tabs && m_tabs->currentWidget() == m_tuningPanel)
+        fitSideToTab();
+}
+
 void MainWindow::saveSettings()
 {
     QSettings s;
+    if (!m_sizesBeforeTuning.isEmpty()) // the width the side panel has without the Tuning tab
+        m_splitter->setSizes(m_sizesBeforeTuning);
     s.setValue(QStringLiteral("window/geometry"), saveGeometry());
     s.setValue(QStringLiteral("window/state"), saveState());
     s.setValue(QStringLiteral("window/splitter"), m_splitter->saveState());

@@ -114,9 +114,13 @@ public:
 
 protected:
     void closeEvent(QCloseEvent *event) override;
+    void resizeEvent(QResizeEvent *event) override;
 
 private:
     void buildUi();
+    /// While the Tuning tab is shown the side panel is wide enough for its settings and its
+    /// scatter side by side; the width it had comes back with another tab.
+    void fitSideToTab();
     void connectController();
     void applyPresetToUi();
     void onApplyRequested(ParamEditor *editor, const riasmc::ParamValues &values);
@@ -150,6 +154,7 @@ private:
     OperatorGuard *m_guard;
     QTimer *m_timer;
     QSplitter *m_splitter;
+    QList<int> m_sizesBeforeTuning; ///< the splitter's sizes before the Tuning tab widened it
     Dashboard *m_dashboard;
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
@@ -157,7 +162,7 @@ private:
     ParamEditor *m_baselineEditor; ///< the PID's or the FLC's table
     RunPanel *m_panel;
     FilesTab *m_files;
-    QTabWidget *m_tabs;
+    QTabWidget *m_tabs = nullptr;
     QLabel *m_statusRun;
 };
 

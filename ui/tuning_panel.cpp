@@ -28,6 +28,7 @@
 #include <QScatterSeries>
 #include <QScrollArea>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QTimer>
 #include <QToolButton>
@@ -124,10 +125,18 @@ QLabel *wrapped(const QString &text)
 
 TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
 {
+    // Two panes side by side: the settings (scrolled) on the left; on the right what a search
+    // shows while it runs, never scrolled out: Start/Stop, the progress, the Pareto scatter and
+    // the selected point.
     auto *content = new QWidget;
     auto *layout = new QVBoxLayout(content);
     layout->setContentsMargins(4, 4, 4, 4);
     layout->setSpacing(4);
+    auto *results = new QWidget;
+    results->setObjectName(QStringLiteral("tuneResults"));
+    auto *right = new QVBoxLayout(results);
+    right->setContentsMargins(4, 4, 4, 4);
+    right->setSpacing(4);
 
     auto guideButton = [this](const char *name, const QString &anchor, const QString &tip) {
         auto *b = new QToolButton;
@@ -178,7 +187,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_methodBox->setObjectName(QStringLiteral("tuneMethod"));
     for (const QString &m : app::tuneMethods())
         m_methodBox->addItem(m);
-    m_methodBox->setToolTip(tr("nsga2: NSGA-II (pagmo2), generation by generation; lhs: a Latin "
+    m_methodBox->setToolTip(tr("nsga2: NSGA-II (pagmo2), generation by generation; cmaes: "
+                               "CMA-ES (pagmo2) on log accuracy + 0.25 log smoothness; moead: "
+                               "MOEA/D (pagmo2), one candidate at a time; lhs: a Latin "
                                "hypercube of the budget"));
     m_budget = new QSpinBox;
     m_budget->setObjectName(QStringLiteral("tuneBudget"));
@@ -240,27 +251,26 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_stopButton = new QPushButton(tr("Stop search"));
     m_stopButton->setObjectName(QStringLiteral("tuneStop"));
     m_stopButton->setEnabled(false);
-    auto *run = new QHBoxLayout;
-    run->addWidget(m_start);
-    run->addWidget(m_stopButton);
-    layout->addLayout(run);
+    // One row: Start, Stop, the progress (what the status line below says in full).
     m_progress = new QProgressBar;
     m_progress->setObjectName(QStringLiteral("tuneProgress"));
     m_progress->setRange(0, 1);
     m_progress->setValue(0);
-    layout->addWidget(m_progress);
+    m_progress->setFormat(QStringLiteral("%v / %m"));
+    m_progress->setMinimumWidth(60);
+    auto *run = new QHBoxLayout;
+    run->addWidget(m_start);
+    run->addWidget(m_stopButton);
+    run->addWidget(m_progress, 1);
+    run->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
+                               tr("Reading the Pareto plot")));
+    right->addLayout(run);
     m_status = new QLabel(tr("No search yet."));
     m_status->setObjectName(QStringLiteral("tuneStatus"));
     m_status->setWordWrap(true);
     m_status->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    layout->addWidget(m_status);
 
-    // The Pareto scatter.
-    auto *paretoHead = new QHBoxLayout;
-    paretoHead->addWidget(wrapped(tr("Pareto plot: click a point")), 1);
-    paretoHead->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
-                                      tr("Reading the Pareto plot")));
-    layout->addLayout(paretoHead);
+    // The Pareto scatter (click a point).
     auto *chart = new QChart;
     chart->legend()->hide(); // the key is a line of text below: a legend is cut in the side panel
     chart->setMargins(QMargins(2, 2, 2, 2));
@@ -308,8 +318,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_chartView = new QChartView(chart);
     m_chartView->setObjectName(QStringLiteral("tunePareto"));
     m_chartView->setRenderHint(QPainter::Antialiasing);
-    m_chartView->setMinimumHeight(300);
-    layout->addWidget(m_chartView);
+    m_chartView->setMinimumSize(200, 130);
+    m_chartView->setToolTip(tr("Pareto plot: click a point for its parameters and its run"));
+    right->addWidget(m_chartView, 3);
     auto *key = wrapped(tr("<span style='color:#a0a0a0'>●</span> evaluated "
                            "<span style='color:#1f77b4'>●</span> Pareto front "
                            "<span style='color:#2ca02c'>■</span> pick "
@@ -317,7 +328,6 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                            "<span style='color:#d62728'>●</span> selected; lower left is "
                            "better on both"));
     key->setTextFormat(Qt::RichText);
-    layout->addWidget(key);
     for (QScatterSeries *s : {m_points, m_front, m_pick}) {
         connect(s, &QScatterSeries::clicked, this, [this](const QPointF &p) {
             // The row nearest the clicked point (log axes: by ratios).
@@ -344,7 +354,25 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_details->setObjectName(QStringLiteral("tuneDetails"));
     m_details->setWordWrap(true);
     m_details->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    layout->addWidget(m_details);
+    m_details->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+    // Under the scatter, scrolling on their own: the search's status (first), the selected
+    // point and the scatter's key.
+    auto *texts = new QWidget;
+    auto *textsLayout = new QVBoxLayout(texts);
+    textsLayout->setContentsMargins(0, 0, 0, 0);
+    textsLayout->setSpacing(4);
+    textsLayout->addWidget(m_status);
+    textsLayout->addWidget(m_details);
+    textsLayout->addWidget(key);
+    textsLayout->addStretch(1);
+    m_detailsArea = new QScrollArea;
+    m_detailsArea->setObjectName(QStringLiteral("tuneDetailsArea"));
+    m_detailsArea->setWidget(texts);
+    m_detailsArea->setWidgetResizable(true);
+    m_detailsArea->setFrameShape(QFrame::NoFrame);
+    m_detailsArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_detailsArea->setMinimumHeight(2 * m_details->fontMetrics().lineSpacing() + 4);
+    right->addWidget(m_detailsArea, 2);
     auto *loadRow = new QHBoxLayout;
     m_load = new QPushButton(tr("Load into editor"));
     m_load->setObjectName(QStringLiteral("tuneLoad"));
@@ -356,7 +384,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                                    QStringLiteral("7-apply-it-on-the-rig-step-by-step"),
                                    tr("Applying a tuned set on the rig, step by step")));
     loadRow->addStretch(1);
-    layout->addLayout(loadRow);
+    right->addLayout(loadRow);
 
     m_history = new ApplyHistory;
     m_history->setObjectName(QStringLiteral("applyHistory"));
@@ -364,13 +392,23 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     layout->addStretch(1);
 
     auto *area = m_area = new QScrollArea;
+    area->setObjectName(QStringLiteral("tuneSettingsArea"));
     area->setWidget(content);
     area->setWidgetResizable(true);
     area->setFrameShape(QFrame::NoFrame);
     area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff); // the content fits the width
+    area->setMinimumWidth(260);
+    m_split = new QSplitter(Qt::Horizontal);
+    m_split->setObjectName(QStringLiteral("tuneSplitter"));
+    m_split->setChildrenCollapsible(false);
+    m_split->addWidget(area);
+    m_split->addWidget(results);
+    m_split->setStretchFactor(0, 2); // the scatter gets the larger share
+    m_split->setStretchFactor(1, 3);
+    m_split->setSizes({2000, 3000}); // by their weights: 2 : 3 of the width
     auto *outer = new QVBoxLayout(this);
     outer->setContentsMargins(0, 0, 0, 0);
-    outer->addWidget(area);
+    outer->addWidget(m_split);
 
     m_timer = new QTimer(this);
     m_timer->setInterval(200);
@@ -656,7 +694,8 @@ void TuningPanel::poll()
                            .arg(done)
                            .arg(budget)
                            .arg(durationText(elapsed), done > 0 ? durationText(eta) : tr("?"));
-        const int best = app::pickRow(m_rows, m_runner->settings().pick);
+        const int best =
+            app::pickRow(m_rows, m_runner->settings().pick, m_runner->settings().bounds);
         if (best >= 0)
             text += tr("; best so far (%1): accuracy %2, smoothness %3")
                         .arg(m_runner->settings().pick)
@@ -687,7 +726,7 @@ void TuningPanel::finishSearch()
     m_ranges->setEnabled(true);
     m_familyBox->setEnabled(true);
     updateScatter();
-    const int pick = app::pickRow(m_rows, m_runner->settings().pick);
+    const int pick = app::pickRow(m_rows, m_runner->settings().pick, m_runner->settings().bounds);
     const double elapsed = m_clock.elapsed() / 1000.0;
     QString text =
         (m_interrupted ? tr("Stopped after %1 evaluations (%2)") : tr("Done: %1 evaluations in %2"))
@@ -709,8 +748,6 @@ void TuningPanel::finishSearch()
     showMessage(text, false);
     if (pick >= 0)
         selectRow(pick);
-    // The result in view: the Pareto plot (the pick's parameters below it).
-    m_area->ensureWidgetVisible(m_chartView, 0, 0);
     emit searchFinished();
 }
 
@@ -738,7 +775,8 @@ void TuningPanel::updateScatter()
                              m_rows[static_cast<std::size_t>(i)].smoothness));
     m_front->replace(front);
     if (m_runner) {
-        const int pick = app::pickRow(m_rows, m_runner->settings().pick);
+        const int pick =
+            app::pickRow(m_rows, m_runner->settings().pick, m_runner->settings().bounds);
         if (pick >= 0)
             m_pick->append(m_rows[static_cast<std::size_t>(pick)].accuracy,
                            m_rows[static_cast<std::size_t>(pick)].smoothness);
@@ -796,7 +834,9 @@ void TuningPanel::selectRow(int i)
                            .arg(num(r.smoothness))
                            .arg(r.feasible ? QString() : tr(", infeasible: ") + r.note)
                            .arg(params.join(QStringLiteral("; ")).toHtmlEscaped(),
-                                scores.join(QStringLiteral("<br>")).toHtmlEscaped()));
+                                scores.join(QStringLiteral("\n"))
+                                    .toHtmlEscaped()
+                                    .replace(QLatin1Char('\n'), QStringLiteral("<br>"))));
     const bool riasmc = s.space.controller == QLatin1String("riasmc");
     m_load->setEnabled(riasmc && static_cast<bool>(m_hooks.loadJson));
     m_load->setToolTip(riasmc ? tr("Put this set into the Parameters tab as an edit: it reaches "

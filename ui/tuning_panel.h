@@ -7,9 +7,11 @@
 // online settings at (1, 1)) grows as the evaluations come in. Clicking a point shows its
 // parameters and scores and overlays its run (the first scenario, simulated on a worker
 // thread) on the plots; "Load into editor" puts a RIASMC set into the parameter editor as an
-// edit: it reaches a run only through the editor's Apply. Below, the history of applied sets
-// (ui/apply_history.h) with Undo. The "?" buttons open docs/tuning-guide.md where the choices
-// are made.
+// edit: it reaches a run only through the editor's Apply. Below the settings, the history of
+// applied sets (ui/apply_history.h) with Undo. The settings scroll in the left pane; Start,
+// the progress, the scatter and the selected point stay in view in the right one (the main
+// window widens the side panel while this tab is shown). The "?" buttons open docs/tuning-guide.md
+// where the choices are made.
 //
 // Safety: a search is refused while a run on hardware is live (hooks.refusal), and one
 // running is stopped when such a run starts, so that the tuner's threads do not compete with
@@ -39,6 +41,7 @@ class QProgressBar;
 class QPushButton;
 class QScatterSeries;
 class QScrollArea;
+class QSplitter;
 class QSpinBox;
 class QTableWidget;
 class QTimer;
@@ -169,7 +172,9 @@ private:
     QChartView *m_chartView;
     QScatterSeries *m_points, *m_front, *m_pick, *m_paper, *m_chosen;
     QTimer *m_timer;
-    QScrollArea *m_area;
+    QScrollArea *m_area;        ///< the settings (left pane)
+    QScrollArea *m_detailsArea; ///< the selected point (right pane, under the scatter)
+    QSplitter *m_split;         ///< settings | results
     ApplyHistory *m_history;
 };
 

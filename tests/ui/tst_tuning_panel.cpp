@@ -21,7 +21,9 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScatterSeries>
+#include <QScrollArea>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QTableWidget>
@@ -339,6 +341,57 @@ private slots:
     }
 
     // The "?" buttons open docs/tuning-guide.md at the section where the choice is made.
+    // While a search runs the user sees it: Start/Stop, the progress and the Pareto scatter
+    // stand beside the settings, whole and unscrolled, at the smallest window size and at a
+    // large one; the side panel gets its width back with another tab.
+    void scatterVisibleBesideTheSettings()
+    {
+        auto w = makeWindow();
+        auto *splitter = child<QSplitter>(w.get(), "mainSplitter");
+        for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)}) {
+            auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+            clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
+            w->resize(size);
+            QTRY_COMPARE(w->size(), size);
+            QCoreApplication::processEvents();
+            const int sideBefore = splitter->sizes().value(1);
+            showTuningTab(*w);
+            QCoreApplication::processEvents();
+            TuningPanel *panel = w->tuningPanel();
+            auto inWindow = [&](QWidget *c) {
+                return QRect(c->mapTo(w.get(), QPoint(0, 0)), c->size());
+            };
+            QWidget *chart = panel->chartView();
+            for (QWidget *c :
+                 {chart, static_cast<QWidget *>(child<QProgressBar>(w.get(), "tuneProgress")),
+                  static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStart")),
+                  static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStop"))}) {
+                QVERIFY2(c->isVisible(), qPrintable(c->objectName()));
+                QVERIFY2(w->rect().contains(inWindow(c)), qPrintable(c->objectName()));
+                // nothing of it scrolled out or cut by a parent (a scroll area's viewport)
+                for (QWidget *a = c->parentWidget(); a; a = a->parentWidget()) {
+                    QVERIFY2(a->isVisible(), qPrintable(c->objectName()));
+                    QVERIFY2(a->rect().contains(QRect(c->mapTo(a, QPoint(0, 0)), c->size())),
+                             qPrintable(c->objectName() + QStringLiteral(" in ") +
+                                        a->metaObject()->className()));
+                }
+            }
+            QVERIFY2(chart->width() >= 200 && chart->height() >= 120,
+                     qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
+            // beside the settings: left of it, at the same height
+            const QRect settings = inWindow(child<QScrollArea>(w.get(), "tuneSettingsArea"));
+            QVERIFY(settings.width() >= 230);
+            QVERIFY(settings.right() < inWindow(chart).left());
+            QVERIFY(settings.top() < inWindow(chart).bottom() &&
+                    inWindow(chart).top() < settings.bottom());
+            // the plots keep a usable width
+            QVERIFY(splitter->sizes().value(0) >= 370);
+            clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+            QCoreApplication::processEvents();
+            QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
+        }
+    }
+
     void guideLinksOpenTheGuideSections()
     {
         auto w = makeWindow();
