@@ -248,8 +248,8 @@ void MainWindow::fitSideToTab()
         m_sizesBeforeTuning.clear();
         return;
     }
-    // About 60 % of the width, at least 600 px, at most 1000; the plots keep 380 px.
-    const int want = std::min(std::clamp(total * 3 / 5, 600, 1000), total - 380);
+    // About 62 % of the width, at least 640 px, at most 1000; the plots keep 370 px.
+    const int want = std::min(std::clamp(total * 62 / 100, 640, 1000), total - 370);
     if (total <= 0 || sizes[1] >= want)
         return;
     if (m_sizesBeforeTuning.isEmpty())

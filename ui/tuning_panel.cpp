@@ -27,6 +27,7 @@
 #include <QRegularExpression>
 #include <QScatterSeries>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSpinBox>
 #include <QSplitter>
 #include <QTableWidget>
@@ -135,8 +136,8 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     auto *results = new QWidget;
     results->setObjectName(QStringLiteral("tuneResults"));
     auto *right = new QVBoxLayout(results);
-    right->setContentsMargins(4, 4, 4, 4);
-    right->setSpacing(4);
+    right->setContentsMargins(2, 4, 2, 2);
+    right->setSpacing(3);
 
     auto guideButton = [this](const char *name, const QString &anchor, const QString &tip) {
         auto *b = new QToolButton;
@@ -246,9 +247,11 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_ranges->setMinimumHeight(8 * m_ranges->fontMetrics().lineSpacing());
     layout->addWidget(m_ranges);
 
-    m_start = new QPushButton(tr("Start search"));
+    m_start = new QPushButton(tr("Start")); // short: beside the progress in a narrow pane
+    m_start->setToolTip(tr("Start the search with the settings on the left"));
     m_start->setObjectName(QStringLiteral("tuneStart"));
-    m_stopButton = new QPushButton(tr("Stop search"));
+    m_stopButton = new QPushButton(tr("Stop"));
+    m_stopButton->setToolTip(tr("Stop the search: what was evaluated is kept"));
     m_stopButton->setObjectName(QStringLiteral("tuneStop"));
     m_stopButton->setEnabled(false);
     // One row: Start, Stop, the progress (what the status line below says in full).
@@ -257,7 +260,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_progress->setRange(0, 1);
     m_progress->setValue(0);
     m_progress->setFormat(QStringLiteral("%v / %m"));
-    m_progress->setMinimumWidth(60);
+    m_progress->setMinimumWidth(50);
     auto *run = new QHBoxLayout;
     run->addWidget(m_start);
     run->addWidget(m_stopButton);
@@ -318,7 +321,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_chartView = new QChartView(chart);
     m_chartView->setObjectName(QStringLiteral("tunePareto"));
     m_chartView->setRenderHint(QPainter::Antialiasing);
-    m_chartView->setMinimumSize(200, 130);
+    m_chartView->setMinimumSize(190, 130);
     m_chartView->setToolTip(tr("Pareto plot: click a point for its parameters and its run"));
     right->addWidget(m_chartView, 3);
     auto *key = wrapped(tr("<span style='color:#a0a0a0'>●</span> evaluated "
@@ -363,6 +366,8 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     textsLayout->setSpacing(4);
     textsLayout->addWidget(m_status);
     textsLayout->addWidget(m_details);
+    m_loadRow = new QHBoxLayout;
+    textsLayout->addLayout(m_loadRow);
     textsLayout->addWidget(key);
     textsLayout->addStretch(1);
     m_detailsArea = new QScrollArea;
@@ -373,7 +378,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_detailsArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     m_detailsArea->setMinimumHeight(2 * m_details->fontMetrics().lineSpacing() + 4);
     right->addWidget(m_detailsArea, 2);
-    auto *loadRow = new QHBoxLayout;
+    QHBoxLayout *loadRow = m_loadRow;
     m_load = new QPushButton(tr("Load into editor"));
     m_load->setObjectName(QStringLiteral("tuneLoad"));
     m_load->setToolTip(tr("Put the selected set into the Parameters tab as an edit: it reaches "
@@ -384,7 +389,6 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                                    QStringLiteral("7-apply-it-on-the-rig-step-by-step"),
                                    tr("Applying a tuned set on the rig, step by step")));
     loadRow->addStretch(1);
-    right->addLayout(loadRow);
 
     m_history = new ApplyHistory;
     m_history->setObjectName(QStringLiteral("applyHistory"));
@@ -397,7 +401,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     area->setWidgetResizable(true);
     area->setFrameShape(QFrame::NoFrame);
     area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff); // the content fits the width
-    area->setMinimumWidth(260);
+    // As wide as the settings need (nothing cut at the right), the rest to the scatter.
+    area->setMinimumWidth(content->minimumSizeHint().width() +
+                          area->verticalScrollBar()->sizeHint().width());
     m_split = new QSplitter(Qt::Horizontal);
     m_split->setObjectName(QStringLiteral("tuneSplitter"));
     m_split->setChildrenCollapsible(false);

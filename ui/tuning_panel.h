@@ -35,6 +35,7 @@
 
 class QChartView;
 class QComboBox;
+class QHBoxLayout;
 class QLabel;
 class QListWidget;
 class QProgressBar;
@@ -175,6 +176,7 @@ private:
     QScrollArea *m_area;        ///< the settings (left pane)
     QScrollArea *m_detailsArea; ///< the selected point (right pane, under the scatter)
     QSplitter *m_split;         ///< settings | results
+    QHBoxLayout *m_loadRow;     ///< Load into editor, under the selected point
     ApplyHistory *m_history;
 };
 
