@@ -333,8 +333,8 @@ void TestTune::tuneDeterministicAndOutputs()
                                          QStringLiteral("--rescore"),
                                          QStringLiteral("2"),
                                          QStringLiteral("--seed"),
-                                         QStringLiteral("7")} +
-                             shortScenario();
+                                         QStringLiteral("7")}; // the whole scenarios: in a
+    // few seconds every candidate saturates alike and NSGA-II breeds repeated points
     const test::ProcessResult a =
         tuner(args + QStringList{"--jobs", "2", "--out", dir.filePath("a.json"), "--report",
                                  dir.filePath("a")});
