@@ -184,11 +184,18 @@ private slots:
         }
         const double mean = (last - first) / static_cast<double>(periods);
         QVERIFY2(std::abs(mean - period) < 1e-3 * period, qPrintable(QString::number(mean)));
-        // The board never runs ahead of the wall clock.
+        // The board never runs ahead of the wall clock. Unthrottled, simavr runs the
+        // firmware several times faster than real time, so the wall time would be a
+        // fraction of the board's. The clock starts when this thread has read sample 3; up
+        // to a few samples may already have been queued then (a loaded machine delays this
+        // thread, not the board), so allow four periods of backlog.
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-        QVERIFY2(wall > 0.95 * static_cast<double>(periods - 1) * period,
-                 qPrintable(QString::number(wall)));
+        QVERIFY2(wall > 0.95 * static_cast<double>(periods - 4) * period,
+                 qPrintable(QStringLiteral("wall %1 s for %2 periods of %3 s")
+                                .arg(wall)
+                                .arg(periods)
+                                .arg(period)));
         QCOMPARE(device->stats().errorFrames, 0u);
         QCOMPARE(device->stats().lostFrames, 0u);
         qInfo("%d Hz: mean period %.4f ms over %ld periods", rate, mean * 1e3, periods);
