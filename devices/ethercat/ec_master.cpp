@@ -27,8 +27,12 @@ std::string productText(std::uint32_t product)
 
 // Start-up and shutdown frames are resent when their reply is lost: with 5 % frame loss a
 // start-up sends thousands of them, and 3 tries failed one start-up in five; 8 tries make a
-// lost command about 4e-11 likely per command (each try is one frame timeout).
+// lost command about 4e-11 likely per command. The first try waits one frame timeout; each
+// retry waits twice as long as the one before, up to kAcyclicMaxTimeoutUs, so that a host
+// that is busy for tens of milliseconds (start-up runs outside the real-time loop) delays
+// the start-up instead of failing it, while a lost frame still costs one short timeout.
 constexpr int kAcyclicRetries = 8;
+constexpr long kAcyclicMaxTimeoutUs = 50000;
 constexpr int kMaxSiiWords = 2048;
 
 } // namespace
@@ -130,11 +134,13 @@ int EcMaster::transact(long timeoutUs, int *lateReplies)
 int EcMaster::command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
                       std::uint16_t length)
 {
+    long timeoutUs = m_frameTimeoutUs;
     for (int attempt = 0; attempt < kAcyclicRetries; ++attempt) {
         m_frame.clear();
         if (!m_frame.add(cmd, ++m_idx, adp, ado, length, data))
             return -1;
-        const int n = transact(m_frameTimeoutUs, nullptr);
+        const int n = transact(timeoutUs, nullptr);
+        timeoutUs = std::max(timeoutUs, std::min(2 * timeoutUs, kAcyclicMaxTimeoutUs));
         if (n < 0)
             return -1;
         if (n == 0)
@@ -152,19 +158,22 @@ int EcMaster::command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
 bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint8_t *out,
                             int *bytes)
 {
-    const auto deadline = Clock::now() + std::chrono::milliseconds(m_eepromTimeoutMs);
+    auto deadline = Clock::now() + std::chrono::milliseconds(m_eepromTimeoutMs);
     for (int attempt = 0; attempt < 5; ++attempt) {
         std::uint8_t status[2] = {};
         // Wait until not busy; clear error bits left by an earlier command.
+        // The deadline is judged by when a status read was sent: a reply delayed by a busy
+        // host is not the EEPROM being busy.
         bool lost = false;
         for (;;) {
+            const bool late = Clock::now() > deadline;
             if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1) {
                 lost = true; // even after the retries: start the chunk again
                 break;
             }
             if (!(getU16(status) & eeprom::kBusy))
                 break;
-            if (Clock::now() > deadline)
+            if (late)
                 return false;
         }
         if (lost)
@@ -178,8 +187,11 @@ bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint
         putU32(cmd + 2, word);
         if (command(Cmd::FPWR, station, reg::kEepromControl, cmd, 6) != 1)
             continue;
+        // The EEPROM's own time to read starts with the command.
+        deadline = Clock::now() + std::chrono::milliseconds(m_eepromTimeoutMs);
         std::uint16_t st = 0;
         for (;;) {
+            const bool late = Clock::now() > deadline;
             if (command(Cmd::FPRD, station, reg::kEepromControl, status, 2) != 1) {
                 st = eeprom::kAckError; // unknown: start the chunk again
                 break;
@@ -187,7 +199,7 @@ bool EcMaster::readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint
             st = getU16(status);
             if (!(st & eeprom::kBusy))
                 break;
-            if (Clock::now() > deadline)
+            if (late)
                 return false;
         }
         if (st & eeprom::kAckError)

@@ -15,9 +15,11 @@
 #include <chrono>
 #include <cstring>
 #include <netinet/in.h>
+#include <sys/select.h>
 #include <sys/socket.h>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
 using namespace riasmc::ec;
 using namespace riasmc::ec::sim;
@@ -40,7 +42,131 @@ private slots:
     void emptyDatagramFloodIsNotATimeout();
     void startUpResetsDistributedClocks();
     void startUpWaitsForSlowSlaves();
+    void startUpSurvivesRepliesLaterThanTheFrameTimeout();
 };
+
+// A relay on 127.0.0.1 between the master and the segment that holds every frame from the
+// master for a fixed delay before passing it on (replies go back at once): a segment, or a
+// host, that answers later than the frame timeout for a while.
+class DelayRelay
+{
+public:
+    DelayRelay(int segmentPort, std::chrono::microseconds delay) : m_delayUs(delay.count())
+    {
+        m_front = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+        m_back = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        ::bind(m_front, reinterpret_cast<sockaddr *>(&a), sizeof a);
+        socklen_t len = sizeof a;
+        ::getsockname(m_front, reinterpret_cast<sockaddr *>(&a), &len);
+        m_port = ntohs(a.sin_port);
+        m_segment.sin_family = AF_INET;
+        m_segment.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        m_segment.sin_port = htons(static_cast<std::uint16_t>(segmentPort));
+        m_thread = std::thread([this] { run(); });
+    }
+    ~DelayRelay()
+    {
+        m_stop = true;
+        m_thread.join();
+        ::close(m_front);
+        ::close(m_back);
+    }
+    int port() const { return m_port; }
+    int relayed() const { return m_relayed.load(); }
+    void setDelay(std::chrono::microseconds delay) { m_delayUs = delay.count(); }
+
+private:
+    using Clock = std::chrono::steady_clock;
+    struct Held
+    {
+        Clock::time_point due;
+        std::vector<std::uint8_t> bytes;
+    };
+    void run()
+    {
+        std::vector<Held> held;
+        sockaddr_in master{};
+        std::uint8_t buffer[2048];
+        while (!m_stop) {
+            timeval tv{0, 200};
+            fd_set fds;
+            FD_ZERO(&fds);
+            FD_SET(m_front, &fds);
+            FD_SET(m_back, &fds);
+            if (::select(std::max(m_front, m_back) + 1, &fds, nullptr, nullptr, &tv) > 0) {
+                if (FD_ISSET(m_front, &fds)) {
+                    socklen_t len = sizeof master;
+                    const long n = ::recvfrom(m_front, buffer, sizeof buffer, 0,
+                                              reinterpret_cast<sockaddr *>(&master), &len);
+                    if (n > 0)
+                        held.push_back({Clock::now() + std::chrono::microseconds(m_delayUs.load()),
+                                        std::vector<std::uint8_t>(buffer, buffer + n)});
+                }
+                if (FD_ISSET(m_back, &fds)) {
+                    const long n = ::recv(m_back, buffer, sizeof buffer, 0);
+                    if (n > 0)
+                        ::sendto(m_front, buffer, static_cast<std::size_t>(n), 0,
+                                 reinterpret_cast<sockaddr *>(&master), sizeof master);
+                }
+            }
+            const auto now = Clock::now();
+            for (auto it = held.begin(); it != held.end();) {
+                if (it->due > now) {
+                    ++it;
+                    continue;
+                }
+                ::sendto(m_back, it->bytes.data(), it->bytes.size(), 0,
+                         reinterpret_cast<sockaddr *>(&m_segment), sizeof m_segment);
+                ++m_relayed;
+                it = held.erase(it);
+            }
+        }
+    }
+
+    std::atomic<long long> m_delayUs;
+    int m_front = -1;
+    int m_back = -1;
+    int m_port = 0;
+    sockaddr_in m_segment{};
+    std::atomic<bool> m_stop{false};
+    std::atomic<int> m_relayed{0};
+    std::thread m_thread;
+};
+
+// Start-up runs outside the real-time loop, on a host that may be busy for a while: replies
+// 6 ms late, three times the default 2 ms frame timeout, through the scan, the SII reads and
+// the mapping, delay the start-up but do not fail it (each resend of a start-up frame waits
+// twice as long as the one before). Before, every resend waited 2 ms, every reply came in as
+// a stale one, and the scan failed. The cyclic exchange keeps its frame timeout: the relay
+// answers at once again before OP, which needs process data.
+void TestEcMaster::startUpSurvivesRepliesLaterThanTheFrameTimeout()
+{
+    UdpSegmentRig rig;
+    DelayRelay relay(rig.port(), std::chrono::microseconds(6000));
+    EcUdpTransport t;
+    QVERIFY(t.openClient("127.0.0.1", relay.port()));
+    EcMaster m(t);
+    QCOMPARE(m.frameTimeoutUs(), 2000L); // the default
+    auto r = m.scan();
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.slaves().size(), std::size_t(3));
+    QCOMPARE(m.slaves()[1].product, kProductEL4102);
+    r = m.configureMailboxes();
+    QVERIFY2(r.ok, r.message.c_str());
+    r = m.mapProcessData();
+    QVERIFY2(r.ok, r.message.c_str());
+    QVERIFY(relay.relayed() > 0);
+    relay.setDelay(std::chrono::microseconds(0));
+    r = m.goOperational();
+    QVERIFY2(r.ok, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateOp));
+    r = m.stop();
+    QVERIFY2(r.ok, r.message.c_str());
+}
 
 // Terminals far slower than the defaults: the master must poll the EEPROM busy bit and AL
 // status rather than assume instant transitions (the simulator refuses a request made before
