@@ -87,8 +87,11 @@ private slots:
             QVERIFY(ok && std::isfinite(y));
             QVERIFY(std::abs(y) < 1e-3);
         }
+        // Stale inputs: cycles where the device's newest sample had not come in yet. On an
+        // idle machine about 1 %; a loaded one delays the pty's reader (22 of 401 seen at a
+        // load of 9). A broken link would be stale nearly throughout.
         const int stale = countFlag(t, "stale_input");
-        QVERIFY2(stale <= 0.05 * t.rows.size(), qPrintable(QString::number(stale)));
+        QVERIFY2(stale <= 0.15 * t.rows.size(), qPrintable(QString::number(stale)));
         QCOMPARE(countFlag(t, "device_error"), 0);
     }
 

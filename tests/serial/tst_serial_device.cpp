@@ -263,7 +263,10 @@ private slots:
         // Every truncated measurement is a gap; nothing else went missing on a pty.
         QVERIFY(stats.lostFrames >= sim.framesTruncated() - 1);
         QVERIFY(stats.lostFrames <= sim.framesTruncated() + 1);
-        QVERIFY(run.fresh >= 0.9 * run.cycles);
+        // About 97 % fresh on an idle machine (3 % truncated); a loaded one delays the
+        // reader thread further. Garbage that broke the decoder would leave far fewer.
+        QVERIFY2(run.fresh >= 0.75 * run.cycles,
+                 qPrintable(QStringLiteral("%1 of %2").arg(run.fresh).arg(run.cycles)));
         QVERIFY(sim.rxErrors() > 0);
         std::size_t applied = 0;
         verifyAppliedOutputs(sim.appliedOutputs(), run.sent, &applied);
@@ -291,7 +294,13 @@ private slots:
         QVERIFY(sim.framesDropped() > 0 && sim.framesDelayed() > 0);
         // Frames still in flight at the moment of the snapshot make +-2 of slack.
         QVERIFY(std::llabs((long long)stats.lostFrames - (long long)sim.framesDropped()) <= 3);
-        QVERIFY(std::llabs((long long)stats.lateFrames - (long long)sim.framesDelayed()) <= 3);
+        // Every delayed frame is counted late. The host also counts a frame late when its own
+        // reader woke late (a loaded machine): more late than delayed, by a few percent of
+        // the 300 frames at most.
+        const long long late = static_cast<long long>(stats.lateFrames);
+        const long long delayed = static_cast<long long>(sim.framesDelayed());
+        QVERIFY2(late >= delayed - 3 && late <= delayed + 15,
+                 qPrintable(QStringLiteral("late %1, delayed %2").arg(late).arg(delayed)));
     }
 
     void hangUpGivesErrorWithinWatchdogThenReconnects()
