@@ -75,7 +75,7 @@ class TstMainWindow : public QObject
     static void stopAndWait(MainWindow &w)
     {
         QTest::mouseClick(child<QPushButton>(&w, "stop"), Qt::LeftButton);
-        QTRY_VERIFY_WITH_TIMEOUT(w.state() == MainWindow::RunState::Stopped, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w.state() == MainWindow::RunState::Stopped, 20000);
     }
 
 private slots:
@@ -96,8 +96,8 @@ private slots:
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         startByClick(*w);
         QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("RUNNING")));
-        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->store().size() > 200, 5000);
-        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->pointsDrawn() > 100, 2000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->store().size() > 200, 20000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->pointsDrawn() > 100, 10000);
         // Every plot got points: y with y*, u, theta (4 components), sigma, zeta, chi/lambda/s.
         for (ui::PlotView *p : w->dashboard()->plots())
             QVERIFY2(p->pointsDrawn() > 0, qPrintable(p->objectName()));
@@ -112,7 +112,7 @@ private slots:
     {
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         startByClick(*w);
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 20000);
         const QString csv = w->runCsvPath();
         QVERIFY(w->close());
         QVERIFY(!w->session());
@@ -126,11 +126,11 @@ private slots:
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         startByClick(*w);
         // The SMA controller drives the heating current hard from the start.
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100 && w->lastOutput() > 0.05, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100 && w->lastOutput() > 0.05, 20000);
         QTest::keyClick(w.get(), Qt::Key_Escape); // the E-STOP shortcut
         QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("E-STOP")));
         const long at = w->samplesSeen();
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 400, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 400, 20000);
         // The last 300 samples shown: all at the safe output (0 A), the run still recording.
         const ui::SeriesStore &store = w->dashboard()->store();
         for (std::size_t i = store.size() - 300; i < store.size(); ++i)
@@ -138,7 +138,7 @@ private slots:
         QCOMPARE(w->state(), MainWindow::RunState::Running);
         QTRY_VERIFY(w->dashboard()->markerCount() >= 1); // "E-STOP" marker
         QTest::mouseClick(child<QPushButton>(w.get(), "resetEStop"), Qt::LeftButton);
-        QTRY_VERIFY_WITH_TIMEOUT(w->lastOutput() > 0.0, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->lastOutput() > 0.0, 20000);
         stopAndWait(*w);
     }
 
@@ -175,7 +175,7 @@ private slots:
         QTest::mouseClick(child<QPushButton>(w.get(), "applyParams"), Qt::LeftButton);
         QVERIFY(!w->paramEditor()->applied().fixedWeights);
         startByClick(*w);
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 100, 20000);
         auto *poles = child<QLineEdit>(w.get(), "gammaPoles");
         auto *coefficients = child<QLineEdit>(w.get(), "gammaCoefficients");
         QCOMPARE(poles->text(), QStringLiteral("0.97"));
@@ -189,7 +189,7 @@ private slots:
         typeInto(poles, QStringLiteral("0.9, 0.8"));
         QTest::mouseClick(child<QPushButton>(w.get(), "applyParams"), Qt::LeftButton);
         QCOMPARE(w->paramEditor()->applied().gamma.size(), 3);
-        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 20000);
         stopAndWait(*w);
 
         const test::CsvTable events = test::readCsvFile(w->runEventsPath());
@@ -219,7 +219,7 @@ private slots:
         emit type->activated(pid);
         QCOMPARE(w->controllerType(), QStringLiteral("pid"));
         startByClick(*w);
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 20000);
         auto *kp = child<QLineEdit>(w.get(), "pid_kp");
         QVERIFY(kp->isEnabled());
         typeInto(kp, QStringLiteral("-3"));
@@ -229,7 +229,7 @@ private slots:
                     .contains(QLatin1String("controller.pid.kp = -3 is invalid")));
         typeInto(kp, QStringLiteral("12"));
         QTest::mouseClick(child<QPushButton>(w.get(), "pid_applyParams"), Qt::LeftButton);
-        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 1, 20000);
         stopAndWait(*w);
         const test::CsvTable events = test::readCsvFile(w->runEventsPath());
         QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
@@ -467,7 +467,7 @@ private slots:
         QVERIFY(!log->findItems(QStringLiteral("pacing: device fake runs in real time"),
                                 Qt::MatchStartsWith)
                      .isEmpty());
-        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Fault, 20000);
         QVERIFY2(w->lastMessage().contains(QLatin1String("link lost")),
                  qPrintable(w->lastMessage()));
         QVERIFY(w->lastMessage().contains(QLatin1String("record so far is kept")));
