@@ -443,7 +443,9 @@ void TestEthercatDevice::deviceWatchdogTripsAfterLostFrameLimit()
     EthercatDevice d;
     dev::Settings s = settingsFor(rig.port(), 0.005);
     s["lost_frame_limit"] = 5LL;
-    s["frame_timeout_us"] = 3000LL;
+    // 15 ms: lost frames are the point, but five replies in a row later than 3 ms were seen
+    // on this loaded VM before any drop (the watchdog tripped at cycle 50 of 100).
+    s["frame_timeout_us"] = 15000LL;
     QVERIFY(d.configure(s));
     QVERIFY(d.activate());
     LoopConfig c;
@@ -457,9 +459,10 @@ void TestEthercatDevice::deviceWatchdogTripsAfterLostFrameLimit()
         }
     });
     QVERIFY(ls.firstErrorCycle > dropStart);
-    // 5 lost cycles of 5 ms (+ frame timeouts): the error shows within a few loop cycles.
+    // 5 lost cycles, each one frame timeout of 15 ms: the error shows after about 15 loop
+    // cycles of 5 ms, not before 4.
     QVERIFY2(
-        ls.firstErrorCycle - dropStart >= 4 && ls.firstErrorCycle - dropStart <= 20,
+        ls.firstErrorCycle - dropStart >= 4 && ls.firstErrorCycle - dropStart <= 60,
         qPrintable(
             QString("error at cycle %1, drops from %2").arg(ls.firstErrorCycle).arg(dropStart)));
     QCOMPARE(d.state(), dev::DeviceState::Error);
