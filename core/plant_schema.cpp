@@ -1,40 +1,24 @@
 #include "core/plant_schema.h"
 
+#include "core/plant_factory.h"
 #include "core/sma_plant.h"
 
 namespace riasmc {
 
 namespace {
 
+/// A real number in [lo, hi].
 SettingSpec real(const char *key, const char *label, double def, double lo, double hi,
                  const char *unit, const char *help)
 {
-    SettingSpec s;
-    s.key = key;
-    s.label = label;
-    s.type = SettingSpec::Type::Double;
-    s.defaultValue = def;
-    s.min = lo;
-    s.max = hi;
-    s.hasRange = true;
-    s.unit = unit;
-    s.help = help;
-    return s;
+    return makeSetting(key, label, SettingSpec::Type::Double, def, unit, help, lo, hi, true);
 }
 
+/// An integer in lo..hi, without a unit.
 SettingSpec integer(const char *key, const char *label, long long def, double lo, double hi,
                     const char *help)
 {
-    SettingSpec s;
-    s.key = key;
-    s.label = label;
-    s.type = SettingSpec::Type::Int;
-    s.defaultValue = def;
-    s.min = lo;
-    s.max = hi;
-    s.hasRange = true;
-    s.help = help;
-    return s;
+    return makeSetting(key, label, SettingSpec::Type::Int, def, "", help, lo, hi, true);
 }
 
 // A bound the factory takes as open (> lo): the smallest value the form offers.
@@ -44,7 +28,7 @@ constexpr double kAboveZero = 1e-6;
 
 std::vector<std::string> plantSchemaTypes()
 {
-    return {"paper-section5", "sma"};
+    return plantTypeNames();
 }
 
 std::vector<SettingSpec> plantSettingSpecs(const std::string &type)
@@ -55,14 +39,11 @@ std::vector<SettingSpec> plantSettingSpecs(const std::string &type)
         known = known || t == type;
     if (!known)
         return {};
-    SettingSpec typeSpec;
-    typeSpec.key = "type";
-    typeSpec.label = "Plant";
-    typeSpec.type = SettingSpec::Type::Choice;
-    typeSpec.defaultValue = std::string("paper-section5");
-    typeSpec.choices = types;
-    typeSpec.help = "paper-section5: the paper's Section V benchmark plant; sma: the simulated "
-                    "SMA wire rig (docs/plant-models.md)";
+    const SettingSpec typeSpec = makeSetting(
+        "type", "Plant", SettingSpec::Type::Choice, std::string("paper-section5"), "",
+        "paper-section5: the paper's Section V benchmark plant; sma: the simulated SMA wire rig "
+        "(docs/plant-models.md)",
+        0.0, 0.0, false, types);
     std::vector<SettingSpec> out{typeSpec};
     const SettingSpec seed =
         integer("seed", "Noise seed", 1, 0, 2e9, "seed of the noise and the disturbances");

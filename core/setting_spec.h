@@ -46,4 +46,13 @@ struct SettingSpec
     std::function<std::string(const SettingValue &)> check;
 };
 
+/// One schema entry in a single expression (a backend's DeviceInfo::settings, a plant's
+/// schema): the one builder of SettingSpec.
+SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type type,
+                        SettingValue defaultValue, std::string unit, std::string help,
+                        double min = 0.0, double max = 0.0, bool hasRange = false,
+                        std::vector<std::string> choices = {});
+/// The same with a check (SettingSpec::check).
+SettingSpec withCheck(SettingSpec spec, std::function<std::string(const SettingValue &)> check);
+
 } // namespace riasmc

@@ -1,7 +1,7 @@
 # The device interface (Qt-free) and one folder per backend plugin.
 add_library(riasmc_device STATIC device.cpp device.h latest_value.h)
 target_include_directories(riasmc_device PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(riasmc_device PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_device PUBLIC riasmc_core PRIVATE riasmc_warnings)
 
 # Shared by the device simulators and the Qt-free device programs: the one first-order test
 # plant (needs only the header core/plant.h) and the one option parser.
