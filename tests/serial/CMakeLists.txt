@@ -2,7 +2,7 @@
 set(_codec riasmc_serial_codec)
 riasmc_add_qtest(tst_crc16 SOURCES tst_crc16.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
 riasmc_add_qtest(tst_serial_device SOURCES tst_serial_device.cpp serial_test_support.h
-  LIBS riasmc_serial_host riasmc_serial_sim LABELS serial TIMEOUT 120)
+  LIBS riasmc_serial_host riasmc_serial_sim riasmc_core LABELS serial TIMEOUT 120)
 riasmc_add_qtest(tst_cobs SOURCES tst_cobs.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
 riasmc_add_qtest(tst_frame_decoder SOURCES tst_frame_decoder.cpp LIBS ${_codec} LABELS serial TIMEOUT 30)
 riasmc_add_qtest(tst_frame_decoder_fuzz SOURCES tst_frame_decoder_fuzz.cpp LIBS ${_codec} LABELS serial TIMEOUT 120)

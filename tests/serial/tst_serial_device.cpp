@@ -1,5 +1,6 @@
 // SerialDevice against the device simulator over a REAL pseudo-terminal: handshake, a paced
 // 200 Hz run, a bad link, a hang-up and reconnect, and refusals at configure().
+#include "core/plant_factory.h"
 #include "devices/serial/host/serial_device.h"
 #include "devices/serial/sim/serial_simulator.h"
 #include "serial_test_support.h"
@@ -179,6 +180,28 @@ private slots:
         QTest::qWait(30);
         for (const AppliedOutput &a : sim.appliedOutputs())
             QVERIFY(a.safe);
+    }
+
+    // The simulator's INFO takes the output range from the plant it drives (issue 12), not
+    // a number written into the simulator: an SMA rig from the plant factory whose current
+    // driver stops at 0.25 A is announced as 0..0.25 A, in the plant's units.
+    void handshakeReportsThePlantsRange()
+    {
+        riasmc::PlantConfig plant;
+        plant.type = riasmc::PlantConfig::Type::Sma;
+        plant.sma.driverMaxCurrent = 0.25;
+        SerialSimulator sim(SimulatorOptions{}, riasmc::makePlant(plant));
+        QVERIFY(sim.start());
+        SerialDevice device;
+        const Result r = device.configure(settingsFor(sim));
+        QVERIFY2(r.ok, r.message.c_str());
+        const DeviceInfo info = device.info();
+        QCOMPARE(info.outputRange.min, 0.0);
+        QCOMPARE(info.outputRange.max, 0.25);
+        QCOMPARE(info.outputUnit, std::string("A"));
+        QCOMPARE(info.inputUnit, std::string("m"));
+        QVERIFY(waitFresh(device, 500) > 0);
+        QTest::qWait(30);
     }
 
     void pacedRunAt200HzIsFreshAndInOrder()

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -39,6 +40,16 @@ InfoMessage SimulatorOptions::defaultInfo()
     std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", "1");
     std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", "1");
     return info;
+}
+
+void describePlant(InfoMessage &info, const riasmc::Plant &plant)
+{
+    if (std::isfinite(plant.inputMin()))
+        info.outputMin = static_cast<float>(plant.inputMin());
+    if (std::isfinite(plant.inputMax()))
+        info.outputMax = static_cast<float>(plant.inputMax());
+    std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", plant.outputUnit());
+    std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", plant.inputUnit());
 }
 
 std::int64_t SerialSimulator::monotonicUs()
@@ -198,6 +209,8 @@ SerialSimulator::SerialSimulator(SimulatorOptions options, std::unique_ptr<riasm
 {
     if (!m_plant)
         m_plant = std::make_unique<riasmc::dev::FirstOrderPlant>(1.0, 0.1, 0.005);
+    else
+        describePlant(m_options.info, *m_plant);
     m_output.store(m_options.info.safeOutput);
 }
 

@@ -65,6 +65,11 @@ struct SimulatorOptions
     static InfoMessage defaultInfo();
 };
 
+/// The plant's own description into INFO: the output range is the plant's input range (its
+/// actuator's, e.g. the SMA rig's current driver, 0 .. SmaParams::driverMaxCurrent) where it
+/// is bounded, and the units are the plant's.
+void describePlant(InfoMessage &info, const riasmc::Plant &plant);
+
 /// One output the device applied.
 struct AppliedOutput
 {
@@ -77,7 +82,8 @@ struct AppliedOutput
 class SerialSimulator
 {
 public:
-    /// `plant` may be null: a first-order lag (tau 0.1 s, gain 1, 5 ms) is used.
+    /// `plant` may be null: a first-order lag (tau 0.1 s, gain 1, 5 ms) is used, with
+    /// options.info as given. A plant given describes itself in INFO (describePlant()).
     explicit SerialSimulator(SimulatorOptions options = {},
                              std::unique_ptr<riasmc::Plant> plant = nullptr);
     ~SerialSimulator();

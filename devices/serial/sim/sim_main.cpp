@@ -7,7 +7,7 @@
 #include "devices/common/option_parser.h"
 #include "devices/serial/sim/serial_simulator.h"
 
-#include "core/sma_plant.h"
+#include "core/plant_factory.h"
 
 #include <atomic>
 #include <chrono>
@@ -120,17 +120,16 @@ int main(int argc, char **argv)
 
     std::unique_ptr<riasmc::Plant> plant;
     if (plantType == "sma") {
-        riasmc::SmaParams params;
-        plant = std::make_unique<riasmc::SmaPlant>(params);
+        // The simulated rig from the one plant factory: its current driver's range and the
+        // units come from the plant (describePlant()), the sensor's range from its parameters.
+        riasmc::PlantConfig config;
+        config.type = riasmc::PlantConfig::Type::Sma;
+        plant = riasmc::makePlant(config);
         InfoMessage &info = options.info;
-        info.inputMin = static_cast<float>(params.sensorOffset);
-        info.inputMax = static_cast<float>(params.sensorOffset + params.sensorStroke);
-        info.outputMin = 0.0f;
-        info.outputMax = 0.4f;
+        info.inputMin = static_cast<float>(config.sma.sensorOffset);
+        info.inputMax = static_cast<float>(config.sma.sensorOffset + config.sma.sensorStroke);
         info.safeOutput = 0.0f;
         std::snprintf(info.name, sizeof info.name, "%s", "riasmc-serial-sim (sma)");
-        std::snprintf(info.inputUnit, sizeof info.inputUnit, "%s", "m");
-        std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", "A");
     } else {
         plant = std::make_unique<FirstOrderPlant>(1.0, tau, 0.005); // tau checked above
     }
