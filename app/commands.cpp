@@ -136,13 +136,11 @@ int commandRun(const QStringList &args)
 
     RunConfig config;
     QStringList notes;
-    try {
+    {
         RunRequest request;
         request.preset = loadPreset(a.preset);
         request.overrides = a.sets;
         config = RunController::compose(request, &notes);
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
     }
     double streamRate = 50.0;
     if (!a.streamRate.isEmpty()) {
@@ -192,11 +190,16 @@ int commandRun(const QStringList &args)
     options.plot = !a.plot.isEmpty(); // a bounded min/max envelope for the plot
     options.stop = &g_stopRequested;
     options.stopReason = [] { return "interrupted by " + signalName(g_stopSignal).toStdString(); };
-    installStopHandlers();
-    const RunResult result = executeRun(config, options);
-    restoreDefaultSignals();
-    if (result.status == RunResult::Status::Invalid)
-        return usageError(result.message);
+    // A refusal (ConfigError) leaves the handlers too; runCommandLine() makes it exit 2.
+    struct StopHandlers
+    {
+        StopHandlers() { installStopHandlers(); }
+        ~StopHandlers() { restoreDefaultSignals(); }
+    };
+    const RunResult result = [&] {
+        const StopHandlers handlers;
+        return executeRun(config, options);
+    }();
     int status = kExitOk;
     const QString record = result.recordPath.isEmpty() ? a.csv : result.recordPath;
     if (result.status == RunResult::Status::Fault) {
@@ -333,8 +336,11 @@ int describeDevice(const dev::PluginRegistry &registry, const QString &name)
           << "  input  " << QString::fromStdString(info.inputName) << " ["
           << QString::fromStdString(info.inputUnit) << "], output "
           << QString::fromStdString(info.outputName) << " ["
-          << QString::fromStdString(info.outputUnit) << "], safe output " << info.safeOutput << "\n"
-          << "settings (--set device.KEY=VALUE):\n";
+          << QString::fromStdString(info.outputUnit) << "], safe output " << info.safeOutput
+          << "\n";
+    if (info.simulatesPlant)
+        out() << "  simulates the preset's plant (the plant section, plant.KEY; docs/presets.md)\n";
+    out() << "settings (--set device.KEY=VALUE):" << (info.settings.empty() ? " none" : "") << "\n";
     for (const dev::SettingSpec &s : info.settings) {
         QString line = QStringLiteral("  device.") + QString::fromStdString(s.key);
         line = line.leftJustified(26) + QLatin1Char(' ') +

@@ -139,33 +139,29 @@ int identifyWritePresets(const CommandOptions &o, const IdentificationOptions &o
         QJsonObject summary;
     };
     std::vector<Pending> pending;
-    try {
-        for (const QString &file : files) {
-            const QString path = dir.filePath(file);
-            const QJsonObject preset = loadPreset(path);
-            const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
-            const Generated g = generate(preset, excitation);
-            IdentificationResult result;
-            std::string error;
-            if (!identifyArx(g.u, g.y, options, result, &error))
-                throw ConfigError{path + QStringLiteral(": ") + QString::fromStdString(error)};
-            const ArxFit &fit = method == IdentifyMethod::Rls ? result.rls : result.batch;
-            QFile in(path);
-            if (!in.open(QIODevice::ReadOnly))
-                throw ConfigError{path + QStringLiteral(": ") + in.errorString()};
-            QString text = QString::fromUtf8(in.readAll());
-            QString why;
-            if (!replacePresetTheta0(text, fit.theta, &why))
-                throw ConfigError{path + QStringLiteral(": ") + why};
-            QJsonObject summary = identificationJson(result, method, int(g.u.size()));
-            summary.remove(QStringLiteral("estimators"));
-            summary.insert(QStringLiteral("file"), path);
-            summary.insert(QStringLiteral("load_kg"), g.plant.loadKg);
-            summary.insert(QStringLiteral("excitation"), excitationJson(excitation));
-            pending.push_back({path, text, summary});
-        }
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+    for (const QString &file : files) {
+        const QString path = dir.filePath(file);
+        const QJsonObject preset = loadPreset(path);
+        const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
+        const Generated g = generate(preset, excitation);
+        IdentificationResult result;
+        std::string error;
+        if (!identifyArx(g.u, g.y, options, result, &error))
+            throw ConfigError{path + QStringLiteral(": ") + QString::fromStdString(error)};
+        const ArxFit &fit = method == IdentifyMethod::Rls ? result.rls : result.batch;
+        QFile in(path);
+        if (!in.open(QIODevice::ReadOnly))
+            throw ConfigError{path + QStringLiteral(": ") + in.errorString()};
+        QString text = QString::fromUtf8(in.readAll());
+        QString why;
+        if (!replacePresetTheta0(text, fit.theta, &why))
+            throw ConfigError{path + QStringLiteral(": ") + why};
+        QJsonObject summary = identificationJson(result, method, int(g.u.size()));
+        summary.remove(QStringLiteral("estimators"));
+        summary.insert(QStringLiteral("file"), path);
+        summary.insert(QStringLiteral("load_kg"), g.plant.loadKg);
+        summary.insert(QStringLiteral("excitation"), excitationJson(excitation));
+        pending.push_back({path, text, summary});
     }
     // Every preset identified: only now are the files written.
     QJsonArray written;
@@ -268,87 +264,78 @@ int commandIdentify(const QStringList &args)
 
     IdentificationOptions options;
     IdentifyMethod method = IdentifyMethod::Rls;
-    try {
-        options.na = orderOption(o, QStringLiteral("--na"));
-        options.nb = orderOption(o, QStringLiteral("--nb"));
-        const QString m = o.value(QStringLiteral("--method"), QStringLiteral("rls"));
-        if (m == QLatin1String("ls"))
-            method = IdentifyMethod::Ls;
-        else if (m != QLatin1String("rls"))
-            throw ConfigError{QStringLiteral("--method ") + m +
-                              QStringLiteral(" is invalid: valid is rls or ls")};
-        options.removeMeans = o.isSet(QStringLiteral("--remove-means"));
-        options.rls.p0 =
-            numberOption(o, QStringLiteral("--p0"), options.rls.p0, 0.0, 1e300, true, QString());
-        options.rls.forgetting = numberOption(o, QStringLiteral("--forgetting"),
-                                              options.rls.forgetting, 0.0, 1.0, true, QString());
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
-    }
+    options.na = orderOption(o, QStringLiteral("--na"));
+    options.nb = orderOption(o, QStringLiteral("--nb"));
+    const QString m = o.value(QStringLiteral("--method"), QStringLiteral("rls"));
+    if (m == QLatin1String("ls"))
+        method = IdentifyMethod::Ls;
+    else if (m != QLatin1String("rls"))
+        throw ConfigError{QStringLiteral("--method ") + m +
+                          QStringLiteral(" is invalid: valid is rls or ls")};
+    options.removeMeans = o.isSet(QStringLiteral("--remove-means"));
+    options.rls.p0 =
+        numberOption(o, QStringLiteral("--p0"), options.rls.p0, 0.0, 1e300, true, QString());
+    options.rls.forgetting = numberOption(o, QStringLiteral("--forgetting"), options.rls.forgetting,
+                                          0.0, 1.0, true, QString());
     if (writePresets)
         return identifyWritePresets(o, options, method);
 
     std::vector<double> u, y;
     QJsonObject source;
-    try {
-        if (generated) {
-            QJsonObject preset = loadPreset(
-                o.value(QStringLiteral("--preset"), QStringLiteral("sma-setpoint-500g")));
-            for (const QString &s : o.values(QStringLiteral("--set"))) {
-                if (!s.startsWith(QLatin1String("plant.")))
-                    throw ConfigError{QStringLiteral("--set ") + s +
-                                      QStringLiteral(": identify --generate takes plant.* keys "
-                                                     "only (the excitation has its own options)")};
-                QStringList notes;
-                applyOverride(preset, s, &notes);
-                for (const QString &n : notes)
-                    err() << "riasmc-tuner: note: " << n << "\n";
-            }
-            const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
-            Generated g = generate(preset, excitation);
-            u = std::move(g.u);
-            y = std::move(g.y);
-            source = {{QStringLiteral("type"), QStringLiteral("generated")},
-                      {QStringLiteral("preset"), preset.value(QStringLiteral("name"))},
-                      {QStringLiteral("load_kg"), g.plant.loadKg},
-                      {QStringLiteral("plant_seed"), static_cast<double>(g.plant.seed)},
-                      {QStringLiteral("sample_period_s"), g.plant.samplePeriod},
-                      {QStringLiteral("units"),
-                       QJsonObject{{QStringLiteral("u"), "A"}, {QStringLiteral("y"), "m"}}},
-                      {QStringLiteral("excitation"), excitationJson(excitation)}};
-            const QString csv = o.value(QStringLiteral("--csv"));
-            if (!csv.isEmpty()) {
-                QString error;
-                const QStringList metadata = {
-                    QStringLiteral("riasmc-tuner identify --generate: PRBS current around a bias "
-                                   "on the simulated SMA rig"),
-                    QStringLiteral("preset ") + preset.value(QStringLiteral("name")).toString(),
-                    QStringLiteral("excitation ") +
-                        QString::fromUtf8(QJsonDocument(excitationJson(excitation))
-                                              .toJson(QJsonDocument::Compact)),
-                    QStringLiteral("u in A, y in m; u(k) is applied after y(k) is measured")};
-                if (!writeUyCsv(csv, u, y, g.plant.samplePeriod, metadata, &error)) {
-                    err() << "riasmc-tuner: --csv " << error << "\n";
-                    err().flush();
-                    return kExitFault;
-                }
-                source.insert(QStringLiteral("csv"), csv);
-            }
-        } else {
-            const QString file = o.positional().first();
-            const QString uCol = o.value(QStringLiteral("--u"), QStringLiteral("u"));
-            const QString yCol = o.value(QStringLiteral("--y"), QStringLiteral("y"));
-            std::string error;
-            if (!readUyCsv(file.toStdString(), uCol.toStdString(), yCol.toStdString(), u, y,
-                           &error))
-                throw ConfigError{QString::fromStdString(error)};
-            source = {{QStringLiteral("type"), QStringLiteral("file")},
-                      {QStringLiteral("file"), file},
-                      {QStringLiteral("columns"),
-                       QJsonObject{{QStringLiteral("u"), uCol}, {QStringLiteral("y"), yCol}}}};
+    if (generated) {
+        QJsonObject preset =
+            loadPreset(o.value(QStringLiteral("--preset"), QStringLiteral("sma-setpoint-500g")));
+        for (const QString &s : o.values(QStringLiteral("--set"))) {
+            if (!s.startsWith(QLatin1String("plant.")))
+                throw ConfigError{QStringLiteral("--set ") + s +
+                                  QStringLiteral(": identify --generate takes plant.* keys "
+                                                 "only (the excitation has its own options)")};
+            QStringList notes;
+            applyOverride(preset, s, &notes);
+            for (const QString &n : notes)
+                err() << "riasmc-tuner: note: " << n << "\n";
         }
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+        const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
+        Generated g = generate(preset, excitation);
+        u = std::move(g.u);
+        y = std::move(g.y);
+        source = {{QStringLiteral("type"), QStringLiteral("generated")},
+                  {QStringLiteral("preset"), preset.value(QStringLiteral("name"))},
+                  {QStringLiteral("load_kg"), g.plant.loadKg},
+                  {QStringLiteral("plant_seed"), static_cast<double>(g.plant.seed)},
+                  {QStringLiteral("sample_period_s"), g.plant.samplePeriod},
+                  {QStringLiteral("units"),
+                   QJsonObject{{QStringLiteral("u"), "A"}, {QStringLiteral("y"), "m"}}},
+                  {QStringLiteral("excitation"), excitationJson(excitation)}};
+        const QString csv = o.value(QStringLiteral("--csv"));
+        if (!csv.isEmpty()) {
+            QString error;
+            const QStringList metadata = {
+                QStringLiteral("riasmc-tuner identify --generate: PRBS current around a bias "
+                               "on the simulated SMA rig"),
+                QStringLiteral("preset ") + preset.value(QStringLiteral("name")).toString(),
+                QStringLiteral("excitation ") +
+                    QString::fromUtf8(
+                        QJsonDocument(excitationJson(excitation)).toJson(QJsonDocument::Compact)),
+                QStringLiteral("u in A, y in m; u(k) is applied after y(k) is measured")};
+            if (!writeUyCsv(csv, u, y, g.plant.samplePeriod, metadata, &error)) {
+                err() << "riasmc-tuner: --csv " << error << "\n";
+                err().flush();
+                return kExitFault;
+            }
+            source.insert(QStringLiteral("csv"), csv);
+        }
+    } else {
+        const QString file = o.positional().first();
+        const QString uCol = o.value(QStringLiteral("--u"), QStringLiteral("u"));
+        const QString yCol = o.value(QStringLiteral("--y"), QStringLiteral("y"));
+        std::string error;
+        if (!readUyCsv(file.toStdString(), uCol.toStdString(), yCol.toStdString(), u, y, &error))
+            throw ConfigError{QString::fromStdString(error)};
+        source = {{QStringLiteral("type"), QStringLiteral("file")},
+                  {QStringLiteral("file"), file},
+                  {QStringLiteral("columns"),
+                   QJsonObject{{QStringLiteral("u"), uCol}, {QStringLiteral("y"), yCol}}}};
     }
     IdentificationResult result;
     std::string error;
@@ -409,25 +396,21 @@ int commandCompare(const QStringList &args)
                               QStringLiteral("' is listed twice"));
     const QStringList sets = o.values(QStringLiteral("--set"));
     int width = 1400, height = comparisonPlotHeight(int(controllers.size()));
-    try {
-        width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));
-        height = int(numberOption(o, QStringLiteral("--height"), height, 300, 8000, false, "px"));
-        // Everything is checked before anything runs.
-        QStringList notes;
-        for (const QString &preset : presets) {
-            QJsonObject base = loadPreset(preset);
-            for (const QString &s : sets)
-                applyOverride(base, s, &notes);
-            for (const QString &c : controllers)
-                buildRunConfig(controllerPreset(base, c));
-        }
-        notes.removeDuplicates();
-        for (const QString &n : notes)
-            err() << "riasmc-tuner: note: " << n << "\n";
-        err().flush();
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+    width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));
+    height = int(numberOption(o, QStringLiteral("--height"), height, 300, 8000, false, "px"));
+    // Everything is checked before anything runs.
+    QStringList notes;
+    for (const QString &preset : presets) {
+        QJsonObject base = loadPreset(preset);
+        for (const QString &s : sets)
+            applyOverride(base, s, &notes);
+        for (const QString &c : controllers)
+            buildRunConfig(controllerPreset(base, c));
     }
+    notes.removeDuplicates();
+    for (const QString &n : notes)
+        err() << "riasmc-tuner: note: " << n << "\n";
+    err().flush();
     const QString outDir = o.value(QStringLiteral("--out-dir"));
     const QString csvDir = o.value(QStringLiteral("--csv-dir"));
     const QString doc = o.value(QStringLiteral("--doc"));
@@ -441,11 +424,7 @@ int commandCompare(const QStringList &args)
     int status = kExitOk;
     for (const QString &preset : presets) {
         Comparison c;
-        try {
-            c = runComparison(preset, controllers, sets, csvDir);
-        } catch (const ConfigError &e) {
-            return usageError(e.message);
-        }
+        c = runComparison(preset, controllers, sets, csvDir);
         for (const ComparisonRun &r : c.runs) {
             if (r.result.status == RunResult::Status::Fault) {
                 err() << "riasmc-tuner: " << c.preset << " / " << r.controller

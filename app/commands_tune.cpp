@@ -180,231 +180,220 @@ int commandTune(const QStringList &args)
         return usageError(QStringLiteral("tune: unexpected argument '") + p.positional().first() +
                           QStringLiteral("' (see --help)"));
     const int cores = std::max(1u, std::thread::hardware_concurrency());
-    try {
-        const int jobs = intOption(p, QStringLiteral("jobs"), cores, 1, 1024);
-        if ((merge || shard) && !planIn)
-            throw ConfigError{QStringLiteral("tune: --shard and --merge need --plan PLAN.json")};
-        if (merge && shard)
-            throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
-        if (planIn) {
-            for (const char *o :
-                 {"preset", "budget", "space", "variations", "robust", "pick", "seed", "method",
-                  "population", "rescore", "set", "allow-unsettled"})
-                if (p.isSet(QLatin1String(o)))
-                    throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
-                                      QStringLiteral(" comes from the plan: not with --plan")};
-            if (!merge && !shard)
-                throw ConfigError{QStringLiteral("tune: --plan needs --shard I/N or --merge")};
-        }
-        std::signal(SIGINT, onTuneSignal);
-        std::signal(SIGTERM, onTuneSignal);
+    const int jobs = intOption(p, QStringLiteral("jobs"), cores, 1, 1024);
+    if ((merge || shard) && !planIn)
+        throw ConfigError{QStringLiteral("tune: --shard and --merge need --plan PLAN.json")};
+    if (merge && shard)
+        throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
+    if (planIn) {
+        for (const char *o : {"preset", "budget", "space", "variations", "robust", "pick", "seed",
+                              "method", "population", "rescore", "set", "allow-unsettled"})
+            if (p.isSet(QLatin1String(o)))
+                throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
+                                  QStringLiteral(" comes from the plan: not with --plan")};
+        if (!merge && !shard)
+            throw ConfigError{QStringLiteral("tune: --plan needs --shard I/N or --merge")};
+    }
+    std::signal(SIGINT, onTuneSignal);
+    std::signal(SIGTERM, onTuneSignal);
 
-        if (shard) {
-            const Plan plan = readPlan(p.value(QStringLiteral("plan")));
-            const QStringList parts = p.value(QStringLiteral("shard")).split(QLatin1Char('/'));
-            bool ok1 = false, ok2 = false;
-            const int i = parts.size() == 2 ? parts[0].toInt(&ok1) : -1;
-            const int n = parts.size() == 2 ? parts[1].toInt(&ok2) : 0;
-            if (!ok1 || !ok2 || n < 1 || i < 0 || i >= n)
-                throw ConfigError{QStringLiteral("--shard ") + p.value(QStringLiteral("shard")) +
-                                  QStringLiteral(" is invalid: expected I/N with 0 <= I < N")};
-            if (!p.isSet(QStringLiteral("out")))
-                throw ConfigError{QStringLiteral("tune: --shard needs --out SHARD.csv")};
-            std::vector<std::vector<double>> pts;
-            std::vector<long> ids;
-            for (std::size_t k = 0; k < plan.todo.size(); ++k)
-                if (static_cast<int>(k % static_cast<std::size_t>(n)) == i) {
-                    pts.push_back(plan.todo[k]);
-                    ids.push_back(plan.todoIds[k]);
-                }
-            TuneRunner runner(plan.settings);
-            const std::vector<TuneRow> rows = runner.evaluate(
-                pts, ids, plan.generation, variations(plan.settings, 0, plan.settings.variations),
-                jobs, &g_tuneStop);
-            if (g_tuneStop.load())
-                return usageError(QStringLiteral("tune: interrupted: shard not written"));
-            QString csv = evaluationsHeader(plan.settings) + QLatin1Char('\n');
-            for (const TuneRow &r : rows)
-                csv += evaluationsLine(plan.settings, r) + QLatin1Char('\n');
-            QString error;
-            if (!writeOutputFile(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
-                throw ConfigError{QStringLiteral("--out ") + error};
-            err() << "tune: shard " << i << "/" << n << ": " << rows.size()
-                  << " evaluations written to " << p.value(QStringLiteral("out")) << "\n";
+    if (shard) {
+        const Plan plan = readPlan(p.value(QStringLiteral("plan")));
+        const QStringList parts = p.value(QStringLiteral("shard")).split(QLatin1Char('/'));
+        bool ok1 = false, ok2 = false;
+        const int i = parts.size() == 2 ? parts[0].toInt(&ok1) : -1;
+        const int n = parts.size() == 2 ? parts[1].toInt(&ok2) : 0;
+        if (!ok1 || !ok2 || n < 1 || i < 0 || i >= n)
+            throw ConfigError{QStringLiteral("--shard ") + p.value(QStringLiteral("shard")) +
+                              QStringLiteral(" is invalid: expected I/N with 0 <= I < N")};
+        if (!p.isSet(QStringLiteral("out")))
+            throw ConfigError{QStringLiteral("tune: --shard needs --out SHARD.csv")};
+        std::vector<std::vector<double>> pts;
+        std::vector<long> ids;
+        for (std::size_t k = 0; k < plan.todo.size(); ++k)
+            if (static_cast<int>(k % static_cast<std::size_t>(n)) == i) {
+                pts.push_back(plan.todo[k]);
+                ids.push_back(plan.todoIds[k]);
+            }
+        TuneRunner runner(plan.settings);
+        const std::vector<TuneRow> rows = runner.evaluate(
+            pts, ids, plan.generation, variations(plan.settings, 0, plan.settings.variations), jobs,
+            &g_tuneStop);
+        if (g_tuneStop.load())
+            return usageError(QStringLiteral("tune: interrupted: shard not written"));
+        QString csv = evaluationsHeader(plan.settings) + QLatin1Char('\n');
+        for (const TuneRow &r : rows)
+            csv += evaluationsLine(plan.settings, r) + QLatin1Char('\n');
+        QString error;
+        if (!writeOutputFile(p.value(QStringLiteral("out")), csv.toUtf8(), &error))
+            throw ConfigError{QStringLiteral("--out ") + error};
+        err() << "tune: shard " << i << "/" << n << ": " << rows.size()
+              << " evaluations written to " << p.value(QStringLiteral("out")) << "\n";
+        err().flush();
+        return kExitOk;
+    }
+
+    TuneSettings settings;
+    std::vector<TuneRow> known;
+    if (merge) {
+        Plan plan = readPlan(p.value(QStringLiteral("plan")));
+        settings = plan.settings;
+        known = plan.done;
+        QStringList files = p.values(QStringLiteral("merge")) + p.positional();
+        std::map<long, TuneRow> got;
+        for (const QString &f : files)
+            for (TuneRow &r :
+                 readEvaluations(settings, readText(f, QStringLiteral("--merge")), f)) {
+                if (got.count(r.id))
+                    throw ConfigError{
+                        QStringLiteral("--merge: evaluation %1 is in two shards").arg(r.id)};
+                got[r.id] = r;
+            }
+        QStringList missing;
+        for (std::size_t k = 0; k < plan.todo.size(); ++k) {
+            auto it = got.find(plan.todoIds[k]);
+            if (it == got.end()) {
+                missing << QString::number(plan.todoIds[k]);
+                continue;
+            }
+            if (it->second.x != plan.todo[k])
+                throw ConfigError{QStringLiteral("--merge: evaluation %1 is not this plan's point")
+                                      .arg(it->first)};
+            known.push_back(it->second);
+            got.erase(it);
+        }
+        if (!missing.isEmpty())
+            throw ConfigError{QStringLiteral("--merge: the shards lack evaluations ") +
+                              missing.mid(0, 10).join(QStringLiteral(", ")) +
+                              (missing.size() > 10 ? QStringLiteral(", …") : QString()) +
+                              QStringLiteral(" (%1 of %2): a shard is missing")
+                                  .arg(missing.size())
+                                  .arg(plan.todo.size())};
+        if (!got.empty())
+            throw ConfigError{QStringLiteral("--merge: evaluation %1 is not in this plan")
+                                  .arg(got.begin()->first)};
+    } else {
+        const QStringList presets = p.values(QStringLiteral("preset"));
+        if (presets.isEmpty())
+            throw ConfigError{QStringLiteral("tune: give at least one --preset")};
+        if (!p.isSet(QStringLiteral("budget")))
+            throw ConfigError{QStringLiteral("tune: --budget N is required")};
+        settings.budget = intOption(p, QStringLiteral("budget"), 200, 1, 1000000);
+        for (const QString &name : presets) {
+            QJsonObject preset = loadPreset(name);
+            for (const QString &s : p.values(QStringLiteral("set")))
+                applyOverride(preset, s);
+            buildRunConfig(preset);
+            settings.scenarios.push_back(preset);
+            settings.scenarioNames << preset.value(QStringLiteral("name"))
+                                          .toString(QFileInfo(name).completeBaseName());
+        }
+        QJsonObject spaceJson;
+        if (p.isSet(QStringLiteral("space")))
+            spaceJson = readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
+        settings.space = parseSpace(
+            spaceJson, valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
+                           .toString(QStringLiteral("riasmc")));
+        settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
+        settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
+        settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);
+        settings.pick = p.value(QStringLiteral("pick")).isEmpty() ? QStringLiteral("knee")
+                                                                  : p.value(QStringLiteral("pick"));
+        settings.method = p.isSet(QStringLiteral("method")) ? p.value(QStringLiteral("method"))
+                                                            : QStringLiteral("nsga2");
+        if (p.isSet(QStringLiteral("seed"))) {
+            bool ok = false;
+            settings.seed = p.value(QStringLiteral("seed")).toULongLong(&ok);
+            if (!ok || settings.seed > 4000000000ULL)
+                throw ConfigError{
+                    QStringLiteral("--seed ") + p.value(QStringLiteral("seed")) +
+                    QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
+        }
+        if (p.isSet(QStringLiteral("robust"))) {
+            const QString r = p.value(QStringLiteral("robust"));
+            bool ok = false;
+            settings.quantile = r == QLatin1String("worst") ? 1.0 : r.toDouble(&ok);
+            if (r != QLatin1String("worst") &&
+                (!ok || !(settings.quantile > 0 && settings.quantile < 1)))
+                throw ConfigError{
+                    QStringLiteral("--robust ") + r +
+                    QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
+        }
+        settings.requireSettling = !p.isSet(QStringLiteral("allow-unsettled"));
+        settings.validate();
+    }
+    const QString writePlan = p.value(QStringLiteral("write-plan"));
+    if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
+        throw ConfigError{QStringLiteral("--write-plan ") + writePlan +
+                          QStringLiteral(": exists (a plan is never replaced: give a new name)")};
+
+    TuneRunner runner(settings);
+    // BEST.json and the report from every row known so far; an interrupted search says so.
+    auto writeOutputs = [&](bool interrupted) {
+        TuneOutputs outputs;
+        outputs.bestPath = p.value(QStringLiteral("out"));
+        outputs.reportDir = p.value(QStringLiteral("report"));
+        outputs.interrupted = interrupted;
+        QString summary, error;
+        if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
+            err() << "riasmc-tuner: " << error << "\n";
             err().flush();
+            return kExitFault;
+        }
+        out() << "tune: " << summary << "\n";
+        out().flush();
+        return interrupted ? kExitFault : kExitOk;
+    };
+    if (!writePlan.isEmpty() || merge) {
+        const DriveResult d = driveTune(runner, known, 0, nullptr);
+        if (!d.complete) {
+            if (writePlan.isEmpty())
+                throw ConfigError{QStringLiteral("tune: the budget is not spent: --merge needs "
+                                                 "--write-plan NEXT.json for the next batch")};
+            QString error;
+            if (!writeOutputFile(
+                    writePlan,
+                    QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact),
+                    &error))
+                throw ConfigError{QStringLiteral("--write-plan ") + error};
+            out() << "plan " << writePlan << ": generation " << d.generation << ", "
+                  << d.todo.size() << " evaluations to do (" << d.rows.size() << " done of "
+                  << settings.budget << ")\n";
+            out().flush();
             return kExitOk;
         }
-
-        TuneSettings settings;
-        std::vector<TuneRow> known;
-        if (merge) {
-            Plan plan = readPlan(p.value(QStringLiteral("plan")));
-            settings = plan.settings;
-            known = plan.done;
-            QStringList files = p.values(QStringLiteral("merge")) + p.positional();
-            std::map<long, TuneRow> got;
-            for (const QString &f : files)
-                for (TuneRow &r :
-                     readEvaluations(settings, readText(f, QStringLiteral("--merge")), f)) {
-                    if (got.count(r.id))
-                        throw ConfigError{
-                            QStringLiteral("--merge: evaluation %1 is in two shards").arg(r.id)};
-                    got[r.id] = r;
-                }
-            QStringList missing;
-            for (std::size_t k = 0; k < plan.todo.size(); ++k) {
-                auto it = got.find(plan.todoIds[k]);
-                if (it == got.end()) {
-                    missing << QString::number(plan.todoIds[k]);
-                    continue;
-                }
-                if (it->second.x != plan.todo[k])
-                    throw ConfigError{
-                        QStringLiteral("--merge: evaluation %1 is not this plan's point")
-                            .arg(it->first)};
-                known.push_back(it->second);
-                got.erase(it);
-            }
-            if (!missing.isEmpty())
-                throw ConfigError{QStringLiteral("--merge: the shards lack evaluations ") +
-                                  missing.mid(0, 10).join(QStringLiteral(", ")) +
-                                  (missing.size() > 10 ? QStringLiteral(", …") : QString()) +
-                                  QStringLiteral(" (%1 of %2): a shard is missing")
-                                      .arg(missing.size())
-                                      .arg(plan.todo.size())};
-            if (!got.empty())
-                throw ConfigError{QStringLiteral("--merge: evaluation %1 is not in this plan")
-                                      .arg(got.begin()->first)};
-        } else {
-            const QStringList presets = p.values(QStringLiteral("preset"));
-            if (presets.isEmpty())
-                throw ConfigError{QStringLiteral("tune: give at least one --preset")};
-            if (!p.isSet(QStringLiteral("budget")))
-                throw ConfigError{QStringLiteral("tune: --budget N is required")};
-            settings.budget = intOption(p, QStringLiteral("budget"), 200, 1, 1000000);
-            for (const QString &name : presets) {
-                QJsonObject preset = loadPreset(name);
-                for (const QString &s : p.values(QStringLiteral("set")))
-                    applyOverride(preset, s);
-                buildRunConfig(preset);
-                settings.scenarios.push_back(preset);
-                settings.scenarioNames << preset.value(QStringLiteral("name"))
-                                              .toString(QFileInfo(name).completeBaseName());
-            }
-            QJsonObject spaceJson;
-            if (p.isSet(QStringLiteral("space")))
-                spaceJson =
-                    readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
-            settings.space = parseSpace(
-                spaceJson, valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
-                               .toString(QStringLiteral("riasmc")));
-            settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
-            settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
-            settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);
-            settings.pick = p.value(QStringLiteral("pick")).isEmpty()
-                                ? QStringLiteral("knee")
-                                : p.value(QStringLiteral("pick"));
-            settings.method = p.isSet(QStringLiteral("method")) ? p.value(QStringLiteral("method"))
-                                                                : QStringLiteral("nsga2");
-            if (p.isSet(QStringLiteral("seed"))) {
-                bool ok = false;
-                settings.seed = p.value(QStringLiteral("seed")).toULongLong(&ok);
-                if (!ok || settings.seed > 4000000000ULL)
-                    throw ConfigError{
-                        QStringLiteral("--seed ") + p.value(QStringLiteral("seed")) +
-                        QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
-            }
-            if (p.isSet(QStringLiteral("robust"))) {
-                const QString r = p.value(QStringLiteral("robust"));
-                bool ok = false;
-                settings.quantile = r == QLatin1String("worst") ? 1.0 : r.toDouble(&ok);
-                if (r != QLatin1String("worst") &&
-                    (!ok || !(settings.quantile > 0 && settings.quantile < 1)))
-                    throw ConfigError{
-                        QStringLiteral("--robust ") + r +
-                        QStringLiteral(" is invalid: valid is worst or a quantile in (0, 1)")};
-            }
-            settings.requireSettling = !p.isSet(QStringLiteral("allow-unsettled"));
-            settings.validate();
-        }
-        const QString writePlan = p.value(QStringLiteral("write-plan"));
-        if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
-            throw ConfigError{
-                QStringLiteral("--write-plan ") + writePlan +
-                QStringLiteral(": exists (a plan is never replaced: give a new name)")};
-
-        TuneRunner runner(settings);
-        // BEST.json and the report from every row known so far; an interrupted search says so.
-        auto writeOutputs = [&](bool interrupted) {
-            TuneOutputs outputs;
-            outputs.bestPath = p.value(QStringLiteral("out"));
-            outputs.reportDir = p.value(QStringLiteral("report"));
-            outputs.interrupted = interrupted;
-            QString summary, error;
-            if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
-                err() << "riasmc-tuner: " << error << "\n";
-                err().flush();
-                return kExitFault;
-            }
-            out() << "tune: " << summary << "\n";
-            out().flush();
-            return interrupted ? kExitFault : kExitOk;
+        known = d.rows;
+    } else {
+        QElapsedTimer clock;
+        clock.start();
+        int lastShown = -1;
+        auto progress = [&](const std::vector<TuneRow> &rows) {
+            const int n = static_cast<int>(rows.size());
+            if (n == lastShown)
+                return;
+            lastShown = n;
+            const int best = pickRow(rows, settings.pick);
+            const double elapsed = clock.elapsed() / 1000.0;
+            const double eta = elapsed / std::max(1, n) * std::max(0, settings.budget - n);
+            err() << "tune: " << n << "/" << settings.budget << " evaluations";
+            if (best >= 0)
+                err() << ", best (" << settings.pick << "): accuracy "
+                      << QString::number(rows[static_cast<std::size_t>(best)].accuracy, 'g', 4)
+                      << " smoothness "
+                      << QString::number(rows[static_cast<std::size_t>(best)].smoothness, 'g', 4);
+            err() << ", " << durationText(elapsed) << " elapsed, ETA " << durationText(eta) << "\n";
+            err().flush();
         };
-        if (!writePlan.isEmpty() || merge) {
-            const DriveResult d = driveTune(runner, known, 0, nullptr);
-            if (!d.complete) {
-                if (writePlan.isEmpty())
-                    throw ConfigError{QStringLiteral("tune: the budget is not spent: --merge needs "
-                                                     "--write-plan NEXT.json for the next batch")};
-                QString error;
-                if (!writeOutputFile(
-                        writePlan,
-                        QJsonDocument(planJson(settings, d.rows, d)).toJson(QJsonDocument::Compact),
-                        &error))
-                    throw ConfigError{QStringLiteral("--write-plan ") + error};
-                out() << "plan " << writePlan << ": generation " << d.generation << ", "
-                      << d.todo.size() << " evaluations to do (" << d.rows.size() << " done of "
-                      << settings.budget << ")\n";
-                out().flush();
-                return kExitOk;
-            }
-            known = d.rows;
-        } else {
-            QElapsedTimer clock;
-            clock.start();
-            int lastShown = -1;
-            auto progress = [&](const std::vector<TuneRow> &rows) {
-                const int n = static_cast<int>(rows.size());
-                if (n == lastShown)
-                    return;
-                lastShown = n;
-                const int best = pickRow(rows, settings.pick);
-                const double elapsed = clock.elapsed() / 1000.0;
-                const double eta = elapsed / std::max(1, n) * std::max(0, settings.budget - n);
-                err() << "tune: " << n << "/" << settings.budget << " evaluations";
-                if (best >= 0)
-                    err() << ", best (" << settings.pick << "): accuracy "
-                          << QString::number(rows[static_cast<std::size_t>(best)].accuracy, 'g', 4)
-                          << " smoothness "
-                          << QString::number(rows[static_cast<std::size_t>(best)].smoothness, 'g',
-                                             4);
-                err() << ", " << durationText(elapsed) << " elapsed, ETA " << durationText(eta)
-                      << "\n";
-                err().flush();
-            };
-            const DriveResult d = driveTune(runner, {}, jobs, &g_tuneStop, progress);
-            known = d.rows;
-            if (d.interrupted) {
-                err() << "tune: interrupted: writing the report of the " << known.size()
-                      << " evaluations done\n";
-                err().flush();
-            }
-            return writeOutputs(d.interrupted);
+        const DriveResult d = driveTune(runner, {}, jobs, &g_tuneStop, progress);
+        known = d.rows;
+        if (d.interrupted) {
+            err() << "tune: interrupted: writing the report of the " << known.size()
+                  << " evaluations done\n";
+            err().flush();
         }
-        return writeOutputs(false);
-    } catch (const ConfigError &e) {
-        return usageError(e.message);
+        return writeOutputs(d.interrupted);
     }
+    return writeOutputs(false);
 }
 
 } // namespace riasmc::app

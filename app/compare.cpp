@@ -149,10 +149,7 @@ Comparison runComparison(const QString &preset, const QStringList &controllers,
             options.csvPath =
                 QDir(csvDir).filePath(stem + QLatin1Char('-') + name + QStringLiteral(".csv"));
         }
-        ComparisonRun run{name, executeRun(config, options)};
-        if (run.result.status == RunResult::Status::Invalid)
-            throw ConfigError{run.result.message};
-        c.runs.push_back(std::move(run));
+        c.runs.push_back({name, executeRun(config, options)}); // a refusal: ConfigError
     }
     return c;
 }

@@ -1,9 +1,13 @@
 #pragma once
 // The one error type of app/ for "refused with a reason": invalid input (a preset, an
-// override, an option, an output path) refused before anything runs. The message names the
-// value and says what is valid; a command turns it into exit status 2 (usageError()). Faults
-// of a run that started (a device, an I/O error) are not refusals: they end the run with
-// exit status 3 and are reported in the run's result.
+// override, an option, an output path, a device setting, a sample period the device does
+// not support, a controller that cannot be built) refused before anything runs. The
+// message names the key and the value and says what is valid. Every refusal is thrown as
+// a ConfigError: by the option parsers and output checks, buildRunConfig(),
+// RunSession::create(), executeRun() and the tuner's evaluateScenario(); one place turns it
+// into exit status 2 (runCommandLine(), app/commands.h), the GUI's RunController shows it.
+// Faults of a run that started or of a device (configure, I/O) are not refusals: they end
+// the run with exit status 3 and are reported in the run's result.
 //
 // Threading: plain value.
 

@@ -40,7 +40,7 @@ struct RunConfig
 
     QString plantType = QStringLiteral("paper-section5");
     quint64 seed = 1;
-    QJsonObject plantJson; ///< the plant section as given (the sim backend's plant_json)
+    QJsonObject plantJson; ///< the plant section as given (the GUI's plant form shows it)
     /// The plant section, typed (core/plant_factory.h): what the sim backend builds, and the
     /// SMA baselines' nominal model. Defaults when a hardware run's section is not readable
     /// (said in warnings).

@@ -373,8 +373,6 @@ QString RunController::startRefusal(const RunRequest &request) const
     if (request.unappliedEdits)
         return tr("Start refused: the parameter editor has edits not applied. Apply or Revert "
                   "them first (the run would not use them).");
-    if (!request.plantProblem.isEmpty())
-        return tr("Start refused: %1").arg(request.plantProblem);
     try {
         compose(request);
     } catch (const ConfigError &e) {
@@ -408,10 +406,6 @@ bool RunController::connectDevice(const RunRequest &request)
         return true; // already connected
     if (m_state == State::Running || m_state == State::Stopping)
         return refuse(tr("Connect: stop the run first"));
-    if (!request.plantProblem.isEmpty()) {
-        emit deviceError(request.plantProblem);
-        return refuse(request.plantProblem);
-    }
     RunConfig config;
     try {
         config = compose(request);
@@ -444,15 +438,20 @@ bool RunController::open(const RunConfig &config, const SessionOptions &options)
         return refuse(tr("Connect: stop the run first"));
     m_session.reset();
     QString error;
-    RunSession::Failure failure = RunSession::Failure::None;
-    m_session = RunSession::create(config, options, &error, &failure);
+    bool refused = false;
+    try {
+        m_session = RunSession::create(config, options, &error);
+    } catch (const ConfigError &e) { // invalid input: nothing ran
+        error = e.message;
+        refused = true;
+    }
     if (!m_session) {
         m_end = RunEnd{};
         m_end.outcome.end = LoopOutcome::End::Fault;
         m_end.outcome.message = error.toStdString();
         emit deviceError(error);
         say(error, true);
-        setState(failure == RunSession::Failure::Fault ? State::Fault : State::Idle);
+        setState(refused ? State::Idle : State::Fault);
         return false;
     }
     m_started = false;

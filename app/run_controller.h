@@ -62,10 +62,9 @@ struct RunRequest
     std::optional<ParamValues> params;
     std::optional<QString> deviceType; ///< the backend
     dev::Settings deviceSettings;      ///< its settings, typed (with deviceType)
-    std::optional<QJsonObject> plant;  ///< the simulated plant's section
+    std::optional<QJsonObject> plant;  ///< the simulated plant's section (its form's)
     /// Refusals from the forms: a field that does not parse (named), edits not applied.
     QString invalidField;
-    QString plantProblem;
     bool unappliedEdits = false;
 };
 

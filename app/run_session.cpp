@@ -11,6 +11,16 @@
 
 namespace riasmc::app {
 
+namespace {
+
+/// A refusal: invalid input, nothing runs (ConfigError, exit status 2).
+[[noreturn]] void refuse(const QString &message)
+{
+    throw ConfigError{message};
+}
+
+} // namespace
+
 std::unique_ptr<Controller> makeController(const RunConfig &config)
 {
     if (config.controllerType == QLatin1String("flc"))
@@ -21,14 +31,11 @@ std::unique_ptr<Controller> makeController(const RunConfig &config)
 }
 
 std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
-                                               const SessionOptions &options, QString *error,
-                                               Failure *failure)
+                                               const SessionOptions &options, QString *error)
 {
-    auto fail = [&](Failure f, const QString &message) -> std::unique_ptr<RunSession> {
+    auto fault = [&](const QString &message) -> std::unique_ptr<RunSession> {
         if (error)
             *error = message;
-        if (failure)
-            *failure = f;
         return nullptr;
     };
     std::unique_ptr<RunSession> s(new RunSession());
@@ -42,22 +49,20 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         for (const dev::PluginRecord &r : registry.records())
             if (!r.loaded)
                 errors += QStringLiteral("; ") + r.path + QStringLiteral(": ") + r.error;
-        return fail(Failure::Invalid,
-                    QStringLiteral("device.type = \"") + config.deviceType +
-                        QStringLiteral("\": no such device backend (found: ") +
-                        (found.isEmpty() ? QStringLiteral("none") : found) +
-                        QStringLiteral("; searched ") +
-                        dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) + errors +
-                        QLatin1Char(')'));
+        refuse(QStringLiteral("device.type = \"") + config.deviceType +
+               QStringLiteral("\": no such device backend (found: ") +
+               (found.isEmpty() ? QStringLiteral("none") : found) + QStringLiteral("; searched ") +
+               dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) + errors +
+               QLatin1Char(')'));
     }
     s->m_device = factory->create();
-    const dev::Settings settings = deviceSettings(config);
-    if (const dev::Result v = dev::Device::validateSettings(s->m_device->info(), settings, nullptr);
+    if (const dev::Result v =
+            dev::Device::validateSettings(s->m_device->info(), config.deviceSettings, nullptr);
         !v)
-        return fail(Failure::Invalid, QString::fromStdString(v.message));
-    if (const dev::Result r = s->m_device->configure(settings); !r)
-        return fail(Failure::Fault, QStringLiteral("device ") + config.deviceType +
-                                        QStringLiteral(": ") + QString::fromStdString(r.message));
+        refuse(QString::fromStdString(v.message));
+    if (const dev::Result r = configureDevice(*s->m_device, config); !r)
+        return fault(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
+                     QString::fromStdString(r.message));
     s->m_info = s->m_device->info();
     // The loop period: the scenario's, else the one the device is configured for, else the
     // first it supports. A scenario period the device does not support is refused.
@@ -72,24 +77,22 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
             return std::abs(p - wanted) <= 1e-9 * std::max(1.0, p);
         };
         if (s->m_info.samplePeriod > 0.0 && !same(s->m_info.samplePeriod))
-            return fail(Failure::Invalid,
-                        QStringLiteral("scenario.sample_period_s = %1 differs from the %2 s device "
-                                       "%3 is configured for: change the device's rate setting, or "
-                                       "remove scenario.sample_period_s (--set "
-                                       "scenario.sample_period_s=null)")
-                            .arg(wanted, 0, 'g', 6)
-                            .arg(s->m_info.samplePeriod, 0, 'g', 6)
-                            .arg(config.deviceType));
+            refuse(QStringLiteral("scenario.sample_period_s = %1 differs from the %2 s device "
+                                  "%3 is configured for: change the device's rate setting, or "
+                                  "remove scenario.sample_period_s (--set "
+                                  "scenario.sample_period_s=null)")
+                       .arg(wanted, 0, 'g', 6)
+                       .arg(s->m_info.samplePeriod, 0, 'g', 6)
+                       .arg(config.deviceType));
         const bool ok = supported.empty() || std::any_of(supported.begin(), supported.end(), same);
         if (!ok) {
             QStringList list;
             for (double p : supported)
                 list << QString::number(p, 'g', 6);
-            return fail(Failure::Invalid,
-                        QStringLiteral("scenario.sample_period_s = %1 is not supported by device "
-                                       "%2: valid is one of %3 s")
-                            .arg(wanted, 0, 'g', 6)
-                            .arg(config.deviceType, list.join(QStringLiteral(", "))));
+            refuse(QStringLiteral("scenario.sample_period_s = %1 is not supported by device "
+                                  "%2: valid is one of %3 s")
+                       .arg(wanted, 0, 'g', 6)
+                       .arg(config.deviceType, list.join(QStringLiteral(", "))));
         }
         s->m_samplePeriod = wanted;
     }
@@ -98,7 +101,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     try {
         s->m_controller = makeController(config);
     } catch (const std::exception &e) {
-        return fail(Failure::Invalid, QString::fromUtf8(e.what()));
+        refuse(QString::fromUtf8(e.what()));
     }
     s->m_reference = std::make_unique<Reference>(
         buildReference(config.referenceJson, QStringLiteral("scenario.reference")));
@@ -137,7 +140,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         const std::optional<StreamTarget> target =
             parseStreamUrl(options.streamUrl.toStdString(), &why);
         if (!target)
-            return fail(Failure::Invalid, QString::fromStdString(why));
+            refuse(QString::fromStdString(why));
         StreamConfig sc;
         sc.target = *target;
         sc.rateHz = options.streamRateHz;
@@ -145,7 +148,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         // A ring of its own, smaller than the recorder's: the stream thread drains it every 5 ms.
         s->m_stream = std::make_unique<SampleStream>(s->m_engine->addSampleConsumer(8192), sc);
         if (!s->m_stream->open(&why))
-            return fail(Failure::Invalid, QString::fromStdString(why));
+            refuse(QString::fromStdString(why));
     }
     if (!options.csvPath.isEmpty()) {
         RecorderConfig rc;
@@ -166,8 +169,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
                                                    &s->m_engine->addEventConsumer(), rc);
         std::string why;
         if (!s->m_recorder->open(&why))
-            return fail(Failure::Invalid, QStringLiteral("--csv ") + options.csvPath +
-                                              QStringLiteral(": ") + QString::fromStdString(why));
+            refuse(QStringLiteral("--csv ") + options.csvPath + QStringLiteral(": ") +
+                   QString::fromStdString(why));
     }
     return s;
 }

@@ -45,17 +45,12 @@ struct SessionOptions
 class RunSession
 {
 public:
-    enum class Failure
-    {
-        None,
-        Invalid,
-        Fault
-    };
-
-    /// Builds everything; nothing moves yet. On failure returns null with the reason.
+    /// Builds everything; nothing moves yet. Invalid input (no such backend, a setting, the
+    /// sample period, the controller, the stream or the record's path) is refused with a
+    /// ConfigError (app/config_error.h); a device that fails to configure (a fault) returns
+    /// null with the reason in *error.
     static std::unique_ptr<RunSession> create(const RunConfig &config,
-                                              const SessionOptions &options, QString *error,
-                                              Failure *failure);
+                                              const SessionOptions &options, QString *error);
     ~RunSession();
 
     /// Activates the device and starts the recorder and the control thread.

@@ -36,13 +36,11 @@ dev::PluginRegistry &pluginRegistry()
     return scanned.registry;
 }
 
-dev::Settings deviceSettings(const RunConfig &config)
+dev::Result configureDevice(dev::Device &device, const RunConfig &config)
 {
-    dev::Settings s = config.deviceSettings;
-    if (config.deviceType == QLatin1String("sim"))
-        s["plant_json"] =
-            QJsonDocument(config.plantJson).toJson(QJsonDocument::Compact).toStdString();
-    return s;
+    if (device.info().simulatesPlant)
+        return device.configure(config.deviceSettings, config.plant);
+    return device.configure(config.deviceSettings);
 }
 
 long cycleCount(const RunConfig &config, double samplePeriod)
@@ -232,8 +230,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
             result.samples.push_back(s); // grows as needed: nothing reserved (or locked) up front
     });
     if (!run.open(config, so)) {
-        result.status = run.state() == RunController::State::Fault ? RunResult::Status::Fault
-                                                                   : RunResult::Status::Invalid;
+        if (run.state() != RunController::State::Fault)
+            throw ConfigError{run.lastMessage()}; // refused: nothing ran
+        result.status = RunResult::Status::Fault;
         result.message = run.lastMessage();
         return result;
     }

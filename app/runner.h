@@ -28,8 +28,10 @@ namespace riasmc::app {
 /// The process-wide plugin registry, scanned on first use.
 dev::PluginRegistry &pluginRegistry();
 
-/// Settings for the backend: device.* keys, and for "sim" the plant section as plant_json.
-dev::Settings deviceSettings(const RunConfig &config);
+/// Configures the backend with the run's device.* settings and, when it simulates a plant
+/// (DeviceInfo::simulatesPlant), with the run's typed plant (RunConfig::plant): no text
+/// crosses the plugin seam.
+dev::Result configureDevice(dev::Device &device, const RunConfig &config);
 
 struct RunOptions
 {
@@ -51,11 +53,10 @@ struct RunResult
     enum class Status
     {
         Ok,
-        Invalid,
         Fault
     };
     Status status = Status::Ok;
-    QString message;             ///< what went wrong (Invalid: exit 2, Fault: exit 3)
+    QString message;             ///< what went wrong (Fault: exit 3)
     std::vector<Sample> samples; ///< every sample, only with RunOptions::collect
     SampleHistory plot{1024};    ///< min/max envelope of the run (about the plot's pixel width)
     long cycles = 0;             ///< samples received from the loop
@@ -79,6 +80,8 @@ struct RunResult
 /// Number of loop cycles: scenario.steps + 1 (k = 0..steps), or duration / Ts + 1.
 long cycleCount(const RunConfig &config, double samplePeriod);
 
+/// Runs the configuration to its end. Invalid input (the device's settings, the sample
+/// period, the controller, the output paths) is refused before anything runs: ConfigError.
 RunResult executeRun(const RunConfig &config, const RunOptions &options);
 
 /// "samples" for the paper's Section V plant at its unit sample period, else "s".

@@ -278,11 +278,15 @@ const References &TuneRunner::references()
     std::vector<std::thread> threads;
     for (std::size_t i = 0; i < n; ++i)
         threads.emplace_back([this, i] {
-            const Evaluation e =
-                evaluateScenario(buildRunConfig(paperOnline(m_settings.scenarios[i])));
-            if (e.ok && std::isfinite(e.metrics.rmse) && e.metrics.rmse > 0.0) {
-                m_refs.rmse[i] = e.metrics.rmse;
-                m_refs.tvPerS[i] = std::max(1e-12, e.metrics.totalVariationU / e.durationS);
+            try {
+                const Evaluation e =
+                    evaluateScenario(buildRunConfig(paperOnline(m_settings.scenarios[i])));
+                if (e.ok && std::isfinite(e.metrics.rmse) && e.metrics.rmse > 0.0) {
+                    m_refs.rmse[i] = e.metrics.rmse;
+                    m_refs.tvPerS[i] = std::max(1e-12, e.metrics.totalVariationU / e.durationS);
+                }
+            } catch (const ConfigError &) {
+                // refused: the reference stays 1 (the scenario's own runs say why)
             }
         });
     for (std::thread &t : threads)

@@ -49,23 +49,23 @@ public:
 Evaluation evaluateScenario(const RunConfig &config)
 {
     Evaluation ev;
-    if (config.deviceType != QLatin1String("sim")) {
-        ev.message = QStringLiteral("device.type = \"") + config.deviceType +
-                     QStringLiteral("\": the tuner evaluates simulated plants only (sim)");
-        return ev;
-    }
+    if (config.deviceType != QLatin1String("sim"))
+        throw ConfigError{QStringLiteral("device.type = \"") + config.deviceType +
+                          QStringLiteral("\": the tuner evaluates simulated plants only (sim)")};
     // The sim backend, as a run gets it (the plugin), in this thread.
     dev::DeviceFactory *factory = pluginRegistry().factory(config.deviceType);
-    if (!factory) {
-        ev.message = QStringLiteral("device.type = \"sim\": the sim backend plugin was not found "
-                                    "(searched ") +
-                     dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) +
-                     QLatin1Char(')');
-        return ev;
-    }
+    if (!factory)
+        throw ConfigError{QStringLiteral("device.type = \"sim\": the sim backend plugin was not "
+                                         "found (searched ") +
+                          dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) +
+                          QLatin1Char(')')};
     const std::unique_ptr<dev::Device> owned = factory->create();
     dev::Device &device = *owned;
-    if (const dev::Result r = device.configure(deviceSettings(config)); !r) {
+    if (const dev::Result v =
+            dev::Device::validateSettings(device.info(), config.deviceSettings, nullptr);
+        !v)
+        throw ConfigError{QString::fromStdString(v.message)};
+    if (const dev::Result r = configureDevice(device, config); !r) {
         ev.message = QString::fromStdString(r.message);
         return ev;
     }
@@ -77,8 +77,7 @@ Evaluation evaluateScenario(const RunConfig &config)
     try {
         controller = makeController(config);
     } catch (const std::exception &e) {
-        ev.message = QString::fromUtf8(e.what());
-        return ev;
+        throw ConfigError{QString::fromUtf8(e.what())};
     }
     const Reference reference =
         buildReference(config.referenceJson, QStringLiteral("scenario.reference"));

@@ -20,12 +20,13 @@ namespace riasmc::app {
 struct Evaluation
 {
     bool ok = false;
-    QString message; ///< why not ok (an invalid configuration, a device fault)
+    QString message; ///< why not ok: a device fault, or the run did not complete
     Metrics metrics;
     double durationS = 0.0; ///< seconds of the metrics window (TV(u) per second uses it)
 };
 
-/// Runs a simulated-device configuration to its end. Hardware devices are refused.
+/// Runs a simulated-device configuration to its end. Invalid input (a hardware device, no
+/// sim backend, a controller that cannot be built) is refused: ConfigError.
 Evaluation evaluateScenario(const RunConfig &config);
 
 } // namespace riasmc::app

@@ -96,32 +96,27 @@ std::string toText(const SettingValue &value)
     return std::visit(Visitor{}, value);
 }
 
-SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type type,
-                        SettingValue defaultValue, std::string unit, std::string help, double min,
-                        double max, bool hasRange, std::vector<std::string> choices)
-{
-    SettingSpec s;
-    s.key = std::move(key);
-    s.label = std::move(label);
-    s.type = type;
-    s.defaultValue = std::move(defaultValue);
-    s.unit = std::move(unit);
-    s.help = std::move(help);
-    s.min = min;
-    s.max = max;
-    s.hasRange = hasRange;
-    s.choices = std::move(choices);
-    return s;
-}
-
-SettingSpec withCheck(SettingSpec spec, std::function<std::string(const SettingValue &)> check)
-{
-    spec.check = std::move(check);
-    return spec;
-}
-
 Result Device::configure(const Settings &settings)
 {
+    return configureWith(settings, nullptr);
+}
+
+Result Device::configure(const Settings &settings, const PlantConfig &plant)
+{
+    return configureWith(settings, &plant);
+}
+
+Result Device::doConfigurePlant(const Settings &, const PlantConfig &)
+{
+    return Result::failure("configure() refused: the '" + info().name +
+                           "' backend simulates no plant");
+}
+
+Result Device::configureWith(const Settings &settings, const PlantConfig *plant)
+{
+    if (plant && !info().simulatesPlant)
+        return Result::failure("configure() refused: the '" + info().name +
+                               "' backend simulates no plant");
     const DeviceState s = state();
     if (s == DeviceState::Active)
         return Result::failure("configure() refused: the device is active; deactivate it first");
@@ -130,7 +125,7 @@ Result Device::configure(const Settings &settings)
     Settings full;
     if (Result v = validateSettings(info(), settings, &full); !v)
         return v;
-    Result r = doConfigure(full);
+    Result r = plant ? doConfigurePlant(full, *plant) : doConfigure(full);
     if (!r) {
         setError(r.message);
         doCleanup();

@@ -2,7 +2,7 @@
 // The device interface: what the control engine reads measurements from and writes
 // actuation to. Qt-free. A lifecycle in the manner of ros2_control hardware components:
 //
-//   Unconfigured --configure(settings)--> Inactive --activate()--> Active
+//   Unconfigured --configure(settings[, plant])--> Inactive --activate()--> Active
 //        ^                                  |  ^                      |
 //        +-------------cleanup()------------+  +-----deactivate()-----+
 //   any state --fault--> Error (outputs safe) --deactivate()/cleanup()--> Inactive/Unconfigured
@@ -29,6 +29,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/plant_factory.h"
 #include "core/setting_spec.h"
 #include "core/spsc_ring.h"
 
@@ -36,9 +37,11 @@ namespace riasmc::dev {
 
 // The settings schema type is core's (core/setting_spec.h), shared with the simulated
 // plants' schemas: one type for every settings form.
+using riasmc::makeSetting;
 using riasmc::Settings;
 using riasmc::SettingSpec;
 using riasmc::SettingValue;
+using riasmc::withCheck;
 
 struct Range
 {
@@ -65,6 +68,9 @@ struct DeviceInfo
     double samplePeriod = 0.0;
     std::vector<SettingSpec> settings;
     std::vector<std::string> extraColumns; ///< names of Measurement::extra, for the CSV
+    /// The backend simulates a plant: it takes the plant typed, configure(settings, plant)
+    /// (the preset's plant section read into core's PlantConfig), not as a setting.
+    bool simulatesPlant = false;
 };
 
 enum class DeviceState
@@ -129,6 +135,10 @@ public:
     virtual DeviceInfo info() const = 0;
 
     Result configure(const Settings &settings);
+    /// The same with the plant to simulate, typed: for a backend whose info() says
+    /// simulatesPlant; refused by every other. configure(settings) of such a backend
+    /// simulates the default PlantConfig.
+    Result configure(const Settings &settings, const PlantConfig &plant);
     Result activate();
     Result deactivate();
     void cleanup();
@@ -167,6 +177,9 @@ public:
 protected:
     Device() = default;
     virtual Result doConfigure(const Settings &settings) = 0;
+    /// configure(settings, plant): a backend that simulates a plant overrides it (and says
+    /// DeviceInfo::simulatesPlant); the default refuses.
+    virtual Result doConfigurePlant(const Settings &settings, const PlantConfig &plant);
     virtual Result doActivate() = 0;
     virtual Result doDeactivate() = 0;
     virtual void doCleanup() = 0;
@@ -183,6 +196,8 @@ protected:
     void postNotice(const char *text);
 
 private:
+    Result configureWith(const Settings &settings, const PlantConfig *plant);
+
     std::atomic<DeviceState> m_state{DeviceState::Unconfigured};
     mutable std::mutex m_errorMutex;
     char m_lastError[kMaxErrorText + 1] = {};
@@ -201,13 +216,5 @@ inline std::string printableText(const std::string &text, std::size_t maxBytes =
 
 /// Text form of a setting value (for messages and CSV headers).
 std::string toText(const SettingValue &value);
-
-/// One schema entry in a single expression (for a backend's DeviceInfo::settings).
-SettingSpec makeSetting(std::string key, std::string label, SettingSpec::Type type,
-                        SettingValue defaultValue, std::string unit, std::string help,
-                        double min = 0.0, double max = 0.0, bool hasRange = false,
-                        std::vector<std::string> choices = {});
-/// The same with a check (SettingSpec::check).
-SettingSpec withCheck(SettingSpec spec, std::function<std::string(const SettingValue &)> check);
 
 } // namespace riasmc::dev

@@ -22,5 +22,5 @@ public:
 
 } // namespace riasmc::dev
 
-#define RIASMC_DEVICE_FACTORY_IID "org.riasmc.tuner.DeviceFactory/1"
+#define RIASMC_DEVICE_FACTORY_IID "org.riasmc.tuner.DeviceFactory/2"
 Q_DECLARE_INTERFACE(riasmc::dev::DeviceFactory, RIASMC_DEVICE_FACTORY_IID)

@@ -9,7 +9,6 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
-#include <QJsonDocument>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -136,7 +135,8 @@ void DevicePanel::setBackends(const dev::PluginRegistry &registry)
     buildForm({});
 }
 
-void DevicePanel::selectBackend(const QString &name, const dev::Settings &values)
+void DevicePanel::selectBackend(const QString &name, const dev::Settings &values,
+                                const QJsonObject &plant)
 {
     const int i = m_backend->findData(name);
     {
@@ -144,7 +144,7 @@ void DevicePanel::selectBackend(const QString &name, const dev::Settings &values
         if (i >= 0)
             m_backend->setCurrentIndex(i);
     }
-    buildForm(values);
+    buildForm(values, plant);
 }
 
 QString DevicePanel::backend() const
@@ -152,7 +152,7 @@ QString DevicePanel::backend() const
     return m_backend->currentData().toString();
 }
 
-void DevicePanel::buildForm(const dev::Settings &values)
+void DevicePanel::buildForm(const dev::Settings &values, const QJsonObject &plant)
 {
     m_info = dev::DeviceInfo{};
     const dev::DeviceFactory *f = m_registry ? m_registry->factory(backend()) : nullptr;
@@ -165,42 +165,29 @@ void DevicePanel::buildForm(const dev::Settings &values)
     }
     m_info = f->describe();
     m_describe->setText(tr("%1, version %2").arg(q(m_info.displayName), q(m_info.version)));
-    // The simulated plant's section (the sim backend's plant_json) has a form of its own,
-    // from the plant's schema; every other setting is a field of the backend's form.
-    std::vector<dev::SettingSpec> specs;
-    bool plant = false;
-    for (const dev::SettingSpec &spec : m_info.settings) {
-        if (isPlantSetting(spec)) {
-            plant = true;
-            const auto given = values.find(spec.key);
-            const std::string *json = std::get_if<std::string>(
-                given != values.end() ? &given->second : &spec.defaultValue);
-            m_plantForm->setPlant(
-                json ? QJsonDocument::fromJson(QByteArray::fromStdString(*json)).object()
-                     : QJsonObject());
-            continue;
-        }
-        specs.push_back(spec);
-    }
-    if (!plant)
+    // A backend that simulates a plant takes the plant typed, not as a setting: the plant's
+    // section has a form of its own, from the plant's schema.
+    if (m_info.simulatesPlant)
+        m_plantForm->setPlant(
+            !plant.isEmpty() ? plant
+                             : QJsonObject{{QStringLiteral("type"),
+                                            QString::fromUtf8(plantTypeName(PlantConfig{}.type))}});
+    else
         m_plantForm->clear(); // no hidden fields of another backend's plant
-    m_plantForm->setVisible(plant);
-    m_form->build(specs, values);
+    m_plantForm->setVisible(m_info.simulatesPlant);
+    m_form->build(m_info.settings, values);
 }
 
 dev::Settings DevicePanel::settings() const
 {
-    dev::Settings out = m_form->values();
-    for (const dev::SettingSpec &spec : m_info.settings)
-        if (isPlantSetting(spec))
-            out[spec.key] =
-                QJsonDocument(m_plantForm->plant()).toJson(QJsonDocument::Compact).toStdString();
-    return out;
+    return m_form->values();
 }
 
-bool DevicePanel::isPlantSetting(const dev::SettingSpec &spec)
+std::optional<QJsonObject> DevicePanel::plant() const
 {
-    return spec.type == dev::SettingSpec::Type::String && spec.key == "plant_json";
+    if (!m_info.simulatesPlant)
+        return std::nullopt;
+    return m_plantForm->plant();
 }
 
 bool DevicePanel::isPortSetting(const dev::SettingSpec &spec)

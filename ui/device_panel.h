@@ -13,9 +13,11 @@
 
 #include "devices/device.h"
 
+#include <QJsonObject>
 #include <QString>
 #include <QWidget>
 #include <map>
+#include <optional>
 
 class QComboBox;
 class QLabel;
@@ -38,11 +40,16 @@ public:
 
     /// Fills the backend list from the registry (loaded backends; skipped plugins listed).
     void setBackends(const dev::PluginRegistry &registry);
-    /// Selects a backend and fills its form with the given values (others: defaults).
-    void selectBackend(const QString &name, const dev::Settings &values);
+    /// Selects a backend and fills its form with the given values (others: defaults); for a
+    /// backend that simulates a plant, the plant's form with the preset's plant section.
+    void selectBackend(const QString &name, const dev::Settings &values,
+                       const QJsonObject &plant = QJsonObject());
     QString backend() const;
     /// The form's values (every key of the schema).
     dev::Settings settings() const;
+    /// The plant's section as the plant's form has it; nullopt unless the backend simulates a
+    /// plant (DeviceInfo::simulatesPlant).
+    std::optional<QJsonObject> plant() const;
     /// The schema of the selected backend.
     const dev::DeviceInfo &description() const { return m_info; }
 
@@ -62,8 +69,7 @@ signals:
 
 private:
     static bool isPortSetting(const dev::SettingSpec &spec);
-    static bool isPlantSetting(const dev::SettingSpec &spec);
-    void buildForm(const dev::Settings &values);
+    void buildForm(const dev::Settings &values, const QJsonObject &plant = QJsonObject());
 
     const dev::PluginRegistry *m_registry = nullptr;
     dev::DeviceInfo m_info;

@@ -21,7 +21,6 @@
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
-#include <QJsonDocument>
 #include <QLabel>
 #include <QMenuBar>
 #include <QPushButton>
@@ -298,7 +297,7 @@ void MainWindow::applyPresetToUi()
     m_scenario = scenarios->itemData(0).toJsonObject();
     for (const QString &p : problems) // a built-in that does not load: said
         showMessage(p, true);
-    m_devicePanel->selectBackend(config.deviceType, app::deviceSettings(config));
+    m_devicePanel->selectBackend(config.deviceType, config.deviceSettings, config.plantJson);
     setWindowTitle(tr("RIASMC Tuner — %1").arg(QFileInfo(presetName()).fileName()));
     m_baseline = effectivePreset();
     refreshPlotSetup();
@@ -342,21 +341,7 @@ app::RunRequest MainWindow::request() const
         return r;
     r.deviceType = backend;
     r.deviceSettings = m_devicePanel->settings();
-    // The simulated plant's section is typed in the panel as JSON text: read once, here.
-    const auto plant = r.deviceSettings.find("plant_json");
-    if (backend == QLatin1String("sim") && plant != r.deviceSettings.end()) {
-        QJsonParseError perr{};
-        const QJsonDocument d = QJsonDocument::fromJson(
-            QByteArray::fromStdString(std::get<std::string>(plant->second)), &perr);
-        if (d.isObject())
-            r.plant = d.object();
-        else
-            r.plantProblem = tr("device.plant_json is invalid: valid is a JSON object (the "
-                                "plant section), at offset %1: %2")
-                                 .arg(perr.offset)
-                                 .arg(perr.errorString());
-        r.deviceSettings.erase(plant);
-    }
+    r.plant = m_devicePanel->plant(); // the simulated plant's section, from its form
     return r;
 }
 
@@ -405,7 +390,8 @@ void MainWindow::onScenarioChosen(int index)
     if (m_devicePanel->backend() == QLatin1String("sim")) {
         try {
             const app::RunConfig config = app::RunController::compose(request());
-            m_devicePanel->selectBackend(config.deviceType, app::deviceSettings(config));
+            m_devicePanel->selectBackend(config.deviceType, config.deviceSettings,
+                                         config.plantJson);
         } catch (const app::ConfigError &e) {
             showMessage(e.message, true);
         }

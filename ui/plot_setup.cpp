@@ -36,9 +36,9 @@ std::optional<PlotSetup> previewPlotSetup(const app::RunConfig &config)
     if (!f)
         return std::nullopt;
     dev::DeviceInfo info = f->describe();
-    if (config.deviceType == QLatin1String("sim")) {
+    if (info.simulatesPlant) { // the plant's units and range
         std::unique_ptr<dev::Device> d = f->create();
-        if (d && d->configure(app::deviceSettings(config)).ok)
+        if (d && app::configureDevice(*d, config).ok)
             info = d->info();
     }
     const double ts = !info.samplePeriods.empty() ? info.samplePeriods.front() : 0.005;

@@ -2,8 +2,9 @@
 // The "plant" section of a preset (JSON) read into the typed plant configuration
 // (core/plant_factory.h), with every key checked: an unknown key or a value out of range is
 // refused with a message naming plant.KEY, the value and what is valid. The one reader of
-// the section: the run configuration (app/run_config.cpp), identify and the sim backend's
-// plant_json setting all go through it, then build the plant with core's typed makePlant().
+// the section: the run configuration (app/run_config.cpp) and identify go through it; the
+// typed value then goes to the sim backend (Device::configure(settings, plant)), which
+// builds the plant with core's makePlant().
 //
 //   type            "paper-section5" | "sma"
 //   noise_std       noise standard deviation (Section V: w(k); SMA: potentiometer, m)

@@ -1,9 +1,5 @@
 #include "devices/sim/sim_device.h"
 
-#include "devices/sim/plant_section.h"
-
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,10 +16,7 @@ dev::DeviceInfo simDescription()
     info.inputRange = {-1e300, 1e300};
     info.outputRange = {-1e300, 1e300};
     info.safeOutput = 0.0;
-    info.settings.push_back(dev::makeSetting(
-        "plant_json", "Plant (JSON of the preset's plant section)", dev::SettingSpec::Type::String,
-        std::string(R"({"type":"paper-section5"})"), "",
-        "type paper-section5 or sma, with its parameters (docs/presets.md)"));
+    info.simulatesPlant = true;
     return info;
 }
 
@@ -65,19 +58,13 @@ dev::DeviceStats SimDevice::stats() const
 
 dev::Result SimDevice::doConfigure(const dev::Settings &settings)
 {
-    const auto it = settings.find("plant_json");
-    const std::string json = it != settings.end() ? std::get<std::string>(it->second) : "{}";
-    QJsonParseError perr{};
-    const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(json), &perr);
-    if (perr.error != QJsonParseError::NoError || !doc.isObject())
-        return dev::Result::failure("device.plant_json: not a JSON object (" +
-                                    perr.errorString().toStdString() + ")");
-    QString error;
-    const std::optional<PlantConfig> config = readPlantSection(doc.object(), &error);
-    if (!config)
-        return dev::Result::failure(error.toStdString());
+    return doConfigurePlant(settings, PlantConfig{});
+}
+
+dev::Result SimDevice::doConfigurePlant(const dev::Settings &, const PlantConfig &plant)
+{
     try {
-        m_plant = makePlant(*config);
+        m_plant = makePlant(plant);
     } catch (const std::invalid_argument &e) {
         return dev::Result::failure(e.what());
     }

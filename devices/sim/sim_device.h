@@ -2,7 +2,8 @@
 // The simulated-plant device: a Plant (the paper's Section V plant or the SMA rig with its
 // scenario events) behind the Device interface, paced by the engine like any hardware.
 // read() returns the plant's measured output of the current sample; write(u) holds u over
-// one sample and advances the plant. Settings: plant_json, the preset's plant section.
+// one sample and advances the plant. No settings: the plant comes typed,
+// configure(settings, plant) with core's PlantConfig (configure(settings): the default one).
 //
 // Threading: as devices/device.h (read/write real-time safe: the plants do not allocate).
 
@@ -25,6 +26,7 @@ public:
 
 protected:
     dev::Result doConfigure(const dev::Settings &settings) override;
+    dev::Result doConfigurePlant(const dev::Settings &settings, const PlantConfig &plant) override;
     dev::Result doActivate() override;
     dev::Result doDeactivate() override;
     void doCleanup() override;
@@ -36,7 +38,7 @@ private:
     std::uint64_t m_reads = 0, m_writes = 0;
 };
 
-/// The description before configuration (generic units).
+/// The description before configuration (generic units; simulatesPlant).
 dev::DeviceInfo simDescription();
 
 } // namespace riasmc::sim

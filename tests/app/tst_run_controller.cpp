@@ -342,10 +342,6 @@ private slots:
         r.unappliedEdits = true;
         QVERIFY(refused(c->start(r), "not applied"));
         r = request(*c);
-        r.plantProblem = QStringLiteral("device.plant_json is invalid: valid is a JSON object");
-        QVERIFY(refused(c->start(r), "device.plant_json is invalid"));
-        QVERIFY(refused(c->connectDevice(r), "device.plant_json is invalid"));
-        r = request(*c);
         r.overrides = {QStringLiteral("scenario.steps=-3")};
         QVERIFY(refused(c->start(r), "scenario.steps"));
         QCOMPARE(c->state(), State::Idle);

@@ -188,7 +188,14 @@ void TestTune::evaluationMatchesRun()
     }
     QJsonObject hw = loadPreset(QStringLiteral("sma-load-200g"));
     applyOverride(hw, QStringLiteral("device.type=serial"));
-    QVERIFY(!evaluateScenario(buildRunConfig(hw)).ok);
+    try { // a refusal, as every refusal: ConfigError naming the key and what is valid
+        evaluateScenario(buildRunConfig(hw));
+        QFAIL("a hardware device was evaluated");
+    } catch (const ConfigError &e) {
+        QVERIFY2(e.message.contains(QStringLiteral("device.type = \"serial\"")) &&
+                     e.message.contains(QStringLiteral("simulated plants only")),
+                 qPrintable(e.message));
+    }
 }
 
 void TestTune::defaultSpaces()

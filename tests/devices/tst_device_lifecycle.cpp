@@ -1,6 +1,7 @@
 // The device lifecycle and what the engine does when a device fails mid-run.
 #include "app/engine/device_io.h"
 #include "app/engine/engine.h"
+#include "core/plant_factory.h"
 #include "core/riasmc_controller.h"
 #include "core/sma_plant.h"
 #include "devices/sim/sim_device.h"
@@ -80,9 +81,9 @@ private slots:
     void simDeviceMatchesPlant()
     {
         sim::SimDevice d;
-        QVERIFY(
-            d.configure({{"plant_json", std::string(R"({"type":"paper-section5","noise_std":0})")}})
-                .ok);
+        riasmc::PlantConfig plant; // the Section V plant, typed
+        plant.section5.noiseStd = 0.0;
+        QVERIFY(d.configure({}, plant).ok);
         QVERIFY(d.activate().ok);
         QCOMPARE(d.info().samplePeriods.front(), 1.0);
         dev::Measurement m;
@@ -91,10 +92,63 @@ private slots:
         d.write(0, 1.0); // y(1) = 0.25 u(0) + zeta(0) = 0.25 + 0.1/sqrt(2)
         d.read(1, m);
         QVERIFY(std::abs(m.y - (0.25 + 0.1 / std::sqrt(2.0))) < 1e-15);
-        const dev::Result bad =
-            sim::SimDevice().configure({{"plant_json", std::string(R"({"type":"nope"})")}});
-        QVERIFY(!bad.ok);
-        QVERIFY(QString::fromStdString(bad.message).contains("plant.type"));
+        riasmc::PlantConfig bad;
+        bad.section5.samplePeriod = -1.0;
+        const dev::Result refused = sim::SimDevice().configure({}, bad);
+        QVERIFY(!refused.ok);
+        QVERIFY2(QString::fromStdString(refused.message).contains("plant.sample_period_s = -1"),
+                 refused.message.c_str());
+        // Without a plant: the default PlantConfig (Section V, its noise).
+        sim::SimDevice plain;
+        QVERIFY(plain.configure({}).ok);
+        QCOMPARE(plain.info().displayName, std::string("Simulated plant: paper-section5"));
+        QVERIFY(sim::simDescription().simulatesPlant);
+        QVERIFY(sim::simDescription().settings.empty()); // the plant is no setting
+    }
+
+    // The plant reaches the sim backend typed (issue 12): no JSON text crosses the plugin
+    // seam; its range, units, sample period and dynamics are those of the PlantConfig given.
+    void simDeviceTakesTypedPlant()
+    {
+        riasmc::PlantConfig plant;
+        plant.type = riasmc::PlantConfig::Type::Sma;
+        plant.sma.driverMaxCurrent = 0.25;
+        plant.sma.loadKg = 0.8;
+        plant.sma.noiseStd = 0.0;
+        plant.sma.samplePeriod = 0.01;
+        sim::SimDevice d;
+        QVERIFY(d.configure({}, plant).ok);
+        const dev::DeviceInfo info = d.info();
+        QCOMPARE(info.outputRange.min, 0.0);
+        QCOMPARE(info.outputRange.max, 0.25);
+        QCOMPARE(info.samplePeriods, std::vector<double>{0.01});
+        QCOMPARE(info.outputUnit, std::string("A"));
+        // The dynamics: step for step those of the plant core's factory builds from it, and
+        // not those of the default rig.
+        const std::unique_ptr<riasmc::Plant> same = riasmc::makePlant(plant);
+        riasmc::PlantConfig defaults;
+        defaults.type = riasmc::PlantConfig::Type::Sma;
+        defaults.sma.noiseStd = 0.0;
+        const std::unique_ptr<riasmc::Plant> other = riasmc::makePlant(defaults);
+        QVERIFY(d.activate().ok);
+        dev::Measurement m;
+        double maxDiffDefault = 0.0;
+        for (int k = 0; k < 1500; ++k) { // 15 s at 0.4 A: the wire heats and contracts
+            QCOMPARE(d.read(k * 0.01, m), dev::IoStatus::Ok);
+            QCOMPARE(m.y, same->output());
+            maxDiffDefault = std::max(maxDiffDefault, std::abs(m.y - other->output()));
+            d.write(k * 0.01, 0.4);
+            same->advance(0.4);
+            other->advance(0.4);
+        }
+        QVERIFY2(maxDiffDefault > 1e-4, qPrintable(QString::number(maxDiffDefault)));
+        // A backend that simulates no plant refuses one, and nothing is configured.
+        test::FakeDevice hw;
+        const dev::Result r = hw.configure({}, plant);
+        QVERIFY(!r.ok);
+        QVERIFY2(QString::fromStdString(r.message).contains("simulates no plant"),
+                 r.message.c_str());
+        QCOMPARE(hw.state(), dev::DeviceState::Unconfigured);
     }
 
     // The device's output range and names are the plant's (issue 12): the SMA rig's current
@@ -102,14 +156,16 @@ private slots:
     void simDeviceRangeFromThePlant()
     {
         sim::SimDevice d;
-        QVERIFY(d.configure({{"plant_json", std::string(R"({"type":"sma"})")}}).ok);
+        riasmc::PlantConfig sma;
+        sma.type = riasmc::PlantConfig::Type::Sma;
+        QVERIFY(d.configure({}, sma).ok);
         dev::DeviceInfo info = d.info();
         QCOMPARE(info.outputRange.min, 0.0);
         QCOMPARE(info.outputRange.max, 0.4);
         QCOMPARE(info.outputName, std::string("current"));
         QCOMPARE(info.inputName, std::string("displacement"));
         QCOMPARE(info.outputUnit, std::string("A"));
-        QVERIFY(d.configure({{"plant_json", std::string(R"({"type":"paper-section5"})")}}).ok);
+        QVERIFY(d.configure({}, riasmc::PlantConfig{}).ok);
         info = d.info();
         QCOMPARE(info.outputRange.max, 1e300); // unbounded: the description's
         QCOMPARE(info.outputName, std::string("u"));

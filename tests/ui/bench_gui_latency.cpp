@@ -67,7 +67,7 @@ private slots:
             options.pacing.mode = Pacing::Mode::RealTime;
             options.csvPath = runs.filePath(QStringLiteral("headless-%1.csv").arg(r));
             QString error;
-            auto session = app::RunSession::create(config, options, &error, nullptr);
+            auto session = app::RunSession::create(config, options, &error);
             QVERIFY2(session, qPrintable(error));
             QVERIFY2(session->start(&error), qPrintable(error));
             while (session->running()) {
