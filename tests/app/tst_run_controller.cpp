@@ -527,6 +527,29 @@ private slots:
         QVERIFY(QFile::exists(o.csvPath));
     }
 
+    void theHeadlessRunRefusesInvalidInputAsAConfigError()
+    {
+        // Invalid input found when the session is built (here a sample period the device does
+        // not support) is refused with the one refusal type, ConfigError, which the command
+        // line turns into exit status 2; nothing runs and nothing is written.
+        RunRequest r = requestFor(QStringLiteral("paper-section5"));
+        r.overrides = {QStringLiteral("scenario.sample_period_s=0.3")};
+        const RunConfig config = RunController::compose(r);
+        RunOptions o;
+        o.csvPath = m_runs.filePath(QStringLiteral("refused.csv"));
+        try {
+            executeRun(config, o);
+            QFAIL("an unsupported sample period was run");
+        } catch (const ConfigError &e) {
+            QVERIFY2(e.message.contains(QLatin1String(
+                         "scenario.sample_period_s = 0.3 is not supported by device sim: valid "
+                         "is one of 1 s")),
+                     qPrintable(e.message));
+        }
+        QVERIFY(!QFile::exists(o.csvPath));
+        QVERIFY(!QFile::exists(o.csvPath + QStringLiteral(".part")));
+    }
+
     // --- CPU placement ---
 
     void theOwnerThreadKeepsOffTheLastCpuWhileARunIsOn()
