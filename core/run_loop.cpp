@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <string>
+#include <utility>
 
 namespace riasmc {
 
@@ -177,20 +179,27 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         sample.k = k;
         sample.t = t;
         sample.yRef = m_reference.at(k, t);
-        double y = 0.0;
-        const LoopIo::Status readStatus = m_io.read(t, y, sample);
-        sample.y = y;
-        if (readStatus == LoopIo::Status::Error) {
-            sample.flags |= kFlagDeviceError | kFlagSafeOutput;
-            sample.u = m_io.safeOutput();
-            // The cause first: going safe may fail too and replace the device's last error.
-            outcome.message =
-                "device read failed at k = " + std::to_string(k) + ": " + m_io.errorText();
+        // The run ends in a fault at this cycle: outputs safe, the cycle recorded. The message
+        // is made first: going safe may fail too and replace the device's last error.
+        auto finishInFault = [&](std::string message) {
             m_io.goSafe();
             m_sink.consume(sample);
             outcome.end = LoopOutcome::End::Fault;
             outcome.cycles = k + 1;
+            outcome.message = std::move(message);
             return outcome;
+        };
+        auto deviceFailed = [&](const char *what) {
+            sample.flags |= kFlagDeviceError | kFlagSafeOutput;
+            return finishInFault(std::string("device ") + what +
+                                 " failed at k = " + std::to_string(k) + ": " + m_io.errorText());
+        };
+        double y = 0.0;
+        const LoopIo::Status readStatus = m_io.read(t, y, sample);
+        sample.y = y;
+        if (readStatus == LoopIo::Status::Error) {
+            sample.u = m_io.safeOutput();
+            return deviceFailed("read");
         }
         if (readStatus == LoopIo::Status::Stale)
             sample.flags |= kFlagStaleInput;
@@ -199,12 +208,7 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             sample.flags |= flags | kFlagSafeOutput;
             sample.u = m_io.safeOutput();
             m_io.write(t, sample.u);
-            m_io.goSafe();
-            m_sink.consume(sample);
-            outcome.end = LoopOutcome::End::Fault;
-            outcome.cycles = k + 1;
-            outcome.message = fault;
-            return outcome;
+            return finishInFault(fault);
         };
         if (m_hooks) {
             if (const char *fault = m_hooks->checkInput(static_cast<int>(readStatus), sample))
@@ -234,16 +238,8 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             clock_gettime(CLOCK_MONOTONIC, &done);
             sample.computeUs = diffUs(done, woke);
         }
-        if (writeStatus == LoopIo::Status::Error) {
-            sample.flags |= kFlagDeviceError | kFlagSafeOutput;
-            outcome.message =
-                "device write failed at k = " + std::to_string(k) + ": " + m_io.errorText();
-            m_io.goSafe();
-            m_sink.consume(sample);
-            outcome.end = LoopOutcome::End::Fault;
-            outcome.cycles = k + 1;
-            return outcome;
-        }
+        if (writeStatus == LoopIo::Status::Error)
+            return deviceFailed("write");
         if (writeStatus == LoopIo::Status::Stale) {
             // The device held its safe output instead: record (and remember) what was applied.
             sample.u = m_io.safeOutput();
