@@ -55,4 +55,40 @@ public:
     virtual void applyParams(const ParamValues &values) { (void)values; }
 };
 
+/// A controller whose live parameters are the rows of the table of its parameter struct P
+/// (the FLC, the PID): the parameters in use, the ones it was built with, and the table's
+/// plumbing of the interface above.
+template <class P> class TabledController : public Controller
+{
+public:
+    const P &params() const { return m_params; }
+    const ParamTable *paramTable() const override { return &m_table; }
+    ParamValues paramValues() const override { return m_table.values(m_params); }
+    /// The values on top of the parameters as constructed (the members no row covers).
+    std::optional<ParamError> checkParams(const ParamValues &values) const override
+    {
+        return m_table.validate(values, m_base);
+    }
+    /// Real-time safe: the rows written into the parameters in use, then paramsApplied().
+    void applyParams(const ParamValues &values) override
+    {
+        m_table.apply(values, m_params);
+        paramsApplied();
+    }
+
+protected:
+    TabledController(const ParamTableOf<P> &table, const P &params)
+        : m_params(params), m_base(params), m_table(table)
+    {
+    }
+    /// What follows from new values, after applyParams() wrote them in (real-time safe).
+    virtual void paramsApplied() {}
+
+    P m_params;
+    const P m_base; ///< as constructed: what checkParams() builds on (any thread)
+
+private:
+    const ParamTableOf<P> &m_table;
+};
+
 } // namespace riasmc

@@ -69,24 +69,12 @@ ParamTableOf<FlcParams> *buildFlcTable()
         .inUnit("rad/s")
         .helpText("triple pole of the reference model (0: the set-point as it is)");
     // The limits are the preset's controller.u_min / u_max when finite (the RIASMC's keys).
-    t->row(
-         "u_min", "u_min (current)", ParamKind::Number,
-         [](const P &p, ParamValues &v) { v.append(p.currentMin); },
-         [](P &p, const double *x, int n) {
-             if (n > 0 && std::isfinite(x[0]))
-                 p.currentMin = x[0];
-         })
+    t->finiteOrDefault("u_min", "u_min (current)", &P::currentMin)
         .range(0.0, inf)
         .infinite()
         .inUnit("A")
         .helpText("lowest current (-inf: the default 0 A)");
-    t->row(
-         "u_max", "u_max (current)", ParamKind::Number,
-         [](const P &p, ParamValues &v) { v.append(p.currentMax); },
-         [](P &p, const double *x, int n) {
-             if (n > 0 && std::isfinite(x[0]))
-                 p.currentMax = x[0];
-         })
+    t->finiteOrDefault("u_max", "u_max (current)", &P::currentMax)
         .range(-inf, inf)
         .infinite()
         .inUnit("A")
@@ -111,18 +99,7 @@ std::optional<std::string> validateFlcParams(const FlcParams &p)
     return std::nullopt;
 }
 
-std::optional<ParamError> FlcController::checkParams(const ParamValues &values) const
-{
-    return flcParamTable().validate(values, m_base);
-}
-
-void FlcController::applyParams(const ParamValues &values)
-{
-    flcParamTable().apply(values, m_params);
-    configureGains(); // the observer's and the reference model's states carry over
-}
-
-FlcController::FlcController(const FlcParams &params) : m_params(params), m_base(params)
+FlcController::FlcController(const FlcParams &params) : TabledController(flcParamTable(), params)
 {
     if (auto err = validateFlcParams(m_params))
         throw std::invalid_argument(*err);

@@ -92,13 +92,12 @@ const ParamTableOf<FlcParams> &flcParamTable();
 /// model, the table's rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validateFlcParams(const FlcParams &params);
 
-class FlcController : public Controller
+class FlcController : public TabledController<FlcParams>
 {
 public:
     /// Throws std::invalid_argument (validateFlcParams message) on bad params. Not RT safe.
     explicit FlcController(const FlcParams &params = FlcParams());
 
-    const FlcParams &params() const { return m_params; }
     const char *typeName() const override { return "flc"; }
     /// Real-time safe. Returns the current I in A, within [currentMin, currentMax].
     double step(double y, double yRefNext) override;
@@ -108,11 +107,6 @@ public:
     void fillSample(Sample &sample) const override;
     /// Real-time safe: the observer is driven by this value from the next step on.
     void overrideLastInput(double applied) override;
-    const ParamTable *paramTable() const override { return &flcParamTable(); }
-    ParamValues paramValues() const override { return flcParamTable().values(m_params); }
-    std::optional<ParamError> checkParams(const ParamValues &values) const override;
-    /// Real-time safe: new poles recompute the gains; the observer's state carries over.
-    void applyParams(const ParamValues &values) override;
 
     /// Monitoring (real-time safe): observer temperature, martensite fraction, beta, z^.
     double observedTemperature() const { return m_temperature; }
@@ -123,13 +117,15 @@ public:
     double velocityEstimate() const { return m_z[1]; }
     double referenceEstimate() const { return m_ref[0]; }
 
+protected:
+    /// New poles recompute the gains; the observer's state carries over (real-time safe).
+    void paramsApplied() override { configureGains(); }
+
 private:
     void configureGains(); ///< the law's and the observer's gains from the poles (RT safe)
     void propagateTemperature(double current);
     void evaluateModel(double velocity, double acceleration, double *alpha, double *beta);
 
-    FlcParams m_params;
-    const FlcParams m_base; ///< as constructed: what checkParams() builds on (any thread)
     // Nominal constants.
     double m_areaCross = 0.0, m_perimeter = 0.0, m_heatCapacity = 0.0;
     double m_lengthAustenite = 0.0, m_damping = 0.0, m_mass = 0.0, m_stress0 = 0.0;

@@ -26,6 +26,7 @@
 #include "core/params.h"
 #include "core/poly.h"
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -194,6 +195,18 @@ public:
             [m](const P &p, ParamValues &v) { v.append(p.*m); },
             [m](P &p, const double *x, int n) {
                 if (n > 0)
+                    p.*m = x[0];
+            });
+    }
+    /// A number whose non-finite values leave the member as it is (a limit row shared with
+    /// a table where +-inf means "no limit": here it means "the default").
+    ParamSpec &finiteOrDefault(std::string key, std::string label, double P::*m)
+    {
+        return row(
+            std::move(key), std::move(label), ParamKind::Number,
+            [m](const P &p, ParamValues &v) { v.append(p.*m); },
+            [m](P &p, const double *x, int n) {
+                if (n > 0 && std::isfinite(x[0]))
                     p.*m = x[0];
             });
     }

@@ -78,7 +78,7 @@ std::optional<std::string> validatePidParams(const PidParams &p)
     return std::nullopt;
 }
 
-PidController::PidController(const PidParams &params) : m_params(params), m_base(params)
+PidController::PidController(const PidParams &params) : TabledController(pidParamTable(), params)
 {
     if (auto err = validatePidParams(m_params))
         throw std::invalid_argument(*err);
@@ -146,20 +146,6 @@ void PidController::overrideLastInput(double applied)
 {
     if (std::isfinite(applied))
         m_lastApplied = applied;
-}
-
-} // namespace riasmc
-
-namespace riasmc {
-
-std::optional<ParamError> PidController::checkParams(const ParamValues &values) const
-{
-    return pidParamTable().validate(values, m_base);
-}
-
-void PidController::applyParams(const ParamValues &values)
-{
-    pidParamTable().apply(values, m_params); // the state carries over: a bumpless change
 }
 
 } // namespace riasmc

@@ -47,13 +47,12 @@ const ParamTableOf<PidParams> &pidParamTable();
 /// rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validatePidParams(const PidParams &params);
 
-class PidController : public Controller
+class PidController : public TabledController<PidParams>
 {
 public:
     /// Throws std::invalid_argument (validatePidParams message) on bad params. Not RT safe.
     explicit PidController(const PidParams &params = PidParams());
 
-    const PidParams &params() const { return m_params; }
     const char *typeName() const override { return "pid"; }
     /// Real-time safe. Returns u within [uMin, uMax]; a NaN measurement holds the last u.
     double step(double y, double yRefNext) override;
@@ -63,18 +62,14 @@ public:
     void fillSample(Sample &sample) const override;
     /// Real-time safe.
     void overrideLastInput(double applied) override;
-    const ParamTable *paramTable() const override { return &pidParamTable(); }
-    ParamValues paramValues() const override { return pidParamTable().values(m_params); }
-    std::optional<ParamError> checkParams(const ParamValues &values) const override;
-    /// Real-time safe: the new gains act from the next step, the integral carries over.
-    void applyParams(const ParamValues &values) override;
+
+    // Live parameters (TabledController): the new gains act from the next step, the
+    // integral carries over (a bumpless change).
 
     /// Integral term I(k) of the last step (monitoring). Real-time safe.
     double integral() const { return m_integral; }
 
 private:
-    PidParams m_params;
-    const PidParams m_base; ///< as constructed: what checkParams() builds on (any thread)
     bool m_started = false;
     double m_integral = 0.0;
     double m_derivative = 0.0;
