@@ -169,13 +169,17 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
     }
     TuneSpace s;
     s.controller = family;
-    auto scalar = [&](const QString &key, const Allowed &allowed) {
+    // A range [lo, hi] becomes a dimension of the space, a number a fixed value.
+    auto dimension = [&](const QString &key, const QJsonValue &value, const Allowed &allowed) {
         SpaceDim d;
         double fixed = 0.0;
-        if (readRange(key, json.value(key), allowed, d, &fixed))
+        if (readRange(key, value, allowed, d, &fixed))
             s.dims.push_back(d);
         else
             s.fixed.insert(key, fixed);
+    };
+    auto scalar = [&](const QString &key, const Allowed &allowed) {
+        dimension(key, json.value(key), allowed);
     };
     if (family == QLatin1String("riasmc")) {
         scalar(QStringLiteral("epsilon"), kEpsilon);
@@ -219,31 +223,17 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
         if (real.size() + 2 * pairs.size() < 1 || real.size() + 2 * pairs.size() > 6)
             refuse(QStringLiteral("gamma"), g,
                    QStringLiteral("expected 1 to 6 poles (real ones and pairs)"));
-        for (int i = 0; i < real.size(); ++i) {
-            const QString key = QStringLiteral("gamma.real[%1]").arg(i);
-            SpaceDim d;
-            double fixed = 0.0;
-            if (readRange(key, real[i], kRealPole, d, &fixed))
-                s.dims.push_back(d);
-            else
-                s.fixed.insert(key, fixed);
-        }
+        for (int i = 0; i < real.size(); ++i)
+            dimension(QStringLiteral("gamma.real[%1]").arg(i), real[i], kRealPole);
         for (int i = 0; i < pairs.size(); ++i) {
             const QJsonObject p = pairs[i].toObject();
             const QString base = QStringLiteral("gamma.pair[%1]").arg(i);
             if (!pairs[i].isObject() || !p.contains(QStringLiteral("radius")) ||
                 !p.contains(QStringLiteral("angle")) || p.size() != 2)
                 refuse(base, pairs[i], QStringLiteral("expected {\"radius\": .., \"angle\": ..}"));
-            for (const char *part : {"radius", "angle"}) {
-                const QString key = base + QLatin1Char('.') + QLatin1String(part);
-                SpaceDim d;
-                double fixed = 0.0;
-                if (readRange(key, p.value(QLatin1String(part)), part[0] == 'r' ? kRadius : kAngle,
-                              d, &fixed))
-                    s.dims.push_back(d);
-                else
-                    s.fixed.insert(key, fixed);
-            }
+            for (const char *part : {"radius", "angle"})
+                dimension(base + QLatin1Char('.') + QLatin1String(part),
+                          p.value(QLatin1String(part)), part[0] == 'r' ? kRadius : kAngle);
         }
         s.gammaReal = static_cast<int>(real.size());
         s.gammaPairs = static_cast<int>(pairs.size());
@@ -253,15 +243,8 @@ TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
         if (poles.size() != 3)
             refuse(QStringLiteral("flc.poles"), json.value(QStringLiteral("flc.poles")),
                    QStringLiteral("expected three ranges (or numbers), one per pole"));
-        for (int i = 0; i < 3; ++i) {
-            const QString key = QStringLiteral("flc.poles[%1]").arg(i);
-            SpaceDim d;
-            double fixed = 0.0;
-            if (readRange(key, poles[i], kRate, d, &fixed))
-                s.dims.push_back(d);
-            else
-                s.fixed.insert(key, fixed);
-        }
+        for (int i = 0; i < 3; ++i)
+            dimension(QStringLiteral("flc.poles[%1]").arg(i), poles[i], kRate);
         scalar(QStringLiteral("flc.observer_pole"), kRate);
         scalar(QStringLiteral("flc.reference_pole"), kRate);
     } else {
