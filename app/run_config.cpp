@@ -22,15 +22,36 @@ namespace riasmc::app {
 
 namespace {
 
-enum class Kind
+/// A kind of JSON value a key takes: what a refusal says is expected, and the test of a
+/// value. One row per kind: Kind::Number, Kind::Int, ... (defined below).
+struct Kind
 {
-    Number,
-    Int,
-    String,
-    NumberArray,
-    Object,
-    Bool
+    const char *expected;
+    bool (*accepts)(const QJsonValue &);
+
+    static const Kind Number, Int, String, NumberArray, Object, Bool;
 };
+
+const Kind Kind::Number{"a number", [](const QJsonValue &v) {
+                            return v.isDouble() ||
+                                   (v.isString() && (v.toString() == QLatin1String("inf") ||
+                                                     v.toString() == QLatin1String("-inf")));
+                        }};
+const Kind Kind::Int{"an integer", [](const QJsonValue &v) {
+                         return v.isDouble() && std::floor(v.toDouble()) == v.toDouble() &&
+                                std::abs(v.toDouble()) < 9.0e15;
+                     }};
+const Kind Kind::String{"a string", [](const QJsonValue &v) { return v.isString(); }};
+const Kind Kind::NumberArray{"an array of numbers", [](const QJsonValue &v) {
+                                 if (!v.isArray())
+                                     return false;
+                                 for (const QJsonValue &e : v.toArray())
+                                     if (!e.isDouble())
+                                         return false;
+                                 return true;
+                             }};
+const Kind Kind::Object{"an object", [](const QJsonValue &v) { return v.isObject(); }};
+const Kind Kind::Bool{"true or false", [](const QJsonValue &v) { return v.isBool(); }};
 
 struct KeySpec
 {
@@ -144,52 +165,6 @@ const KeySpec *findSpec(const QString &key)
         if (key == QLatin1String(s.key))
             return &s;
     return nullptr;
-}
-
-QString kindText(Kind kind)
-{
-    switch (kind) {
-    case Kind::Number:
-        return QStringLiteral("a number");
-    case Kind::Int:
-        return QStringLiteral("an integer");
-    case Kind::String:
-        return QStringLiteral("a string");
-    case Kind::NumberArray:
-        return QStringLiteral("an array of numbers");
-    case Kind::Object:
-        return QStringLiteral("an object");
-    case Kind::Bool:
-        return QStringLiteral("true or false");
-    }
-    return {};
-}
-
-bool hasKind(const QJsonValue &v, Kind kind)
-{
-    switch (kind) {
-    case Kind::Number:
-        return v.isDouble() || (v.isString() && (v.toString() == QLatin1String("inf") ||
-                                                 v.toString() == QLatin1String("-inf")));
-    case Kind::Int:
-        return v.isDouble() && std::floor(v.toDouble()) == v.toDouble() &&
-               std::abs(v.toDouble()) < 9.0e15;
-    case Kind::String:
-        return v.isString();
-    case Kind::NumberArray: {
-        if (!v.isArray())
-            return false;
-        for (const QJsonValue &e : v.toArray())
-            if (!e.isDouble())
-                return false;
-        return true;
-    }
-    case Kind::Object:
-        return v.isObject();
-    case Kind::Bool:
-        return v.isBool();
-    }
-    return false;
 }
 
 [[noreturn]] void fail(const QString &message)
@@ -533,9 +508,9 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         if (!spec)
             fail(key + QStringLiteral(": unknown key (see docs/presets.md)"));
         const QJsonValue v = valueAt(preset, key);
-        if (!hasKind(v, spec->kind))
+        if (!spec->kind.accepts(v))
             fail(key + QStringLiteral(" = ") + jsonText(v) +
-                 QStringLiteral(" is invalid: expected ") + kindText(spec->kind));
+                 QStringLiteral(" is invalid: expected ") + QLatin1String(spec->kind.expected));
         if (spec->check)
             if (auto what = spec->check(v))
                 fail(key + QStringLiteral(" = ") + jsonText(v) +
