@@ -63,15 +63,6 @@ int intOption(const CommandOptions &p, const QString &name, int fallback, int lo
     return v;
 }
 
-QString durationText(double s)
-{
-    if (!std::isfinite(s) || s < 0)
-        return QStringLiteral("?");
-    if (s < 90)
-        return QString::number(std::lround(s)) + QStringLiteral(" s");
-    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
-}
-
 /// The plan file: the settings, the evaluations done, the batch to do next.
 QJsonObject planJson(const TuneSettings &s, const std::vector<TuneRow> &rows, const DriveResult &d)
 {

@@ -1155,4 +1155,13 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     return savePng(img, path, error);
 }
 
+QString durationText(double s)
+{
+    if (!std::isfinite(s) || s < 0)
+        return QStringLiteral("?");
+    if (s < 90)
+        return QString::number(std::lround(s)) + QStringLiteral(" s");
+    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
+}
+
 } // namespace riasmc::app

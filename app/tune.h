@@ -182,4 +182,7 @@ struct MarkedPoint
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
                   const QString &path, QString *error);
 
+/// A search's elapsed time or ETA as the progress shows it: "42 s", "7 min"; "?" if unknown.
+QString durationText(double seconds);
+
 } // namespace riasmc::app

@@ -11,6 +11,7 @@ add_library(riasmc_ui STATIC
   settings_form.cpp settings_form.h
   plant_form.cpp plant_form.h
   apply_history.cpp apply_history.h
+  named_widget.h
   tuning_panel.cpp tuning_panel.h tuning_hooks.cpp
   run_csv.cpp run_csv.h
   app_icon.cpp app_icon.h

@@ -1,5 +1,7 @@
 #include "ui/apply_history.h"
 
+#include "ui/named_widget.h"
+
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QListWidget>
@@ -22,14 +24,12 @@ ApplyHistory::ApplyHistory(QWidget *parent) : QWidget(parent)
     m_list->setObjectName(QStringLiteral("applyHistoryList"));
     m_list->setMinimumHeight(90);
     m_list->setWordWrap(true);
-    m_undo = new QPushButton(tr("Undo"));
-    m_undo->setObjectName(QStringLiteral("applyHistoryUndo"));
-    m_undo->setToolTip(tr("Put the set applied before the current one into the parameter editor "
-                          "(press Apply there to apply it)"));
-    m_loadSelected = new QPushButton(tr("Load selected"));
-    m_loadSelected->setObjectName(QStringLiteral("applyHistoryLoad"));
-    m_loadSelected->setToolTip(tr("Put the selected set into the parameter editor (press Apply "
-                                  "there to apply it)"));
+    m_undo = namedButton("applyHistoryUndo", tr("Undo"),
+                         tr("Put the set applied before the current one into the parameter "
+                            "editor (press Apply there to apply it)"));
+    m_loadSelected = namedButton("applyHistoryLoad", tr("Load selected"),
+                                 tr("Put the selected set into the parameter editor (press Apply "
+                                    "there to apply it)"));
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_undo);
     buttons->addWidget(m_loadSelected);

@@ -1,6 +1,7 @@
 #include "ui/device_panel.h"
 
 #include "devices/plugin_loader.h"
+#include "ui/named_widget.h"
 #include "ui/plant_form.h"
 #include "ui/settings_form.h"
 
@@ -66,12 +67,10 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
     m_plantForm->setObjectName(QStringLiteral("plantForm"));
     hostLayout->addWidget(m_form);
     hostLayout->addWidget(m_plantForm);
-    m_connect = new QPushButton(tr("Connect"));
-    m_connect->setObjectName(QStringLiteral("deviceConnect"));
-    m_connect->setToolTip(tr("Configure the device with these settings (outputs stay safe until "
-                             "Start)"));
-    m_disconnect = new QPushButton(tr("Disconnect"));
-    m_disconnect->setObjectName(QStringLiteral("deviceDisconnect"));
+    m_connect = namedButton("deviceConnect", tr("Connect"),
+                            tr("Configure the device with these settings (outputs stay safe "
+                               "until Start)"));
+    m_disconnect = named<QPushButton>("deviceDisconnect", tr("Disconnect"));
     m_state = new QLabel(tr("not connected"));
     m_state->setObjectName(QStringLiteral("deviceState"));
     m_error = new QLabel;

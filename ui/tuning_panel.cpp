@@ -4,6 +4,7 @@
 #include "app/runner.h"
 #include "app/tune_space.h"
 #include "ui/apply_history.h"
+#include "ui/named_widget.h"
 #include "ui/series_store.h"
 
 #include <QChart>
@@ -44,15 +45,6 @@ namespace {
 QString num(double v)
 {
     return QString::number(v, 'g', 4);
-}
-
-QString durationText(double s)
-{
-    if (!std::isfinite(s) || s < 0)
-        return QStringLiteral("?");
-    if (s < 90)
-        return QString::number(std::lround(s)) + QStringLiteral(" s");
-    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
 }
 
 /// Where a dimension of the space sits in SPACE.json ("gamma.pair[0].radius" ->
@@ -137,6 +129,14 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
         connect(b, &QToolButton::clicked, this, [this, anchor] { openGuide(anchor); });
         return b;
     };
+    // A section's heading: its text, and its "?" to the guide's section anchor.
+    auto sectionHead = [&](const QString &text, const char *name, const QString &anchor,
+                           const QString &tip) {
+        auto *row = new QHBoxLayout;
+        row->addWidget(wrapped(text), 1);
+        row->addWidget(guideButton(name, anchor, tip));
+        layout->addLayout(row);
+    };
     auto *head = new QHBoxLayout;
     auto *guide = new QPushButton(tr("Tuning guide"));
     guide->setObjectName(QStringLiteral("tuningGuide"));
@@ -150,11 +150,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     layout->addLayout(head);
 
     // What to tune on.
-    auto *scenarioHead = new QHBoxLayout;
-    scenarioHead->addWidget(wrapped(tr("Scenarios (the score is the worst of them)")), 1);
-    scenarioHead->addWidget(guideButton("guideScenarios", QStringLiteral("2-choose-what-to-tune"),
-                                        tr("Choosing the scenarios and what to tune")));
-    layout->addLayout(scenarioHead);
+    sectionHead(tr("Scenarios (the score is the worst of them)"), "guideScenarios",
+                QStringLiteral("2-choose-what-to-tune"),
+                tr("Choosing the scenarios and what to tune"));
     m_scenarioList = new QListWidget;
     m_scenarioList->setObjectName(QStringLiteral("tuneScenarios"));
     for (const QString &name : scenarioPresets()) {
@@ -180,22 +178,13 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
         m_methodBox->addItem(m);
     m_methodBox->setToolTip(tr("nsga2: NSGA-II (pagmo2), generation by generation; lhs: a Latin "
                                "hypercube of the budget"));
-    m_budget = new QSpinBox;
-    m_budget->setObjectName(QStringLiteral("tuneBudget"));
-    m_budget->setRange(8, 100000);
-    m_budget->setValue(96);
-    m_budget->setToolTip(tr("Candidates evaluated (each on every scenario times every plant "
-                            "variation)"));
-    m_variations = new QSpinBox;
-    m_variations->setObjectName(QStringLiteral("tuneVariations"));
-    m_variations->setRange(1, 100);
-    m_variations->setValue(2);
-    m_variations->setToolTip(tr("Plant variations per scenario (seed, load ±10 %, convection "
-                                "±20 %, sensor noise ×1..2); the worst counts"));
-    m_seed = new QSpinBox;
-    m_seed->setObjectName(QStringLiteral("tuneSeed"));
-    m_seed->setRange(0, 1000000);
-    m_seed->setValue(1);
+    m_budget = namedSpinBox("tuneBudget", 8, 100000, 96,
+                            tr("Candidates evaluated (each on every scenario times every plant "
+                               "variation)"));
+    m_variations = namedSpinBox("tuneVariations", 1, 100, 2,
+                                tr("Plant variations per scenario (seed, load ±10 %, convection "
+                                   "±20 %, sensor noise ×1..2); the worst counts"));
+    m_seed = namedSpinBox("tuneSeed", 0, 1000000, 1);
     m_pickBox = new QComboBox;
     m_pickBox->setObjectName(QStringLiteral("tunePick"));
     m_pickBox->addItems(
@@ -221,12 +210,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     }
     layout->addLayout(grid);
 
-    auto *rangesHead = new QHBoxLayout;
-    rangesHead->addWidget(
-        wrapped(tr("Ranges searched (Γ by its poles: every candidate is stable)")), 1);
-    rangesHead->addWidget(guideButton("guideRanges", QStringLiteral("2-choose-what-to-tune"),
-                                      tr("What each parameter does and its range")));
-    layout->addLayout(rangesHead);
+    sectionHead(tr("Ranges searched (Γ by its poles: every candidate is stable)"), "guideRanges",
+                QStringLiteral("2-choose-what-to-tune"),
+                tr("What each parameter does and its range"));
     m_ranges = new QTableWidget(0, 4);
     m_ranges->setObjectName(QStringLiteral("tuneRanges"));
     m_ranges->setHorizontalHeaderLabels({tr("parameter"), tr("low"), tr("high"), tr("scale")});
@@ -256,11 +242,8 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     layout->addWidget(m_status);
 
     // The Pareto scatter.
-    auto *paretoHead = new QHBoxLayout;
-    paretoHead->addWidget(wrapped(tr("Pareto plot: click a point")), 1);
-    paretoHead->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
-                                      tr("Reading the Pareto plot")));
-    layout->addLayout(paretoHead);
+    sectionHead(tr("Pareto plot: click a point"), "guidePareto",
+                QStringLiteral("5-read-the-pareto-plot"), tr("Reading the Pareto plot"));
     auto *chart = new QChart;
     chart->legend()->hide(); // the key is a line of text below: a legend is cut in the side panel
     chart->setMargins(QMargins(2, 2, 2, 2));
@@ -652,10 +635,11 @@ void TuningPanel::poll()
         m_progress->setValue(done);
         const double elapsed = m_clock.elapsed() / 1000.0;
         const double eta = done > 0 ? elapsed / done * (budget - done) : NAN;
-        QString text = tr("%1 / %2 evaluations, %3 elapsed, ETA %4")
-                           .arg(done)
-                           .arg(budget)
-                           .arg(durationText(elapsed), done > 0 ? durationText(eta) : tr("?"));
+        QString text =
+            tr("%1 / %2 evaluations, %3 elapsed, ETA %4")
+                .arg(done)
+                .arg(budget)
+                .arg(app::durationText(elapsed), done > 0 ? app::durationText(eta) : tr("?"));
         const int best = app::pickRow(m_rows, m_runner->settings().pick);
         if (best >= 0)
             text += tr("; best so far (%1): accuracy %2, smoothness %3")
@@ -692,7 +676,7 @@ void TuningPanel::finishSearch()
     QString text =
         (m_interrupted ? tr("Stopped after %1 evaluations (%2)") : tr("Done: %1 evaluations in %2"))
             .arg(m_rows.size())
-            .arg(durationText(elapsed));
+            .arg(app::durationText(elapsed));
     if (!m_stopReason.isEmpty())
         text += tr(": %1").arg(m_stopReason);
     if (pick >= 0)
