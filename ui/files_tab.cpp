@@ -49,6 +49,12 @@ EventView describeEvent(const EngineEvent &ev)
 {
     EventView v;
     const QString where = QStringLiteral("t = %1 s, k = %2: ").arg(fmt(ev.t, 6)).arg(ev.k);
+    // An event with a marker on the plots: its label, colour and line in the log.
+    auto marked = [&](const QString &label, const QColor &colour, const QString &line) {
+        v.label = label;
+        v.colour = colour;
+        v.line = where + line;
+    };
     switch (ev.kind) {
     case EngineEvent::Kind::ParamsApplied:
     case EngineEvent::Kind::ParamsRefused: {
@@ -72,24 +78,18 @@ EventView describeEvent(const EngineEvent &ev)
         break;
     }
     case EngineEvent::Kind::EStop:
-        v.label = QObject::tr("E-STOP");
-        v.colour = QColor(198, 40, 40);
-        v.line = where + QObject::tr("E-STOP latched (safe output)");
+        marked(QObject::tr("E-STOP"), QColor(198, 40, 40),
+               QObject::tr("E-STOP latched (safe output)"));
         break;
     case EngineEvent::Kind::EStopReset:
-        v.label = QObject::tr("E-STOP reset");
-        v.colour = QColor(230, 120, 0);
-        v.line = where + QObject::tr("E-STOP reset");
+        marked(QObject::tr("E-STOP reset"), QColor(230, 120, 0), QObject::tr("E-STOP reset"));
         break;
     case EngineEvent::Kind::EstimatorReset:
-        v.label = QObject::tr("estimator reset");
-        v.colour = QColor(90, 60, 160);
-        v.line = where + QObject::tr("estimator reset");
+        marked(QObject::tr("estimator reset"), QColor(90, 60, 160), QObject::tr("estimator reset"));
         break;
     case EngineEvent::Kind::Fault:
-        v.label = QObject::tr("fault");
-        v.colour = QColor(198, 40, 40);
-        v.line = where + QObject::tr("fault: %1").arg(QString::fromUtf8(ev.text));
+        marked(QObject::tr("fault"), QColor(198, 40, 40),
+               QObject::tr("fault: %1").arg(QString::fromUtf8(ev.text)));
         break;
     case EngineEvent::Kind::Info:
         v.line = where + QString::fromUtf8(ev.text);

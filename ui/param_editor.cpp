@@ -37,15 +37,22 @@ bool parseNumber(const QString &raw, double &out)
     return ok && !t.isEmpty();
 }
 
-QStringList listEntries(const QString &text)
+/// The entries of a list typed as "[a, b]" or "a b": the brackets dropped, split at sep.
+QStringList listEntries(const QString &text, const QRegularExpression &sep)
 {
     QString t = text.trimmed();
     if (t.startsWith(QLatin1Char('[')))
         t.remove(0, 1);
     if (t.endsWith(QLatin1Char(']')))
         t.chop(1);
-    static const QRegularExpression sep(QStringLiteral("[,;\\s]+"));
     return t.split(sep, Qt::SkipEmptyParts);
+}
+
+/// Numbers: separated by commas, semicolons or white space.
+QStringList listEntries(const QString &text)
+{
+    static const QRegularExpression sep(QStringLiteral("[,;\\s]+"));
+    return listEntries(text, sep);
 }
 
 QString num(double v)
@@ -86,13 +93,9 @@ bool parseNumberList(const QString &text, std::vector<double> &out, QString *why
 bool parseComplexList(const QString &text, std::vector<std::complex<double>> &out, QString *why)
 {
     out.clear();
-    QString t = text.trimmed();
-    if (t.startsWith(QLatin1Char('[')))
-        t.remove(0, 1);
-    if (t.endsWith(QLatin1Char(']')))
-        t.chop(1);
+    // Commas or semicolons only: "1 + 2i" holds spaces.
     static const QRegularExpression sep(QStringLiteral("[,;]"));
-    const QStringList entries = t.split(sep, Qt::SkipEmptyParts);
+    const QStringList entries = listEntries(text, sep);
     // a, a+bi, a-bi, bi, i (j is accepted for i)
     static const QRegularExpression re(QStringLiteral(
         "^([+-]?(?:\\d+\\.?\\d*|\\.\\d+)(?:e[+-]?\\d+)?)?(?:([+-])((?:\\d+\\.?\\d*|\\.\\d+)(?:e[+-]"

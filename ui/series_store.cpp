@@ -143,16 +143,8 @@ void SeriesStore::appendRow(double t, const double *in)
         BlockStat &b = block(seq, c);
         if (seq % kBlock == 0)
             b = BlockStat{};
-        if (!std::isfinite(v))
-            continue;
-        if (b.sMin == ~0ull || v < b.vMin) {
-            b.vMin = v;
-            b.sMin = seq;
-        }
-        if (b.sMax == ~0ull || v > b.vMax) {
-            b.vMax = v;
-            b.sMax = seq;
-        }
+        if (std::isfinite(v))
+            b.add(seq, v);
     }
     ++m_appended;
 }
@@ -205,27 +197,16 @@ bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_
             const std::uint64_t stop = std::min(blockEnd, end);
             const float *column = m_values.data() + static_cast<std::size_t>(channel) * m_capacity;
             std::size_t p = physical(static_cast<std::size_t>(s - first));
-            bool found = false;
-            float partMin = 0.0f, partMax = 0.0f;
-            std::uint64_t sLo = s, sHi = s;
+            BlockStat part;
             for (std::uint64_t q = s; q < stop; ++q) {
                 const float v = column[p];
-                if (std::isfinite(v)) {
-                    if (!found || v < partMin) {
-                        partMin = v;
-                        sLo = q;
-                    }
-                    if (!found || v > partMax) {
-                        partMax = v;
-                        sHi = q;
-                    }
-                    found = true;
-                }
+                if (std::isfinite(v))
+                    part.add(q, v);
                 if (++p == m_capacity)
                     p = 0;
             }
-            if (found)
-                take(index(sLo), partMin, index(sHi), partMax);
+            if (part.sMin != ~0ull)
+                take(index(part.sMin), part.vMin, index(part.sMax), part.vMax);
             s = stop;
         }
     }

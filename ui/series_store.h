@@ -151,6 +151,18 @@ private:
     {
         float vMin = 0.0f, vMax = 0.0f;
         std::uint64_t sMin = ~0ull, sMax = ~0ull; ///< sequence numbers; ~0: no finite value
+        /// Takes in the finite value v of sample seq.
+        void add(std::uint64_t seq, float v)
+        {
+            if (sMin == ~0ull || v < vMin) {
+                vMin = v;
+                sMin = seq;
+            }
+            if (sMax == ~0ull || v > vMax) {
+                vMax = v;
+                sMax = seq;
+            }
+        }
     };
     BlockStat &block(std::uint64_t seq, int channel)
     {
