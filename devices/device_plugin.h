@@ -20,6 +20,18 @@ public:
     virtual std::unique_ptr<Device> create() const = 0;
 };
 
+/// The factory of a backend's Device class D (D::describe(): its description before
+/// configuration). A backend's plugin class adds only its Qt plugin metadata:
+///   class MyPlugin : public QObject, public dev::DeviceFactoryOf<MyDevice>
+///   { Q_OBJECT Q_PLUGIN_METADATA(IID RIASMC_DEVICE_FACTORY_IID FILE "my.json")
+///     Q_INTERFACES(riasmc::dev::DeviceFactory) };
+template <class D> class DeviceFactoryOf : public DeviceFactory
+{
+public:
+    DeviceInfo describe() const override { return D::describe(); }
+    std::unique_ptr<Device> create() const override { return std::make_unique<D>(); }
+};
+
 } // namespace riasmc::dev
 
 #define RIASMC_DEVICE_FACTORY_IID "org.riasmc.tuner.DeviceFactory/1"

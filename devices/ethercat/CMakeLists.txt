@@ -36,5 +36,5 @@ riasmc_add_simulator(riasmc-ethercat-sim SOURCES sim/sim_main.cpp
   LIBS riasmc_ethercat_sim riasmc_device_common)
 
 riasmc_add_device_plugin(riasmc_device_ethercat
-  SOURCES ethercat_plugin.cpp ethercat_plugin.h ethercat.json
+  SOURCES ethercat_plugin.cpp ethercat.json
   LIBS riasmc_ethercat)

@@ -1,17 +1,22 @@
-#include "devices/ethercat/ethercat_plugin.h"
-
+// The Qt plugin of the EtherCAT backend: a thin factory over EthercatDevice
+// (riasmc_ethercat static library). Loaded by the engine with QPluginLoader from
+// bin/plugins (riasmc_device_ethercat.so).
+//
+// Threading: describe() and create() are non-real-time (GUI/CLI thread).
+#include "devices/device_plugin.h"
 #include "devices/ethercat/ethercat_device.h"
+
+#include <QObject>
 
 namespace riasmc::ec {
 
-dev::DeviceInfo EthercatDeviceFactory::describe() const
+class EthercatDeviceFactory : public QObject, public dev::DeviceFactoryOf<EthercatDevice>
 {
-    return EthercatDevice::describe();
-}
-
-std::unique_ptr<dev::Device> EthercatDeviceFactory::create() const
-{
-    return std::make_unique<EthercatDevice>();
-}
+    Q_OBJECT
+    Q_PLUGIN_METADATA(IID RIASMC_DEVICE_FACTORY_IID FILE "ethercat.json")
+    Q_INTERFACES(riasmc::dev::DeviceFactory)
+};
 
 } // namespace riasmc::ec
+
+#include "ethercat_plugin.moc"

@@ -30,9 +30,8 @@ set_target_properties(riasmc_serial_host PROPERTIES AUTOMOC OFF)
 
 # The Qt plugin: a factory over SerialDevice.
 riasmc_add_device_plugin(riasmc_device_serial
-  SOURCES plugin/serial_plugin.cpp plugin/serial_plugin.h plugin/serial.json
+  SOURCES plugin/serial_plugin.cpp plugin/serial.json
   LIBS riasmc_serial_host)
-target_include_directories(riasmc_device_serial PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugin)
 
 # The device simulator on a pseudo-terminal (library for the tests, program for people).
 # The library needs only core/plant.h (header); the program links riasmc_core for --plant sma.

@@ -9,7 +9,7 @@
 
 namespace riasmc::sim {
 
-dev::DeviceInfo simDescription()
+dev::DeviceInfo SimDevice::describe()
 {
     dev::DeviceInfo info;
     info.name = "sim";
@@ -35,7 +35,7 @@ SimDevice::~SimDevice()
 
 dev::DeviceInfo SimDevice::info() const
 {
-    dev::DeviceInfo info = simDescription();
+    dev::DeviceInfo info = describe();
     if (!m_plant)
         return info;
     info.displayName = std::string("Simulated plant: ") + m_plant->typeName();

@@ -18,6 +18,8 @@ class SimDevice final : public dev::Device
 public:
     SimDevice();
     ~SimDevice() override;
+    /// The description before configuration (generic units).
+    static dev::DeviceInfo describe();
     dev::DeviceInfo info() const override;
     dev::DeviceStats stats() const override;
     /// The plant (configured only).
@@ -35,8 +37,5 @@ private:
     std::unique_ptr<Plant> m_plant;
     std::uint64_t m_reads = 0, m_writes = 0;
 };
-
-/// The description before configuration (generic units).
-dev::DeviceInfo simDescription();
 
 } // namespace riasmc::sim

@@ -6,15 +6,11 @@
 
 namespace riasmc::sim {
 
-class SimPlugin : public QObject, public dev::DeviceFactory
+class SimPlugin : public QObject, public dev::DeviceFactoryOf<SimDevice>
 {
     Q_OBJECT
     Q_PLUGIN_METADATA(IID RIASMC_DEVICE_FACTORY_IID FILE "sim.json")
     Q_INTERFACES(riasmc::dev::DeviceFactory)
-
-public:
-    dev::DeviceInfo describe() const override { return simDescription(); }
-    std::unique_ptr<dev::Device> create() const override { return std::make_unique<SimDevice>(); }
 };
 
 } // namespace riasmc::sim
