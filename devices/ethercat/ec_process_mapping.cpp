@@ -2,6 +2,7 @@
 
 #include "devices/ethercat/ec_protocol.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -121,22 +122,21 @@ dev::Result EcProcessMapping::bind(const EcSlave &el4102, const EcSlave &el3102)
     return dev::Result::success();
 }
 
+double EcProcessMapping::displacementAtVolts(double volts) const
+{
+    return m_settings.potGain * (volts - m_settings.potZeroVolts);
+}
+
 double EcProcessMapping::minDisplacement() const
 {
-    const double a =
-        m_settings.potGain * (-m_settings.inputFullScaleVolts - m_settings.potZeroVolts);
-    const double b =
-        m_settings.potGain * (m_settings.inputFullScaleVolts - m_settings.potZeroVolts);
-    return a < b ? a : b;
+    const double fullScale = m_settings.inputFullScaleVolts;
+    return std::min(displacementAtVolts(-fullScale), displacementAtVolts(fullScale));
 }
 
 double EcProcessMapping::maxDisplacement() const
 {
-    const double a =
-        m_settings.potGain * (-m_settings.inputFullScaleVolts - m_settings.potZeroVolts);
-    const double b =
-        m_settings.potGain * (m_settings.inputFullScaleVolts - m_settings.potZeroVolts);
-    return a < b ? b : a;
+    const double fullScale = m_settings.inputFullScaleVolts;
+    return std::max(displacementAtVolts(-fullScale), displacementAtVolts(fullScale));
 }
 
 std::int16_t EcProcessMapping::currentToCounts(double amps) const
@@ -159,8 +159,7 @@ double EcProcessMapping::countsToCurrent(std::int16_t counts) const
 
 double EcProcessMapping::countsToDisplacement(std::int16_t counts) const
 {
-    const double volts = counts * m_settings.inputFullScaleVolts / kAnalogFullScaleCounts;
-    return m_settings.potGain * (volts - m_settings.potZeroVolts);
+    return displacementAtVolts(counts * m_settings.inputFullScaleVolts / kAnalogFullScaleCounts);
 }
 
 std::int16_t EcProcessMapping::displacementToCounts(double metres) const

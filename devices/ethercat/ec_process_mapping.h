@@ -70,6 +70,8 @@ public:
 
 private:
     void useLegacyLayout();
+    /// The displacement the potentiometer chain reads at volts on the EL3102 input.
+    double displacementAtVolts(double volts) const;
 
     EcMappingSettings m_settings;
     int m_outValueByte = 0;

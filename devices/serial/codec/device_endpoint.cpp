@@ -7,6 +7,20 @@ namespace serial {
 
 namespace {
 
+/// Limits value to [lo, hi]; true if it was outside.
+bool clampInto(float &value, float lo, float hi)
+{
+    if (value < lo) {
+        value = lo;
+        return true;
+    }
+    if (value > hi) {
+        value = hi;
+        return true;
+    }
+    return false;
+}
+
 // A tiny bounded text builder (no printf: it would cost the firmware ~1.5 kB of flash).
 class Text
 {
@@ -94,13 +108,8 @@ void DeviceEndpoint::sample(uint32_t nowUs)
         fault = true;
         value = m_info.inputMin;
     }
-    if (value < m_info.inputMin) {
-        value = m_info.inputMin;
+    if (clampInto(value, m_info.inputMin, m_info.inputMax))
         fault = true;
-    } else if (value > m_info.inputMax) {
-        value = m_info.inputMax;
-        fault = true;
-    }
     MeasurementMessage m;
     m.deviceTimeUs = nowUs;
     m.value = value;
@@ -170,14 +179,7 @@ void DeviceEndpoint::handleFrame(const Frame &frame, uint32_t nowUs)
         }
         if (m_haveOutputSeq && !seqNewer(frame.seq, m_lastOutputSeq))
             return; // late duplicate or reordered frame: the newer value is already applied
-        m_clamped = false;
-        if (value < m_info.outputMin) {
-            value = m_info.outputMin;
-            m_clamped = true;
-        } else if (value > m_info.outputMax) {
-            value = m_info.outputMax;
-            m_clamped = true;
-        }
+        m_clamped = clampInto(value, m_info.outputMin, m_info.outputMax);
         m_output = value;
         m_lastOutputSeq = frame.seq;
         m_haveOutputSeq = true;

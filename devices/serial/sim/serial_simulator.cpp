@@ -21,17 +21,7 @@ namespace riasmc::serial {
 
 InfoMessage SimulatorOptions::defaultInfo()
 {
-    InfoMessage info;
-    info.protocolVersion = kProtocolVersion;
-    info.inputMin = 0.0f;
-    info.inputMax = 1.0f;
-    info.outputMin = 0.0f;
-    info.outputMax = 1.0f;
-    info.safeOutput = 0.0f;
-    info.defaultRateHz = 200;
-    info.defaultWatchdogMs = 100;
-    info.minWatchdogMs = 10;
-    info.maxWatchdogMs = 5000;
+    InfoMessage info; // the protocol's defaults: ranges 0..1, safe 0, 200 Hz, watchdog 100 ms
     const std::uint16_t rates[] = {50, 100, 200, 500, 1000};
     info.rateCount = static_cast<std::uint8_t>(std::size(rates));
     std::copy(std::begin(rates), std::end(rates), info.rates);
