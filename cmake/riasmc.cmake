@@ -12,14 +12,19 @@ if(RIASMC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The folder of the tests' fake device backend (tests/devices), apart from the real plugins.
+set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
+
 # riasmc_add_qtest(NAME SOURCES src... LIBS lib... [LABELS l...] [TIMEOUT s])
-# One QtTest executable registered with CTest; runs with the offscreen platform.
+# One QtTest executable registered with CTest; runs with the offscreen platform. It knows
+# the build's programs (RIASMC_BIN_DIR), the sources (RIASMC_SOURCE_DIR) and the fake
+# backend's folder (FAKE_PLUGIN_DIR).
 function(riasmc_add_qtest name)
   cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Qt6::Test riasmc_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE RIASMC_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
-    RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)

@@ -7,8 +7,6 @@ riasmc_add_qtest(tst_run_config SOURCES tst_run_config.cpp LIBS riasmc_app LABEL
 # The run controller headless: transitions, refusals, E-STOP, faults (the fake backend).
 riasmc_add_qtest(tst_run_controller SOURCES tst_run_controller.cpp LIBS riasmc_app LABELS app
   TIMEOUT 180)
-target_compile_definitions(tst_run_controller PRIVATE
-  FAKE_PLUGIN_DIR="${CMAKE_BINARY_DIR}/bin/test-plugins")
 add_dependencies(tst_run_controller riasmc-tuner riasmc_device_sim) # the fake backend: tests/devices
 riasmc_add_qtest(tst_cli_options SOURCES tst_cli_options.cpp LIBS riasmc_app LABELS app)
 # identify and compare (the SMA rig's commands).

@@ -1,10 +1,10 @@
-# Test plugins: a working fake backend (its own folder) and broken ones (another folder).
-set(FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
+# Test plugins: a working fake backend (its own folder, RIASMC_FAKE_PLUGIN_DIR: cmake/
+# riasmc.cmake) and broken ones (another folder).
 set(BROKEN_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/broken-plugins)
 
 add_library(riasmc_test_fake_plugin MODULE fake_plugin.cpp fake.json fake_device.h)
 target_link_libraries(riasmc_test_fake_plugin PRIVATE riasmc_device_plugin)
-set_target_properties(riasmc_test_fake_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FAKE_PLUGIN_DIR} PREFIX "")
+set_target_properties(riasmc_test_fake_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RIASMC_FAKE_PLUGIN_DIR} PREFIX "")
 
 add_library(riasmc_test_wrong_iid MODULE wrong_iid_plugin.cpp)
 target_link_libraries(riasmc_test_wrong_iid PRIVATE Qt6::Core)
@@ -17,16 +17,14 @@ set_target_properties(riasmc_test_wrong_iid riasmc_test_missing_symbol PROPERTIE
 file(WRITE ${BROKEN_PLUGIN_DIR}/not_a_plugin.so "this is not an ELF file\n")
 
 riasmc_add_qtest(tst_plugin_loader SOURCES tst_plugin_loader.cpp LIBS riasmc_device_loader LABELS devices)
-target_compile_definitions(tst_plugin_loader PRIVATE FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}"
-  BROKEN_PLUGIN_DIR="${BROKEN_PLUGIN_DIR}")
+target_compile_definitions(tst_plugin_loader PRIVATE BROKEN_PLUGIN_DIR="${BROKEN_PLUGIN_DIR}")
 add_dependencies(tst_plugin_loader riasmc_test_fake_plugin riasmc_test_wrong_iid riasmc_test_missing_symbol riasmc_device_sim)
 
 riasmc_add_qtest(tst_device_lifecycle SOURCES tst_device_lifecycle.cpp LIBS riasmc_engine riasmc_sim LABELS devices)
-target_compile_definitions(tst_device_lifecycle PRIVATE FAKE_PLUGIN_DIR="${FAKE_PLUGIN_DIR}")
 add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)
 # Issue 11 item 11: under file capabilities the environment's plugin path is ignored.
 add_test(NAME tst_plugin_path_secure
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${FAKE_PLUGIN_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${RIASMC_FAKE_PLUGIN_DIR})
 set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60 SKIP_RETURN_CODE 77)
 
 # devices/common: the one first-order test plant and the option parser of the simulators.

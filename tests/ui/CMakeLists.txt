@@ -1,12 +1,8 @@
 # GUI tests (offscreen) and the GUI benchmarks (tests/CMakeLists.txt adds this folder with
 # the GUI only).
-set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
-
 riasmc_add_qtest(tst_main_window SOURCES tst_main_window.cpp LIBS riasmc_ui Qt6::Network LABELS ui
   TIMEOUT 120)
 add_dependencies(tst_main_window riasmc-tuner)
-target_include_directories(tst_main_window PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(tst_main_window PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 # The device-fault test's fake backend (tests/devices), the hardware backends in the device
 # panel (and a serial hang-up against the simulator).
 add_dependencies(tst_main_window riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
@@ -25,22 +21,16 @@ riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui 
 
 # Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
-target_include_directories(tst_gui_rig PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(tst_gui_rig PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
   riasmc_device_ethercat)
 
 # Issue 15 item 5: the Tuning tab (a real search, the Pareto scatter, Load into editor, undo).
 riasmc_add_qtest(tst_tuning_panel SOURCES tst_tuning_panel.cpp LIBS riasmc_ui LABELS ui TIMEOUT 400)
-target_include_directories(tst_tuning_panel PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(tst_tuning_panel PRIVATE FAKE_PLUGIN_DIR="${RIASMC_FAKE_PLUGIN_DIR}")
 add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
 
 # Issue 10 item 14: the simulated plant's form from the plant's schema.
 riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
-target_include_directories(tst_plant_form PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(tst_plant_form riasmc_device_sim)
 
 # Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
 riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
-target_compile_definitions(tst_param_table PRIVATE RIASMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
