@@ -6,6 +6,7 @@
 #include "app/runner.h"
 #include "core/pid_controller.h"
 #include "tests/common/csv_reader.h"
+#include "tests/common/test_app.h"
 #include "tests/common/tuner_process.h"
 
 #include <QDir>
@@ -81,12 +82,7 @@ class TstRunController : public QObject
 private slots:
     void initTestCase()
     {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
-        QCoreApplication::setApplicationName(QStringLiteral("tst_run_controller"));
-        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
-        qputenv("RIASMC_PLUGIN_PATH",
-                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        test::initTestApp("tst_run_controller", FAKE_PLUGIN_DIR);
         qunsetenv("RIASMC_GUI_NO_PIN");
         QVERIFY(m_runs.isValid());
     }

@@ -7,6 +7,7 @@
 // history), the last hour with the 60 s window. Prints the process's peak and final RSS
 // (target: under 600 MB) and the frame times (target: 16 ms, the 60 Hz budget). Asserts
 // nothing. Run: build/release/bin/bench_gui_session   (RIASMC_BENCH_HOURS=H, default 8)
+#include "tests/common/dashboard_session.h"
 #include "ui/dashboard.h"
 
 #include <QElapsedTimer>
@@ -24,43 +25,6 @@ using namespace riasmc::ui;
 
 namespace {
 
-long statusKb(const char *field)
-{
-    QFile f(QStringLiteral("/proc/self/status"));
-    if (!f.open(QIODevice::ReadOnly))
-        return -1;
-    for (const QByteArray &line : f.readAll().split('\n'))
-        if (line.startsWith(field))
-            return line.mid(int(std::strlen(field))).trimmed().split(' ').first().toLong();
-    return -1;
-}
-
-/// A sample of an SMA-like run (set-point steps every 15 s, noise, adapting estimates).
-Sample synthetic(long k, std::mt19937 &rng)
-{
-    std::normal_distribution<double> noise(0.0, 1e-5);
-    const double t = k * 0.001;
-    Sample s;
-    s.k = k;
-    s.t = t;
-    s.yRef = (static_cast<long>(t / 15.0) % 2 ? 0.005 : 0.002);
-    s.y = s.yRef * (1.0 - std::exp(-std::fmod(t, 15.0))) + noise(rng);
-    s.u = std::clamp(0.2 + 0.2 * std::sin(t), 0.0, 0.4);
-    s.e = noise(rng) * 10;
-    s.sigmaHat = 1e-5 * (1 - std::exp(-t));
-    s.zetaHat = s.e * 0.9;
-    s.chi = std::abs(s.e) < 1e-4 ? 1 : 0;
-    s.lambda = s.chi ? 0 : 0.5;
-    s.s = noise(rng);
-    s.nb = 2;
-    s.na = 2;
-    s.theta[0] = -6e-6 + 1e-7 * std::sin(t);
-    s.theta[1] = 2.4e-5;
-    s.theta[2] = -0.5027 + 1e-4 * std::cos(t);
-    s.theta[3] = -0.4969;
-    return s;
-}
-
 /// CPU time of this thread in ms: on a loaded machine the wall time of a frame includes the
 /// time other processes had the CPU.
 double threadCpuMs()
@@ -68,14 +32,6 @@ double threadCpuMs()
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-double percentile(std::vector<double> v, double p)
-{
-    if (v.empty())
-        return 0.0;
-    std::sort(v.begin(), v.end());
-    return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
 } // namespace
@@ -86,41 +42,24 @@ class BenchGuiSession : public QObject
 private slots:
     void eightHoursAtOneKilohertz()
     {
-        const double hours = qEnvironmentVariableIsSet("RIASMC_BENCH_HOURS")
-                                 ? qEnvironmentVariable("RIASMC_BENCH_HOURS").toDouble()
-                                 : 8.0;
+        const double hours = test::benchHours();
         const long n = static_cast<long>(hours * 3600.0 * 1000.0);
         const long perFrame = 30000; // 30 s of run time between the frames measured
         const long lastHour = std::max(0L, n - 3600L * 1000L);
-        const long rssBefore = statusKb("VmRSS:");
+        const long rssBefore = test::procStatusKb("VmRSS:");
 
-        Dashboard d;
-        PlotSetup setup;
-        setup.outputName = QStringLiteral("displacement");
-        setup.outputUnit = QStringLiteral("m");
-        setup.inputName = QStringLiteral("current");
-        setup.inputUnit = QStringLiteral("A");
-        setup.uMin = 0.0;
-        setup.uMax = 0.4;
-        setup.samplePeriod = 0.001;
-        setup.nb = 2;
-        setup.na = 2;
-        d.configure(setup);
-        d.setWindow(Dashboard::Window::All);
-        d.resize(1280, 800);
-        d.show();
+        test::DashboardSession session(Dashboard::Window::All);
+        Dashboard &d = session.dashboard;
         QVERIFY(QTest::qWaitForWindowExposed(&d));
 
-        std::mt19937 rng(1);
         std::vector<double> allMs, recentMs, allCpuMs, recentCpuMs;
         double appendS = 0.0;
         QElapsedTimer clock, total;
         total.start();
-        for (long k = 0; k < n;) {
+        while (session.samples() < n) {
             clock.start();
-            const long end = std::min(n, k + perFrame);
-            for (; k < end; ++k)
-                d.append(synthetic(k, rng));
+            session.append(std::min(n - session.samples(), perFrame));
+            const long k = session.samples();
             appendS += clock.nsecsElapsed() * 1e-9;
             if (k >= lastHour && d.window() == Dashboard::Window::All)
                 d.setWindow(Dashboard::Window::Seconds60);
@@ -135,7 +74,7 @@ private slots:
             (all ? allCpuMs : recentCpuMs).push_back(cpuMs);
         }
         const double totalS = total.nsecsElapsed() * 1e-9;
-        const long rss = statusKb("VmRSS:"), hwm = statusKb("VmHWM:");
+        const long rss = test::procStatusKb("VmRSS:"), hwm = test::procStatusKb("VmHWM:");
         std::printf("\nbench_gui_session: %.1f h at 1 kHz = %ld samples through the dashboard "
                     "(6 plots, %d traces, 1280x800 offscreen) in %.1f s (appending %.1f s, "
                     "%.0f ns per sample)\n",
@@ -153,15 +92,17 @@ private slots:
             for (double x : v)
                 sum += x;
             std::printf("  %-34s %7zu %7.2f %7.2f %7.2f %7.2f\n", name, v.size(),
-                        v.empty() ? 0.0 : sum / v.size(), percentile(v, 0.5), percentile(v, 0.95),
-                        percentile(v, 1.0));
+                        v.empty() ? 0.0 : sum / v.size(), test::percentile(v, 0.5),
+                        test::percentile(v, 0.95), test::percentile(v, 1.0));
         };
         row("window \"all\", wall", allMs);
         row("window \"all\", CPU of the GUI thread", allCpuMs);
         row("window 60 s (last hour), wall", recentMs);
         row("window 60 s (last hour), CPU", recentCpuMs);
-        const double worst = std::max(percentile(allMs, 0.95), percentile(recentMs, 0.95));
-        const double worstCpu = std::max(percentile(allCpuMs, 0.95), percentile(recentCpuMs, 0.95));
+        const double worst =
+            std::max(test::percentile(allMs, 0.95), test::percentile(recentMs, 0.95));
+        const double worstCpu =
+            std::max(test::percentile(allCpuMs, 0.95), test::percentile(recentCpuMs, 0.95));
         std::printf("  target: <= 16 ms per frame; frame p95 %.2f ms wall (%s), %.2f ms CPU (%s)\n",
                     worst, worst <= 16.0 ? "within budget" : "OVER budget", worstCpu,
                     worstCpu <= 16.0 ? "within budget" : "OVER budget");

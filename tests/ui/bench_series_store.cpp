@@ -4,6 +4,7 @@
 // the cost of decimating every channel of the "all" view and of a 60 s window to 1200 pixels
 // (the frame's data work; the 16 ms frame budget). Asserts nothing.
 // Run: build/release/bin/bench_series_store   (RIASMC_BENCH_HOURS=H, default 8)
+#include "tests/common/dashboard_session.h"
 #include "ui/min_max_decimation.h"
 #include "ui/series_store.h"
 
@@ -17,17 +18,6 @@ using namespace riasmc;
 using namespace riasmc::ui;
 
 namespace {
-
-long rssKb()
-{
-    QFile f(QStringLiteral("/proc/self/status"));
-    if (!f.open(QIODevice::ReadOnly))
-        return -1;
-    for (const QByteArray &line : f.readAll().split('\n'))
-        if (line.startsWith("VmRSS:"))
-            return line.mid(6).trimmed().split(' ').first().toLong();
-    return -1;
-}
 
 double decimateAllMs(const SeriesStore &store, double t0, double t1)
 {
@@ -51,11 +41,9 @@ class BenchSeriesStore : public QObject
 private slots:
     void eightHoursAtOneKilohertz()
     {
-        const double hours = qEnvironmentVariableIsSet("RIASMC_BENCH_HOURS")
-                                 ? qEnvironmentVariable("RIASMC_BENCH_HOURS").toDouble()
-                                 : 8.0;
+        const double hours = test::benchHours();
         const long n = long(hours * 3600.0 * 1000.0);
-        const long before = rssKb();
+        const long before = test::procStatusKb("VmRSS:");
         SeriesStore store(600000); // the dashboard's ten minutes at 1 kHz
         QElapsedTimer clock;
         clock.start();
@@ -78,7 +66,8 @@ private slots:
                     hours, n, appendS, appendS / n * 1e9);
         std::printf("  store: %zu points (%zu of min/max history), RSS %.1f MB (%.1f MB before "
                     "the store)   target: GUI under 600 MB\n",
-                    store.size(), store.historyPoints(), rssKb() / 1024.0, before / 1024.0);
+                    store.size(), store.historyPoints(), test::procStatusKb("VmRSS:") / 1024.0,
+                    before / 1024.0);
         double all = 0, window = 0;
         for (int r = 0; r < 5; ++r) {
             all += decimateAllMs(store, store.firstTime(), store.lastTime()) / 5;

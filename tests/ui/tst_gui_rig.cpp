@@ -5,6 +5,7 @@
 #include "app/engine/engine.h"
 #include "app/run_session.h"
 #include "tests/common/csv_reader.h"
+#include "tests/common/gui_fixture.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
 #include "ui/main_window.h"
@@ -41,6 +42,9 @@
 #include <functional>
 
 using namespace riasmc;
+using riasmc::test::child;
+using riasmc::test::clickAt;
+using riasmc::test::reveal;
 using riasmc::ui::MainWindow;
 
 namespace {
@@ -65,32 +69,12 @@ class TstGuiRig : public QObject
 
     QTemporaryDir m_runs;
 
-    template <typename T> static T *child(QWidget *w, const char *name)
-    {
-        T *c = w->findChild<T *>(QLatin1String(name));
-        if (!c)
-            qFatal("no child %s", name);
-        return c;
-    }
-
+    /// At 10x, long enough never to end by itself here.
     std::unique_ptr<MainWindow>
     makeWindow(const QString &preset = QStringLiteral("sma-setpoint-500g"))
     {
-        auto w = std::make_unique<MainWindow>();
-        w->setRunsFolder(m_runs.path());
-        QString error;
-        if (!w->selectPreset(preset, &error))
-            qFatal("preset: %s", qPrintable(error));
-        w->setPace(MainWindow::PaceChoice::TenTimes);
-        w->setDuration(600); // long enough never to end by itself here
-        w->resize(1280, 800);
-        w->show();
-        if (!QTest::qWaitForWindowExposed(w.get()))
-            qFatal("window not exposed");
-        w->activateWindow();
-        if (!QTest::qWaitForWindowActive(w.get()))
-            qWarning("main window not active");
-        return w;
+        return test::makeMainWindow(m_runs.path(),
+                                    {preset, MainWindow::PaceChoice::TenTimes, 600.0});
     }
 
     /// The window the window system would send a key to: the open pop-up, else the focus
@@ -108,19 +92,6 @@ class TstGuiRig : public QObject
     static void pressEsc(QWidget *main)
     {
         QTest::keyClick(keyWindow(main), Qt::Key_Escape);
-        QCoreApplication::processEvents();
-    }
-
-    /// A left click at widget's centre (or at pos in it), delivered to its top-level window
-    /// through the window system path (where a modal window or a pop-up would intercept it).
-    static void clickAt(QWidget *widget, QPoint pos = QPoint(-1, -1))
-    {
-        if (pos.x() < 0)
-            pos = widget->rect().center();
-        QWidget *top = widget->window();
-        QWindow *target = top->windowHandle(); // with a pop-up open, Qt routes it there
-        const QPoint global = widget->mapToGlobal(pos);
-        QTest::mouseClick(target, Qt::LeftButton, {}, target->mapFromGlobal(global));
         QCoreApplication::processEvents();
     }
 
@@ -238,29 +209,10 @@ class TstGuiRig : public QObject
         return out;
     }
 
-    /// Shows field's tab and scrolls it into view.
-    static void reveal(MainWindow &w, QWidget *field)
-    {
-        auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs"));
-        for (int i = 0; i < tabs->count(); ++i)
-            if (tabs->widget(i)->isAncestorOf(field))
-                tabs->setCurrentIndex(i);
-        QCoreApplication::processEvents(); // the tab laid out: its scroll area has its size
-        for (QScrollArea *a : w.findChildren<QScrollArea *>())
-            if (a->isAncestorOf(field))
-                a->ensureWidgetVisible(field);
-        QCoreApplication::processEvents();
-    }
-
 private slots:
     void initTestCase()
     {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
-        QCoreApplication::setApplicationName(QStringLiteral("tst_gui_rig"));
-        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
-        qputenv("RIASMC_PLUGIN_PATH",
-                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        test::initTestApp("tst_gui_rig", FAKE_PLUGIN_DIR);
         QVERIFY(m_runs.isValid());
     }
 

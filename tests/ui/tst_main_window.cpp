@@ -2,6 +2,7 @@
 // a real run of the simulated SMA rig (10x real time) and of the fake device plugin.
 #include "app/run_session.h"
 #include "tests/common/csv_reader.h"
+#include "tests/common/gui_fixture.h"
 #include "tests/common/tuner_process.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
@@ -28,6 +29,7 @@
 #include <QtTest>
 
 using namespace riasmc;
+using riasmc::test::child;
 using riasmc::ui::MainWindow;
 
 class TstMainWindow : public QObject
@@ -35,14 +37,6 @@ class TstMainWindow : public QObject
     Q_OBJECT
 
     QTemporaryDir m_runs;
-
-    template <typename T> static T *child(QWidget *w, const char *name)
-    {
-        T *c = w->findChild<T *>(QLatin1String(name));
-        if (!c)
-            qFatal("no child %s", name);
-        return c;
-    }
 
     /// Replaces a line edit's text by typing, as a user would.
     static void typeInto(QLineEdit *edit, const QString &text)
@@ -55,15 +49,10 @@ class TstMainWindow : public QObject
 
     std::unique_ptr<MainWindow> makeWindow(MainWindow::PaceChoice pace)
     {
-        auto w = std::make_unique<MainWindow>();
-        w->setRunsFolder(m_runs.path());
-        QString error;
-        if (!w->selectPreset(QStringLiteral("sma-setpoint-500g"), &error))
-            qFatal("preset: %s", qPrintable(error));
-        w->setPace(pace);
-        w->resize(1280, 800);
-        w->show();
-        return w;
+        test::WindowSetup setup;
+        setup.pace = pace;
+        setup.waitActive = false;
+        return test::makeMainWindow(m_runs.path(), setup);
     }
 
     static void startByClick(MainWindow &w)
@@ -81,13 +70,7 @@ class TstMainWindow : public QObject
 private slots:
     void initTestCase()
     {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
-        QCoreApplication::setApplicationName(QStringLiteral("tst_main_window"));
-        // The fake backend (tests/devices) beside the built-in ones.
-        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
-        qputenv("RIASMC_PLUGIN_PATH",
-                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        test::initTestApp("tst_main_window", FAKE_PLUGIN_DIR);
         QVERIFY(m_runs.isValid());
     }
 

@@ -5,6 +5,7 @@
 #include "app/run_session.h"
 #include "core/plant_schema.h"
 #include "devices/sim/plant_section.h"
+#include "tests/common/gui_fixture.h"
 #include "ui/device_panel.h"
 #include "ui/main_window.h"
 #include "ui/plant_form.h"
@@ -24,6 +25,9 @@
 #include <QtTest>
 
 using namespace riasmc;
+using riasmc::test::child;
+using riasmc::test::clickAt;
+using riasmc::test::reveal;
 using riasmc::ui::MainWindow;
 
 namespace {
@@ -45,35 +49,6 @@ class TstPlantForm : public QObject
 
     QTemporaryDir m_runs;
 
-    template <typename T> static T *child(QWidget *w, const char *name)
-    {
-        T *c = w->findChild<T *>(QLatin1String(name));
-        if (!c)
-            qFatal("no child %s", name);
-        return c;
-    }
-
-    static void clickAt(QWidget *widget)
-    {
-        QWidget *top = widget->window();
-        QWindow *target = top->windowHandle();
-        const QPoint global = widget->mapToGlobal(widget->rect().center());
-        QTest::mouseClick(target, Qt::LeftButton, {}, target->mapFromGlobal(global));
-        QCoreApplication::processEvents();
-    }
-
-    static void reveal(MainWindow &w, QWidget *field)
-    {
-        auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs"));
-        for (int i = 0; i < tabs->count(); ++i)
-            if (tabs->widget(i)->isAncestorOf(field))
-                tabs->setCurrentIndex(i);
-        for (QScrollArea *a : w.findChildren<QScrollArea *>())
-            if (a->isAncestorOf(field))
-                a->ensureWidgetVisible(field);
-        QCoreApplication::processEvents();
-    }
-
     /// Types text into a field as a user does: click, select all, type, Tab.
     static void typeInto(MainWindow &w, QWidget *field, const QString &text)
     {
@@ -87,28 +62,13 @@ class TstPlantForm : public QObject
 
     std::unique_ptr<MainWindow> makeWindow(const QString &preset)
     {
-        auto w = std::make_unique<MainWindow>();
-        w->setRunsFolder(m_runs.path());
-        QString error;
-        if (!w->selectPreset(preset, &error))
-            qFatal("preset: %s", qPrintable(error));
-        w->setPace(MainWindow::PaceChoice::Fast);
-        w->resize(1280, 800);
-        w->show();
-        if (!QTest::qWaitForWindowExposed(w.get()))
-            qFatal("window not exposed");
-        w->activateWindow();
-        if (!QTest::qWaitForWindowActive(w.get()))
-            qWarning("main window not active");
-        return w;
+        return test::makeMainWindow(m_runs.path(), {preset, MainWindow::PaceChoice::Fast});
     }
 
 private slots:
     void initTestCase()
     {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
-        QCoreApplication::setApplicationName(QStringLiteral("tst_plant_form"));
+        test::initTestApp("tst_plant_form");
         QVERIFY(m_runs.isValid());
     }
 

@@ -6,6 +6,7 @@
 #include "app/engine/engine.h"
 #include "app/run_session.h"
 #include "app/tune.h"
+#include "tests/common/gui_fixture.h"
 #include "ui/apply_history.h"
 #include "ui/dashboard.h"
 #include "ui/main_window.h"
@@ -30,6 +31,8 @@
 #include <QtTest>
 
 using namespace riasmc;
+using riasmc::test::child;
+using riasmc::test::clickAt;
 using riasmc::ui::MainWindow;
 using riasmc::ui::TuningPanel;
 
@@ -39,43 +42,11 @@ class TstTuningPanel : public QObject
 
     QTemporaryDir m_runs;
 
-    template <typename T> static T *child(QWidget *w, const char *name)
-    {
-        T *c = w->findChild<T *>(QLatin1String(name));
-        if (!c)
-            qFatal("no child %s", name);
-        return c;
-    }
-
     std::unique_ptr<MainWindow> makeWindow()
     {
-        auto w = std::make_unique<MainWindow>();
-        w->setRunsFolder(m_runs.path());
-        QString error;
-        if (!w->selectPreset(QStringLiteral("sma-load-200g"), &error))
-            qFatal("preset: %s", qPrintable(error));
-        w->setPace(MainWindow::PaceChoice::TenTimes);
-        w->setDuration(600);
-        w->resize(1400, 900);
-        w->show();
-        if (!QTest::qWaitForWindowExposed(w.get()))
-            qFatal("window not exposed");
-        w->activateWindow();
-        if (!QTest::qWaitForWindowActive(w.get()))
-            qWarning("main window not active");
-        return w;
-    }
-
-    /// A left click at the widget's centre (or pos), through the window system path.
-    static void clickAt(QWidget *widget, QPoint pos = QPoint(-1, -1))
-    {
-        if (pos.x() < 0)
-            pos = widget->rect().center();
-        QWidget *top = widget->window();
-        QWindow *target = top->windowHandle();
-        const QPoint global = widget->mapToGlobal(pos);
-        QTest::mouseClick(target, Qt::LeftButton, {}, target->mapFromGlobal(global));
-        QCoreApplication::processEvents();
+        return test::makeMainWindow(m_runs.path(),
+                                    {QStringLiteral("sma-load-200g"),
+                                     MainWindow::PaceChoice::TenTimes, 600.0, QSize(1400, 900)});
     }
 
     /// Shows the Tuning tab by clicking its tab, and a widget of it (scrolled into view).
@@ -133,12 +104,7 @@ class TstTuningPanel : public QObject
 private slots:
     void initTestCase()
     {
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName(QStringLiteral("riasmc-test"));
-        QCoreApplication::setApplicationName(QStringLiteral("tst_tuning_panel"));
-        const QByteArray path = qgetenv("RIASMC_PLUGIN_PATH");
-        qputenv("RIASMC_PLUGIN_PATH",
-                (path.isEmpty() ? QByteArray() : path + ':') + QByteArray(FAKE_PLUGIN_DIR));
+        test::initTestApp("tst_tuning_panel", FAKE_PLUGIN_DIR);
         QVERIFY(m_runs.isValid());
     }
 
