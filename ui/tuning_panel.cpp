@@ -37,6 +37,7 @@
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace riasmc::ui {
 
@@ -189,18 +190,14 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_pickBox->setObjectName(QStringLiteral("tunePick"));
     m_pickBox->addItems(
         {QStringLiteral("knee"), QStringLiteral("accuracy"), QStringLiteral("smooth")});
-    grid->addWidget(new QLabel(tr("Controller")), 0, 0);
-    grid->addWidget(m_familyBox, 0, 1);
-    grid->addWidget(new QLabel(tr("Method")), 0, 2);
-    grid->addWidget(m_methodBox, 0, 3);
-    grid->addWidget(new QLabel(tr("Budget")), 1, 0);
-    grid->addWidget(m_budget, 1, 1);
-    grid->addWidget(new QLabel(tr("Variations")), 1, 2);
-    grid->addWidget(m_variations, 1, 3);
-    grid->addWidget(new QLabel(tr("Seed")), 2, 0);
-    grid->addWidget(m_seed, 2, 1);
-    grid->addWidget(new QLabel(tr("Pick")), 2, 2);
-    grid->addWidget(m_pickBox, 2, 3);
+    // Two labelled fields a row.
+    const std::pair<QString, QWidget *> fields[] = {
+        {tr("Controller"), m_familyBox},  {tr("Method"), m_methodBox}, {tr("Budget"), m_budget},
+        {tr("Variations"), m_variations}, {tr("Seed"), m_seed},        {tr("Pick"), m_pickBox}};
+    for (int i = 0; i < 6; ++i) {
+        grid->addWidget(new QLabel(fields[i].first), i / 2, 2 * (i % 2));
+        grid->addWidget(fields[i].second, i / 2, 2 * (i % 2) + 1);
+    }
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
     // Narrow enough for the side panel at 1024x700 (no horizontal scrolling).
