@@ -338,10 +338,6 @@ private slots:
         r.unappliedEdits = true;
         QVERIFY(refused(c->start(r), "not applied"));
         r = request(*c);
-        r.plantProblem = QStringLiteral("device.plant_json is invalid: valid is a JSON object");
-        QVERIFY(refused(c->start(r), "device.plant_json is invalid"));
-        QVERIFY(refused(c->connectDevice(r), "device.plant_json is invalid"));
-        r = request(*c);
         r.overrides = {QStringLiteral("scenario.steps=-3")};
         QVERIFY(refused(c->start(r), "scenario.steps"));
         QCOMPARE(c->state(), State::Idle);
@@ -525,6 +521,29 @@ private slots:
         QVERIFY(result.recordedRows >= 30);
         QCOMPARE(static_cast<long>(result.samples.size()), result.cycles);
         QVERIFY(QFile::exists(o.csvPath));
+    }
+
+    void theHeadlessRunRefusesInvalidInputAsAConfigError()
+    {
+        // Invalid input found when the session is built (here a sample period the device does
+        // not support) is refused with the one refusal type, ConfigError, which the command
+        // line turns into exit status 2; nothing runs and nothing is written.
+        RunRequest r = requestFor(QStringLiteral("paper-section5"));
+        r.overrides = {QStringLiteral("scenario.sample_period_s=0.3")};
+        const RunConfig config = RunController::compose(r);
+        RunOptions o;
+        o.csvPath = m_runs.filePath(QStringLiteral("refused.csv"));
+        try {
+            executeRun(config, o);
+            QFAIL("an unsupported sample period was run");
+        } catch (const ConfigError &e) {
+            QVERIFY2(e.message.contains(QLatin1String(
+                         "scenario.sample_period_s = 0.3 is not supported by device sim: valid "
+                         "is one of 1 s")),
+                     qPrintable(e.message));
+        }
+        QVERIFY(!QFile::exists(o.csvPath));
+        QVERIFY(!QFile::exists(o.csvPath + QStringLiteral(".part")));
     }
 
     // --- CPU placement ---
