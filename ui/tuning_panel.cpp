@@ -4,6 +4,7 @@
 #include "app/runner.h"
 #include "app/tune_space.h"
 #include "ui/apply_history.h"
+#include "ui/named_widget.h"
 #include "ui/series_store.h"
 
 #include <QChart>
@@ -38,6 +39,7 @@
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace riasmc::ui {
 
@@ -46,15 +48,6 @@ namespace {
 QString num(double v)
 {
     return QString::number(v, 'g', 4);
-}
-
-QString durationText(double s)
-{
-    if (!std::isfinite(s) || s < 0)
-        return QStringLiteral("?");
-    if (s < 90)
-        return QString::number(std::lround(s)) + QStringLiteral(" s");
-    return QString::number(std::lround(s / 60)) + QStringLiteral(" min");
 }
 
 /// Where a dimension of the space sits in SPACE.json ("gamma.pair[0].radius" ->
@@ -147,6 +140,14 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
         connect(b, &QToolButton::clicked, this, [this, anchor] { openGuide(anchor); });
         return b;
     };
+    // A section's heading: its text, and its "?" to the guide's section anchor.
+    auto sectionHead = [&](const QString &text, const char *name, const QString &anchor,
+                           const QString &tip) {
+        auto *row = new QHBoxLayout;
+        row->addWidget(wrapped(text), 1);
+        row->addWidget(guideButton(name, anchor, tip));
+        layout->addLayout(row);
+    };
     auto *head = new QHBoxLayout;
     auto *guide = new QPushButton(tr("Tuning guide"));
     guide->setObjectName(QStringLiteral("tuningGuide"));
@@ -160,11 +161,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     layout->addLayout(head);
 
     // What to tune on.
-    auto *scenarioHead = new QHBoxLayout;
-    scenarioHead->addWidget(wrapped(tr("Scenarios (the score is the worst of them)")), 1);
-    scenarioHead->addWidget(guideButton("guideScenarios", QStringLiteral("2-choose-what-to-tune"),
-                                        tr("Choosing the scenarios and what to tune")));
-    layout->addLayout(scenarioHead);
+    sectionHead(tr("Scenarios (the score is the worst of them)"), "guideScenarios",
+                QStringLiteral("2-choose-what-to-tune"),
+                tr("Choosing the scenarios and what to tune"));
     m_scenarioList = new QListWidget;
     m_scenarioList->setObjectName(QStringLiteral("tuneScenarios"));
     for (const QString &name : scenarioPresets()) {
@@ -192,38 +191,25 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                                "CMA-ES (pagmo2) on log accuracy + 0.25 log smoothness; moead: "
                                "MOEA/D (pagmo2), one candidate at a time; lhs: a Latin "
                                "hypercube of the budget"));
-    m_budget = new QSpinBox;
-    m_budget->setObjectName(QStringLiteral("tuneBudget"));
-    m_budget->setRange(8, 100000);
-    m_budget->setValue(96);
-    m_budget->setToolTip(tr("Candidates evaluated (each on every scenario times every plant "
-                            "variation)"));
-    m_variations = new QSpinBox;
-    m_variations->setObjectName(QStringLiteral("tuneVariations"));
-    m_variations->setRange(1, 100);
-    m_variations->setValue(2);
-    m_variations->setToolTip(tr("Plant variations per scenario (seed, load ±10 %, convection "
-                                "±20 %, sensor noise ×1..2); the worst counts"));
-    m_seed = new QSpinBox;
-    m_seed->setObjectName(QStringLiteral("tuneSeed"));
-    m_seed->setRange(0, 1000000);
-    m_seed->setValue(1);
+    m_budget = namedSpinBox("tuneBudget", 8, 100000, 96,
+                            tr("Candidates evaluated (each on every scenario times every plant "
+                               "variation)"));
+    m_variations = namedSpinBox("tuneVariations", 1, 100, 2,
+                                tr("Plant variations per scenario (seed, load ±10 %, convection "
+                                   "±20 %, sensor noise ×1..2); the worst counts"));
+    m_seed = namedSpinBox("tuneSeed", 0, 1000000, 1);
     m_pickBox = new QComboBox;
     m_pickBox->setObjectName(QStringLiteral("tunePick"));
     m_pickBox->addItems(
         {QStringLiteral("knee"), QStringLiteral("accuracy"), QStringLiteral("smooth")});
-    grid->addWidget(new QLabel(tr("Controller")), 0, 0);
-    grid->addWidget(m_familyBox, 0, 1);
-    grid->addWidget(new QLabel(tr("Method")), 0, 2);
-    grid->addWidget(m_methodBox, 0, 3);
-    grid->addWidget(new QLabel(tr("Budget")), 1, 0);
-    grid->addWidget(m_budget, 1, 1);
-    grid->addWidget(new QLabel(tr("Variations")), 1, 2);
-    grid->addWidget(m_variations, 1, 3);
-    grid->addWidget(new QLabel(tr("Seed")), 2, 0);
-    grid->addWidget(m_seed, 2, 1);
-    grid->addWidget(new QLabel(tr("Pick")), 2, 2);
-    grid->addWidget(m_pickBox, 2, 3);
+    // Two labelled fields a row.
+    const std::pair<QString, QWidget *> fields[] = {
+        {tr("Controller"), m_familyBox},  {tr("Method"), m_methodBox}, {tr("Budget"), m_budget},
+        {tr("Variations"), m_variations}, {tr("Seed"), m_seed},        {tr("Pick"), m_pickBox}};
+    for (int i = 0; i < 6; ++i) {
+        grid->addWidget(new QLabel(fields[i].first), i / 2, 2 * (i % 2));
+        grid->addWidget(fields[i].second, i / 2, 2 * (i % 2) + 1);
+    }
     grid->setColumnStretch(1, 1);
     grid->setColumnStretch(3, 1);
     // Narrow enough for the side panel at 1024x700 (no horizontal scrolling).
@@ -233,12 +219,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     }
     layout->addLayout(grid);
 
-    auto *rangesHead = new QHBoxLayout;
-    rangesHead->addWidget(
-        wrapped(tr("Ranges searched (Γ by its poles: every candidate is stable)")), 1);
-    rangesHead->addWidget(guideButton("guideRanges", QStringLiteral("2-choose-what-to-tune"),
-                                      tr("What each parameter does and its range")));
-    layout->addLayout(rangesHead);
+    sectionHead(tr("Ranges searched (Γ by its poles: every candidate is stable)"), "guideRanges",
+                QStringLiteral("2-choose-what-to-tune"),
+                tr("What each parameter does and its range"));
     m_ranges = new QTableWidget(0, 4);
     m_ranges->setObjectName(QStringLiteral("tuneRanges"));
     m_ranges->setHorizontalHeaderLabels({tr("parameter"), tr("low"), tr("high"), tr("scale")});
@@ -696,10 +679,11 @@ void TuningPanel::poll()
         m_progress->setValue(done);
         const double elapsed = m_clock.elapsed() / 1000.0;
         const double eta = done > 0 ? elapsed / done * (budget - done) : NAN;
-        QString text = tr("%1 / %2 evaluations, %3 elapsed, ETA %4")
-                           .arg(done)
-                           .arg(budget)
-                           .arg(durationText(elapsed), done > 0 ? durationText(eta) : tr("?"));
+        QString text =
+            tr("%1 / %2 evaluations, %3 elapsed, ETA %4")
+                .arg(done)
+                .arg(budget)
+                .arg(app::durationText(elapsed), done > 0 ? app::durationText(eta) : tr("?"));
         const int best =
             app::pickRow(m_rows, m_runner->settings().pick, m_runner->settings().bounds);
         if (best >= 0)
@@ -737,7 +721,7 @@ void TuningPanel::finishSearch()
     QString text =
         (m_interrupted ? tr("Stopped after %1 evaluations (%2)") : tr("Done: %1 evaluations in %2"))
             .arg(m_rows.size())
-            .arg(durationText(elapsed));
+            .arg(app::durationText(elapsed));
     if (!m_stopReason.isEmpty())
         text += tr(": %1").arg(m_stopReason);
     if (pick >= 0)

@@ -102,8 +102,8 @@ private slots:
         sim::SimDevice plain;
         QVERIFY(plain.configure({}).ok);
         QCOMPARE(plain.info().displayName, std::string("Simulated plant: paper-section5"));
-        QVERIFY(sim::simDescription().simulatesPlant);
-        QVERIFY(sim::simDescription().settings.empty()); // the plant is no setting
+        QVERIFY(sim::SimDevice::describe().simulatesPlant);
+        QVERIFY(sim::SimDevice::describe().settings.empty()); // the plant is no setting
     }
 
     // The plant reaches the sim backend typed (issue 12): no JSON text crosses the plugin
