@@ -126,7 +126,8 @@ private slots:
         SimulatorProcess again;
         const QString port2 = startSim(again, {});
         QVERIFY(!port2.isEmpty());
-        const ProcessResult r2 = runTuner(runArgs(port2, m_dir.filePath("again.csv"), 0.5));
+        const ProcessResult r2 = runTuner(runArgs(port2, m_dir.filePath("again.csv"), 0.5) +
+                                          QStringList{"--set", "device.watchdog_ms=1000"});
         QVERIFY2(r2.code == 0, qPrintable(r2.err));
     }
 
@@ -173,7 +174,9 @@ private slots:
         SimulatorProcess sim;
         const QString port = startSim(sim, {"--boot-delay", "1500"});
         QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
-        const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("boot.csv"), 0.5));
+        // (The watchdog at 1 s: this is about the boot, and a loaded machine can be late.)
+        const ProcessResult r = runTuner(runArgs(port, m_dir.filePath("boot.csv"), 0.5) +
+                                         QStringList{"--set", "device.watchdog_ms=1000"});
         QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
         // Longer than boot_ms + timeout_ms: refused, saying how long it waited.
         SimulatorProcess slow;
