@@ -172,20 +172,25 @@ CsvRowWriter::CsvRowWriter(const CsvLayout &layout) : m_layout(layout)
     std::size_t flags = 0;
     for (const FlagName &f : kFlagNames)
         flags += std::strlen(f.name) + 1;
-    // k, then ",number" for each (at most 1 + 32 characters), ",flags", '\n'.
-    m_maxRow = 24 + 33 * numbers + 1 + flags + 1;
+    // k, then ",number" for each (kNumberRoom: 1 + 32 characters), ",flags", '\n'.
+    m_maxRow = 24 + kNumberRoom * numbers + 1 + flags + 1;
     m_columns.resize(numbers);
 }
 
-char *CsvRowWriter::number(char *p, Column &c, double v)
+char *CsvRowWriter::number(char *p, Column &c, double v, const Column *alt)
 {
     *p++ = ',';
     std::uint64_t bits;
     std::memcpy(&bits, &v, sizeof bits);
     if (!c.valid || c.bits != bits) {
-        if (m_previous && m_previous->bits == bits) { // e.g. zeta_hat = e while theta is held
-            std::memcpy(c.text, m_previous->text, m_previous->length);
-            c.length = m_previous->length;
+        // The same number as the one before it in the row (e.g. R = u when held), or as the
+        // column given (zeta_hat = e while theta is held): its text is copied.
+        const Column *same = m_previous && m_previous->bits == bits ? m_previous
+                             : alt && alt->bits == bits             ? alt
+                                                                    : nullptr;
+        if (same) {
+            std::memcpy(c.text, same->text, sizeof c.text);
+            c.length = same->length;
         } else {
             c.length = static_cast<unsigned char>(shortestNumber(c.text, v) - c.text);
         }
@@ -193,7 +198,10 @@ char *CsvRowWriter::number(char *p, Column &c, double v)
         c.valid = true;
     }
     m_previous = &c;
-    std::memcpy(p, c.text, c.length);
+    // A fixed-size copy (no call for a variable length): a number's text is at most 24
+    // characters, and every number has kNumberRoom bytes of the row's room (maxRowLength).
+    static_assert(kNumberCopy <= sizeof c.text && kNumberCopy + 1 <= kNumberRoom);
+    std::memcpy(p, c.text, kNumberCopy);
     return p + c.length;
 }
 
@@ -203,8 +211,17 @@ char *CsvRowWriter::write(char *out, const Sample &s)
     Column *c = m_columns.data();
     m_previous = nullptr;
     char *p = std::to_chars(out, out + 24, s.k).ptr;
-    for (double v : {s.t, s.yRef, s.y, s.u, s.e, s.lambda, s.sigmaHat, s.zetaHat, s.chi, s.s})
-        p = number(p, *c++, v);
+    p = number(p, *c++, s.t);
+    p = number(p, *c++, s.yRef);
+    p = number(p, *c++, s.y);
+    p = number(p, *c++, s.u);
+    const Column *e = c;
+    p = number(p, *c++, s.e);
+    p = number(p, *c++, s.lambda);
+    p = number(p, *c++, s.sigmaHat);
+    p = number(p, *c++, s.zetaHat, e);
+    p = number(p, *c++, s.chi);
+    p = number(p, *c++, s.s);
     for (int i = 0; i < l.nb + l.na; ++i)
         p = number(p, *c++, i < s.nb + s.na ? s.theta[i] : kNaN);
     for (int i = 0; i < l.np; ++i)

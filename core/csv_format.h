@@ -60,7 +60,10 @@ private:
         unsigned char length = 0;
         char text[40] = {};
     };
-    char *number(char *p, Column &column, double v);
+    /// ",text" of v at p; alt: an earlier column of the row whose text v may share.
+    char *number(char *p, Column &column, double v, const Column *alt = nullptr);
+    static constexpr std::size_t kNumberRoom = 33; ///< ',' and 32 bytes per number in a row
+    static constexpr std::size_t kNumberCopy = 32; ///< bytes copied per number (text <= 24)
     CsvLayout m_layout;
     std::size_t m_maxRow = 0;
     std::vector<Column> m_columns;

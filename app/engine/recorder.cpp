@@ -285,18 +285,32 @@ std::string Recorder::eventLines(const EngineEvent &ev) const
 bool Recorder::drain()
 {
     bool any = false;
-    Sample s;
     // Bounded: in an unpaced run the ring never empties, and the buffer must still go out
-    // to the file (every 1 MB), not grow with the run.
+    // to the file (every 1 MB), not grow with the run. The rows are formatted from the ring's
+    // slots in place, a batch at a time (no copy of each sample, one release per batch).
     const bool failed = m_failed.load(std::memory_order_relaxed);
-    while (m_rowsUsed < kBatch && m_samples.pop(s)) {
-        if (failed || !m_rows) {
-            m_unrecorded.fetch_add(1, std::memory_order_relaxed);
+    char *const rows = m_rows.get();
+    const std::size_t rowMax = m_writer.maxRowLength();
+    for (;;) {
+        std::size_t taken = 0;
+        if (failed || !rows) {
+            taken = m_samples.consume([](const Sample &) {});
+            m_unrecorded.fetch_add(taken, std::memory_order_relaxed);
+            any = any || taken > 0;
+            break; // once: the producer may go on filling the ring
         } else {
-            m_rowsUsed = static_cast<std::size_t>(m_writer.write(m_rows.get() + m_rowsUsed, s) -
-                                                  m_rows.get());
-            ++m_bufferRows;
+            if (m_rowsUsed >= kBatch)
+                break;
+            // Rows that surely fit before the batch is full (at least one: the buffer has
+            // room for one row beyond kBatch).
+            const std::size_t room = (kBatch - m_rowsUsed) / rowMax + 1;
+            char *p = rows + m_rowsUsed;
+            taken = m_samples.consume([&](const Sample &s) { p = m_writer.write(p, s); }, room);
+            m_rowsUsed = static_cast<std::size_t>(p - rows);
+            m_bufferRows += taken;
         }
+        if (taken == 0)
+            break;
         any = true;
     }
     if (m_eventChannel) {
