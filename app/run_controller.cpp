@@ -445,7 +445,10 @@ bool RunController::open(const RunConfig &config, const SessionOptions &options)
     m_session.reset();
     QString error;
     RunSession::Failure failure = RunSession::Failure::None;
-    m_session = RunSession::create(config, options, &error, &failure);
+    SessionOptions so = options;
+    if (so.samplesOnLoopThread)
+        so.loopThreadSink = [this](const Sample &s) { take(s); };
+    m_session = RunSession::create(config, so, &error, &failure);
     if (!m_session) {
         m_end = RunEnd{};
         m_end.outcome.end = LoopOutcome::End::Fault;

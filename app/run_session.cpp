@@ -123,7 +123,18 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
                 : static_cast<std::size_t>(std::clamp(2.0 * perSecond, 4096.0, 65536.0));
     }
     s->m_engine = std::make_unique<Engine>(*s->m_controller, *s->m_io, *s->m_reference, ec);
-    s->m_collector = &s->m_engine->addSampleConsumer();
+    if (options.loopThreadSink && options.pacing.mode == Pacing::Mode::Fast) {
+        struct Forward final : SampleSink
+        {
+            explicit Forward(std::function<void(const Sample &)> f) : f(std::move(f)) {}
+            void consume(const Sample &sample) override { f(sample); }
+            std::function<void(const Sample &)> f;
+        };
+        s->m_loopThreadSink = std::make_unique<Forward>(options.loopThreadSink);
+        s->m_engine->setLoopThreadConsumer(s->m_loopThreadSink.get());
+    } else {
+        s->m_collector = &s->m_engine->addSampleConsumer();
+    }
     if (options.extraEventChannel)
         s->m_extraEvents = &s->m_engine->addEventConsumer();
 
@@ -200,13 +211,13 @@ bool RunSession::start(QString *error)
 
 int RunSession::poll(const std::function<void(const Sample &)> &onSample)
 {
-    int n = 0;
-    Sample s;
-    while (m_collector->pop(s)) {
-        onSample(s);
-        ++n;
-    }
-    return n;
+    if (!m_collector)
+        return 0;
+    // In place, a batch at a time: no copy of each sample, one release per batch.
+    std::size_t n = 0;
+    while (const std::size_t got = m_collector->consume(onSample, 4096))
+        n += got;
+    return static_cast<int>(n);
 }
 
 LoopOutcome RunSession::finish(QStringList *warnings)
@@ -218,9 +229,9 @@ LoopOutcome RunSession::finish(QStringList *warnings)
     if (m_started) {
         m_engine->requestStop();
         for (;;) { // the collector may still be full in an unpaced run: keep it moving
-            Sample s;
-            while (m_collector->pop(s)) {
-            }
+            if (m_collector)
+                while (m_collector->consume([](const Sample &) {})) {
+                }
             if (!m_engine->running())
                 break;
             std::this_thread::yield();

@@ -40,6 +40,13 @@ struct SessionOptions
     /// waits for its consumers; else two seconds of samples at the paced rate, 4096..65536).
     std::size_t ringCapacity = 1u << 16;
     bool extraEventChannel = false; ///< a second event consumer (the GUI's markers)
+    /// Unpaced runs: every sample goes to this on the control thread itself (Engine::
+    /// setLoopThreadConsumer) instead of through a ring that poll() drains: no hand-off
+    /// between threads. poll() then hands nothing. Ignored when paced.
+    std::function<void(const Sample &)> loopThreadSink;
+    /// For RunController::open(): set loopThreadSink to the controller's own take() (its
+    /// statistics are then written by the control thread: read them after the run ends).
+    bool samplesOnLoopThread = false;
 };
 
 class RunSession
@@ -100,10 +107,11 @@ private:
     dev::DeviceInfo m_info;
     std::unique_ptr<DeviceIo> m_io;
     std::unique_ptr<Reference> m_reference;
+    std::unique_ptr<SampleSink> m_loopThreadSink; ///< outlives the engine's thread
     std::unique_ptr<Engine> m_engine;
     std::unique_ptr<Recorder> m_recorder;
     std::unique_ptr<SampleStream> m_stream;
-    SpscRing<Sample> *m_collector = nullptr;
+    SpscRing<Sample> *m_collector = nullptr; ///< null when the samples go to loopThreadSink
     Engine::EventChannel *m_extraEvents = nullptr;
     CsvLayout m_layout;
     double m_samplePeriod = 1.0;

@@ -224,6 +224,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     so.streamUrl = options.streamUrl;
     so.streamRateHz = options.streamRateHz;
     so.ringCapacity = 0; // sized by the session from the rate: not 39 MB per ring
+    // Unpaced, nothing here reads the statistics while the loop runs: the samples go to
+    // take() on the control thread itself, without a ring and a hand-off between threads.
+    so.samplesOnLoopThread = true;
     RunController run;
     run.setSampleSink([&](const Sample &s) {
         if (options.plot)
@@ -254,9 +257,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
         if (options.stop && options.stop->load() && run.state() == RunController::State::Running)
             run.stop(options.stopReason ? options.stopReason() : std::string());
         if (run.poll() == 0 && run.session())
-            // Unpaced: a fifth of the 4096-sample ring at 4 M steps/s (shorter sleeps cost
-            // more in wake-ups than they save).
-            std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 200));
+            // Unpaced, the samples do not come through this thread (above): it only waits
+            // for the end (or a stop) and looks every millisecond.
+            std::this_thread::sleep_for(std::chrono::microseconds(paced ? 2000 : 1000));
     }
     const RunEnd &end = run.lastEnd();
     const RunStats stats = run.stats();

@@ -48,6 +48,7 @@ private:
     bool m_haveGood = false;
     double m_lastGood = 0.0;
     bool m_guardFault = false;
+    dev::Device::Notice m_notice; ///< takeNotice()'s scratch
     std::atomic<std::uint64_t> m_rejected{0};
     std::atomic<double> m_lastRejected{0.0};
 };

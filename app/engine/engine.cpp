@@ -199,9 +199,10 @@ public:
     explicit Sink(Engine &e) : m_e(e) {}
     void consume(const Sample &sample) override
     {
-        const bool wait = m_e.m_config.pacing.mode == Pacing::Mode::Fast;
+        if (m_e.m_loopThreadConsumer)
+            m_e.m_loopThreadConsumer->consume(sample);
         for (auto &ring : m_e.m_consumers) {
-            if (wait)
+            if (m_wait)
                 ring->pushWait(sample);
             else
                 ring->tryPush(sample);
@@ -210,6 +211,7 @@ public:
 
 private:
     Engine &m_e;
+    const bool m_wait = m_e.m_config.pacing.mode == Pacing::Mode::Fast;
 };
 
 Engine::Engine(Controller &controller, LoopIo &io, const Reference &reference,

@@ -88,6 +88,12 @@ public:
     /// consumer when its ring is full (nothing lost); paced runs never wait (drops counted).
     SpscRing<Sample> &addSampleConsumer(std::size_t capacity = 0);
 
+    /// A consumer called with every sample on the control thread itself, before the rings
+    /// (no copy into a ring, no hand-off to another thread); call before start(). It must
+    /// keep to what the pacing allows: RunSession gives one to unpaced runs only (the
+    /// headless runs' metrics), where nothing waits for the loop's deadlines.
+    void setLoopThreadConsumer(SampleSink *sink) { m_loopThreadConsumer = sink; }
+
     /// The event log as one consumer sees it: events of the loop (applied changes, e-stop,
     /// faults) and of the owner thread (refused changes). One consumer per channel.
     class EventChannel
@@ -168,6 +174,7 @@ private:
     ControlLoop m_loop;
     void pushLoopEvent(const EngineEvent &event); ///< control thread
     std::vector<std::unique_ptr<SpscRing<Sample>>> m_consumers;
+    SampleSink *m_loopThreadConsumer = nullptr;
     std::vector<std::unique_ptr<EventChannel>> m_eventChannels;
     static constexpr int kMailboxCapacity = 64;
     SpscRing<Command> m_mailbox;
