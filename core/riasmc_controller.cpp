@@ -153,9 +153,19 @@ double RiasmcController::step(double y, double yRefNext)
     const DeadZoneEstimator::Step est =
         m_estimator.update(phi, y, m_params.epsilon, m_params.chiBar);
     bool thetaChanged = false; // (any NaN counts as a change)
-    for (int i = 0; i < nb + na; ++i)
-        thetaChanged = thetaChanged || !(m_estimator.theta()[i] == st.theta[i]);
-    st.theta = m_estimator.theta();
+    const Poly &theta = m_estimator.theta();
+    if (theta.size() == st.theta.size()) {
+        // Coefficient by coefficient: a copy of the whole Poly is its full capacity.
+        for (int i = 0; i < theta.size(); ++i) {
+            const double v = theta.data()[i];
+            thetaChanged = thetaChanged || !(v == st.theta.data()[i]);
+            st.theta.coef(i) = v;
+        }
+    } else {
+        for (int i = 0; i < nb + na; ++i)
+            thetaChanged = thetaChanged || !(theta[i] == st.theta[i]);
+        st.theta = theta;
+    }
     st.sigmaHat = m_estimator.sigmaHat();
     st.r = m_estimator.r();
     st.e = est.e;

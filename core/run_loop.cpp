@@ -138,7 +138,8 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
             break;
         }
         Sample sample;
-        const timespec deadline = deadlineOf(start, periodNs, k);
+        // Paced only: a deadline costs a 64-bit division per cycle.
+        const timespec deadline = paced ? deadlineOf(start, periodNs, k) : timespec{};
         if (paced) {
             // Up to the deadline in slices of kStopPollNs, so that a stop is seen in time.
             bool stopped = false;

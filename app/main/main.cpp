@@ -9,6 +9,7 @@
 
 #include <QDir>
 #include <QGuiApplication>
+#include <algorithm>
 #include <cstdlib>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -41,14 +42,26 @@ int main(int argc, char **argv)
     if (riasmc::ui::isGuiCommand(args))
         return riasmc::ui::guiMain(argc, argv, args);
 #endif
+    const auto run = [&] { // with the application object made
+        QCoreApplication::setApplicationName(QStringLiteral("riasmc-tuner"));
+        QCoreApplication::setOrganizationName(QStringLiteral("riasmc"));
+        QStringList appArgs = QCoreApplication::arguments();
+        appArgs.removeFirst();
+        return riasmc::app::runCommandLine(splitArgs(appArgs));
+    };
+    // A run that renders no plot needs no fonts: a QGuiApplication's font database alone
+    // (loaded, and torn down again at exit) takes as long as some 15 000 steps of the loop.
+    const bool rendersNothing = !args.isEmpty() && args.first() == QLatin1String("run") &&
+                                std::none_of(args.begin(), args.end(), [](const QString &a) {
+                                    return a.startsWith(QLatin1String("--plot"));
+                                });
+    if (rendersNothing) {
+        QCoreApplication app(argc, argv);
+        return run();
+    }
     // Headless commands render plots with QPainter: they need fonts, not a display.
     if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
         qputenv("QT_QPA_PLATFORM", "offscreen");
     QGuiApplication app(argc, argv);
-    QGuiApplication::setApplicationName(QStringLiteral("riasmc-tuner"));
-    QGuiApplication::setOrganizationName(QStringLiteral("riasmc"));
-    args = QGuiApplication::arguments();
-    args.removeFirst();
-    args = splitArgs(args);
-    return riasmc::app::runCommandLine(args);
+    return run();
 }
