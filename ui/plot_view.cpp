@@ -98,8 +98,6 @@ void setNiceRange(QValueAxis *axis, double lo, double hi, int target)
 /// than the drawing itself.
 class PlotView::TraceLayer : public QGraphicsItem
 {
-    static constexpr int kPiece = 32;
-
 public:
     TraceLayer(PlotView *view, QGraphicsItem *parent) : QGraphicsItem(parent), m_view(view)
     {
@@ -119,7 +117,6 @@ public:
             return;
         painter->save();
         painter->setClipRect(area);
-        const bool antialias = m_view->renderHints() & QPainter::Antialiasing;
         const double t0 = m_view->m_timeAxis->min(), t1 = m_view->m_timeAxis->max();
         const double sx = area.width() / std::max(1e-300, t1 - t0);
         for (const Trace &tr : m_view->m_traces) {
@@ -139,21 +136,33 @@ public:
                     travel += std::abs(y - m_pixels[i - 1].y());
                 m_pixels[i] = QPointF(x, y);
             }
-            painter->setPen(tr.pen);
+            // A wider trace (a bold y, u, theta) is the one-pixel polyline drawn twice, the
+            // second time moved by the extra width down and right: a wide pen is outlined
+            // and filled as a polygon, several times the cost of the cosmetic stroker's two
+            // passes, for a line that looks the same.
+            const double extra = std::clamp(tr.pen.widthF() - 1.0, 0.0, 2.0);
+            QPen pen = tr.pen;
+            if (extra > 0.0) {
+                pen.setWidthF(1.0);
+                pen.setCosmetic(true);
+            }
+            painter->setPen(pen);
             // A noisy trace (many points, each far from the last) is a band of vertical
             // strokes: antialiasing cannot be seen there, and it triples the cost of drawing.
             const bool noisy = m_pixels.size() > area.width() / 2 &&
                                travel > 3.0 * static_cast<double>(m_pixels.size());
-            painter->setRenderHint(QPainter::Antialiasing, antialias && !noisy);
-            if (m_pixels.size() == 1) {
-                painter->drawPoint(m_pixels[0]);
-                continue;
+            // The traces antialiased otherwise (the view itself is not: see the constructor).
+            painter->setRenderHint(QPainter::Antialiasing, !noisy);
+            for (int pass = 0; pass < (extra > 0.0 ? 2 : 1); ++pass) {
+                if (pass == 1)
+                    painter->translate(extra, extra);
+                if (m_pixels.size() == 1)
+                    painter->drawPoint(m_pixels[0]);
+                else
+                    painter->drawPolyline(m_pixels);
+                if (pass == 1)
+                    painter->translate(-extra, -extra);
             }
-            // In short pieces: a wide pen strokes a polyline as one outline polygon, and a
-            // long, self-overlapping outline rasterises in time quadratic in its length.
-            const int n = static_cast<int>(m_pixels.size());
-            for (int from = 0; from < n - 1; from += kPiece)
-                painter->drawPolyline(m_pixels.constData() + from, std::min(kPiece + 1, n - from));
         }
         painter->restore();
     }
@@ -186,7 +195,10 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     QChart *defaultChart = chart();
     setChart(c);
     delete defaultChart;
-    setRenderHint(QPainter::Antialiasing, true);
+    // Not antialiased: the grid, the ticks and the axis lines are horizontal and vertical, and
+    // antialiased they cost as much to draw as every trace together; the trace layer turns
+    // antialiasing on for the traces.
+    setRenderHint(QPainter::Antialiasing, false);
     setMouseTracking(true);
     setFocusPolicy(Qt::ClickFocus);
     setMinimumSize(200, 140);

@@ -2,8 +2,71 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace riasmc::ui {
+
+namespace {
+
+/// The smallest and largest finite value of v[0..n) and the first index of each (what a
+/// sample-by-sample scan with strict comparisons finds); false if none is finite. Two passes:
+/// the extremes four lanes at a time, then the first index holding each.
+bool spanMinMax(const float *v, std::size_t n, std::size_t &iMin, float &vMin, std::size_t &iMax,
+                float &vMax)
+{
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    float lo = inf, hi = -inf;
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    if (n >= 8) {
+        const __m128 absMask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+        const __m128 largest = _mm_set1_ps(std::numeric_limits<float>::max());
+        const __m128 pinf = _mm_set1_ps(inf), ninf = _mm_set1_ps(-inf);
+        __m128 l = pinf, h = ninf;
+        for (; i + 4 <= n; i += 4) {
+            const __m128 x = _mm_loadu_ps(v + i);
+            // NaN and +-inf are left out: they stand in as the neutral values.
+            const __m128 finite = _mm_cmple_ps(_mm_and_ps(x, absMask), largest);
+            l = _mm_min_ps(l, _mm_or_ps(_mm_and_ps(finite, x), _mm_andnot_ps(finite, pinf)));
+            h = _mm_max_ps(h, _mm_or_ps(_mm_and_ps(finite, x), _mm_andnot_ps(finite, ninf)));
+        }
+        alignas(16) float ls[4], hs[4];
+        _mm_store_ps(ls, l);
+        _mm_store_ps(hs, h);
+        for (int k = 0; k < 4; ++k) {
+            lo = ls[k] < lo ? ls[k] : lo;
+            hi = hs[k] > hi ? hs[k] : hi;
+        }
+    }
+#endif
+    for (; i < n; ++i) {
+        const float x = v[i];
+        if (std::isfinite(x)) {
+            lo = x < lo ? x : lo;
+            hi = x > hi ? x : hi;
+        }
+    }
+    if (!(lo < inf))
+        return false; // no finite value
+    // A finite value equal to the extreme (+0 and -0 are equal, as in the comparisons).
+    std::size_t a = 0;
+    while (!(v[a] == lo))
+        ++a;
+    std::size_t b = 0;
+    while (!(v[b] == hi))
+        ++b;
+    iMin = a;
+    vMin = v[a];
+    iMax = b;
+    vMax = v[b];
+    return true;
+}
+
+} // namespace
 
 SeriesStore::SeriesStore(std::size_t capacity, std::size_t historyBuckets)
     : m_capacity(std::max<std::size_t>(1, capacity)), m_t(m_capacity, 0.0),
@@ -204,29 +267,17 @@ bool SeriesStore::minMax(int channel, std::size_t lo, std::size_t hi, std::size_
         } else { // part of a block: a straight scan of the column, then one take()
             const std::uint64_t stop = std::min(blockEnd, end);
             const float *column = m_values.data() + static_cast<std::size_t>(channel) * m_capacity;
-            std::size_t p = physical(static_cast<std::size_t>(s - first));
-            bool found = false;
-            float partMin = 0.0f, partMax = 0.0f;
-            std::uint64_t sLo = s, sHi = s;
-            for (std::uint64_t q = s; q < stop; ++q) {
-                const float v = column[p];
-                if (std::isfinite(v)) {
-                    if (!found || v < partMin) {
-                        partMin = v;
-                        sLo = q;
-                    }
-                    if (!found || v > partMax) {
-                        partMax = v;
-                        sHi = q;
-                    }
-                    found = true;
-                }
-                if (++p == m_capacity)
-                    p = 0;
+            // At most two contiguous pieces of the ring (it may wrap inside the range).
+            while (s < stop) {
+                const std::size_t p = physical(static_cast<std::size_t>(s - first));
+                const std::size_t n =
+                    static_cast<std::size_t>(std::min<std::uint64_t>(stop - s, m_capacity - p));
+                std::size_t a = 0, b = 0;
+                float partMin = 0.0f, partMax = 0.0f;
+                if (spanMinMax(column + p, n, a, partMin, b, partMax))
+                    take(index(s + a), partMin, index(s + b), partMax);
+                s += n;
             }
-            if (found)
-                take(index(sLo), partMin, index(sHi), partMax);
-            s = stop;
         }
     }
     return any;

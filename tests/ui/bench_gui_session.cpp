@@ -113,6 +113,7 @@ private slots:
 
         std::mt19937 rng(1);
         std::vector<double> allMs, recentMs, allCpuMs, recentCpuMs;
+        std::vector<double> allReplotMs, recentReplotMs, allPaintMs, recentPaintMs; // CPU
         double appendS = 0.0;
         QElapsedTimer clock, total;
         total.start();
@@ -127,12 +128,16 @@ private slots:
             clock.start();
             const double cpu0 = threadCpuMs();
             d.replot();
+            const double cpuReplot = threadCpuMs();
             QCoreApplication::processEvents();
             d.repaint();
-            const double ms = clock.nsecsElapsed() * 1e-6, cpuMs = threadCpuMs() - cpu0;
+            const double ms = clock.nsecsElapsed() * 1e-6, cpu1 = threadCpuMs();
+            const double cpuMs = cpu1 - cpu0;
             const bool all = d.window() == Dashboard::Window::All;
             (all ? allMs : recentMs).push_back(ms);
             (all ? allCpuMs : recentCpuMs).push_back(cpuMs);
+            (all ? allReplotMs : recentReplotMs).push_back(cpuReplot - cpu0);
+            (all ? allPaintMs : recentPaintMs).push_back(cpu1 - cpuReplot);
         }
         const double totalS = total.nsecsElapsed() * 1e-9;
         const long rss = statusKb("VmRSS:"), hwm = statusKb("VmHWM:");
@@ -158,8 +163,12 @@ private slots:
         };
         row("window \"all\", wall", allMs);
         row("window \"all\", CPU of the GUI thread", allCpuMs);
+        row("  of which replot (decimation)", allReplotMs);
+        row("  of which paint", allPaintMs);
         row("window 60 s (last hour), wall", recentMs);
         row("window 60 s (last hour), CPU", recentCpuMs);
+        row("  of which replot (decimation)", recentReplotMs);
+        row("  of which paint", recentPaintMs);
         const double worst = std::max(percentile(allMs, 0.95), percentile(recentMs, 0.95));
         const double worstCpu = std::max(percentile(allCpuMs, 0.95), percentile(recentCpuMs, 0.95));
         std::printf("  target: <= 16 ms per frame; frame p95 %.2f ms wall (%s), %.2f ms CPU (%s)\n",

@@ -7,6 +7,7 @@
 #include "ui/series_store.h"
 
 #include <QtTest>
+#include <limits>
 #include <random>
 
 using namespace riasmc;
@@ -79,6 +80,12 @@ private slots:
             Sample s = sampleAt(k);
             s.u = noise(rng);
             s.e = k % 777 == 0 ? kNaN : noise(rng);
+            // Ties (the first index counts), both zeros and infinities (never an extreme).
+            const double q = std::round(noise(rng) * 4.0) / 4.0;
+            s.y = k % 501 == 7        ? std::numeric_limits<double>::infinity()
+                  : k % 499 == 3      ? -std::numeric_limits<double>::infinity()
+                  : q == 0.0 && k % 2 ? -0.0
+                                      : q;
             store.append(s);
         }
         std::uniform_int_distribution<std::size_t> pick(0, store.size());
@@ -86,7 +93,7 @@ private slots:
             std::size_t lo = pick(rng), hi = pick(rng);
             if (lo > hi)
                 std::swap(lo, hi);
-            for (int c : {int(SeriesStore::U), int(SeriesStore::E)}) {
+            for (int c : {int(SeriesStore::U), int(SeriesStore::E), int(SeriesStore::Y)}) {
                 std::size_t iMin = 0, iMax = 0, jMin = hi, jMax = hi;
                 float vMin = 0, vMax = 0, wMin = 0, wMax = 0;
                 const bool any = store.minMax(c, lo, hi, iMin, vMin, iMax, vMax);
@@ -109,6 +116,8 @@ private slots:
                     QCOMPARE(iMax, jMax);
                     QCOMPARE(vMin, wMin);
                     QCOMPARE(vMax, wMax);
+                    QCOMPARE(std::signbit(vMin), std::signbit(wMin));
+                    QCOMPARE(std::signbit(vMax), std::signbit(wMax));
                 }
             }
         }
