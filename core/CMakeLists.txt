@@ -25,6 +25,9 @@ add_library(riasmc_core STATIC
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)
+# {fmt}: the shortest round-trip digits of the CSV writer (Dragonbox).
+find_package(fmt REQUIRED)
+target_link_libraries(riasmc_core PRIVATE fmt::fmt)
 find_package(Threads REQUIRED)
 target_link_libraries(riasmc_core PUBLIC Threads::Threads)
 

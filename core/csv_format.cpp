@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <fmt/format.h>
 #include <limits>
 
 namespace riasmc {
@@ -125,23 +126,90 @@ void csvRowValues(const Sample &s, const CsvLayout &l, double *out)
 
 namespace {
 
-/// The shortest round-trip text of v (as std::to_chars), with a short path for integral values
-/// below 1e15: their digits, unless the exponent form is shorter (to_chars picks the shorter of
-/// the fixed and exponent forms, the fixed one on a tie: 100000 is "1e+05", 10000 "10000").
+constexpr char kPairs[] = "00010203040506070809101112131415161718192021222324"
+                          "25262728293031323334353637383940414243444546474849"
+                          "50515253545556575859606162636465666768697071727374"
+                          "75767778798081828384858687888990919293949596979899";
+
+/// Decimal digits of n > 0.
+int digitCount(std::uint64_t n)
+{
+    static constexpr std::uint64_t kPow10[] = {1ull,
+                                               10ull,
+                                               100ull,
+                                               1000ull,
+                                               10000ull,
+                                               100000ull,
+                                               1000000ull,
+                                               10000000ull,
+                                               100000000ull,
+                                               1000000000ull,
+                                               10000000000ull,
+                                               100000000000ull,
+                                               1000000000000ull,
+                                               10000000000000ull,
+                                               100000000000000ull,
+                                               1000000000000000ull,
+                                               10000000000000000ull,
+                                               100000000000000000ull,
+                                               1000000000000000000ull,
+                                               10000000000000000000ull};
+    const int bits = 64 - __builtin_clzll(n | 1);
+    const int guess = (bits * 1233) >> 12; // floor(log10(2^bits)), at most one too small
+    return guess + (n >= kPow10[guess] ? 1 : 0);
+}
+
+/// The count digits of n at d[0..count), two at a time from the end.
+void writeDigits(char *d, std::uint64_t n, int count)
+{
+    char *q = d + count;
+    while (n >= 100) {
+        const std::uint64_t rest = n / 100;
+        q -= 2;
+        std::memcpy(q, kPairs + 2 * (n - 100 * rest), 2);
+        n = rest;
+    }
+    if (n >= 10) {
+        q -= 2;
+        std::memcpy(q, kPairs + 2 * n, 2);
+    } else {
+        *--q = static_cast<char>('0' + n);
+    }
+}
+
+/// The shortest round-trip text of v, exactly as std::to_chars(first, last, v) writes it: the
+/// shortest digits that read back to v (the nearest such on a tie), in the shorter of the fixed
+/// and the exponent form (the fixed one when both are as long: 100000 is "1e+05", 10000
+/// "10000"). The digits come from the Dragonbox algorithm of {fmt} (several times faster than
+/// the library's to_chars); a fixed form without a fraction (an integral value from 1e15 on,
+/// which to_chars prints exactly, not as its shortest digits) is left to to_chars. Integral
+/// values below 1e15 take a short path of their own. p must have kTextRoom bytes of room (the
+/// digits are moved in fixed-size blocks); the text is at most 24 characters.
+constexpr std::size_t kTextRoom = 48;
 char *shortestNumber(char *p, double v)
 {
-    if (std::isnan(v)) {
-        std::memcpy(p, "nan", 3);
-        return p + 3;
-    }
-    if (std::isinf(v)) {
+    if (!std::isfinite(v)) {
+        if (std::isnan(v)) {
+            std::memcpy(p, "nan", 3);
+            return p + 3;
+        }
         if (v < 0)
             *p++ = '-';
         std::memcpy(p, "inf", 3);
         return p + 3;
     }
-    if (v != 0.0 && std::abs(v) < 1e15 && v == std::trunc(v)) {
+    const double magnitude = std::abs(v);
+    if (magnitude < 1e15 && static_cast<double>(static_cast<long long>(v)) == v) {
         const long long n = static_cast<long long>(v);
+        if (n == 0) {
+            if (std::signbit(v)) { // "-0"
+                p[0] = '-';
+                p[1] = '0';
+                return p + 2;
+            }
+            *p = '0';
+            return p + 1;
+        }
         char *const end = std::to_chars(p, p + 24, n).ptr;
         const int digits = static_cast<int>(end - p) - (n < 0 ? 1 : 0);
         int zeros = 0;
@@ -153,14 +221,56 @@ char *shortestNumber(char *p, double v)
         if (digits <= exponentForm)
             return end;
     }
-    return std::to_chars(p, p + 32, v).ptr;
+    const auto decimal = fmt::detail::dragonbox::to_decimal(magnitude);
+    std::uint64_t significand = decimal.significand;
+    int exponent = decimal.exponent; // |v| = significand 10^exponent
+    while (significand % 10 == 0) {  // (Dragonbox removes them already)
+        significand /= 10;
+        ++exponent;
+    }
+    const int n = digitCount(significand); // 1..17
+    const int x = exponent + n - 1;        // the exponent form's exponent
+    const int ax = x < 0 ? -x : x;
+    const int exponentLength = n + (n > 1 ? 1 : 0) + 2 + (ax >= 100 ? 3 : 2);
+    const int fixedLength = exponent >= 0 ? n + exponent : n + exponent > 0 ? n + 1 : 2 - exponent;
+    if (fixedLength <= exponentLength && exponent >= 0)
+        return std::to_chars(p, p + 32, v).ptr;
+    char d[kTextRoom]; // the digits, then room for the fixed-size moves
+    writeDigits(d, significand, n);
+    if (std::signbit(v))
+        *p++ = '-';
+    if (fixedLength <= exponentLength) {
+        const int whole = n + exponent; // digits before the point (exponent < 0)
+        if (whole > 0) {                // ddd.ddd
+            std::memcpy(p, d, 16);
+            p[whole] = '.';
+            std::memcpy(p + whole + 1, d + whole, 16);
+            return p + n + 1;
+        }
+        std::memcpy(p, "0.000", 5); // 0.000ddd: at most 3 zeros (else the exponent form)
+        std::memcpy(p + 2 - whole, d, 24);
+        return p + 2 - whole + n;
+    }
+    p[0] = d[0];
+    p[1] = '.';
+    std::memcpy(p + 2, d + 1, 16);
+    p += n > 1 ? n + 1 : 1;
+    *p++ = 'e';
+    *p++ = x < 0 ? '-' : '+';
+    if (ax >= 100) {
+        *p++ = static_cast<char>('0' + ax / 100);
+        std::memcpy(p, kPairs + 2 * (ax % 100), 2);
+    } else {
+        std::memcpy(p, kPairs + 2 * ax, 2);
+    }
+    return p + 2;
 }
 
 } // namespace
 
 void appendNumber(std::string &out, double v)
 {
-    char buf[40];
+    char buf[kTextRoom];
     out.append(buf, shortestNumber(buf, v));
 }
 
@@ -189,7 +299,7 @@ char *CsvRowWriter::number(char *p, Column &c, double v, const Column *alt)
                              : alt && alt->bits == bits             ? alt
                                                                     : nullptr;
         if (same) {
-            std::memcpy(c.text, same->text, sizeof c.text);
+            std::memcpy(c.text, same->text, kNumberCopy);
             c.length = same->length;
         } else {
             c.length = static_cast<unsigned char>(shortestNumber(c.text, v) - c.text);
@@ -201,6 +311,7 @@ char *CsvRowWriter::number(char *p, Column &c, double v, const Column *alt)
     // A fixed-size copy (no call for a variable length): a number's text is at most 24
     // characters, and every number has kNumberRoom bytes of the row's room (maxRowLength).
     static_assert(kNumberCopy <= sizeof c.text && kNumberCopy + 1 <= kNumberRoom);
+    static_assert(sizeof c.text >= kTextRoom);
     std::memcpy(p, c.text, kNumberCopy);
     return p + c.length;
 }

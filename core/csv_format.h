@@ -58,7 +58,7 @@ private:
         std::uint64_t bits = 0;
         bool valid = false;
         unsigned char length = 0;
-        char text[40] = {};
+        char text[48] = {}; ///< room for shortestNumber()'s fixed-size moves
     };
     /// ",text" of v at p; alt: an earlier column of the row whose text v may share.
     char *number(char *p, Column &column, double v, const Column *alt = nullptr);

@@ -100,6 +100,52 @@ private slots:
         }
     }
 
+    void numbersOfEveryMagnitudeAreToCharsText()
+    {
+        // The digits come from Dragonbox, not from to_chars: every magnitude and both forms
+        // (random bit patterns cover every exponent, subnormals included), values with 1 to 17
+        // significant digits, and the integral values from 1e15 on, which to_chars prints
+        // exactly in the fixed form (2^53 + 2 is "9007199254740994", not its shortest digits).
+        std::vector<double> values;
+        std::mt19937_64 rng(11);
+        for (int i = 0; i < 400000; ++i) {
+            const std::uint64_t bits = rng();
+            double v;
+            std::memcpy(&v, &bits, sizeof v);
+            values.push_back(v);
+        }
+        std::normal_distribution<double> normal;
+        for (int e = -330; e <= 310; ++e)
+            for (int i = 0; i < 40; ++i) {
+                const double v = normal(rng) * std::pow(10.0, e);
+                values.push_back(v);
+                for (int digits : {1, 2, 5, 9, 15, 16})
+                    values.push_back(QString::number(v, 'g', digits).toDouble());
+            }
+        for (double base = 1e15; base < 1e24; base *= 10)
+            for (double m :
+                 {1.0, 1.5, 2.0, 9.007199254740993, 1.2345678901234567, 9.999999999999999})
+                for (double d : {-2.0, -1.0, 0.0, 1.0, 2.0, 4096.0}) {
+                    values.push_back(m * base + d);
+                    values.push_back(-(m * base + d));
+                }
+        for (int k = 0; k < 64; ++k)
+            values.push_back(std::ldexp(1.0, 53 + k) + 2.0 * k);
+        long checked = 0;
+        for (double v : values) {
+            std::string got;
+            appendNumber(got, v);
+            const std::string want = referenceNumber(v);
+            if (got != want)
+                QFAIL(qPrintable(
+                    QStringLiteral("%1: got %2, to_chars %3")
+                        .arg(v, 0, 'g', 17)
+                        .arg(QString::fromStdString(got), QString::fromStdString(want))));
+            ++checked;
+        }
+        QVERIFY(checked > 500000);
+    }
+
     void rowsAreTheReferenceWhateverRepeats()
     {
         Sample s;
