@@ -386,8 +386,22 @@ void Dashboard::liveRange(double &t0, double &t1) const
         t0 = std::min(t0, o.store->firstTime());
         t1 = std::max(t1, o.store->lastTime());
     }
-    if (!(t1 > t0))
+    if (!(t1 > t0)) {
         t1 = t0 + 1.0;
+        return;
+    }
+    // The end moves in steps of at least 4 pixels too (a 1-2-5 number of time units, so that
+    // the step itself changes rarely as the run grows): a new time range re-lays out every
+    // chart's axis, and most frames of a long run add less than a pixel to "all".
+    const double px = m_plots.isEmpty() ? 0.0 : m_plots.first()->chart()->plotArea().width();
+    if (px > 16) {
+        const double raw = 4.0 * (t1 - t0) / px;
+        const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+        const double f = raw / mag;
+        const double step = (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0) * mag;
+        if (step > 0 && std::isfinite(step))
+            t1 = t0 + std::ceil((t1 - t0) / step - 1e-9) * step;
+    }
 }
 
 void Dashboard::replot()

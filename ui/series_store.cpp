@@ -52,13 +52,21 @@ bool spanMinMax(const float *v, std::size_t n, std::size_t &iMin, float &vMin, s
     }
     if (!(lo < inf))
         return false; // no finite value
-    // A finite value equal to the extreme (+0 and -0 are equal, as in the comparisons).
-    std::size_t a = 0;
-    while (!(v[a] == lo))
-        ++a;
-    std::size_t b = 0;
-    while (!(v[b] == hi))
-        ++b;
+    // The first value equal to the extreme (+0 and -0 are equal, as in the comparisons; a
+    // NaN never is): there is one.
+    const auto first = [v, n](float target) {
+        std::size_t j = 0;
+#if defined(__SSE2__)
+        const __m128 t = _mm_set1_ps(target);
+        for (; j + 4 <= n; j += 4)
+            if (const int mask = _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(v + j), t)))
+                return j + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(mask)));
+#endif
+        while (!(v[j] == target))
+            ++j;
+        return j;
+    };
+    const std::size_t a = first(lo), b = first(hi);
     iMin = a;
     vMin = v[a];
     iMax = b;
