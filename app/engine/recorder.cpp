@@ -147,6 +147,7 @@ Recorder::~Recorder()
     m_stop.store(true);
     if (m_thread.joinable())
         m_thread.join();
+    stopSyncThread();
     if (m_fd >= 0)
         ::close(m_fd);
     if (m_eventsFd >= 0)
@@ -252,7 +253,40 @@ bool Recorder::open(std::string *error)
 
 void Recorder::start()
 {
+    m_syncThread = std::thread([this] { syncMain(); });
     m_thread = std::thread([this] { threadMain(); });
+}
+
+void Recorder::syncMain()
+{
+    for (;;) {
+        bool events = false;
+        {
+            std::unique_lock<std::mutex> lock(m_syncMutex);
+            m_syncWake.wait(lock, [this] { return m_syncWanted || m_syncStop; });
+            if (!m_syncWanted)
+                return; // stopped, nothing asked
+            m_syncWanted = false;
+            events = m_syncEvents;
+            m_syncEvents = false;
+        }
+        if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
+            fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
+        if (events && m_eventsFd >= 0)
+            ::fdatasync(m_eventsFd);
+    }
+}
+
+void Recorder::stopSyncThread()
+{
+    if (!m_syncThread.joinable())
+        return;
+    {
+        std::lock_guard<std::mutex> lock(m_syncMutex);
+        m_syncStop = true;
+    }
+    m_syncWake.notify_one();
+    m_syncThread.join();
 }
 
 std::vector<std::vector<std::string>> Recorder::diffParams(const EngineEvent &event)
@@ -384,7 +418,15 @@ void Recorder::writeOut(bool sync)
             m_eventsFailed = true;
     }
     m_eventBuffer.clear();
-    if (sync) {
+    if (sync && m_syncThread.joinable()) { // the sync thread waits for the disk, not this one
+        {
+            std::lock_guard<std::mutex> lock(m_syncMutex);
+            m_syncWanted = true;
+            m_syncEvents = m_syncEvents || m_eventsUnsynced;
+        }
+        m_syncWake.notify_one();
+        m_eventsUnsynced = false;
+    } else if (sync) {
         if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
             fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
         if (m_eventsFd >= 0 && m_eventsUnsynced) // nothing new: no need to wait for the disk
@@ -419,6 +461,7 @@ bool Recorder::finish(std::string *error)
     m_stop.store(true, std::memory_order_release);
     if (m_thread.joinable())
         m_thread.join();
+    stopSyncThread(); // after its last request: the final sync below is done here
     while (drain())
         writeOut(false);
     writeOut(true);

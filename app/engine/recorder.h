@@ -5,7 +5,8 @@
 //
 // Crash safety: both files are written as NAME.part, handed to the kernel at least every
 // 100 ms (so a killed process loses at most that much), fdatasync'ed about once a second
-// (so a power cut loses at most about a second), and renamed to NAME when the run closes.
+// (so a power cut loses at most about a second; by a sync thread of the recorder's own, so
+// that the writing never waits for the disk), and renamed to NAME when the run closes.
 // A NAME.part that already exists was left by a run that crashed: it is kept, reported,
 // and never overwritten (open() refuses). Nor is anything at NAME (or NAME.events.csv)
 // that is not a regular file: a directory, a device node, a FIFO, a socket or a symbolic
@@ -23,8 +24,10 @@
 #include "core/spsc_ring.h"
 
 #include <atomic>
+#include <condition_variable>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <sys/types.h>
 #include <thread>
@@ -92,6 +95,10 @@ public:
 
 private:
     void threadMain();
+    /// The sync thread: fdatasync when the recorder thread asks (about once a second), so
+    /// that the writing never waits for the disk.
+    void syncMain();
+    void stopSyncThread();
     bool drain();
     void writeOut(bool sync);
     /// Writes size bytes of data (lines complete lines) to fd at the end of what is there; on
@@ -114,6 +121,10 @@ private:
     std::size_t m_rowsUsed = 0;
     std::string m_eventBuffer;
     std::thread m_thread;
+    std::thread m_syncThread;
+    std::mutex m_syncMutex; ///< guards the three requests below
+    std::condition_variable m_syncWake;
+    bool m_syncWanted = false, m_syncEvents = false, m_syncStop = false;
     std::atomic<bool> m_stop{false};
     std::atomic<std::uint64_t> m_rowsWritten{0}, m_unrecorded{0}, m_eventRows{0};
     std::uint64_t m_bufferRows = 0;
