@@ -214,16 +214,8 @@ void SeriesStore::appendRow(double t, const double *in)
         BlockStat &b = block(seq, c);
         if (seq % kBlock == 0)
             b = BlockStat{};
-        if (!std::isfinite(v))
-            continue;
-        if (b.sMin == ~0ull || v < b.vMin) {
-            b.vMin = v;
-            b.sMin = seq;
-        }
-        if (b.sMax == ~0ull || v > b.vMax) {
-            b.vMax = v;
-            b.sMax = seq;
-        }
+        if (std::isfinite(v))
+            b.add(seq, v);
     }
     ++m_appended;
 }

@@ -19,6 +19,8 @@ class SimDevice final : public dev::Device
 public:
     SimDevice();
     ~SimDevice() override;
+    /// The description before configuration (generic units; simulatesPlant).
+    static dev::DeviceInfo describe();
     dev::DeviceInfo info() const override;
     dev::DeviceStats stats() const override;
     /// The plant (configured only).
@@ -37,8 +39,5 @@ private:
     std::unique_ptr<Plant> m_plant;
     std::uint64_t m_reads = 0, m_writes = 0;
 };
-
-/// The description before configuration (generic units; simulatesPlant).
-dev::DeviceInfo simDescription();
 
 } // namespace riasmc::sim
