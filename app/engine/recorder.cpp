@@ -325,26 +325,22 @@ bool Recorder::drain()
     const bool failed = m_failed.load(std::memory_order_relaxed);
     char *const rows = m_rows.get();
     const std::size_t rowMax = m_writer.maxRowLength();
-    for (;;) {
-        std::size_t taken = 0;
-        if (failed || !rows) {
-            taken = m_samples.consume([](const Sample &) {});
-            m_unrecorded.fetch_add(taken, std::memory_order_relaxed);
-            any = any || taken > 0;
-            break; // once: the producer may go on filling the ring
-        } else {
-            if (m_rowsUsed >= kBatch)
-                break;
-            // Rows that surely fit before the batch is full (at least one: the buffer has
-            // room for one row beyond kBatch).
-            const std::size_t room = (kBatch - m_rowsUsed) / rowMax + 1;
-            char *p = rows + m_rowsUsed;
-            taken = m_samples.consume([&](const Sample &s) { p = m_writer.write(p, s); }, room);
-            m_rowsUsed = static_cast<std::size_t>(p - rows);
-            m_bufferRows += taken;
-        }
+    if (failed || !rows) { // once: the producer may go on filling the ring
+        const std::size_t taken = m_samples.consume([](const Sample &) {});
+        m_unrecorded.fetch_add(taken, std::memory_order_relaxed);
+        any = taken > 0;
+    }
+    while (!failed && rows && m_rowsUsed < kBatch) {
+        // Rows that surely fit before the batch is full (at least one: the buffer has room
+        // for one row beyond kBatch).
+        const std::size_t room = (kBatch - m_rowsUsed) / rowMax + 1;
+        char *p = rows + m_rowsUsed;
+        const std::size_t taken =
+            m_samples.consume([&](const Sample &s) { p = m_writer.write(p, s); }, room);
         if (taken == 0)
             break;
+        m_rowsUsed = static_cast<std::size_t>(p - rows);
+        m_bufferRows += taken;
         any = true;
     }
     if (m_eventChannel) {
