@@ -439,8 +439,11 @@ bool RunController::open(const RunConfig &config, const SessionOptions &options)
     m_session.reset();
     QString error;
     bool refused = false;
+    SessionOptions so = options;
+    if (so.samplesOnLoopThread)
+        so.loopThreadSink = [this](const Sample &s) { take(s); };
     try {
-        m_session = RunSession::create(config, options, &error);
+        m_session = RunSession::create(config, so, &error);
     } catch (const ConfigError &e) { // invalid input: nothing ran
         error = e.message;
         refused = true;

@@ -147,6 +147,7 @@ Recorder::~Recorder()
     m_stop.store(true);
     if (m_thread.joinable())
         m_thread.join();
+    stopSyncThread();
     if (m_fd >= 0)
         ::close(m_fd);
     if (m_eventsFd >= 0)
@@ -252,7 +253,40 @@ bool Recorder::open(std::string *error)
 
 void Recorder::start()
 {
+    m_syncThread = std::thread([this] { syncMain(); });
     m_thread = std::thread([this] { threadMain(); });
+}
+
+void Recorder::syncMain()
+{
+    for (;;) {
+        bool events = false;
+        {
+            std::unique_lock<std::mutex> lock(m_syncMutex);
+            m_syncWake.wait(lock, [this] { return m_syncWanted || m_syncStop; });
+            if (!m_syncWanted)
+                return; // stopped, nothing asked
+            m_syncWanted = false;
+            events = m_syncEvents;
+            m_syncEvents = false;
+        }
+        if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
+            fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
+        if (events && m_eventsFd >= 0)
+            ::fdatasync(m_eventsFd);
+    }
+}
+
+void Recorder::stopSyncThread()
+{
+    if (!m_syncThread.joinable())
+        return;
+    {
+        std::lock_guard<std::mutex> lock(m_syncMutex);
+        m_syncStop = true;
+    }
+    m_syncWake.notify_one();
+    m_syncThread.join();
 }
 
 std::vector<std::vector<std::string>> Recorder::diffParams(const EngineEvent &event)
@@ -285,18 +319,28 @@ std::string Recorder::eventLines(const EngineEvent &ev) const
 bool Recorder::drain()
 {
     bool any = false;
-    Sample s;
     // Bounded: in an unpaced run the ring never empties, and the buffer must still go out
-    // to the file (every 1 MB), not grow with the run.
+    // to the file (every 1 MB), not grow with the run. The rows are formatted from the ring's
+    // slots in place, a batch at a time (no copy of each sample, one release per batch).
     const bool failed = m_failed.load(std::memory_order_relaxed);
-    while (m_rowsUsed < kBatch && m_samples.pop(s)) {
-        if (failed || !m_rows) {
-            m_unrecorded.fetch_add(1, std::memory_order_relaxed);
-        } else {
-            m_rowsUsed = static_cast<std::size_t>(m_writer.write(m_rows.get() + m_rowsUsed, s) -
-                                                  m_rows.get());
-            ++m_bufferRows;
-        }
+    char *const rows = m_rows.get();
+    const std::size_t rowMax = m_writer.maxRowLength();
+    if (failed || !rows) { // once: the producer may go on filling the ring
+        const std::size_t taken = m_samples.consume([](const Sample &) {});
+        m_unrecorded.fetch_add(taken, std::memory_order_relaxed);
+        any = taken > 0;
+    }
+    while (!failed && rows && m_rowsUsed < kBatch) {
+        // Rows that surely fit before the batch is full (at least one: the buffer has room
+        // for one row beyond kBatch).
+        const std::size_t room = (kBatch - m_rowsUsed) / rowMax + 1;
+        char *p = rows + m_rowsUsed;
+        const std::size_t taken =
+            m_samples.consume([&](const Sample &s) { p = m_writer.write(p, s); }, room);
+        if (taken == 0)
+            break;
+        m_rowsUsed = static_cast<std::size_t>(p - rows);
+        m_bufferRows += taken;
         any = true;
     }
     if (m_eventChannel) {
@@ -370,7 +414,15 @@ void Recorder::writeOut(bool sync)
             m_eventsFailed = true;
     }
     m_eventBuffer.clear();
-    if (sync) {
+    if (sync && m_syncThread.joinable()) { // the sync thread waits for the disk, not this one
+        {
+            std::lock_guard<std::mutex> lock(m_syncMutex);
+            m_syncWanted = true;
+            m_syncEvents = m_syncEvents || m_eventsUnsynced;
+        }
+        m_syncWake.notify_one();
+        m_eventsUnsynced = false;
+    } else if (sync) {
         if (m_fd >= 0 && !m_failed.load(std::memory_order_relaxed) && ::fdatasync(m_fd) != 0)
             fail("cannot write the record " + partPath() + ": " + std::strerror(errno));
         if (m_eventsFd >= 0 && m_eventsUnsynced) // nothing new: no need to wait for the disk
@@ -405,6 +457,7 @@ bool Recorder::finish(std::string *error)
     m_stop.store(true, std::memory_order_release);
     if (m_thread.joinable())
         m_thread.join();
+    stopSyncThread(); // after its last request: the final sync below is done here
     while (drain())
         writeOut(false);
     writeOut(true);

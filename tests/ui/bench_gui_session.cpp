@@ -53,6 +53,7 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(&d));
 
         std::vector<double> allMs, recentMs, allCpuMs, recentCpuMs;
+        std::vector<double> allReplotMs, recentReplotMs, allPaintMs, recentPaintMs; // CPU
         double appendS = 0.0;
         QElapsedTimer clock, total;
         total.start();
@@ -66,12 +67,16 @@ private slots:
             clock.start();
             const double cpu0 = threadCpuMs();
             d.replot();
+            const double cpuReplot = threadCpuMs();
             QCoreApplication::processEvents();
             d.repaint();
-            const double ms = clock.nsecsElapsed() * 1e-6, cpuMs = threadCpuMs() - cpu0;
+            const double ms = clock.nsecsElapsed() * 1e-6, cpu1 = threadCpuMs();
+            const double cpuMs = cpu1 - cpu0;
             const bool all = d.window() == Dashboard::Window::All;
             (all ? allMs : recentMs).push_back(ms);
             (all ? allCpuMs : recentCpuMs).push_back(cpuMs);
+            (all ? allReplotMs : recentReplotMs).push_back(cpuReplot - cpu0);
+            (all ? allPaintMs : recentPaintMs).push_back(cpu1 - cpuReplot);
         }
         const double totalS = total.nsecsElapsed() * 1e-9;
         const long rss = test::procStatusKb("VmRSS:"), hwm = test::procStatusKb("VmHWM:");
@@ -97,8 +102,12 @@ private slots:
         };
         row("window \"all\", wall", allMs);
         row("window \"all\", CPU of the GUI thread", allCpuMs);
+        row("  of which replot (decimation)", allReplotMs);
+        row("  of which paint", allPaintMs);
         row("window 60 s (last hour), wall", recentMs);
         row("window 60 s (last hour), CPU", recentCpuMs);
+        row("  of which replot (decimation)", recentReplotMs);
+        row("  of which paint", recentPaintMs);
         const double worst =
             std::max(test::percentile(allMs, 0.95), test::percentile(recentMs, 0.95));
         const double worstCpu =
