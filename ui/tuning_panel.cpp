@@ -3,6 +3,7 @@
 #include "app/run_config.h"
 #include "app/runner.h"
 #include "app/tune_space.h"
+#include "core/plant_factory.h"
 #include "ui/apply_history.h"
 #include "ui/named_widget.h"
 #include "ui/series_store.h"
@@ -84,6 +85,35 @@ void setInSpace(QJsonObject &json, const QString &key, const QJsonValue &value)
 
 /// The built-in presets that can be tuning scenarios: simulated ones (a tuner evaluation
 /// runs the simulated plant), the SMA rig's first.
+/// How the dashboard shows a scenario's signals: the output's scale and unit (metres in mm),
+/// and the input's unit, each with a leading space (empty for a dimensionless plant).
+struct DisplayedUnits
+{
+    double outputScale = 1.0;
+    QString output, input;
+};
+
+DisplayedUnits displayedUnits(const QString &scenario)
+{
+    DisplayedUnits d;
+    try {
+        const std::unique_ptr<Plant> plant =
+            makePlant(app::buildRunConfig(app::loadPreset(scenario)).plant);
+        auto suffix = [](const char *unit) {
+            const QString u = QString::fromUtf8(unit);
+            return u.isEmpty() ? QString() : QLatin1Char(' ') + u;
+        };
+        d.output = suffix(plant->outputUnit());
+        d.input = suffix(plant->inputUnit());
+        if (d.output == QLatin1String(" m")) {
+            d.outputScale = 1000.0;
+            d.output = QStringLiteral(" mm");
+        }
+    } catch (const std::exception &) {
+    }
+    return d;
+}
+
 QStringList scenarioPresets()
 {
     QStringList sma, other;
@@ -811,11 +841,16 @@ void TuningPanel::selectRow(int i)
     }
     QStringList scores;
     for (std::size_t k = 0;
-         k < r.scores.size() && k < static_cast<std::size_t>(s.scenarioNames.size()); ++k)
-        scores << tr("%1: RMSE %2, TV(u) %3/s")
-                      .arg(s.scenarioNames[static_cast<int>(k)])
-                      .arg(num(r.scores[k].rmse))
-                      .arg(num(r.scores[k].tvPerS));
+         k < r.scores.size() && k < static_cast<std::size_t>(s.scenarioNames.size()); ++k) {
+        const QString name = s.scenarioNames[static_cast<int>(k)];
+        const DisplayedUnits units = displayedUnits(name);
+        scores << tr("%1: RMSE %2%3, TV(u) %4%5/s")
+                      .arg(name)
+                      .arg(num(r.scores[k].rmse * units.outputScale))
+                      .arg(units.output)
+                      .arg(num(r.scores[k].tvPerS))
+                      .arg(units.input);
+    }
     m_details->setText(tr("<b>Evaluation %1</b> (generation %2): accuracy %3, smoothness %4%5<br>"
                           "%6<br>%7")
                            .arg(r.id + 1)

@@ -21,6 +21,7 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScatterSeries>
 #include <QScrollArea>
 #include <QSpinBox>
@@ -161,6 +162,13 @@ private slots:
                  qPrintable(panel->detailsText()));
         QVERIFY(panel->detailsText().contains(QLatin1String("epsilon")));
         QVERIFY(panel->detailsText().contains(QLatin1String("sma-load-200g: RMSE")));
+        // In the units the dashboard shows (mm and A/s), not the metres the tuner scores in.
+        const QRegularExpression units(
+            QStringLiteral("RMSE ([0-9.e+-]+) mm, TV\\(u\\) [0-9.e+-]+ A/s"));
+        const QRegularExpressionMatch m = units.match(panel->detailsText());
+        QVERIFY2(m.hasMatch(), qPrintable(panel->detailsText()));
+        const double rmseMm = m.captured(1).toDouble();
+        QVERIFY2(rmseMm > 0.01 && rmseMm < 100.0, qPrintable(m.captured(1)));
         if (panel->selectedRow() != pick) {
             QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 2, 60000);
             QCOMPARE(w->dashboard()->overlayCount(), 2);
