@@ -409,7 +409,8 @@ void Dashboard::replot()
     if (!m_paused)
         liveRange(m_t0, m_t1);
     for (PlotView *p : m_plots)
-        p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom);
+        p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom, m_paused ? &m_store : nullptr,
+                   m_pausedAt);
     if (!m_paused) // also with the cursor resting on a plot: the data under it changes
         updateReadout();
 }
@@ -433,6 +434,7 @@ void Dashboard::setPaused(bool paused)
     if (m_paused == paused)
         return;
     m_paused = paused;
+    m_pausedAt = m_store.lastTime();
     m_userValueZoom = false;
     if (m_pauseButton->isChecked() != paused)
         m_pauseButton->setChecked(paused);

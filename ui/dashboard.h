@@ -141,6 +141,7 @@ private:
     bool m_paused = false;
     bool m_userValueZoom = false; ///< paused and zoomed: keep the value axes
     double m_t0 = 0.0, m_t1 = 10.0;
+    double m_pausedAt = 0.0; ///< paused: the live store's last time when the pause began
     double m_cursorT;
 };
 

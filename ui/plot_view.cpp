@@ -378,7 +378,8 @@ void PlotView::fitValueAxis(QValueAxis *axis, double lo, double hi)
     setNiceRange(axis, lo, hi, 5);
 }
 
-void PlotView::refresh(double t0, double t1, bool autoValue)
+void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *frozenStore,
+                       double frozenEnd)
 {
     if (!(t1 > t0))
         t1 = t0 + 1.0;
@@ -397,6 +398,16 @@ void PlotView::refresh(double t0, double t1, bool autoValue)
             continue;
         if (tr.store != edgesOf) {
             bucketEdges(*tr.store, t0, t1, width, m_edges);
+            if (tr.store == frozenStore) {
+                // The last sample shown is the last one at or before frozenEnd.
+                std::size_t cut = tr.store->lowerBound(frozenEnd);
+                if (cut < tr.store->size() && tr.store->time(cut) <= frozenEnd)
+                    ++cut;
+                while (!m_edges.empty() && m_edges.back() > cut)
+                    m_edges.pop_back();
+                if (!m_edges.empty() && m_edges.back() < cut)
+                    m_edges.push_back(cut);
+            }
             edgesOf = tr.store;
         }
         double &a = tr.right ? rLo : lo;

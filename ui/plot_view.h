@@ -71,7 +71,10 @@ public:
     void setLimits(double lo, double hi);
 
     /// Decimates every trace to the plot width over [t0, t1]; autoValue fits the value axes.
-    void refresh(double t0, double t1, bool autoValue);
+    /// Traces of frozenStore show its samples up to frozenEnd only (a paused view: the
+    /// samples that came in since the pause stay out, whatever the time range).
+    void refresh(double t0, double t1, bool autoValue, const SeriesStore *frozenStore = nullptr,
+                 double frozenEnd = 0.0);
     void setMarkers(const QList<PlotMarker> *markers) { m_markers = markers; }
     /// A vertical cursor line at t (NaN: none).
     void setCursorTime(double t);
