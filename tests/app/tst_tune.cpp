@@ -592,9 +592,24 @@ void TestTune::tunedRiasmcMeetsTheTargetOnUnseenVariations()
         QVERIFY(tr <= 0.1); // the worst unseen TV(u) too
         worstMet = worstMet && rr <= 1.1;
     }
+    // What the worst case comes from (docs/sma-results.md): over the same unseen seeds with
+    // the load, h and noise at their nominal values, the pick meets the whole target; the
+    // heavy, fast-cooling wire (load and h high) is what costs it.
+    std::vector<Variation> seedsOnly = unseen;
+    for (Variation &v : seedsOnly)
+        v.load = v.convection = v.noise = 1.0;
+    const TuneRow seeds = runner.evaluatePreset(tuned, seedsOnly, 2);
+    QVERIFY2(seeds.feasible, qPrintable(seeds.note));
+    for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+        qInfo("%s, unseen seeds alone: worst RMSE %.3f of the paper's, TV(u) %.3f",
+              qPrintable(s.scenarioNames[static_cast<int>(i)]), seeds.scores[i].rmse / refs.rmse[i],
+              seeds.scores[i].tvPerS / refs.tvPerS[i]);
+        QVERIFY(seeds.scores[i].rmse <= 1.1 * refs.rmse[i]);
+        QVERIFY(seeds.scores[i].tvPerS <= 0.1 * refs.tvPerS[i]);
+    }
     QEXPECT_FAIL("",
                  "the worst unseen variation's RMSE exceeds 1.1 times the paper's nominal one "
-                 "(docs/sma-results.md)",
+                 "(docs/sma-results.md: a heavy, fast-cooling wire)",
                  Continue);
     QVERIFY(worstMet);
 }
