@@ -889,7 +889,7 @@ QJsonObject bestPreset(const TuneRunner &runner, const TuneRow &row)
     p.insert(QStringLiteral("description"),
              QStringLiteral("%1 tuned by riasmc-tuner tune (evaluation %2 of %3, pick %4) on %5")
                  .arg(s.space.controller)
-                 .arg(row.id + 1)
+                 .arg(row.id) // as in the report and evaluations.csv
                  .arg(s.budget)
                  .arg(s.pick, s.scenarioNames.join(QStringLiteral(" + "))));
     return p;

@@ -521,7 +521,9 @@ void TestTune::boundsRankAndPick()
                                          "--max-smoothness",
                                          "0.1",
                                          "--report",
-                                         dir.filePath("r")};
+                                         dir.filePath("r"),
+                                         "--out",
+                                         dir.filePath("best.json")};
     const test::ProcessResult r = tuner(args);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
@@ -539,6 +541,13 @@ void TestTune::boundsRankAndPick()
     QVERIFY2(got[static_cast<std::size_t>(pick)].smoothness <= 0.1,
              qPrintable(QString::number(got[static_cast<std::size_t>(pick)].smoothness)));
     QVERIFY(report.contains(QStringLiteral("## Pick (knee): evaluation %1").arg(pick)));
+    // The preset names the pick by the same number as the report and evaluations.csv's id.
+    const QString description = QJsonDocument::fromJson(readAll(dir.filePath("best.json")))
+                                    .object()
+                                    .value(QStringLiteral("description"))
+                                    .toString();
+    QVERIFY2(description.contains(QStringLiteral("(evaluation %1 of 32,").arg(pick)),
+             qPrintable(description));
 }
 
 // The target, on the shipped tuned-riasmc (the pick of the tune command in
