@@ -57,19 +57,6 @@ bool hasSetpoints(const QJsonObject &preset)
     return !type.isEmpty() && type != QLatin1String("constant");
 }
 
-/// The preset of scenario s for the paper's online settings.
-QJsonObject paperOnline(const QJsonObject &preset)
-{
-    QJsonObject p = preset;
-    if (controllerFamily(
-            valueAt(p, QStringLiteral("controller.type")).toString(QStringLiteral("riasmc"))) ==
-        QLatin1String("riasmc")) {
-        applyOverride(p, QStringLiteral("controller.type=riasmc"));
-        applyOverride(p, QStringLiteral("controller.weights=online"));
-    }
-    return p;
-}
-
 /// One run of one (candidate, scenario, variation).
 struct Job
 {
@@ -86,6 +73,16 @@ struct JobResult
 };
 
 } // namespace
+
+QJsonObject paperOnline(const QJsonObject &preset)
+{
+    // Whatever controller the scenario names (`tune --set controller.type=flc` tunes the FLC):
+    // the objectives of every controller are relative to the same reference, the paper's.
+    QJsonObject p = preset;
+    applyOverride(p, QStringLiteral("controller.type=riasmc"));
+    applyOverride(p, QStringLiteral("controller.weights=online"));
+    return p;
+}
 
 // ---------------------------------------------------------------------------------------
 // Settings
@@ -926,6 +923,17 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         online.push_back(paperOnline(p));
         fixedPresets.push_back(p);
     }
+    // What the scenarios' own controller is called in the report and the plot.
+    QString presetsLabel = QStringLiteral("the presets' controller");
+    try {
+        const RunConfig c = buildRunConfig(s.scenarios.front());
+        if (controllerFamily(c.controllerType) == QLatin1String("riasmc"))
+            presetsLabel = QStringLiteral("paper, %1 weights").arg(c.weights);
+        else
+            presetsLabel = QStringLiteral("the presets' %1, untuned").arg(c.controllerType);
+    } catch (const ConfigError &) {
+        // refused: its runs say why
+    }
     TuneRow paperOn = runner.evaluatePreset(online, searchVars, jobs);
     TuneRow paperFixed = runner.evaluatePreset(fixedPresets, searchVars, jobs);
     TuneRow paperUnseen = runner.evaluatePreset(online, unseen, jobs);
@@ -977,10 +985,10 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
                  .arg(s.scenarioNames[i], g6(refs.rmse[static_cast<std::size_t>(i)] * 1e3),
                       g6(refs.tvPerS[static_cast<std::size_t>(i)]));
     r += QStringLiteral("\nIn the search's variations (%1): paper online accuracy %2, smoothness "
-                        "%3; paper fixed weights (the presets' controller) %4, %5.\n\n")
+                        "%3; %4 (the presets' controller) %5, %6.\n\n")
              .arg(s.quantile >= 1.0 ? QStringLiteral("worst case") : QStringLiteral("quantile"),
-                  g6(paperOn.accuracy), g6(paperOn.smoothness), g6(paperFixed.accuracy),
-                  g6(paperFixed.smoothness));
+                  g6(paperOn.accuracy), g6(paperOn.smoothness), presetsLabel,
+                  g6(paperFixed.accuracy), g6(paperFixed.smoothness));
     bool met = false;
     if (pick < 0) {
         r += QStringLiteral("## Pick\n\nNo feasible candidate.\n");
@@ -1059,7 +1067,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             return false;
         std::vector<MarkedPoint> marks{
             {QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
-            {QStringLiteral("paper, fixed weights"), paperFixed.accuracy, paperFixed.smoothness}};
+            {presetsLabel, paperFixed.accuracy, paperFixed.smoothness}};
         if (!renderPareto(rows, marks, pick,
                           QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error,
                           s.bounds))

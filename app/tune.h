@@ -93,6 +93,10 @@ struct Variation
     /// The overrides on a preset's plant section.
     QStringList overrides(const QJsonObject &preset) const;
 };
+
+/// A scenario's preset with the paper's online settings, the objectives' reference for every
+/// controller: controller.type riasmc with online weights, the rest of the preset as it is.
+QJsonObject paperOnline(const QJsonObject &preset);
 /// The search's variations (stream 0: variation 0 is the nominal plant) or the re-scoring's
 /// (stream 1).
 std::vector<Variation> variations(const TuneSettings &settings, int stream, int count);

@@ -71,6 +71,7 @@ private slots:
     void otherMethods();
     void boundsRankAndPick();
     void tunedRiasmcMeetsTheTargetOnUnseenVariations();
+    void referencesAreThePapersForEveryController();
     void shardsMergeToTheSameRows_data();
     void shardsMergeToTheSameRows();
     void interruptKeepsTheReport();
@@ -601,6 +602,20 @@ void TestTune::tunedRiasmcMeetsTheTargetOnUnseenVariations()
         QVERIFY(tr <= 0.1); // the worst unseen TV(u) too
         worstMet = worstMet && rr <= 1.1;
     }
+    // Against the paper's online settings on the same unseen variations (the worst of each
+    // against the worst of each): within 10 % on every scenario.
+    std::vector<QJsonObject> paper;
+    for (const QJsonObject &p : s.scenarios)
+        paper.push_back(paperOnline(p));
+    const TuneRow paperUnseen = runner.evaluatePreset(paper, unseen, 2);
+    QCOMPARE(paperUnseen.scores.size(), s.scenarios.size()); // (it does not settle: no matter)
+    for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+        QVERIFY(std::isfinite(paperUnseen.scores[i].rmse));
+        const double likeForLike = r.scores[i].rmse / paperUnseen.scores[i].rmse;
+        qInfo("%s: worst unseen RMSE %.3f of the paper's worst on the same variations",
+              qPrintable(s.scenarioNames[static_cast<int>(i)]), likeForLike);
+        QVERIFY(likeForLike <= 1.1);
+    }
     // What the worst case comes from (docs/sma-results.md): over the same unseen seeds with
     // the load, h and noise at their nominal values, the pick meets the whole target; the
     // heavy, fast-cooling wire (load and h high) is what costs it.
@@ -621,6 +636,37 @@ void TestTune::tunedRiasmcMeetsTheTargetOnUnseenVariations()
                  "(docs/sma-results.md: a heavy, fast-cooling wire)",
                  Continue);
     QVERIFY(worstMet);
+}
+
+// `tune --set controller.type=flc` tunes the FLC against the same reference as the RIASMC,
+// the paper's online settings, not against the untuned FLC.
+void TestTune::referencesAreThePapersForEveryController()
+{
+    auto refsFor = [](const QString &type) {
+        TuneSettings s;
+        for (const char *name : {"sma-load-200g", "sma-setpoint-500g"}) {
+            s.scenarioNames << QLatin1String(name);
+            QJsonObject p = loadPreset(QLatin1String(name));
+            applyOverride(p, QStringLiteral("scenario.duration_s=12"));
+            applyOverride(p, QStringLiteral("controller.type=") + type);
+            s.scenarios.push_back(p);
+        }
+        s.space = defaultSpace(controllerFamily(type));
+        TuneRunner runner(s);
+        return runner.references();
+    };
+    const References paper = refsFor(QStringLiteral("riasmc"));
+    for (const QString &type :
+         {QStringLiteral("flc"), QStringLiteral("pid"), QStringLiteral("riasmc-fixed")}) {
+        const References r = refsFor(type);
+        for (std::size_t i = 0; i < paper.rmse.size(); ++i) {
+            QVERIFY2(r.rmse[i] == paper.rmse[i],
+                     qPrintable(type + QStringLiteral(": %1 against the paper's %2")
+                                           .arg(r.rmse[i])
+                                           .arg(paper.rmse[i])));
+            QCOMPARE(r.tvPerS[i], paper.tvPerS[i]);
+        }
+    }
 }
 
 void TestTune::shardsMergeToTheSameRows_data()
