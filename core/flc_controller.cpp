@@ -1,7 +1,5 @@
 #include "core/flc_controller.h"
 
-#include "core/sample.h"
-
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -99,7 +97,7 @@ std::optional<std::string> validateFlcParams(const FlcParams &p)
     return std::nullopt;
 }
 
-FlcController::FlcController(const FlcParams &params) : TabledController(flcParamTable(), params)
+FlcController::FlcController(const FlcParams &params) : BaselineController(flcParamTable(), params)
 {
     if (auto err = validateFlcParams(m_params))
         throw std::invalid_argument(*err);
@@ -163,7 +161,6 @@ void FlcController::configureGains()
 
 void FlcController::reset()
 {
-    m_started = false;
     m_branch = SmaBranch{true, 1.0};
     m_temperature = m_params.nominal.initialTemperature;
     m_xi = smaBranchXi(m_branch, m_temps, m_temperature, nullptr);
@@ -174,10 +171,7 @@ void FlcController::reset()
     m_alpha = 0.0;
     m_beta = 0.0;
     m_fallback = false;
-    m_current = 0.0;
-    m_y = 0.0;
-    m_yRef = 0.0;
-    m_yRefNext = 0.0;
+    resetRecord(0.0);
 }
 
 void FlcController::evaluateModel(double velocity, double acceleration, double *alpha, double *beta)
@@ -232,28 +226,26 @@ double FlcController::step(double y, double yRefNext)
 {
     const double ts = m_params.nominal.samplePeriod;
     if (!std::isfinite(y))
-        y = m_started ? m_z[0] : 0.0; // a lost sample: carry on with the prediction
+        y = started() ? m_z[0] : 0.0; // a lost sample: carry on with the prediction
     if (!std::isfinite(yRefNext))
-        yRefNext = m_started ? m_yRefNext : y;
+        yRefNext = started() ? lastTarget() : y;
 
-    if (!m_started) {
-        m_started = true;
+    if (beginStep(yRefNext)) {
         m_z[0] = y;
         m_z[1] = m_z[2] = 0.0;
         m_ref[0] = y;
         m_ref[1] = m_ref[2] = 0.0;
-        m_yRef = yRefNext;
     } else {
         // Predict with what was applied over the last sample.
-        propagateTemperature(m_current);
-        const double va = m_alpha + m_beta * m_current * m_current;
+        const double applied = lastInput();
+        propagateTemperature(applied);
+        const double va = m_alpha + m_beta * applied * applied;
         double next[3];
         for (int i = 0; i < 3; ++i)
             next[i] = m_phi[i][0] * m_z[0] + m_phi[i][1] * m_z[1] + m_phi[i][2] * m_z[2] +
                       m_gamma[i] * va;
         for (int i = 0; i < 3; ++i)
             m_z[i] = next[i];
-        m_yRef = m_yRefNext;
     }
     // Correct with the measurement.
     const double innovation = y - m_z[0];
@@ -326,29 +318,18 @@ double FlcController::step(double y, double yRefNext)
         uHat = (v - alpha) / std::max(beta, m_betaMin);
     }
     if (!std::isfinite(uHat))
-        uHat = m_current * m_current; // cannot happen with finite inputs; hold if it does
+        uHat = lastInput() * lastInput(); // cannot happen with finite inputs; hold if it does
     uHat = std::clamp(uHat, uHatMin, uHatMax);
     const double current = std::sqrt(uHat);
 
     m_alpha = alpha;
     m_beta = beta;
-    m_current = current;
-    m_y = y;
-    m_yRefNext = yRefNext;
-    return current;
+    return endStep(y, yRefNext, current);
 }
 
-void FlcController::fillSample(Sample &sample) const
+double FlcController::limitApplied(double applied) const
 {
-    sample.y = m_y;
-    sample.yRef = m_yRef;
-    sample.u = m_current;
-}
-
-void FlcController::overrideLastInput(double applied)
-{
-    if (std::isfinite(applied))
-        m_current = std::clamp(applied, 0.0, m_params.nominal.maxCurrent);
+    return std::clamp(applied, 0.0, m_params.nominal.maxCurrent);
 }
 
 } // namespace riasmc

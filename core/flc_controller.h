@@ -63,7 +63,7 @@
 // Threading: construct/reset off the loop or at a cycle boundary; step(), fillSample(),
 // overrideLastInput() are real-time safe (no allocation, no locks, no I/O).
 
-#include "core/controller.h"
+#include "core/baseline_controller.h"
 #include "core/sma_plant.h"
 
 #include <optional>
@@ -92,7 +92,7 @@ const ParamTableOf<FlcParams> &flcParamTable();
 /// model, the table's rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validateFlcParams(const FlcParams &params);
 
-class FlcController : public TabledController<FlcParams>
+class FlcController : public BaselineController<FlcParams>
 {
 public:
     /// Throws std::invalid_argument (validateFlcParams message) on bad params. Not RT safe.
@@ -103,10 +103,8 @@ public:
     double step(double y, double yRefNext) override;
     /// Real-time safe.
     void reset() override;
-    /// Fills y, yRef (y*(k)) and u; the RIASMC estimator fields stay NaN. Real-time safe.
-    void fillSample(Sample &sample) const override;
-    /// Real-time safe: the observer is driven by this value from the next step on.
-    void overrideLastInput(double applied) override;
+    // overrideLastInput() (BaselineController): the observer is driven by the applied
+    // current from the next step on.
 
     /// Monitoring (real-time safe): observer temperature, martensite fraction, beta, z^.
     double observedTemperature() const { return m_temperature; }
@@ -120,6 +118,8 @@ public:
 protected:
     /// New poles recompute the gains; the observer's state carries over (real-time safe).
     void paramsApplied() override { configureGains(); }
+    /// An applied current within [0, nominal.maxCurrent].
+    double limitApplied(double applied) const override;
 
 private:
     void configureGains(); ///< the law's and the observer's gains from the poles (RT safe)
@@ -136,8 +136,7 @@ private:
     double m_gain[3] = {}; // current-form observer gain K
     double m_betaMin = 0.0;
 
-    // State.
-    bool m_started = false;
+    // State (the last step's y, y*, I: BaselineController).
     double m_temperature = 0.0;
     double m_xi = 1.0;
     SmaBranch m_branch;
@@ -145,8 +144,6 @@ private:
     double m_ref[3] = {};
     double m_alpha = 0.0, m_beta = 0.0;
     bool m_fallback = false;
-    double m_current = 0.0; // last applied I
-    double m_y = 0.0, m_yRef = 0.0, m_yRefNext = 0.0;
 };
 
 } // namespace riasmc

@@ -1,7 +1,5 @@
 #include "core/pid_controller.h"
 
-#include "core/sample.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -78,7 +76,7 @@ std::optional<std::string> validatePidParams(const PidParams &p)
     return std::nullopt;
 }
 
-PidController::PidController(const PidParams &params) : TabledController(pidParamTable(), params)
+PidController::PidController(const PidParams &params) : BaselineController(pidParamTable(), params)
 {
     if (auto err = validatePidParams(m_params))
         throw std::invalid_argument(*err);
@@ -87,31 +85,26 @@ PidController::PidController(const PidParams &params) : TabledController(pidPara
 
 void PidController::reset()
 {
-    m_started = false;
     m_integral = 0.0;
     m_derivative = 0.0;
-    m_lastY = 0.0;
     m_lastError = 0.0;
     m_lastUnclamped = m_params.bias;
-    m_lastApplied = m_params.bias;
-    m_yRef = m_yRefNext = 0.0;
+    resetRecord(m_params.bias);
 }
 
 double PidController::step(double y, double yRefNext)
 {
     const PidParams &p = m_params;
     if (!std::isfinite(y) || !std::isfinite(yRefNext))
-        return m_lastApplied; // nothing sensible to compute from: hold
+        return lastInput(); // nothing sensible to compute from: hold
     const double ts = p.samplePeriod;
-    if (!m_started) {
-        m_started = true;
-        m_lastY = y;
-        m_yRef = yRefNext;
-    } else {
+    const bool first = beginStep(yRefNext);
+    const double yPrev = first ? y : lastY();
+    if (!first) {
         // Integral update for the previous step, with the input that was really applied.
         if (p.trackingTime > 0.0) {
             m_integral +=
-                p.ki * ts * m_lastError + ts / p.trackingTime * (m_lastApplied - m_lastUnclamped);
+                p.ki * ts * m_lastError + ts / p.trackingTime * (lastInput() - m_lastUnclamped);
         } else {
             const bool inside = m_lastUnclamped >= p.uMin && m_lastUnclamped <= p.uMax;
             const bool unwinding = (m_lastUnclamped > p.uMax && m_lastError < 0.0) ||
@@ -119,33 +112,16 @@ double PidController::step(double y, double yRefNext)
             if (inside || unwinding)
                 m_integral += p.ki * ts * m_lastError;
         }
-        m_yRef = m_yRefNext;
     }
     const double error = yRefNext - y;
     const double tf = p.derivativeTau;
-    m_derivative = tf / (tf + ts) * m_derivative - p.kd / (tf + ts) * (y - m_lastY);
+    m_derivative = tf / (tf + ts) * m_derivative - p.kd / (tf + ts) * (y - yPrev);
     const double unclamped = p.bias + p.kp * error + m_integral + m_derivative;
     const double u = std::clamp(unclamped, p.uMin, p.uMax);
 
-    m_lastY = y;
     m_lastError = error;
     m_lastUnclamped = unclamped;
-    m_lastApplied = u;
-    m_yRefNext = yRefNext;
-    return u;
-}
-
-void PidController::fillSample(Sample &sample) const
-{
-    sample.y = m_lastY;
-    sample.yRef = m_yRef;
-    sample.u = m_lastApplied;
-}
-
-void PidController::overrideLastInput(double applied)
-{
-    if (std::isfinite(applied))
-        m_lastApplied = applied;
+    return endStep(y, yRefNext, u);
 }
 
 } // namespace riasmc

@@ -17,7 +17,7 @@
 // Threading: construct/reset off the loop or at a cycle boundary; step(), fillSample(),
 // overrideLastInput() are real-time safe (no allocation, no locks, no I/O).
 
-#include "core/controller.h"
+#include "core/baseline_controller.h"
 
 #include <optional>
 #include <string>
@@ -47,7 +47,7 @@ const ParamTableOf<PidParams> &pidParamTable();
 /// rows, then the checks across them. Not real-time safe.
 std::optional<std::string> validatePidParams(const PidParams &params);
 
-class PidController : public TabledController<PidParams>
+class PidController : public BaselineController<PidParams>
 {
 public:
     /// Throws std::invalid_argument (validatePidParams message) on bad params. Not RT safe.
@@ -58,10 +58,6 @@ public:
     double step(double y, double yRefNext) override;
     /// Real-time safe.
     void reset() override;
-    /// Fills y, yRef (y*(k)) and u; the RIASMC estimator fields stay NaN. Real-time safe.
-    void fillSample(Sample &sample) const override;
-    /// Real-time safe.
-    void overrideLastInput(double applied) override;
 
     // Live parameters (TabledController): the new gains act from the next step, the
     // integral carries over (a bumpless change).
@@ -70,14 +66,10 @@ public:
     double integral() const { return m_integral; }
 
 private:
-    bool m_started = false;
     double m_integral = 0.0;
     double m_derivative = 0.0;
-    double m_lastY = 0.0;
     double m_lastError = 0.0;
     double m_lastUnclamped = 0.0;
-    double m_lastApplied = 0.0;
-    double m_yRef = 0.0, m_yRefNext = 0.0;
 };
 
 } // namespace riasmc
