@@ -72,6 +72,17 @@ ParamSpec &ParamSpec::range(double l, double h, bool lOpen, bool hOpen)
     return *this;
 }
 
+std::string ParamSpec::shortName() const
+{
+    return symbol.empty() ? key.substr(key.rfind('.') + 1) : symbol;
+}
+
+ParamSpec &ParamSpec::symbolText(std::string text)
+{
+    symbol = std::move(text);
+    return *this;
+}
+
 ParamSpec &ParamSpec::infinite()
 {
     allowInfinite = true;

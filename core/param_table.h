@@ -82,8 +82,9 @@ enum ParamMode : unsigned
 
 struct ParamSpec
 {
-    std::string key;   ///< under "controller.": "epsilon", "pid.kp"
-    std::string label; ///< the editor's label: "ε (gain)"
+    std::string key;    ///< under "controller.": "epsilon", "pid.kp"
+    std::string label;  ///< the editor's label: "ε (gain)"
+    std::string symbol; ///< short name for the plots' markers: "ε" (empty: from the key)
     ParamKind kind = ParamKind::Number;
     /// The range of the number (of each element of a list): lo < / <= v < / <= hi.
     double lo = -1e308, hi = 1e308;
@@ -104,6 +105,7 @@ struct ParamSpec
     ParamSpec &infinite();
     ParamSpec &elements(int minCount, int maxCount);
     ParamSpec &inUnit(std::string unit);
+    ParamSpec &symbolText(std::string symbol);
     ParamSpec &helpText(std::string help);
     ParamSpec &validText(std::string valid);
     ParamSpec &usedIn(unsigned modes, std::string whyNot);
@@ -115,6 +117,8 @@ struct ParamSpec
     std::optional<ParamError> check(const double *values, int n) const;
     /// The value as text: "1.5", "[1, -0.8]", "fixed", "-inf".
     std::string text(const double *values, int n) const;
+    /// The short name: symbol, or the key's last part ("pid.kp": "kp") when it has none.
+    std::string shortName() const;
 };
 
 /// One controller type's table, as every generic consumer sees it.

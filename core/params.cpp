@@ -92,14 +92,17 @@ ParamTableOf<RiasmcParams> *buildRiasmcTable()
         .validText("an integer in 1.." + orders)
         .helpText("model order nb; a change resets the controller");
     t->number("epsilon", "ε (gain)", &P::epsilon)
+        .symbolText("ε")
         .range(0.0, 2.0, true, false)
         .validText("0 < epsilon <= 2 (Lemma 1)")
         .helpText("adaptation gain ε, 0 < ε ≤ 2 (Lemma 1)");
     t->number("chi_bar", "χ̄ (threshold)", &P::chiBar)
+        .symbolText("χ̄")
         .range(1.0, inf, true, false)
         .validText("a finite number > 1")
         .helpText("compensation threshold χ̄ > 1 (eq. 21)");
     t->polynomial("gamma", "Γ", &P::gamma)
+        .symbolText("Γ")
         .asPolynomial()
         .range(-inf, inf)
         .validText("finite coefficients")
@@ -107,14 +110,17 @@ ParamTableOf<RiasmcParams> *buildRiasmcTable()
         .usedIn(kModeOnline, "Γ is not used with fixed weights: it only shapes the online "
                              "(Diophantine) weights. Choose online weights to use it.");
     t->polynomial("theta0", "θ̂(0)", &P::theta0)
+        .symbolText("θ̂(0)")
         .range(-inf, inf)
         .validText("finite values [b1..bnb, a1..ana]")
         .helpText("initial estimate θ̂(0) = b1..bnb, a1..ana (takes effect at the next reset)");
     t->number("sigma0", "σ̂(0)", &P::sigma0)
+        .symbolText("σ̂(0)")
         .range(0.0, inf)
         .validText("a finite number >= 0")
         .helpText("initial bound estimate σ̂(0) ≥ 0 (takes effect at the next reset)");
     t->number("r0", "r(0)", &P::r0)
+        .symbolText("r(0)")
         .range(0.0, inf, true, false)
         .validText("a finite number > 0")
         .helpText("initial normaliser r(0) > 0 (takes effect at the next reset)");
@@ -124,6 +130,7 @@ ParamTableOf<RiasmcParams> *buildRiasmcTable()
                   "(Section VI-C)");
     const int maxP = kMaxWeights - 1;
     t->polynomial("p_fixed", "fixed P̂", &P::pFixed)
+        .symbolText("P̂")
         .elements(1, maxP)
         .range(-inf, inf)
         .validText("1 to " + std::to_string(maxP) + " finite coefficients [p0, p1, ..]")
@@ -131,6 +138,7 @@ ParamTableOf<RiasmcParams> *buildRiasmcTable()
         .usedIn(kModeFixed, "P̂ and Q̂′ are not used with online weights: they are solved "
                             "from Γ each cycle. Choose fixed weights to set them.");
     t->polynomial("q_fixed", "fixed Q̂′", &P::qFixed)
+        .symbolText("Q̂′")
         .elements(1, maxP - 1)
         .range(-inf, inf)
         .validText("1 to " + std::to_string(maxP - 1) + " finite coefficients of Q' [q'0, ..]")

@@ -21,26 +21,16 @@ QString fmt(double v, int digits)
     return std::isfinite(v) ? QString::number(v, 'g', digits) : QStringLiteral("–");
 }
 
-/// "controller.epsilon" -> "ε" for the plot markers.
-QString shortKey(const std::string &key)
+/// "controller.epsilon" -> "ε" for the plot markers: the table row's short name.
+QString shortKey(const ParamTable *table, const std::string &key)
 {
-    static const QList<QPair<QString, QString>> names = {
-        {QStringLiteral("controller.epsilon"), QStringLiteral("ε")},
-        {QStringLiteral("controller.chi_bar"), QStringLiteral("χ̄")},
-        {QStringLiteral("controller.gamma"), QStringLiteral("Γ")},
-        {QStringLiteral("controller.theta0"), QStringLiteral("θ̂(0)")},
-        {QStringLiteral("controller.sigma0"), QStringLiteral("σ̂(0)")},
-        {QStringLiteral("controller.r0"), QStringLiteral("r(0)")},
-        {QStringLiteral("controller.p_fixed"), QStringLiteral("P̂")},
-        {QStringLiteral("controller.q_fixed"), QStringLiteral("Q̂′")},
-        {QStringLiteral("controller.u_min"), QStringLiteral("u_min")},
-        {QStringLiteral("controller.u_max"), QStringLiteral("u_max")},
-        {QStringLiteral("controller.type"), QStringLiteral("weights")}};
-    const QString k = QString::fromStdString(key);
-    for (const auto &[full, symbol] : names)
-        if (full == k)
-            return symbol;
-    return k.section(QLatin1Char('.'), -1);
+    const std::string prefix = "controller.";
+    const std::string rowKey =
+        key.compare(0, prefix.size(), prefix) == 0 ? key.substr(prefix.size()) : key;
+    const int row = table ? table->find(rowKey) : -1;
+    if (row >= 0)
+        return QString::fromStdString(table->spec(row).shortName());
+    return QString::fromStdString(key).section(QLatin1Char('.'), -1);
 }
 
 } // namespace
@@ -61,7 +51,7 @@ EventView describeEvent(const EngineEvent &ev)
         const auto changes = Recorder::diffParams(ev);
         QStringList keys, details;
         for (const auto &c : changes) {
-            keys << shortKey(c[0]);
+            keys << shortKey(ev.table, c[0]);
             details << QString::fromStdString(c[0] + " " + c[1] + " → " + c[2]);
         }
         const bool applied = ev.kind == EngineEvent::Kind::ParamsApplied;

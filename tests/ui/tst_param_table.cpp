@@ -7,7 +7,9 @@
 #include "app/engine/recorder.h"
 #include "app/param_json.h"
 #include "app/run_config.h"
+#include "core/pid_controller.h"
 #include "core/riasmc_controller.h"
+#include "ui/files_tab.h"
 #include "ui/param_editor.h"
 
 #include "../engine/engine_test_util.h"
@@ -60,6 +62,7 @@ std::unique_ptr<ParamTableOf<ExerciseParams>> exerciseTable(bool withExtra)
         t->number("extra", "extra", &P::extra)
             .range(0.0, 1.0)
             .inUnit("V")
+            .symbolText("ξ")
             .helpText("the exercise's new parameter");
     return t;
 }
@@ -173,6 +176,8 @@ private slots:
                 QCOMPARE(QString::fromStdString(changes[0][0]), QStringLiteral("controller.extra"));
                 QCOMPARE(QString::fromStdString(changes[0][1]), QStringLiteral("0.25"));
                 QCOMPARE(QString::fromStdString(changes[0][2]), QStringLiteral("0.5"));
+                // The plots' marker names the row by its symbol.
+                QCOMPARE(ui::describeEvent(e).label, QStringLiteral("ξ applied"));
                 appliedLogged = true;
             }
             if (e.kind == EngineEvent::Kind::ParamsRefused)
@@ -181,6 +186,26 @@ private slots:
         }
         QVERIFY(appliedLogged);
         QVERIFY(refusedLogged);
+    }
+
+    void markersNameTheRowsBySymbol()
+    {
+        // The RIASMC's rows by their symbols, the PID's (no symbols) by the key's last part.
+        EngineEvent e;
+        e.kind = EngineEvent::Kind::ParamsApplied;
+        e.table = &riasmcParamTable();
+        RiasmcParams p;
+        e.before = riasmcParamTable().values(p);
+        p.epsilon = 1.0;
+        p.qFixed = Poly{0.02};
+        e.after = riasmcParamTable().values(p);
+        QCOMPARE(ui::describeEvent(e).label, QStringLiteral("ε, Q̂′ applied"));
+        e.table = &pidParamTable();
+        PidParams pid;
+        e.before = pidParamTable().values(pid);
+        pid.kp = 20.0;
+        e.after = pidParamTable().values(pid);
+        QCOMPARE(ui::describeEvent(e).label, QStringLiteral("kp applied"));
     }
 
     void addedRowIsInTheEditorsForm()
