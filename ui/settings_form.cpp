@@ -96,6 +96,22 @@ private:
     }
 };
 
+/// A typed spin box (TypedSpinBox, TypedDoubleSpinBox) of a number setting: the range, the
+/// value (an integer or a real number, whichever the setting holds) and the unit as suffix.
+template <class Box, class T>
+Box *numberField(const SettingSpec &spec, const SettingValue &value, T lo, T hi)
+{
+    auto *box = new Box;
+    box->setRange(lo, hi);
+    if (const long long *i = std::get_if<long long>(&value))
+        box->setValue(static_cast<T>(*i));
+    else if (const double *d = std::get_if<double>(&value))
+        box->setValue(static_cast<T>(*d));
+    if (!spec.unit.empty())
+        box->setSuffix(QLatin1Char(' ') + q(spec.unit));
+    return box;
+}
+
 } // namespace
 
 SettingsForm::SettingsForm(const QString &objectPrefix, QWidget *parent)
@@ -122,27 +138,15 @@ QWidget *SettingsForm::makeField(const SettingSpec &spec, const SettingValue &va
         return c;
     }
     case SettingSpec::Type::Int: {
-        auto *s = new TypedSpinBox;
-        s->setRange(spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
-                    spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
-        if (const long long *v = std::get_if<long long>(&value))
-            s->setValue(static_cast<int>(*v));
-        else if (const double *d = std::get_if<double>(&value))
-            s->setValue(static_cast<int>(*d));
-        if (!spec.unit.empty())
-            s->setSuffix(QLatin1Char(' ') + q(spec.unit));
+        auto *s = numberField<TypedSpinBox>(
+            spec, value, spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
+            spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
         connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &SettingsForm::edited);
         return s;
     }
     case SettingSpec::Type::Double: {
-        auto *s = new TypedDoubleSpinBox;
-        s->setRange(spec.hasRange ? spec.min : -1e12, spec.hasRange ? spec.max : 1e12);
-        if (const double *v = std::get_if<double>(&value))
-            s->setValue(*v);
-        else if (const long long *i = std::get_if<long long>(&value))
-            s->setValue(static_cast<double>(*i));
-        if (!spec.unit.empty())
-            s->setSuffix(QLatin1Char(' ') + q(spec.unit));
+        auto *s = numberField<TypedDoubleSpinBox>(spec, value, spec.hasRange ? spec.min : -1e12,
+                                                  spec.hasRange ? spec.max : 1e12);
         connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &SettingsForm::edited);
         return s;
     }
