@@ -3,6 +3,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QPixmap>
+#include <iterator>
 
 namespace riasmc::ui {
 
@@ -22,12 +23,8 @@ QPixmap drawIcon(int size)
     // Reference: a step, dashed orange.
     QPen ref(QColor(0xff, 0x9f, 0x1c), 3.0, Qt::DashLine, Qt::FlatCap);
     p.setPen(ref);
-    QPainterPath step;
-    step.moveTo(8, 46);
-    step.lineTo(20, 46);
-    step.lineTo(20, 22);
-    step.lineTo(56, 22);
-    p.drawPath(step);
+    const QPointF step[] = {{8, 46}, {20, 46}, {20, 22}, {56, 22}};
+    p.drawPolyline(step, int(std::size(step)));
     // Response: overshoots once and settles onto the reference, white.
     QPainterPath y;
     y.moveTo(8, 46);
@@ -40,14 +37,8 @@ QPixmap drawIcon(int size)
     p.drawPath(y);
     // The control input below: a green bar trace.
     p.setPen(QPen(QColor(0x5c, 0xd6, 0x7a), 3.0, Qt::SolidLine, Qt::RoundCap));
-    QPainterPath u;
-    u.moveTo(8, 55);
-    u.lineTo(20, 55);
-    u.lineTo(20, 50);
-    u.lineTo(26, 50);
-    u.lineTo(26, 53);
-    u.lineTo(56, 53);
-    p.drawPath(u);
+    const QPointF u[] = {{8, 55}, {20, 55}, {20, 50}, {26, 50}, {26, 53}, {56, 53}};
+    p.drawPolyline(u, int(std::size(u)));
     return pm;
 }
 
