@@ -101,11 +101,8 @@ dev::DeviceInfo EthercatDevice::describe()
     i.name = "ethercat";
     i.displayName = "EtherCAT (EK1100 + EL4102 + EL3102)";
     i.version = "0.1.0";
-    i.inputName = "y";
     i.inputUnit = "m";
-    i.outputName = "u";
     i.outputUnit = "A";
-    i.safeOutput = 0.0;
     i.extraColumns = {"ec_wkc", "ec_al_status", "ec_slave_faults", "ec_lost_frames"};
     i.settings = {
         dev::makeSetting(

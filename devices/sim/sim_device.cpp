@@ -11,11 +11,8 @@ dev::DeviceInfo SimDevice::describe()
     info.name = "sim";
     info.displayName = "Simulated plant";
     info.version = "1.0";
-    info.inputName = "y";
-    info.outputName = "u";
     info.inputRange = {-1e300, 1e300};
     info.outputRange = {-1e300, 1e300};
-    info.safeOutput = 0.0;
     info.simulatesPlant = true;
     return info;
 }

@@ -44,11 +44,8 @@ DeviceInfo SerialDevice::describe()
     info.name = "serial";
     info.displayName = "Serial device (RIASMC serial protocol)";
     info.version = "1.0 (protocol " + versionText(kProtocolVersion) + ")";
-    info.inputName = "y";
-    info.outputName = "u";
     info.inputRange = {0.0, 1.0};
     info.outputRange = {0.0, 1.0};
-    info.safeOutput = 0.0;
     // Per row: the device's echo of the applied output and its status, then the link's
     // running counts of lost, late and corrupt frames (atomics: real-time safe to read).
     info.extraColumns = {"device_u", "device_status", "serial_lost", "serial_late",
