@@ -521,7 +521,9 @@ void TestTune::boundsRankAndPick()
                                          "--max-smoothness",
                                          "0.1",
                                          "--report",
-                                         dir.filePath("r")};
+                                         dir.filePath("r"),
+                                         "--out",
+                                         dir.filePath("best.json")};
     const test::ProcessResult r = tuner(args);
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
@@ -539,6 +541,13 @@ void TestTune::boundsRankAndPick()
     QVERIFY2(got[static_cast<std::size_t>(pick)].smoothness <= 0.1,
              qPrintable(QString::number(got[static_cast<std::size_t>(pick)].smoothness)));
     QVERIFY(report.contains(QStringLiteral("## Pick (knee): evaluation %1").arg(pick)));
+    // The preset names the pick by the same number as the report and evaluations.csv's id.
+    const QString description = QJsonDocument::fromJson(readAll(dir.filePath("best.json")))
+                                    .object()
+                                    .value(QStringLiteral("description"))
+                                    .toString();
+    QVERIFY2(description.contains(QStringLiteral("(evaluation %1 of 32,").arg(pick)),
+             qPrintable(description));
 }
 
 // The target, on the shipped tuned-riasmc (the pick of the tune command in
@@ -592,9 +601,24 @@ void TestTune::tunedRiasmcMeetsTheTargetOnUnseenVariations()
         QVERIFY(tr <= 0.1); // the worst unseen TV(u) too
         worstMet = worstMet && rr <= 1.1;
     }
+    // What the worst case comes from (docs/sma-results.md): over the same unseen seeds with
+    // the load, h and noise at their nominal values, the pick meets the whole target; the
+    // heavy, fast-cooling wire (load and h high) is what costs it.
+    std::vector<Variation> seedsOnly = unseen;
+    for (Variation &v : seedsOnly)
+        v.load = v.convection = v.noise = 1.0;
+    const TuneRow seeds = runner.evaluatePreset(tuned, seedsOnly, 2);
+    QVERIFY2(seeds.feasible, qPrintable(seeds.note));
+    for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
+        qInfo("%s, unseen seeds alone: worst RMSE %.3f of the paper's, TV(u) %.3f",
+              qPrintable(s.scenarioNames[static_cast<int>(i)]), seeds.scores[i].rmse / refs.rmse[i],
+              seeds.scores[i].tvPerS / refs.tvPerS[i]);
+        QVERIFY(seeds.scores[i].rmse <= 1.1 * refs.rmse[i]);
+        QVERIFY(seeds.scores[i].tvPerS <= 0.1 * refs.tvPerS[i]);
+    }
     QEXPECT_FAIL("",
                  "the worst unseen variation's RMSE exceeds 1.1 times the paper's nominal one "
-                 "(docs/sma-results.md)",
+                 "(docs/sma-results.md: a heavy, fast-cooling wire)",
                  Continue);
     QVERIFY(worstMet);
 }
