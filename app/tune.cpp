@@ -971,11 +971,14 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         const long within = std::count_if(rows.begin(), rows.end(), [&](const TuneRow &x) {
             return x.feasible && s.bounds.violation(x.accuracy, x.smoothness) == 0.0;
         });
-        r += QStringLiteral("- Bounds: accuracy ≤ %1, smoothness ≤ %2 (%3 evaluations within; "
-                            "the pick is made among them)\n")
+        r += QStringLiteral("- Bounds: accuracy ≤ %1, smoothness ≤ %2 (%3)\n")
                  .arg(s.bounds.accuracy > 0 ? g6(s.bounds.accuracy) : QStringLiteral("—"),
-                      s.bounds.smoothness > 0 ? g6(s.bounds.smoothness) : QStringLiteral("—"))
-                 .arg(within);
+                      s.bounds.smoothness > 0 ? g6(s.bounds.smoothness) : QStringLiteral("—"),
+                      within > 0 ? QStringLiteral("%1 evaluations within; the pick is made among "
+                                                  "them")
+                                       .arg(within)
+                                 : QStringLiteral("no evaluation within; the pick is made among "
+                                                  "all"));
     }
     r += QLatin1Char('\n');
     r += QStringLiteral("## Reference: paper's online settings, nominal plant\n\n| scenario | RMSE "

@@ -549,6 +549,17 @@ void TestTune::boundsRankAndPick()
                                     .toString();
     QVERIFY2(description.contains(QStringLiteral("(evaluation %1 of 32,").arg(pick)),
              qPrintable(description));
+
+    // Bounds nothing meets: the report says the pick is made among all.
+    const test::ProcessResult unmet =
+        tuner({"tune", "--preset", "sma-load-200g", "--set", "scenario.duration_s=12", "--budget",
+               "8", "--population", "8", "--variations", "1", "--rescore", "1", "--jobs", "2",
+               "--max-accuracy", "0.001", "--report", dir.filePath("none")});
+    QVERIFY2(unmet.code == 0, qPrintable(unmet.err));
+    const QString noneReport = QString::fromUtf8(readAll(dir.filePath("none/report.md")));
+    QVERIFY2(
+        noneReport.contains(QStringLiteral("(no evaluation within; the pick is made among all)")),
+        qPrintable(noneReport));
 }
 
 // The target, on the shipped tuned-riasmc (the pick of the tune command in
