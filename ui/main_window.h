@@ -118,8 +118,10 @@ protected:
 
 private:
     void buildUi();
-    /// While the Tuning tab is shown the side panel is wide enough for its settings and its
-    /// scatter side by side; the width it had comes back with another tab.
+    /// While the Tuning tab is shown the side panel widens for its settings and its scatter
+    /// side by side where the plots keep a width at which nothing of them is cut; in a
+    /// narrower window it keeps its width (the tab shows its panes as pages). The width it
+    /// had comes back with another tab.
     void fitSideToTab();
     void connectController();
     void applyPresetToUi();

@@ -16,6 +16,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QGraphicsLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -27,11 +28,13 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QResizeEvent>
 #include <QScatterSeries>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSpinBox>
 #include <QSplitter>
+#include <QTabBar>
 #include <QTableWidget>
 #include <QTimer>
 #include <QToolButton>
@@ -156,9 +159,9 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     auto *layout = new QVBoxLayout(content);
     layout->setContentsMargins(4, 4, 4, 4);
     layout->setSpacing(4);
-    auto *results = new QWidget;
+    auto *results = m_results = new QWidget;
     results->setObjectName(QStringLiteral("tuneResults"));
-    auto *right = new QVBoxLayout(results);
+    auto *right = m_resultsLayout = new QVBoxLayout(results);
     right->setContentsMargins(2, 4, 2, 2);
     right->setSpacing(3);
 
@@ -274,13 +277,21 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_progress->setValue(0);
     m_progress->setFormat(QStringLiteral("%v / %m"));
     m_progress->setMinimumWidth(50);
-    auto *run = new QHBoxLayout;
+    // Start and Stop as narrow as their text: beside the page tabs in a narrow panel.
+    for (QPushButton *b : {m_start, m_stopButton}) {
+        b->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+        b->setMinimumWidth(b->fontMetrics().horizontalAdvance(b->text()) + 24);
+    }
+    m_runRow = new QWidget;
+    m_runRow->setObjectName(QStringLiteral("tuneRunRow"));
+    auto *run = new QHBoxLayout(m_runRow);
+    run->setContentsMargins(0, 0, 0, 0);
     run->addWidget(m_start);
     run->addWidget(m_stopButton);
     run->addWidget(m_progress, 1);
     run->addWidget(guideButton("guidePareto", QStringLiteral("5-read-the-pareto-plot"),
                                tr("Reading the Pareto plot")));
-    right->addLayout(run);
+    right->addWidget(m_runRow);
     m_status = new QLabel(tr("No search yet."));
     m_status->setObjectName(QStringLiteral("tuneStatus"));
     m_status->setWordWrap(true);
@@ -290,6 +301,8 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     auto *chart = new QChart;
     chart->legend()->hide(); // the key is a line of text below: a legend is cut in the side panel
     chart->setMargins(QMargins(2, 2, 2, 2));
+    chart->layout()->setContentsMargins(0, 0, 0, 0); // the plot area gets the pixels
+    chart->setBackgroundRoundness(0);
     m_points = new QScatterSeries;
     m_points->setName(tr("evaluated"));
     m_points->setMarkerSize(7);
@@ -425,9 +438,33 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_split->setStretchFactor(0, 2); // the scatter gets the larger share
     m_split->setStretchFactor(1, 3);
     m_split->setSizes({2000, 3000}); // by their weights: 2 : 3 of the width
+    // Narrow, the panes are pages: their tabs, then Start, Stop and the progress, one row.
+    m_pages = new QTabBar;
+    m_pages->setObjectName(QStringLiteral("tunePages"));
+    m_pages->addTab(tr("Search"));
+    m_pages->addTab(tr("Results"));
+    m_pages->setTabToolTip(0, tr("The search's settings and the applied parameter sets"));
+    m_pages->setTabToolTip(1, tr("The progress, the Pareto plot and the selected point"));
+    m_pages->setDocumentMode(true);
+    m_pages->setExpanding(false);
+    m_pages->setElideMode(Qt::ElideNone);
+    m_pages->setUsesScrollButtons(false);
+    m_pages->setDrawBase(false);
+    m_pages->setSizePolicy(QSizePolicy::Fixed, QSizePolicy::Fixed);
+    m_pages->hide();
+    connect(m_pages, &QTabBar::currentChanged, this, [this](int i) {
+        m_page = i == 1 ? Page::Results : Page::Search;
+        applyPage();
+    });
     auto *outer = new QVBoxLayout(this);
     outer->setContentsMargins(0, 0, 0, 0);
-    outer->addWidget(m_split);
+    outer->setSpacing(2);
+    m_top = new QHBoxLayout;
+    m_top->setContentsMargins(2, 2, 2, 0);
+    m_top->setSpacing(4);
+    m_top->addWidget(m_pages);
+    outer->addLayout(m_top);
+    outer->addWidget(m_split, 1);
 
     m_timer = new QTimer(this);
     m_timer->setInterval(200);
@@ -458,6 +495,59 @@ TuningPanel::~TuningPanel()
         m_worker.join();
     if (m_overlayWorker.joinable())
         m_overlayWorker.join();
+}
+
+int TuningPanel::sideBySideWidth() const
+{
+    // The settings at their narrowest, and a results pane wide enough for the scatter's
+    // ticks, axis titles and a line of its key.
+    constexpr int kResultsWidth = 400;
+    return m_area->minimumWidth() + m_split->handleWidth() + kResultsWidth;
+}
+
+void TuningPanel::resizeEvent(QResizeEvent *event)
+{
+    QWidget::resizeEvent(event);
+    setStacked(event->size().width() < sideBySideWidth());
+}
+
+void TuningPanel::setStacked(bool stacked)
+{
+    if (stacked == m_stacked)
+        return;
+    m_stacked = stacked;
+    // The run row moves without a warning: out of its layout first.
+    if (stacked) {
+        if (m_area->isVisible() && m_results->isVisible())
+            m_wideSizes = m_split->sizes();
+        m_resultsLayout->removeWidget(m_runRow);
+        m_top->addWidget(m_runRow, 1);
+    } else {
+        m_top->removeWidget(m_runRow);
+        m_resultsLayout->insertWidget(0, m_runRow);
+    }
+    m_runRow->show();
+    m_pages->setVisible(stacked);
+    // A page of its own: the scatter takes the height, the texts below keep two lines
+    // (they scroll).
+    m_resultsLayout->setStretchFactor(m_chartView, stacked ? 6 : 3);
+    m_resultsLayout->setStretchFactor(m_detailsArea, stacked ? 1 : 2);
+    applyPage();
+    if (!stacked && m_wideSizes.size() == 2)
+        m_split->setSizes(m_wideSizes); // the user's share of the width, back
+}
+
+void TuningPanel::showPage(Page page)
+{
+    m_page = page;
+    m_pages->setCurrentIndex(page == Page::Results ? 1 : 0); // applyPage() when it changes
+    applyPage();
+}
+
+void TuningPanel::applyPage()
+{
+    m_area->setVisible(!m_stacked || m_page == Page::Search);
+    m_results->setVisible(!m_stacked || m_page == Page::Results);
 }
 
 void TuningPanel::setHooks(Hooks hooks)
@@ -580,6 +670,7 @@ const app::TuneSettings *TuningPanel::searchSettings() const
 
 bool TuningPanel::startSearch(QString *why)
 {
+    showPage(Page::Results); // where its progress, its points (or why it is refused) show
     auto refuse = [&](const QString &text) {
         showMessage(text, true);
         if (why)

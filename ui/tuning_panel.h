@@ -9,9 +9,12 @@
 // thread) on the plots; "Load into editor" puts a RIASMC set into the parameter editor as an
 // edit: it reaches a run only through the editor's Apply. Below the settings, the history of
 // applied sets (ui/apply_history.h) with Undo. The settings scroll in the left pane; Start,
-// the progress, the scatter and the selected point stay in view in the right one (the main
-// window widens the side panel while this tab is shown). The "?" buttons open docs/tuning-guide.md
-// where the choices are made.
+// the progress, the scatter and the selected point stay in view in the right one. Narrower
+// than sideBySideWidth() (a 1024-pixel window: the main window widens the side panel only
+// where the plots keep their width) the two panes are two pages, Search and Results, under
+// one row with the page tabs, Start, Stop and the progress; Start shows Results, the user's
+// choice is kept otherwise. The "?" buttons open docs/tuning-guide.md where the choices are
+// made.
 //
 // Safety: a search is refused while a run on hardware is live (hooks.refusal), and one
 // running is stopped when such a run starts, so that the tuner's threads do not compete with
@@ -24,6 +27,7 @@
 #include "core/param_table.h"
 
 #include <QElapsedTimer>
+#include <QList>
 #include <QString>
 #include <QWidget>
 #include <atomic>
@@ -44,8 +48,11 @@ class QScatterSeries;
 class QScrollArea;
 class QSplitter;
 class QSpinBox;
+class QTabBar;
 class QTableWidget;
 class QTimer;
+class QVBoxLayout;
+class QResizeEvent;
 
 namespace riasmc::ui {
 
@@ -114,11 +121,31 @@ public:
     /// docs/tuning-guide.md of this installation or source tree (empty when not found).
     static QString guidePath();
 
+    /// The two panes (settings | results) as pages: the panel is narrower than
+    /// sideBySideWidth().
+    enum class Page
+    {
+        Search,
+        Results
+    };
+    bool stacked() const { return m_stacked; }
+    /// The page shown while stacked (the user's choice; Start shows Results).
+    Page page() const { return m_page; }
+    void showPage(Page page);
+    /// The narrowest width at which the panes stand side by side, the scatter still readable.
+    int sideBySideWidth() const;
+
 signals:
     void searchFinished();
     void overlayLoaded(int row);
 
+protected:
+    void resizeEvent(QResizeEvent *event) override;
+
 private:
+    /// Side by side or as pages (the run row moves between the results pane and the top).
+    void setStacked(bool stacked);
+    void applyPage();
     void buildRanges();
     /// The space as SPACE.json from the ranges table. @throws app::ConfigError.
     QJsonObject spaceJson() const;
@@ -176,7 +203,15 @@ private:
     QScrollArea *m_area;        ///< the settings (left pane)
     QScrollArea *m_detailsArea; ///< the selected point (right pane, under the scatter)
     QSplitter *m_split;         ///< settings | results
-    QHBoxLayout *m_loadRow;     ///< Load into editor, under the selected point
+    QWidget *m_results;         ///< the results pane
+    QVBoxLayout *m_resultsLayout;
+    QWidget *m_runRow;  ///< Start, Stop, the progress: atop the results or the pages
+    QHBoxLayout *m_top; ///< the pages' row: their tabs and (stacked) the run row
+    QTabBar *m_pages;   ///< Search | Results (shown while stacked)
+    bool m_stacked = false;
+    Page m_page = Page::Search;
+    QList<int> m_wideSizes; ///< the splitter's sizes before the panes were stacked
+    QHBoxLayout *m_loadRow; ///< Load into editor, under the selected point
     ApplyHistory *m_history;
 };
 

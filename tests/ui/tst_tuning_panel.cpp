@@ -27,6 +27,7 @@
 #include <QSpinBox>
 #include <QSplitter>
 #include <QStandardPaths>
+#include <QTabBar>
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -63,9 +64,53 @@ class TstTuningPanel : public QObject
         QCOMPARE(tabs->currentIndex(), index);
     }
 
+    /// Clicks the tab of a page of the Tuning tab (its panes shown as pages, a narrow panel).
+    static void clickPage(QWidget *window, TuningPanel::Page page)
+    {
+        auto *bar = child<QTabBar>(window, "tunePages");
+        QVERIFY(bar->isVisible());
+        clickAt(bar, bar->tabRect(page == TuningPanel::Page::Results ? 1 : 0).center());
+        QCOMPARE(qobject_cast<TuningPanel *>(bar->parentWidget())->page(), page);
+    }
+
+    /// Why c is not shown whole (empty: it is): hidden, outside the window or cut by a parent
+    /// (a scroll area's viewport, a splitter).
+    static QString notWhole(QWidget *c)
+    {
+        QWidget *window = c->window();
+        if (!c->isVisible())
+            return c->objectName() + QStringLiteral(" hidden");
+        if (!window->rect().contains(QRect(c->mapTo(window, QPoint(0, 0)), c->size())))
+            return c->objectName() + QStringLiteral(" outside the window");
+        for (QWidget *a = c->parentWidget(); a && a != window; a = a->parentWidget())
+            if (!a->rect().contains(QRect(c->mapTo(a, QPoint(0, 0)), c->size())))
+                return c->objectName() + QStringLiteral(" cut by a ") +
+                       a->metaObject()->className();
+        return QString();
+    }
+
+    static QRect inWindow(QWidget *c)
+    {
+        return QRect(c->mapTo(c->window(), QPoint(0, 0)), c->size());
+    }
+
     static void scrollTo(QWidget *widget)
     {
         QCoreApplication::processEvents(); // pending layouts first: the geometry scrolled to
+        // The Tuning tab's panes as pages: the widget's page first, by its tab.
+        for (QWidget *p = widget->parentWidget(); p; p = p->parentWidget())
+            if (auto *panel = qobject_cast<TuningPanel *>(p)) {
+                if (!panel->stacked())
+                    break;
+                auto *settings = child<QWidget>(panel, "tuneSettingsArea");
+                auto *results = child<QWidget>(panel, "tuneResults");
+                if (settings->isAncestorOf(widget) && panel->page() != TuningPanel::Page::Search)
+                    clickPage(panel->window(), TuningPanel::Page::Search);
+                if (results->isAncestorOf(widget) && panel->page() != TuningPanel::Page::Results)
+                    clickPage(panel->window(), TuningPanel::Page::Results);
+                QCoreApplication::processEvents();
+                break;
+            }
         for (QWidget *p = widget->parentWidget(); p; p = p->parentWidget())
             if (auto *area = qobject_cast<QScrollArea *>(p)) {
                 area->ensureWidgetVisible(widget, 10, 10);
@@ -82,7 +127,8 @@ class TstTuningPanel : public QObject
         clickAt(b);
     }
 
-    /// A small real search: one scenario, one variation, a Latin hypercube of 12 points.
+    /// A small real search: one scenario, one variation, a Latin hypercube of 12 points. With
+    /// the panes as pages, Start (above both) shows the Results page.
     static void runSmallSearch(MainWindow &w)
     {
         TuningPanel *panel = w.tuningPanel();
@@ -98,7 +144,16 @@ class TstTuningPanel : public QObject
         QCOMPARE(budget->value(), 12);
         panel->setVariations(1);
         QSignalSpy finished(panel, &TuningPanel::searchFinished);
+        if (panel->stacked()) {
+            QCOMPARE(panel->page(), TuningPanel::Page::Search);
+            QVERIFY(!panel->chartView()->isVisible());
+        }
         clickButton(w, "tuneStart");
+        if (panel->stacked()) {
+            QCOMPARE(panel->page(), TuningPanel::Page::Results);
+            QVERIFY2(notWhole(panel->chartView()).isEmpty(),
+                     qPrintable(notWhole(panel->chartView())));
+        }
         QVERIFY2(panel->searching() || finished.count() == 1, qPrintable(panel->statusText()));
         QVERIFY(!child<QPushButton>(&w, "tuneStart")->isEnabled() || finished.count() == 1);
         QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, 240000);
@@ -314,63 +369,172 @@ private slots:
                  qPrintable(w->tuningPanel()->statusText()));
     }
 
-    // The "?" buttons open docs/tuning-guide.md at the section where the choice is made.
-    // While a search runs the user sees it: Start/Stop, the progress and the Pareto scatter
-    // stand beside the settings, whole and unscrolled, at the smallest window size and at a
-    // large one; the side panel gets its width back with another tab.
-    void scatterVisibleBesideTheSettings()
+    // A wide window (1600x1000): the side panel widens, the plots keeping a width at which
+    // nothing of them is cut, and the settings and the results stand side by side: Start,
+    // Stop, the progress and the Pareto scatter whole and unscrolled beside the settings.
+    // Resized to 1024x700 on the tab, the panes become pages and the plots get their width
+    // back; 1600x1000 again, side by side; another tab, the side panel's own width.
+    void scatterBesideTheSettingsInAWideWindow()
     {
         auto w = makeWindow();
         auto *splitter = child<QSplitter>(w.get(), "mainSplitter");
-        for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)}) {
-            auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
-            clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
-            w->resize(size);
-            QTRY_COMPARE(w->size(), size);
-            QCoreApplication::processEvents();
-            const int sideBefore = splitter->sizes().value(1);
-            showTuningTab(*w);
-            QCoreApplication::processEvents();
-            TuningPanel *panel = w->tuningPanel();
-            auto inWindow = [&](QWidget *c) {
-                return QRect(c->mapTo(w.get(), QPoint(0, 0)), c->size());
-            };
-            QWidget *chart = panel->chartView();
-            for (QWidget *c :
-                 {chart, static_cast<QWidget *>(child<QProgressBar>(w.get(), "tuneProgress")),
-                  static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStart")),
-                  static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStop"))}) {
-                QVERIFY2(c->isVisible(), qPrintable(c->objectName()));
-                QVERIFY2(w->rect().contains(inWindow(c)), qPrintable(c->objectName()));
-                // nothing of it scrolled out or cut by a parent (a scroll area's viewport)
-                for (QWidget *a = c->parentWidget(); a; a = a->parentWidget()) {
-                    QVERIFY2(a->isVisible(), qPrintable(c->objectName()));
-                    QVERIFY2(a->rect().contains(QRect(c->mapTo(a, QPoint(0, 0)), c->size())),
-                             qPrintable(c->objectName() + QStringLiteral(" in ") +
-                                        a->metaObject()->className()));
-                }
-            }
-            QVERIFY2(chart->width() >= 200 && chart->height() >= 120,
-                     qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
-            // beside the settings: left of it, at the same height
-            const QRect settings = inWindow(child<QScrollArea>(w.get(), "tuneSettingsArea"));
-            qInfo("%dx%d: settings %d..%d, scatter %d..%d (%dx%d), side panel %d of %d",
-                  size.width(), size.height(), settings.left(), settings.right(),
-                  inWindow(chart).left(), inWindow(chart).right(), chart->width(), chart->height(),
-                  splitter->sizes().value(1),
-                  splitter->sizes().value(0) + splitter->sizes().value(1));
-            QVERIFY(settings.width() >= 230);
-            QVERIFY(settings.right() < inWindow(chart).left());
-            QVERIFY(settings.top() < inWindow(chart).bottom() &&
-                    inWindow(chart).top() < settings.bottom());
-            // the plots keep a usable width
-            QVERIFY(splitter->sizes().value(0) >= 360);
-            clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
-            QCoreApplication::processEvents();
-            QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
-        }
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        TuningPanel *panel = w->tuningPanel();
+        QWidget *plots = w->dashboard();
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
+        w->resize(1600, 1000);
+        QTRY_COMPARE(w->size(), QSize(1600, 1000));
+        QCoreApplication::processEvents();
+        const int sideBefore = splitter->sizes().value(1);
+        const int plotsOnParameters = plots->width();
+        showTuningTab(*w);
+        QCoreApplication::processEvents();
+        QVERIFY(!panel->stacked());
+        QVERIFY(!child<QTabBar>(w.get(), "tunePages")->isVisible());
+        QWidget *chart = panel->chartView();
+        for (QWidget *c :
+             {chart, static_cast<QWidget *>(child<QProgressBar>(w.get(), "tuneProgress")),
+              static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStart")),
+              static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStop")),
+              static_cast<QWidget *>(child<QScrollArea>(w.get(), "tuneSettingsArea"))})
+            QVERIFY2(notWhole(c).isEmpty(), qPrintable(notWhole(c)));
+        const QRect settings = inWindow(child<QScrollArea>(w.get(), "tuneSettingsArea"));
+        qInfo("1600x1000: plots %d px (%d on Parameters), settings %d px, scatter %dx%d "
+              "(plot area %.0fx%.0f), side panel %d",
+              plots->width(), plotsOnParameters, settings.width(), chart->width(), chart->height(),
+              panel->chartView()->chart()->plotArea().width(),
+              panel->chartView()->chart()->plotArea().height(), splitter->sizes().value(1));
+        // beside the settings: right of them, at the same height; readable
+        QVERIFY(settings.width() >= 300);
+        QVERIFY(settings.right() < inWindow(chart).left());
+        QVERIFY(settings.top() < inWindow(chart).bottom() &&
+                inWindow(chart).top() < settings.bottom());
+        QVERIFY2(chart->width() >= 400 && chart->height() >= 250,
+                 qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
+        // the plots: two columns of about 300 px each, as on the other tabs at 1024 px
+        QVERIFY2(plots->width() >= 590, qPrintable(QString::number(plots->width())));
+
+        // Narrowed on the tab: pages, the plots with their width on the other tabs.
+        w->resize(1024, 700);
+        QTRY_COMPARE(w->size(), QSize(1024, 700));
+        QCoreApplication::processEvents();
+        QVERIFY(panel->stacked());
+        QVERIFY2(
+            std::abs(splitter->sizes().value(1) - sideBefore) <= 2,
+            qPrintable(
+                QStringLiteral("side %1, was %2").arg(splitter->sizes().value(1)).arg(sideBefore)));
+        w->resize(1600, 1000);
+        QTRY_COMPARE(w->size(), QSize(1600, 1000));
+        QCoreApplication::processEvents();
+        QVERIFY(!panel->stacked());
+        QVERIFY(notWhole(chart).isEmpty() && inWindow(chart).left() > settings.right() - 2);
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        QCoreApplication::processEvents();
+        QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
+        QVERIFY(std::abs(plots->width() - plotsOnParameters) <= 2);
     }
 
+    // The smallest window (1024x700): the side panel keeps its width, so the plots keep
+    // theirs (nothing of them cut), and the Tuning tab shows its panes as two pages, Search
+    // and Results, under one row with their tabs, Start, Stop and the progress. Both pages
+    // reachable by their tabs, each whole; the scatter readable; the user's page kept across
+    // a tab switch and a resize; Start shows Results; a click on a point of the scatter
+    // selects it.
+    void narrowWindowShowsThePanesAsPages()
+    {
+        auto w = makeWindow();
+        auto *splitter = child<QSplitter>(w.get(), "mainSplitter");
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        TuningPanel *panel = w->tuningPanel();
+        QWidget *plots = w->dashboard();
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
+        w->resize(1024, 700);
+        QTRY_COMPARE(w->size(), QSize(1024, 700));
+        QCoreApplication::processEvents();
+        const int sideBefore = splitter->sizes().value(1);
+        const int plotsOnParameters = plots->width();
+        showTuningTab(*w);
+        QCoreApplication::processEvents();
+        QVERIFY(panel->stacked());
+        QVERIFY2(plots->width() >= plotsOnParameters - 8,
+                 qPrintable(QStringLiteral("plots %1 px, %2 on Parameters")
+                                .arg(plots->width())
+                                .arg(plotsOnParameters)));
+        auto *settingsArea = child<QScrollArea>(w.get(), "tuneSettingsArea");
+        QWidget *chart = panel->chartView();
+        for (const char *name : {"tunePages", "tuneStart", "tuneStop", "tuneProgress"})
+            QVERIFY2(notWhole(child<QWidget>(w.get(), name)).isEmpty(),
+                     qPrintable(notWhole(child<QWidget>(w.get(), name))));
+        // Search: the settings, as wide as they need (nothing cut at the right).
+        QCOMPARE(panel->page(), TuningPanel::Page::Search);
+        QVERIFY2(notWhole(settingsArea).isEmpty(), qPrintable(notWhole(settingsArea)));
+        QVERIFY(settingsArea->width() >= settingsArea->minimumWidth());
+        QVERIFY(!chart->isVisible());
+        // Results, by its tab: the scatter whole and readable, the selected point below.
+        clickPage(w.get(), TuningPanel::Page::Results);
+        QVERIFY(!settingsArea->isVisible());
+        for (QWidget *c :
+             {chart, static_cast<QWidget *>(child<QScrollArea>(w.get(), "tuneDetailsArea"))})
+            QVERIFY2(notWhole(c).isEmpty(), qPrintable(notWhole(c)));
+        const QRectF plotArea = panel->chartView()->chart()->plotArea();
+        qInfo("1024x700: plots %d px (%d on Parameters), settings page %dx%d, scatter %dx%d "
+              "(plot area %.0fx%.0f), side panel %d",
+              plots->width(), plotsOnParameters, settingsArea->width(), settingsArea->height(),
+              chart->width(), chart->height(), plotArea.width(), plotArea.height(),
+              splitter->sizes().value(1));
+        QVERIFY2(chart->width() >= 330 && chart->height() >= 170,
+                 qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
+        QVERIFY2(plotArea.width() >= 250 && plotArea.height() >= 100,
+                 qPrintable(QStringLiteral("%1x%2").arg(plotArea.width()).arg(plotArea.height())));
+        // The user's choice stays: another tab and back, a resize.
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        showTuningTab(*w);
+        QCOMPARE(panel->page(), TuningPanel::Page::Results);
+        w->resize(1100, 740);
+        QTRY_COMPARE(w->size(), QSize(1100, 740));
+        QCoreApplication::processEvents();
+        QVERIFY(panel->stacked());
+        QCOMPARE(panel->page(), TuningPanel::Page::Results);
+        QVERIFY(chart->isVisible());
+        w->resize(1024, 700);
+        QTRY_COMPARE(w->size(), QSize(1024, 700));
+        QCoreApplication::processEvents();
+
+        // A search: set up on Search (keys), Start (above both pages) shows Results.
+        runSmallSearch(*w);
+        QCOMPARE(panel->page(), TuningPanel::Page::Results);
+        QVERIFY(plots->width() >= plotsOnParameters - 8);
+        const std::vector<app::TuneRow> &rows = panel->rows();
+        QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 1, 60000);
+        int other = -1;
+        for (int i = 0; i < int(rows.size()); ++i)
+            if (rows[std::size_t(i)].feasible && i != panel->selectedRow())
+                other = i;
+        if (other >= 0) { // a real click on another point, where the chart draws it
+            const app::TuneRow &r = rows[std::size_t(other)];
+            QChartView *view = panel->chartView();
+            const QPoint at = view->mapFromScene(view->chart()->mapToPosition(
+                QPointF(r.accuracy, r.smoothness), panel->pointSeries()));
+            QVERIFY(view->viewport()->rect().contains(at));
+            QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
+            QCoreApplication::processEvents();
+            const app::TuneRow &chosen = rows[std::size_t(panel->selectedRow())];
+            QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
+            QVERIFY(
+                panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id + 1)));
+        }
+        // The settings are one click away, the results one click back.
+        clickPage(w.get(), TuningPanel::Page::Search);
+        QVERIFY(notWhole(settingsArea).isEmpty() && !chart->isVisible());
+        clickPage(w.get(), TuningPanel::Page::Results);
+        QVERIFY(notWhole(chart).isEmpty());
+        // Another tab: the side panel as it was.
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        QCoreApplication::processEvents();
+        QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
+    }
+
+    // The "?" buttons open docs/tuning-guide.md at the section where the choice is made.
     void guideLinksOpenTheGuideSections()
     {
         auto w = makeWindow();
