@@ -277,6 +277,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_progress->setValue(0);
     m_progress->setFormat(QStringLiteral("%v / %m"));
     m_progress->setMinimumWidth(50);
+    m_progress->installEventFilter(this); // its text fits its width (fitProgressText)
     // Start and Stop as narrow as their text: beside the page tabs in a narrow panel.
     for (QPushButton *b : {m_start, m_stopButton}) {
         b->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
@@ -373,8 +374,17 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                     best = i;
                 }
             }
-            if (best >= 0)
-                selectRow(best);
+            if (best < 0)
+                return;
+            selectRow(best);
+            if (m_stacked) {
+                // Two lines under the scatter: the point clicked first (the search's status
+                // is above it), once its text is laid out.
+                QTimer::singleShot(0, this, [this] {
+                    m_detailsArea->widget()->layout()->activate();
+                    m_detailsArea->verticalScrollBar()->setValue(m_details->y());
+                });
+            }
         });
     }
 
@@ -511,6 +521,21 @@ void TuningPanel::resizeEvent(QResizeEvent *event)
     setStacked(event->size().width() < sideBySideWidth());
 }
 
+bool TuningPanel::eventFilter(QObject *watched, QEvent *event)
+{
+    if (watched == m_progress && event->type() == QEvent::Resize)
+        fitProgressText();
+    return QWidget::eventFilter(watched, event);
+}
+
+void TuningPanel::fitProgressText()
+{
+    const QString full = QStringLiteral("%1 / %1").arg(m_progress->maximum());
+    const int needed = m_progress->fontMetrics().horizontalAdvance(full) + 12;
+    m_progress->setFormat(m_progress->width() >= needed ? QStringLiteral("%v / %m")
+                                                        : QStringLiteral("%p %"));
+}
+
 void TuningPanel::setStacked(bool stacked)
 {
     if (stacked == m_stacked)
@@ -528,6 +553,9 @@ void TuningPanel::setStacked(bool stacked)
     }
     m_runRow->show();
     m_pages->setVisible(stacked);
+    // Beside the page tabs Start and Stop as narrow as their text, the rest to the progress.
+    for (QPushButton *b : {m_start, m_stopButton})
+        b->setMaximumWidth(stacked ? b->minimumWidth() : QWIDGETSIZE_MAX);
     // A page of its own: the scatter takes the height, the texts below keep two lines
     // (they scroll).
     m_resultsLayout->setStretchFactor(m_chartView, stacked ? 6 : 3);
@@ -721,6 +749,7 @@ bool TuningPanel::startSearch(QString *why)
     updateScatter();
     m_progress->setRange(0, settings.budget);
     m_progress->setValue(0);
+    fitProgressText();
     m_clock.start();
     // Leave a core to the GUI (and to a simulated run).
     const int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
@@ -856,6 +885,7 @@ void TuningPanel::finishSearch()
     // Repeated points are evaluated once: the bar ends at the evaluations made.
     m_progress->setRange(0, std::max(1, static_cast<int>(m_rows.size())));
     m_progress->setValue(static_cast<int>(m_rows.size()));
+    fitProgressText();
     showMessage(text, false);
     if (pick >= 0)
         selectRow(pick);

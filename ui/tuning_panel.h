@@ -141,11 +141,14 @@ signals:
 
 protected:
     void resizeEvent(QResizeEvent *event) override;
+    bool eventFilter(QObject *watched, QEvent *event) override;
 
 private:
     /// Side by side or as pages (the run row moves between the results pane and the top).
     void setStacked(bool stacked);
     void applyPage();
+    /// The progress as "done / budget" where that fits the bar, else as a percentage.
+    void fitProgressText();
     void buildRanges();
     /// The space as SPACE.json from the ranges table. @throws app::ConfigError.
     QJsonObject spaceJson() const;

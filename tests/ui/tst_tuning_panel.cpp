@@ -17,6 +17,7 @@
 #include <QChartView>
 #include <QComboBox>
 #include <QFile>
+#include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QProgressBar>
@@ -522,16 +523,55 @@ private slots:
             QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
             QVERIFY(
                 panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id + 1)));
+            // its text first in the two lines under the scatter (the status scrolled away)
+            auto *details = child<QLabel>(w.get(), "tuneDetails");
+            QWidget *viewport = child<QScrollArea>(w.get(), "tuneDetailsArea")->viewport();
+            QTRY_VERIFY2(std::abs(details->mapTo(viewport, QPoint(0, 0)).y()) <= 2,
+                         qPrintable(QString::number(details->mapTo(viewport, QPoint(0, 0)).y())));
         }
         // The settings are one click away, the results one click back.
         clickPage(w.get(), TuningPanel::Page::Search);
         QVERIFY(notWhole(settingsArea).isEmpty() && !chart->isVisible());
         clickPage(w.get(), TuningPanel::Page::Results);
         QVERIFY(notWhole(chart).isEmpty());
+        // The progress says what it can in its width: "12 / 12", a percentage when narrower.
+        auto *progress = child<QProgressBar>(w.get(), "tuneProgress");
+        QVERIFY2(progress->fontMetrics().horizontalAdvance(progress->text()) + 8 <=
+                     progress->width(),
+                 qPrintable(progress->text()));
+        QCOMPARE(progress->text(), QStringLiteral("12 / 12"));
         // Another tab: the side panel as it was.
         clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
         QCoreApplication::processEvents();
         QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
+    }
+
+    // A budget whose "done / budget" does not fit the progress bar beside the page tabs
+    // shows a percentage (not a cut text); wide, the count.
+    void progressTextFitsItsBar()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        auto *progress = child<QProgressBar>(w.get(), "tuneProgress");
+        for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)}) {
+            w->resize(size);
+            QTRY_COMPARE(w->size(), size);
+            showTuningTab(*w);
+            QCoreApplication::processEvents();
+            panel->setBudget(99999);
+            panel->setScenarios({QStringLiteral("sma-load-200g")});
+            clickButton(*w, "tuneStart");
+            QVERIFY2(panel->searching(), qPrintable(panel->statusText()));
+            QCoreApplication::processEvents();
+            qInfo("%dx%d: progress %d px: '%s'", size.width(), size.height(), progress->width(),
+                  qPrintable(progress->text()));
+            QVERIFY2(progress->fontMetrics().horizontalAdvance(progress->text()) + 8 <=
+                         progress->width(),
+                     qPrintable(progress->text()));
+            QCOMPARE(progress->text().endsWith(QLatin1String(" / 99999")), size.width() > 1500);
+            clickButton(*w, "tuneStop");
+            QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
+        }
     }
 
     // The "?" buttons open docs/tuning-guide.md at the section where the choice is made.
