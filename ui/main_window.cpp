@@ -268,11 +268,16 @@ void MainWindow::fitSideToTab()
     }
     // About 62 % of the width, at most 1000 px, the plots keeping kPlotsWidth.
     const int want = std::min(std::clamp(total * 62 / 100, sideBySide, 1000), total - kPlotsWidth);
-    if (sizes[1] >= want)
-        return;
-    if (m_sizesBeforeTuning.isEmpty())
+    if (m_sizesBeforeTuning.isEmpty()) {
+        if (sizes[1] >= want)
+            return; // the user's own width is enough
         m_sizesBeforeTuning = sizes;
-    m_splitter->setSizes({total - want, want});
+    }
+    // Widened here: follows the window (narrower, the plots keep kPlotsWidth), never
+    // narrower than the user's own width.
+    const int target = std::max(want, m_sizesBeforeTuning[1]);
+    if (sizes[1] != target)
+        m_splitter->setSizes({total - target, target});
 }
 
 void MainWindow::resizeEvent(QResizeEvent *event)

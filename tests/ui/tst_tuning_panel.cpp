@@ -401,10 +401,11 @@ private slots:
             QVERIFY2(notWhole(c).isEmpty(), qPrintable(notWhole(c)));
         const QRect settings = inWindow(child<QScrollArea>(w.get(), "tuneSettingsArea"));
         qInfo("1600x1000: plots %d px (%d on Parameters), settings %d px, scatter %dx%d "
-              "(plot area %.0fx%.0f), side panel %d",
+              "(plot area %.0fx%.0f), side panel %d, the tab %d (side by side from %d)",
               plots->width(), plotsOnParameters, settings.width(), chart->width(), chart->height(),
               panel->chartView()->chart()->plotArea().width(),
-              panel->chartView()->chart()->plotArea().height(), splitter->sizes().value(1));
+              panel->chartView()->chart()->plotArea().height(), splitter->sizes().value(1),
+              panel->width(), panel->sideBySideWidth());
         // beside the settings: right of them, at the same height; readable
         QVERIFY(settings.width() >= 300);
         QVERIFY(settings.right() < inWindow(chart).left());
@@ -415,6 +416,19 @@ private slots:
         // the plots: two columns of about 300 px each, as on the other tabs at 1024 px
         QVERIFY2(plots->width() >= 590, qPrintable(QString::number(plots->width())));
 
+        // The narrowest window that shows the panes side by side.
+        for (int width = 1500; width >= 1024; width -= 10) {
+            w->resize(width, 1000);
+            QTRY_COMPARE(w->width(), width);
+            QCoreApplication::processEvents();
+            if (panel->stacked()) {
+                qInfo("side by side down to a window %d px wide", width + 10);
+                QVERIFY(width + 10 < 1500);
+                break;
+            }
+            QVERIFY2(plots->width() >= 590, qPrintable(QString::number(plots->width())));
+        }
+        QVERIFY(panel->stacked());
         // Narrowed on the tab: pages, the plots with their width on the other tabs.
         w->resize(1024, 700);
         QTRY_COMPARE(w->size(), QSize(1024, 700));
