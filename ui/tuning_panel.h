@@ -44,6 +44,7 @@ class QLabel;
 class QListWidget;
 class QProgressBar;
 class QPushButton;
+class QResizeEvent;
 class QScatterSeries;
 class QScrollArea;
 class QSplitter;
@@ -52,7 +53,6 @@ class QTabBar;
 class QTableWidget;
 class QTimer;
 class QVBoxLayout;
-class QResizeEvent;
 
 namespace riasmc::ui {
 
