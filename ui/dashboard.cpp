@@ -12,6 +12,7 @@
 #include <QLineSeries>
 #include <QPainter>
 #include <QPushButton>
+#include <QResizeEvent>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
@@ -105,8 +106,9 @@ Dashboard::Dashboard(QWidget *parent)
     QFont mono = m_readout->font();
     mono.setPointSize(9);
     m_readout->setFont(mono);
-    // A line of its own, two text lines high whatever the width: the plots below do not move
-    // as the values change, and the read-out does not push the controls aside.
+    // A line of its own, its height set by the width alone: the plots below do not move as
+    // the values change, and the read-out does not push the controls aside.
+    // (fitReadout() gives it as many lines as the widest values need at the window's width.)
     m_readout->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
     m_readout->setFixedHeight(2 * QFontMetrics(mono).lineSpacing() + 2);
     m_readout->setAlignment(Qt::AlignLeft | Qt::AlignTop);
@@ -509,13 +511,22 @@ void Dashboard::updateReadout()
     const SeriesStore &store = *src;
     const double t = std::isfinite(m_cursorT) ? m_cursorT : store.lastTime();
     const std::size_t i = store.nearest(t);
+    m_readout->setText(readoutText(&store, i, from));
+    fitReadout();
+}
+
+QString Dashboard::readoutText(const SeriesStore *store, std::size_t i, const QString &from) const
+{
+    // store == nullptr: the widest text the values can give (fitReadout).
     using C = SeriesStore::Channel;
+    const QString widest = QStringLiteral("-8.888e-88");
     auto v = [&](int c, double scale = 1.0) {
-        return number(static_cast<double>(store.value(c, i)) * scale);
+        return store ? number(static_cast<double>(store->value(c, i)) * scale) : widest;
     };
     // Symbols in bold: the hat of σ̂, ζ̂ only shows in the bold face of small fonts.
     QString text = from + (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
-                   QStringLiteral("<b>t</b> = %1 %2").arg(number(store.time(i)), m_setup.timeUnit);
+                   QStringLiteral("<b>t</b> = %1 %2")
+                       .arg(store ? number(store->time(i)) : widest, m_setup.timeUnit);
     const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
     const QString iu =
         m_setup.inputUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.inputUnit;
@@ -525,11 +536,38 @@ void Dashboard::updateReadout()
                      v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
     text += QStringLiteral(" | <b>χ</b> %1 (duty %2) | <b>λ</b> %3 | <b>s</b> %4%5")
                 .arg(v(C::Chi), v(C::ChiMean), v(C::Lambda), v(C::SlidingS, m_scale), ou);
-    for (int k = 0; k < store.nb(); ++k)
+    const SeriesStore &orders = store ? *store : m_store;
+    for (int k = 0; k < orders.nb(); ++k)
         text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
-    for (int k = 0; k < store.na(); ++k)
-        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + store.nb() + k));
-    m_readout->setText(text);
+    for (int k = 0; k < orders.na(); ++k)
+        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + orders.nb() + k));
+    return text;
+}
+
+void Dashboard::fitReadout()
+{
+    // As many lines as the widest values need at this width (at least two), so that no line
+    // is cut off and the plots below do not move as the values change.
+    const int w = m_readout->contentsRect().width();
+    if (w <= 0)
+        return;
+    QFont bold = m_readout->font();
+    bold.setBold(true); // wider than the mixed text: never too few lines
+    QString plain = readoutText(nullptr, 0, QString());
+    plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
+    const QFontMetrics fm(bold);
+    const int lines =
+        std::max(2, fm.boundingRect(QRect(0, 0, w, 100000), Qt::TextWordWrap, plain).height() /
+                        std::max(1, fm.lineSpacing()));
+    const int h = lines * QFontMetrics(m_readout->font()).lineSpacing() + 2;
+    if (m_readout->height() != h)
+        m_readout->setFixedHeight(h);
+}
+
+void Dashboard::resizeEvent(QResizeEvent *event)
+{
+    QWidget::resizeEvent(event);
+    fitReadout();
 }
 
 bool Dashboard::savePng(const QString &path, QString *error) const

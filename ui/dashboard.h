@@ -105,6 +105,9 @@ public:
 signals:
     void pausedChanged(bool paused);
 
+protected:
+    void resizeEvent(QResizeEvent *event) override;
+
 private:
     void buildPlots();
     void addLiveTraces();
@@ -113,6 +116,9 @@ private:
     void addSwitchTraces(const SeriesStore *store, const QString &tag, const QColor *overlay);
     void addOverlayTraces(const SeriesStore *store, const QString &name, int index);
     void updateReadout();
+    /// The read-out of sample i of store, or with the widest values where store is null.
+    QString readoutText(const SeriesStore *store, std::size_t i, const QString &from) const;
+    void fitReadout();
     double windowSeconds() const; ///< 0: all
     void liveRange(double &t0, double &t1) const;
 

@@ -7,6 +7,7 @@
 #include "ui/run_csv.h"
 #include "ui/series_store.h"
 
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QTemporaryDir>
@@ -192,6 +193,52 @@ private slots:
         QString error;
         QVERIFY(d.savePng(dir.filePath(QStringLiteral("plots.png")), &error));
         QVERIFY(QImage(dir.filePath(QStringLiteral("plots.png"))).width() > 500);
+    }
+
+    // The read-out above the plots shows every line at every width: at 1600x1000 with the
+    // Tuning tab (the plots about 600 px wide) its text took three lines and the third was
+    // cut off.
+    void readoutNeverCutOff()
+    {
+        Dashboard d;
+        PlotSetup setup;
+        setup.outputUnit = QStringLiteral("m");
+        setup.inputUnit = QStringLiteral("A");
+        setup.samplePeriod = 0.01;
+        d.configure(setup);
+        d.show();
+        for (long k = 0; k < 200; ++k) {
+            Sample s = sampleAt(k, 0.01, -0.0012345);
+            s.sigmaHat = -1.2345e-7; // long numbers everywhere
+            s.zetaHat = -1.2345e-7;
+            s.s = -1.2345e-7;
+            d.append(s);
+        }
+        d.replot();
+        auto *readout = d.findChild<QLabel *>(QStringLiteral("cursorReadout"));
+        QVERIFY(readout);
+        const int lineHeight = QFontMetrics(readout->font()).lineSpacing();
+        int heights = 0, last = 0;
+        for (int w : {1400, 900, 640, 600, 520, 400, 300}) {
+            d.resize(w, 700);
+            QTest::qWait(20); // the layout and the resize event
+            const int need = readout->heightForWidth(readout->contentsRect().width());
+            QVERIFY2(readout->height() >= need,
+                     qPrintable(QStringLiteral("at %1 px: %2 px for text that needs %3 px")
+                                    .arg(w)
+                                    .arg(readout->height())
+                                    .arg(need)));
+            QVERIFY(readout->height() >= 2 * lineHeight);
+            heights += readout->height() != last ? 1 : 0;
+            last = readout->height();
+        }
+        QVERIFY2(heights >= 3, "narrower plots get more lines");
+        // The height follows the width, not the values: new samples do not move the plots.
+        const int before = readout->height();
+        for (long k = 200; k < 300; ++k)
+            d.append(sampleAt(k, 0.01, 0.001));
+        d.replot();
+        QCOMPARE(readout->height(), before);
     }
 };
 
