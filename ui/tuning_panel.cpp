@@ -275,8 +275,8 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_progress->setObjectName(QStringLiteral("tuneProgress"));
     m_progress->setRange(0, 1);
     m_progress->setValue(0);
-    m_progress->setFormat(QStringLiteral("%v / %m"));
     m_progress->setMinimumWidth(50);
+    m_progress->setFormat(tr("no search yet"));
     m_progress->installEventFilter(this); // its text fits its width (fitProgressText)
     // Start and Stop as narrow as their text: beside the page tabs in a narrow panel.
     for (QPushButton *b : {m_start, m_stopButton}) {
@@ -530,6 +530,14 @@ bool TuningPanel::eventFilter(QObject *watched, QEvent *event)
 
 void TuningPanel::fitProgressText()
 {
+    if (!m_started) { // not "0 / 1"
+        const QString text = tr("no search yet");
+        m_progress->setFormat(m_progress->width() >=
+                                      m_progress->fontMetrics().horizontalAdvance(text) + 12
+                                  ? text
+                                  : tr("idle"));
+        return;
+    }
     const QString full = QStringLiteral("%1 / %1").arg(m_progress->maximum());
     const int needed = m_progress->fontMetrics().horizontalAdvance(full) + 12;
     m_progress->setFormat(m_progress->width() >= needed ? QStringLiteral("%v / %m")
@@ -747,6 +755,7 @@ bool TuningPanel::startSearch(QString *why)
     m_interrupted = false;
     m_stopReason.clear();
     updateScatter();
+    m_started = true;
     m_progress->setRange(0, settings.budget);
     m_progress->setValue(0);
     fitProgressText();

@@ -178,6 +178,7 @@ private:
     std::vector<app::TuneRow> m_rows; ///< the GUI's copy
     QElapsedTimer m_clock;
     bool m_interrupted = false;
+    bool m_started = false; ///< a search has started (the progress bar counts)
     QString m_stopReason;
 
     // the overlay run

@@ -567,11 +567,21 @@ private slots:
         auto w = makeWindow();
         TuningPanel *panel = w->tuningPanel();
         auto *progress = child<QProgressBar>(w.get(), "tuneProgress");
+        bool first = true;
         for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)}) {
             w->resize(size);
             QTRY_COMPARE(w->size(), size);
             showTuningTab(*w);
             QCoreApplication::processEvents();
+            if (first) { // before any search the bar says so (it said "0 / 1"), and it fits
+                QVERIFY2(progress->text() == QLatin1String("no search yet") ||
+                             progress->text() == QLatin1String("idle"),
+                         qPrintable(progress->text()));
+                QVERIFY2(progress->fontMetrics().horizontalAdvance(progress->text()) + 8 <=
+                             progress->width(),
+                         qPrintable(QString::number(progress->width())));
+                first = false;
+            }
             panel->setBudget(99999);
             panel->setScenarios({QStringLiteral("sma-load-200g")});
             clickButton(*w, "tuneStart");
