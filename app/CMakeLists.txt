@@ -38,6 +38,12 @@ target_compile_definitions(riasmc_app PRIVATE
 add_library(riasmc_pagmo MODULE pagmo_module.cpp pagmo_search.h)
 target_include_directories(riasmc_pagmo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_pagmo PRIVATE Pagmo::pagmo riasmc_warnings)
+if(RIASMC_SANITIZE)
+  # pagmo's classes hold Eigen members that libpagmo (built without sanitizers) allocates and
+  # frees with the system's malloc; under ASan, Eigen's headers switch to their own aligned
+  # allocator, and a vector made here is freed there with the other one. Keep the library's.
+  target_compile_definitions(riasmc_pagmo PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 set_target_properties(riasmc_pagmo PROPERTIES PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 install(TARGETS riasmc_pagmo LIBRARY DESTINATION lib/riasmc-tuner)
