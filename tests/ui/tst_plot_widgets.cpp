@@ -20,6 +20,18 @@ using namespace riasmc::ui;
 
 namespace {
 
+/// The SMA rig's plots: y in m (shown in mm), u in A within 0 .. 0.4, at 100 Hz.
+PlotSetup smaSetup()
+{
+    PlotSetup setup;
+    setup.outputUnit = QStringLiteral("m");
+    setup.inputUnit = QStringLiteral("A");
+    setup.samplePeriod = 0.01;
+    setup.uMin = 0;
+    setup.uMax = 0.4;
+    return setup;
+}
+
 Sample sampleAt(long k, double ts, double y)
 {
     Sample s;
@@ -155,13 +167,7 @@ private slots:
     void pauseZoomAndCursor()
     {
         Dashboard d;
-        PlotSetup setup;
-        setup.outputUnit = QStringLiteral("m");
-        setup.inputUnit = QStringLiteral("A");
-        setup.samplePeriod = 0.01;
-        setup.uMin = 0;
-        setup.uMax = 0.4;
-        d.configure(setup);
+        d.configure(smaSetup());
         d.resize(1000, 700);
         d.show();
         for (long k = 0; k < 3000; ++k)
@@ -201,11 +207,7 @@ private slots:
     void readoutNeverCutOff()
     {
         Dashboard d;
-        PlotSetup setup;
-        setup.outputUnit = QStringLiteral("m");
-        setup.inputUnit = QStringLiteral("A");
-        setup.samplePeriod = 0.01;
-        d.configure(setup);
+        d.configure(smaSetup());
         d.show();
         for (long k = 0; k < 200; ++k) {
             Sample s = sampleAt(k, 0.01, -0.0012345);

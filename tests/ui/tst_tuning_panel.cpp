@@ -65,6 +65,34 @@ class TstTuningPanel : public QObject
         QCOMPARE(tabs->currentIndex(), index);
     }
 
+    /// The window's parts a layout test looks at, and what the side panel and the plots had
+    /// on the Parameters tab before the Tuning tab was shown.
+    struct Layout
+    {
+        QSplitter *splitter = nullptr;
+        QTabWidget *tabs = nullptr;
+        TuningPanel *panel = nullptr;
+        QWidget *plots = nullptr;
+        int sideBefore = 0;
+        int plotsOnParameters = 0;
+    };
+    /// Resizes the window on the Parameters tab, notes the widths, then shows the Tuning tab.
+    static void showTuningTabAt(MainWindow &w, QSize size, Layout &l)
+    {
+        l.splitter = child<QSplitter>(&w, "mainSplitter");
+        l.tabs = child<QTabWidget>(&w, "sideTabs");
+        l.panel = w.tuningPanel();
+        l.plots = w.dashboard();
+        clickAt(l.tabs->tabBar(), l.tabs->tabBar()->tabRect(0).center()); // Parameters
+        w.resize(size);
+        QTRY_COMPARE(w.size(), size);
+        QCoreApplication::processEvents();
+        l.sideBefore = l.splitter->sizes().value(1);
+        l.plotsOnParameters = l.plots->width();
+        showTuningTab(w);
+        QCoreApplication::processEvents();
+    }
+
     /// Clicks the tab of a page of the Tuning tab (its panes shown as pages, a narrow panel).
     static void clickPage(QWidget *window, TuningPanel::Page page)
     {
@@ -378,21 +406,13 @@ private slots:
     void scatterBesideTheSettingsInAWideWindow()
     {
         auto w = makeWindow();
-        auto *splitter = child<QSplitter>(w.get(), "mainSplitter");
-        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
-        TuningPanel *panel = w->tuningPanel();
-        QWidget *plots = w->dashboard();
-        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
-        w->resize(1600, 1000);
-        QTRY_COMPARE(w->size(), QSize(1600, 1000));
-        QCoreApplication::processEvents();
-        const int sideBefore = splitter->sizes().value(1);
-        const int plotsOnParameters = plots->width();
-        showTuningTab(*w);
-        QCoreApplication::processEvents();
-        QVERIFY(!panel->stacked());
+        Layout l;
+        showTuningTabAt(*w, QSize(1600, 1000), l);
+        if (QTest::currentTestFailed())
+            return;
+        QVERIFY(!l.panel->stacked());
         QVERIFY(!child<QTabBar>(w.get(), "tunePages")->isVisible());
-        QWidget *chart = panel->chartView();
+        QWidget *chart = l.panel->chartView();
         for (QWidget *c :
              {chart, static_cast<QWidget *>(child<QProgressBar>(w.get(), "tuneProgress")),
               static_cast<QWidget *>(child<QPushButton>(w.get(), "tuneStart")),
@@ -400,12 +420,12 @@ private slots:
               static_cast<QWidget *>(child<QScrollArea>(w.get(), "tuneSettingsArea"))})
             QVERIFY2(notWhole(c).isEmpty(), qPrintable(notWhole(c)));
         const QRect settings = inWindow(child<QScrollArea>(w.get(), "tuneSettingsArea"));
-        qInfo("1600x1000: plots %d px (%d on Parameters), settings %d px, scatter %dx%d "
-              "(plot area %.0fx%.0f), side panel %d, the tab %d (side by side from %d)",
-              plots->width(), plotsOnParameters, settings.width(), chart->width(), chart->height(),
-              panel->chartView()->chart()->plotArea().width(),
-              panel->chartView()->chart()->plotArea().height(), splitter->sizes().value(1),
-              panel->width(), panel->sideBySideWidth());
+        qInfo("1600x1000: l.plots %d px (%d on Parameters), settings %d px, scatter %dx%d "
+              "(plot area %.0fx%.0f), side l.panel %d, the tab %d (side by side from %d)",
+              l.plots->width(), l.plotsOnParameters, settings.width(), chart->width(),
+              chart->height(), l.panel->chartView()->chart()->plotArea().width(),
+              l.panel->chartView()->chart()->plotArea().height(), l.splitter->sizes().value(1),
+              l.panel->width(), l.panel->sideBySideWidth());
         // beside the settings: right of them, at the same height; readable
         QVERIFY(settings.width() >= 300);
         QVERIFY(settings.right() < inWindow(chart).left());
@@ -413,40 +433,40 @@ private slots:
                 inWindow(chart).top() < settings.bottom());
         QVERIFY2(chart->width() >= 400 && chart->height() >= 250,
                  qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
-        // the plots: two columns of about 300 px each, as on the other tabs at 1024 px
-        QVERIFY2(plots->width() >= 590, qPrintable(QString::number(plots->width())));
+        // the l.plots: two columns of about 300 px each, as on the other l.tabs at 1024 px
+        QVERIFY2(l.plots->width() >= 590, qPrintable(QString::number(l.plots->width())));
 
         // The narrowest window that shows the panes side by side.
         for (int width = 1500; width >= 1024; width -= 10) {
             w->resize(width, 1000);
             QTRY_COMPARE(w->width(), width);
             QCoreApplication::processEvents();
-            if (panel->stacked()) {
+            if (l.panel->stacked()) {
                 qInfo("side by side down to a window %d px wide", width + 10);
                 QVERIFY(width + 10 < 1500);
                 break;
             }
-            QVERIFY2(plots->width() >= 590, qPrintable(QString::number(plots->width())));
+            QVERIFY2(l.plots->width() >= 590, qPrintable(QString::number(l.plots->width())));
         }
-        QVERIFY(panel->stacked());
-        // Narrowed on the tab: pages, the plots with their width on the other tabs.
+        QVERIFY(l.panel->stacked());
+        // Narrowed on the tab: pages, the l.plots with their width on the other l.tabs.
         w->resize(1024, 700);
         QTRY_COMPARE(w->size(), QSize(1024, 700));
         QCoreApplication::processEvents();
-        QVERIFY(panel->stacked());
-        QVERIFY2(
-            std::abs(splitter->sizes().value(1) - sideBefore) <= 2,
-            qPrintable(
-                QStringLiteral("side %1, was %2").arg(splitter->sizes().value(1)).arg(sideBefore)));
+        QVERIFY(l.panel->stacked());
+        QVERIFY2(std::abs(l.splitter->sizes().value(1) - l.sideBefore) <= 2,
+                 qPrintable(QStringLiteral("side %1, was %2")
+                                .arg(l.splitter->sizes().value(1))
+                                .arg(l.sideBefore)));
         w->resize(1600, 1000);
         QTRY_COMPARE(w->size(), QSize(1600, 1000));
         QCoreApplication::processEvents();
-        QVERIFY(!panel->stacked());
+        QVERIFY(!l.panel->stacked());
         QVERIFY(notWhole(chart).isEmpty() && inWindow(chart).left() > settings.right() - 2);
-        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        clickAt(l.tabs->tabBar(), l.tabs->tabBar()->tabRect(0).center());
         QCoreApplication::processEvents();
-        QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
-        QVERIFY(std::abs(plots->width() - plotsOnParameters) <= 2);
+        QVERIFY(std::abs(l.splitter->sizes().value(1) - l.sideBefore) <= 2);
+        QVERIFY(std::abs(l.plots->width() - l.plotsOnParameters) <= 2);
     }
 
     // The smallest window (1024x700): the side panel keeps its width, so the plots keep
@@ -458,30 +478,22 @@ private slots:
     void narrowWindowShowsThePanesAsPages()
     {
         auto w = makeWindow();
-        auto *splitter = child<QSplitter>(w.get(), "mainSplitter");
-        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
-        TuningPanel *panel = w->tuningPanel();
-        QWidget *plots = w->dashboard();
-        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center()); // Parameters
-        w->resize(1024, 700);
-        QTRY_COMPARE(w->size(), QSize(1024, 700));
-        QCoreApplication::processEvents();
-        const int sideBefore = splitter->sizes().value(1);
-        const int plotsOnParameters = plots->width();
-        showTuningTab(*w);
-        QCoreApplication::processEvents();
-        QVERIFY(panel->stacked());
-        QVERIFY2(plots->width() >= plotsOnParameters - 8,
+        Layout l;
+        showTuningTabAt(*w, QSize(1024, 700), l);
+        if (QTest::currentTestFailed())
+            return;
+        QVERIFY(l.panel->stacked());
+        QVERIFY2(l.plots->width() >= l.plotsOnParameters - 8,
                  qPrintable(QStringLiteral("plots %1 px, %2 on Parameters")
-                                .arg(plots->width())
-                                .arg(plotsOnParameters)));
+                                .arg(l.plots->width())
+                                .arg(l.plotsOnParameters)));
         auto *settingsArea = child<QScrollArea>(w.get(), "tuneSettingsArea");
-        QWidget *chart = panel->chartView();
+        QWidget *chart = l.panel->chartView();
         for (const char *name : {"tunePages", "tuneStart", "tuneStop", "tuneProgress"})
             QVERIFY2(notWhole(child<QWidget>(w.get(), name)).isEmpty(),
                      qPrintable(notWhole(child<QWidget>(w.get(), name))));
         // Search: the settings, as wide as they need (nothing cut at the right).
-        QCOMPARE(panel->page(), TuningPanel::Page::Search);
+        QCOMPARE(l.panel->page(), TuningPanel::Page::Search);
         QVERIFY2(notWhole(settingsArea).isEmpty(), qPrintable(notWhole(settingsArea)));
         QVERIFY(settingsArea->width() >= settingsArea->minimumWidth());
         QVERIFY(!chart->isVisible());
@@ -491,25 +503,25 @@ private slots:
         for (QWidget *c :
              {chart, static_cast<QWidget *>(child<QScrollArea>(w.get(), "tuneDetailsArea"))})
             QVERIFY2(notWhole(c).isEmpty(), qPrintable(notWhole(c)));
-        const QRectF plotArea = panel->chartView()->chart()->plotArea();
-        qInfo("1024x700: plots %d px (%d on Parameters), settings page %dx%d, scatter %dx%d "
-              "(plot area %.0fx%.0f), side panel %d",
-              plots->width(), plotsOnParameters, settingsArea->width(), settingsArea->height(),
+        const QRectF plotArea = l.panel->chartView()->chart()->plotArea();
+        qInfo("1024x700: l.plots %d px (%d on Parameters), settings page %dx%d, scatter %dx%d "
+              "(plot area %.0fx%.0f), side l.panel %d",
+              l.plots->width(), l.plotsOnParameters, settingsArea->width(), settingsArea->height(),
               chart->width(), chart->height(), plotArea.width(), plotArea.height(),
-              splitter->sizes().value(1));
+              l.splitter->sizes().value(1));
         QVERIFY2(chart->width() >= 330 && chart->height() >= 170,
                  qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
         QVERIFY2(plotArea.width() >= 250 && plotArea.height() >= 100,
                  qPrintable(QStringLiteral("%1x%2").arg(plotArea.width()).arg(plotArea.height())));
         // The user's choice stays: another tab and back, a resize.
-        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        clickAt(l.tabs->tabBar(), l.tabs->tabBar()->tabRect(0).center());
         showTuningTab(*w);
-        QCOMPARE(panel->page(), TuningPanel::Page::Results);
+        QCOMPARE(l.panel->page(), TuningPanel::Page::Results);
         w->resize(1100, 740);
         QTRY_COMPARE(w->size(), QSize(1100, 740));
         QCoreApplication::processEvents();
-        QVERIFY(panel->stacked());
-        QCOMPARE(panel->page(), TuningPanel::Page::Results);
+        QVERIFY(l.panel->stacked());
+        QCOMPARE(l.panel->page(), TuningPanel::Page::Results);
         QVERIFY(chart->isVisible());
         w->resize(1024, 700);
         QTRY_COMPARE(w->size(), QSize(1024, 700));
@@ -517,26 +529,26 @@ private slots:
 
         // A search: set up on Search (keys), Start (above both pages) shows Results.
         runSmallSearch(*w);
-        QCOMPARE(panel->page(), TuningPanel::Page::Results);
-        QVERIFY(plots->width() >= plotsOnParameters - 8);
-        const std::vector<app::TuneRow> &rows = panel->rows();
-        QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 1, 60000);
+        QCOMPARE(l.panel->page(), TuningPanel::Page::Results);
+        QVERIFY(l.plots->width() >= l.plotsOnParameters - 8);
+        const std::vector<app::TuneRow> &rows = l.panel->rows();
+        QTRY_VERIFY_WITH_TIMEOUT(l.panel->overlaysLoaded() == 1, 60000);
         int other = -1;
         for (int i = 0; i < int(rows.size()); ++i)
-            if (rows[std::size_t(i)].feasible && i != panel->selectedRow())
+            if (rows[std::size_t(i)].feasible && i != l.panel->selectedRow())
                 other = i;
         if (other >= 0) { // a real click on another point, where the chart draws it
             const app::TuneRow &r = rows[std::size_t(other)];
-            QChartView *view = panel->chartView();
+            QChartView *view = l.panel->chartView();
             const QPoint at = view->mapFromScene(view->chart()->mapToPosition(
-                QPointF(r.accuracy, r.smoothness), panel->pointSeries()));
+                QPointF(r.accuracy, r.smoothness), l.panel->pointSeries()));
             QVERIFY(view->viewport()->rect().contains(at));
             QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, at);
             QCoreApplication::processEvents();
-            const app::TuneRow &chosen = rows[std::size_t(panel->selectedRow())];
+            const app::TuneRow &chosen = rows[std::size_t(l.panel->selectedRow())];
             QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
-            QVERIFY(
-                panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id + 1)));
+            QVERIFY(l.panel->detailsText().contains(
+                QStringLiteral("Evaluation %1").arg(chosen.id + 1)));
             // its text first in the two lines under the scatter (the status scrolled away)
             auto *details = child<QLabel>(w.get(), "tuneDetails");
             QWidget *viewport = child<QScrollArea>(w.get(), "tuneDetailsArea")->viewport();
@@ -554,10 +566,10 @@ private slots:
                      progress->width(),
                  qPrintable(progress->text()));
         QCOMPARE(progress->text(), QStringLiteral("12 / 12"));
-        // Another tab: the side panel as it was.
-        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(0).center());
+        // Another tab: the side l.panel as it was.
+        clickAt(l.tabs->tabBar(), l.tabs->tabBar()->tabRect(0).center());
         QCoreApplication::processEvents();
-        QVERIFY(std::abs(splitter->sizes().value(1) - sideBefore) <= 2);
+        QVERIFY(std::abs(l.splitter->sizes().value(1) - l.sideBefore) <= 2);
     }
 
     // A budget whose "done / budget" does not fit the progress bar beside the page tabs
