@@ -930,7 +930,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         if (controllerFamily(c.controllerType) == QLatin1String("riasmc"))
             presetsLabel = QStringLiteral("paper, %1 weights").arg(c.weights);
         else
-            presetsLabel = QStringLiteral("the presets' %1, untuned").arg(c.controllerType);
+            presetsLabel = QStringLiteral("untuned %1").arg(c.controllerType);
     } catch (const ConfigError &) {
         // refused: its runs say why
     }

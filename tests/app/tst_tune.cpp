@@ -678,6 +678,33 @@ void TestTune::referencesAreThePapersForEveryController()
             QCOMPARE(r.tvPerS[i], paper.tvPerS[i]);
         }
     }
+    // The report names the scenarios' own controller for what it is.
+    QTemporaryDir dir;
+    const test::ProcessResult r = tuner({"tune",
+                                         "--preset",
+                                         "sma-load-200g",
+                                         "--set",
+                                         "controller.type=flc",
+                                         "--set",
+                                         "scenario.duration_s=12",
+                                         "--budget",
+                                         "8",
+                                         "--population",
+                                         "8",
+                                         "--variations",
+                                         "1",
+                                         "--rescore",
+                                         "1",
+                                         "--jobs",
+                                         "2",
+                                         "--allow-unsettled",
+                                         "--report",
+                                         dir.filePath("r")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    QVERIFY2(report.contains(QStringLiteral("untuned flc (the presets' controller)")) &&
+                 report.contains(QStringLiteral("Controller: flc")),
+             qPrintable(report));
 }
 
 void TestTune::shardsMergeToTheSameRows_data()
