@@ -886,7 +886,7 @@ void TuningPanel::finishSearch()
     if (pick >= 0)
         text += tr("; pick (%1): evaluation %2, accuracy %3, smoothness %4")
                     .arg(m_runner->settings().pick)
-                    .arg(m_rows[static_cast<std::size_t>(pick)].id + 1)
+                    .arg(m_rows[static_cast<std::size_t>(pick)].id)
                     .arg(num(m_rows[static_cast<std::size_t>(pick)].accuracy))
                     .arg(num(m_rows[static_cast<std::size_t>(pick)].smoothness));
     else
@@ -983,7 +983,7 @@ void TuningPanel::selectRow(int i)
     }
     m_details->setText(tr("<b>Evaluation %1</b> (generation %2): accuracy %3, smoothness %4%5<br>"
                           "%6<br>%7")
-                           .arg(r.id + 1)
+                           .arg(r.id)
                            .arg(r.generation)
                            .arg(num(r.accuracy))
                            .arg(num(r.smoothness))
@@ -1028,11 +1028,11 @@ void TuningPanel::loadSelected()
         }
         ParamValues edited;
         const QString note = m_hooks.loadJson(c, &edited);
-        m_pendingLoad = tr("tuned evaluation %1").arg(r.id + 1);
+        m_pendingLoad = tr("tuned evaluation %1").arg(r.id);
         m_pendingParams = edited;
         showMessage(tr("Evaluation %1 is in the parameter editor: check it, then press Apply "
                        "there%2.")
-                        .arg(r.id + 1)
+                        .arg(r.id)
                         .arg(note.isEmpty() ? QString() : QStringLiteral(" (") + note + ')'),
                     !note.isEmpty());
     } catch (const app::ConfigError &e) {
@@ -1109,7 +1109,7 @@ void TuningPanel::pollOverlay()
         return;
     }
     const int row = m_overlayRow;
-    const QString name = tr("tuned #%1").arg(m_rows[static_cast<std::size_t>(row)].id + 1);
+    const QString name = tr("tuned #%1").arg(m_rows[static_cast<std::size_t>(row)].id);
     m_hooks.overlay(name, std::move(store));
     ++m_overlaysLoaded;
     emit overlayLoaded(row);

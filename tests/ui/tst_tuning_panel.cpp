@@ -215,6 +215,10 @@ private slots:
         // The pick is selected at the end, and its run overlaid on the plots.
         const int pick = app::pickRow(rows, QStringLiteral("knee"));
         QCOMPARE(panel->selectedRow(), pick);
+        // Named by its id, as the CLI's report and evaluations.csv name it (it said one more).
+        QVERIFY2(panel->statusText().contains(
+                     QStringLiteral("evaluation %1,").arg(rows[std::size_t(pick)].id)),
+                 qPrintable(panel->statusText()));
         QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 1, 60000);
         QCOMPARE(w->dashboard()->overlayCount(), 1);
 
@@ -242,7 +246,7 @@ private slots:
               pick, other, panel->selectedRow());
         const app::TuneRow &chosen = rows[std::size_t(panel->selectedRow())];
         QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
-        QVERIFY2(panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id + 1)),
+        QVERIFY2(panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id)),
                  qPrintable(panel->detailsText()));
         QVERIFY(panel->detailsText().contains(QLatin1String("epsilon")));
         QVERIFY(panel->detailsText().contains(QLatin1String("sma-load-200g: RMSE")));
@@ -547,8 +551,8 @@ private slots:
             QCoreApplication::processEvents();
             const app::TuneRow &chosen = rows[std::size_t(l.panel->selectedRow())];
             QVERIFY(std::abs(std::log(chosen.accuracy / r.accuracy)) < 0.05);
-            QVERIFY(l.panel->detailsText().contains(
-                QStringLiteral("Evaluation %1").arg(chosen.id + 1)));
+            QVERIFY(
+                l.panel->detailsText().contains(QStringLiteral("Evaluation %1").arg(chosen.id)));
             // its text first in the two lines under the scatter (the status scrolled away)
             auto *details = child<QLabel>(w.get(), "tuneDetails");
             QWidget *viewport = child<QScrollArea>(w.get(), "tuneDetailsArea")->viewport();
