@@ -680,26 +680,12 @@ void TestTune::referencesAreThePapersForEveryController()
     }
     // The report names the scenarios' own controller for what it is.
     QTemporaryDir dir;
-    const test::ProcessResult r = tuner({"tune",
-                                         "--preset",
-                                         "sma-load-200g",
-                                         "--set",
-                                         "controller.type=flc",
-                                         "--set",
-                                         "scenario.duration_s=12",
-                                         "--budget",
-                                         "8",
-                                         "--population",
-                                         "8",
-                                         "--variations",
-                                         "1",
-                                         "--rescore",
-                                         "1",
-                                         "--jobs",
-                                         "2",
-                                         "--allow-unsettled",
-                                         "--report",
-                                         dir.filePath("r")});
+    const test::ProcessResult r =
+        tuner(QStringLiteral("tune --preset sma-load-200g --set controller.type=flc --set "
+                             "scenario.duration_s=12 --budget 8 --population 8 --variations 1 "
+                             "--rescore 1 --jobs 2 --allow-unsettled --report")
+                  .split(QLatin1Char(' '))
+              << dir.filePath("r"));
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
     QVERIFY2(report.contains(QStringLiteral("untuned flc (the presets' controller)")) &&
