@@ -512,7 +512,7 @@ void Dashboard::updateReadout()
     const double t = std::isfinite(m_cursorT) ? m_cursorT : store.lastTime();
     const std::size_t i = store.nearest(t);
     m_readout->setText(readoutText(&store, i, from));
-    fitReadout();
+    fitReadout(from);
 }
 
 QString Dashboard::readoutText(const SeriesStore *store, std::size_t i, const QString &from) const
@@ -544,17 +544,22 @@ QString Dashboard::readoutText(const SeriesStore *store, std::size_t i, const QS
     return text;
 }
 
-void Dashboard::fitReadout()
+void Dashboard::fitReadout(const QString &from)
 {
     // As many lines as the widest values need at this width (at least two), so that no line
     // is cut off and the plots below do not move as the values change.
     const int w = m_readout->contentsRect().width();
     if (w <= 0)
         return;
+    m_readoutFrom = from;
+    QString plain = readoutText(nullptr, 0, from);
+    plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
+    if (w == m_readoutFitWidth && plain == m_readoutFitText)
+        return; // measured already: a new value does not change it
+    m_readoutFitWidth = w;
+    m_readoutFitText = plain;
     QFont bold = m_readout->font();
     bold.setBold(true); // wider than the mixed text: never too few lines
-    QString plain = readoutText(nullptr, 0, QString());
-    plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
     const QFontMetrics fm(bold);
     const int lines =
         std::max(2, fm.boundingRect(QRect(0, 0, w, 100000), Qt::TextWordWrap, plain).height() /
@@ -567,7 +572,7 @@ void Dashboard::fitReadout()
 void Dashboard::resizeEvent(QResizeEvent *event)
 {
     QWidget::resizeEvent(event);
-    fitReadout();
+    fitReadout(m_readoutFrom);
 }
 
 bool Dashboard::savePng(const QString &path, QString *error) const

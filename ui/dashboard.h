@@ -118,7 +118,8 @@ private:
     void updateReadout();
     /// The read-out of sample i of store, or with the widest values where store is null.
     QString readoutText(const SeriesStore *store, std::size_t i, const QString &from) const;
-    void fitReadout();
+    /// Fits the read-out's height to the widest text it can show from this source.
+    void fitReadout(const QString &from);
     double windowSeconds() const; ///< 0: all
     void liveRange(double &t0, double &t1) const;
 
@@ -143,6 +144,9 @@ private:
     QCheckBox *m_rawSwitchBox = nullptr;
     bool m_rawSwitch = false;
     QLabel *m_readout = nullptr;
+    int m_readoutFitWidth = -1; ///< what fitReadout() measured last: the width
+    QString m_readoutFitText;   ///< and the widest text
+    QString m_readoutFrom;      ///< the read-out's source prefix ("overlay …: " or none)
     Window m_window = Window::Seconds60;
     bool m_paused = false;
     bool m_userValueZoom = false; ///< paused and zoomed: keep the value axes
