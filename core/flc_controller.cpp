@@ -206,13 +206,13 @@ void FlcController::propagateTemperature(double current)
                cap;
     };
     for (int i = 0; i < n.substeps; ++i) {
-        const double d0 = rate(m_temperature);
-        const bool heating = d0 > 0.0;
-        if (std::fabs(d0) > 1e-9 && heating != m_branch.heating) {
+        double k1 = rate(m_temperature);
+        const bool heating = k1 > 0.0;
+        if (std::fabs(k1) > 1e-9 && heating != m_branch.heating) {
             const double xi = smaBranchXi(m_branch, m_temps, m_temperature, nullptr);
             m_branch = smaReanchor(heating, m_temps, m_temperature, xi);
+            k1 = rate(m_temperature); // the slope on the new branch
         }
-        const double k1 = rate(m_temperature);
         const double k2 = rate(m_temperature + 0.5 * h * k1);
         const double k3 = rate(m_temperature + 0.5 * h * k2);
         const double k4 = rate(m_temperature + h * k3);

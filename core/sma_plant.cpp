@@ -195,6 +195,8 @@ SmaShiftedTemperatures smaShiftedTemperatures(const SmaParams &p, double stress)
     t.af = p.austeniteFinish + stress / p.stressCoeffAustenite;
     t.ms = p.martensiteStart + stress / p.stressCoeffMartensite;
     t.mf = p.martensiteFinish + stress / p.stressCoeffMartensite;
+    t.aA = kPi / (t.af - t.as);
+    t.aM = kPi / (t.ms - t.mf);
     return t;
 }
 
@@ -208,7 +210,7 @@ double smaBranchXi(const SmaBranch &b, const SmaShiftedTemperatures &tt, double 
         } else if (t >= tt.af) {
             xi = 0.0;
         } else {
-            const double aA = kPi / (tt.af - tt.as);
+            const double aA = tt.aA;
             const double arg = aA * (t - tt.as);
             xi = 0.5 * b.anchor * (std::cos(arg) + 1.0);
             slope = -0.5 * b.anchor * aA * std::sin(arg);
@@ -219,7 +221,7 @@ double smaBranchXi(const SmaBranch &b, const SmaShiftedTemperatures &tt, double 
         } else if (t <= tt.mf) {
             xi = 1.0;
         } else {
-            const double aM = kPi / (tt.ms - tt.mf);
+            const double aM = tt.aM;
             const double arg = aM * (t - tt.mf);
             xi = 0.5 * (1.0 - b.anchor) * std::cos(arg) + 0.5 * (1.0 + b.anchor);
             slope = -0.5 * (1.0 - b.anchor) * aM * std::sin(arg);
@@ -243,11 +245,11 @@ SmaBranch smaReanchor(bool heating, const SmaShiftedTemperatures &tt, double t, 
     b.heating = heating;
     b.anchor = xi;
     if (heating && t > tt.as && t < tt.af) {
-        const double kA = std::cos(kPi / (tt.af - tt.as) * (t - tt.as));
+        const double kA = std::cos(tt.aA * (t - tt.as));
         if (kA + 1.0 > kTiny)
             b.anchor = 2.0 * xi / (kA + 1.0);
     } else if (!heating && t > tt.mf && t < tt.ms) {
-        const double kM = std::cos(kPi / (tt.ms - tt.mf) * (t - tt.mf));
+        const double kM = std::cos(tt.aM * (t - tt.mf));
         if (1.0 - kM > kTiny)
             b.anchor = (2.0 * xi - (1.0 + kM)) / (1.0 - kM);
     }
@@ -286,6 +288,12 @@ SmaPlant::SmaPlant(const SmaParams &params) : m_params(params)
     m_damping = smaDamping(m_params);
     m_lsb =
         m_params.quantBits > 0 ? m_params.sensorStroke / std::ldexp(1.0, m_params.quantBits) : 0.0;
+    // The filters' gains per substep and per sample (constant: the parameters are).
+    const double h = m_params.samplePeriod / m_params.substeps;
+    if (m_params.stressFilterTau > 0.0)
+        m_stressFilterGain = 1.0 - std::exp(-h / m_params.stressFilterTau);
+    if (m_params.sensorFilterTau > 0.0)
+        m_sensorFilterGain = 1.0 - std::exp(-m_params.samplePeriod / m_params.sensorFilterTau);
     reset();
 }
 
@@ -373,12 +381,13 @@ void SmaPlant::substep(double currentSq, double tStart, double h)
     const Derivative d0 = derivative(m_state.temperature, m_state.x, m_state.v, currentSq, force);
     constexpr double kRateDeadband = 1e-9; // K/s: below this the temperature "does not move"
     const bool heating = d0.dT > 0.0;
+    // The first stage on the (possibly re-anchored) branch: d0 itself unless re-anchored.
+    Derivative k1 = d0;
     if (std::fabs(d0.dT) > kRateDeadband && heating != m_branch.heating) {
         const double xi = smaBranchXi(m_branch, m_temps, m_state.temperature, nullptr);
         m_branch = smaReanchor(heating, m_temps, m_state.temperature, xi);
+        k1 = derivative(m_state.temperature, m_state.x, m_state.v, currentSq, force);
     }
-    // The first stage on the (possibly re-anchored) branch.
-    const Derivative k1 = derivative(m_state.temperature, m_state.x, m_state.v, currentSq, force);
     const SmaState s = m_state;
     const Derivative k2 = derivative(s.temperature + 0.5 * h * k1.dT, s.x + 0.5 * h * k1.dx,
                                      s.v + 0.5 * h * k1.dv, currentSq, force);
@@ -396,8 +405,7 @@ void SmaPlant::substep(double currentSq, double tStart, double h)
 
     // Stress shift of the transformation temperatures, updated after the accepted step.
     if (m_params.stressFilterTau > 0.0) {
-        const double a = 1.0 - std::exp(-h / m_params.stressFilterTau);
-        m_shiftStress += a * (m_stress - m_shiftStress);
+        m_shiftStress += m_stressFilterGain * (m_stress - m_shiftStress);
     } else {
         m_shiftStress = massAt(tStart + h) * m_params.gravity / m_areaCross;
     }
@@ -451,8 +459,7 @@ void SmaPlant::updateOutput()
         if (m_k == 0) {
             m_filtered = y;
         } else {
-            const double a = 1.0 - std::exp(-m_params.samplePeriod / m_params.sensorFilterTau);
-            m_filtered += a * (y - m_filtered);
+            m_filtered += m_sensorFilterGain * (y - m_filtered);
         }
         y = m_filtered;
     }

@@ -146,6 +146,7 @@ struct SmaBranch
 struct SmaShiftedTemperatures
 {
     double as = 0.0, af = 0.0, ms = 0.0, mf = 0.0;
+    double aA = 0.0, aM = 0.0; ///< pi / (af - as), pi / (ms - mf): the bands' cosine rates
 };
 
 /// Stress-shifted temperatures: X' = X + stress / C_X. Real-time safe.
@@ -244,6 +245,8 @@ private:
     double m_lengthAustenite = 0.0;
     double m_damping = 0.0; // b
     double m_lsb = 0.0;
+    double m_stressFilterGain = 0.0; // 1 - exp(-h / stressFilterTau), h = one substep
+    double m_sensorFilterGain = 0.0; // 1 - exp(-samplePeriod / sensorFilterTau)
 
     long m_k = 0;
     SmaState m_state;
