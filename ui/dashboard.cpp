@@ -98,6 +98,17 @@ Dashboard::Dashboard(QWidget *parent)
            "Check to draw the raw values too.")
             .arg(SeriesStore::kAverageSeconds));
     top->addWidget(m_rawSwitchBox);
+    // The overlaid runs' key: with two or more, the legends name them by number.
+    m_overlayKey = new QLabel;
+    m_overlayKey->setObjectName(QStringLiteral("overlayKey"));
+    m_overlayKey->setTextFormat(Qt::RichText);
+    QFont keyFont = m_overlayKey->font();
+    keyFont.setPointSize(9);
+    m_overlayKey->setFont(keyFont);
+    m_overlayKey->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    m_overlayKey->setVisible(false);
+    top->addWidget(m_overlayKey, 1);
+    top->addStretch(0); // the controls stay left while the key is hidden
     m_readout = new QLabel;
     m_readout->setObjectName(QStringLiteral("cursorReadout"));
     m_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -113,7 +124,6 @@ Dashboard::Dashboard(QWidget *parent)
     m_readout->setFixedHeight(2 * QFontMetrics(mono).lineSpacing() + 2);
     m_readout->setAlignment(Qt::AlignLeft | Qt::AlignTop);
     m_readout->setContentsMargins(4, 0, 4, 0);
-    top->addStretch(1);
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -295,7 +305,7 @@ void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, 
     // y, y* and u of the old run in full colour (dash-dotted, y* dotted), the rest faded.
     const QColor strong = paletteColor(6 + n);
     const QColor c = faded(strong);
-    const QString tag = QStringLiteral(" (") + name + QLatin1Char(')');
+    const QString tag = QStringLiteral(" (") + overlayTag(n, name) + QLatin1Char(')');
     // Legend entries the plots have room for at 1024x700: the old run's y* (dotted, in its
     // y's colour) and θ̂ (dotted, in the live θ̂'s colours) draw without an entry of their own.
     hideFromLegend(m_yPlot, m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale,
@@ -319,13 +329,61 @@ void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, 
     addSwitchTraces(store, tag, &c);
 }
 
+QString Dashboard::overlayTag(int index, const QString &name) const
+{
+    // One overlaid run by its name; more by number (the key above the plots names them):
+    // names side by side do not fit a plot's legend at 1024x700 and Qt Charts elides them
+    // to "y (tuned …" alike.
+    return m_overlays.size() < 2 ? name : QString::number(index + 1);
+}
+
+void Dashboard::updateOverlayKey()
+{
+    const int n = static_cast<int>(m_overlays.size());
+    m_overlayKey->setVisible(n > 0);
+    if (n == 0) {
+        m_overlayKey->clear();
+        return;
+    }
+    // Each entry: a dash-dot swatch in the run's colour, its tag and (when tagged by number)
+    // its name, cut in the middle to share the row's free width; the tooltip names them all.
+    const QFontMetrics fm(m_overlayKey->font());
+    const int free = width() - m_rawSwitchBox->geometry().right() - 16;
+    const QString swatch = QStringLiteral("\u2501\u00b7 ");
+    QStringList entries;
+    QStringList full;
+    int fixed = 0;
+    for (int i = 0; i < n; ++i)
+        fixed += fm.horizontalAdvance(swatch + overlayTag(i, m_overlays[i].name) + "    ");
+    const int perName = std::max(3 * fm.averageCharWidth(), (free - fixed) / n);
+    for (int i = 0; i < n; ++i) {
+        const QString &name = m_overlays[static_cast<std::size_t>(i)].name;
+        const QString tag = overlayTag(i, name);
+        const bool numbered = tag != name;
+        QString entry = QStringLiteral("<span style=\"color:%1\">%2</span>%3")
+                            .arg(paletteColor(6 + i).name(), swatch, tag.toHtmlEscaped());
+        if (numbered)
+            entry +=
+                QLatin1Char(' ') + fm.elidedText(name, Qt::ElideMiddle, perName).toHtmlEscaped();
+        entries << entry;
+        full << (numbered ? tag + QStringLiteral(" = ") + name : name);
+    }
+    m_overlayKey->setText(entries.join(QStringLiteral("&nbsp;&nbsp; ")));
+    m_overlayKey->setToolTip(
+        tr("Overlaid runs (dash-dotted): %1").arg(full.join(QStringLiteral("; "))));
+}
+
 int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store)
 {
-    const SeriesStore *raw = store.get();
-    addOverlayTraces(raw, name, static_cast<int>(m_overlays.size()));
     m_overlays.push_back(Overlay{name, std::move(store)});
+    const int n = static_cast<int>(m_overlays.size()) - 1;
+    if (n == 1)
+        rebuildTraces(); // the first overlay's legend entries from its name to its number
+    else
+        addOverlayTraces(m_overlays.back().store.get(), name, n);
+    updateOverlayKey();
     replot();
-    return static_cast<int>(m_overlays.size()) - 1;
+    return n;
 }
 
 void Dashboard::clearOverlays()
@@ -333,6 +391,7 @@ void Dashboard::clearOverlays()
     for (PlotView *p : m_plots)
         p->removeOverlayTraces();
     m_overlays.clear();
+    updateOverlayKey();
 }
 
 void Dashboard::clearData()
@@ -573,6 +632,7 @@ void Dashboard::resizeEvent(QResizeEvent *event)
 {
     QWidget::resizeEvent(event);
     fitReadout(m_readoutFrom);
+    updateOverlayKey(); // the names share the width left beside the controls
 }
 
 bool Dashboard::savePng(const QString &path, QString *error) const

@@ -115,6 +115,9 @@ private:
     void rebuildTraces();
     void addSwitchTraces(const SeriesStore *store, const QString &tag, const QColor *overlay);
     void addOverlayTraces(const SeriesStore *store, const QString &name, int index);
+    /// An overlaid run's tag in the legends: its name, or its number where there are several.
+    QString overlayTag(int index, const QString &name) const;
+    void updateOverlayKey();
     void updateReadout();
     /// The read-out of sample i of store, or with the widest values where store is null.
     QString readoutText(const SeriesStore *store, std::size_t i, const QString &from) const;
@@ -143,6 +146,7 @@ private:
     QPushButton *m_fitButton = nullptr;
     QCheckBox *m_rawSwitchBox = nullptr;
     bool m_rawSwitch = false;
+    QLabel *m_overlayKey = nullptr; ///< the overlaid runs: colour, number, name
     QLabel *m_readout = nullptr;
     int m_readoutFitWidth = -1; ///< what fitReadout() measured last: the width
     QString m_readoutFitText;   ///< and the widest text

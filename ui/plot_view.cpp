@@ -187,6 +187,7 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     c->setBackgroundRoundness(0);
     c->legend()->setAlignment(Qt::AlignTop);
     c->legend()->setFont(smallFont(9, true));
+    c->legend()->setShowToolTips(true); // an entry cut short shows its whole name
     m_timeAxis = makeAxis(QStringLiteral("time t [s]"));
     m_valueAxis = makeAxis(valueLabel);
     c->addAxis(m_timeAxis, Qt::AlignBottom);

@@ -325,8 +325,11 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_paper->append(1.0, 1.0);
     m_chosen = new QScatterSeries;
     m_chosen->setName(tr("selected"));
-    m_chosen->setMarkerSize(15);
-    m_chosen->setColor(QColor(214, 39, 40, 150));
+    // A ring around the selected point: the marker under it (the pick's square, a front
+    // point) stays visible and keeps its colour.
+    m_chosen->setMarkerSize(19);
+    m_chosen->setBrush(Qt::NoBrush);
+    m_chosen->setPen(QPen(QColor(214, 39, 40), 2.5));
     // Accuracy spans a factor of a few (linear); smoothness decades (log).
     auto *ax = new QValueAxis;
     ax->setTitleText(tr("RMSE / paper's"));
@@ -355,7 +358,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
                            "<span style='color:#1f77b4'>●</span> Pareto front "
                            "<span style='color:#2ca02c'>■</span> pick "
                            "<span style='color:#000'>●</span> paper's online settings (1, 1) "
-                           "<span style='color:#d62728'>●</span> selected; lower left is "
+                           "<span style='color:#d62728'>◯</span> selected; lower left is "
                            "better on both"));
     key->setTextFormat(Qt::RichText);
     for (QScatterSeries *s : {m_points, m_front, m_pick}) {
@@ -936,6 +939,13 @@ void TuningPanel::updateScatter()
         const double pad = 0.08 * (xMax - xMin) + 0.02;
         axes[0]->setRange(std::max(0.0, xMin - pad), xMax + pad);
         axes[1]->setRange(yMin / 1.5, yMax * 1.5);
+        // Labels at the base's powers: within two decades, powers of 2 (0.25, 0.5, 1), so
+        // that a narrow range still shows more than one value.
+        if (auto *log = qobject_cast<QLogValueAxis *>(axes[1])) {
+            const bool narrow = yMax * 1.5 < 100.0 * (yMin / 1.5);
+            log->setBase(narrow ? 2.0 : 10.0);
+            log->setMinorTickCount(narrow ? 0 : 8);
+        }
     }
     m_chosen->clear();
     if (m_selected >= 0 && m_selected < static_cast<int>(m_rows.size()))

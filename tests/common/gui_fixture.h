@@ -6,7 +6,10 @@
 #include "tests/common/test_app.h"
 #include "ui/main_window.h"
 
+#include <QChart>
 #include <QCoreApplication>
+#include <QLegend>
+#include <QLegendMarker>
 #include <QScrollArea>
 #include <QTabWidget>
 #include <QtTest>
@@ -80,6 +83,17 @@ inline void reveal(ui::MainWindow &w, QWidget *field)
         if (a->isAncestorOf(field))
             a->ensureWidgetVisible(field);
     QCoreApplication::processEvents();
+}
+
+/// The entries a chart's legend shows, in order.
+inline QStringList legendLabels(const QChart *chart)
+{
+    QCoreApplication::processEvents(); // the legend laid out
+    QStringList labels;
+    for (const QLegendMarker *m : chart->legend()->markers())
+        if (m->isVisible())
+            labels << m->label();
+    return labels;
 }
 
 } // namespace riasmc::test

@@ -285,8 +285,27 @@ private slots:
             QVERIFY2(r.code == 0, qPrintable(r.err));
             QString error;
             QVERIFY2(w->openOverlay(csv, &error), qPrintable(error));
+            // One overlaid run by its name in the legends; two by number, with a key above
+            // the plots (names side by side were cut short to "y (layout-…" alike).
+            const QStringList y = test::legendLabels(w->dashboard()->plots().at(0)->chart());
+            auto *key = child<QLabel>(w.get(), "overlayKey");
+            QVERIFY(key->isVisible());
+            if (!comments) {
+                QVERIFY2(y.contains(QStringLiteral("y (layout-plain)")), qPrintable(y.join('|')));
+                QVERIFY2(key->text().contains(QLatin1String("layout-plain")),
+                         qPrintable(key->text()));
+            } else {
+                QVERIFY2(y.contains(QStringLiteral("y (1)")) && y.contains(QStringLiteral("y (2)")),
+                         qPrintable(y.join('|')));
+                QVERIFY2(!y.join('|').contains(QLatin1String("layout")), qPrintable(y.join('|')));
+                for (const char *name : {"1", "layout-plain", "2", "layout-comments"})
+                    QVERIFY2(key->text().contains(QLatin1String(name)), qPrintable(key->text()));
+                QVERIFY(key->toolTip().contains(QLatin1String("2 = layout-comments")));
+            }
         }
         QCOMPARE(w->dashboard()->overlayCount(), 2);
+        w->dashboard()->clearOverlays();
+        QVERIFY(!child<QLabel>(w.get(), "overlayKey")->isVisible());
     }
 
     void streamToggleSendsTheRunLive()

@@ -221,6 +221,18 @@ private slots:
                  qPrintable(panel->statusText()));
         QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 1, 60000);
         QCOMPARE(w->dashboard()->overlayCount(), 1);
+        {
+            // Selected, the pick keeps its colour: a ring marks the selection (a filled red
+            // disc over the green square drew a brown blot that was neither).
+            QChartView *view = panel->chartView();
+            scrollTo(view);
+            const app::TuneRow &p = rows[std::size_t(pick)];
+            const QPoint at = view->mapFromScene(view->chart()->mapToPosition(
+                QPointF(p.accuracy, p.smoothness), panel->pointSeries()));
+            const QColor c = view->grab().toImage().pixelColor(at);
+            QVERIFY2(c.green() > c.red() + 60 && c.green() > c.blue() + 60,
+                     qPrintable(QStringLiteral("pick drawn as %1").arg(c.name())));
+        }
 
         // Click another feasible point of the scatter, where the chart draws it.
         int other = -1;
@@ -260,6 +272,15 @@ private slots:
         if (panel->selectedRow() != pick) {
             QTRY_VERIFY_WITH_TIMEOUT(panel->overlaysLoaded() == 2, 60000);
             QCOMPARE(w->dashboard()->overlayCount(), 2);
+            // Two overlaid runs: numbered in the legends, named in the key above the plots.
+            const QStringList y = test::legendLabels(w->dashboard()->plots().at(0)->chart());
+            QVERIFY2(y.contains(QStringLiteral("y (1)")) && y.contains(QStringLiteral("y (2)")),
+                     qPrintable(y.join('|')));
+            const QString key = child<QLabel>(w.get(), "overlayKey")->toolTip();
+            QVERIFY2(
+                key.contains(QStringLiteral("1 = tuned #%1").arg(rows[std::size_t(pick)].id)) &&
+                    key.contains(QStringLiteral("2 = tuned #%1").arg(chosen.id)),
+                qPrintable(key));
         }
     }
 
