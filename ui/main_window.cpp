@@ -237,47 +237,7 @@ void MainWindow::restoreSettings()
 
 void MainWindow::fitSideToTab()
 {
-    const QList<int> sizes = m_splitter->sizes();
-    if (sizes.size() != 2)
-        return;
-    const int total = sizes[0] + sizes[1];
-    auto restore = [&] {
-        // The side panel's own width back (in pixels: the window may have been resized).
-        if (m_sizesBeforeTuning.size() == 2) {
-            const int side = std::min(m_sizesBeforeTuning[1], total);
-            m_splitter->setSizes({total - side, side});
-        }
-        m_sizesBeforeTuning.clear();
-    };
-    if (m_tabs->currentWidget() != m_tuningPanel) {
-        restore();
-        return;
-    }
-    // The plots' width below which titles, legends and tick labels are cut (two columns: the
-    // width they have on the other tabs at 1024 px).
-    constexpr int kPlotsWidth = 600;
-    // The side panel around the tab's page: its margins and the tab widget's frame.
-    QWidget *side = m_splitter->widget(1);
-    const int frame = side->width() - m_tabs->width() + 12;
-    const int sideBySide = m_tuningPanel->sideBySideWidth() + frame;
-    if (total <= 0)
-        return;
-    if (total - sideBySide < kPlotsWidth) {
-        restore(); // too narrow for both: the tab's panes are pages, the plots keep their width
-        return;
-    }
-    // About 62 % of the width, at most 1000 px, the plots keeping kPlotsWidth.
-    const int want = std::min(std::clamp(total * 62 / 100, sideBySide, 1000), total - kPlotsWidth);
-    if (m_sizesBeforeTuning.isEmpty()) {
-        if (sizes[1] >= want)
-            return; // the user's own width is enough
-        m_sizesBeforeTuning = sizes;
-    }
-    // Widened here: follows the window (narrower, the plots keep kPlotsWidth), never
-    // narrower than the user's own width.
-    const int target = std::max(want, m_sizesBeforeTuning[1]);
-    if (sizes[1] != target)
-        m_splitter->setSizes({total - target, target});
+    fitSplitterToTuningTab(*m_splitter, *m_tabs, *m_tuningPanel, m_sizesBeforeTuning);
 }
 
 void MainWindow::resizeEvent(QResizeEvent *event)

@@ -8,7 +8,9 @@
 #include "ui/series_store.h"
 #include "ui/tuning_panel.h"
 
+#include <QSplitter>
 #include <QTabWidget>
+#include <algorithm>
 
 namespace riasmc::ui {
 
@@ -50,6 +52,52 @@ void connectTuningPanel(MainWindow &w, TuningPanel &panel)
         w.dashboard()->addOverlay(name, std::move(store));
     };
     panel.setHooks(std::move(hooks));
+}
+
+void fitSplitterToTuningTab(QSplitter &splitter, const QTabWidget &tabs, const TuningPanel &panel,
+                            QList<int> &before)
+{
+    const QList<int> sizes = splitter.sizes();
+    if (sizes.size() != 2)
+        return;
+    const int total = sizes[0] + sizes[1];
+    auto restore = [&] {
+        // The side panel's own width back (in pixels: the window may have been resized).
+        if (before.size() == 2) {
+            const int side = std::min(before[1], total);
+            splitter.setSizes({total - side, side});
+        }
+        before.clear();
+    };
+    if (tabs.currentWidget() != &panel) {
+        restore();
+        return;
+    }
+    // The plots' width below which titles, legends and tick labels are cut (two columns: the
+    // width they have on the other tabs at 1024 px).
+    constexpr int kPlotsWidth = 600;
+    // The side panel around the tab's page: its margins and the tab widget's frame.
+    QWidget *side = splitter.widget(1);
+    const int frame = side->width() - tabs.width() + 12;
+    const int sideBySide = panel.sideBySideWidth() + frame;
+    if (total <= 0)
+        return;
+    if (total - sideBySide < kPlotsWidth) {
+        restore(); // too narrow for both: the tab's panes are pages, the plots keep their width
+        return;
+    }
+    // About 62 % of the width, at most 1000 px, the plots keeping kPlotsWidth.
+    const int want = std::min(std::clamp(total * 62 / 100, sideBySide, 1000), total - kPlotsWidth);
+    if (before.isEmpty()) {
+        if (sizes[1] >= want)
+            return; // the user's own width is enough
+        before = sizes;
+    }
+    // Widened here: follows the window (narrower, the plots keep kPlotsWidth), never
+    // narrower than the user's own width.
+    const int target = std::max(want, before[1]);
+    if (sizes[1] != target)
+        splitter.setSizes({total - target, target});
 }
 
 } // namespace riasmc::ui

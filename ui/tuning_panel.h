@@ -50,6 +50,7 @@ class QScrollArea;
 class QSplitter;
 class QSpinBox;
 class QTabBar;
+class QTabWidget;
 class QTableWidget;
 class QTimer;
 class QVBoxLayout;
@@ -222,5 +223,10 @@ private:
 /// Wires the Tuning tab to the main window (refusal while a hardware device is connected,
 /// the parameter editor, the plots): ui/tuning_hooks.cpp.
 void connectTuningPanel(MainWindow &window, TuningPanel &panel);
+/// The side panel's width in splitter (dashboard | side panel) as tabs shows the Tuning tab
+/// or leaves it: widened for the tab's side-by-side panes where the plots keep 600 px, and
+/// back to the user's own width (kept in before) on another tab or where both do not fit.
+void fitSplitterToTuningTab(QSplitter &splitter, const QTabWidget &tabs, const TuningPanel &panel,
+                            QList<int> &before);
 
 } // namespace riasmc::ui
