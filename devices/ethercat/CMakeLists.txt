@@ -7,7 +7,7 @@ add_library(riasmc_ethercat STATIC
   ec_protocol.h
   ec_frame.cpp ec_frame.h
   ec_ethernet.cpp ec_ethernet.h
-  ec_transport.h
+  ec_transport.cpp ec_transport.h
   ec_udp_transport.cpp ec_udp_transport.h
   ec_raw_transport.cpp ec_raw_transport.h
   ec_slave.h

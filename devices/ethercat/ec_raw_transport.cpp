@@ -112,30 +112,13 @@ long EcRawTransport::receive(std::uint8_t *buffer, std::size_t capacity, long ti
 {
     if (m_fd < 0)
         return -1;
-    timespec deadline{};
-    clock_gettime(CLOCK_MONOTONIC, &deadline);
-    deadline.tv_sec += timeoutUs / 1000000;
-    deadline.tv_nsec += (timeoutUs % 1000000) * 1000;
-    if (deadline.tv_nsec >= 1000000000L) {
-        deadline.tv_sec += 1;
-        deadline.tv_nsec -= 1000000000L;
-    }
+    ReceiveDeadline deadline(timeoutUs);
     for (;;) {
-        timespec now{};
-        clock_gettime(CLOCK_MONOTONIC, &now);
-        long remainNs =
-            (deadline.tv_sec - now.tv_sec) * 1000000000L + (deadline.tv_nsec - now.tv_nsec);
-        if (remainNs < 0)
-            remainNs = 0;
-        const timespec ts{remainNs / 1000000000L, remainNs % 1000000000L};
-        pollfd pfd{m_fd, POLLIN, 0};
-        const int r = ::ppoll(&pfd, 1, &ts, nullptr);
-        if (r == 0)
-            return 0;
-        if (r < 0) {
-            if (errno == EINTR)
-                continue;
-            return -1;
+        const int r = deadline.wait(m_fd);
+        if (r <= 0) {
+            if (r < 0)
+                m_lastError = std::string("raw receive: poll: ") + std::strerror(errno);
+            return r;
         }
         sockaddr_ll from{};
         socklen_t fromLen = sizeof from;

@@ -39,4 +39,21 @@ protected:
     std::string m_lastError;
 };
 
+/// The wait of one receive() (CLOCK_MONOTONIC, no allocation): wait() until the socket is
+/// readable or the deadline has passed. Past the deadline it takes one last look without
+/// blocking (a payload that came just in time is not lost) and from then on says 0, so that
+/// frames to skip (a flood of them) cannot hold receive() past its timeout.
+class ReceiveDeadline
+{
+public:
+    explicit ReceiveDeadline(long timeoutUs);
+    /// 1: fd is readable; 0: the deadline has passed; -1: poll failed (errno). A signal
+    /// waits on.
+    int wait(int fd);
+
+private:
+    long long m_deadlineNs = 0;
+    bool m_expired = false;
+};
+
 } // namespace riasmc::ec

@@ -118,42 +118,32 @@ long EcUdpTransport::receive(std::uint8_t *buffer, std::size_t capacity, long ti
         return -1;
     // Until the deadline: an empty datagram, a refused send's ICMP or a spurious wake-up is
     // not a reply and not the end of the wait (a flood of empty datagrams must not look like
-    // lost frames).
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const long long deadlineNs = static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec +
-                                 static_cast<long long>(timeoutUs < 0 ? 0 : timeoutUs) * 1000LL;
+    // lost frames, nor hold the wait past its deadline).
+    ReceiveDeadline deadline(timeoutUs);
     for (;;) {
-        clock_gettime(CLOCK_MONOTONIC, &now);
-        const long long leftNs =
-            deadlineNs - (static_cast<long long>(now.tv_sec) * 1000000000LL + now.tv_nsec);
-        const timespec ts{static_cast<time_t>(leftNs > 0 ? leftNs / 1000000000LL : 0),
-                          static_cast<long>(leftNs > 0 ? leftNs % 1000000000LL : 0)};
-        pollfd pfd{m_fd, POLLIN, 0};
-        const int r = ::ppoll(&pfd, 1, &ts, nullptr);
-        if (r < 0 && errno != EINTR)
-            return -1;
-        if (r > 0) {
-            sockaddr_in from{};
-            socklen_t fromLen = sizeof from;
-            const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
-                                         reinterpret_cast<sockaddr *>(&from), &fromLen);
-            if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR) {
-                m_lastError = std::string("UDP receive: ") + std::strerror(errno);
-                return -1;
-            }
-            if (n > 0) {
-                if (m_server) {
-                    m_peer = from;
-                    m_havePeer = true;
-                }
-                return static_cast<long>(n);
-            }
-            if (n == 0)
-                ++m_emptyDatagrams; // skipped
+        const int r = deadline.wait(m_fd);
+        if (r <= 0) {
+            if (r < 0)
+                m_lastError = std::string("UDP receive: poll: ") + std::strerror(errno);
+            return r;
         }
-        if (leftNs <= 0)
-            return 0;
+        sockaddr_in from{};
+        socklen_t fromLen = sizeof from;
+        const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
+                                     reinterpret_cast<sockaddr *>(&from), &fromLen);
+        if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR) {
+            m_lastError = std::string("UDP receive: ") + std::strerror(errno);
+            return -1;
+        }
+        if (n > 0) {
+            if (m_server) {
+                m_peer = from;
+                m_havePeer = true;
+            }
+            return static_cast<long>(n);
+        }
+        if (n == 0)
+            ++m_emptyDatagrams; // skipped
     }
 }
 

@@ -40,6 +40,7 @@ private slots:
     void refusedTransitionNamesSlaveAndCode();
     void silentSegmentGivesClearMessage();
     void emptyDatagramFloodIsNotATimeout();
+    void receiveDeadlineEndsDuringAFlood();
     void startUpResetsDistributedClocks();
     void startUpWaitsForSlowSlaves();
     void startUpSurvivesRepliesLaterThanTheFrameTimeout();
@@ -286,6 +287,40 @@ void TestEcMaster::emptyDatagramFloodIsNotATimeout()
     QCOMPARE(server.receive(buffer, sizeof buffer, 100000), 0L);
     QVERIFY(std::chrono::steady_clock::now() - t0 >= std::chrono::milliseconds(99));
     ::close(fd2);
+}
+
+// The wait both transports' receive() share: a socket that never stops being readable (a
+// flood of frames to skip) does not hold it past its deadline: one last look, then 0.
+void TestEcMaster::receiveDeadlineEndsDuringAFlood()
+{
+    int fds[2];
+    QVERIFY(::socketpair(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0, fds) == 0);
+    std::atomic<bool> stop{false};
+    std::atomic<bool> flooding{true};
+    std::thread flood([&] {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+        while (!stop && std::chrono::steady_clock::now() < until)
+            ::send(fds[1], "x", 1, MSG_DONTWAIT);
+        flooding = false;
+    });
+    ReceiveDeadline deadline(50000); // 50 ms
+    int looks = 0, r = 0;
+    char byte = 0;
+    while ((r = deadline.wait(fds[0])) > 0) {
+        ++looks;
+        ::recv(fds[0], &byte, 1, MSG_DONTWAIT); // skipped, as a frame that is not a reply
+    }
+    const bool floodStillOn = flooding;
+    const int again = deadline.wait(fds[0]); // past the deadline: 0 from then on
+    stop = true;
+    flood.join();
+    ::close(fds[0]);
+    ::close(fds[1]);
+    qInfo("%d frames skipped before the deadline", looks);
+    QCOMPARE(r, 0);
+    QCOMPARE(again, 0);
+    QVERIFY(looks > 0);
+    QVERIFY2(floodStillOn, "the wait ended only when the flood did");
 }
 
 void TestEcMaster::scanFindsTerminalsAndParsesSii()
