@@ -5,11 +5,9 @@
 #include <arpa/inet.h>
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 #include <linux/if_packet.h>
 #include <net/ethernet.h>
 #include <net/if.h>
-#include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -101,55 +99,38 @@ bool EcRawTransport::send(const std::uint8_t *payload, std::size_t size)
     std::memcpy(to.sll_addr, dst, 6);
     const ssize_t sent = ::sendto(m_fd, m_txBuffer.data(), n, MSG_DONTWAIT,
                                   reinterpret_cast<const sockaddr *>(&to), sizeof to);
-    if (sent != static_cast<ssize_t>(n)) {
-        m_lastError = std::string("raw send: ") + (sent < 0 ? std::strerror(errno) : "short write");
-        return false;
-    }
-    return true;
+    return sendDone(sent, n, "raw");
 }
 
-long EcRawTransport::receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs)
+long EcRawTransport::readOne(std::uint8_t *buffer, std::size_t capacity)
 {
-    if (m_fd < 0)
+    sockaddr_ll from{};
+    socklen_t fromLen = sizeof from;
+    const ssize_t n = ::recvfrom(m_fd, m_rxBuffer.data(), m_rxBuffer.size(), MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr *>(&from), &fromLen);
+    if (n < 0) {
+        if (errno == EAGAIN || errno == EINTR)
+            return 0;
+        m_lastError = std::string("raw receive: ") + std::strerror(errno);
         return -1;
-    ReceiveDeadline deadline(timeoutUs);
-    for (;;) {
-        const int r = deadline.wait(m_fd);
-        if (r <= 0) {
-            if (r < 0)
-                m_lastError = std::string("raw receive: poll: ") + std::strerror(errno);
-            return r;
-        }
-        sockaddr_ll from{};
-        socklen_t fromLen = sizeof from;
-        const ssize_t n = ::recvfrom(m_fd, m_rxBuffer.data(), m_rxBuffer.size(), MSG_DONTWAIT,
-                                     reinterpret_cast<sockaddr *>(&from), &fromLen);
-        if (n < 0) {
-            if (errno == EAGAIN || errno == EINTR)
-                continue;
-            m_lastError = std::string("raw receive: ") + std::strerror(errno);
-            return -1;
-        }
-        if (from.sll_pkttype == PACKET_OUTGOING)
-            continue; // our own transmission
-        const std::uint8_t *payload = nullptr;
-        std::size_t size = 0;
-        if (!unwrapEthernet(m_rxBuffer.data(), static_cast<std::size_t>(n), &payload, &size))
-            continue;
-        if (size > capacity)
-            size = capacity;
-        std::memcpy(m_lastDst.data(), m_rxBuffer.data(), 6);
-        std::memcpy(m_lastSrc.data(), m_rxBuffer.data() + 6, 6);
-        std::memcpy(buffer, payload, size);
-        return static_cast<long>(size);
     }
+    if (from.sll_pkttype == PACKET_OUTGOING)
+        return 0; // our own transmission
+    const std::uint8_t *payload = nullptr;
+    std::size_t size = 0;
+    if (!unwrapEthernet(m_rxBuffer.data(), static_cast<std::size_t>(n), &payload, &size))
+        return 0;
+    if (size > capacity)
+        size = capacity;
+    std::memcpy(m_lastDst.data(), m_rxBuffer.data(), 6);
+    std::memcpy(m_lastSrc.data(), m_rxBuffer.data() + 6, 6);
+    std::memcpy(buffer, payload, size);
+    return static_cast<long>(size);
 }
 
 void EcRawTransport::close()
 {
-    if (m_fd >= 0)
-        ::close(m_fd);
-    m_fd = -1;
+    closeSocket();
 }
 
 } // namespace riasmc::ec

@@ -34,13 +34,13 @@ public:
     const std::array<std::uint8_t, 6> &lastSourceMac() const { return m_lastSrc; }
 
     bool send(const std::uint8_t *payload, std::size_t size) override;
-    long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) override;
     std::string describe() const override { return "raw " + m_interface; }
-    bool isOpen() const override { return m_fd >= 0; }
     void close() override;
 
+protected:
+    long readOne(std::uint8_t *buffer, std::size_t capacity) override;
+
 private:
-    int m_fd = -1;
     int m_ifIndex = 0;
     std::string m_interface;
     std::array<std::uint8_t, 6> m_srcMac{{1, 1, 1, 1, 1, 1}};

@@ -1,8 +1,10 @@
 #include "devices/ethercat/ec_transport.h"
 
 #include <cerrno>
+#include <cstring>
 #include <poll.h>
 #include <time.h>
+#include <unistd.h>
 
 namespace riasmc::ec {
 
@@ -40,6 +42,38 @@ int ReceiveDeadline::wait(int fd)
             return -1;
         // A timeout or a signal: the loop decides by the clock.
     }
+}
+
+long EcTransport::receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs)
+{
+    const int fd = m_fd;
+    if (fd < 0)
+        return -1;
+    ReceiveDeadline deadline(timeoutUs);
+    for (;;) {
+        const int r = deadline.wait(fd);
+        if (r < 0)
+            m_lastError = describe() + ": poll: " + std::strerror(errno);
+        if (r <= 0)
+            return r;
+        if (const long n = readOne(buffer, capacity); n != 0)
+            return n;
+    }
+}
+
+bool EcTransport::sendDone(long sent, std::size_t size, const char *what)
+{
+    if (sent == static_cast<long>(size))
+        return true;
+    m_lastError = std::string(what) + " send: " + (sent < 0 ? std::strerror(errno) : "short write");
+    return false;
+}
+
+void EcTransport::closeSocket()
+{
+    if (m_fd >= 0)
+        ::close(m_fd);
+    m_fd = -1;
 }
 
 } // namespace riasmc::ec

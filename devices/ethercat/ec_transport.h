@@ -26,16 +26,30 @@ public:
     virtual bool send(const std::uint8_t *payload, std::size_t size) = 0;
     /// Waits up to timeoutUs microseconds for one payload and copies it to buffer.
     /// Returns its size, 0 on timeout, -1 on a socket error. Frames that are not EtherCAT
-    /// (wrong EtherType, our own transmissions) are skipped.
-    virtual long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) = 0;
+    /// (wrong EtherType, our own transmissions, empty datagrams) are skipped, and do not
+    /// hold the wait past its timeout (ReceiveDeadline). The same for every transport: each
+    /// reads its frames with readOne().
+    long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs);
     /// Text for messages, e.g. "udp 127.0.0.1:34980" or "raw eth0".
     virtual std::string describe() const = 0;
-    virtual bool isOpen() const = 0;
+    bool isOpen() const { return m_fd >= 0; }
     virtual void close() = 0;
     /// Message of the last failed call (non-real-time).
     const std::string &lastError() const { return m_lastError; }
 
 protected:
+    /// Reads one frame without blocking: the size (> 0) of its payload, copied to buffer (at
+    /// most capacity bytes); 0 when there was none or it is skipped; -1 on a socket error,
+    /// said in m_lastError.
+    virtual long readOne(std::uint8_t *buffer, std::size_t capacity) = 0;
+
+    /// After a send() of size bytes that returned sent: true when all of it went, else false
+    /// with m_lastError "<what> send: <reason>".
+    bool sendDone(long sent, std::size_t size, const char *what);
+    /// Closes the socket (if open).
+    void closeSocket();
+
+    int m_fd = -1; ///< the socket (every transport is one); -1 while closed
     std::string m_lastError;
 };
 

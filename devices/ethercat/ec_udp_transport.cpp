@@ -3,9 +3,7 @@
 #include <arpa/inet.h>
 #include <cerrno>
 #include <cstring>
-#include <poll.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 namespace riasmc::ec {
@@ -105,46 +103,30 @@ bool EcUdpTransport::send(const std::uint8_t *payload, std::size_t size)
     } else {
         n = ::send(m_fd, payload, size, MSG_DONTWAIT);
     }
-    if (n != static_cast<ssize_t>(size)) {
-        m_lastError = std::string("UDP send: ") + (n < 0 ? std::strerror(errno) : "short write");
-        return false;
-    }
-    return true;
+    return sendDone(n, size, "UDP");
 }
 
-long EcUdpTransport::receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs)
+long EcUdpTransport::readOne(std::uint8_t *buffer, std::size_t capacity)
 {
-    if (m_fd < 0)
+    // An empty datagram or a refused send's ICMP is not a reply (a flood of empty
+    // datagrams must not look like lost frames): skipped.
+    sockaddr_in from{};
+    socklen_t fromLen = sizeof from;
+    const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr *>(&from), &fromLen);
+    if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR) {
+        m_lastError = std::string("UDP receive: ") + std::strerror(errno);
         return -1;
-    // Until the deadline: an empty datagram, a refused send's ICMP or a spurious wake-up is
-    // not a reply and not the end of the wait (a flood of empty datagrams must not look like
-    // lost frames, nor hold the wait past its deadline).
-    ReceiveDeadline deadline(timeoutUs);
-    for (;;) {
-        const int r = deadline.wait(m_fd);
-        if (r <= 0) {
-            if (r < 0)
-                m_lastError = std::string("UDP receive: poll: ") + std::strerror(errno);
-            return r;
-        }
-        sockaddr_in from{};
-        socklen_t fromLen = sizeof from;
-        const ssize_t n = ::recvfrom(m_fd, buffer, capacity, MSG_DONTWAIT,
-                                     reinterpret_cast<sockaddr *>(&from), &fromLen);
-        if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR) {
-            m_lastError = std::string("UDP receive: ") + std::strerror(errno);
-            return -1;
-        }
-        if (n > 0) {
-            if (m_server) {
-                m_peer = from;
-                m_havePeer = true;
-            }
-            return static_cast<long>(n);
-        }
-        if (n == 0)
-            ++m_emptyDatagrams; // skipped
     }
+    if (n == 0)
+        ++m_emptyDatagrams;
+    if (n <= 0)
+        return 0;
+    if (m_server) {
+        m_peer = from;
+        m_havePeer = true;
+    }
+    return static_cast<long>(n);
 }
 
 int EcUdpTransport::localPort() const
@@ -165,9 +147,7 @@ std::string EcUdpTransport::describe() const
 
 void EcUdpTransport::close()
 {
-    if (m_fd >= 0)
-        ::close(m_fd);
-    m_fd = -1;
+    closeSocket();
     m_havePeer = false;
 }
 

@@ -32,13 +32,13 @@ public:
     std::uint64_t emptyDatagrams() const { return m_emptyDatagrams; }
 
     bool send(const std::uint8_t *payload, std::size_t size) override;
-    long receive(std::uint8_t *buffer, std::size_t capacity, long timeoutUs) override;
     std::string describe() const override;
-    bool isOpen() const override { return m_fd >= 0; }
     void close() override;
 
+protected:
+    long readOne(std::uint8_t *buffer, std::size_t capacity) override;
+
 private:
-    int m_fd = -1;
     bool m_server = false;
     bool m_havePeer = false;
     sockaddr_in m_peer{};
