@@ -7,6 +7,25 @@
 
 namespace riasmc::dev {
 
+DeviceStats DeviceCounters::snapshot() const
+{
+    DeviceStats s;
+    s.framesSent = value(framesSent);
+    s.framesReceived = value(framesReceived);
+    s.lostFrames = value(lostFrames);
+    s.lateFrames = value(lateFrames);
+    s.errorFrames = value(errorFrames);
+    s.staleCycles = value(staleCycles);
+    return s;
+}
+
+void DeviceCounters::reset()
+{
+    for (std::atomic<std::uint64_t> *c :
+         {&framesSent, &framesReceived, &lostFrames, &lateFrames, &errorFrames, &staleCycles})
+        c->store(0, std::memory_order_relaxed);
+}
+
 const char *toString(DeviceState state)
 {
     switch (state) {

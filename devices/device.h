@@ -124,6 +124,30 @@ struct DeviceStats
     std::uint64_t staleCycles = 0; ///< read() returned Stale
 };
 
+/// DeviceStats as a backend counts them: any thread adds, any thread reads (relaxed atomics,
+/// each counter a statistic of its own). Real-time safe and lock-free.
+struct DeviceCounters
+{
+    std::atomic<std::uint64_t> framesSent{0};
+    std::atomic<std::uint64_t> framesReceived{0};
+    std::atomic<std::uint64_t> lostFrames{0};
+    std::atomic<std::uint64_t> lateFrames{0};
+    std::atomic<std::uint64_t> errorFrames{0};
+    std::atomic<std::uint64_t> staleCycles{0};
+
+    /// Adds n to one of the counters.
+    static void add(std::atomic<std::uint64_t> &counter, std::uint64_t n = 1)
+    {
+        counter.fetch_add(n, std::memory_order_relaxed);
+    }
+    static std::uint64_t value(const std::atomic<std::uint64_t> &counter)
+    {
+        return counter.load(std::memory_order_relaxed);
+    }
+    DeviceStats snapshot() const;
+    void reset(); ///< every counter to 0 (a new configuration)
+};
+
 class Device
 {
 public:

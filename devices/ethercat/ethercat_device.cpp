@@ -184,9 +184,9 @@ dev::DeviceInfo EthercatDevice::info() const
 dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
 {
     // Counters describe one configuration (one run).
+    m_counters.reset();
     for (std::atomic<std::uint64_t> *c :
-         {&m_framesSent, &m_framesReceived, &m_lost, &m_late, &m_errorFrames, &m_staleReads,
-          &m_cycles, &m_wkcErrors, &m_slaveFaults, &m_recoveries, &m_maxInvalid, &m_overruns})
+         {&m_cycles, &m_wkcErrors, &m_slaveFaults, &m_recoveries, &m_maxInvalid, &m_overruns})
         c->store(0);
     m_maxRoundTripUs = 0.0;
     setFault("");
@@ -363,13 +363,13 @@ dev::IoStatus EthercatDevice::doRead(double /*t*/, dev::Measurement &out)
     out.extra[0] = p.wkc;
     out.extra[1] = p.al;
     out.extra[2] = static_cast<double>(m_slaveFaults.load(std::memory_order_relaxed));
-    out.extra[3] = static_cast<double>(m_lost.load(std::memory_order_relaxed));
+    out.extra[3] = static_cast<double>(dev::DeviceCounters::value(m_counters.lostFrames));
     // Fresh: a valid reply within two cycles plus the frame timeout.
     const double maxAge = 2.0 * m_period + m_frameTimeoutUs * 1e-6;
     const bool fresh = p.mono >= 0.0 && monotonicNow() - p.mono <= maxAge;
     if (state() != dev::DeviceState::Active || m_faultActive.load(std::memory_order_acquire) ||
         !fresh) {
-        m_staleReads.fetch_add(1, std::memory_order_relaxed);
+        dev::DeviceCounters::add(m_counters.staleCycles);
         return dev::IoStatus::Stale;
     }
     return dev::IoStatus::Ok;
@@ -495,14 +495,15 @@ void EthercatDevice::ioLoop()
             (now - sentAt) * 1e6 > m_maxRoundTripUs.load(std::memory_order_relaxed))
             m_maxRoundTripUs.store((now - sentAt) * 1e6, std::memory_order_relaxed);
         m_cycles.fetch_add(1, std::memory_order_relaxed);
-        m_framesSent.fetch_add(1, std::memory_order_relaxed);
+        dev::DeviceCounters::add(m_counters.framesSent);
         if (r.lateReplies)
-            m_late.fetch_add(static_cast<std::uint64_t>(r.lateReplies), std::memory_order_relaxed);
+            dev::DeviceCounters::add(m_counters.lateFrames,
+                                     static_cast<std::uint64_t>(r.lateReplies));
         switch (r.status) {
         case EcCycleResult::Status::Ok:
         case EcCycleResult::Status::WkcMismatch:
         case EcCycleResult::Status::Corrupt:
-            m_framesReceived.fetch_add(1, std::memory_order_relaxed);
+            dev::DeviceCounters::add(m_counters.framesReceived);
             break;
         default:
             break;
@@ -518,9 +519,9 @@ void EthercatDevice::ioLoop()
         } else {
             ++m_consecutiveInvalid;
             if (r.status == EcCycleResult::Status::Lost)
-                m_lost.fetch_add(1, std::memory_order_relaxed);
+                dev::DeviceCounters::add(m_counters.lostFrames);
             else
-                m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+                dev::DeviceCounters::add(m_counters.errorFrames);
             if (r.status == EcCycleResult::Status::WkcMismatch)
                 m_wkcErrors.fetch_add(1, std::memory_order_relaxed);
             if (static_cast<std::uint64_t>(m_consecutiveInvalid) > m_maxInvalid.load())
@@ -559,14 +560,7 @@ void EthercatDevice::ioLoop()
 
 dev::DeviceStats EthercatDevice::stats() const
 {
-    dev::DeviceStats s;
-    s.framesSent = m_framesSent.load(std::memory_order_relaxed);
-    s.framesReceived = m_framesReceived.load(std::memory_order_relaxed);
-    s.lostFrames = m_lost.load(std::memory_order_relaxed);
-    s.lateFrames = m_late.load(std::memory_order_relaxed);
-    s.errorFrames = m_errorFrames.load(std::memory_order_relaxed);
-    s.staleCycles = m_staleReads.load(std::memory_order_relaxed);
-    return s;
+    return m_counters.snapshot();
 }
 
 EthercatStats EthercatDevice::ethercatStats() const

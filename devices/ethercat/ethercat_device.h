@@ -148,12 +148,7 @@ private:
     Published m_lastRead; ///< control thread: the newest value taken
 
     // Counters.
-    std::atomic<std::uint64_t> m_framesSent{0};
-    std::atomic<std::uint64_t> m_framesReceived{0};
-    std::atomic<std::uint64_t> m_lost{0};
-    std::atomic<std::uint64_t> m_late{0};
-    std::atomic<std::uint64_t> m_errorFrames{0};
-    mutable std::atomic<std::uint64_t> m_staleReads{0};
+    mutable dev::DeviceCounters m_counters; ///< (read(), const, counts the stale cycles)
     std::atomic<std::uint64_t> m_cycles{0};
     std::atomic<std::uint64_t> m_wkcErrors{0};
     std::atomic<std::uint64_t> m_slaveFaults{0};

@@ -105,12 +105,7 @@ DeviceInfo SerialDevice::info() const
 
 DeviceStats SerialDevice::stats() const
 {
-    DeviceStats s;
-    s.framesSent = m_link->framesSent();
-    s.framesReceived = m_link->framesReceived();
-    s.lostFrames = m_link->lostFrames();
-    s.lateFrames = m_link->lateFrames();
-    s.errorFrames = m_link->errorFrames();
+    DeviceStats s = m_link->counters().snapshot();
     s.staleCycles = m_staleShared.load(std::memory_order_relaxed);
     return s;
 }
@@ -348,9 +343,10 @@ IoStatus SerialDevice::doRead(double /*t*/, Measurement &out)
     out.nExtra = 5;
     out.extra[0] = s.appliedOutput;
     out.extra[1] = static_cast<double>(s.status);
-    out.extra[2] = static_cast<double>(m_link->lostFrames());
-    out.extra[3] = static_cast<double>(m_link->lateFrames());
-    out.extra[4] = static_cast<double>(m_link->errorFrames());
+    const DeviceCounters &c = m_link->counters();
+    out.extra[2] = static_cast<double>(DeviceCounters::value(c.lostFrames));
+    out.extra[3] = static_cast<double>(DeviceCounters::value(c.lateFrames));
+    out.extra[4] = static_cast<double>(DeviceCounters::value(c.errorFrames));
     if (!fresh) {
         m_staleShared.store(++m_staleCycles, std::memory_order_relaxed);
         return IoStatus::Stale;

@@ -53,7 +53,7 @@ Result SerialLink::open(const std::string &port, int baud)
     m_outputs.take(discard);
     clearReplies();
     m_bytesReceived = 0;
-    m_framesSent = m_framesReceived = m_lostFrames = m_lateFrames = m_errorFrames = 0;
+    m_counters.reset();
     m_crcErrors = m_cobsErrors = m_otherDecodeErrors = 0;
 
     m_wakeFd = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
@@ -290,7 +290,7 @@ void SerialLink::writeFrame(std::uint8_t type, std::uint16_t seq, const std::uin
         return;
     if (m_port->write(reinterpret_cast<const char *>(wire), static_cast<qint64>(n)) ==
         static_cast<qint64>(n)) {
-        m_framesSent.fetch_add(1, std::memory_order_relaxed);
+        DeviceCounters::add(m_counters.framesSent);
         m_lastTxUs = nowUs();
         if (type == kMsgSetOutput)
             m_sentOutputSeq = seq;
@@ -326,11 +326,11 @@ void SerialLink::onReadyRead()
     for (const char c : data) {
         switch (m_decoder.push(static_cast<std::uint8_t>(c))) {
         case FrameDecoder::Result::FrameReady:
-            m_framesReceived.fetch_add(1, std::memory_order_relaxed);
+            DeviceCounters::add(m_counters.framesReceived);
             handleFrame(m_decoder.frame());
             break;
         case FrameDecoder::Result::Error:
-            m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+            DeviceCounters::add(m_counters.errorFrames);
             break;
         case FrameDecoder::Result::NeedMore:
             break;
@@ -374,7 +374,7 @@ void SerialLink::handleFrame(const Frame &frame)
         return;
     }
     default:
-        m_errorFrames.fetch_add(1, std::memory_order_relaxed); // not a device-to-host type
+        DeviceCounters::add(m_counters.errorFrames); // not a device-to-host type
         return;
     }
 }
@@ -383,7 +383,7 @@ void SerialLink::handleMeasurement(const Frame &frame)
 {
     MeasurementMessage m;
     if (!unpackMeasurement(frame.payload, frame.length, &m)) {
-        m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+        DeviceCounters::add(m_counters.errorFrames);
         return;
     }
     const std::int64_t arrivalUs = nowUs();
@@ -393,9 +393,9 @@ void SerialLink::handleMeasurement(const Frame &frame)
             return; // duplicate
         if (gap > 0x8000) {
             // Older than one already used: it was counted lost when its successor came.
-            if (m_lostFrames.load(std::memory_order_relaxed) > 0)
-                m_lostFrames.fetch_sub(1, std::memory_order_relaxed);
-            m_lateFrames.fetch_add(1, std::memory_order_relaxed);
+            if (DeviceCounters::value(m_counters.lostFrames) > 0)
+                m_counters.lostFrames.fetch_sub(1, std::memory_order_relaxed);
+            DeviceCounters::add(m_counters.lateFrames);
             return;
         }
         // What the device clock says passed since the previous measurement, in periods.
@@ -405,13 +405,13 @@ void SerialLink::handleMeasurement(const Frame &frame)
         const std::int64_t byClock = (static_cast<std::int64_t>(dtUs) + periodUs / 2) / periodUs;
         if (gap > byClock + 2 && gap > 2) {
             // A sequence jump the clock does not explain: not thousands of lost frames.
-            m_errorFrames.fetch_add(1, std::memory_order_relaxed);
+            DeviceCounters::add(m_counters.errorFrames);
             const std::int64_t cap = 5LL * m_rateHz.load(std::memory_order_relaxed);
-            m_lostFrames.fetch_add(
-                static_cast<std::uint64_t>(std::clamp<std::int64_t>(byClock - 1, 0, cap)),
-                std::memory_order_relaxed);
+            DeviceCounters::add(
+                m_counters.lostFrames,
+                static_cast<std::uint64_t>(std::clamp<std::int64_t>(byClock - 1, 0, cap)));
         } else {
-            m_lostFrames.fetch_add(gap - 1u, std::memory_order_relaxed);
+            DeviceCounters::add(m_counters.lostFrames, gap - 1u);
         }
         m_deviceTimeUs += dtUs;
     } else {
@@ -434,7 +434,7 @@ void SerialLink::handleMeasurement(const Frame &frame)
     }
     const std::int64_t periodUs = 1000000 / std::max(1, m_rateHz.load(std::memory_order_relaxed));
     if (delay - best > periodUs)
-        m_lateFrames.fetch_add(1, std::memory_order_relaxed);
+        DeviceCounters::add(m_counters.lateFrames);
 
     SerialSample s;
     s.value = m.value;

@@ -140,15 +140,8 @@ public:
     /// NUL-terminated fault text, valid once fault() != kNoFault.
     const char *faultText() const { return m_faultText; }
 
-    // --- counters, any thread ---
-    std::uint64_t framesSent() const { return m_framesSent.load(std::memory_order_relaxed); }
-    std::uint64_t framesReceived() const
-    {
-        return m_framesReceived.load(std::memory_order_relaxed);
-    }
-    std::uint64_t lostFrames() const { return m_lostFrames.load(std::memory_order_relaxed); }
-    std::uint64_t lateFrames() const { return m_lateFrames.load(std::memory_order_relaxed); }
-    std::uint64_t errorFrames() const { return m_errorFrames.load(std::memory_order_relaxed); }
+    /// The frame counters (any thread); the stale cycles are the device's to count.
+    const DeviceCounters &counters() const { return m_counters; }
 
 private:
     struct Output
@@ -216,11 +209,7 @@ private:
     std::deque<SerialReply> m_replies;
 
     std::atomic<std::uint64_t> m_bytesReceived{0};
-    std::atomic<std::uint64_t> m_framesSent{0};
-    std::atomic<std::uint64_t> m_framesReceived{0};
-    std::atomic<std::uint64_t> m_lostFrames{0};
-    std::atomic<std::uint64_t> m_lateFrames{0};
-    std::atomic<std::uint64_t> m_errorFrames{0};
+    DeviceCounters m_counters;
     std::atomic<std::uint32_t> m_crcErrors{0}, m_cobsErrors{0}, m_otherDecodeErrors{0};
 };
 
