@@ -359,7 +359,7 @@ void Dashboard::updateOverlayKey()
     for (int i = 0; i < n; ++i) {
         const QString &name = m_overlays[static_cast<std::size_t>(i)].name;
         const QString tag = overlayTag(i, name);
-        const bool numbered = tag != name;
+        const bool numbered = n >= 2; // else the tag is the name itself
         QString entry = QStringLiteral("<span style=\"color:%1\">%2</span>%3")
                             .arg(paletteColor(6 + i).name(), swatch, tag.toHtmlEscaped());
         if (numbered)

@@ -1,5 +1,6 @@
 // The Tuning tab's hooks into the main window, through its public interface only: the main
-// window adds the tab and calls connectTuningPanel() (one line each).
+// window adds the tab and calls connectTuningPanel() (one line each); and the side panel's
+// width while the tab is shown (fitSplitterToTuningTab).
 #include "app/run_session.h"
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
