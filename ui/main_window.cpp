@@ -335,6 +335,9 @@ void MainWindow::setControllerType(const QString &type)
     m_editor->setEditable(riasmc, tr("Controller %1: the RIASMC parameters do not apply; its "
                                      "own are above.")
                                       .arg(type));
+    // One form in the tab: the one that drives the loop (the RIASMC's, hidden, keeps what was
+    // loaded into it for when the RIASMC is chosen again).
+    m_editor->setVisible(riasmc);
     m_baselineEditor->setVisible(!riasmc);
     if (!riasmc)
         m_baselineEditor->setController(

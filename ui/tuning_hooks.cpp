@@ -29,12 +29,15 @@ void connectTuningPanel(MainWindow &w, TuningPanel &panel)
             .arg(session->config().deviceType);
     };
     auto toParameters = [&w] {
+        // The Parameters tab, where Apply is, shows the RIASMC's form only while the RIASMC
+        // is the controller; otherwise the Tuning tab stays, with the note saying what to do.
+        if (!w.controllerType().startsWith(QLatin1String("riasmc")))
+            return QObject::tr("the controller is %1: choose RIASMC under Controller to see the "
+                               "set and apply it")
+                .arg(w.controllerType());
         if (auto *tabs = w.findChild<QTabWidget *>(QStringLiteral("sideTabs")))
-            tabs->setCurrentIndex(0); // the Parameters tab, where Apply is
-        return w.controllerType().startsWith(QLatin1String("riasmc"))
-                   ? QString()
-                   : QObject::tr("the controller is %1: choose RIASMC for the set to run")
-                         .arg(w.controllerType());
+            tabs->setCurrentIndex(0);
+        return QString();
     };
     hooks.loadJson = [&w, toParameters](const QJsonObject &controller,
                                         ParamValues *edited) -> QString {

@@ -201,6 +201,11 @@ private slots:
         type->setCurrentIndex(pid);
         emit type->activated(pid);
         QCOMPARE(w->controllerType(), QStringLiteral("pid"));
+        // One form in the Parameters tab, the PID's: the RIASMC's (which drives nothing now)
+        // no longer takes half the tab's height at 1024x700.
+        child<QTabWidget>(w.get(), "sideTabs")->setCurrentIndex(0);
+        QVERIFY(child<QLineEdit>(w.get(), "pid_kp")->isVisible());
+        QVERIFY(!child<QLineEdit>(w.get(), "epsilon")->isVisible());
         startByClick(*w);
         QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > 20, 20000);
         auto *kp = child<QLineEdit>(w.get(), "pid_kp");
@@ -226,6 +231,14 @@ private slots:
                               row[key] == QLatin1String("controller.pid.kp") &&
                               row[old] == QLatin1String("15") && row[now] == QLatin1String("12"));
         QVERIFY2(found, "the applied K_p is not in the run's event log");
+        // Back to the RIASMC: its form again, the PID's hidden.
+        const int riasmc = type->findData(QStringLiteral("riasmc"));
+        QVERIFY(riasmc >= 0);
+        type->setCurrentIndex(riasmc);
+        emit type->activated(riasmc);
+        QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isVisible());
+        QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isEnabled());
+        QVERIFY(!child<QLineEdit>(w.get(), "pid_kp")->isVisible());
     }
 
     void exportCsvAndOverlay()

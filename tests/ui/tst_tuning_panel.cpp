@@ -333,6 +333,43 @@ private slots:
     }
 
     // No search beside a connected hardware device.
+    // With a baseline controller chosen, the Parameters tab shows that controller's form: a
+    // loaded RIASMC set waits in the RIASMC's (hidden) form, and the Tuning tab stays, saying
+    // what to do. Choosing the RIASMC shows the set, not applied.
+    void loadIntoEditorWithABaselineControllerSaysWhatToDo()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        runSmallSearch(*w);
+        const int pick = panel->selectedRow();
+        QVERIFY(pick >= 0);
+        auto *type = child<QComboBox>(w.get(), "controllerType");
+        const int pid = type->findData(QStringLiteral("pid"));
+        type->setCurrentIndex(pid);
+        emit type->activated(pid);
+        showTuningTab(*w);
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        const int tuningTab = tabs->currentIndex();
+        QVERIFY(tuningTab != 0);
+        clickButton(*w, "tuneLoad");
+        QCOMPARE(tabs->currentIndex(), tuningTab);
+        QVERIFY2(panel->statusText().contains(QLatin1String("choose RIASMC")),
+                 qPrintable(panel->statusText()));
+        QVERIFY(!child<QLineEdit>(w.get(), "epsilon")->isVisible());
+
+        const int riasmc = type->findData(QStringLiteral("riasmc"));
+        type->setCurrentIndex(riasmc);
+        emit type->activated(riasmc);
+        tabs->setCurrentIndex(0);
+        QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isVisible());
+        const double epsilon =
+            panel->rows()[std::size_t(pick)].params.value(QLatin1String("epsilon")).toDouble();
+        QVERIFY(w->paramEditor()->canApply()); // waiting for Apply
+        QVERIFY(
+            std::abs(w->paramEditor()->editedValues()->number(riasmcParamTable().find("epsilon")) -
+                     epsilon) <= 1e-12 * epsilon);
+    }
+
     void searchRefusedWhileHardwareIsConnected()
     {
         auto w = makeWindow();
