@@ -168,6 +168,9 @@ void Dashboard::buildPlots()
     }
     for (int r = 0; r < 3; ++r)
         grid->setRowStretch(r, 1);
+    // The RIASMC's own signals: a baseline controller's run (FLC, PID) has none of them.
+    for (PlotView *p : {m_thetaPlot, m_sigmaPlot, m_zetaPlot, m_switchPlot})
+        p->setEmptyNote(tr("none in this run: RIASMC only"), &m_store);
 }
 
 void Dashboard::configure(const PlotSetup &setup)

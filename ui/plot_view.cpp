@@ -219,9 +219,19 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     m_cursorLine->setPen(QPen(QColor(40, 40, 40), 1, Qt::DashLine));
     m_cursorLine->setZValue(20);
     m_cursorLine->hide();
+    m_emptyText = new QGraphicsSimpleTextItem(c);
+    m_emptyText->setFont(smallFont(9, false));
+    m_emptyText->setBrush(QColor(110, 110, 110));
+    m_emptyText->setZValue(12);
+    m_emptyText->hide();
 }
 
 PlotView::~PlotView() = default;
+
+bool PlotView::emptyNoteShown() const
+{
+    return m_emptyText->isVisible();
+}
 
 QLineSeries *PlotView::addTrace(const SeriesStore *store, int channel, const QString &name,
                                 const QColor &color, double scale, bool rightAxis,
@@ -394,6 +404,7 @@ void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *
     double lo = inf, hi = -inf, rLo = inf, rHi = -inf;
     const SeriesStore *edgesOf = nullptr;
     m_pointsDrawn = 0;
+    m_samplesInRange = false;
     for (Trace &tr : m_traces) {
         if (!tr.visible)
             continue;
@@ -410,11 +421,16 @@ void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *
                     m_edges.push_back(cut);
             }
             edgesOf = tr.store;
+            m_samplesInRange = m_samplesInRange || m_edges.size() >= 2;
         }
         double &a = tr.right ? rLo : lo;
         double &b = tr.right ? rHi : hi;
         decimateMinMax(*tr.store, tr.channel, m_edges, tr.scale, tr.points, a, b);
         m_pointsDrawn += static_cast<int>(tr.points.size());
+    }
+    if (m_dataStore && !m_samplesInRange) {
+        const std::size_t first = m_dataStore->lowerBound(t0);
+        m_samplesInRange = first < m_dataStore->size() && m_dataStore->time(first) <= t1;
     }
     m_layer->update();
     for (QLineSeries *line : {m_limitLo, m_limitHi}) {
@@ -530,6 +546,16 @@ void PlotView::placeOverlayItems()
     for (std::size_t i = used; i < m_markerLines.size(); ++i) {
         m_markerLines[i]->hide();
         m_markerLabels[i]->hide();
+    }
+    // Samples in the range, none with a value here: say why the plot is empty.
+    if (!m_emptyNote.isEmpty() && m_samplesInRange && m_pointsDrawn == 0) {
+        m_emptyText->setText(m_emptyNote);
+        const QRectF box = m_emptyText->boundingRect();
+        m_emptyText->setPos(area.center().x() - box.width() / 2,
+                            area.center().y() - box.height() / 2);
+        m_emptyText->show();
+    } else {
+        m_emptyText->hide();
     }
     if (std::isfinite(m_cursorT) && m_cursorT >= t0 && m_cursorT <= t1) {
         const double x = pixelAt(m_cursorT);

@@ -84,6 +84,17 @@ public:
     QValueAxis *valueAxis() const { return m_valueAxis; }
     /// Points drawn by the last refresh (all traces).
     int pointsDrawn() const { return m_pointsDrawn; }
+    /// The text shown in the plot area when the time range holds samples but none of them has
+    /// a value on this plot (e.g. a baseline controller's run on a RIASMC estimate's plot).
+    /// dataStore (optional): whose samples in the range count, also where the plot has no
+    /// trace of it (a baseline controller's run: no θ̂ traces at all).
+    void setEmptyNote(const QString &note, const SeriesStore *dataStore = nullptr)
+    {
+        m_emptyNote = note;
+        m_dataStore = dataStore;
+    }
+    /// Whether the last refresh showed that note.
+    bool emptyNoteShown() const;
     /// Scene rectangles of the marker labels shown (for tests: they must not overlap).
     QList<QRectF> markerLabelRects() const;
 
@@ -135,6 +146,10 @@ private:
     std::vector<QGraphicsLineItem *> m_markerLines;
     std::vector<QGraphicsSimpleTextItem *> m_markerLabels;
     QGraphicsLineItem *m_cursorLine = nullptr;
+    QString m_emptyNote;
+    const SeriesStore *m_dataStore = nullptr;
+    QGraphicsSimpleTextItem *m_emptyText = nullptr;
+    bool m_samplesInRange = false; ///< the last refresh's range held samples
     double m_cursorT;
     bool m_paused = false;
     bool m_settingRange = false;

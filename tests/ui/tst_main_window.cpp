@@ -231,6 +231,11 @@ private slots:
                               row[key] == QLatin1String("controller.pid.kp") &&
                               row[old] == QLatin1String("15") && row[now] == QLatin1String("12"));
         QVERIFY2(found, "the applied K_p is not in the run's event log");
+        // The RIASMC's own plots say why they are empty; y and u are drawn.
+        w->dashboard()->replot();
+        const QList<ui::PlotView *> plots = w->dashboard()->plots();
+        for (int i = 0; i < plots.size(); ++i)
+            QVERIFY2(plots[i]->emptyNoteShown() == (i >= 2), qPrintable(plots[i]->objectName()));
         // Back to the RIASMC: its form again, the PID's hidden.
         const int riasmc = type->findData(QStringLiteral("riasmc"));
         QVERIFY(riasmc >= 0);
@@ -278,6 +283,9 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 10000);
         QCOMPARE(w->dashboard()->overlayCount(), 1);
         QCOMPARE(w->dashboard()->seriesCount(), withOverlay);
+        w->dashboard()->replot();
+        for (const ui::PlotView *p : w->dashboard()->plots()) // a RIASMC run: every plot drawn
+            QVERIFY2(!p->emptyNoteShown(), qPrintable(p->objectName()));
         QVERIFY(!w->openOverlay(m_runs.filePath(QStringLiteral("missing.csv")), &error));
         QVERIFY(error.contains(QLatin1String("missing.csv")));
     }
