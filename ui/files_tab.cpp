@@ -147,7 +147,13 @@ FilesTab::FilesTab(QWidget *parent) : QWidget(parent)
     addFileButton(tr("Clear overlays"), "clearOverlays", 1, 1, &FilesTab::clearOverlaysRequested);
     filesLayout->addLayout(fileButtons);
     filesLayout->addWidget(m_filesLabel);
-    filesLayout->addWidget(new QLabel(tr("Event log of the run (also in NAME.events.csv):")));
+    filesLayout->addWidget(new QLabel(tr("Event log of the run (also in its .events.csv):")));
+    m_noEvents = new QLabel(tr("No events: applied parameters, E-STOPs, estimator resets "
+                               "and faults are listed here as they happen."));
+    m_noEvents->setObjectName(QStringLiteral("eventLogEmpty"));
+    m_noEvents->setWordWrap(true);
+    m_noEvents->setStyleSheet(QStringLiteral("color: #555;"));
+    filesLayout->addWidget(m_noEvents);
     filesLayout->addWidget(m_eventList, 1);
 }
 
@@ -160,11 +166,13 @@ void FilesTab::showFiles(const QString &runsFolder, const QString &runCsv)
 void FilesTab::addLine(const QString &line)
 {
     m_eventList->addItem(line);
+    m_noEvents->hide();
 }
 
 void FilesTab::clearLog()
 {
     m_eventList->clear();
+    m_noEvents->show();
 }
 
 void FilesTab::scrollToEnd()

@@ -51,6 +51,7 @@ signals:
 private:
     QLabel *m_filesLabel;
     QListWidget *m_eventList;
+    QLabel *m_noEvents = nullptr; ///< said while the log is empty
 };
 
 } // namespace riasmc::ui

@@ -484,9 +484,12 @@ private slots:
         QTest::keyClick(failAt, Qt::Key_A, Qt::ControlModifier);
         QTest::keyClicks(failAt, QStringLiteral("500"));
         QCOMPARE(failAt->value(), 500);
+        // An empty log says what it will list; the first event replaces that note.
+        QVERIFY(!child<QLabel>(w.get(), "eventLogEmpty")->isHidden());
         startByClick(*w);
         // A device is paced by its own clock: the window's 10x choice is not applied to it.
         auto *log = child<QListWidget>(w.get(), "eventLog");
+        QVERIFY(child<QLabel>(w.get(), "eventLogEmpty")->isHidden());
         QVERIFY(!log->findItems(QStringLiteral("pacing: device fake runs in real time"),
                                 Qt::MatchStartsWith)
                      .isEmpty());
