@@ -7,6 +7,7 @@
 #include "ui/main_window.h"
 
 #include <QChart>
+#include <QComboBox>
 #include <QCoreApplication>
 #include <QLegend>
 #include <QLegendMarker>
@@ -83,6 +84,18 @@ inline void reveal(ui::MainWindow &w, QWidget *field)
         if (a->isAncestorOf(field))
             a->ensureWidgetVisible(field);
     QCoreApplication::processEvents();
+}
+
+/// Picks box's entry whose data is data, as a pick in its pop-up does (the index set, then
+/// activated emitted); false when there is no such entry.
+inline bool pickItem(QComboBox *box, const QVariant &data)
+{
+    const int i = box->findData(data);
+    if (i < 0)
+        return false;
+    box->setCurrentIndex(i);
+    emit box->activated(i);
+    return true;
 }
 
 /// The entries a chart's legend shows, in order.

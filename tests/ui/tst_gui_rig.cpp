@@ -591,8 +591,7 @@ private slots:
         auto w = makeWindow();
         w->setPace(MainWindow::PaceChoice::RealTime);
         auto *preset = child<QComboBox>(w.get(), "preset");
-        preset->setCurrentIndex(preset->findData(QStringLiteral("paper-section5")));
-        emit preset->activated(preset->currentIndex());
+        QVERIFY(test::pickItem(preset, QStringLiteral("paper-section5")));
         QCOMPARE(child<QComboBox>(w.get(), "pace")->currentIndex(), 1); // 10x
         QCOMPARE(w->dashboard()->window(), ui::Dashboard::Window::All);
         QCOMPARE(w->dashboard()->setup().timeUnit, QStringLiteral("samples"));
@@ -607,8 +606,7 @@ private slots:
         QCOMPARE(w->dashboard()->displayUnit(), QStringLiteral("mm"));
         // Loading a preset is confirmed.
         auto *preset = child<QComboBox>(w.get(), "preset");
-        preset->setCurrentIndex(preset->findData(QStringLiteral("sma-setpoint-700g")));
-        emit preset->activated(preset->currentIndex());
+        QVERIFY(test::pickItem(preset, QStringLiteral("sma-setpoint-700g")));
         QVERIFY2(w->lastMessage().contains(QLatin1String("Loaded preset sma-setpoint-700g")),
                  qPrintable(w->lastMessage()));
         // "Applied: sent to the running loop" ends with the run.
@@ -803,10 +801,8 @@ private slots:
     {
         auto w = makeWindow();
         auto *type = child<QComboBox>(w.get(), "controllerType");
-        const int pid = type->findData(QStringLiteral("pid"));
-        QVERIFY(pid >= 0 && type->findData(QStringLiteral("flc")) >= 0);
-        type->setCurrentIndex(pid);
-        emit type->activated(pid);
+        QVERIFY(type->findData(QStringLiteral("flc")) >= 0);
+        QVERIFY(test::pickItem(type, QStringLiteral("pid")));
         QCOMPARE(w->controllerType(), QStringLiteral("pid"));
         QVERIFY(!child<QLineEdit>(w.get(), "epsilon")->isEnabled()); // RIASMC's: not used
         auto *kp = child<QLineEdit>(w.get(), "pid_kp");

@@ -196,10 +196,7 @@ private slots:
     {
         auto w = makeWindow(MainWindow::PaceChoice::TenTimes);
         auto *type = child<QComboBox>(w.get(), "controllerType");
-        const int pid = type->findData(QStringLiteral("pid"));
-        QVERIFY(pid >= 0);
-        type->setCurrentIndex(pid);
-        emit type->activated(pid);
+        QVERIFY(test::pickItem(type, QStringLiteral("pid")));
         QCOMPARE(w->controllerType(), QStringLiteral("pid"));
         // One form in the Parameters tab, the PID's: the RIASMC's (which drives nothing now)
         // no longer takes half the tab's height at 1024x700.
@@ -237,10 +234,7 @@ private slots:
         for (int i = 0; i < plots.size(); ++i)
             QVERIFY2(plots[i]->emptyNoteShown() == (i >= 2), qPrintable(plots[i]->objectName()));
         // Back to the RIASMC: its form again, the PID's hidden.
-        const int riasmc = type->findData(QStringLiteral("riasmc"));
-        QVERIFY(riasmc >= 0);
-        type->setCurrentIndex(riasmc);
-        emit type->activated(riasmc);
+        QVERIFY(test::pickItem(type, QStringLiteral("riasmc")));
         QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isVisible());
         QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isEnabled());
         QVERIFY(!child<QLineEdit>(w.get(), "pid_kp")->isVisible());
@@ -426,10 +420,7 @@ private slots:
             f.write("{not json");
         }
         auto *box = child<QComboBox>(w.get(), "preset");
-        const int i = box->findData(file);
-        QVERIFY(i >= 0);
-        box->setCurrentIndex(i);
-        emit box->activated(i); // as a pick in the pop-up does
+        QVERIFY(test::pickItem(box, file));
         QCOMPARE(w->presetName(), QStringLiteral("sma-setpoint-500g"));
         QCOMPARE(box->currentData().toString(), QStringLiteral("sma-setpoint-500g"));
         QVERIFY2(w->lastMessage().contains(QLatin1String("was-good.json")),

@@ -344,9 +344,7 @@ private slots:
         const int pick = panel->selectedRow();
         QVERIFY(pick >= 0);
         auto *type = child<QComboBox>(w.get(), "controllerType");
-        const int pid = type->findData(QStringLiteral("pid"));
-        type->setCurrentIndex(pid);
-        emit type->activated(pid);
+        QVERIFY(test::pickItem(type, QStringLiteral("pid")));
         showTuningTab(*w);
         auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
         const int tuningTab = tabs->currentIndex();
@@ -357,9 +355,7 @@ private slots:
                  qPrintable(panel->statusText()));
         QVERIFY(!child<QLineEdit>(w.get(), "epsilon")->isVisible());
 
-        const int riasmc = type->findData(QStringLiteral("riasmc"));
-        type->setCurrentIndex(riasmc);
-        emit type->activated(riasmc);
+        QVERIFY(test::pickItem(type, QStringLiteral("riasmc")));
         tabs->setCurrentIndex(0);
         QVERIFY(child<QLineEdit>(w.get(), "epsilon")->isVisible());
         const double epsilon =
