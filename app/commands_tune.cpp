@@ -290,9 +290,11 @@ int commandTune(const QStringList &args)
         QJsonObject spaceJson;
         if (p.isSet(QStringLiteral("space")))
             spaceJson = readJsonFile(p.value(QStringLiteral("space")), QStringLiteral("--space"));
-        settings.space = parseSpace(
-            spaceJson, valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
-                           .toString(QStringLiteral("riasmc")));
+        settings.space =
+            parseSpace(spaceJson,
+                       valueAt(settings.scenarios.front(), QStringLiteral("controller.type"))
+                           .toString(QStringLiteral("riasmc")),
+                       gammaPoleLimit(settings.scenarios));
         settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
         settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
         settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);

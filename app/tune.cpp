@@ -208,15 +208,22 @@ void TuneSettings::validate() const
     // Every scenario must accept the space: its corners and its centre.
     const std::size_t d = space.dims.size();
     for (std::size_t i = 0; i < scenarios.size(); ++i) {
-        const QString fam =
-            controllerFamily(valueAt(scenarios[i], QStringLiteral("controller.type"))
-                                 .toString(QStringLiteral("riasmc")));
-        Q_UNUSED(fam);
         if (valueAt(scenarios[i], QStringLiteral("device.type")).toString(QStringLiteral("sim")) !=
             QLatin1String("sim"))
             throw ConfigError{scenarioNames[i] +
                               QStringLiteral(": device.type is not sim: the tuner evaluates "
                                              "simulated plants only")};
+        const int poles = space.gammaReal + 2 * space.gammaPairs;
+        if (space.controller == QLatin1String("riasmc") && poles > gammaPoleLimit({scenarios[i]}))
+            throw ConfigError{
+                scenarioNames[i] +
+                QStringLiteral(": the space's Gamma has %1 poles, and na = %2, nb = %3 allow at "
+                               "most %4: give \"gamma\" in SPACE.json fewer poles (or raise "
+                               "the model order)")
+                    .arg(poles)
+                    .arg(valueAt(scenarios[i], QStringLiteral("controller.na")).toInt(2))
+                    .arg(valueAt(scenarios[i], QStringLiteral("controller.nb")).toInt(2))
+                    .arg(gammaPoleLimit({scenarios[i]}))};
         for (double corner : {0.0, 0.5, 0.999999}) {
             const QJsonObject params = decodePoint(space, std::vector<double>(d, corner));
             QJsonObject p = scenarios[i];

@@ -1,6 +1,7 @@
 #include "app/tune_space.h"
 
 #include "app/run_config.h"
+#include "core/diophantine.h"
 #include "core/poly.h"
 
 #include <QJsonArray>
@@ -149,16 +150,37 @@ QString controllerFamily(const QString &type)
     return type.startsWith(QLatin1String("riasmc")) ? QStringLiteral("riasmc") : type;
 }
 
-TuneSpace defaultSpace(const QString &family)
+int gammaPoleLimit(const std::vector<QJsonObject> &scenarios)
 {
-    return parseSpace(QJsonObject{{QStringLiteral("controller"), family}}, family);
+    int limit = 6;
+    for (const QJsonObject &p : scenarios) {
+        const int na = valueAt(p, QStringLiteral("controller.na")).toInt(2);
+        const int nb = valueAt(p, QStringLiteral("controller.nb")).toInt(2);
+        limit = std::min(limit, sylvesterSize(na, nb) - 1);
+    }
+    return std::max(limit, 1);
 }
 
-TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily)
+TuneSpace defaultSpace(const QString &family, int maxGammaPoles)
+{
+    return parseSpace(QJsonObject{{QStringLiteral("controller"), family}}, family, maxGammaPoles);
+}
+
+TuneSpace parseSpace(const QJsonObject &given, const QString &presetFamily, int maxGammaPoles)
 {
     const QString family =
         given.value(QStringLiteral("controller")).toString(controllerFamily(presetFamily));
     QJsonObject json = defaultJson(family); // refuses an unknown family
+    if (family == QLatin1String("riasmc") && !given.contains(QStringLiteral("gamma")) &&
+        maxGammaPoles < 3) {
+        // A low model order: the slow pair alone (two poles), or one real pole.
+        QJsonObject g = json.value(QStringLiteral("gamma")).toObject();
+        if (maxGammaPoles >= 2)
+            g.remove(QStringLiteral("real"));
+        else
+            g = QJsonObject{{QStringLiteral("real"), QJsonArray{QJsonArray{-0.9, 0.999}}}};
+        json.insert(QStringLiteral("gamma"), g);
+    }
     for (auto it = given.begin(); it != given.end(); ++it) {
         if (!json.contains(it.key()))
             throw ConfigError{QStringLiteral("space: unknown key '") + it.key() +

@@ -52,10 +52,16 @@ struct TuneSpace
 /// The controller family of a preset's controller.type (riasmc-* -> riasmc).
 QString controllerFamily(const QString &controllerType);
 
+/// The most poles of Gamma that every scenario's model order allows (deg Gamma is at most
+/// sylvesterSize(na, nb) - 1; na = nb = 2 allows 3, na = 1 and nb <= 2 allows 2).
+int gammaPoleLimit(const std::vector<QJsonObject> &scenarios);
+
 /// The built-in space of a family. @throws ConfigError for an unknown family.
-TuneSpace defaultSpace(const QString &family);
-/// A SPACE.json over the family's default space. @throws ConfigError naming the bad key.
-TuneSpace parseSpace(const QJsonObject &json, const QString &presetFamily);
+TuneSpace defaultSpace(const QString &family, int maxGammaPoles = 6);
+/// A SPACE.json over the family's default space. Where the json gives no "gamma" and the
+/// default's poles (one real, one pair) are more than maxGammaPoles, the default keeps the
+/// pair only. @throws ConfigError naming the bad key.
+TuneSpace parseSpace(const QJsonObject &json, const QString &presetFamily, int maxGammaPoles = 6);
 
 /// The parameters of a point x in [0, 1]^d as a JSON object of the space's keys (gamma as
 /// its coefficients), and the overrides that set them in a preset.

@@ -65,6 +65,7 @@ private slots:
     void badSpacesRefused_data();
     void badSpacesRefused();
     void candidatesAreStable();
+    void lowModelOrderFitsTheDefaultGamma();
     void badOptionsRefused();
     void tuneDeterministicAndOutputs();
     void otherMethods_data();
@@ -291,6 +292,54 @@ void TestTune::candidatesAreStable()
             QFAIL(qPrintable(e.message));
         }
     }
+}
+
+void TestTune::lowModelOrderFitsTheDefaultGamma()
+{
+    // na = nb = 1 allows deg Gamma <= 2: the default space keeps its slow pair alone, and a
+    // space with more poles is refused before anything runs, naming the limit.
+    QTemporaryDir dir;
+    const QStringList base{QStringLiteral("tune"),
+                           QStringLiteral("--preset"),
+                           QStringLiteral("sma-load-200g"),
+                           QStringLiteral("--set"),
+                           QStringLiteral("controller.na=1"),
+                           QStringLiteral("--set"),
+                           QStringLiteral("controller.nb=1"),
+                           QStringLiteral("--set"),
+                           QStringLiteral("controller.theta0=[1.43e-05,-0.99965]"),
+                           QStringLiteral("--set"),
+                           QStringLiteral("scenario.duration_s=12"),
+                           QStringLiteral("--budget"),
+                           QStringLiteral("8"),
+                           QStringLiteral("--variations"),
+                           QStringLiteral("1")};
+    const QString online = dir.filePath(QStringLiteral("online.json")); // no "gamma" in it
+    QVERIFY(writeFile(online, R"({"weights": "online"})"));
+    const QString ok = dir.filePath(QStringLiteral("ok"));
+    const test::ProcessResult r = tuner(
+        base + QStringList{QStringLiteral("--space"), online, QStringLiteral("--report"), ok});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QStringList rows =
+        QString::fromUtf8(readAll(ok + QStringLiteral("/evaluations.csv"))).split('\n');
+    const int poles = rows.front().split(',').indexOf(QStringLiteral("gamma_poles"));
+    QVERIFY(poles > 0);
+    QVERIFY(rows.size() > 8);
+    for (int i = 1; i <= 8; ++i) { // one pair each ("radius@angle"), no real pole
+        const QString g = rows[i].split(',').value(poles);
+        QVERIFY2(g.count('@') == 1 && !g.contains(' '), qPrintable(rows[i]));
+    }
+
+    const QString space = dir.filePath(QStringLiteral("space.json"));
+    QVERIFY(writeFile(space, R"({"gamma": {"real": [[-0.9, 0.9]], "pairs": [{"radius": )"
+                             R"([0.85, 0.99], "angle": [0, 0.6]}]}})"));
+    const QString refused = dir.filePath(QStringLiteral("refused"));
+    const test::ProcessResult e = tuner(
+        base + QStringList{QStringLiteral("--space"), space, QStringLiteral("--report"), refused});
+    QCOMPARE(e.code, 2);
+    QVERIFY2(e.err.contains(QStringLiteral("has 3 poles, and na = 1, nb = 1 allow at most 2")),
+             qPrintable(e.err));
+    QVERIFY(!QFileInfo::exists(refused));
 }
 
 void TestTune::badOptionsRefused()
