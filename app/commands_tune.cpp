@@ -346,12 +346,14 @@ int commandTune(const QStringList &args)
                           QStringLiteral(": exists (a plan is never replaced: give a new name)")};
 
     TuneRunner runner(settings);
+    long proposed = 0;
     // BEST.json and the report from every row known so far; an interrupted search says so.
     auto writeOutputs = [&](bool interrupted) {
         TuneOutputs outputs;
         outputs.bestPath = p.value(QStringLiteral("out"));
         outputs.reportDir = p.value(QStringLiteral("report"));
         outputs.interrupted = interrupted;
+        outputs.proposed = proposed;
         QString summary, error;
         if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
             err() << "riasmc-tuner: " << error << "\n";
@@ -381,6 +383,7 @@ int commandTune(const QStringList &args)
             return kExitOk;
         }
         known = d.rows;
+        proposed = d.proposed;
     } else {
         QElapsedTimer clock;
         clock.start();
@@ -404,6 +407,7 @@ int commandTune(const QStringList &args)
         };
         const DriveResult d = driveTune(runner, {}, jobs, &g_tuneStop, progress);
         known = d.rows;
+        proposed = d.interrupted ? 0 : d.proposed;
         if (d.interrupted) {
             err() << "tune: interrupted: writing the report of the " << known.size()
                   << " evaluations done\n";

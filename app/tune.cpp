@@ -536,6 +536,7 @@ struct Oracle
     std::map<std::vector<double>, std::size_t> index; ///< x -> row
     std::vector<TuneRow> rows;
     int generation = 0;
+    long proposed = 0;
     std::vector<std::vector<double>> todo;
     std::vector<long> todoIds;
     std::function<void(const std::vector<TuneRow> &)> progress;
@@ -560,6 +561,7 @@ struct Oracle
     /// Fitness of every point; evaluates or throws NeedBatch for the unknown ones.
     std::vector<std::vector<double>> batch(const std::vector<std::vector<double>> &points)
     {
+        proposed += static_cast<long>(points.size());
         std::vector<std::vector<double>> missing;
         std::vector<long> ids;
         std::map<std::vector<double>, long> fresh;
@@ -672,6 +674,7 @@ DriveResult driveTune(TuneRunner &runner, const std::vector<TuneRow> &known, int
     }
     result.generation = oracle->generation;
     result.rows = oracle->rows;
+    result.proposed = oracle->proposed;
     return result;
 }
 
@@ -966,11 +969,17 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
              .arg(s.quantile >= 1.0 ? QStringLiteral("the worst case")
                                     : QStringLiteral("the %1 quantile").arg(s.quantile))
              .arg(rescoreCount);
-    r += QStringLiteral("- Evaluations: %1 (%2 feasible), Pareto front: %3 points\n")
+    r += QStringLiteral("- Evaluations: %1 (%2 feasible), Pareto front: %3 %4%5\n")
              .arg(rows.size())
              .arg(std::count_if(rows.begin(), rows.end(),
                                 [](const TuneRow &x) { return x.feasible; }))
-             .arg(front.size());
+             .arg(front.size())
+             .arg(front.size() == 1 ? QStringLiteral("point") : QStringLiteral("points"))
+             .arg(out.proposed > static_cast<long>(rows.size())
+                      ? QStringLiteral("; the search proposed %1 candidates, and a repeat "
+                                       "runs once")
+                            .arg(out.proposed)
+                      : QString());
     r += QStringLiteral("- Objectives relative to the paper's online settings on the nominal "
                         "plant: accuracy = max over scenarios of RMSE / RMSE(paper), smoothness "
                         "= max of TV(u)/s / TV(u)/s(paper)\n");

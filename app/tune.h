@@ -159,6 +159,7 @@ struct DriveResult
     std::vector<std::vector<double>> todo; ///< the next batch (plans), with its ids
     std::vector<long> todoIds;
     int generation = 0; ///< of the next batch
+    long proposed = 0;  ///< candidates the method proposed, repeats included (run once each)
     bool complete = false;
     bool interrupted = false;
 };
@@ -192,6 +193,7 @@ struct TuneOutputs
 {
     QString bestPath, reportDir;
     bool interrupted = false;
+    long proposed = 0; ///< DriveResult::proposed (0: not known); the report names the repeats
 };
 /// Picks, re-scores on unseen variations and writes BEST.json, DIR/report.md,
 /// DIR/pareto.png, DIR/evaluations.csv. False with *error on an I/O failure.

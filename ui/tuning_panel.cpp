@@ -867,10 +867,12 @@ void TuningPanel::poll()
 void TuningPanel::finishSearch()
 {
     m_worker.join(); // it has ended (m_done): no wait
+    long proposed = 0;
     {
         const std::lock_guard<std::mutex> lock(m_mutex);
         m_rows = m_result.rows;
         m_interrupted = m_result.interrupted;
+        proposed = m_result.proposed;
     }
     m_start->setEnabled(true);
     m_stopButton->setEnabled(false);
@@ -884,6 +886,8 @@ void TuningPanel::finishSearch()
         (m_interrupted ? tr("Stopped after %1 evaluations (%2)") : tr("Done: %1 evaluations in %2"))
             .arg(m_rows.size())
             .arg(app::durationText(elapsed));
+    if (!m_interrupted && proposed > static_cast<long>(m_rows.size()))
+        text += tr(" (%1 candidates proposed; a repeat runs once)").arg(proposed);
     if (!m_stopReason.isEmpty())
         text += tr(": %1").arg(m_stopReason);
     if (pick >= 0)
@@ -938,6 +942,16 @@ void TuningPanel::updateScatter()
     if (axes.size() == 2) {
         const double pad = 0.08 * (xMax - xMin) + 0.02;
         axes[0]->setRange(std::max(0.0, xMin - pad), xMax + pad);
+        // Ticks at round values (0, 2, 4 ..; 0.9, 1.0, 1.1 ..), with the decimals they need.
+        if (auto *lin = qobject_cast<QValueAxis *>(axes[0])) {
+            lin->applyNiceNumbers();
+            const double step = (lin->max() - lin->min()) / std::max(1, lin->tickCount() - 1);
+            const int decimals =
+                step > 0 ? std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 4)
+                         : 2;
+            lin->setLabelFormat(QStringLiteral("%.") + QString::number(decimals) +
+                                QLatin1Char('f'));
+        }
         axes[1]->setRange(yMin / 1.5, yMax * 1.5);
         // Labels at the base's powers: within two decades, powers of 2 (0.25, 0.5, 1), so
         // that a narrow range still shows more than one value.

@@ -68,6 +68,7 @@ private slots:
     void lowModelOrderFitsTheDefaultGamma();
     void badOptionsRefused();
     void tuneDeterministicAndOutputs();
+    void repeatedCandidatesRunOnceAndAreCounted();
     void otherMethods_data();
     void otherMethods();
     void boundsRankAndPick();
@@ -418,6 +419,9 @@ void TestTune::tuneDeterministicAndOutputs()
     QVERIFY(report.contains(QStringLiteral("## Pick (knee)")));
     QVERIFY(report.contains(QStringLiteral("unseen")));
     QVERIFY(report.contains(QStringLiteral("## Pareto front")));
+    QVERIFY2(report.contains(QStringLiteral("- Evaluations: 16 (")) &&
+                 !report.contains(QStringLiteral("proposed")), // no repeat here
+             qPrintable(report.left(800)));
     QImage png(dir.filePath("a/pareto.png"));
     QVERIFY(!png.isNull());
     QCOMPARE(png.width(), 1000);
@@ -427,6 +431,43 @@ void TestTune::tuneDeterministicAndOutputs()
     const test::ProcessResult c = tuner(other + QStringList{"--report", dir.filePath("c")});
     QVERIFY2(c.code == 0, qPrintable(c.err));
     QVERIFY(readAll(dir.filePath("c/evaluations.csv")) != csvA);
+}
+
+void TestTune::repeatedCandidatesRunOnceAndAreCounted()
+{
+    // 3 s of the rig: every candidate saturates alike, and NSGA-II proposes a point again. It
+    // runs once, and the report says how many the search proposed.
+    QTemporaryDir dir;
+    const QStringList args{"tune",
+                           "--preset",
+                           "sma-load-200g",
+                           "--set",
+                           "scenario.duration_s=3",
+                           "--set",
+                           "scenario.metrics_from_s=1",
+                           "--budget",
+                           "32",
+                           "--population",
+                           "8",
+                           "--variations",
+                           "1",
+                           "--rescore",
+                           "1",
+                           "--seed",
+                           "7",
+                           "--report",
+                           dir.filePath("r")};
+    const test::ProcessResult r = tuner(args);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QList<QByteArray> lines =
+        readAll(dir.filePath("r/evaluations.csv")).trimmed().split('\n');
+    const int evaluated = static_cast<int>(lines.size()) - 1;
+    QVERIFY2(evaluated < 32 && evaluated > 8, qPrintable(QString::number(evaluated)));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    QVERIFY2(report.contains(QStringLiteral("- Evaluations: %1 (").arg(evaluated)) &&
+                 report.contains(QStringLiteral("the search proposed 32 candidates, and a "
+                                                "repeat runs once")),
+             qPrintable(report.left(800)));
 }
 
 void TestTune::otherMethods_data()

@@ -20,6 +20,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QLogValueAxis>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
@@ -33,6 +34,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QToolButton>
+#include <QValueAxis>
 #include <QtTest>
 
 using namespace riasmc;
@@ -232,6 +234,38 @@ private slots:
             const QColor c = view->grab().toImage().pixelColor(at);
             QVERIFY2(c.green() > c.red() + 60 && c.green() > c.blue() + 60,
                      qPrintable(QStringLiteral("pick drawn as %1").arg(c.name())));
+        }
+
+        {
+            // The axes are labelled at values a reader can use: RMSE ticks at a round step
+            // (1, 2 or 5 times a power of ten, from a multiple of it; they were 0.28, 2.84,
+            // 5.40 ..), and TV(u) at two powers of the log axis' base at least (one "1" alone
+            // before).
+            const auto axes = panel->chartView()->chart()->axes();
+            auto *ax = qobject_cast<QValueAxis *>(axes.value(0));
+            auto *ay = qobject_cast<QLogValueAxis *>(axes.value(1));
+            QVERIFY(ax && ay);
+            const double step = (ax->max() - ax->min()) / (ax->tickCount() - 1);
+            const double mant = step / std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+            QVERIFY2(std::abs(mant - 1) < 1e-6 || std::abs(mant - 2) < 1e-6 ||
+                         std::abs(mant - 5) < 1e-6,
+                     qPrintable(QStringLiteral("RMSE ticks %1 .. %2 by %3")
+                                    .arg(ax->min())
+                                    .arg(ax->max())
+                                    .arg(step)));
+            const double k = ax->min() / step;
+            QVERIFY2(std::abs(k - std::round(k)) < 1e-6, qPrintable(QString::number(ax->min())));
+            for (const QPointF &pt : panel->pointSeries()->points())
+                QVERIFY(pt.x() >= ax->min() && pt.x() <= ax->max());
+            int powers = 0;
+            for (int e = -40; e <= 40; ++e) {
+                const double v = std::pow(ay->base(), e);
+                powers += v >= ay->min() && v <= ay->max();
+            }
+            QVERIFY2(powers >= 2, qPrintable(QStringLiteral("TV(u) %1 .. %2, base %3")
+                                                 .arg(ay->min())
+                                                 .arg(ay->max())
+                                                 .arg(ay->base())));
         }
 
         // Click another feasible point of the scatter, where the chart draws it.
