@@ -405,8 +405,6 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     textsLayout->setSpacing(4);
     textsLayout->addWidget(m_status);
     textsLayout->addWidget(m_details);
-    m_loadRow = new QHBoxLayout;
-    textsLayout->addLayout(m_loadRow);
     textsLayout->addWidget(key);
     textsLayout->addStretch(1);
     m_detailsArea = new QScrollArea;
@@ -416,7 +414,17 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_detailsArea->setFrameShape(QFrame::NoFrame);
     m_detailsArea->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     m_detailsArea->setMinimumHeight(2 * m_details->fontMetrics().lineSpacing() + 4);
-    right->addWidget(m_detailsArea, 2);
+    // Beside the texts, outside their scrolling: the page's action stays in sight at any
+    // height (in a two-line scroll area it was hidden under the status) and takes none of
+    // the scatter's height.
+    m_below = new QHBoxLayout;
+    m_below->setSpacing(4);
+    m_below->addWidget(m_detailsArea, 1);
+    m_loadRow = new QHBoxLayout;
+    m_loadRow->setSpacing(2);
+    m_below->addLayout(m_loadRow);
+    m_below->setAlignment(m_loadRow, Qt::AlignTop);
+    right->addLayout(m_below, 2);
     QHBoxLayout *loadRow = m_loadRow;
     m_load = new QPushButton(tr("Load into editor"));
     m_load->setObjectName(QStringLiteral("tuneLoad"));
@@ -427,7 +435,6 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     loadRow->addWidget(guideButton("guideApply",
                                    QStringLiteral("7-apply-it-on-the-rig-step-by-step"),
                                    tr("Applying a tuned set on the rig, step by step")));
-    loadRow->addStretch(1);
 
     m_history = new ApplyHistory;
     m_history->setObjectName(QStringLiteral("applyHistory"));
@@ -570,7 +577,7 @@ void TuningPanel::setStacked(bool stacked)
     // A page of its own: the scatter takes the height, the texts below keep two lines
     // (they scroll).
     m_resultsLayout->setStretchFactor(m_chartView, stacked ? 6 : 3);
-    m_resultsLayout->setStretchFactor(m_detailsArea, stacked ? 1 : 2);
+    m_resultsLayout->setStretchFactor(m_below, stacked ? 1 : 2);
     applyPage();
     if (!stacked && m_wideSizes.size() == 2)
         m_split->setSizes(m_wideSizes); // the user's share of the width, back

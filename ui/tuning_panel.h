@@ -216,7 +216,8 @@ private:
     bool m_stacked = false;
     Page m_page = Page::Search;
     QList<int> m_wideSizes; ///< the splitter's sizes before the panes were stacked
-    QHBoxLayout *m_loadRow; ///< Load into editor, under the selected point
+    QHBoxLayout *m_below;   ///< the texts (scrolling) and, beside them, m_loadRow
+    QHBoxLayout *m_loadRow; ///< Load into editor and its guide link (always in sight)
     ApplyHistory *m_history;
 };
 

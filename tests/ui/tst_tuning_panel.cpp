@@ -605,6 +605,19 @@ private slots:
                  qPrintable(QStringLiteral("%1x%2").arg(chart->width()).arg(chart->height())));
         QVERIFY2(plotArea.width() >= 250 && plotArea.height() >= 100,
                  qPrintable(QStringLiteral("%1x%2").arg(plotArea.width()).arg(plotArea.height())));
+        // The page's action in sight without scrolling (in the two lines of texts under the
+        // scatter it was hidden), and the axes' titles whole along their axes.
+        QVERIFY2(notWhole(child<QPushButton>(w.get(), "tuneLoad")).isEmpty(),
+                 qPrintable(notWhole(child<QPushButton>(w.get(), "tuneLoad"))));
+        for (QAbstractAxis *axis : l.panel->chartView()->chart()->axes()) {
+            const int title = QFontMetrics(axis->titleFont()).horizontalAdvance(axis->titleText());
+            const double room =
+                axis->orientation() == Qt::Vertical ? plotArea.height() : plotArea.width();
+            QVERIFY2(title <= room, qPrintable(QStringLiteral("'%1': %2 px along %3 px")
+                                                   .arg(axis->titleText())
+                                                   .arg(title)
+                                                   .arg(room)));
+        }
         // The user's choice stays: another tab and back, a resize.
         clickAt(l.tabs->tabBar(), l.tabs->tabBar()->tabRect(0).center());
         showTuningTab(*w);
