@@ -1003,11 +1003,15 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
         r += QStringLiteral("| %1 | %2 | %3 |\n")
                  .arg(s.scenarioNames[i], g6(refs.rmse[static_cast<std::size_t>(i)] * 1e3),
                       g6(refs.tvPerS[static_cast<std::size_t>(i)]));
+    // What counts over the variations, in the search and in the re-scoring alike.
+    const bool worst = s.quantile >= 1.0;
+    const QString stat =
+        worst ? QStringLiteral("worst") : QStringLiteral("%1 quantile").arg(g6(s.quantile));
     r += QStringLiteral("\nIn the search's variations (%1): paper online accuracy %2, smoothness "
                         "%3; %4 (the presets' controller) %5, %6.\n\n")
-             .arg(s.quantile >= 1.0 ? QStringLiteral("worst case") : QStringLiteral("quantile"),
-                  g6(paperOn.accuracy), g6(paperOn.smoothness), presetsLabel,
-                  g6(paperFixed.accuracy), g6(paperFixed.smoothness));
+             .arg(worst ? QStringLiteral("worst case") : stat, g6(paperOn.accuracy),
+                  g6(paperOn.smoothness), presetsLabel, g6(paperFixed.accuracy),
+                  g6(paperFixed.smoothness));
     bool met = false;
     if (pick < 0) {
         r += QStringLiteral("## Pick\n\nNo feasible candidate.\n");
@@ -1026,10 +1030,11 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
                      rescored.feasible ? QString()
                                        : QStringLiteral(" (infeasible: ") + rescored.note + ')');
         r += QStringLiteral("| scenario | search RMSE [mm] | search TV(u) [A/s] | unseen RMSE "
-                            "[mm] worst / median | unseen TV(u) [A/s] worst / median | RMSE / "
+                            "[mm] %1 / median | unseen TV(u) [A/s] %1 / median | RMSE / "
                             "paper | TV / paper | within 10 % and ≤ 1/10 | paper online, unseen: "
-                            "RMSE [mm] worst / median |\n"
-                            "|---|---:|---:|---:|---:|---:|---:|---|---:|\n");
+                            "RMSE [mm] %1 / median |\n"
+                            "|---|---:|---:|---:|---:|---:|---:|---|---:|\n")
+                 .arg(stat);
         met = rescored.feasible;
         for (int i = 0; i < ns; ++i) {
             const ScenarioScore &a = p.scores[static_cast<std::size_t>(i)];
@@ -1052,11 +1057,13 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             medianMet = medianMet && b.rmseMedian <= 1.1 * refs.rmse[static_cast<std::size_t>(i)] &&
                         b.tvMedian <= 0.1 * refs.tvPerS[static_cast<std::size_t>(i)];
         }
-        r += QStringLiteral("\nRMSE / paper and TV / paper: the worst unseen variation against the "
-                            "paper's online settings on the nominal plant. Target (within 10 % "
-                            "of the paper's RMSE, at most a tenth of its TV(u), every scenario): "
-                            "worst unseen variation %1; median unseen variation %2.\n\n")
-                 .arg(met ? QStringLiteral("met") : QStringLiteral("not met"),
+        const QString counted = worst ? QStringLiteral("worst unseen variation")
+                                      : QStringLiteral("%1 over the unseen variations").arg(stat);
+        r += QStringLiteral("\nRMSE / paper and TV / paper: the %1 against the paper's online "
+                            "settings on the nominal plant. Target (within 10 % of the paper's "
+                            "RMSE, at most a tenth of its TV(u), every scenario): %1 %2; median "
+                            "unseen variation %3.\n\n")
+                 .arg(counted, met ? QStringLiteral("met") : QStringLiteral("not met"),
                       medianMet ? QStringLiteral("met") : QStringLiteral("not met"));
     }
     r += QStringLiteral("## Pareto front\n\n| evaluation | accuracy | smoothness | parameters "
@@ -1089,7 +1096,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
             {presetsLabel, paperFixed.accuracy, paperFixed.smoothness}};
         if (!renderPareto(rows, marks, pick,
                           QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error,
-                          s.bounds))
+                          s.bounds, s.quantile))
             return false;
     }
     if (!out.bestPath.isEmpty() && pick >= 0) {
@@ -1117,7 +1124,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
 }
 
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
-                  const QString &path, QString *error, const TuneBounds &bounds)
+                  const QString &path, QString *error, const TuneBounds &bounds, double quantile)
 {
     const int w = 1000, h = 700, left = 90, right = 30, top = 50, bottom = 70;
     QImage img(w, h, QImage::Format_ARGB32);
@@ -1198,9 +1205,10 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     p.restore();
     font.setPixelSize(17);
     p.setFont(font);
-    p.drawText(
-        QRectF(0, 10, w, 30), Qt::AlignCenter,
-        QStringLiteral("Tuning: accuracy against smoothness (worst case over the variations)"));
+    p.drawText(QRectF(0, 10, w, 30), Qt::AlignCenter,
+               QStringLiteral("Tuning: accuracy against smoothness (%1 over the variations)")
+                   .arg(quantile >= 1.0 ? QStringLiteral("worst case")
+                                        : QStringLiteral("the %1 quantile").arg(quantile)));
     font.setPixelSize(14);
     p.setFont(font);
     p.setClipRect(area.adjusted(-6, -6, 6, 6));

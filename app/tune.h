@@ -207,8 +207,10 @@ struct MarkedPoint
     QString name;
     double accuracy, smoothness;
 };
+/// quantile: what counts over the variations (1: the worst case), named in the title.
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,
-                  const QString &path, QString *error, const TuneBounds &bounds = {});
+                  const QString &path, QString *error, const TuneBounds &bounds = {},
+                  double quantile = 1.0);
 
 /// A search's elapsed time or ETA as the progress shows it: "42 s", "7 min"; "?" if unknown.
 QString durationText(double seconds);

@@ -69,6 +69,7 @@ private slots:
     void badOptionsRefused();
     void tuneDeterministicAndOutputs();
     void repeatedCandidatesRunOnceAndAreCounted();
+    void quantileCountsWhereAsked();
     void otherMethods_data();
     void otherMethods();
     void boundsRankAndPick();
@@ -468,6 +469,40 @@ void TestTune::repeatedCandidatesRunOnceAndAreCounted()
                  report.contains(QStringLiteral("the search proposed 32 candidates, and a "
                                                 "repeat runs once")),
              qPrintable(report.left(800)));
+}
+
+void TestTune::quantileCountsWhereAsked()
+{
+    // --robust Q: the Q quantile over the variations counts, not the worst case, and the
+    // report names what counted (it said "worst" whatever counted).
+    TuneSettings s;
+    s.scenarioNames << QStringLiteral("sma-load-200g");
+    QJsonObject p = loadPreset(QStringLiteral("sma-load-200g"));
+    applyOverride(p, QStringLiteral("scenario.duration_s=12"));
+    s.scenarios.push_back(p);
+    s.space = defaultSpace(QStringLiteral("riasmc"));
+    const std::vector<Variation> vars = variations(s, 0, 3);
+    s.quantile = 1.0;
+    const ScenarioScore worst = TuneRunner(s).evaluatePreset({p}, vars, 2).scores.front();
+    s.quantile = 0.5;
+    const ScenarioScore median = TuneRunner(s).evaluatePreset({p}, vars, 2).scores.front();
+    QCOMPARE(worst.rmseMedian, median.rmseMedian); // the same three runs
+    QCOMPARE(median.rmse, median.rmseMedian);
+    QVERIFY2(worst.rmse > median.rmse,
+             qPrintable(QStringLiteral("worst %1, median %2").arg(worst.rmse).arg(median.rmse)));
+
+    QTemporaryDir dir;
+    const test::ProcessResult r = tuner(
+        {"tune", "--preset", "sma-load-200g", "--set", "scenario.duration_s=12", "--budget", "8",
+         "--variations", "3", "--rescore", "3", "--robust", "0.5", "--report", dir.filePath("r")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    for (const char *text :
+         {"(the 0.5 quantile counts)", "In the search's variations (0.5 quantile)",
+          "unseen RMSE [mm] 0.5 quantile / median",
+          "the 0.5 quantile over the unseen variations against the paper's"})
+        QVERIFY2(report.contains(QLatin1String(text)), text);
+    QVERIFY(!report.contains(QStringLiteral("worst")));
 }
 
 void TestTune::otherMethods_data()
