@@ -201,6 +201,7 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
     m_ioPriority = static_cast<int>(get<long long>(s, "io_priority", 0));
     const double stateTimeout = getNumber(s, "state_timeout", 2.0);
     const int smWatchdogMs = static_cast<int>(get<long long>(s, "sm_watchdog_ms", 0));
+    m_smWatchdogS = (smWatchdogMs > 0 ? smWatchdogMs : 100) * 1e-3;
     if (dev::Result r = parseTerminals(get<std::string>(s, "terminals", ""), &m_expected); !r)
         return r;
     EcMappingSettings ms;
@@ -276,6 +277,7 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
                 r.alStatusOr);
     m_failed = false;
     m_faultActive = false;
+    m_silentHold = false;
     m_command = 0.0;
     return dev::Result::success();
 }
@@ -287,6 +289,7 @@ dev::Result EthercatDevice::doActivate()
     m_command = 0.0;
     m_failed = false;
     m_faultActive = false;
+    m_silentHold = false;
     m_consecutiveInvalid = 0;
     std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
     m_master->setFrameTimeoutUs(acyclicTimeoutUs());
@@ -368,7 +371,7 @@ dev::IoStatus EthercatDevice::doRead(double /*t*/, dev::Measurement &out)
     const double maxAge = 2.0 * m_period + m_frameTimeoutUs * 1e-6;
     const bool fresh = p.mono >= 0.0 && monotonicNow() - p.mono <= maxAge;
     if (state() != dev::DeviceState::Active || m_faultActive.load(std::memory_order_acquire) ||
-        !fresh) {
+        m_silentHold.load(std::memory_order_acquire) || !fresh) {
         dev::DeviceCounters::add(m_counters.staleCycles);
         return dev::IoStatus::Stale;
     }
@@ -380,8 +383,12 @@ dev::IoStatus EthercatDevice::doWrite(double /*t*/, double u)
     if (m_failed.load(std::memory_order_acquire))
         return dev::IoStatus::Error;
     m_command.store(std::isfinite(u) ? u : 0.0, std::memory_order_relaxed);
-    // While a slave fault is recovered the I/O thread puts 0 on the wire, not u.
-    return m_faultActive.load(std::memory_order_acquire) ? dev::IoStatus::Held : dev::IoStatus::Ok;
+    // While a slave fault is recovered, or the segment has been silent for longer than its SM
+    // watchdog, the I/O thread puts 0 on the wire, not u.
+    return m_faultActive.load(std::memory_order_acquire) ||
+                   m_silentHold.load(std::memory_order_acquire)
+               ? dev::IoStatus::Held
+               : dev::IoStatus::Ok;
 }
 
 void EthercatDevice::doSafeOutput()
@@ -480,9 +487,25 @@ void EthercatDevice::ioLoop()
     const long periodNs = static_cast<long>(m_period * 1e9);
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
+    double lastReplyAt = monotonicNow(); // activate() ended on a valid exchange
     while (!m_stopIo.load(std::memory_order_relaxed)) {
+        // Silent for longer than the terminals' SM watchdog: they have dropped to SAFEOP+ERR
+        // with their outputs at 0. Writing the live command now would put it on the wire the
+        // moment they are back in OP, before a reply has shown their state: write 0 until one
+        // does (the supervision then takes over: a fault is recovered, an OP segment goes live).
+        if (!m_silentHold.load(std::memory_order_relaxed) &&
+            monotonicNow() - lastReplyAt > m_smWatchdogS) {
+            m_silentHold.store(true, std::memory_order_release);
+            char buf[96];
+            std::snprintf(buf, sizeof buf,
+                          "EtherCAT: no reply for over the SM watchdog (%.0f ms): outputs held at "
+                          "0 until the segment answers",
+                          m_smWatchdogS * 1e3);
+            postNotice(buf);
+        }
         const bool outputsLive = !m_faultActive.load(std::memory_order_relaxed) &&
-                                 !m_failed.load(std::memory_order_relaxed);
+                                 !m_failed.load(std::memory_order_relaxed) &&
+                                 !m_silentHold.load(std::memory_order_relaxed);
         if (outputsLive)
             m_mapping.writeOutput(m_master->outputs() + m_outOffset,
                                   m_command.load(std::memory_order_relaxed));
@@ -512,6 +535,17 @@ void EthercatDevice::ioLoop()
         // fault flag is set, so that the cycle that reads it also finds its output held.
         if (!m_failed.load(std::memory_order_relaxed) && r.status != EcCycleResult::Status::Lost)
             superviseAndRecover(r, now);
+        if (r.status != EcCycleResult::Status::Lost) {
+            lastReplyAt = now;
+            if (r.alValid && m_silentHold.load(std::memory_order_relaxed)) {
+                // The segment's state is known again: a fault holds the outputs from here.
+                m_silentHold.store(false, std::memory_order_release);
+                postNotice(m_faultActive.load(std::memory_order_relaxed)
+                               ? "EtherCAT: the segment answers again (a slave fault is being "
+                                 "recovered)"
+                               : "EtherCAT: the segment answers again in OP; outputs live again");
+            }
+        }
         if (r.ok()) {
             m_consecutiveInvalid = 0;
             publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), now - m_epoch,

@@ -118,6 +118,10 @@ private:
         return std::max(m_frameTimeoutUs, m_transportKind == "raw" ? 2000L : 10000L);
     }
     int m_lostFrameLimit = 10;
+    /// The terminals' SM watchdog (device.sm_watchdog_ms, 0: their 100 ms). No reply for
+    /// longer than this: they have put their outputs to 0 and wait in SAFEOP+ERR, so the
+    /// I/O thread writes 0 too until a reply shows the segment's state (m_silentHold).
+    double m_smWatchdogS = 0.1;
     double m_recoveryTimeout = 2.0;
     int m_ioPriority = 0;
     std::vector<std::uint32_t> m_expected;
@@ -133,6 +137,7 @@ private:
     std::atomic<double> m_command{0.0};
     std::atomic<bool> m_failed{false};
     std::atomic<bool> m_faultActive{false};
+    std::atomic<bool> m_silentHold{false}; ///< no reply for over m_smWatchdogS: 0 on the wire
     double m_epoch = 0.0;
 
     // Newest measurement: I/O thread (or the owner at start-up) -> control thread.

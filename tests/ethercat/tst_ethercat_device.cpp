@@ -202,9 +202,10 @@ void TestEthercatDevice::closedLoop()
     c.reference = 0.005;
     c.kp = 200.0;
     const LoopStats s = runPacedLoop(d, c);
+    QVERIFY(d.deactivate()); // stops the I/O thread: the counters hold still (sent is counted
+                             // before received in a cycle, so a snapshot could fall between)
     const dev::DeviceStats ds = d.stats();
     const EthercatStats es = d.ethercatStats();
-    QVERIFY(d.deactivate());
     const QString summary =
         QString("cycles %1 ok %2 stale %3 err %4; sent %5 recv %6 lost %7 late %8 errFrames %9 "
                 "wkcErr %10 io cycles %11")
@@ -351,13 +352,27 @@ void TestEthercatDevice::smWatchdogFaultMakesOutputsSafeAndRecovers()
                  fault.contains("0x001B (sync manager watchdog)") &&
                  fault.contains("outputs set to 0") && fault.contains("recovered to OP"),
              qPrintable(fault));
-    // Outputs safe: while the EL4102 was faulted the master wrote 0, except possibly in the
-    // one frame that discovered the fault (sent before its reply showed the error).
+    // Outputs safe: while the EL4102 was faulted the master wrote 0. After 500 ms without a
+    // reply (over the 200 ms SM watchdog) the master holds 0 before any reply shows the fault:
+    // the frame that discovers it carries 0 too, and so do frames whose replies the host
+    // delays past the frame timeout (13 frames in error with live outputs were seen so).
+    // Only an extra trip, from a stall of this VM, may let one live frame through.
     QVERIFY(rig.segment().writesInError(2) >= 1);
-    QVERIFY2(rig.segment().nonZeroWritesInError(2) <= 1,
-             qPrintable(QString("%1 of %2 frames in error carried non-zero outputs")
+    QVERIFY2(rig.segment().nonZeroWritesInError(2) == 0 ||
+                 (rig.segment().nonZeroWritesInError(2) <= 1 && rig.segment().watchdogTrips(2) > 1),
+             qPrintable(QString("%1 of %2 frames in error carried non-zero outputs (%3 trips)")
                             .arg(rig.segment().nonZeroWritesInError(2))
-                            .arg(rig.segment().writesInError(2))));
+                            .arg(rig.segment().writesInError(2))
+                            .arg(rig.segment().watchdogTrips(2))));
+    // The hold is an event of the run: it began, and it ended with the segment's answer.
+    QStringList notices;
+    for (dev::Device::Notice n; d.takeNotice(n);)
+        notices << QString::fromUtf8(n.text);
+    QVERIFY2(
+        notices.filter("no reply for over the SM watchdog (200 ms): outputs held at 0").size() >=
+                1 &&
+            notices.filter("the segment answers again").size() >= 1,
+        qPrintable(notices.join(" | ")));
     QVERIFY(staleDuringFault > 0); // the engine is told the actuation is not applied
     // Every frame the segment dropped was counted as lost by the device; a reply that came
     // after its timeout is counted as lost and then as late.
@@ -420,7 +435,12 @@ void TestEthercatDevice::randomLostFramesAreCounted()
     c.duration = 1.0;
     const LoopStats ls = runPacedLoop(d, c);
     rig.segment().setDropProbability(0.0);
-    QTest::qWait(50);
+    QCOMPARE(d.state(), dev::DeviceState::Active);
+    // The device's I/O thread cycles on its own: the counts are compared once it has stopped.
+    // A frame dropped just before the drops ended is counted lost only after its frame
+    // timeout (100 ms here), and a snapshot taken in between (after a wait of 50 ms, as this
+    // test did) found one frame more dropped than lost, now and then.
+    QVERIFY(d.deactivate());
     const SegmentStats after = rig.segment().stats();
     const dev::DeviceStats ds = d.stats();
     QCOMPARE(ls.error, 0);
@@ -432,7 +452,6 @@ void TestEthercatDevice::randomLostFramesAreCounted()
                             .arg(dropped)
                             .arg(ds.lateFrames)));
     QCOMPARE(ds.framesSent - ds.framesReceived, ds.lostFrames);
-    QCOMPARE(d.state(), dev::DeviceState::Active);
     QCOMPARE(d.ethercatStats().slaveFaults, std::uint64_t(0));
     d.cleanup();
 }
