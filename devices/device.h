@@ -182,7 +182,7 @@ public:
     /// for the run's event log.
     struct Notice
     {
-        char text[192] = {};
+        char text[kMaxErrorText] = {}; ///< as long as an error: a slave fault names 3 terminals
     };
     /// Real-time safe (control thread, the one consumer): the oldest notice not yet taken.
     bool takeNotice(Notice &out) { return m_notices.pop(out); }

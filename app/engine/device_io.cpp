@@ -34,7 +34,7 @@ DeviceIo::DeviceIo(dev::Device &device) : m_device(device)
 
 bool DeviceIo::takeNotice(char *text, std::size_t capacity)
 {
-    // Into a member: a Notice is 192 bytes to zero, every cycle, for a queue nearly always empty.
+    // Into a member: a Notice is 480 bytes to zero, every cycle, for a queue nearly always empty.
     if (capacity == 0 || !m_device.takeNotice(m_notice))
         return false;
     std::snprintf(text, capacity, "%s", m_notice.text);

@@ -13,7 +13,7 @@ namespace riasmc {
 
 namespace {
 
-void copyText(char (&dst)[200], const std::string &src)
+template <std::size_t N> void copyText(char (&dst)[N], const std::string &src)
 {
     std::snprintf(dst, sizeof dst, "%s", src.c_str());
 }

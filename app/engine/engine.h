@@ -70,7 +70,9 @@ struct EngineEvent
     /// before and after; ParamTable::diff names the changed keys.
     const ParamTable *table = nullptr;
     ParamValues before, after;
-    char text[200] = {};
+    /// Room for a device's whole error (Device::kMaxErrorText, 480) and what the engine says
+    /// before it: the event log keeps the message stderr shows (200 cut EtherCAT's faults).
+    char text[560] = {};
 };
 
 class Engine

@@ -496,7 +496,7 @@ void EthercatDevice::ioLoop()
         if (!m_silentHold.load(std::memory_order_relaxed) &&
             monotonicNow() - lastReplyAt > m_smWatchdogS) {
             m_silentHold.store(true, std::memory_order_release);
-            char buf[96];
+            char buf[160];
             std::snprintf(buf, sizeof buf,
                           "EtherCAT: no reply for over the SM watchdog (%.0f ms): outputs held at "
                           "0 until the segment answers",

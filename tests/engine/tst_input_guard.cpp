@@ -46,7 +46,19 @@ protected:
         m.y = value(m_reads++);
         return dev::IoStatus::Ok;
     }
-    dev::IoStatus doWrite(double, double) override { return writeStatus(m_writes++); }
+    dev::IoStatus doWrite(double, double) override
+    {
+        if (m_writes == failAt) {
+            setError(failText);
+            ++m_writes;
+            return dev::IoStatus::Error;
+        }
+        return writeStatus(m_writes++);
+    }
+
+public:
+    long failAt = -1;     ///< the write that fails with failText
+    std::string failText; ///< the device's error then
 
 private:
     long m_reads = 0, m_writes = 0;
@@ -223,6 +235,23 @@ private slots:
             fault = fault || (e.kind == EngineEvent::Kind::Fault &&
                               QString::fromUtf8(e.text).contains("non-finite"));
         QVERIFY(fault);
+    }
+
+    void theEventLogKeepsADevicesWholeError()
+    {
+        // A device's error may take Device::kMaxErrorText (480) characters, as an EtherCAT
+        // watchdog's does; the fault event carried only its first 200 - 30 or so.
+        ScriptedDevice device;
+        device.failAt = 20;
+        device.failText = std::string(dev::Device::kMaxErrorText - 10, 'x') + " END";
+        PoisonedController c(100000, false);
+        const Run r = runWith(device, c, 400);
+        QCOMPARE(r.outcome.end, LoopOutcome::End::Fault);
+        bool whole = false;
+        for (const EngineEvent &e : r.events)
+            whole = whole || (e.kind == EngineEvent::Kind::Fault &&
+                              QString::fromUtf8(e.text).endsWith(QLatin1String("xx END")));
+        QVERIFY2(whole, r.outcome.message.c_str());
     }
 
     void aNonFiniteOutputEndsTheRunToo()

@@ -373,6 +373,13 @@ void TestEthercatDevice::smWatchdogFaultMakesOutputsSafeAndRecovers()
                 1 &&
             notices.filter("the segment answers again").size() >= 1,
         qPrintable(notices.join(" | ")));
+    // The fault's notice whole, all three terminals and what was done (it was cut at 192
+    // characters, in the middle of the EL4102's AL status code).
+    QVERIFY2(notices.filter("slave fault during operation")
+                     .filter("EL3102 at position 3")
+                     .filter("outputs set to 0, recovery started")
+                     .size() >= 1,
+             qPrintable(notices.join(" | ")));
     QVERIFY(staleDuringFault > 0); // the engine is told the actuation is not applied
     // Every frame the segment dropped was counted as lost by the device; a reply that came
     // after its timeout is counted as lost and then as late.
