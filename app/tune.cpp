@@ -39,6 +39,14 @@ QString g6(double v)
     return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("—");
 }
 
+/// What counts over the variations, as the report and the plot name it: "worst case" or
+/// "0.9 quantile".
+QString statisticName(double quantile)
+{
+    return quantile >= 1.0 ? QStringLiteral("worst case")
+                           : QStringLiteral("%1 quantile").arg(g6(quantile));
+}
+
 /// The value at quantile q of values (q = 1: the largest).
 double quantileOf(std::vector<double> v, double q)
 {
@@ -214,16 +222,17 @@ void TuneSettings::validate() const
                               QStringLiteral(": device.type is not sim: the tuner evaluates "
                                              "simulated plants only")};
         const int poles = space.gammaReal + 2 * space.gammaPairs;
-        if (space.controller == QLatin1String("riasmc") && poles > gammaPoleLimit({scenarios[i]}))
+        const ModelOrder order = modelOrder(scenarios[i]);
+        if (space.controller == QLatin1String("riasmc") && poles > gammaPoleLimit(order))
             throw ConfigError{
                 scenarioNames[i] +
                 QStringLiteral(": the space's Gamma has %1 poles, and na = %2, nb = %3 allow at "
                                "most %4: give \"gamma\" in SPACE.json fewer poles (or raise "
                                "the model order)")
                     .arg(poles)
-                    .arg(valueAt(scenarios[i], QStringLiteral("controller.na")).toInt(2))
-                    .arg(valueAt(scenarios[i], QStringLiteral("controller.nb")).toInt(2))
-                    .arg(gammaPoleLimit({scenarios[i]}))};
+                    .arg(order.na)
+                    .arg(order.nb)
+                    .arg(gammaPoleLimit(order))};
         for (double corner : {0.0, 0.5, 0.999999}) {
             const QJsonObject params = decodePoint(space, std::vector<double>(d, corner));
             QJsonObject p = scenarios[i];
@@ -966,8 +975,7 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
              .arg(s.budget)
              .arg(s.seed)
              .arg(s.variations)
-             .arg(s.quantile >= 1.0 ? QStringLiteral("the worst case")
-                                    : QStringLiteral("the %1 quantile").arg(s.quantile))
+             .arg(QStringLiteral("the ") + statisticName(s.quantile))
              .arg(rescoreCount);
     r += QStringLiteral("- Evaluations: %1 (%2 feasible), Pareto front: %3 %4%5\n")
              .arg(rows.size())
@@ -1005,13 +1013,11 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
                       g6(refs.tvPerS[static_cast<std::size_t>(i)]));
     // What counts over the variations, in the search and in the re-scoring alike.
     const bool worst = s.quantile >= 1.0;
-    const QString stat =
-        worst ? QStringLiteral("worst") : QStringLiteral("%1 quantile").arg(g6(s.quantile));
+    const QString stat = worst ? QStringLiteral("worst") : statisticName(s.quantile);
     r += QStringLiteral("\nIn the search's variations (%1): paper online accuracy %2, smoothness "
                         "%3; %4 (the presets' controller) %5, %6.\n\n")
-             .arg(worst ? QStringLiteral("worst case") : stat, g6(paperOn.accuracy),
-                  g6(paperOn.smoothness), presetsLabel, g6(paperFixed.accuracy),
-                  g6(paperFixed.smoothness));
+             .arg(statisticName(s.quantile), g6(paperOn.accuracy), g6(paperOn.smoothness),
+                  presetsLabel, g6(paperFixed.accuracy), g6(paperFixed.smoothness));
     bool met = false;
     if (pick < 0) {
         r += QStringLiteral("## Pick\n\nNo feasible candidate.\n");
@@ -1205,10 +1211,10 @@ bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoin
     p.restore();
     font.setPixelSize(17);
     p.setFont(font);
-    p.drawText(QRectF(0, 10, w, 30), Qt::AlignCenter,
-               QStringLiteral("Tuning: accuracy against smoothness (%1 over the variations)")
-                   .arg(quantile >= 1.0 ? QStringLiteral("worst case")
-                                        : QStringLiteral("the %1 quantile").arg(quantile)));
+    p.drawText(
+        QRectF(0, 10, w, 30), Qt::AlignCenter,
+        QStringLiteral("Tuning: accuracy against smoothness (%1 over the variations)")
+            .arg((quantile >= 1.0 ? QString() : QStringLiteral("the ")) + statisticName(quantile)));
     font.setPixelSize(14);
     p.setFont(font);
     p.setClipRect(area.adjusted(-6, -6, 6, 6));

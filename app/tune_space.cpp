@@ -150,15 +150,24 @@ QString controllerFamily(const QString &type)
     return type.startsWith(QLatin1String("riasmc")) ? QStringLiteral("riasmc") : type;
 }
 
+ModelOrder modelOrder(const QJsonObject &preset)
+{
+    const RiasmcParams defaults;
+    return {valueAt(preset, QStringLiteral("controller.na")).toInt(defaults.na),
+            valueAt(preset, QStringLiteral("controller.nb")).toInt(defaults.nb)};
+}
+
+int gammaPoleLimit(ModelOrder order)
+{
+    return std::clamp(sylvesterSize(order.na, order.nb) - 1, 1, 6);
+}
+
 int gammaPoleLimit(const std::vector<QJsonObject> &scenarios)
 {
     int limit = 6;
-    for (const QJsonObject &p : scenarios) {
-        const int na = valueAt(p, QStringLiteral("controller.na")).toInt(2);
-        const int nb = valueAt(p, QStringLiteral("controller.nb")).toInt(2);
-        limit = std::min(limit, sylvesterSize(na, nb) - 1);
-    }
-    return std::max(limit, 1);
+    for (const QJsonObject &p : scenarios)
+        limit = std::min(limit, gammaPoleLimit(modelOrder(p)));
+    return limit;
 }
 
 TuneSpace defaultSpace(const QString &family, int maxGammaPoles)

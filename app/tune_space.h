@@ -52,8 +52,15 @@ struct TuneSpace
 /// The controller family of a preset's controller.type (riasmc-* -> riasmc).
 QString controllerFamily(const QString &controllerType);
 
-/// The most poles of Gamma that every scenario's model order allows (deg Gamma is at most
-/// sylvesterSize(na, nb) - 1; na = nb = 2 allows 3, na = 1 and nb <= 2 allows 2).
+/// The model order of a preset's controller (RiasmcParams' na, nb where it gives none).
+struct ModelOrder
+{
+    int na, nb;
+};
+ModelOrder modelOrder(const QJsonObject &preset);
+/// The most poles of Gamma an order allows (deg Gamma is at most sylvesterSize(na, nb) - 1;
+/// na = nb = 2 allows 3, na = 1 and nb <= 2 allows 2), and the most every scenario allows.
+int gammaPoleLimit(ModelOrder order);
 int gammaPoleLimit(const std::vector<QJsonObject> &scenarios);
 
 /// The built-in space of a family. @throws ConfigError for an unknown family.

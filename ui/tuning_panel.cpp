@@ -420,12 +420,11 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_below = new QHBoxLayout;
     m_below->setSpacing(4);
     m_below->addWidget(m_detailsArea, 1);
-    m_loadRow = new QHBoxLayout;
-    m_loadRow->setSpacing(2);
-    m_below->addLayout(m_loadRow);
-    m_below->setAlignment(m_loadRow, Qt::AlignTop);
+    auto *loadRow = new QHBoxLayout; // Load into editor and its guide link
+    loadRow->setSpacing(2);
+    m_below->addLayout(loadRow);
+    m_below->setAlignment(loadRow, Qt::AlignTop);
     right->addLayout(m_below, 2);
-    QHBoxLayout *loadRow = m_loadRow;
     m_load = new QPushButton(tr("Load into editor"));
     m_load->setObjectName(QStringLiteral("tuneLoad"));
     m_load->setToolTip(tr("Put the selected set into the Parameters tab as an edit: it reaches "

@@ -216,8 +216,7 @@ private:
     bool m_stacked = false;
     Page m_page = Page::Search;
     QList<int> m_wideSizes; ///< the splitter's sizes before the panes were stacked
-    QHBoxLayout *m_below;   ///< the texts (scrolling) and, beside them, m_loadRow
-    QHBoxLayout *m_loadRow; ///< Load into editor and its guide link (always in sight)
+    QHBoxLayout *m_below;   ///< the texts (scrolling) and, beside them, Load into editor
     ApplyHistory *m_history;
 };
 

@@ -1,4 +1,5 @@
 #include "app/engine/device_io.h"
+#include "app/engine/engine.h"
 
 #include "core/sample.h"
 
@@ -31,6 +32,12 @@ DeviceIo::DeviceIo(dev::Device &device) : m_device(device)
     m_safe = info.safeOutput;
     declaredRange(info, m_min, m_max);
 }
+
+// The event log keeps what a device says whole: its error after the engine's "device read
+// failed at k = ..: ", its notices as they are.
+static_assert(sizeof(EngineEvent::text) >= dev::Device::kMaxErrorText + 64 &&
+                  sizeof(EngineEvent::text) >= sizeof(dev::Device::Notice::text),
+              "an engine event holds a device's whole error or notice");
 
 bool DeviceIo::takeNotice(char *text, std::size_t capacity)
 {

@@ -489,12 +489,14 @@ void EthercatDevice::ioLoop()
     clock_gettime(CLOCK_MONOTONIC, &next);
     double lastReplyAt = monotonicNow(); // activate() ended on a valid exchange
     while (!m_stopIo.load(std::memory_order_relaxed)) {
+        // One clock read for the silence check and the round trip (which so includes the few
+        // nanoseconds of writing the outputs).
+        const double sentAt = monotonicNow();
         // Silent for longer than the terminals' SM watchdog: they have dropped to SAFEOP+ERR
         // with their outputs at 0. Writing the live command now would put it on the wire the
         // moment they are back in OP, before a reply has shown their state: write 0 until one
         // does (the supervision then takes over: a fault is recovered, an OP segment goes live).
-        if (!m_silentHold.load(std::memory_order_relaxed) &&
-            monotonicNow() - lastReplyAt > m_smWatchdogS) {
+        if (!m_silentHold.load(std::memory_order_relaxed) && sentAt - lastReplyAt > m_smWatchdogS) {
             m_silentHold.store(true, std::memory_order_release);
             char buf[160];
             std::snprintf(buf, sizeof buf,
@@ -511,7 +513,6 @@ void EthercatDevice::ioLoop()
                                   m_command.load(std::memory_order_relaxed));
         else
             std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
-        const double sentAt = monotonicNow();
         const EcCycleResult r = m_master->exchange();
         const double now = monotonicNow();
         if (r.status != EcCycleResult::Status::Lost &&
