@@ -1,6 +1,6 @@
 #pragma once
 // The one option parser of the Qt programs (riasmc-tuner's commands and its GUI start-up),
-// on QCommandLineParser, with the conventions of every command (docs/cli.md):
+// on QCommandLineParser, with the conventions of every command (the README's "The command line"):
 //   - long options only: "--name VALUE" or "--name=VALUE" (the next argument is the value
 //     even when it starts with '-', so "--bias -0.1" works);
 //   - an option with a value is given once, a repeatable one keeps every value in order;

@@ -1,5 +1,5 @@
 #pragma once
-// The `identify` command's pieces (paper Section VI-C; sma-plant.md "Initialising theta^(0)"):
+// The `identify` command's pieces (paper Section VI-C; docs/plant-models.md, "Initial estimate by identification"):
 // the plant a preset describes as an identification rig, the JSON report of an
 // identification, the CSV of a generated excitation, and the rewrite of theta0 in a preset
 // file that keeps every other byte of it.

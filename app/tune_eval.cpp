@@ -14,7 +14,7 @@ namespace riasmc::app {
 namespace {
 
 /// The engine's output layer without an operator: a non-finite u drives the safe output, u
-/// is clamped to the device's range (core/engine.cpp).
+/// is clamped to the device's range (app/engine/engine.cpp).
 class OutputLimits final : public LoopHooks
 {
 public:

@@ -1,5 +1,5 @@
 #pragma once
-// The run CSV (riasmc-algorithm.md, "Recorded columns"): one row per step k,
+// The run CSV (docs/csv-format.md, "Columns"): one row per step k,
 //
 //   k, t, y_ref, y, u, e, lambda, sigma_hat, zeta_hat, chi, s, b1..b<nb>, a1..a<na>,
 //   p0..p<np-1>, q0..q<nq-1>, R, flags, <plant/device columns>, <timing columns>

@@ -1,6 +1,6 @@
 #pragma once
-// The dead-zone stochastic-gradient estimator (paper eqs. 12-17, 21; riasmc-algorithm.md
-// steps 2-8). Given the regressor phi(k) and the measurement y(k):
+// The dead-zone stochastic-gradient estimator (paper eqs. 12-17, 21; docs/algorithm.md,
+// "One step", steps 2-8). Given the regressor phi(k) and the measurement y(k):
 //
 //   e      = y - phi^T theta_prev                                  (eq. 12)
 //   r      = r + phi^T phi                                         (eq. 13)

@@ -1,6 +1,6 @@
 #pragma once
 // Feedback-linearisation control (FLC) of the SMA wire, the paper's baseline (Section VI-B,
-// eqs. 54-55; sma-plant.md "The FLC baseline"). Built on the NOMINAL mechanism model
+// eqs. 54-55; docs/plant-models.md, "The FLC baseline"). Built on the NOMINAL mechanism model
 // (FlcParams::nominal: 500 g, nominal h); it never sees the simulated plant's state.
 //
 // Model, x1 = T - T_amb, x2 = x, x3 = v, auxiliary input u^ = I^2 (0 <= u^ <= I_max^2 = 0.16):

@@ -1,9 +1,9 @@
 #pragma once
 // Identification of the ARX model the RIASMC controller starts from (paper Section VI-C;
-// sma-plant.md "Initialising theta^(0)"), PRBS excitation of the simulated SMA rig, and the
+// docs/plant-models.md, "Initial estimate by identification"), PRBS excitation of the simulated SMA rig, and the
 // reader of recorded u, y files. Qt-free.
 //
-// Model (the controller's convention, riasmc-algorithm.md):
+// Model (the controller's convention, docs/algorithm.md):
 //   y(k) = phi(k)^T theta,  phi(k) = [u(k-1) .. u(k-nb), -y(k-1) .. -y(k-na)],
 //   theta = [b1 .. bnb, a1 .. ana],  A = 1 + a1 z^-1 + .., B = b1 + b2 z^-1 + ..
 // used for k = n0 .. N-1, n0 = max(na, nb) (no made-up history before the data).

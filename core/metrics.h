@@ -1,5 +1,5 @@
 #pragma once
-// Run metrics (sma-plant.md, "Metrics for every run"), accumulated sample by sample so
+// Run metrics (docs/plant-models.md, "The scenarios of the SMA presets"), accumulated sample by sample so
 // that the GUI's live figures and the CLI's final ones come from the same code:
 //
 //   RMSE = sqrt(mean((y - y*)^2)),  MAD = mean(|y - y*|),  IAE = sum |y - y*| Ts,

@@ -304,7 +304,7 @@ private:
     std::vector<Set> m_set;
 };
 
-/// The RIASMC's table (riasmc-algorithm.md, "Parameters and their valid ranges").
+/// The RIASMC's table (docs/parameters.md, "controller.type = riasmc").
 const ParamTableOf<RiasmcParams> &riasmcParamTable();
 
 } // namespace riasmc

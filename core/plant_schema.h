@@ -6,7 +6,7 @@
 // disturbance schedules (load_events, force_pulses, lateral) are lists, not form fields:
 // they belong to the chosen scenario and are named by plantScheduleKeys().
 //
-// The ranges lie within what the plant factory accepts (devices/sim/plant_factory.cpp) and
+// The ranges lie within what the plant factory accepts (core/plant_factory.cpp) and
 // are its bounds, except where the form is narrower: the SMA rig's load, wire diameter and
 // length and sample period (beyond them its default integration substeps do not hold; edit
 // a preset for those), and the seed; a test checks both.

@@ -1,6 +1,6 @@
 #pragma once
 // The robust indirect adaptive sliding-mode controller (paper Section III, eqs. 12-21),
-// step by step as fixed by riasmc-algorithm.md. At step k, with the measured y(k) and the
+// step by step as docs/algorithm.md describes it. At step k, with the measured y(k) and the
 // reference one step ahead y*(k+1):
 //
 //   1. phi(k)   = [u(k-1) .. u(k-nb), -y(k-1) .. -y(k-na)]                    (eq. 9)

@@ -1,6 +1,6 @@
 #pragma once
 // The simulated SMA rig of the paper's Section VI: a NiTi (Flexinol) wire heated by a current,
-// lifting a hanging load, displacement read by a potentiometer. Spec: sma-plant.md.
+// lifting a hanging load, displacement read by a potentiometer. Described in docs/plant-models.md.
 //
 // State: wire temperature T, displacement x (contraction lifts the load: positive; x = 0 at the
 // length of the cold, fully martensitic wire under the initial load, which is the start length
@@ -82,7 +82,7 @@ struct SmaLateralDisturbance
 };
 
 /// Every parameter of the simulated rig, SI units unless stated (temperatures in deg C).
-/// Defaults: sma-plant.md, "Default parameters".
+/// Defaults: docs/plant-models.md, "`sma`: a shape-memory-alloy wire lifting a load".
 struct SmaParams
 {
     double diameter = 0.25e-3;             ///< m (paper VI-A)

@@ -2,7 +2,7 @@
 // EtherCAT protocol constants shared by the master and the virtual segment, and the
 // little-endian helpers every codec uses. No class here: numbers with their sources.
 //
-// Facts (see /work/shared/spec/ethercat.md and docs/ethercat.md):
+// Facts (of the EtherCAT specification, ETG.1000; docs/ethercat.md):
 //  - All multi-byte fields on the wire are little-endian, except the Ethernet EtherType.
 //  - EtherCAT header (2 bytes): bits 0-10 length of the datagrams, bit 11 reserved,
 //    bits 12-15 type (1 = datagrams, the only type ESCs process).

@@ -204,7 +204,7 @@ private slots:
         QVERIFY(clamped > 0);
     }
 
-    // Issue 12: the engine's slew-rate limit is a preset key (safety.slew_rate): |du| per
+    // The engine's slew-rate limit is a preset key (safety.slew_rate): |du| per
     // sample stays within rate * Ts, flagged rate_limited; a negative rate exits 2.
     void slewRateFromThePreset()
     {

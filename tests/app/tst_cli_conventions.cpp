@@ -1,4 +1,4 @@
-// The command-line conventions of every program (issue 14): COMMAND --help answers with
+// The command-line conventions of every program: COMMAND --help answers with
 // exit 0, --version, "--opt=value" as "--opt value", numbers the same in every locale (a
 // German one generated for the test), and the live UDP stream read by a real listener.
 #include "../common/csv_reader.h"

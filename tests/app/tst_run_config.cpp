@@ -46,7 +46,7 @@ private slots:
         QVERIFY(std::isinf(c.riasmc.uMin) && c.riasmc.uMin < 0);
         QCOMPARE(c.riasmc.uMax, 0.4);
     }
-    // Issue 12: the plant section is read once into the typed configuration; the baselines'
+    // The plant section is read once into the typed configuration; the baselines'
     // nominal model comes from it (no plant built to be cast).
     void plantSectionIsTyped()
     {

@@ -1,4 +1,4 @@
-// Run files that open anywhere (issue 14): the CSV's header on line 1 with the metadata in
+// Run files that open anywhere: the CSV's header on line 1 with the metadata in
 // NAME.meta.json, read back by the tools users have (pandas, Octave, a "line 1 is the
 // header" parse as PlotJuggler does), by the loaders in resources/tools, and by the
 // project's own readers in both layouts; the metrics JSON that identifies its run.

@@ -167,7 +167,7 @@ private slots:
         QTest::newRow("no header, a name")
             << QByteArray("0.1,0.2\n0.3,0.4\n") << QStringList{"--u", "current"}
             << QStringList{"line 1", "column number"};
-        // Issue 11 item 8: read without error before.
+        // A row with an extra field is refused, naming line and column (it was read silently).
         QTest::newRow("extra field")
             << QByteArray("k,u,y\n0,0.1,0.2\n1,0.3,0.4,0.5\n") << QStringList()
             << QStringList{"line 3", "column 4", "an extra field"};

@@ -22,7 +22,7 @@ add_dependencies(tst_plugin_loader riasmc_test_fake_plugin riasmc_test_wrong_iid
 
 riasmc_add_qtest(tst_device_lifecycle SOURCES tst_device_lifecycle.cpp LIBS riasmc_engine riasmc_sim LABELS devices)
 add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)
-# Issue 11 item 11: under file capabilities the environment's plugin path is ignored.
+# Under file capabilities the environment's plugin path is ignored.
 add_test(NAME tst_plugin_path_secure
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${RIASMC_FAKE_PLUGIN_DIR})
 set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60 SKIP_RETURN_CODE 77)

@@ -106,7 +106,7 @@ private slots:
         QVERIFY(sim::SimDevice::describe().settings.empty()); // the plant is no setting
     }
 
-    // The plant reaches the sim backend typed (issue 12): no JSON text crosses the plugin
+    // The plant reaches the sim backend typed: no JSON text crosses the plugin
     // seam; its range, units, sample period and dynamics are those of the PlantConfig given.
     void simDeviceTakesTypedPlant()
     {
@@ -151,7 +151,7 @@ private slots:
         QCOMPARE(hw.state(), dev::DeviceState::Unconfigured);
     }
 
-    // The device's output range and names are the plant's (issue 12): the SMA rig's current
+    // The device's output range and names are the plant's: the SMA rig's current
     // driver, 0..0.4 A, from core/sma_plant.h, not written into the backend.
     void simDeviceRangeFromThePlant()
     {

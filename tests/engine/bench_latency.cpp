@@ -1,6 +1,6 @@
 // Benchmark: wake-up latency of the control loop at 200 Hz and 1 kHz (p50, p99, max),
 // beside the same figures of a bare clock_nanosleep loop measured in the same program.
-// Target (issue 4): the engine's p99 within 1.5x the bare loop's. Prints; asserts nothing.
+// Target: the engine's p99 within 1.5x the bare loop's. Prints; asserts nothing.
 // Run: ./quickstart bench   (or build/dev/bin/bench_latency [seconds])
 #include "app/engine/engine.h"
 #include "core/riasmc_controller.h"

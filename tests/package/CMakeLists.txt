@@ -1,4 +1,4 @@
-# The package and what comes with it (issue 14): the .deb built by CPack, installed into a
+# The package and what comes with it: the .deb built by CPack, installed into a
 # scratch root and run there; AppStream metainfo; man pages; bash completion; the docs.
 set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh)
 set(_env "SOURCE_DIR=${PROJECT_SOURCE_DIR}" "BUILD_DIR=${CMAKE_BINARY_DIR}")

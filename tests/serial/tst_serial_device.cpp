@@ -182,7 +182,7 @@ private slots:
             QVERIFY(a.safe);
     }
 
-    // The simulator's INFO takes the output range from the plant it drives (issue 12), not
+    // The simulator's INFO takes the output range from the plant it drives, not
     // a number written into the simulator: an SMA rig from the plant factory whose current
     // driver stops at 0.25 A is announced as 0..0.25 A, in the plant's units.
     void handshakeReportsThePlantsRange()

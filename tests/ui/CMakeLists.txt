@@ -13,24 +13,24 @@ riasmc_add_qtest(tst_plot_widgets SOURCES tst_plot_widgets.cpp LIBS riasmc_ui LA
 riasmc_add_qtest(bench_dashboard SOURCES bench_dashboard.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 riasmc_add_qtest(bench_gui_latency SOURCES bench_gui_latency.cpp LIBS riasmc_ui LABELS bench TIMEOUT 300)
 add_dependencies(bench_gui_latency riasmc_device_sim)
-# The bounded GUI history (issue 13) and its 8 h benchmark.
+# The bounded GUI history and its 8 h benchmark.
 riasmc_add_qtest(tst_series_store SOURCES tst_series_store.cpp LIBS riasmc_ui LABELS ui TIMEOUT 120)
 add_dependencies(tst_series_store riasmc_device_sim) # a real run of the simulated rig
 riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_ui LABELS bench TIMEOUT 600)
 riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui LABELS bench TIMEOUT 900)
 
-# Issue 10: the GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
+# The GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
 add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
   riasmc_device_ethercat)
 
-# Issue 15 item 5: the Tuning tab (a real search, the Pareto scatter, Load into editor, undo).
+# The Tuning tab (a real search, the Pareto scatter, Load into editor, undo).
 riasmc_add_qtest(tst_tuning_panel SOURCES tst_tuning_panel.cpp LIBS riasmc_ui LABELS ui TIMEOUT 400)
 add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
 
-# Issue 10 item 14: the simulated plant's form from the plant's schema.
+# The simulated plant's form from the plant's schema.
 riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
 add_dependencies(tst_plant_form riasmc_device_sim)
 
-# Issue 12: the parameter tables drive validation, JSON, diffs, the engine and the editor.
+# The parameter tables drive validation, JSON, diffs, the engine and the editor.
 riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)

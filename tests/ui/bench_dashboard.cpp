@@ -3,7 +3,7 @@
 // samples arrive at 1 kHz (33 per frame at 30 fps). A frame = replot() (min/max decimation to
 // the pixel width) + the event processing that paints the charts. A second figure renders
 // every frame from scratch into an image (grab(): all axes, legends, grids, traces). The target
-// (issue 6) is 16 ms per frame, the 60 Hz budget. Prints; asserts nothing.
+// is 16 ms per frame, the 60 Hz budget. Prints; asserts nothing.
 // Run: build/gui/bin/bench_dashboard   (RIASMC_BENCH_FRAMES=N, default 120)
 #include "tests/common/dashboard_session.h"
 #include "ui/dashboard.h"

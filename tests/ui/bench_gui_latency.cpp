@@ -1,7 +1,7 @@
 // Benchmark: does the GUI disturb the control loop? Wake-up latency (p50, p99, max) of the
 // engine running the SMA rig preset in real time, headless (a RunSession drained every 30 ms
 // as the CLI does) and with the main window running it (offscreen, 1280 x 800, plots replotted
-// at 33 fps). Target (issue 6): GUI p99 within 20 % of the headless p99. Prints; asserts
+// at 33 fps). Target: GUI p99 within 20 % of the headless p99. Prints; asserts
 // nothing. Run: build/gui/bin/bench_gui_latency   (RIASMC_BENCH_SECONDS=N, default 5;
 // RIASMC_BENCH_REPEAT=N pairs of runs, default 3: the figure is the median p99)
 #include "app/run_config.h"

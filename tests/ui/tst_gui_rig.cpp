@@ -1,4 +1,4 @@
-// The GUI on a real rig (issue 10), driven as an operator would: real key and mouse events
+// The GUI on a real rig, driven as an operator would: real key and mouse events
 // delivered through the window system path (QTest's QWindow overloads: the same route as
 // X11 input, with modality, pop-ups and shortcuts in play), spontaneous wheel events at the
 // widget under the pointer, offscreen.

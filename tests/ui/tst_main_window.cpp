@@ -190,7 +190,7 @@ private slots:
         QVERIFY2(found, "the applied Γ is not in the run's event log");
     }
 
-    // The baselines are tuned live too (issue 12): the PID's K_p edited and applied while it
+    // The baselines are tuned live too: the PID's K_p edited and applied while it
     // runs reaches the loop and the run's event log under its preset key.
     void pidGainAppliedDuringTheRun()
     {

@@ -1,4 +1,4 @@
-// The simulated plant's form (issue 10 item 14): built from the plant's schema in core/
+// The simulated plant's form: built from the plant's schema in core/
 // (core/plant_schema.h) by the device form's builder (ui/settings_form.h), in place of the
 // one-line JSON field; edited by typing, read-only while connected, carried into the run.
 // The schema's ranges are checked against the plant factory's own checks.

@@ -123,7 +123,7 @@ private slots:
         }
     }
 
-    // Issue 10 item 13, on real data: the SMA rig with the paper's online weights switches χ
+    // Switching channels, on real data: the SMA rig with the paper's online weights switches χ
     // and λ almost every sample, so their raw traces are a solid block at any window. The
     // derived channels are their moving averages, exactly, and they plot as readable lines.
     void switchingChannelsAverageOnARealRun()

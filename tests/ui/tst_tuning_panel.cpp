@@ -1,4 +1,4 @@
-// The Tuning tab (issue 15 item 5), driven as a user would: real mouse clicks and keys on the
+// The Tuning tab, driven as a user would: real mouse clicks and keys on the
 // main window's widgets (offscreen), a real search of the tuner (app/tune.h) on the simulated
 // SMA rig on its worker thread, a click on a point of the Pareto scatter, Load into editor,
 // Apply, Undo; a search refused beside a hardware device; Esc E-STOPs a run while a search
