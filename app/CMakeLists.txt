@@ -24,6 +24,8 @@ add_library(riasmc_app STATIC
   pagmo_search.cpp pagmo_search.h
   commands_tune.cpp commands_tune.h
   cli_options.cpp cli_options.h
+  file_names.cpp file_names.h
+  json_reader.cpp json_reader.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader

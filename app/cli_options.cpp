@@ -1,32 +1,34 @@
 #include "app/cli_options.h"
 
 #include "app/config_error.h"
+#include "app/file_names.h"
 
 namespace riasmc::app {
 
 namespace {
 
-/// A long option "--name" or "--name=value": its name, else empty.
-QString optionName(const QString &arg)
+std::vector<std::string> bytes(const QStringList &list)
 {
-    if (!arg.startsWith(QLatin1String("--")) || arg == QLatin1String("--"))
-        return {};
-    const int eq = arg.indexOf(QLatin1Char('='));
-    return (eq > 0 ? arg.left(eq) : arg).mid(2);
+    std::vector<std::string> v;
+    v.reserve(static_cast<std::size_t>(list.size()));
+    for (const QString &s : list)
+        v.push_back(argumentBytes(s).toStdString());
+    return v;
 }
 
-/// "--name" or "name": name.
-QString bare(const QString &name)
+QStringList strings(const std::vector<std::string> &list)
 {
-    return name.startsWith(QLatin1String("--")) ? name.mid(2) : name;
+    QStringList v;
+    for (const std::string &s : list)
+        v << argumentString(QByteArray::fromStdString(s));
+    return v;
 }
 
 } // namespace
 
-CommandOptions::CommandOptions(const QString &command) : m_command(command)
+CommandOptions::CommandOptions(const QString &command)
+    : m_command(command), m_set(command.toStdString())
 {
-    m_parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-    m_parser.setOptionsAfterPositionalArgumentsMode(QCommandLineParser::ParseAsOptions);
 }
 
 CommandOptions::CommandOptions(const QString &command, const QStringList &single,
@@ -43,79 +45,48 @@ CommandOptions::CommandOptions(const QString &command, const QStringList &single
 
 CommandOptions &CommandOptions::single(const QString &option)
 {
-    const QString name = bare(option);
-    m_parser.addOption(QCommandLineOption(name, QString(), QStringLiteral("value")));
-    m_single << name;
+    m_set.single(option.toStdString());
     return *this;
 }
 
 CommandOptions &CommandOptions::repeatable(const QString &option)
 {
-    const QString name = bare(option);
-    m_parser.addOption(QCommandLineOption(name, QString(), QStringLiteral("value")));
-    m_repeatable << name;
+    m_set.repeatable(option.toStdString());
     return *this;
 }
 
 CommandOptions &CommandOptions::flag(const QString &option)
 {
-    const QString name = bare(option);
-    m_parser.addOption(QCommandLineOption(name));
-    m_flags << name;
+    m_set.flag(option.toStdString());
     return *this;
 }
 
 void CommandOptions::parse(const QStringList &args)
 {
-    const QString prefix = m_command + QStringLiteral(": ");
-    if (!m_parser.parse(QStringList{m_command} + args)) {
-        // Say it in the commands' words: which option, and what is wrong with it.
-        for (int i = 0; i < args.size(); ++i) {
-            if (args[i] == QLatin1String("--"))
-                break;
-            const QString name = optionName(args[i]);
-            const bool known =
-                m_single.contains(name) || m_repeatable.contains(name) || m_flags.contains(name);
-            if (args[i].startsWith(QLatin1Char('-')) && args[i] != QLatin1String("-") && !known)
-                throw ConfigError{prefix + QStringLiteral("unknown option '") + args[i] +
-                                  QStringLiteral("' (see --help)")};
-            if (!known)
-                continue;
-            const bool assigned = args[i].contains(QLatin1Char('='));
-            if (m_flags.contains(name) && assigned)
-                throw ConfigError{prefix + QStringLiteral("--") + name +
-                                  QStringLiteral(" takes no value")};
-            if (!m_flags.contains(name) && !assigned && ++i >= args.size())
-                throw ConfigError{prefix + QStringLiteral("--") + name +
-                                  QStringLiteral(" needs a value")};
-        }
-        throw ConfigError{prefix + m_parser.errorText() + QStringLiteral(" (see --help)")};
-    }
-    for (const QString &name : m_single)
-        if (m_parser.values(name).size() > 1)
-            throw ConfigError{prefix + QStringLiteral("--") + name +
-                              QStringLiteral(" is given twice")};
+    const std::string error = m_set.parse(bytes(args));
+    if (!error.empty())
+        throw ConfigError{argumentString(QByteArray::fromStdString(error))};
 }
 
 bool CommandOptions::isSet(const QString &name) const
 {
-    return m_parser.isSet(bare(name));
+    return m_set.isSet(name.toStdString());
 }
 
 QString CommandOptions::value(const QString &name, const QString &fallback) const
 {
-    const QStringList v = m_parser.values(bare(name));
-    return v.isEmpty() ? fallback : v.last();
+    const std::vector<std::string> v = m_set.values(name.toStdString());
+    return v.empty() ? fallback : argumentString(QByteArray::fromStdString(v.back()));
 }
 
 QStringList CommandOptions::values(const QString &name) const
 {
-    return m_parser.values(bare(name));
+    return strings(m_set.values(name.toStdString()));
 }
 
 QStringList CommandOptions::positional() const
 {
-    return m_parser.positionalArguments();
+    return strings(m_set.positional());
 }
 
 } // namespace riasmc::app

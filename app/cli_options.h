@@ -1,19 +1,19 @@
 #pragma once
-// The one option parser of the Qt programs (riasmc-tuner's commands and its GUI start-up),
-// on QCommandLineParser, with the conventions of every command (the README's "The command line"):
-//   - long options only: "--name VALUE" or "--name=VALUE" (the next argument is the value
-//     even when it starts with '-', so "--bias -0.1" works);
-//   - an option with a value is given once, a repeatable one keeps every value in order;
-//   - a flag takes no value;
-//   - everything else is an argument (positional()); after "--" every argument is one.
+// The option parser of riasmc-tuner's commands and its GUI start-up: the one parser of every
+// program (core/option_set.h, which says the conventions: "--name VALUE" or "--name=VALUE",
+// no empty values, single, repeatable and flag options, --help/-h and --version known to
+// every command, "--" ends the options) with QString values. Arguments are passed as the
+// program received them (app/file_names.h: bytes that are not UTF-8 survive).
 // Errors are refusals (ConfigError, app/config_error.h) naming the command and the option and
 // saying what is wrong; the caller exits 2:
 //   "identify: unknown option '--frob' (see --help)", "run: --csv needs a value",
+//   "run: --csv has an empty value: give a value or leave the option out",
 //   "compare: --plot is given twice", "identify: --rls takes no value".
 //
 // Threading: GUI / CLI thread (plain object).
 
-#include <QCommandLineParser>
+#include "core/option_set.h"
+
 #include <QString>
 #include <QStringList>
 
@@ -43,11 +43,13 @@ public:
     QString value(const QString &name, const QString &fallback = QString()) const;
     QStringList values(const QString &name) const;
     QStringList positional() const;
+    /// --help or -h was given / --version was given (the command prints and exits 0).
+    bool helpAsked() const { return m_set.helpAsked(); }
+    bool versionAsked() const { return m_set.versionAsked(); }
 
 private:
     QString m_command;
-    QCommandLineParser m_parser;
-    QStringList m_single, m_repeatable, m_flags;
+    cli::OptionSet m_set;
 };
 
 } // namespace riasmc::app

@@ -3,6 +3,7 @@
 #include "app/cli_options.h"
 #include "app/commands_sma.h"
 #include "app/commands_tune.h"
+#include "app/file_names.h"
 #include "app/output_paths.h"
 #include "app/plot_renderer.h"
 #include "app/run_config.h"
@@ -51,6 +52,18 @@ int usageError(const QString &message)
     err() << "riasmc-tuner: " << cutMessage(message) << "\n";
     err().flush();
     return kExitUsage;
+}
+
+int finishOutput(const QString &command)
+{
+    out().flush();
+    if (out().status() != QTextStream::Ok || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        err() << "riasmc-tuner: " << command
+              << ": writing to standard output failed (a full disk or a closed pipe)\n";
+        err().flush();
+        return kExitFault;
+    }
+    return kExitOk;
 }
 
 namespace {
@@ -306,10 +319,10 @@ int commandPresets(const QStringList &args)
 {
     if (!args.isEmpty())
         return usageError(QStringLiteral("presets takes no arguments"));
+    // A user preset's file name (or description) may hold anything: escaped, never raw.
     for (const auto &[name, description] : availablePresets())
-        out() << name << "\t" << description << "\n";
-    out().flush();
-    return kExitOk;
+        out() << printableName(name) << "\t" << printableName(description) << "\n";
+    return finishOutput(QStringLiteral("presets"));
 }
 
 /// A default as dev::toText() writes it, reals with 10 significant digits (0.005, not
@@ -361,8 +374,7 @@ int describeDevice(const dev::PluginRegistry &registry, const QString &name)
             out() << ": " << QString::fromStdString(s.help);
         out() << "\n";
     }
-    out().flush();
-    return kExitOk;
+    return finishOutput(QStringLiteral("devices"));
 }
 
 int commandDevices(const QStringList &args)
@@ -384,9 +396,8 @@ int commandDevices(const QStringList &args)
     if (registry.backendNames().isEmpty())
         err() << "riasmc-tuner: no device backends found in "
               << dev::PluginRegistry::defaultSearchPath().join(QLatin1Char(':')) << "\n";
-    out().flush();
     err().flush();
-    return kExitOk;
+    return finishOutput(QStringLiteral("devices"));
 }
 
 } // namespace
@@ -513,11 +524,38 @@ QString helpText()
         "record is kept). See docs/guarantees.md.\n");
 }
 
+QString commandHelpText(const QString &command)
+{
+    // The command's usage line(s) and its options section of helpText().
+    const QStringList lines = helpText().split(QLatin1Char('\n'));
+    QStringList usage, section;
+    const QString usagePrefix = QStringLiteral("  riasmc-tuner ") + command + QLatin1Char(' ');
+    for (int i = 0; i < lines.size(); ++i) {
+        if (lines[i].startsWith(usagePrefix) || lines[i] == usagePrefix.trimmed()) {
+            usage << lines[i];
+            while (i + 1 < lines.size() && lines[i + 1].startsWith(QLatin1String("      ")))
+                usage << lines[++i];
+        }
+        if (lines[i].startsWith(command + QStringLiteral(" options"))) {
+            while (i < lines.size() && !lines[i].isEmpty())
+                section << lines[i++];
+        }
+    }
+    QString text = QStringLiteral("Usage:\n") + usage.join(QLatin1Char('\n')) + QLatin1Char('\n');
+    if (!section.isEmpty())
+        text += QLatin1Char('\n') + section.join(QLatin1Char('\n')) + QLatin1Char('\n');
+    text += QStringLiteral("\nEvery option is also accepted as --option=value. The whole "
+                           "program's help: riasmc-tuner --help.\n");
+    return text;
+}
+
 int runCommandLine(const QStringList &args)
 {
     if (args.isEmpty())
         return usageError(
             QStringLiteral("no command given (the GUI is not part of this build); see --help"));
+    // A closed pipe is a write error the command reports (exit 3), not a silent death.
+    std::signal(SIGPIPE, SIG_IGN);
     const QString command = args.first();
     const QStringList rest = args.mid(1);
     // The commands; tune has a help text of its own (tune --help).
@@ -528,11 +566,23 @@ int runCommandLine(const QStringList &args)
         {QStringLiteral("compare"), commandCompare}, {QStringLiteral("tune"), commandTune}};
     const auto found = std::find_if(kCommands.begin(), kCommands.end(),
                                     [&](const auto &c) { return c.first == command; });
-    if (found != kCommands.end() && found->first != QLatin1String("tune") &&
-        (rest.contains(QLatin1String("--help")) || rest.contains(QLatin1String("-h")))) {
-        out() << helpText();
-        out().flush();
-        return kExitOk;
+    if (found != kCommands.end()) {
+        // COMMAND --help / -h: that command's help; COMMAND --version: the version (as the
+        // one option parser reads them: before a "--", not as an option's value).
+        const QStringList options =
+            rest.mid(0, rest.indexOf(QLatin1String("--")) < 0 ? rest.size()
+                                                              : rest.indexOf(QLatin1String("--")));
+        if (options.contains(QLatin1String("--version"))) {
+            out() << "riasmc-tuner " << RIASMC_VERSION << "\n";
+            out().flush();
+            return kExitOk;
+        }
+        if (command != QLatin1String("tune") &&
+            (options.contains(QLatin1String("--help")) || options.contains(QLatin1String("-h")))) {
+            out() << commandHelpText(command);
+            out().flush();
+            return kExitOk;
+        }
     }
     // GUI commands reach here only when the GUI is not part of this build.
     if (command == QLatin1String("--gui-available")) {

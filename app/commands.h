@@ -19,11 +19,16 @@ constexpr int kExitInterrupted = 4;
 /// args without the program name. Output goes to stdout / stderr.
 int runCommandLine(const QStringList &args);
 QString helpText();
+/// COMMAND --help: the usage line(s) of COMMAND and its options section of helpText().
+QString commandHelpText(const QString &command);
 
 /// The command line's standard output and error streams (one of each for every command, so
 /// that what they print stays in order). CLI thread only.
 QTextStream &out();
 QTextStream &err();
+/// Flushes standard output; kExitOk, or kExitFault with a message naming command when the
+/// output could not be written (/dev/full, a closed pipe).
+int finishOutput(const QString &command);
 /// A message cut to a readable size (a bad value it echoes may be megabytes long).
 QString cutMessage(const QString &message);
 /// Prints "riasmc-tuner: MESSAGE" (cut) on standard error; returns kExitUsage.

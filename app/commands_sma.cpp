@@ -1,5 +1,7 @@
 #include "app/commands_sma.h"
 
+#include "app/json_reader.h"
+
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/compare.h"
@@ -149,10 +151,7 @@ int identifyWritePresets(const CommandOptions &o, const IdentificationOptions &o
         if (!identifyArx(g.u, g.y, options, result, &error))
             throw ConfigError{path + QStringLiteral(": ") + QString::fromStdString(error)};
         const ArxFit &fit = method == IdentifyMethod::Rls ? result.rls : result.batch;
-        QFile in(path);
-        if (!in.open(QIODevice::ReadOnly))
-            throw ConfigError{path + QStringLiteral(": ") + in.errorString()};
-        QString text = QString::fromUtf8(in.readAll());
+        QString text = QString::fromUtf8(readInputFile(path, path));
         QString why;
         if (!replacePresetTheta0(text, fit.theta, &why))
             throw ConfigError{path + QStringLiteral(": ") + why};

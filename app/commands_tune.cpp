@@ -2,6 +2,8 @@
 
 #include "app/cli_options.h"
 #include "app/commands.h"
+#include "app/file_names.h"
+#include "app/json_reader.h"
 #include "app/output_paths.h"
 #include "app/run_config.h"
 #include "app/tune.h"
@@ -30,24 +32,13 @@ extern "C" void onTuneSignal(int)
 
 QJsonObject readJsonFile(const QString &path, const QString &what)
 {
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly))
-        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": ") + f.errorString()};
-    QJsonParseError e{};
-    const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &e);
-    if (e.error != QJsonParseError::NoError || !doc.isObject())
-        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": not a JSON object (") +
-                          e.errorString() + QStringLiteral(" at offset ") +
-                          QString::number(e.offset) + ')'};
-    return doc.object();
+    return readJsonObjectFile(path, what + QLatin1Char(' ') + printableName(path));
 }
 
 QString readText(const QString &path, const QString &what)
 {
-    QFile f(path);
-    if (!f.open(QIODevice::ReadOnly))
-        throw ConfigError{what + QLatin1Char(' ') + path + QStringLiteral(": ") + f.errorString()};
-    return QString::fromUtf8(f.readAll());
+    return QString::fromUtf8(
+        readInputFile(path, what + QLatin1Char(' ') + printableName(path), 1024LL * 1024 * 1024));
 }
 
 int intOption(const CommandOptions &p, const QString &name, int fallback, int lo, int hi)

@@ -1,5 +1,7 @@
 #include "app/identify.h"
 
+#include "app/json_reader.h"
+
 #include "app/output_paths.h"
 #include "app/run_config.h"
 #include "devices/sim/plant_section.h"
@@ -164,13 +166,13 @@ bool replacePresetTheta0(QString &text, const std::vector<double> &theta, QStrin
     QString updated = text.left(open) + array + text.mid(close + 1);
 
     // The result must be the same document with the new theta0.
-    QJsonParseError pe{};
-    const QJsonDocument before = QJsonDocument::fromJson(text.toUtf8(), &pe);
-    if (pe.error != QJsonParseError::NoError || !before.isObject())
-        return failed(QStringLiteral("not a JSON object: ") + pe.errorString());
-    const QJsonDocument after = QJsonDocument::fromJson(updated.toUtf8(), &pe);
-    if (pe.error != QJsonParseError::NoError || !after.isObject())
-        return failed(QStringLiteral("the rewrite broke the JSON: ") + pe.errorString());
+    QString pe;
+    const QJsonDocument before = parseJson(text.toUtf8(), &pe);
+    if (!before.isObject())
+        return failed(QStringLiteral("not a JSON object: ") + pe);
+    const QJsonDocument after = parseJson(updated.toUtf8(), &pe);
+    if (!after.isObject())
+        return failed(QStringLiteral("the rewrite broke the JSON: ") + pe);
     QJsonObject expected = before.object();
     QJsonArray newTheta;
     for (const QString &v : values)

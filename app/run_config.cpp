@@ -1,5 +1,7 @@
 #include "app/run_config.h"
 
+#include "app/file_names.h"
+#include "app/json_reader.h"
 #include "app/output_paths.h"
 #include "app/param_json.h"
 #include "app/weights.h"
@@ -12,6 +14,7 @@
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <QLocale>
 #include <QRegularExpression>
 #include <cmath>
 #include <deque>
@@ -226,13 +229,16 @@ QList<QPair<QString, QString>> presetsIn(const QString &folder, const QString &s
     QList<QPair<QString, QString>> list;
     const QDir dir(folder);
     for (const QString &file : dir.entryList({QStringLiteral("*.json")}, QDir::Files, QDir::Name)) {
-        QFile f(dir.filePath(file));
-        if (!f.open(QIODevice::ReadOnly))
-            continue;
-        const QJsonObject obj = QJsonDocument::fromJson(f.readAll()).object();
-        QString description = obj.value(QStringLiteral("description")).toString();
-        if (description.isEmpty())
-            description = QStringLiteral("(no description)");
+        QString description;
+        try {
+            description = readJsonObjectFile(dir.filePath(file), file)
+                              .value(QStringLiteral("description"))
+                              .toString();
+            if (description.isEmpty())
+                description = QStringLiteral("(no description)");
+        } catch (const ConfigError &e) {
+            description = QStringLiteral("(unreadable: ") + e.message + QLatin1Char(')');
+        }
         list.append({QFileInfo(file).completeBaseName(), description + suffix});
     }
     return list;
@@ -278,25 +284,13 @@ QJsonObject loadPreset(const QString &nameOrPath)
                  QStringLiteral("; or give a path to a .json file)"));
         }
     }
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        fail(QStringLiteral("--preset ") + nameOrPath + QStringLiteral(": cannot open ") + path +
-             QStringLiteral(": ") + file.errorString());
-    const QByteArray bytes = file.readAll();
-    QJsonParseError error{};
-    const QJsonDocument doc = QJsonDocument::fromJson(bytes, &error);
-    if (error.error != QJsonParseError::NoError) {
-        const QByteArray before = bytes.left(error.offset);
-        const int line = static_cast<int>(before.count('\n')) + 1;
-        const int column = static_cast<int>(error.offset - (before.lastIndexOf('\n') + 1)) + 1;
-        fail(QStringLiteral("preset file ") + path + QStringLiteral(": malformed JSON at line ") +
-             QString::number(line) + QStringLiteral(", column ") + QString::number(column) +
-             QStringLiteral(": ") + error.errorString());
+    QJsonObject obj;
+    try {
+        obj = readJsonObjectFile(path, QStringLiteral("preset file ") + printableName(path));
+    } catch (const ConfigError &e) {
+        fail(e.message);
     }
-    if (!doc.isObject())
-        fail(QStringLiteral("preset file ") + path +
-             QStringLiteral(": the top level must be a JSON object"));
-    QJsonObject obj = doc.object();
+
     if (!obj.contains(QStringLiteral("name")))
         obj.insert(QStringLiteral("name"), QFileInfo(path).completeBaseName());
     return obj;
@@ -355,6 +349,31 @@ const QStringList &requiredKeys()
     return keys;
 }
 
+namespace {
+
+/// A number written with a decimal comma ("0,5") is refused in every locale: as JSON, [0,5]
+/// is two numbers and 0,5 no number at all, whatever the user meant. Where the locale's
+/// decimal separator is ',' (de_DE), digits on both sides of a comma without a space are
+/// read as a decimal comma, in arrays too ("[1,0,-0,5]"), unless the value writes its
+/// decimals with '.' ("[0.5,1.5]"); elsewhere only a bare "0,5".
+void refuseDecimalComma(const QString &key, const QString &text)
+{
+    static const QRegularExpression bare(QStringLiteral("^\\s*[-+]?\\d+,\\d+\\s*$"));
+    static const QRegularExpression inside(QStringLiteral("\\d,\\d"));
+    const bool commaLocale = QLocale().decimalPoint() == QLatin1String(",");
+    const bool found =
+        bare.match(text).hasMatch() ||
+        (commaLocale && !text.contains(QLatin1Char('.')) && inside.match(text).hasMatch());
+    if (!found || text.trimmed().startsWith(QLatin1Char('"')))
+        return;
+    fail(QStringLiteral("--set ") + key + QLatin1Char('=') + elided(text) +
+         QStringLiteral(": a decimal comma is not accepted (the locale ") + QLocale().name() +
+         QStringLiteral(" writes one); write numbers with '.', e.g. 0.5, and separate the "
+                        "elements of an array with ', ' (comma and space): [0.5, 1]"));
+}
+
+} // namespace
+
 void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *notes)
 {
     const int eq = assignment.indexOf(QLatin1Char('='));
@@ -371,11 +390,16 @@ void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *
         !key.startsWith(QLatin1String("plant.")) &&
         !key.startsWith(QLatin1String("scenario.reference.")))
         fail(key + QStringLiteral(": unknown key (see `riasmc-tuner --help` and docs/presets.md)"));
+    refuseDecimalComma(key, text);
     // VALUE is JSON if it parses as JSON, otherwise a bare string.
-    QJsonParseError error{};
-    const QJsonDocument doc = QJsonDocument::fromJson("[" + text.toUtf8() + "]", &error);
+    QString error;
+    const QJsonDocument doc = parseJson("[" + text.toUtf8() + "]", &error);
+    if (error.startsWith(QLatin1String("duplicate key")))
+        fail(QStringLiteral("--set ") + elided(assignment) + QStringLiteral(": ") +
+             error.replace(QRegularExpression(QStringLiteral(" at line 1, column \\d+")),
+                           QString()));
     QJsonValue value;
-    if (error.error == QJsonParseError::NoError && doc.array().size() == 1)
+    if (!doc.isNull() && doc.array().size() == 1)
         value = doc.array().at(0);
     else
         value = text;

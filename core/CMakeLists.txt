@@ -22,6 +22,7 @@ add_library(riasmc_core STATIC
   minmax_history.h spsc_ring.h timing_stats.h
   controller.h baseline_controller.h plant.h sample.h cli_args.h
   setting_spec.cpp setting_spec.h plant_schema.cpp plant_schema.h
+  option_set.cpp option_set.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)

@@ -1,7 +1,7 @@
 #pragma once
-// Command-line conventions shared by every program (riasmc-tuner, riasmc-serial-sim,
-// riasmc-ethercat-sim): "--opt=value" is the same as "--opt value", and numbers parse the
-// same in every locale (a program with Qt runs under the user's LC_NUMERIC, where
+// Numbers on the command line of every program (riasmc-tuner, riasmc-serial-sim,
+// riasmc-ethercat-sim; the options themselves: core/option_set.h) parse the same in every
+// locale (a program with Qt runs under the user's LC_NUMERIC, where
 // std::strtod would read "2,5" and refuse "2.5").
 //
 // Threading: plain functions, no state.
@@ -10,53 +10,8 @@
 #include <cmath>
 #include <optional>
 #include <string>
-#include <vector>
 
 namespace riasmc::cli {
-
-/// The arguments with every "--name=value" split into "--name", "value" (at the first '=').
-/// Everything else (values, "-x", a lone "--") is kept as it is.
-inline std::vector<std::string> splitAssignments(const std::vector<std::string> &args)
-{
-    std::vector<std::string> out;
-    out.reserve(args.size() + 4);
-    for (const std::string &a : args) {
-        const std::size_t eq = a.find('=');
-        if (a.size() > 2 && a[0] == '-' && a[1] == '-' && a[2] != '=' && eq != std::string::npos) {
-            out.push_back(a.substr(0, eq));
-            out.push_back(a.substr(eq + 1));
-        } else {
-            out.push_back(a);
-        }
-    }
-    return out;
-}
-
-/// argv with "--name=value" split (see splitAssignments), for programs that walk argv:
-///   riasmc::cli::Argv args(argc, argv); argc = args.argc(); argv = args.argv();
-class Argv
-{
-public:
-    Argv(int argc, char **argv)
-    {
-        std::vector<std::string> in;
-        for (int i = 1; i < argc; ++i)
-            in.emplace_back(argv[i]);
-        m_args = splitAssignments(in);
-        m_pointers.push_back(argc > 0 ? argv[0] : nullptr);
-        for (std::string &a : m_args)
-            m_pointers.push_back(a.data());
-        m_pointers.push_back(nullptr);
-    }
-    Argv(const Argv &) = delete;
-    Argv &operator=(const Argv &) = delete;
-    int argc() const { return static_cast<int>(m_pointers.size()) - 1; }
-    char **argv() { return m_pointers.data(); }
-
-private:
-    std::vector<std::string> m_args;
-    std::vector<char *> m_pointers;
-};
 
 /// A number in the C locale's form ("2.5", "1e-3", "inf"), whatever the process locale;
 /// nullopt unless the whole text is one number.

@@ -19,6 +19,9 @@ bool CsvReader::open(const std::string &path, std::string *error)
     };
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
         return fail("is a directory, not a CSV file");
+    // A FIFO with no writer would block the open forever, a device never ends.
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        return fail("is not a regular file (a device, a FIFO or a socket); give a file");
     m_in.open(path, std::ios::binary);
     m_line = 0;
     if (!m_in)

@@ -30,8 +30,8 @@ public:
         TooLong ///< the line at lineNumber() is longer than kMaxLineBytes
     };
 
-    /// Opens the file; false with *error ("PATH: is a directory, not a CSV file", "PATH:
-    /// cannot open the file") when it cannot be read.
+    /// Opens the file; false with *error ("PATH: is a directory, not a CSV file", "PATH: is
+    /// not a regular file ...", "PATH: cannot open the file") when it cannot be read.
     bool open(const std::string &path, std::string *error);
     /// The next record (the header is the first one).
     Next next(std::vector<std::string> &fields);

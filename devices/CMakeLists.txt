@@ -9,7 +9,7 @@ add_library(riasmc_device_common STATIC
   common/first_order_plant.cpp common/first_order_plant.h
   common/option_parser.cpp common/option_parser.h)
 target_include_directories(riasmc_device_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(riasmc_device_common PRIVATE riasmc_warnings)
+target_link_libraries(riasmc_device_common PUBLIC riasmc_core PRIVATE riasmc_warnings)
 set_target_properties(riasmc_device_common PROPERTIES AUTOMOC OFF)
 
 # The Qt plugin interface (header only) for backends and the loader.

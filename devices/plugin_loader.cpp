@@ -4,12 +4,17 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonObject>
 #include <QPluginLoader>
 
+#include <cstdlib>
+#include <string>
 #include <sys/auxv.h>
 #include <sys/stat.h>
+#include <unistd.h>
+#include <vector>
 
 #ifndef RIASMC_INSTALL_PLUGIN_DIR
 #define RIASMC_INSTALL_PLUGIN_DIR "/usr/local/lib/riasmc-tuner/plugins"
@@ -31,6 +36,35 @@ bool PluginRegistry::privileged()
     return ::getauxval(AT_SECURE) != 0;
 }
 
+QStringList clearCodeChoosingEnvironment()
+{
+    QStringList removed;
+    if (!PluginRegistry::privileged())
+        return removed;
+    static const char *const kPrefixes[] = {"QT_", "QML", "LD_"};
+    static const char *const kNames[] = {
+        "GCONV_PATH",        "GTK_MODULES",       "GTK3_MODULES",           "GTK_PATH",
+        "GIO_MODULE_DIR",    "GIO_EXTRA_MODULES", "GDK_PIXBUF_MODULE_FILE", "GDK_PIXBUF_MODULEDIR",
+        "RIASMC_PLUGIN_PATH"};
+    std::vector<std::string> names;
+    for (char **e = environ; e && *e; ++e) {
+        const std::string entry(*e);
+        const std::string name = entry.substr(0, entry.find('='));
+        bool drop = false;
+        for (const char *p : kPrefixes)
+            drop = drop || name.rfind(p, 0) == 0;
+        for (const char *n : kNames)
+            drop = drop || name == n;
+        if (drop)
+            names.push_back(name);
+    }
+    for (const std::string &n : names) {
+        ::unsetenv(n.c_str());
+        removed << QString::fromStdString(n);
+    }
+    return removed;
+}
+
 bool rootOwnedFolder(const QString &folder)
 {
     QString path = QDir::cleanPath(QFileInfo(folder).absoluteFilePath());
@@ -45,6 +79,31 @@ bool rootOwnedFolder(const QString &folder)
             return true;
         path = QFileInfo(path).path();
     }
+}
+
+QString untrustedPluginFile(const QString &file, const QString &folder)
+{
+    const QByteArray name = QFile::encodeName(file);
+    struct stat st
+    {
+    };
+    if (::lstat(name.constData(), &st) != 0)
+        return QStringLiteral("cannot be examined");
+    if (S_ISLNK(st.st_mode)) {
+        const QString target = QFileInfo(file).canonicalFilePath();
+        const QString root = QFileInfo(folder).canonicalFilePath() + QLatin1Char('/');
+        if (target.isEmpty() || !target.startsWith(root))
+            return QStringLiteral("a symbolic link out of the trusted folder ") + folder;
+        if (::stat(name.constData(), &st) != 0)
+            return QStringLiteral("cannot be examined");
+    }
+    if (!S_ISREG(st.st_mode))
+        return QStringLiteral("not a regular file");
+    if (st.st_uid != 0)
+        return QStringLiteral("owned by uid %1, not root").arg(st.st_uid);
+    if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
+        return QStringLiteral("writable by group or others");
+    return {};
 }
 
 QStringList PluginRegistry::defaultSearchPath()
@@ -130,6 +189,18 @@ void PluginRegistry::scan(const QStringList &folders)
         for (const QFileInfo &file :
              dir.entryInfoList({QStringLiteral("*.so")}, QDir::Files, QDir::Name)) {
             const QString path = file.canonicalFilePath();
+            if (privileged()) {
+                // With privileges a plugin file is checked like its folder: a world-writable
+                // file, another user's, or a link out of the folder is not loaded.
+                const QString why = untrustedPluginFile(file.absoluteFilePath(), folder);
+                if (!why.isEmpty()) {
+                    PluginRecord rec;
+                    rec.path = file.absoluteFilePath();
+                    rec.error = QStringLiteral("not loaded with privileges: ") + why;
+                    m_records << rec;
+                    continue;
+                }
+            }
             bool seen = false;
             for (const PluginRecord &r : m_records)
                 seen = seen || r.path == path;

@@ -32,6 +32,18 @@ struct PluginRecord
 /// writable by group or others, and so is every folder above it (the folders a privileged
 /// process loads code from).
 bool rootOwnedFolder(const QString &folder);
+/// A plugin file a privileged process may load from the trusted folder: a regular file
+/// owned by root and not writable by group or others; a symbolic link only when it resolves
+/// inside folder (to such a file). Empty when it may, else why not.
+QString untrustedPluginFile(const QString &file, const QString &folder);
+
+/// When the process runs with privileges (AT_SECURE: setuid, setgid, file capabilities),
+/// removes every environment variable that chooses code or where code comes from: all QT_*
+/// and QML*_ (QT_PLUGIN_PATH, QT_QPA_PLATFORM_PLUGIN_PATH, QT_QPA_PLATFORM,
+/// QT_QPA_PLATFORMTHEME, QT_STYLE_OVERRIDE, QT_IM_MODULE, ...), LD_*, GCONV_PATH, the GTK and
+/// GIO module variables. To be called first in main(), before any Qt object exists. Returns
+/// the names removed (empty when not privileged).
+QStringList clearCodeChoosingEnvironment();
 
 class PluginRegistry
 {
@@ -43,7 +55,9 @@ public:
 
     /// RIASMC_PLUGIN_PATH, the executable's plugins/ and ../lib/riasmc-tuner/plugins, the
     /// installed folder. When privileged(), the environment is ignored and only folders that
-    /// root owns and alone can write (up to /) are kept.
+    /// root owns and alone can write (up to /) are kept; scan() then checks every file the
+    /// same way (untrustedPluginFile()). The Qt environment (QT_PLUGIN_PATH, QT_QPA_*) is
+    /// cleared by main() before Qt starts (clearCodeChoosingEnvironment()).
     static QStringList defaultSearchPath();
     /// True when the process runs with privileges a user's environment must not steer
     /// (setuid, setgid, file capabilities: AT_SECURE).

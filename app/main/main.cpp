@@ -1,7 +1,8 @@
 // riasmc-tuner: the GUI, the headless runner and the command line.
 
 #include "app/commands.h"
-#include "core/cli_args.h"
+#include "app/file_names.h"
+#include "devices/plugin_loader.h"
 
 #if RIASMC_HAVE_GUI
 #include "ui/gui_main.h"
@@ -16,6 +17,9 @@
 
 int main(int argc, char **argv)
 {
+    // With file capabilities or setuid (AT_SECURE) no environment variable may choose code:
+    // Qt's plugin and platform variables are cleared before Qt starts.
+    riasmc::dev::clearCodeChoosingEnvironment();
     if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
         // Qt wants a private runtime folder; make the one it would default to, quietly.
         const QByteArray dir =
@@ -23,20 +27,11 @@ int main(int argc, char **argv)
         ::mkdir(dir.constData(), 0700);
         qputenv("XDG_RUNTIME_DIR", dir);
     }
-    // "--opt=value" is "--opt value" for every command and the GUI.
-    const auto splitArgs = [](const QStringList &in) {
-        std::vector<std::string> v;
-        for (const QString &a : in)
-            v.push_back(a.toStdString());
-        QStringList result;
-        for (const std::string &a : riasmc::cli::splitAssignments(v))
-            result << QString::fromStdString(a);
-        return result;
-    };
+    // The arguments as given (the one option parser, core/option_set.h, reads
+    // "--opt=value" as "--opt value" for every command and the GUI).
     QStringList args;
     for (int i = 1; i < argc; ++i)
-        args << QString::fromLocal8Bit(argv[i]);
-    args = splitArgs(args);
+        args << riasmc::app::argumentString(QByteArray(argv[i])); // bytes kept (file_names.h)
 #if RIASMC_HAVE_GUI
     // No command (or --gui, --gui-available, --screenshot): the GUI, on the real display.
     if (riasmc::ui::isGuiCommand(args))
@@ -45,9 +40,7 @@ int main(int argc, char **argv)
     const auto run = [&] { // with the application object made
         QCoreApplication::setApplicationName(QStringLiteral("riasmc-tuner"));
         QCoreApplication::setOrganizationName(QStringLiteral("riasmc"));
-        QStringList appArgs = QCoreApplication::arguments();
-        appArgs.removeFirst();
-        return riasmc::app::runCommandLine(splitArgs(appArgs));
+        return riasmc::app::runCommandLine(args);
     };
     // A run that renders no plot needs no fonts: a QGuiApplication's font database alone
     // (loaded, and torn down again at exit) takes as long as some 15 000 steps of the loop.

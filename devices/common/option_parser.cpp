@@ -1,6 +1,7 @@
 #include "devices/common/option_parser.h"
 
 #include "core/cli_args.h"
+#include "core/option_set.h"
 
 #include <cmath>
 #include <cstdio>
@@ -120,33 +121,40 @@ int OptionParser::fail(const std::string &message) const
 
 std::optional<int> OptionParser::parse(int argc, char **argv)
 {
-    std::vector<std::string> in;
+    std::vector<std::string> args;
     for (int i = 1; i < argc; ++i)
-        in.emplace_back(argv[i]);
-    const std::vector<std::string> args = cli::splitAssignments(in);
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string &arg = args[i];
-        if (arg == "--help" || arg == "-h") {
-            std::fputs(m_usage.c_str(), stdout);
-            return 0;
-        }
-        if (arg == "--version") {
-            std::printf("%s %s\n", m_program.c_str(), m_version.c_str());
-            return 0;
-        }
-        const Option *o = find(arg);
-        if (!o)
-            return fail("unknown option " + quoted(arg));
+        args.emplace_back(argv[i]);
+    cli::OptionSet set(m_program);
+    for (const Option &o : m_options) {
+        if (o.takesValue)
+            set.single(o.name);
+        else
+            set.flag(o.name);
+    }
+    const std::string error = set.parse(args);
+    if (!error.empty()) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        return 2;
+    }
+    if (set.helpAsked()) {
+        std::fputs(m_usage.c_str(), stdout);
+        return 0;
+    }
+    if (set.versionAsked()) {
+        std::printf("%s %s\n", m_program.c_str(), m_version.c_str());
+        return 0;
+    }
+    if (!set.positional().empty())
+        return fail("unexpected argument " + quoted(set.positional().front()));
+    for (const auto &[name, value] : set.given()) {
+        const Option *o = find("--" + name);
         if (!o->takesValue) {
             *o->flag = true;
             continue;
         }
-        if (i + 1 >= args.size())
-            return fail(arg + " needs a value");
-        const std::string &value = args[++i];
-        const std::string error = o->handler(value);
-        if (!error.empty())
-            return fail(arg + " " + quoted(value) + " is invalid: " + error);
+        const std::string problem = o->handler(value);
+        if (!problem.empty())
+            return fail("--" + name + " " + quoted(value) + " is invalid: " + problem);
     }
     return std::nullopt;
 }

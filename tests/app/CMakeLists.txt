@@ -42,3 +42,8 @@ add_dependencies(tst_run_files riasmc-tuner)
 riasmc_add_qtest(tst_cli_conventions SOURCES tst_cli_conventions.cpp LIBS riasmc_app Qt6::Network
   LABELS app TIMEOUT 300)
 add_dependencies(tst_cli_conventions riasmc-tuner riasmc-serial-sim riasmc-ethercat-sim)
+# The third hardening pass (docs/guarantees.md): input files, empty values, duplicate keys,
+# each command's --help and --version, standard output errors, same-file outputs, byte names.
+riasmc_add_qtest(tst_cli_hardening SOURCES tst_cli_hardening.cpp LIBS Qt6::Core LABELS app
+  TIMEOUT 300)
+add_dependencies(tst_cli_hardening riasmc-tuner)

@@ -1,8 +1,14 @@
-// The one option parser of the Qt programs (app/cli_options.h), in-process: the conventions
-// every command follows, and its messages naming the option.
+// The one option parser (core/option_set.h, app/cli_options.h) and the one JSON reader
+// (app/json_reader.h), in-process: the conventions every command follows, and messages naming
+// the option, or the line and column.
 #include "app/cli_options.h"
 #include "app/config_error.h"
+#include "app/file_names.h"
+#include "app/json_reader.h"
 
+#include <sys/stat.h>
+
+#include <QTemporaryDir>
 #include <QtTest>
 
 using namespace riasmc::app;
@@ -50,6 +56,13 @@ private slots:
                                << "identify: --bias is given twice";
         QTest::newRow("flag value")
             << QStringList{"--generate=yes"} << "identify: --generate takes no value";
+        QTest::newRow("empty")
+            << (QStringList() << "--csv"
+                              << "")
+            << "identify: --csv has an empty value: give a value or leave the option out";
+        QTest::newRow("empty assigned")
+            << QStringList{"--csv="}
+            << "identify: --csv has an empty value: give a value or leave the option out";
     }
     void errorsNameTheOption()
     {
@@ -62,6 +75,84 @@ private slots:
         } catch (const ConfigError &e) {
             QCOMPARE(e.message, message);
         }
+    }
+    void helpAndVersionAreKnownToEveryCommand()
+    {
+        try {
+            CommandOptions o = options();
+            o.parse({"--bias", "1", "--version"});
+            QVERIFY(o.versionAsked() && !o.helpAsked());
+            CommandOptions h = options();
+            h.parse({"-h"});
+            QVERIFY(h.helpAsked());
+            CommandOptions after = options();
+            after.parse(QStringList() << "--"
+                                      << "--help"); // after "--": an argument
+            QVERIFY(!after.helpAsked());
+            QCOMPARE(after.positional(), QStringList{"--help"});
+            // A command with --help as its own flag takes -h as it.
+            CommandOptions own(QStringLiteral("tune"), {}, {}, {"help"});
+            own.parse({"-h"});
+            QVERIFY(own.isSet("help"));
+        } catch (const ConfigError &e) {
+            QFAIL(qPrintable(e.message));
+        }
+    }
+
+    void bytesThatAreNotUtf8SurviveTheParser()
+    {
+        const QByteArray name("r\xff\xfe.csv");
+        const QString arg = argumentString(name);
+        QVERIFY(!arg.contains(QChar(0xFFFD)));
+        CommandOptions o = options();
+        o.parse({"--csv", arg});
+        QCOMPARE(argumentBytes(o.value("--csv")), name);
+        QCOMPARE(argumentBytes(argumentString("caf\xc3\xa9 \xf0\x9f\x98\x80")),
+                 QByteArray("caf\xc3\xa9 \xf0\x9f\x98\x80"));
+        QCOMPARE(printableName(arg), QStringLiteral("r\\xff\\xfe.csv"));
+        QCOMPARE(printableName(QStringLiteral("a\x1b[2J")), QStringLiteral("a\\u001b[2J"));
+    }
+
+    void jsonErrorsNameLineAndColumn()
+    {
+        QString error;
+        QVERIFY(parseJson("{\n  \"a\": 1,\n  \"b\": [1, 2,]\n}", &error).isNull());
+        QVERIFY2(error.startsWith("malformed JSON at line 3, column"), qPrintable(error));
+        QVERIFY(parseJson("{\"a\": {\"x\": 1},\n \"b\": 2,\n \"a\": 3}", &error).isNull());
+        QCOMPARE(error, QStringLiteral("duplicate key 'a' at line 3, column 2 (first at line 1, "
+                                       "column 2): give each key once"));
+        // The same key in two objects, and a key spelled with an escape, as they are.
+        QVERIFY(
+            !parseJson("{\"a\": {\"k\": 1}, \"b\": {\"k\": 2}, \"s\": \"k\"}", &error).isNull());
+        QVERIFY(parseJson("{\"k\": 1, \"\\u006b\": 2}", &error).isNull());
+        QVERIFY2(error.startsWith("duplicate key 'k'"), qPrintable(error));
+        // Arrays of objects: each object has its own keys.
+        QVERIFY(!parseJson("[{\"t\": 1}, {\"t\": 2}]", &error).isNull());
+    }
+
+    void inputFilesMustBeRegularAndBounded()
+    {
+        const auto refusal = [](const QString &path, qint64 max) {
+            try {
+                readInputFile(path, QStringLiteral("--x"), max);
+            } catch (const ConfigError &e) {
+                return e.message;
+            }
+            return QString();
+        };
+        QVERIFY(refusal("/dev/zero", 100).contains("not a regular file"));
+        QTemporaryDir dir;
+        const QString fifo = dir.filePath("f");
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+        QVERIFY(refusal(fifo, 100).contains("not a regular file")); // does not block
+        QVERIFY(refusal(dir.path(), 100).contains("not a regular file"));
+        const QString file = dir.filePath("x.json");
+        QFile f(file);
+        QVERIFY(f.open(QIODevice::WriteOnly) && f.write("{\"a\": 1}") == 8);
+        f.close();
+        QVERIFY(refusal(file, 7).contains("is 8 bytes, larger than the limit of 7"));
+        QVERIFY(refusal(file, 8).isEmpty());
+        QCOMPARE(readJsonObjectFile(file, "--x").value("a").toInt(), 1);
     }
 };
 

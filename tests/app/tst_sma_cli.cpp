@@ -185,13 +185,13 @@ private slots:
     void identifyRefusesFilesThatAreNotCsv()
     {
         // A directory was "the file is empty"; /dev/zero grew to 1.35 GB: both refused at
-        // once (a line's memory is bounded at 1 MiB).
+        // once (only regular files are read; a line's memory is bounded at 1 MiB).
         Result r = tuner({"identify", m_dir.path()});
         QCOMPARE(r.code, 2);
         QVERIFY2(r.err.contains("is a directory"), qPrintable(r.err));
         r = tuner({"identify", "/dev/zero"});
         QCOMPARE(r.code, 2);
-        QVERIFY2(r.err.contains("/dev/zero: line 1 is longer than 1024 KiB"), qPrintable(r.err));
+        QVERIFY2(r.err.contains("/dev/zero: is not a regular file"), qPrintable(r.err));
     }
     void malformedCsvExits2NamingLineAndColumn()
     {

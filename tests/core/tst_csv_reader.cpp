@@ -1,10 +1,12 @@
 // The one CSV reader (core/csv_reader.h): what the run CSV and identify's files need of it.
 #include "core/csv_reader.h"
 
+#include <QFile>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <clocale>
 #include <fstream>
+#include <sys/stat.h>
 
 using namespace riasmc;
 
@@ -48,12 +50,25 @@ private slots:
         QVERIFY2(error.find("is a directory") != std::string::npos, error.c_str());
         QVERIFY(!in.open(dir.filePath("none.csv").toStdString(), &error));
         QVERIFY2(error.find("none.csv: cannot open") != std::string::npos, error.c_str());
-        // /dev/zero: one endless line, refused at the bound instead of filling memory.
+        // /dev/zero (never ends) and a FIFO (blocks the open with no writer): not regular files.
         CsvReader zero;
-        QVERIFY(zero.open("/dev/zero", &error));
-        std::vector<std::string> f;
-        QCOMPARE(zero.next(f), CsvReader::Next::TooLong);
-        QCOMPARE(zero.lineNumber(), 1L);
+        QVERIFY(!zero.open("/dev/zero", &error));
+        QVERIFY2(error.find("not a regular file") != std::string::npos, error.c_str());
+        const QString fifo = dir.filePath("fifo.csv");
+        QCOMPARE(::mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+        QVERIFY(!zero.open(fifo.toStdString(), &error));
+        QVERIFY2(error.find("not a regular file") != std::string::npos, error.c_str());
+        // One line longer than the bound: refused there instead of filling memory.
+        const QString longLine = dir.filePath("long.csv");
+        QFile f(longLine);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(QByteArray(CsvReader::kMaxLineBytes + 10, '1'));
+        f.close();
+        CsvReader in2;
+        QVERIFY(in2.open(longLine.toStdString(), &error));
+        std::vector<std::string> fields;
+        QCOMPARE(in2.next(fields), CsvReader::Next::TooLong);
+        QCOMPARE(in2.lineNumber(), 1L);
     }
     void numbersInTheCLocaleWhateverTheProcessLocale()
     {

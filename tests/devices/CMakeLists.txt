@@ -21,10 +21,16 @@ target_compile_definitions(tst_plugin_loader PRIVATE BROKEN_PLUGIN_DIR="${BROKEN
 add_dependencies(tst_plugin_loader riasmc_test_fake_plugin riasmc_test_wrong_iid riasmc_test_missing_symbol riasmc_device_sim)
 
 riasmc_add_qtest(tst_device_lifecycle SOURCES tst_device_lifecycle.cpp LIBS riasmc_engine riasmc_sim LABELS devices)
-add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner)
-# Under file capabilities the environment's plugin path is ignored.
+add_dependencies(tst_device_lifecycle riasmc_test_fake_plugin riasmc-tuner riasmc_test_platform_plugin)
+# Under file capabilities no environment variable chooses code (RIASMC_PLUGIN_PATH, Qt's
+# QT_PLUGIN_PATH, QT_QPA_*), and plugin files are checked like their folders.
+add_library(riasmc_test_platform_plugin MODULE platform_plugin.cpp platform_plugin.json)
+target_link_libraries(riasmc_test_platform_plugin PRIVATE Qt6::Core ${CMAKE_DL_LIBS})
+set_target_properties(riasmc_test_platform_plugin PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin/planted-plugins PREFIX "")
 add_test(NAME tst_plugin_path_secure
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin ${RIASMC_FAKE_PLUGIN_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path_secure_test.sh ${CMAKE_BINARY_DIR}/bin
+    ${RIASMC_FAKE_PLUGIN_DIR} ${CMAKE_BINARY_DIR}/bin/planted-plugins)
 set_tests_properties(tst_plugin_path_secure PROPERTIES LABELS devices TIMEOUT 60 SKIP_RETURN_CODE 77)
 
 # devices/common: the one first-order test plant and the option parser of the simulators.

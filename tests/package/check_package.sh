@@ -84,6 +84,15 @@ completion)
     grep -qx -- "--stream" <<<"$got" && grep -qx -- "--stream-rate" <<<"$got" || fail "run --st<Tab> gave: $got"
     got=$(bash -c 'source "$0"; COMP_WORDS=("$1" run --preset sma-set); COMP_CWORD=3; _riasmc_tuner; printf "%s\n" "${COMPREPLY[@]}"' "$file" "$tuner")
     grep -qx "sma-setpoint-500g" <<<"$got" || fail "--preset sma-set<Tab> gave: $got"
+    # tune is a command, and tune --method offers the search methods (not identify's).
+    got=$(bash -c 'source "$0"; COMP_WORDS=(riasmc-tuner tu); COMP_CWORD=1; _riasmc_tuner; printf "%s\n" "${COMPREPLY[@]}"' "$file")
+    [[ $got == tune ]] || fail "riasmc-tuner tu<Tab> gave: $got"
+    got=$(bash -c 'source "$0"; COMP_WORDS=(riasmc-tuner tune --bu); COMP_CWORD=2; _riasmc_tuner; printf "%s\n" "${COMPREPLY[@]}"' "$file")
+    [[ $got == --budget ]] || fail "tune --bu<Tab> gave: $got"
+    got=$(bash -c 'source "$0"; COMP_WORDS=(riasmc-tuner tune --method ""); COMP_CWORD=3; _riasmc_tuner; printf "%s " "${COMPREPLY[@]}"' "$file")
+    [[ $got == "nsga2 cmaes moead lhs " ]] || fail "tune --method <Tab> gave: $got"
+    got=$(bash -c 'source "$0"; COMP_WORDS=(riasmc-tuner identify --method ""); COMP_CWORD=3; _riasmc_tuner; printf "%s " "${COMPREPLY[@]}"' "$file")
+    [[ $got == "rls ls " ]] || fail "identify --method <Tab> gave: $got"
     sim="$BUILD_DIR/bin/riasmc-serial-sim"
     if [ -x "$sim" ]; then
         got=$(bash -c 'source "$0"; COMP_WORDS=("$1" --gar); COMP_CWORD=1; _riasmc_sim_options; printf "%s\n" "${COMPREPLY[@]}"' "$file" "$sim")
@@ -126,6 +135,12 @@ user-presets)
     (cd "$scratch" && "$tuner" run --preset my-lab --set scenario.steps=10 --csv mine.csv) ||
         fail "run --preset my-lab"
     grep -q '"preset": "my-lab"' "$scratch/mine.meta.json" || fail "the sidecar names another preset"
+    # A user preset's name with control characters is listed escaped, never raw.
+    : >"$XDG_DATA_HOME/riasmc-tuner/presets/bad"$'\e[2J\a'".json"
+    list=$("$tuner" presets)
+    ! grep -q $'[\x01-\x08\x0b-\x1f\x7f]' <<<"$list" || fail "presets printed control characters raw"
+    grep -q '^bad\\u001b\[2J\\u0007' <<<"$list" || fail "the control characters are not escaped: $list"
+    rm "$XDG_DATA_HOME/riasmc-tuner/presets/bad"$'\e[2J\a'".json"
     out=$("$tuner" run --preset nobody 2>&1) && fail "an unknown preset ran"
     grep -q "$XDG_DATA_HOME/riasmc-tuner/presets" <<<"$out" || fail "the error does not say where user presets go: $out"
     ;;
