@@ -98,6 +98,22 @@ void restoreDefaultSignals()
         std::signal(s, SIG_DFL);
 }
 
+} // namespace
+
+void installEarlyStopHandlers()
+{
+    installStopHandlers();
+}
+
+void releaseEarlyStopHandlers()
+{
+    restoreDefaultSignals();
+    if (g_stopSignal != 0) // it came before the command could handle it: its default action
+        std::raise(g_stopSignal);
+}
+
+namespace {
+
 QString signalName(int signal)
 {
     switch (signal) {
@@ -603,6 +619,11 @@ int runCommandLine(const QStringList &args)
         out().flush();
         return kExitOk;
     }
+    // Only run ends on SIGINT, SIGTERM, SIGHUP as a run (exit 4, main() installed the
+    // handlers first so that a signal in the first milliseconds is not lost); every other
+    // command takes their default action, or its own.
+    if (command != QLatin1String("run"))
+        releaseEarlyStopHandlers();
     // A refusal anywhere in a command (ConfigError, app/config_error.h) is bad usage: exit 2.
     if (found != kCommands.end()) {
         try {

@@ -26,6 +26,11 @@ QString commandHelpText(const QString &command);
 /// that what they print stays in order). CLI thread only.
 QTextStream &out();
 QTextStream &err();
+/// SIGINT, SIGTERM and SIGHUP handled as run's stop from the first instruction of main()
+/// (a signal in the first ~50 ms took the default action: no exit status 4).
+void installEarlyStopHandlers();
+/// Their default action again; a signal that came meanwhile is raised now.
+void releaseEarlyStopHandlers();
 /// Flushes standard output; kExitOk, or kExitFault with a message naming command when the
 /// output could not be written (/dev/full, a closed pipe).
 int finishOutput(const QString &command);

@@ -397,7 +397,10 @@ int commandCompare(const QStringList &args)
     int width = 1400, height = comparisonPlotHeight(int(controllers.size()));
     width = int(numberOption(o, QStringLiteral("--width"), width, 400, 8000, false, "px"));
     height = int(numberOption(o, QStringLiteral("--height"), height, 300, 8000, false, "px"));
-    // Everything is checked before anything runs.
+    // Everything is checked before anything runs; a PNG never goes through the table's
+    // standard output ("-" wrote a corrupt image followed by the table).
+    checkOutputFiles({{QStringLiteral("--plot"), plot, false, {}},
+                      {QStringLiteral("--doc"), o.value(QStringLiteral("--doc")), false, {}}});
     QStringList notes;
     for (const QString &preset : presets) {
         QJsonObject base = loadPreset(preset);

@@ -8,6 +8,7 @@
 #include "app/run_config.h"
 #include "app/tune.h"
 
+#include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
@@ -104,9 +105,21 @@ Plan readPlan(const QString &path)
         if (x.size() != p.settings.space.dims.size())
             throw ConfigError{QStringLiteral("--plan ") + path +
                               QStringLiteral(": a point of the wrong size")};
+        const QJsonValue id = o.value(QStringLiteral("id"));
+        if (!id.isDouble() || id.toDouble() != std::floor(id.toDouble()) || id.toDouble() < 0)
+            throw ConfigError{QStringLiteral("--plan ") + path +
+                              QStringLiteral(": a point to do without an integer id")};
+        const long n = static_cast<long>(id.toDouble());
+        if (std::find(p.todoIds.begin(), p.todoIds.end(), n) != p.todoIds.end() ||
+            std::any_of(p.done.begin(), p.done.end(), [n](const TuneRow &r) { return r.id == n; }))
+            throw ConfigError{QStringLiteral("--plan ") + path +
+                              QStringLiteral(": evaluation id %1 is given twice").arg(n)};
         p.todo.push_back(x);
-        p.todoIds.push_back(static_cast<long>(o.value(QStringLiteral("id")).toDouble()));
+        p.todoIds.push_back(n);
     }
+    if (!j.value(QStringLiteral("todo")).isArray())
+        throw ConfigError{QStringLiteral("--plan ") + path +
+                          QStringLiteral(": no \"todo\" list of points to evaluate")};
     return p;
 }
 
@@ -148,6 +161,39 @@ QString tuneHelpText()
         "NEXT.json\n"
         "                            until the budget is spent, then the outputs are written\n");
 }
+
+namespace {
+
+/// tune's outputs (--out, --report DIR's three files, --write-plan) checked together before
+/// anything runs: each must be writable and no two the same file (--out DIR/evaluations.csv
+/// with --report DIR replaced the table with BEST.json). The report folder is made here.
+void checkTuneOutputs(const CommandOptions &p)
+{
+    QList<OutputFile> files;
+    if (p.isSet(QStringLiteral("report"))) {
+        const QString dir = p.value(QStringLiteral("report"));
+        if (QFileInfo(dir).exists() && !QFileInfo(dir).isDir())
+            throw ConfigError{QStringLiteral("--report ") + dir +
+                              QStringLiteral(": is not a folder; give a folder for the report")};
+        if (!QDir().mkpath(dir))
+            throw ConfigError{QStringLiteral("--report ") + dir +
+                              QStringLiteral(": cannot create the folder")};
+        const QDir d(dir);
+        files.append(
+            {QStringLiteral("--report"),
+             d.filePath(QStringLiteral("evaluations.csv")),
+             false,
+             {d.filePath(QStringLiteral("report.md")), d.filePath(QStringLiteral("pareto.png"))}});
+    }
+    if (p.isSet(QStringLiteral("out")))
+        files.append({QStringLiteral("--out"), p.value(QStringLiteral("out")), false, {}});
+    if (p.isSet(QStringLiteral("write-plan")))
+        files.append(
+            {QStringLiteral("--write-plan"), p.value(QStringLiteral("write-plan")), false, {}});
+    checkOutputFiles(files);
+}
+
+} // namespace
 
 int commandTune(const QStringList &args)
 {
@@ -198,6 +244,7 @@ int commandTune(const QStringList &args)
                               QStringLiteral(" is invalid: expected I/N with 0 <= I < N")};
         if (!p.isSet(QStringLiteral("out")))
             throw ConfigError{QStringLiteral("tune: --shard needs --out SHARD.csv")};
+        checkOutputFiles({{QStringLiteral("--out"), p.value(QStringLiteral("out")), false, {}}});
         std::vector<std::vector<double>> pts;
         std::vector<long> ids;
         for (std::size_t k = 0; k < plan.todo.size(); ++k)
@@ -335,6 +382,7 @@ int commandTune(const QStringList &args)
     if (!writePlan.isEmpty() && QFileInfo::exists(writePlan))
         throw ConfigError{QStringLiteral("--write-plan ") + writePlan +
                           QStringLiteral(": exists (a plan is never replaced: give a new name)")};
+    checkTuneOutputs(p); // every output, before the first evaluation
 
     TuneRunner runner(settings);
     long proposed = 0;
@@ -346,6 +394,27 @@ int commandTune(const QStringList &args)
         outputs.interrupted = interrupted;
         outputs.proposed = proposed;
         QString summary, error;
+        if (pickRow(known, settings.pick, settings.bounds) < 0) {
+            // Nothing to pick: no BEST.json, and an older one is not this search's result.
+            err() << "riasmc-tuner: tune: no feasible candidate among " << known.size()
+                  << " evaluations"
+                  << (outputs.bestPath.isEmpty()
+                          ? QString()
+                          : QStringLiteral(": nothing was written to --out ") + outputs.bestPath +
+                                (QFileInfo::exists(outputs.bestPath)
+                                     ? QStringLiteral(" (the file there is an older one)")
+                                     : QString()))
+                  << (outputs.reportDir.isEmpty()
+                          ? QString()
+                          : QStringLiteral("; the report in ") + outputs.reportDir +
+                                QStringLiteral(" lists the evaluations"))
+                  << "\n";
+            outputs.bestPath.clear();
+            if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error))
+                err() << "riasmc-tuner: " << error << "\n";
+            err().flush();
+            return kExitFault;
+        }
         if (!writeTuneOutputs(runner, known, jobs, outputs, &summary, &error)) {
             err() << "riasmc-tuner: " << error << "\n";
             err().flush();

@@ -47,10 +47,13 @@ QString folderProblem(const QString &path)
 OutputFile recordOutput(const QString &option, const QString &csvPath)
 {
     const QString events = QString::fromStdString(Recorder::eventsPathFor(csvPath.toStdString()));
+    const QString meta =
+        QString::fromStdString(Recorder::sidecarPath(csvPath.toStdString(), ".meta.json"));
     return {option,
             csvPath,
             false,
-            {csvPath + QStringLiteral(".part"), events, events + QStringLiteral(".part")}};
+            {csvPath + QStringLiteral(".part"), events, events + QStringLiteral(".part"), meta,
+             meta + QStringLiteral(".part")}};
 }
 
 namespace {

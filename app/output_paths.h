@@ -22,7 +22,8 @@ struct OutputFile
     QStringList alsoWrites;     ///< files written beside it (a record's .part and event log)
 };
 
-/// The outputs of a run record at csvPath: the CSV, its .part, the event log and its .part.
+/// The outputs of a run record at csvPath: the CSV, its .part, the event log, the metadata
+/// sidecar NAME.meta.json, and their .part files.
 OutputFile recordOutput(const QString &option, const QString &csvPath);
 
 /// Returns when every file can be written. @throws ConfigError (app/config_error.h) with the

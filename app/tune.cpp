@@ -887,6 +887,15 @@ std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text,
         if (!ok)
             throw ConfigError{what +
                               QStringLiteral(": line %1: a number does not read").arg(li + 1)};
+        // A feasible row is one whose objectives exist: NaN or Inf marked feasible is a
+        // hand-edited or corrupted shard, and would win or break the pick.
+        if (r.feasible && !(std::isfinite(r.accuracy) && std::isfinite(r.smoothness)))
+            throw ConfigError{what + QStringLiteral(": line %1: evaluation %2 is marked "
+                                                    "feasible with accuracy %3, smoothness %4: "
+                                                    "a feasible row needs finite objectives")
+                                         .arg(li + 1)
+                                         .arg(r.id)
+                                         .arg(f[n - 4], f[n - 3])};
         rows.push_back(r);
     }
     return rows;

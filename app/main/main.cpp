@@ -20,6 +20,7 @@ int main(int argc, char **argv)
     // With file capabilities or setuid (AT_SECURE) no environment variable may choose code:
     // Qt's plugin and platform variables are cleared before Qt starts.
     riasmc::dev::clearCodeChoosingEnvironment();
+    riasmc::app::installEarlyStopHandlers(); // run: a signal from the first instant is exit 4
     if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
         // Qt wants a private runtime folder; make the one it would default to, quietly.
         const QByteArray dir =
@@ -34,8 +35,10 @@ int main(int argc, char **argv)
         args << riasmc::app::argumentString(QByteArray(argv[i])); // bytes kept (file_names.h)
 #if RIASMC_HAVE_GUI
     // No command (or --gui, --gui-available, --screenshot): the GUI, on the real display.
-    if (riasmc::ui::isGuiCommand(args))
+    if (riasmc::ui::isGuiCommand(args)) {
+        riasmc::app::releaseEarlyStopHandlers();
         return riasmc::ui::guiMain(argc, argv, args);
+    }
 #endif
     const auto run = [&] { // with the application object made
         QCoreApplication::setApplicationName(QStringLiteral("riasmc-tuner"));
