@@ -16,43 +16,73 @@ function run = riasmc_load_run (file)
   % Works in GNU Octave (7 or later: jsondecode) and MATLAB (R2016b or later).
   % See docs/csv-format.md for the columns.
 
+  % The numbers with dlmread (exact: textscan's %f is off in the last digit of values such
+  % as 0.005; empty and text fields become NaN), the flags text with textscan (every other
+  % field skipped). Empty fields are kept (strsplit collapsed ",," and dropped every row
+  % whose flags were empty); a last line without its newline is a record a run did not
+  % finish, and is left out.
   text = fileread (file);
-  lines = regexp (text, '\r?\n', 'split');
-  if (~isempty (lines) && isempty (lines{end}))
-    lines(end) = [];
+  if (any (text(1:min (end, 65536)) == 13))   % CRLF files
+    text = strrep (text, char ([13 10]), char (10));
   end
+  % The first newline at or after i (lines are at most 1 MiB: no copy of the whole text).
+  next_newline = @(i) i - 1 + find (text(i:min (end, i + 2^20)) == 10, 1);
   comments = {};
-  first = 1;
-  while (first <= numel (lines) && strncmp (lines{first}, '#', 1))
-    comments{end+1} = lines{first};
-    first = first + 1;
+  pos = 1;
+  while (pos <= numel (text) && text(pos) == '#')
+    nl = next_newline (pos);
+    if (isempty (nl))
+      nl = numel (text) + 1;
+    end
+    comments{end+1} = text(pos:nl-1);
+    pos = nl + 1;
   end
-  if (first > numel (lines))
+  nl = [];
+  if (pos <= numel (text))
+    nl = next_newline (pos);
+  end
+  if (isempty (nl))
     error ('riasmc_load_run: %s has no header line', file);
   end
-  columns = strsplit (lines{first}, ',');
-  body = lines(first+1:end);
+  columns = regexp (text(pos:nl-1), ',', 'split');
   ncol = numel (columns);
-  fields = cell (numel (body), ncol);
-  keep = true (numel (body), 1);
-  for i = 1:numel (body)
-    f = strsplit (body{i}, ',');
-    if (numel (f) ~= ncol)
-      keep(i) = false;   % an incomplete last line of a run that did not finish
-      continue;
+  body = text(nl+1:end);
+  if (~isempty (body) && body(end) ~= 10)
+    last = find (body(max (1, end - 2^20):end) == 10, 1, 'last');
+    if (isempty (last))
+      body = '';
+    else
+      body = body(1:max (1, numel (body) - 2^20) - 1 + last);
     end
-    fields(i, :) = f;
   end
-  fields = fields(keep, :);
+  textual = strcmp (columns, 'flags');
+  if (isempty (body))
+    numbers = zeros (0, ncol);
+    flags = cell (0, 1);
+  else
+    formats = repmat ({'%*s'}, 1, ncol);
+    formats(textual) = {'%s'};
+    if (~any (textual))
+      formats{1} = '%s';
+    end
+    scanned = textscan (body, [formats{:}], 'Delimiter', ',', 'EndOfLine', '\n', ...
+                        'Whitespace', '', 'ReturnOnError', false);
+    flags = scanned{1};
+    numbers = dlmread (file, ',', numel (comments) + 1, 0, 'emptyvalue', NaN);
+    rows = numel (flags);
+    if (size (numbers, 1) < rows)
+      error ('riasmc_load_run: %s: %d records, %d read as numbers', file, rows, size (numbers, 1));
+    end
+    numbers = [numbers(1:rows, :), NaN(rows, max (0, ncol - size (numbers, 2)))];
+  end
 
   run.columns = columns;
   run.data = struct ();
   for c = 1:ncol
-    name = columns{c};
-    if (strcmp (name, 'flags'))
-      run.data.(name) = fields(:, c);
+    if (textual(c))
+      run.data.(columns{c}) = flags;
     else
-      run.data.(name) = str2double (fields(:, c));
+      run.data.(columns{c}) = numbers(:, c);
     end
   end
 

@@ -79,8 +79,11 @@ def load_run(path):
             if not line.startswith("#"):
                 break
             comments.append(line)
+    # float_precision="round_trip": every number exactly as written (pandas' default
+    # parser is off in the last digits of about a fifth of the values).
     data = pd.read_csv(path, skiprows=len(comments), dtype={"flags": str},
-                       keep_default_na=False, na_values=["nan", "-nan", "NaN"])
+                       keep_default_na=False, na_values=["nan", "-nan", "NaN"],
+                       float_precision="round_trip")
     if "flags" in data:
         data["flags"] = data["flags"].fillna("")
     meta = {}
@@ -99,7 +102,8 @@ def load_run(path):
         events_path += ".part"
     if os.path.exists(events_path):
         events = pd.read_csv(events_path, dtype={"key": str, "old": str, "new": str,
-                                                 "message": str}, keep_default_na=False)
+                                                 "message": str}, keep_default_na=False,
+                             float_precision="round_trip")
     else:
         events = pd.DataFrame(columns=["t", "k", "kind", "key", "old", "new", "message"])
     return Run(path, data, units, meta, events)

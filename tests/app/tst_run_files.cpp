@@ -211,6 +211,62 @@ print(repr(float(df["y"].iloc[100])), repr(float(df["u"].iloc[200])), repr(float
         QCOMPARE(lines[3], QStringLiteral("%1 %2").arg(ev.rows.size()).arg(t.columns.last()));
     }
 
+    void octaveLoaderReturnsEveryRowAndColumn()
+    {
+        // The loader in resources/tools against the file as the test's reader sees it: the
+        // row count, and every value of every column to the last digit (flags as text).
+        // A RIASMC run (flags empty on most rows: strsplit collapsed ",," and dropped them),
+        // a PID run (nan in the RIASMC-only columns), and a record whose last line was cut.
+        const QString pid = m_dir.filePath("pid.csv"), cut = m_dir.filePath("cut.csv");
+        const test::ProcessResult run =
+            test::runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "controller.type=pid",
+                            "--set", "scenario.duration_s=3", "--csv", pid});
+        QVERIFY2(run.code == 0, qPrintable(run.err));
+        QByteArray text = readText(m_sma).toUtf8();
+        text.chop(40);
+        QFile f(cut);
+        QVERIFY(f.open(QIODevice::WriteOnly) && f.write(text) == text.size());
+        f.close();
+        for (const QString &csv : {m_sma, pid, cut}) {
+            const QString dump = csv + ".octave.txt";
+            const QString code =
+                QStringLiteral(
+                    "addpath('%1'); r = riasmc_load_run('%2'); f = fopen('%3', 'w');"
+                    "fprintf(f, '%d\\n', numel(r.columns));"
+                    "for c = 1:numel(r.columns)"
+                    "  v = r.data.(r.columns{c}); fprintf(f, '%s %d\\n', r.columns{c}, numel(v));"
+                    "  if iscell(v) fprintf(f, '[%s]\\n', v{:}); else fprintf(f, '%.17g\\n', v); "
+                    "end;"
+                    "end; fclose(f);")
+                    .arg(kTools, csv, dump);
+            const test::ProcessResult r =
+                runProgram("octave", {"--no-gui", "--no-window-system", "--quiet", "--eval", code});
+            QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+            const test::CsvTable t = test::readCsvFile(csv);
+            QVERIFY(t.rows.size() > 500);
+            const QStringList lines = readText(dump).split('\n');
+            QCOMPARE(lines[0].toInt(), t.columns.size());
+            int at = 1;
+            for (int c = 0; c < t.columns.size(); ++c) {
+                QCOMPARE(lines[at++], QStringLiteral("%1 %2").arg(t.columns[c]).arg(t.rows.size()));
+                for (int row = 0; row < t.rows.size(); ++row, ++at) {
+                    if (t.columns[c] == QLatin1String("flags")) {
+                        QCOMPARE(lines[at], "[" + t.rows[row][c] + "]");
+                        continue;
+                    }
+                    const double want = t.number(row, t.columns[c]);
+                    const double got =
+                        lines[at] == QLatin1String("NaN") ? NAN : lines[at].toDouble();
+                    if (!(std::isnan(want) && std::isnan(got)) && want != got)
+                        QFAIL(qPrintable(QStringLiteral("%1: row %2, %3: %4 in the file, %5 loaded")
+                                             .arg(csv)
+                                             .arg(row)
+                                             .arg(t.columns[c], t.rows[row][c], lines[at])));
+                }
+            }
+        }
+    }
+
     void pythonLoaderReadsBothLayouts()
     {
         const test::CsvTable t = test::readCsvFile(m_sma);
@@ -245,6 +301,45 @@ for path in sys.argv[2:]:
             QCOMPARE(f[5], QString("5"));
             QCOMPARE(f[7], QString("''"));
         }
+    }
+
+    void pythonLoaderReadsEveryNumberExactly()
+    {
+        // Every value of every numeric column, as Python's repr (the shortest round trip),
+        // against the file's own text: pandas' default parser was off by up to 8.8e-13 in
+        // 22 % of the values.
+        const test::CsvTable t = test::readCsvFile(m_sma);
+        const QString dump = m_dir.filePath("python.txt");
+        const QString script = QStringLiteral(R"(
+import sys
+sys.path.insert(0, sys.argv[1])
+import riasmc_run
+run = riasmc_run.load_run(sys.argv[2])
+with open(sys.argv[3], "w") as out:
+    for name in run.data.columns:
+        if name != "flags":
+            out.write(name + " " + " ".join(repr(float(v)) for v in run.data[name]) + "\n")
+)");
+        const test::ProcessResult r = runProgram(python(), {"-c", script, kTools, m_sma, dump});
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        const QStringList lines = readText(dump).split('\n', Qt::SkipEmptyParts);
+        QCOMPARE(lines.size(), t.columns.size() - 1);
+        int compared = 0;
+        for (const QString &line : lines) {
+            const QStringList v = line.split(' ');
+            const QString name = v[0];
+            QCOMPARE(v.size() - 1, t.rows.size());
+            for (int row = 0; row < t.rows.size(); ++row, ++compared) {
+                const double want = t.number(row, name);
+                const double got = v[row + 1] == QLatin1String("nan") ? NAN : v[row + 1].toDouble();
+                if (!(std::isnan(want) && std::isnan(got)) && want != got)
+                    QFAIL(qPrintable(QStringLiteral("%1, row %2: %3 in the file, %4 read")
+                                         .arg(name)
+                                         .arg(row)
+                                         .arg(t.rows[row][t.column(name)], v[row + 1])));
+            }
+        }
+        QVERIFY(compared > 10000);
     }
 
     void metricsIdentifyTheRun()
