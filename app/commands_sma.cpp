@@ -261,6 +261,14 @@ int commandIdentify(const QStringList &args)
         if (auto r = only(option, allowed, why))
             return *r;
 
+    // The generated record and its metadata sidecar: checked before anything runs.
+    if (o.isSet(QStringLiteral("--csv"))) {
+        const QString csv = o.value(QStringLiteral("--csv"));
+        checkOutputFiles({{QStringLiteral("--csv"),
+                           csv,
+                           false,
+                           {uyMetadataPath(csv), uyMetadataPath(csv) + QStringLiteral(".part")}}});
+    }
     IdentificationOptions options;
     IdentifyMethod method = IdentifyMethod::Rls;
     options.na = orderOption(o, QStringLiteral("--na"));
@@ -309,14 +317,15 @@ int commandIdentify(const QStringList &args)
         const QString csv = o.value(QStringLiteral("--csv"));
         if (!csv.isEmpty()) {
             QString error;
-            const QStringList metadata = {
-                QStringLiteral("riasmc-tuner identify --generate: PRBS current around a bias "
-                               "on the simulated SMA rig"),
-                QStringLiteral("preset ") + preset.value(QStringLiteral("name")).toString(),
-                QStringLiteral("excitation ") +
-                    QString::fromUtf8(
-                        QJsonDocument(excitationJson(excitation)).toJson(QJsonDocument::Compact)),
-                QStringLiteral("u in A, y in m; u(k) is applied after y(k) is measured")};
+            const QJsonObject metadata{
+                {QStringLiteral("written_by"),
+                 QStringLiteral("riasmc-tuner identify --generate: PRBS current around a bias on "
+                                "the simulated SMA rig")},
+                {QStringLiteral("preset"), preset.value(QStringLiteral("name"))},
+                {QStringLiteral("excitation"), excitationJson(excitation)},
+                {QStringLiteral("sample_period_s"), g.plant.samplePeriod},
+                {QStringLiteral("note"),
+                 QStringLiteral("u in A, y in m; u(k) is applied after y(k) is measured")}};
             if (!writeUyCsv(csv, u, y, g.plant.samplePeriod, metadata, &error)) {
                 err() << "riasmc-tuner: --csv " << error << "\n";
                 err().flush();

@@ -1,6 +1,8 @@
 #include "app/identify.h"
 
+#include "app/engine/recorder.h"
 #include "app/json_reader.h"
+#include "core/csv_format.h"
 
 #include "app/output_paths.h"
 #include "app/run_config.h"
@@ -114,19 +116,33 @@ QJsonObject excitationJson(const SmaExcitation &e)
             {QStringLiteral("seed"), static_cast<double>(e.seed)}};
 }
 
-bool writeUyCsv(const QString &path, const std::vector<double> &u, const std::vector<double> &y,
-                double samplePeriod, const QStringList &metadata, QString *error)
+QString uyMetadataPath(const QString &csvPath)
 {
-    QString text;
-    for (const QString &m : metadata)
-        text += QStringLiteral("# ") + m + QLatin1Char('\n');
-    text += QStringLiteral("k,t,u,y\n");
-    for (std::size_t k = 0; k < u.size() && k < y.size(); ++k)
-        text += QString::number(k) + QLatin1Char(',') +
-                QString::number(static_cast<double>(k) * samplePeriod, 'g', 17) + QLatin1Char(',') +
-                QString::number(u[k], 'g', 17) + QLatin1Char(',') + QString::number(y[k], 'g', 17) +
-                QLatin1Char('\n');
-    return writeOutputFile(path, text.toUtf8(), error);
+    return QString::fromStdString(Recorder::sidecarPath(csvPath.toStdString(), ".meta.json"));
+}
+
+bool writeUyCsv(const QString &path, const std::vector<double> &u, const std::vector<double> &y,
+                double samplePeriod, const QJsonObject &metadata, QString *error)
+{
+    std::string text = csvLine({"k", "t", "u", "y"}) + '\n';
+    for (std::size_t k = 0; k < u.size() && k < y.size(); ++k) {
+        text += std::to_string(k);
+        text += ',';
+        appendNumber(text, static_cast<double>(k) * samplePeriod);
+        text += ',';
+        appendNumber(text, u[k]);
+        text += ',';
+        appendNumber(text, y[k]);
+        text += '\n';
+    }
+    QJsonObject meta = metadata;
+    meta.insert(QStringLiteral("units"), QJsonObject{{QStringLiteral("k"), QString()},
+                                                     {QStringLiteral("t"), QStringLiteral("s")},
+                                                     {QStringLiteral("u"), QStringLiteral("A")},
+                                                     {QStringLiteral("y"), QStringLiteral("m")}});
+    return writeOutputFile(uyMetadataPath(path),
+                           QJsonDocument(meta).toJson(QJsonDocument::Indented), error) &&
+           writeOutputFile(path, QByteArray::fromStdString(text), error);
 }
 
 bool replacePresetTheta0(QString &text, const std::vector<double> &theta, QString *error)

@@ -1,6 +1,6 @@
 #pragma once
-// The `identify` command's pieces (paper Section VI-C; docs/plant-models.md, "Initial estimate by identification"):
-// the plant a preset describes as an identification rig, the JSON report of an
+// The `identify` command's pieces (paper Section VI-C; docs/plant-models.md, "Initial estimate by
+// identification"): the plant a preset describes as an identification rig, the JSON report of an
 // identification, the CSV of a generated excitation, and the rewrite of theta0 in a preset
 // file that keeps every other byte of it.
 //
@@ -39,10 +39,14 @@ QJsonObject identificationJson(const IdentificationResult &result, IdentifyMetho
 /// The excitation's settings as JSON (for the report of a generated run).
 QJsonObject excitationJson(const SmaExcitation &excitation);
 
-/// Writes u and y (k, t, u, y columns, '#' metadata first) so that `identify FILE` reads them
-/// back bit for bit. False with a message when the file cannot be written.
+/// Writes u and y (k, t, u, y columns, the column names on line 1, shortest round-trip
+/// numbers) so that `identify FILE` and every CSV reader read them back bit for bit; the
+/// metadata (with the units) goes to the sidecar NAME.meta.json, as a run's does. False with
+/// a message when a file cannot be written.
 bool writeUyCsv(const QString &path, const std::vector<double> &u, const std::vector<double> &y,
-                double samplePeriod, const QStringList &metadata, QString *error);
+                double samplePeriod, const QJsonObject &metadata, QString *error);
+/// The sidecar of writeUyCsv() (and of a run record): NAME.meta.json.
+QString uyMetadataPath(const QString &csvPath);
 
 /// Replaces the value of the (single) "theta0" key in a preset's JSON text by theta (6
 /// significant digits), in the layout the old array had (one value a line, or inline), and

@@ -5,6 +5,8 @@
 #include "app/plot_common.h"
 #include "app/run_config.h"
 #include "app/tune_eval.h"
+#include "core/csv_format.h"
+#include "core/csv_reader.h"
 #include "core/sma_plant.h"
 
 #include <QDir>
@@ -817,7 +819,10 @@ QString evaluationsHeader(const TuneSettings &s)
           << n + QStringLiteral(" rmse_median_m") << n + QStringLiteral(" tv_u_median_per_s");
     h << QStringLiteral("accuracy") << QStringLiteral("smoothness") << QStringLiteral("feasible")
       << QStringLiteral("note");
-    return h.join(QLatin1Char(','));
+    std::vector<std::string> fields;
+    for (const QString &x : h)
+        fields.push_back(x.toStdString());
+    return QString::fromStdString(csvLine(fields));
 }
 
 QString evaluationsLine(const TuneSettings &s, const TuneRow &r)
@@ -831,7 +836,10 @@ QString evaluationsLine(const TuneSettings &s, const TuneRow &r)
         f << g17(sc.rmse) << g17(sc.tvPerS) << g17(sc.rmseMedian) << g17(sc.tvMedian);
     f << g17(r.accuracy) << g17(r.smoothness)
       << (r.feasible ? QStringLiteral("1") : QStringLiteral("0")) << r.note;
-    return f.join(QLatin1Char(','));
+    std::vector<std::string> fields;
+    for (const QString &x : f)
+        fields.push_back(x.toStdString());
+    return QString::fromStdString(csvLine(fields)); // the one CSV quoting (core/csv_format.h)
 }
 
 std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text,
@@ -852,7 +860,9 @@ std::vector<TuneRow> readEvaluations(const TuneSettings &s, const QString &text,
                                                         "evaluations")};
             continue;
         }
-        const QStringList f = line.split(QLatin1Char(','));
+        QStringList f; // the one CSV reader's split (quotes; core/csv_reader.h)
+        for (const std::string &field : splitCsvLine(line.toStdString()))
+            f << QString::fromStdString(field);
         if (f.size() != n)
             throw ConfigError{what + QStringLiteral(": line %1: %2 fields, expected %3")
                                          .arg(li + 1)

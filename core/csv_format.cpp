@@ -362,4 +362,30 @@ char *CsvRowWriter::write(char *out, const Sample &s)
     return p;
 }
 
+std::string csvField(const std::string &text)
+{
+    const bool blanks =
+        !text.empty() && (text.front() == ' ' || text.back() == ' ' || text.front() == '\t');
+    if (text.find_first_of(",\"\n\r") == std::string::npos && !blanks)
+        return text;
+    std::string q = "\"";
+    for (char c : text) {
+        if (c == '"')
+            q += '"';
+        q += (c == '\n' || c == '\r') ? ' ' : c;
+    }
+    return q + "\"";
+}
+
+std::string csvLine(const std::vector<std::string> &fields)
+{
+    std::string line;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+        if (i)
+            line += ',';
+        line += csvField(fields[i]);
+    }
+    return line;
+}
+
 } // namespace riasmc

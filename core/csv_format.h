@@ -73,6 +73,13 @@ private:
 std::string flagsText(std::uint32_t flags);
 /// Inverse of flagsText (unknown names ignored).
 std::uint32_t parseFlags(const std::string &text);
+/// One text field as every CSV the tool writes it (the run, its event log, tune's
+/// evaluations, identify's u, y): in double quotes when it holds ',', '"', a line break or
+/// leading/trailing blanks, a quote doubled and a line break written as a space; otherwise
+/// as it is. splitCsvLine() (core/csv_reader.h) reads it back.
+std::string csvField(const std::string &text);
+/// Fields joined with ',', each through csvField().
+std::string csvLine(const std::vector<std::string> &fields);
 /// Appends the shortest round-trip form of v.
 void appendNumber(std::string &out, double v);
 

@@ -79,19 +79,6 @@ int createExclusive(const std::string &path, std::string *error)
     return fd;
 }
 
-std::string csvQuote(const std::string &text)
-{
-    if (text.find_first_of(",\"\n") == std::string::npos)
-        return text;
-    std::string q = "\"";
-    for (char c : text) {
-        if (c == '"')
-            q += '"';
-        q += c == '\n' ? ' ' : c;
-    }
-    return q + "\"";
-}
-
 const char *kindName(EngineEvent::Kind kind)
 {
     switch (kind) {
@@ -306,12 +293,12 @@ std::string Recorder::eventLines(const EngineEvent &ev) const
         ev.kind == EngineEvent::Kind::ParamsRefused) {
         const auto changes = diffParams(ev);
         for (const auto &c : changes)
-            lines += prefix + c[0] + "," + csvQuote(c[1]) + "," + csvQuote(c[2]) + "," +
-                     csvQuote(ev.text) + "\n";
+            lines += prefix + c[0] + "," + csvField(c[1]) + "," + csvField(c[2]) + "," +
+                     csvField(ev.text) + "\n";
         if (changes.empty())
-            lines += prefix + ",,," + csvQuote(ev.text[0] ? ev.text : "no change") + "\n";
+            lines += prefix + ",,," + csvField(ev.text[0] ? ev.text : "no change") + "\n";
     } else {
-        lines += prefix + ",,," + csvQuote(ev.text) + "\n";
+        lines += prefix + ",,," + csvField(ev.text) + "\n";
     }
     return lines;
 }

@@ -269,7 +269,24 @@ private slots:
         const double gain = fit.value("static_gain").toDouble();
         QVERIFY2(gain > 0.01 && gain < 0.1, qPrintable(QString::number(gain)));
 
-        // The CSV: the PRBS current around the bias, and the same theta when identified back.
+        // The CSV: the column names on line 1 (pandas' default read failed on five '#' lines),
+        // the metadata and units in NAME.meta.json, as a run's.
+        QFile file(csv);
+        QVERIFY(file.open(QIODevice::ReadOnly));
+        QCOMPARE(file.readLine(), QByteArray("k,t,u,y\n"));
+        file.close();
+        const Result pandas = test::runProgram(
+            "/usr/bin/python3",
+            {"-c", "import pandas, sys; d = pandas.read_csv(sys.argv[1]); print(len(d), list(d))",
+             csv});
+        QVERIFY2(pandas.code == 0, qPrintable(pandas.err));
+        QCOMPARE(pandas.out.trimmed(), QStringLiteral("6000 ['k', 't', 'u', 'y']"));
+        QFile sidecar(m_dir.filePath("prbs.meta.json"));
+        QVERIFY(sidecar.open(QIODevice::ReadOnly));
+        const QJsonObject meta = QJsonDocument::fromJson(sidecar.readAll()).object();
+        QCOMPARE(meta.value("units").toObject().value("u").toString(), QStringLiteral("A"));
+        QCOMPARE(meta.value("preset").toString(), QStringLiteral("sma-setpoint-500g"));
+        // The PRBS current around the bias, and the same theta when identified back.
         const test::CsvTable t = test::readCsvFile(csv);
         QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
         QCOMPARE(t.rows.size(), 6000);

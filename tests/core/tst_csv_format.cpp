@@ -2,6 +2,7 @@
 // double (exactly std::to_chars's text), whatever path it takes (the integral short path,
 // the copy of a column's unchanged value), and the columns in csvColumnNames() order.
 #include "core/csv_format.h"
+#include "core/csv_reader.h"
 
 #include <QtTest>
 #include <charconv>
@@ -228,6 +229,19 @@ private slots:
         const std::string row = written(w, s);
         QVERIFY(row.size() <= w.maxRowLength());
         QCOMPARE(QString::fromStdString(row), QString::fromStdString(referenceRow(s, l)));
+    }
+
+    void oneQuotingRuleReadsBack()
+    {
+        // The one CSV writer's quoting (csvField, csvLine) and the one reader's split.
+        const std::vector<std::string> fields{
+            "plain",    "a, b",  "say \"hi\"", "", "sma-x: a set-point not settled, 2 %",
+            " padded ", "1e-300"};
+        const std::string line = csvLine(fields);
+        QCOMPARE(line, std::string("plain,\"a, b\",\"say \"\"hi\"\"\",,\"sma-x: a set-point not "
+                                   "settled, 2 %\",\" padded \",1e-300"));
+        QCOMPARE(splitCsvLine(line), fields);
+        QCOMPARE(csvField("two\nlines"), std::string("\"two lines\""));
     }
 };
 
