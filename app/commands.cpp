@@ -317,9 +317,9 @@ int commandRun(const QStringList &args)
         summary << "stream: " << result.streamSent << " samples sent to " << a.stream << ", "
                 << result.streamDropped << " dropped\n";
     if (!a.csv.isEmpty() && status != kExitFault)
-        summary << "csv: " << record << "\n";
+        summary << "csv: " << printableName(record) << "\n";
     if (!a.plot.isEmpty() && result.cycles > 0)
-        summary << "plot: " << a.plot << "\n";
+        summary << "plot: " << printableName(a.plot) << "\n";
     summary.flush();
     out().flush();
     err().flush();

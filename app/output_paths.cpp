@@ -3,13 +3,16 @@
 #include "app/commands.h"
 #include "app/config_error.h"
 #include "app/engine/recorder.h"
+#include "app/file_names.h"
 
 #include <QDir>
 #include <QFileInfo>
 #include <QSaveFile>
 #include <QTextStream>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -24,7 +27,7 @@ QString identity(const QString &path)
     struct stat st
     {
     };
-    if (::stat(QFile::encodeName(path).constData(), &st) == 0)
+    if (::stat(argumentBytes(path).constData(), &st) == 0)
         return QStringLiteral("inode %1 %2")
             .arg(static_cast<qulonglong>(st.st_dev))
             .arg(static_cast<qulonglong>(st.st_ino));
@@ -36,7 +39,7 @@ QString identity(const QString &path)
 QString folderProblem(const QString &path)
 {
     const QString folder = QFileInfo(path).absolutePath();
-    if (::access(QFile::encodeName(folder).constData(), W_OK | X_OK) != 0)
+    if (::access(argumentBytes(folder).constData(), W_OK | X_OK) != 0)
         return path + QStringLiteral(": cannot write in the folder ") + folder +
                QStringLiteral(": ") + QString::fromLocal8Bit(std::strerror(errno));
     return {};
@@ -46,9 +49,11 @@ QString folderProblem(const QString &path)
 
 OutputFile recordOutput(const QString &option, const QString &csvPath)
 {
-    const QString events = QString::fromStdString(Recorder::eventsPathFor(csvPath.toStdString()));
+    const std::string bytes = argumentBytes(csvPath).toStdString();
+    const QString events =
+        argumentString(QByteArray::fromStdString(Recorder::eventsPathFor(bytes)));
     const QString meta =
-        QString::fromStdString(Recorder::sidecarPath(csvPath.toStdString(), ".meta.json"));
+        argumentString(QByteArray::fromStdString(Recorder::sidecarPath(bytes, ".meta.json")));
     return {option,
             csvPath,
             false,
@@ -79,7 +84,7 @@ QString outputFilesProblem(const QList<OutputFile> &files)
         for (const QString &p : paths) {
             if (p.endsWith(QLatin1String(".part")) && p != f.path)
                 continue; // a leftover .part is the recorder's to report (kept, never touched)
-            const std::string problem = outputFileProblem(p.toStdString());
+            const std::string problem = outputFileProblem(argumentBytes(p).toStdString());
             if (!problem.empty())
                 return f.option + QStringLiteral(": ") +
                        elided(QString::fromStdString(problem), 400);
@@ -125,24 +130,58 @@ bool writeOutputFile(const QString &path, const QByteArray &data, QString *error
     }
     // Checked again here: every writer goes through this function, whether or not its
     // command checked its outputs before it ran.
-    if (const std::string problem = outputFileProblem(path.toStdString()); !problem.empty()) {
+    const QByteArray name = argumentBytes(path); // the user's bytes (app/file_names.h)
+    if (const std::string problem = outputFileProblem(name.toStdString()); !problem.empty()) {
         if (error)
-            *error = QString::fromStdString(problem);
+            *error = argumentString(QByteArray::fromStdString(problem));
         return false;
     }
-    QSaveFile f(path);
-    // flush() before commit(): Qt 6.4's commit() does not see an error of the flush it does
-    // when closing (a full disk), and would rename an empty file into place.
-    if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size() || !f.flush()) {
+    // A temporary file beside it, renamed over it once complete: a failed write (a full
+    // disk) leaves the old file as it was. The mode is the old file's, else 0666 & ~umask.
+    QByteArray temp = name + ".XXXXXX";
+    const int fd = ::mkstemp(temp.data());
+    const auto failed = [&](const QString &why) {
         if (error)
-            *error = path + QStringLiteral(": ") + f.errorString();
-        f.cancelWriting();
+            *error = printableName(path) + QStringLiteral(": ") + why;
         return false;
+    };
+    if (fd < 0)
+        return failed(QString::fromLocal8Bit(std::strerror(errno)));
+    struct stat old
+    {
+    };
+    mode_t mode = 0;
+    if (::stat(name.constData(), &old) == 0) {
+        mode = old.st_mode & 07777;
+    } else {
+        const mode_t mask = ::umask(0);
+        ::umask(mask);
+        mode = 0666 & ~mask;
     }
-    if (!f.commit()) {
-        if (error)
-            *error = path + QStringLiteral(": ") + f.errorString();
-        return false;
+    ::fchmod(fd, mode);
+    qsizetype done = 0;
+    while (done < data.size()) {
+        const ssize_t n =
+            ::write(fd, data.constData() + done, static_cast<size_t>(data.size() - done));
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            const int e = errno;
+            ::close(fd);
+            ::unlink(temp.constData());
+            return failed(QString::fromLocal8Bit(std::strerror(n < 0 ? e : ENOSPC)));
+        }
+        done += n;
+    }
+    if (::close(fd) != 0) {
+        const int e = errno;
+        ::unlink(temp.constData());
+        return failed(QString::fromLocal8Bit(std::strerror(e)));
+    }
+    if (::rename(temp.constData(), name.constData()) != 0) {
+        const int e = errno;
+        ::unlink(temp.constData());
+        return failed(QString::fromLocal8Bit(std::strerror(e)));
     }
     return true;
 }

@@ -1,5 +1,7 @@
 #include "app/run_session.h"
 
+#include "app/file_names.h"
+
 #include "app/engine/device_io.h"
 #include "app/runner.h"
 
@@ -163,7 +165,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     }
     if (!options.csvPath.isEmpty()) {
         RecorderConfig rc;
-        rc.path = options.csvPath.toStdString();
+        rc.path = argumentBytes(options.csvPath).toStdString(); // bytes as given
         const QJsonObject meta =
             runMetadata(config, options.startUtc, &s->m_info, &s->m_layout, s->m_samplePeriod);
         rc.metadataJson = QJsonDocument(meta).toJson(QJsonDocument::Indented).toStdString();

@@ -9,6 +9,7 @@
 #include "app/engine/engine.h"
 #include "app/engine/recorder.h"
 #include "app/engine/udp_stream.h"
+#include "app/file_names.h"
 #include "app/run_config.h"
 #include "core/metrics.h"
 #include "core/riasmc_controller.h"
@@ -88,7 +89,8 @@ public:
     /// After finish(): the record's file (NAME, or NAME.part when it could not be completed).
     QString recordPath() const
     {
-        return m_recorder ? QString::fromStdString(m_recorder->keptPath()) : QString();
+        return m_recorder ? argumentString(QByteArray::fromStdString(m_recorder->keptPath()))
+                          : QString(); // its bytes kept (app/file_names.h)
     }
     std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
     /// The live stream (SessionOptions::streamUrl), else null.

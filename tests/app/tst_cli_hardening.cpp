@@ -38,6 +38,7 @@ Result shell(const QString &script, const QString &dir)
     p.setWorkingDirectory(dir);
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.insert(QStringLiteral("T"), kTuner);
+    env.insert(QStringLiteral("RIASMC_SOURCE"), QStringLiteral(RIASMC_SOURCE_DIR));
     p.setProcessEnvironment(env);
     p.start(QStringLiteral("bash"), {QStringLiteral("-c"), script});
     Result r;
@@ -305,6 +306,26 @@ private slots:
                  qPrintable(r.err));
         if (!haveDe)
             QSKIP("de_DE.UTF-8 is not generated here (./quickstart generates it)");
+    }
+
+    // Item 4: names that are not UTF-8 go to the file system byte for byte.
+    void namesAreBytes()
+    {
+        const QString dir = path("bytes");
+        QVERIFY(QDir().mkpath(dir));
+        // The name a U+FFFD rewrite would give: it must stay as it is.
+        writeFile(dir + QString::fromUtf8("/r\xef\xbf\xbd.csv"), "keep\n");
+        const Result r =
+            shell(QStringLiteral("cp \"$RIASMC_SOURCE/resources/presets/paper-section5.json\" "
+                                 "$'p\\xff.json' && "
+                                 "$T run --preset $'p\\xff.json' --set scenario.steps=20 --csv "
+                                 "$'r\\xff.csv' --metrics $'m\\xfe.json' && "
+                                 "test -s $'r\\xff.csv' && test -s $'r\\xff.meta.json' && "
+                                 "test -s $'m\\xfe.json' && ls"),
+                  dir);
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QCOMPARE(QFile(dir + QString::fromUtf8("/r\xef\xbf\xbd.csv")).size(), 5);
+        QVERIFY2(r.out.contains("r\\xff.csv"), qPrintable(r.out)); // said with its byte
     }
 
     // Item 16: a signal from the first instant of a run ends it as a run (exit 4).
