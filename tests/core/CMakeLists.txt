@@ -9,3 +9,8 @@ add_executable(bench_core bench_core.cpp)
 target_link_libraries(bench_core PRIVATE riasmc_core riasmc_warnings)
 add_test(NAME bench_core COMMAND bench_core)
 set_tests_properties(bench_core PROPERTIES LABELS bench TIMEOUT 300)
+# The parameter tables (core/param_table.h) drive validation, JSON, diffs, the engine and the
+# editor's form: it follows a row through every consumer, the GUI's editor among them.
+if(RIASMC_BUILD_GUI)
+  riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS core TIMEOUT 60)
+endif()

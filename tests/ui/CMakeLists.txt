@@ -32,5 +32,3 @@ add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
 riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
 add_dependencies(tst_plant_form riasmc_device_sim)
 
-# The parameter tables drive validation, JSON, diffs, the engine and the editor.
-riasmc_add_qtest(tst_param_table SOURCES tst_param_table.cpp LIBS riasmc_ui LABELS ui TIMEOUT 60)
