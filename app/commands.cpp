@@ -258,7 +258,10 @@ int commandRun(const QStringList &args)
         err() << "riasmc-tuner: " << cutMessage(w) << "\n";
         status = status ? status : kExitFault;
     }
-    const QJsonObject metrics = metricsJson(result.metrics, &config, options.startUtc);
+    QJsonObject metrics = metricsJson(result.metrics, &config, options.startUtc);
+    if (const dev::DeviceStats &d = result.deviceStats;
+        d.framesSent + d.framesReceived + d.staleCycles > 0)
+        metrics.insert(QStringLiteral("device"), deviceStatsJson(d));
     if (!a.metrics.isEmpty()) {
         const QByteArray json = QJsonDocument(metrics).toJson(QJsonDocument::Indented);
         if (!writeOutputFile(a.metrics, json, &error)) {
@@ -270,8 +273,8 @@ int commandRun(const QStringList &args)
         PlotInfo info;
         info.title = config.presetName + QStringLiteral(" — ") + config.controllerType;
         info.timeUnit = result.timeUnit;
-        info.outputUnit = result.outputUnit;
-        info.inputUnit = result.inputUnit;
+        info.yUnit = result.yUnit;
+        info.uUnit = result.uUnit;
         info.uMin = std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : -1e300;
         info.uMax = std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : 1e300;
         if (!renderRunPlot(result.plot, info, a.plot, &error)) {
@@ -304,11 +307,17 @@ int commandRun(const QStringList &args)
                 << formatValue(l.maxUs) << " us, overruns " << l.overruns << "; "
                 << result.realtimeStatus << "\n";
         const dev::DeviceStats &d = result.deviceStats;
-        if (d.framesSent + d.framesReceived + d.staleCycles > 0)
+        if (d.framesSent + d.framesReceived + d.staleCycles > 0) {
             summary << "device " << config.deviceType << ": frames sent " << d.framesSent
                     << ", received " << d.framesReceived << ", lost " << d.lostFrames << ", late "
                     << d.lateFrames << ", errors " << d.errorFrames << ", stale cycles "
-                    << d.staleCycles << "\n";
+                    << d.staleCycles << ", skipped samples " << d.skippedSamples;
+            if (d.clockRatio > 0.0)
+                summary << "; device clock " << QString::number(d.clockRatio, 'f', 6)
+                        << " x the host's ("
+                        << QString::asprintf("%+.0f", (d.clockRatio - 1.0) * 1e6) << " ppm)";
+            summary << "\n";
+        }
         if (result.droppedSamples)
             summary << "telemetry: " << result.droppedSamples
                     << " samples dropped by a slow consumer\n";
@@ -362,11 +371,10 @@ int describeDevice(const dev::PluginRegistry &registry, const QString &name)
     static const char *const kTypes[] = {"bool", "int", "real", "text", "choice"};
     out() << QString::fromStdString(info.displayName) << " (device.type=" << name << ", version "
           << QString::fromStdString(info.version) << ")\n"
-          << "  input  " << QString::fromStdString(info.inputName) << " ["
-          << QString::fromStdString(info.inputUnit) << "], output "
-          << QString::fromStdString(info.outputName) << " ["
-          << QString::fromStdString(info.outputUnit) << "], safe output " << info.safeOutput
-          << "\n";
+          << "  input  " << QString::fromStdString(info.yName) << " ["
+          << QString::fromStdString(info.yUnit) << "], output "
+          << QString::fromStdString(info.uName) << " [" << QString::fromStdString(info.uUnit)
+          << "], safe output " << info.safeOutput << "\n";
     if (info.simulatesPlant)
         out() << "  simulates the preset's plant (the plant section, plant.KEY; docs/presets.md)\n";
     out() << "settings (--set device.KEY=VALUE):" << (info.settings.empty() ? " none" : "") << "\n";

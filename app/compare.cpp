@@ -30,9 +30,9 @@ struct OutputScale
 
 OutputScale outputScale(const RunResult &r)
 {
-    if (r.outputUnit == QLatin1String("m"))
+    if (r.yUnit == QLatin1String("m"))
         return {1e3, QStringLiteral("mm")};
-    return {1.0, r.outputUnit};
+    return {1.0, r.yUnit};
 }
 
 QString cell(double v, int digits = 4)
@@ -157,16 +157,16 @@ Comparison runComparison(const QString &preset, const QStringList &controllers,
 QString comparisonTable(const std::vector<Comparison> &comparisons)
 {
     OutputScale scale;
-    QString timeUnit = QStringLiteral("s"), inputUnit;
+    QString timeUnit = QStringLiteral("s"), uUnit;
     for (const Comparison &c : comparisons)
         if (!c.runs.empty()) {
             scale = outputScale(c.runs.front().result);
             timeUnit = c.runs.front().result.timeUnit;
-            inputUnit = c.runs.front().result.inputUnit;
+            uUnit = c.runs.front().result.uUnit;
             break;
         }
     const QString yu = scale.unit.isEmpty() ? QString() : QStringLiteral(" [") + scale.unit + ']';
-    const QString uu = inputUnit.isEmpty() ? QString() : QStringLiteral(" [") + inputUnit + ']';
+    const QString uu = uUnit.isEmpty() ? QString() : QStringLiteral(" [") + uUnit + ']';
     const QString iaeUnit = QStringLiteral(" [") + (scale.unit.isEmpty() ? QString() : scale.unit) +
                             QStringLiteral("·") + timeUnit + ']';
     QString t;
@@ -244,7 +244,7 @@ bool renderComparisonPlot(const Comparison &comparison, const QString &path, QSt
                                  &envelopes[i]});
         PlotPanel input{
             QStringLiteral("Applied input u: ") + r.controller,
-            QStringLiteral("u [") + r.result.inputUnit + ']',
+            QStringLiteral("u [") + r.result.uUnit + ']',
             {{r.controller, color, [](const Sample &s) { return s.u; }, false, &envelopes[i]}},
             {},
             1.0};

@@ -22,19 +22,17 @@ bool renderRunPlot(const std::vector<Sample> &samples, const PlotInfo &info, con
         return false;
     }
     // An output in metres is shown in millimetres (and σ, e, ζ and b with it), as the GUI does.
-    const bool metres = info.outputUnit == QLatin1String("m");
+    const bool metres = info.yUnit == QLatin1String("m");
     const double k = metres ? 1000.0 : 1.0;
-    const QString outUnit = metres ? QStringLiteral("mm") : info.outputUnit;
+    const QString outUnit = metres ? QStringLiteral("mm") : info.yUnit;
     const QString yu =
         outUnit.isEmpty() ? QString() : QStringLiteral(" [") + outUnit + QLatin1Char(']');
-    const QString uu = info.inputUnit.isEmpty()
-                           ? QString()
-                           : QStringLiteral(" [") + info.inputUnit + QLatin1Char(']');
+    const QString uu =
+        info.uUnit.isEmpty() ? QString() : QStringLiteral(" [") + info.uUnit + QLatin1Char(']');
     QString bu;
-    if (!outUnit.isEmpty() || !info.inputUnit.isEmpty())
+    if (!outUnit.isEmpty() || !info.uUnit.isEmpty())
         bu = QStringLiteral(" [") + (outUnit.isEmpty() ? QStringLiteral("1") : outUnit) +
-             (info.inputUnit.isEmpty() ? QString() : QLatin1Char('/') + info.inputUnit) +
-             QLatin1Char(']');
+             (info.uUnit.isEmpty() ? QString() : QLatin1Char('/') + info.uUnit) + QLatin1Char(']');
     const std::vector<QColor> &palette = plotPalette();
     const QColor &blue = palette[0], &orange = palette[1], &green = palette[2], &red = palette[3],
                  &grey = palette[7];

@@ -17,8 +17,8 @@ struct PlotInfo
 {
     QString title;
     QString timeUnit = QStringLiteral("s");
-    QString outputUnit; ///< of y
-    QString inputUnit;  ///< of u
+    QString yUnit; ///< of y
+    QString uUnit; ///< of u
     double uMin = -1e300, uMax = 1e300;
     int width = 1400;
     int height = 1800;

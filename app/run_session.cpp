@@ -113,8 +113,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     ec.samplePeriod = s->m_samplePeriod;
     ec.cycles = s->m_cycles;
     ec.pacing = options.pacing;
-    ec.outputMin = s->m_info.outputRange.min;
-    ec.outputMax = s->m_info.outputRange.max;
+    ec.outputMin = s->m_info.uRange.min;
+    ec.outputMax = s->m_info.uRange.max;
     ec.slewRate = config.slewRate;
     ec.watchdogCycles = config.watchdogCycles;
     ec.ringCapacity = options.ringCapacity;

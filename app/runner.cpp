@@ -151,15 +151,15 @@ QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
     o.insert(QStringLiteral("time_unit"), timeUnit);
     QString yUnit, uUnit;
     if (device) {
-        yUnit = QString::fromStdString(device->inputUnit);
-        uUnit = QString::fromStdString(device->outputUnit);
+        yUnit = QString::fromStdString(device->yUnit);
+        uUnit = QString::fromStdString(device->uUnit);
         QJsonObject d;
         d.insert(QStringLiteral("type"), QString::fromStdString(device->name));
         d.insert(QStringLiteral("version"), QString::fromStdString(device->version));
         d.insert(QStringLiteral("name"), QString::fromStdString(device->displayName));
-        d.insert(QStringLiteral("input"), QString::fromStdString(device->inputName));
+        d.insert(QStringLiteral("input"), QString::fromStdString(device->yName));
         d.insert(QStringLiteral("input_unit"), yUnit);
-        d.insert(QStringLiteral("output"), QString::fromStdString(device->outputName));
+        d.insert(QStringLiteral("output"), QString::fromStdString(device->uName));
         d.insert(QStringLiteral("output_unit"), uUnit);
         d.insert(QStringLiteral("safe_output"), device->safeOutput);
         o.insert(QStringLiteral("device"), d);
@@ -242,8 +242,8 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     const dev::DeviceInfo &info = run.session()->deviceInfo();
     result.samplePeriod = run.session()->samplePeriod();
     result.layout = run.session()->layout();
-    result.outputUnit = QString::fromStdString(info.inputUnit);
-    result.inputUnit = QString::fromStdString(info.outputUnit);
+    result.yUnit = QString::fromStdString(info.yUnit);
+    result.uUnit = QString::fromStdString(info.uUnit);
     result.timeUnit = timeUnitFor(config, result.samplePeriod);
     if (!run.start()) {
         result.status = RunResult::Status::Fault;
@@ -281,6 +281,21 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
         result.message = QString::fromStdString(result.outcome.message);
     }
     return result;
+}
+
+QJsonObject deviceStatsJson(const dev::DeviceStats &d)
+{
+    QJsonObject o;
+    o.insert(QStringLiteral("frames_sent"), static_cast<double>(d.framesSent));
+    o.insert(QStringLiteral("frames_received"), static_cast<double>(d.framesReceived));
+    o.insert(QStringLiteral("lost_frames"), static_cast<double>(d.lostFrames));
+    o.insert(QStringLiteral("late_frames"), static_cast<double>(d.lateFrames));
+    o.insert(QStringLiteral("error_frames"), static_cast<double>(d.errorFrames));
+    o.insert(QStringLiteral("stale_cycles"), static_cast<double>(d.staleCycles));
+    o.insert(QStringLiteral("skipped_samples"), static_cast<double>(d.skippedSamples));
+    if (d.clockRatio > 0.0)
+        o.insert(QStringLiteral("clock_ratio"), d.clockRatio);
+    return o;
 }
 
 QJsonObject metricsJson(const Metrics &m, const RunConfig *config, const QDateTime &startUtc)

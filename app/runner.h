@@ -64,7 +64,7 @@ struct RunResult
     LoopOutcome outcome;
     CsvLayout layout;
     double samplePeriod = 1.0;
-    QString outputUnit, inputUnit, timeUnit;
+    QString yUnit, uUnit, timeUnit;
     LatencySummary latency;
     QString realtimeStatus;
     std::uint64_t droppedSamples = 0;
@@ -105,5 +105,8 @@ QStringList csvMetadata(const QJsonObject &metadata);
 /// joins on columns).
 QJsonObject metricsJson(const Metrics &metrics, const RunConfig *config = nullptr,
                         const QDateTime &startUtc = QDateTime());
+/// A device's counters for the metrics file ("device": frames, stale cycles, skipped
+/// samples, the measured clock ratio when the device has a clock).
+QJsonObject deviceStatsJson(const dev::DeviceStats &stats);
 
 } // namespace riasmc::app

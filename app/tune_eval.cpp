@@ -86,7 +86,7 @@ Evaluation evaluateScenario(const RunConfig &config)
         return ev;
     }
     DeviceIo io(device);
-    OutputLimits limits(info.outputRange.min, info.outputRange.max, info.safeOutput);
+    OutputLimits limits(info.uRange.min, info.uRange.max, info.safeOutput);
     MetricsSink sink(ts, config.metricsFromS);
     ControlLoop loop(*controller, io, reference, sink, &limits);
     LoopOptions lo;

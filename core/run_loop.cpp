@@ -133,6 +133,10 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         periodD > 0.0 ? static_cast<long long>(std::llround(std::min(periodD, kMaxPeriodNs))) : 0;
     timespec start{};
     clock_gettime(CLOCK_MONOTONIC, &start);
+    // Clocked by the device: a cycle per measurement; `due` is when the next one is expected
+    // (the last one's arrival + Ts), and a cycle without one goes on at due + Ts/2 (stale).
+    const bool clocked = options.pacing.mode == Pacing::Mode::RealTime && m_io.clocksLoop();
+    timespec due = addNs(start, periodNs / 2);
 
     for (long k = 0; options.steps <= 0 || k < options.steps; ++k) {
         if (stopRequested()) {
@@ -141,8 +145,36 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         }
         Sample sample;
         // Paced only: a deadline costs a 64-bit division per cycle.
-        const timespec deadline = paced ? deadlineOf(start, periodNs, k) : timespec{};
-        if (paced) {
+        timespec deadline = paced && !clocked ? deadlineOf(start, periodNs, k) : timespec{};
+        if (clocked) {
+            const timespec timeout = addNs(due, periodNs / 2);
+            std::int64_t arrivalNs = 0;
+            bool arrived = false, stopped = false;
+            for (;;) {
+                timespec now{};
+                clock_gettime(CLOCK_MONOTONIC, &now);
+                const timespec slice = addNs(now, kStopPollNs);
+                const timespec until = earlier(slice, timeout) ? slice : timeout;
+                if (m_io.waitInput(until, arrivalNs)) {
+                    arrived = true;
+                    break;
+                }
+                if (!earlier(until, timeout))
+                    break;
+                if (stopRequested()) {
+                    stopped = true;
+                    break;
+                }
+            }
+            if (stopped) {
+                outcome.end = LoopOutcome::End::Stopped;
+                break;
+            }
+            // The wake-up latency is measured from the measurement's arrival (or from the
+            // timeout when none came).
+            deadline = arrived ? addNs(timespec{}, arrivalNs) : timeout;
+            due = addNs(arrived ? deadline : due, periodNs);
+        } else if (paced) {
             // Up to the deadline in slices of kStopPollNs, so that a stop is seen in time.
             bool stopped = false;
             for (;;) {

@@ -4,7 +4,9 @@
 // engine and hardware runs all use this loop; only the pacing differs.
 //
 // Cycle k (nominal time t = k Ts):
-//   wait for the deadline t0 + k Ts / factor (not in Fast mode)
+//   wait for the deadline t0 + k Ts / factor (not in Fast mode), or, in real time with an
+//   I/O that clocks the loop (LoopIo::clocksLoop: a device streaming on its own clock), for
+//   the device's next measurement (at most 1.5 Ts after the previous one was due)
 //   y(k)   <- io.read(t)
 //   u(k)   <- controller.step(y(k), y*(k+1))
 //   hooks.checkOutput(u, sample)           (non-finite controller state: fault, safe output)
@@ -22,6 +24,8 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <ctime>
 #include <optional>
 #include <string>
 
@@ -63,6 +67,15 @@ public:
     /// Real-time: apply u for the cycle. Stale: not applied, the device holds its safe
     /// output (the loop then records the safe output as applied).
     virtual Status write(double t, double u) = 0;
+    /// Whether the loop, paced in real time, runs one cycle per measurement of the I/O
+    /// (waitInput) instead of on its own deadlines: a device that samples on its own clock.
+    virtual bool clocksLoop() const { return false; }
+    /// Real-time, for clocksLoop(): blocks until a measurement not yet read is there (true,
+    /// arrivalNs = when it reached the host, CLOCK_MONOTONIC) or until `until` (false).
+    virtual bool waitInput(const timespec & /*until*/, std::int64_t & /*arrivalNs*/)
+    {
+        return false;
+    }
     /// The output that is safe to hold (e.g. 0 A).
     virtual double safeOutput() const = 0;
     /// Drive the safe output after a fault or at the end (may block briefly).

@@ -16,14 +16,17 @@ DeviceStats DeviceCounters::snapshot() const
     s.lateFrames = value(lateFrames);
     s.errorFrames = value(errorFrames);
     s.staleCycles = value(staleCycles);
+    s.skippedSamples = value(skippedSamples);
+    s.clockRatio = clockRatio.load(std::memory_order_relaxed);
     return s;
 }
 
 void DeviceCounters::reset()
 {
-    for (std::atomic<std::uint64_t> *c :
-         {&framesSent, &framesReceived, &lostFrames, &lateFrames, &errorFrames, &staleCycles})
+    for (std::atomic<std::uint64_t> *c : {&framesSent, &framesReceived, &lostFrames, &lateFrames,
+                                          &errorFrames, &staleCycles, &skippedSamples})
         c->store(0, std::memory_order_relaxed);
+    clockRatio.store(0.0, std::memory_order_relaxed);
 }
 
 const char *toString(DeviceState state)

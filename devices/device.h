@@ -52,15 +52,15 @@ struct Range
 /// Self-description of a backend.
 struct DeviceInfo
 {
-    std::string name;            ///< backend name used as device.type ("sim", "serial", ...)
-    std::string displayName;     ///< for the GUI
-    std::string version;         ///< backend version
-    std::string inputName = "y"; ///< the measurement the controller reads
-    std::string inputUnit;
-    Range inputRange;
-    std::string outputName = "u"; ///< the actuation the controller drives
-    std::string outputUnit;
-    Range outputRange;
+    std::string name;        ///< backend name used as device.type ("sim", "serial", ...)
+    std::string displayName; ///< for the GUI
+    std::string version;     ///< backend version
+    std::string yName = "y"; ///< the measurement the controller reads
+    std::string yUnit;
+    Range yRange;
+    std::string uName = "u"; ///< the actuation the controller drives
+    std::string uUnit;
+    Range uRange;
     double safeOutput = 0.0;
     std::vector<double> samplePeriods; ///< supported periods in seconds; empty: any
     /// The period the configured device runs at (its rate setting), 0 when it has none:
@@ -68,6 +68,10 @@ struct DeviceInfo
     double samplePeriod = 0.0;
     std::vector<SettingSpec> settings;
     std::vector<std::string> extraColumns; ///< names of Measurement::extra, for the CSV
+    /// The device samples on its own clock and streams its measurements: a paced control loop
+    /// runs one cycle per measurement (Device::waitMeasurement), not on the host's deadlines,
+    /// since no two clocks agree (a board's ceramic resonator is +-0.5 % off).
+    bool clocksLoop = false;
     /// The backend simulates a plant: it takes the plant typed, configure(settings, plant)
     /// (the preset's plant section read into core's PlantConfig), not as a setting.
     bool simulatesPlant = false;
@@ -122,6 +126,12 @@ struct DeviceStats
     std::uint64_t lateFrames = 0;  ///< replies that came after their cycle
     std::uint64_t errorFrames = 0; ///< corrupt / rejected frames
     std::uint64_t staleCycles = 0; ///< read() returned Stale
+    /// Measurements that arrived but were never read (the reader fell behind): a loop clocked
+    /// by the device (DeviceInfo::clocksLoop) should have none.
+    std::uint64_t skippedSamples = 0;
+    /// The device's clock rate over the host's (1.005: the device's clock runs 0.5 % fast),
+    /// measured from its timestamps; 0 while unknown or for a device without a clock.
+    double clockRatio = 0.0;
 };
 
 /// DeviceStats as a backend counts them: any thread adds, any thread reads (relaxed atomics,
@@ -134,6 +144,8 @@ struct DeviceCounters
     std::atomic<std::uint64_t> lateFrames{0};
     std::atomic<std::uint64_t> errorFrames{0};
     std::atomic<std::uint64_t> staleCycles{0};
+    std::atomic<std::uint64_t> skippedSamples{0};
+    std::atomic<double> clockRatio{0.0};
 
     /// Adds n to one of the counters.
     static void add(std::atomic<std::uint64_t> &counter, std::uint64_t n = 1)
@@ -171,6 +183,14 @@ public:
     IoStatus read(double t, Measurement &out);
     /// Real-time: send u for the cycle at time t. Refused unless Active.
     IoStatus write(double t, double u);
+    /// Real-time, for a device whose info() says clocksLoop: blocks until a measurement that
+    /// read() has not returned yet is there, or until untilNs (CLOCK_MONOTONIC, ns) passed.
+    /// True if there is one, with *arrivalNs the time it reached the host. Other devices
+    /// return false at once.
+    bool waitMeasurement(std::int64_t untilNs, std::int64_t *arrivalNs)
+    {
+        return doWaitMeasurement(untilNs, arrivalNs);
+    }
 
     DeviceState state() const { return m_state.load(std::memory_order_acquire); }
     /// Message of the last failure (non-real-time; any thread: published under a lock held
@@ -209,6 +229,10 @@ protected:
     virtual void doCleanup() = 0;
     virtual IoStatus doRead(double t, Measurement &out) = 0;
     virtual IoStatus doWrite(double t, double u) = 0;
+    virtual bool doWaitMeasurement(std::int64_t /*untilNs*/, std::int64_t * /*arrivalNs*/)
+    {
+        return false;
+    }
     /// Called when read/write report Error: drive the safe output if the link allows.
     virtual void doSafeOutput() {}
     /// Records a failure message (sanitised, cut at kMaxErrorText). Any thread; does not

@@ -176,12 +176,12 @@ void Dashboard::buildPlots()
 void Dashboard::configure(const PlotSetup &setup)
 {
     m_setup = setup;
-    if (setup.outputUnit == QLatin1String("m")) {
+    if (setup.yUnit == QLatin1String("m")) {
         m_scale = 1000.0;
         m_displayUnit = QStringLiteral("mm");
     } else {
         m_scale = 1.0;
-        m_displayUnit = setup.outputUnit;
+        m_displayUnit = setup.yUnit;
     }
     const std::size_t cap = capacityFor(setup.samplePeriod);
     if (cap != m_store.capacity())
@@ -192,7 +192,7 @@ void Dashboard::configure(const PlotSetup &setup)
     m_markers.clear();
 
     const QString out = unitSuffix(m_displayUnit);
-    const QString in = unitSuffix(setup.inputUnit);
+    const QString in = unitSuffix(setup.uUnit);
     const QString time = tr("time t") + unitSuffix(setup.timeUnit);
     for (PlotView *p : m_plots)
         p->setTimeLabel(time);
@@ -202,18 +202,18 @@ void Dashboard::configure(const PlotSetup &setup)
                    : name + QLatin1Char(' ') + QLatin1String(symbol);
     };
     const bool limited = setup.uMin > -1e299 || setup.uMax < 1e299;
-    m_yPlot->setTitle(tr("Output %1 and reference y*").arg(named(setup.outputName, "y")));
+    m_yPlot->setTitle(tr("Output %1 and reference y*").arg(named(setup.yName, "y")));
     m_yPlot->setValueLabel(tr("y, y*") + out);
-    m_uPlot->setTitle(limited ? tr("Input %1 with its limits").arg(named(setup.inputName, "u"))
-                              : tr("Input %1").arg(named(setup.inputName, "u")));
+    m_uPlot->setTitle(limited ? tr("Input %1 with its limits").arg(named(setup.uName, "u"))
+                              : tr("Input %1").arg(named(setup.uName, "u")));
     m_uPlot->setValueLabel(tr("u") + in);
     m_uPlot->setLimits(setup.uMin > -1e299 ? setup.uMin : kNaN,
                        setup.uMax < 1e299 ? setup.uMax : kNaN);
     m_thetaPlot->setValueLabel(tr("â") + unitSuffix(QString()));
     QString bUnit;
-    if (!m_displayUnit.isEmpty() || !setup.inputUnit.isEmpty())
+    if (!m_displayUnit.isEmpty() || !setup.uUnit.isEmpty())
         bUnit = (m_displayUnit.isEmpty() ? QStringLiteral("1") : m_displayUnit) + QLatin1Char('/') +
-                (setup.inputUnit.isEmpty() ? QStringLiteral("1") : setup.inputUnit);
+                (setup.uUnit.isEmpty() ? QStringLiteral("1") : setup.uUnit);
     m_thetaPlot->setRightLabel(tr("b̂") + unitSuffix(bUnit));
     m_sigmaPlot->setValueLabel(tr("σ̂, |e|") + out);
     m_zetaPlot->setValueLabel(tr("ζ̂, e") + out);
@@ -590,8 +590,7 @@ QString Dashboard::readoutText(const SeriesStore *store, std::size_t i, const QS
                    QStringLiteral("<b>t</b> = %1 %2")
                        .arg(store ? number(store->time(i)) : widest, m_setup.timeUnit);
     const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
-    const QString iu =
-        m_setup.inputUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.inputUnit;
+    const QString iu = m_setup.uUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.uUnit;
     text += QStringLiteral(" | <b>y*</b> %1%2 | <b>y</b> %3%2 | <b>u</b> %4%5 | <b>e</b> %6%2 | "
                            "<b>σ̂</b> %7%2 | <b>ζ̂</b> %8%2")
                 .arg(v(C::YRef, m_scale), ou, v(C::Y, m_scale), v(C::U), iu, v(C::E, m_scale),

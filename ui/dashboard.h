@@ -32,10 +32,10 @@ namespace riasmc::ui {
 struct PlotSetup
 {
     QString timeUnit = QStringLiteral("s");
-    QString outputName = QStringLiteral("y"); ///< e.g. "displacement"
-    QString outputUnit;                       ///< of y as recorded (e.g. "m")
-    QString inputName = QStringLiteral("u");  ///< e.g. "current"
-    QString inputUnit;                        ///< e.g. "A"
+    QString yName = QStringLiteral("y"); ///< e.g. "displacement"
+    QString yUnit;                       ///< of y as recorded (e.g. "m")
+    QString uName = QStringLiteral("u"); ///< e.g. "current"
+    QString uUnit;                       ///< e.g. "A"
     double uMin = -1e300, uMax = 1e300;
     int nb = 2, na = 2;
     double samplePeriod = 0.005;

@@ -1,5 +1,5 @@
 #pragma once
-// The GUI entry points of riasmc-tuner (app/main.cpp dispatches here):
+// The GUI entry points of riasmc-tuner (app/main/main.cpp dispatches here):
 //
 //   riasmc-tuner [--gui] [--preset NAME|FILE.json]   the main window
 //   riasmc-tuner --gui-available                     exit 0 if the GUI can start here

@@ -15,15 +15,13 @@ PlotSetup plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info
     setup.timeUnit = app::timeUnitFor(config, samplePeriod) == QLatin1String("s")
                          ? QStringLiteral("s")
                          : QCoreApplication::translate("riasmc::ui::MainWindow", "samples");
-    setup.outputName = QString::fromStdString(info.inputName);
-    setup.outputUnit = QString::fromStdString(info.inputUnit);
-    setup.inputName = QString::fromStdString(info.outputName);
-    setup.inputUnit = QString::fromStdString(info.outputUnit);
+    setup.yName = QString::fromStdString(info.yName);
+    setup.yUnit = QString::fromStdString(info.yUnit);
+    setup.uName = QString::fromStdString(info.uName);
+    setup.uUnit = QString::fromStdString(info.uUnit);
     const bool riasmc = config.controllerType.startsWith(QLatin1String("riasmc"));
-    setup.uMin =
-        riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.outputRange.min;
-    setup.uMax =
-        riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.outputRange.max;
+    setup.uMin = riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.uRange.min;
+    setup.uMax = riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.uRange.max;
     setup.nb = config.riasmc.nb;
     setup.na = config.riasmc.na;
     setup.samplePeriod = samplePeriod;
@@ -47,10 +45,9 @@ std::optional<PlotSetup> previewPlotSetup(const app::RunConfig &config)
 
 bool sameSetup(const PlotSetup &a, const PlotSetup &b)
 {
-    return a.timeUnit == b.timeUnit && a.outputName == b.outputName &&
-           a.outputUnit == b.outputUnit && a.inputName == b.inputName &&
-           a.inputUnit == b.inputUnit && a.uMin == b.uMin && a.uMax == b.uMax && a.nb == b.nb &&
-           a.na == b.na && a.samplePeriod == b.samplePeriod;
+    return a.timeUnit == b.timeUnit && a.yName == b.yName && a.yUnit == b.yUnit &&
+           a.uName == b.uName && a.uUnit == b.uUnit && a.uMin == b.uMin && a.uMax == b.uMax &&
+           a.nb == b.nb && a.na == b.na && a.samplePeriod == b.samplePeriod;
 }
 
 } // namespace riasmc::ui

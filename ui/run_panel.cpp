@@ -274,18 +274,24 @@ QString liveStatsText(const app::RunStats &st)
 QString endStatsText(const app::RunEnd &end, const app::RunStats &stats)
 {
     const dev::DeviceStats &st = end.deviceStats;
+    const QString clock = st.clockRatio > 0.0
+                              ? RunPanel::tr("; device clock %1 × the host's (%2 ppm)")
+                                    .arg(QString::number(st.clockRatio, 'f', 6))
+                                    .arg(QString::asprintf("%+.0f", (st.clockRatio - 1.0) * 1e6))
+                              : QString();
     return RunPanel::tr("frames sent %1, received %2, lost %3, late %4, corrupt %5; stale "
                         "cycles %6, overruns %7; wake-up latency mean %8 µs, p99 %10 µs, max %9 µs")
-        .arg(st.framesSent)
-        .arg(st.framesReceived)
-        .arg(st.lostFrames)
-        .arg(st.lateFrames)
-        .arg(st.errorFrames)
-        .arg(stats.staleCycles)
-        .arg(end.latency.overruns)
-        .arg(fmt(end.latency.meanUs, 3))
-        .arg(fmt(end.latency.maxUs, 3))
-        .arg(fmt(end.latency.p99Us, 3));
+               .arg(st.framesSent)
+               .arg(st.framesReceived)
+               .arg(st.lostFrames)
+               .arg(st.lateFrames)
+               .arg(st.errorFrames)
+               .arg(stats.staleCycles)
+               .arg(end.latency.overruns)
+               .arg(fmt(end.latency.meanUs, 3))
+               .arg(fmt(end.latency.maxUs, 3))
+               .arg(fmt(end.latency.p99Us, 3)) +
+           clock;
 }
 
 void RunPanel::showModified(const QStringList &diff, const QString &presetName)

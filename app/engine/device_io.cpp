@@ -17,7 +17,7 @@ void declaredRange(const dev::DeviceInfo &info, double &lo, double &hi)
 {
     lo = -std::numeric_limits<double>::infinity();
     hi = std::numeric_limits<double>::infinity();
-    const dev::Range r = info.inputRange;
+    const dev::Range r = info.yRange;
     if (std::isfinite(r.min) && std::isfinite(r.max) && r.min < r.max) {
         lo = r.min;
         hi = r.max;
@@ -30,7 +30,15 @@ DeviceIo::DeviceIo(dev::Device &device) : m_device(device)
 {
     const dev::DeviceInfo info = device.info();
     m_safe = info.safeOutput;
+    m_clocksLoop = info.clocksLoop;
     declaredRange(info, m_min, m_max);
+}
+
+bool DeviceIo::waitInput(const timespec &until, std::int64_t &arrivalNs)
+{
+    const std::int64_t untilNs =
+        static_cast<std::int64_t>(until.tv_sec) * 1000000000 + until.tv_nsec;
+    return m_device.waitMeasurement(untilNs, &arrivalNs);
 }
 
 // The event log keeps what a device says whole: its error after the engine's "device read

@@ -1,7 +1,7 @@
 #pragma once
 // A device (devices/device.h) as the control loop's I/O endpoint, and the one guard every
 // backend's measurements pass before they reach the controller: a measurement that is not
-// finite, or lies outside the input range the device declared (DeviceInfo::inputRange), is
+// finite, or lies outside the input range the device declared (DeviceInfo::yRange), is
 // rejected. The loop then sees the last valid measurement with status Stale (so a run of
 // rejected samples trips the engine's watchdog like a silent device) and the sample carries
 // kFlagRejectedInput; rejectedCount() counts them. A rejected first measurement (nothing
@@ -27,6 +27,9 @@ public:
     double safeOutput() const override { return m_safe; }
     void goSafe() override;
     std::string errorText() const override;
+    /// A device that streams on its own clock (DeviceInfo::clocksLoop) clocks the loop.
+    bool clocksLoop() const override { return m_clocksLoop; }
+    bool waitInput(const timespec &until, std::int64_t &arrivalNs) override;
     dev::Device &device() { return m_device; }
 
     bool takeNotice(char *text, std::size_t capacity) override;
@@ -44,6 +47,7 @@ public:
 private:
     dev::Device &m_device;
     double m_safe;
+    bool m_clocksLoop = false;
     double m_min, m_max;
     bool m_haveGood = false;
     double m_lastGood = 0.0;

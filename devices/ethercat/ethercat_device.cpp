@@ -101,8 +101,8 @@ dev::DeviceInfo EthercatDevice::describe()
     i.name = "ethercat";
     i.displayName = "EtherCAT (EK1100 + EL4102 + EL3102)";
     i.version = "0.1.0";
-    i.inputUnit = "m";
-    i.outputUnit = "A";
+    i.yUnit = "m";
+    i.uUnit = "A";
     i.extraColumns = {"ec_wkc", "ec_al_status", "ec_slave_faults", "ec_lost_frames"};
     i.settings = {
         dev::makeSetting(
@@ -167,16 +167,16 @@ dev::DeviceInfo EthercatDevice::describe()
                          "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99,
                          true),
     };
-    i.inputRange = {-10.0 * 0.001, 10.0 * 0.001};
-    i.outputRange = {0.0, 0.04 * 10.0};
+    i.yRange = {-10.0 * 0.001, 10.0 * 0.001};
+    i.uRange = {0.0, 0.04 * 10.0};
     return i;
 }
 
 dev::DeviceInfo EthercatDevice::info() const
 {
     dev::DeviceInfo i = describe();
-    i.inputRange = {m_mapping.minDisplacement(), m_mapping.maxDisplacement()};
-    i.outputRange = {0.0, m_mapping.maxCurrent()};
+    i.yRange = {m_mapping.minDisplacement(), m_mapping.maxDisplacement()};
+    i.uRange = {0.0, m_mapping.maxCurrent()};
     i.samplePeriod = m_period;
     return i;
 }

@@ -11,8 +11,8 @@ dev::DeviceInfo SimDevice::describe()
     info.name = "sim";
     info.displayName = "Simulated plant";
     info.version = "1.0";
-    info.inputRange = {-1e300, 1e300};
-    info.outputRange = {-1e300, 1e300};
+    info.yRange = {-1e300, 1e300};
+    info.uRange = {-1e300, 1e300};
     info.simulatesPlant = true;
     return info;
 }
@@ -29,17 +29,17 @@ dev::DeviceInfo SimDevice::info() const
     if (!m_plant)
         return info;
     info.displayName = std::string("Simulated plant: ") + m_plant->typeName();
-    info.inputUnit = m_plant->outputUnit();
-    info.outputUnit = m_plant->inputUnit();
+    info.yUnit = m_plant->outputUnit();
+    info.uUnit = m_plant->inputUnit();
     info.samplePeriods = {m_plant->samplePeriod()};
     // The device's input is the plant's output and its output the plant's input (range and
     // all: the SMA rig's current driver, 0..0.4 A); an unbounded end stays the default's.
-    info.inputName = m_plant->outputName();
-    info.outputName = m_plant->inputName();
+    info.yName = m_plant->outputName();
+    info.uName = m_plant->inputName();
     if (std::isfinite(m_plant->inputMin()))
-        info.outputRange.min = m_plant->inputMin();
+        info.uRange.min = m_plant->inputMin();
     if (std::isfinite(m_plant->inputMax()))
-        info.outputRange.max = m_plant->inputMax();
+        info.uRange.max = m_plant->inputMax();
     for (int i = 0; i < m_plant->extraCount() && i < dev::kMaxDeviceExtra; ++i)
         info.extraColumns.emplace_back(m_plant->extraName(i));
     return info;

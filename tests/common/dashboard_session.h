@@ -77,10 +77,10 @@ public:
     explicit DashboardSession(ui::Dashboard::Window window)
     {
         ui::PlotSetup setup;
-        setup.outputName = QStringLiteral("displacement");
-        setup.outputUnit = QStringLiteral("m");
-        setup.inputName = QStringLiteral("current");
-        setup.inputUnit = QStringLiteral("A");
+        setup.yName = QStringLiteral("displacement");
+        setup.yUnit = QStringLiteral("m");
+        setup.uName = QStringLiteral("current");
+        setup.uUnit = QStringLiteral("A");
         setup.uMin = 0.0;
         setup.uMax = 0.4;
         setup.samplePeriod = 0.001;

@@ -19,9 +19,9 @@ public:
         i.name = "fake";
         i.displayName = "Fake device (tests)";
         i.version = "0.9";
-        i.inputUnit = "m";
-        i.outputUnit = "A";
-        i.outputRange = {0.0, 0.4};
+        i.yUnit = "m";
+        i.uUnit = "A";
+        i.uRange = {0.0, 0.4};
         i.safeOutput = 0.0;
         i.samplePeriods = {0.001};
         i.extraColumns = {"fake_state"};

@@ -119,10 +119,10 @@ private slots:
         sim::SimDevice d;
         QVERIFY(d.configure({}, plant).ok);
         const dev::DeviceInfo info = d.info();
-        QCOMPARE(info.outputRange.min, 0.0);
-        QCOMPARE(info.outputRange.max, 0.25);
+        QCOMPARE(info.uRange.min, 0.0);
+        QCOMPARE(info.uRange.max, 0.25);
         QCOMPARE(info.samplePeriods, std::vector<double>{0.01});
-        QCOMPARE(info.outputUnit, std::string("A"));
+        QCOMPARE(info.uUnit, std::string("A"));
         // The dynamics: step for step those of the plant core's factory builds from it, and
         // not those of the default rig.
         const std::unique_ptr<riasmc::Plant> same = riasmc::makePlant(plant);
@@ -160,16 +160,16 @@ private slots:
         sma.type = riasmc::PlantConfig::Type::Sma;
         QVERIFY(d.configure({}, sma).ok);
         dev::DeviceInfo info = d.info();
-        QCOMPARE(info.outputRange.min, 0.0);
-        QCOMPARE(info.outputRange.max, 0.4);
-        QCOMPARE(info.outputName, std::string("current"));
-        QCOMPARE(info.inputName, std::string("displacement"));
-        QCOMPARE(info.outputUnit, std::string("A"));
+        QCOMPARE(info.uRange.min, 0.0);
+        QCOMPARE(info.uRange.max, 0.4);
+        QCOMPARE(info.uName, std::string("current"));
+        QCOMPARE(info.yName, std::string("displacement"));
+        QCOMPARE(info.uUnit, std::string("A"));
         QVERIFY(d.configure({}, riasmc::PlantConfig{}).ok);
         info = d.info();
-        QCOMPARE(info.outputRange.max, 1e300); // unbounded: the description's
-        QCOMPARE(info.outputName, std::string("u"));
-        QCOMPARE(info.inputName, std::string("y"));
+        QCOMPARE(info.uRange.max, 1e300); // unbounded: the description's
+        QCOMPARE(info.uName, std::string("u"));
+        QCOMPARE(info.yName, std::string("y"));
         riasmc::SmaParams narrow;
         narrow.driverMaxCurrent = 0.25;
         QCOMPARE(riasmc::SmaPlant(narrow).inputMax(), 0.25);

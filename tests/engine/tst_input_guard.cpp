@@ -30,8 +30,8 @@ public:
     {
         dev::DeviceInfo i;
         i.name = "scripted";
-        i.inputRange = {-1.0, 1.0};
-        i.outputRange = {-5.0, 5.0};
+        i.yRange = {-1.0, 1.0};
+        i.uRange = {-5.0, 5.0};
         i.safeOutput = -0.5; // not 0: told apart from a zero output
         return i;
     }

@@ -34,8 +34,8 @@ void TestEthercatPlugin::loadsAndCreatesDevice()
     QVERIFY(factory);
     const DeviceInfo info = factory->describe();
     QCOMPARE(info.name, std::string("ethercat"));
-    QCOMPARE(info.inputUnit, std::string("m"));
-    QCOMPARE(info.outputUnit, std::string("A"));
+    QCOMPARE(info.yUnit, std::string("m"));
+    QCOMPARE(info.uUnit, std::string("A"));
     QCOMPARE(info.safeOutput, 0.0);
     std::unique_ptr<Device> device = factory->create();
     QVERIFY(device);

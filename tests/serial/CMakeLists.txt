@@ -64,13 +64,22 @@ find_path(RIASMC_SIMAVR_INCLUDE_DIR sim_avr.h PATH_SUFFIXES simavr)
 find_library(RIASMC_SIMAVR_LIBRARY simavr)
 if(RIASMC_SIMAVR_INCLUDE_DIR AND RIASMC_SIMAVR_LIBRARY AND RIASMC_AVR_GXX AND RIASMC_AVR_OBJCOPY
    AND RIASMC_AVR_SIZE)
-  riasmc_add_qtest(tst_serial_avr SOURCES tst_serial_avr.cpp avr_board.cpp avr_board.h
-    LIBS riasmc_device_plugin riasmc_serial_sim ${RIASMC_SIMAVR_LIBRARY}
+  riasmc_add_qtest(tst_serial_avr SOURCES tst_serial_avr.cpp avr_board.cpp avr_board.h board_clock_run.h
+    LIBS riasmc_device_plugin riasmc_serial_sim riasmc_engine ${RIASMC_SIMAVR_LIBRARY}
     LABELS "serial;firmware" TIMEOUT 180)
   target_include_directories(tst_serial_avr SYSTEM PRIVATE ${RIASMC_SIMAVR_INCLUDE_DIR})
   target_compile_definitions(tst_serial_avr PRIVATE
     RIASMC_AVR_FIRMWARE_ELF="${CMAKE_CURRENT_BINARY_DIR}/firmware/riasmc_serial_fw.elf")
   add_dependencies(tst_serial_avr riasmc_device_serial)
+  # A minute on a board 0.5 % fast and one 0.5 % slow (prints; label bench).
+  riasmc_add_qtest(bench_serial_clock SOURCES bench_serial_clock.cpp avr_board.cpp avr_board.h
+    board_clock_run.h LIBS riasmc_device_plugin riasmc_serial_sim riasmc_engine
+    ${RIASMC_SIMAVR_LIBRARY} LABELS bench TIMEOUT 300)
+  target_include_directories(bench_serial_clock SYSTEM PRIVATE ${RIASMC_SIMAVR_INCLUDE_DIR})
+  target_compile_definitions(bench_serial_clock PRIVATE
+    RIASMC_AVR_FIRMWARE_ELF="${CMAKE_CURRENT_BINARY_DIR}/firmware/riasmc_serial_fw.elf")
+  add_dependencies(bench_serial_clock riasmc_device_serial)
+  set_tests_properties(bench_serial_clock PROPERTIES FIXTURES_REQUIRED avr_firmware RUN_SERIAL TRUE)
   set_tests_properties(serial_firmware_build PROPERTIES FIXTURES_SETUP avr_firmware)
   set_tests_properties(tst_serial_avr PROPERTIES FIXTURES_REQUIRED avr_firmware RUN_SERIAL TRUE)
   # Under the asan preset: what simavr itself never frees (see simavr.supp).

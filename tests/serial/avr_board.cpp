@@ -315,11 +315,12 @@ void AvrBoard::run()
             }
         }
 
-        double target = now - base;
+        const double ratio = m_options.clockRatio;
+        double target = (now - base) * ratio;
         if (target - s.boardTime() > kMaxCatchUp) {
             // A stall: give up the lag beyond kMaxCatchUp (the board was slower meanwhile).
-            base = now - s.boardTime() - kMaxCatchUp;
-            target = now - base;
+            base = now - (s.boardTime() + kMaxCatchUp) / ratio;
+            target = (now - base) * ratio;
         }
         if (s.boardTime() >= target) {
             const timespec pause{0, 200000};

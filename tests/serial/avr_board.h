@@ -16,7 +16,8 @@
 // to a bootloader that does not recognise them.
 //
 // Time: the board runs on its own clock (CPU cycles / 16 MHz, "board time", restarting at
-// every reset), paced to follow CLOCK_MONOTONIC: it never runs ahead of the wall clock;
+// every reset), paced to follow CLOCK_MONOTONIC times clockRatio (a resonator that is off by
+// that much): it never runs ahead of that;
 // after a stall of the harness thread it catches up at most 50 ms (the rest is lost, as if
 // the board had been slower). The harness thread asks for SCHED_FIFO (priority 50, as the
 // serial simulator does) and runs with the normal policy when that is refused.
@@ -42,6 +43,9 @@ struct AvrBoardOptions
     double bootDelayMs = 0.0; ///< held in reset this long after each open of the port
     double plantGain = 0.02;  ///< m/A (0.4 A -> 8 mm)
     double plantTau = 0.2;    ///< s
+    /// Board seconds per wall second: 1.005 is a board whose 16 MHz resonator runs 0.5 %
+    /// fast (an Uno's ceramic resonator is within +-0.5 %), 0.995 one 0.5 % slow.
+    double clockRatio = 1.0;
 };
 
 class AvrBoard

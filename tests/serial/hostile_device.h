@@ -81,6 +81,11 @@ public:
     std::uint32_t measurementsSent() const { return m_sent.load(); }
     bool armed() const { return m_armed.load(); }
     std::uint32_t outputsReceived() const { return m_outputs.load(); }
+    /// A strict device: SET_OUTPUT values compared with INFO's output range in binary32, as
+    /// the protocol says. Values outside it (it would clamp them; its status says CLAMPED),
+    /// and values exactly at the upper limit.
+    std::uint32_t outputsOutOfRange() const { return m_outOfRange.load(); }
+    std::uint32_t outputsAtMax() const { return m_atMax.load(); }
 
 private:
     static std::int64_t nowUs()
@@ -122,10 +127,20 @@ private:
             m_armed = false;
             return;
         }
-        case kMsgSetOutput:
+        case kMsgSetOutput: {
             m_lastOutputSeq = f.seq;
             ++m_outputs;
+            float v = 0.0f;
+            if (!unpackF32(f.payload, f.length, &v) ||
+                !(v >= info.outputMin && v <= info.outputMax)) {
+                ++m_outOfRange;
+                m_clamped = true;
+            } else {
+                m_clamped = false;
+                m_atMax += v == info.outputMax ? 1 : 0;
+            }
             return;
+        }
         case kMsgArm:
             m_armed = true;
             m_sinceArm = 0;
@@ -166,7 +181,8 @@ private:
                 m.deviceTimeUs = static_cast<std::uint32_t>(nowUs() - t0);
                 m.value = value(m_armed ? m_sinceArm++ : 0);
                 m.lastOutputSeq = m_lastOutputSeq;
-                m.status = m_armed ? kStatusArmed : 0;
+                m.status = static_cast<std::uint8_t>((m_armed ? kStatusArmed : 0) |
+                                                     (m_clamped ? kStatusClamped : 0));
                 std::uint8_t p[kMaxPayload];
                 send(kMsgMeasurement, seq(n), p, packMeasurement(m, p));
                 ++n;
@@ -180,9 +196,10 @@ private:
     std::atomic<bool> m_stop{false};
     std::atomic<bool> m_armed{false};
     bool m_streaming = false;
+    bool m_clamped = false;
     std::uint16_t m_lastOutputSeq = 0;
     std::uint32_t m_sinceArm = 0;
-    std::atomic<std::uint32_t> m_sent{0}, m_outputs{0};
+    std::atomic<std::uint32_t> m_sent{0}, m_outputs{0}, m_outOfRange{0}, m_atMax{0};
 };
 
 } // namespace serialtest

@@ -257,6 +257,41 @@ private slots:
         sendU16(ep, kMsgHello, 6, kProtocolVersion, 0);
         QCOMPARE(ep.rateHz(), uint16_t(200));
     }
+    // Ranges compare in the wire's binary32: the host's 0.4 A arrives as 0.4f
+    // (0.40000000596), which is the limit itself, not beyond it; the next float up is beyond.
+    void outputRangeComparesInBinary32()
+    {
+        FakeHardware hw;
+        DeviceEndpoint ep(testInfo(), hw);
+        sendU16(ep, kMsgHello, 1, kProtocolVersion, 0);
+        send(ep, kMsgArm, 2, nullptr, 0, 0);
+        const double hostValue = 0.4; // what a controller saturates at, in double
+        sendOutput(ep, 3, static_cast<float>(hostValue), 10);
+        QVERIFY(static_cast<double>(static_cast<float>(hostValue)) > hostValue);
+        ep.sample(20);
+        MeasurementMessage m;
+        QVERIFY(unpackMeasurement(hw.replies.back().payload.data(),
+                                  hw.replies.back().payload.size(), &m));
+        QVERIFY2(!(m.status & kStatusClamped), "0.4f is the limit, not out of range");
+        QCOMPARE(m.appliedOutput, 0.4f);
+        sendOutput(ep, 4, std::nextafter(0.4f, 1.0f), 30);
+        ep.sample(40);
+        QVERIFY(unpackMeasurement(hw.replies.back().payload.data(),
+                                  hw.replies.back().payload.size(), &m));
+        QVERIFY(m.status & kStatusClamped);
+        QCOMPARE(m.appliedOutput, 0.4f);
+        sendOutput(ep, 5, 0.0f, 50); // the lower limit is inside too
+        ep.sample(60);
+        QVERIFY(unpackMeasurement(hw.replies.back().payload.data(),
+                                  hw.replies.back().payload.size(), &m));
+        QVERIFY(!(m.status & kStatusClamped));
+        sendOutput(ep, 6, -std::numeric_limits<float>::denorm_min(), 70);
+        ep.sample(80);
+        QVERIFY(unpackMeasurement(hw.replies.back().payload.data(),
+                                  hw.replies.back().payload.size(), &m));
+        QVERIFY(m.status & kStatusClamped);
+        QCOMPARE(m.appliedOutput, 0.0f);
+    }
     void inputOutsideRangeIsClampedAndFlagged()
     {
         FakeHardware hw;

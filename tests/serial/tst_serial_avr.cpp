@@ -5,6 +5,7 @@
 // reconnect (the board resets on every open, as an Arduino Uno does), and a board whose
 // bootloader holds it 1.5 s after the port opens.
 #include "avr_board.h"
+#include "board_clock_run.h"
 #include "devices/device_plugin.h"
 
 #include <QDir>
@@ -88,11 +89,12 @@ class TestSerialAvr : public QObject
     std::unique_ptr<QPluginLoader> m_loader;
     DeviceFactory *m_factory = nullptr;
 
-    std::unique_ptr<AvrBoard> startBoard(double bootDelayMs = 0.0)
+    std::unique_ptr<AvrBoard> startBoard(double bootDelayMs = 0.0, double clockRatio = 1.0)
     {
         AvrBoardOptions o;
         o.firmware = RIASMC_AVR_FIRMWARE_ELF;
         o.bootDelayMs = bootDelayMs;
+        o.clockRatio = clockRatio;
         auto board = std::make_unique<AvrBoard>(o);
         std::string error;
         if (!board->start(&error)) {
@@ -124,11 +126,11 @@ private slots:
         QVERIFY2(r.ok, r.message.c_str());
         const DeviceInfo info = device->info();
         QVERIFY2(info.displayName.find("riasmc-avr328p") == 0, info.displayName.c_str());
-        QCOMPARE(info.inputUnit, std::string("m"));
-        QCOMPARE(info.outputUnit, std::string("A"));
-        QCOMPARE(static_cast<float>(info.inputRange.min), -0.005f);
-        QCOMPARE(static_cast<float>(info.inputRange.max), 0.020f);
-        QCOMPARE(static_cast<float>(info.outputRange.max), 0.4f);
+        QCOMPARE(info.yUnit, std::string("m"));
+        QCOMPARE(info.uUnit, std::string("A"));
+        QCOMPARE(static_cast<float>(info.yRange.min), -0.005f);
+        QCOMPARE(static_cast<float>(info.yRange.max), 0.020f);
+        QCOMPARE(static_cast<float>(info.uRange.max), 0.4f);
         QCOMPARE(info.safeOutput, 0.0);
         // The plant rests at y = 0: the ADC reads it within one count.
         Measurement m;
@@ -335,6 +337,45 @@ private slots:
         QTRY_COMPARE_WITH_TIMEOUT(board->ocr1a(), ocrFor(0.2), 2000);
         QVERIFY(device->deactivate().ok);
         device->cleanup();
+    }
+
+    // The engine's real-time loop on a board whose clock is not the host's: the loop runs
+    // on the board's samples, so it neither reads a sample twice (stale) nor misses one
+    // (skipped), and the link measures the clock ratio. With a fixed host period a board
+    // 0.5 % off slides through the sample instants once every 200 cycles at 200 Hz (3 s:
+    // 118 of 600 cycles stale, 442 of 670 frames counted late).
+    void loopRunsOnTheBoardsClock_data()
+    {
+        QTest::addColumn<double>("ratio");
+        QTest::newRow("board 0.5 % fast") << 1.005;
+        QTest::newRow("board 0.5 % slow") << 0.995;
+    }
+    void loopRunsOnTheBoardsClock()
+    {
+        QFETCH(double, ratio);
+        const serialtest::BoardClockRun run =
+            serialtest::runOnBoardClock(*m_factory, RIASMC_AVR_FIRMWARE_ELF, ratio, 4.0);
+        QVERIFY2(run.error.empty(), run.error.c_str());
+        const DeviceStats &st = run.stats;
+        qInfo("board clock x%.4f: %ld of %ld cycles stale, %llu skipped, %llu lost, %llu of %llu "
+              "frames late; measured clock ratio %.6f; wake-up after arrival p50 %.0f us, p99 %.0f "
+              "us",
+              ratio, run.stale, run.cycles, static_cast<unsigned long long>(st.skippedSamples),
+              static_cast<unsigned long long>(st.lostFrames),
+              static_cast<unsigned long long>(run.lateFrames),
+              static_cast<unsigned long long>(run.framesReceived), st.clockRatio, run.latency.p50Us,
+              run.latency.p99Us);
+        QCOMPARE(run.cycles, 800L);
+        QVERIFY2(run.stale <= 1, qPrintable(QString::number(run.stale)));
+        QCOMPARE(st.skippedSamples, 0u);
+        QCOMPARE(st.lostFrames, 0u);
+        // The link's estimate of the board's clock: within 0.05 % (the harness gives up
+        // board time after a stall of its thread, which makes the board slower).
+        QVERIFY2(std::abs(st.clockRatio - ratio) < 5e-4,
+                 qPrintable(QString::number(st.clockRatio)));
+        // Late frames are measured with the skew removed: a handful at most (a loaded machine
+        // delays some), not one in two.
+        QVERIFY2(run.lateFrames < 20u, qPrintable(QString::number(run.lateFrames)));
     }
 
     void cleanupTestCase()

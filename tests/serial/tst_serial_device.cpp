@@ -167,9 +167,9 @@ private slots:
         QVERIFY2(r.ok, r.message.c_str());
         QCOMPARE(device.state(), DeviceState::Inactive);
         const DeviceInfo info = device.info();
-        QCOMPARE(info.inputRange.min, double(o.info.inputMin));
-        QCOMPARE(info.inputRange.max, double(o.info.inputMax));
-        QCOMPARE(info.outputRange.max, double(o.info.outputMax));
+        QCOMPARE(info.yRange.min, double(o.info.inputMin));
+        QCOMPARE(info.yRange.max, double(o.info.inputMax));
+        QCOMPARE(info.uRange.max, double(o.info.outputMax));
         QCOMPARE(info.safeOutput, double(o.info.safeOutput));
         QCOMPARE(info.samplePeriods.size(), std::size_t(o.info.rateCount));
         QVERIFY(info.displayName.find(o.info.name) != std::string::npos);
@@ -196,10 +196,10 @@ private slots:
         const Result r = device.configure(settingsFor(sim));
         QVERIFY2(r.ok, r.message.c_str());
         const DeviceInfo info = device.info();
-        QCOMPARE(info.outputRange.min, 0.0);
-        QCOMPARE(info.outputRange.max, 0.25);
-        QCOMPARE(info.outputUnit, std::string("A"));
-        QCOMPARE(info.inputUnit, std::string("m"));
+        QCOMPARE(info.uRange.min, 0.0);
+        QCOMPARE(info.uRange.max, 0.25);
+        QCOMPARE(info.uUnit, std::string("A"));
+        QCOMPARE(info.yUnit, std::string("m"));
         QVERIFY(waitFresh(device, 500) > 0);
         QTest::qWait(30);
     }

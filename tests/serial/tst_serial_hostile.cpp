@@ -198,6 +198,35 @@ private slots:
         QVERIFY2(lost <= 400, qPrintable(QString::number(lost)));
     }
 
+    // A strict device compares its output range in binary32, as the protocol says: the
+    // controller saturates at 0.4 A, which reaches it as 0.4f (0.40000000596), its limit;
+    // never a value beyond the limit, never a CLAMPED status in the record.
+    void saturatedOutputsReachAStrictDeviceInsideItsRange()
+    {
+        HostileDevice d;
+        smaLike(d);
+        d.value = [](std::uint32_t) { return -0.004f; }; // far below the set-point: u saturates
+        std::string error;
+        QVERIFY2(d.start(&error), error.c_str());
+        const QString csv = m_dir.filePath("strict.csv");
+        const ProcessResult r = runTuner(runArgs(QString::fromStdString(d.slavePath()), csv, 1.5));
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        qInfo("strict device: %u outputs, %u at the limit 0.4f, %u out of range",
+              d.outputsReceived(), d.outputsAtMax(), d.outputsOutOfRange());
+        QVERIFY(d.outputsReceived() > 100);
+        QVERIFY2(d.outputsAtMax() > 50, "the controller saturates at the upper limit");
+        QCOMPARE(d.outputsOutOfRange(), 0u);
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        int saturated = 0;
+        for (int i = 0; i < t.rows.size(); ++i) {
+            const auto status = static_cast<unsigned>(t.number(i, "device_status"));
+            QVERIFY2(!(status & riasmc::serial::kStatusClamped), qPrintable(QString::number(i)));
+            saturated += std::abs(t.number(i, "u") - 0.4) < 1e-6 ? 1 : 0;
+        }
+        QVERIFY2(saturated > 50, qPrintable(QString::number(saturated)));
+    }
+
     void anAckOfTheWrongTypeIsRefused()
     {
         HostileDevice d;

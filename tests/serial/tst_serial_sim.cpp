@@ -84,11 +84,11 @@ private slots:
         const Result r = device.configure({{"port", pty.toStdString()}});
         QVERIFY2(r.ok, r.message.c_str());
         const DeviceInfo info = device.info();
-        QCOMPARE(info.inputUnit, std::string("m"));
-        QCOMPARE(info.outputUnit, std::string("A"));
-        QCOMPARE(info.outputRange.max, double(0.4f));
+        QCOMPARE(info.yUnit, std::string("m"));
+        QCOMPARE(info.uUnit, std::string("A"));
+        QCOMPARE(info.uRange.max, double(0.4f));
         QCOMPARE(info.safeOutput, 0.0);
-        QVERIFY(info.inputRange.min < 0.0 && info.inputRange.max > 0.0);
+        QVERIFY(info.yRange.min < 0.0 && info.yRange.max > 0.0);
         Measurement m;
         IoStatus st = IoStatus::Stale;
         for (int i = 0; i < 100 && st != IoStatus::Ok; ++i) {
@@ -96,7 +96,7 @@ private slots:
             st = device.read(0, m);
         }
         QVERIFY2(st == IoStatus::Ok, device.lastError().c_str());
-        QVERIFY(m.y >= info.inputRange.min && m.y <= info.inputRange.max);
+        QVERIFY(m.y >= info.yRange.min && m.y <= info.yRange.max);
         device.cleanup();
         p.terminate();
         QVERIFY(p.waitForFinished(3000));

@@ -602,7 +602,7 @@ private slots:
     {
         auto w = makeWindow();
         // Axes in the plant's units before any run (mm for the SMA rig's metres).
-        QCOMPARE(w->dashboard()->setup().outputUnit, QStringLiteral("m"));
+        QCOMPARE(w->dashboard()->setup().yUnit, QStringLiteral("m"));
         QCOMPARE(w->dashboard()->displayUnit(), QStringLiteral("mm"));
         // Loading a preset is confirmed.
         auto *preset = child<QComboBox>(w.get(), "preset");

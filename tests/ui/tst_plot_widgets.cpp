@@ -24,8 +24,8 @@ namespace {
 PlotSetup smaSetup()
 {
     PlotSetup setup;
-    setup.outputUnit = QStringLiteral("m");
-    setup.inputUnit = QStringLiteral("A");
+    setup.yUnit = QStringLiteral("m");
+    setup.uUnit = QStringLiteral("A");
     setup.samplePeriod = 0.01;
     setup.uMin = 0;
     setup.uMax = 0.4;

@@ -7,20 +7,6 @@ namespace serial {
 
 namespace {
 
-/// Limits value to [lo, hi]; true if it was outside.
-bool clampInto(float &value, float lo, float hi)
-{
-    if (value < lo) {
-        value = lo;
-        return true;
-    }
-    if (value > hi) {
-        value = hi;
-        return true;
-    }
-    return false;
-}
-
 // A tiny bounded text builder (no printf: it would cost the firmware ~1.5 kB of flash).
 class Text
 {
@@ -108,7 +94,7 @@ void DeviceEndpoint::sample(uint32_t nowUs)
         fault = true;
         value = m_info.inputMin;
     }
-    if (clampInto(value, m_info.inputMin, m_info.inputMax))
+    if (clampToRange(value, m_info.inputMin, m_info.inputMax))
         fault = true;
     MeasurementMessage m;
     m.deviceTimeUs = nowUs;
@@ -179,7 +165,7 @@ void DeviceEndpoint::handleFrame(const Frame &frame, uint32_t nowUs)
         }
         if (m_haveOutputSeq && !seqNewer(frame.seq, m_lastOutputSeq))
             return; // late duplicate or reordered frame: the newer value is already applied
-        m_clamped = clampInto(value, m_info.outputMin, m_info.outputMax);
+        m_clamped = clampToRange(value, m_info.outputMin, m_info.outputMax);
         m_output = value;
         m_lastOutputSeq = frame.seq;
         m_haveOutputSeq = true;

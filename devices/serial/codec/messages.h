@@ -68,6 +68,24 @@ struct ErrorMessage
 // Each pack function writes into `payload` (capacity kMaxPayload) and returns its length.
 size_t packU16(uint16_t value, uint8_t *payload);
 size_t packF32(float value, uint8_t *payload);
+
+/// Ranges compare in the wire's binary32, on both sides (docs/serial-protocol.md, "Values"):
+/// v is inside [lo, hi] when lo <= v <= hi as floats. An f32 limit is exactly representable
+/// in double, so a host that clamps in double to those limits and then rounds to f32 stays
+/// inside; a device that checked 0.4f against the double 0.4 would call the limit itself out
+/// of range (0.4f = 0.40000000596). Limits v to [lo, hi]; true if it was outside.
+inline bool clampToRange(float &v, float lo, float hi)
+{
+    if (v < lo) {
+        v = lo;
+        return true;
+    }
+    if (v > hi) {
+        v = hi;
+        return true;
+    }
+    return false;
+}
 size_t packAck(uint8_t ackedType, uint8_t *payload);
 size_t packInfo(const InfoMessage &info, uint8_t *payload);
 size_t packMeasurement(const MeasurementMessage &m, uint8_t *payload);

@@ -31,7 +31,10 @@ std::string number(double v)
 
 } // namespace
 
-SerialDevice::SerialDevice() : m_link(std::make_unique<SerialLink>()) {}
+SerialDevice::SerialDevice() : m_link(std::make_unique<SerialLink>())
+{
+    m_link->setNoticeSink([this](const char *text) { postNotice(text); });
+}
 
 SerialDevice::~SerialDevice()
 {
@@ -44,8 +47,10 @@ DeviceInfo SerialDevice::describe()
     info.name = "serial";
     info.displayName = "Serial device (RIASMC serial protocol)";
     info.version = "1.0 (protocol " + versionText(kProtocolVersion) + ")";
-    info.inputRange = {0.0, 1.0};
-    info.outputRange = {0.0, 1.0};
+    info.yRange = {0.0, 1.0};
+    info.uRange = {0.0, 1.0};
+    // The board samples on its own clock and streams: the control loop runs on its samples.
+    info.clocksLoop = true;
     // Per row: the device's echo of the applied output and its status, then the link's
     // running counts of lost, late and corrupt frames (atomics: real-time safe to read).
     info.extraColumns = {"device_u", "device_status", "serial_lost", "serial_late",
@@ -90,10 +95,10 @@ DeviceInfo SerialDevice::info() const
         return info;
     const InfoMessage &d = m_deviceInfo;
     info.displayName = m_deviceName + " (serial, " + printableText(m_port) + ")";
-    info.inputUnit = m_inputUnit;
-    info.outputUnit = m_outputUnit;
-    info.inputRange = {d.inputMin, d.inputMax};
-    info.outputRange = {d.outputMin, d.outputMax};
+    info.yUnit = m_yUnit;
+    info.uUnit = m_uUnit;
+    info.yRange = {d.inputMin, d.inputMax};
+    info.uRange = {d.outputMin, d.outputMax};
     info.safeOutput = d.safeOutput;
     info.samplePeriods.clear();
     for (std::uint8_t i = 0; i < d.rateCount; ++i)
@@ -107,6 +112,7 @@ DeviceStats SerialDevice::stats() const
 {
     DeviceStats s = m_link->counters().snapshot();
     s.staleCycles = m_staleShared.load(std::memory_order_relaxed);
+    s.skippedSamples = m_link->skippedSamples();
     return s;
 }
 
@@ -249,9 +255,10 @@ Result SerialDevice::handshake()
         return r;
     m_deviceInfo = info;
     m_deviceName = name;
-    m_inputUnit = printableText(info.inputUnit);
-    m_outputUnit = printableText(info.outputUnit);
+    m_yUnit = printableText(info.inputUnit);
+    m_uUnit = printableText(info.outputUnit);
     m_haveDeviceInfo = true;
+    m_link->setOutputRange(info.outputMin, info.outputMax);
     m_link->setMonitoring(m_watchdogMs, m_rateHz);
     return Result::success();
 }
@@ -306,6 +313,9 @@ Result SerialDevice::doActivate()
     if (Result r = command(kMsgArm, nullptr, 0, "ARM"); !r)
         return r;
     m_link->setExpectArmed(true);
+    // The loop starts with the newest measurement: those that came before the run are not
+    // skipped samples.
+    m_link->restartSamples();
     return Result::success();
 }
 
@@ -352,6 +362,11 @@ IoStatus SerialDevice::doRead(double /*t*/, Measurement &out)
         return IoStatus::Stale;
     }
     return IoStatus::Ok;
+}
+
+bool SerialDevice::doWaitMeasurement(std::int64_t untilNs, std::int64_t *arrivalNs)
+{
+    return m_link->waitSample(untilNs, arrivalNs);
 }
 
 IoStatus SerialDevice::doWrite(double /*t*/, double u)

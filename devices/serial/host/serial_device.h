@@ -22,6 +22,10 @@
 // watchdog), read() and write() return IoStatus::Error and lastError() says what happened;
 // a new configure() (possibly with another port) reconnects without restarting the process.
 //
+// Clock: the device samples on its own clock (info().clocksLoop): a paced control loop waits
+// for each measurement (waitMeasurement) and runs one cycle per sample; read() hands the
+// measurements over in order. stats().clockRatio is the device clock over the host's.
+//
 // Measurement: y = the device's value (INFO input unit); deviceTime = device clock in seconds
 // since the first sample; extra = {device_u: output the device applies, device_status:
 // MEASUREMENT status bits}.
@@ -62,6 +66,7 @@ protected:
     void doCleanup() override;
     IoStatus doRead(double t, Measurement &out) override;
     IoStatus doWrite(double t, double u) override;
+    bool doWaitMeasurement(std::int64_t untilNs, std::int64_t *arrivalNs) override;
     void doSafeOutput() override;
 
 private:
@@ -73,7 +78,7 @@ private:
     std::unique_ptr<SerialLink> m_link;
     serial::InfoMessage m_deviceInfo;
     bool m_haveDeviceInfo = false;
-    std::string m_deviceName, m_inputUnit, m_outputUnit; ///< INFO's texts, sanitised
+    std::string m_deviceName, m_yUnit, m_uUnit; ///< INFO's texts, sanitised
     std::string m_port;
     int m_baud = 115200;
     int m_timeoutMs = 500;

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <pthread.h>
@@ -48,7 +49,8 @@ Result SerialLink::open(const std::string &port, int baud)
     m_safeRequested = false;
     m_watchdogMs = 0;
     m_outputSeq = 0;
-    m_samples.clear();
+    m_samples.clear(true);
+    m_samples.resetSkipped();
     Output discard;
     m_outputs.take(discard);
     clearReplies();
@@ -87,8 +89,8 @@ void SerialLink::setupInThread(const std::string &port, int baud, Result *result
     m_decoder.resetStream();
     m_decoder.resetCounters();
     m_haveMeasurement = false;
-    m_delayWindowCount = 0;
-    m_delayHavePrevious = false;
+    m_skew.reset();
+    m_clockNoticed = false;
     m_lastValidRxUs = nowUs();
     m_sentOutputSeq = 0;
     m_lastTxUs = 0;
@@ -256,6 +258,26 @@ void SerialLink::sendOutput(double value)
     }
 }
 
+bool SerialLink::waitSample(std::int64_t untilNs, std::int64_t *arrivalNs)
+{
+    // A fault ends the wait within a millisecond: read() then reports it.
+    for (;;) {
+        if (fault() != kNoFault)
+            return true;
+        timespec now{};
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        const std::int64_t nowNs = static_cast<std::int64_t>(now.tv_sec) * 1000000000 + now.tv_nsec;
+        const std::int64_t slice = std::min(untilNs, nowNs + 1000000);
+        if (m_samples.wait(slice)) {
+            if (arrivalNs)
+                *arrivalNs = m_samples.nextArrivalNs();
+            return true;
+        }
+        if (slice >= untilNs)
+            return false;
+    }
+}
+
 void SerialLink::requestSafeOutput()
 {
     m_safeRequested.store(true, std::memory_order_release);
@@ -266,6 +288,46 @@ void SerialLink::requestSafeOutput()
 }
 
 // ----------------------------------------------------------------- I/O thread
+
+void ClockSkew::reset()
+{
+    *this = ClockSkew();
+}
+
+double ClockSkew::add(std::int64_t hostUs, std::int64_t deviceUs)
+{
+    const Point p{hostUs, deviceUs};
+    if (m_haveBest && std::abs(delayOf(p) - delayOf(m_best)) > 2e6) {
+        reset(); // the device clock jumped (a reset board): start again
+    }
+    if (!m_haveBest) {
+        m_best = p;
+        m_haveBest = true;
+        m_windowEndUs = deviceUs + kWindowUs;
+    } else if (delayOf(p) < delayOf(m_best)) {
+        m_best = p;
+    }
+    double best = delayOf(m_best);
+    if (m_count > 0)
+        best = std::min(best, delayOf(m_points[(m_head + kPoints - 1) % kPoints]));
+    const double late = delayOf(p) - best;
+    if (deviceUs >= m_windowEndUs) {
+        m_points[m_head] = m_best;
+        m_head = (m_head + 1) % kPoints;
+        m_count = std::min(m_count + 1, kPoints);
+        m_haveBest = false;
+        const Point &oldest = m_points[(m_head + kPoints - m_count) % kPoints];
+        const Point &newest = m_points[(m_head + kPoints - 1) % kPoints];
+        const double dd = static_cast<double>(newest.deviceUs - oldest.deviceUs);
+        const double dh = static_cast<double>(newest.hostUs - oldest.hostUs);
+        if (dd >= 1e6 && dh > 0.0) {
+            m_hostPerDevice = dh / dd;
+            m_ratio = dd / dh;
+            m_span = dd * 1e-6;
+        }
+    }
+    return late;
+}
 
 void SerialLink::raiseFault(Fault kind, const std::string &text)
 {
@@ -314,7 +376,11 @@ void SerialLink::onWake()
     }
     Output out;
     if (m_outputs.take(out)) {
-        const std::size_t len = packF32(static_cast<float>(out.value), payload);
+        // In the wire's binary32, inside the range the device compares against in binary32.
+        float value = static_cast<float>(out.value);
+        clampToRange(value, m_outputMin.load(std::memory_order_relaxed),
+                     m_outputMax.load(std::memory_order_relaxed));
+        const std::size_t len = packF32(value, payload);
         writeFrame(kMsgSetOutput, out.seq, payload, len);
     }
 }
@@ -421,20 +487,22 @@ void SerialLink::handleMeasurement(const Frame &frame)
     m_lastMeasurementSeq = frame.seq;
     m_lastDeviceTimeUs = m.deviceTimeUs;
 
-    // Transport delay relative to the best seen recently (the clock offset cancels out).
-    const std::int64_t delay = arrivalUs - m_deviceTimeUs;
-    if (m_delayWindowCount == 0 || delay < m_delayWindowMin)
-        m_delayWindowMin = delay;
-    const std::int64_t best =
-        m_delayHavePrevious ? std::min(m_delayWindowMin, m_delayPreviousMin) : m_delayWindowMin;
-    if (++m_delayWindowCount >= 1000) {
-        m_delayPreviousMin = m_delayWindowMin;
-        m_delayHavePrevious = true;
-        m_delayWindowCount = 0;
-    }
+    // Transport delay relative to the best seen recently, the clocks' skew removed.
+    const double late = m_skew.add(arrivalUs, m_deviceTimeUs);
     const std::int64_t periodUs = 1000000 / std::max(1, m_rateHz.load(std::memory_order_relaxed));
-    if (delay - best > periodUs)
+    if (late > static_cast<double>(periodUs))
         DeviceCounters::add(m_counters.lateFrames);
+    m_counters.clockRatio.store(m_skew.ratio(), std::memory_order_relaxed);
+    if (!m_clockNoticed && m_skew.span() >= 10.0 && m_noticeSink) {
+        m_clockNoticed = true;
+        char text[200];
+        const double r = m_skew.ratio();
+        std::snprintf(text, sizeof text,
+                      "device clock measured: %.6f x the host's (%+.0f ppm) over %.0f s of its "
+                      "samples; the control loop runs on the device's samples",
+                      r, (r - 1.0) * 1e6, m_skew.span());
+        m_noticeSink(text);
+    }
 
     SerialSample s;
     s.value = m.value;
@@ -443,7 +511,7 @@ void SerialLink::handleMeasurement(const Frame &frame)
     s.status = m.status;
     s.lastOutputSeq = m.lastOutputSeq;
     s.seq = frame.seq;
-    m_samples.publish(s);
+    m_samples.publish(s, arrivalUs * 1000);
 
     checkArmed(m.status, m.lastOutputSeq);
 }

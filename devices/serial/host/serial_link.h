@@ -5,7 +5,8 @@
 //
 //   control thread                     I/O thread (event loop)
 //   sendOutput(u) --LatestValue + eventfd wake--> SET_OUTPUT(seq, u) --> port
-//   takeSample()  <--LatestValue--------------- MEASUREMENT <-- port
+//   takeSample()  <--SampleStream (in order)--- MEASUREMENT <-- port
+//   waitSample()  <--futex wake---------------- (a loop clocked by the device)
 //   fault()       <--atomic (release/acquire)-- hang-up, silence, device watchdog trip
 //
 // Faults (raised once, in the I/O thread, until the next open()):
@@ -17,11 +18,20 @@
 // Lost frames are gaps in the MEASUREMENT sequence numbers that the device clock agrees
 // with: a jump of the sequence number larger than the device time explains (a device that
 // restarted its counter, or garbage that passed the CRC) counts as one corrupt frame and as
-// at most the frames the device clock says passed, never as thousands of lost frames. Late frames
-// are measurements whose transport delay (host arrival time minus device timestamp, relative to the
-// smallest delay seen over the last ~2000 frames) exceeds one sample period, and measurements that
-// arrive after a newer one (those are moved from the lost count to the late count; they are
-// not used).
+// at most the frames the device clock says passed, never as thousands of lost frames.
+//
+// The device's clock is not the host's (a board's ceramic resonator is +-0.5 % off). The link
+// measures their ratio from the fastest frames: per half second of device time it keeps the
+// measurement with the smallest transport delay (host arrival minus device timestamp, skew
+// removed), and the ratio is the slope through those points over the last ~30 s (clockRatio()).
+// A late frame is a measurement whose transport delay, with the skew removed, is more than one
+// sample period above the smallest of the current and the previous half second, or one that
+// arrives after a newer one (those are moved from the lost count to the late count; they are
+// not used). Without the skew correction a board 0.5 % slow makes every frame "late" after
+// a second at 200 Hz.
+//
+// Measurements reach the control thread in order (SampleStream): a loop clocked by the device
+// (waitSample) sees every sample once.
 //
 // Between ARM and the control loop's first output (the engine's start: memory locking and
 // buffers can take longer than the device's watchdog on a loaded machine) the device holds
@@ -36,6 +46,7 @@
 
 #include "devices/device.h"
 #include "devices/latest_value.h"
+#include "devices/sample_stream.h"
 
 #include <atomic>
 #include <chrono>
@@ -66,6 +77,39 @@ struct SerialSample
     std::uint32_t status = 0;
     std::uint16_t lastOutputSeq = 0;
     std::uint16_t seq = 0;
+};
+
+/// The device clock against the host's, from the fastest measurements (I/O thread only).
+class ClockSkew
+{
+public:
+    /// A measurement taken at device time deviceUs (unwrapped) reached the host at hostUs.
+    /// Returns its transport delay above the best recently seen, skew removed (us).
+    double add(std::int64_t hostUs, std::int64_t deviceUs);
+    void reset();
+    /// Device seconds per host second (0 until measured over at least a second).
+    double ratio() const { return m_ratio; }
+    /// Device time the ratio is measured over, s.
+    double span() const { return m_span; }
+
+private:
+    struct Point
+    {
+        std::int64_t hostUs = 0, deviceUs = 0;
+    };
+    double delayOf(const Point &p) const
+    {
+        return static_cast<double>(p.hostUs) - m_hostPerDevice * static_cast<double>(p.deviceUs);
+    }
+    static constexpr int kPoints = 64; ///< half seconds: ~32 s of history
+    static constexpr std::int64_t kWindowUs = 500000;
+    Point m_points[kPoints]; ///< the best point of each completed window (a ring)
+    int m_count = 0, m_head = 0;
+    Point m_best; ///< of the current window
+    bool m_haveBest = false;
+    std::int64_t m_windowEndUs = 0;
+    double m_hostPerDevice = 1.0;
+    double m_ratio = 0.0, m_span = 0.0;
 };
 
 /// An INFO, ACK or ERROR frame for the owner thread.
@@ -110,6 +154,14 @@ public:
     /// Silence and disarm detection on (period = watchdog), with the sample rate for the
     /// late-frame test; off with watchdogMs = 0.
     void setMonitoring(int watchdogMs, int rateHz);
+    /// The device's output range as INFO announced it (binary32): every SET_OUTPUT value is
+    /// rounded to f32 and limited to it in f32, as the device compares (before the first
+    /// output; owner thread).
+    void setOutputRange(float min, float max)
+    {
+        m_outputMin.store(min, std::memory_order_relaxed);
+        m_outputMax.store(max, std::memory_order_relaxed);
+    }
     /// Whether the device is meant to be armed (set after ACK(ARM) arrives, cleared on DISARM).
     /// Setting it starts an ARM epoch: measurements the device took before it was armed may
     /// still arrive after the ACK (a slow link, a delayed stream); they report "not armed"
@@ -130,8 +182,17 @@ public:
 
     // --- control thread, real-time safe (no allocation, no lock; wake = one eventfd write) ---
 
-    /// The newest measurement; true if it is new since the previous call.
+    /// The next measurement not yet taken (in order; a reader more than
+    /// SampleStream::kMaxBacklog behind jumps to the newest); true if there was one.
     bool takeSample(SerialSample &out) { return m_samples.take(out); }
+    /// Blocks until a measurement not yet taken is there (true, *arrivalNs when it reached the
+    /// host) or until untilNs (CLOCK_MONOTONIC) passed, or a fault is raised.
+    bool waitSample(std::int64_t untilNs, std::int64_t *arrivalNs);
+    /// From now on takeSample() starts with the newest measurement, none before it counted
+    /// as skipped (the control thread does not read meanwhile: activate()).
+    void restartSamples() { m_samples.clear(); }
+    /// Measurements that arrived but were passed over by takeSample().
+    std::uint64_t skippedSamples() const { return m_samples.skipped(); }
     /// Publishes the newest output (sequence numbers 1, 2, ...) and wakes the I/O thread.
     void sendOutput(double value);
     /// Asks the I/O thread to send DISARM (the device then applies its own safe output).
@@ -142,6 +203,9 @@ public:
 
     /// The frame counters (any thread); the stale cycles are the device's to count.
     const DeviceCounters &counters() const { return m_counters; }
+    /// Where the link says, once, what it measured of the device's clock (owner sets it before
+    /// open(); called on the I/O thread).
+    void setNoticeSink(std::function<void(const char *)> sink) { m_noticeSink = std::move(sink); }
 
 private:
     struct Output
@@ -180,9 +244,9 @@ private:
     std::uint16_t m_lastMeasurementSeq = 0;
     std::uint32_t m_lastDeviceTimeUs = 0;
     std::int64_t m_deviceTimeUs = 0; // unwrapped
-    std::int64_t m_delayWindowMin = 0, m_delayPreviousMin = 0;
-    int m_delayWindowCount = 0;
-    bool m_delayHavePrevious = false;
+    ClockSkew m_skew;
+    bool m_clockNoticed = false;
+    std::function<void(const char *)> m_noticeSink;
 
     std::atomic<int> m_watchdogMs{0};
     std::atomic<int> m_rateHz{200};
@@ -195,10 +259,11 @@ private:
     std::uint16_t m_sentOutputSeq = 0;              // I/O thread: last SET_OUTPUT sent
     std::int64_t m_lastTxUs = 0;                    // I/O thread: last frame sent
     std::atomic<bool> m_safeRequested{false};
+    std::atomic<float> m_outputMin{-3.4e38f}, m_outputMax{3.4e38f};
 
-    LatestValue<SerialSample> m_samples; // I/O -> control
-    LatestValue<Output> m_outputs;       // control -> I/O
-    std::uint16_t m_outputSeq = 0;       // control thread
+    SampleStream<SerialSample> m_samples; // I/O -> control
+    LatestValue<Output> m_outputs;        // control -> I/O
+    std::uint16_t m_outputSeq = 0;        // control thread
     std::atomic<std::uint16_t> m_commandSeq{0};
 
     std::atomic<int> m_fault{kNoFault};

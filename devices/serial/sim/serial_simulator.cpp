@@ -42,6 +42,21 @@ void describePlant(InfoMessage &info, const riasmc::Plant &plant)
     std::snprintf(info.outputUnit, sizeof info.outputUnit, "%s", plant.inputUnit());
 }
 
+double SerialSimulator::plantInput(float applied) const
+{
+    // The device compares in binary32 (docs/serial-protocol.md): at its announced limit (the
+    // plant's, rounded to f32: 0.4 A is announced as 0.40000000596) the plant gets its own
+    // limit, not a value beyond it.
+    const InfoMessage &info = m_options.info;
+    if (applied >= info.outputMax && std::isfinite(m_plant->inputMax()) &&
+        static_cast<float>(m_plant->inputMax()) == info.outputMax)
+        return m_plant->inputMax();
+    if (applied <= info.outputMin && std::isfinite(m_plant->inputMin()) &&
+        static_cast<float>(m_plant->inputMin()) == info.outputMin)
+        return m_plant->inputMin();
+    return applied;
+}
+
 std::int64_t SerialSimulator::monotonicUs()
 {
     timespec ts{};
@@ -291,7 +306,7 @@ void SerialSimulator::run()
         endpoint.poll(deviceTime);
 
         while (now >= nextPlantUs) {
-            m_plant->advance(endpoint.appliedOutput());
+            m_plant->advance(plantInput(endpoint.appliedOutput()));
             nextPlantUs += plantPeriodUs;
         }
         if (now >= nextSampleUs) {

@@ -125,6 +125,8 @@ private:
     class Hardware;
     void run();
 
+    /// What the plant gets for the applied (f32) output.
+    double plantInput(float applied) const;
     SimulatorOptions m_options;
     std::unique_ptr<riasmc::Plant> m_plant;
     std::unique_ptr<Hardware> m_hardware;
