@@ -134,9 +134,10 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
     timespec start{};
     clock_gettime(CLOCK_MONOTONIC, &start);
     // Clocked by the device: a cycle per measurement; `due` is when the next one is expected
-    // (the last one's arrival + Ts), and a cycle without one goes on at due + Ts/2 (stale).
+    // (the last one's arrival + Ts), and a cycle without one goes on at due + Ts (stale): a
+    // measurement the link holds back for up to a period is waited for, not skipped.
     const bool clocked = options.pacing.mode == Pacing::Mode::RealTime && m_io.clocksLoop();
-    timespec due = addNs(start, periodNs / 2);
+    timespec due = start;
 
     for (long k = 0; options.steps <= 0 || k < options.steps; ++k) {
         if (stopRequested()) {
@@ -147,7 +148,7 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         // Paced only: a deadline costs a 64-bit division per cycle.
         timespec deadline = paced && !clocked ? deadlineOf(start, periodNs, k) : timespec{};
         if (clocked) {
-            const timespec timeout = addNs(due, periodNs / 2);
+            const timespec timeout = addNs(due, periodNs);
             std::int64_t arrivalNs = 0;
             bool arrived = false, stopped = false;
             for (;;) {

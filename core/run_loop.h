@@ -6,7 +6,7 @@
 // Cycle k (nominal time t = k Ts):
 //   wait for the deadline t0 + k Ts / factor (not in Fast mode), or, in real time with an
 //   I/O that clocks the loop (LoopIo::clocksLoop: a device streaming on its own clock), for
-//   the device's next measurement (at most 1.5 Ts after the previous one was due)
+//   the device's next measurement (at most 2 Ts after the previous one arrived)
 //   y(k)   <- io.read(t)
 //   u(k)   <- controller.step(y(k), y*(k+1))
 //   hooks.checkOutput(u, sample)           (non-finite controller state: fault, safe output)

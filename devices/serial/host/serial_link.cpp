@@ -307,8 +307,10 @@ double ClockSkew::add(std::int64_t hostUs, std::int64_t deviceUs)
     } else if (delayOf(p) < delayOf(m_best)) {
         m_best = p;
     }
+    // The previous window's best only once the ratio is known: before, the skew between
+    // them (up to a second at 0.5 % = 5 ms) would count a slow device's frames late.
     double best = delayOf(m_best);
-    if (m_count > 0)
+    if (m_count > 0 && m_span > 0.0)
         best = std::min(best, delayOf(m_points[(m_head + kPoints - 1) % kPoints]));
     const double late = delayOf(p) - best;
     if (deviceUs >= m_windowEndUs) {
