@@ -44,8 +44,9 @@ template <typename T> class SampleStream
 
 public:
     static constexpr std::uint64_t kSlots = 16;
-    /// A reader this far behind jumps to the newest value.
-    static constexpr std::uint64_t kMaxBacklog = 4;
+    /// A reader this far behind (40 ms at 200 Hz: a link that held frames back and
+    /// delivers them at once) takes them in order; further behind, it jumps to the newest.
+    static constexpr std::uint64_t kMaxBacklog = 8;
 
     /// Writer: appends value, which arrived at atNs (CLOCK_MONOTONIC); never blocks (the
     /// oldest slot is overwritten).

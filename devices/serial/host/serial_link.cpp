@@ -318,14 +318,26 @@ double ClockSkew::add(std::int64_t hostUs, std::int64_t deviceUs)
         m_head = (m_head + 1) % kPoints;
         m_count = std::min(m_count + 1, kPoints);
         m_haveBest = false;
-        const Point &oldest = m_points[(m_head + kPoints - m_count) % kPoints];
-        const Point &newest = m_points[(m_head + kPoints - 1) % kPoints];
-        const double dd = static_cast<double>(newest.deviceUs - oldest.deviceUs);
-        const double dh = static_cast<double>(newest.hostUs - oldest.hostUs);
-        if (dd >= 1e6 && dh > 0.0) {
-            m_hostPerDevice = dh / dd;
-            m_ratio = dd / dh;
-            m_span = dd * 1e-6;
+        // The slope through the windows' best points, as the median of the slopes of every
+        // pair at least a second apart (Theil-Sen): a stretch of windows whose frames were all
+        // held back (a stalled link) does not tilt it.
+        int n = 0;
+        for (int a = 0; a < m_count; ++a) {
+            const Point &pa = m_points[(m_head + kPoints - m_count + a) % kPoints];
+            for (int b = a + 1; b < m_count; ++b) {
+                const Point &pb = m_points[(m_head + kPoints - m_count + b) % kPoints];
+                const double dd = static_cast<double>(pb.deviceUs - pa.deviceUs);
+                const double dh = static_cast<double>(pb.hostUs - pa.hostUs);
+                if (dd >= 1e6 && dh > 0.0)
+                    m_slopes[n++] = dh / dd;
+            }
+        }
+        if (n > 0) {
+            std::nth_element(m_slopes, m_slopes + n / 2, m_slopes + n);
+            m_hostPerDevice = m_slopes[n / 2];
+            m_ratio = 1.0 / m_hostPerDevice;
+            const Point &oldest = m_points[(m_head + kPoints - m_count) % kPoints];
+            m_span = static_cast<double>(deviceUs - oldest.deviceUs) * 1e-6;
         }
     }
     return late;

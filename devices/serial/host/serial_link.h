@@ -23,7 +23,8 @@
 // The device's clock is not the host's (a board's ceramic resonator is +-0.5 % off). The link
 // measures their ratio from the fastest frames: per half second of device time it keeps the
 // measurement with the smallest transport delay (host arrival minus device timestamp, skew
-// removed), and the ratio is the slope through those points over the last ~30 s (clockRatio()).
+// removed), and the ratio is the median slope between those points over the last ~30 s
+// (clockRatio(); Theil-Sen: robust to a stretch of held-back frames).
 // A late frame is a measurement whose transport delay, with the skew removed, is more than one
 // sample period above the smallest of the current and the previous half second, or one that
 // arrives after a newer one (those are moved from the lost count to the late count; they are
@@ -110,6 +111,7 @@ private:
     std::int64_t m_windowEndUs = 0;
     double m_hostPerDevice = 1.0;
     double m_ratio = 0.0, m_span = 0.0;
+    double m_slopes[kPoints * (kPoints - 1) / 2] = {}; ///< scratch of the median
 };
 
 /// An INFO, ACK or ERROR frame for the owner thread.
