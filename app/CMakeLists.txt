@@ -48,6 +48,7 @@ if(RIASMC_SANITIZE)
 endif()
 set_target_properties(riasmc_pagmo PROPERTIES PREFIX ""
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+riasmc_hardened(riasmc_pagmo)
 install(TARGETS riasmc_pagmo LIBRARY DESTINATION lib/riasmc-tuner)
 add_dependencies(riasmc_app riasmc_pagmo)
 

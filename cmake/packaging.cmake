@@ -40,20 +40,63 @@ if(RIASMC_HELP2MAN)
       set(_name "a virtual EtherCAT segment coupled to a plant")
     endif()
     set(_page ${CMAKE_BINARY_DIR}/man/${program}.1)
-    add_custom_command(OUTPUT ${_page}
+    # ENVIRONMENT, FILES and EXIT STATUS sections (resources/man/PROGRAM.h2m); "—" as the
+    # roff em dash (groff showed ??? for the UTF-8 character); the installed page gzip'ed
+    # (-n: no time stamp, so the package is reproducible).
+    set(_include ${PROJECT_SOURCE_DIR}/resources/man/${program}.h2m)
+    add_custom_command(OUTPUT ${_page} ${_page}.gz
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
-      COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen
-              ${RIASMC_HELP2MAN} --no-info --no-discard-stderr --section=1
+      COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen LC_ALL=C.UTF-8
+              ${RIASMC_HELP2MAN} --locale=C.UTF-8 --no-info --no-discard-stderr --section=1
+              --include=${_include}
               --name=${_name} --output=${_page} $<TARGET_FILE:${program}>
-      DEPENDS ${program}
+      COMMAND sed -i "s/—/\\\\(em/g" ${_page}
+      COMMAND sh -c "gzip -9n < '${_page}' > '${_page}.gz'"
+      DEPENDS ${program} ${_include}
       COMMENT "man page of ${program} (help2man)" VERBATIM)
     list(APPEND _pages ${_page})
+    list(APPEND _gz ${_page}.gz)
   endforeach()
   add_custom_target(riasmc_man ALL DEPENDS ${_pages})
-  install(FILES ${_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${_gz} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 else()
   message(WARNING "help2man not found: no man pages (Debian: apt install help2man)")
 endif()
+
+# Debian's copyright file (machine-readable format) and changelog (gzip'ed) in the doc folder.
+set(_debdoc ${CMAKE_BINARY_DIR}/debian-doc)
+file(MAKE_DIRECTORY ${_debdoc})
+file(READ ${PROJECT_SOURCE_DIR}/LICENSE _license)
+file(WRITE ${_debdoc}/copyright
+"Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: riasmc-tuner
+Source: https://github.com/riasmc/riasmc-tuner
+
+Files: *
+Copyright: RIASMC Tuner developers
+License: GPL-3
+
+License: GPL-3
+ This program is free software: you can redistribute it and/or modify it under the
+ terms of the GNU General Public License version 3 as published by the Free Software
+ Foundation.
+ .
+ On Debian systems, the complete text of the GNU General Public License version 3 can be
+ found in /usr/share/common-licenses/GPL-3.
+")
+string(TIMESTAMP _date "%a, %d %b %Y %H:%M:%S +0000" UTC)
+file(WRITE ${_debdoc}/changelog.Debian
+"riasmc-tuner (${PROJECT_VERSION}) unstable; urgency=medium
+
+  * Package built from the project's sources (see README.md for the changes).
+
+ -- RIASMC Tuner developers <riasmc-tuner@users.noreply.github.com>  ${_date}
+")
+add_custom_command(OUTPUT ${_debdoc}/changelog.Debian.gz
+  COMMAND sh -c "gzip -9n < changelog.Debian > changelog.Debian.gz"
+  WORKING_DIRECTORY ${_debdoc} DEPENDS ${_debdoc}/changelog.Debian VERBATIM)
+add_custom_target(riasmc_debian_doc ALL DEPENDS ${_debdoc}/changelog.Debian.gz)
+install(FILES ${_debdoc}/copyright ${_debdoc}/changelog.Debian.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(CPACK_PACKAGE_NAME riasmc-tuner)
 set(CPACK_PACKAGE_VENDOR "RIASMC Tuner developers")

@@ -12,6 +12,13 @@ if(RIASMC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# What the installed programs and plugins are linked with (a binary meant to run with file
+# capabilities must be hardened; lintian checks bindnow and relro): full RELRO, symbols bound
+# at load time. Link options only: the libraries under them are not rebuilt.
+function(riasmc_hardened target)
+  target_link_options(${target} PRIVATE -Wl,-z,relro -Wl,-z,now)
+endfunction()
+
 # The folder of the tests' fake device backend (tests/devices), apart from the real plugins.
 set(RIASMC_FAKE_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bin/test-plugins)
 
@@ -45,5 +52,6 @@ function(riasmc_add_simulator name)
   target_link_libraries(${name} PRIVATE ${S_LIBS} riasmc_core riasmc_warnings)
   set_target_properties(${name} PROPERTIES AUTOMOC OFF)
   target_compile_definitions(${name} PRIVATE RIASMC_VERSION="${PROJECT_VERSION}")
+  riasmc_hardened(${name})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()

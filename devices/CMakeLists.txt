@@ -28,6 +28,7 @@ function(riasmc_add_device_plugin name)
   add_library(${name} MODULE ${P_SOURCES})
   target_link_libraries(${name} PRIVATE riasmc_device_plugin riasmc_warnings ${P_LIBS})
   set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${RIASMC_PLUGIN_OUTPUT_DIR} PREFIX "")
+  riasmc_hardened(${name})
   install(TARGETS ${name} LIBRARY DESTINATION lib/riasmc-tuner/plugins)
 endfunction()
 

@@ -36,6 +36,19 @@ deb)
              ./usr/share/applications/riasmc-tuner.desktop; do
         grep -q " $f\(\.gz\)\?\$" "$scratch/contents" || fail "$f is not in the package"
     done
+    for f in ./usr/share/doc/riasmc-tuner/copyright ./usr/share/doc/riasmc-tuner/changelog.Debian.gz \
+             ./usr/share/man/man1/riasmc-tuner.1.gz; do
+        grep -q " $f\$" "$scratch/contents" || fail "$f is not in the package"
+    done
+    # lintian: no error (copyright, changelog, compressed man pages, hardening, ...).
+    if command -v lintian >/dev/null; then
+        lintian --allow-root --no-tag-display-limit "$deb" >"$scratch/lintian.log" 2>&1 || true
+        cat "$scratch/lintian.log"
+        ! grep -q '^E:' "$scratch/lintian.log" || fail "lintian reports errors"
+        ! grep -qE 'hardening-no-(bindnow|relro)' "$scratch/lintian.log" || fail "not linked hardened"
+    else
+        fail "lintian is not installed (./quickstart installs it)"
+    fi
     root="$scratch/root"
     dpkg -x "$deb" "$root"
     unset RIASMC_PLUGIN_PATH # the installed program finds its own plugins
@@ -68,6 +81,18 @@ man)
         grep -q '^\.TH "\?'"${p^^}" "$page" || fail "$page: no .TH header"
     done
     grep -q -- 'stream\\-rate' "$BUILD_DIR/man/riasmc-tuner.1" || fail "riasmc-tuner.1 lacks --stream-rate"
+    for p in riasmc-tuner riasmc-serial-sim riasmc-ethercat-sim; do
+        page="$BUILD_DIR/man/$p.1"
+        for section in ENVIRONMENT FILES "EXIT STATUS"; do
+            grep -q "^\.SH \"\?$section" "$page" || fail "$page has no $section section"
+        done
+        ! grep -q $'\xe2\x80\x94' "$page" || fail "$page has a raw em dash (man shows ???)"
+        [ -s "$page.gz" ] || fail "$page.gz was not made"
+    done
+    if command -v man >/dev/null; then
+        ! MANWIDTH=80 man -l "$BUILD_DIR/man/riasmc-tuner.1" 2>/dev/null | grep -q '???' ||
+            fail "man -l shows ??? in riasmc-tuner.1"
+    fi
     grep -q -- 'garbage' "$BUILD_DIR/man/riasmc-serial-sim.1" || fail "riasmc-serial-sim.1 lacks its options"
     # It renders (man -l reads it as man(1) would).
     if command -v man >/dev/null; then
