@@ -11,6 +11,7 @@ add_library(riasmc_core STATIC
   section5_plant.cpp section5_plant.h
   reference.cpp reference.h
   metrics.cpp metrics.h
+  paired_stats.cpp paired_stats.h
   run_loop.cpp run_loop.h
   csv_format.cpp csv_format.h
   csv_reader.cpp csv_reader.h

@@ -1,8 +1,10 @@
 // Metrics on hand-made signals whose values are known in closed form.
 #include "core/metrics.h"
+#include "core/paired_stats.h"
 #include "core/sample.h"
 
 #include <QtTest>
+#include <cmath>
 
 using namespace riasmc;
 
@@ -23,6 +25,8 @@ class TestMetrics : public QObject
 {
     Q_OBJECT
 private slots:
+    void wilcoxonMatchesScipy();
+    void pairedSummaryOfRatios();
     void peakErrorIsTheLargestDeviation()
     {
         MetricsAccumulator m(1.0);
@@ -114,6 +118,70 @@ private slots:
         QCOMPARE(m.result().samples, 1L);
     }
 };
+
+// Reference values printed by SciPy 1.10.1 (Debian python3-scipy), scipy.stats.wilcoxon with
+// its defaults (zero_method "wilcox", no continuity correction); the script and its output are
+// quoted in docs/tuning-guide.md.
+void TestMetrics::wilcoxonMatchesScipy()
+{
+    auto near = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, b); };
+    // n = 12, no ties: the exact distribution.
+    const double exact = wilcoxonSignedRankP(
+        {0.12, -0.35, 0.8, 1.1, -0.05, 0.42, 0.9, -0.6, 0.33, 0.71, 0.28, -0.15});
+    QVERIFY2(near(exact, 0.10986328125), qPrintable(QString::number(exact, 'g', 17)));
+    // n = 60: the normal approximation.
+    const double approx = wilcoxonSignedRankP(
+        {-0.501931, -1.024359, 0.051638,  0.720445,  1.436047,  0.409706,  -0.252647, -0.48478,
+         1.048746,  1.934783,  0.572769,  -0.933329, -0.658265, 1.900019,  0.502882,  -1.432135,
+         0.216304,  -0.863226, -0.329288, -0.188006, -0.413313, 0.853378,  0.236914,  -0.289431,
+         0.709638,  1.129855,  -1.343023, 0.04327,   -0.680747, 0.126845,  -0.989419, 0.32069,
+         0.262114,  -0.004338, -0.747927, -0.09619,  -0.791329, -1.055209, 0.524786,  -0.80935,
+         1.470296,  1.016588,  -1.697817, 0.572129,  -0.801717, 0.333057,  0.343632,  -1.68843,
+         0.066577,  0.04421,   1.262001,  -0.881447, 1.038042,  -0.798973, -0.031291, -0.540473,
+         1.748731,  0.868213,  2.731733,  0.941916});
+    QVERIFY2(near(approx, 0.60633486798823499), qPrintable(QString::number(approx, 'g', 17)));
+    // Ties: the normal approximation with the tie correction (SciPy method "approx").
+    const double ties = wilcoxonSignedRankP({1, -2, 2, 3, -3, 3, 4, 5, -1, 6, 7, 2});
+    QVERIFY2(near(ties, 0.036972774830670831), qPrintable(QString::number(ties, 'g', 17)));
+    // Zeros are dropped (then the normal approximation, as SciPy switches to it).
+    const double zeros = wilcoxonSignedRankP({0.0, 0.5, -0.2, 0.0, 0.9});
+    QVERIFY2(near(zeros, 0.28504940740261275), qPrintable(QString::number(zeros, 'g', 17)));
+    QCOMPARE(wilcoxonSignedRankP({0.0, 0.0}), 1.0);
+    // numpy.quantile's linear interpolation
+    QCOMPARE(quantileOf({3, 1, 2, 5, 4}, 0.5), 3.0);
+    QVERIFY(near(quantileOf({3, 1, 2, 5, 4}, 0.9), 4.6));
+    QCOMPARE(quantileOf({3, 1, 2, 5, 4}, 1.0), 5.0);
+}
+
+void TestMetrics::pairedSummaryOfRatios()
+{
+    // 40 pairs: the candidate 20 % better on 30, 10 % worse on 10.
+    std::vector<double> cand, ref;
+    for (int i = 0; i < 40; ++i) {
+        ref.push_back(1.0 + 0.01 * i);
+        cand.push_back(ref.back() * (i % 4 == 0 ? 1.1 : 0.8));
+    }
+    const PairedSummary s = pairedSummary(cand, ref);
+    QCOMPARE(s.n, 40);
+    QVERIFY(std::abs(s.median - 0.8) < 1e-12);
+    QVERIFY(std::abs(s.worst - 1.1) < 1e-12);
+    QVERIFY(std::abs(s.p90 - 1.1) < 1e-12);
+    QCOMPARE(s.winRate, 0.75);
+    QVERIFY(s.medianCi.lo <= s.median && s.median <= s.medianCi.hi);
+    QVERIFY(s.pValue < 0.01); // ties (two values of |log ratio|): the normal approximation
+    // The same data, the same interval (a fixed bootstrap seed).
+    const PairedSummary again = pairedSummary(cand, ref);
+    QCOMPARE(again.medianCi.lo, s.medianCi.lo);
+    QCOMPARE(again.medianCi.hi, s.medianCi.hi);
+    // A failed run (NaN) counts as a loss at +inf.
+    cand[0] = std::nan("");
+    const PairedSummary failed = pairedSummary(cand, ref);
+    QVERIFY(std::isinf(failed.worst));
+    QCOMPARE(failed.winRate, 0.75);
+    // Equal controllers: no difference, p = 1.
+    QCOMPARE(pairedSummary(ref, ref).pValue, 1.0);
+    QCOMPARE(pairedSummary(ref, ref).winRate, 0.0);
+}
 
 QTEST_GUILESS_MAIN(TestMetrics)
 #include "tst_metrics.moc"
