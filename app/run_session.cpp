@@ -62,7 +62,10 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
             dev::Device::validateSettings(s->m_device->info(), config.deviceSettings, nullptr);
         !v)
         refuse(QString::fromStdString(v.message));
-    if (const dev::Result r = configureDevice(*s->m_device, config); !r)
+    if (const dev::Result r = configureDevice(*s->m_device, config); !r && r.settingRefused)
+        refuse(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
+               QString::fromStdString(r.message));
+    else if (!r)
         return fault(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
                      QString::fromStdString(r.message));
     s->m_info = s->m_device->info();

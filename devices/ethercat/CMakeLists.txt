@@ -12,6 +12,7 @@ add_library(riasmc_ethercat STATIC
   ec_raw_transport.cpp ec_raw_transport.h
   ec_slave.h
   ec_master.cpp ec_master.h
+  ec_coe.cpp ec_coe.h
   ec_process_mapping.cpp ec_process_mapping.h
   ethercat_device.cpp ethercat_device.h
 )
@@ -23,6 +24,7 @@ set_target_properties(riasmc_ethercat PROPERTIES AUTOMOC OFF)
 add_library(riasmc_ethercat_sim STATIC
   sim/virtual_esc.cpp sim/virtual_esc.h
   sim/sii_image.cpp sim/sii_image.h
+  sim/coe_server.cpp sim/coe_server.h
   sim/virtual_terminal.cpp sim/virtual_terminal.h
   sim/virtual_segment.cpp sim/virtual_segment.h
   sim/segment_server.cpp sim/segment_server.h

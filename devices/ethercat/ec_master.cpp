@@ -135,9 +135,12 @@ int EcMaster::command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
                       std::uint16_t length)
 {
     long timeoutUs = m_frameTimeoutUs;
+    // A read request carries zeros, not what the buffer held (e.g. the previous reply).
+    const bool readOnly = cmd == Cmd::APRD || cmd == Cmd::FPRD || cmd == Cmd::BRD ||
+                          cmd == Cmd::LRD || cmd == Cmd::NOP;
     for (int attempt = 0; attempt < kAcyclicRetries; ++attempt) {
         m_frame.clear();
-        if (!m_frame.add(cmd, ++m_idx, adp, ado, length, data))
+        if (!m_frame.add(cmd, ++m_idx, adp, ado, length, readOnly ? nullptr : data))
             return -1;
         const int n = transact(timeoutUs, nullptr);
         timeoutUs = std::max(timeoutUs, std::min(2 * timeoutUs, kAcyclicMaxTimeoutUs));
@@ -266,6 +269,8 @@ void EcMaster::parseSii(EcSlave &s, const std::vector<std::uint16_t> &w)
     s.mailboxInSize = w[sii::kTxMailboxSize];
     s.mailboxProtocols = w[sii::kMailboxProtocols];
     s.syncManagers.clear();
+    s.fmmuUsage.clear();
+    s.pdosFromCoe = false;
     s.outputBits = s.inputBits = 0;
     s.outputEntries.clear();
     s.inputEntries.clear();
@@ -299,6 +304,10 @@ void EcMaster::parseSii(EcSlave &s, const std::vector<std::uint16_t> &w)
         } else if (type == sii::kCatGeneral && bytes >= 4) {
             orderIndex = byteAt(base, 2); // group, image, order, name string indexes
             nameIndex = byteAt(base, 3);
+        } else if (type == sii::kCatFmmu) {
+            for (std::size_t b = 0; b < bytes; ++b)
+                if (byteAt(base, b) != 0 && byteAt(base, b) != 0xFF)
+                    s.fmmuUsage.push_back(byteAt(base, b));
         } else if (type == sii::kCatSm) {
             for (std::size_t b = 0; b + 8 <= bytes; b += 8) {
                 EcSmConfig sm;
@@ -413,6 +422,11 @@ dev::Result EcMaster::scan()
         if (!readSii(s.station, words, &error))
             return dev::Result::failure("EtherCAT: " + error);
         parseSii(s, words);
+        std::uint8_t f[2] = {};
+        if (command(Cmd::FPRD, s.station, reg::kFeatures, f, 2) == 1)
+            s.features = getU16(f);
+        if (command(Cmd::FPRD, s.station, reg::kDlStatus, f, 2) == 1)
+            s.dlStatus = getU16(f);
         m_slaves.push_back(s);
     }
     return dev::Result::success();
@@ -474,6 +488,26 @@ dev::Result EcMaster::configureMailboxes()
     std::uint8_t eep[1] = {1}; // EEPROM to the PDI, as SOEM does before PREOP
     command(Cmd::BWR, 0, reg::kEepromConfig, eep, 1);
     return requestState(kStatePreOp);
+}
+
+dev::Result EcMaster::readCoeConfiguration()
+{
+    for (EcSlave &s : m_slaves) {
+        if (!s.hasCoe())
+            continue;
+        if (dev::Result r = m_coe.checkIdentity(s); !r)
+            return r;
+        const std::pair<std::uint16_t, std::string *> names[] = {
+            {0x1008, &s.coeName}, {0x1009, &s.coeHardware}, {0x100A, &s.coeSoftware}};
+        for (const auto &[index, text] : names) {
+            std::vector<std::uint8_t> v;
+            if (m_coe.upload(s, index, 0, &v))
+                *text = dev::printableText(std::string(v.begin(), v.end()));
+        }
+        if (dev::Result r = m_coe.readPdoAssignment(s); !r)
+            return r;
+    }
+    return dev::Result::success();
 }
 
 dev::Result EcMaster::mapProcessData()

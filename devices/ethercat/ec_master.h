@@ -27,6 +27,7 @@
 // blocks at most the frame timeout: the device's I/O thread calls it every cycle.
 
 #include "devices/device.h"
+#include "devices/ethercat/ec_coe.h"
 #include "devices/ethercat/ec_frame.h"
 #include "devices/ethercat/ec_slave.h"
 #include "devices/ethercat/ec_transport.h"
@@ -81,6 +82,12 @@ public:
     /// against what was expected.
     dev::Result checkConfiguration(const std::vector<std::uint32_t> &expectedProducts) const;
     dev::Result configureMailboxes();
+    /// In PREOP, for every slave with CoE: 0x1018 against the SII (a mismatch is refused),
+    /// the names 0x1008-0x100A, and the PDO assignment 0x1C12/0x1C13 with the mapping
+    /// objects, which replace the SII's PDO entries. Slaves without CoE keep the SII's.
+    dev::Result readCoeConfiguration();
+    /// The CoE client (SDOs, emergencies) over this master.
+    EcCoe &coe() { return m_coe; }
     dev::Result mapProcessData();
     /// BWR 0x0120 = state, then poll until all slaves are in it or one reports an error.
     /// cyclic: keep exchanging process data while waiting (needed for OP).
@@ -109,8 +116,9 @@ public:
     /// One cyclic frame (see above). Real-time safe: no allocation, bounded wait.
     EcCycleResult exchange();
 
-    /// One acyclic datagram with retries on lost frames; data is sent and replaced by the
-    /// reply. Returns the WKC, or -1 when no reply came. Non-real-time.
+    /// One acyclic datagram with retries on lost frames; data is sent (zeros instead for a
+    /// read command: APRD, FPRD, BRD, LRD) and replaced by the reply. Returns the WKC, or -1 when
+    /// no reply came. Non-real-time.
     int command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data, std::uint16_t length);
 
     std::uint64_t framesSent() const { return m_framesSent; }
@@ -126,6 +134,7 @@ private:
     std::string describeProducts(const std::vector<std::uint32_t> &products) const;
 
     EcTransport &m_transport;
+    EcCoe m_coe{*this};
     std::vector<EcSlave> m_slaves;
     EcFrame m_frame;
     std::array<std::uint8_t, kMaxPayload> m_rxBuffer{};

@@ -77,31 +77,76 @@ std::string hex4(unsigned v)
 
 } // namespace
 
+namespace {
+
+/// The objects Beckhoff documents in the 2-channel EL41x2's RxPDOs, with the channel each
+/// carries: 0x1600/0x1601 (default) -> 0x3001:01/0x3002:01, 0x1602/0x1603 ->
+/// 0x7010:01/0x7020:01, 0x1610 -> 0x6411:01/02.
+struct KnownEntry
+{
+    std::uint16_t index;
+    std::uint8_t subIndex;
+    int channel;
+};
+constexpr KnownEntry kEl41x2Values[] = {{0x3001, 0x01, 1}, {0x3002, 0x01, 2}, {0x7010, 0x01, 1},
+                                        {0x7020, 0x01, 2}, {0x6411, 0x01, 1}, {0x6411, 0x02, 2}};
+constexpr const char *kEl41x2Accepted =
+    "RxPDO 0x1600 {0x3001:01} + 0x1601 {0x3002:01} (the default), 0x1602 {0x7010:01} + "
+    "0x1603 {0x7020:01}, or 0x1610 {0x6411:01, 0x6411:02}, each value a byte-aligned INT16";
+
+/// An EL31x2 entry is one of the channel objects: legacy 0x3101/0x3102 (:01 status, :02
+/// value), standard/compact 0x6000/0x6010 (:01..:10 status bits, :11 value), or a gap.
+bool isEl31x2Entry(const EcPdoEntry &e)
+{
+    if (e.index == 0)
+        return true;
+    if ((e.index == 0x3101 || e.index == 0x3102) && (e.subIndex == 1 || e.subIndex == 2))
+        return true;
+    return (e.index == 0x6000 || e.index == 0x6010) && e.subIndex >= 1 && e.subIndex <= 0x11;
+}
+constexpr const char *kEl31x2Accepted =
+    "TxPDO 0x1A00 {0x3101:01, 0x3101:02} + 0x1A01 {0x3102:01, 0x3102:02} (legacy, the "
+    "default), 0x1A02 {0x6000:01..11} + 0x1A04 {0x6010:01..11} (standard), or 0x1A03 "
+    "{0x6000:11} + 0x1A05 {0x6010:11} (compact), each value a byte-aligned INT16";
+
+} // namespace
+
 dev::Result EcProcessMapping::bind(const EcSlave &el4102, const EcSlave &el3102)
 {
-    const int oc = m_settings.outputChannel - 1;
-    const auto outIndex = static_cast<std::uint16_t>(0x7000 + 0x10 * oc);
-    const EcPdoEntry *out = findEntry(el4102.outputEntries, outIndex, 0x01);
-    if (!isByteInt16(out))
+    const int oc = m_settings.outputChannel;
+    const EcPdoEntry *out = nullptr;
+    bool outKnown = true;
+    for (const EcPdoEntry &e : el4102.outputEntries) {
+        bool known = e.index == 0;
+        for (const KnownEntry &k : kEl41x2Values)
+            if (e.index == k.index && e.subIndex == k.subIndex) {
+                known = true;
+                if (k.channel == oc && !out)
+                    out = &e;
+            }
+        outKnown = outKnown && known;
+    }
+    if (!outKnown || !isByteInt16(out))
         return dev::Result::failure("EtherCAT: " + el4102.describe() +
                                     ": unknown process-data mapping for output channel " +
-                                    std::to_string(m_settings.outputChannel) +
-                                    ": its SII assigns " + el4102.describePdos(false) +
-                                    "; expected the channel's value " + hex4(outIndex) +
-                                    ":01 as a byte-aligned INT16 (RxPDO " +
-                                    hex4(0x1600u + static_cast<unsigned>(oc)) + ")");
+                                    std::to_string(oc) + ": it assigns " +
+                                    el4102.describePdos(false) +
+                                    "; accepted for an EL41x2: " + kEl41x2Accepted);
     const int ic = m_settings.inputChannel - 1;
     const auto legacyIndex = static_cast<std::uint16_t>(0x3101 + ic);
     const auto standardIndex = static_cast<std::uint16_t>(0x6000 + 0x10 * ic);
     const EcPdoEntry *legacy = findEntry(el3102.inputEntries, legacyIndex, 0x02);
     const EcPdoEntry *standard = findEntry(el3102.inputEntries, standardIndex, 0x11);
-    if (!isByteInt16(legacy) && !isByteInt16(standard))
+    bool inKnown = true;
+    for (const EcPdoEntry &e : el3102.inputEntries)
+        inKnown = inKnown && isEl31x2Entry(e);
+    if (!inKnown || (!isByteInt16(legacy) && !isByteInt16(standard)))
         return dev::Result::failure(
             "EtherCAT: " + el3102.describe() + ": unknown process-data mapping for input channel " +
-            std::to_string(m_settings.inputChannel) + ": its SII assigns " +
-            el3102.describePdos(true) + "; expected the channel's value as a byte-aligned INT16, " +
-            hex4(legacyIndex) + ":02 (the default PDOs 0x1A00/0x1A01) or " + hex4(standardIndex) +
-            ":11 (the standard PDOs 0x1A02/0x1A04)");
+            std::to_string(m_settings.inputChannel) + ": it assigns " + el3102.describePdos(true) +
+            "; accepted for an EL31x2: " + kEl31x2Accepted + " (channel " +
+            std::to_string(m_settings.inputChannel) + ": " + hex4(legacyIndex) + ":02 or " +
+            hex4(standardIndex) + ":11)");
     m_outValueByte = out->bitOffset / 8;
     m_inStatusByte = -1;
     m_inStatusBits[0] = m_inStatusBits[1] = m_inStatusBits[2] = -1;

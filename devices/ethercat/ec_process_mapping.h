@@ -8,14 +8,19 @@
 //           -> V = c * inputFullScaleVolts / 0x7FFF
 //           -> displacement y [m] = potGain * (V - potZeroVolts)  [potGain in m/V]
 //
-// Where the channels sit in the terminals' process data is read from their SII PDO entries
-// (bind()): the EL4102 channel's value is object 0x7000 (0x7010 for channel 2) :01, INT16;
-// the EL3102 channel's value is 0x3101:02 (0x3102 for channel 2) with its status byte
-// 0x3101:01 (the legacy PDOs 0x1A00/0x1A01, 3 bytes per channel), or 0x6000:11 (0x6010)
-// with the status bits :01 underrange, :02 overrange, :07 error (the standard PDOs
-// 0x1A02/0x1A04, 4 bytes per channel). Values must be 16 bits and byte-aligned. A terminal
-// whose PDOs carry neither is refused, naming what its SII maps. Until bind(), the legacy
-// layout: EL4102 bytes 2(ch-1)..+1; EL3102 status byte 3(ch-1), value 3(ch-1)+1..+2.
+// Where the channels sit in the terminals' process data is read from their assigned PDO
+// entries (bind(): from CoE 0x1C12/0x1C13 and the mapping objects, or the SII PDO categories
+// when a terminal has no CoE), accepting every layout Beckhoff documents:
+//  - EL41x2 (EL4102): channel 1/2 is 0x3001:01/0x3002:01 (RxPDOs 0x1600/0x1601, the
+//    default), 0x7010:01/0x7020:01 (0x1602/0x1603) or 0x6411:01/02 (0x1610), INT16;
+//  - EL31x2 (EL3102): channel 1/2 is 0x3101:02/0x3102:02 with its status byte :01 (the
+//    legacy PDOs 0x1A00/0x1A01, 3 bytes per channel), or 0x6000:11/0x6010:11 with the status
+//    bits :01 underrange, :02 overrange, :07 error (standard 0x1A02/0x1A04, 4 bytes per
+//    channel) or without them (compact 0x1A03/0x1A05, 2 bytes).
+// Values must be 16 bits and byte-aligned. A terminal whose PDOs carry anything else (e.g.
+// the 4-channel EL41x4's 0x7000:01) is refused, naming what it maps and what is accepted.
+// Until bind(), the default layouts: EL4102 bytes 2(ch-1)..+1; EL3102 status byte 3(ch-1),
+// value 3(ch-1)+1..+2.
 // Status as readInput() reports it: bit 0 underrange, 1 overrange, 6 error.
 //
 // Threading: configure() is non-real-time; the conversions are pure and real-time safe.

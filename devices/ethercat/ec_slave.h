@@ -59,8 +59,22 @@ struct EcSlave
     int inputOffset = 0;  ///< byte offset of its inputs in the input image
     std::uint8_t alStatus = 0;
     std::uint16_t alStatusCode = 0;
+    std::uint16_t features = 0;          ///< ESC features 0x0008 (bit 2: DC supported)
+    std::uint16_t dlStatus = 0;          ///< DL status 0x0110 (link bits 4-7, loop/comm bits 8-15)
+    std::vector<std::uint8_t> fmmuUsage; ///< SII category 40: 1 outputs, 2 inputs, 3 SM status
+    bool pdosFromCoe = false;            ///< entries read over CoE (else from the SII)
+    std::string coeName;                 ///< CoE 0x1008 (scan)
+    std::string coeHardware;             ///< CoE 0x1009
+    std::string coeSoftware;             ///< CoE 0x100A (firmware version)
 
     bool hasMailbox() const { return mailboxOutSize > 0 && mailboxInSize > 0; }
+    bool hasCoe() const { return hasMailbox() && (mailboxProtocols & 0x0004); }
+    bool hasDc() const { return (features & 0x0004) != 0; }
+    /// Port n has a link and communication (DL status bits 4 + n and 9 + 2n).
+    bool portOpen(int n) const
+    {
+        return (dlStatus & (0x10 << n)) && (dlStatus & (0x0200 << (2 * n)));
+    }
     int outputBytes() const { return (outputBits + 7) / 8; }
     int inputBytes() const { return (inputBits + 7) / 8; }
     /// "EL4102 at position 2 (station 0x1002, product 0x10063052)".

@@ -83,6 +83,88 @@ dev::Result parseTerminals(const std::string &text, std::vector<std::uint32_t> *
 
 } // namespace
 
+dev::Result parseStartupSdos(const std::string &text, std::vector<StartupSdo> *out)
+{
+    out->clear();
+    std::stringstream ss(text);
+    std::string item;
+    int n = 0;
+    while (std::getline(ss, item, ';')) {
+        const auto b = item.find_first_not_of(" \t");
+        if (b == std::string::npos)
+            continue;
+        item = item.substr(b, item.find_last_not_of(" \t") - b + 1);
+        ++n;
+        const std::string where =
+            "device.sdo entry " + std::to_string(n) + " (\"" + dev::printableText(item) + "\")";
+        std::stringstream fields(item);
+        std::string slave, object, type, value, extra;
+        fields >> slave >> object >> type >> value >> extra;
+        if (value.empty() || !extra.empty())
+            return dev::Result::failure(where + " is invalid: expected \"SLAVE INDEX:SUB TYPE "
+                                                "VALUE\", e.g. \"EL3102 0x8000:06 bool 1\"");
+        StartupSdo e;
+        e.text = item;
+        char *end = nullptr;
+        const long pos = std::strtol(slave.c_str(), &end, 10);
+        if (end && !*end && pos >= 1 && pos <= 255)
+            e.position = static_cast<int>(pos);
+        else if (slave == "EK1100" || slave == "EL4102" || slave == "EL3102")
+            e.terminal = slave;
+        else
+            return dev::Result::failure(where + ": slave \"" + dev::printableText(slave) +
+                                        "\" is invalid (valid: a position 1..255, or EL4102 / "
+                                        "EL3102 for the first such terminal)");
+        const auto colon = object.find(':');
+        unsigned long index = 0, sub = 0;
+        bool okObject = colon != std::string::npos;
+        if (okObject) {
+            const std::string i = object.substr(0, colon), si = object.substr(colon + 1);
+            index = std::strtoul(i.c_str(), &end, 16);
+            okObject = !i.empty() && end && !*end && index <= 0xFFFF;
+            sub = std::strtoul(si.c_str(), &end, 16);
+            okObject = okObject && !si.empty() && end && !*end && sub <= 0xFF;
+        }
+        if (!okObject)
+            return dev::Result::failure(where + ": object \"" + dev::printableText(object) +
+                                        "\" is invalid (valid: INDEX:SUB in hexadecimal, e.g. "
+                                        "0x8000:06)");
+        e.index = static_cast<std::uint16_t>(index);
+        e.subIndex = static_cast<std::uint8_t>(sub);
+        struct Type
+        {
+            const char *name;
+            int bytes;
+            bool isSigned;
+        };
+        const Type types[] = {{"bool", 1, false}, {"u8", 1, false}, {"u16", 2, false},
+                              {"u32", 4, false},  {"i8", 1, true},  {"i16", 2, true},
+                              {"i32", 4, true}};
+        const Type *t = nullptr;
+        for (const Type &k : types)
+            if (type == k.name)
+                t = &k;
+        if (!t)
+            return dev::Result::failure(where + ": type \"" + dev::printableText(type) +
+                                        "\" is invalid (valid: bool, u8, u16, u32, i8, i16, i32)");
+        e.bytes = t->bytes;
+        e.isSigned = t->isSigned;
+        errno = 0;
+        const long long v = std::strtoll(value.c_str(), &end, 0);
+        const long long lo = t->isSigned ? -(1LL << (8 * t->bytes - 1)) : 0;
+        const long long hi = type == "bool" ? 1
+                             : t->isSigned  ? (1LL << (8 * t->bytes - 1)) - 1
+                                            : (1LL << (8 * t->bytes)) - 1;
+        if (!end || *end || errno || v < lo || v > hi)
+            return dev::Result::failure(where + ": value \"" + dev::printableText(value) +
+                                        "\" is invalid (valid for " + type + ": " +
+                                        std::to_string(lo) + ".." + std::to_string(hi) + ")");
+        e.value = v;
+        out->push_back(e);
+    }
+    return dev::Result::success();
+}
+
 EthercatDevice::EthercatDevice()
 {
     m_mapping.configure(EcMappingSettings());
@@ -163,6 +245,15 @@ dev::DeviceInfo EthercatDevice::describe()
             "sync manager watchdog of the terminals: outputs fall to 0 after this time "
             "without process data (0: the terminals' default, 100 ms)",
             0, 6553, true),
+        dev::withCheck(
+            dev::makeSetting("sdo", "Start-up SDOs", T::String, std::string(""), "",
+                             "CoE objects written in PREOP and read back, \"SLAVE INDEX:SUB TYPE "
+                             "VALUE\" separated by ';' (e.g. \"EL3102 0x8000:06 bool 1\")"),
+            [](const dev::SettingValue &v) {
+                std::vector<StartupSdo> list;
+                const dev::Result r = parseStartupSdos(std::get<std::string>(v), &list);
+                return r ? std::string() : r.message;
+            }),
         dev::makeSetting("io_priority", "I/O thread priority", T::Int, 0LL, "",
                          "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99,
                          true),
@@ -203,6 +294,8 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
     const int smWatchdogMs = static_cast<int>(get<long long>(s, "sm_watchdog_ms", 0));
     m_smWatchdogS = (smWatchdogMs > 0 ? smWatchdogMs : 100) * 1e-3;
     if (dev::Result r = parseTerminals(get<std::string>(s, "terminals", ""), &m_expected); !r)
+        return r;
+    if (dev::Result r = parseStartupSdos(get<std::string>(s, "sdo", ""), &m_startupSdos); !r)
         return r;
     EcMappingSettings ms;
     ms.outputChannel = static_cast<int>(get<long long>(s, "output_channel", 1));
@@ -253,14 +346,24 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
             "device.terminals: the segment needs an EL4102 (output) and an EL3102 (input); "
             "found " +
             m_master->describeStates());
-    // The channels' places in the process data, from the terminals' SII PDO entries: an
-    // unknown layout is refused before any state change.
+    // PREOP; the start-up SDOs; the identity and PDO assignment over CoE; the channels'
+    // places in the process data from what the terminals really assign. A refusal on the
+    // way takes the segment back to INIT: nothing was driven.
+    auto backToInit = [this](dev::Result r) {
+        m_master->stop();
+        return r;
+    };
+    if (dev::Result r = m_master->configureMailboxes(); !r)
+        return backToInit(r);
+    if (dev::Result r = writeStartupSdos(); !r)
+        return backToInit(r);
+    if (dev::Result r = m_master->readCoeConfiguration(); !r)
+        return backToInit(r);
+    postEmergencies();
     if (dev::Result r = m_mapping.bind(m_master->slaves()[static_cast<std::size_t>(out)],
                                        m_master->slaves()[static_cast<std::size_t>(in)]);
         !r)
-        return r;
-    if (dev::Result r = m_master->configureMailboxes(); !r)
-        return r;
+        return backToInit(r);
     if (dev::Result r = m_master->mapProcessData(); !r)
         return r;
     const EcSlave &o = m_master->slaves()[static_cast<std::size_t>(out)];
@@ -280,6 +383,59 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
     m_silentHold = false;
     m_command = 0.0;
     return dev::Result::success();
+}
+
+dev::Result EthercatDevice::writeStartupSdos()
+{
+    int n = 0;
+    for (const StartupSdo &e : m_startupSdos) {
+        ++n;
+        const std::string where =
+            "device.sdo entry " + std::to_string(n) + " (\"" + dev::printableText(e.text) + "\")";
+        const EcSlave *slave = nullptr;
+        for (const EcSlave &s : m_master->slaves())
+            if (!slave && (e.position ? s.position == e.position : s.name == e.terminal))
+                slave = &s;
+        if (!slave)
+            return dev::Result::refusedSetting(where + ": no such slave on the segment (found: " +
+                                               m_master->describeStates() + ")");
+        if (!slave->hasCoe())
+            return dev::Result::refusedSetting(where + ": " + slave->describe() +
+                                               " has no CoE mailbox");
+        std::vector<std::uint8_t> data(static_cast<std::size_t>(e.bytes));
+        for (int i = 0; i < e.bytes; ++i)
+            data[static_cast<std::size_t>(i)] =
+                static_cast<std::uint8_t>(static_cast<std::uint64_t>(e.value) >> (8 * i));
+        if (dev::Result r = m_master->coe().download(*slave, e.index, e.subIndex, data); !r)
+            return dev::Result::refusedSetting(where + " was refused: " + r.message);
+        std::vector<std::uint8_t> back;
+        if (dev::Result r = m_master->coe().upload(*slave, e.index, e.subIndex, &back); !r)
+            return dev::Result::refusedSetting(where + " could not be read back: " + r.message);
+        if (back != data) {
+            std::string got;
+            char buf[4];
+            for (std::uint8_t b : back) {
+                std::snprintf(buf, sizeof buf, "%02X", b);
+                got += (got.empty() ? "" : " ") + std::string(buf);
+            }
+            return dev::Result::refusedSetting(where + ": written, but it reads back as " +
+                                               (got.empty() ? std::string("nothing") : got) +
+                                               " (bytes, little-endian)");
+        }
+    }
+    return dev::Result::success();
+}
+
+void EthercatDevice::postEmergencies()
+{
+    for (const EcEmergency &e : m_master->coe().takeEmergencies()) {
+        const auto &sl = m_master->slaves();
+        const std::string text = e.position >= 1 && e.position <= static_cast<int>(sl.size())
+                                     ? e.describe(sl[static_cast<std::size_t>(e.position - 1)])
+                                     : std::string("EtherCAT: CoE emergency from position ") +
+                                           std::to_string(e.position);
+        setFault(text);
+    }
 }
 
 dev::Result EthercatDevice::doActivate()

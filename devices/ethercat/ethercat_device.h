@@ -46,6 +46,22 @@
 
 namespace riasmc::ec {
 
+/// One start-up SDO (setting device.sdo): "SLAVE INDEX:SUB TYPE VALUE", SLAVE a position or
+/// the first EL4102 / EL3102, TYPE bool, u8, u16, u32, i8, i16 or i32.
+struct StartupSdo
+{
+    int position = 0;     ///< 1-based, 0: by name
+    std::string terminal; ///< "EL3102" when given by name
+    std::uint16_t index = 0;
+    std::uint8_t subIndex = 0;
+    int bytes = 1;
+    bool isSigned = false;
+    long long value = 0;
+    std::string text; ///< as given
+};
+/// Parses device.sdo (entries separated by ';'); the message names the entry and what is valid.
+dev::Result parseStartupSdos(const std::string &text, std::vector<StartupSdo> *out);
+
 /// Counters beyond DeviceStats (atomically readable from any thread).
 struct EthercatStats
 {
@@ -103,6 +119,11 @@ private:
     void trip(const std::string &message);
     void stopIoThread();
     void setFault(const std::string &text);
+    /// Writes device.sdo in PREOP and reads each back; a refusal or another value read back
+    /// is refused naming the entry (a configuration error).
+    dev::Result writeStartupSdos();
+    /// CoE emergencies received so far become the device's notice (the run's event log).
+    void postEmergencies();
 
     // Settings
     std::string m_transportKind = "udp";
@@ -125,6 +146,7 @@ private:
     double m_recoveryTimeout = 2.0;
     int m_ioPriority = 0;
     std::vector<std::uint32_t> m_expected;
+    std::vector<StartupSdo> m_startupSdos;
     EcProcessMapping m_mapping;
 
     std::unique_ptr<EcTransport> m_transport;

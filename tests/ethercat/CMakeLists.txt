@@ -11,6 +11,8 @@ riasmc_add_qtest(tst_virtual_segment SOURCES tst_virtual_segment.cpp
   LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 30)
 riasmc_add_qtest(tst_ec_master SOURCES tst_ec_master.cpp ${_ec_helpers}
   LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 60)
+riasmc_add_qtest(tst_ec_coe SOURCES tst_ec_coe.cpp ${_ec_helpers}
+  LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 60)
 riasmc_add_qtest(tst_ethercat_device SOURCES tst_ethercat_device.cpp ${_ec_helpers}
   LIBS riasmc_ethercat_sim LABELS ethercat TIMEOUT 120)
 riasmc_add_qtest(tst_ec_raw_transport SOURCES tst_ec_raw_transport.cpp ${_ec_helpers}

@@ -10,6 +10,7 @@
 #include <QtTest>
 
 #include <arpa/inet.h>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -44,6 +45,40 @@ private slots:
     void startUpResetsDistributedClocks();
     void startUpWaitsForSlowSlaves();
     void startUpSurvivesRepliesLaterThanTheFrameTimeout();
+    void readRequestsCarryZeros();
+};
+
+// A UDP transport that keeps a copy of every read request's data as sent.
+class RecordingTransport : public EcUdpTransport
+{
+public:
+    bool send(const std::uint8_t *payload, std::size_t size) override
+    {
+        std::vector<std::uint8_t> copy(payload, payload + size);
+        std::array<EcDatagramView, EcFrame::kMaxDatagrams> views{};
+        int count = 0;
+        if (!EcFrame::parse(copy.data(), copy.size(), views.data(), static_cast<int>(views.size()),
+                            &count))
+            for (int i = 0; i < count; ++i) {
+                const EcDatagramView &v = views[static_cast<std::size_t>(i)];
+                const Cmd c = static_cast<Cmd>(v.cmd);
+                if (c == Cmd::APRD || c == Cmd::FPRD || c == Cmd::BRD || c == Cmd::LRD) {
+                    ++reads;
+                    for (int k = 0; k < v.length; ++k)
+                        if (v.data[k] != 0) {
+                            ++dirtyReads;
+                            if (firstDirty.empty())
+                                firstDirty = std::string(cmdName(v.cmd)) + " of register " +
+                                             std::to_string(v.ado);
+                            break;
+                        }
+                }
+            }
+        return EcUdpTransport::send(payload, size);
+    }
+    int reads = 0;
+    int dirtyReads = 0;
+    std::string firstDirty;
 };
 
 // A relay on 127.0.0.1 between the master and the segment that holds every frame from the
@@ -236,7 +271,6 @@ void TestEcMaster::startUpResetsDistributedClocks()
     UdpSegmentRig rig;
     for (int p = 1; p <= 3; ++p) {
         rig.segment().setRegisterByte(p, reg::kDcSyncActivation, 0x07); // SYNC0+1 left active
-        rig.segment().setRegisterByte(p, reg::kDcSystemTime, 0x55);
     }
     EcUdpTransport t;
     QVERIFY(t.openClient("127.0.0.1", rig.port()));
@@ -245,8 +279,9 @@ void TestEcMaster::startUpResetsDistributedClocks()
     QVERIFY(m.scan());
     for (int p = 1; p <= 3; ++p) {
         QCOMPARE(rig.segment().registerByte(p, reg::kDcSyncActivation), std::uint8_t(0));
-        QCOMPARE(rig.segment().registerByte(p, reg::kDcSystemTime), std::uint8_t(0));
         QCOMPARE(rig.segment().registerByte(p, reg::kDcSpeedCounterStart + 1), std::uint8_t(0x10));
+        // (The system time 0x0910 keeps running: a write there only feeds the drift filter.)
+        QVERIFY(m.slaves()[static_cast<std::size_t>(p - 1)].hasDc());
     }
 }
 
@@ -321,6 +356,24 @@ void TestEcMaster::receiveDeadlineEndsDuringAFlood()
     QCOMPARE(again, 0);
     QVERIFY(looks > 0);
     QVERIFY2(floodStillOn, "the wait ended only when the flood did");
+}
+
+// A read request carries zeros: the EEPROM status polls used to resend the last reply's
+// bytes (e.g. 0x0040, the 8-byte-read bit) in their data.
+void TestEcMaster::readRequestsCarryZeros()
+{
+    UdpSegmentRig rig;
+    RecordingTransport t;
+    QVERIFY(t.openClient("127.0.0.1", rig.port()));
+    EcMaster m(t);
+    m.setFrameTimeoutUs(kPatientTimeoutUs);
+    const auto r = m.scan();
+    QVERIFY2(r.ok, r.message.c_str());
+    QVERIFY(m.configureMailboxes().ok);
+    QVERIFY(t.reads > 100);
+    QVERIFY2(t.dirtyReads == 0, (std::to_string(t.dirtyReads) + " of " + std::to_string(t.reads) +
+                                 " reads carried data, first " + t.firstDirty)
+                                    .c_str());
 }
 
 void TestEcMaster::scanFindsTerminalsAndParsesSii()

@@ -28,6 +28,11 @@ private slots:
     void badSettingsAreRefusedWithTheValue();
     void standardPdosGiveValueAndStatusBits();
     void misalignedValueIsRefused();
+    void everyDocumentedEl41x2LayoutBinds_data();
+    void everyDocumentedEl41x2LayoutBinds();
+    void el41x4LayoutIsRefusedOnAnEl4102();
+    void compactEl3102PdosGiveTheValue();
+    void foreignEntryBesideTheValueIsRefused();
 };
 
 namespace {
@@ -57,8 +62,8 @@ EcSlave el4102()
     EcSlave s;
     s.position = 2;
     s.name = "EL4102";
-    s.outputEntries = layout(0x1600, {{0x7000, 1, 16}});
-    auto ch2 = layout(0x1601, {{0x7010, 1, 16}}, 16);
+    s.outputEntries = layout(0x1600, {{0x3001, 1, 16}});
+    auto ch2 = layout(0x1601, {{0x3002, 1, 16}}, 16);
     s.outputEntries.insert(s.outputEntries.end(), ch2.begin(), ch2.end());
     return s;
 }
@@ -246,5 +251,117 @@ void TestEcProcessMapping::badSettingsAreRefusedWithTheValue()
     QVERIFY2(QString::fromStdString(r.message).contains(needle), r.message.c_str());
 }
 
+void TestEcProcessMapping::everyDocumentedEl41x2LayoutBinds_data()
+{
+    QTest::addColumn<int>("layoutNo");
+    QTest::addColumn<int>("channel");
+    QTest::addColumn<int>("byte");
+    for (int ch = 1; ch <= 2; ++ch) {
+        const QByteArray c = QByteArray::number(ch);
+        QTest::newRow("0x1600/0x1601 (default), channel " + c) << 0 << ch << 2 * (ch - 1);
+        QTest::newRow("0x1602/0x1603, channel " + c) << 1 << ch << 2 * (ch - 1);
+        QTest::newRow("0x1610, channel " + c) << 2 << ch << 2 * (ch - 1);
+        QTest::newRow("0x1600 + 0x1603, channel " + c) << 3 << ch << 2 * (ch - 1);
+    }
+}
+
+// Beckhoff's EL41xx documentation for the 2-channel EL41x2: RxPDO 0x1600 -> 0x3001:01, 0x1601
+// -> 0x3002:01 (default); 0x1602 -> 0x7010:01, 0x1603 -> 0x7020:01; 0x1610 -> 0x6411:01/02.
+void TestEcProcessMapping::everyDocumentedEl41x2LayoutBinds()
+{
+    QFETCH(int, layoutNo);
+    QFETCH(int, channel);
+    QFETCH(int, byte);
+    EcSlave out;
+    out.position = 2;
+    out.name = "EL4102";
+    if (layoutNo == 0) {
+        out = el4102();
+    } else if (layoutNo == 1) {
+        out.outputEntries = layout(0x1602, {{0x7010, 1, 16}});
+        auto ch2 = layout(0x1603, {{0x7020, 1, 16}}, 16);
+        out.outputEntries.insert(out.outputEntries.end(), ch2.begin(), ch2.end());
+    } else if (layoutNo == 2) {
+        out.outputEntries = layout(0x1610, {{0x6411, 1, 16}, {0x6411, 2, 16}});
+    } else {
+        out.outputEntries = layout(0x1600, {{0x3001, 1, 16}});
+        auto ch2 = layout(0x1603, {{0x7020, 1, 16}}, 16);
+        out.outputEntries.insert(out.outputEntries.end(), ch2.begin(), ch2.end());
+    }
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    in.inputEntries = layout(0x1A00, {{0x3101, 1, 8}, {0x3101, 2, 16}});
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.outputChannel = channel;
+    QVERIFY(m.configure(s));
+    const auto r = m.bind(out, in);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.outputValueByte(), byte);
+    std::uint8_t img[4] = {};
+    m.writeOutput(img, 0.2);
+    QCOMPARE(getI16(img + byte), m.currentToCounts(0.2));
+    QCOMPARE(getI16(img + (2 - byte)), std::int16_t(0)); // the other channel untouched
+}
+
+// 0x1600 {0x7000:01}, 0x1601 {0x7010:01} is the 4-channel EL41x4's layout: on an EL4102 its
+// 0x7010:01 would be read as channel 1 at the wrong byte. Refused, naming what is accepted.
+void TestEcProcessMapping::el41x4LayoutIsRefusedOnAnEl4102()
+{
+    EcSlave out;
+    out.position = 2;
+    out.name = "EL4102";
+    out.outputEntries = layout(0x1600, {{0x7000, 1, 16}});
+    auto ch2 = layout(0x1601, {{0x7010, 1, 16}}, 16);
+    out.outputEntries.insert(out.outputEntries.end(), ch2.begin(), ch2.end());
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    in.inputEntries = layout(0x1A00, {{0x3101, 1, 8}, {0x3101, 2, 16}});
+    EcProcessMapping m;
+    QVERIFY(m.configure(EcMappingSettings()));
+    const auto r = m.bind(out, in);
+    QVERIFY(!r.ok);
+    for (const char *part : {"EL4102 at position 2", "output channel 1",
+                             "RxPDO 0x1600 {0x7000:01 16 bit}, RxPDO 0x1601 {0x7010:01 16 bit}",
+                             "0x1600 {0x3001:01}", "0x1602 {0x7010:01}", "0x1610 {0x6411:01"})
+        QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
+}
+
+void TestEcProcessMapping::compactEl3102PdosGiveTheValue()
+{
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    in.inputEntries = layout(0x1A03, {{0x6000, 0x11, 16}});
+    auto ch2 = layout(0x1A05, {{0x6010, 0x11, 16}}, 16);
+    in.inputEntries.insert(in.inputEntries.end(), ch2.begin(), ch2.end());
+    EcProcessMapping m;
+    EcMappingSettings s;
+    s.inputChannel = 2;
+    QVERIFY(m.configure(s));
+    const auto r = m.bind(el4102(), in);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(m.inputValueByte(), 2);
+    const std::uint8_t img[4] = {0xFF, 0xFF, 0x34, 0x12};
+    std::uint8_t status = 0xEE;
+    QCOMPARE(m.readInput(img, &status), m.countsToDisplacement(0x1234));
+    QCOMPARE(status, std::uint8_t(0)); // no status in the compact PDOs
+}
+
+void TestEcProcessMapping::foreignEntryBesideTheValueIsRefused()
+{
+    EcSlave in;
+    in.position = 3;
+    in.name = "EL3102";
+    in.inputEntries = layout(0x1A00, {{0x3101, 1, 8}, {0x3101, 2, 16}, {0x2000, 1, 32}});
+    EcProcessMapping m;
+    QVERIFY(m.configure(EcMappingSettings()));
+    const auto r = m.bind(el4102(), in);
+    QVERIFY(!r.ok);
+    for (const char *part : {"0x2000:01 32 bit", "accepted for an EL31x2", "0x1A03 {0x6000:11}"})
+        QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
+}
 QTEST_GUILESS_MAIN(TestEcProcessMapping)
 #include "tst_ec_process_mapping.moc"

@@ -83,6 +83,11 @@ private slots:
     void el3102MappingIsReadFromItsSii_data();
     void el3102MappingIsReadFromItsSii();
     void unknownEl3102MappingIsRefused();
+    void el41x4LayoutOnAnEl4102IsRefused();
+    void startupSdosAreWrittenAndReadBack();
+    void refusedStartupSdoNamesTheEntry();
+    void badStartupSdoTextIsRefused();
+    void coeIdentityMismatchIsRefused();
 };
 
 // The EL3102's process data where its SII's PDO entries say: the legacy 3-byte and the
@@ -91,23 +96,34 @@ void TestEthercatDevice::el3102MappingIsReadFromItsSii_data()
 {
     QTest::addColumn<int>("pdo");
     QTest::addColumn<int>("channel");
-    QTest::newRow("legacy, channel 1") << int(El3102Pdo::Legacy) << 1;
-    QTest::newRow("legacy, channel 2") << int(El3102Pdo::Legacy) << 2;
-    QTest::newRow("standard, channel 1") << int(El3102Pdo::Standard) << 1;
-    QTest::newRow("standard, channel 2") << int(El3102Pdo::Standard) << 2;
+    QTest::addColumn<int>("outPdo");
+    // Every documented EL31x2 layout with each channel, and every documented EL41x2 layout
+    // (the output channel is the input's), in pairs.
+    const char *in[] = {"legacy", "standard", "compact"};
+    const char *out[] = {"default", "standard", "combined"};
+    for (int p = 0; p < 3; ++p)
+        for (int ch = 1; ch <= 2; ++ch)
+            QTest::newRow((std::string("EL3102 ") + in[p] + ", EL4102 " + out[(p + ch) % 3] +
+                           ", channel " + std::to_string(ch))
+                              .c_str())
+                << p << ch << (p + ch) % 3;
 }
 
 void TestEthercatDevice::el3102MappingIsReadFromItsSii()
 {
     QFETCH(int, pdo);
     QFETCH(int, channel);
+    QFETCH(int, outPdo);
     SegmentConfig cfg;
     cfg.el3102Pdo = static_cast<El3102Pdo>(pdo);
+    cfg.el4102Pdo = static_cast<El4102Pdo>(outPdo);
     cfg.inputChannel = channel;
+    cfg.outputChannel = channel;
     UdpSegmentRig rig(cfg, testPlant(), kSimPriority);
     EthercatDevice d;
     dev::Settings s = settingsFor(rig.port(), 0.005);
     s["input_channel"] = static_cast<long long>(channel);
+    s["output_channel"] = static_cast<long long>(channel);
     auto r = d.configure(s);
     QVERIFY2(r.ok, r.message.c_str());
     r = d.activate();
@@ -126,6 +142,10 @@ void TestEthercatDevice::el3102MappingIsReadFromItsSii()
                                       .arg(m.y)
                                       .arg(rig.segment().plantOutput())
                                       .arg(lsb)));
+    // The known output reached the configured channel, the other one stays at 0.
+    QCOMPARE(int(rig.segment().writtenOutput(2, channel)),
+             int(std::lround(0.3 / 0.04 / 10.0 * 0x7FFF)));
+    QCOMPARE(int(rig.segment().writtenOutput(2, 3 - channel)), 0);
     QVERIFY(d.deactivate().ok);
     d.cleanup();
 }
@@ -140,11 +160,98 @@ void TestEthercatDevice::unknownEl3102MappingIsRefused()
     EthercatDevice d;
     const auto r = d.configure(settingsFor(rig.port(), 0.005));
     QVERIFY(!r.ok);
-    for (const char *part :
-         {"EL3102 at position 3", "unknown process-data mapping",
-          "TxPDO 0x1A10 {0x2000:01 32 bit, 0x2000:02 32 bit}", "0x3101:02", "0x6000:11"})
+    for (const char *part : {"EL3102 at position 3", "unknown process-data mapping",
+                             "TxPDO 0x1A10 {0x2000:01 32 bit, 0x2000:02 32 bit}", "0x3101:02",
+                             "0x6000:11", "accepted for an EL31x2"})
         QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
     QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
+
+// The 4-channel EL41x4's layout (0x7000:01/0x7010:01) on an EL4102: refused before any
+// state change, naming what it assigns and the documented EL41x2 layouts.
+void TestEthercatDevice::el41x4LayoutOnAnEl4102IsRefused()
+{
+    SegmentConfig cfg;
+    cfg.el4102Pdo = El4102Pdo::El41x4;
+    UdpSegmentRig rig(cfg, testPlant(), kSimPriority);
+    EthercatDevice d;
+    const auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY(!r.ok);
+    for (const char *part : {"EL4102 at position 2", "RxPDO 0x1600 {0x7000:01 16 bit}",
+                             "accepted for an EL41x2", "0x1600 {0x3001:01}"})
+        QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
+    QCOMPARE(d.state(), dev::DeviceState::Unconfigured);
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
+
+void TestEthercatDevice::startupSdosAreWrittenAndReadBack()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["sdo"] = std::string("EL3102 0x8000:06 bool 1; 3 0x8000:15 u16 1; EL4102 0x8000:13 i16 -5");
+    const auto r = d.configure(s);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(rig.segment().coeValue(3, 0x8000, 0x06), 1LL);
+    QCOMPARE(rig.segment().coeValue(3, 0x8000, 0x15), 1LL);
+    QCOMPARE(rig.segment().coeValue(2, 0x8000, 0x13), -5LL);
+    d.cleanup();
+}
+
+// A start-up SDO the terminal aborts stops the start-up naming the entry: a configuration
+// error (the CLI's exit status 2), the segment back in INIT.
+void TestEthercatDevice::refusedStartupSdoNamesTheEntry()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    dev::Settings s = settingsFor(rig.port(), 0.005);
+    s["sdo"] = std::string("EL3102 0x8000:06 bool 1; EL4102 0x1018:02 u32 5");
+    const auto r = d.configure(s);
+    QVERIFY(!r.ok);
+    QVERIFY(r.settingRefused);
+    for (const char *part : {"device.sdo entry 2 (\"EL4102 0x1018:02 u32 5\") was refused",
+                             "0x06010002 (attempt to write a read-only object)"})
+        QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
+    for (int p = 1; p <= 3; ++p)
+        QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
+}
+
+void TestEthercatDevice::badStartupSdoTextIsRefused()
+{
+    std::vector<StartupSdo> list;
+    struct Case
+    {
+        const char *text, *expected;
+    };
+    for (const Case &c :
+         {Case{"EL3102 0x8000 u8 1", "object \"0x8000\" is invalid"},
+          Case{"EL3102 0x8000:06 float 1", "type \"float\" is invalid"},
+          Case{"EL3102 0x8000:06 u8 256", "value \"256\" is invalid (valid for u8: 0..255)"},
+          Case{"EL3102 0x8000:06 bool", "expected \"SLAVE INDEX:SUB TYPE VALUE\""},
+          Case{"EL9999 0x8000:06 bool 1", "slave \"EL9999\" is invalid"}}) {
+        const auto r = parseStartupSdos(std::string("2 0x8000:05 u8 0; ") + c.text, &list);
+        QVERIFY(!r.ok);
+        QVERIFY2(r.message.find("device.sdo entry 2") != std::string::npos &&
+                     r.message.find(c.expected) != std::string::npos,
+                 r.message.c_str());
+    }
+    QVERIFY(parseStartupSdos("2 0x8000:05 u8 0; EL3102 0x8010:11 i16 -0x10", &list).ok);
+    QCOMPARE(list.size(), std::size_t(2));
+    QCOMPARE(list[1].value, -16LL);
+    QCOMPARE(int(list[1].index), 0x8010);
+}
+
+void TestEthercatDevice::coeIdentityMismatchIsRefused()
+{
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    rig.segment().setCoeProduct(3, 0x0C1F3052);
+    EthercatDevice d;
+    const auto r = d.configure(settingsFor(rig.port(), 0.005));
+    QVERIFY(!r.ok);
+    QVERIFY2(r.message.find("identity mismatch") != std::string::npos, r.message.c_str());
     for (int p = 1; p <= 3; ++p)
         QCOMPARE(rig.segment().alStatus(p), std::uint8_t(kStateInit));
 }

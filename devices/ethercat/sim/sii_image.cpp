@@ -31,23 +31,15 @@ void append(std::vector<std::uint16_t> &w, Category c)
         w.push_back(static_cast<std::uint16_t>(c.bytes[i] | (c.bytes[i + 1] << 8)));
 }
 
-struct PdoEntry
+void pdo(Category &c, const SimPdo &p, std::uint8_t sm)
 {
-    std::uint16_t index;
-    std::uint8_t subIndex;
-    std::uint8_t dataType; // 5 = USINT, 3 = INT
-    std::uint8_t bits;
-};
-
-void pdo(Category &c, std::uint16_t index, std::uint8_t sm, const std::vector<PdoEntry> &entries)
-{
-    c.u16(index);
-    c.u8(static_cast<std::uint8_t>(entries.size()));
+    c.u16(p.index);
+    c.u8(static_cast<std::uint8_t>(p.entries.size()));
     c.u8(sm);
     c.u8(0);  // DC sync
     c.u8(0);  // name string index
     c.u16(0); // flags
-    for (const PdoEntry &e : entries) {
+    for (const SimPdoEntry &e : p.entries) {
         c.u16(e.index);
         c.u8(e.subIndex);
         c.u8(0);
@@ -55,6 +47,34 @@ void pdo(Category &c, std::uint16_t index, std::uint8_t sm, const std::vector<Pd
         c.u8(e.bits);
         c.u16(0);
     }
+}
+
+bool contains(const std::vector<std::uint16_t> &list, std::uint16_t v)
+{
+    for (std::uint16_t x : list)
+        if (x == v)
+            return true;
+    return false;
+}
+
+SimPdoEntry value(std::uint16_t index, std::uint8_t sub, int channel)
+{
+    return {index, sub, 3, 16, channel, PdoRole::Value};
+}
+
+/// The EL3102's "AI Standard" channel object: 16 status bits then the INT16 value.
+SimPdo standardPdo(std::uint16_t pdoIndex, std::uint16_t object, int ch)
+{
+    return {pdoIndex,
+            {{object, 0x01, 1, 1, ch, PdoRole::Underrange},
+             {object, 0x02, 1, 1, ch, PdoRole::Overrange},
+             {object, 0x03, 0x31, 2, ch, PdoRole::Other},
+             {object, 0x05, 0x31, 2, ch, PdoRole::Other},
+             {object, 0x07, 1, 1, ch, PdoRole::Error},
+             {0x0000, 0x00, 0, 7, 0, PdoRole::Gap},
+             {object, 0x0F, 1, 1, ch, PdoRole::Other},
+             {object, 0x10, 1, 1, ch, PdoRole::Other},
+             value(object, 0x11, ch)}};
 }
 
 void sm(Category &c, std::uint16_t start, std::uint16_t length, std::uint8_t control,
@@ -69,6 +89,63 @@ void sm(Category &c, std::uint16_t start, std::uint16_t length, std::uint8_t con
 }
 
 } // namespace
+
+const SimPdo *TerminalPdos::find(std::uint16_t index) const
+{
+    for (const std::vector<SimPdo> *list : {&rx, &tx})
+        for (const SimPdo &p : *list)
+            if (p.index == index)
+                return &p;
+    return nullptr;
+}
+
+int TerminalPdos::assignedBits(bool inputs) const
+{
+    int bits = 0;
+    for (std::uint16_t index : inputs ? txAssign : rxAssign)
+        if (const SimPdo *p = find(index))
+            for (const SimPdoEntry &e : p->entries)
+                bits += e.bits;
+    return bits;
+}
+
+TerminalPdos terminalPdos(TerminalKind kind, El4102Pdo out, El3102Pdo in)
+{
+    TerminalPdos t;
+    if (kind == TerminalKind::EL4102) {
+        if (out == El4102Pdo::El41x4) {
+            t.rx = {{0x1600, {value(0x7000, 0x01, 1)}}, {0x1601, {value(0x7010, 0x01, 2)}}};
+            t.rxAssign = {0x1600, 0x1601};
+            return t;
+        }
+        t.rx = {{0x1600, {value(0x3001, 0x01, 1)}},
+                {0x1601, {value(0x3002, 0x01, 2)}},
+                {0x1602, {value(0x7010, 0x01, 1)}},
+                {0x1603, {value(0x7020, 0x01, 2)}},
+                {0x1610, {value(0x6411, 0x01, 1), value(0x6411, 0x02, 2)}}};
+        t.rxAssign = out == El4102Pdo::Standard   ? std::vector<std::uint16_t>{0x1602, 0x1603}
+                     : out == El4102Pdo::Combined ? std::vector<std::uint16_t>{0x1610}
+                                                  : std::vector<std::uint16_t>{0x1600, 0x1601};
+    } else if (kind == TerminalKind::EL3102) {
+        if (in == El3102Pdo::Unknown) {
+            t.tx = {{0x1A10,
+                     {{0x2000, 0x01, 7, 32, 1, PdoRole::Other},
+                      {0x2000, 0x02, 7, 32, 2, PdoRole::Other}}}};
+            t.txAssign = {0x1A10};
+            return t;
+        }
+        t.tx = {{0x1A00, {{0x3101, 0x01, 5, 8, 1, PdoRole::StatusByte}, value(0x3101, 0x02, 1)}},
+                {0x1A01, {{0x3102, 0x01, 5, 8, 2, PdoRole::StatusByte}, value(0x3102, 0x02, 2)}},
+                standardPdo(0x1A02, 0x6000, 1),
+                {0x1A03, {value(0x6000, 0x11, 1)}},
+                standardPdo(0x1A04, 0x6010, 2),
+                {0x1A05, {value(0x6010, 0x11, 2)}}};
+        t.txAssign = in == El3102Pdo::Standard  ? std::vector<std::uint16_t>{0x1A02, 0x1A04}
+                     : in == El3102Pdo::Compact ? std::vector<std::uint16_t>{0x1A03, 0x1A05}
+                                                : std::vector<std::uint16_t>{0x1A00, 0x1A01};
+    }
+    return t;
+}
 
 const char *toString(TerminalKind kind)
 {
@@ -90,15 +167,27 @@ const char *toString(El3102Pdo pdo)
         return "legacy";
     case El3102Pdo::Standard:
         return "standard";
+    case El3102Pdo::Compact:
+        return "compact";
     case El3102Pdo::Unknown:
         return "unknown";
     }
     return "?";
 }
 
-int el3102BytesPerChannel(El3102Pdo pdo)
+const char *toString(El4102Pdo pdo)
 {
-    return pdo == El3102Pdo::Legacy ? 3 : 4;
+    switch (pdo) {
+    case El4102Pdo::Default:
+        return "default";
+    case El4102Pdo::Standard:
+        return "standard";
+    case El4102Pdo::Combined:
+        return "combined";
+    case El4102Pdo::El41x4:
+        return "el41x4";
+    }
+    return "?";
 }
 
 std::uint32_t productCodeOf(TerminalKind kind)
@@ -127,8 +216,11 @@ std::uint8_t siiChecksum(const std::vector<std::uint16_t> &words)
 }
 
 std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t productCode,
-                                         const TerminalLayout &layout, El3102Pdo pdoLayout)
+                                         const TerminalLayout &layout,
+                                         const TerminalPdos &givenPdos)
 {
+    const TerminalPdos pdos =
+        givenPdos.rx.empty() && givenPdos.tx.empty() ? terminalPdos(kind) : givenPdos;
     if (productCode == 0)
         productCode = productCodeOf(kind);
     std::vector<std::uint16_t> w(sii::kFirstCategory, 0);
@@ -150,8 +242,8 @@ std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t produc
         w[sii::kTxMailboxSize] = layout.mailboxInSize;
         w[sii::kMailboxProtocols] = 0x0004; // CoE
     }
-    w[0x3E] = 1; // EEPROM size (KiBit - 1)... 2 KiBit
-    w[0x3F] = 1; // version
+    w[0x3E] = 0x000F; // EEPROM size in KiBit - 1: 16 KiBit = 2 KiB, as real terminals
+    w[0x3F] = 1;      // version
     w[7] = siiChecksum(w);
 
     const std::string order = toString(kind);
@@ -194,32 +286,15 @@ std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t produc
     sm(sms, layout.inputs, 0, smctl::kInputs, 0, sii::kSmInputs);
     append(w, sms);
 
-    if (kind == TerminalKind::EL3102) {
-        Category tx{sii::kCatTxPdo, {}};
-        auto standard = [](std::uint16_t object) {
-            // BOOL (1) bits, BIT2 (0x31) limits, a 7-bit gap (index 0), INT16 value.
-            return std::vector<PdoEntry>{
-                {object, 0x01, 1, 1},    {object, 0x02, 1, 1}, {object, 0x03, 0x31, 2},
-                {object, 0x05, 0x31, 2}, {object, 0x07, 1, 1}, {0x0000, 0x00, 0, 7},
-                {object, 0x0F, 1, 1},    {object, 0x10, 1, 1}, {object, 0x11, 3, 16}};
-        };
-        if (pdoLayout == El3102Pdo::Legacy) {
-            pdo(tx, 0x1A00, 3, {{0x3101, 1, 5, 8}, {0x3101, 2, 3, 16}});
-            pdo(tx, 0x1A01, 3, {{0x3102, 1, 5, 8}, {0x3102, 2, 3, 16}});
-            pdo(tx, 0x1A02, 0xFF, standard(0x6000)); // listed, not assigned
-        } else if (pdoLayout == El3102Pdo::Standard) {
-            pdo(tx, 0x1A00, 0xFF, {{0x3101, 1, 5, 8}, {0x3101, 2, 3, 16}}); // not assigned
-            pdo(tx, 0x1A02, 3, standard(0x6000));
-            pdo(tx, 0x1A04, 3, standard(0x6010));
-        } else {
-            pdo(tx, 0x1A10, 3, {{0x2000, 1, 7, 32}, {0x2000, 2, 7, 32}}); // UDINT, vendor
-        }
-        append(w, tx);
-    } else {
-        Category rx{sii::kCatRxPdo, {}};
-        pdo(rx, 0x1600, 2, {{0x7000, 0x01, 3, 16}});
-        pdo(rx, 0x1601, 2, {{0x7010, 0x01, 3, 16}});
-        append(w, rx);
+    for (const bool inputs : {true, false}) {
+        const std::vector<SimPdo> &list = inputs ? pdos.tx : pdos.rx;
+        if (list.empty())
+            continue;
+        Category c{inputs ? sii::kCatTxPdo : sii::kCatRxPdo, {}};
+        const std::vector<std::uint16_t> &assign = inputs ? pdos.txAssign : pdos.rxAssign;
+        for (const SimPdo &p : list)
+            pdo(c, p, contains(assign, p.index) ? (inputs ? 3 : 2) : 0xFF);
+        append(w, c);
     }
     w.push_back(sii::kCatEnd);
     w.push_back(0);

@@ -7,10 +7,11 @@
 //
 // Layout used (no authoritative dump for these terminals exists, see the spec): mailboxes at
 // 0x1000 (out, 128 B) / 0x1080 (in, 128 B); outputs SM2 at 0x1100; inputs SM3 at 0x1180.
-// EL4102: RxPDOs 0x1600/0x1601, one INT16 each, on SM2 (4 bytes). EL3102: as El3102Pdo
-// says, by default TxPDOs 0x1A00/0x1A01 (status U8 + value INT16) on SM3 (6 bytes), plus
-// the unassigned "AI Standard" PDO 0x1A02 (SM 0xFF) a master must skip. EK1100: no SMs,
-// no mailbox.
+// EL4102: RxPDOs as El4102Pdo says, by default 0x1600/0x1601 -> 0x3001:01/0x3002:01, one
+// INT16 each, on SM2 (4 bytes). EL3102: as El3102Pdo says, by default TxPDOs 0x1A00/0x1A01
+// (status U8 + value INT16) on SM3 (6 bytes). PDOs not assigned are listed with SM 0xFF (a
+// master must skip them). EK1100: no SMs, no mailbox. Word 0x3E (EEPROM size in KiBit - 1)
+// is 0x000F, 2 KiB, as real terminals declare, and the image fits in it.
 //
 // Threading: pure function.
 
@@ -27,24 +28,85 @@ enum class TerminalKind
 };
 const char *toString(TerminalKind kind);
 
-/// The EL3102's process-data layout in its SII (TxPDO category 50):
-///  Legacy:   0x1A00/0x1A01 assigned: 0x3101:01 status U8 + 0x3101:02 value INT16 per
-///            channel (0x3102 for channel 2), 3 bytes per channel; the "AI Standard" PDO
-///            0x1A02 listed but not assigned (SM 0xFF);
-///  Standard: 0x1A02/0x1A04 assigned: 0x6000 (0x6010) :01 underrange, :02 overrange,
+/// The EL4102's process-data layout: which of its RxPDOs are assigned to SM2. All five PDOs
+/// of Beckhoff's EL41x2 documentation are listed in the SII and the object dictionary:
+/// 0x1600 {0x3001:01}, 0x1601 {0x3002:01} (one INT16 per channel), 0x1602 {0x7010:01},
+/// 0x1603 {0x7020:01}, 0x1610 {0x6411:01, 0x6411:02}.
+///  Default:  0x1600 + 0x1601 (the terminal's documented default), 4 bytes;
+///  Standard: 0x1602 + 0x1603 (the optional "AO" PDOs), 4 bytes;
+///  Combined: 0x1610 alone (both channels in one PDO), 4 bytes;
+///  El41x4:   the 4-channel EL41x4's layout 0x1600 {0x7000:01}, 0x1601 {0x7010:01}, which is
+///            not the EL41x2's: a master must refuse it on an EL4102.
+enum class El4102Pdo
+{
+    Default,
+    Standard,
+    Combined,
+    El41x4
+};
+const char *toString(El4102Pdo pdo);
+
+/// The EL3102's process-data layout: which TxPDOs are assigned to SM3.
+///  Legacy:   0x1A00/0x1A01: 0x3101:01 status U8 + 0x3101:02 value INT16 per channel
+///            (0x3102 for channel 2), 3 bytes per channel (the default);
+///  Standard: 0x1A02/0x1A04 ("AI Standard"): 0x6000 (0x6010) :01 underrange, :02 overrange,
 ///            :03/:05 limits, :07 error, :0F TxPDO state, :10 toggle (16 status bits) +
 ///            :11 value INT16, 4 bytes per channel;
+///  Compact:  0x1A03/0x1A05 ("AI Compact"): the value 0x6000:11 (0x6010:11) alone, 2 bytes;
 ///  Unknown:  one PDO 0x1A10 with a vendor object 0x2000:01 of 32 bits per channel, which no
 ///            master of this project can interpret.
+/// The PDOs not assigned are listed in the SII with SM 0xFF, as a real terminal's are.
 enum class El3102Pdo
 {
     Legacy,
     Standard,
+    Compact,
     Unknown
 };
 const char *toString(El3102Pdo pdo);
-/// Bytes per EL3102 channel in that layout.
-int el3102BytesPerChannel(El3102Pdo pdo);
+
+/// What an emulated PDO entry carries (for the terminal's firmware to fill or take it).
+enum class PdoRole : std::uint8_t
+{
+    Gap,        ///< padding (index 0)
+    Value,      ///< the channel's INT16 value
+    StatusByte, ///< legacy U8 status: bit 0 under, 1 over, 6 error
+    Underrange, ///< one status bit
+    Overrange,
+    Error,
+    Other ///< a status bit this emulation keeps at 0 (limits, TxPDO state, toggle)
+};
+
+struct SimPdoEntry
+{
+    std::uint16_t index = 0;
+    std::uint8_t subIndex = 0;
+    std::uint8_t dataType = 0; ///< CoE data type: 1 BOOL, 3 INT16, 5 USINT, 7 UDINT, 0x31 BIT2
+    std::uint8_t bits = 0;
+    int channel = 0; ///< 1..2, 0 none
+    PdoRole role = PdoRole::Gap;
+};
+
+struct SimPdo
+{
+    std::uint16_t index = 0;
+    std::vector<SimPdoEntry> entries;
+};
+
+/// A terminal's PDOs and their current assignment (SM2 RxPDOs, SM3 TxPDOs): what its SII
+/// lists and what its CoE objects 0x1C12/0x1C13 and 0x16xx/0x1Axx say.
+struct TerminalPdos
+{
+    std::vector<SimPdo> rx; ///< outputs
+    std::vector<SimPdo> tx; ///< inputs
+    std::vector<std::uint16_t> rxAssign;
+    std::vector<std::uint16_t> txAssign;
+    const SimPdo *find(std::uint16_t index) const;
+    /// Bits of the assigned PDOs of one direction.
+    int assignedBits(bool inputs) const;
+};
+TerminalPdos terminalPdos(TerminalKind kind, El4102Pdo out = El4102Pdo::Default,
+                          El3102Pdo in = El3102Pdo::Legacy);
 
 struct TerminalLayout
 {
@@ -59,7 +121,7 @@ struct TerminalLayout
 /// The SII image in words. productCode 0 means the terminal's real product code.
 std::vector<std::uint16_t> buildSiiImage(TerminalKind kind, std::uint32_t productCode = 0,
                                          const TerminalLayout &layout = TerminalLayout(),
-                                         El3102Pdo pdo = El3102Pdo::Legacy);
+                                         const TerminalPdos &pdos = TerminalPdos());
 /// The real product code of a kind.
 std::uint32_t productCodeOf(TerminalKind kind);
 /// CRC-8 of the SII configuration area (bytes 0..13 of the first 7 words).

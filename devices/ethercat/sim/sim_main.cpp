@@ -52,9 +52,14 @@ const char *kUsage =
     "  --output-channel N     EL4102 channel of the converter, 1..2 (default 1)\n"
     "  --input-channel N      EL3102 channel of the potentiometer, 1..2 (default 1)\n"
     "  --remove NAME          leave out a terminal (EK1100, EL4102 or EL3102)\n"
-    "  --el3102-pdo LAYOUT    EL3102 process data in its SII: legacy (0x1A00/0x1A01, 3 bytes\n"
-    "                         per channel, the default), standard (0x1A02/0x1A04, 4 bytes)\n"
-    "                         or unknown (a vendor layout a master must refuse)\n"
+    "  --el3102-pdo LAYOUT    EL3102 TxPDO assignment: legacy (0x1A00/0x1A01 -> 0x3101/0x3102\n"
+    "                         status + value, 3 bytes per channel, the default), standard\n"
+    "                         (0x1A02/0x1A04 -> 0x6000/0x6010, 4 bytes), compact (0x1A03/0x1A05,\n"
+    "                         the value alone) or unknown (a vendor layout a master must refuse)\n"
+    "  --el4102-pdo LAYOUT    EL4102 RxPDO assignment: default (0x1600/0x1601 -> 0x3001:01/\n"
+    "                         0x3002:01, Beckhoff's default), standard (0x1602/0x1603 ->\n"
+    "                         0x7010:01/0x7020:01), combined (0x1610 -> 0x6411:01/02) or el41x4\n"
+    "                         (the 4-channel EL41x4's 0x7000:01/0x7010:01, a master must refuse)\n"
     "  --slow-slaves F        EEPROM reads and state changes take F times their usual time\n"
     "                         (default 1: 0.25 ms per SII read, 5/20/10 ms to PREOP/SAFEOP/OP)\n"
     "  --product POS=CODE     replace the product code of the terminal at POS (1-based)\n"
@@ -126,7 +131,9 @@ int main(int argc, char **argv)
         return std::string();
     });
     std::string el3102Pdo = "legacy";
-    parser.choice("--el3102-pdo", {"legacy", "standard", "unknown"}, &el3102Pdo);
+    parser.choice("--el3102-pdo", {"legacy", "standard", "compact", "unknown"}, &el3102Pdo);
+    std::string el4102Pdo = "default";
+    parser.choice("--el4102-pdo", {"default", "standard", "combined", "el41x4"}, &el4102Pdo);
     double slowSlaves = 1.0;
     parser.number("--slow-slaves", 0.0, 1000.0, &slowSlaves);
     parser.number("--drop-prob", 0.0, 1.0, &cfg.dropProbability);
@@ -169,8 +176,13 @@ int main(int argc, char **argv)
     if (const std::optional<int> status = parser.parse(argc, argv))
         return *status;
     cfg.el3102Pdo = el3102Pdo == "standard"  ? El3102Pdo::Standard
+                    : el3102Pdo == "compact" ? El3102Pdo::Compact
                     : el3102Pdo == "unknown" ? El3102Pdo::Unknown
                                              : El3102Pdo::Legacy;
+    cfg.el4102Pdo = el4102Pdo == "standard"   ? El4102Pdo::Standard
+                    : el4102Pdo == "combined" ? El4102Pdo::Combined
+                    : el4102Pdo == "el41x4"   ? El4102Pdo::El41x4
+                                              : El4102Pdo::Default;
     for (double *t : {&cfg.timing.eepromRead, &cfg.timing.initToPreOp, &cfg.timing.preOpToSafeOp,
                       &cfg.timing.safeOpToOp, &cfg.timing.stepDown})
         *t *= slowSlaves;

@@ -13,7 +13,10 @@ VirtualEsc::VirtualEsc(std::vector<std::uint16_t> sii) : m_sii(std::move(sii))
     m_mem[0x0005] = kSmCount;
     m_mem[0x0006] = 8; // process RAM in KiB
     m_mem[0x0007] = 0x0F;
-    setU16(reg::kDlStatus, 0x0130);
+    // DC supported (bit 2) with 64-bit system time (bit 3), as the ET1100/ET1200 of these
+    // terminals; DL status until the segment sets the port bits: PDI operational, port 0.
+    setU16(reg::kFeatures, 0x000C);
+    setU16(reg::kDlStatus, 0x0211);
     setU16(reg::kAlStatus, kStateInit);
     setU16(reg::kWatchdogDivider, 2498); // 25 MHz / 2500 -> 100 us ticks
     setU16(reg::kSmWatchdogTime, 1000);  // 100 ms
@@ -23,6 +26,14 @@ VirtualEsc::VirtualEsc(std::vector<std::uint16_t> sii) : m_sii(std::move(sii))
 void VirtualEsc::beginFrame(double now)
 {
     m_frameTime = now;
+    if (m_mem[reg::kFeatures] & 0x04) { // DC: the system time runs
+        std::uint64_t offset = 0;
+        for (int i = 0; i < 8; ++i)
+            offset |= static_cast<std::uint64_t>(m_mem[0x0920 + i]) << (8 * i);
+        const std::uint64_t t = static_cast<std::uint64_t>(now * 1e9) + offset;
+        for (int i = 0; i < 8; ++i)
+            m_mem[reg::kDcSystemTime + i] = static_cast<std::uint8_t>(t >> (8 * i));
+    }
     if (m_eepromBusy && now >= m_eepromDoneAt) {
         m_eepromBusy = false;
         for (std::uint32_t i = 0; m_eepromWord < m_sii.size() && i < 4; ++i) {
@@ -94,15 +105,77 @@ bool VirtualEsc::writableByEcat(std::uint32_t a) const
     return true;
 }
 
-void VirtualEsc::ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const
+void VirtualEsc::setMailboxStatus()
+{
+    for (int n = 0; n < kSmCount; ++n) {
+        const Sm s = sm(n);
+        if ((s.control & smctl::kModeMask) != smctl::kModeMailbox)
+            continue;
+        const bool out = (s.control & smctl::kDirMask) == smctl::kDirEcatWrites;
+        std::uint8_t &status = m_mem[reg::kSm0 + reg::kSmSize * n + 5];
+        const bool full = out ? m_mbxOutFull : m_mbxInFull;
+        status = static_cast<std::uint8_t>(full ? (status | 0x08) : (status & ~0x08));
+    }
+}
+
+namespace {
+bool overlaps(std::uint32_t a, std::uint32_t len, std::uint32_t start, std::uint32_t slen)
+{
+    return a < start + slen && start < a + len;
+}
+} // namespace
+
+bool VirtualEsc::ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length)
 {
     if (m_eepromBusy && address <= reg::kEepromControl + 1u &&
         address + length > reg::kEepromControl)
         ++m_eepromBusyReads;
+    bool emptiesMailbox = false;
+    for (int n = 0; n < kSmCount; ++n) {
+        const Sm s = sm(n);
+        if (!s.enabled || (s.control & smctl::kModeMask) != smctl::kModeMailbox ||
+            (s.control & smctl::kDirMask) != smctl::kDirEcatReads ||
+            !overlaps(address, length, s.start, s.length))
+            continue;
+        if (!m_mbxInFull) {
+            std::memset(out, 0, length);
+            return false; // an empty mailbox: nothing read, no WKC
+        }
+        emptiesMailbox = address + length >= s.start + s.length;
+    }
     for (std::uint32_t i = 0; i < length; ++i) {
         const std::uint32_t a = address + i;
         out[i] = a < kMemorySize ? m_mem[a] : 0;
     }
+    if (emptiesMailbox) {
+        m_mbxInFull = false;
+        setMailboxStatus();
+    }
+    return true;
+}
+
+bool VirtualEsc::takeMailboxOut(std::vector<std::uint8_t> *mail)
+{
+    if (!m_mbxOutFull)
+        return false;
+    const Sm s = sm(0);
+    mail->assign(m_mem.begin() + s.start, m_mem.begin() + s.start + s.length);
+    m_mbxOutFull = false;
+    setMailboxStatus();
+    return true;
+}
+
+bool VirtualEsc::postMailboxIn(const std::vector<std::uint8_t> &mail)
+{
+    const Sm s = sm(1);
+    if (m_mbxInFull || !s.enabled || mail.size() > s.length)
+        return false;
+    std::memset(m_mem.data() + s.start, 0, s.length);
+    std::memcpy(m_mem.data() + s.start, mail.data(), mail.size());
+    m_lastMailboxIn = mail;
+    m_mbxInFull = true;
+    setMailboxStatus();
+    return true;
 }
 
 void VirtualEsc::ecatOrRead(std::uint16_t address, std::uint8_t *inout, std::uint16_t length) const
@@ -114,8 +187,20 @@ void VirtualEsc::ecatOrRead(std::uint16_t address, std::uint8_t *inout, std::uin
     }
 }
 
-void VirtualEsc::ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length)
+bool VirtualEsc::ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length)
 {
+    bool fillsMailbox = false;
+    for (int n = 0; n < kSmCount; ++n) {
+        const Sm s = sm(n);
+        if (!s.enabled || (s.control & smctl::kModeMask) != smctl::kModeMailbox ||
+            (s.control & smctl::kDirMask) != smctl::kDirEcatWrites ||
+            !overlaps(address, length, s.start, s.length))
+            continue;
+        if (m_mbxOutFull)
+            return false; // the firmware has not taken the last mail: not written, no WKC
+        fillsMailbox = address + length >= s.start + s.length;
+    }
+    const std::uint8_t repeatBefore = m_mem[reg::kSm0 + reg::kSmSize + 6] & 0x02;
     // Writability is judged on the state before this datagram (SM enable in the same write
     // does not unlock or lock its own start/length).
     std::array<bool, 64> smLocked{};
@@ -146,6 +231,36 @@ void VirtualEsc::ecatWrite(std::uint16_t address, const std::uint8_t *in, std::u
     }
     if (eeprom)
         eepromCommand(u16(reg::kEepromControl));
+    if (fillsMailbox) {
+        m_mbxOutFull = true;
+        setMailboxStatus();
+    }
+    if ((m_mem[reg::kSm0 + reg::kSmSize + 6] & 0x02) != repeatBefore) {
+        // Repeat request: the last reply again, then the acknowledge (PDI control bit 1).
+        const Sm s = sm(1);
+        if (!m_lastMailboxIn.empty() && m_lastMailboxIn.size() <= s.length) {
+            std::memcpy(m_mem.data() + s.start, m_lastMailboxIn.data(), m_lastMailboxIn.size());
+            m_mbxInFull = true;
+            ++m_mbxRepeats;
+        }
+        std::uint8_t &ack = m_mem[reg::kSm0 + reg::kSmSize + 7];
+        ack =
+            static_cast<std::uint8_t>((ack & ~0x02) | (m_mem[reg::kSm0 + reg::kSmSize + 6] & 0x02));
+        setMailboxStatus();
+    }
+    if (address <= 0x0900 && address + length > 0x0900 && (m_mem[reg::kFeatures] & 0x04)) {
+        // DC: latch the receive times of the ports (32 bit) and of the processing unit.
+        const std::uint64_t t = static_cast<std::uint64_t>(m_frameTime * 1e9);
+        putU32(m_mem.data() + 0x0900, static_cast<std::uint32_t>(t));
+        const bool port1Open = (m_mem[reg::kDlStatus] & 0x20) != 0;
+        putU32(m_mem.data() + 0x0904,
+               port1Open ? static_cast<std::uint32_t>(t + m_dcReturnDelayNs) : 0u);
+        putU32(m_mem.data() + 0x0908, 0);
+        putU32(m_mem.data() + 0x090C, 0);
+        for (int i = 0; i < 8; ++i)
+            m_mem[0x0918 + i] = static_cast<std::uint8_t>(t >> (8 * i));
+    }
+    return true;
 }
 
 int VirtualEsc::smAt(std::uint32_t physical) const
@@ -173,6 +288,18 @@ int VirtualEsc::ecatLogical(std::uint32_t address, std::uint8_t *data, std::uint
             const std::uint32_t phys = static_cast<std::uint32_t>(f.physical + (l - f.logical));
             if (phys >= kMemorySize)
                 continue;
+            std::uint8_t &byte = data[l - address];
+            if (phys < 0x1000) { // a register: read always, written where ECAT may write
+                if ((f.type & kFmmuRead) && mayRead) {
+                    byte = m_mem[phys];
+                    done |= 1;
+                }
+                if ((f.type & kFmmuWrite) && mayWrite && writableByEcat(phys)) {
+                    m_mem[phys] = byte;
+                    done |= 2;
+                }
+                continue;
+            }
             const int smIndex = smAt(phys);
             if (smIndex < 0)
                 continue; // FMMU points outside every enabled SM: no access

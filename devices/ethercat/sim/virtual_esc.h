@@ -13,11 +13,24 @@
 //    at least until the next frame) and only then do the words appear in 0x0508 (until
 //    then it holds the previous read's); a command while busy is ignored; an address beyond
 //    the image sets the ACK/command error bit 13; writing 0 clears errors;
-//  - logical access goes through active FMMUs (byte granular) and reaches the physical
+//  - logical access goes through active FMMUs (byte granular); in process RAM it reaches
 //    memory only inside an enabled SM of the right direction (outputs: ECAT writes, inputs:
-//    ECAT reads), so a wrongly configured SM gives a lower working counter.
+//    ECAT reads), so a wrongly configured SM gives a lower working counter; an FMMU may
+//    also map registers (below 0x1000, e.g. SM1's status 0x080D, as SOEM maps it), read
+//    always, written where ECAT may write;
+//  - mailbox SMs (mode 10): SM0 (ECAT writes) is full once ECAT wrote its last byte, until
+//    the firmware takes the mail (takeMailboxOut()); a write into a full mailbox is not
+//    taken (no WKC). SM1 (ECAT reads) is full once the firmware posted a reply
+//    (postMailboxIn()) until ECAT read its last byte; a read of an empty one gets no WKC.
+//    Status bit 3 (offset 5) shows full. Toggling SM1's repeat bit (offset 6 bit 1) presents
+//    the last reply again and toggles the repeat acknowledge (offset 7 bit 1);
+//  - DC: system time 0x0910 (64 bit, ns on the segment's clock + offset 0x0920) counts in
+//    every frame; a write to 0x0900 latches the port receive times 0x0900-0x090F and the
+//    processing unit's 0x0918, as the DC set-up of a master expects.
 //
 // Threading: not thread-safe; the owning VirtualSegment serialises access.
+
+#include "devices/ethercat/ec_protocol.h"
 
 #include <array>
 #include <cstdint>
@@ -36,6 +49,7 @@ public:
 
     /// Start of a frame at time `now` (s): an EEPROM read whose time has passed completes.
     void beginFrame(double now);
+    double frameTime() const { return m_frameTime; }
     /// How long one EEPROM read keeps the busy bit set (s; 0: until the next frame).
     void setEepromReadTime(double seconds) { m_eepromReadTime = seconds; }
     /// Reads of 0x0502 that saw the EEPROM busy (a master polling it), and commands written
@@ -44,9 +58,11 @@ public:
     int eepromIgnoredCommands() const { return m_eepromIgnoredCommands; }
 
     /// ECAT reads/writes of physical memory (APxx, FPxx, Bxx). Out-of-range bytes read 0.
-    void ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length) const;
+    /// False when the access was not taken (an empty mailbox read, a full mailbox written):
+    /// the WKC stays.
+    bool ecatRead(std::uint16_t address, std::uint8_t *out, std::uint16_t length);
     void ecatOrRead(std::uint16_t address, std::uint8_t *inout, std::uint16_t length) const;
-    void ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length);
+    bool ecatWrite(std::uint16_t address, const std::uint8_t *in, std::uint16_t length);
     /// Logical access through the FMMUs for LRD/LWR/LRW (read/write allowed by the command).
     /// Returns bit 0 when something was read, bit 1 when something was written.
     int ecatLogical(std::uint32_t address, std::uint8_t *data, std::uint16_t length, bool mayRead,
@@ -59,6 +75,18 @@ public:
     /// the outputs SM received data since the last call.
     bool takeAlControl(std::uint16_t *value);
     bool takeOutputsWritten();
+    /// Firmware side of the mailboxes: the master's mail (SM0 full), taken once; a reply into
+    /// SM1 (false while SM1 is still full); whether SM1 is empty.
+    bool takeMailboxOut(std::vector<std::uint8_t> *mail);
+    bool postMailboxIn(const std::vector<std::uint8_t> &mail);
+    bool mailboxInEmpty() const { return !m_mbxInFull; }
+    /// Mailbox repeats carried out.
+    int mailboxRepeats() const { return m_mbxRepeats; }
+    /// Features register 0x0008 (bit 2: DC) and the DL status 0x0110 (link/loop bits).
+    void setFeatures(std::uint16_t features) { setU16(reg::kFeatures, features); }
+    void setDlStatus(std::uint16_t status) { setU16(reg::kDlStatus, status); }
+    /// DC: how much later the frame comes back through port 1 (ns), for the receive times.
+    void setDcReturnDelayNs(std::uint32_t ns) { m_dcReturnDelayNs = ns; }
 
     // PDI side (the terminal's firmware): direct memory access without ECAT rules.
     std::uint8_t *memory() { return m_mem.data(); }
@@ -100,6 +128,12 @@ private:
     int m_eepromIgnoredCommands = 0;
     bool m_alControlWritten = false;
     bool m_outputsWritten = false;
+    bool m_mbxOutFull = false;
+    bool m_mbxInFull = false;
+    std::vector<std::uint8_t> m_lastMailboxIn;
+    int m_mbxRepeats = 0;
+    std::uint32_t m_dcReturnDelayNs = 0;
+    void setMailboxStatus();
 };
 
 } // namespace riasmc::ec::sim

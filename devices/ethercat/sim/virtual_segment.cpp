@@ -15,9 +15,17 @@ VirtualSegment::VirtualSegment(SegmentConfig config, std::unique_ptr<riasmc::Pla
     m_terminals.reserve(m_config.terminals.size());
     for (std::size_t i = 0; i < m_config.terminals.size(); ++i) {
         const auto it = m_config.productOverrides.find(static_cast<int>(i + 1));
-        m_terminals.emplace_back(m_config.terminals[i],
-                                 it == m_config.productOverrides.end() ? 0u : it->second,
-                                 TerminalLayout(), m_config.timing, m_config.el3102Pdo);
+        m_terminals.emplace_back(
+            m_config.terminals[i], it == m_config.productOverrides.end() ? 0u : it->second,
+            m_config.layout, m_config.timing,
+            terminalPdos(m_config.terminals[i], m_config.el4102Pdo, m_config.el3102Pdo));
+    }
+    // A line: port 0 towards the master, port 1 to the next slave except on the last one;
+    // open ports have link (bits 4-7) and communication (bit 9 + 2n), closed ones loop (8 + 2n).
+    for (std::size_t i = 0; i < m_terminals.size(); ++i) {
+        const bool last = i + 1 == m_terminals.size();
+        m_terminals[i].setLine(last ? 0x5611 : 0x5A31,
+                               static_cast<std::uint32_t>(2 * 500 * (m_terminals.size() - 1 - i)));
     }
     for (VirtualTerminal &t : m_terminals) {
         if (!m_out && t.kind() == TerminalKind::EL4102)
@@ -91,17 +99,18 @@ void VirtualSegment::processDatagram(std::uint8_t *payload, const EcDatagramView
             const bool autoInc = cmd == Cmd::APRD || cmd == Cmd::APWR || cmd == Cmd::APRW;
             const bool addressed = autoInc ? adp == 0 : e.matchesAddress(adp);
             if (addressed) {
+                // An empty mailbox read or a full mailbox written is not taken: no WKC.
                 if (cmd == Cmd::APRD || cmd == Cmd::FPRD) {
-                    e.ecatRead(v.ado, v.data, v.length);
-                    wkc += 1;
+                    if (e.ecatRead(v.ado, v.data, v.length))
+                        wkc += 1;
                 } else if (cmd == Cmd::APWR || cmd == Cmd::FPWR) {
-                    e.ecatWrite(v.ado, v.data, v.length);
-                    wkc += 1;
+                    if (e.ecatWrite(v.ado, v.data, v.length))
+                        wkc += 1;
                 } else {
                     std::memcpy(tmp.data(), v.data, v.length);
-                    e.ecatRead(v.ado, v.data, v.length);
-                    e.ecatWrite(v.ado, tmp.data(), v.length);
-                    wkc += 3;
+                    const bool read = e.ecatRead(v.ado, v.data, v.length);
+                    const bool written = e.ecatWrite(v.ado, tmp.data(), v.length);
+                    wkc += static_cast<std::uint16_t>((read ? 1 : 0) + (written ? 2 : 0));
                 }
             }
             if (autoInc)
@@ -175,8 +184,19 @@ bool VirtualSegment::processFrame(std::uint8_t *payload, std::size_t size, doubl
     }
     for (VirtualTerminal &t : m_terminals)
         t.beginFrame(now);
-    for (int i = 0; i < count; ++i)
-        processDatagram(payload, views[static_cast<std::size_t>(i)], now);
+    bool lose = false;
+    for (int i = 0; i < count; ++i) {
+        const EcDatagramView &v = views[static_cast<std::size_t>(i)];
+        if (m_loseCount > 0 && v.cmd == static_cast<std::uint8_t>(Cmd::FPRD) &&
+            v.ado == m_loseAddress)
+            lose = true;
+        processDatagram(payload, v, now);
+    }
+    if (lose) {
+        --m_loseCount;
+        ++m_stats.framesDropped;
+        return false;
+    }
     if (m_firstOp < 0.0 && !m_terminals.empty()) {
         bool allOp = true;
         for (const VirtualTerminal &t : m_terminals)
@@ -192,6 +212,46 @@ void VirtualSegment::advance(double now)
 {
     std::lock_guard<std::mutex> lock(m_mutex);
     advanceLocked(now);
+}
+
+void VirtualSegment::postEmergency(int position, std::uint16_t errorCode,
+                                   std::uint8_t errorRegister)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    const std::uint8_t data[5] = {0x11, 0x22, 0x33, 0x44, 0x55};
+    m_terminals.at(static_cast<std::size_t>(position - 1))
+        .postEmergency(errorCode, errorRegister, data);
+}
+
+void VirtualSegment::loseRepliesOfReads(std::uint16_t address, int count)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_loseAddress = address;
+    m_loseCount = count;
+}
+
+void VirtualSegment::setCoeProduct(int position, std::uint32_t product)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_terminals.at(static_cast<std::size_t>(position - 1)).coe().setUnsigned(0x1018, 2, product);
+}
+
+long long VirtualSegment::coeValue(int position, std::uint16_t index, std::uint8_t sub) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).coe().integer(index, sub, true);
+}
+
+int VirtualSegment::mailboxRepeats(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).esc().mailboxRepeats();
+}
+
+int VirtualSegment::mailboxDuplicates(int position) const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_terminals.at(static_cast<std::size_t>(position - 1)).mailboxDuplicates();
 }
 
 void VirtualSegment::forceError(int position, std::uint16_t code)
@@ -225,8 +285,8 @@ std::int16_t VirtualSegment::writtenOutput(int position, int channel) const
 {
     std::lock_guard<std::mutex> lock(m_mutex);
     const VirtualTerminal &t = m_terminals.at(static_cast<std::size_t>(position - 1));
-    const TerminalLayout layout;
-    return getI16(t.esc().memory() + layout.outputs + 2 * (channel - 1));
+    const int at = t.outputValueByte(channel);
+    return at < 0 ? std::int16_t(0) : getI16(t.esc().memory() + m_config.layout.outputs + at);
 }
 
 int VirtualSegment::writesInError(int position) const

@@ -53,8 +53,10 @@ struct SegmentConfig
     double forceErrorAt = -1.0; ///< seconds since first OP
     std::uint16_t forceErrorCode = 0x001B;
     std::uint32_t seed = 1;
-    SlaveTiming timing;                      ///< how long EEPROM reads and state changes take
-    El3102Pdo el3102Pdo = El3102Pdo::Legacy; ///< the EL3102's PDO layout in its SII
+    SlaveTiming timing;                       ///< how long EEPROM reads and state changes take
+    El3102Pdo el3102Pdo = El3102Pdo::Legacy;  ///< the EL3102's PDO assignment
+    El4102Pdo el4102Pdo = El4102Pdo::Default; ///< the EL4102's PDO assignment
+    TerminalLayout layout;                    ///< SM addresses and mailbox sizes
 };
 
 struct SegmentStats
@@ -82,6 +84,18 @@ public:
     void forceError(int position, std::uint16_t code);
     /// Fault injection: the terminal at position restarts (see VirtualTerminal::powerCycle).
     void powerCycle(int position);
+    /// Fault injection: the terminal posts a CoE emergency.
+    void postEmergency(int position, std::uint16_t errorCode, std::uint8_t errorRegister = 0x01);
+    /// Fault injection: the next `count` frames that read `address` (FPRD) are processed
+    /// but their replies lost (e.g. a mailbox read: the mailbox is emptied, the data lost).
+    void loseRepliesOfReads(std::uint16_t address, int count);
+    /// Fault injection: the terminal's CoE identity 0x1018:02 says another product code
+    /// than its SII.
+    void setCoeProduct(int position, std::uint32_t product);
+    /// A CoE object's value as the terminal holds it (tests).
+    long long coeValue(int position, std::uint16_t index, std::uint8_t sub) const;
+    int mailboxRepeats(int position) const;
+    int mailboxDuplicates(int position) const;
     /// Drops every frame whose `now` is in [from, to).
     void setDropWindow(double from, double to);
     /// Drops each frame with probability p from now on (0 stops dropping).
@@ -127,6 +141,8 @@ private:
     double m_dropFrom = 0.0;
     double m_dropTo = 0.0;
     bool m_forced = false;
+    std::uint16_t m_loseAddress = 0;
+    int m_loseCount = 0;
     double m_current = 0.0;
     SegmentStats m_stats;
 };

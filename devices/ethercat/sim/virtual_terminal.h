@@ -24,13 +24,13 @@
 //
 // Analog I/O: EL4102 INT16 per channel, 0x7FFF = 10 V, negative values give 0 V (0..10 V
 // terminal); outputs are 0 V outside OP. EL3102: per channel a status and an INT16 (0x7FFF =
-// 10 V), under/overrange bits when the voltage leaves -10..+10 V, laid out as its SII's
-// PDOs say (El3102Pdo: the legacy U8 status, the standard 16 status bits, or an unknown
-// vendor layout that carries no value a master knows).
+// 10 V), under/overrange bits when the voltage leaves -10..+10 V. Both are laid out as the
+// assigned PDOs say (TerminalPdos: El4102Pdo, El3102Pdo), entry by entry.
 //
 // Threading: not thread-safe; the owning VirtualSegment serialises access.
 
 #include "devices/ethercat/ec_protocol.h"
+#include "devices/ethercat/sim/coe_server.h"
 #include "devices/ethercat/sim/sii_image.h"
 #include "devices/ethercat/sim/virtual_esc.h"
 
@@ -48,8 +48,9 @@ struct SlaveTiming
     double initToPreOp = 0.005;
     double preOpToSafeOp = 0.020;
     double safeOpToOp = 0.010;
-    double stepDown = 0.002; ///< any request to a lower state, and a refusal
-    static SlaveTiming instant() { return {0.0, 0.0, 0.0, 0.0, 0.0}; }
+    double stepDown = 0.002;      ///< any request to a lower state, and a refusal
+    double mailboxReply = 0.0005; ///< from a mailbox request to its reply in SM1
+    static SlaveTiming instant() { return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
 };
 
 class VirtualTerminal
@@ -57,7 +58,8 @@ class VirtualTerminal
 public:
     VirtualTerminal(TerminalKind kind, std::uint32_t productOverride = 0,
                     const TerminalLayout &layout = TerminalLayout(),
-                    const SlaveTiming &timing = SlaveTiming(), El3102Pdo pdo = El3102Pdo::Legacy);
+                    const SlaveTiming &timing = SlaveTiming(),
+                    const TerminalPdos &pdos = TerminalPdos());
 
     TerminalKind kind() const { return m_kind; }
     VirtualEsc &esc() { return m_esc; }
@@ -69,6 +71,17 @@ public:
     void afterAccess(double now);
     /// Time-driven work: a pending state change whose time has come, the SM watchdog.
     void tick(double now);
+    /// Its place in the line: DL status 0x0110 (port bits) and the DC return delay (ns).
+    void setLine(std::uint16_t dlStatus, std::uint32_t returnDelayNs);
+    /// The CoE object dictionary and SDO server (terminals with a mailbox).
+    CoeServer &coe() { return m_coe; }
+    const CoeServer &coe() const { return m_coe; }
+    /// Posts a CoE emergency into the mailbox (after any reply already queued).
+    void postEmergency(std::uint16_t errorCode, std::uint8_t errorRegister,
+                       const std::uint8_t data[5]);
+    /// Mailbox requests served, and those dropped as repeats of the previous counter.
+    int mailboxRequests() const { return m_mailboxRequests; }
+    int mailboxDuplicates() const { return m_mailboxDuplicates; }
     /// Whether a state change is under way (requested, not yet carried out).
     bool transitionPending() const { return m_pending; }
     /// Fault injection: the terminal drops to SAFEOP+ERR with the given code (if it was in
@@ -82,8 +95,12 @@ public:
     bool alError() const { return m_error; }
     std::uint16_t alStatusCode() const { return m_code; }
 
-    int outputBytes() const { return m_kind == TerminalKind::EL4102 ? 4 : 0; }
-    int inputBytes() const;
+    /// Bytes of the assigned PDOs (SM2 outputs, SM3 inputs).
+    int outputBytes() const { return (m_pdos.assignedBits(false) + 7) / 8; }
+    int inputBytes() const { return (m_pdos.assignedBits(true) + 7) / 8; }
+    const TerminalPdos &pdos() const { return m_pdos; }
+    /// Where channel 1..2's INT16 value sits in the outputs SM (bytes; -1 not assigned).
+    int outputValueByte(int channel) const;
     /// EL4102: the voltage at channel ch (1..2) now (0 outside OP or after the watchdog).
     double outputVolts(int channel) const;
     /// EL3102: the voltage seen by channel ch (1..2).
@@ -103,11 +120,32 @@ private:
     std::uint16_t checkProcessData() const;
     void publishStatus();
     double watchdogSeconds() const;
+    void buildDictionary(std::uint32_t product);
+    void serveMailbox(double now);
+    void applyAssignment();
+    /// EL3102: the counts a channel sends after the user scale and the filter.
+    std::int16_t processedCounts(int ch, double rawCounts, double now);
 
     TerminalKind m_kind;
     TerminalLayout m_layout;
     SlaveTiming m_timing;
-    El3102Pdo m_pdo;
+    TerminalPdos m_pdos;
+    CoeServer m_coe;
+    struct Mail
+    {
+        std::vector<std::uint8_t> body; ///< CoE body (or a mailbox error's) after the header
+        std::uint8_t type = 3;
+        double due = 0.0;
+    };
+    std::vector<Mail> m_outbox;
+    std::uint8_t m_lastRequestCounter = 0;
+    std::uint8_t m_replyCounter = 0;
+    int m_mailboxRequests = 0;
+    int m_mailboxDuplicates = 0;
+    double m_filtered[2] = {0.0, 0.0};
+    double m_lastFilterTime = -1.0;
+    std::uint16_t m_dlStatus = 0x0211;
+    std::uint32_t m_returnDelayNs = 0;
     bool m_pending = false;
     std::uint8_t m_pendingTarget = 0;
     double m_pendingAt = 0.0;
