@@ -62,7 +62,11 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
             dev::Device::validateSettings(s->m_device->info(), config.deviceSettings, nullptr);
         !v)
         refuse(QString::fromStdString(v.message));
-    if (const dev::Result r = configureDevice(*s->m_device, config); !r && r.settingRefused)
+    // A start-up SDO the device refused ("device.sdo entry N ...") is a configuration error
+    // (exit 2): the preset asks for something the hardware does not take. Other failures
+    // of configure() are device faults (exit 3).
+    if (const dev::Result r = configureDevice(*s->m_device, config);
+        !r && r.message.rfind("device.sdo ", 0) == 0)
         refuse(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
                QString::fromStdString(r.message));
     else if (!r)

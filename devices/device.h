@@ -102,12 +102,8 @@ struct Result
 {
     bool ok = true;
     std::string message;
-    /// A failure caused by a setting the device refused (e.g. a start-up SDO it aborted): a
-    /// configuration error (exit status 2), not a device fault (3).
-    bool settingRefused = false;
     static Result success() { return {}; }
     static Result failure(std::string text) { return {false, std::move(text)}; }
-    static Result refusedSetting(std::string text) { return {false, std::move(text), true}; }
     explicit operator bool() const { return ok; }
 };
 

@@ -397,20 +397,19 @@ dev::Result EthercatDevice::writeStartupSdos()
             if (!slave && (e.position ? s.position == e.position : s.name == e.terminal))
                 slave = &s;
         if (!slave)
-            return dev::Result::refusedSetting(where + ": no such slave on the segment (found: " +
-                                               m_master->describeStates() + ")");
+            return dev::Result::failure(where + ": no such slave on the segment (found: " +
+                                        m_master->describeStates() + ")");
         if (!slave->hasCoe())
-            return dev::Result::refusedSetting(where + ": " + slave->describe() +
-                                               " has no CoE mailbox");
+            return dev::Result::failure(where + ": " + slave->describe() + " has no CoE mailbox");
         std::vector<std::uint8_t> data(static_cast<std::size_t>(e.bytes));
         for (int i = 0; i < e.bytes; ++i)
             data[static_cast<std::size_t>(i)] =
                 static_cast<std::uint8_t>(static_cast<std::uint64_t>(e.value) >> (8 * i));
         if (dev::Result r = m_master->coe().download(*slave, e.index, e.subIndex, data); !r)
-            return dev::Result::refusedSetting(where + " was refused: " + r.message);
+            return dev::Result::failure(where + " was refused: " + r.message);
         std::vector<std::uint8_t> back;
         if (dev::Result r = m_master->coe().upload(*slave, e.index, e.subIndex, &back); !r)
-            return dev::Result::refusedSetting(where + " could not be read back: " + r.message);
+            return dev::Result::failure(where + " could not be read back: " + r.message);
         if (back != data) {
             std::string got;
             char buf[4];
@@ -418,9 +417,9 @@ dev::Result EthercatDevice::writeStartupSdos()
                 std::snprintf(buf, sizeof buf, "%02X", b);
                 got += (got.empty() ? "" : " ") + std::string(buf);
             }
-            return dev::Result::refusedSetting(where + ": written, but it reads back as " +
-                                               (got.empty() ? std::string("nothing") : got) +
-                                               " (bytes, little-endian)");
+            return dev::Result::failure(where + ": written, but it reads back as " +
+                                        (got.empty() ? std::string("nothing") : got) +
+                                        " (bytes, little-endian)");
         }
     }
     return dev::Result::success();

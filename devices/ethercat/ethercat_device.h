@@ -120,7 +120,8 @@ private:
     void stopIoThread();
     void setFault(const std::string &text);
     /// Writes device.sdo in PREOP and reads each back; a refusal or another value read back
-    /// is refused naming the entry (a configuration error).
+    /// is refused naming the entry, the message starting "device.sdo entry N": the CLI
+    /// treats that as a configuration error (exit 2).
     dev::Result writeStartupSdos();
     /// CoE emergencies received so far become the device's notice (the run's event log).
     void postEmergencies();

@@ -185,6 +185,22 @@ private slots:
         }
     }
 
+    // A start-up SDO the terminal aborts: exit 2 naming the entry, nothing recorded as run.
+    void refusedStartupSdoExitsWithTwo()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {});
+        QVERIFY(port);
+        const ProcessResult r = runTuner(
+            runArgs(port, m_dir.filePath("sdo.csv"), 0.3,
+                    {"--set", "device.sdo=EL3102 0x8000:06 bool 1; EL4102 0x1018:02 u32 5"}));
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.sdo entry 2") && r.err.contains("0x06010002") &&
+                     r.err.contains("read-only"),
+                 qPrintable(r.err));
+        QVERIFY2(!r.out.contains("samples, RMSE"), qPrintable(r.out));
+    }
+
     void invalidHostIsRefusedBeforeAnythingRuns()
     {
         const ProcessResult r =

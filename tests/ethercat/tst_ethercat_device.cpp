@@ -211,7 +211,7 @@ void TestEthercatDevice::refusedStartupSdoNamesTheEntry()
     s["sdo"] = std::string("EL3102 0x8000:06 bool 1; EL4102 0x1018:02 u32 5");
     const auto r = d.configure(s);
     QVERIFY(!r.ok);
-    QVERIFY(r.settingRefused);
+    QCOMPARE(r.message.rfind("device.sdo entry 2", 0), std::size_t(0)); // exit 2 in the CLI
     for (const char *part : {"device.sdo entry 2 (\"EL4102 0x1018:02 u32 5\") was refused",
                              "0x06010002 (attempt to write a read-only object)"})
         QVERIFY2(r.message.find(part) != std::string::npos, r.message.c_str());
