@@ -17,6 +17,7 @@ add_library(riasmc_app STATIC
   commands.cpp commands.h
   output_paths.cpp output_paths.h
   commands_sma.cpp commands_sma.h
+  commands_ethercat.cpp commands_ethercat.h
   weights.cpp weights.h
   tune_eval.cpp tune_eval.h
   tune_space.cpp tune_space.h
@@ -29,6 +30,7 @@ add_library(riasmc_app STATIC
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader
+  riasmc_ethercat
   riasmc_plant_section riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
   PRIVATE riasmc_warnings)
 target_compile_definitions(riasmc_app PRIVATE

@@ -1,6 +1,7 @@
 #include "app/commands.h"
 
 #include "app/cli_options.h"
+#include "app/commands_ethercat.h"
 #include "app/commands_sma.h"
 #include "app/commands_tune.h"
 #include "app/file_names.h"
@@ -444,6 +445,9 @@ QString helpText()
         "                                            the side tab shown; --tune: a search of N\n"
         "                                            evaluations in the Tuning tab first)\n"
         "  riasmc-tuner run [options]                a run without any window\n"
+        "  riasmc-tuner ethercat scan [--set device.KEY=VALUE] [--preset P] [--json]\n"
+        "                                            what is on the EtherCAT bus (same transport\n"
+        "                                            settings as run)\n"
         "  riasmc-tuner identify FILE.csv [options]  theta(0) of an ARX model from recorded u, y "
         "(JSON)\n"
         "  riasmc-tuner identify --generate [opts]   the same on a PRBS excitation of the "
@@ -585,9 +589,10 @@ int runCommandLine(const QStringList &args)
     // The commands; tune has a help text of its own (tune --help).
     using Command = int (*)(const QStringList &);
     static const QList<QPair<QString, Command>> kCommands = {
-        {QStringLiteral("run"), commandRun},         {QStringLiteral("presets"), commandPresets},
-        {QStringLiteral("devices"), commandDevices}, {QStringLiteral("identify"), commandIdentify},
-        {QStringLiteral("compare"), commandCompare}, {QStringLiteral("tune"), commandTune}};
+        {QStringLiteral("run"), commandRun},          {QStringLiteral("presets"), commandPresets},
+        {QStringLiteral("devices"), commandDevices},  {QStringLiteral("identify"), commandIdentify},
+        {QStringLiteral("compare"), commandCompare},  {QStringLiteral("tune"), commandTune},
+        {QStringLiteral("ethercat"), commandEthercat}};
     const auto found = std::find_if(kCommands.begin(), kCommands.end(),
                                     [&](const auto &c) { return c.first == command; });
     if (found != kCommands.end()) {

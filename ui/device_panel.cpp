@@ -1,10 +1,12 @@
 #include "ui/device_panel.h"
 
+#include "devices/ethercat/ec_scan.h"
 #include "devices/plugin_loader.h"
 #include "ui/named_widget.h"
 #include "ui/plant_form.h"
 #include "ui/settings_form.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -12,6 +14,8 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QPointer>
 #include <QPushButton>
 #include <QSerialPortInfo>
 #include <QSettings>
@@ -19,6 +23,8 @@
 #include <QVBoxLayout>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <thread>
 
 namespace riasmc::ui {
 
@@ -70,6 +76,15 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
                             tr("Configure the device with these settings (outputs stay safe "
                                "until Start)"));
     m_disconnect = named<QPushButton>("deviceDisconnect", tr("Disconnect"));
+    m_scan = namedButton("deviceScanBus", tr("Scan bus"),
+                         tr("List the EtherCAT slaves with these transport settings (takes the "
+                            "segment to PREOP and back to INIT; nothing is driven)"));
+    m_scanReport = new QPlainTextEdit;
+    m_scanReport->setObjectName(QStringLiteral("deviceScanReport"));
+    m_scanReport->setReadOnly(true);
+    m_scanReport->setLineWrapMode(QPlainTextEdit::NoWrap);
+    m_scanReport->setFocusPolicy(Qt::ClickFocus);
+    m_scanReport->hide();
     m_state = new QLabel(tr("not connected"));
     m_state->setObjectName(QStringLiteral("deviceState"));
     m_error = new QLabel;
@@ -89,6 +104,7 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_connect);
     buttons->addWidget(m_disconnect);
+    buttons->addWidget(m_scan);
     buttons->addStretch(1);
     auto *status = new QFormLayout;
     status->addRow(tr("State"), m_state);
@@ -100,13 +116,18 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
     layout->addWidget(m_formHost);
     layout->addLayout(buttons);
     layout->addLayout(status);
+    layout->addWidget(m_scanReport, 1);
     layout->addWidget(m_skipped);
     layout->addStretch(1);
 
     connect(m_backend, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) {
         buildForm({});
+        m_scanReport->clear();
+        m_scanReport->hide();
+        updateScanButton();
         emit backendChanged(backend());
     });
+    connect(m_scan, &QPushButton::clicked, this, &DevicePanel::scanBus);
     connect(m_connect, &QPushButton::clicked, this, &DevicePanel::connectRequested);
     connect(m_disconnect, &QPushButton::clicked, this, &DevicePanel::disconnectRequested);
     setConnection(tr("not connected"), false, false);
@@ -153,6 +174,8 @@ QString DevicePanel::backend() const
 
 void DevicePanel::buildForm(const dev::Settings &values, const QJsonObject &plant)
 {
+    if (m_scan)
+        updateScanButton();
     m_info = dev::DeviceInfo{};
     const dev::DeviceFactory *f = m_registry ? m_registry->factory(backend()) : nullptr;
     if (!f) {
@@ -208,8 +231,50 @@ void DevicePanel::rememberConnected()
                                      c->currentText());
 }
 
+void DevicePanel::updateScanButton()
+{
+    m_scan->setVisible(backend() == QLatin1String("ethercat"));
+    m_scan->setEnabled(!m_connected && !m_scanning);
+}
+
+void DevicePanel::scanBus()
+{
+    if (m_connected || m_scanning || backend() != QLatin1String("ethercat"))
+        return;
+    dev::Settings checked;
+    if (const dev::Result v = dev::Device::validateSettings(m_info, settings(), &checked); !v) {
+        setError(q(v.message));
+        return;
+    }
+    m_scanning = true;
+    updateScanButton();
+    m_scanReport->show();
+    m_scanReport->setPlainText(tr("Scanning the bus…"));
+    // The scan blocks for a second or so: off the GUI thread (the E-STOP stays live).
+    QPointer<DevicePanel> self(this);
+    std::thread([self, checked] {
+        auto report = std::make_shared<ec::EcBusReport>();
+        const dev::Result r = ec::scanBus(checked, report.get());
+        QMetaObject::invokeMethod(
+            qApp,
+            [self, r, report] {
+                if (!self)
+                    return;
+                self->m_scanning = false;
+                self->updateScanButton();
+                self->m_scanReport->setPlainText(r ? q(ec::toText(*report))
+                                                   : tr("Scan failed: %1").arg(q(r.message)));
+                self->setError(r ? QString() : q(r.message));
+                emit self->scanFinished(r.ok);
+            },
+            Qt::QueuedConnection);
+    }).detach();
+}
+
 void DevicePanel::setConnection(const QString &stateText, bool connected, bool running)
 {
+    m_connected = connected;
+    updateScanButton();
     m_state->setText(stateText);
     m_connect->setEnabled(!connected);
     m_disconnect->setEnabled(connected && !running);

@@ -22,6 +22,7 @@
 class QComboBox;
 class QLabel;
 class QPushButton;
+class QPlainTextEdit;
 
 namespace riasmc::dev {
 class PluginRegistry;
@@ -61,11 +62,17 @@ public:
     void rememberConnected();
     /// The last serial port connected with backend (QSettings), or empty.
     static QString lastPort(const QString &backend);
+    /// EtherCAT: scans the bus with the form's transport settings (as `riasmc-tuner ethercat
+    /// scan`) on a worker thread and shows the report; only while not connected. Emits
+    /// scanFinished(ok) on the GUI thread.
+    void scanBus();
+    bool scanning() const { return m_scanning; }
 
 signals:
     void connectRequested();
     void disconnectRequested();
     void backendChanged(const QString &name);
+    void scanFinished(bool ok);
 
 private:
     static bool isPortSetting(const dev::SettingSpec &spec);
@@ -79,6 +86,11 @@ private:
     PlantForm *m_plantForm = nullptr;
     QLabel *m_describe, *m_state, *m_error, *m_stats, *m_skipped;
     QPushButton *m_connect, *m_disconnect;
+    QPushButton *m_scan = nullptr;
+    QPlainTextEdit *m_scanReport = nullptr;
+    bool m_scanning = false;
+    bool m_connected = false;
+    void updateScanButton();
 };
 
 } // namespace riasmc::ui

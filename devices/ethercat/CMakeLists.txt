@@ -13,6 +13,7 @@ add_library(riasmc_ethercat STATIC
   ec_slave.h
   ec_master.cpp ec_master.h
   ec_coe.cpp ec_coe.h
+  ec_scan.cpp ec_scan.h
   ec_process_mapping.cpp ec_process_mapping.h
   ethercat_device.cpp ethercat_device.h
 )

@@ -374,6 +374,19 @@ dev::Result EcMaster::scan()
                                     m_transport.describe() +
                                     " (is the segment powered and connected, or the virtual "
                                     "segment running?)");
+    // The states as found, before the reset to INIT (what a bus scan shows a user).
+    std::vector<std::pair<std::uint8_t, std::uint16_t>> found;
+    {
+        std::uint8_t t0[2] = {};
+        const int n0 = command(Cmd::BRD, 0, reg::kType, t0, 2);
+        for (int n = 1; n <= n0; ++n) {
+            std::uint8_t st[6] = {};
+            const bool ok =
+                command(Cmd::APRD, static_cast<std::uint16_t>(1 - n), reg::kAlStatus, st, 6) == 1;
+            found.emplace_back(ok ? static_cast<std::uint8_t>(getU16(st) & 0x1F) : 0,
+                               ok ? getU16(st + 4) : 0);
+        }
+    }
     for (int i = 0; i < 2; ++i) {
         putU16(w2, kStateInit | kAlErrorFlag);
         command(Cmd::BWR, 0, reg::kAlControl, w2, 2);
@@ -410,6 +423,10 @@ dev::Result EcMaster::scan()
         EcSlave s;
         s.position = n;
         s.station = static_cast<std::uint16_t>(0x1000 + n);
+        if (static_cast<std::size_t>(n) <= found.size()) {
+            s.foundAlStatus = found[static_cast<std::size_t>(n - 1)].first;
+            s.foundAlStatusCode = found[static_cast<std::size_t>(n - 1)].second;
+        }
         const std::uint16_t adp = static_cast<std::uint16_t>(1 - n); // auto-increment address
         putU16(w2, s.station);
         if (command(Cmd::APWR, adp, reg::kStationAddress, w2, 2) != 1)
@@ -490,6 +507,17 @@ dev::Result EcMaster::configureMailboxes()
     return requestState(kStatePreOp);
 }
 
+void EcMaster::readCoeNames(EcSlave &s)
+{
+    const std::pair<std::uint16_t, std::string *> names[] = {
+        {0x1008, &s.coeName}, {0x1009, &s.coeHardware}, {0x100A, &s.coeSoftware}};
+    for (const auto &[index, text] : names) {
+        std::vector<std::uint8_t> v;
+        if (m_coe.upload(s, index, 0, &v))
+            *text = dev::printableText(std::string(v.begin(), v.end()));
+    }
+}
+
 dev::Result EcMaster::readCoeConfiguration()
 {
     for (EcSlave &s : m_slaves) {
@@ -497,20 +525,14 @@ dev::Result EcMaster::readCoeConfiguration()
             continue;
         if (dev::Result r = m_coe.checkIdentity(s); !r)
             return r;
-        const std::pair<std::uint16_t, std::string *> names[] = {
-            {0x1008, &s.coeName}, {0x1009, &s.coeHardware}, {0x100A, &s.coeSoftware}};
-        for (const auto &[index, text] : names) {
-            std::vector<std::uint8_t> v;
-            if (m_coe.upload(s, index, 0, &v))
-                *text = dev::printableText(std::string(v.begin(), v.end()));
-        }
+        readCoeNames(s);
         if (dev::Result r = m_coe.readPdoAssignment(s); !r)
             return r;
     }
     return dev::Result::success();
 }
 
-dev::Result EcMaster::mapProcessData()
+int EcMaster::layOut()
 {
     int outOffset = 0;
     int inOffset = 0;
@@ -530,6 +552,12 @@ dev::Result EcMaster::mapProcessData()
         inOffset += s.inputBytes();
     }
     m_inputSize = inOffset;
+    return 2 * nOut + nIn;
+}
+
+dev::Result EcMaster::mapProcessData()
+{
+    const int expectedWkc = layOut();
     for (EcSlave &s : m_slaves) {
         int fmmu = 0;
         for (int dir = 0; dir < 2; ++dir) {
@@ -580,7 +608,7 @@ dev::Result EcMaster::mapProcessData()
     }
     m_outputs.assign(static_cast<std::size_t>(m_outputSize), 0);
     m_inputs.assign(static_cast<std::size_t>(m_inputSize), 0);
-    m_expectedWkc = 2 * nOut + nIn;
+    m_expectedWkc = expectedWkc;
     m_mapped = true;
     return requestState(kStateSafeOp, false);
 }

@@ -86,9 +86,21 @@ public:
     /// the names 0x1008-0x100A, and the PDO assignment 0x1C12/0x1C13 with the mapping
     /// objects, which replace the SII's PDO entries. Slaves without CoE keep the SII's.
     dev::Result readCoeConfiguration();
+    /// CoE 0x1008 (device name), 0x1009 (hardware) and 0x100A (firmware) into the slave's
+    /// coeName/coeHardware/coeSoftware; a missing one stays empty.
+    void readCoeNames(EcSlave &slave);
+    /// Replaces the slave at slave.position (e.g. with entries read over CoE).
+    void replaceSlave(const EcSlave &slave)
+    {
+        m_slaves.at(static_cast<std::size_t>(slave.position - 1)) = slave;
+    }
     /// The CoE client (SDOs, emergencies) over this master.
     EcCoe &coe() { return m_coe; }
     dev::Result mapProcessData();
+    /// The process image's layout without touching the slaves: each slave's output and
+    /// input offsets, outputSize(), inputSize() (outputs from logical 0, inputs after them,
+    /// as mapProcessData() programs the FMMUs). Returns the LRW's expected WKC.
+    int layOut();
     /// BWR 0x0120 = state, then poll until all slaves are in it or one reports an error.
     /// cyclic: keep exchanging process data while waiting (needed for OP).
     dev::Result requestState(std::uint8_t state, bool cyclic = false);

@@ -59,6 +59,8 @@ struct EcSlave
     int inputOffset = 0;  ///< byte offset of its inputs in the input image
     std::uint8_t alStatus = 0;
     std::uint16_t alStatusCode = 0;
+    std::uint8_t foundAlStatus = 0;      ///< AL status as the scan found it (before INIT)
+    std::uint16_t foundAlStatusCode = 0; ///< and its AL status code
     std::uint16_t features = 0;          ///< ESC features 0x0008 (bit 2: DC supported)
     std::uint16_t dlStatus = 0;          ///< DL status 0x0110 (link bits 4-7, loop/comm bits 8-15)
     std::vector<std::uint8_t> fmmuUsage; ///< SII category 40: 1 outputs, 2 inputs, 3 SM status

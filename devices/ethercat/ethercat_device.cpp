@@ -1,7 +1,6 @@
 #include "devices/ethercat/ethercat_device.h"
 
-#include "devices/ethercat/ec_raw_transport.h"
-#include "devices/ethercat/ec_udp_transport.h"
+#include "devices/ethercat/ec_scan.h"
 
 #include <arpa/inet.h>
 #include <cerrno>
@@ -308,21 +307,8 @@ dev::Result EthercatDevice::doConfigure(const dev::Settings &s)
     if (m_frameTimeoutUs == 0)
         m_frameTimeoutUs = std::min(2000L, static_cast<long>(m_period * 2e6));
 
-    if (m_transportKind == "raw") {
-        if (m_interface.empty())
-            return dev::Result::failure(
-                "device.interface is empty: the raw transport needs the name of the network "
-                "interface the segment is connected to (e.g. device.interface=eth1)");
-        auto raw = std::make_unique<EcRawTransport>();
-        if (dev::Result r = raw->open(m_interface); !r)
-            return r;
-        m_transport = std::move(raw);
-    } else {
-        auto udp = std::make_unique<EcUdpTransport>();
-        if (dev::Result r = udp->openClient(m_host, m_port); !r)
-            return dev::Result::failure("device.host/port: " + r.message);
-        m_transport = std::move(udp);
-    }
+    if (dev::Result r = openEcTransport(s, &m_transport); !r)
+        return r;
     m_master = std::make_unique<EcMaster>(*m_transport);
     m_master->setFrameTimeoutUs(acyclicTimeoutUs());
     m_master->setEepromTimeoutMs(m_transportKind == "raw" ? 20 : 200);

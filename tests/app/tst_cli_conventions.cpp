@@ -53,7 +53,7 @@ private slots:
     void everyCommandAnswersHelp_data()
     {
         QTest::addColumn<QString>("command");
-        for (const char *c : {"run", "identify", "compare", "presets", "devices"})
+        for (const char *c : {"run", "identify", "compare", "presets", "devices", "ethercat"})
             QTest::newRow(c) << QString::fromLatin1(c);
     }
     void everyCommandAnswersHelp()

@@ -31,6 +31,14 @@ set_target_properties(bench_ethercat_cycle PROPERTIES AUTOMOC OFF)
 add_test(NAME bench_ethercat_cycle COMMAND bench_ethercat_cycle)
 set_tests_properties(bench_ethercat_cycle PROPERTIES LABELS bench TIMEOUT 60)
 
+# Benchmark: the round trip over a veth pair, ours and (when built outside the tree) SOEM's
+# simple_ng side by side; skipped (77) without the privileges for a network namespace.
+add_executable(bench_ethercat_veth bench_ethercat_veth.cpp)
+target_link_libraries(bench_ethercat_veth PRIVATE riasmc_ethercat_sim riasmc_warnings)
+set_target_properties(bench_ethercat_veth PROPERTIES AUTOMOC OFF)
+add_test(NAME bench_ethercat_veth COMMAND bench_ethercat_veth)
+set_tests_properties(bench_ethercat_veth PROPERTIES LABELS bench TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 # The command line against the simulator program over UDP (runs, refusals, faults).
 riasmc_add_qtest(tst_ethercat_cli SOURCES tst_ethercat_cli.cpp ../common/tuner_process.h
   LABELS ethercat TIMEOUT 120)

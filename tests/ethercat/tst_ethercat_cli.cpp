@@ -5,6 +5,9 @@
 #include "../common/tuner_process.h"
 
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <unistd.h>
@@ -183,6 +186,46 @@ private slots:
                 runArgs(port, m_dir.filePath(QStringLiteral("loss%1.csv").arg(seed)), 0.3));
             QVERIFY2(r.code == 0, qPrintable(QStringLiteral("seed %1: ").arg(seed) + r.err));
         }
+    }
+
+    // ethercat scan: what is on the bus, as text and as JSON, over the run's transport settings.
+    void scanShowsTheBus()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--el4102-pdo", "combined"});
+        QVERIFY(port);
+        const QString portSet = QStringLiteral("device.port=%1").arg(port);
+        ProcessResult r = runTuner({"ethercat", "scan", "--set", portSet});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        for (const char *part : {"3 slaves", "Slave 2: EL4102", "RxPDO 0x1610",
+                                 "0x6411:01 16 bit at byte 0.0", "0x6411:02 16 bit at byte 2.0",
+                                 "from CoE 0x1C12/0x1C13", "Slave 3: EL3102", "DC yes"})
+            QVERIFY2(r.out.contains(QLatin1String(part)),
+                     qPrintable(part + QStringLiteral("\n") + r.out));
+        r = runTuner({"ethercat", "scan", "--set", portSet, "--json"});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QJsonParseError error{};
+        const QJsonObject bus = QJsonDocument::fromJson(r.out.toUtf8(), &error).object();
+        QVERIFY2(error.error == QJsonParseError::NoError, qPrintable(error.errorString() + r.out));
+        const QJsonArray slaves = bus.value("slaves").toArray();
+        QCOMPARE(slaves.size(), 3);
+        const QJsonObject el4102 = slaves[1].toObject();
+        QCOMPARE(el4102.value("name").toString(), QStringLiteral("EL4102"));
+        QCOMPARE(el4102.value("product").toInteger(), qint64(0x10063052));
+        QCOMPARE(el4102.value("station").toInt(), 0x1002);
+        QCOMPARE(el4102.value("pdo_source").toString(), QStringLiteral("coe"));
+        QCOMPARE(el4102.value("outputs").toArray()[1].toObject().value("index").toInt(), 0x6411);
+        QCOMPARE(el4102.value("ports_open").toArray()[1].toBool(), true);
+        QCOMPARE(slaves[2].toObject().value("ports_open").toArray()[1].toBool(), false);
+        QCOMPARE(bus.value("expected_wkc").toInt(), 3);
+        // Bad settings: exit 2 before anything; nothing listening: exit 3.
+        r = runTuner({"ethercat", "scan", "--set", "device.transport=carrier-pigeon"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("carrier-pigeon"), qPrintable(r.err));
+        r = runTuner({"ethercat", "scan", "--set", "device.port=9", "--set",
+                      "device.frame_timeout_us=2000"});
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("no reply from the segment"), qPrintable(r.err));
     }
 
     // A start-up SDO the terminal aborts: exit 2 naming the entry, nothing recorded as run.

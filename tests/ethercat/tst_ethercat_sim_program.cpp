@@ -155,9 +155,12 @@ void TestEthercatSimProgram::badOptionsAreRefused_data()
     QTest::newRow("plant") << QStringList{"--plant", "steam"}
                            << "--plant steam is invalid: expected first-order or sma";
     QTest::newRow("unknown") << QStringList{"--frobnicate", "1"} << "unknown option --frobnicate";
-    QTest::newRow("pdo layout") << QStringList{"--el3102-pdo", "compact"}
-                                << "--el3102-pdo compact is invalid: expected legacy, standard "
-                                   "or unknown";
+    QTest::newRow("pdo layout") << QStringList{"--el3102-pdo", "vendor"}
+                                << "--el3102-pdo vendor is invalid: expected legacy, standard, "
+                                   "compact or unknown";
+    QTest::newRow("el4102 pdo layout")
+        << QStringList{"--el4102-pdo", "7000"}
+        << "--el4102-pdo 7000 is invalid: expected default, standard, combined or el41x4";
     QTest::newRow("product syntax")
         << QStringList{"--product", "3"} << "--product 3 is invalid: expected POS=CODE";
     QTest::newRow("missing value") << QStringList{"--seed"} << "--seed needs a value";

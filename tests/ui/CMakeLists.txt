@@ -20,6 +20,9 @@ riasmc_add_qtest(bench_series_store SOURCES bench_series_store.cpp LIBS riasmc_u
 riasmc_add_qtest(bench_gui_session SOURCES bench_gui_session.cpp LIBS riasmc_ui LABELS bench TIMEOUT 900)
 
 # The GUI on a real rig (E-STOP in every state, no wheel edits, truthful screens).
+riasmc_add_qtest(tst_scan_bus SOURCES tst_scan_bus.cpp LIBS riasmc_ui riasmc_ethercat_sim LABELS "ui;ethercat"
+  TIMEOUT 60)
+add_dependencies(tst_scan_bus riasmc_device_ethercat)
 riasmc_add_qtest(tst_gui_rig SOURCES tst_gui_rig.cpp LIBS riasmc_ui Qt6::SerialPort LABELS ui TIMEOUT 180)
 add_dependencies(tst_gui_rig riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
   riasmc_device_ethercat)
