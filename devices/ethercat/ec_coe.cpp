@@ -132,10 +132,14 @@ bool EcCoe::send(const EcSlave &slave, const std::vector<std::uint8_t> &payload,
         std::uint8_t status[1] = {};
         const int w = m_master.command(Cmd::FPRD, slave.station, kSm0Status, status, 1);
         if (w == 1 && !(status[0] & kMailboxFull)) {
+            // Once: a resend after a late reply would deliver the request twice (a terminal
+            // that does not drop a repeated counter would answer twice).
             std::vector<std::uint8_t> copy = mbx;
-            if (m_master.command(Cmd::FPWR, slave.station, slave.mailboxOutStart, copy.data(),
-                                 static_cast<std::uint16_t>(copy.size())) == 1)
-                return true;
+            const int sent =
+                m_master.commandOnce(Cmd::FPWR, slave.station, slave.mailboxOutStart, copy.data(),
+                                     static_cast<std::uint16_t>(copy.size()), 50000);
+            if (sent == 1 || sent < 0)
+                return true; // taken, or the reply was lost: the answer (or its absence) tells
         }
         if (Clock::now() > deadline) {
             *error = "its receive mailbox (SM0) stayed full or did not answer for " +
@@ -254,6 +258,7 @@ dev::Result EcCoe::upload(const EcSlave &slave, std::uint16_t index, std::uint8_
                           std::vector<std::uint8_t> *out)
 {
     out->clear();
+    m_lastAbort = 0;
     std::string error;
     auto fail = [&](const std::string &why) {
         return dev::Result::failure(what(slave, index, subIndex) + " read: " + why);
@@ -261,11 +266,19 @@ dev::Result EcCoe::upload(const EcSlave &slave, std::uint16_t index, std::uint8_
     if (!send(slave, sdoFrame(0x40, index, subIndex), &error))
         return fail(error);
     std::vector<std::uint8_t> sdo;
-    if (!receiveSdo(slave, &sdo, &error))
-        return fail(error);
     std::uint32_t code = 0;
-    if (isAbort(sdo, &code))
+    for (;;) {
+        if (!receiveSdo(slave, &sdo, &error))
+            return fail(error);
+        // A reply to an earlier request (a terminal that answered a request twice) is skipped.
+        if (sdo.size() >= 4 && (getU16(sdo.data() + 1) != index || sdo[3] != subIndex))
+            continue;
+        break;
+    }
+    if (isAbort(sdo, &code)) {
+        m_lastAbort = code;
         return fail(abortMessage(code));
+    }
     if (sdo.size() < 8 || (sdo[0] & 0xE0) != 0x40 || getU16(sdo.data() + 1) != index ||
         sdo[3] != subIndex)
         return fail("an unexpected reply (command " + hex(sdo.empty() ? 0 : sdo[0], 2) + ")");
@@ -326,6 +339,7 @@ dev::Result EcCoe::download(const EcSlave &slave, std::uint16_t index, std::uint
                             const std::vector<std::uint8_t> &data)
 {
     std::string error;
+    m_lastAbort = 0;
     auto fail = [&](const std::string &why) {
         return dev::Result::failure(what(slave, index, subIndex) + " write: " + why);
     };
@@ -347,11 +361,18 @@ dev::Result EcCoe::download(const EcSlave &slave, std::uint16_t index, std::uint
     if (!send(slave, req, &error))
         return fail(error);
     std::vector<std::uint8_t> sdo;
-    if (!receiveSdo(slave, &sdo, &error))
-        return fail(error);
+    for (;;) {
+        if (!receiveSdo(slave, &sdo, &error))
+            return fail(error);
+        if (sdo.size() >= 4 && (getU16(sdo.data() + 1) != index || sdo[3] != subIndex))
+            continue; // a reply to an earlier request
+        break;
+    }
     std::uint32_t code = 0;
-    if (isAbort(sdo, &code))
+    if (isAbort(sdo, &code)) {
+        m_lastAbort = code;
         return fail(abortMessage(code));
+    }
     if (sdo.size() < 4 || sdo[0] != 0x60 || getU16(sdo.data() + 1) != index || sdo[3] != subIndex)
         return fail("an unexpected reply (command " + hex(sdo.empty() ? 0 : sdo[0], 2) + ")");
     std::uint8_t toggle = 0;
@@ -385,8 +406,11 @@ dev::Result EcCoe::readPdoAssignment(EcSlave &slave)
     };
     for (const Direction d : {Direction{0x1C12, false}, Direction{0x1C13, true}}) {
         std::uint32_t count = 0;
-        if (dev::Result r = uploadUnsigned(slave, d.assignObject, 0, &count); !r)
+        if (dev::Result r = uploadUnsigned(slave, d.assignObject, 0, &count); !r) {
+            if (m_lastAbort == coe::kAbortNoObject)
+                continue; // no assignment object for this direction: the SII's PDOs stay
             return r;
+        }
         if (count > 32)
             return dev::Result::failure(what(slave, d.assignObject, 0) + ": " +
                                         std::to_string(count) + " PDOs assigned (at most 32)");

@@ -97,6 +97,8 @@ public:
 
     /// Reads the PDO assignment 0x1C12 (outputs) / 0x1C13 (inputs) and each assigned PDO's
     /// mapping object into slave's entries, bit sizes and bit offsets (replacing the SII's).
+    /// A terminal without the object of one direction (abort 0x06020000, e.g. an output
+    /// terminal without 0x1C13) keeps the SII's PDOs of that direction.
     dev::Result readPdoAssignment(EcSlave &slave);
     /// Reads 0x1018 (identity) and refuses a vendor, product or revision other than the SII's.
     dev::Result checkIdentity(const EcSlave &slave);
@@ -105,6 +107,8 @@ public:
     const std::vector<EcEmergency> &emergencies() const { return m_emergencies; }
     /// Takes the emergencies received so far.
     std::vector<EcEmergency> takeEmergencies();
+    /// The abort code of the last transfer (0: it was not aborted).
+    std::uint32_t lastAbort() const { return m_lastAbort; }
     /// Mailbox repeats asked for (lost replies recovered).
     int repeats() const { return m_repeats; }
 
@@ -123,6 +127,7 @@ private:
     std::vector<std::uint8_t> m_counters; ///< last counter per position
     std::vector<EcEmergency> m_emergencies;
     int m_repeats = 0;
+    std::uint32_t m_lastAbort = 0;
 };
 
 } // namespace riasmc::ec

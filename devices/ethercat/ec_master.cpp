@@ -134,11 +134,22 @@ int EcMaster::transact(long timeoutUs, int *lateReplies)
 int EcMaster::command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
                       std::uint16_t length)
 {
-    long timeoutUs = m_frameTimeoutUs;
+    return datagram(cmd, adp, ado, data, length, kAcyclicRetries, m_frameTimeoutUs);
+}
+
+int EcMaster::commandOnce(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
+                          std::uint16_t length, long timeoutUs)
+{
+    return datagram(cmd, adp, ado, data, length, 1, std::max(timeoutUs, m_frameTimeoutUs));
+}
+
+int EcMaster::datagram(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data,
+                       std::uint16_t length, int tries, long timeoutUs)
+{
     // A read request carries zeros, not what the buffer held (e.g. the previous reply).
     const bool readOnly = cmd == Cmd::APRD || cmd == Cmd::FPRD || cmd == Cmd::BRD ||
                           cmd == Cmd::LRD || cmd == Cmd::NOP;
-    for (int attempt = 0; attempt < kAcyclicRetries; ++attempt) {
+    for (int attempt = 0; attempt < tries; ++attempt) {
         m_frame.clear();
         if (!m_frame.add(cmd, ++m_idx, adp, ado, length, readOnly ? nullptr : data))
             return -1;

@@ -132,6 +132,10 @@ public:
     /// read command: APRD, FPRD, BRD, LRD) and replaced by the reply. Returns the WKC, or -1 when
     /// no reply came. Non-real-time.
     int command(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data, std::uint16_t length);
+    /// The same, sent once (a write that must not reach the slave twice, such as a mailbox:
+    /// a resend after a late reply would deliver the request again). -1: no reply.
+    int commandOnce(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data, std::uint16_t length,
+                    long timeoutUs);
 
     std::uint64_t framesSent() const { return m_framesSent; }
     std::uint64_t framesReceived() const { return m_framesReceived; }
@@ -140,6 +144,8 @@ private:
     /// Sends m_frame and waits for the reply whose first datagram has the same idx.
     /// Returns the number of datagram views, 0 on timeout, -1 on a send or parse error.
     int transact(long timeoutUs, int *lateReplies);
+    int datagram(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data, std::uint16_t length,
+                 int tries, long timeoutUs);
     bool readSiiChunk(std::uint16_t station, std::uint16_t word, std::uint8_t *out, int *bytes);
     bool readSii(std::uint16_t station, std::vector<std::uint16_t> &words, std::string *error);
     void parseSii(EcSlave &slave, const std::vector<std::uint16_t> &words);

@@ -34,6 +34,7 @@ private slots:
     void emergencyIsKeptWhileWaiting();
     void lostReplyIsRepeated();
     void pdoAssignmentReadOverCoe();
+    void missingAssignmentObjectKeepsTheSiiPdos();
     void identityMismatchIsRefused();
     void fmmuMapsARegister();
     void lineTopologyAndDc();
@@ -274,6 +275,26 @@ void TestEcCoe::pdoAssignmentReadOverCoe()
     // And the terminal sends that: SAFEOP needs the 8-byte SM3.
     QVERIFY(b.m.mapProcessData().ok);
     QVERIFY(b.m.stop().ok);
+}
+
+// An output terminal whose dictionary has no 0x1C13 (as an independent ESC emulation builds
+// it from an ESI without TxPDOs): its inputs stay the SII's (none), its outputs from CoE.
+void TestEcCoe::missingAssignmentObjectKeepsTheSiiPdos()
+{
+    Bus b;
+    QVERIFY(b.toPreOp());
+    b.rig.segment().removeCoeObject(2, 0x1C13);
+    const auto r = b.m.readCoeConfiguration();
+    QVERIFY2(r.ok, r.message.c_str());
+    QVERIFY(b.slave(2).pdosFromCoe);
+    QCOMPARE(b.slave(2).outputBytes(), 4);
+    QCOMPARE(b.slave(2).inputBytes(), 0);
+    // Without 0x1C12 as well as an abort other than "no object", it is refused.
+    b.rig.segment().removeCoeObject(3, 0x1A00);
+    const auto r2 = b.m.readCoeConfiguration();
+    QVERIFY(!r2.ok);
+    QVERIFY2(r2.message.find("SDO 0x1A00:00 read: aborted with 0x06020000") != std::string::npos,
+             r2.message.c_str());
 }
 
 void TestEcCoe::identityMismatchIsRefused()

@@ -46,6 +46,12 @@ bool CoeServer::has(std::uint16_t index, std::uint8_t sub) const
     return m_od.count(key(index, sub)) != 0;
 }
 
+void CoeServer::remove(std::uint16_t index)
+{
+    for (int sub = 0; sub < 256; ++sub)
+        m_od.erase(key(index, static_cast<std::uint8_t>(sub)));
+}
+
 std::int64_t CoeServer::integer(std::uint16_t index, std::uint8_t sub, bool isSigned) const
 {
     const auto it = m_od.find(key(index, sub));

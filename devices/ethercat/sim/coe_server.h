@@ -50,6 +50,8 @@ public:
                      Access access = Access::ReadOnly);
     void addString(std::uint16_t index, const std::string &text);
     bool has(std::uint16_t index, std::uint8_t sub) const;
+    /// Removes every subindex of an object (tests: a terminal without it).
+    void remove(std::uint16_t index);
     /// The object's value as a signed/unsigned integer (0 when absent).
     std::int64_t integer(std::uint16_t index, std::uint8_t sub, bool isSigned = false) const;
     void setUnsigned(std::uint16_t index, std::uint8_t sub, std::uint32_t value);

@@ -236,6 +236,12 @@ void VirtualSegment::setCoeProduct(int position, std::uint32_t product)
     m_terminals.at(static_cast<std::size_t>(position - 1)).coe().setUnsigned(0x1018, 2, product);
 }
 
+void VirtualSegment::removeCoeObject(int position, std::uint16_t index)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_terminals.at(static_cast<std::size_t>(position - 1)).coe().remove(index);
+}
+
 long long VirtualSegment::coeValue(int position, std::uint16_t index, std::uint8_t sub) const
 {
     std::lock_guard<std::mutex> lock(m_mutex);

@@ -92,6 +92,8 @@ public:
     /// Fault injection: the terminal's CoE identity 0x1018:02 says another product code
     /// than its SII.
     void setCoeProduct(int position, std::uint32_t product);
+    /// Fault injection: the terminal's object dictionary has no object `index`.
+    void removeCoeObject(int position, std::uint16_t index);
     /// A CoE object's value as the terminal holds it (tests).
     long long coeValue(int position, std::uint16_t index, std::uint8_t sub) const;
     int mailboxRepeats(int position) const;
