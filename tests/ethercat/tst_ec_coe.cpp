@@ -33,6 +33,7 @@ private slots:
     void silentMailboxTimesOut();
     void emergencyIsKeptWhileWaiting();
     void lostReplyIsRepeated();
+    void lateWriteReplyDoesNotDeliverTheRequestTwice();
     void pdoAssignmentReadOverCoe();
     void missingAssignmentObjectKeepsTheSiiPdos();
     void identityMismatchIsRefused();
@@ -247,6 +248,28 @@ void TestEcCoe::lostReplyIsRepeated()
     QCOMPARE(str(v), std::string("EL4102"));
     QCOMPARE(b.m.coe().repeats(), 1);
     QCOMPARE(b.rig.segment().mailboxRepeats(2), 1);
+}
+
+// The reply to the mailbox write is lost (the request was taken). Resending it would deliver
+// it twice; a terminal that does not drop a repeated counter (as an ESC emulation we did not
+// write does) then answers twice, and the second answer was taken for the next request's.
+void TestEcCoe::lateWriteReplyDoesNotDeliverTheRequestTwice()
+{
+    SegmentConfig cfg;
+    cfg.answerRepeatedMailboxes = true;
+    Bus b(cfg);
+    QVERIFY(b.toPreOp());
+    b.rig.segment().loseRepliesOfWrites(b.slave(3).mailboxOutStart, 1);
+    std::uint32_t v = 0;
+    auto r = b.m.coe().uploadUnsigned(b.slave(3), 0x1018, 1, &v);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(v, kVendorBeckhoff);
+    r = b.m.coe().uploadUnsigned(b.slave(3), 0x1018, 2, &v);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(v, kProductEL3102);
+    r = b.m.coe().uploadUnsigned(b.slave(3), 0x1018, 3, &v);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(v, 0x00140000u);
 }
 
 void TestEcCoe::pdoAssignmentReadOverCoe()

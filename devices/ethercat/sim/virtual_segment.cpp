@@ -28,6 +28,7 @@ VirtualSegment::VirtualSegment(SegmentConfig config, std::unique_ptr<riasmc::Pla
                                static_cast<std::uint32_t>(2 * 500 * (m_terminals.size() - 1 - i)));
     }
     for (VirtualTerminal &t : m_terminals) {
+        t.setAnswerRepeatedMailboxes(m_config.answerRepeatedMailboxes);
         if (!m_out && t.kind() == TerminalKind::EL4102)
             m_out = &t;
         if (!m_in && t.kind() == TerminalKind::EL3102)
@@ -187,8 +188,7 @@ bool VirtualSegment::processFrame(std::uint8_t *payload, std::size_t size, doubl
     bool lose = false;
     for (int i = 0; i < count; ++i) {
         const EcDatagramView &v = views[static_cast<std::size_t>(i)];
-        if (m_loseCount > 0 && v.cmd == static_cast<std::uint8_t>(Cmd::FPRD) &&
-            v.ado == m_loseAddress)
+        if (m_loseCount > 0 && v.cmd == m_loseCmd && v.ado == m_loseAddress)
             lose = true;
         processDatagram(payload, v, now);
     }
@@ -227,6 +227,15 @@ void VirtualSegment::loseRepliesOfReads(std::uint16_t address, int count)
 {
     std::lock_guard<std::mutex> lock(m_mutex);
     m_loseAddress = address;
+    m_loseCmd = static_cast<std::uint8_t>(Cmd::FPRD);
+    m_loseCount = count;
+}
+
+void VirtualSegment::loseRepliesOfWrites(std::uint16_t address, int count)
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    m_loseAddress = address;
+    m_loseCmd = static_cast<std::uint8_t>(Cmd::FPWR);
     m_loseCount = count;
 }
 

@@ -57,6 +57,9 @@ struct SegmentConfig
     El3102Pdo el3102Pdo = El3102Pdo::Legacy;  ///< the EL3102's PDO assignment
     El4102Pdo el4102Pdo = El4102Pdo::Default; ///< the EL4102's PDO assignment
     TerminalLayout layout;                    ///< SM addresses and mailbox sizes
+    /// Terminals answer a mailbox request that repeats the previous counter again (as some
+    /// ESC emulations do) instead of dropping it.
+    bool answerRepeatedMailboxes = false;
 };
 
 struct SegmentStats
@@ -89,6 +92,8 @@ public:
     /// Fault injection: the next `count` frames that read `address` (FPRD) are processed
     /// but their replies lost (e.g. a mailbox read: the mailbox is emptied, the data lost).
     void loseRepliesOfReads(std::uint16_t address, int count);
+    /// The same for writes (FPWR), e.g. of a mailbox request: taken, the reply lost.
+    void loseRepliesOfWrites(std::uint16_t address, int count);
     /// Fault injection: the terminal's CoE identity 0x1018:02 says another product code
     /// than its SII.
     void setCoeProduct(int position, std::uint32_t product);
@@ -144,6 +149,7 @@ private:
     double m_dropTo = 0.0;
     bool m_forced = false;
     std::uint16_t m_loseAddress = 0;
+    std::uint8_t m_loseCmd = 0;
     int m_loseCount = 0;
     double m_current = 0.0;
     SegmentStats m_stats;

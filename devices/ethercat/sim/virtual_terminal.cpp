@@ -125,7 +125,7 @@ void VirtualTerminal::serveMailbox(double now)
             std::min<std::size_t>(getU16(mail.data()), mail.size() - coe::kMailboxHeader);
         const std::uint8_t type = mail[5] & 0x0F;
         const std::uint8_t counter = (mail[5] >> 4) & 0x07;
-        if (counter != 0 && counter == m_lastRequestCounter) {
+        if (counter != 0 && counter == m_lastRequestCounter && !m_answerRepeats) {
             ++m_mailboxDuplicates; // the same mail again: served once
         } else {
             m_lastRequestCounter = counter;

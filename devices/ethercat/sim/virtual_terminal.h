@@ -79,6 +79,8 @@ public:
     /// Posts a CoE emergency into the mailbox (after any reply already queued).
     void postEmergency(std::uint16_t errorCode, std::uint8_t errorRegister,
                        const std::uint8_t data[5]);
+    /// Answer a request with the previous counter again instead of dropping it.
+    void setAnswerRepeatedMailboxes(bool on) { m_answerRepeats = on; }
     /// Mailbox requests served, and those dropped as repeats of the previous counter.
     int mailboxRequests() const { return m_mailboxRequests; }
     int mailboxDuplicates() const { return m_mailboxDuplicates; }
@@ -141,6 +143,7 @@ private:
     std::uint8_t m_lastRequestCounter = 0;
     std::uint8_t m_replyCounter = 0;
     int m_mailboxRequests = 0;
+    bool m_answerRepeats = false;
     int m_mailboxDuplicates = 0;
     double m_filtered[2] = {0.0, 0.0};
     double m_lastFilterTime = -1.0;
