@@ -18,6 +18,7 @@ add_library(riasmc_ui STATIC
   operator_guard.cpp operator_guard.h
   run_panel.cpp run_panel.h
   files_tab.cpp files_tab.h
+  run_list.cpp run_list.h
   nonmodal.cpp nonmodal.h
   main_menus.cpp main_menus.h
   plot_setup.cpp plot_setup.h

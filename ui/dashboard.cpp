@@ -1,5 +1,7 @@
 #include "ui/dashboard.h"
 
+#include "app/plot_common.h"
+
 #include <QChart>
 #include <QCheckBox>
 #include <QComboBox>
@@ -84,12 +86,21 @@ Dashboard::Dashboard(QWidget *parent)
     m_pauseButton = new QPushButton(tr("Pause plots"));
     m_pauseButton->setObjectName(QStringLiteral("pausePlots"));
     m_pauseButton->setCheckable(true);
-    m_pauseButton->setToolTip(tr("Freeze the plots (recording goes on); then drag to zoom, "
-                                 "right-drag or arrow keys to pan, double-click to fit"));
+    m_pauseButton->setToolTip(tr("Freeze the plots (recording goes on). Live or paused: drag "
+                                 "to zoom, wheel zooms time (Shift+wheel: value), right-drag or "
+                                 "arrow keys pan, double-click or Fit fits, End follows"));
     top->addWidget(m_pauseButton);
     m_fitButton = new QPushButton(tr("Fit"));
     m_fitButton->setObjectName(QStringLiteral("fitPlots"));
+    m_fitButton->setToolTip(tr("The whole run in view, following it live"));
     top->addWidget(m_fitButton);
+    // Shown while the user's zoom or pan holds the view of a live run (the run records on).
+    m_followButton = new QPushButton(tr("Follow (End)"));
+    m_followButton->setObjectName(QStringLiteral("followPlots"));
+    m_followButton->setToolTip(tr("The view is yours (zoomed or panned) while the run goes on: "
+                                  "follow the live data again in the chosen time window"));
+    m_followButton->setVisible(false);
+    top->addWidget(m_followButton);
     m_rawSwitchBox = new QCheckBox(tr("raw χ, λ, s"));
     m_rawSwitchBox->setObjectName(QStringLiteral("rawSwitchTraces"));
     m_rawSwitchBox->setToolTip(
@@ -137,6 +148,7 @@ Dashboard::Dashboard(QWidget *parent)
             [this](int i) { setWindow(static_cast<Window>(i)); });
     connect(m_pauseButton, &QPushButton::toggled, this, &Dashboard::setPaused);
     connect(m_fitButton, &QPushButton::clicked, this, &Dashboard::fit);
+    connect(m_followButton, &QPushButton::clicked, this, &Dashboard::follow);
     connect(m_rawSwitchBox, &QCheckBox::toggled, this, &Dashboard::setRawSwitchTraces);
     buildPlots();
     configure(m_setup);
@@ -165,6 +177,7 @@ void Dashboard::buildPlots()
         connect(p, &PlotView::cursorMoved, this, &Dashboard::setCursorTime);
         connect(p, &PlotView::userRangeChanged, this, &Dashboard::setRange);
         connect(p, &PlotView::fitRequested, this, &Dashboard::fit);
+        connect(p, &PlotView::followRequested, this, &Dashboard::follow);
     }
     for (int r = 0; r < 3; ++r)
         grid->setRowStretch(r, 1);
@@ -190,6 +203,7 @@ void Dashboard::configure(const PlotSetup &setup)
     m_store.clear();
     m_store.setOrders(setup.nb, setup.na);
     m_markers.clear();
+    setFollowing(true); // a new run is watched live
 
     const QString out = unitSuffix(m_displayUnit);
     const QString in = unitSuffix(setup.uUnit);
@@ -468,13 +482,48 @@ void Dashboard::liveRange(double &t0, double &t1) const
     }
 }
 
+void Dashboard::alignPlotAreas()
+{
+    // Each column's plots (y, θ̂, ζ̂ | u, σ̂, χ λ s) have value axes of their own widths (and θ̂
+    // a right one): each chart's margins take up the difference, so that the plot areas of a
+    // column start and end at the same x, and a time is at the same x in all of them. The
+    // insets do not depend on the margins: this converges at the next layout.
+    constexpr int kBase = 2; // PlotView's own margins
+    for (int column = 0; column < 2; ++column) {
+        QList<PlotView *> col;
+        for (int i = column; i < m_plots.size(); i += 2)
+            col << m_plots[i];
+        double maxLeft = 0, maxRight = 0;
+        QList<QPair<double, double>> insets;
+        for (PlotView *p : col) {
+            const QChart *c = p->chart();
+            const QRectF area = c->plotArea();
+            const double left = area.left() - c->margins().left();
+            const double right = c->size().width() - area.right() - c->margins().right();
+            insets << qMakePair(left, right);
+            maxLeft = std::max(maxLeft, left);
+            maxRight = std::max(maxRight, right);
+        }
+        for (int k = 0; k < col.size(); ++k) {
+            QMargins m = col[k]->chart()->margins();
+            const int l = kBase + static_cast<int>(std::lround(maxLeft - insets[k].first));
+            const int r = kBase + static_cast<int>(std::lround(maxRight - insets[k].second));
+            if (m.left() != l || m.right() != r) {
+                m.setLeft(l);
+                m.setRight(r);
+                col[k]->chart()->setMargins(m);
+            }
+        }
+    }
+}
+
 void Dashboard::replot()
 {
-    if (!m_paused)
+    if (!m_paused && m_following)
         liveRange(m_t0, m_t1);
     for (PlotView *p : m_plots)
-        p->refresh(m_t0, m_t1, !m_paused || !m_userValueZoom, m_paused ? &m_store : nullptr,
-                   m_pausedAt);
+        p->refresh(m_t0, m_t1, !m_userValueZoom, m_paused ? &m_store : nullptr, m_pausedAt);
+    alignPlotAreas();
     if (!m_paused) // also with the cursor resting on a plot: the data under it changes
         updateReadout();
 }
@@ -482,6 +531,7 @@ void Dashboard::replot()
 void Dashboard::setWindow(Window window)
 {
     m_window = window;
+    setFollowing(true);
     if (m_windowBox->currentIndex() != static_cast<int>(window))
         m_windowBox->setCurrentIndex(static_cast<int>(window));
     if (m_paused) {
@@ -500,6 +550,10 @@ void Dashboard::setPaused(bool paused)
     m_paused = paused;
     m_pausedAt = m_store.lastTime();
     m_userValueZoom = false;
+    if (!paused)
+        setFollowing(true); // resumed: live again
+    else
+        m_followButton->setVisible(false);
     if (m_pauseButton->isChecked() != paused)
         m_pauseButton->setChecked(paused);
     m_pauseButton->setText(paused ? tr("Resume plots") : tr("Pause plots"));
@@ -513,8 +567,10 @@ void Dashboard::setPaused(bool paused)
 
 void Dashboard::setRange(double t0, double t1)
 {
-    if (!m_paused || !(t1 > t0))
+    if (!(t1 > t0))
         return;
+    if (!m_paused) // live: the view is the user's until Fit or End, the run records on
+        setFollowing(false);
     m_t0 = t0;
     m_t1 = t1;
     m_userValueZoom = true;
@@ -537,6 +593,23 @@ void Dashboard::fit()
         return;
     }
     replot();
+}
+
+void Dashboard::follow()
+{
+    if (m_paused) {
+        setPaused(false); // the live data, in the chosen window
+        return;
+    }
+    m_userValueZoom = false;
+    setFollowing(true);
+    replot();
+}
+
+void Dashboard::setFollowing(bool following)
+{
+    m_following = following;
+    m_followButton->setVisible(!following && !m_paused);
 }
 
 void Dashboard::setCursorTime(double t)
@@ -637,20 +710,67 @@ void Dashboard::resizeEvent(QResizeEvent *event)
     updateOverlayKey(); // the names share the width left beside the controls
 }
 
-bool Dashboard::savePng(const QString &path, QString *error) const
+QStringList Dashboard::overlayNames() const
 {
-    // The plots only: not the controls above them, and without the mouse cursor's line.
+    QStringList names;
+    for (const Overlay &o : m_overlays)
+        names << o.name;
+    return names;
+}
+
+bool Dashboard::savePng(const QString &path, const QStringList &header, QString *error) const
+{
+    // The plots (not the controls above them, without the mouse cursor's line) under the
+    // header: its first line as the title, the others below it; the same lines in the PNG's
+    // text chunks (Title, Description).
     for (PlotView *p : m_plots)
         p->setCursorTime(kNaN);
-    const QImage image = m_grid->grab().toImage();
+    const QImage plots = m_grid->grab().toImage();
     for (PlotView *p : m_plots)
         p->setCursorTime(m_cursorT);
-    if (image.isNull() || !image.save(path, "PNG")) {
+    QFont titleFont = font();
+    titleFont.setPointSize(11);
+    titleFont.setBold(true);
+    QFont lineFont = font();
+    lineFont.setPointSize(9);
+    const QFontMetrics tm(titleFont), lm(lineFont);
+    const int pad = 6;
+    int headerHeight = 0;
+    for (int i = 0; i < header.size(); ++i)
+        headerHeight += (i == 0 ? tm : lm).lineSpacing();
+    if (headerHeight > 0)
+        headerHeight += 2 * pad;
+    const qreal dpr = plots.devicePixelRatio();
+    QImage image(plots.width(), plots.height() + static_cast<int>(headerHeight * dpr),
+                 QImage::Format_RGB32);
+    image.setDevicePixelRatio(dpr);
+    image.fill(Qt::white);
+    {
+        QPainter painter(&image);
+        painter.setRenderHint(QPainter::TextAntialiasing);
+        painter.setPen(QColor(20, 20, 20));
+        int y = pad;
+        const int w = static_cast<int>(plots.width() / dpr) - 2 * pad;
+        for (int i = 0; i < header.size(); ++i) {
+            const QFontMetrics &fm = i == 0 ? tm : lm;
+            painter.setFont(i == 0 ? titleFont : lineFont);
+            painter.drawText(QRect(pad, y, w, fm.lineSpacing()), Qt::AlignLeft | Qt::AlignVCenter,
+                             fm.elidedText(header[i], Qt::ElideRight, w));
+            y += fm.lineSpacing();
+        }
+        painter.drawImage(QPointF(0, headerHeight), plots);
+    }
+    if (!header.isEmpty()) {
+        image.setText(QStringLiteral("Title"), header.first());
+        image.setText(QStringLiteral("Description"), header.mid(1).join(QLatin1Char('\n')));
+        image.setText(QStringLiteral("Software"), QStringLiteral("riasmc-tuner"));
+    }
+    if (plots.isNull()) {
         if (error)
-            *error = tr("cannot write %1").arg(path);
+            *error = tr("cannot write %1: the plots could not be drawn").arg(path);
         return false;
     }
-    return true;
+    return app::savePng(image, path, error);
 }
 
 int Dashboard::seriesCount() const

@@ -5,8 +5,8 @@
 // dashboard owns the data store (a bounded ring of the drained
 // samples, SeriesStore) and replots once per frame when its owner calls replot(), never per
 // sample. Above the plots: the time window (10 s, 60 s, all), pause / resume (recording goes
-// on while paused; zoom and pan are then free), fit, PNG export, and the cursor read-out of
-// every signal at the time under the mouse. Previous runs can be overlaid (dashed).
+// on while paused), fit, follow (after a zoom or pan of the live view), PNG export, and the cursor
+// read-out of every signal at the time under the mouse. Previous runs can be overlaid (dashed).
 //
 // Display units: an output in metres is shown in millimetres (σ̂, |e|, ζ̂, e and s with it).
 //
@@ -82,15 +82,26 @@ public:
     /// The time range shown (while paused: the user's).
     double rangeStart() const { return m_t0; }
     double rangeEnd() const { return m_t1; }
-    void setRange(double t0, double t1); ///< paused only
-    /// Fits the time range to all the data (switches a live view to the "all" window).
+    /// The user's time range (a zoom or pan: live, the view stops following the run).
+    void setRange(double t0, double t1);
+    /// Fits the time range to all the data (switches a live view to the "all" window, which
+    /// follows the run).
     void fit();
+    /// The live data again in the chosen window (End, "Follow"): after a zoom or pan of a live
+    /// view, or from a pause.
+    void follow();
+    /// Whether the view follows the live data (false: the user's zoom or pan holds it).
+    bool following() const { return m_following && !m_paused; }
 
     /// Cursor at time t: a line on every plot and the read-out of every signal there.
     void setCursorTime(double t);
     QString cursorText() const;
 
-    bool savePng(const QString &path, QString *error) const;
+    /// The plots as a PNG under header (its first line the title; e.g. the run, its preset,
+    /// controller and start), the header also in the PNG's Title and Description texts.
+    bool savePng(const QString &path, const QStringList &header, QString *error) const;
+    /// The overlaid runs' names, in order.
+    QStringList overlayNames() const;
 
     const SeriesStore &store() const { return m_store; }
     /// Display scale of the output (1000 for m -> mm) and its unit.
@@ -124,7 +135,10 @@ private:
     /// Fits the read-out's height to the widest text it can show from this source.
     void fitReadout(const QString &from);
     double windowSeconds() const; ///< 0: all
+    /// The plot areas of each column at the same x (the value axes' widths differ).
+    void alignPlotAreas();
     void liveRange(double &t0, double &t1) const;
+    void setFollowing(bool following);
 
     PlotSetup m_setup;
     double m_scale = 1.0;  ///< output display scale (1000 for m -> mm)
@@ -144,6 +158,7 @@ private:
     QComboBox *m_windowBox = nullptr;
     QPushButton *m_pauseButton = nullptr;
     QPushButton *m_fitButton = nullptr;
+    QPushButton *m_followButton = nullptr;
     QCheckBox *m_rawSwitchBox = nullptr;
     bool m_rawSwitch = false;
     QLabel *m_overlayKey = nullptr; ///< the overlaid runs: colour, number, name
@@ -153,7 +168,8 @@ private:
     QString m_readoutFrom;      ///< the read-out's source prefix ("overlay …: " or none)
     Window m_window = Window::Seconds60;
     bool m_paused = false;
-    bool m_userValueZoom = false; ///< paused and zoomed: keep the value axes
+    bool m_following = true;      ///< live: the range follows the data (not the user's)
+    bool m_userValueZoom = false; ///< zoomed by the user: keep the value axes
     double m_t0 = 0.0, m_t1 = 10.0;
     double m_pausedAt = 0.0; ///< paused: the live store's last time when the pause began
     double m_cursorT;

@@ -17,11 +17,22 @@ void addMainMenus(MainWindow &w)
     file->addAction(MainWindow::tr("&Save preset…"), QKeySequence::Save, m,
                     &MainWindow::savePresetDialog);
     file->addSeparator();
-    file->addAction(MainWindow::tr("&Quit"), QKeySequence::Quit, m, &QWidget::close);
+    // Ctrl+Q on every platform (QKeySequence::Quit is empty on some); the window asks first
+    // when a run on hardware, edits or tuning results are at stake (MainWindow::closeEvent).
+    QAction *quit = file->addAction(MainWindow::tr("&Quit"), QKeySequence(Qt::CTRL | Qt::Key_Q), m,
+                                    &QWidget::close);
+    quit->setObjectName(QStringLiteral("actionQuit"));
     QMenu *run = w.menuBar()->addMenu(MainWindow::tr("&Run"));
-    run->addAction(MainWindow::tr("&Start"), QKeySequence(Qt::Key_F5), m, [m] { m->startRun(); });
-    run->addAction(MainWindow::tr("S&top"), QKeySequence(Qt::SHIFT | Qt::Key_F5), m,
-                   &MainWindow::stopRun);
+    QAction *start = run->addAction(MainWindow::tr("&Start"), QKeySequence(Qt::Key_F5), m,
+                                    [m] { m->startRun(); });
+    QAction *stop = run->addAction(MainWindow::tr("S&top"), QKeySequence(Qt::SHIFT | Qt::Key_F5), m,
+                                   &MainWindow::stopRun);
+    // F5 and Shift+F5 from every window of the application: a non-modal question, note or
+    // file dialog with the focus does not take Start and Stop away (Esc: ui/operator_guard.h).
+    start->setObjectName(QStringLiteral("actionStart"));
+    stop->setObjectName(QStringLiteral("actionStop"));
+    for (QAction *a : {start, stop})
+        a->setShortcutContext(Qt::ApplicationShortcut);
     run->addAction(MainWindow::tr("&Reset estimator…"), m, &MainWindow::requestEstimatorReset);
     run->addAction(MainWindow::tr("Reset &E-STOP"), m, &MainWindow::resetEStop);
     run->addAction(MainWindow::tr("&Connect device"), m, [m] { m->connectDevice(); });
@@ -38,13 +49,14 @@ void addMainMenus(MainWindow &w)
                     [d] { d->setWindow(Dashboard::Window::All); });
     QMenu *help = w.menuBar()->addMenu(MainWindow::tr("&Help"));
     help->addAction(MainWindow::tr("&Shortcuts"), m, [m] {
-        showNote(m, MainWindow::tr("Shortcuts"),
-                 MainWindow::tr(
-                     "Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
-                     "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
-                     "Ctrl+1/2/3\tTime window 10 s / 60 s / all\n\nWhile paused: drag to zoom, "
-                     "wheel zooms time (Shift+wheel: value), right-drag or arrows pan, "
-                     "double-click fits."));
+        showNote(
+            m, MainWindow::tr("Shortcuts"),
+            MainWindow::tr(
+                "Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
+                "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
+                "Ctrl+1/2/3\tTime window 10 s / 60 s / all\nEnd\tFollow the live data again\n\n"
+                "Live or paused: drag to zoom, wheel zooms time (Shift+wheel: value), "
+                "right-drag or arrows pan, double-click fits; the run records on."));
     });
 }
 

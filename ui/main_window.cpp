@@ -13,16 +13,20 @@
 #include "ui/param_editor.h"
 #include "ui/plot_setup.h"
 #include "ui/run_csv.h"
+#include "ui/run_list.h"
 #include "ui/run_panel.h"
 #include "ui/tuning_panel.h"
 
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDateTime>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QResizeEvent>
 #include <QScrollArea>
@@ -30,6 +34,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTextStream>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -50,7 +55,8 @@ bool isRiasmc(const QString &type)
 
 MainWindow::MainWindow(QWidget *parent) : QMainWindow(parent)
 {
-    setWindowTitle(tr("RIASMC Tuner"));
+    // The title names the preset (applyPresetToUi); the platform adds the application's
+    // display name (QGuiApplication::applicationDisplayName) after it.
     setWindowIcon(appIcon());
     // First, so that it sees every widget polished (wheel focus) and every key press.
     m_guard = new OperatorGuard(this);
@@ -157,10 +163,7 @@ void MainWindow::buildUi()
         withFile(tr("Save plots"), QString(), tr("PNG image (*.png)"), true,
                  &MainWindow::savePlotsPng);
     });
-    connect(m_files, &FilesTab::overlayRequested, this, [this] {
-        withFile(tr("Overlay a previous run"), runsFolder(), tr("Run CSV (*.csv)"), false,
-                 &MainWindow::openOverlay);
-    });
+    connect(m_files, &FilesTab::overlayRequested, this, &MainWindow::overlayDialog);
     connect(m_files, &FilesTab::clearOverlaysRequested, this, [this] {
         m_dashboard->clearOverlays();
         m_dashboard->replot();
@@ -197,14 +200,48 @@ void MainWindow::loadPresetDialog()
         showMessage(why, true); // refused before any dialog opens
         return;
     }
-    withFile(tr("Load preset"), QString(), tr("Preset (*.json)"), false,
+    withFile(tr("Load preset"), userPresetsFolder(), tr("Preset (*.json)"), false,
              &MainWindow::loadPresetFile);
 }
 
 void MainWindow::savePresetDialog()
 {
-    withFile(tr("Save preset"), QString(), tr("Preset (*.json)"), true,
-             &MainWindow::savePresetFile);
+    // In the user presets folder (where the preset list finds them), named after the preset
+    // and the controller: sma-setpoint-500g-flc.json.
+    QString name = QFileInfo(presetName()).completeBaseName();
+    const QString presetController = m_run->preset()
+                                         .value(QStringLiteral("controller"))
+                                         .toObject()
+                                         .value(QStringLiteral("type"))
+                                         .toString();
+    if (isRiasmc(m_controllerType) != isRiasmc(presetController) ||
+        (!isRiasmc(m_controllerType) && m_controllerType != presetController))
+        name += QLatin1Char('-') + m_controllerType;
+    withFile(tr("Save preset"),
+             userPresetsFolder() + QLatin1Char('/') + name + QStringLiteral(".json"),
+             tr("Preset (*.json)"), true, &MainWindow::savePresetFile);
+}
+
+QString MainWindow::userPresetsFolder()
+{
+    const QString folder = app::userPresetFolder();
+    QDir().mkpath(folder);
+    return folder;
+}
+
+void MainWindow::eStop()
+{
+    m_run->eStop();
+    // A search is not a run, but the operator who presses E-STOP wants everything to stop: it
+    // ends after the evaluations under way (the evaluated ones are kept), and the message
+    // says so beside the run's.
+    if (m_tuningPanel->searching()) {
+        m_tuningPanel->stopSearch(tr("E-STOP"));
+        showMessage(m_message + QLatin1Char(' ') +
+                        tr("The tuning search is stopped (E-STOP); its evaluations so far are "
+                           "kept."),
+                    true);
+    }
 }
 
 void MainWindow::withFile(const QString &title, const QString &folder, const QString &filter,
@@ -260,8 +297,108 @@ void MainWindow::saveSettings()
     s.setValue(QStringLiteral("preset/last"), presetName());
 }
 
+bool MainWindow::unsavedParameterEdits() const
+{
+    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+    if (editor->canApply())
+        return true;
+    // Applied, not saved: the controller's values differ from the preset's (a device or a
+    // scenario chosen is not an edit to keep).
+    return std::any_of(m_modifiedDiff.begin(), m_modifiedDiff.end(), [](const QString &line) {
+        return line.startsWith(QLatin1String("controller."));
+    });
+}
+
+QStringList MainWindow::quitConsequences() const
+{
+    QStringList out;
+    const bool running = state() == RunState::Running || state() == RunState::Stopping;
+    if (app::RunSession *s = session();
+        s && running && s->config().deviceType != QLatin1String("sim"))
+        out << tr("The run on %1 is stopped: its output goes to the safe value; its record is "
+                  "kept.")
+                   .arg(s->config().deviceType);
+    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+    if (unsavedParameterEdits()) {
+        if (editor->canApply() && !editor->editedValues())
+            out << tr("The parameter edits are kept as a user preset, except the field that "
+                      "does not parse (%1).")
+                       .arg(editor->reason());
+        else
+            out << tr("The parameter edits (not saved) are kept as a user preset in %1.")
+                       .arg(QDir::toNativeSeparators(app::userPresetFolder()));
+    }
+    if (!m_tuningPanel->rows().empty() || m_tuningPanel->searching())
+        out << tr("%1The %2 tuning evaluations are kept in %3.")
+                   .arg(m_tuningPanel->searching() ? tr("The search is stopped. ") : QString())
+                   .arg(m_tuningPanel->rows().size())
+                   .arg(QDir::toNativeSeparators(runsFolder()));
+    return out;
+}
+
+QStringList MainWindow::keepUnsaved()
+{
+    QStringList kept;
+    const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+    // The edits: the effective preset with the form's values (edited where they parse).
+    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+    if (unsavedParameterEdits()) {
+        app::RunRequest r = request();
+        if (const auto edited = editor->editedValues())
+            r.params = *edited;
+        QJsonObject preset = app::RunController::composedPreset(r);
+        preset[QStringLiteral("description")] =
+            tr("Edits of %1 (%2 controller) kept when the GUI quit on %3")
+                .arg(QFileInfo(presetName()).completeBaseName(), m_controllerType,
+                     QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")));
+        const QString path = userPresetsFolder() + QLatin1Char('/') +
+                             QFileInfo(presetName()).completeBaseName() +
+                             QStringLiteral("-unsaved-") + stamp + QStringLiteral(".json");
+        QString error;
+        if (app::RunController::savePreset(path, preset, &error))
+            kept << path;
+    }
+    // The tuning results: the search stopped, its evaluations as `tune` writes them.
+    if (m_tuningPanel->searching())
+        m_tuningPanel->stopSearch(tr("the GUI quits"));
+    if (!m_tuningPanel->rows().empty()) {
+        const QString path =
+            runsFolder() + QStringLiteral("/tuning-") + stamp + QStringLiteral("/evaluations.csv");
+        QString error;
+        if (m_tuningPanel->saveEvaluations(path, &error))
+            kept << path;
+    }
+    return kept;
+}
+
 void MainWindow::closeEvent(QCloseEvent *event)
 {
+    // Quit (Ctrl+Q, the window's close button) during a run on hardware, with edits not
+    // saved or with tuning results: asked first, non-modally (Esc, the E-STOP, acts while
+    // the question is open; the run goes on meanwhile), and what can be kept is kept.
+    if (!m_quitConfirmed) {
+        const QStringList consequences = quitConsequences();
+        if (!consequences.isEmpty()) {
+            event->ignore();
+            if (m_quitQuestion) {
+                m_quitQuestion->raise();
+                m_quitQuestion->activateWindow();
+                return;
+            }
+            m_quitQuestion =
+                confirm(this, tr("Quit"),
+                        tr("Quit RIASMC Tuner?\n\n%1").arg(consequences.join(QStringLiteral("\n"))),
+                        tr("Quit"), [this] {
+                            m_quitConfirmed = true;
+                            close();
+                        });
+            m_quitQuestion->setObjectName(QStringLiteral("quitBox"));
+            return;
+        }
+    }
+    const QStringList kept = keepUnsaved();
+    for (const QString &path : kept)
+        QTextStream(stderr) << "riasmc-tuner: kept " << path << "\n";
     saveSettings();
     m_run->shutdown();
     event->accept();
@@ -315,7 +452,7 @@ void MainWindow::applyPresetToUi()
     for (const QString &p : problems) // a built-in that does not load: said
         showMessage(p, true);
     m_devicePanel->selectBackend(config.deviceType, config.deviceSettings, config.plantJson);
-    setWindowTitle(tr("RIASMC Tuner — %1").arg(QFileInfo(presetName()).fileName()));
+    setWindowTitle(QFileInfo(presetName()).fileName()); // "PRESET — RIASMC Tuner" on screen
     m_baseline = effectivePreset();
     refreshPlotSetup();
     // A plant whose time counts samples is watched faster, with the whole run in view.
@@ -541,9 +678,55 @@ bool MainWindow::openOverlay(const QString &path, QString *error)
     return true;
 }
 
+void MainWindow::overlayDialog()
+{
+    openRunDialog(
+        this, runsFolder(),
+        [this](const QString &csv) {
+            QString error;
+            if (!openOverlay(csv, &error))
+                showMessage(error, true);
+        },
+        [this] {
+            withFile(tr("Overlay a run from a file"), runsFolder(), tr("Run CSV (*.csv)"), false,
+                     &MainWindow::openOverlay);
+        });
+}
+
+QStringList MainWindow::plotsHeader() const
+{
+    // What the image shows: the run (its name, start, preset, controller), else the choices.
+    const QString csv = runCsvPath();
+    const RecordedRun run = csv.isEmpty() ? RecordedRun() : recordedRun(csv);
+    const QString preset = run.preset.isEmpty() ? QFileInfo(presetName()).fileName() : run.preset;
+    const QString controller = run.controller.isEmpty() ? m_controllerType : run.controller;
+    QStringList lines;
+    lines << tr("RIASMC Tuner: %1 with %2").arg(preset, controller);
+    if (csv.isEmpty())
+        lines << tr("No run recorded yet · preset %1 · controller %2 · %3")
+                     .arg(preset, controller,
+                          QDateTime::currentDateTime().toString(
+                              QStringLiteral("yyyy-MM-dd HH:mm:ss")));
+    else
+        lines << tr("Run %1 · started %2 · preset %3 · controller %4%5")
+                     .arg(QFileInfo(csv).completeBaseName(),
+                          run.start.isValid() ? run.start.toLocalTime().toString(
+                                                    QStringLiteral("yyyy-MM-dd HH:mm:ss"))
+                                              : tr("(time unknown)"),
+                          preset, controller,
+                          run.device.isEmpty() ? QString() : tr(" · device %1").arg(run.device));
+    const QStringList overlays = m_dashboard->overlayNames();
+    if (!overlays.isEmpty())
+        lines << tr("Overlaid (dash-dotted): %1").arg(overlays.join(QStringLiteral("; ")));
+    return lines;
+}
+
 bool MainWindow::savePlotsPng(const QString &path, QString *error)
 {
-    return m_dashboard->savePng(path, error);
+    if (!m_dashboard->savePng(path, plotsHeader(), error))
+        return false;
+    showMessage(tr("Saved the plots to %1").arg(path), false);
+    return true;
 }
 
 bool MainWindow::loadPresetFile(const QString &path, QString *error)
@@ -556,8 +739,27 @@ bool MainWindow::loadPresetFile(const QString &path, QString *error)
 
 bool MainWindow::savePresetFile(const QString &path, QString *error)
 {
-    if (!app::RunController::savePreset(path, effectivePreset(), error))
+    QJsonObject preset = effectivePreset();
+    // A baseline controller saved from a RIASMC preset (or the other way round) is not what
+    // the preset's description says: its own, with the scenario's.
+    const QString from = m_run->preset()
+                             .value(QStringLiteral("controller"))
+                             .toObject()
+                             .value(QStringLiteral("type"))
+                             .toString();
+    if (isRiasmc(m_controllerType) != isRiasmc(from) ||
+        (!isRiasmc(m_controllerType) && m_controllerType != from)) {
+        const QString scenario = m_run->preset().value(QStringLiteral("description")).toString();
+        preset[QStringLiteral("description")] =
+            tr("%1 controller on the scenario of %2%3; saved %4")
+                .arg(m_controllerType.toUpper(), QFileInfo(presetName()).completeBaseName(),
+                     scenario.isEmpty() ? QString()
+                                        : QStringLiteral(" (") + scenario + QLatin1Char(')'),
+                     QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")));
+    }
+    if (!app::RunController::savePreset(path, preset, error))
         return false;
+    m_panel->refreshPresets(); // one saved in the user presets folder is in the list now
     showMessage(tr("Saved preset %1").arg(path), false);
     return true;
 }

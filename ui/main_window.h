@@ -21,9 +21,11 @@
 
 #include <QJsonObject>
 #include <QMainWindow>
+#include <QPointer>
 #include <QString>
 
 class QLabel;
+class QMessageBox;
 class QSplitter;
 class QTabWidget;
 class QTimer;
@@ -64,7 +66,8 @@ public:
     void disconnectDevice() { m_run->disconnectDevice(); }
     bool startRun();
     void stopRun() { m_run->stop(); }
-    void eStop() { m_run->eStop(); }
+    /// E-STOP: the run's safe output (RunController::eStop), and a tuning search stopped.
+    void eStop();
     void resetEStop() { m_run->resetEStop(); }
     void resetEstimator() { m_run->resetEstimator(); }
 
@@ -111,6 +114,20 @@ public:
     /// File > Load preset: refused before the (non-modal) dialog opens while a device is live.
     void loadPresetDialog();
     void savePresetDialog();
+    /// Files > Overlay a run: the recorded runs by time, preset and controller (non-modal).
+    void overlayDialog();
+    /// The lines above the plots in a PNG: title, run name, start, preset, controller.
+    QStringList plotsHeader() const;
+    /// app::userPresetFolder(), made if it is not there (the preset dialogs open in it).
+    static QString userPresetsFolder();
+
+    /// Parameter edits not applied, or applied and not saved in a preset.
+    bool unsavedParameterEdits() const;
+    /// What quitting now ends or would drop (empty: nothing; the quit is not asked).
+    QStringList quitConsequences() const;
+    /// Keeps the edits (a user preset) and the tuning results (the runs folder) at quit;
+    /// returns the files written.
+    QStringList keepUnsaved();
 
 protected:
     void closeEvent(QCloseEvent *event) override;
@@ -152,6 +169,8 @@ private:
     double m_duration = 0.0;    ///< override; <= 0: as in the preset
     QString m_message;
     bool m_fresh = false; ///< samples or an end since the last replot
+    bool m_quitConfirmed = false;
+    QPointer<QMessageBox> m_quitQuestion; ///< the open "Quit?" question
 
     OperatorGuard *m_guard;
     QTimer *m_timer;

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QRegularExpression>
 
 namespace riasmc::ui {
 
@@ -17,6 +18,10 @@ void openFileDialog(QWidget *parent, const QString &title, const QString &folder
     d->setOption(QFileDialog::DontConfirmOverwrite);
     d->setAcceptMode(save ? QFileDialog::AcceptSave : QFileDialog::AcceptOpen);
     d->setFileMode(save ? QFileDialog::AnyFile : QFileDialog::ExistingFile);
+    // A name typed without its suffix gets the filter's ("mine" -> mine.json).
+    static const QRegularExpression suffix(QStringLiteral("\\*\\.(\\w+)"));
+    if (const QRegularExpressionMatch m = suffix.match(filter); save && m.hasMatch())
+        d->setDefaultSuffix(m.captured(1));
     d->setWindowModality(Qt::NonModal);
     d->setAttribute(Qt::WA_DeleteOnClose);
     QObject::connect(d, &QFileDialog::fileSelected, parent,
@@ -33,8 +38,8 @@ void openFileDialog(QWidget *parent, const QString &title, const QString &folder
     d->show();
 }
 
-void confirm(QWidget *parent, const QString &title, const QString &text, const QString &yes,
-             std::function<void()> onYes)
+QMessageBox *confirm(QWidget *parent, const QString &title, const QString &text, const QString &yes,
+                     std::function<void()> onYes)
 {
     auto *box = new QMessageBox(QMessageBox::Question, title, text, QMessageBox::Cancel, parent);
     box->setObjectName(QStringLiteral("confirmBox"));
@@ -47,6 +52,7 @@ void confirm(QWidget *parent, const QString &title, const QString &text, const Q
             onYes();
     });
     box->show();
+    return box;
 }
 
 void showNote(QWidget *parent, const QString &title, const QString &text)

@@ -8,6 +8,7 @@
 #include <QString>
 #include <functional>
 
+class QMessageBox;
 class QWidget;
 
 namespace riasmc::ui {
@@ -16,9 +17,10 @@ namespace riasmc::ui {
 /// chosen. A save asks, non-modally, before it replaces a file.
 void openFileDialog(QWidget *parent, const QString &title, const QString &folder,
                     const QString &filter, bool save, std::function<void(const QString &)> done);
-/// A non-modal question: onYes() when the yes button is clicked.
-void confirm(QWidget *parent, const QString &title, const QString &text, const QString &yes,
-             std::function<void()> onYes);
+/// A non-modal question: onYes() when the yes button is clicked. Returns the box (it deletes
+/// itself when closed).
+QMessageBox *confirm(QWidget *parent, const QString &title, const QString &text, const QString &yes,
+                     std::function<void()> onYes);
 /// A non-modal note with an OK button.
 void showNote(QWidget *parent, const QString &title, const QString &text);
 

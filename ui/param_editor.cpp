@@ -67,6 +67,48 @@ QString shortNum(double v)
     return QString::number(v, 'g', 6);
 }
 
+/// A field's text with 6 significant digits per value (a tuned 0.12345678901234567 reads
+/// 0.123457), the exact values kept beside it: while the text is the one shown, the field
+/// stands for them (nothing is rounded by loading a set and applying it untouched).
+void showExact(QLineEdit *edit, const std::vector<double> &values, const QString &shown)
+{
+    QVariantList exact;
+    for (double v : values)
+        exact << v;
+    edit->setText(shown);
+    edit->setProperty("exactText", shown);
+    edit->setProperty("exactValues", exact);
+}
+
+/// The exact values of a field whose text is still the one showExact() showed.
+std::optional<std::vector<double>> exactValues(const QLineEdit *edit, const QString &trimmed)
+{
+    const QVariant shown = edit->property("exactText");
+    if (!shown.isValid() || shown.toString().trimmed() != trimmed)
+        return std::nullopt;
+    std::vector<double> out;
+    for (const QVariant &v : edit->property("exactValues").toList())
+        out.push_back(v.toDouble());
+    return out;
+}
+
+/// The first mode (its choice index) of a ParamSpec::modes mask.
+int firstMode(unsigned modes)
+{
+    int i = 0;
+    while (i < 32 && !(modes & (1u << i)))
+        ++i;
+    return i;
+}
+
+QString shortList(const Poly &p)
+{
+    QStringList parts;
+    for (int i = 0; i < p.size(); ++i)
+        parts << shortNum(p[i]);
+    return parts.join(QStringLiteral(", "));
+}
+
 } // namespace
 
 bool parseNumberList(const QString &text, std::vector<double> &out, QString *why)
@@ -327,9 +369,36 @@ void ParamEditor::buildForm()
                 row.roots = new QLabel;
                 row.roots->setObjectName(name + QStringLiteral("Roots"));
                 row.roots->setWordWrap(true);
+                // Greyed (not used in the chosen mode), the row says why and offers the mode
+                // that uses it (an edit, applied with the rest).
+                if (!spec.unusedWhy.empty() && m_table->modeRow() >= 0) {
+                    const ParamSpec &mode = m_table->spec(m_table->modeRow());
+                    const auto want = static_cast<std::size_t>(firstMode(spec.modes));
+                    if (want < mode.choices.size()) {
+                        row.useMode =
+                            new QPushButton(tr("Use %1 %2")
+                                                .arg(QString::fromStdString(mode.choices[want]),
+                                                     QString::fromStdString(mode.label).toLower()));
+                        row.useMode->setObjectName(name + QStringLiteral("UseMode"));
+                        row.useMode->setToolTip(
+                            tr("Chooses %1 above, so that %2 is used (then Apply)")
+                                .arg(QString::fromStdString(mode.label), label));
+                        row.useMode->hide();
+                        connect(row.useMode, &QPushButton::clicked, this,
+                                [this, i] { useModeOf(i); });
+                    }
+                }
                 form->addRow(tr("%1 coefficients").arg(label), edit);
                 form->addRow(tr("%1 poles").arg(label), row.poles);
-                form->addRow(QString(), row.roots);
+                if (row.useMode) {
+                    auto *rootsRow = new QHBoxLayout;
+                    rootsRow->setContentsMargins(0, 0, 0, 0);
+                    rootsRow->addWidget(row.roots, 1);
+                    rootsRow->addWidget(row.useMode, 0, Qt::AlignTop);
+                    form->addRow(QString(), rootsRow);
+                } else {
+                    form->addRow(QString(), row.roots);
+                }
             } else {
                 form->addRow(label, edit);
             }
@@ -379,13 +448,14 @@ void ParamEditor::writeFields(const ParamValues &v)
             break;
         case ParamKind::Number: {
             const double x = v.number(i);
-            static_cast<QLineEdit *>(row.field)->setText(
-                std::isinf(x) && spec.allowInfinite ? QString() : num(x));
+            showExact(static_cast<QLineEdit *>(row.field), {x},
+                      std::isinf(x) && spec.allowInfinite ? QString() : shortNum(x));
             break;
         }
         case ParamKind::List: {
             const Poly p = Poly::fromArray(v.at(i), std::min(v.length(i), Poly::kCapacity));
-            static_cast<QLineEdit *>(row.field)->setText(formatList(p));
+            showExact(static_cast<QLineEdit *>(row.field),
+                      std::vector<double>(p.data(), p.data() + p.size()), shortList(p));
             if (row.poles) {
                 row.polesError.clear();
                 if (p.size() > 1 && p[0] != 0.0 && p.isFinite())
@@ -610,9 +680,23 @@ void ParamEditor::onPolesEdited(int i)
             tr("%1 poles: %2").arg(QString::fromStdString(m_table->spec(i).label), why);
     } else {
         row.polesError.clear();
-        static_cast<QLineEdit *>(row.field)->setText(formatList(g));
+        showExact(static_cast<QLineEdit *>(row.field),
+                  std::vector<double>(g.data(), g.data() + g.size()), shortList(g));
     }
     revalidate();
+}
+
+void ParamEditor::useModeOf(int i)
+{
+    const int modeRow = m_table->modeRow();
+    if (modeRow < 0 || !m_editable)
+        return;
+    auto *box = qobject_cast<QComboBox *>(m_rows[static_cast<std::size_t>(modeRow)].field);
+    const int want = firstMode(m_table->spec(i).modes);
+    if (!box || want >= box->count())
+        return;
+    box->setCurrentIndex(want); // as a pick in its pop-up: an edit, revalidated
+    box->setFocus(Qt::OtherFocusReason);
 }
 
 void ParamEditor::showRoots(const Row &row, const Poly &p)
@@ -662,7 +746,10 @@ void ParamEditor::revalidate()
             const QString text = static_cast<QLineEdit *>(row.field)->text().trimmed();
             double x = 0.0;
             const double none = defaults.number(i);
-            if (text.isEmpty() && spec.allowInfinite && std::isinf(none))
+            const auto exact = exactValues(static_cast<QLineEdit *>(row.field), text);
+            if (exact && exact->size() == 1)
+                x = exact->front(); // as loaded, not as rounded for the eye
+            else if (text.isEmpty() && spec.allowInfinite && std::isinf(none))
                 x = none; // empty: no limit, as by default (u_min -inf, u_max inf)
             else if (!parseNumber(text, x))
                 refuse(QStringLiteral("%1 = '%2' is invalid: not a number").arg(key, text),
@@ -676,7 +763,10 @@ void ParamEditor::revalidate()
             QString why;
             if (row.poles && !row.polesError.isEmpty())
                 refuse(row.polesError, row.poles);
-            if (!parseNumberList(text, list, &why))
+            if (const auto exact = exactValues(static_cast<QLineEdit *>(row.field), text);
+                exact && !exact->empty())
+                list = *exact; // as loaded, not as rounded for the eye
+            else if (!parseNumberList(text, list, &why))
                 refuse(QStringLiteral("%1 = '%2' is invalid: %3").arg(key, text, why), row.field);
             else if (list.size() > static_cast<std::size_t>(spec.maxCount))
                 refuse(QStringLiteral("%1: %2 values is too many (at most %3)")
@@ -710,6 +800,20 @@ void ParamEditor::revalidate()
                 badField = r.field;
                 if (r.poles)
                     markField(r.poles, true);
+            }
+        }
+    }
+    {
+        const ParamValues probe = modeProbe();
+        for (int i = 0; i < m_table->size(); ++i) {
+            const Row &row = m_rows[static_cast<std::size_t>(i)];
+            if (!row.useMode)
+                continue;
+            const bool unused = m_editable && !m_table->used(i, probe);
+            row.useMode->setVisible(unused);
+            if (unused) { // said in the row itself, not only in a greyed field's tooltip
+                row.roots->setText(QString::fromStdString(m_table->spec(i).unusedWhy));
+                row.roots->setStyleSheet(QStringLiteral("color: #555;"));
             }
         }
     }

@@ -105,16 +105,19 @@ signals:
 private:
     struct Row
     {
-        QWidget *field = nullptr;   ///< spin box, line edit (coefficients) or combo box
-        QLineEdit *poles = nullptr; ///< polynomial rows
-        QLabel *roots = nullptr;    ///< polynomial rows
-        QString polesError;         ///< the poles field does not parse / is not real
+        QWidget *field = nullptr;       ///< spin box, line edit (coefficients) or combo box
+        QLineEdit *poles = nullptr;     ///< polynomial rows
+        QLabel *roots = nullptr;        ///< polynomial rows
+        QPushButton *useMode = nullptr; ///< "Use online weights" while the mode leaves it unused
+        QString polesError;             ///< the poles field does not parse / is not real
     };
     void buildForm();
     void revalidate();
     void onCoefficientsEdited(int row);
     void onPolesEdited(int row);
     void showRoots(const Row &row, const Poly &p);
+    /// Chooses the mode that uses row i (its roots label's link).
+    void useModeOf(int i);
     void writeFields(const ParamValues &values);
     void markField(QWidget *field, bool bad);
     /// Enables only the rows the chosen mode uses; says so in the usage line.

@@ -185,6 +185,10 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     c->setMargins(QMargins(2, 2, 2, 2));
     c->layout()->setContentsMargins(0, 0, 0, 0);
     c->setBackgroundRoundness(0);
+    // The chart is the view's size, whatever its parts would like (the dashboard widens the
+    // margins of a column's charts to align their plot areas: that must not push a chart
+    // wider than its view).
+    c->setMinimumSize(QSizeF(1, 1));
     c->legend()->setAlignment(Qt::AlignTop);
     c->legend()->setFont(smallFont(9, true));
     c->legend()->setShowToolTips(true); // an entry cut short shows its whole name
@@ -202,6 +206,7 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     setRenderHint(QPainter::Antialiasing, false);
     setMouseTracking(true);
     setFocusPolicy(Qt::ClickFocus);
+    setRubberBand(QChartView::RectangleRubberBand); // live or paused (scope-like)
     setMinimumSize(200, 140);
     connect(m_timeAxis, &QValueAxis::rangeChanged, this, &PlotView::onTimeRangeChanged);
 
@@ -396,7 +401,9 @@ void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *
         t1 = t0 + 1.0;
     const int width = std::max(16, static_cast<int>(chart()->plotArea().width()));
     m_settingRange = true;
-    setTicks(m_timeAxis, niceStep(t1 - t0, std::max(2, width / 90)));
+    // A label every 50 pixels or so, at least six intervals asked (1-2-5 steps: a 60 s window
+    // at 1024x700 is labelled every 10 s, not every 30 or 50 s with two labels).
+    setTicks(m_timeAxis, niceStep(t1 - t0, std::max(6, width / 50)));
     if (m_timeAxis->min() != t0 || m_timeAxis->max() != t1)
         m_timeAxis->setRange(t0, t1);
     m_settingRange = false;
@@ -462,7 +469,6 @@ void PlotView::setCursorTime(double t)
 void PlotView::setPaused(bool paused)
 {
     m_paused = paused;
-    setRubberBand(paused ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
 }
 
 double PlotView::timeAt(double xPixel) const
@@ -568,17 +574,17 @@ void PlotView::placeOverlayItems()
 
 void PlotView::onTimeRangeChanged(double t0, double t1)
 {
-    if (m_settingRange || !m_paused)
+    if (m_settingRange) // refresh(): the dashboard's range, not the user's
         return;
     emit userRangeChanged(t0, t1);
 }
 
 void PlotView::wheelEvent(QWheelEvent *event)
 {
-    if (!m_paused) {
-        event->ignore();
+    // Live or paused, the wheel zooms here and goes no further (never to a field around).
+    event->accept();
+    if (event->angleDelta().y() == 0)
         return;
-    }
     const double factor = event->angleDelta().y() > 0 ? 0.8 : 1.25;
     if (event->modifiers() & Qt::ShiftModifier) {
         const double mid = 0.5 * (m_valueAxis->min() + m_valueAxis->max());
@@ -590,12 +596,11 @@ void PlotView::wheelEvent(QWheelEvent *event)
         const double t1 = at + (m_timeAxis->max() - at) * factor;
         m_timeAxis->setRange(t0, t1);
     }
-    event->accept();
 }
 
 void PlotView::mousePressEvent(QMouseEvent *event)
 {
-    if (m_paused && (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton)) {
+    if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
         m_panning = true;
         m_panFrom = event->position();
         event->accept();
@@ -641,10 +646,6 @@ void PlotView::mouseDoubleClickEvent(QMouseEvent *event)
 
 void PlotView::keyPressEvent(QKeyEvent *event)
 {
-    if (!m_paused) {
-        QChartView::keyPressEvent(event);
-        return;
-    }
     const double step = chart()->plotArea().width() / 10.0;
     switch (event->key()) {
     case Qt::Key_Left:
@@ -658,6 +659,9 @@ void PlotView::keyPressEvent(QKeyEvent *event)
         break;
     case Qt::Key_Minus:
         chart()->zoom(0.8);
+        break;
+    case Qt::Key_End:
+        emit followRequested();
         break;
     default:
         QChartView::keyPressEvent(event);

@@ -9,10 +9,11 @@
 // legend; each trace's QLineSeries holds no points and only gives the legend entry). Nothing
 // is drawn per sample.
 //
-// While paused (setPaused(true)) the user zooms (drag a rectangle; the wheel zooms the
-// time axis, Shift+wheel the value axis), pans (right or middle button drag, arrow keys)
-// and double-clicks to fit; every time-range change is reported with userRangeChanged()
-// so that the dashboard keeps all plots on the same time range.
+// Live or paused (setPaused(true): the data frozen), the user zooms (drag a rectangle; the
+// wheel zooms the time axis, Shift+wheel the value axis), pans (right or middle button drag,
+// arrow keys), double-clicks to fit and presses End to follow the live data again; every
+// time-range change is reported with userRangeChanged() so that the dashboard keeps all plots
+// on the same time range. The wheel over a plot never goes on to the widgets around it.
 //
 // Threading: GUI thread only.
 
@@ -99,8 +100,10 @@ public:
     QList<QRectF> markerLabelRects() const;
 
 signals:
-    /// The user zoomed or panned the time axis (paused only).
+    /// The user zoomed or panned the time axis.
     void userRangeChanged(double t0, double t1);
+    /// End: follow the live data again.
+    void followRequested();
     /// The mouse is over time t.
     void cursorMoved(double t);
     /// Double-click: fit the time range to the data.

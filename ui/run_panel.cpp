@@ -59,10 +59,7 @@ RunPanel::RunPanel(QWidget *parent) : QGroupBox(tr("Run"), parent)
                                    "the Parameters tab"));
     m_presetBox = new QComboBox;
     m_presetBox->setObjectName(QStringLiteral("preset"));
-    for (const auto &[name, description] : app::builtinPresets()) {
-        m_presetBox->addItem(name, name);
-        m_presetBox->setItemData(m_presetBox->count() - 1, description, Qt::ToolTipRole);
-    }
+    refreshPresets();
     m_modifiedLabel = new QLabel;
     m_modifiedLabel->setObjectName(QStringLiteral("presetModified"));
     m_scenarioBox = new QComboBox;
@@ -142,6 +139,28 @@ RunPanel::RunPanel(QWidget *parent) : QGroupBox(tr("Run"), parent)
     runLayout->addLayout(choose);
     runLayout->addWidget(m_metricsLabel);
     runLayout->addWidget(m_messageLabel);
+}
+
+void RunPanel::refreshPresets()
+{
+    const QString current = m_presetBox->currentData().toString();
+    QList<QPair<QString, QString>> files; // loaded from elsewhere: kept
+    for (int i = 0; i < m_presetBox->count(); ++i) {
+        const QString data = m_presetBox->itemData(i).toString();
+        if (data.endsWith(QLatin1String(".json")) || data.contains(QLatin1Char('/')))
+            files.append({m_presetBox->itemText(i), data});
+    }
+    const QSignalBlocker block(m_presetBox);
+    m_presetBox->clear();
+    for (const auto &[name, description] : app::availablePresets()) {
+        m_presetBox->addItem(name, name);
+        m_presetBox->setItemData(m_presetBox->count() - 1, description, Qt::ToolTipRole);
+    }
+    for (const auto &[text, path] : files)
+        m_presetBox->addItem(text, path);
+    const int i = m_presetBox->findData(current);
+    if (i >= 0)
+        m_presetBox->setCurrentIndex(i);
 }
 
 void RunPanel::showState(const app::RunController &run, const QString &text)

@@ -53,6 +53,9 @@ public:
     QPushButton *resetEStopButton() const { return m_resetEStop; }
     QPushButton *resetEstimatorButton() const { return m_resetEstimator; }
     QComboBox *presetBox() const { return m_presetBox; }
+    /// The preset list again: the built-ins, then the user presets (app::availablePresets());
+    /// a preset loaded from a file elsewhere stays in it. The current choice is kept.
+    void refreshPresets();
     QComboBox *scenarioBox() const { return m_scenarioBox; }
     QComboBox *controllerBox() const { return m_controllerBox; }
     QComboBox *paceBox() const { return m_paceBox; }

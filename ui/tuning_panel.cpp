@@ -1,5 +1,6 @@
 #include "ui/tuning_panel.h"
 
+#include "app/output_paths.h"
 #include "app/run_config.h"
 #include "app/runner.h"
 #include "app/tune_space.h"
@@ -204,7 +205,13 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
         item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
         item->setCheckState(Qt::Unchecked);
     }
-    m_scenarioList->setFixedHeight(4 * m_scenarioList->fontMetrics().lineSpacing() + 12);
+    // Every scenario in view (the settings pane scrolls, not the list): a checked one is
+    // never hidden below the fourth row.
+    m_scenarioList->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_scenarioList->setFixedHeight(m_scenarioList->count() *
+                                       std::max(m_scenarioList->sizeHintForRow(0),
+                                                m_scenarioList->fontMetrics().lineSpacing() + 4) +
+                                   2 * m_scenarioList->frameWidth() + 2);
     layout->addWidget(m_scenarioList);
     setScenarios({QStringLiteral("sma-load-200g"), QStringLiteral("sma-stochastic"),
                   QStringLiteral("sma-setpoint-500g")});
@@ -489,7 +496,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_timer->setInterval(200);
     connect(m_timer, &QTimer::timeout, this, &TuningPanel::poll);
     connect(m_start, &QPushButton::clicked, this, [this] { startSearch(); });
-    connect(m_stopButton, &QPushButton::clicked, this, &TuningPanel::stopSearch);
+    connect(m_stopButton, &QPushButton::clicked, this, qOverload<>(&TuningPanel::stopSearch));
     connect(m_load, &QPushButton::clicked, this, &TuningPanel::loadSelected);
     connect(m_familyBox, qOverload<int>(&QComboBox::activated), this,
             [this](int i) { setFamily(m_familyBox->itemData(i).toString()); });
@@ -815,6 +822,34 @@ void TuningPanel::stopSearch()
     showMessage(tr("Stopping the search (it keeps what was evaluated)…"), false);
 }
 
+bool TuningPanel::saveEvaluations(const QString &path, QString *error) const
+{
+    if (!m_runner) {
+        if (error)
+            *error = tr("no search has run");
+        return false;
+    }
+    if (!QDir().mkpath(QFileInfo(path).absolutePath())) {
+        if (error)
+            *error = tr("%1: cannot create the folder").arg(QFileInfo(path).absolutePath());
+        return false;
+    }
+    const app::TuneSettings &s = m_runner->settings();
+    QString csv = app::evaluationsHeader(s) + QLatin1Char('\n');
+    for (const app::TuneRow &r : m_rows)
+        csv += app::evaluationsLine(s, r) + QLatin1Char('\n');
+    return app::writeOutputFile(path, csv.toUtf8(), error);
+}
+
+void TuningPanel::stopSearch(const QString &reason)
+{
+    if (!searching() || m_stop)
+        return;
+    m_stopReason = reason;
+    stopSearch();
+    showMessage(tr("Stopping the search: %1 (it keeps what was evaluated)…").arg(reason), true);
+}
+
 void TuningPanel::checkRefusal()
 {
     // A run on hardware started while searching: stop, so that the tuner's threads do not
@@ -914,6 +949,39 @@ void TuningPanel::finishSearch()
     emit searchFinished();
 }
 
+QPair<double, double> paretoAccuracyRange(const std::vector<app::TuneRow> &rows, int pick,
+                                          int *beyond)
+{
+    std::vector<double> xs;
+    for (const app::TuneRow &r : rows)
+        if (r.feasible && r.accuracy > 0 && std::isfinite(r.accuracy) && r.smoothness > 0 &&
+            std::isfinite(r.smoothness))
+            xs.push_back(r.accuracy);
+    double lo = 1.0, hi = 1.0; // the paper's online settings are always in view
+    double limit = 1.0;
+    if (!xs.empty()) {
+        std::vector<double> sorted = xs;
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        limit = std::max(1.0, 2.5 * median);
+    }
+    if (pick >= 0 && pick < static_cast<int>(rows.size()) &&
+        std::isfinite(rows[std::size_t(pick)].accuracy))
+        limit = std::max(limit, rows[static_cast<std::size_t>(pick)].accuracy);
+    int off = 0;
+    for (double x : xs) {
+        if (x > limit) {
+            ++off;
+            continue;
+        }
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+    }
+    if (beyond)
+        *beyond = off;
+    return {lo, hi};
+}
+
 void TuningPanel::updateScatter()
 {
     m_points->clear();
@@ -946,6 +1014,18 @@ void TuningPanel::updateScatter()
     }
     const auto axes = m_chartView->chart()->axes();
     if (axes.size() == 2) {
+        // Accuracy: the points near the paper's (1, 1) spread out, not crowded by an outlier
+        // (a smooth, inaccurate point at 10 is on the front too): those beyond are counted in
+        // the axis title.
+        int off = 0;
+        const int pickRowIndex =
+            m_runner ? app::pickRow(m_rows, m_runner->settings().pick, m_runner->settings().bounds)
+                     : -1;
+        const QPair<double, double> range = paretoAccuracyRange(m_rows, pickRowIndex, &off);
+        xMin = range.first;
+        xMax = range.second;
+        axes[0]->setTitleText(off > 0 ? tr("RMSE / paper's (%1 more →)").arg(off)
+                                      : tr("RMSE / paper's"));
         const double pad = 0.08 * (xMax - xMin) + 0.02;
         axes[0]->setRange(std::max(0.0, xMin - pad), xMax + pad);
         // Ticks at round values (0, 2, 4 ..; 0.9, 1.0, 1.1 ..), with the decimals they need.

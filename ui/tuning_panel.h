@@ -99,9 +99,13 @@ public:
     bool startSearch(QString *why = nullptr);
     /// Asks the search to stop (it keeps what was evaluated).
     void stopSearch();
+    /// Asks the search to stop for a reason named in its end message (e.g. "E-STOP").
+    void stopSearch(const QString &reason);
     bool searching() const { return m_worker.joinable(); }
     /// The evaluations received so far.
     const std::vector<app::TuneRow> &rows() const { return m_rows; }
+    /// Writes rows() as `tune` writes DIR/evaluations.csv (the folder made); false with why.
+    bool saveEvaluations(const QString &path, QString *error) const;
     /// The settings of the last search started.
     const app::TuneSettings *searchSettings() const;
     /// Shows row i (an index of rows()): its parameters and scores; overlays its run.
@@ -219,6 +223,12 @@ private:
     QHBoxLayout *m_below;   ///< the texts (scrolling) and, beside them, Load into editor
     ApplyHistory *m_history;
 };
+
+/// The Pareto plot's accuracy range: the feasible rows' accuracies up to 2.5 times their
+/// median (an outlier does not squeeze the others together), always with the paper's 1 and
+/// the pick; *beyond gets how many lie past it.
+QPair<double, double> paretoAccuracyRange(const std::vector<app::TuneRow> &rows, int pick,
+                                          int *beyond = nullptr);
 
 /// Wires the Tuning tab to the main window (refusal while a hardware device is connected,
 /// the parameter editor, the plots): ui/tuning_hooks.cpp.

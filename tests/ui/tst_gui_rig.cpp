@@ -124,7 +124,7 @@ class TstGuiRig : public QObject
     {
         for (QWidget *t : QApplication::topLevelWidgets())
             if (t->isVisible() &&
-                (qobject_cast<QFileDialog *>(t) || qobject_cast<QMessageBox *>(t)))
+                qobject_cast<QDialog *>(t)) // file dialogs, questions, the run list
                 return t;
         return nullptr;
     }

@@ -115,9 +115,18 @@ private slots:
         const long at = w->samplesSeen();
         QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 400, 20000);
         // The last 300 samples shown: all at the safe output (0 A), the run still recording.
+        // (The plots drain the loop's samples a frame or more behind it: under load the
+        // E-STOP's sample can be among the last 400 drained, so this waits for 300 after it.)
         const ui::SeriesStore &store = w->dashboard()->store();
-        for (std::size_t i = store.size() - 300; i < store.size(); ++i)
-            QCOMPARE(store.value(ui::SeriesStore::U, i), 0.0f);
+        auto lastAtSafeOutput = [&store] {
+            if (store.size() < 300)
+                return false;
+            for (std::size_t i = store.size() - 300; i < store.size(); ++i)
+                if (store.value(ui::SeriesStore::U, i) != 0.0f)
+                    return false;
+            return true;
+        };
+        QTRY_VERIFY_WITH_TIMEOUT(lastAtSafeOutput(), 20000);
         QCOMPARE(w->state(), MainWindow::RunState::Running);
         QTRY_VERIFY(w->dashboard()->markerCount() >= 1); // "E-STOP" marker
         QTest::mouseClick(child<QPushButton>(w.get(), "resetEStop"), Qt::LeftButton);

@@ -197,7 +197,7 @@ private slots:
         QCOMPARE(d.markerCount(), 1);
         QTemporaryDir dir;
         QString error;
-        QVERIFY(d.savePng(dir.filePath(QStringLiteral("plots.png")), &error));
+        QVERIFY(d.savePng(dir.filePath(QStringLiteral("plots.png")), {}, &error));
         QVERIFY(QImage(dir.filePath(QStringLiteral("plots.png"))).width() > 500);
     }
 

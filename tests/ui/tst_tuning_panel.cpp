@@ -16,11 +16,15 @@
 #include <QChart>
 #include <QChartView>
 #include <QComboBox>
+#include <QDir>
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QLogValueAxis>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
@@ -255,8 +259,16 @@ private slots:
                                     .arg(step)));
             const double k = ax->min() / step;
             QVERIFY2(std::abs(k - std::round(k)) < 1e-6, qPrintable(QString::number(ax->min())));
-            for (const QPointF &pt : panel->pointSeries()->points())
-                QVERIFY(pt.x() >= ax->min() && pt.x() <= ax->max());
+            // Every point in the range, but an outlier past it: counted in the axis title
+            // (issue 23 item 23).
+            int beyond = 0;
+            for (const QPointF &pt : panel->pointSeries()->points()) {
+                QVERIFY(pt.x() >= ax->min());
+                beyond += pt.x() > ax->max();
+            }
+            QVERIFY2(beyond == 0 ||
+                         ax->titleText().contains(QStringLiteral("(%1 more").arg(beyond)),
+                     qPrintable(ax->titleText()));
             int powers = 0;
             for (int e = -40; e <= 40; ++e) {
                 const double v = std::pow(ay->base(), e);
@@ -398,6 +410,36 @@ private slots:
         QVERIFY(
             std::abs(w->paramEditor()->editedValues()->number(riasmcParamTable().find("epsilon")) -
                      epsilon) <= 1e-12 * epsilon);
+
+        // Issue 23 item 15: Quit asks, and keeps the tuning results (and the loaded set).
+        QTemporaryDir kept;
+        qputenv("XDG_DATA_HOME", kept.path().toLocal8Bit());
+        const int evaluations = static_cast<int>(panel->rows().size());
+        w->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(w.get()));
+        QTest::keyClick(w->windowHandle(), Qt::Key_Q, Qt::ControlModifier);
+        QCoreApplication::processEvents();
+        QMessageBox *box = nullptr;
+        for (QWidget *top : QApplication::topLevelWidgets())
+            if (top->isVisible() && top->objectName() == QLatin1String("quitBox"))
+                box = qobject_cast<QMessageBox *>(top);
+        QVERIFY2(box, "tuning results dropped without a question");
+        QVERIFY2(box->text().contains(QStringLiteral("%1 tuning evaluations").arg(evaluations)),
+                 qPrintable(box->text()));
+        for (QAbstractButton *b : box->buttons())
+            if (b->text() == QLatin1String("Quit"))
+                clickAt(b);
+        QTRY_VERIFY(!w->isVisible());
+        const QStringList dirs =
+            QDir(m_runs.path()).entryList({QStringLiteral("tuning-*")}, QDir::Dirs);
+        QCOMPARE(dirs.size(), 1);
+        QFile csv(QDir(m_runs.path()).filePath(dirs.first() + QStringLiteral("/evaluations.csv")));
+        QVERIFY(csv.open(QIODevice::ReadOnly));
+        const std::vector<app::TuneRow> back = app::readEvaluations(
+            *panel->searchSettings(), QString::fromUtf8(csv.readAll()), csv.fileName());
+        QCOMPARE(static_cast<int>(back.size()), evaluations);
+        QCOMPARE(back.front().accuracy, panel->rows().front().accuracy);
+        qunsetenv("XDG_DATA_HOME");
     }
 
     void searchRefusedWhileHardwareIsConnected()
@@ -463,13 +505,98 @@ private slots:
                         Qt::Key_Escape);
         QCoreApplication::processEvents();
         QVERIFY(w->session() && w->session()->engine().eStopLatched());
-        QVERIFY(panel->searching()); // the search goes on (it drives no hardware)
-        clickButton(*w, "tuneStop");
+        // Issue 23 item 24: the E-STOP stops the search too, and says so.
+        QVERIFY2(w->lastMessage().contains(QLatin1String("tuning search is stopped")),
+                 qPrintable(w->lastMessage()));
         QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
-        QVERIFY2(panel->statusText().startsWith(QLatin1String("Stopped after")),
+        QVERIFY2(panel->statusText().startsWith(QLatin1String("Stopped after")) &&
+                     panel->statusText().contains(QLatin1String("E-STOP")),
                  qPrintable(panel->statusText()));
         w->stopRun();
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 20000);
+    }
+
+    // Issue 23 item 24: with no run, the E-STOP stops a search and says so (not only "no
+    // run is active"); F5 and Shift+F5 start and stop a run while a non-modal box has the
+    // focus.
+    void eStopStopsASearchAndF5WorksFromABox()
+    {
+        auto w = makeWindow();
+        TuningPanel *panel = w->tuningPanel();
+        showTuningTab(*w);
+        panel->setScenarios({QStringLiteral("sma-load-200g")});
+        panel->setBudget(400);
+        clickButton(*w, "tuneStart");
+        QVERIFY2(panel->searching(), qPrintable(panel->statusText()));
+        QTest::keyClick(w->windowHandle(), Qt::Key_Escape);
+        QCoreApplication::processEvents();
+        QVERIFY2(w->lastMessage().contains(QLatin1String("tuning search is stopped")),
+                 qPrintable(w->lastMessage()));
+        QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
+        QVERIFY2(panel->statusText().contains(QLatin1String("E-STOP")),
+                 qPrintable(panel->statusText()));
+        QVERIFY(panel->rows().size() < 400);
+        // Help > Shortcuts: a non-modal note, active, with the focus.
+        QMenu *help = nullptr;
+        for (QAction *a : w->menuBar()->actions())
+            if (a->text() == QLatin1String("&Help"))
+                help = a->menu();
+        QVERIFY(help);
+        help->actions().first()->trigger();
+        QWidget *note = nullptr;
+        for (QWidget *top : QApplication::topLevelWidgets())
+            if (top->isVisible() && top->objectName() == QLatin1String("noteBox"))
+                note = top;
+        QVERIFY(note);
+        note->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(note));
+        QTest::keyClick(note->windowHandle(), Qt::Key_F5);
+        QCoreApplication::processEvents();
+        QVERIFY2(w->state() == MainWindow::RunState::Running, qPrintable(w->lastMessage()));
+        QTest::keyClick(note->windowHandle(), Qt::Key_F5, Qt::ShiftModifier);
+        QCoreApplication::processEvents();
+        QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 20000);
+        note->close();
+    }
+
+    // Issue 23 item 22: every scenario of the list is in view (11 rows, not 4 or 5), at the
+    // smallest window and at 1600x1000.
+    void everyScenarioRowInView()
+    {
+        auto w = makeWindow();
+        for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)}) {
+            w->resize(size);
+            QTRY_COMPARE(w->size(), size);
+            showTuningTab(*w);
+            auto *list = child<QListWidget>(w.get(), "tuneScenarios");
+            scrollTo(list);
+            QVERIFY(list->count() >= 8);
+            for (int i = 0; i < list->count(); ++i)
+                QVERIFY2(list->viewport()->rect().contains(list->visualItemRect(list->item(i))),
+                         qPrintable(list->item(i)->text()));
+        }
+    }
+
+    // Issue 23 item 23: the Pareto plot's accuracy axis is not stretched by an outlier (a
+    // smooth, inaccurate point at 10): the points near the paper's (1, 1) keep the width.
+    void paretoAxisIgnoresAnOutlier()
+    {
+        std::vector<app::TuneRow> rows;
+        for (double a : {0.9, 0.95, 1.0, 1.1, 1.2, 10.0}) {
+            app::TuneRow r;
+            r.feasible = true;
+            r.accuracy = a;
+            r.smoothness = 2.0 / a;
+            rows.push_back(r);
+        }
+        int beyond = 0;
+        const auto range = ui::paretoAccuracyRange(rows, 1, &beyond);
+        QCOMPARE(beyond, 1);
+        QCOMPARE(range.first, 0.9);
+        QCOMPARE(range.second, 1.2);
+        // The pick is always in view, and nothing is left out without an outlier.
+        QCOMPARE(ui::paretoAccuracyRange(rows, 5, &beyond).second, 10.0);
+        QCOMPARE(beyond, 0);
     }
 
     // Invalid ranges are refused before anything runs, naming the parameter.
