@@ -5,6 +5,7 @@
 #include <QChart>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QGraphicsLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QImage>
@@ -496,7 +497,8 @@ void Dashboard::alignPlotAreas()
         double maxLeft = 0, maxRight = 0;
         QList<QPair<double, double>> insets;
         for (PlotView *p : col) {
-            const QChart *c = p->chart();
+            QChart *c = p->chart();
+            c->layout()->activate(); // the plot area of the margins in force (cheap when laid out)
             const QRectF area = c->plotArea();
             const double left = area.left() - c->margins().left();
             const double right = c->size().width() - area.right() - c->margins().right();
@@ -512,6 +514,7 @@ void Dashboard::alignPlotAreas()
                 m.setLeft(l);
                 m.setRight(r);
                 col[k]->chart()->setMargins(m);
+                col[k]->chart()->layout()->activate();
             }
         }
     }

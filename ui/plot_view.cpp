@@ -180,8 +180,12 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
 {
     auto *c = new QChart;
     c->setAnimationOptions(QChart::NoAnimation);
-    c->setTitle(title);
+    // The title is drawn over the chart's whole width (placeTitle()): the chart's own title
+    // keeps its line (a no-break space) but would be elided within the margins that align a
+    // column's plot areas (Dashboard).
+    c->setTitle(QStringLiteral("\u00a0"));
     c->setTitleFont(smallFont(9, true));
+    m_title = title;
     c->setMargins(QMargins(2, 2, 2, 2));
     c->layout()->setContentsMargins(0, 0, 0, 0);
     c->setBackgroundRoundness(0);
@@ -214,12 +218,19 @@ PlotView::PlotView(const QString &title, const QString &valueLabel, QWidget *par
     m_layer->setArea(c->plotArea());
     connect(c, &QChart::plotAreaChanged, this, [this](const QRectF &area) {
         m_layer->setArea(area);
+        // The labels' spacing follows the width (a plot that gets no new data keeps its
+        // range, and gets the ticks of its size).
+        fitTimeTicks(m_timeAxis->max() - m_timeAxis->min());
+        placeTitle();
         placeOverlayItems();
     });
     auto repaintTraces = [this] { m_layer->update(); };
     connect(m_valueAxis, &QValueAxis::rangeChanged, this, repaintTraces);
     connect(m_timeAxis, &QValueAxis::rangeChanged, this, repaintTraces);
 
+    m_titleItem = new QGraphicsSimpleTextItem(c);
+    m_titleItem->setFont(smallFont(9, true));
+    m_titleItem->setZValue(12);
     m_cursorLine = new QGraphicsLineItem(c);
     m_cursorLine->setPen(QPen(QColor(40, 40, 40), 1, Qt::DashLine));
     m_cursorLine->setZValue(20);
@@ -314,7 +325,24 @@ int PlotView::seriesCount() const
 
 void PlotView::setTitle(const QString &title)
 {
-    chart()->setTitle(title);
+    m_title = title;
+    placeTitle();
+}
+
+QString PlotView::title() const
+{
+    return m_title;
+}
+
+void PlotView::placeTitle()
+{
+    const double w = chart()->size().width();
+    const QFontMetrics fm(m_titleItem->font());
+    const QString shown = fm.elidedText(m_title, Qt::ElideRight, std::max(0, int(w) - 8));
+    m_titleItem->setText(shown);
+    m_titleItem->setToolTip(shown == m_title ? QString() : m_title);
+    m_titleItem->setPos(std::max(4.0, (w - fm.horizontalAdvance(shown)) / 2.0),
+                        chart()->margins().top() + 1);
 }
 
 void PlotView::setValueLabel(const QString &label)
@@ -401,9 +429,7 @@ void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *
         t1 = t0 + 1.0;
     const int width = std::max(16, static_cast<int>(chart()->plotArea().width()));
     m_settingRange = true;
-    // A label every 50 pixels or so, at least six intervals asked (1-2-5 steps: a 60 s window
-    // at 1024x700 is labelled every 10 s, not every 30 or 50 s with two labels).
-    setTicks(m_timeAxis, niceStep(t1 - t0, std::max(6, width / 50)));
+    fitTimeTicks(t1 - t0);
     if (m_timeAxis->min() != t0 || m_timeAxis->max() != t1)
         m_timeAxis->setRange(t0, t1);
     m_settingRange = false;
@@ -458,6 +484,15 @@ void PlotView::refresh(double t0, double t1, bool autoValue, const SeriesStore *
                 setTicks(axis, niceStep(axis->max() - axis->min(), 5));
     }
     placeOverlayItems();
+}
+
+void PlotView::fitTimeTicks(double span)
+{
+    // An interval of 30 pixels or more (1-2-5 steps): a 60 s window about 230 px wide (at
+    // 1024x700) is labelled every 10 s, not every 20 or 30 s with two or three labels, and
+    // no two labels touch (Qt Charts elides those that would).
+    const int width = std::max(16, static_cast<int>(chart()->plotArea().width()));
+    setTicks(m_timeAxis, niceStep(span, std::max(3, width / 30)));
 }
 
 void PlotView::setCursorTime(double t)
@@ -574,7 +609,9 @@ void PlotView::placeOverlayItems()
 
 void PlotView::onTimeRangeChanged(double t0, double t1)
 {
-    if (m_settingRange) // refresh(): the dashboard's range, not the user's
+    // Only the user's wheel, drag and keys: not refresh() (the dashboard's range), nor Qt
+    // Charts re-ranging an axis as traces are attached (a new run's configure()).
+    if (m_settingRange || !m_userInput)
         return;
     emit userRangeChanged(t0, t1);
 }
@@ -585,6 +622,7 @@ void PlotView::wheelEvent(QWheelEvent *event)
     event->accept();
     if (event->angleDelta().y() == 0)
         return;
+    const UserInput input(m_userInput);
     const double factor = event->angleDelta().y() > 0 ? 0.8 : 1.25;
     if (event->modifiers() & Qt::ShiftModifier) {
         const double mid = 0.5 * (m_valueAxis->min() + m_valueAxis->max());
@@ -614,6 +652,7 @@ void PlotView::mouseMoveEvent(QMouseEvent *event)
     if (m_panning) {
         const QPointF d = event->position() - m_panFrom;
         m_panFrom = event->position();
+        const UserInput input(m_userInput);
         chart()->scroll(-d.x(), d.y());
         event->accept();
         return;
@@ -635,6 +674,7 @@ void PlotView::mouseReleaseEvent(QMouseEvent *event)
         event->accept();
         return;
     }
+    const UserInput input(m_userInput); // the rubber band's zoom
     QChartView::mouseReleaseEvent(event);
 }
 
@@ -646,6 +686,7 @@ void PlotView::mouseDoubleClickEvent(QMouseEvent *event)
 
 void PlotView::keyPressEvent(QKeyEvent *event)
 {
+    const UserInput input(m_userInput);
     const double step = chart()->plotArea().width() / 10.0;
     switch (event->key()) {
     case Qt::Key_Left:

@@ -65,6 +65,7 @@ public:
     int seriesCount() const;
 
     void setTitle(const QString &title);
+    QString title() const;
     void setValueLabel(const QString &label);
     void setRightLabel(const QString &label); ///< shows the right axis
     void setTimeLabel(const QString &label);
@@ -137,6 +138,9 @@ private:
     double pixelAt(double t) const;
     void placeOverlayItems();
     void fitValueAxis(QValueAxis *axis, double lo, double hi);
+    /// Time ticks at round steps as dense as the plot's width allows.
+    void fitTimeTicks(double span);
+    void placeTitle();
 
     std::vector<Trace> m_traces;
     QValueAxis *m_timeAxis = nullptr;
@@ -149,6 +153,8 @@ private:
     std::vector<QGraphicsLineItem *> m_markerLines;
     std::vector<QGraphicsSimpleTextItem *> m_markerLabels;
     QGraphicsLineItem *m_cursorLine = nullptr;
+    QString m_title;
+    QGraphicsSimpleTextItem *m_titleItem = nullptr;
     QString m_emptyNote;
     const SeriesStore *m_dataStore = nullptr;
     QGraphicsSimpleTextItem *m_emptyText = nullptr;
@@ -156,6 +162,16 @@ private:
     double m_cursorT;
     bool m_paused = false;
     bool m_settingRange = false;
+    bool m_userInput = false; ///< within a wheel, drag or key handler: a range change is the user's
+    struct UserInput
+    {
+        explicit UserInput(bool &flag) : m_flag(flag), m_was(flag) { m_flag = true; }
+        ~UserInput() { m_flag = m_was; }
+        UserInput(const UserInput &) = delete;
+        UserInput &operator=(const UserInput &) = delete;
+        bool &m_flag;
+        bool m_was;
+    };
     bool m_panning = false;
     QPointF m_panFrom;
     int m_pointsDrawn = 0;

@@ -35,7 +35,7 @@ add_dependencies(tst_tuning_panel riasmc_device_sim riasmc_test_fake_plugin)
 riasmc_add_qtest(tst_plant_form SOURCES tst_plant_form.cpp LIBS riasmc_ui riasmc_sim LABELS ui TIMEOUT 120)
 add_dependencies(tst_plant_form riasmc_device_sim)
 
-# Issue 23, Friction: quit question, live zoom, aligned axes, preset and overlay dialogs,
-# PNG titles, clipping, readable tuned values, the Γ row, the window title.
+# The GUI without friction: the quit question, live zoom, aligned axes, the preset and overlay
+# dialogs, PNG titles, no clipping, readable tuned values, the Γ row, the window title.
 riasmc_add_qtest(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
 add_dependencies(tst_gui_friction riasmc_device_sim riasmc_test_fake_plugin)

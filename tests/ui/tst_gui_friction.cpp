@@ -1,6 +1,6 @@
-// Issue 23, Friction (items 15-21, 23, 25, 26; the Tuning tab's 22-24 are in
-// tst_tuning_panel.cpp): the main window driven as a user would (offscreen), real widgets,
-// real keys, clicks and wheel notches, a real run of the simulated rig and of the fake device.
+// The GUI without friction (the Tuning tab's part is in tst_tuning_panel.cpp): the main
+// window driven as a user would (offscreen), real widgets, real keys, clicks and wheel
+// notches, a real run of the simulated rig and of the fake device.
 #include "app/run_config.h"
 #include "app/run_session.h"
 #include "tests/common/csv_reader.h"
@@ -176,7 +176,7 @@ private slots:
         QApplication::setApplicationDisplayName(QStringLiteral("RIASMC Tuner"));
     }
 
-    // 15. Ctrl+Q during a run on hardware asks (non-modally: Esc still E-STOPs at once while
+    // Ctrl+Q during a run on hardware asks (non-modally: Esc still E-STOPs at once while
     // the question is open, the run records on); Quit stops the run and keeps its record.
     void quitDuringAHardwareRunAsksAndEscStillStops()
     {
@@ -221,7 +221,7 @@ private slots:
         QVERIFY(test::readCsvFile(csv).rows.size() > 20);
     }
 
-    // 15. Quit with parameter edits not applied nor saved: asked, and the edits are kept as a
+    // Quit with parameter edits not applied nor saved: asked, and the edits are kept as a
     // user preset that loads them again.
     void quitKeepsUnsavedEditsAsAUserPreset()
     {
@@ -235,9 +235,12 @@ private slots:
         QMessageBox *box = shownWindow<QMessageBox>("quitBox");
         QVERIFY2(box, "edits dropped without a question");
         QVERIFY2(box->text().contains(QLatin1String("user preset")), qPrintable(box->text()));
+        QAbstractButton *quit = nullptr;
         for (QAbstractButton *b : box->buttons())
             if (b->text() == QLatin1String("Quit"))
-                clickAt(b);
+                quit = b;
+        QVERIFY(quit);
+        clickAt(quit); // the box deletes itself
         QTRY_VERIFY(!w->isVisible());
         const QStringList kept = QDir(app::userPresetFolder())
                                      .entryList({QStringLiteral("*-unsaved-*.json")}, QDir::Files);
@@ -252,7 +255,7 @@ private slots:
         QFile::remove(app::userPresetFolder() + QLatin1Char('/') + kept.first());
     }
 
-    // 16. The wheel and a drag zoom the plots while the run goes on (it keeps recording, the
+    // The wheel and a drag zoom the plots while the run goes on (it keeps recording, the
     // view stays the user's); End follows again, Fit shows the whole run live. The wheel over
     // a plot reaches no field.
     void zoomAndPanLiveThenFollowAgain()
@@ -307,7 +310,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 20000);
     }
 
-    // 17. A 60 s window has at least four time labels at 1024x700, and the plot areas of each
+    // A 60 s window has at least four time labels at 1024x700, and the plot areas of each
     // column are aligned: the same time at the same x (the E-STOP's line too).
     void timeAxesLabelledAndAlignedInEachColumn()
     {
@@ -322,6 +325,27 @@ private slots:
         }
         QCOMPARE(d->rangeEnd() - d->rangeStart(), 60.0);
         const QList<ui::PlotView *> plots = d->plots();
+        // The view follows the run (a new run's traces attached to the axes are not a zoom of
+        // the user's): the value axis holds the output shown.
+        QVERIFY(d->following());
+        const ui::SeriesStore &store = d->store();
+        double yMax = -1e300;
+        for (std::size_t i = store.lowerBound(d->rangeStart()); i < store.size(); ++i)
+            yMax = std::max(yMax, double(store.value(ui::SeriesStore::Y, i)) * d->displayScale());
+        QVERIFY2(plots[0]->valueAxis()->max() >= yMax && plots[0]->valueAxis()->max() < 2 * yMax,
+                 qPrintable(QStringLiteral("y up to %1, axis to %2")
+                                .arg(yMax)
+                                .arg(plots[0]->valueAxis()->max())));
+        for (ui::PlotView *p : plots) {
+            // Room for each label (Qt Charts elides labels that would touch).
+            const QValueAxis *t = p->timeAxis();
+            const double spacing =
+                p->chart()->plotArea().width() * t->tickInterval() / (t->max() - t->min());
+            const QString widest = QString::asprintf(qPrintable(t->labelFormat()), t->max());
+            QVERIFY2(spacing >= QFontMetrics(t->labelsFont()).horizontalAdvance(widest) + 6,
+                     qPrintable(p->objectName() +
+                                QStringLiteral(": %1 px for '%2'").arg(spacing).arg(widest)));
+        }
         for (ui::PlotView *p : plots)
             QVERIFY2(tickLabels(p->timeAxis()) >= 4,
                      qPrintable(p->objectName() + QStringLiteral(": %1 labels, step %2")
@@ -344,7 +368,7 @@ private slots:
         }
     }
 
-    // 18. Save and Load preset open in the user presets folder; a preset saved there is in the
+    // Save and Load preset open in the user presets folder; a preset saved there is in the
     // preset list; an FLC preset saved from a RIASMC one describes itself.
     void presetDialogsUseTheUserPresetsFolder()
     {
@@ -380,7 +404,7 @@ private slots:
         QFile::remove(saved);
     }
 
-    // 19. The overlay dialog offers the recorded runs by time, preset and controller (not
+    // The overlay dialog offers the recorded runs by time, preset and controller (not
     // their files, no .events.csv, names whole); the one chosen is overlaid.
     void overlayDialogOffersRuns()
     {
@@ -420,7 +444,7 @@ private slots:
         QTRY_VERIFY(!shownWindow<QDialog>("runDialog"));
     }
 
-    // 20. Plots to PNG writes the title, the run's name, start, preset and controller into
+    // Plots to PNG writes the title, the run's name, start, preset and controller into
     // the image (drawn above the plots, and in its text chunks).
     void plotsPngNamesTheRun()
     {
@@ -452,7 +476,7 @@ private slots:
         QVERIFY2(dark > 50, qPrintable(QString::number(dark)));
     }
 
-    // 23. A loaded tuned set shows 6 significant digits (not 17) and still stands for its
+    // A loaded tuned set shows 6 significant digits (not 17) and still stands for its
     // exact values: loaded and applied untouched, nothing is rounded.
     void tunedValuesReadableAndExact()
     {
@@ -489,7 +513,7 @@ private slots:
         QCOMPARE(w->paramEditor()->editedValues()->at(row)[1], -0.9);
     }
 
-    // 25. With the default preset's fixed weights, the Γ row says why it is greyed and offers
+    // With the default preset's fixed weights, the Γ row says why it is greyed and offers
     // online weights; one click makes Γ editable (an edit: applied with Apply).
     void gammaRowOffersOnlineWeights()
     {
@@ -510,7 +534,7 @@ private slots:
                 0.0);
     }
 
-    // 26. The window title names the preset; the application's name, which the platform adds
+    // The window title names the preset; the application's name, which the platform adds
     // after it, is not repeated.
     void windowTitleNamesTheApplicationOnce()
     {

@@ -259,8 +259,7 @@ private slots:
                                     .arg(step)));
             const double k = ax->min() / step;
             QVERIFY2(std::abs(k - std::round(k)) < 1e-6, qPrintable(QString::number(ax->min())));
-            // Every point in the range, but an outlier past it: counted in the axis title
-            // (issue 23 item 23).
+            // Every point in the range, but an outlier past it: counted in the axis title.
             int beyond = 0;
             for (const QPointF &pt : panel->pointSeries()->points()) {
                 QVERIFY(pt.x() >= ax->min());
@@ -411,7 +410,7 @@ private slots:
             std::abs(w->paramEditor()->editedValues()->number(riasmcParamTable().find("epsilon")) -
                      epsilon) <= 1e-12 * epsilon);
 
-        // Issue 23 item 15: Quit asks, and keeps the tuning results (and the loaded set).
+        // Quit asks, and keeps the tuning results (and the loaded set).
         QTemporaryDir kept;
         qputenv("XDG_DATA_HOME", kept.path().toLocal8Bit());
         const int evaluations = static_cast<int>(panel->rows().size());
@@ -426,9 +425,12 @@ private slots:
         QVERIFY2(box, "tuning results dropped without a question");
         QVERIFY2(box->text().contains(QStringLiteral("%1 tuning evaluations").arg(evaluations)),
                  qPrintable(box->text()));
+        QAbstractButton *quit = nullptr;
         for (QAbstractButton *b : box->buttons())
             if (b->text() == QLatin1String("Quit"))
-                clickAt(b);
+                quit = b;
+        QVERIFY(quit);
+        clickAt(quit); // the box deletes itself
         QTRY_VERIFY(!w->isVisible());
         const QStringList dirs =
             QDir(m_runs.path()).entryList({QStringLiteral("tuning-*")}, QDir::Dirs);
@@ -505,7 +507,7 @@ private slots:
                         Qt::Key_Escape);
         QCoreApplication::processEvents();
         QVERIFY(w->session() && w->session()->engine().eStopLatched());
-        // Issue 23 item 24: the E-STOP stops the search too, and says so.
+        // The E-STOP stops the search too, and says so.
         QVERIFY2(w->lastMessage().contains(QLatin1String("tuning search is stopped")),
                  qPrintable(w->lastMessage()));
         QTRY_VERIFY_WITH_TIMEOUT(!panel->searching(), 120000);
@@ -516,7 +518,7 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(w->state() == MainWindow::RunState::Stopped, 20000);
     }
 
-    // Issue 23 item 24: with no run, the E-STOP stops a search and says so (not only "no
+    // With no run, the E-STOP stops a search and says so (not only "no
     // run is active"); F5 and Shift+F5 start and stop a run while a non-modal box has the
     // focus.
     void eStopStopsASearchAndF5WorksFromABox()
@@ -559,7 +561,7 @@ private slots:
         note->close();
     }
 
-    // Issue 23 item 22: every scenario of the list is in view (11 rows, not 4 or 5), at the
+    // Every scenario of the list is in view (11 rows, not 4 or 5), at the
     // smallest window and at 1600x1000.
     void everyScenarioRowInView()
     {
@@ -577,7 +579,7 @@ private slots:
         }
     }
 
-    // Issue 23 item 23: the Pareto plot's accuracy axis is not stretched by an outlier (a
+    // The Pareto plot's accuracy axis is not stretched by an outlier (a
     // smooth, inaccurate point at 10): the points near the paper's (1, 1) keep the width.
     void paretoAxisIgnoresAnOutlier()
     {
