@@ -93,6 +93,29 @@ Composition composeJson(const RunRequest &r, QStringList *notes)
     return c;
 }
 
+/// "key" -> its value's text, for every key of a preset (flattenedParameters).
+QMap<QString, QString> valuesByKey(const QJsonObject &preset)
+{
+    QMap<QString, QString> m;
+    for (const QString &line : flattenedParameters(preset))
+        m.insert(line.section(QStringLiteral(" = "), 0, 0), line.section(QStringLiteral(" = "), 1));
+    return m;
+}
+
+/// What turns before into after as --set assignments (KEY=VALUE; KEY=null: removed).
+QStringList assignments(const QJsonObject &before, const QJsonObject &after)
+{
+    const QMap<QString, QString> from = valuesByKey(before), to = valuesByKey(after);
+    QStringList keys = from.keys() + to.keys();
+    keys.removeDuplicates();
+    keys.sort();
+    QStringList out;
+    for (const QString &k : keys)
+        if (from.value(k) != to.value(k))
+            out << k + QLatin1Char('=') + (to.contains(k) ? to.value(k) : QStringLiteral("null"));
+    return out;
+}
+
 } // namespace
 
 RunController::RunController(QObject *parent, SessionPolicy policy)
@@ -150,6 +173,8 @@ RunConfig RunController::compose(const RunRequest &request, QStringList *notes)
     }
     config.json = json.recorded;
     config.overrides = request.overrides;
+    if (!request.baseline.isEmpty()) // the GUI's changes, as the --set that would make them
+        config.overrides += assignments(request.baseline, json.recorded);
     return config;
 }
 
@@ -195,14 +220,7 @@ bool RunController::savePreset(const QString &path, QJsonObject preset, QString 
 
 QStringList RunController::differences(const QJsonObject &before, const QJsonObject &after)
 {
-    auto byKey = [](const QJsonObject &preset) {
-        QMap<QString, QString> m;
-        for (const QString &line : flattenedParameters(preset))
-            m.insert(line.section(QStringLiteral(" = "), 0, 0),
-                     line.section(QStringLiteral(" = "), 1));
-        return m;
-    };
-    const QMap<QString, QString> from = byKey(before), to = byKey(after);
+    const QMap<QString, QString> from = valuesByKey(before), to = valuesByKey(after);
     QStringList keys = from.keys() + to.keys();
     keys.removeDuplicates();
     keys.sort();
@@ -322,19 +340,41 @@ bool RunController::loopRunning() const
 
 bool RunController::eStopLatched() const
 {
-    return m_session && m_started && m_session->engine().eStopLatched();
+    return m_eStopLatched;
+}
+
+QString RunController::baseStateText() const
+{
+    switch (m_state) {
+    case State::Idle:
+        return tr("IDLE");
+    case State::Connected:
+        return tr("CONNECTED");
+    case State::Running:
+        return tr("RUNNING");
+    case State::Stopping:
+        return tr("STOPPING");
+    case State::Stopped:
+        return tr("STOPPED");
+    case State::Fault:
+        return tr("FAULT");
+    }
+    return QString();
 }
 
 QString RunController::stateText() const
 {
+    if (m_eStopLatched)
+        return loopRunning() ? tr("E-STOP — safe output held")
+                             : tr("E-STOP — latched (%1)").arg(baseStateText().toLower());
     switch (m_state) {
     case State::Idle:
         return tr("IDLE — no device");
     case State::Connected:
         return tr("CONNECTED — outputs safe");
     case State::Running:
-        if (eStopLatched())
-            return tr("E-STOP — safe output held");
+        if (held())
+            return tr("HELD — output safe, Resume (F5)");
         return tr("RUNNING");
     case State::Stopping:
         return tr("STOPPING…");
@@ -364,8 +404,16 @@ void RunController::setState(State state)
     emit stateChanged(state);
 }
 
+QString RunController::latchedRefusal()
+{
+    return tr("Start refused: the E-STOP is latched. Reset E-STOP first (the reset starts "
+              "nothing).");
+}
+
 QString RunController::startRefusal(const RunRequest &request) const
 {
+    if (m_eStopLatched)
+        return latchedRefusal();
     if (m_state == State::Running || m_state == State::Stopping)
         return tr("Start refused: a run is on (stop it first)");
     if (!request.invalidField.isEmpty())
@@ -506,6 +554,8 @@ bool RunController::disconnectDevice()
 
 bool RunController::start(const RunRequest &request)
 {
+    if (held() && !m_eStopLatched)
+        return resume(); // the run is on, its output held since Reset E-STOP
     if (const QString why = startRefusal(request); !why.isEmpty())
         return refuse(why);
     // Connected from another set (parameters applied since): configure the device afresh, so
@@ -519,10 +569,16 @@ bool RunController::start(const RunRequest &request)
 
 bool RunController::start()
 {
+    if (m_eStopLatched)
+        return refuse(latchedRefusal());
     if (m_state == State::Running || m_state == State::Stopping)
         return refuse(tr("Start refused: a run is on (stop it first)"));
     if (!m_session || m_started)
         return refuse(tr("Start refused: no device is connected"));
+    // The E-STOPs and resets since the last run begin this run's events file.
+    for (const Pending &p : m_pending)
+        m_session->engine().note(p.kind, p.text, -1);
+    m_pending.clear();
     QString error;
     placeOwnerThread(true); // the loop's threads may run anywhere
     const bool ok = m_session->start(&error);
@@ -539,6 +595,8 @@ bool RunController::start()
         return false;
     }
     m_started = true;
+    m_held = false;
+    ++m_runId;
     m_end.realtimeStatus = QString::fromStdString(m_session->engine().realtimeStatus());
     say(m_csvPath.isEmpty() ? tr("Running")
                             : tr("Running; recording to %1").arg(QFileInfo(m_csvPath).fileName()),
@@ -567,25 +625,78 @@ bool RunController::clearFault()
     return true;
 }
 
+void RunController::notePending(EngineEvent::Kind kind, const QString &what)
+{
+    const QString when = QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs);
+    m_pending.push_back({kind, tr("before this run, at %1 (state %2): %3")
+                                   .arg(when, baseStateText(), what)
+                                   .toStdString()});
+}
+
 void RunController::eStop()
 {
+    const bool first = !m_eStopLatched; // the same press seen twice latches once
+    const bool wasHeld = held();
+    m_eStopLatched = true;
+    m_held = false;
     if (loopRunning()) {
-        m_session->engine().eStop();
-        say(tr("E-STOP: the safe output is held; the run goes on recording. Reset "
-               "E-STOP to resume control, or Stop."),
+        m_session->engine().eStop(); // the loop logs it at its cycle
+        if (first && wasHeld)        // the loop's latch never let go: logged here
+            m_session->engine().note(EngineEvent::Kind::EStop,
+                                     "e-stop latched again (the output was held safe since "
+                                     "the reset)",
+                                     m_session->engine().cyclesDone());
+        say(tr("E-STOP: the safe output is held; the run goes on recording. Reset E-STOP, then "
+               "Resume (F5) to give control back, or Stop."),
             true);
     } else {
-        say(tr("E-STOP: no run is active; the outputs are at their safe value."), true);
+        if (first) {
+            notePending(EngineEvent::Kind::EStop,
+                        tr("E-STOP latched while no run was on; Start refused until reset"));
+            emit logLine(tr("E-STOP latched (%1): Start is refused until Reset E-STOP; logged "
+                            "at the beginning of the next run's events file")
+                             .arg(baseStateText().toLower()));
+        }
+        say(tr("E-STOP latched: no run is on and the outputs are at their safe value; Start is "
+               "refused until Reset E-STOP."),
+            true);
     }
     emit stateChanged(m_state);
 }
 
 bool RunController::resetEStop()
 {
-    if (!eStopLatched())
+    if (!m_eStopLatched)
         return refuse(tr("Reset E-STOP: no E-STOP is latched"));
-    m_session->engine().resetEStop();
-    say(tr("E-STOP reset: the controller drives the output again."), false);
+    m_eStopLatched = false;
+    if (loopRunning()) {
+        m_held = true; // the output stays safe until Resume or Stop
+        m_session->engine().note(EngineEvent::Kind::EStopReset,
+                                 "e-stop reset by the operator: the output stays safe until "
+                                 "Resume or Stop",
+                                 m_session->engine().cyclesDone());
+        say(tr("E-STOP reset: the output stays at its safe value. Resume (F5) gives control back "
+               "to the controller; Stop ends the run."),
+            false);
+    } else {
+        notePending(EngineEvent::Kind::EStopReset, tr("E-STOP reset; nothing was started"));
+        emit logLine(tr("E-STOP reset (%1): nothing was started; Start is possible again")
+                         .arg(baseStateText().toLower()));
+        say(tr("E-STOP reset: nothing was started; Start is possible again."), false);
+    }
+    emit stateChanged(m_state);
+    return true;
+}
+
+bool RunController::resume()
+{
+    if (m_eStopLatched)
+        return refuse(tr("Resume refused: the E-STOP is latched (Reset E-STOP first)"));
+    if (!held())
+        return refuse(tr("Resume: no run is held"));
+    m_held = false;
+    m_session->engine().releaseEStop(); // the loop logs the resume at its cycle
+    say(tr("Resumed: the controller drives the output again."), false);
     emit stateChanged(m_state);
     return true;
 }
@@ -683,6 +794,7 @@ void RunController::closeSession()
     m_end = end;
     m_session.reset();
     m_started = false;
+    m_held = false;
     placeOwnerThread(true);
     emit sessionClosed();
     for (const QString &w : end.warnings)
@@ -709,7 +821,7 @@ void RunController::shutdown()
 {
     if (!m_session)
         return;
-    m_session->requestStop();
+    m_session->requestStop("the application was closed while the run was on");
     if (m_started)
         closeSession();
     else

@@ -23,9 +23,16 @@
 // runtime fault: the engine drove the safe output, the record so far is kept). Start from
 // Idle, Stopped or Fault connects first; Start from Connected with a different request
 // reconfigures the device (disconnect, connect) so that what runs is what was asked.
-// E-STOP is accepted in every state: while the loop runs (Running, Stopping) it latches
-// the safe output (the state stays, eStopLatched() is true; the run goes on recording);
-// otherwise the outputs are already safe and it says so.
+// E-STOP latches in every state (ISO 13850): eStopLatched() until resetEStop(), and Start is
+// refused meanwhile. While the loop runs it holds the safe output (the state stays Running,
+// the run goes on recording); otherwise the outputs are safe already. Reset E-STOP starts
+// nothing: a run on holds the safe output (held()) until a deliberate resume() (the GUI's
+// Start button, which says Resume then) or Stop. Every E-STOP and reset is in an events
+// file: a run's own when the loop runs, else the next run's, which begins with them (k = -1,
+// t = nan, their wall-clock time and the state in the message).
+//
+// Runs are numbered (runId()): a question asked for one run (Reset estimator?) is void once
+// that run has ended.
 //
 // Threading: owner thread only (GUI or CLI); the loop runs on the engine's thread. The
 // signals are emitted synchronously from the calls (no event loop needed).
@@ -46,6 +53,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace riasmc::app {
 
@@ -63,6 +72,10 @@ struct RunRequest
     std::optional<QString> deviceType; ///< the backend
     dev::Settings deviceSettings;      ///< its settings, typed (with deviceType)
     std::optional<QJsonObject> plant;  ///< the simulated plant's section (its form's)
+    /// The effective preset as selected (the GUI's forms as they were loaded): what differs
+    /// from it is recorded with the --set overrides as KEY=VALUE (NAME.meta.json "overrides").
+    /// Empty: the --set overrides alone.
+    QJsonObject baseline;
     /// Refusals from the forms: a field that does not parse (named), edits not applied.
     QString invalidField;
     bool unappliedEdits = false;
@@ -202,9 +215,16 @@ public:
     bool stop(const std::string &reason = std::string());
     /// Fault -> Idle once the fault has been seen (e.g. another backend chosen).
     bool clearFault();
-    /// Every state: latches the safe output while the loop runs.
+    /// Every state: latches (the safe output held while the loop runs; Start refused).
     void eStop();
+    /// Releases the latch; starts nothing (a run on is held() until resume()).
     bool resetEStop();
+    /// After Reset E-STOP during a run: the controller drives the output again.
+    bool resume();
+    /// A run is on with its output held safe after Reset E-STOP (Resume or Stop next).
+    bool held() const { return m_held && loopRunning(); }
+    /// The number of the current (or last) run: 0 before the first start.
+    int runId() const { return m_runId; }
     bool canResetEstimator() const;
     bool resetEstimator();
     /// A parameter change: to the running loop when a run is on. A refusal's reason, or none.
@@ -249,6 +269,10 @@ private:
     void drainEvents();
     QString newRunPath() const;
     void placeOwnerThread(bool allCpus) const;
+    /// An E-STOP event while no loop runs: for the next run's events file.
+    void notePending(EngineEvent::Kind kind, const QString &what);
+    QString baseStateText() const;
+    static QString latchedRefusal();
 
     SessionPolicy m_policy;
     QJsonObject m_preset;
@@ -270,6 +294,15 @@ private:
     MetricsAccumulator m_metrics;
     RunStats m_stats;
     RunEnd m_end;
+    bool m_eStopLatched = false; ///< the operator's latch (every state)
+    bool m_held = false;         ///< reset during a run: safe output until resume()
+    int m_runId = 0;
+    struct Pending
+    {
+        EngineEvent::Kind kind;
+        std::string text;
+    };
+    std::vector<Pending> m_pending; ///< E-STOP events while no loop ran
 };
 
 } // namespace riasmc::app

@@ -232,6 +232,7 @@ LoopOutcome ControlLoop::run(const LoopOptions &options)
         const LoopIo::Status readStatus = m_io.read(t, y, sample);
         sample.y = y;
         if (readStatus == LoopIo::Status::Error) {
+            sample.y = kNaN; // no measurement this cycle: recorded as nan, not a made-up value
             sample.u = m_io.safeOutput();
             return deviceFailed("read");
         }

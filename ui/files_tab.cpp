@@ -38,12 +38,16 @@ QString shortKey(const ParamTable *table, const std::string &key)
 EventView describeEvent(const EngineEvent &ev)
 {
     EventView v;
-    const QString where = QStringLiteral("t = %1 s, k = %2: ").arg(fmt(ev.t, 6)).arg(ev.k);
+    // k < 0: before the run (an E-STOP while no run was on; the log showed it then).
+    const bool before = ev.k < 0;
+    const QString where =
+        before ? QString() : QStringLiteral("t = %1 s, k = %2: ").arg(fmt(ev.t, 6)).arg(ev.k);
     // An event with a marker on the plots: its label, colour and line in the log.
     auto marked = [&](const QString &label, const QColor &colour, const QString &line) {
-        v.label = label;
+        v.label = before ? QString() : label;
         v.colour = colour;
-        v.line = where + line;
+        v.line = where + line +
+                 (before ? QStringLiteral(" — ") + QString::fromUtf8(ev.text) : QString());
     };
     switch (ev.kind) {
     case EngineEvent::Kind::ParamsApplied:
@@ -72,7 +76,15 @@ EventView describeEvent(const EngineEvent &ev)
                QObject::tr("E-STOP latched (safe output)"));
         break;
     case EngineEvent::Kind::EStopReset:
-        marked(QObject::tr("E-STOP reset"), QColor(230, 120, 0), QObject::tr("E-STOP reset"));
+        marked(QObject::tr("E-STOP reset"), QColor(230, 120, 0),
+               QObject::tr("E-STOP reset (the output stays safe until Resume or Stop)"));
+        break;
+    case EngineEvent::Kind::Resumed:
+        marked(QObject::tr("resumed"), QColor(27, 127, 55),
+               QObject::tr("resumed: the controller drives the output again"));
+        break;
+    case EngineEvent::Kind::RunEnd:
+        v.line = where + QString::fromUtf8(ev.text);
         break;
     case EngineEvent::Kind::EstimatorReset:
         marked(QObject::tr("estimator reset"), QColor(90, 60, 160), QObject::tr("estimator reset"));

@@ -52,7 +52,8 @@ void addMainMenus(MainWindow &w)
         showNote(
             m, MainWindow::tr("Shortcuts"),
             MainWindow::tr(
-                "Esc\tE-STOP (safe output, latched)\nF5\tStart\nShift+F5\tStop\n"
+                "Esc\tE-STOP (safe output, latched)\nF5\tStart (Resume after Reset E-STOP)\n"
+                "Shift+F5\tStop\n"
                 "Ctrl+Return\tApply parameters\nF6\tPause / resume plots\n"
                 "Ctrl+1/2/3\tTime window 10 s / 60 s / all\nEnd\tFollow the live data again\n\n"
                 "Live or paused: drag to zoom, wheel zooms time (Shift+wheel: value), "

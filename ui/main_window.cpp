@@ -27,6 +27,7 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPointer>
 #include <QPushButton>
 #include <QResizeEvent>
 #include <QScrollArea>
@@ -485,6 +486,7 @@ app::RunRequest MainWindow::request() const
 {
     app::RunRequest r;
     r.preset = m_run->preset();
+    r.baseline = m_baseline; // what differs from the preset as loaded is recorded as overrides
     r.experiment = m_scenario;
     r.durationS = m_duration;
     r.controllerType = m_controllerType;
@@ -531,11 +533,29 @@ void MainWindow::requestEstimatorReset()
 {
     if (!m_run->canResetEstimator())
         return;
-    confirm(this, tr("Reset estimator"),
-            tr("Reset the estimator of the running controller?\n\nθ̂, σ̂ and r go back to θ̂(0), "
-               "σ̂(0) and r(0) at the next cycle and the controller re-adapts from there: u may "
-               "drop (on the SMA rig to 0 for about 0.3 s) and y sag meanwhile."),
-            tr("Reset estimator"), [this] { resetEstimator(); });
+    // The question is about this run: void (and closed) once it has ended.
+    const int run = m_run->runId();
+    QPointer<QMessageBox> box = confirm(
+        this, tr("Reset estimator"),
+        tr("Reset the estimator of the running controller (run %1, %2)?\n\nθ̂, σ̂ and r go back "
+           "to θ̂(0), σ̂(0) and r(0) at the next cycle and the controller re-adapts from there: u "
+           "may drop (on the SMA rig to 0 for about 0.3 s) and y sag meanwhile.")
+            .arg(run)
+            .arg(QFileInfo(runCsvPath()).completeBaseName()),
+        tr("Reset estimator"), [this, run] {
+            if (m_run->runId() != run || !m_run->canResetEstimator()) {
+                showMessage(tr("Reset estimator: not done; the question was asked for run %1, "
+                               "which has ended")
+                                .arg(run),
+                            true);
+                return;
+            }
+            resetEstimator();
+        });
+    connect(m_run, &app::RunController::sessionClosed, box, [box] {
+        if (box)
+            box->close();
+    });
 }
 
 void MainWindow::onScenarioChosen(int index)

@@ -65,10 +65,13 @@ public:
     bool connectDevice();
     void disconnectDevice() { m_run->disconnectDevice(); }
     bool startRun();
-    void stopRun() { m_run->stop(); }
+    void stopRun() { m_run->stop("stopped by the operator (Stop)"); }
     /// E-STOP: the run's safe output (RunController::eStop), and a tuning search stopped.
     void eStop();
+    /// Releases the E-STOP latch; starts nothing (a run on stays held until Resume).
     void resetEStop() { m_run->resetEStop(); }
+    /// The held run's controller drives the output again (Start says Resume then).
+    void resume() { m_run->resume(); }
     void resetEstimator() { m_run->resetEstimator(); }
 
     RunState state() const { return m_run->state(); }

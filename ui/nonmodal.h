@@ -18,7 +18,7 @@ namespace riasmc::ui {
 void openFileDialog(QWidget *parent, const QString &title, const QString &folder,
                     const QString &filter, bool save, std::function<void(const QString &)> done);
 /// A non-modal question: onYes() when the yes button is clicked. Returns the box (it deletes
-/// itself when closed).
+/// itself when closed), so that its asker can close it when what it asks about has gone.
 QMessageBox *confirm(QWidget *parent, const QString &title, const QString &text, const QString &yes,
                      std::function<void()> onYes);
 /// A non-modal note with an OK button.

@@ -47,6 +47,8 @@ RunPanel::RunPanel(QWidget *parent) : QGroupBox(tr("Run"), parent)
     m_stop->setObjectName(QStringLiteral("stop"));
     m_resetEStop = new QPushButton(tr("Reset E-STOP"));
     m_resetEStop->setObjectName(QStringLiteral("resetEStop"));
+    m_resetEStop->setToolTip(tr("Releases the E-STOP latch and starts nothing: during a run the "
+                                "output stays at its safe value until Resume (F5) or Stop"));
     m_resetEstimator = new QPushButton(tr("Reset estimator"));
     m_resetEstimator->setObjectName(QStringLiteral("resetEstimator"));
     m_resetEstimator->setToolTip(
@@ -167,18 +169,26 @@ void RunPanel::showState(const app::RunController &run, const QString &text)
 {
     const State state = run.state();
     const bool running = state == State::Running;
-    const bool latched = running && run.eStopLatched();
+    const bool latched = run.eStopLatched(); // in every state
+    const bool held = run.held();            // reset during a run: Resume or Stop next
     m_stateLabel->setText(text);
     QString colour = QStringLiteral("#546e7a");
-    if (running)
-        colour = latched ? QStringLiteral("#c62828") : QStringLiteral("#2e7d32");
-    else if (state == State::Fault)
+    if (latched || state == State::Fault)
         colour = QStringLiteral("#c62828");
-    else if (state == State::Connected || state == State::Stopping)
+    else if (held || state == State::Connected || state == State::Stopping)
         colour = QStringLiteral("#ef6c00");
+    else if (running)
+        colour = QStringLiteral("#2e7d32");
     m_stateLabel->setStyleSheet(
         QStringLiteral("background: %1; color: white; border-radius: 4px;").arg(colour));
-    m_start->setEnabled(!running && state != State::Stopping);
+    // Start is refused while the E-STOP is latched; after its reset during a run it resumes.
+    m_start->setText(held ? tr("Resume (F5)") : tr("Start (F5)"));
+    m_start->setToolTip(held      ? tr("The E-STOP was reset: the output is held at its safe value "
+                                            "until you Resume (or Stop)")
+                        : latched ? tr("Refused while the E-STOP is latched: Reset E-STOP "
+                                       "first (the reset starts nothing)")
+                                  : QString());
+    m_start->setEnabled(!latched && (held || (!running && state != State::Stopping)));
     m_stop->setEnabled(running);
     m_resetEStop->setEnabled(latched);
     m_resetEstimator->setEnabled(run.canResetEstimator());

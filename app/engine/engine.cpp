@@ -51,12 +51,12 @@ public:
         const bool latched = m_e.m_eStop.load(std::memory_order_acquire);
         if (latched != m_lastEStop) {
             EngineEvent ev;
-            ev.kind = latched ? EngineEvent::Kind::EStop : EngineEvent::Kind::EStopReset;
+            ev.kind = latched ? EngineEvent::Kind::EStop : EngineEvent::Kind::Resumed;
             ev.k = k;
             ev.t = t;
             std::snprintf(ev.text, sizeof ev.text, "%s",
                           latched ? "e-stop latched: safe output held"
-                                  : "e-stop reset: control output live");
+                                  : "control resumed: the controller drives the output again");
             m_e.pushLoopEvent(ev);
             m_lastEStop = latched;
         }
@@ -305,12 +305,21 @@ void Engine::threadMain()
         ev.t = ev.k * m_config.samplePeriod;
         copyText(ev.text, m_outcome.message);
         pushLoopEvent(ev);
-    } else if (m_outcome.end == LoopOutcome::End::Stopped && !m_outcome.message.empty()) {
-        EngineEvent ev; // a stop with a reason (an interrupting signal): said in the log
-        ev.kind = EngineEvent::Kind::Info;
+    }
+    { // Every run's last event says how it ended (a stop with the reason given, e.g. a signal).
+        EngineEvent ev;
+        ev.kind = EngineEvent::Kind::RunEnd;
         ev.k = m_outcome.cycles;
         ev.t = ev.k * m_config.samplePeriod;
-        copyText(ev.text, m_outcome.message);
+        // Formatted in place: the control thread allocates nothing.
+        const char *how = m_outcome.end == LoopOutcome::End::Completed ? "run completed"
+                          : m_outcome.end == LoopOutcome::End::Stopped ? "run stopped"
+                                                                       : "run ended by a fault";
+        const char *why = m_outcome.end == LoopOutcome::End::Completed ? ""
+                          : !m_outcome.message.empty()                 ? m_outcome.message.c_str()
+                                                                       : "stop requested";
+        std::snprintf(ev.text, sizeof ev.text, "%s after %ld samples%s%s", how, m_outcome.cycles,
+                      *why ? ": " : "", why);
         pushLoopEvent(ev);
     }
 #if !defined(__SANITIZE_ADDRESS__)
@@ -405,9 +414,19 @@ void Engine::eStop()
     m_eStop.store(true, std::memory_order_release);
 }
 
-void Engine::resetEStop()
+void Engine::releaseEStop()
 {
     m_eStop.store(false, std::memory_order_release);
+}
+
+void Engine::note(EngineEvent::Kind kind, const std::string &text, long k)
+{
+    EngineEvent ev;
+    ev.kind = kind;
+    ev.k = k;
+    ev.t = k < 0 ? std::nan("") : k * m_config.samplePeriod;
+    copyText(ev.text, text);
+    logEvent(ev);
 }
 
 std::string Engine::realtimeStatus() const

@@ -6,10 +6,10 @@
 //   submitParams() --validate--> mailbox --applied at a cycle boundary--> events ring
 //   (the controller's table values: Controller::checkParams off the loop,
 //    Controller::applyParams on it; the engine names no controller type)
-//   eStop()/resetEStop() ------> atomics                                  samples rings
+//   eStop()/releaseEStop() ----> atomics                                  samples rings
 //                                 read -> step -> safety -> write ------> (recorder, GUI)
 //
-// Safety layer, in order: e-stop latch (safe output until resetEStop()), output clamp to
+// Safety layer, in order: e-stop latch (safe output until releaseEStop()), output clamp to
 // [outputMin, outputMax], optional slew-rate limit (|du/dt| <= slewRate; preset key
 // safety.slew_rate). Watchdog (safety.watchdog_cycles): a
 // device read that fails, or that brings no fresh measurement for watchdogCycles cycles
@@ -58,9 +58,11 @@ struct EngineEvent
         ParamsApplied,
         ParamsRefused,
         EStop,
-        EStopReset,
+        EStopReset, ///< the operator reset the E-STOP: the output stays safe (ISO 13850)
+        Resumed,    ///< the safe output released: the controller drives the output again
         EstimatorReset,
         Fault,
+        RunEnd, ///< the last event of every run: how it ended (completed, stopped, fault)
         Info
     };
     Kind kind = Kind::Info;
@@ -137,10 +139,16 @@ public:
     /// Queues an estimator reset (Controller::reset at the next cycle boundary). Refused
     /// (the reason returned and logged as an event) when the command mailbox is full.
     std::optional<std::string> requestEstimatorReset();
-    /// Any thread. Latches the safe output until resetEStop().
+    /// Any thread. Latches the safe output until releaseEStop().
     void eStop();
-    void resetEStop();
+    /// Any thread: the controller drives the output again from the next cycle (logged by the
+    /// loop as Resumed). The operator's reset of an E-STOP is not this: it starts nothing
+    /// (app::RunController holds the output until a deliberate Resume).
+    void releaseEStop();
     bool eStopLatched() const { return m_eStop.load(std::memory_order_acquire); }
+    /// Owner thread: an event of the owner's in the log at the current cycle (k < 0 and t
+    /// NaN: before the run, e.g. an E-STOP pressed while no run was on).
+    void note(EngineEvent::Kind kind, const std::string &text, long k);
 
     LatencySummary latency() const { return m_latency.summary(); }
     /// "SCHED_FIFO 80 and mlockall" or why it was refused (set once the thread started).

@@ -79,7 +79,9 @@ int createExclusive(const std::string &path, std::string *error)
     return fd;
 }
 
-const char *kindName(EngineEvent::Kind kind)
+} // namespace
+
+const char *Recorder::kindName(EngineEvent::Kind kind)
 {
     switch (kind) {
     case EngineEvent::Kind::ParamsApplied:
@@ -90,6 +92,10 @@ const char *kindName(EngineEvent::Kind kind)
         return "estop";
     case EngineEvent::Kind::EStopReset:
         return "estop_reset";
+    case EngineEvent::Kind::Resumed:
+        return "resumed";
+    case EngineEvent::Kind::RunEnd:
+        return "run_end";
     case EngineEvent::Kind::EstimatorReset:
         return "estimator_reset";
     case EngineEvent::Kind::Fault:
@@ -99,8 +105,6 @@ const char *kindName(EngineEvent::Kind kind)
     }
     return "?";
 }
-
-} // namespace
 
 std::string outputFileProblem(const std::string &path)
 {

@@ -87,6 +87,8 @@ public:
     /// (".events.csv", ".meta.json").
     static std::string sidecarPath(const std::string &csvPath, const std::string &suffix);
 
+    /// An event kind's name in NAME.events.csv ("estop", "param_applied", ...).
+    static const char *kindName(EngineEvent::Kind kind);
     /// "*.part" files in a folder (leftovers of crashed runs).
     static std::vector<std::string> findLeftovers(const std::string &directory);
     /// One CSV line per parameter a ParamsApplied / ParamsRefused event changes:

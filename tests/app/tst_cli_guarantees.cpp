@@ -325,7 +325,8 @@ private slots:
         QVERIFY(!t.lastLineIncomplete);
         QVERIFY(t.rows.size() > 100);
         const QByteArray events = readAll(path("signal-" + name + ".events.csv"));
-        QVERIFY2(events.contains(",info,") && events.contains("interrupted by " + name.toUtf8()),
+        QVERIFY2(events.contains(",run_end,,,,run stopped after ") &&
+                     events.contains("interrupted by " + name.toUtf8()),
                  events.constData());
     }
 

@@ -400,10 +400,13 @@ private slots:
     void eStopFromEveryState()
     {
         auto c = make(QStringLiteral("paper-section5"), RunController::Pace::TenTimes);
+        // No loop running: latched all the same (Start refused until the reset).
         auto notActive = [&] {
             c->eStop();
-            return c->lastMessage().contains(QLatin1String("no run is active")) &&
-                   !c->eStopLatched();
+            const bool latched = c->lastMessage().contains(QLatin1String("no run is on")) &&
+                                 c->eStopLatched() &&
+                                 c->startRefusal(request(*c)).contains(QLatin1String("latched"));
+            return latched && c->resetEStop() && !c->eStopLatched();
         };
         QCOMPARE(c->state(), State::Idle);
         QVERIFY(notActive());
@@ -422,14 +425,23 @@ private slots:
         QCOMPARE(c->stats().lastU, safe);
         c->eStop(); // idempotent
         QVERIFY(c->eStopLatched());
+        // The reset starts nothing: held at the safe output until resume().
         QVERIFY(c->resetEStop());
-        QVERIFY(!c->eStopLatched());
-        // Stopping: the loop may still run; an E-STOP latches it or says it is safe.
+        QVERIFY(!c->eStopLatched() && c->held());
+        QVERIFY(c->stateText().startsWith(QLatin1String("HELD")));
+        const long reset = c->stats().samples;
+        QVERIFY(pollUntilSamples(*c, reset + 3));
+        QCOMPARE(c->stats().lastU, safe);
+        QVERIFY(c->resume());
+        QVERIFY(!c->held());
+        // Stopping: latched all the same.
         QVERIFY(c->stop());
         c->eStop();
         QCOMPARE(c->state(), State::Stopping);
-        QVERIFY(c->eStopLatched() || c->lastMessage().contains(QLatin1String("no run is active")));
+        QVERIFY(c->eStopLatched());
         QVERIFY(pollUntil(*c, State::Stopped));
+        QVERIFY(c->eStopLatched()); // past the run's end
+        QVERIFY(c->resetEStop());
         QVERIFY(notActive());
         QCOMPARE(c->state(), State::Stopped);
         // The event log holds the E-STOP.
@@ -475,10 +487,12 @@ private slots:
         QVERIFY2(lastFlags.contains(QLatin1String("safe_output")) ||
                      lastFlags.contains(QLatin1String("device_error")),
                  qPrintable(lastFlags));
-        // E-STOP in Fault: outputs already safe.
+        // E-STOP in Fault: outputs already safe; latched until reset.
         c->eStop();
-        QVERIFY(c->lastMessage().contains(QLatin1String("no run is active")));
+        QVERIFY(c->lastMessage().contains(QLatin1String("no run is on")));
         QCOMPARE(c->state(), State::Fault);
+        QVERIFY(!c->start(r));
+        QVERIFY(c->resetEStop());
         // Fault -> Running: a new start after the fault.
         r.deviceSettings["fail_at"] = dev::SettingValue(-1LL);
         r.durationS = 0.05;

@@ -157,7 +157,7 @@ private slots:
         QCOMPARE(engine.latency().count, std::uint64_t(10000));
     }
 
-    void eStopHoldsSafeOutputUntilReset()
+    void eStopHoldsSafeOutputUntilReleased()
     {
         RiasmcController c;
         Section5Plant plant(0.0, 3, 0.001);
@@ -170,11 +170,11 @@ private slots:
         engine.start();
         std::this_thread::sleep_for(150ms);
         QVERIFY(engine.eStopLatched());
-        engine.resetEStop();
+        engine.releaseEStop();
         const std::vector<Sample> samples = test::drainUntilDone(engine, ring);
         long reset = -1;
         for (const EngineEvent &e : test::allEvents(events))
-            if (e.kind == EngineEvent::Kind::EStopReset)
+            if (e.kind == EngineEvent::Kind::Resumed)
                 reset = e.k;
         QVERIFY(reset > 100);
         // By the sample's own k: a slow drain (ASan, a loaded machine) may drop some samples.

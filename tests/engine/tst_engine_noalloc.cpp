@@ -71,7 +71,7 @@ private slots:
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         engine.eStop();
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        engine.resetEStop();
+        engine.releaseEStop();
         const auto samples = test::drainUntilDone(engine, ring);
         (void)small;
         QCOMPARE(int(samples.size()), 800);

@@ -108,9 +108,12 @@ class TstGuiRig : public QObject
         QVERIFY(!latched(w));
     }
 
+    /// Reset E-STOP holds the output safe (it starts nothing); Resume gives it back.
     static void resetEStop(MainWindow &w)
     {
         w.resetEStop();
+        QVERIFY(latched(w));
+        w.resume();
         QVERIFY(!latched(w));
     }
 
@@ -762,6 +765,9 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 2 * i + 1, 5000);
             w->resetEStop();
             QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() >= 2 * i + 2, 5000);
+            const int before = w->dashboard()->markerCount();
+            w->resume(); // seen by the loop (its marker) before the next E-STOP
+            QTRY_VERIFY_WITH_TIMEOUT(w->dashboard()->markerCount() > before, 5000);
         }
         stopRun(*w);
         w->frame();

@@ -113,7 +113,9 @@ private slots:
         QTest::keyClick(w.get(), Qt::Key_Escape); // the E-STOP shortcut
         QVERIFY(child<QLabel>(w.get(), "runState")->text().contains(QLatin1String("E-STOP")));
         const long at = w->samplesSeen();
-        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 400, 20000);
+        // Enough samples that the ones made before the E-STOP and drained late (a busy GUI
+        // thread at 10x) are out of the last 300.
+        QTRY_VERIFY_WITH_TIMEOUT(w->samplesSeen() > at + 1500, 30000);
         // The last 300 samples shown: all at the safe output (0 A), the run still recording.
         // (The plots drain the loop's samples a frame or more behind it: under load the
         // E-STOP's sample can be among the last 400 drained, so this waits for 300 after it.)
@@ -130,6 +132,9 @@ private slots:
         QCOMPARE(w->state(), MainWindow::RunState::Running);
         QTRY_VERIFY(w->dashboard()->markerCount() >= 1); // "E-STOP" marker
         QTest::mouseClick(child<QPushButton>(w.get(), "resetEStop"), Qt::LeftButton);
+        QTest::qWait(200); // the reset starts nothing (ISO 13850): still the safe output
+        QCOMPARE(w->lastOutput(), 0.0);
+        QTest::mouseClick(child<QPushButton>(w.get(), "start"), Qt::LeftButton); // Resume
         QTRY_VERIFY_WITH_TIMEOUT(w->lastOutput() > 0.0, 20000);
         stopAndWait(*w);
     }
