@@ -32,6 +32,11 @@ std::string productText(std::uint32_t product)
 // that is busy for tens of milliseconds (start-up runs outside the real-time loop) delays
 // the start-up instead of failing it, while a lost frame still costs one short timeout.
 constexpr int kAcyclicRetries = 8;
+// A segment that left kSilentAfterFrames frames in a row unanswered (a frozen or killed
+// simulator, a pulled cable) is gone (silent()): a command then tries once (no 8 growing
+// timeouts each), so that driving it safe and closing it take milliseconds, not seconds
+// (Quit, a fault). At 5 % frame loss, 8 losses in a row happen about 4e-11 of the time; any
+// reply ends it.
 constexpr long kAcyclicMaxTimeoutUs = 50000;
 constexpr int kMaxSiiWords = 2048;
 
@@ -106,11 +111,15 @@ int EcMaster::transact(long timeoutUs, int *lateReplies)
     for (;;) {
         const long remain = static_cast<long>(
             std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now()).count());
-        if (remain <= 0)
+        if (remain <= 0) {
+            ++m_unanswered;
             return 0;
+        }
         const long n = m_transport.receive(m_rxBuffer.data(), m_rxBuffer.size(), remain);
-        if (n == 0)
+        if (n == 0) {
+            ++m_unanswered;
             return 0;
+        }
         if (n < 0)
             return -1;
         int count = 0;
@@ -127,6 +136,7 @@ int EcMaster::transact(long timeoutUs, int *lateReplies)
             continue; // a late reply of an earlier frame
         }
         ++m_framesReceived;
+        m_unanswered = 0;
         return count;
     }
 }
@@ -150,6 +160,8 @@ int EcMaster::datagram(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data
     const bool readOnly = cmd == Cmd::APRD || cmd == Cmd::FPRD || cmd == Cmd::BRD ||
                           cmd == Cmd::LRD || cmd == Cmd::NOP;
     for (int attempt = 0; attempt < tries; ++attempt) {
+        if (attempt > 0 && m_unanswered >= kSilentAfterFrames)
+            break; // the segment is gone: one try, no growing timeouts
         m_frame.clear();
         if (!m_frame.add(cmd, ++m_idx, adp, ado, length, readOnly ? nullptr : data))
             return -1;

@@ -137,6 +137,10 @@ public:
     int commandOnce(Cmd cmd, std::uint16_t adp, std::uint16_t ado, void *data, std::uint16_t length,
                     long timeoutUs);
 
+    /// The last kSilentAfterFrames frames went unanswered: the segment is gone (a frozen or
+    /// killed simulator, a pulled cable). A command then tries once; any reply ends it.
+    bool silent() const { return m_unanswered >= kSilentAfterFrames; }
+    static constexpr int kSilentAfterFrames = 8;
     std::uint64_t framesSent() const { return m_framesSent; }
     std::uint64_t framesReceived() const { return m_framesReceived; }
 
@@ -159,6 +163,7 @@ private:
     std::array<EcDatagramView, EcFrame::kMaxDatagrams> m_views{};
     std::uint8_t m_idx = 0;
     long m_frameTimeoutUs = 2000;
+    int m_unanswered = 0; ///< frames in a row without their reply (transact)
     int m_stateTimeoutMs = 2000;
     int m_eepromTimeoutMs = 20;
     int m_smWatchdogMs = 0;

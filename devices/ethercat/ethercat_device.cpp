@@ -465,6 +465,9 @@ dev::Result EthercatDevice::doDeactivate()
     stopIoThread();
     if (!m_master)
         return dev::Result::success();
+    if (m_master->silent()) // gone: no state requests to wait for (the I/O thread sent 0)
+        return dev::Result::failure("EtherCAT: the segment does not answer; its terminals' SM "
+                                    "watchdog puts their outputs to 0");
     m_master->setFrameTimeoutUs(acyclicTimeoutUs());
     std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
     m_master->exchange();
@@ -477,7 +480,7 @@ dev::Result EthercatDevice::doDeactivate()
 void EthercatDevice::doCleanup()
 {
     stopIoThread();
-    if (m_master) {
+    if (m_master && !m_master->silent()) { // a segment that is gone is not stopped frame by frame
         m_master->setFrameTimeoutUs(acyclicTimeoutUs());
         if (!m_master->slaves().empty()) {
             m_master->acknowledgeErrors();
