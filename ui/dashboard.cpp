@@ -203,7 +203,7 @@ void Dashboard::configure(const PlotSetup &setup)
     m_store.setAverageSamples(SeriesStore::averageSamplesFor(setup.samplePeriod));
     m_store.clear();
     m_store.setOrders(setup.nb, setup.na);
-    m_markers.clear();
+    clearLiveMarkers();
     setFollowing(true); // a new run is watched live
 
     const QString out = unitSuffix(m_displayUnit);
@@ -216,14 +216,10 @@ void Dashboard::configure(const PlotSetup &setup)
                    ? QLatin1String(symbol)
                    : name + QLatin1Char(' ') + QLatin1String(symbol);
     };
-    const bool limited = setup.uMin > -1e299 || setup.uMax < 1e299;
     m_yPlot->setTitle(tr("Output %1 and reference y*").arg(named(setup.yName, "y")));
     m_yPlot->setValueLabel(tr("y, y*") + out);
-    m_uPlot->setTitle(limited ? tr("Input %1 with its limits").arg(named(setup.uName, "u"))
-                              : tr("Input %1").arg(named(setup.uName, "u")));
     m_uPlot->setValueLabel(tr("u") + in);
-    m_uPlot->setLimits(setup.uMin > -1e299 ? setup.uMin : kNaN,
-                       setup.uMax < 1e299 ? setup.uMax : kNaN);
+    setInputLimits(setup.uMin, setup.uMax);
     m_thetaPlot->setValueLabel(tr("â") + unitSuffix(QString()));
     QString bUnit;
     if (!m_displayUnit.isEmpty() || !setup.uUnit.isEmpty())
@@ -237,7 +233,9 @@ void Dashboard::configure(const PlotSetup &setup)
     rebuildTraces();
     m_t0 = 0.0;
     m_t1 = windowSeconds() > 0 ? windowSeconds() : 10.0;
-    updateReadout();
+    // Drawn now: the last run's traces and markers go, the overlaid runs show (no frame
+    // replots before the new run's first samples).
+    replot();
 }
 
 void Dashboard::rebuildTraces()
@@ -289,6 +287,19 @@ void Dashboard::addSwitchTraces(const SeriesStore *store, const QString &tag, co
         m_switchPlot->addTrace(store, C::SMean, tr("s"), colour(9), m_scale, true, style, false);
     for (int i = first; i < m_switchPlot->traceCount(); ++i)
         m_switchPlot->setTraceWidth(i, 1.4);
+}
+
+void Dashboard::setInputLimits(double lo, double hi)
+{
+    m_setup.uMin = lo;
+    m_setup.uMax = hi;
+    const QString name = m_setup.uName.isEmpty() || m_setup.uName == QLatin1String("u")
+                             ? QStringLiteral("u")
+                             : m_setup.uName + QStringLiteral(" u");
+    const bool limited = lo > -1e299 || hi < 1e299;
+    m_uPlot->setTitle(limited ? tr("Input %1 with its limits").arg(name)
+                              : tr("Input %1").arg(name));
+    m_uPlot->setLimits(lo > -1e299 ? lo : kNaN, hi < 1e299 ? hi : kNaN);
 }
 
 void Dashboard::addLiveTraces()
@@ -391,10 +402,12 @@ void Dashboard::updateOverlayKey()
         tr("Overlaid runs (dash-dotted): %1").arg(full.join(QStringLiteral("; "))));
 }
 
-int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store)
+int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store,
+                          QList<PlotMarker> markers, const QString &group)
 {
-    m_overlays.push_back(Overlay{name, std::move(store)});
+    m_overlays.push_back(Overlay{name, std::move(store), std::move(markers), group});
     const int n = static_cast<int>(m_overlays.size()) - 1;
+    rebuildOverlayMarkers();
     if (n == 1)
         rebuildTraces(); // the first overlay's legend entries from its name to its number
     else
@@ -404,19 +417,67 @@ int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> stor
     return n;
 }
 
+void Dashboard::rebuildOverlayMarkers()
+{
+    // Each overlaid run's events in its colour, dotted, named by its number: first in the
+    // list, so that the live run's newest markers are the ones kept when there are many.
+    QList<PlotMarker> all;
+    for (std::size_t i = 0; i < m_overlays.size(); ++i)
+        for (PlotMarker m : m_overlays[i].markers) {
+            m.overlay = true;
+            m.color = paletteColor(6 + static_cast<int>(i));
+            m.label = tr("%1 (overlay %2)").arg(m.label).arg(i + 1);
+            all.append(m);
+        }
+    for (const PlotMarker &m : m_markers)
+        if (!m.overlay)
+            all.append(m);
+    m_markers = all;
+}
+
+void Dashboard::removeOverlays(const QString &group)
+{
+    const auto gone = std::remove_if(m_overlays.begin(), m_overlays.end(),
+                                     [&](const Overlay &o) { return o.group == group; });
+    if (gone == m_overlays.end())
+        return;
+    m_overlays.erase(gone, m_overlays.end());
+    rebuildTraces(); // the traces hold the stores: drawn again without the ones removed
+    rebuildOverlayMarkers();
+    updateOverlayKey();
+    replot();
+}
+
 void Dashboard::clearOverlays()
 {
     for (PlotView *p : m_plots)
         p->removeOverlayTraces();
     m_overlays.clear();
+    m_markers.removeIf([](const PlotMarker &m) { return m.overlay; });
     updateOverlayKey();
 }
 
 void Dashboard::clearData()
 {
     m_store.clear();
-    m_markers.clear();
+    clearLiveMarkers();
     replot();
+}
+
+void Dashboard::clearLiveMarkers()
+{
+    m_markers.removeIf([](const PlotMarker &m) { return !m.overlay; });
+}
+
+int Dashboard::markerCount() const
+{
+    return static_cast<int>(
+        std::count_if(m_markers.begin(), m_markers.end(), [](auto &m) { return !m.overlay; }));
+}
+
+int Dashboard::overlayMarkerCount() const
+{
+    return static_cast<int>(m_markers.size()) - markerCount();
 }
 
 void Dashboard::addMarker(double t, const QString &label, const QColor &color)

@@ -58,6 +58,8 @@ public:
     /// overlaid runs stay).
     void configure(const PlotSetup &setup);
     const PlotSetup &setup() const { return m_setup; }
+    /// The input limits in force now (a live change of u_min, u_max): the u plot's lines.
+    void setInputLimits(double lo, double hi);
     /// Appends one drained sample (cheap: no drawing).
     void append(const Sample &sample) { m_store.append(sample); }
     /// Redraws every plot (decimated to the pixel width). Call once per frame.
@@ -65,10 +67,18 @@ public:
     void clearData();
 
     void addMarker(double t, const QString &label, const QColor &color);
-    int markerCount() const { return static_cast<int>(m_markers.size()); }
+    /// The live run's markers.
+    int markerCount() const;
+    /// The overlaid runs' markers (their E-STOPs, resets, applied changes, faults).
+    int overlayMarkerCount() const;
 
-    /// Overlays a previous run (its own store) on the plots; returns its index.
-    int addOverlay(const QString &name, std::unique_ptr<SeriesStore> store);
+    /// Overlays a previous run (its own store, and the markers of its event log) on the
+    /// plots; returns its index.
+    /// group: whose it is (e.g. the Tuning tab's search), for removeOverlays().
+    int addOverlay(const QString &name, std::unique_ptr<SeriesStore> store,
+                   QList<PlotMarker> markers = {}, const QString &group = QString());
+    /// Removes the overlaid runs of group (the others keep their traces and markers).
+    void removeOverlays(const QString &group);
     void clearOverlays();
     int overlayCount() const { return static_cast<int>(m_overlays.size()); }
 
@@ -121,6 +131,7 @@ protected:
 
 private:
     void buildPlots();
+    void clearLiveMarkers();
     void addLiveTraces();
     /// Every plot's traces again: the live run's, then the overlaid runs'.
     void rebuildTraces();
@@ -148,7 +159,11 @@ private:
     {
         QString name;
         std::unique_ptr<SeriesStore> store;
+        QList<PlotMarker> markers; ///< its events, as recorded
+        QString group;             ///< addOverlay()'s (empty: none)
     };
+    /// m_markers: every overlaid run's (numbered as the key numbers them), then the live run's.
+    void rebuildOverlayMarkers();
     std::vector<Overlay> m_overlays;
     QList<PlotMarker> m_markers;
     QList<PlotView *> m_plots;

@@ -176,7 +176,11 @@ void MainWindow::connectController()
 {
     connect(m_run, &app::RunController::message, this, &MainWindow::showMessage);
     connect(m_run, &app::RunController::stateChanged, this, [this] {
-        m_editor->setLive(m_run->hasRun());
+        // Each form says where its Apply goes: the running loop when it drives that loop.
+        const ParamTable *running =
+            m_run->hasRun() && session() ? session()->engine().paramTable() : nullptr;
+        for (ParamEditor *editor : {m_editor, m_baselineEditor})
+            editor->setLive(running && running == &editor->table());
         updateStatus();
     });
     connect(m_run, &app::RunController::logLine, m_files, &FilesTab::addLine);
@@ -188,6 +192,14 @@ void MainWindow::connectController()
         m_fresh = true;
     });
     m_run->setEventSink([this](const EngineEvent &e) {
+        // A live change of u_min, u_max: the u plot draws the limits in force.
+        if (e.kind == EngineEvent::Kind::ParamsApplied && e.table && session()) {
+            double lo = m_dashboard->setup().uMin, hi = m_dashboard->setup().uMax;
+            inputLimitsApplied(*e.table, e.after, session()->deviceInfo(), lo, hi);
+            m_dashboard->setInputLimits(lo, hi);
+        }
+        if (e.k < 0)
+            return; // before the run: shown in the log when it was pressed
         const EventView v = describeEvent(e);
         if (!v.label.isEmpty())
             m_dashboard->addMarker(e.t, v.label, v.colour);
@@ -693,7 +705,7 @@ bool MainWindow::openOverlay(const QString &path, QString *error)
     std::unique_ptr<SeriesStore> store = loadRunCsv(path, error);
     if (!store)
         return false;
-    m_dashboard->addOverlay(overlayName(path), std::move(store));
+    m_dashboard->addOverlay(overlayName(path), std::move(store), loadRunMarkers(path));
     showMessage(tr("Overlaid %1").arg(path), false);
     return true;
 }

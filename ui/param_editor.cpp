@@ -311,6 +311,7 @@ void ParamEditor::buildForm()
     const QString prefix =
         t.name() == "riasmc" ? QString() : QString::fromStdString(t.name()) + QLatin1Char('_');
     m_message->setObjectName(prefix + QStringLiteral("paramMessage"));
+    m_target->setObjectName(prefix + QStringLiteral("paramTarget"));
     m_usage->setObjectName(prefix + QStringLiteral("paramUsage"));
     m_applyButton->setObjectName(prefix + QStringLiteral("applyParams"));
     m_revertButton->setObjectName(prefix + QStringLiteral("revertParams"));

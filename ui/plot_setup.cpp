@@ -19,9 +19,18 @@ PlotSetup plotSetupFor(const app::RunConfig &config, const dev::DeviceInfo &info
     setup.yUnit = QString::fromStdString(info.yUnit);
     setup.uName = QString::fromStdString(info.uName);
     setup.uUnit = QString::fromStdString(info.uUnit);
-    const bool riasmc = config.controllerType.startsWith(QLatin1String("riasmc"));
-    setup.uMin = riasmc && std::isfinite(config.riasmc.uMin) ? config.riasmc.uMin : info.uRange.min;
-    setup.uMax = riasmc && std::isfinite(config.riasmc.uMax) ? config.riasmc.uMax : info.uRange.max;
+    // The limits in force: the controller's own (each has u_min, u_max) where finite, else
+    // the device's range.
+    double lo = config.riasmc.uMin, hi = config.riasmc.uMax;
+    if (config.controllerType == QLatin1String("pid")) {
+        lo = config.pid.uMin;
+        hi = config.pid.uMax;
+    } else if (config.controllerType == QLatin1String("flc")) {
+        lo = config.flc.currentMin;
+        hi = config.flc.currentMax;
+    }
+    setup.uMin = std::isfinite(lo) ? lo : info.uRange.min;
+    setup.uMax = std::isfinite(hi) ? hi : info.uRange.max;
     setup.nb = config.riasmc.nb;
     setup.na = config.riasmc.na;
     setup.samplePeriod = samplePeriod;
@@ -41,6 +50,20 @@ std::optional<PlotSetup> previewPlotSetup(const app::RunConfig &config)
     }
     const double ts = !info.samplePeriods.empty() ? info.samplePeriods.front() : 0.005;
     return plotSetupFor(config, info, ts);
+}
+
+void inputLimitsApplied(const ParamTable &table, const ParamValues &values,
+                        const dev::DeviceInfo &info, double &lo, double &hi)
+{
+    const int rowMin = table.find("u_min"), rowMax = table.find("u_max");
+    if (rowMin >= 0) {
+        const double v = values.number(rowMin);
+        lo = std::isfinite(v) ? v : info.uRange.min;
+    }
+    if (rowMax >= 0) {
+        const double v = values.number(rowMax);
+        hi = std::isfinite(v) ? v : info.uRange.max;
+    }
 }
 
 bool sameSetup(const PlotSetup &a, const PlotSetup &b)

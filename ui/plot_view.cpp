@@ -561,7 +561,7 @@ void PlotView::placeOverlayItems()
             }
             const double x = pixelAt(m.t);
             QGraphicsLineItem *line = m_markerLines[used];
-            line->setPen(QPen(m.color, 1.0, Qt::DashDotLine));
+            line->setPen(QPen(m.color, 1.0, m.overlay ? Qt::DotLine : Qt::DashDotLine));
             line->setLine(x, area.top(), x, area.bottom());
             line->show();
             QGraphicsSimpleTextItem *text = m_markerLabels[used];

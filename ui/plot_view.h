@@ -39,6 +39,7 @@ struct PlotMarker
     double t = 0.0;
     QString label;
     QColor color;
+    bool overlay = false; ///< an overlaid run's (dotted; stays with the overlay)
 };
 
 class PlotView : public QChartView
@@ -71,6 +72,8 @@ public:
     void setTimeLabel(const QString &label);
     /// Dashed horizontal lines at lo and hi (non-finite: none), included in the autoscale.
     void setLimits(double lo, double hi);
+    double limitLow() const { return m_lo; }  ///< NaN: none
+    double limitHigh() const { return m_hi; } ///< NaN: none
 
     /// Decimates every trace to the plot width over [t0, t1]; autoValue fits the value axes.
     /// Traces of frozenStore show its samples up to frozenEnd only (a paused view: the

@@ -1,6 +1,8 @@
 #include "ui/run_csv.h"
 
+#include "app/engine/recorder.h"
 #include "core/csv_reader.h"
+#include "ui/files_tab.h"
 
 #include <QFile>
 #include <QHash>
@@ -124,6 +126,51 @@ std::unique_ptr<SeriesStore> loadRunCsv(const QString &path, QString *error)
     for (const Row &r : rows)
         store->appendRow(r.t, r.v.data());
     return store;
+}
+
+QList<PlotMarker> loadRunMarkers(const QString &path)
+{
+    QList<PlotMarker> markers;
+    CsvReader in;
+    const std::string events = Recorder::eventsPathFor(QFile::encodeName(path).toStdString());
+    if (!in.open(events, nullptr))
+        return markers;
+    std::vector<std::string> f; // t,k,kind,key,old,new,message
+    if (in.next(f) != CsvReader::Next::Record || f.size() < 7 || f[2] != "kind")
+        return markers;
+    long lastParamK = -1;
+    while (in.next(f) == CsvReader::Next::Record) {
+        if (f.size() < 7)
+            continue;
+        const std::optional<double> t = csvNumber(f[0]), k = csvNumber(f[1]);
+        if (!t || !k || !std::isfinite(*t) || *k < 0)
+            continue;                  // before the run (k = -1): no place on its time axis
+        if (f[2] == "param_applied") { // one line per key: one marker per change
+            const QString key = QString::fromStdString(f[3]).section(QLatin1Char('.'), -1);
+            if (static_cast<long>(*k) == lastParamK && !markers.isEmpty()) {
+                markers.last().label = QObject::tr("parameters applied");
+                continue;
+            }
+            lastParamK = static_cast<long>(*k);
+            markers.append({*t, QObject::tr("%1 applied").arg(key), QColor(27, 127, 55)});
+            continue;
+        }
+        // The other kinds as the live plots mark them (describeEvent).
+        for (int i = 0; i <= static_cast<int>(EngineEvent::Kind::Info); ++i) {
+            const auto kind = static_cast<EngineEvent::Kind>(i);
+            if (f[2] != Recorder::kindName(kind))
+                continue;
+            EngineEvent ev;
+            ev.kind = kind;
+            ev.t = *t;
+            ev.k = static_cast<long>(*k);
+            const EventView v = describeEvent(ev);
+            if (!v.label.isEmpty())
+                markers.append({*t, v.label, v.colour});
+            break;
+        }
+    }
+    return markers;
 }
 
 } // namespace riasmc::ui

@@ -52,8 +52,13 @@ void connectTuningPanel(MainWindow &w, TuningPanel &panel)
         w.paramEditor()->loadValues(values);
         return toParameters();
     };
+    // The search's points overlaid, each once; a new search removes the last one's (null).
     hooks.overlay = [&w](const QString &name, std::unique_ptr<SeriesStore> store) {
-        w.dashboard()->addOverlay(name, std::move(store));
+        const QString group = QStringLiteral("tuning");
+        if (!store)
+            w.dashboard()->removeOverlays(group);
+        else if (!w.dashboard()->overlayNames().contains(name))
+            w.dashboard()->addOverlay(name, std::move(store), {}, group);
     };
     panel.setHooks(std::move(hooks));
 }

@@ -50,6 +50,11 @@ namespace riasmc::ui {
 
 namespace {
 
+QString noPointText()
+{
+    return TuningPanel::tr("Click a point for its parameters; its run is overlaid on the plots.");
+}
+
 QString num(double v)
 {
     return QString::number(v, 'g', 4);
@@ -284,6 +289,12 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
     m_progress->setValue(0);
     m_progress->setMinimumWidth(50);
     m_progress->setFormat(tr("no search yet"));
+    // One dark text colour over a light bar: the style's white-on-blue text changes colour
+    // at the bar's edge, and "26 / 48" read "26 / 43" there.
+    m_progress->setStyleSheet(
+        QStringLiteral("QProgressBar { border: 1px solid #9e9e9e; border-radius: 3px; "
+                       "background: #fafafa; color: #202020; text-align: center; }"
+                       " QProgressBar::chunk { background: #a9cdf0; }"));
     m_progress->installEventFilter(this); // its text fits its width (fitProgressText)
     // Start and Stop as narrow as their text: beside the page tabs in a narrow panel.
     for (QPushButton *b : {m_start, m_stopButton}) {
@@ -398,8 +409,7 @@ TuningPanel::TuningPanel(QWidget *parent) : QWidget(parent)
         });
     }
 
-    m_details = new QLabel(tr("Click a point for its parameters; its run is overlaid on the "
-                              "plots."));
+    m_details = new QLabel(noPointText());
     m_details->setObjectName(QStringLiteral("tuneDetails"));
     m_details->setWordWrap(true);
     m_details->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -761,6 +771,12 @@ bool TuningPanel::startSearch(QString *why)
     m_runner = std::make_unique<app::TuneRunner>(settings);
     m_rows.clear();
     m_selected = -1;
+    // Nothing of the last search stays: its point's details, Load into editor, its overlay.
+    ++m_searchCount;
+    m_details->setText(noPointText());
+    m_load->setEnabled(false);
+    if (m_hooks.overlay)
+        m_hooks.overlay(QString(), nullptr);
     m_shared.clear();
     m_sharedNew = false;
     m_result = app::DriveResult{};
@@ -1169,6 +1185,11 @@ void TuningPanel::runOverlay(int row)
         return;
     }
     m_overlayRow = row;
+    m_overlaySearch = m_searchCount;
+    // Named with its scenario: the search's first, not necessarily the live run's.
+    m_overlayName = tr("tuned #%1 on %2")
+                        .arg(m_rows[static_cast<std::size_t>(row)].id)
+                        .arg(m_runner->settings().scenarioNames.value(0));
     m_overlayDone = false;
     m_overlayStore.reset();
     m_overlayError.clear();
@@ -1219,8 +1240,9 @@ void TuningPanel::pollOverlay()
         return;
     }
     const int row = m_overlayRow;
-    const QString name = tr("tuned #%1").arg(m_rows[static_cast<std::size_t>(row)].id);
-    m_hooks.overlay(name, std::move(store));
+    if (m_overlaySearch != m_searchCount)
+        return; // a point of the last search: a new one has begun since
+    m_hooks.overlay(m_overlayName, std::move(store));
     ++m_overlaysLoaded;
     emit overlayLoaded(row);
     // A point clicked while this one ran: its overlay now.

@@ -193,6 +193,9 @@ private:
     std::unique_ptr<SeriesStore> m_overlayStore;
     QString m_overlayError;
     int m_overlayRow = -1;
+    int m_overlaySearch = 0; ///< the search whose point m_overlayRow is
+    int m_searchCount = 0;   ///< searches started
+    QString m_overlayName;
     int m_overlaysLoaded = 0;
 
     int m_selected = -1;
