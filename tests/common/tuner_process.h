@@ -99,6 +99,8 @@ public:
     }
 
     bool running() const { return m_process.state() == QProcess::Running; }
+    /// Its process id (to freeze it with SIGSTOP, as a hung segment).
+    qint64 pid() const { return m_process.processId(); }
     QString output()
     {
         m_output += QString::fromUtf8(m_process.readAll());

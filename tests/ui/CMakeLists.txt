@@ -39,3 +39,9 @@ add_dependencies(tst_plant_form riasmc_device_sim)
 # dialogs, PNG titles, no clipping, readable tuned values, the Γ row, the window title.
 riasmc_add_qtest(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
 add_dependencies(tst_gui_friction riasmc_device_sim riasmc_test_fake_plugin)
+
+# The GUI's safety: E-STOP latched in every state, a reset that starts nothing, questions
+# bound to their run, screens that follow the loop, records that say what happened.
+riasmc_add_qtest(tst_gui_safety SOURCES tst_gui_safety.cpp LIBS riasmc_ui LABELS ui TIMEOUT 400)
+add_dependencies(tst_gui_safety riasmc_device_sim riasmc_test_fake_plugin riasmc_device_serial
+  riasmc-serial-sim riasmc_device_ethercat riasmc-ethercat-sim)
