@@ -333,7 +333,16 @@ void TestIdentification::csvReadsHeaderedAndBareFiles()
     // A directory is not "an empty file"; an endless line is refused at its bound.
     QVERIFY(!readUyCsv(dir.path().toStdString(), u, y, &err));
     QVERIFY2(QString::fromStdString(err).contains("is a directory"), err.c_str());
+    // A device such as /dev/zero is no recording: refused before a byte is read.
     QVERIFY(!readUyCsv("/dev/zero", u, y, &err));
+    QVERIFY2(QString::fromStdString(err).contains("is not a regular file"), err.c_str());
+    // A line without end in a regular file is refused at its bound.
+    {
+        QFile longLine(dir.filePath("long.csv"));
+        QVERIFY(longLine.open(QIODevice::WriteOnly));
+        longLine.write(QByteArray(1100 * 1024, 'x'));
+    }
+    QVERIFY(!readUyCsv(dir.filePath("long.csv").toStdString(), u, y, &err));
     QVERIFY2(QString::fromStdString(err).contains("line 1 is longer than 1024 KiB"), err.c_str());
 }
 
