@@ -154,7 +154,7 @@ void TestEthercatSimProgram::badOptionsAreRefused_data()
                               << "--remove EL9999 is invalid: expected EK1100, EL4102 or EL3102";
     QTest::newRow("plant") << QStringList{"--plant", "steam"}
                            << "--plant steam is invalid: expected first-order or sma";
-    QTest::newRow("unknown") << QStringList{"--frobnicate", "1"} << "unknown option --frobnicate";
+    QTest::newRow("unknown") << QStringList{"--frobnicate", "1"} << "unknown option '--frobnicate'";
     QTest::newRow("pdo layout") << QStringList{"--el3102-pdo", "vendor"}
                                 << "--el3102-pdo vendor is invalid: expected legacy, standard, "
                                    "compact or unknown";

@@ -110,7 +110,7 @@ private slots:
         QTest::newRow("rate") << QStringList{"--rate", "300"}
                               << "--rate 300 is invalid: expected one of 50, 100, 200, 500, 1000";
         QTest::newRow("plant") << QStringList{"--plant", "steam"} << "--plant steam is invalid";
-        QTest::newRow("unknown") << QStringList{"--frobnicate"} << "unknown option --frobnicate";
+        QTest::newRow("unknown") << QStringList{"--frobnicate"} << "unknown option '--frobnicate'";
         QTest::newRow("tau") << QStringList{"--tau=0"}
                              << "--tau 0 is invalid: expected a number in [0.0001, 10000]";
         QTest::newRow("silent") << QStringList{"--silent", "1"}

@@ -552,6 +552,11 @@ private slots:
         QVERIFY(note);
         note->activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(note));
+        // The E-STOP that stopped the search is latched: F5 starts nothing until it is reset.
+        QTest::keyClick(note->windowHandle(), Qt::Key_F5);
+        QCoreApplication::processEvents();
+        QVERIFY(w->state() != MainWindow::RunState::Running);
+        w->resetEStop();
         QTest::keyClick(note->windowHandle(), Qt::Key_F5);
         QCoreApplication::processEvents();
         QVERIFY2(w->state() == MainWindow::RunState::Running, qPrintable(w->lastMessage()));
