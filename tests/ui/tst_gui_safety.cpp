@@ -532,7 +532,6 @@ private slots:
     // the u plot's limit line is the limit in force (u_max applied live).
     void limitLineIsTheOneInForce()
     {
-        QSKIP("known failure: the plot titles are drawn by the dashboard now, not chart()->title(); the title check must move");
         auto w = makeWindow();
         ui::PlotView *u = w->dashboard()->plots().at(1);
         QCOMPARE(u->limitHigh(), 0.4);
@@ -540,7 +539,7 @@ private slots:
         typeInto(*w, "uMax", QStringLiteral("0.35"));
         clickAt(button(*w, "applyParams"));
         QTRY_COMPARE_WITH_TIMEOUT(u->limitHigh(), 0.35, 5000);
-        QVERIFY(u->chart()->title().contains(QLatin1String("limits")));
+        QVERIFY2(u->title().contains(QLatin1String("limits")), qPrintable(u->title()));
         stopByKey(*w);
         // The next run starts with the applied value: drawn from its start.
         startByKey(*w);
