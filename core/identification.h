@@ -1,7 +1,7 @@
 #pragma once
 // Identification of the ARX model the RIASMC controller starts from (paper Section VI-C;
-// docs/plant-models.md, "Initial estimate by identification"), PRBS excitation of the simulated SMA rig, and the
-// reader of recorded u, y files. Qt-free.
+// docs/plant-models.md, "Initial estimate by identification"), PRBS excitation of the simulated SMA
+// rig, and the reader of recorded u, y files. Qt-free.
 //
 // Model (the controller's convention, docs/algorithm.md):
 //   y(k) = phi(k)^T theta,  phi(k) = [u(k-1) .. u(k-nb), -y(k-1) .. -y(k-na)],

@@ -1,6 +1,6 @@
 #pragma once
-// Run metrics (docs/plant-models.md, "The scenarios of the SMA presets"), accumulated sample by sample so
-// that the GUI's live figures and the CLI's final ones come from the same code:
+// Run metrics (docs/plant-models.md, "The scenarios of the SMA presets"), accumulated sample by
+// sample so that the GUI's live figures and the CLI's final ones come from the same code:
 //
 //   RMSE = sqrt(mean((y - y*)^2)),  MAD = mean(|y - y*|),  IAE = sum |y - y*| Ts,
 //   peak error = max |y - y*|,  total variation of u = sum |u(k) - u(k-1)|.

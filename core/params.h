@@ -1,7 +1,7 @@
 #pragma once
 // Parameters of the RIASMC controller (docs/parameters.md, "controller.type = riasmc";
-// docs/algorithm.md, "Parameters") and their validation. Every refusal names the parameter, the value and the
-// valid range; a refused parameter set never reaches a running controller.
+// docs/algorithm.md, "Parameters") and their validation. Every refusal names the parameter, the
+// value and the valid range; a refused parameter set never reaches a running controller.
 
 #include "core/poly.h"
 

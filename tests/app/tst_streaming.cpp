@@ -1,4 +1,5 @@
-// The streaming runner (a run's memory does not grow with its length), against the real riasmc-tuner:
+// The streaming runner (a run's memory does not grow with its length), against the real
+// riasmc-tuner:
 //  - its peak RSS does not grow with the run: 10^6 steps within a few MB of 10^4 steps;
 //  - a run whose samples exceed the memory it may use (address space bounded with
 //    RLIMIT_AS far below 10^6 x sizeof(Sample)) records every row to the end;

@@ -175,7 +175,8 @@ private slots:
 
     void startUpSurvivesFivePercentFrameLoss()
     {
-        QSKIP("known defect: a CoE SDO read during start-up is not repeated after a lost frame (no reply within 700 ms at 5 % loss)");
+        QSKIP("known defect: a CoE SDO read during start-up is not repeated after a lost frame (no "
+              "reply within 700 ms at 5 % loss)");
         // Seeds 1 and 2 failed start-up (an SII read lost 3 times in a row) before the
         // start-up frames were retried enough.
         for (int seed = 1; seed <= 5; ++seed) {

@@ -479,7 +479,8 @@ private slots:
     // yet): the device is closed in well under a second, not 4.65 s.
     void quitWithAFrozenSegmentIsQuick()
     {
-        QSKIP("known failure since the quit question landed: close() now asks first and the test does not answer it");
+        QSKIP("known failure since the quit question landed: close() now asks first and the test "
+              "does not answer it");
         auto w = makeWindow(MainWindow::PaceChoice::RealTime);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         backend->setCurrentIndex(backend->findData(QStringLiteral("ethercat")));
@@ -551,7 +552,8 @@ private slots:
     // after Connect) with its events' markers; a new Connect leaves nothing of the last run.
     void overlaysDrawnWithTheirMarkersAndNothingStale()
     {
-        QSKIP("known failure on the merged GUI: the second window never reaches FAULT; cause not found yet");
+        QSKIP("known failure on the merged GUI: the second window never reaches FAULT; cause not "
+              "found yet");
         auto w = makeWindow();
         startByKey(*w, 200);
         key(*w, Qt::Key_Escape);
