@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <thread>
 
 namespace riasmc::ec {
@@ -18,6 +19,10 @@ constexpr std::uint16_t kSm1Status = reg::kSm0 + reg::kSmSize + 5;
 constexpr std::uint16_t kSm1Activate = reg::kSm0 + reg::kSmSize + 6;
 constexpr std::uint8_t kMailboxFull = 0x08;
 constexpr std::uint8_t kRepeatBit = 0x02;
+/// Reply timeout of one mailbox frame (a long mailbox through a loaded host), microseconds.
+constexpr long kMailboxFrameUs = 50000;
+/// How long a mailbox write without reply is looked for before it is written again.
+constexpr int kTakenWaitMs = 20;
 
 std::string hex(std::uint32_t v, int digits)
 {
@@ -81,13 +86,39 @@ const char *abortText(std::uint32_t code)
     }
 }
 
-std::string EcEmergency::describe(const EcSlave &slave) const
+void EcEmergency::describeTo(char *buf, std::size_t size, const EcSlave &slave) const
 {
-    char buf[96];
-    std::snprintf(buf, sizeof buf,
+    if (size == 0)
+        return;
+    slave.describeTo(buf, size);
+    const std::size_t used = std::strlen(buf);
+    std::snprintf(buf + used, size - used,
                   ": CoE emergency 0x%04X, error register 0x%02X, data %02X %02X %02X %02X %02X",
                   errorCode, errorRegister, data[0], data[1], data[2], data[3], data[4]);
-    return slave.describe() + buf;
+}
+
+std::string EcEmergency::describe(const EcSlave &slave) const
+{
+    char buf[256];
+    describeTo(buf, sizeof buf, slave);
+    return buf;
+}
+
+bool EcEmergency::parse(const std::uint8_t *mbx, std::size_t size, int position, EcEmergency *out)
+{
+    if (size < coe::kMailboxHeader + coe::kCoeHeader + 8)
+        return false;
+    const std::size_t length = getU16(mbx);
+    if ((mbx[5] & 0x0F) != coe::kMailboxTypeCoe || length < coe::kCoeHeader + 8 ||
+        length + coe::kMailboxHeader > size ||
+        getU16(mbx + coe::kMailboxHeader) >> 12 != coe::kServiceEmergency)
+        return false;
+    const std::uint8_t *body = mbx + coe::kMailboxHeader + coe::kCoeHeader;
+    out->position = position;
+    out->errorCode = getU16(body);
+    out->errorRegister = body[2];
+    std::copy(body + 3, body + 8, out->data);
+    return true;
 }
 
 EcCoe::EcCoe(EcMaster &master) : m_master(master) {}
@@ -129,25 +160,59 @@ bool EcCoe::send(const EcSlave &slave, const std::vector<std::uint8_t> &payload,
     std::copy(payload.begin(), payload.end(), mbx.begin() + coe::kMailboxHeader);
     const auto deadline = Clock::now() + std::chrono::milliseconds(m_timeoutMs);
     for (;;) {
-        std::uint8_t status[1] = {};
-        const int w = m_master.command(Cmd::FPRD, slave.station, kSm0Status, status, 1);
+        // SM0's status (0x0805) to SM1's (0x080D) in one read.
+        std::uint8_t status[kSm1Status - kSm0Status + 1] = {};
+        const int w = m_master.command(Cmd::FPRD, slave.station, kSm0Status, status, sizeof status);
+        const bool replyWaiting = status[sizeof status - 1] & kMailboxFull;
         if (w == 1 && !(status[0] & kMailboxFull)) {
-            // Once: a resend after a late reply would deliver the request twice (a terminal
-            // that does not drop a repeated counter would answer twice).
+            // Written once per try: a frame resent after a late reply would deliver the
+            // request twice (see below for a frame that got no reply at all).
             std::vector<std::uint8_t> copy = mbx;
             const int sent =
                 m_master.commandOnce(Cmd::FPWR, slave.station, slave.mailboxOutStart, copy.data(),
-                                     static_cast<std::uint16_t>(copy.size()), 50000);
-            if (sent == 1 || sent < 0)
-                return true; // taken, or the reply was lost: the answer (or its absence) tells
+                                     static_cast<std::uint16_t>(copy.size()), kMailboxFrameUs);
+            if (sent == 1)
+                return true;
+            // No reply: the frame was lost on its way (the terminal never saw the request)
+            // or on its way back (the request was taken). The mailbox tells which; when it
+            // shows nothing, the same mail goes again with the same counter, which a
+            // terminal that did take it drops as a repeat (ETG.1000.4).
+            if (sent < 0 && wasTaken(slave, replyWaiting))
+                return true;
+            if (sent < 0)
+                ++m_resends;
+            else
+                pause(); // WKC 0: SM0 was full after all (written by nobody else: wait)
+        } else {
+            pause();
         }
         if (Clock::now() > deadline) {
             *error = "its receive mailbox (SM0) stayed full or did not answer for " +
                      std::to_string(m_timeoutMs) + " ms";
             return false;
         }
-        pause();
     }
+}
+
+bool EcCoe::wasTaken(const EcSlave &slave, bool replyWaiting)
+{
+    // Taken: SM0 still holds it (the terminal has not read it yet) or a reply fills SM1
+    // within a moment (unless a mail was waiting there before: replyWaiting). kTakenWaitMs is short
+    // against a terminal's reply time: waiting longer only delays a request that was lost; a repeat
+    // of a taken one costs nothing.
+    const auto until = Clock::now() + std::chrono::milliseconds(kTakenWaitMs);
+    do {
+        std::uint8_t sm0[1] = {};
+        if (m_master.command(Cmd::FPRD, slave.station, kSm0Status, sm0, 1) == 1 &&
+            (sm0[0] & kMailboxFull))
+            return true;
+        std::uint8_t sm1[1] = {};
+        if (!replyWaiting && m_master.command(Cmd::FPRD, slave.station, kSm1Status, sm1, 1) == 1 &&
+            (sm1[0] & kMailboxFull))
+            return true;
+        pause();
+    } while (Clock::now() < until);
+    return false;
 }
 
 bool EcCoe::repeat(const EcSlave &slave)
@@ -179,16 +244,24 @@ bool EcCoe::readMailbox(const EcSlave &slave, std::vector<std::uint8_t> *mbx, st
         if (m_master.command(Cmd::FPRD, slave.station, kSm1Status, status, 1) == 1 &&
             (status[0] & kMailboxFull)) {
             mbx->assign(slave.mailboxInSize, 0);
-            const int w = m_master.command(Cmd::FPRD, slave.station, slave.mailboxInStart,
-                                           mbx->data(), slave.mailboxInSize);
+            // Once: reading the whole SM1 area empties it, so a frame resent blindly after a
+            // lost reply would find it empty (or holding the next mail).
+            const int w = m_master.commandOnce(Cmd::FPRD, slave.station, slave.mailboxInStart,
+                                               mbx->data(), slave.mailboxInSize, kMailboxFrameUs);
             if (w == 1)
                 return true;
-            // The read emptied the mailbox but its reply was lost: ask for it again.
-            if (!repeat(slave)) {
-                *error = "a mailbox reply was lost and the repeat request was not answered";
-                return false;
+            if (w < 0) {
+                // No reply. SM1 still full: the read never reached the terminal, read again.
+                // Empty: the ESC released the mail and the reply carrying it was lost: ask
+                // for it again with SM1's repeat request.
+                std::uint8_t after[1] = {};
+                if (m_master.command(Cmd::FPRD, slave.station, kSm1Status, after, 1) == 1 &&
+                    !(after[0] & kMailboxFull) && !repeat(slave)) {
+                    *error = "a mailbox reply was lost and the repeat request was not answered";
+                    return false;
+                }
+                continue;
             }
-            continue;
         }
         if (Clock::now() > deadline) {
             *error = "no reply within " + std::to_string(m_timeoutMs) + " ms";
@@ -220,12 +293,9 @@ bool EcCoe::receiveSdo(const EcSlave &slave, std::vector<std::uint8_t> *sdo, std
             const std::uint16_t service = getU16(mbx.data() + coe::kMailboxHeader) >> 12;
             const std::uint8_t *body = mbx.data() + coe::kMailboxHeader + coe::kCoeHeader;
             const std::size_t bodyLength = length - coe::kCoeHeader;
-            if (service == coe::kServiceEmergency && bodyLength >= 8) {
-                EcEmergency e;
-                e.position = slave.position;
-                e.errorCode = getU16(body);
-                e.errorRegister = body[2];
-                std::copy(body + 3, body + 8, e.data);
+            EcEmergency e;
+            if (service == coe::kServiceEmergency &&
+                EcEmergency::parse(mbx.data(), mbx.size(), slave.position, &e)) {
                 m_emergencies.push_back(e);
             } else if (service == coe::kServiceSdoResponse || service == coe::kServiceSdoRequest) {
                 sdo->assign(body, body + bodyLength);

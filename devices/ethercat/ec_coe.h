@@ -7,9 +7,14 @@
 // shows it empty; it polls SM1's status (0x080D) bit 3 (mailbox full) and reads the whole SM1
 // area, which empties it. Every mailbox starts with a 6-byte header: length u16 (bytes after
 // the header), address u16, channel/priority u8, type (bits 0-3; 3 = CoE) | counter (bits
-// 4-6, 1..7, 0 is never sent) u8. A reply that was lost on the wire is asked for again by
-// toggling SM1's repeat bit (0x080E bit 1); the slave acknowledges it in 0x080F bit 1 and
-// presents the same reply again.
+// 4-6, 1..7, 0 is never sent) u8.
+//
+// Lost frames: a mailbox write without reply was lost on its way or its reply was; when SM0
+// still holds it or SM1 fills within a moment it was taken, otherwise it is written again
+// with the same counter (a terminal that took it drops the repeated counter). A mailbox read
+// without reply either never reached the terminal (SM1 still full: read again) or the ESC
+// released the mail and its reply was lost (SM1 empty): then SM1's repeat bit (0x080E bit 1)
+// is toggled, the slave presents the same reply again and acknowledges in 0x080F bit 1.
 //
 // CoE header u16: bits 0-8 number, bits 12-15 service (1 emergency, 2 SDO request, 3 SDO
 // response). SDO (8 bytes): command, index u16, subindex, 4 data bytes.
@@ -74,6 +79,12 @@ struct EcEmergency
     std::uint8_t data[5] = {};
     /// "EL4102 at position 2 (...): CoE emergency 0xA000, error register 0x01, data 1B 00 ..."
     std::string describe(const EcSlave &slave) const;
+    /// The same into buf (truncated to size). Real-time safe.
+    void describeTo(char *buf, std::size_t size, const EcSlave &slave) const;
+    /// From a whole mailbox as read from SM1 (header, CoE header, 8 bytes): false when it
+    /// is not a CoE emergency. Real-time safe.
+    static bool parse(const std::uint8_t *mailbox, std::size_t size, int position,
+                      EcEmergency *out);
 };
 
 class EcCoe
@@ -109,8 +120,10 @@ public:
     std::vector<EcEmergency> takeEmergencies();
     /// The abort code of the last transfer (0: it was not aborted).
     std::uint32_t lastAbort() const { return m_lastAbort; }
-    /// Mailbox repeats asked for (lost replies recovered).
+    /// Mailbox repeats asked for (replies the ESC released and the wire lost, recovered).
     int repeats() const { return m_repeats; }
+    /// Mailbox writes sent again because neither they nor a reply were seen (lost frames).
+    int resends() const { return m_resends; }
 
 private:
     bool send(const EcSlave &slave, const std::vector<std::uint8_t> &coeAndSdo, std::string *error);
@@ -119,6 +132,9 @@ private:
     bool receiveSdo(const EcSlave &slave, std::vector<std::uint8_t> *sdo, std::string *error);
     bool readMailbox(const EcSlave &slave, std::vector<std::uint8_t> *mbx, std::string *error);
     bool repeat(const EcSlave &slave);
+    /// After a mailbox write without reply: whether the terminal took it. replyWaiting: SM1
+    /// was full before the write (then it proves nothing).
+    bool wasTaken(const EcSlave &slave, bool replyWaiting);
     std::uint8_t nextCounter(int position);
     std::string what(const EcSlave &slave, std::uint16_t index, std::uint8_t subIndex) const;
 
@@ -127,6 +143,7 @@ private:
     std::vector<std::uint8_t> m_counters; ///< last counter per position
     std::vector<EcEmergency> m_emergencies;
     int m_repeats = 0;
+    int m_resends = 0;
     std::uint32_t m_lastAbort = 0;
 };
 

@@ -59,11 +59,17 @@ const char *toString(EcCycleResult::Status status)
     return "?";
 }
 
+void EcSlave::describeTo(char *buf, std::size_t size) const
+{
+    std::snprintf(buf, size, "%s at position %d (station 0x%04X, product 0x%08X)",
+                  name.empty() ? "slave" : name.c_str(), position, station, product);
+}
+
 std::string EcSlave::describe() const
 {
-    return (name.empty() ? std::string("slave") : name) + " at position " +
-           std::to_string(position) + " (station " + hex(station, 4) + ", product " +
-           hex(product, 8) + ")";
+    char buf[160];
+    describeTo(buf, sizeof buf);
+    return buf;
 }
 
 std::string EcSlave::describeState() const

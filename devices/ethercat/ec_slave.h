@@ -6,6 +6,7 @@
 //
 // Threading: plain data; written by the master while it configures, read afterwards.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -81,6 +82,8 @@ struct EcSlave
     int inputBytes() const { return (inputBits + 7) / 8; }
     /// "EL4102 at position 2 (station 0x1002, product 0x10063052)".
     std::string describe() const;
+    /// The same into buf (truncated to size). Real-time safe.
+    void describeTo(char *buf, std::size_t size) const;
     /// "SAFEOP+ERR, AL status code 0x001B (sync manager watchdog)" or "OP".
     std::string describeState() const;
     /// "TxPDO 0x1A00 {0x3101:01 8 bit, 0x3101:02 16 bit}, TxPDO 0x1A01 {...}" (inputs) or

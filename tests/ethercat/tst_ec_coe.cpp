@@ -1,7 +1,7 @@
 // CoE over the mailbox, the master's client against the simulator's SDO server over UDP on
 // 127.0.0.1: expedited, normal and segmented uploads, downloads (expedited, segmented),
 // abort codes for bad index, subindex, wrong size, read-only and wrong state, a timeout, an
-// emergency kept while waiting, a lost reply recovered by the mailbox repeat, the PDO
+// emergency kept while waiting, every frame of an exchange lost and recovered, the PDO
 // assignment read over CoE (and changed in PREOP), the identity cross-check, FMMUs that map
 // registers (as an independent master maps SM1's status), the DL status of a line and DC.
 
@@ -34,6 +34,8 @@ private slots:
     void emergencyIsKeptWhileWaiting();
     void lostReplyIsRepeated();
     void lateWriteReplyDoesNotDeliverTheRequestTwice();
+    void lostMailboxFrameIsRecovered_data();
+    void lostMailboxFrameIsRecovered();
     void pdoAssignmentReadOverCoe();
     void missingAssignmentObjectKeepsTheSiiPdos();
     void identityMismatchIsRefused();
@@ -270,6 +272,81 @@ void TestEcCoe::lateWriteReplyDoesNotDeliverTheRequestTwice()
     r = b.m.coe().uploadUnsigned(b.slave(3), 0x1018, 3, &v);
     QVERIFY2(r.ok, r.message.c_str());
     QCOMPARE(v, 0x00140000u);
+}
+
+// Each frame of an SDO exchange lost on its own, on its way to the terminal or back: the
+// mailbox write, the read of the reply, the status polls, the repeat request; in a normal
+// upload, a segmented one (the second request or reply lost) and a download. The SDO
+// completes with the right value, the repeat asked for exactly when the ESC released a mail
+// whose reply was lost, and the next SDO is not confused by it.
+void TestEcCoe::lostMailboxFrameIsRecovered_data()
+{
+    using Lose = VirtualSegment::Lose;
+    QTest::addColumn<int>("cmd");
+    QTest::addColumn<int>("address"); // -1 mailbox out (SM0), -2 mailbox in (SM1)
+    QTest::addColumn<int>("where");
+    QTest::addColumn<int>("skip");
+    QTest::addColumn<bool>("small"); // 16-byte mailboxes: 0x1008 in segments
+    QTest::addColumn<bool>("download");
+    QTest::addColumn<int>("repeats"); // mailbox repeats the master must have asked for
+    const int fpwr = int(Cmd::FPWR), fprd = int(Cmd::FPRD);
+    const int req = int(Lose::Request), rep = int(Lose::Reply);
+    QTest::newRow("write lost") << fpwr << -1 << req << 0 << false << false << 0;
+    QTest::newRow("write's reply lost") << fpwr << -1 << rep << 0 << false << false << 0;
+    QTest::newRow("read lost") << fprd << -2 << req << 0 << false << false << 0;
+    QTest::newRow("read's reply lost") << fprd << -2 << rep << 0 << false << false << 1;
+    QTest::newRow("SM0/SM1 status read lost") << fprd << 0x0805 << req << 0 << false << false << 0;
+    QTest::newRow("SM1 status reply lost") << fprd << 0x080D << rep << 0 << false << false << 0;
+    QTest::newRow("segment request lost") << fpwr << -1 << req << 1 << true << false << 0;
+    QTest::newRow("segment request's reply lost") << fpwr << -1 << rep << 1 << true << false << 0;
+    QTest::newRow("segment read lost") << fprd << -2 << req << 1 << true << false << 0;
+    QTest::newRow("segment's reply lost") << fprd << -2 << rep << 1 << true << false << 1;
+    QTest::newRow("download write lost") << fpwr << -1 << req << 0 << false << true << 0;
+    QTest::newRow("download write's reply lost") << fpwr << -1 << rep << 0 << false << true << 0;
+    QTest::newRow("download reply's read lost") << fprd << -2 << rep << 0 << false << true << 1;
+}
+
+void TestEcCoe::lostMailboxFrameIsRecovered()
+{
+    QFETCH(int, cmd);
+    QFETCH(int, address);
+    QFETCH(int, where);
+    QFETCH(int, skip);
+    QFETCH(bool, small);
+    QFETCH(bool, download);
+    QFETCH(int, repeats);
+    SegmentConfig cfg;
+    if (small) {
+        cfg.layout.mailboxOutSize = 16;
+        cfg.layout.mailboxInSize = 16;
+        cfg.layout.mailboxIn = 0x1010;
+    }
+    Bus b(cfg);
+    QVERIFY(b.toPreOp());
+    const EcSlave &el3102 = b.slave(3);
+    const auto ado = static_cast<std::uint16_t>(address == -1   ? el3102.mailboxOutStart
+                                                : address == -2 ? el3102.mailboxInStart
+                                                                : address);
+    b.rig.segment().loseFrames(static_cast<Cmd>(cmd), ado, static_cast<VirtualSegment::Lose>(where),
+                               1, skip);
+    if (download) {
+        const auto r = b.m.coe().download(el3102, 0x8000, 0x11, {100, 0});
+        QVERIFY2(r.ok, r.message.c_str());
+        QCOMPARE(b.rig.segment().coeValue(3, 0x8000, 0x11), 100LL);
+    } else {
+        std::vector<std::uint8_t> v;
+        const auto r = b.m.coe().upload(el3102, 0x1008, 0, &v);
+        QVERIFY2(r.ok, r.message.c_str());
+        QCOMPARE(str(v), std::string("EL3102"));
+    }
+    QCOMPARE(b.rig.segment().framesLostByRule(), 1); // the fault did happen
+    QCOMPARE(b.m.coe().repeats(), repeats);
+    QCOMPARE(b.rig.segment().mailboxRepeats(3), repeats);
+    // The next exchange is not confused by the one that lost a frame.
+    std::uint32_t product = 0;
+    const auto r = b.m.coe().uploadUnsigned(el3102, 0x1018, 2, &product);
+    QVERIFY2(r.ok, r.message.c_str());
+    QCOMPARE(product, kProductEL3102);
 }
 
 void TestEcCoe::pdoAssignmentReadOverCoe()

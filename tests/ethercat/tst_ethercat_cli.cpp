@@ -175,10 +175,10 @@ private slots:
 
     void startUpSurvivesFivePercentFrameLoss()
     {
-        QSKIP("known defect: a CoE SDO read during start-up is not repeated after a lost frame (no "
-              "reply within 700 ms at 5 % loss)");
         // Seeds 1 and 2 failed start-up (an SII read lost 3 times in a row) before the
-        // start-up frames were retried enough.
+        // start-up frames were retried enough; then every seed but one failed an SDO of the
+        // start-up: a mailbox write lost on its way was taken for delivered (no reply within
+        // 700 ms). The test runs 5 seeds, each start-up over ~100 mailbox exchanges.
         for (int seed = 1; seed <= 5; ++seed) {
             SimulatorProcess sim;
             const int port =

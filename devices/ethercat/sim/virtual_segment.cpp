@@ -183,17 +183,15 @@ bool VirtualSegment::processFrame(std::uint8_t *payload, std::size_t size, doubl
         ++m_stats.framesMalformed;
         return false;
     }
+    if (loseByRuleLocked(views.data(), count, Lose::Request)) {
+        ++m_stats.framesDropped;
+        return false;
+    }
     for (VirtualTerminal &t : m_terminals)
         t.beginFrame(now);
-    bool lose = false;
-    for (int i = 0; i < count; ++i) {
-        const EcDatagramView &v = views[static_cast<std::size_t>(i)];
-        if (m_loseCount > 0 && v.cmd == m_loseCmd && v.ado == m_loseAddress)
-            lose = true;
-        processDatagram(payload, v, now);
-    }
-    if (lose) {
-        --m_loseCount;
+    for (int i = 0; i < count; ++i)
+        processDatagram(payload, views[static_cast<std::size_t>(i)], now);
+    if (loseByRuleLocked(views.data(), count, Lose::Reply)) {
         ++m_stats.framesDropped;
         return false;
     }
@@ -225,18 +223,47 @@ void VirtualSegment::postEmergency(int position, std::uint16_t errorCode,
 
 void VirtualSegment::loseRepliesOfReads(std::uint16_t address, int count)
 {
-    std::lock_guard<std::mutex> lock(m_mutex);
-    m_loseAddress = address;
-    m_loseCmd = static_cast<std::uint8_t>(Cmd::FPRD);
-    m_loseCount = count;
+    loseFrames(Cmd::FPRD, address, Lose::Reply, count);
 }
 
 void VirtualSegment::loseRepliesOfWrites(std::uint16_t address, int count)
 {
+    loseFrames(Cmd::FPWR, address, Lose::Reply, count);
+}
+
+void VirtualSegment::loseFrames(Cmd cmd, std::uint16_t address, Lose where, int count, int skip)
+{
     std::lock_guard<std::mutex> lock(m_mutex);
-    m_loseAddress = address;
-    m_loseCmd = static_cast<std::uint8_t>(Cmd::FPWR);
-    m_loseCount = count;
+    m_loseRules.push_back(LoseRule{static_cast<std::uint8_t>(cmd), address, where, skip, count});
+}
+
+int VirtualSegment::framesLostByRule() const
+{
+    std::lock_guard<std::mutex> lock(m_mutex);
+    return m_lostByRule;
+}
+
+bool VirtualSegment::loseByRuleLocked(const EcDatagramView *views, int count, Lose where)
+{
+    bool lose = false;
+    for (LoseRule &rule : m_loseRules) {
+        if (rule.where != where || rule.count <= 0)
+            continue;
+        bool match = false;
+        for (int i = 0; i < count && !match; ++i)
+            match = views[i].cmd == rule.cmd && views[i].ado == rule.address;
+        if (!match)
+            continue;
+        if (rule.skip > 0) {
+            --rule.skip;
+            continue;
+        }
+        --rule.count;
+        lose = true;
+    }
+    if (lose)
+        ++m_lostByRule;
+    return lose;
 }
 
 void VirtualSegment::setCoeProduct(int position, std::uint32_t product)

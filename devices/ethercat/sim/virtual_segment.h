@@ -14,7 +14,8 @@
 //
 // Faults: frames dropped at random (probability, seeded) or in a time window; a terminal
 // removed or with another product code (SegmentConfig); a terminal forced to SAFEOP+ERR at a
-// time. Times given in SegmentConfig are seconds since the segment first reached OP.
+// time. Times given in SegmentConfig are seconds since the
+// segment first reached OP.
 //
 // Time: every call passes `now` in seconds on one monotonic clock; the plant advances in
 // steps of its sample period to follow it; the SM watchdog, EEPROM reads and state changes
@@ -94,6 +95,19 @@ public:
     void loseRepliesOfReads(std::uint16_t address, int count);
     /// The same for writes (FPWR), e.g. of a mailbox request: taken, the reply lost.
     void loseRepliesOfWrites(std::uint16_t address, int count);
+    /// Where a frame is lost: on its way to the terminals (they never see it) or on its way
+    /// back (processed, the reply lost).
+    enum class Lose
+    {
+        Request,
+        Reply
+    };
+    /// Fault injection: of the frames with a datagram `cmd` at `address` (its ADO), the
+    /// `skip` next ones pass and the `count` after them are lost `where`. Rules added
+    /// together apply independently (a frame matching one is lost).
+    void loseFrames(Cmd cmd, std::uint16_t address, Lose where, int count, int skip = 0);
+    /// Frames lost so far by loseFrames() rules (and the two above).
+    int framesLostByRule() const;
     /// Fault injection: the terminal's CoE identity 0x1018:02 says another product code
     /// than its SII.
     void setCoeProduct(int position, std::uint32_t product);
@@ -148,9 +162,18 @@ private:
     double m_dropFrom = 0.0;
     double m_dropTo = 0.0;
     bool m_forced = false;
-    std::uint16_t m_loseAddress = 0;
-    std::uint8_t m_loseCmd = 0;
-    int m_loseCount = 0;
+    struct LoseRule
+    {
+        std::uint8_t cmd = 0;
+        std::uint16_t address = 0;
+        Lose where = Lose::Reply;
+        int skip = 0;
+        int count = 0;
+    };
+    /// Whether a frame (views[0..count)) matches a rule that loses it `where`; counts it.
+    bool loseByRuleLocked(const EcDatagramView *views, int count, Lose where);
+    std::vector<LoseRule> m_loseRules;
+    int m_lostByRule = 0;
     double m_current = 0.0;
     SegmentStats m_stats;
 };
