@@ -7,6 +7,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @O
 add_library(riasmc_app STATIC
   run_config.cpp run_config.h
   param_json.cpp param_json.h
+  plant_json.cpp plant_json.h
   runner.cpp runner.h
   run_session.cpp run_session.h
   run_controller.cpp run_controller.h
@@ -31,7 +32,7 @@ add_library(riasmc_app STATIC
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader
   riasmc_ethercat
-  riasmc_plant_section riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
+  riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
   PRIVATE riasmc_warnings)
 target_compile_definitions(riasmc_app PRIVATE
   RIASMC_INSTALL_LIB_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner")

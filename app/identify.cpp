@@ -5,8 +5,8 @@
 #include "core/csv_format.h"
 
 #include "app/output_paths.h"
+#include "app/plant_json.h"
 #include "app/run_config.h"
-#include "devices/sim/plant_section.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -72,7 +72,7 @@ SmaParams identificationPlant(const QJsonObject &preset)
             QStringLiteral("plant.type = ") + jsonText(plant.value(QStringLiteral("type"))) +
             QStringLiteral(" cannot be excited by identify --generate: valid is \"sma\"")};
     QString error;
-    const std::optional<PlantConfig> config = sim::readPlantSection(plant, &error);
+    const std::optional<PlantConfig> config = readPlantSection(plant, &error);
     if (!config)
         throw ConfigError{error};
     SmaParams p = config->sma;

@@ -36,14 +36,14 @@ ParamValues paramValuesFor(const RunConfig &config)
 
 namespace {
 
-[[noreturn]] void refuse(const ParamSpec &spec, const QJsonValue &v, const QString &expected)
+[[noreturn]] void refuse(const std::string &prefix, const ParamSpec &spec, const QJsonValue &v,
+                         const QString &expected)
 {
-    throw ConfigError{QStringLiteral("controller.") + QString::fromStdString(spec.key) +
-                      QStringLiteral(" = ") + jsonText(v) +
-                      QStringLiteral(" is invalid: expected ") + expected};
+    throw ConfigError{QString::fromStdString(prefix + spec.key) + QStringLiteral(" = ") +
+                      jsonText(v) + QStringLiteral(" is invalid: expected ") + expected};
 }
 
-double numberOf(const ParamSpec &spec, const QJsonValue &v)
+double numberOf(const std::string &prefix, const ParamSpec &spec, const QJsonValue &v)
 {
     if (v.isDouble())
         return v.toDouble();
@@ -51,7 +51,7 @@ double numberOf(const ParamSpec &spec, const QJsonValue &v)
         return std::numeric_limits<double>::infinity();
     if (v.isString() && v.toString() == QLatin1String("-inf"))
         return -std::numeric_limits<double>::infinity();
-    refuse(spec, v, QStringLiteral("a number"));
+    refuse(prefix, spec, v, QStringLiteral("a number"));
 }
 
 } // namespace
@@ -70,23 +70,24 @@ ParamValues readParams(const ParamTable &table, const QJsonObject &controller,
         switch (spec.kind) {
         case ParamKind::Int:
             if (!v.isDouble() || std::floor(v.toDouble()) != v.toDouble())
-                refuse(spec, v, QStringLiteral("an integer"));
+                refuse(table.prefix(), spec, v, QStringLiteral("an integer"));
             out.append(v.toDouble());
             break;
         case ParamKind::Number:
-            out.append(numberOf(spec, v));
+            out.append(numberOf(table.prefix(), spec, v));
             break;
         case ParamKind::List: {
             if (!v.isArray())
-                refuse(spec, v, QStringLiteral("an array of numbers"));
+                refuse(table.prefix(), spec, v, QStringLiteral("an array of numbers"));
             std::vector<double> list;
             for (const QJsonValue &e : v.toArray()) {
                 if (!e.isDouble())
-                    refuse(spec, v, QStringLiteral("an array of numbers"));
+                    refuse(table.prefix(), spec, v, QStringLiteral("an array of numbers"));
                 list.push_back(e.toDouble());
             }
             if (static_cast<int>(list.size()) > spec.maxCount)
-                refuse(spec, v, QStringLiteral("at most %1 numbers").arg(spec.maxCount));
+                refuse(table.prefix(), spec, v,
+                       QStringLiteral("at most %1 numbers").arg(spec.maxCount));
             out.append(list.data(), static_cast<int>(list.size()));
             break;
         }
@@ -99,7 +100,8 @@ ParamValues readParams(const ParamTable &table, const QJsonObject &controller,
                 QStringList all;
                 for (const std::string &c : spec.choices)
                     all << QString::fromStdString(c);
-                refuse(spec, v, QStringLiteral("one of ") + all.join(QStringLiteral(", ")));
+                refuse(table.prefix(), spec, v,
+                       QStringLiteral("one of ") + all.join(QStringLiteral(", ")));
             }
             out.append(static_cast<double>(index));
             break;

@@ -6,8 +6,8 @@
 #include "app/param_json.h"
 #include "app/weights.h"
 
+#include "app/plant_json.h"
 #include "core/diophantine.h"
-#include "devices/sim/plant_section.h"
 
 #include <QDir>
 #include <QFile>
@@ -585,15 +585,15 @@ RunConfig buildRunConfig(const QJsonObject &preset)
                                            .value(QStringLiteral("type"))
                                            .toString(QStringLiteral("sim"));
     {
-        QString error, warning;
-        const std::optional<PlantConfig> typed = sim::readPlantSection(plant, &error, &warning);
+        QString error;
+        QStringList notices;
+        const std::optional<PlantConfig> typed = readPlantSection(plant, &error, &notices);
         if (typed)
             c.plant = *typed;
         if (deviceTypeForPlant == QLatin1String("sim")) {
             if (!typed)
                 fail(error);
-            if (!warning.isEmpty())
-                c.warnings << warning;
+            c.warnings << notices;
         } else if (!typed && c.plantType == QLatin1String("sma")) {
             c.warnings << error + QStringLiteral(" (the baselines' nominal model takes the "
                                                  "default SMA parameters)");

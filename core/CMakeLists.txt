@@ -22,7 +22,7 @@ add_library(riasmc_core STATIC
   identification.cpp identification.h
   minmax_history.h spsc_ring.h timing_stats.h
   controller.h baseline_controller.h plant.h sample.h cli_args.h
-  setting_spec.cpp setting_spec.h plant_schema.cpp plant_schema.h
+  setting_spec.cpp setting_spec.h plant_schema.cpp plant_schema.h plant_table.cpp plant_table.h
   option_set.cpp option_set.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})

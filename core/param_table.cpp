@@ -139,6 +139,12 @@ ParamSpec &ParamSpec::labels(std::vector<std::string> l)
     return *this;
 }
 
+ParamSpec &ParamSpec::formerly(std::string oldKey)
+{
+    formerKeys.push_back(std::move(oldKey));
+    return *this;
+}
+
 std::string ParamSpec::text(const double *v, int n) const
 {
     switch (kind) {
@@ -192,9 +198,14 @@ bool inRange(const ParamSpec &s, double x)
 
 } // namespace
 
+std::string ParamSpec::validRange() const
+{
+    return valid.empty() ? rangeText(*this) : valid;
+}
+
 std::optional<ParamError> ParamSpec::check(const double *v, int n) const
 {
-    const std::string validText = valid.empty() ? rangeText(*this) : valid;
+    const std::string validText = validRange();
     switch (kind) {
     case ParamKind::Int:
         if (n != 1 || std::floor(v[0]) != v[0] || !inRange(*this, v[0]))
@@ -265,7 +276,7 @@ std::vector<std::vector<std::string>> ParamTable::diff(const ParamValues &before
             continue;
         if (!inA && !inB)
             continue;
-        out.push_back({"controller." + m_specs[i].key, inA ? text(before, i) : std::string(),
+        out.push_back({m_prefix + m_specs[i].key, inA ? text(before, i) : std::string(),
                        inB ? text(after, i) : std::string()});
     }
     return out;
@@ -279,7 +290,7 @@ std::string ParamTable::text(const ParamValues &values, int row) const
 std::optional<ParamError> ParamTable::checkRows(const ParamValues &values) const
 {
     if (values.rows != size() || values.overflow)
-        return ParamError{"controller", m_name,
+        return ParamError{m_prefix.substr(0, m_prefix.size() - 1), m_name,
                           "a set of the " + std::to_string(size()) + " parameters of " + m_name,
                           values.overflow ? "a list is too long" : "the set has another layout"};
     for (int i = 0; i < size(); ++i)

@@ -39,7 +39,7 @@ namespace riasmc {
 /// (an integer, a number, a choice index or a list's coefficients).
 struct ParamValues
 {
-    static constexpr int kMaxRows = 24;
+    static constexpr int kMaxRows = 64; ///< the SMA plant's table is the longest
     static constexpr int kMaxData = 128;
 
     int rows = 0;
@@ -99,6 +99,8 @@ struct ParamSpec
     unsigned modes = kModeAll;             ///< the modes that use the row
     std::string unusedWhy;                 ///< why it is greyed in the other modes
     bool polynomial = false;               ///< List: also edited as its roots (poles)
+    /// Old spellings of the key that still load (with a notice naming the new key).
+    std::vector<std::string> formerKeys;
 
     // Builder, for readable table definitions.
     ParamSpec &range(double lo, double hi, bool loOpen = false, bool hiOpen = false);
@@ -112,11 +114,14 @@ struct ParamSpec
     ParamSpec &asPolynomial();
     ParamSpec &choice(std::vector<std::string> choices);
     ParamSpec &labels(std::vector<std::string> choiceLabels);
+    ParamSpec &formerly(std::string oldKey);
 
     /// This row's refusal of the value(s), or nullopt.
     std::optional<ParamError> check(const double *values, int n) const;
     /// The value as text: "1.5", "[1, -0.8]", "fixed", "-inf".
     std::string text(const double *values, int n) const;
+    /// What is valid, as the refusals say it: valid, or the range ("0 < epsilon <= 2").
+    std::string validRange() const;
     /// The short name: symbol, or the key's last part ("pid.kp": "kp") when it has none.
     std::string shortName() const;
 };
@@ -127,8 +132,11 @@ class ParamTable
 public:
     virtual ~ParamTable() = default;
 
-    /// "riasmc", "pid", "flc": the controller.type the table belongs to.
+    /// "riasmc", "pid", "flc": the controller.type the table belongs to ("sma",
+    /// "paper-section5": the plant.type of a plant's table, core/plant_table.h).
     const std::string &name() const { return m_name; }
+    /// The preset section of the keys, with its dot: "controller." or "plant.".
+    const std::string &prefix() const { return m_prefix; }
     int size() const { return static_cast<int>(m_specs.size()); }
     const ParamSpec &spec(int row) const { return m_specs[row]; }
     const std::vector<ParamSpec> &specs() const { return m_specs; }
@@ -156,7 +164,10 @@ public:
     std::string text(const ParamValues &values, int row) const;
 
 protected:
-    explicit ParamTable(std::string name) : m_name(std::move(name)) {}
+    explicit ParamTable(std::string name, std::string prefix = "controller.")
+        : m_name(std::move(name)), m_prefix(std::move(prefix))
+    {
+    }
     /// Each row's own check (kind, count, range).
     std::optional<ParamError> checkRows(const ParamValues &values) const;
     ParamSpec &addSpec(ParamSpec spec);
@@ -164,6 +175,7 @@ protected:
 
 private:
     std::string m_name;
+    std::string m_prefix;
     std::vector<ParamSpec> m_specs;
     int m_modeRow = -1;
 };
@@ -176,9 +188,11 @@ public:
     using Set = std::function<void(P &, const double *, int)>;
     using Check = std::function<std::optional<ParamError>(const P &)>;
 
-    /// base: the defaults and the members no row covers; check: the checks across rows.
-    ParamTableOf(std::string name, P base, Check check)
-        : ParamTable(std::move(name)), m_base(std::move(base)), m_check(std::move(check))
+    /// base: the defaults and the members no row covers; check: the checks across rows;
+    /// prefix: the preset section of the keys ("controller.", "plant.").
+    ParamTableOf(std::string name, P base, Check check, std::string prefix = "controller.")
+        : ParamTable(std::move(name), std::move(prefix)), m_base(std::move(base)),
+          m_check(std::move(check))
     {
     }
 

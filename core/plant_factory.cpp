@@ -1,9 +1,8 @@
 #include "core/plant_factory.h"
 
+#include "core/plant_table.h"
 #include "core/section5_plant.h"
 
-#include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace riasmc {
@@ -32,17 +31,10 @@ std::optional<std::string> validatePlantConfig(const PlantConfig &config, std::s
 {
     if (config.type == PlantConfig::Type::Sma)
         return validateSmaParams(config.sma, warning);
-    const Section5Params &p = config.section5;
-    auto bad = [](const char *key, double v, const char *valid) {
-        std::ostringstream s;
-        s.precision(6);
-        s << "plant." << key << " = " << v << " is invalid: valid is " << valid;
-        return s.str();
-    };
-    if (!(std::isfinite(p.noiseStd) && p.noiseStd >= 0.0 && p.noiseStd <= 1e6))
-        return bad("noise_std", p.noiseStd, "a number >= 0 and <= 1e+06");
-    if (!(std::isfinite(p.samplePeriod) && p.samplePeriod > 0.0 && p.samplePeriod <= 3600.0))
-        return bad("sample_period_s", p.samplePeriod, "a number > 0 and <= 3600");
+    if (warning)
+        warning->clear();
+    if (auto e = section5ParamTable().validateParams(config.section5))
+        return e->message(section5ParamTable().prefix());
     return std::nullopt;
 }
 

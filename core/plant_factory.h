@@ -1,7 +1,7 @@
 #pragma once
 // The typed plant factory: a simulated plant from its type and that type's parameters, with
 // no text in between. The "plant" section of a preset is read into a PlantConfig once
-// (devices/sim/plant_section.h); the run configuration, identify and the sim backend all work
+// (app/plant_json.h); the run configuration, identify and the sim backend all work
 // on the typed value.
 //
 // Threading: plain value type and functions; makePlant() allocates (not on the loop).
@@ -43,8 +43,8 @@ const char *plantTypeName(PlantConfig::Type type);
 /// The type of a preset name; nullopt for an unknown name.
 std::optional<PlantConfig::Type> plantTypeFromName(const std::string &name);
 
-/// The refusal (naming plant.KEY or sma.KEY, the value and the valid range) or nullopt; a
-/// warning that does not refuse (an SMA load above the recommended stress) goes to *warning.
+/// The refusal (naming plant.KEY, the value and what is valid: the rows of the plant's table,
+/// core/plant_table.h, then its checks across rows) or nullopt; a warning that does not refuse (an SMA load above the recommended stress) goes to *warning.
 std::optional<std::string> validatePlantConfig(const PlantConfig &config, std::string *warning);
 
 /// The plant. Throws std::invalid_argument with validatePlantConfig()'s message when invalid.

@@ -37,7 +37,8 @@ struct SettingSpec
     double min = 0.0; ///< Int/Double: valid range (inclusive) when hasRange
     double max = 0.0;
     bool hasRange = false;
-    std::vector<std::string> choices; ///< Choice: the allowed strings
+    bool minOpen = false, maxOpen = false; ///< the bound itself is refused (a plant row's)
+    std::vector<std::string> choices;      ///< Choice: the allowed strings
     std::string unit;
     std::string help;
     /// Optional check of a value of the right type and range (e.g. "not empty", "an IPv4

@@ -1,8 +1,10 @@
 #include "core/sma_plant.h"
 
+#include "core/plant_table.h"
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 #include <stdexcept>
 
 namespace riasmc {
@@ -11,147 +13,91 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string formatNumber(double v)
-{
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
-// A refusal message for a value outside [lo, hi] (open ends marked by loOpen / hiOpen).
-std::optional<std::string> checkRange(const char *name, double value, double lo, double hi,
-                                      bool loOpen, bool hiOpen, const char *unit)
+// A refusal for a value outside [lo, hi] (open ends marked by loOpen / hiOpen), or nullopt.
+std::optional<ParamError> checkRange(const std::string &name, double value, double lo, double hi,
+                                     bool loOpen, bool hiOpen, const char *unit)
 {
     const bool ok = std::isfinite(value) && (loOpen ? value > lo : value >= lo) &&
                     (hiOpen ? value < hi : value <= hi);
     if (ok)
         return std::nullopt;
-    std::ostringstream s;
-    s << "sma." << name << " = " << formatNumber(value) << " is out of range: valid "
-      << (loOpen ? "(" : "[") << formatNumber(lo) << ", " << formatNumber(hi)
-      << (hiOpen ? ")" : "]");
+    std::string valid = std::string(loOpen ? "(" : "[") + formatNumber(lo) + ", " +
+                        formatNumber(hi) + (hiOpen ? ")" : "]");
     if (unit && *unit)
-        s << " " << unit;
-    return s.str();
+        valid += std::string(" ") + unit;
+    return ParamError{name, formatNumber(value), valid, {}};
 }
 
 } // namespace
 
-std::optional<std::string> validateSmaParams(const SmaParams &p, std::string *warning)
+std::optional<ParamError> smaModelCheck(const SmaParams &p)
 {
-    struct Check
-    {
-        const char *name;
-        double value, lo, hi;
-        bool loOpen, hiOpen;
-        const char *unit;
-    };
-    const Check checks[] = {
-        {"diameter", p.diameter, 0.0, 5e-3, true, false, "m"},
-        {"length", p.length, 0.0, 10.0, true, false, "m"},
-        {"density", p.density, 0.0, 1e5, true, false, "kg/m^3"},
-        {"specific_heat", p.specificHeat, 0.0, 1e5, true, false, "J/(kg K)"},
-        {"latent_heat", p.latentHeat, 0.0, 1e6, false, false, "J/kg"},
-        {"resistance_per_metre", p.resistancePerMetre, 0.0, 1e4, true, false, "Ohm/m"},
-        {"convection", p.convection, 0.0, 1e4, true, false, "W/(m^2 K)"},
-        {"ambient_temperature", p.ambientTemperature, -50.0, 60.0, false, false, "degC"},
-        {"austenite_start", p.austeniteStart, -100.0, 300.0, false, false, "degC"},
-        {"austenite_finish", p.austeniteFinish, p.austeniteStart, 300.0, true, false,
-         "degC (above austenite_start)"},
-        {"martensite_finish", p.martensiteFinish, -100.0, 300.0, false, false, "degC"},
-        {"martensite_start", p.martensiteStart, p.martensiteFinish, 300.0, true, false,
-         "degC (above martensite_finish)"},
-        {"stress_coeff_austenite", p.stressCoeffAustenite, 0.0, 1e9, true, false, "Pa/degC"},
-        {"stress_coeff_martensite", p.stressCoeffMartensite, 0.0, 1e9, true, false, "Pa/degC"},
-        {"young_austenite", p.youngAustenite, 0.0, 1e12, true, false, "Pa"},
-        {"young_martensite", p.youngMartensite, 0.0, 1e12, true, false, "Pa"},
-        {"max_strain", p.maxStrain, 0.0, 0.1, false, false, ""},
-        {"load_kg", p.loadKg, 0.0, 100.0, true, false, "kg"},
-        {"damping_ratio", p.dampingRatio, 0.0, 10.0, false, false, ""},
-        {"gravity", p.gravity, 0.0, 100.0, true, false, "m/s^2"},
-        {"stress_filter_tau", p.stressFilterTau, 0.0, 1e4, false, false, "s"},
-        {"max_current", p.maxCurrent, 0.0, 100.0, true, false, "A"},
-        {"driver_max_current", p.driverMaxCurrent, 0.0, p.maxCurrent, true, false,
-         "A (up to max_current)"},
-        {"noise_std", p.noiseStd, 0.0, 0.01, false, false, "m"},
-        {"quant_bits", static_cast<double>(p.quantBits), 0.0, 24.0, false, false,
-         "(0 = no quantisation)"},
-        {"sensor_stroke", p.sensorStroke, 0.0, 1.0, true, false, "m"},
-        {"sensor_offset", p.sensorOffset, -1.0, 1.0, false, false, "m"},
-        {"sensor_filter_tau", p.sensorFilterTau, 0.0, 100.0, false, false, "s"},
-        {"substeps", static_cast<double>(p.substeps), 1.0, 1000.0, false, false, ""},
-        {"sample_period", p.samplePeriod, 0.0, 1.0, true, false, "s"},
-        {"initial_temperature", p.initialTemperature, -50.0, kMeltingPoint, false, false, "degC"},
-    };
-    for (const Check &c : checks) {
-        if (auto err = checkRange(c.name, c.value, c.lo, c.hi, c.loOpen, c.hiOpen, c.unit))
-            return err;
-    }
-
-    const double areaCross = kPi * p.diameter * p.diameter / 4.0;
-    // Mass history: never zero or negative; warn above the recommended stress.
+    if (!(p.austeniteFinish > p.austeniteStart))
+        return ParamError{"austenite_finish_c",
+                          formatNumber(p.austeniteFinish),
+                          "above austenite_start_c = " + formatNumber(p.austeniteStart),
+                          {}};
+    if (!(p.martensiteStart > p.martensiteFinish))
+        return ParamError{"martensite_start_c",
+                          formatNumber(p.martensiteStart),
+                          "above martensite_finish_c = " + formatNumber(p.martensiteFinish),
+                          {}};
+    if (!(p.driverMaxCurrent <= p.maxCurrent))
+        return ParamError{"driver_max_current",
+                          formatNumber(p.driverMaxCurrent),
+                          "up to max_current = " + formatNumber(p.maxCurrent) + " A",
+                          {}};
+    // Mass history: never zero or negative.
     std::vector<SmaLoadEvent> events = p.loadEvents;
     std::stable_sort(events.begin(), events.end(),
                      [](const SmaLoadEvent &a, const SmaLoadEvent &b) { return a.time < b.time; });
     double mass = p.loadKg;
-    double maxMass = mass;
     for (std::size_t i = 0; i < events.size(); ++i) {
         const std::string name = "load_events[" + std::to_string(i) + "]";
-        if (auto e =
-                checkRange((name + ".time").c_str(), events[i].time, 0.0, 1e7, false, false, "s"))
+        if (auto e = checkRange(name + ".time", events[i].time, 0.0, 1e7, false, false, "s"))
             return e;
-        if (auto e = checkRange((name + ".delta_kg").c_str(), events[i].deltaKg, -100.0, 100.0,
-                                false, false, "kg"))
+        if (auto e = checkRange(name + ".delta_kg", events[i].deltaKg, -100.0, 100.0, false, false,
+                                "kg"))
             return e;
         mass += events[i].deltaKg;
-        if (!(mass > 0.0)) {
-            return "sma." + name + ".delta_kg = " + formatNumber(events[i].deltaKg) +
-                   " leaves a load of " + formatNumber(mass) +
-                   " kg: valid loads are > 0 kg at every time";
-        }
-        maxMass = std::max(maxMass, mass);
+        if (!(mass > 0.0))
+            return ParamError{name + ".delta_kg", formatNumber(events[i].deltaKg),
+                              "a change that leaves a load > 0 kg at every time",
+                              "it leaves " + formatNumber(mass) + " kg"};
     }
     for (std::size_t i = 0; i < p.forcePulses.size(); ++i) {
         const SmaForcePulse &f = p.forcePulses[i];
         const std::string name = "force_pulses[" + std::to_string(i) + "]";
-        if (auto e = checkRange((name + ".time").c_str(), f.time, 0.0, 1e7, false, false, "s"))
+        if (auto e = checkRange(name + ".time", f.time, 0.0, 1e7, false, false, "s"))
             return e;
-        if (auto e =
-                checkRange((name + ".duration").c_str(), f.duration, 0.0, 1e7, true, false, "s"))
+        if (auto e = checkRange(name + ".duration", f.duration, 0.0, 1e7, true, false, "s"))
             return e;
-        if (auto e = checkRange((name + ".force").c_str(), f.force, 0.0, 1000.0, false, false, "N"))
+        if (auto e = checkRange(name + ".force", f.force, 0.0, 1000.0, false, false, "N"))
             return e;
-        if (f.sign != 1 && f.sign != -1) {
-            return "sma." + name + ".sign = " + std::to_string(f.sign) +
-                   " is invalid: valid +1 (upward) or -1 (downward)";
-        }
+        if (f.sign != 1 && f.sign != -1)
+            return ParamError{
+                name + ".sign", std::to_string(f.sign), "+1 (upward) or -1 (downward)", {}};
     }
     if (p.lateral.enabled) {
         const SmaLateralDisturbance &l = p.lateral;
-        if (auto e = checkRange("lateral.start", l.start, 0.0, 1e7, false, false, "s"))
-            return e;
-        if (auto e = checkRange("lateral.end", l.end, l.start, 1e7, true, false,
-                                "s (after lateral.start)"))
-            return e;
-        if (auto e =
-                checkRange("lateral.filtered_std", l.filteredStd, 0.0, 0.01, false, false, "m"))
-            return e;
-        if (auto e = checkRange("lateral.filter_tau", l.filterTau, 0.0, 100.0, true, false, "s"))
-            return e;
-        if (auto e =
-                checkRange("lateral.impulse_rate", l.impulseRate, 0.0, 1000.0, false, false, "1/s"))
-            return e;
-        if (auto e =
-                checkRange("lateral.impulse_scale", l.impulseScale, 0.0, 0.01, false, false, "m"))
-            return e;
-        if (auto e = checkRange("lateral.impulse_tau", l.impulseTau, 0.0, 100.0, true, false, "s"))
-            return e;
+        const std::optional<ParamError> checks[] = {
+            checkRange("lateral.start", l.start, 0.0, 1e7, false, false, "s"),
+            checkRange("lateral.end", l.end, l.start, 1e7, true, false, "s (after lateral.start)"),
+            checkRange("lateral.std_m", l.filteredStd, 0.0, 0.01, false, false, "m"),
+            checkRange("lateral.filter_s", l.filterTau, 0.0, 100.0, true, false, "s"),
+            checkRange("lateral.impulse_rate", l.impulseRate, 0.0, 1000.0, false, false, "1/s"),
+            checkRange("lateral.impulse_m", l.impulseScale, 0.0, 0.01, false, false, "m"),
+            checkRange("lateral.impulse_s", l.impulseTau, 0.0, 100.0, true, false, "s"),
+        };
+        for (const std::optional<ParamError> &c : checks)
+            if (c)
+                return c;
     }
 
     // Fixed-step RK4 must resolve the fastest modes: the wire-mass oscillation (stiffest with
     // austenite and the lightest load) and the thermal rate. omega h <= 1 keeps RK4 well inside
     // its stability region (|lambda h| < 2.8) and accurate.
+    const double areaCross = kPi * p.diameter * p.diameter / 4.0;
     const double h = p.samplePeriod / p.substeps;
     const double lengthAustenite = smaAusteniteLength(p);
     double minMass = p.loadKg;
@@ -169,19 +115,41 @@ std::optional<std::string> validateSmaParams(const SmaParams &p, std::string *wa
         p.convection * kPi * p.diameter / (p.density * areaCross * p.specificHeat);
     if (omega * h > 1.0 || thermalRate * h > 1.0) {
         const double needed = std::ceil(p.samplePeriod * std::max(omega, thermalRate));
-        return "sma.substeps = " + std::to_string(p.substeps) +
-               " is too few for these parameters (wire-mass mode " + formatNumber(omega) +
-               " rad/s, thermal rate " + formatNumber(thermalRate) +
-               " 1/s): valid >= " + formatNumber(needed) + " at sample_period " +
-               formatNumber(p.samplePeriod) + " s";
+        return ParamError{"substeps", std::to_string(p.substeps),
+                          ">= " + formatNumber(needed) +
+                              " at sample_period_s = " + formatNumber(p.samplePeriod) + " s",
+                          "too few for the wire-mass mode of " + formatNumber(omega) +
+                              " rad/s and the thermal rate of " + formatNumber(thermalRate) +
+                              " 1/s"};
     }
+    return std::nullopt;
+}
 
+std::optional<std::string> validateSmaParams(const SmaParams &p, std::string *warning)
+{
+    if (auto e = smaParamTable().validateParams(p))
+        return e->message(smaParamTable().prefix());
     if (warning) {
         warning->clear();
+        const double areaCross = kPi * p.diameter * p.diameter / 4.0;
+        double mass = p.loadKg, maxMass = mass;
+        std::vector<SmaLoadEvent> events = p.loadEvents;
+        std::stable_sort(
+            events.begin(), events.end(),
+            [](const SmaLoadEvent &a, const SmaLoadEvent &b) { return a.time < b.time; });
+        for (const SmaLoadEvent &e : events) {
+            mass += e.deltaKg;
+            maxMass = std::max(maxMass, mass);
+        }
         const double maxStress = maxMass * p.gravity / areaCross;
         if (maxStress > kSmaRecommendedStress) {
-            *warning = "sma.load_kg: a load of " + formatNumber(maxMass) + " kg gives " +
-                       formatNumber(maxStress / 1e6) +
+            auto g6 = [](double v) { // six digits, as the warning always said them
+                char text[32];
+                std::snprintf(text, sizeof text, "%.6g", v);
+                return std::string(text);
+            };
+            *warning = "plant.load_kg: a load of " + g6(maxMass) + " kg gives " +
+                       g6(maxStress / 1e6) +
                        " MPa, above the recommended maximum of 172 MPa (Dynalloy)";
         }
     }

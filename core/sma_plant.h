@@ -40,6 +40,7 @@
 // Threading: construct and reset() off the loop (or at a cycle boundary); output(), advance(),
 // time() and the extra*() accessors are real-time safe (no allocation, no locks, no I/O).
 
+#include "core/params.h"
 #include "core/plant.h"
 
 #include <cstdint>
@@ -130,10 +131,15 @@ constexpr double kSmaRecommendedStress = 172e6; // Pa
 /// Temperature ceiling of the model (NiTi melts near 1310 deg C).
 constexpr double kMeltingPoint = 1310.0;
 
-/// Checks every parameter. Returns the refusal (naming the parameter, the value and the valid
-/// range) or nullopt; a load stress above 172 MPa (initial or after a load event) is written to
+/// Checks every parameter: each row of smaParamTable() (core/plant_table.h), then
+/// smaModelCheck. Returns the refusal (naming plant.KEY, the value and what is valid) or
+/// nullopt; a load stress above 172 MPa (initial or after a load event) is written to
 /// *warning (if given) without refusing. Not real-time safe (allocates).
 std::optional<std::string> validateSmaParams(const SmaParams &params, std::string *warning);
+/// The checks across the table's rows: the order of the transformation temperatures, the
+/// driver's range within the model's, the disturbance schedules and enough integration
+/// substeps for the wire-mass mode. Not real-time safe.
+std::optional<ParamError> smaModelCheck(const SmaParams &params);
 
 /// Martensite fraction on one branch of the Liang-Rogers kinetics, and the branch memory.
 struct SmaBranch

@@ -38,7 +38,16 @@ public:
     TypedDoubleSpinBox()
     {
         setButtonSymbols(QAbstractSpinBox::NoButtons);
-        setDecimals(15); // the value is kept as given (the text shows 10 digits)
+        // The value is kept as given, not rounded to a number of decimals (a QDoubleSpinBox
+        // rounds to its decimals; 323 is its most): the text shows 10 digits.
+        setDecimals(323);
+    }
+    /// The bounds themselves refused (an open range: "> 0"), and whole numbers only.
+    void setStrict(bool minOpen, bool maxOpen, bool whole)
+    {
+        m_minOpen = minOpen;
+        m_maxOpen = maxOpen;
+        m_whole = whole;
     }
 
 protected:
@@ -54,8 +63,12 @@ protected:
     {
         double v = 0.0;
         if (parse(input, &v)) {
-            if (v >= minimum() && v <= maximum())
+            const bool inside = (m_minOpen ? v > minimum() : v >= minimum()) &&
+                                (m_maxOpen ? v < maximum() : v <= maximum());
+            if (inside && (!m_whole || std::floor(v) == v))
                 return QValidator::Acceptable;
+            if (inside || v == minimum() || v == maximum())
+                return QValidator::Intermediate; // "0" of "0.5", "2.5" of "2.5e3"
             // More digits only move it further out: refused at the key press (as a standard
             // spin box does); below the range it may still become valid ("0.0" of "0.07").
             if ((v > maximum() && v > 0) || (v < minimum() && v < 0))
@@ -75,6 +88,8 @@ protected:
     }
 
 private:
+    bool m_minOpen = false, m_maxOpen = false, m_whole = false;
+
     QString strip(QString text) const
     {
         if (!suffix().isEmpty() && text.endsWith(suffix()))
@@ -137,16 +152,26 @@ QWidget *SettingsForm::makeField(const SettingSpec &spec, const SettingValue &va
         connect(c, &QCheckBox::toggled, this, &SettingsForm::edited);
         return c;
     }
-    case SettingSpec::Type::Int: {
-        auto *s = numberField<TypedSpinBox>(
-            spec, value, spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
-            spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
-        connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &SettingsForm::edited);
-        return s;
-    }
+    case SettingSpec::Type::Int:
+        if (spec.hasRange && (spec.min < -2e9 || spec.max > 2e9)) {
+            // Beyond an int (a 64-bit seed): a real-number box that takes whole numbers.
+            auto *s = numberField<TypedDoubleSpinBox>(spec, value, spec.min, spec.max);
+            s->setStrict(spec.minOpen, spec.maxOpen, true);
+            connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+                    &SettingsForm::edited);
+            return s;
+        } else {
+            auto *s = numberField<TypedSpinBox>(
+                spec, value,
+                spec.hasRange ? static_cast<int>(std::max(spec.min, -2e9)) : -2000000000,
+                spec.hasRange ? static_cast<int>(std::min(spec.max, 2e9)) : 2000000000);
+            connect(s, qOverload<int>(&QSpinBox::valueChanged), this, &SettingsForm::edited);
+            return s;
+        }
     case SettingSpec::Type::Double: {
         auto *s = numberField<TypedDoubleSpinBox>(spec, value, spec.hasRange ? spec.min : -1e12,
                                                   spec.hasRange ? spec.max : 1e12);
+        s->setStrict(spec.hasRange && spec.minOpen, spec.hasRange && spec.maxOpen, false);
         connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &SettingsForm::edited);
         return s;
     }
@@ -184,7 +209,11 @@ void SettingsForm::build(const std::vector<SettingSpec> &specs, const Settings &
         QString tip = q(spec.help);
         if (spec.hasRange)
             tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) +
-                   tr("valid %1 .. %2").arg(spec.min).arg(spec.max);
+                   tr("valid: %1 %2 value %3 %4")
+                       .arg(spec.min)
+                       .arg(spec.minOpen ? QStringLiteral("<") : QStringLiteral("≤"))
+                       .arg(spec.maxOpen ? QStringLiteral("<") : QStringLiteral("≤"))
+                       .arg(spec.max);
         field->setToolTip(tip);
         m_form->addRow(q(spec.label.empty() ? spec.key : spec.label), field);
         m_fields[spec.key] = field;
@@ -209,7 +238,10 @@ Settings SettingsForm::values() const
             out[spec.key] = static_cast<QCheckBox *>(w)->isChecked();
             break;
         case SettingSpec::Type::Int:
-            out[spec.key] = static_cast<long long>(static_cast<QSpinBox *>(w)->value());
+            if (auto *d = qobject_cast<QDoubleSpinBox *>(w))
+                out[spec.key] = static_cast<long long>(d->value());
+            else
+                out[spec.key] = static_cast<long long>(static_cast<QSpinBox *>(w)->value());
             break;
         case SettingSpec::Type::Double:
             out[spec.key] = static_cast<QDoubleSpinBox *>(w)->value();

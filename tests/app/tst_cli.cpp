@@ -83,7 +83,7 @@ private slots:
         QTest::newRow("controller type") << QStringList{"--set", "controller.type=lqr"}
                                          << QStringList{"controller.type", "lqr", "riasmc"};
         QTest::newRow("negative noise") << QStringList{"--set", "plant.noise_std=-1"}
-                                        << QStringList{"plant.noise_std", "-1", ">= 0"};
+                                        << QStringList{"plant.noise_std", "-1", "0 <= noise_std"};
     }
     void invalidValuesExit2()
     {

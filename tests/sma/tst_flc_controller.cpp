@@ -192,7 +192,7 @@ void TestFlcController::validationNamesParameterValueAndRange()
     f = FlcParams();
     f.nominal.diameter = 0.0;
     err = validateFlcParams(f);
-    QVERIFY(err && QString::fromStdString(*err).contains("flc.nominal: sma.diameter = 0"));
+    QVERIFY(err && QString::fromStdString(*err).contains("flc.nominal: plant.diameter_m = 0"));
     QVERIFY(!validateFlcParams(FlcParams()).has_value());
 }
 

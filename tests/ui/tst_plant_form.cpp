@@ -2,9 +2,10 @@
 // (core/plant_schema.h) by the device form's builder (ui/settings_form.h), in place of the
 // one-line JSON field; edited by typing, read-only while connected, carried into the run.
 // The schema's ranges are checked against the plant factory's own checks.
+#include "app/plant_json.h"
 #include "app/run_session.h"
 #include "core/plant_schema.h"
-#include "devices/sim/plant_section.h"
+#include "core/plant_table.h"
 #include "tests/common/gui_fixture.h"
 #include "ui/device_panel.h"
 #include "ui/main_window.h"
@@ -36,7 +37,7 @@ namespace {
 QString plantRefusal(const QJsonObject &plant)
 {
     QString error;
-    if (!sim::readPlantSection(plant, &error))
+    if (!app::readPlantSection(plant, &error))
         return error.isEmpty() ? QStringLiteral("refused") : error;
     return QString();
 }
@@ -72,64 +73,196 @@ private slots:
         QVERIFY(m_runs.isValid());
     }
 
-    // The schema's defaults and range ends are accepted by the plant factory, a step beyond
-    // them refused (where the form is not deliberately stricter); every scalar key the factory
-    // knows is in the schema (the rest are the disturbance schedules).
-    void schemaAgreesWithThePlantFactory()
+    // One plant key, one range (issue 25 item 2): for every row of every plant's table, a
+    // value is accepted or refused alike by the form (typed into its field), the JSON reader
+    // (a preset's plant section) and the validator (the typed configuration); the form takes
+    // exactly the row's range, the reader and the validator add the checks across rows.
+    void everyPathAcceptsTheSameValues()
     {
         for (const std::string &type : plantSchemaTypes()) {
-            const QString t = QString::fromStdString(type);
-            const std::vector<SettingSpec> specs = plantSettingSpecs(type);
-            QVERIFY(specs.size() > 1);
-            QCOMPARE(QString::fromStdString(specs.front().key), QStringLiteral("type"));
-            for (const SettingSpec &spec : specs) {
-                if (spec.key == "type")
-                    continue;
-                const QString key = QString::fromStdString(spec.key);
-                QVERIFY2(spec.hasRange, qPrintable(key));
-                auto check = [&](double v) {
-                    return plantRefusal(QJsonObject{{QStringLiteral("type"), t}, {key, v}});
-                };
-                const double def = spec.type == SettingSpec::Type::Int
-                                       ? double(std::get<long long>(spec.defaultValue))
-                                       : std::get<double>(spec.defaultValue);
-                QVERIFY2(check(def).isEmpty(), qPrintable(t + " " + key + ": " + check(def)));
-                QVERIFY2(check(spec.min).isEmpty(), qPrintable(key + ": " + check(spec.min)));
-                if (key != QLatin1String("load_kg")) // 20 kg: valid, but above the wire's stress
-                    QVERIFY2(check(spec.max).isEmpty(), qPrintable(key + ": " + check(spec.max)));
-                const double step = spec.type == SettingSpec::Type::Int
-                                        ? 1.0
-                                        : std::max(1e-6, 1e-3 * std::abs(spec.max));
-                // The form is stricter than the factory for the seed (a spin box's integers),
-                // and, for the SMA rig, the load, the wire's diameter and length and the sample
-                // period (beyond them the default integration substeps do not hold);
-                // elsewhere its bounds are the factory's.
-                const bool stricter =
-                    spec.key == "seed" ||
-                    (type == "sma" && (spec.key == "load_kg" || spec.key == "diameter_m" ||
-                                       spec.key == "length_m" || spec.key == "sample_period_s"));
-                if (!stricter)
-                    QVERIFY2(!check(spec.max + step).isEmpty(), qPrintable(key + " above its max"));
-                // An open lower bound (> 0) shows as its smallest form value.
-                const double below = spec.min > 0 && spec.min <= 1e-6 ? 0.0 : spec.min - step;
-                if (!stricter)
-                    QVERIFY2(!check(below).isEmpty(), qPrintable(key + " below its min"));
+            const PlantConfig::Type t = *plantTypeFromName(type);
+            const ParamTable &table = plantParamTable(t);
+            const QString typeName = QString::fromStdString(type);
+            ui::SettingsForm form(QStringLiteral("plant_"));
+            form.build(plantSettingSpecs(type), {});
+            form.show();
+            PlantConfig base;
+            base.type = t;
+            for (int i = 0; i < table.size(); ++i) {
+                const ParamSpec &row = table.spec(i);
+                const QString key = QString::fromStdString(row.key);
+                const bool integer = row.kind == ParamKind::Int;
+                const double step =
+                    integer ? 1.0 : std::max(1e-12, 1e-3 * std::abs(row.hi - row.lo));
+                const double def = table.defaults().number(i);
+                std::vector<double> probes{row.lo,        row.hi,        row.lo - step,
+                                           row.hi + step, row.lo + step, row.hi - step};
+                if (integer)
+                    probes.push_back(def + 0.5);
+                for (double v : probes) {
+                    // Typed as decimals (a spin box refuses "2" of "2e-5" beyond its range).
+                    const QString typed =
+                        QString::number(v, 'f', integer ? (std::floor(v) == v ? 0 : 1) : 22);
+                    v = typed.toDouble();
+                    const QString what = typeName + QStringLiteral(" plant.") + key +
+                                         QStringLiteral(" = ") + QString::number(v, 'g', 17);
+                    const bool rowOk = !row.check(&v, 1).has_value();
+                    // The validator: the typed configuration with the value set.
+                    ParamValues values = plantValues(base);
+                    values.set(i, v);
+                    const bool validOk = !table.validate(values).has_value();
+                    // The JSON reader.
+                    QString error;
+                    const bool jsonOk =
+                        app::readPlantSection(
+                            QJsonObject{{QStringLiteral("type"), typeName}, {key, v}}, &error)
+                            .has_value();
+                    QVERIFY2(jsonOk == validOk, qPrintable(what + QStringLiteral(": ") + error));
+                    if (!rowOk)
+                        QVERIFY2(!jsonOk && error.contains(QStringLiteral("plant.") + key),
+                                 qPrintable(what + QStringLiteral(": ") + error));
+                    // The form: typed into its field, taken or not.
+                    QWidget *field = form.field(row.key);
+                    QVERIFY2(field, qPrintable(what));
+                    if (v == def)
+                        continue;
+                    QTest::keyClick(field, Qt::Key_A, Qt::ControlModifier);
+                    QTest::keyClicks(field, typed);
+                    QTest::keyClick(field, Qt::Key_Return);
+                    const SettingValue shown = form.values().at(row.key);
+                    const double got =
+                        integer ? double(std::get<long long>(shown)) : std::get<double>(shown);
+                    QVERIFY2((got == v) == rowOk,
+                             qPrintable(what + QStringLiteral(": the form holds ") +
+                                        QString::number(got, 'g', 17)));
+                    form.build(plantSettingSpecs(type), {}); // back to the defaults
+                    form.show();
+                }
             }
-            // The factory lists the keys it knows when it refuses an unknown one.
-            const QString error = plantRefusal(
-                QJsonObject{{QStringLiteral("type"), t}, {QStringLiteral("no_such_key"), 1}});
+            // An unknown key is refused, naming the keys the reader knows: the rows and the
+            // schedules, nothing else.
+            QString error;
+            QVERIFY(!app::readPlantSection(
+                QJsonObject{{QStringLiteral("type"), typeName}, {QStringLiteral("no_such_key"), 1}},
+                &error));
             const QRegularExpressionMatch m =
                 QRegularExpression(QStringLiteral("known: ([^)]*)\\)")).match(error);
             QVERIFY2(m.hasMatch(), qPrintable(error));
             const std::vector<std::string> schedules = plantScheduleKeys(type);
             for (const QString &known : m.captured(1).split(QStringLiteral(", "))) {
                 const std::string k = known.toStdString();
-                const bool inSchema = std::any_of(specs.begin(), specs.end(),
-                                                  [&](const SettingSpec &s) { return s.key == k; });
-                const bool schedule =
-                    std::find(schedules.begin(), schedules.end(), k) != schedules.end();
-                QVERIFY2(inSchema || schedule, qPrintable(t + ": " + known + " has no field"));
+                QVERIFY2(k == "type" || table.find(k) >= 0 ||
+                             std::find(schedules.begin(), schedules.end(), k) != schedules.end(),
+                         qPrintable(typeName + QStringLiteral(": ") + known));
             }
+        }
+    }
+
+    // A former spelling still loads, with a notice naming the key to use; both at once are
+    // refused.
+    void formerSpellingsLoadWithANotice()
+    {
+        QString error;
+        QStringList notices;
+        const auto c =
+            app::readPlantSection(QJsonObject{{QStringLiteral("type"), QStringLiteral("sma")},
+                                              {QStringLiteral("diameter"), 3e-4}},
+                                  &error, &notices);
+        QVERIFY2(c, qPrintable(error));
+        QCOMPARE(c->sma.diameter, 3e-4);
+        QVERIFY2(notices.join(' ').contains(QLatin1String("plant.diameter_m")),
+                 qPrintable(notices.join(' ')));
+        QVERIFY(!app::readPlantSection(QJsonObject{{QStringLiteral("type"), QStringLiteral("sma")},
+                                                   {QStringLiteral("diameter"), 3e-4},
+                                                   {QStringLiteral("diameter_m"), 3e-4}},
+                                       &error));
+        QVERIFY2(error.contains(QLatin1String("give only plant.diameter_m")), qPrintable(error));
+    }
+
+    // A row added to a plant's table shows up in the form, the JSON reader, the validator and
+    // the generated reference with no other change: the exercise adds "pulley_mass_kg".
+    void addedPlantRowShowsUpEverywhere()
+    {
+        struct Rig
+        {
+            double loadKg = 0.5;
+            double pulleyMass = 0.02;
+        };
+        auto table = [](bool withRow) {
+            auto t = std::make_unique<ParamTableOf<Rig>>(
+                "exercise", Rig{}, [](const Rig &) { return std::optional<ParamError>(); },
+                "plant.");
+            t->number("load_kg", "Load", &Rig::loadKg).range(0.0, 20.0, true).inUnit("kg");
+            if (withRow)
+                t->number("pulley_mass_kg", "Pulley mass", &Rig::pulleyMass)
+                    .range(0.0, 1.0)
+                    .inUnit("kg")
+                    .helpText("the exercise's new row");
+            return t;
+        };
+        const auto with = table(true);
+        // Form.
+        ui::SettingsForm form(QStringLiteral("plant_"));
+        form.build(settingSpecsOf(*with), {});
+        auto *field = qobject_cast<QDoubleSpinBox *>(form.field("pulley_mass_kg"));
+        QVERIFY(field);
+        QCOMPARE(field->suffix(), QStringLiteral(" kg"));
+        QVERIFY(field->toolTip().contains(QLatin1String("new row")));
+        QTest::keyClick(field, Qt::Key_A, Qt::ControlModifier);
+        QTest::keyClicks(field, QStringLiteral("1.5"));
+        QTest::keyClick(field, Qt::Key_Return);
+        QVERIFY(std::get<double>(form.values().at("pulley_mass_kg")) != 1.5); // above 1: refused
+        // JSON.
+        const ParamValues read = app::readPlantRows(
+            *with, QJsonObject{{QStringLiteral("pulley_mass_kg"), 0.3}}, with->defaults(), nullptr);
+        QCOMPARE(with->toParams(read).pulleyMass, 0.3);
+        QCOMPARE(table(false)->size() + 1, with->size());
+        // Validator.
+        ParamValues bad = with->defaults();
+        bad.set(with->find("pulley_mass_kg"), 1.5);
+        const auto e = with->validate(bad);
+        QVERIFY(e);
+        QCOMPARE(QString::fromStdString(e->message(with->prefix())),
+                 QStringLiteral("plant.pulley_mass_kg = 1.5 is invalid: valid is 0 <= "
+                                "pulley_mass_kg <= 1"));
+        // Docs.
+        QVERIFY(QString::fromStdString(plantTableMarkdown(*with))
+                    .contains(QLatin1String("| `plant.pulley_mass_kg` | Pulley mass | 0 <= "
+                                            "pulley_mass_kg <= 1 | kg | 0.02 | the exercise's "
+                                            "new row |")));
+    }
+
+    // docs/plant-models.md holds each plant's table as generated from the rows (set
+    // RIASMC_WRITE_DOCS=1 to rewrite them after adding a row).
+    void referenceIsTheGeneratedTable()
+    {
+        const QString path = QStringLiteral(RIASMC_SOURCE_DIR "/docs/plant-models.md");
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QString doc = QString::fromUtf8(f.readAll());
+        f.close();
+        bool rewrite = false;
+        for (const std::string &type : plantSchemaTypes()) {
+            const QString begin = QStringLiteral("<!-- rows of plant.type = %1 -->\n")
+                                      .arg(QString::fromStdString(type));
+            const QString end = QStringLiteral("<!-- end of rows -->");
+            const int at = doc.indexOf(begin);
+            QVERIFY2(at >= 0, qPrintable(begin));
+            const int stop = doc.indexOf(end, at);
+            QVERIFY(stop > at);
+            const QString expected = QString::fromStdString(
+                plantTableMarkdown(plantParamTable(*plantTypeFromName(type))));
+            const QString actual = doc.mid(at + begin.size(), stop - at - begin.size());
+            if (actual != expected && qEnvironmentVariableIsSet("RIASMC_WRITE_DOCS")) {
+                doc.replace(at + begin.size(), actual.size(), expected);
+                rewrite = true;
+                continue;
+            }
+            QCOMPARE(actual, expected);
+        }
+        if (rewrite) {
+            QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            f.write(doc.toUtf8());
         }
     }
 
@@ -157,8 +290,8 @@ private slots:
         typeInto(*w, load, QStringLiteral("0.7"));
         QCOMPARE(load->value(), 0.7);
         QCOMPARE(load->text(), QStringLiteral("0.7 kg")); // as typed, not padded or rounded
-        // Below the range (50 g): not taken; the field shows the value in use again.
-        typeInto(*w, load, QStringLiteral("0.01"));
+        // Out of the range (> 0 kg): not taken; the field shows the value in use again.
+        typeInto(*w, load, QStringLiteral("0"));
         QCOMPARE(load->value(), 0.7);
         QCOMPARE(load->text(), QStringLiteral("0.7 kg"));
         const QJsonObject plant = w->effectivePreset().value(QLatin1String("plant")).toObject();
