@@ -6,6 +6,7 @@
 #include "tests/common/test_app.h"
 #include "ui/main_window.h"
 
+#include <QApplication>
 #include <QChart>
 #include <QComboBox>
 #include <QCoreApplication>
@@ -58,6 +59,15 @@ inline std::unique_ptr<ui::MainWindow> makeMainWindow(const QString &runsFolder,
     if (!QTest::qWaitForWindowActive(w.get()))
         qWarning("main window not active");
     return w;
+}
+
+/// The visible top-level window of type T named name (a non-modal question), or null.
+template <typename T> T *shownWindow(const char *name)
+{
+    for (QWidget *top : QApplication::topLevelWidgets())
+        if (auto *t = qobject_cast<T *>(top); t && t->isVisible() && t->objectName() == name)
+            return t;
+    return nullptr;
 }
 
 /// A left click at widget's centre (or at pos in it), delivered to its top-level window

@@ -37,6 +37,7 @@
 using namespace riasmc;
 using riasmc::test::child;
 using riasmc::test::clickAt;
+using riasmc::test::shownWindow;
 using riasmc::ui::MainWindow;
 
 class TstGuiFriction : public QObject
@@ -56,15 +57,6 @@ class TstGuiFriction : public QObject
         setup.durationS = duration;
         setup.size = size;
         return test::makeMainWindow(m_runs.path(), setup);
-    }
-
-    /// The top-level widget of type T named name that is shown, or null.
-    template <typename T> static T *shownWindow(const char *name)
-    {
-        for (QWidget *top : QApplication::topLevelWidgets())
-            if (auto *t = qobject_cast<T *>(top); t && t->isVisible() && t->objectName() == name)
-                return t;
-        return nullptr;
     }
 
     /// A key press as the window system delivers it to whatever window has the focus.

@@ -476,11 +476,10 @@ private slots:
     }
 
     // Quit while the EtherCAT segment is frozen mid-run (the loop has not faulted
-    // yet): the device is closed in well under a second, not 4.65 s.
+    // yet): Ctrl+Q asks (a run on hardware), and from the click on the question's Quit the
+    // window is closed and the device released in under 0.3 s (it took 4.65 s once).
     void quitWithAFrozenSegmentIsQuick()
     {
-        QSKIP("known failure since the quit question landed: close() now asks first and the test "
-              "does not answer it");
         auto w = makeWindow(MainWindow::PaceChoice::RealTime);
         auto *backend = child<QComboBox>(w.get(), "deviceBackend");
         backend->setCurrentIndex(backend->findData(QStringLiteral("ethercat")));
@@ -501,14 +500,32 @@ private slots:
         QTest::qWait(100); // frozen, before the engine's watchdog (50 cycles, 0.25 s) trips
         QCOMPARE(w->state(), State::Running);
         const QString csv = w->runCsvPath();
+        // Ctrl+Q: asked first (the run on ethercat is stopped), the window stays meanwhile.
+        key(*w, Qt::Key_Q, Qt::ControlModifier);
+        QMessageBox *box = test::shownWindow<QMessageBox>("quitBox");
+        QVERIFY2(box, "no question before quitting a hardware run");
+        QVERIFY2(box->text().contains(QLatin1String("run on ethercat is stopped")),
+                 qPrintable(box->text()));
+        QVERIFY(w->isVisible());
+        QCOMPARE(w->state(), State::Running);
+        QAbstractButton *yes = nullptr;
+        for (QAbstractButton *b : box->buttons())
+            if (b->text() == QLatin1String("Quit"))
+                yes = b;
+        QVERIFY(yes);
         QElapsedTimer quit;
         quit.start();
-        w->close();
+        clickAt(yes); // the run stopped, the device closed, the window closed: in this click
         const qint64 ms = quit.elapsed();
+        const bool closed = !w->isVisible() && !w->session();
         w.reset();
         ::kill(static_cast<pid_t>(sim.pid()), SIGCONT);
+        QVERIFY2(closed, "Quit answered, the window still open or its device still held");
         qInfo("Quit with the segment frozen took %lld ms", ms);
-        QVERIFY2(ms < 1000, qPrintable(QStringLiteral("%1 ms").arg(ms)));
+        // With 20 ms frame timeouts: 60-170 ms on the loaded 2-core test machine; a master
+        // that waits out 8 growing timeouts per command on a silent segment took 390-430 ms
+        // (the application exits within 0.5 s of Quit: the bound).
+        QVERIFY2(ms < 300, qPrintable(QStringLiteral("%1 ms").arg(ms)));
         const Events ev = readEvents(csv);
         QVERIFY2(ev.size() >= 1 && ev.kind(ev.size() - 1) == QLatin1String("run_end") &&
                      ev.message(ev.size() - 1).contains(QLatin1String("application was closed")),
@@ -552,8 +569,6 @@ private slots:
     // after Connect) with its events' markers; a new Connect leaves nothing of the last run.
     void overlaysDrawnWithTheirMarkersAndNothingStale()
     {
-        QSKIP("known failure on the merged GUI: the second window never reaches FAULT; cause not "
-              "found yet");
         auto w = makeWindow();
         startByKey(*w, 200);
         key(*w, Qt::Key_Escape);
@@ -564,6 +579,9 @@ private slots:
         QTest::qWait(100);
         stopByKey(*w);
         const QString recorded = w->runCsvPath();
+        // The GUI again, on the recorded run: one main window at a time, as the program
+        // makes it (a second one would make F5, an application-wide shortcut, ambiguous).
+        w.reset();
 
         auto w2 = makeWindow();
         ui::Dashboard *d = w2->dashboard();
@@ -595,6 +613,7 @@ private slots:
         backend->setCurrentIndex(backend->findData(QStringLiteral("fake")));
         typeInto(*w2, "device_fail_at", QStringLiteral("300"));
         key(*w2, Qt::Key_F5);
+        QVERIFY2(w2->state() == State::Running, qPrintable(w2->lastMessage()));
         QTRY_VERIFY_WITH_TIMEOUT(w2->state() == State::Fault, 20000);
         w2->frame();
         QVERIFY(d->markerCount() >= 1); // the fault's
