@@ -540,4 +540,140 @@ dev::Result EcCoe::checkIdentity(const EcSlave &slave)
                                 " (the EEPROM does not describe this terminal's firmware)");
 }
 
+void EcMailboxPoll::prepare(const std::vector<EcSlave> &slaves, int statusEvery)
+{
+    m_slaves.clear();
+    std::size_t largest = 2;
+    for (const EcSlave &s : slaves)
+        if (s.hasCoe() && s.hasMailbox() && s.mailboxInSize > 0) {
+            m_slaves.push_back(s);
+            largest = std::max<std::size_t>(largest, s.mailboxInSize);
+        }
+    m_buffer.assign(largest, 0);
+    m_statusEvery = std::max(1, statusEvery);
+    m_countdown = m_statusEvery;
+    m_current = 0;
+    m_step = Step::Wait;
+    m_statusReads = 0;
+    m_repeats = 0;
+}
+
+const EcSlave *EcMailboxPoll::slave(int position) const
+{
+    for (const EcSlave &s : m_slaves)
+        if (s.position == position)
+            return &s;
+    return nullptr;
+}
+
+void EcMailboxPoll::carry(Cmd cmd, std::uint16_t ado, std::uint16_t length)
+{
+    m_datagram.cmd = cmd;
+    m_datagram.adp = m_slaves[m_current].station;
+    m_datagram.ado = ado;
+    m_datagram.length = length;
+    m_datagram.data = m_buffer.data();
+    m_datagram.wkc = -1;
+}
+
+EcExtraDatagram *EcMailboxPoll::next()
+{
+    if (m_slaves.empty())
+        return nullptr;
+    const EcSlave &s = m_slaves[m_current];
+    switch (m_step) {
+    case Step::Wait:
+        if (--m_countdown > 0)
+            return nullptr;
+        m_countdown = m_statusEvery;
+        m_step = Step::Status;
+        [[fallthrough]];
+    case Step::Status:
+    case Step::StatusAfterLoss:
+        m_buffer[0] = 0;
+        carry(Cmd::FPRD, kSm1Status, 1);
+        break;
+    case Step::Read:
+        std::fill(m_buffer.begin(), m_buffer.end(), 0);
+        carry(Cmd::FPRD, s.mailboxInStart, s.mailboxInSize);
+        break;
+    case Step::RepeatRead:
+        carry(Cmd::FPRD, kSm1Activate, 1);
+        break;
+    case Step::RepeatWrite:
+        carry(Cmd::FPWR, kSm1Activate, 1); // m_buffer[0] holds the toggled value
+        break;
+    case Step::RepeatAck:
+        carry(Cmd::FPRD, kSm1Activate + 1, 1);
+        break;
+    }
+    return &m_datagram;
+}
+
+bool EcMailboxPoll::done(EcEmergency *out)
+{
+    if (m_slaves.empty() || m_step == Step::Wait)
+        return false;
+    const int wkc = m_datagram.wkc;
+    auto nextSlave = [this] {
+        m_current = (m_current + 1) % m_slaves.size();
+        m_step = Step::Wait;
+    };
+    switch (m_step) {
+    case Step::Wait:
+        break;
+    case Step::Status:
+    case Step::StatusAfterLoss:
+        if (wkc < 0)
+            break; // the frame was lost: the status is read again
+        ++m_statusReads;
+        if (wkc == 1 && (m_buffer[0] & kMailboxFull))
+            m_step = Step::Read;
+        else if (m_step == Step::StatusAfterLoss && wkc == 1)
+            m_step = Step::RepeatRead; // the ESC released the mail, its reply was lost
+        else
+            nextSlave();
+        break;
+    case Step::Read:
+        if (wkc < 0) {
+            m_step = Step::StatusAfterLoss; // still in SM1, or released and lost?
+            break;
+        }
+        if (wkc == 1) {
+            const EcSlave &s = m_slaves[m_current];
+            const bool emergency =
+                EcEmergency::parse(m_buffer.data(), s.mailboxInSize, s.position, out);
+            nextSlave();
+            return emergency;
+        }
+        nextSlave(); // empty after all
+        break;
+    case Step::RepeatRead:
+        if (wkc == 1) {
+            m_repeatWant = static_cast<std::uint8_t>((m_buffer[0] ^ kRepeatBit) & kRepeatBit);
+            m_buffer[0] = static_cast<std::uint8_t>((m_buffer[0] & ~kRepeatBit) | m_repeatWant);
+            m_step = Step::RepeatWrite;
+        } else if (wkc == 0) {
+            nextSlave();
+        }
+        break;
+    case Step::RepeatWrite:
+        if (wkc == 1) {
+            ++m_repeats;
+            m_ackWaits = 0;
+            m_step = Step::RepeatAck;
+        } else if (wkc == 0) {
+            nextSlave();
+        } // lost: written again (the same value)
+        break;
+    case Step::RepeatAck:
+        if (wkc == 1 && (m_buffer[0] & kRepeatBit) == m_repeatWant)
+            m_step = Step::Status; // acknowledged: the mail is in SM1 again
+        else if (++m_ackWaits > 1000)
+            nextSlave(); // not acknowledged within 1000 cycles: given up
+        break;
+    }
+    return false;
+}
+
 } // namespace riasmc::ec

@@ -32,6 +32,7 @@
 // the master's owner, never while the I/O thread cycles.
 
 #include "devices/device.h"
+#include "devices/ethercat/ec_frame.h"
 #include "devices/ethercat/ec_slave.h"
 
 #include <cstdint>
@@ -85,6 +86,55 @@ struct EcEmergency
     /// is not a CoE emergency. Real-time safe.
     static bool parse(const std::uint8_t *mailbox, std::size_t size, int position,
                       EcEmergency *out);
+};
+
+/// Emergencies while the I/O thread cycles: the CoE slaves' mailboxes read with one datagram
+/// carried in a cyclic frame at a time (EcMaster::exchange(extra)), so the cycle keeps its
+/// single frame and its deadline. Every statusEvery cycles the next CoE slave's SM1 status
+/// (0x080D) is read; when it shows a mail, the next cycle reads the mail and an emergency is
+/// handed out. A lost frame is handled as by EcCoe: the mail read again while SM1 still holds
+/// it, the repeat request (0x080E/0x080F bit 1) when the ESC released it. A mail other than
+/// an emergency (a late SDO reply) is dropped.
+///
+/// Threading: prepare() non-real-time; next()/done() real-time safe (no allocation), the I/O
+/// thread only.
+class EcMailboxPoll
+{
+public:
+    /// The slaves with a CoE mailbox of `slaves`; statusEvery >= 1 cycles between reads.
+    void prepare(const std::vector<EcSlave> &slaves, int statusEvery);
+    /// The datagram to carry in this cycle's frame, or nullptr.
+    EcExtraDatagram *next();
+    /// After the exchange that carried next()'s datagram: true when *out got an emergency.
+    bool done(EcEmergency *out);
+    /// The slave (of prepare()'s) an emergency came from, by position; nullptr if none.
+    const EcSlave *slave(int position) const;
+    int statusReads() const { return m_statusReads; }
+    int repeats() const { return m_repeats; }
+
+private:
+    enum class Step
+    {
+        Wait,
+        Status,
+        Read,
+        StatusAfterLoss,
+        RepeatRead,
+        RepeatWrite,
+        RepeatAck
+    };
+    void carry(Cmd cmd, std::uint16_t ado, std::uint16_t length);
+    std::vector<EcSlave> m_slaves;
+    std::vector<std::uint8_t> m_buffer;
+    EcExtraDatagram m_datagram;
+    std::size_t m_current = 0;
+    int m_statusEvery = 1;
+    int m_countdown = 0;
+    Step m_step = Step::Wait;
+    std::uint8_t m_repeatWant = 0;
+    int m_ackWaits = 0;
+    int m_statusReads = 0;
+    int m_repeats = 0;
 };
 
 class EcCoe

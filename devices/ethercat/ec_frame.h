@@ -37,6 +37,18 @@ struct EcDatagramView
     std::uint32_t logicalAddress() const { return adp | (static_cast<std::uint32_t>(ado) << 16); }
 };
 
+/// An acyclic datagram carried in a cyclic frame (EcMaster::exchange(extra)): the I/O
+/// thread's way to read a register or a mailbox without a frame, or a wait, of its own.
+struct EcExtraDatagram
+{
+    Cmd cmd = Cmd::FPRD;
+    std::uint16_t adp = 0;
+    std::uint16_t ado = 0;
+    std::uint16_t length = 0;
+    std::uint8_t *data = nullptr; ///< length bytes: sent for a write; the reply for every command
+    int wkc = -1;                 ///< after the exchange; -1: no reply (the frame was lost)
+};
+
 class EcFrame
 {
 public:

@@ -755,7 +755,7 @@ dev::Result EcMaster::stop()
     return r ? r2 : r;
 }
 
-EcCycleResult EcMaster::exchange()
+EcCycleResult EcMaster::exchange(EcExtraDatagram *extra)
 {
     EcCycleResult result;
     result.expectedWkc = static_cast<std::uint16_t>(m_expectedWkc);
@@ -769,6 +769,13 @@ EcCycleResult EcMaster::exchange()
     if (m_outputSize > 0)
         std::memcpy(lrw, m_outputs.data(), static_cast<std::size_t>(m_outputSize));
     m_frame.add(Cmd::BRD, m_idx, 0, reg::kAlStatus, 2);
+    if (extra) {
+        extra->wkc = -1;
+        const bool read = extra->cmd == Cmd::FPRD || extra->cmd == Cmd::APRD;
+        if (!m_frame.add(extra->cmd, m_idx, extra->adp, extra->ado, extra->length,
+                         read ? nullptr : extra->data))
+            extra = nullptr; // no room: not carried this time
+    }
     const int n = transact(m_frameTimeoutUs, &result.lateReplies);
     if (n < 0) {
         result.status = EcCycleResult::Status::SendFailed;
@@ -777,6 +784,14 @@ EcCycleResult EcMaster::exchange()
     if (n == 0) {
         result.status = EcCycleResult::Status::Lost;
         return result;
+    }
+    if (extra && n >= 3) {
+        const EcDatagramView &x = m_views[2];
+        if (x.cmd == static_cast<std::uint8_t>(extra->cmd) && x.length == extra->length) {
+            if (extra->data && extra->length)
+                std::memcpy(extra->data, x.data, extra->length);
+            extra->wkc = x.wkc;
+        }
     }
     const EcDatagramView &l = m_views[0];
     const EcDatagramView &b = m_views[1];

@@ -126,7 +126,8 @@ public:
     int expectedWkc() const { return m_expectedWkc; }
 
     /// One cyclic frame (see above). Real-time safe: no allocation, bounded wait.
-    EcCycleResult exchange();
+    /// extra: one more datagram in the same frame (its data and wkc are set from the reply).
+    EcCycleResult exchange(EcExtraDatagram *extra = nullptr);
 
     /// One acyclic datagram with retries on lost frames; data is sent (zeros instead for a
     /// read command: APRD, FPRD, BRD, LRD) and replaced by the reply. Returns the WKC, or -1 when

@@ -447,6 +447,8 @@ dev::Result EthercatDevice::doActivate()
     if (first.ok())
         publish(m_mapping.readInput(m_master->inputs() + m_inOffset, nullptr), 0.0, first.wkc,
                 first.alStatusOr);
+    m_mailboxPoll.prepare(m_master->slaves(),
+                          std::max(1, static_cast<int>(kEmergencyPollS / m_period + 0.5)));
     m_stopIo = false;
     m_io = std::thread([this] { ioLoop(); });
     return dev::Result::success();
@@ -657,8 +659,18 @@ void EthercatDevice::ioLoop()
                                   m_command.load(std::memory_order_relaxed));
         else
             std::fill(m_master->outputs(), m_master->outputs() + m_master->outputSize(), 0);
-        const EcCycleResult r = m_master->exchange();
+        EcExtraDatagram *mailbox = m_mailboxPoll.next();
+        const EcCycleResult r = m_master->exchange(mailbox);
         const double now = monotonicNow();
+        EcEmergency emergency;
+        if (mailbox && m_mailboxPoll.done(&emergency)) {
+            m_emergencies.fetch_add(1, std::memory_order_relaxed);
+            if (const EcSlave *from = m_mailboxPoll.slave(emergency.position)) {
+                char text[256] = "EtherCAT: ";
+                emergency.describeTo(text + 10, sizeof text - 10, *from);
+                postNotice(text);
+            }
+        }
         if (r.status != EcCycleResult::Status::Lost &&
             (now - sentAt) * 1e6 > m_maxRoundTripUs.load(std::memory_order_relaxed))
             m_maxRoundTripUs.store((now - sentAt) * 1e6, std::memory_order_relaxed);
@@ -751,6 +763,7 @@ EthercatStats EthercatDevice::ethercatStats() const
     s.recoveries = m_recoveries.load(std::memory_order_relaxed);
     s.maxConsecutiveInvalid = m_maxInvalid.load(std::memory_order_relaxed);
     s.overruns = m_overruns.load(std::memory_order_relaxed);
+    s.emergencies = m_emergencies.load(std::memory_order_relaxed);
     s.maxRoundTripUs = m_maxRoundTripUs.load(std::memory_order_relaxed);
     s.watchdogTripped = m_failed.load(std::memory_order_relaxed);
     s.faultActive = m_faultActive.load(std::memory_order_relaxed);

@@ -29,6 +29,11 @@
 // allocate. While a slave fault is being recovered write() returns IoStatus::Held (the
 // outputs are 0 on the wire, and the run records 0); the fault and its recovery are posted
 // as notices for the run's event log.
+//
+// CoE emergencies while cycling: the I/O thread reads one CoE slave's SM1 status every
+// kEmergencyPollS (round robin) and, when it shows a mail, the mail, each with a datagram
+// carried in the cycle's own frame (EcMailboxPoll): no extra frame, no extra wait. Each
+// emergency is posted as a notice ("... CoE emergency 0x5530, error register 0x81, data ...").
 
 #include "devices/device.h"
 #include "devices/ethercat/ec_master.h"
@@ -70,8 +75,9 @@ struct EthercatStats
     std::uint64_t slaveFaults = 0; ///< times the segment left OP or raised an error
     std::uint64_t recoveries = 0;  ///< times it came back to OP
     std::uint64_t maxConsecutiveInvalid = 0;
-    std::uint64_t overruns = 0;  ///< I/O cycles that ended after their deadline
-    double maxRoundTripUs = 0.0; ///< longest answered cyclic exchange
+    std::uint64_t overruns = 0;    ///< I/O cycles that ended after their deadline
+    std::uint64_t emergencies = 0; ///< CoE emergencies received while cycling
+    double maxRoundTripUs = 0.0;   ///< longest answered cyclic exchange
     bool watchdogTripped = false;
     bool faultActive = false;
 };
@@ -95,6 +101,8 @@ public:
     const EcMaster *master() const { return m_master.get(); }
 
     static dev::DeviceInfo describe();
+    /// How often one CoE slave's mailbox status is read while cycling, seconds.
+    static constexpr double kEmergencyPollS = 0.01;
 
 protected:
     dev::Result doConfigure(const dev::Settings &settings) override;
@@ -183,6 +191,8 @@ private:
     std::atomic<std::uint64_t> m_recoveries{0};
     std::atomic<std::uint64_t> m_maxInvalid{0};
     std::atomic<std::uint64_t> m_overruns{0};
+    std::atomic<std::uint64_t> m_emergencies{0};
+    EcMailboxPoll m_mailboxPoll; ///< I/O thread only (prepared by activate())
     std::atomic<double> m_maxRoundTripUs{0.0};
 
     // I/O-thread-only recovery state.

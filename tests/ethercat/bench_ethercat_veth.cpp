@@ -5,7 +5,9 @@
 // found (RIASMC_SOEM_SIMPLE_NG, default /work/ext/SOEM/build/samples/simple_ng/simple_ng;
 // SOEM is not part of this project: build it from its public source outside the tree).
 // simple_ng cycles every 5 ms and prints each round trip (send to receive of the process
-// data); ours is timed the same way (exchange(): send, wait, parse) at 5 ms and at 1 ms.
+// data); ours is timed the same way (exchange(): send, wait, parse) at 5 ms and at 1 ms, the
+// 1 ms run in blocks alternating with blocks that carry the device's mailbox poll ("+ poll":
+// a CoE slave's SM1 status every 10 ms, as EthercatDevice does while cycling).
 // Prints p50/p99 of both and their ratio; asserts nothing about time. Without the namespace
 // (no privileges, no iproute2) it skips (77) and says why; without SOEM it prints ours only
 // and says so.
@@ -65,7 +67,9 @@ struct Figures
     }
 };
 
-bool ours(double period, int cycles, Figures *f)
+/// pollEvery > 0: a mailbox datagram carried every pollEvery cycles, as the device's I/O
+/// thread does while cycling (EcMailboxPoll, CoE emergencies).
+bool ours(double period, int cycles, Figures *f, int pollEvery = 0)
 {
     EcRawTransport t;
     if (auto r = t.open("ecm"); !r) {
@@ -80,6 +84,9 @@ bool ours(double period, int cycles, Figures *f)
         return false;
     }
     m.setFrameTimeoutUs(20000);
+    EcMailboxPoll poll;
+    if (pollEvery > 0)
+        poll.prepare(m.slaves(), pollEvery);
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     for (int k = 0; k < cycles; ++k) {
@@ -90,7 +97,11 @@ bool ours(double period, int cycles, Figures *f)
         }
         clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
         const double t0 = now();
-        const EcCycleResult r = m.exchange();
+        EcExtraDatagram *extra = pollEvery > 0 ? poll.next() : nullptr;
+        const EcCycleResult r = m.exchange(extra);
+        EcEmergency e;
+        if (extra)
+            poll.done(&e);
         if (r.ok())
             f->us.push_back((now() - t0) * 1e6);
         else
@@ -177,13 +188,21 @@ int main()
 
     std::printf("EtherCAT round trip over a veth pair (raw Ethernet), virtual segment EK1100 + "
                 "EL4102 + EL3102:\n");
-    Figures ours5, ours1;
-    if (!ours(0.005, 1000, &ours5) || !ours(0.001, 5000, &ours1)) {
+    Figures ours5, ours1, polled1;
+    if (!ours(0.005, 1000, &ours5)) {
         server.stop();
         return 1;
     }
+    // At 1 kHz without and with the mailbox poll in alternating blocks of 1000 cycles, so
+    // that the machine's load drifts alike over both.
+    for (int block = 0; block < 10; ++block)
+        if (!ours(0.001, 1000, block % 2 ? &polled1 : &ours1, block % 2 ? 10 : 0)) {
+            server.stop();
+            return 1;
+        }
     print("riasmc master", 0.005, ours5);
     print("riasmc master", 0.001, ours1);
+    print("riasmc master + poll", 0.001, polled1);
     const char *env = std::getenv("RIASMC_SOEM_SIMPLE_NG");
     const std::string path = env && *env ? env : "/work/ext/SOEM/build/samples/simple_ng/simple_ng";
     struct stat st

@@ -173,6 +173,28 @@ private slots:
                  qPrintable(log));
     }
 
+    // A CoE emergency the EL3102 raises 0.3 s into the run is an event of that run, with its
+    // code, error register and data, and the run goes on.
+    void emergencyMidRunIsInTheEventLog()
+    {
+        SimulatorProcess sim;
+        const int port = startSegment(sim, {"--emergency", "3@0.3:0x5530"});
+        QVERIFY(port);
+        const QString csv = m_dir.filePath("emcy.csv");
+        const ProcessResult r = runTuner(runArgs(port, csv, 1.0, kPatient));
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QFile events(m_dir.filePath("emcy.events.csv"));
+        QVERIFY(events.open(QIODevice::ReadOnly));
+        const QString log = QString::fromUtf8(events.readAll());
+        QVERIFY2(log.contains("EL3102 at position 3 (station 0x1003, product 0x0C1E3052): CoE "
+                              "emergency 0x5530, error register 0x01, data 11 22 33 44 55"),
+                 qPrintable(log));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 201);
+        QCOMPARE(t.number(t.rows.size() - 1, "ec_lost_frames"), 0.0);
+    }
+
     void startUpSurvivesFivePercentFrameLoss()
     {
         // Seeds 1 and 2 failed start-up (an SII read lost 3 times in a row) before the

@@ -78,6 +78,8 @@ private slots:
     void smWatchdogFaultMakesOutputsSafeAndRecovers();
     void forcedSafeOpErrorIsReportedAndRecovered();
     void randomLostFramesAreCounted();
+    void emergencyWhileCyclingIsAnEvent_data();
+    void emergencyWhileCyclingIsAnEvent();
     void deviceWatchdogTripsAfterLostFrameLimit();
     void terminalResetGivesWkcErrorsAndTrips();
     void el3102MappingIsReadFromItsSii_data();
@@ -532,6 +534,58 @@ void TestEthercatDevice::forcedSafeOpErrorIsReportedAndRecovered()
     QVERIFY(ls.stale > 0);
     QCOMPARE(d.stats().lostFrames, std::uint64_t(0));
     QCOMPARE(rig.segment().alStatus(3), std::uint8_t(kStateOp));
+    d.cleanup();
+}
+
+// A CoE emergency raised mid-run reaches the run's event log while the loop cycles (it was
+// read only at the next start-up), also when the frame carrying the mailbox read is lost on
+// its way (read again) or back (the ESC released the mail: the repeat request brings it
+// back). The loop keeps its one frame per cycle: nothing else lost.
+void TestEthercatDevice::emergencyWhileCyclingIsAnEvent_data()
+{
+    QTest::addColumn<int>("position");
+    QTest::addColumn<int>("lose"); // -1: nothing, else VirtualSegment::Lose of the mail read
+    QTest::addColumn<int>("repeats");
+    QTest::newRow("EL3102") << 3 << -1 << 0;
+    QTest::newRow("EL4102") << 2 << -1 << 0;
+    QTest::newRow("mail read lost") << 3 << int(VirtualSegment::Lose::Request) << 0;
+    QTest::newRow("mail read's reply lost") << 3 << int(VirtualSegment::Lose::Reply) << 1;
+}
+
+void TestEthercatDevice::emergencyWhileCyclingIsAnEvent()
+{
+    QFETCH(int, position);
+    QFETCH(int, lose);
+    QFETCH(int, repeats);
+    UdpSegmentRig rig(SegmentConfig(), testPlant(), kSimPriority);
+    EthercatDevice d;
+    QVERIFY(d.configure(settingsFor(rig.port(), 0.001)));
+    const EcSlave terminal = d.master()->slaves()[static_cast<std::size_t>(position - 1)];
+    QVERIFY(d.activate());
+    if (lose >= 0)
+        rig.segment().loseFrames(Cmd::FPRD, terminal.mailboxInStart,
+                                 static_cast<VirtualSegment::Lose>(lose), 1);
+    LoopConfig c;
+    c.period = 0.001;
+    c.duration = 1.0;
+    const LoopStats ls = runPacedLoop(d, c, [&](int k, const LoopStats &) {
+        if (k == 300)
+            rig.segment().postEmergency(position, 0x5530, 0x81);
+    });
+    QVERIFY(d.deactivate());
+    QCOMPARE(ls.error, 0);
+    QCOMPARE(d.ethercatStats().emergencies, std::uint64_t(1));
+    QCOMPARE(rig.segment().framesLostByRule(), lose >= 0 ? 1 : 0);
+    QCOMPARE(d.stats().lostFrames, std::uint64_t(lose >= 0 ? 1 : 0));
+    QCOMPARE(rig.segment().mailboxRepeats(position), repeats);
+    QStringList notices;
+    for (dev::Device::Notice n; d.takeNotice(n);)
+        notices << QString::fromUtf8(n.text);
+    const QString expected = QString::asprintf(
+        "EtherCAT: %s at position %d (station 0x%04X, product 0x%08X): CoE emergency 0x5530, "
+        "error register 0x81, data 11 22 33 44 55",
+        terminal.name.c_str(), position, terminal.station, terminal.product);
+    QVERIFY2(notices.contains(expected), qPrintable(expected + "\n" + notices.join(" | ")));
     d.cleanup();
 }
 

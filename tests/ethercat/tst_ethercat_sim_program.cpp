@@ -166,6 +166,11 @@ void TestEthercatSimProgram::badOptionsAreRefused_data()
     QTest::newRow("missing value") << QStringList{"--seed"} << "--seed needs a value";
     QTest::newRow("force-error position")
         << QStringList{"--force-error", "9@1"} << "the segment has 3 terminals";
+    QTest::newRow("emergency position")
+        << QStringList{"--emergency", "4@1"} << "--emergency 4@...: the segment has 3 terminals";
+    QTest::newRow("emergency syntax")
+        << QStringList{"--emergency", "3@1:0x10000"}
+        << "--emergency 3@1:0x10000 is invalid: expected POS@T[:CODE]";
 }
 
 void TestEthercatSimProgram::badOptionsAreRefused()

@@ -66,6 +66,8 @@ const char *kUsage =
     "  --drop-prob P          drop each frame with probability P (0..1)\n"
     "  --drop-window T0:T1    drop every frame between T0 and T1 s\n"
     "  --force-error POS@T[:CODE]  terminal POS drops to SAFEOP+ERR at T s (code default 0x001B)\n"
+    "  --emergency POS@T[:CODE]    terminal POS sends a CoE emergency at T s (error code\n"
+    "                         default 0x5000, error register 0x01, data 11 22 33 44 55)\n"
     "  --seed N               random seed for dropped frames (default 1)\n"
     "  --priority N           SCHED_FIFO priority of the serving thread (default 0: normal)\n"
     "  --duration S           stop after S seconds (default: run until SIGINT/SIGTERM)\n"
@@ -148,26 +150,39 @@ int main(int argc, char **argv)
         cfg.dropWindowEnd = t1;
         return std::string();
     });
-    parser.custom("--force-error", [&](const std::string &val) {
+    // POS@T[:CODE] (--force-error, --emergency).
+    auto positionAtTime = [](const std::string &val, long long *pos, double *t,
+                             long long *code) -> std::string {
         const auto at = val.find('@');
         const std::string syntax =
             "expected POS@T[:CODE] (POS 1..64, T in [0, 1e+06] s, CODE 1..0xFFFF)";
-        long long pos = 0, code = cfg.forceErrorCode;
         if (at == std::string::npos ||
-            !OptionParser::checkInteger(val.substr(0, at), 1, 64, &pos).empty())
+            !OptionParser::checkInteger(val.substr(0, at), 1, 64, pos).empty())
             return syntax;
         std::string rest = val.substr(at + 1);
         const auto c = rest.find(':');
         if (c != std::string::npos) {
-            if (!OptionParser::checkInteger(rest.substr(c + 1), 1, 0xFFFF, &code).empty())
+            if (!OptionParser::checkInteger(rest.substr(c + 1), 1, 0xFFFF, code).empty())
                 return syntax;
             rest = rest.substr(0, c);
         }
-        if (!OptionParser::checkNumber(rest, 0.0, 1e6, &cfg.forceErrorAt).empty())
+        if (!OptionParser::checkNumber(rest, 0.0, 1e6, t).empty())
             return syntax;
+        return std::string();
+    };
+    parser.custom("--force-error", [&](const std::string &val) {
+        long long pos = 0, code = cfg.forceErrorCode;
+        const std::string e = positionAtTime(val, &pos, &cfg.forceErrorAt, &code);
         cfg.forceErrorPosition = static_cast<int>(pos);
         cfg.forceErrorCode = static_cast<std::uint16_t>(code);
-        return std::string();
+        return e;
+    });
+    parser.custom("--emergency", [&](const std::string &val) {
+        long long pos = 0, code = cfg.emergencyCode;
+        const std::string e = positionAtTime(val, &pos, &cfg.emergencyAt, &code);
+        cfg.emergencyPosition = static_cast<int>(pos);
+        cfg.emergencyCode = static_cast<std::uint16_t>(code);
+        return e;
     });
     parser.integer("--seed", 0, 0x7FFFFFFF, [&](long long n) { cfg.seed = std::uint32_t(n); });
     parser.integer("--priority", 0, 99, [&](long long n) { priority = int(n); });
@@ -189,6 +204,11 @@ int main(int argc, char **argv)
 
     if (cfg.forceErrorPosition > static_cast<int>(cfg.terminals.size()))
         return parser.fail("--force-error " + std::to_string(cfg.forceErrorPosition) +
+                           "@...: the segment has " + std::to_string(cfg.terminals.size()) +
+                           " terminals (valid positions: 1.." +
+                           std::to_string(cfg.terminals.size()) + ")");
+    if (cfg.emergencyPosition > static_cast<int>(cfg.terminals.size()))
+        return parser.fail("--emergency " + std::to_string(cfg.emergencyPosition) +
                            "@...: the segment has " + std::to_string(cfg.terminals.size()) +
                            " terminals (valid positions: 1.." +
                            std::to_string(cfg.terminals.size()) + ")");

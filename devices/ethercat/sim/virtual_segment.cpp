@@ -65,6 +65,15 @@ void VirtualSegment::advanceLocked(double now)
         if (p <= static_cast<int>(m_terminals.size()))
             m_terminals[static_cast<std::size_t>(p - 1)].forceError(m_config.forceErrorCode);
     }
+    if (!m_emergencyPosted && m_config.emergencyPosition > 0 && m_config.emergencyAt >= 0.0 &&
+        m_firstOp >= 0.0 && now - m_firstOp >= m_config.emergencyAt) {
+        m_emergencyPosted = true;
+        const int p = m_config.emergencyPosition;
+        const std::uint8_t data[5] = {0x11, 0x22, 0x33, 0x44, 0x55};
+        if (p <= static_cast<int>(m_terminals.size()))
+            m_terminals[static_cast<std::size_t>(p - 1)].postEmergency(m_config.emergencyCode, 0x01,
+                                                                       data);
+    }
     for (VirtualTerminal &t : m_terminals)
         t.tick(now);
     const double ts = m_plant->samplePeriod();

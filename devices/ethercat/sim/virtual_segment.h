@@ -14,7 +14,7 @@
 //
 // Faults: frames dropped at random (probability, seeded) or in a time window; a terminal
 // removed or with another product code (SegmentConfig); a terminal forced to SAFEOP+ERR at a
-// time. Times given in SegmentConfig are seconds since the
+// time; a CoE emergency posted at a time. Times given in SegmentConfig are seconds since the
 // segment first reached OP.
 //
 // Time: every call passes `now` in seconds on one monotonic clock; the plant advances in
@@ -53,6 +53,9 @@ struct SegmentConfig
     int forceErrorPosition = 0; ///< 1-based; 0: none
     double forceErrorAt = -1.0; ///< seconds since first OP
     std::uint16_t forceErrorCode = 0x001B;
+    int emergencyPosition = 0;            ///< 1-based; 0: none
+    double emergencyAt = -1.0;            ///< seconds since first OP: a CoE emergency posted
+    std::uint16_t emergencyCode = 0x5000; ///< CiA 301: device hardware
     std::uint32_t seed = 1;
     SlaveTiming timing;                       ///< how long EEPROM reads and state changes take
     El3102Pdo el3102Pdo = El3102Pdo::Legacy;  ///< the EL3102's PDO assignment
@@ -162,6 +165,7 @@ private:
     double m_dropFrom = 0.0;
     double m_dropTo = 0.0;
     bool m_forced = false;
+    bool m_emergencyPosted = false;
     struct LoseRule
     {
         std::uint8_t cmd = 0;
