@@ -492,7 +492,16 @@ void PlotView::fitTimeTicks(double span)
     // 1024x700) is labelled every 10 s, not every 20 or 30 s with two or three labels, and
     // no two labels touch (Qt Charts elides those that would).
     const int width = std::max(16, static_cast<int>(chart()->plotArea().width()));
-    setTicks(m_timeAxis, niceStep(span, std::max(3, width / 30)));
+    const double wanted = niceStep(span, std::max(3, width / 30));
+    // A finer step that still has 30 px per interval is kept: the labels of one step change
+    // the plot area's width by a pixel or two, and a step chosen afresh from each width
+    // flipped between two steps (0.5 s and 1 s over 5.1 s at about 330 px) on every layout,
+    // a layout that never settled and held the GUI thread.
+    const double current =
+        m_timeAxis->tickType() == QValueAxis::TicksDynamic ? m_timeAxis->tickInterval() : 0.0;
+    if (current > 0.0 && current <= wanted && span > 0.0 && width * current / span >= 30.0)
+        return;
+    setTicks(m_timeAxis, wanted);
 }
 
 void PlotView::setCursorTime(double t)

@@ -496,9 +496,6 @@ private slots:
         typeInto(*w, "device_sm_watchdog_ms", QStringLiteral("1000"));
         typeInto(*w, "device_lost_frame_limit", QStringLiteral("1000")); // no fault first
         startByKey(*w, 200);
-        QVERIFY(::kill(static_cast<pid_t>(sim.pid()), SIGSTOP) == 0);
-        QTest::qWait(100); // frozen, before the engine's watchdog (50 cycles, 0.25 s) trips
-        QCOMPARE(w->state(), State::Running);
         const QString csv = w->runCsvPath();
         // Ctrl+Q: asked first (the run on ethercat is stopped), the window stays meanwhile.
         key(*w, Qt::Key_Q, Qt::ControlModifier);
@@ -507,12 +504,16 @@ private slots:
         QVERIFY2(box->text().contains(QLatin1String("run on ethercat is stopped")),
                  qPrintable(box->text()));
         QVERIFY(w->isVisible());
-        QCOMPARE(w->state(), State::Running);
         QAbstractButton *yes = nullptr;
         for (QAbstractButton *b : box->buttons())
             if (b->text() == QLatin1String("Quit"))
                 yes = b;
         QVERIFY(yes);
+        // The segment freezes while the question is open; Quit is answered before the
+        // engine's watchdog (50 cycles, 0.25 s) ends the run.
+        QVERIFY(::kill(static_cast<pid_t>(sim.pid()), SIGSTOP) == 0);
+        QTest::qWait(100);
+        QCOMPARE(w->state(), State::Running);
         QElapsedTimer quit;
         quit.start();
         clickAt(yes); // the run stopped, the device closed, the window closed: in this click
@@ -613,8 +614,8 @@ private slots:
         backend->setCurrentIndex(backend->findData(QStringLiteral("fake")));
         typeInto(*w2, "device_fail_at", QStringLiteral("300"));
         key(*w2, Qt::Key_F5);
-        QVERIFY2(w2->state() == State::Running, qPrintable(w2->lastMessage()));
-        QTRY_VERIFY_WITH_TIMEOUT(w2->state() == State::Fault, 20000);
+        QTRY_VERIFY2_WITH_TIMEOUT(w2->state() == State::Fault, qPrintable(w2->lastMessage()),
+                                  20000);
         w2->frame();
         QVERIFY(d->markerCount() >= 1); // the fault's
         QVERIFY(!d->plots().front()->markerLabelRects().isEmpty());

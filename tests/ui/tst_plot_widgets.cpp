@@ -201,6 +201,37 @@ private slots:
         QVERIFY(QImage(dir.filePath(QStringLiteral("plots.png"))).width() > 500);
     }
 
+    // The time ticks settle at every plot width: the labels of one step moved the plot
+    // area by a pixel, the step chosen from that width flipped back (0.5 s <-> 1 s over 5.1 s
+    // near 330 px), and the layout never ended (the GUI froze in Qt Charts' axis layout).
+    void timeTicksSettleAtEveryWidth()
+    {
+        SeriesStore store(2000);
+        for (long k = 0; k <= 1020; ++k)
+            store.append(sampleAt(k, 0.005, 0.002));
+        PlotView view(QStringLiteral("y"), QStringLiteral("y [mm]"));
+        view.addTrace(&store, SeriesStore::Y, QStringLiteral("y"), Qt::blue);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QStringList unsettled;
+        for (int width = 300; width <= 480; ++width) {
+            view.resize(width, 240);
+            view.refresh(0.0, 5.1, true);
+            int changes = 0;
+            const QMetaObject::Connection c = connect(
+                view.timeAxis(), &QValueAxis::tickIntervalChanged, this, [&changes] { ++changes; });
+            for (int round = 0; round < 20; ++round)
+                QCoreApplication::processEvents();
+            changes = 0; // what the resize caused is done; now nothing may change
+            for (int round = 0; round < 20; ++round)
+                QCoreApplication::processEvents();
+            disconnect(c);
+            if (changes > 0)
+                unsettled << QStringLiteral("%1 px: %2 changes").arg(width).arg(changes);
+        }
+        QVERIFY2(unsettled.isEmpty(), qPrintable(unsettled.join(QStringLiteral(", "))));
+    }
+
     // The read-out above the plots shows every line at every width: at 1600x1000 with the
     // Tuning tab (the plots about 600 px wide) its text took three lines and the third was
     // cut off.
