@@ -2,7 +2,8 @@
 # The layers as the README's Layout states them, checked on the sources:
 # core/ includes nothing from devices/, app/ or ui/; devices/ nothing from app/ or ui/; app/
 # nothing from ui/ but the program's main; the engine names no controller type by casting;
-# the main window shows and forwards, its file under 800 lines (it was 600; the E-STOP latch and the quit question took it to 799: to be split).
+# the main window shows and forwards: each of its files (main_window*.cpp: the window, its
+# E-STOP and quit, its files) under 600 lines.
 set -euo pipefail
 src=${1:?source directory}
 cd "$src"
@@ -18,7 +19,11 @@ out=$(hits '#include "ui/' app | grep -v '^app/main/' || true)
 [[ -z $out ]] || fail "app/ (but its main) includes from ui/:"$'\n'"$out"
 out=$(hits 'dynamic_cast' app/engine)
 [[ -z $out ]] || fail "the engine casts to find a type:"$'\n'"$out"
-lines=$(wc -l < ui/main_window.cpp)
-(( lines < 800 )) || fail "ui/main_window.cpp has $lines lines (under 800: run policy belongs in app/)"
-[[ $status -eq 0 ]] && echo "layers: core, devices, app, ui as stated; main_window.cpp $lines lines"
+sizes=""
+for f in ui/main_window*.cpp; do
+    lines=$(wc -l < "$f")
+    (( lines < 600 )) || fail "$f has $lines lines (under 600: run policy belongs in app/, a concern of its own in a file of its own)"
+    sizes+=" ${f#ui/} $lines"
+done
+[[ $status -eq 0 ]] && echo "layers: core, devices, app, ui as stated; lines:$sizes"
 exit $status

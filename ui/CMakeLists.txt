@@ -22,7 +22,7 @@ add_library(riasmc_ui STATIC
   nonmodal.cpp nonmodal.h
   main_menus.cpp main_menus.h
   plot_setup.cpp plot_setup.h
-  main_window.cpp main_window.h
+  main_window.cpp main_window_quit.cpp main_window_files.cpp main_window.h
   gui_main.cpp gui_main.h
 )
 target_include_directories(riasmc_ui PUBLIC ${PROJECT_SOURCE_DIR})

@@ -8,26 +8,16 @@
 #include "ui/device_panel.h"
 #include "ui/files_tab.h"
 #include "ui/main_menus.h"
-#include "ui/nonmodal.h"
 #include "ui/operator_guard.h"
 #include "ui/param_editor.h"
 #include "ui/plot_setup.h"
-#include "ui/run_csv.h"
-#include "ui/run_list.h"
 #include "ui/run_panel.h"
 #include "ui/tuning_panel.h"
 
-#include <QCloseEvent>
 #include <QComboBox>
-#include <QDateTime>
-#include <QDir>
 #include <QDoubleSpinBox>
-#include <QFile>
 #include <QFileInfo>
 #include <QLabel>
-#include <QMenuBar>
-#include <QMessageBox>
-#include <QPointer>
 #include <QPushButton>
 #include <QResizeEvent>
 #include <QScrollArea>
@@ -35,11 +25,9 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
-#include <QTextStream>
 #include <QTimer>
 #include <QVBoxLayout>
-#include <algorithm>
-#include <cmath>
+#include <optional>
 
 namespace riasmc::ui {
 
@@ -207,66 +195,6 @@ void MainWindow::connectController()
     });
 }
 
-void MainWindow::loadPresetDialog()
-{
-    if (const QString why = m_run->loadRefusal(); !why.isEmpty()) {
-        showMessage(why, true); // refused before any dialog opens
-        return;
-    }
-    withFile(tr("Load preset"), userPresetsFolder(), tr("Preset (*.json)"), false,
-             &MainWindow::loadPresetFile);
-}
-
-void MainWindow::savePresetDialog()
-{
-    // In the user presets folder (where the preset list finds them), named after the preset
-    // and the controller: sma-setpoint-500g-flc.json.
-    QString name = QFileInfo(presetName()).completeBaseName();
-    const QString presetController = m_run->preset()
-                                         .value(QStringLiteral("controller"))
-                                         .toObject()
-                                         .value(QStringLiteral("type"))
-                                         .toString();
-    if (isRiasmc(m_controllerType) != isRiasmc(presetController) ||
-        (!isRiasmc(m_controllerType) && m_controllerType != presetController))
-        name += QLatin1Char('-') + m_controllerType;
-    withFile(tr("Save preset"),
-             userPresetsFolder() + QLatin1Char('/') + name + QStringLiteral(".json"),
-             tr("Preset (*.json)"), true, &MainWindow::savePresetFile);
-}
-
-QString MainWindow::userPresetsFolder()
-{
-    const QString folder = app::userPresetFolder();
-    QDir().mkpath(folder);
-    return folder;
-}
-
-void MainWindow::eStop()
-{
-    m_run->eStop();
-    // A search is not a run, but the operator who presses E-STOP wants everything to stop: it
-    // ends after the evaluations under way (the evaluated ones are kept), and the message
-    // says so beside the run's.
-    if (m_tuningPanel->searching()) {
-        m_tuningPanel->stopSearch(tr("E-STOP"));
-        showMessage(m_message + QLatin1Char(' ') +
-                        tr("The tuning search is stopped (E-STOP); its evaluations so far are "
-                           "kept."),
-                    true);
-    }
-}
-
-void MainWindow::withFile(const QString &title, const QString &folder, const QString &filter,
-                          bool save, bool (MainWindow::*action)(const QString &, QString *))
-{
-    openFileDialog(this, title, folder, filter, save, [this, action](const QString &path) {
-        QString error;
-        if (!(this->*action)(path, &error))
-            showMessage(error, true);
-    });
-}
-
 void MainWindow::restoreSettings()
 {
     QSettings s;
@@ -308,113 +236,6 @@ void MainWindow::saveSettings()
     s.setValue(QStringLiteral("run/pace"), static_cast<int>(m_panel->pace()));
     s.setValue(QStringLiteral("plots/window"), static_cast<int>(m_dashboard->window()));
     s.setValue(QStringLiteral("preset/last"), presetName());
-}
-
-bool MainWindow::unsavedParameterEdits() const
-{
-    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
-    if (editor->canApply())
-        return true;
-    // Applied, not saved: the controller's values differ from the preset's (a device or a
-    // scenario chosen is not an edit to keep).
-    return std::any_of(m_modifiedDiff.begin(), m_modifiedDiff.end(), [](const QString &line) {
-        return line.startsWith(QLatin1String("controller."));
-    });
-}
-
-QStringList MainWindow::quitConsequences() const
-{
-    QStringList out;
-    const bool running = state() == RunState::Running || state() == RunState::Stopping;
-    if (app::RunSession *s = session();
-        s && running && s->config().deviceType != QLatin1String("sim"))
-        out << tr("The run on %1 is stopped: its output goes to the safe value; its record is "
-                  "kept.")
-                   .arg(s->config().deviceType);
-    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
-    if (unsavedParameterEdits()) {
-        if (editor->canApply() && !editor->editedValues())
-            out << tr("The parameter edits are kept as a user preset, except the field that "
-                      "does not parse (%1).")
-                       .arg(editor->reason());
-        else
-            out << tr("The parameter edits (not saved) are kept as a user preset in %1.")
-                       .arg(QDir::toNativeSeparators(app::userPresetFolder()));
-    }
-    if (!m_tuningPanel->rows().empty() || m_tuningPanel->searching())
-        out << tr("%1The %2 tuning evaluations are kept in %3.")
-                   .arg(m_tuningPanel->searching() ? tr("The search is stopped. ") : QString())
-                   .arg(m_tuningPanel->rows().size())
-                   .arg(QDir::toNativeSeparators(runsFolder()));
-    return out;
-}
-
-QStringList MainWindow::keepUnsaved()
-{
-    QStringList kept;
-    const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
-    // The edits: the effective preset with the form's values (edited where they parse).
-    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
-    if (unsavedParameterEdits()) {
-        app::RunRequest r = request();
-        if (const auto edited = editor->editedValues())
-            r.params = *edited;
-        QJsonObject preset = app::RunController::composedPreset(r);
-        preset[QStringLiteral("description")] =
-            tr("Edits of %1 (%2 controller) kept when the GUI quit on %3")
-                .arg(QFileInfo(presetName()).completeBaseName(), m_controllerType,
-                     QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")));
-        const QString path = userPresetsFolder() + QLatin1Char('/') +
-                             QFileInfo(presetName()).completeBaseName() +
-                             QStringLiteral("-unsaved-") + stamp + QStringLiteral(".json");
-        QString error;
-        if (app::RunController::savePreset(path, preset, &error))
-            kept << path;
-    }
-    // The tuning results: the search stopped, its evaluations as `tune` writes them.
-    if (m_tuningPanel->searching())
-        m_tuningPanel->stopSearch(tr("the GUI quits"));
-    if (!m_tuningPanel->rows().empty()) {
-        const QString path =
-            runsFolder() + QStringLiteral("/tuning-") + stamp + QStringLiteral("/evaluations.csv");
-        QString error;
-        if (m_tuningPanel->saveEvaluations(path, &error))
-            kept << path;
-    }
-    return kept;
-}
-
-void MainWindow::closeEvent(QCloseEvent *event)
-{
-    // Quit (Ctrl+Q, the window's close button) during a run on hardware, with edits not
-    // saved or with tuning results: asked first, non-modally (Esc, the E-STOP, acts while
-    // the question is open; the run goes on meanwhile), and what can be kept is kept.
-    if (!m_quitConfirmed) {
-        const QStringList consequences = quitConsequences();
-        if (!consequences.isEmpty()) {
-            event->ignore();
-            if (m_quitQuestion) {
-                m_quitQuestion->raise();
-                m_quitQuestion->activateWindow();
-                return;
-            }
-            m_quitQuestion =
-                confirm(this, tr("Quit"),
-                        tr("Quit RIASMC Tuner?\n\n%1").arg(consequences.join(QStringLiteral("\n"))),
-                        tr("Quit"), [this] {
-                            m_quitConfirmed = true;
-                            close();
-                        });
-            m_quitQuestion->setObjectName(QStringLiteral("quitBox"));
-            return;
-        }
-    }
-    const QStringList kept = keepUnsaved();
-    for (const QString &path : kept)
-        QTextStream(stderr) << "riasmc-tuner: kept " << path << "\n";
-    saveSettings();
-    m_run->shutdown();
-    event->accept();
 }
 
 bool MainWindow::selectPreset(const QString &nameOrPath, QString *error)
@@ -494,6 +315,22 @@ void MainWindow::setControllerType(const QString &type)
             type, m_run->preset().value(QStringLiteral("controller")).toObject());
 }
 
+ParamEditor *MainWindow::activeEditor() const
+{
+    return isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+}
+
+bool MainWindow::controllerDiffersFromPreset() const
+{
+    const QString preset = m_run->preset()
+                               .value(QStringLiteral("controller"))
+                               .toObject()
+                               .value(QStringLiteral("type"))
+                               .toString();
+    return isRiasmc(m_controllerType) != isRiasmc(preset) ||
+           (!isRiasmc(m_controllerType) && m_controllerType != preset);
+}
+
 app::RunRequest MainWindow::request() const
 {
     app::RunRequest r;
@@ -503,7 +340,7 @@ app::RunRequest MainWindow::request() const
     r.durationS = m_duration;
     r.controllerType = m_controllerType;
     // Typed: the values the controller's editor validated and applied.
-    const ParamEditor *editor = isRiasmc(m_controllerType) ? m_editor : m_baselineEditor;
+    const ParamEditor *editor = activeEditor();
     r.params = editor->appliedValues();
     r.invalidField = editor->reason();
     r.unappliedEdits = editor->canApply();
@@ -539,35 +376,6 @@ void MainWindow::updateModified()
 {
     m_modifiedDiff = app::RunController::differences(m_baseline, effectivePreset());
     m_panel->showModified(m_modifiedDiff, presetName());
-}
-
-void MainWindow::requestEstimatorReset()
-{
-    if (!m_run->canResetEstimator())
-        return;
-    // The question is about this run: void (and closed) once it has ended.
-    const int run = m_run->runId();
-    QPointer<QMessageBox> box = confirm(
-        this, tr("Reset estimator"),
-        tr("Reset the estimator of the running controller (run %1, %2)?\n\nθ̂, σ̂ and r go back "
-           "to θ̂(0), σ̂(0) and r(0) at the next cycle and the controller re-adapts from there: u "
-           "may drop (on the SMA rig to 0 for about 0.3 s) and y sag meanwhile.")
-            .arg(run)
-            .arg(QFileInfo(runCsvPath()).completeBaseName()),
-        tr("Reset estimator"), [this, run] {
-            if (m_run->runId() != run || !m_run->canResetEstimator()) {
-                showMessage(tr("Reset estimator: not done; the question was asked for run %1, "
-                               "which has ended")
-                                .arg(run),
-                            true);
-                return;
-            }
-            resetEstimator();
-        });
-    connect(m_run, &app::RunController::sessionClosed, box, [box] {
-        if (box)
-            box->close();
-    });
 }
 
 void MainWindow::onScenarioChosen(int index)
@@ -681,119 +489,6 @@ void MainWindow::updateStatus()
         m_devicePanel->setStats(liveStatsText(st)); // the engine's own statistics
     m_files->showFiles(runsFolder(), runCsvPath());
     m_statusRun->setText(stateText());
-}
-
-bool MainWindow::exportCsv(const QString &path, QString *error)
-{
-    const QString csv = runCsvPath();
-    QString why;
-    if (csv.isEmpty())
-        why = tr("Export CSV: no run recorded yet");
-    else if (m_run->hasRun())
-        why = tr("Export CSV: stop the run first (it is still being recorded to %1)").arg(csv);
-    else if (exportRunFiles(csv, path, &why)) {
-        showMessage(tr("Exported %1").arg(path), false);
-        return true;
-    }
-    if (error)
-        *error = why;
-    return false;
-}
-
-bool MainWindow::openOverlay(const QString &path, QString *error)
-{
-    std::unique_ptr<SeriesStore> store = loadRunCsv(path, error);
-    if (!store)
-        return false;
-    m_dashboard->addOverlay(overlayName(path), std::move(store), loadRunMarkers(path));
-    showMessage(tr("Overlaid %1").arg(path), false);
-    return true;
-}
-
-void MainWindow::overlayDialog()
-{
-    openRunDialog(
-        this, runsFolder(),
-        [this](const QString &csv) {
-            QString error;
-            if (!openOverlay(csv, &error))
-                showMessage(error, true);
-        },
-        [this] {
-            withFile(tr("Overlay a run from a file"), runsFolder(), tr("Run CSV (*.csv)"), false,
-                     &MainWindow::openOverlay);
-        });
-}
-
-QStringList MainWindow::plotsHeader() const
-{
-    // What the image shows: the run (its name, start, preset, controller), else the choices.
-    const QString csv = runCsvPath();
-    const RecordedRun run = csv.isEmpty() ? RecordedRun() : recordedRun(csv);
-    const QString preset = run.preset.isEmpty() ? QFileInfo(presetName()).fileName() : run.preset;
-    const QString controller = run.controller.isEmpty() ? m_controllerType : run.controller;
-    QStringList lines;
-    lines << tr("RIASMC Tuner: %1 with %2").arg(preset, controller);
-    if (csv.isEmpty())
-        lines << tr("No run recorded yet · preset %1 · controller %2 · %3")
-                     .arg(preset, controller,
-                          QDateTime::currentDateTime().toString(
-                              QStringLiteral("yyyy-MM-dd HH:mm:ss")));
-    else
-        lines << tr("Run %1 · started %2 · preset %3 · controller %4%5")
-                     .arg(QFileInfo(csv).completeBaseName(),
-                          run.start.isValid() ? run.start.toLocalTime().toString(
-                                                    QStringLiteral("yyyy-MM-dd HH:mm:ss"))
-                                              : tr("(time unknown)"),
-                          preset, controller,
-                          run.device.isEmpty() ? QString() : tr(" · device %1").arg(run.device));
-    const QStringList overlays = m_dashboard->overlayNames();
-    if (!overlays.isEmpty())
-        lines << tr("Overlaid (dash-dotted): %1").arg(overlays.join(QStringLiteral("; ")));
-    return lines;
-}
-
-bool MainWindow::savePlotsPng(const QString &path, QString *error)
-{
-    if (!m_dashboard->savePng(path, plotsHeader(), error))
-        return false;
-    showMessage(tr("Saved the plots to %1").arg(path), false);
-    return true;
-}
-
-bool MainWindow::loadPresetFile(const QString &path, QString *error)
-{
-    if (!selectPreset(path, error))
-        return false;
-    showMessage(tr("Loaded preset %1").arg(path), false);
-    return true;
-}
-
-bool MainWindow::savePresetFile(const QString &path, QString *error)
-{
-    QJsonObject preset = effectivePreset();
-    // A baseline controller saved from a RIASMC preset (or the other way round) is not what
-    // the preset's description says: its own, with the scenario's.
-    const QString from = m_run->preset()
-                             .value(QStringLiteral("controller"))
-                             .toObject()
-                             .value(QStringLiteral("type"))
-                             .toString();
-    if (isRiasmc(m_controllerType) != isRiasmc(from) ||
-        (!isRiasmc(m_controllerType) && m_controllerType != from)) {
-        const QString scenario = m_run->preset().value(QStringLiteral("description")).toString();
-        preset[QStringLiteral("description")] =
-            tr("%1 controller on the scenario of %2%3; saved %4")
-                .arg(m_controllerType.toUpper(), QFileInfo(presetName()).completeBaseName(),
-                     scenario.isEmpty() ? QString()
-                                        : QStringLiteral(" (") + scenario + QLatin1Char(')'),
-                     QDateTime::currentDateTime().toString(QStringLiteral("yyyy-MM-dd HH:mm")));
-    }
-    if (!app::RunController::savePreset(path, preset, error))
-        return false;
-    m_panel->refreshPresets(); // one saved in the user presets folder is in the list now
-    showMessage(tr("Saved preset %1").arg(path), false);
-    return true;
 }
 
 } // namespace riasmc::ui

@@ -10,6 +10,10 @@
 // shows its state. A 30 ms timer (33 frames per second) polls the controller without
 // blocking, feeds the plots and the live metrics, and replots once.
 //
+// The class is defined in three files: main_window.cpp (the window, its forms and the run's
+// wiring), main_window_quit.cpp (E-STOP, the operator's questions, Quit) and
+// main_window_files.cpp (presets, exports, overlays, PNG).
+//
 // Threading: GUI thread only.
 
 #include "app/run_controller.h"
@@ -163,6 +167,12 @@ private:
     /// A file chosen in a non-modal dialog goes to action (its error shown).
     void withFile(const QString &title, const QString &folder, const QString &filter, bool save,
                   bool (MainWindow::*action)(const QString &, QString *));
+
+    /// The form of the chosen controller: the RIASMC's, or the PID's or FLC's table.
+    ParamEditor *activeEditor() const;
+    /// The chosen controller is not the preset's (a preset saved with it gets its own name
+    /// and description).
+    bool controllerDiffersFromPreset() const;
 
     app::RunController *m_run;
     QString m_controllerType;
