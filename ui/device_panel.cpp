@@ -41,6 +41,9 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
 {
     m_backend = new QComboBox;
     m_backend->setObjectName(QStringLiteral("deviceBackend"));
+    // The box takes the panel's width; its longest name does not widen the panel.
+    m_backend->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    m_backend->setMinimumContentsLength(12);
     m_describe = new QLabel;
     m_describe->setWordWrap(true);
     m_formHost = new QWidget;
@@ -99,8 +102,13 @@ DevicePanel::DevicePanel(QWidget *parent) : QWidget(parent)
     m_skipped->setWordWrap(true);
     m_skipped->setStyleSheet(QStringLiteral("color: #7a5c00;"));
 
-    auto *top = new QFormLayout;
-    top->addRow(tr("Backend"), m_backend);
+    // The backend's box on a row of its own, over the whole width: beside a label its
+    // names ("ethercat — EtherCAT (EK1100 + EL4102 + EL3102)") were cut off even at 1600x1000.
+    auto *top = new QVBoxLayout;
+    auto *backendLabel = new QLabel(tr("Backend"));
+    backendLabel->setBuddy(m_backend);
+    top->addWidget(backendLabel);
+    top->addWidget(m_backend);
     auto *buttons = new QHBoxLayout;
     buttons->addWidget(m_connect);
     buttons->addWidget(m_disconnect);

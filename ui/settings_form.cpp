@@ -134,6 +134,10 @@ SettingsForm::SettingsForm(const QString &objectPrefix, QWidget *parent)
 {
     m_form = new QFormLayout(this);
     m_form->setContentsMargins(0, 0, 0, 0);
+    // A row whose label and field do not fit side by side puts its field under its label:
+    // the form never asks the side panel for more than its width (a wide number box beside
+    // its label made the Device tab scroll sideways at 1024x700).
+    m_form->setRowWrapPolicy(QFormLayout::WrapLongRows);
 }
 
 QWidget *SettingsForm::makeField(const SettingSpec &spec, const SettingValue &value)

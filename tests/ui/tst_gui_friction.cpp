@@ -28,6 +28,10 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QScrollBar>
+#include <QStyle>
+#include <QStyleOptionComboBox>
+#include <QTabBar>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QValueAxis>
@@ -154,6 +158,78 @@ class TstGuiFriction : public QObject
         const double first = std::ceil((axis->min() - anchor) / step - 1e-9);
         const double last = std::floor((axis->max() - anchor) / step + 1e-9);
         return static_cast<int>(last - first) + 1;
+    }
+
+    /// What of a tab's panel lies outside its scroll area's view or is cut: the tab scrolled
+    /// sideways, a visible widget beyond the view's width, a one-line label, button or box
+    /// whose text is wider than its room (cut or elided).
+    static QStringList clipped(QScrollArea *area, QWidget *panel)
+    {
+        QStringList out;
+        QWidget *view = area->viewport();
+        if (const int over = area->horizontalScrollBar()->maximum(); over > 0) {
+            QString widest;
+            int most = 0;
+            for (QWidget *c : panel->findChildren<QWidget *>())
+                if (!c->isWindow() && c->isVisibleTo(panel) &&
+                    c->minimumSizeHint().width() > most) {
+                    most = c->minimumSizeHint().width();
+                    widest = c->objectName() + QLatin1Char(' ') +
+                             QString::fromLatin1(c->metaObject()->className());
+                }
+            out << QStringLiteral("the tab scrolls sideways by %1 px (its widest part: %2, %3 px)")
+                       .arg(over)
+                       .arg(widest)
+                       .arg(most);
+        }
+        auto name = [](const QWidget *c) {
+            const QString cls = QString::fromLatin1(c->metaObject()->className());
+            return c->objectName().isEmpty() ? cls : c->objectName() + QLatin1Char(' ') + cls;
+        };
+        auto widest = [](const QFontMetrics &fm, const QString &text) {
+            int width = 0;
+            for (const QString &line : text.split(QLatin1Char('\n')))
+                width = std::max(width, fm.horizontalAdvance(line));
+            return width;
+        };
+        for (QWidget *c : panel->findChildren<QWidget *>()) {
+            if (c->isWindow() || !c->isVisibleTo(panel) || c->width() <= 0)
+                continue;
+            const QPoint at = c->mapTo(view, QPoint(0, 0));
+            if (at.x() < 0 || at.x() + c->width() > view->width())
+                out << QStringLiteral("%1 spans x %2..%3, the view 0..%4")
+                           .arg(name(c))
+                           .arg(at.x())
+                           .arg(at.x() + c->width())
+                           .arg(view->width());
+            int need = 0, room = 0;
+            QString text;
+            if (auto *l = qobject_cast<QLabel *>(c); l && !l->wordWrap()) {
+                text = l->text();
+                need = widest(l->fontMetrics(), text);
+                room = l->contentsRect().width();
+            } else if (auto *b = qobject_cast<QComboBox *>(c)) {
+                QStyleOptionComboBox opt;
+                opt.initFrom(b);
+                opt.editable = b->isEditable();
+                text = b->currentText();
+                need = b->fontMetrics().horizontalAdvance(text);
+                room =
+                    b->style()
+                        ->subControlRect(QStyle::CC_ComboBox, &opt, QStyle::SC_ComboBoxEditField, b)
+                        .width();
+            } else if (auto *p = qobject_cast<QPushButton *>(c)) {
+                text = p->text();
+                need = p->sizeHint().width();
+                room = p->width();
+            }
+            if (need > room)
+                out << QStringLiteral("%1 \"%2\" needs %3 px, has %4")
+                           .arg(name(c), text)
+                           .arg(need)
+                           .arg(room);
+        }
+        return out;
     }
 
 private slots:
@@ -535,6 +611,52 @@ private slots:
                  qPrintable(w->windowTitle()));
         QVERIFY2(!w->windowTitle().contains(QGuiApplication::applicationDisplayName()),
                  qPrintable(w->windowTitle()));
+    }
+
+    // The Device tab fits the side panel at the smallest window size and at 1600x1000, for
+    // every backend: nothing beyond the tab's view on the right, no label, button or box
+    // cut or elided. The tab is chosen with a click, the backend with keys on its box.
+    void deviceTabFitsItsView_data()
+    {
+        QTest::addColumn<QSize>("size");
+        QTest::addColumn<QString>("backend");
+        for (const QSize size : {QSize(1024, 700), QSize(1600, 1000)})
+            for (const char *backend : {"sim", "serial", "ethercat", "fake"})
+                QTest::addRow("%dx%d %s", size.width(), size.height(), backend)
+                    << size << QString::fromLatin1(backend);
+    }
+
+    void deviceTabFitsItsView()
+    {
+        QFETCH(QSize, size);
+        QFETCH(QString, backend);
+        auto w = makeWindow(size);
+        QCOMPARE(w->size(), size);
+        auto *tabs = child<QTabWidget>(w.get(), "sideTabs");
+        int tab = -1;
+        for (int i = 0; i < tabs->count(); ++i)
+            if (tabs->widget(i)->isAncestorOf(w->devicePanel()))
+                tab = i;
+        QVERIFY(tab >= 0);
+        clickAt(tabs->tabBar(), tabs->tabBar()->tabRect(tab).center());
+        QCOMPARE(tabs->currentIndex(), tab);
+        auto *box = child<QComboBox>(w.get(), "deviceBackend");
+        const int wanted = box->findData(backend);
+        if (wanted < 0)
+            QSKIP("this backend is not part of this build");
+        box->setFocus();
+        QTest::keyClick(box, Qt::Key_Home);
+        for (int i = 0; i < wanted; ++i)
+            QTest::keyClick(box, Qt::Key_Down);
+        QCOMPARE(box->currentData().toString(), backend);
+        QTest::qWait(50); // laid out
+        QScrollArea *area = nullptr;
+        for (QScrollArea *a : w->findChildren<QScrollArea *>())
+            if (a->widget() && a->widget()->isAncestorOf(box))
+                area = a;
+        QVERIFY(area);
+        const QStringList problems = clipped(area, w->devicePanel());
+        QVERIFY2(problems.isEmpty(), qPrintable(problems.join(QLatin1Char('\n'))));
     }
 };
 
