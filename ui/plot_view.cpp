@@ -1,19 +1,17 @@
 #include "ui/plot_view.h"
 
+#include "ui/axis_ticks.h"
 #include "ui/min_max_decimation.h"
 
 #include <QChart>
 #include <QGraphicsLayout>
 #include <QGraphicsLineItem>
 #include <QGraphicsSimpleTextItem>
-#include <QKeyEvent>
 #include <QLegendMarker>
 #include <QLineSeries>
-#include <QMouseEvent>
 #include <QPainter>
 #include <QStyleOptionGraphicsItem>
 #include <QValueAxis>
-#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -42,52 +40,6 @@ QValueAxis *makeAxis(const QString &title)
     axis->setTickCount(5);
     axis->setMinorTickCount(0);
     return axis;
-}
-
-/// 1-2-5 step giving about `target` intervals over span.
-double niceStep(double span, int target)
-{
-    const double raw = span / std::max(1, target);
-    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-    const double f = raw / mag;
-    return (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 2.5 ? 2.5 : f <= 5.0 ? 5.0 : 10.0) * mag;
-}
-
-/// printf format with as many decimals as the step needs ("%.2f" for 0.01, "%.1f" for 2.5).
-QString formatFor(double step)
-{
-    int decimals = 0;
-    while (decimals < 12 && std::abs(step * std::pow(10.0, decimals) -
-                                     std::round(step * std::pow(10.0, decimals))) > 1e-6)
-        ++decimals;
-    return QStringLiteral("%.") + QString::number(decimals) + QLatin1Char('f');
-}
-
-/// Ticks every step, anchored at 0, labelled with the decimals the step needs.
-void setTicks(QValueAxis *axis, double step)
-{
-    if (!(step > 0) || !std::isfinite(step))
-        return;
-    if (axis->tickType() != QValueAxis::TicksDynamic)
-        axis->setTickType(QValueAxis::TicksDynamic);
-    if (axis->tickAnchor() != 0.0)
-        axis->setTickAnchor(0.0);
-    if (axis->tickInterval() != step) {
-        axis->setTickInterval(step);
-        axis->setLabelFormat(formatFor(step));
-    }
-}
-
-/// Range widened to whole steps, ticks anchored at 0 (so that 0 reads "0", never 1e-17).
-void setNiceRange(QValueAxis *axis, double lo, double hi, int target)
-{
-    const double step = niceStep(hi - lo, target);
-    if (!(step > 0) || !std::isfinite(step)) {
-        axis->setRange(lo, hi);
-        return;
-    }
-    setTicks(axis, step);
-    axis->setRange(std::floor(lo / step + 1e-9) * step, std::ceil(hi / step - 1e-9) * step);
 }
 
 } // namespace
@@ -614,110 +566,6 @@ void PlotView::placeOverlayItems()
     } else {
         m_cursorLine->hide();
     }
-}
-
-void PlotView::onTimeRangeChanged(double t0, double t1)
-{
-    // Only the user's wheel, drag and keys: not refresh() (the dashboard's range), nor Qt
-    // Charts re-ranging an axis as traces are attached (a new run's configure()).
-    if (m_settingRange || !m_userInput)
-        return;
-    emit userRangeChanged(t0, t1);
-}
-
-void PlotView::wheelEvent(QWheelEvent *event)
-{
-    // Live or paused, the wheel zooms here and goes no further (never to a field around).
-    event->accept();
-    if (event->angleDelta().y() == 0)
-        return;
-    const UserInput input(m_userInput);
-    const double factor = event->angleDelta().y() > 0 ? 0.8 : 1.25;
-    if (event->modifiers() & Qt::ShiftModifier) {
-        const double mid = 0.5 * (m_valueAxis->min() + m_valueAxis->max());
-        const double half = 0.5 * (m_valueAxis->max() - m_valueAxis->min()) * factor;
-        m_valueAxis->setRange(mid - half, mid + half);
-    } else {
-        const double at = timeAt(event->position().x());
-        const double t0 = at - (at - m_timeAxis->min()) * factor;
-        const double t1 = at + (m_timeAxis->max() - at) * factor;
-        m_timeAxis->setRange(t0, t1);
-    }
-}
-
-void PlotView::mousePressEvent(QMouseEvent *event)
-{
-    if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
-        m_panning = true;
-        m_panFrom = event->position();
-        event->accept();
-        return;
-    }
-    QChartView::mousePressEvent(event);
-}
-
-void PlotView::mouseMoveEvent(QMouseEvent *event)
-{
-    if (m_panning) {
-        const QPointF d = event->position() - m_panFrom;
-        m_panFrom = event->position();
-        const UserInput input(m_userInput);
-        chart()->scroll(-d.x(), d.y());
-        event->accept();
-        return;
-    }
-    if (chart()->plotArea().contains(event->position()))
-        emit cursorMoved(timeAt(event->position().x()));
-    QChartView::mouseMoveEvent(event);
-}
-
-void PlotView::mouseReleaseEvent(QMouseEvent *event)
-{
-    if (m_panning) {
-        m_panning = false;
-        event->accept();
-        return;
-    }
-    // The right button of the rubber band would zoom out: panning owns it here.
-    if (event->button() == Qt::RightButton) {
-        event->accept();
-        return;
-    }
-    const UserInput input(m_userInput); // the rubber band's zoom
-    QChartView::mouseReleaseEvent(event);
-}
-
-void PlotView::mouseDoubleClickEvent(QMouseEvent *event)
-{
-    emit fitRequested();
-    event->accept();
-}
-
-void PlotView::keyPressEvent(QKeyEvent *event)
-{
-    const UserInput input(m_userInput);
-    const double step = chart()->plotArea().width() / 10.0;
-    switch (event->key()) {
-    case Qt::Key_Left:
-        chart()->scroll(-step, 0);
-        break;
-    case Qt::Key_Right:
-        chart()->scroll(step, 0);
-        break;
-    case Qt::Key_Plus:
-        chart()->zoom(1.25);
-        break;
-    case Qt::Key_Minus:
-        chart()->zoom(0.8);
-        break;
-    case Qt::Key_End:
-        emit followRequested();
-        break;
-    default:
-        QChartView::keyPressEvent(event);
-        return;
-    }
-    event->accept();
 }
 
 } // namespace riasmc::ui
