@@ -24,6 +24,7 @@ add_library(riasmc_core STATIC
   controller.h baseline_controller.h plant.h sample.h cli_args.h
   setting_spec.cpp setting_spec.h plant_schema.cpp plant_schema.h plant_table.cpp plant_table.h
   option_set.cpp option_set.h
+  adaptation_health.cpp adaptation_health.h sample_monitor.h
 )
 target_include_directories(riasmc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(riasmc_core PUBLIC Eigen3::Eigen PRIVATE riasmc_warnings)

@@ -260,6 +260,7 @@ void RiasmcController::fillSample(Sample &out) const
     for (int i = 0; i < out.nq; ++i)
         out.q[i] = st.q[i];
     out.R = st.haveWeights ? st.R : 0.0;
+    out.rcond = m_params.fixedWeights ? kNaN : st.rcond;
     out.flags |= st.flags;
 }
 

@@ -11,7 +11,7 @@ namespace riasmc {
 constexpr int kMaxOrder = 6;             ///< largest na, nb supported
 constexpr int kMaxTheta = 2 * kMaxOrder; ///< length of theta = nb + na
 constexpr int kMaxWeights = 16;          ///< coefficients of P or Q recorded
-constexpr int kMaxExtra = 12;            ///< plant / device columns
+constexpr int kMaxExtra = 16;            ///< plant / device columns, then the monitors'
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Bits of Sample::flags (text in CSV: see flagsText()).
@@ -53,6 +53,9 @@ struct Sample
     double p[kMaxWeights] = {};
     double q[kMaxWeights] = {};
     double R = kNaN;
+    /// rcond of the last pole-placement solve (eq. 18, core/diophantine.h); nan when there is
+    /// none (fixed weights, baselines)
+    double rcond = kNaN;
     std::uint32_t flags = 0;
 
     int nExtra = 0; ///< plant or device columns (names from the source)

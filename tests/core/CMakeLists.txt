@@ -1,5 +1,5 @@
 foreach(t poly diophantine estimator riasmc_controller params metrics reference run_loop minmax_history
-    csv_reader csv_format)
+    csv_reader csv_format adaptation_health)
   riasmc_add_qtest(tst_${t} SOURCES tst_${t}.cpp LIBS riasmc_core LABELS core)
 endforeach()
 # Proves that step() never touches the heap: replaces the global operator new.

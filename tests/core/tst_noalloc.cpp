@@ -1,6 +1,7 @@
 // step() never touches the heap: the global allocation functions are replaced by counting
 // ones, and every controller step (online and fixed weights, every order, held weights,
 // clamping) runs between two readings of the counter.
+#include "core/adaptation_health.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 
@@ -69,6 +70,30 @@ private slots:
         for (int k = 0; k < 50; ++k)
             c.step(0.0, 1.0);
         QCOMPARE(g_allocations.load(), before);
+    }
+    void healthObserveDoesNotAllocate()
+    {
+        // The health monitor beside the loop: windows closing, warnings raised and cleared,
+        // an order change (its reset), all without the heap.
+        AdaptationHealth h;
+        RiasmcController c;
+        Section5Plant plant(0.0, 7); // noise-free: the constant half starves the estimator
+        Sample s;
+        int texts = 0;
+        const long before = g_allocations.load();
+        for (int k = 0; k < 6000; ++k) {
+            s = Sample{};
+            s.t = k * 0.005;
+            s.y = plant.output();
+            const double u = c.step(s.y, k < 3000 ? 1.0 : ((k / 40) % 2 ? 1.0 : -1.0));
+            c.fillSample(s);
+            if (k > 5000)
+                s.na = 1; // new orders
+            texts += h.observe(s) != nullptr;
+            plant.advance(u);
+        }
+        QCOMPARE(g_allocations.load(), before);
+        QVERIFY(texts > 0); // the warning paths ran
     }
 };
 
