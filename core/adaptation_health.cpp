@@ -10,7 +10,7 @@ namespace riasmc {
 namespace {
 
 constexpr const char *kColumnNames[AdaptationHealth::kColumns] = {
-    "health_update", "health_excitation", "health_drift",
+    "health_update", "health_excitation", "health_variation", "health_drift",
     "health_sigma",  "health_rcond",      "health_warning"};
 
 bool positive(double v)
@@ -29,6 +29,15 @@ double fmax(double a, double b)
 
 } // namespace
 
+HealthSettings healthSettingsFor(double samplePeriod)
+{
+    HealthSettings s;
+    s.samplePeriod = samplePeriod;
+    s.windowSeconds = std::max(2.0, 40.0 * samplePeriod);
+    s.starveSeconds = std::max(8.0, 160.0 * samplePeriod);
+    return s;
+}
+
 const char *healthSettingsError(const HealthSettings &s)
 {
     if (!positive(s.samplePeriod))
@@ -37,8 +46,8 @@ const char *healthSettingsError(const HealthSettings &s)
         return "health: the window must be > 0 s and hold at least 20 samples";
     if (!positive(s.starveSeconds) || s.starveSeconds < s.windowSeconds)
         return "health: the starving time must be at least the window";
-    if (!(s.minExcitation >= 0.0 && s.minExcitation < 1.0))
-        return "health: the excitation threshold must be in [0, 1)";
+    if (!(s.minVariation >= 0.0 && s.minVariation < 1.0))
+        return "health: the variation threshold must be in [0, 1)";
     if (!positive(s.maxDrift) || !positive(s.maxSigmaGrowth))
         return "health: the drift and sigma growth thresholds must be > 0";
     if (!(s.minRcond >= 0.0 && s.minRcond < 1.0))
@@ -69,12 +78,12 @@ void AdaptationHealth::reset()
         b = Block{};
     m_open = 0;
     m_closed = 0;
-    m_update = m_excitation = m_drift = m_sigmaGrowth = m_rcond = kNaN;
+    m_update = m_excitation = m_variation = m_drift = m_sigmaGrowth = m_rcond = kNaN;
     m_warnings = 0;
     m_lowSince = -1.0;
     m_samples = m_updates = m_windows = 0;
-    m_minExcitation = m_maxDrift = m_maxSigma = m_minRcond = kNaN;
-    std::fill(std::begin(m_excitationBins), std::end(m_excitationBins), 0L);
+    m_minExcitation = m_minVariation = m_maxDrift = m_maxSigma = m_minRcond = kNaN;
+    std::fill(std::begin(m_variationBins), std::end(m_variationBins), 0L);
     std::fill(std::begin(m_raised), std::end(m_raised), 0L);
     std::fill(std::begin(m_first), std::end(m_first), -1.0);
     m_textHead = m_textCount = 0;
@@ -85,7 +94,7 @@ const char *AdaptationHealth::observe(Sample &sample)
     const bool estimator =
         sample.nb > 0 && sample.na > 0 && sample.nb <= kMaxOrder && sample.na <= kMaxOrder;
     if (!estimator) {
-        m_update = m_excitation = m_drift = m_sigmaGrowth = m_rcond = kNaN;
+        m_update = m_excitation = m_variation = m_drift = m_sigmaGrowth = m_rcond = kNaN;
     } else {
         if (sample.nb != m_nb || sample.na != m_na) {
             const int textCount = m_textCount, textHead = m_textHead;
@@ -104,9 +113,11 @@ const char *AdaptationHealth::observe(Sample &sample)
         for (int j = 0; j < m_na; ++j)
             phi[m_nb + j] = -m_yHist[j];
         Block &b = m_blocks[m_open];
-        for (int i = 0; i < m_n; ++i)
+        for (int i = 0; i < m_n; ++i) {
+            b.sum[i] += phi[i];
             for (int j = i; j < m_n; ++j)
                 b.m[i][j] += phi[i] * phi[j];
+        }
         ++b.samples;
         ++m_samples;
         if (sample.lambda > 0.0) {
@@ -129,9 +140,13 @@ const char *AdaptationHealth::observe(Sample &sample)
             closeBlock(sample);
     }
 
-    const double values[kColumns] = {m_update, m_excitation,
-                                     m_drift,  m_sigmaGrowth,
-                                     m_rcond,  estimator ? double(m_warnings) : kNaN};
+    const double values[kColumns] = {m_update,
+                                     m_excitation,
+                                     m_variation,
+                                     m_drift,
+                                     m_sigmaGrowth,
+                                     m_rcond,
+                                     estimator ? double(m_warnings) : kNaN};
     for (int i = 0; i < kColumns && sample.nExtra < kMaxExtra; ++i)
         sample.extra[sample.nExtra++] = values[i];
 
@@ -155,6 +170,7 @@ void AdaptationHealth::closeBlock(const Sample &sample)
     if (m_closed > kBlocks) {
         // The window: the kBlocks blocks ending with the one just closed.
         double m[kMaxTheta][kMaxTheta] = {};
+        double sum[kMaxTheta] = {};
         long samples = 0, updates = 0, held = 0;
         double minRcond = kNaN;
         for (int w = 0; w < kBlocks; ++w) {
@@ -163,10 +179,21 @@ void AdaptationHealth::closeBlock(const Sample &sample)
             updates += b.updates;
             held += b.held;
             minRcond = fmin(minRcond, b.minRcond);
-            for (int i = 0; i < m_n; ++i)
+            for (int i = 0; i < m_n; ++i) {
+                sum[i] += b.sum[i];
                 for (int j = i; j < m_n; ++j)
                     m[i][j] += b.m[i][j];
+            }
         }
+        // The variation: each component's variance against its mean square.
+        double variation = 0.0;
+        for (int i = 0; i < m_n; ++i) {
+            const double mean = sum[i] / double(samples), meanSquare = m[i][i] / double(samples);
+            variation += meanSquare > 0.0
+                             ? std::clamp((meanSquare - mean * mean) / meanSquare, 0.0, 1.0)
+                             : 0.0;
+        }
+        m_variation = variation / m_n;
         // Normalised by the diagonal: a correlation-like matrix, free of the units.
         double scale[kMaxTheta];
         bool dead = false;
@@ -194,6 +221,8 @@ void AdaptationHealth::closeBlock(const Sample &sample)
         const double norm = n2 > 0.0 ? std::sqrt(n2) : 1.0;
         m_drift = std::sqrt(d2) / (norm * window);
         m_sigmaGrowth = (closing.sigma - start.sigma) / window;
+        const double rmsY = std::sqrt(m[m_nb][m_nb] / double(samples));
+        m_sigmaRelative = rmsY > 0.0 ? (closing.sigma - start.sigma) / rmsY : 0.0;
         m_rcond = minRcond;
         judge(sample.t);
         // The placement's warning needs the held count of the window, judged here.
@@ -206,38 +235,41 @@ void AdaptationHealth::closeBlock(const Sample &sample)
     Block &next = m_blocks[m_open];
     next.samples = next.updates = next.held = 0;
     next.minRcond = kNaN;
-    for (int i = 0; i < m_n; ++i)
+    for (int i = 0; i < m_n; ++i) {
+        next.sum[i] = 0.0;
         for (int j = i; j < m_n; ++j)
             next.m[i][j] = 0.0;
+    }
 }
 
 void AdaptationHealth::judge(double t)
 {
     ++m_windows;
     m_minExcitation = fmin(m_minExcitation, m_excitation);
+    m_minVariation = fmin(m_minVariation, m_variation);
     m_maxDrift = fmax(m_maxDrift, m_drift);
     m_maxSigma = fmax(m_maxSigma, m_sigmaGrowth);
-    const double lg = m_excitation > 0.0 ? std::log10(m_excitation) : -16.0;
+    const double lg = m_variation > 0.0 ? std::log10(m_variation) : -16.0;
     const int bin = std::clamp(int((lg + 16.0) / 16.0 * kBins), 0, kBins - 1);
-    ++m_excitationBins[bin];
+    ++m_variationBins[bin];
 
     const double window = double(kBlocks * m_blockLength) * m_settings.samplePeriod;
-    const bool low = !(m_excitation >= m_settings.minExcitation);
+    const bool low = !(m_variation >= m_settings.minVariation);
     if (!low)
         m_lowSince = -1.0;
     else if (m_lowSince < 0.0)
         m_lowSince = std::max(0.0, t - window); // the window was low all through
     const bool starved = (m_warnings & kHealthStarved)
-                             ? !(m_excitation >= 2.0 * m_settings.minExcitation)
+                             ? !(m_variation >= 2.0 * m_settings.minVariation)
                              : low && t - m_lowSince >= m_settings.starveSeconds - 1e-9;
     raise(kHealthStarved, starved, t);
 
     const bool drifting =
         (m_warnings & kHealthDrifting)
             ? (m_drift > 0.5 * m_settings.maxDrift ||
-               m_sigmaGrowth > 0.5 * m_settings.maxSigmaGrowth)
-            : (m_drift > m_settings.maxDrift || m_sigmaGrowth > m_settings.maxSigmaGrowth);
-    raise(kHealthDrifting, drifting, t);
+               m_sigmaRelative > 0.5 * m_settings.maxSigmaGrowth)
+            : (m_drift > m_settings.maxDrift || m_sigmaRelative > m_settings.maxSigmaGrowth);
+    raise(kHealthDrifting, drifting && m_windows > kBlocks, t);
 }
 
 void AdaptationHealth::raise(std::uint32_t bit, bool on, double t)
@@ -258,20 +290,21 @@ void AdaptationHealth::raise(std::uint32_t bit, bool on, double t)
     char *text = m_texts[(m_textHead + m_textCount++) % kTexts];
     const std::size_t size = sizeof m_texts[0];
     const HealthSettings &s = m_settings;
+    const double window = double(kBlocks * m_blockLength) * s.samplePeriod;
     if (bit == kHealthStarved && on)
         std::snprintf(text, size,
-                      "health warning: starved: no excitation for %.3g s (excitation %.2g < "
+                      "health warning: starved: no excitation for %.3g s (variation %.2g < "
                       "%.2g): theta-hat %s",
-                      t - m_lowSince, m_excitation, s.minExcitation,
+                      t - m_lowSince, m_variation, s.minVariation,
                       m_update < 0.01 ? "frozen" : "adapting on noise");
     else if (bit == kHealthStarved)
-        std::snprintf(text, size, "health: excitation back (%.2g): no longer starved",
-                      m_excitation);
+        std::snprintf(text, size, "health: excitation back (variation %.2g): no longer starved",
+                      m_variation);
     else if (bit == kHealthDrifting && on)
         std::snprintf(text, size,
                       "health warning: drifting: theta-hat moves %.3g /s (limit %.3g), sigma-hat "
-                      "grows %.3g /s (limit %.3g)",
-                      m_drift, s.maxDrift, m_sigmaGrowth, s.maxSigmaGrowth);
+                      "grew %.3g x the RMS of y in %.3g s (limit %.3g)",
+                      m_drift, s.maxDrift, m_sigmaRelative, window, s.maxSigmaGrowth);
     else if (bit == kHealthDrifting)
         std::snprintf(text, size, "health: theta-hat and sigma-hat settled: no longer drifting");
     else if (on)
@@ -291,14 +324,15 @@ HealthSummary AdaptationHealth::summary() const
     s.windows = m_windows;
     s.updateShare = m_samples > 0 ? double(m_updates) / double(m_samples) : kNaN;
     s.minExcitation = m_minExcitation;
+    s.minVariation = m_minVariation;
     s.maxDrift = m_maxDrift;
     s.maxSigmaGrowth = m_maxSigma;
     s.minRcond = m_minRcond;
     long seen = 0;
     for (int i = 0; i < kBins && m_windows > 0; ++i) {
-        seen += m_excitationBins[i];
+        seen += m_variationBins[i];
         if (2 * seen >= m_windows) {
-            s.medianExcitation = std::pow(10.0, -16.0 + (i + 0.5) * 16.0 / kBins);
+            s.medianVariation = std::pow(10.0, -16.0 + (i + 0.5) * 16.0 / kBins);
             break;
         }
     }

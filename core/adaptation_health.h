@@ -10,7 +10,14 @@
 //                      regressor phi(k) = [u(k-1)..u(k-nb), -y(k-1)..-y(k-na)], normalised by
 //                      its diagonal (so it does not depend on the units of u and y): 1 for
 //                      regressor components that vary independently, 0 when phi stays on a
-//                      line (a constant reference without disturbance), 0..1
+//                      line, 0..1. It tells which directions of theta the window can
+//                      identify at all; sampled fast (the SMA rig at 200 Hz) neighbouring lags
+//                      are nearly equal and it stays small even during a set-point step
+//   health_variation   the share of the regressor's energy in its variation over the window:
+//                      the mean over phi's components of var_i / mean(phi_i^2), 0..1; about
+//                      (noise / level)^2 on a constant reference without disturbance, 1e-3 and
+//                      more while a step, a load change or a disturbance moves the loop. The
+//                      starving warning is judged on it
 //   health_drift       theta's relative drift rate over the window, |theta(k) - theta(k-W)| /
 //                      (|theta(k)| W), 1/s
 //   health_sigma       sigma_hat's growth rate over the window, (sigma(k) - sigma(k-W)) / W,
@@ -23,13 +30,14 @@
 // The window is kBlocks blocks of windowSeconds / kBlocks; the figures are those of the last
 // completed window and change at each block's end (every 0.1 s by default). Warnings, each
 // an event when it is raised and when it clears:
-//   starved   the excitation below minExcitation for starveSeconds
-//   drifting  the drift rate above maxDrift, or sigma_hat growing faster than maxSigmaGrowth,
-//             for a whole window
+//   starved   the variation below minVariation for starveSeconds
+//   drifting  the drift rate above maxDrift, or sigma_hat grown within one window by more than
+//             maxSigmaGrowth times the window's RMS of y (the dead zone swallowing the signal)
 //   placement the solve's rcond below minRcond, or the weights held (kFlagWeightsHeld), in a
 //             whole window
-// Nothing is judged before the first window is complete. A controller without an estimator
-// (nb = 0 in its samples: the FLC, the PID) gets nan columns and no warning.
+// Nothing is judged before the first window is complete, and drifting not in the first window
+// (sigma_hat rises from sigma_hat(0) = 0 as the estimator starts). A controller without an
+// estimator (nb = 0 in its samples: the FLC, the PID) gets nan columns and no warning.
 //
 // Threading: construct off the loop; observe() and reset() real-time safe (fixed-size
 // state, no allocation, no locks, no I/O).
@@ -43,14 +51,19 @@ namespace riasmc {
 
 struct HealthSettings
 {
-    double samplePeriod = 0.005;  ///< s, the loop's
-    double windowSeconds = 2.0;   ///< s, the window of every figure
-    double starveSeconds = 5.0;   ///< s of low excitation that make the estimator starved
-    double minExcitation = 1e-4;  ///< health_excitation below this: no excitation
-    double maxDrift = 1.0;        ///< 1/s, relative theta drift rate
-    double maxSigmaGrowth = 1e-3; ///< unit of y per s
-    double minRcond = 1e-6;       ///< the placement's rcond below this: near singular
+    double samplePeriod = 0.005; ///< s, the loop's
+    double windowSeconds = 2.0;  ///< s, the window of every figure
+    double starveSeconds = 8.0;  ///< s of low excitation that make the estimator starved
+    double minVariation = 5e-6;  ///< health_variation below this: no excitation
+    double maxDrift = 1.0;       ///< 1/s, relative theta drift rate
+    /// sigma_hat's growth over one window against the window's RMS of y
+    double maxSigmaGrowth = 0.5;
+    double minRcond = 1e-6; ///< the placement's rcond below this: near singular
 };
+
+/// The limits for a loop of this period: a window of max(2 s, 40 samples), starving after
+/// max(8 s, 160 samples) (the Section V example counts time in samples), the rest as above.
+HealthSettings healthSettingsFor(double samplePeriod);
 
 /// Whether the settings are usable; the reason (naming the value) when not.
 const char *healthSettingsError(const HealthSettings &s);
@@ -66,15 +79,16 @@ enum HealthWarning : std::uint32_t
 /// The run's health in a few figures (for --metrics), over the judged windows.
 struct HealthSummary
 {
-    long windows = 0;               ///< windows judged
-    double updateShare = kNaN;      ///< share of all samples with lambda > 0
-    double minExcitation = kNaN;    ///< lowest windowed excitation
-    double medianExcitation = kNaN; ///< of the judged windows (to the histogram's bin)
-    double maxDrift = kNaN;         ///< 1/s, highest windowed drift rate
-    double maxSigmaGrowth = kNaN;   ///< unit of y per s
-    double minRcond = kNaN;         ///< lowest rcond of a solve (nan: none)
-    long warnings[3] = {0, 0, 0};   ///< times each warning was raised (starved, drifting,
-                                    ///< placement)
+    long windows = 0;              ///< windows judged
+    double updateShare = kNaN;     ///< share of all samples with lambda > 0
+    double minExcitation = kNaN;   ///< lowest windowed excitation
+    double minVariation = kNaN;    ///< lowest windowed variation
+    double medianVariation = kNaN; ///< of the judged windows (to the histogram's bin)
+    double maxDrift = kNaN;        ///< 1/s, highest windowed drift rate
+    double maxSigmaGrowth = kNaN;  ///< unit of y per s
+    double minRcond = kNaN;        ///< lowest rcond of a solve (nan: none)
+    long warnings[3] = {0, 0, 0};  ///< times each warning was raised (starved, drifting,
+                                   ///< placement)
     double firstWarning[3] = {-1.0, -1.0, -1.0}; ///< s, when each was first raised, or -1
 };
 
@@ -82,7 +96,7 @@ class AdaptationHealth final : public SampleMonitor
 {
 public:
     static constexpr int kBlocks = 20;
-    static constexpr int kColumns = 6;
+    static constexpr int kColumns = 7;
 
     /// Throws std::invalid_argument when the settings are invalid. Not RT safe.
     explicit AdaptationHealth(const HealthSettings &settings = HealthSettings{});
@@ -97,6 +111,7 @@ public:
     /// The figures of the last completed window (nan before the first).
     double updateShare() const { return m_update; }
     double excitation() const { return m_excitation; }
+    double variation() const { return m_variation; }
     double drift() const { return m_drift; }
     double sigmaGrowth() const { return m_sigmaGrowth; }
     double rcond() const { return m_rcond; }
@@ -109,6 +124,7 @@ private:
         long samples = 0, updates = 0, held = 0;
         double minRcond = kNaN;
         double m[kMaxTheta][kMaxTheta] = {}; ///< sum of phi phi^T (upper triangle)
+        double sum[kMaxTheta] = {};          ///< sum of phi
         double theta[kMaxTheta] = {};        ///< theta at the block's end
         double sigma = 0.0;                  ///< sigma_hat at the block's end
     };
@@ -123,15 +139,17 @@ private:
     Block m_blocks[kBlocks + 1]; ///< a ring: kBlocks completed and one open
     int m_open = 0;              ///< index of the open block
     long m_closed = 0;           ///< blocks completed
+    double m_variation = kNaN, m_sigmaRelative = 0.0;
     double m_update = kNaN, m_excitation = kNaN, m_drift = kNaN, m_sigmaGrowth = kNaN,
            m_rcond = kNaN;
     std::uint32_t m_warnings = 0;
     double m_lowSince = -1.0; ///< s, since when the excitation is low (-1: it is not)
     // Summary.
     long m_samples = 0, m_updates = 0, m_windows = 0;
-    double m_minExcitation = kNaN, m_maxDrift = kNaN, m_maxSigma = kNaN, m_minRcond = kNaN;
-    static constexpr int kBins = 64; ///< log10 excitation bins over [-16, 0]
-    long m_excitationBins[kBins] = {};
+    double m_minExcitation = kNaN, m_minVariation = kNaN, m_maxDrift = kNaN, m_maxSigma = kNaN,
+           m_minRcond = kNaN;
+    static constexpr int kBins = 64; ///< log10 variation bins over [-16, 0]
+    long m_variationBins[kBins] = {};
     long m_raised[3] = {0, 0, 0};
     double m_first[3] = {-1.0, -1.0, -1.0};
     // Events waiting to be returned, one per observe().

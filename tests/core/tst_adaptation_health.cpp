@@ -21,6 +21,7 @@ enum Column
 {
     kUpdate,
     kExcitation,
+    kVariation,
     kDrift,
     kSigma,
     kRcond,
@@ -120,14 +121,15 @@ private slots:
     void columnsNamedAndAppended()
     {
         AdaptationHealth h;
-        QCOMPARE(h.columnCount(), 6);
+        QCOMPARE(h.columnCount(), 7);
         QCOMPARE(QString(h.columnName(0)), QString("health_update"));
-        QCOMPARE(QString(h.columnName(5)), QString("health_warning"));
+        QCOMPARE(QString(h.columnName(2)), QString("health_variation"));
+        QCOMPARE(QString(h.columnName(6)), QString("health_warning"));
         Sample s = estimatorSample(0, 0.005);
         s.nExtra = 2; // the plant's own columns come first
         s.extra[0] = 7.0;
         h.observe(s);
-        QCOMPARE(s.nExtra, 8);
+        QCOMPARE(s.nExtra, 9);
         QCOMPARE(s.extra[0], 7.0);
         QVERIFY(std::isnan(s.extra[2 + kExcitation])); // no window yet
         QCOMPARE(s.extra[2 + kWarning], 0.0);
@@ -136,7 +138,7 @@ private slots:
     void constantRegressorIsStarved()
     {
         // phi constant: the window's matrix has rank 1, its normalised lambda_min is 0.
-        HealthSettings st; // 2 s window, 5 s starving
+        HealthSettings st; // 2 s window, 8 s starving
         AdaptationHealth h(st);
         const Fed f = feed(h, 4000, [&](long k) {
             Sample s = estimatorSample(k, st.samplePeriod);
@@ -145,14 +147,15 @@ private slots:
             return s;
         });
         QVERIFY(f.last.extra[kExcitation] < 1e-12);
+        QCOMPARE(f.last.extra[kVariation], 0.0);
         QCOMPARE(f.last.extra[kUpdate], 0.0);
         QCOMPARE(f.last.extra[kWarning], double(kHealthStarved));
-        QCOMPARE(countContaining(f, "starved: no excitation for 5 s"), 1);
+        QCOMPARE(countContaining(f, "starved: no excitation for 8 s"), 1);
         QCOMPARE(countContaining(f, "theta-hat frozen"), 1);
         // Judged from the first full window (2.1 s: the window and the block before it), so
-        // the 5 s of no excitation are counted from t = 0.1 s.
+        // the 8 s of no excitation are counted from t = 0.1 s.
         const double raised = firstTime(f, "starved");
-        QVERIFY2(raised >= 5.0 && raised <= 5.2, qPrintable(QString::number(raised)));
+        QVERIFY2(raised >= 8.0 && raised <= 8.2, qPrintable(QString::number(raised)));
         const HealthSummary sum = h.summary();
         QCOMPARE(sum.warnings[0], 1L);
         QCOMPARE(sum.firstWarning[0], raised);
@@ -180,7 +183,8 @@ private slots:
         QVERIFY(firstTime(f, "no longer starved") < 12.5);
         // White, independent components: the normalised matrix is near the identity.
         QVERIFY2(f.last.extra[kExcitation] > 0.7, qPrintable(QString::number(f.last.extra[1])));
-        QCOMPARE(f.last.extra[kUpdate], 1.0); // lambda > 0 in the whole last window
+        QVERIFY(f.last.extra[kVariation] > 0.9); // zero-mean components: all variation
+        QCOMPARE(f.last.extra[kUpdate], 1.0);    // lambda > 0 in the whole last window
         QCOMPARE(f.last.extra[kWarning], 0.0);
     }
 
@@ -201,8 +205,10 @@ private slots:
 
     void driftAndSigmaGrowthRates()
     {
-        // theta_1 grows 0.3 per s, sigma 2e-3 per s: the rates are those, drifting raised.
+        // theta_1 grows 0.3 per s, sigma 2e-3 per s: the rates are those; the drift beyond a
+        // limit of 0.05 /s raises drifting (sigma's 4e-3 RMS of y per window does not).
         HealthSettings st;
+        st.maxDrift = 0.05;
         AdaptationHealth h(st);
         std::mt19937 rng(2);
         std::normal_distribution<double> g(0.0, 1.0);
@@ -222,8 +228,29 @@ private slots:
         QVERIFY2(std::abs(s.extra[kDrift] - expectedDrift) < 1e-3 * expectedDrift,
                  qPrintable(QString("%1 against %2").arg(s.extra[kDrift]).arg(expectedDrift)));
         QVERIFY(std::abs(s.extra[kSigma] - 2e-3) < 1e-9);
-        QCOMPARE(s.extra[kWarning], double(kHealthDrifting)); // sigma beyond 1e-3 /s
+        QCOMPARE(s.extra[kWarning], double(kHealthDrifting));
         QCOMPARE(countContaining(f, "drifting: theta-hat moves"), 1);
+    }
+
+    void sigmaGrowthAgainstTheOutputIsDrifting()
+    {
+        // sigma grows 0.5 per s with y of RMS 1: 1 x the RMS of y per 2 s window, beyond 0.5.
+        HealthSettings st;
+        AdaptationHealth h(st);
+        std::mt19937 rng(6);
+        std::normal_distribution<double> g(0.0, 1.0);
+        const Fed f = feed(h, 1200, [&](long k) {
+            Sample s = estimatorSample(k, st.samplePeriod);
+            s.y = g(rng);
+            s.u = g(rng);
+            s.sigmaHat = 0.01 + 0.5 * s.t;
+            return s;
+        });
+        QVERIFY(std::abs(f.last.extra[kSigma] - 0.5) < 1e-9);
+        QCOMPARE(f.last.extra[kWarning], double(kHealthDrifting));
+        QCOMPARE(countContaining(f, "sigma-hat grew"), 1);
+        // Not in the first window (sigma rises from sigma(0) as the estimator starts).
+        QVERIFY(firstTime(f, "drifting") > 4.0); // the second window closes at 4.095 s
     }
 
     void steadyThetaIsNotDrifting()
