@@ -133,7 +133,7 @@ struct RunArgs
     QString preset = QStringLiteral("paper-section5");
     QStringList sets;
     QString csv, metrics, plot, pace, stream, streamRate;
-    bool csvComments = false;
+    bool csvComments = false, health = false;
 };
 
 QString formatValue(double v)
@@ -147,7 +147,7 @@ int commandRun(const QStringList &args)
     CommandOptions o(
         QStringLiteral("run"),
         {"--preset", "--csv", "--metrics", "--plot", "--pace", "--stream", "--stream-rate"},
-        {"--set"}, {"--csv-comments"});
+        {"--set"}, {"--csv-comments", "--health"});
     o.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (!o.positional().isEmpty())
         return usageError(QStringLiteral("run: unexpected argument '") +
@@ -163,6 +163,7 @@ int commandRun(const QStringList &args)
           {QStringLiteral("--stream-rate"), &a.streamRate}})
         *field = o.value(name);
     a.csvComments = o.isSet(QStringLiteral("--csv-comments"));
+    a.health = o.isSet(QStringLiteral("--health"));
 
     RunConfig config;
     QStringList notes;
@@ -213,6 +214,7 @@ int commandRun(const QStringList &args)
     options.pacing = pacing;
     options.csvPath = a.csv;
     options.csvComments = a.csvComments;
+    options.health = a.health;
     options.startUtc = QDateTime::currentDateTimeUtc();
     options.streamUrl = a.stream;
     options.streamRateHz = streamRate;
@@ -263,6 +265,8 @@ int commandRun(const QStringList &args)
     if (const dev::DeviceStats &d = result.deviceStats;
         d.framesSent + d.framesReceived + d.staleCycles > 0)
         metrics.insert(QStringLiteral("device"), deviceStatsJson(d));
+    if (result.health)
+        metrics.insert(QStringLiteral("health"), healthSummaryJson(*result.health));
     if (!a.metrics.isEmpty()) {
         const QByteArray json = QJsonDocument(metrics).toJson(QJsonDocument::Indented);
         if (!writeOutputFile(a.metrics, json, &error)) {
@@ -323,6 +327,8 @@ int commandRun(const QStringList &args)
             summary << "telemetry: " << result.droppedSamples
                     << " samples dropped by a slow consumer\n";
     }
+    if (const std::optional<HealthSummary> &h = result.health)
+        summary << "health: " << healthSummaryText(*h) << "\n";
     if (!a.stream.isEmpty())
         summary << "stream: " << result.streamSent << " samples sent to " << a.stream << ", "
                 << result.streamDropped << " dropped\n";
@@ -475,6 +481,9 @@ QString helpText()
         "NAME.events.csv\n"
         "  --csv-comments            also put the metadata as '#' lines before the header (the "
         "old layout)\n"
+        "  --health                  watch the adaptation: columns health_* (dead-zone updates,\n"
+        "                            excitation, drift, sigma growth, placement rcond), warnings\n"
+        "                            as events, a summary in --metrics (docs/health.md)\n"
         "  --metrics FILE            write the metrics as JSON ('-' = standard output)\n"
         "  --plot FILE.png           render the standard plots of the run\n"
         "  --pace realtime|fast|N    pacing of the simulated plant (default fast); a device "

@@ -783,6 +783,8 @@ void RunController::closeSession()
     end.unrecordedSamples = m_session->unrecordedSamples();
     end.droppedSamples = m_session->droppedSamples();
     end.recordPath = m_session->recordPath();
+    if (const AdaptationHealth *health = m_session->health())
+        end.health = health->summary();
     if (const SampleStream *stream = m_session->stream()) {
         end.streamed = true;
         end.streamSent = stream->sent();

@@ -106,6 +106,7 @@ struct RunEnd
     std::uint64_t streamSent = 0, streamDropped = 0;
     QString recordPath;
     QString realtimeStatus;
+    std::optional<HealthSummary> health; ///< with SessionOptions::health: the run's health
 };
 
 struct SessionPolicy

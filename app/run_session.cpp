@@ -150,10 +150,27 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     if (options.extraEventChannel)
         s->m_extraEvents = &s->m_engine->addEventConsumer();
 
+    // The monitors (core/sample_monitor.h): their columns follow the device's.
+    std::vector<std::string> extraNames = s->m_info.extraColumns;
+    auto addMonitor = [&](SampleMonitor &monitor, const QString &what) {
+        if (extraNames.size() + monitor.columnCount() > static_cast<std::size_t>(kMaxExtra))
+            refuse(QStringLiteral("%1: the run has %2 columns of its own: no room for %3 more "
+                                  "(at most %4 in all)")
+                       .arg(what)
+                       .arg(extraNames.size())
+                       .arg(monitor.columnCount())
+                       .arg(kMaxExtra));
+        for (int i = 0; i < monitor.columnCount(); ++i)
+            extraNames.emplace_back(monitor.columnName(i));
+        s->m_engine->addMonitor(&monitor);
+    };
+    if (options.health) {
+        s->m_health = std::make_unique<AdaptationHealth>(healthSettingsFor(s->m_samplePeriod));
+        addMonitor(*s->m_health, QStringLiteral("--health"));
+    }
     Sample first;
     s->m_controller->fillSample(first);
-    s->m_layout =
-        layoutFor(first, s->m_info.extraColumns, options.pacing.mode != Pacing::Mode::Fast);
+    s->m_layout = layoutFor(first, extraNames, options.pacing.mode != Pacing::Mode::Fast);
 
     if (!options.streamUrl.isEmpty()) {
         std::string why;

@@ -11,6 +11,7 @@
 #include "app/engine/udp_stream.h"
 #include "app/file_names.h"
 #include "app/run_config.h"
+#include "core/adaptation_health.h"
 #include "core/metrics.h"
 #include "core/riasmc_controller.h"
 #include "devices/device.h"
@@ -20,6 +21,7 @@
 #include <QStringList>
 #include <functional>
 #include <memory>
+#include <optional>
 
 namespace riasmc {
 class DeviceIo;
@@ -48,6 +50,10 @@ struct SessionOptions
     /// For RunController::open(): set loopThreadSink to the controller's own take() (its
     /// statistics are then written by the control thread: read them after the run ends).
     bool samplesOnLoopThread = false;
+    /// The adaptation's health beside the loop (core/adaptation_health.h, with the limits of
+    /// healthSettingsFor() the run's sample period): its health_* columns follow the device's
+    /// in the CSV, the stream and the samples; its warnings are events.
+    bool health = false;
 };
 
 class RunSession
@@ -95,6 +101,8 @@ public:
     std::uint64_t droppedSamples() const { return m_collector ? m_collector->drops() : 0; }
     /// The live stream (SessionOptions::streamUrl), else null.
     const SampleStream *stream() const { return m_stream.get(); }
+    /// The health monitor (SessionOptions::health), else null. Read its summary after the run.
+    const AdaptationHealth *health() const { return m_health.get(); }
 
 private:
     RunSession() = default;
@@ -108,6 +116,7 @@ private:
     std::unique_ptr<Engine> m_engine;
     std::unique_ptr<Recorder> m_recorder;
     std::unique_ptr<SampleStream> m_stream;
+    std::unique_ptr<AdaptationHealth> m_health;
     SpscRing<Sample> *m_collector = nullptr; ///< null when the samples go to loopThreadSink
     Engine::EventChannel *m_extraEvents = nullptr;
     CsvLayout m_layout;

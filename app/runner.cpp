@@ -225,6 +225,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     // Unpaced, nothing here reads the statistics while the loop runs: the samples go to
     // take() on the control thread itself, without a ring and a hand-off between threads.
     so.samplesOnLoopThread = true;
+    so.health = options.health;
     RunController run;
     run.setSampleSink([&](const Sample &s) {
         if (options.plot)
@@ -276,11 +277,62 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.recordPath = end.recordPath;
     result.deviceStats = end.deviceStats;
     result.deviceNotice = end.deviceNotice;
+    result.health = end.health;
     if (result.outcome.end == LoopOutcome::End::Fault) {
         result.status = RunResult::Status::Fault;
         result.message = QString::fromStdString(result.outcome.message);
     }
     return result;
+}
+
+QJsonObject healthSummaryJson(const HealthSummary &h)
+{
+    QJsonObject o;
+    o.insert(QStringLiteral("windows"), static_cast<double>(h.windows));
+    o.insert(QStringLiteral("update_share"), jsonNumber(h.updateShare));
+    o.insert(QStringLiteral("min_excitation"), jsonNumber(h.minExcitation));
+    o.insert(QStringLiteral("min_variation"), jsonNumber(h.minVariation));
+    o.insert(QStringLiteral("median_variation"), jsonNumber(h.medianVariation));
+    o.insert(QStringLiteral("max_drift_per_s"), jsonNumber(h.maxDrift));
+    o.insert(QStringLiteral("max_sigma_growth_per_s"), jsonNumber(h.maxSigmaGrowth));
+    o.insert(QStringLiteral("min_rcond"), jsonNumber(h.minRcond));
+    static const char *const kNames[3] = {"starved", "drifting", "placement"};
+    QJsonObject warnings, first;
+    for (int i = 0; i < 3; ++i) {
+        warnings.insert(QLatin1String(kNames[i]), static_cast<double>(h.warnings[i]));
+        first.insert(QLatin1String(kNames[i]),
+                     h.firstWarning[i] >= 0.0 ? QJsonValue(h.firstWarning[i]) : QJsonValue());
+    }
+    o.insert(QStringLiteral("warnings"), warnings);
+    o.insert(QStringLiteral("first_warning_s"), first);
+    return o;
+}
+
+QString healthSummaryText(const HealthSummary &h)
+{
+    if (h.windows == 0)
+        return std::isnan(h.updateShare) ? QStringLiteral("no estimator to watch")
+                                         : QStringLiteral("the run was shorter than one window");
+    auto g = [](double v) {
+        return std::isfinite(v) ? QString::number(v, 'g', 3) : QStringLiteral("-");
+    };
+    QString text =
+        QStringLiteral("dead zone let %1 % of the samples update, excitation min %2, "
+                       "variation median %3, theta drift max %4 /s, sigma growth max %5 /s, "
+                       "placement rcond min %6")
+            .arg(g(100.0 * h.updateShare), g(h.minExcitation), g(h.medianVariation), g(h.maxDrift),
+                 g(h.maxSigmaGrowth), g(h.minRcond));
+    static const char *const kNames[3] = {"starved", "drifting", "placement near singular"};
+    QStringList raised;
+    for (int i = 0; i < 3; ++i)
+        if (h.warnings[i] > 0)
+            raised << QStringLiteral("%1 %2x (first at t = %3)")
+                          .arg(QLatin1String(kNames[i]))
+                          .arg(h.warnings[i])
+                          .arg(g(h.firstWarning[i]));
+    return text + (raised.isEmpty()
+                       ? QStringLiteral("; no warning")
+                       : QStringLiteral("; warnings: ") + raised.join(QStringLiteral(", ")));
 }
 
 QJsonObject deviceStatsJson(const dev::DeviceStats &d)

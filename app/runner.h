@@ -9,6 +9,7 @@
 
 #include "app/engine/engine.h"
 #include "app/run_config.h"
+#include "core/adaptation_health.h"
 #include "core/controller.h"
 #include "core/csv_format.h"
 #include "core/metrics.h"
@@ -21,6 +22,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace riasmc::app {
@@ -46,6 +48,8 @@ struct RunOptions
     std::atomic<bool> *stop = nullptr; ///< set from outside (e.g. SIGINT) to end the run
     /// With stop: why the run was stopped, logged as an event ("interrupted by SIGTERM").
     std::function<std::string()> stopReason;
+    /// The adaptation's health beside the run (SessionOptions::health, `run --health`).
+    bool health = false;
 };
 
 struct RunResult
@@ -73,8 +77,9 @@ struct RunResult
     std::uint64_t unrecordedSamples = 0;             ///< lost to a failed write of the record
     QString recordPath; ///< the record kept: csvPath, or csvPath.part if it could not be completed
     QStringList warnings;
-    dev::DeviceStats deviceStats; ///< the backend's frame counters at the end of the run
-    QString deviceNotice;         ///< the last fault the backend recovered from, if any
+    dev::DeviceStats deviceStats;        ///< the backend's frame counters at the end of the run
+    QString deviceNotice;                ///< the last fault the backend recovered from, if any
+    std::optional<HealthSummary> health; ///< with RunOptions::health
 };
 
 /// Number of loop cycles: scenario.steps + 1 (k = 0..steps), or duration / Ts + 1.
@@ -108,5 +113,9 @@ QJsonObject metricsJson(const Metrics &metrics, const RunConfig *config = nullpt
 /// A device's counters for the metrics file ("device": frames, stale cycles, skipped
 /// samples, the measured clock ratio when the device has a clock).
 QJsonObject deviceStatsJson(const dev::DeviceStats &stats);
+/// The "health" object of the metrics file (run --health).
+QJsonObject healthSummaryJson(const HealthSummary &health);
+/// The one-line summary of the adaptation's health.
+QString healthSummaryText(const HealthSummary &health);
 
 } // namespace riasmc::app

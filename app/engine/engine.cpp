@@ -197,8 +197,23 @@ class Engine::Sink final : public SampleSink
 {
 public:
     explicit Sink(Engine &e) : m_e(e) {}
-    void consume(const Sample &sample) override
+    void consume(const Sample &in) override
     {
+        const Sample *out = &in;
+        if (!m_e.m_monitors.empty()) {
+            // The monitors' columns on a copy (a fixed-size value: no allocation).
+            m_annotated = in;
+            for (SampleMonitor *monitor : m_e.m_monitors)
+                if (const char *text = monitor->observe(m_annotated)) {
+                    m_event.kind = EngineEvent::Kind::Info;
+                    m_event.k = in.k;
+                    m_event.t = in.t;
+                    std::snprintf(m_event.text, sizeof m_event.text, "%s", text);
+                    m_e.pushLoopEvent(m_event);
+                }
+            out = &m_annotated;
+        }
+        const Sample &sample = *out;
         if (m_e.m_loopThreadConsumer)
             m_e.m_loopThreadConsumer->consume(sample);
         for (auto &ring : m_e.m_consumers) {
@@ -212,6 +227,8 @@ public:
 private:
     Engine &m_e;
     const bool m_wait = m_e.m_config.pacing.mode == Pacing::Mode::Fast;
+    Sample m_annotated;
+    EngineEvent m_event; ///< a member: an event holds two ParamValues (2 kB)
 };
 
 Engine::Engine(Controller &controller, LoopIo &io, const Reference &reference,

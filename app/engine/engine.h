@@ -23,6 +23,7 @@
 #include "core/reference.h"
 #include "core/run_loop.h"
 #include "core/sample.h"
+#include "core/sample_monitor.h"
 #include "core/spsc_ring.h"
 #include "core/timing_stats.h"
 
@@ -97,6 +98,10 @@ public:
     /// keep to what the pacing allows: RunSession gives one to unpaced runs only (the
     /// headless runs' metrics), where nothing waits for the loop's deadlines.
     void setLoopThreadConsumer(SampleSink *sink) { m_loopThreadConsumer = sink; }
+    /// A monitor (core/sample_monitor.h: the twin) that adds its columns to every sample on
+    /// the control thread before any consumer sees it, and whose warnings become Info
+    /// events; call before start(). It never changes the output. Not owned.
+    void addMonitor(SampleMonitor *monitor) { m_monitors.push_back(monitor); }
 
     /// The event log as one consumer sees it: events of the loop (applied changes, e-stop,
     /// faults) and of the owner thread (refused changes). One consumer per channel.
@@ -185,6 +190,7 @@ private:
     void pushLoopEvent(const EngineEvent &event); ///< control thread
     std::vector<std::unique_ptr<SpscRing<Sample>>> m_consumers;
     SampleSink *m_loopThreadConsumer = nullptr;
+    std::vector<SampleMonitor *> m_monitors;
     std::vector<std::unique_ptr<EventChannel>> m_eventChannels;
     static constexpr int kMailboxCapacity = 64;
     SpscRing<Command> m_mailbox;
