@@ -80,6 +80,11 @@ QString columnUnit(const QString &name, const QString &t, const QString &y, cons
         return y;
     if (name == QLatin1String("u") || name == QLatin1String("device_u"))
         return u;
+    // The health's rates (core/adaptation_health.h).
+    if (name == QLatin1String("health_sigma"))
+        return ratio(y, t);
+    if (name == QLatin1String("health_drift"))
+        return ratio(QString(), t);
     // Plant and device columns that carry their unit in the name (T_C, stress_MPa, i_A, ..).
     static const QList<QPair<QString, QString>> kSuffixes = {
         {QStringLiteral("_us"), QStringLiteral("us")},

@@ -13,6 +13,10 @@ riasmc_add_qtest(tst_cli_options SOURCES tst_cli_options.cpp LIBS riasmc_app LAB
 riasmc_add_qtest(tst_sma_cli SOURCES tst_sma_cli.cpp LIBS riasmc_app Qt6::Gui LABELS app sma
   TIMEOUT 300)
 add_dependencies(tst_sma_cli riasmc-tuner)
+# run --health: the starving warning on a constant reference, none on the shipped presets.
+riasmc_add_qtest(tst_health_cli SOURCES tst_health_cli.cpp LIBS riasmc_app LABELS app sma
+  TIMEOUT 300)
+add_dependencies(tst_health_cli riasmc-tuner)
 # The streaming runner: flat RSS, runs larger than memory, SIGKILL at any time.
 riasmc_add_qtest(tst_streaming SOURCES tst_streaming.cpp LIBS riasmc_core LABELS app TIMEOUT 300)
 add_dependencies(tst_streaming riasmc-tuner riasmc_device_sim)
