@@ -469,6 +469,7 @@ bool RunController::connectDevice(const RunRequest &request)
         options.csvPath = newRunPath();
     }
     options.extraEventChannel = true;
+    options.health = true; // the Health tab: the GUI's runs always watch the adaptation
     options.streamUrl = m_streamUrl;
     options.streamRateHz = m_streamRateHz;
     if (!open(config, options))

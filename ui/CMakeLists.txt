@@ -8,6 +8,7 @@ add_library(riasmc_ui STATIC
   dashboard.cpp dashboard.h
   param_editor.cpp param_editor.h
   device_panel.cpp device_panel.h
+  health_panel.cpp health_panel.h
   settings_form.cpp settings_form.h
   plant_form.cpp plant_form.h
   apply_history.cpp apply_history.h

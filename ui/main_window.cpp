@@ -7,6 +7,7 @@
 #include "ui/dashboard.h"
 #include "ui/device_panel.h"
 #include "ui/files_tab.h"
+#include "ui/health_panel.h"
 #include "ui/main_menus.h"
 #include "ui/operator_guard.h"
 #include "ui/param_editor.h"
@@ -100,6 +101,8 @@ void MainWindow::buildUi()
     m_tabs->addTab(m_files, tr("Files && events"));
     m_tuningPanel = new TuningPanel; // the Tuning tab: its hooks in ui/tuning_hooks.cpp
     m_tabs->addTab(m_tuningPanel, tr("Tuning"));
+    m_health = new HealthPanel; // the adaptation's health (ui/health_panel.h)
+    m_tabs->addTab(m_health, tr("Health"));
 
     QWidget *side = sidePanel(m_panel, m_tabs);
     m_splitter = new QSplitter(Qt::Horizontal);
@@ -177,6 +180,7 @@ void MainWindow::connectController()
     connect(m_run, &app::RunController::sessionClosed, this, &MainWindow::onSessionClosed);
     m_run->setSampleSink([this](const Sample &s) {
         m_dashboard->append(s);
+        m_health->append(s);
         m_fresh = true;
     });
     m_run->setEventSink([this](const EngineEvent &e) {
@@ -188,6 +192,8 @@ void MainWindow::connectController()
         }
         if (e.k < 0)
             return; // before the run: shown in the log when it was pressed
+        if (e.kind == EngineEvent::Kind::Info)
+            m_health->addEvent(e.t, QString::fromUtf8(e.text)); // a warning's reason
         const EventView v = describeEvent(e);
         if (!v.label.isEmpty())
             m_dashboard->addMarker(e.t, v.label, v.colour);
@@ -439,6 +445,8 @@ void MainWindow::onSessionOpened()
     setup.nb = s->layout().nb;
     setup.na = s->layout().na;
     m_dashboard->configure(setup);
+    m_health->configure(s->layout().extraNames, m_dashboard->displayScale(),
+                        m_dashboard->displayUnit(), healthSettingsFor(s->samplePeriod()));
     m_files->clearLog();
     m_devicePanel->rememberConnected();
 }
@@ -460,6 +468,10 @@ void MainWindow::frame()
     if (m_fresh) {
         m_files->scrollToEnd();
         m_dashboard->replot();
+        m_health->refresh();
+        // A warning in force shows on the tab, whichever tab is in front.
+        m_tabs->setTabText(m_tabs->indexOf(m_health),
+                           m_health->warnings() ? tr("Health ⚠") : tr("Health"));
         m_fresh = false;
     }
     updateStatus();

@@ -43,6 +43,7 @@ class OperatorGuard;
 class ParamEditor;
 class RunPanel;
 class TuningPanel;
+class HealthPanel;
 
 class MainWindow : public QMainWindow
 {
@@ -193,6 +194,7 @@ private:
     ParamEditor *m_editor;
     DevicePanel *m_devicePanel;
     TuningPanel *m_tuningPanel;
+    HealthPanel *m_health = nullptr;
     ParamEditor *m_baselineEditor; ///< the PID's or the FLC's table
     RunPanel *m_panel;
     FilesTab *m_files;

@@ -37,6 +37,9 @@ add_dependencies(tst_plant_form riasmc_device_sim)
 
 # The GUI without friction: the quit question, live zoom, aligned axes, the preset and overlay
 # dialogs, PNG titles, no clipping, readable tuned values, the Γ row, the window title.
+# The Health tab driven by clicks on real runs (constant reference, set-point, baseline).
+riasmc_add_qtest(tst_health_view SOURCES tst_health_view.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
+add_dependencies(tst_health_view riasmc_device_sim)
 riasmc_add_qtest(tst_gui_friction SOURCES tst_gui_friction.cpp LIBS riasmc_ui LABELS ui TIMEOUT 180)
 add_dependencies(tst_gui_friction riasmc_device_sim riasmc_test_fake_plugin)
 
