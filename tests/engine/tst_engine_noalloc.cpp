@@ -2,6 +2,7 @@
 // count the calls made from the control thread (identified by the controller on its first
 // step), while the run exercises the mailbox, the e-stop, the event log and the rings.
 #include "app/engine/engine.h"
+#include "core/adaptation_health.h"
 #include "core/riasmc_controller.h"
 #include "core/section5_plant.h"
 #include "engine_test_util.h"
@@ -60,6 +61,14 @@ private slots:
         SpscRing<Sample> &ring = engine.addSampleConsumer();
         SpscRing<Sample> &small = engine.addSampleConsumer(16); // overflows: the drop path too
         Engine::EventChannel &events = engine.addEventConsumer();
+        // The health monitor on the control thread (run --health, the GUI): windows of 0.1 s
+        // close and are judged during the run.
+        HealthSettings hs;
+        hs.samplePeriod = 0.001;
+        hs.windowSeconds = 0.1;
+        hs.starveSeconds = 0.2;
+        AdaptationHealth health(hs);
+        engine.addMonitor(&health);
         engine.start();
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         RiasmcParams p = c.inner.params();
@@ -75,6 +84,8 @@ private slots:
         const auto samples = test::drainUntilDone(engine, ring);
         (void)small;
         QCOMPARE(int(samples.size()), 800);
+        QCOMPARE(samples.back().nExtra, plant.extraCount() + AdaptationHealth::kColumns);
+        QVERIFY(health.summary().windows > 0); // the windows were judged on the loop
         QVERIFY(g_counting.load());
         QVERIFY(test::allEvents(events).size() >= 4);
         QCOMPARE(g_allocations.load(), 0L);
