@@ -380,6 +380,10 @@ Result Device::validateSettings(const DeviceInfo &info, const Settings &in, Sett
         }
         full[key] = v;
     }
+    if (info.checkCombination) {
+        if (const std::string why = info.checkCombination(full); !why.empty())
+            return Result::failure(why);
+    }
     if (out)
         *out = std::move(full);
     return Result::success();

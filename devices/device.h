@@ -75,6 +75,11 @@ struct DeviceInfo
     /// The backend simulates a plant: it takes the plant typed, configure(settings, plant)
     /// (the preset's plant section read into core's PlantConfig), not as a setting.
     bool simulatesPlant = false;
+    /// Checks the settings together, after each passed its own check and the defaults are
+    /// filled in (e.g. a sample rate the baud rate cannot carry): "" when they fit, else the
+    /// whole message, naming the values and what is valid. validateSettings() runs it, so a
+    /// combination that cannot work is refused as input before anything is opened.
+    std::function<std::string(const Settings &)> checkCombination;
 };
 
 enum class DeviceState

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <net/if.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sstream>
@@ -228,8 +229,14 @@ dev::DeviceInfo EthercatDevice::describe()
                          "analog input channel reading the potentiometer", 1, 2, true),
         dev::makeSetting("vi_gain", "V/I converter gain", T::Double, 0.04, "A/V",
                          "current per volt of the converter (10 V -> 0.4 A)", 1e-6, 10.0, true),
-        dev::makeSetting("pot_gain", "Potentiometer gain", T::Double, 0.001, "m/V",
-                         "displacement per volt of the potentiometer", -1.0, 1.0, true),
+        dev::withCheck(dev::makeSetting("pot_gain", "Potentiometer gain", T::Double, 0.001, "m/V",
+                                        "displacement per volt of the potentiometer", -1.0, 1.0,
+                                        true),
+                       [](const dev::SettingValue &v) {
+                           return std::get<double>(v) != 0.0
+                                      ? std::string()
+                                      : std::string("expected a number in -1..1 other than 0");
+                       }),
         dev::makeSetting("pot_zero", "Potentiometer zero", T::Double, 0.0, "V",
                          "potentiometer voltage at zero displacement", -10.0, 10.0, true),
         dev::makeSetting("lost_frame_limit", "Lost-frame limit", T::Int, 10LL, "cycles",
@@ -256,6 +263,21 @@ dev::DeviceInfo EthercatDevice::describe()
         dev::makeSetting("io_priority", "I/O thread priority", T::Int, 0LL, "",
                          "SCHED_FIFO priority of the I/O thread (0: normal scheduling)", 0, 99,
                          true),
+    };
+    // The raw transport names its interface: found here, before anything is opened.
+    i.checkCombination = [](const dev::Settings &s) -> std::string {
+        if (std::get<std::string>(s.at("transport")) != "raw")
+            return {};
+        const std::string &iface = std::get<std::string>(s.at("interface"));
+        if (iface.empty())
+            return "device.interface is empty, but device.transport = raw needs the name of "
+                   "the network interface the segment is connected to (e.g. "
+                   "device.interface=eth1), or device.transport = udp";
+        if (iface.size() >= IFNAMSIZ || iface.find('/') != std::string::npos)
+            return "device.interface = \"" + dev::printableText(iface, 80) +
+                   "\" is invalid: expected a network interface name of 1.." +
+                   std::to_string(IFNAMSIZ - 1) + " characters without '/', e.g. eth1";
+        return {};
     };
     i.yRange = {-10.0 * 0.001, 10.0 * 0.001};
     i.uRange = {0.0, 0.04 * 10.0};

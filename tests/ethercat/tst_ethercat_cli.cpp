@@ -279,6 +279,36 @@ private slots:
                  qPrintable(r.err));
     }
 
+    // Settings that cannot work together are input errors (exit 2), found before the run
+    // opens a socket, whichever command reads them (issue 24 item 10).
+    void rawTransportWithoutInterfaceIsInvalidInput()
+    {
+        const QString csv = m_dir.filePath("raw-no-interface.csv");
+        ProcessResult r =
+            runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "device.type=ethercat",
+                      "--set", "device.transport=raw", "--csv", csv});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.interface is empty") && r.err.contains("eth1") &&
+                     r.err.contains("device.transport = raw"),
+                 qPrintable(r.err));
+        QVERIFY(!QFile::exists(csv));
+        r = runTuner({"ethercat", "scan", "--set", "device.transport=raw"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.interface is empty"), qPrintable(r.err));
+        r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "device.type=ethercat",
+                      "--set", "device.transport=raw", "--set",
+                      "device.interface=a-name-far-too-long-for-linux"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("a-name-far-too-long-for-linux") && r.err.contains("1..15"),
+                 qPrintable(r.err));
+        // A potentiometer gain of 0 maps every voltage to one displacement.
+        r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "device.type=ethercat",
+                      "--set", "device.pot_gain=0"});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.pot_gain = 0") && r.err.contains("other than 0"),
+                 qPrintable(r.err));
+    }
+
     void forcedErrorOnAMissingTerminalIsRefused()
     {
         SimulatorProcess sim;

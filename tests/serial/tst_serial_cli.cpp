@@ -197,6 +197,23 @@ private slots:
                  qPrintable(r.err));
     }
 
+    // A rate the baud rate cannot carry is an input error (exit 2) found before the port is
+    // opened, not a fault at connection (issue 24 item 10): the port here does not exist.
+    void rateAboveWhatTheBaudCarriesIsInvalidInput()
+    {
+        const QString csv = m_dir.filePath("rate-baud.csv");
+        const ProcessResult r =
+            runTuner({"run", "--preset", "sma-setpoint-500g", "--set", "device.type=serial",
+                      "--set", "device.port=/dev/riasmc-no-such-port", "--set", "device.baud=9600",
+                      "--set", "device.rate_hz=200", "--csv", csv});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains("device.rate_hz = 200") && r.err.contains("device.baud = 9600") &&
+                     r.err.contains("46000") && r.err.contains("at most 41 Hz"),
+                 qPrintable(r.err));
+        QVERIFY2(!r.err.contains("riasmc-no-such-port"), qPrintable(r.err)); // never opened
+        QVERIFY(!QFile::exists(csv));
+    }
+
     void invalidSettingIsRefusedWithItsRange()
     {
         const ProcessResult r = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",

@@ -22,6 +22,22 @@ std::string versionText(std::uint16_t v)
     return std::to_string(protocolMajor(v)) + "." + std::to_string(protocolMinor(v));
 }
 
+/// "" when device.baud carries device.rate_hz measurement frames, else why not.
+std::string rateFitsBaud(const Settings &settings)
+{
+    const long long baud = std::get<long long>(settings.at("baud"));
+    const long long rate = std::get<long long>(settings.at("rate_hz"));
+    const long long needed = rate * kMeasurementWireBytes * kBitsPerByte8N1;
+    if (needed <= baud)
+        return {};
+    return "device.rate_hz = " + std::to_string(rate) + " needs at least " +
+           std::to_string(needed) + " baud (" + std::to_string(kMeasurementWireBytes) +
+           "-byte measurement frames, 8N1), but device.baud = " + std::to_string(baud) +
+           " carries at most " + std::to_string(baud / (kMeasurementWireBytes * kBitsPerByte8N1)) +
+           " Hz: raise device.baud to " + std::to_string(needed) +
+           " or more, or lower device.rate_hz";
+}
+
 std::string number(double v)
 {
     char buf[32];
@@ -85,6 +101,7 @@ DeviceInfo SerialDevice::describe()
                     "device sample rate; one of the rates the device lists in its INFO", 1, 1000,
                     true),
     };
+    info.checkCombination = rateFitsBaud;
     return info;
 }
 
@@ -133,16 +150,6 @@ Result SerialDevice::doConfigure(const Settings &settings)
     if (m_port.empty())
         return Result::failure("device.port = \"\" is invalid: expected a serial port path such "
                                "as /dev/ttyACM0");
-    const long long needed =
-        static_cast<long long>(m_rateHz) * kMeasurementWireBytes * kBitsPerByte8N1;
-    if (needed > m_baud) {
-        return Result::failure(
-            "device.rate_hz = " + std::to_string(m_rateHz) + " needs at least " +
-            std::to_string(needed) + " baud (" + std::to_string(kMeasurementWireBytes) +
-            "-byte measurement frames, 8N1), but device.baud = " + std::to_string(m_baud) +
-            " carries at most " +
-            std::to_string(m_baud / (kMeasurementWireBytes * kBitsPerByte8N1)) + " Hz");
-    }
     if (Result r = m_link->open(m_port, m_baud); !r)
         return r;
     return handshake();
