@@ -236,7 +236,10 @@ int commandRun(const QStringList &args)
     const QString record = result.recordPath.isEmpty() ? a.csv : result.recordPath;
     if (result.status == RunResult::Status::Fault) {
         err() << "riasmc-tuner: run ended by a fault: " << cutMessage(result.message) << "\n";
-        if (!a.csv.isEmpty() && result.recordedRows > 0)
+        if (!a.csv.isEmpty() && result.cycles == 0 && QFile::exists(a.csv))
+            err() << "riasmc-tuner: no samples were taken; the record says why: "
+                  << printableName(a.csv) << " (header only) and its events.csv and meta.json\n";
+        else if (!a.csv.isEmpty() && result.recordedRows > 0)
             err() << "riasmc-tuner: the record so far is kept: " << record << " ("
                   << result.recordedRows << " samples"
                   << (result.unrecordedSamples
@@ -262,6 +265,19 @@ int commandRun(const QStringList &args)
         status = status ? status : kExitFault;
     }
     QJsonObject metrics = metricsJson(result.metrics, &config, options.startUtc);
+    // How the run ended, and why a fault left fewer samples (none: the device never connected).
+    metrics.insert(QStringLiteral("end"),
+                   QString::fromLatin1(result.status == RunResult::Status::Fault ? "fault"
+                                       : status == kExitInterrupted              ? "stopped"
+                                                                                 : "completed"));
+    if (result.status == RunResult::Status::Fault) {
+        metrics.insert(QStringLiteral("fault"), result.message);
+        if (result.cycles == 0)
+            metrics.insert(QStringLiteral("reason"),
+                           QStringLiteral("no samples: the run ended by a fault before its first "
+                                          "cycle (") +
+                               cutMessage(result.message) + QLatin1Char(')'));
+    }
     if (const dev::DeviceStats &d = result.deviceStats;
         d.framesSent + d.framesReceived + d.staleCycles > 0)
         metrics.insert(QStringLiteral("device"), deviceStatsJson(d));

@@ -10,6 +10,7 @@
 #include <QJsonDocument>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace riasmc::app {
 
@@ -19,6 +20,73 @@ namespace {
 [[noreturn]] void refuse(const QString &message)
 {
     throw ConfigError{message};
+}
+
+/// The record's configuration (the CSV, its metadata sidecar and header lines).
+RecorderConfig recorderConfigFor(const RunConfig &config, const SessionOptions &options,
+                                 const dev::DeviceInfo &info, const CsvLayout &layout,
+                                 double samplePeriod)
+{
+    RecorderConfig rc;
+    rc.path = argumentBytes(options.csvPath).toStdString(); // bytes as given
+    const QJsonObject meta = runMetadata(config, options.startUtc, &info, &layout, samplePeriod);
+    rc.metadataJson = QJsonDocument(meta).toJson(QJsonDocument::Indented).toStdString();
+    if (options.csvComments)
+        for (const QString &line : csvMetadata(meta))
+            rc.headerLines.push_back(line.toStdString());
+    rc.layout = layout;
+    return rc;
+}
+
+/// A device that faults at connection still leaves the record a run promises: the CSV (its
+/// header, no rows), NAME.events.csv with the fault and the run_end event, NAME.meta.json.
+/// Best effort: a record that cannot be made leaves the fault's message as it is.
+void recordConnectionFault(const RunConfig &config, const SessionOptions &options,
+                           dev::Device &device, const QString &message)
+{
+    if (options.csvPath.isEmpty())
+        return;
+    try {
+        const dev::DeviceInfo info = device.info();
+        const double period =
+            config.scenarioJson.contains(QStringLiteral("sample_period_s"))
+                ? config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble()
+            : info.samplePeriod > 0.0    ? info.samplePeriod
+            : info.samplePeriods.empty() ? 0.005
+                                         : info.samplePeriods.front();
+        const std::unique_ptr<Controller> controller = makeController(config);
+        const Reference reference =
+            buildReference(config.referenceJson, QStringLiteral("scenario.reference"));
+        DeviceIo io(device);
+        EngineConfig ec;
+        ec.samplePeriod = period;
+        ec.cycles = 0;
+        ec.pacing = options.pacing;
+        ec.ringCapacity = 16;
+        Engine engine(*controller, io, reference, ec);
+        Sample first;
+        controller->fillSample(first);
+        const CsvLayout layout =
+            layoutFor(first, info.extraColumns, options.pacing.mode != Pacing::Mode::Fast);
+        Recorder recorder(engine.addSampleConsumer(16), &engine.addEventConsumer(),
+                          recorderConfigFor(config, options, info, layout, period));
+        std::string why;
+        if (!recorder.open(&why))
+            return;
+        const std::string text = message.toStdString();
+        EngineEvent ev;
+        ev.kind = EngineEvent::Kind::Fault;
+        std::snprintf(ev.text, sizeof ev.text, "%s", text.c_str());
+        engine.logEvent(ev);
+        ev.kind = EngineEvent::Kind::RunEnd;
+        std::snprintf(ev.text, sizeof ev.text, "run ended by a fault after 0 samples: %s",
+                      text.c_str());
+        engine.logEvent(ev);
+        recorder.start();
+        recorder.finish(nullptr);
+    } catch (const std::exception &) {
+        // An invalid controller or reference: the fault's message stands; nothing recorded.
+    }
 }
 
 } // namespace
@@ -69,9 +137,12 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         !r && r.message.rfind("device.sdo ", 0) == 0)
         refuse(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
                QString::fromStdString(r.message));
-    else if (!r)
-        return fault(QStringLiteral("device ") + config.deviceType + QStringLiteral(": ") +
-                     QString::fromStdString(r.message));
+    else if (!r) {
+        const QString message = QStringLiteral("device ") + config.deviceType +
+                                QStringLiteral(": ") + QString::fromStdString(r.message);
+        recordConnectionFault(config, options, *s->m_device, message);
+        return fault(message);
+    }
     s->m_info = s->m_device->info();
     // The loop period: the scenario's, else the one the device is configured for, else the
     // first it supports. A scenario period the device does not support is refused.
@@ -188,15 +259,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
             refuse(QString::fromStdString(why));
     }
     if (!options.csvPath.isEmpty()) {
-        RecorderConfig rc;
-        rc.path = argumentBytes(options.csvPath).toStdString(); // bytes as given
-        const QJsonObject meta =
-            runMetadata(config, options.startUtc, &s->m_info, &s->m_layout, s->m_samplePeriod);
-        rc.metadataJson = QJsonDocument(meta).toJson(QJsonDocument::Indented).toStdString();
-        if (options.csvComments)
-            for (const QString &line : csvMetadata(meta))
-                rc.headerLines.push_back(line.toStdString());
-        rc.layout = s->m_layout;
+        RecorderConfig rc =
+            recorderConfigFor(config, options, s->m_info, s->m_layout, s->m_samplePeriod);
         // A record that cannot be written is a fault: the run ends with the safe output.
         Engine *engine = s->m_engine.get();
         rc.onWriteError = [engine](const std::string &message) {

@@ -164,6 +164,9 @@ public:
     const EngineConfig &config() const { return m_config; }
     /// The parameters the loop runs with, as of the last accepted change (owner thread).
     ParamValues currentParams() const;
+    /// Owner thread: an event for every event consumer, before the loop's (e.g. the fault of
+    /// a device that could not be connected, in a record of a run that never started).
+    void logEvent(const EngineEvent &event);
 
 private:
     class Hooks;
@@ -178,7 +181,6 @@ private:
         ParamValues values;
     };
     void threadMain();
-    void logEvent(const EngineEvent &event);
 
     Controller &m_controller;
     LoopIo &m_io;

@@ -5,6 +5,8 @@
 #include "../common/tuner_process.h"
 
 #include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -151,6 +153,52 @@ private slots:
             QCOMPARE(r.code, 3);
             QVERIFY2(r.err.contains(port), qPrintable(r.err));
         }
+    }
+
+    // A device that faults at connection (here it speaks protocol 2.0) leaves the record the
+    // guarantees promise, and --metrics says why it has no samples (issue 24 item 17).
+    void faultAtConnectionKeepsTheRecordAndSaysWhy()
+    {
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {"--protocol", "2.0"});
+        QVERIFY(!port.isEmpty());
+        const QString csv = m_dir.filePath("connect-fault.csv");
+        const QString metrics = m_dir.filePath("connect-fault.metrics.json");
+        const ProcessResult r =
+            runTuner(runArgs(port, csv, 1.0) + QStringList{"--metrics", metrics});
+        QCOMPARE(r.code, 3);
+        QVERIFY2(r.err.contains("run ended by a fault") && r.err.contains("2.0"),
+                 qPrintable(r.err));
+        QVERIFY2(r.err.contains("no samples were taken"), qPrintable(r.err));
+        QVERIFY(!QFile::exists(csv + ".part"));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.rows.size(), 0);
+        QVERIFY(t.column("t") >= 0 && t.column("y") >= 0 && t.column("device_u") >= 0);
+        QVERIFY2(!t.metaPath.isEmpty(), "no meta.json");
+        QCOMPARE(t.meta.value("device").toObject().value("type").toString(), QString("serial"));
+        const CsvTable events = readCsvFile(m_dir.filePath("connect-fault.events.csv"));
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        const int kind = events.column("kind");
+        QVERIFY2(kind >= 0, qPrintable(events.columns.join(',')));
+        QStringList kinds;
+        QString all;
+        for (const QStringList &row : events.rows) {
+            kinds << row[kind];
+            all += row.join(',') + '\n';
+        }
+        QCOMPARE(kinds, (QStringList{"fault", "run_end"}));
+        QVERIFY2(all.contains("2.0") && all.contains("run ended by a fault after 0 samples"),
+                 qPrintable(all));
+        QFile m(metrics);
+        QVERIFY(m.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(m.readAll()).object();
+        QCOMPARE(o.value("samples").toDouble(), 0.0);
+        QCOMPARE(o.value("end").toString(), QString("fault"));
+        QVERIFY2(o.value("fault").toString().contains("2.0"),
+                 qPrintable(o.value("fault").toString()));
+        QVERIFY2(o.value("reason").toString().contains("before its first cycle"),
+                 qPrintable(o.value("reason").toString()));
     }
 
     void delayedStreamDoesNotLookLikeADisarmAtTheStart()
