@@ -331,8 +331,9 @@ int commandRun(const QStringList &args)
         if (d.framesSent + d.framesReceived + d.staleCycles > 0) {
             summary << "device " << config.deviceType << ": frames sent " << d.framesSent
                     << ", received " << d.framesReceived << ", lost " << d.lostFrames << ", late "
-                    << d.lateFrames << ", errors " << d.errorFrames << ", stale cycles "
-                    << d.staleCycles << ", skipped samples " << d.skippedSamples;
+                    << d.lateFrames << ", errors " << d.errorFrames << ", device errors "
+                    << d.deviceErrors << ", stale cycles " << d.staleCycles << ", skipped samples "
+                    << d.skippedSamples;
             if (d.clockRatio > 0.0)
                 summary << "; device clock " << QString::number(d.clockRatio, 'f', 6)
                         << " x the host's ("

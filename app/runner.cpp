@@ -348,6 +348,7 @@ QJsonObject deviceStatsJson(const dev::DeviceStats &d)
     o.insert(QStringLiteral("lost_frames"), static_cast<double>(d.lostFrames));
     o.insert(QStringLiteral("late_frames"), static_cast<double>(d.lateFrames));
     o.insert(QStringLiteral("error_frames"), static_cast<double>(d.errorFrames));
+    o.insert(QStringLiteral("device_errors"), static_cast<double>(d.deviceErrors));
     o.insert(QStringLiteral("stale_cycles"), static_cast<double>(d.staleCycles));
     o.insert(QStringLiteral("skipped_samples"), static_cast<double>(d.skippedSamples));
     if (d.clockRatio > 0.0)

@@ -15,6 +15,7 @@ DeviceStats DeviceCounters::snapshot() const
     s.lostFrames = value(lostFrames);
     s.lateFrames = value(lateFrames);
     s.errorFrames = value(errorFrames);
+    s.deviceErrors = value(deviceErrors);
     s.staleCycles = value(staleCycles);
     s.skippedSamples = value(skippedSamples);
     s.clockRatio = clockRatio.load(std::memory_order_relaxed);
@@ -23,8 +24,9 @@ DeviceStats DeviceCounters::snapshot() const
 
 void DeviceCounters::reset()
 {
-    for (std::atomic<std::uint64_t> *c : {&framesSent, &framesReceived, &lostFrames, &lateFrames,
-                                          &errorFrames, &staleCycles, &skippedSamples})
+    for (std::atomic<std::uint64_t> *c :
+         {&framesSent, &framesReceived, &lostFrames, &lateFrames, &errorFrames, &deviceErrors,
+          &staleCycles, &skippedSamples})
         c->store(0, std::memory_order_relaxed);
     clockRatio.store(0.0, std::memory_order_relaxed);
 }

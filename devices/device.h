@@ -130,6 +130,9 @@ struct DeviceStats
     std::uint64_t lostFrames = 0;  ///< replies that never came
     std::uint64_t lateFrames = 0;  ///< replies that came after their cycle
     std::uint64_t errorFrames = 0; ///< corrupt / rejected frames
+    /// Errors the device itself reported while running (the serial protocol's ERROR frames):
+    /// each is also a notice, for the event log.
+    std::uint64_t deviceErrors = 0;
     std::uint64_t staleCycles = 0; ///< read() returned Stale
     /// Measurements that arrived but were never read (the reader fell behind): a loop clocked
     /// by the device (DeviceInfo::clocksLoop) should have none.
@@ -148,6 +151,7 @@ struct DeviceCounters
     std::atomic<std::uint64_t> lostFrames{0};
     std::atomic<std::uint64_t> lateFrames{0};
     std::atomic<std::uint64_t> errorFrames{0};
+    std::atomic<std::uint64_t> deviceErrors{0};
     std::atomic<std::uint64_t> staleCycles{0};
     std::atomic<std::uint64_t> skippedSamples{0};
     std::atomic<double> clockRatio{0.0};

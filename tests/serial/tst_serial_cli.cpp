@@ -201,6 +201,39 @@ private slots:
                  qPrintable(o.value("reason").toString()));
     }
 
+    // An ERROR the device sends while running (riasmc-serial-sim --error-at) is an event of
+    // the run's log with the device's code and text, and counted in --metrics and the
+    // summary (issue 24 item 18). BAD_VALUE is not a fault: the run completes.
+    void deviceErrorDuringTheRunIsLoggedAndCounted()
+    {
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {"--error-at", "2"});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("device-error.csv");
+        const QString metrics = m_dir.filePath("device-error.metrics.json");
+        const ProcessResult r =
+            runTuner(runArgs(port, csv, 3.0) +
+                     QStringList{"--metrics", metrics, "--set", "device.watchdog_ms=1000"});
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QVERIFY2(r.out.contains("device errors 1,"), qPrintable(r.out));
+        const CsvTable events = readCsvFile(m_dir.filePath("device-error.events.csv"));
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        const int kind = events.column("kind");
+        const int message = events.column("message");
+        QVERIFY(kind >= 0 && message >= 0);
+        int found = 0;
+        for (const QStringList &row : events.rows)
+            if (row[kind] == "info" &&
+                row[message] ==
+                    "device ERROR 4 (BAD_VALUE): injected by riasmc-serial-sim --error-at")
+                ++found;
+        QCOMPARE(found, 1);
+        QFile m(metrics);
+        QVERIFY(m.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(m.readAll()).object();
+        QCOMPARE(o.value("device").toObject().value("device_errors").toDouble(), 1.0);
+    }
+
     void delayedStreamDoesNotLookLikeADisarmAtTheStart()
     {
         // Measurements taken before ARM arrive after its ACK when the link delays them: they

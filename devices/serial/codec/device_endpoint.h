@@ -54,6 +54,8 @@ public:
     uint16_t lastOutputSeq() const { return m_lastOutputSeq; }
     const InfoMessage &info() const { return m_info; }
     const DecoderCounters &counters() const { return m_decoder.counters(); }
+    /// Sends an ERROR frame of the device's own (a simulator's fault injection).
+    void reportError(uint8_t code, const char *text) { sendError(code, 0, text); }
 
 private:
     void handleFrame(const Frame &frame, uint32_t nowUs);

@@ -137,6 +137,28 @@ bool unpackError(const uint8_t *payload, size_t length, ErrorMessage *error)
     return true;
 }
 
+const char *errorCodeName(uint8_t code)
+{
+    switch (code) {
+    case kErrUnknownType:
+        return "UNKNOWN_TYPE";
+    case kErrBadPayload:
+        return "BAD_PAYLOAD";
+    case kErrOutOfRange:
+        return "OUT_OF_RANGE";
+    case kErrBadValue:
+        return "BAD_VALUE";
+    case kErrWatchdogTripped:
+        return "WATCHDOG_TRIPPED";
+    case kErrNotArmed:
+        return "NOT_ARMED";
+    case kErrVersionMismatch:
+        return "VERSION_MISMATCH";
+    default:
+        return "?";
+    }
+}
+
 const char *messageTypeName(uint8_t type)
 {
     switch (type) {

@@ -101,6 +101,8 @@ bool unpackError(const uint8_t *payload, size_t length, ErrorMessage *error);
 
 /// A short name of a message type ("HELLO", ..., "?" if unknown), for messages and logs.
 const char *messageTypeName(uint8_t type);
+/// The name of an ERROR code ("BAD_VALUE", ..., "?" if unknown), for messages and logs.
+const char *errorCodeName(uint8_t code);
 
 } // namespace serial
 } // namespace riasmc

@@ -431,11 +431,23 @@ void SerialLink::handleFrame(const Frame &frame)
         return;
     case kMsgError: {
         ErrorMessage error;
-        if (unpackError(frame.payload, frame.length, &error) && error.code == kErrWatchdogTripped &&
+        const bool unpacked = unpackError(frame.payload, frame.length, &error);
+        if (unpacked && error.code == kErrWatchdogTripped &&
             m_expectArmed.load(std::memory_order_acquire))
             raiseFault(kFaultDeviceDisarmed,
                        "the device on " + m_portName +
                            " reports its watchdog tripped: " + printableText(error.text));
+        else if (unpacked && m_expectArmed.load(std::memory_order_acquire)) {
+            // An error the device reports while running: counted and logged as an event (a
+            // reply to a command, e.g. SET_RATE, is also seen by the command that waits).
+            DeviceCounters::add(m_counters.deviceErrors);
+            if (m_noticeSink) {
+                const std::string text = "device ERROR " + std::to_string(error.code) + " (" +
+                                         errorCodeName(error.code) +
+                                         "): " + printableText(error.text);
+                m_noticeSink(text.c_str());
+            }
+        }
         [[fallthrough]];
     }
     case kMsgInfo:

@@ -277,6 +277,8 @@ void SerialSimulator::run()
     std::uint8_t buffer[512];
     std::int64_t bootStartUs = -1;
     const auto bootDelayUs = static_cast<std::int64_t>(m_options.bootDelayMs * 1000.0);
+    std::int64_t errorAt =
+        m_options.errorAt >= 0 ? static_cast<std::int64_t>(m_options.errorAt * 1e6) : -1;
 
     while (!m_stop.load()) {
         std::int64_t now = monotonicUs();
@@ -304,6 +306,10 @@ void SerialSimulator::run()
             }
         }
         endpoint.poll(deviceTime);
+        if (errorAt >= 0 && now - startUs >= errorAt && hw.pty.isOpen()) {
+            endpoint.reportError(kErrBadValue, "injected by riasmc-serial-sim --error-at");
+            errorAt = -1;
+        }
 
         while (now >= nextPlantUs) {
             m_plant->advance(plantInput(endpoint.appliedOutput()));

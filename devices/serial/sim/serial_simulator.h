@@ -56,6 +56,7 @@ struct SimulatorOptions
     double silentStart = -1.0;         ///< s after start(); < 0: never
     double silentDuration = 0.0;       ///< s
     double hangupAt = -1.0;            ///< s after start(); < 0: never
+    double errorAt = -1.0;             ///< s after start(): one ERROR frame (BAD_VALUE); < 0: never
     /// A board that resets when its port opens (an Arduino): the device boots this long after
     /// the first byte from the host arrives, and everything received before is lost.
     double bootDelayMs = 0.0;

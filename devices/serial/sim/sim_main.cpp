@@ -51,6 +51,7 @@ const char *const kUsage =
     "  --corrupt-rx P         per received byte, probability of a flipped bit\n"
     "  --silent START,DUR     send nothing from START for DUR seconds\n"
     "  --hangup T             close the pty master at T seconds (cable pulled)\n"
+    "  --error-at T           send one ERROR frame (4 BAD_VALUE) at T seconds\n"
     "  --protocol MAJOR.MINOR announce another protocol version (default 1.0)\n"
     "  --mute                 never answer (an absent device)\n"
     "  --boot-delay MS        deaf for MS ms after the host's first byte (an Arduino's\n"
@@ -104,6 +105,7 @@ int main(int argc, char **argv)
     });
     parser.number("--boot-delay", 0, 60000, &options.bootDelayMs);
     parser.number("--hangup", 0, 1e9, &options.hangupAt);
+    parser.number("--error-at", 0, 1e9, &options.errorAt);
     parser.custom("--protocol", [&](const std::string &v) {
         const auto dot = v.find('.');
         long long major = 0, minor = 0;
