@@ -3,7 +3,7 @@
 # core/ includes nothing from devices/, app/ or ui/; devices/ nothing from app/ or ui/; app/
 # nothing from ui/ but the program's main; the engine names no controller type by casting;
 # the main window shows and forwards: each of its files (main_window*.cpp: the window, its
-# E-STOP and quit, its files) under 600 lines, as every other file of ui/ but three that still
+# E-STOP and quit, its files) under 600 lines, as every other file of ui/ but two that still
 # hold several concerns and are to be split (listed below, each held near its present size).
 set -euo pipefail
 src=${1:?source directory}
@@ -20,7 +20,7 @@ out=$(hits '#include "ui/' app | grep -v '^app/main/' || true)
 [[ -z $out ]] || fail "app/ (but its main) includes from ui/:"$'\n'"$out"
 out=$(hits 'dynamic_cast' app/engine)
 [[ -z $out ]] || fail "the engine casts to find a type:"$'\n'"$out"
-declare -A toSplit=([ui/tuning_panel.cpp]=1350 [ui/dashboard.cpp]=900 [ui/param_editor.cpp]=900)
+declare -A toSplit=([ui/tuning_panel.cpp]=1350 [ui/param_editor.cpp]=900)
 sizes=""
 for f in ui/*.cpp; do
     lines=$(wc -l < "$f")

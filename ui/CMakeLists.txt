@@ -5,7 +5,7 @@ add_library(riasmc_ui STATIC
   series_store.cpp series_store.h
   min_max_decimation.cpp min_max_decimation.h
   plot_view.cpp plot_view_input.cpp plot_view.h axis_ticks.cpp axis_ticks.h
-  dashboard.cpp dashboard.h
+  dashboard.cpp dashboard_overlays.cpp dashboard_readout.cpp dashboard.h dashboard_parts.h
   param_editor.cpp param_editor.h
   device_panel.cpp device_panel.h
   health_panel.cpp health_panel.h

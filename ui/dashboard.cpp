@@ -1,6 +1,6 @@
 #include "ui/dashboard.h"
 
-#include "app/plot_common.h"
+#include "ui/dashboard_parts.h"
 
 #include <QChart>
 #include <QCheckBox>
@@ -8,12 +8,10 @@
 #include <QGraphicsLayout>
 #include <QGridLayout>
 #include <QHBoxLayout>
-#include <QImage>
 #include <QLabel>
 #include <QLegend>
 #include <QLegendMarker>
 #include <QLineSeries>
-#include <QPainter>
 #include <QPushButton>
 #include <QResizeEvent>
 #include <QVBoxLayout>
@@ -24,30 +22,9 @@
 
 namespace riasmc::ui {
 
+using namespace dashboard_parts;
+
 namespace {
-
-// Tableau palette: blue, orange, green, red, purple, brown, pink, grey, olive, cyan.
-const QColor kPalette[] = {QColor(31, 119, 180),  QColor(255, 127, 14),  QColor(44, 160, 44),
-                           QColor(214, 39, 40),   QColor(148, 103, 189), QColor(140, 86, 75),
-                           QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
-                           QColor(23, 190, 207)};
-
-QColor paletteColor(int i)
-{
-    return kPalette[static_cast<std::size_t>(i) % (sizeof kPalette / sizeof kPalette[0])];
-}
-
-QColor faded(QColor c)
-{
-    c.setAlpha(150);
-    return c.lighter(115);
-}
-
-void hideFromLegend(PlotView *plot, QLineSeries *series)
-{
-    for (QLegendMarker *m : plot->chart()->legend()->markers(series))
-        m->setVisible(false);
-}
 
 QString unitSuffix(const QString &unit)
 {
@@ -59,13 +36,6 @@ std::size_t capacityFor(double samplePeriod)
     // At least ten minutes of the run (the "all" window beyond that shows the newest ten).
     const double want = samplePeriod > 0 ? 600.0 / samplePeriod : 65536.0;
     return static_cast<std::size_t>(std::clamp(want, 65536.0, 1048576.0));
-}
-
-QString number(double v)
-{
-    if (!std::isfinite(v))
-        return QStringLiteral("–");
-    return QString::number(v, 'g', 4);
 }
 
 } // namespace
@@ -328,135 +298,6 @@ void Dashboard::addLiveTraces()
     addSwitchTraces(&m_store, QString(), nullptr);
 }
 
-void Dashboard::addOverlayTraces(const SeriesStore *store, const QString &name, int n)
-{
-    using C = SeriesStore::Channel;
-    // y, y* and u of the old run in full colour (dash-dotted, y* dotted), the rest faded.
-    const QColor strong = paletteColor(6 + n);
-    const QColor c = faded(strong);
-    const QString tag = QStringLiteral(" (") + overlayTag(n, name) + QLatin1Char(')');
-    // Legend entries the plots have room for at 1024x700: the old run's y* (dotted, in its
-    // y's colour) and θ̂ (dotted, in the live θ̂'s colours) draw without an entry of their own.
-    hideFromLegend(m_yPlot, m_yPlot->addTrace(store, C::YRef, tr("y*") + tag, strong, m_scale,
-                                              false, Qt::DotLine, true));
-    m_yPlot->addTrace(store, C::Y, tr("y") + tag, strong, m_scale, false, Qt::DashDotLine, true);
-    m_uPlot->addTrace(store, C::U, tr("u") + tag, strong, 1.0, false, Qt::DashDotLine, true);
-    for (int i = 0; i < store->nb() + store->na(); ++i) {
-        const bool b = i < store->nb();
-        QLineSeries *theta =
-            m_thetaPlot->addTrace(store, C::Theta + i,
-                                  (b ? QStringLiteral("b̂%1") : QStringLiteral("â%1"))
-                                          .arg(b ? i + 1 : i - store->nb() + 1) +
-                                      tag,
-                                  faded(paletteColor(i)), b ? m_scale : 1.0, b, Qt::DotLine, true);
-        hideFromLegend(m_thetaPlot, theta);
-    }
-    m_sigmaPlot->addTrace(store, C::SigmaHat, tr("σ̂") + tag, c, m_scale, false, Qt::DashDotLine,
-                          true);
-    m_zetaPlot->addTrace(store, C::ZetaHat, tr("ζ̂") + tag, c, m_scale, false, Qt::DashDotLine,
-                         true);
-    addSwitchTraces(store, tag, &c);
-}
-
-QString Dashboard::overlayTag(int index, const QString &name) const
-{
-    // One overlaid run by its name; more by number (the key above the plots names them):
-    // names side by side do not fit a plot's legend at 1024x700 and Qt Charts elides them
-    // to "y (tuned …" alike.
-    return m_overlays.size() < 2 ? name : QString::number(index + 1);
-}
-
-void Dashboard::updateOverlayKey()
-{
-    const int n = static_cast<int>(m_overlays.size());
-    m_overlayKey->setVisible(n > 0);
-    if (n == 0) {
-        m_overlayKey->clear();
-        return;
-    }
-    // Each entry: a dash-dot swatch in the run's colour, its tag and (when tagged by number)
-    // its name, cut in the middle to share the row's free width; the tooltip names them all.
-    const QFontMetrics fm(m_overlayKey->font());
-    const int free = width() - m_rawSwitchBox->geometry().right() - 16;
-    const QString swatch = QStringLiteral("\u2501\u00b7 ");
-    QStringList entries;
-    QStringList full;
-    int fixed = 0;
-    for (int i = 0; i < n; ++i)
-        fixed += fm.horizontalAdvance(swatch + overlayTag(i, m_overlays[i].name) + "    ");
-    const int perName = std::max(3 * fm.averageCharWidth(), (free - fixed) / n);
-    for (int i = 0; i < n; ++i) {
-        const QString &name = m_overlays[static_cast<std::size_t>(i)].name;
-        const QString tag = overlayTag(i, name);
-        const bool numbered = n >= 2; // else the tag is the name itself
-        QString entry = QStringLiteral("<span style=\"color:%1\">%2</span>%3")
-                            .arg(paletteColor(6 + i).name(), swatch, tag.toHtmlEscaped());
-        if (numbered)
-            entry +=
-                QLatin1Char(' ') + fm.elidedText(name, Qt::ElideMiddle, perName).toHtmlEscaped();
-        entries << entry;
-        full << (numbered ? tag + QStringLiteral(" = ") + name : name);
-    }
-    m_overlayKey->setText(entries.join(QStringLiteral("&nbsp;&nbsp; ")));
-    m_overlayKey->setToolTip(
-        tr("Overlaid runs (dash-dotted): %1").arg(full.join(QStringLiteral("; "))));
-}
-
-int Dashboard::addOverlay(const QString &name, std::unique_ptr<SeriesStore> store,
-                          QList<PlotMarker> markers, const QString &group)
-{
-    m_overlays.push_back(Overlay{name, std::move(store), std::move(markers), group});
-    const int n = static_cast<int>(m_overlays.size()) - 1;
-    rebuildOverlayMarkers();
-    if (n == 1)
-        rebuildTraces(); // the first overlay's legend entries from its name to its number
-    else
-        addOverlayTraces(m_overlays.back().store.get(), name, n);
-    updateOverlayKey();
-    replot();
-    return n;
-}
-
-void Dashboard::rebuildOverlayMarkers()
-{
-    // Each overlaid run's events in its colour, dotted, named by its number: first in the
-    // list, so that the live run's newest markers are the ones kept when there are many.
-    QList<PlotMarker> all;
-    for (std::size_t i = 0; i < m_overlays.size(); ++i)
-        for (PlotMarker m : m_overlays[i].markers) {
-            m.overlay = true;
-            m.color = paletteColor(6 + static_cast<int>(i));
-            m.label = tr("%1 (overlay %2)").arg(m.label).arg(i + 1);
-            all.append(m);
-        }
-    for (const PlotMarker &m : m_markers)
-        if (!m.overlay)
-            all.append(m);
-    m_markers = all;
-}
-
-void Dashboard::removeOverlays(const QString &group)
-{
-    const auto gone = std::remove_if(m_overlays.begin(), m_overlays.end(),
-                                     [&](const Overlay &o) { return o.group == group; });
-    if (gone == m_overlays.end())
-        return;
-    m_overlays.erase(gone, m_overlays.end());
-    rebuildTraces(); // the traces hold the stores: drawn again without the ones removed
-    rebuildOverlayMarkers();
-    updateOverlayKey();
-    replot();
-}
-
-void Dashboard::clearOverlays()
-{
-    for (PlotView *p : m_plots)
-        p->removeOverlayTraces();
-    m_overlays.clear();
-    m_markers.removeIf([](const PlotMarker &m) { return m.overlay; });
-    updateOverlayKey();
-}
-
 void Dashboard::clearData()
 {
     m_store.clear();
@@ -473,11 +314,6 @@ int Dashboard::markerCount() const
 {
     return static_cast<int>(
         std::count_if(m_markers.begin(), m_markers.end(), [](auto &m) { return !m.overlay; }));
-}
-
-int Dashboard::overlayMarkerCount() const
-{
-    return static_cast<int>(m_markers.size()) - markerCount();
 }
 
 void Dashboard::addMarker(double t, const QString &label, const QColor &color)
@@ -684,157 +520,11 @@ void Dashboard::setCursorTime(double t)
     updateReadout();
 }
 
-QString Dashboard::cursorText() const
-{
-    QString plain = m_readout->text();
-    return plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
-}
-
-void Dashboard::updateReadout()
-{
-    // The live run's data, else (before a run) the first overlaid run's.
-    const SeriesStore *src = &m_store;
-    QString from;
-    if (m_store.empty()) {
-        for (const Overlay &o : m_overlays)
-            if (!o.store->empty()) {
-                src = o.store.get();
-                from = tr("overlay %1: ").arg(o.name);
-                break;
-            }
-    }
-    if (src->empty()) {
-        m_readout->setText(tr("no data yet"));
-        return;
-    }
-    const SeriesStore &store = *src;
-    const double t = std::isfinite(m_cursorT) ? m_cursorT : store.lastTime();
-    const std::size_t i = store.nearest(t);
-    m_readout->setText(readoutText(&store, i, from));
-    fitReadout(from);
-}
-
-QString Dashboard::readoutText(const SeriesStore *store, std::size_t i, const QString &from) const
-{
-    // store == nullptr: the widest text the values can give (fitReadout).
-    using C = SeriesStore::Channel;
-    const QString widest = QStringLiteral("-8.888e-88");
-    auto v = [&](int c, double scale = 1.0) {
-        return store ? number(static_cast<double>(store->value(c, i)) * scale) : widest;
-    };
-    // Symbols in bold: the hat of σ̂, ζ̂ only shows in the bold face of small fonts.
-    QString text = from + (std::isfinite(m_cursorT) ? tr("cursor ") : tr("latest ")) +
-                   QStringLiteral("<b>t</b> = %1 %2")
-                       .arg(store ? number(store->time(i)) : widest, m_setup.timeUnit);
-    const QString ou = m_displayUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_displayUnit;
-    const QString iu = m_setup.uUnit.isEmpty() ? QString() : QLatin1Char(' ') + m_setup.uUnit;
-    text += QStringLiteral(" | <b>y*</b> %1%2 | <b>y</b> %3%2 | <b>u</b> %4%5 | <b>e</b> %6%2 | "
-                           "<b>σ̂</b> %7%2 | <b>ζ̂</b> %8%2")
-                .arg(v(C::YRef, m_scale), ou, v(C::Y, m_scale), v(C::U), iu, v(C::E, m_scale),
-                     v(C::SigmaHat, m_scale), v(C::ZetaHat, m_scale));
-    text += QStringLiteral(" | <b>χ</b> %1 (duty %2) | <b>λ</b> %3 | <b>s</b> %4%5")
-                .arg(v(C::Chi), v(C::ChiMean), v(C::Lambda), v(C::SlidingS, m_scale), ou);
-    const SeriesStore &orders = store ? *store : m_store;
-    for (int k = 0; k < orders.nb(); ++k)
-        text += QStringLiteral(" | <b>b̂%1</b> %2").arg(k + 1).arg(v(C::Theta + k, m_scale));
-    for (int k = 0; k < orders.na(); ++k)
-        text += QStringLiteral(" | <b>â%1</b> %2").arg(k + 1).arg(v(C::Theta + orders.nb() + k));
-    return text;
-}
-
-void Dashboard::fitReadout(const QString &from)
-{
-    // As many lines as the widest values need at this width (at least two), so that no line
-    // is cut off and the plots below do not move as the values change.
-    const int w = m_readout->contentsRect().width();
-    if (w <= 0)
-        return;
-    m_readoutFrom = from;
-    QString plain = readoutText(nullptr, 0, from);
-    plain.remove(QStringLiteral("<b>")).remove(QStringLiteral("</b>"));
-    if (w == m_readoutFitWidth && plain == m_readoutFitText)
-        return; // measured already: a new value does not change it
-    m_readoutFitWidth = w;
-    m_readoutFitText = plain;
-    QFont bold = m_readout->font();
-    bold.setBold(true); // wider than the mixed text: never too few lines
-    const QFontMetrics fm(bold);
-    const int lines =
-        std::max(2, fm.boundingRect(QRect(0, 0, w, 100000), Qt::TextWordWrap, plain).height() /
-                        std::max(1, fm.lineSpacing()));
-    const int h = lines * QFontMetrics(m_readout->font()).lineSpacing() + 2;
-    if (m_readout->height() != h)
-        m_readout->setFixedHeight(h);
-}
-
 void Dashboard::resizeEvent(QResizeEvent *event)
 {
     QWidget::resizeEvent(event);
     fitReadout(m_readoutFrom);
     updateOverlayKey(); // the names share the width left beside the controls
-}
-
-QStringList Dashboard::overlayNames() const
-{
-    QStringList names;
-    for (const Overlay &o : m_overlays)
-        names << o.name;
-    return names;
-}
-
-bool Dashboard::savePng(const QString &path, const QStringList &header, QString *error) const
-{
-    // The plots (not the controls above them, without the mouse cursor's line) under the
-    // header: its first line as the title, the others below it; the same lines in the PNG's
-    // text chunks (Title, Description).
-    for (PlotView *p : m_plots)
-        p->setCursorTime(kNaN);
-    const QImage plots = m_grid->grab().toImage();
-    for (PlotView *p : m_plots)
-        p->setCursorTime(m_cursorT);
-    QFont titleFont = font();
-    titleFont.setPointSize(11);
-    titleFont.setBold(true);
-    QFont lineFont = font();
-    lineFont.setPointSize(9);
-    const QFontMetrics tm(titleFont), lm(lineFont);
-    const int pad = 6;
-    int headerHeight = 0;
-    for (int i = 0; i < header.size(); ++i)
-        headerHeight += (i == 0 ? tm : lm).lineSpacing();
-    if (headerHeight > 0)
-        headerHeight += 2 * pad;
-    const qreal dpr = plots.devicePixelRatio();
-    QImage image(plots.width(), plots.height() + static_cast<int>(headerHeight * dpr),
-                 QImage::Format_RGB32);
-    image.setDevicePixelRatio(dpr);
-    image.fill(Qt::white);
-    {
-        QPainter painter(&image);
-        painter.setRenderHint(QPainter::TextAntialiasing);
-        painter.setPen(QColor(20, 20, 20));
-        int y = pad;
-        const int w = static_cast<int>(plots.width() / dpr) - 2 * pad;
-        for (int i = 0; i < header.size(); ++i) {
-            const QFontMetrics &fm = i == 0 ? tm : lm;
-            painter.setFont(i == 0 ? titleFont : lineFont);
-            painter.drawText(QRect(pad, y, w, fm.lineSpacing()), Qt::AlignLeft | Qt::AlignVCenter,
-                             fm.elidedText(header[i], Qt::ElideRight, w));
-            y += fm.lineSpacing();
-        }
-        painter.drawImage(QPointF(0, headerHeight), plots);
-    }
-    if (!header.isEmpty()) {
-        image.setText(QStringLiteral("Title"), header.first());
-        image.setText(QStringLiteral("Description"), header.mid(1).join(QLatin1Char('\n')));
-        image.setText(QStringLiteral("Software"), QStringLiteral("riasmc-tuner"));
-    }
-    if (plots.isNull()) {
-        if (error)
-            *error = tr("cannot write %1: the plots could not be drawn").arg(path);
-        return false;
-    }
-    return app::savePng(image, path, error);
 }
 
 int Dashboard::seriesCount() const
