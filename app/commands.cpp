@@ -265,6 +265,11 @@ int commandRun(const QStringList &args)
         status = status ? status : kExitFault;
     }
     QJsonObject metrics = metricsJson(result.metrics, &config, options.startUtc);
+    if (!result.plantNote.isEmpty()) {
+        err() << "riasmc-tuner: note: " << result.plantNote << "\n";
+        metrics.insert(QStringLiteral("plant_used"), false);
+        metrics.insert(QStringLiteral("plant_note"), result.plantNote);
+    }
     // How the run ended, and why a fault left fewer samples (none: the device never connected).
     metrics.insert(QStringLiteral("end"),
                    QString::fromLatin1(result.status == RunResult::Status::Fault ? "fault"

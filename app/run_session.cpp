@@ -220,6 +220,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     }
     if (options.extraEventChannel)
         s->m_extraEvents = &s->m_engine->addEventConsumer();
+    const QString plantNote = plantNotUsedNote(config, s->m_info);
 
     // The monitors (core/sample_monitor.h): their columns follow the device's.
     std::vector<std::string> extraNames = s->m_info.extraColumns;
@@ -272,6 +273,12 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         if (!s->m_recorder->open(&why))
             refuse(QStringLiteral("--csv ") + options.csvPath + QStringLiteral(": ") +
                    QString::fromStdString(why));
+    }
+    if (!plantNote.isEmpty()) { // in the event log (and the GUI's) before the first sample
+        EngineEvent ev;
+        ev.kind = EngineEvent::Kind::Info;
+        std::snprintf(ev.text, sizeof ev.text, "%s", plantNote.toStdString().c_str());
+        s->m_engine->logEvent(ev);
     }
     return s;
 }

@@ -135,6 +135,17 @@ QJsonObject runIdentity(const RunConfig &config, const QDateTime &startUtc)
     return o;
 }
 
+QString plantNotUsedNote(const RunConfig &config, const dev::DeviceInfo &device)
+{
+    if (device.simulatesPlant || !config.json.contains(QStringLiteral("plant")))
+        return {};
+    return QStringLiteral("device.type = ") + QString::fromStdString(device.name) +
+           QStringLiteral(" drives real hardware: the preset's plant section (initial "
+                          "temperature, load events, disturbances, plant parameters) is not "
+                          "used; the run keeps the reference, the controller and the safety "
+                          "settings (output limits, slew rate, watchdog)");
+}
+
 QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
                         const dev::DeviceInfo *device, const CsvLayout *layout, double samplePeriod)
 {
@@ -168,6 +179,10 @@ QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
         d.insert(QStringLiteral("output_unit"), uUnit);
         d.insert(QStringLiteral("safe_output"), device->safeOutput);
         o.insert(QStringLiteral("device"), d);
+        if (const QString note = plantNotUsedNote(config, *device); !note.isEmpty()) {
+            o.insert(QStringLiteral("plant_used"), false);
+            o.insert(QStringLiteral("plant_note"), note);
+        }
     }
     if (layout) {
         QJsonArray columns;
@@ -251,6 +266,7 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.yUnit = QString::fromStdString(info.yUnit);
     result.uUnit = QString::fromStdString(info.uUnit);
     result.timeUnit = timeUnitFor(config, result.samplePeriod);
+    result.plantNote = plantNotUsedNote(config, info);
     if (!run.start()) {
         result.status = RunResult::Status::Fault;
         result.message = run.lastMessage();

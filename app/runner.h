@@ -79,6 +79,7 @@ struct RunResult
     QStringList warnings;
     dev::DeviceStats deviceStats;        ///< the backend's frame counters at the end of the run
     QString deviceNotice;                ///< the last fault the backend recovered from, if any
+    QString plantNote;                   ///< plantNotUsedNote() of the run's device
     std::optional<HealthSummary> health; ///< with RunOptions::health
 };
 
@@ -98,6 +99,12 @@ QJsonObject runIdentity(const RunConfig &config, const QDateTime &startUtc);
 
 /// The run's sidecar NAME.meta.json: runIdentity, every parameter, sample period and time
 /// unit, the device, the columns with their units (docs/csv-format.md).
+/// With a device that does not simulate a plant (hardware: serial, EtherCAT), what the run
+/// makes of the preset's plant section: not used, and what it keeps; empty when the device
+/// simulates the plant or the preset has no plant section. Said in the metadata, the
+/// metrics, the run's event log and on the terminal (issue 24 item 26).
+QString plantNotUsedNote(const RunConfig &config, const dev::DeviceInfo &device);
+
 QJsonObject runMetadata(const RunConfig &config, const QDateTime &startUtc,
                         const dev::DeviceInfo *device, const CsvLayout *layout,
                         double samplePeriod);

@@ -234,6 +234,48 @@ private slots:
         QCOMPARE(o.value("device").toObject().value("device_errors").toDouble(), 1.0);
     }
 
+    // With a hardware device the preset's plant section (its +200 g load at 10 s, the
+    // initial temperature) does not apply: the metadata, the metrics, the event log and the
+    // terminal say so, and name what the run keeps (issue 24 item 26).
+    void deviceRunSaysThePlantSectionIsNotUsed()
+    {
+        SimulatorProcess sim;
+        const QString port = startSim(sim, {});
+        QVERIFY2(!port.isEmpty(), qPrintable(sim.output()));
+        const QString csv = m_dir.filePath("plant-note.csv");
+        const QString metrics = m_dir.filePath("plant-note.metrics.json");
+        const ProcessResult r =
+            runTuner(runArgs(port, csv, 0.5) +
+                     QStringList{"--metrics", metrics, "--set", "device.watchdog_ms=1000"});
+        QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+        QVERIFY2(r.err.contains("note: device.type = serial drives real hardware: the preset's "
+                                "plant section"),
+                 qPrintable(r.err));
+        const CsvTable t = readCsvFile(csv);
+        QVERIFY2(t.error.isEmpty(), qPrintable(t.error));
+        QCOMPARE(t.meta.value("plant_used").toBool(true), false);
+        const QString note = t.meta.value("plant_note").toString();
+        QVERIFY2(note.contains("load events") && note.contains("keeps the reference, the "
+                                                               "controller and the safety"),
+                 qPrintable(note));
+        QFile m(metrics);
+        QVERIFY(m.open(QIODevice::ReadOnly));
+        const QJsonObject o = QJsonDocument::fromJson(m.readAll()).object();
+        QCOMPARE(o.value("plant_used").toBool(true), false);
+        QCOMPARE(o.value("plant_note").toString(), note);
+        const CsvTable events = readCsvFile(m_dir.filePath("plant-note.events.csv"));
+        QVERIFY2(events.error.isEmpty(), qPrintable(events.error));
+        QVERIFY(!events.rows.isEmpty());
+        QCOMPARE(events.rows.front()[events.column("kind")], QString("info"));
+        QCOMPARE(events.rows.front()[events.column("message")], note);
+        // The simulated plant runs the plant section: nothing said.
+        const ProcessResult sim2 = runTuner({"run", "--preset", "sma-setpoint-500g", "--set",
+                                             "scenario.duration_s=0.2", "--metrics", "-"});
+        QCOMPARE(sim2.code, 0);
+        QVERIFY2(!sim2.out.contains("plant_note") && !sim2.err.contains("plant section"),
+                 qPrintable(sim2.out + sim2.err));
+    }
+
     void delayedStreamDoesNotLookLikeADisarmAtTheStart()
     {
         // Measurements taken before ARM arrive after its ACK when the link delays them: they
