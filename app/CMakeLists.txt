@@ -2,6 +2,8 @@
 # compare, identify and the tuner. The executable (main/) sits above both this and ui/.
 add_subdirectory(engine)
 find_package(Pagmo REQUIRED)
+# NLopt: the search of `calibrate` (app/calibrate.h).
+find_package(NLopt REQUIRED)
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/app/version.h @ONLY)
 
 add_library(riasmc_app STATIC
@@ -28,12 +30,13 @@ add_library(riasmc_app STATIC
   cli_options.cpp cli_options.h
   file_names.cpp file_names.h
   json_reader.cpp json_reader.h
+  calibrate.cpp calibrate.h
 )
 target_include_directories(riasmc_app PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(riasmc_app PUBLIC riasmc_core riasmc_engine riasmc_device riasmc_device_loader
   riasmc_ethercat
   riasmc_resources Qt6::Core Qt6::Gui ${CMAKE_DL_LIBS}
-  PRIVATE riasmc_warnings)
+  PRIVATE riasmc_warnings NLopt::nlopt)
 target_compile_definitions(riasmc_app PRIVATE
   RIASMC_INSTALL_LIB_DIR="${CMAKE_INSTALL_PREFIX}/lib/riasmc-tuner")
 

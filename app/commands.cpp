@@ -1,5 +1,7 @@
 #include "app/commands.h"
 
+#include "app/calibrate.h"
+
 #include "app/cli_options.h"
 #include "app/commands_ethercat.h"
 #include "app/commands_sma.h"
@@ -132,7 +134,7 @@ struct RunArgs
 {
     QString preset = QStringLiteral("paper-section5");
     QStringList sets;
-    QString csv, metrics, plot, pace, stream, streamRate;
+    QString csv, metrics, plot, pace, stream, streamRate, twin;
     bool csvComments = false, health = false;
 };
 
@@ -141,13 +143,43 @@ QString formatValue(double v)
     return std::isfinite(v) ? QString::number(v, 'g', 6) : QStringLiteral("-");
 }
 
+/// The twin of `run --twin PLANT.json`: the calibrated preset's plant, started as the run's
+/// plant is (its initial temperature, when the run simulates one), with the calibration's
+/// residual statistics (calibrate's "calibration" section). @throws ConfigError.
+SmaTwinSettings twinSettings(const QString &path, const RunConfig &run)
+{
+    const QJsonObject preset = loadPreset(path);
+    const RunConfig twin = buildRunConfig(preset);
+    if (twin.plant.type != PlantConfig::Type::Sma)
+        throw ConfigError{QStringLiteral("--twin %1: plant.type is \"%2\": the twin is the SMA "
+                                         "plant (a preset calibrate wrote)")
+                              .arg(path, twin.plantType)};
+    SmaTwinSettings s;
+    s.params = twin.plant.sma;
+    if (run.plant.type == PlantConfig::Type::Sma &&
+        run.plantJson.contains(QStringLiteral("initial_temperature_c")))
+        s.params.initialTemperature = run.plant.sma.initialTemperature;
+    const CalibrationSummary c = calibrationSummary(preset);
+    if (c.found && c.residualStd > 0.0) {
+        s.residualStd = c.residualStd;
+        s.residualMean = c.residualMean;
+    } else {
+        // No calibration section: the sensor's own noise (white noise and quantisation).
+        const double lsb = s.params.quantBits > 0
+                               ? s.params.sensorStroke / std::ldexp(1.0, s.params.quantBits)
+                               : 0.0;
+        s.residualStd = std::sqrt(s.params.noiseStd * s.params.noiseStd + lsb * lsb / 12.0);
+    }
+    return s;
+}
+
 int commandRun(const QStringList &args)
 {
     RunArgs a;
-    CommandOptions o(
-        QStringLiteral("run"),
-        {"--preset", "--csv", "--metrics", "--plot", "--pace", "--stream", "--stream-rate"},
-        {"--set"}, {"--csv-comments", "--health"});
+    CommandOptions o(QStringLiteral("run"),
+                     {"--preset", "--csv", "--metrics", "--plot", "--pace", "--stream",
+                      "--stream-rate", "--twin"},
+                     {"--set"}, {"--csv-comments", "--health"});
     o.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (!o.positional().isEmpty())
         return usageError(QStringLiteral("run: unexpected argument '") +
@@ -160,7 +192,8 @@ int commandRun(const QStringList &args)
           {QStringLiteral("--plot"), &a.plot},
           {QStringLiteral("--pace"), &a.pace},
           {QStringLiteral("--stream"), &a.stream},
-          {QStringLiteral("--stream-rate"), &a.streamRate}})
+          {QStringLiteral("--stream-rate"), &a.streamRate},
+          {QStringLiteral("--twin"), &a.twin}})
         *field = o.value(name);
     a.csvComments = o.isSet(QStringLiteral("--csv-comments"));
     a.health = o.isSet(QStringLiteral("--health"));
@@ -211,6 +244,8 @@ int commandRun(const QStringList &args)
     err().flush();
 
     RunOptions options;
+    if (!a.twin.isEmpty())
+        options.twin = twinSettings(a.twin, config);
     options.pacing = pacing;
     options.csvPath = a.csv;
     options.csvComments = a.csvComments;
@@ -256,6 +291,18 @@ int commandRun(const QStringList &args)
                   << " samples)";
         err() << "\n";
         status = kExitInterrupted;
+    }
+    if (options.twin) {
+        const double band =
+            std::max(options.twin->bandSigmas * options.twin->residualStd, options.twin->minBand);
+        if (result.twinAlarms > 0)
+            err() << "riasmc-tuner: warning: twin: the rig left its model " << result.twinAlarms
+                  << " time(s), first at t = " << formatValue(result.twinFirstAlarm)
+                  << " s (residual beyond +-" << formatValue(band * 1e6)
+                  << " um; the events say when)\n";
+        else
+            err() << "riasmc-tuner: twin: the residual stayed inside +-" << formatValue(band * 1e6)
+                  << " um\n";
     }
     QString error;
     if (!result.deviceNotice.isEmpty())
@@ -481,6 +528,9 @@ QString helpText()
         "  riasmc-tuner identify --generate [opts]   the same on a PRBS excitation of the "
         "simulated "
         "rig\n"
+        "  riasmc-tuner calibrate RUN.csv ... [opts] the SMA plant's parameters fitted to "
+        "recordings\n"
+        "                                            (calibrate --help)\n"
         "  riasmc-tuner compare --preset NAME|--all [options]\n"
         "                                            controllers on the same scenario: table, "
         "plots\n"
@@ -514,6 +564,10 @@ QString helpText()
         "  --stream udp://HOST:PORT  send the samples live as JSON datagrams (PlotJuggler's UDP "
         "server)\n"
         "  --stream-rate HZ          samples per second of run time in the stream (default 50)\n"
+        "  --twin PLANT.json         the calibrated plant (calibrate --out) beside the run: "
+        "columns\n"
+        "                            y_twin, residual, twin_alarm; a warning when the rig leaves\n"
+        "                            its model (it never acts on the output)\n"
         "\n"
         "identify options (RLS as in the paper's Section VI-C, and batch least squares):\n"
         "  --na N --nb N             ARX orders, 1..6 (default 2, 2)\n"
@@ -623,7 +677,7 @@ int runCommandLine(const QStringList &args)
         {QStringLiteral("run"), commandRun},          {QStringLiteral("presets"), commandPresets},
         {QStringLiteral("devices"), commandDevices},  {QStringLiteral("identify"), commandIdentify},
         {QStringLiteral("compare"), commandCompare},  {QStringLiteral("tune"), commandTune},
-        {QStringLiteral("ethercat"), commandEthercat}};
+        {QStringLiteral("ethercat"), commandEthercat}, {QStringLiteral("calibrate"), commandCalibrate}};
     const auto found = std::find_if(kCommands.begin(), kCommands.end(),
                                     [&](const auto &c) { return c.first == command; });
     if (found != kCommands.end()) {
@@ -637,7 +691,7 @@ int runCommandLine(const QStringList &args)
             out().flush();
             return kExitOk;
         }
-        if (command != QLatin1String("tune") &&
+        if (command != QLatin1String("tune") && command != QLatin1String("calibrate") &&
             (options.contains(QLatin1String("--help")) || options.contains(QLatin1String("-h")))) {
             out() << commandHelpText(command);
             out().flush();

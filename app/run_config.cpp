@@ -92,7 +92,8 @@ const QStringList kControllerTypes = {QStringLiteral("riasmc"),
                                       QStringLiteral("riasmc-fixed-placed"),
                                       QStringLiteral("riasmc-fixed-model"),
                                       QStringLiteral("flc"),
-                                      QStringLiteral("pid")};
+                                      QStringLiteral("pid"),
+                                      QStringLiteral("excitation")};
 const QStringList kWeightModes = {QStringLiteral("online"), QStringLiteral("fixed"),
                                   QStringLiteral("placed")};
 
@@ -388,6 +389,7 @@ void applyOverride(QJsonObject &preset, const QString &assignment, QStringList *
              QStringLiteral("' is not a key of the form section.name"));
     if (!findSpec(key) && !key.startsWith(QLatin1String("device.")) &&
         !key.startsWith(QLatin1String("plant.")) &&
+        !key.startsWith(QLatin1String("controller.excitation.")) &&
         !key.startsWith(QLatin1String("scenario.reference.")))
         fail(key + QStringLiteral(": unknown key (see `riasmc-tuner --help` and docs/presets.md)"));
     refuseDecimalComma(key, text);
@@ -514,6 +516,67 @@ void resolveWeights(RunConfig &c, const QJsonObject &ctrl)
     p.qFixed = w->qPrime;
 }
 
+/// controller.excitation = {"steps": [[A, s], ..], "prbs": [[bias A, amplitude A, s, bit s],
+/// ..], "seed": n}: the calibration experiment (core/sma_calibration.h), inside
+/// [0, controller.u_max].
+SmaExperiment readExcitation(const QJsonObject &ctrl, double uMax)
+{
+    const QJsonValue ev = ctrl.value(QStringLiteral("excitation"));
+    if (!ev.isObject())
+        fail(QStringLiteral("controller.excitation = ") + jsonText(ev) +
+             QStringLiteral(" is invalid: controller.type = \"excitation\" needs an object "
+                            "{\"steps\": [[A, s], ..], \"prbs\": [[bias, amplitude, s, bit_s], "
+                            "..], \"seed\": n}"));
+    const QJsonObject e = ev.toObject();
+    for (auto it = e.begin(); it != e.end(); ++it)
+        if (!QStringList{QStringLiteral("steps"), QStringLiteral("prbs"), QStringLiteral("seed")}
+                 .contains(it.key()))
+            fail(QStringLiteral("controller.excitation.") + it.key() +
+                 QStringLiteral(": unknown key (valid: steps, prbs, seed)"));
+    SmaExperiment x;
+    x.steps.clear();
+    x.prbs.clear();
+    auto rows = [&](const QString &key, int width, const QString &shape) {
+        std::vector<std::vector<double>> out;
+        const QJsonValue v = e.value(key);
+        if (v.isUndefined())
+            return out;
+        const QString bad = QStringLiteral("controller.excitation.") + key + QStringLiteral(" = ") +
+                            jsonText(v) + QStringLiteral(" is invalid: expected ") + shape;
+        if (!v.isArray())
+            fail(bad);
+        for (const QJsonValue &row : v.toArray()) {
+            if (!row.isArray() || row.toArray().size() != width)
+                fail(bad);
+            std::vector<double> r;
+            for (const QJsonValue &n : row.toArray()) {
+                if (!n.isDouble())
+                    fail(bad);
+                r.push_back(n.toDouble());
+            }
+            out.push_back(r);
+        }
+        return out;
+    };
+    for (const auto &r :
+         rows(QStringLiteral("steps"), 2, QStringLiteral("[[current A, duration s], ..]")))
+        x.steps.push_back({r[0], r[1]});
+    for (const auto &r : rows(QStringLiteral("prbs"), 4,
+                              QStringLiteral("[[bias A, amplitude A, duration s, bit s], ..]")))
+        x.prbs.push_back({r[0], r[1], r[2], r[3]});
+    const QJsonValue seed = e.value(QStringLiteral("seed"));
+    if (!seed.isUndefined()) {
+        if (!seed.isDouble() || seed.toDouble() < 0 ||
+            std::floor(seed.toDouble()) != seed.toDouble())
+            fail(QStringLiteral("controller.excitation.seed = ") + jsonText(seed) +
+                 QStringLiteral(" is invalid: expected an integer >= 0"));
+        x.seed = static_cast<std::uint64_t>(seed.toDouble());
+    }
+    if (auto error = x.validate(uMax))
+        fail(QString::fromStdString(*error));
+    return x;
+}
+
 } // namespace
 
 RunConfig buildRunConfig(const QJsonObject &preset)
@@ -528,6 +591,10 @@ RunConfig buildRunConfig(const QJsonObject &preset)
             continue; // validated by buildReference
         if (key.startsWith(QLatin1String("plant.")))
             continue; // validated by the plant factory below
+        if (key.startsWith(QLatin1String("controller.excitation.")))
+            continue; // validated by readExcitation below
+        if (key.startsWith(QLatin1String("calibration.")))
+            continue; // what calibrate found (app/calibrate.h reads it)
         const KeySpec *spec = findSpec(key);
         if (!spec)
             fail(key + QStringLiteral(": unknown key (see docs/presets.md)"));
@@ -620,6 +687,9 @@ RunConfig buildRunConfig(const QJsonObject &preset)
         if (auto error = validateFlcParams(c.flc))
             fail(QStringLiteral("controller.") + QString::fromStdString(*error));
     }
+
+    if (c.controllerType == QLatin1String("excitation"))
+        c.excitation = readExcitation(ctrl, c.riasmc.uMax);
 
     // 4. Scenario.
     const QJsonObject scenario = preset.value(QStringLiteral("scenario")).toObject();

@@ -15,6 +15,7 @@
 #include "core/pid_controller.h"
 #include "core/plant_factory.h"
 #include "core/reference.h"
+#include "core/sma_calibration.h"
 #include "devices/device.h"
 
 #include <QJsonObject>
@@ -37,6 +38,7 @@ struct RunConfig
     QJsonObject controllerJson; ///< the controller section (baselines read their keys)
     FlcParams flc;              ///< controller.flc.* (nominal model: the plant's, at 500 g)
     PidParams pid;              ///< controller.pid.* with controller.u_min/u_max
+    SmaExperiment excitation;   ///< controller.excitation (controller.type "excitation")
 
     QString plantType = QStringLiteral("paper-section5");
     quint64 seed = 1;

@@ -5,6 +5,7 @@
 #include "app/engine/device_io.h"
 #include "app/runner.h"
 
+#include "core/excitation_controller.h"
 #include "core/flc_controller.h"
 #include "core/pid_controller.h"
 #include <QJsonDocument>
@@ -91,8 +92,10 @@ void recordConnectionFault(const RunConfig &config, const SessionOptions &option
 
 } // namespace
 
-std::unique_ptr<Controller> makeController(const RunConfig &config)
+std::unique_ptr<Controller> makeController(const RunConfig &config, double samplePeriod)
 {
+    if (config.controllerType == QLatin1String("excitation"))
+        return std::make_unique<ExcitationController>(config.excitation, samplePeriod);
     if (config.controllerType == QLatin1String("flc"))
         return std::make_unique<FlcController>(config.flc);
     if (config.controllerType == QLatin1String("pid"))
@@ -179,7 +182,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     s->m_cycles = cycleCount(config, s->m_samplePeriod);
 
     try {
-        s->m_controller = makeController(config);
+        s->m_controller = makeController(config, s->m_samplePeriod);
     } catch (const std::exception &e) {
         refuse(QString::fromUtf8(e.what()));
     }
@@ -239,6 +242,20 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
     if (options.health) {
         s->m_health = std::make_unique<AdaptationHealth>(healthSettingsFor(s->m_samplePeriod));
         addMonitor(*s->m_health, QStringLiteral("--health"));
+    }
+    if (options.twin) {
+        if (std::abs(options.twin->params.samplePeriod - s->m_samplePeriod) >
+            1e-9 * s->m_samplePeriod)
+            refuse(QStringLiteral("--twin: the twin's plant.sample_period_s = %1 s differs from "
+                                  "the run's %2 s")
+                       .arg(options.twin->params.samplePeriod, 0, 'g', 6)
+                       .arg(s->m_samplePeriod, 0, 'g', 6));
+        try {
+            s->m_twin = std::make_unique<SmaTwin>(*options.twin);
+        } catch (const std::exception &e) {
+            refuse(QStringLiteral("--twin: ") + QString::fromUtf8(e.what()));
+        }
+        addMonitor(*s->m_twin, QStringLiteral("--twin"));
     }
     Sample first;
     s->m_controller->fillSample(first);

@@ -16,9 +16,11 @@
 #include "core/riasmc_controller.h"
 #include "devices/device.h"
 
+#include "core/sma_twin.h"
 #include <QDateTime>
 #include <QString>
 #include <QStringList>
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -29,7 +31,8 @@ class DeviceIo;
 
 namespace riasmc::app {
 
-std::unique_ptr<Controller> makeController(const RunConfig &config);
+/// The run's controller; samplePeriod is the loop's (the excitation's schedule is in seconds).
+std::unique_ptr<Controller> makeController(const RunConfig &config, double samplePeriod = 0.005);
 
 struct SessionOptions
 {
@@ -54,6 +57,9 @@ struct SessionOptions
     /// healthSettingsFor() the run's sample period): its health_* columns follow the device's
     /// in the CSV, the stream and the samples; its warnings are events.
     bool health = false;
+    /// The twin beside the loop (core/sma_twin.h): its columns y_twin, residual, twin_alarm
+    /// follow the device's in the CSV, the stream and the samples; its alarms are events.
+    std::optional<SmaTwinSettings> twin;
 };
 
 class RunSession
@@ -117,6 +123,7 @@ private:
     std::unique_ptr<Recorder> m_recorder;
     std::unique_ptr<SampleStream> m_stream;
     std::unique_ptr<AdaptationHealth> m_health;
+    std::unique_ptr<SmaTwin> m_twin;
     SpscRing<Sample> *m_collector = nullptr; ///< null when the samples go to loopThreadSink
     Engine::EventChannel *m_extraEvents = nullptr;
     CsvLayout m_layout;

@@ -246,8 +246,17 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     // take() on the control thread itself, without a ring and a hand-off between threads.
     so.samplesOnLoopThread = true;
     so.health = options.health;
+    so.twin = options.twin;
     RunController run;
+    int alarmColumn = -1; // the twin's twin_alarm among the extra columns (set before start)
+    bool inAlarm = false;
     run.setSampleSink([&](const Sample &s) {
+        if (alarmColumn >= 0 && alarmColumn < s.nExtra) {
+            const bool alarm = s.extra[alarmColumn] > 0.5;
+            if (alarm && !inAlarm && result.twinAlarms++ == 0)
+                result.twinFirstAlarm = s.t;
+            inAlarm = alarm;
+        }
         if (options.plot)
             result.plot.append(s);
         if (options.collect)
@@ -265,6 +274,9 @@ RunResult executeRun(const RunConfig &config, const RunOptions &options)
     result.layout = run.session()->layout();
     result.yUnit = QString::fromStdString(info.yUnit);
     result.uUnit = QString::fromStdString(info.uUnit);
+    for (std::size_t i = 0; i < result.layout.extraNames.size(); ++i)
+        if (options.twin && result.layout.extraNames[i] == "twin_alarm")
+            alarmColumn = static_cast<int>(i);
     result.timeUnit = timeUnitFor(config, result.samplePeriod);
     result.plantNote = plantNotUsedNote(config, info);
     if (!run.start()) {

@@ -15,6 +15,7 @@
 #include "core/metrics.h"
 #include "core/minmax_history.h"
 #include "core/run_loop.h"
+#include "core/sma_twin.h"
 #include "devices/plugin_loader.h"
 
 #include <QDateTime>
@@ -50,6 +51,7 @@ struct RunOptions
     std::function<std::string()> stopReason;
     /// The adaptation's health beside the run (SessionOptions::health, `run --health`).
     bool health = false;
+    std::optional<SmaTwinSettings> twin; ///< a twin beside the run (SessionOptions::twin)
 };
 
 struct RunResult
@@ -81,6 +83,8 @@ struct RunResult
     QString deviceNotice;                ///< the last fault the backend recovered from, if any
     QString plantNote;                   ///< plantNotUsedNote() of the run's device
     std::optional<HealthSummary> health; ///< with RunOptions::health
+    long twinAlarms = 0;                 ///< with a twin: the times its monitor raised the alarm
+    double twinFirstAlarm = -1.0;        ///< s, the first (or -1)
 };
 
 /// Number of loop cycles: scenario.steps + 1 (k = 0..steps), or duration / Ts + 1.

@@ -20,6 +20,8 @@ add_library(riasmc_core STATIC
   flc_controller.cpp flc_controller.h
   pid_controller.cpp pid_controller.h
   identification.cpp identification.h
+  sma_calibration.cpp sma_calibration.h excitation_controller.h
+  sma_twin.cpp sma_twin.h
   minmax_history.h spsc_ring.h timing_stats.h
   controller.h baseline_controller.h plant.h sample.h cli_args.h
   setting_spec.cpp setting_spec.h plant_schema.cpp plant_schema.h plant_table.cpp plant_table.h

@@ -165,6 +165,10 @@ ParamTableOf<SmaParams> *buildSmaTable()
         .inUnit("m")
         .helpText("lower end of the potentiometer's range relative to x = 0")
         .formerly("sensor_offset");
+    t->number("sensor_zero_m", "Sensor zero", &P::sensorZero)
+        .range(-1.0, 1.0)
+        .inUnit("m")
+        .helpText("the sensor's reading at x = 0 (a rig's potentiometer zero; calibrate fits it)");
     return t;
 }
 

@@ -435,6 +435,8 @@ void SmaPlant::updateOutput()
     if (m_lsb > 0.0)
         y = lo + std::round((y - lo) / m_lsb) * m_lsb;
     m_output = std::clamp(y, lo, lo + m_params.sensorStroke);
+    if (m_params.sensorZero != 0.0) // (-0.0 stays -0.0 without one: the CSVs stay as they were)
+        m_output += m_params.sensorZero;
 }
 
 double SmaPlant::uniform()

@@ -30,7 +30,8 @@
 //                k_A = E_A A_c / L_A (austenite wire stiffness), m_0 the initial load
 //   reference:   L_A = L_ref / (1 + eps_L + sigma_0/E_M), sigma_0 = m_0 g / A_c, L_ref = L0.
 //   sensor:      y = quantise(filter(x + d_lateral(t) + noise)), clamped to the potentiometer
-//                range [sensorOffset, sensorOffset + sensorStroke].
+//                range [sensorOffset, sensorOffset + sensorStroke], plus sensorZero (the
+//                reading at x = 0 of a rig's sensor; 0 by default).
 //
 // Integration: fixed-step RK4, `substeps` per sample period, the current held over the sample.
 // The input current is clamped to [0, maxCurrent]; a NaN input counts as 0 A. The temperature
@@ -115,7 +116,10 @@ struct SmaParams
     double sensorStroke = 0.025;  ///< m, potentiometer range
     double sensorOffset = -0.005; ///< m, lower end of the range relative to x = 0
     double sensorFilterTau = 0.0; ///< s, first-order sensor filter (0 = none)
-    std::uint64_t seed = 1;       ///< noise and disturbance seed
+    /// m, the sensor's reading at x = 0 (a rig's potentiometer zero): added to the clamped,
+    /// quantised reading
+    double sensorZero = 0.0;
+    std::uint64_t seed = 1; ///< noise and disturbance seed
 
     int substeps = 5;                 ///< RK4 substeps per sample (5 at 200 Hz = 1 kHz)
     double samplePeriod = 0.005;      ///< s (200 Hz)

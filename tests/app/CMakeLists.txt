@@ -17,6 +17,10 @@ add_dependencies(tst_sma_cli riasmc-tuner)
 riasmc_add_qtest(tst_health_cli SOURCES tst_health_cli.cpp LIBS riasmc_app LABELS app sma
   TIMEOUT 300)
 add_dependencies(tst_health_cli riasmc-tuner)
+# calibrate and run --twin (the calibration experiment recorded, fitted, the twin's alarm).
+riasmc_add_qtest(tst_calibrate_cli SOURCES tst_calibrate_cli.cpp LIBS Qt6::Core LABELS app sma
+  TIMEOUT 600)
+add_dependencies(tst_calibrate_cli riasmc-tuner riasmc_device_sim)
 # The streaming runner: flat RSS, runs larger than memory, SIGKILL at any time.
 riasmc_add_qtest(tst_streaming SOURCES tst_streaming.cpp LIBS riasmc_core LABELS app TIMEOUT 300)
 add_dependencies(tst_streaming riasmc-tuner riasmc_device_sim)

@@ -2,6 +2,10 @@
 foreach(unit sma_plant identification flc_controller pid_controller sma_riasmc)
   riasmc_add_qtest(tst_${unit} SOURCES tst_${unit}.cpp LIBS riasmc_core TIMEOUT 60)
 endforeach()
+# Calibration and the twin: one fit of 2 x 60 s recordings (about 20 s of CPU).
+find_package(NLopt REQUIRED)
+riasmc_add_qtest(tst_sma_calibration SOURCES tst_sma_calibration.cpp
+  LIBS riasmc_core NLopt::nlopt LABELS sma TIMEOUT 300)
 
 # Benchmark: prints its figures, asserts nothing about time.
 add_executable(bench_sma bench_sma.cpp)
