@@ -144,6 +144,12 @@ int identifyWritePresets(const CommandOptions &o, const IdentificationOptions &o
     for (const QString &file : files) {
         const QString path = dir.filePath(file);
         const QJsonObject preset = loadPreset(path);
+        if (preset.value(QStringLiteral("controller")).toObject().value(QStringLiteral("type")) ==
+            QLatin1String("excitation")) {
+            err() << "riasmc-tuner: " << path
+                  << ": skipped (the calibration experiment: open loop, no theta0)\n";
+            continue;
+        }
         const SmaExcitation excitation = excitationFrom(o, presetInputMax(preset));
         const Generated g = generate(preset, excitation);
         IdentificationResult result;
@@ -179,8 +185,9 @@ int identifyWritePresets(const CommandOptions &o, const IdentificationOptions &o
     return kExitOk;
 }
 
-/// The scenarios of --all: every built-in sma-* preset, in the paper's order (set-points,
-/// load changes, force pulses, stochastic), others after them by name.
+/// The scenarios of --all: every built-in sma-* preset that closes the loop, in the paper's
+/// order (set-points, load changes, force pulses, stochastic), others after them by name.
+/// The calibration experiment (controller.type excitation: open loop) is not a scenario.
 QStringList smaScenarios()
 {
     static const QStringList order = {
@@ -189,7 +196,12 @@ QStringList smaScenarios()
         QStringLiteral("sma-force-pulses"),  QStringLiteral("sma-stochastic")};
     QStringList builtin;
     for (const auto &p : builtinPresets())
-        if (p.first.startsWith(QLatin1String("sma-")))
+        if (p.first.startsWith(QLatin1String("sma-")) &&
+            loadPreset(p.first)
+                    .value(QStringLiteral("controller"))
+                    .toObject()
+                    .value(QStringLiteral("type"))
+                    .toString() != QLatin1String("excitation"))
             builtin << p.first;
     QStringList result;
     for (const QString &name : order)
