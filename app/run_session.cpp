@@ -103,6 +103,54 @@ std::unique_ptr<Controller> makeController(const RunConfig &config, double sampl
     return std::make_unique<RiasmcController>(config.riasmc);
 }
 
+double loopSamplePeriod(const RunConfig &config, const dev::DeviceInfo &info)
+{
+    // The loop period: the scenario's, else the one the device is configured for, else the
+    // first it supports. A scenario period the device does not support is refused.
+    const double period = info.samplePeriod > 0.0      ? info.samplePeriod
+                          : info.samplePeriods.empty() ? 0.005
+                                                       : info.samplePeriods.front();
+    if (!config.scenarioJson.contains(QStringLiteral("sample_period_s")))
+        return period;
+    const double wanted = config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    const std::vector<double> &supported = info.samplePeriods;
+    const auto same = [wanted](double p) {
+        return std::abs(p - wanted) <= 1e-9 * std::max(1.0, p);
+    };
+    if (info.samplePeriod > 0.0 && !same(info.samplePeriod))
+        refuse(QStringLiteral("scenario.sample_period_s = %1 differs from the %2 s device "
+                              "%3 is configured for: change the device's rate setting, or "
+                              "remove scenario.sample_period_s (--set "
+                              "scenario.sample_period_s=null)")
+                   .arg(wanted, 0, 'g', 6)
+                   .arg(info.samplePeriod, 0, 'g', 6)
+                   .arg(config.deviceType));
+    const bool ok = supported.empty() || std::any_of(supported.begin(), supported.end(), same);
+    if (!ok) {
+        QStringList list;
+        for (double p : supported)
+            list << QString::number(p, 'g', 6);
+        refuse(QStringLiteral("scenario.sample_period_s = %1 is not supported by device "
+                              "%2: valid is one of %3 s")
+                   .arg(wanted, 0, 'g', 6)
+                   .arg(config.deviceType, list.join(QStringLiteral(", "))));
+    }
+    return wanted;
+}
+
+EngineConfig engineConfigFor(const RunConfig &config, const dev::DeviceInfo &info,
+                             double samplePeriod, long cycles)
+{
+    EngineConfig ec;
+    ec.samplePeriod = samplePeriod;
+    ec.cycles = cycles;
+    ec.outputMin = info.uRange.min;
+    ec.outputMax = info.uRange.max;
+    ec.slewRate = config.slewRate;
+    ec.watchdogCycles = config.watchdogCycles;
+    return ec;
+}
+
 std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
                                                const SessionOptions &options, QString *error)
 {
@@ -147,38 +195,7 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         return fault(message);
     }
     s->m_info = s->m_device->info();
-    // The loop period: the scenario's, else the one the device is configured for, else the
-    // first it supports. A scenario period the device does not support is refused.
-    s->m_samplePeriod = s->m_info.samplePeriod > 0.0      ? s->m_info.samplePeriod
-                        : s->m_info.samplePeriods.empty() ? 0.005
-                                                          : s->m_info.samplePeriods.front();
-    if (config.scenarioJson.contains(QStringLiteral("sample_period_s"))) {
-        const double wanted =
-            config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
-        const std::vector<double> &supported = s->m_info.samplePeriods;
-        const auto same = [wanted](double p) {
-            return std::abs(p - wanted) <= 1e-9 * std::max(1.0, p);
-        };
-        if (s->m_info.samplePeriod > 0.0 && !same(s->m_info.samplePeriod))
-            refuse(QStringLiteral("scenario.sample_period_s = %1 differs from the %2 s device "
-                                  "%3 is configured for: change the device's rate setting, or "
-                                  "remove scenario.sample_period_s (--set "
-                                  "scenario.sample_period_s=null)")
-                       .arg(wanted, 0, 'g', 6)
-                       .arg(s->m_info.samplePeriod, 0, 'g', 6)
-                       .arg(config.deviceType));
-        const bool ok = supported.empty() || std::any_of(supported.begin(), supported.end(), same);
-        if (!ok) {
-            QStringList list;
-            for (double p : supported)
-                list << QString::number(p, 'g', 6);
-            refuse(QStringLiteral("scenario.sample_period_s = %1 is not supported by device "
-                                  "%2: valid is one of %3 s")
-                       .arg(wanted, 0, 'g', 6)
-                       .arg(config.deviceType, list.join(QStringLiteral(", "))));
-        }
-        s->m_samplePeriod = wanted;
-    }
+    s->m_samplePeriod = loopSamplePeriod(config, s->m_info);
     s->m_cycles = cycleCount(config, s->m_samplePeriod);
 
     try {
@@ -190,14 +207,8 @@ std::unique_ptr<RunSession> RunSession::create(const RunConfig &config,
         buildReference(config.referenceJson, QStringLiteral("scenario.reference")));
     s->m_io = std::make_unique<DeviceIo>(*s->m_device);
 
-    EngineConfig ec;
-    ec.samplePeriod = s->m_samplePeriod;
-    ec.cycles = s->m_cycles;
+    EngineConfig ec = engineConfigFor(config, s->m_info, s->m_samplePeriod, s->m_cycles);
     ec.pacing = options.pacing;
-    ec.outputMin = s->m_info.uRange.min;
-    ec.outputMax = s->m_info.uRange.max;
-    ec.slewRate = config.slewRate;
-    ec.watchdogCycles = config.watchdogCycles;
     ec.ringCapacity = options.ringCapacity;
     if (ec.ringCapacity == 0) {
         const double perSecond = options.pacing.mode == Pacing::Mode::Scaled

@@ -34,6 +34,16 @@ namespace riasmc::app {
 /// The run's controller; samplePeriod is the loop's (the excitation's schedule is in seconds).
 std::unique_ptr<Controller> makeController(const RunConfig &config, double samplePeriod = 0.005);
 
+/// The loop period of a run: scenario.sample_period_s, else the period the device is
+/// configured for, else the first it supports. @throws ConfigError for a scenario period the
+/// device does not support.
+double loopSamplePeriod(const RunConfig &config, const dev::DeviceInfo &info);
+/// The engine's configuration of a run, what every run path shares (`run`, the GUI, the
+/// tuner's evaluations): the period, the cycles and the safety layer (the device's output
+/// range, safety.slew_rate, safety.watchdog_cycles). Pacing and rings are the caller's.
+EngineConfig engineConfigFor(const RunConfig &config, const dev::DeviceInfo &info,
+                             double samplePeriod, long cycles);
+
 struct SessionOptions
 {
     Pacing pacing;

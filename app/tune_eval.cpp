@@ -1,6 +1,7 @@
 #include "app/tune_eval.h"
 
 #include "app/engine/device_io.h"
+#include "app/engine/safety_layer.h"
 #include "app/run_session.h"
 #include "app/runner.h"
 #include "core/run_loop.h"
@@ -13,35 +14,26 @@ namespace riasmc::app {
 
 namespace {
 
-/// The engine's output layer without an operator: a non-finite u drives the safe output, u
-/// is clamped to the device's range (app/engine/engine.cpp).
-class OutputLimits final : public LoopHooks
-{
-public:
-    OutputLimits(double lo, double hi, double safe) : m_lo(lo), m_hi(hi), m_safe(safe) {}
-    double filterOutput(double u, Sample &sample) override
-    {
-        if (!std::isfinite(u)) {
-            u = m_safe;
-            sample.flags |= kFlagSafeOutput;
-        }
-        if (u < m_lo || u > m_hi) {
-            u = std::clamp(u, m_lo, m_hi);
-            sample.flags |= kFlagClamped;
-        }
-        return u;
-    }
-
-private:
-    double m_lo, m_hi, m_safe;
-};
-
 class MetricsSink final : public SampleSink
 {
 public:
     MetricsSink(double ts, double from) : metrics(ts, from) {}
-    void consume(const Sample &s) override { metrics.add(s); }
+    void consume(const Sample &s) override
+    {
+        metrics.add(s);
+        const int n = std::clamp(s.nb + s.na, 0, kMaxTheta);
+        if (samples > 0)
+            for (int i = 0; i < n; ++i)
+                thetaTravel += std::abs(s.theta[i] - previous[i]);
+        for (int i = 0; i < n; ++i)
+            previous[i] = s.theta[i];
+        ++samples;
+        updates += std::isfinite(s.lambda) && s.lambda > 0.0 ? 1 : 0;
+    }
     MetricsAccumulator metrics;
+    double previous[kMaxTheta] = {};
+    double thetaTravel = 0.0;
+    long samples = 0, updates = 0;
 };
 
 } // namespace
@@ -70,9 +62,9 @@ Evaluation evaluateScenario(const RunConfig &config)
         return ev;
     }
     const dev::DeviceInfo info = device.info();
-    double ts = info.samplePeriods.empty() ? 0.005 : info.samplePeriods.front();
-    if (config.scenarioJson.contains(QStringLiteral("sample_period_s")))
-        ts = config.scenarioJson.value(QStringLiteral("sample_period_s")).toDouble();
+    // What `run` does (RunSession): the same period, cycles and safety layer.
+    const double ts = loopSamplePeriod(config, info);
+    const EngineConfig ec = engineConfigFor(config, info, ts, cycleCount(config, ts));
     std::unique_ptr<Controller> controller;
     try {
         controller = makeController(config);
@@ -86,16 +78,18 @@ Evaluation evaluateScenario(const RunConfig &config)
         return ev;
     }
     DeviceIo io(device);
-    OutputLimits limits(info.uRange.min, info.uRange.max, info.safeOutput);
+    SafetyHooks safety(safetyConfig(ec, io.safeOutput()));
     MetricsSink sink(ts, config.metricsFromS);
-    ControlLoop loop(*controller, io, reference, sink, &limits);
+    ControlLoop loop(*controller, io, reference, sink, &safety);
     LoopOptions lo;
-    lo.steps = cycleCount(config, ts);
+    lo.steps = ec.cycles;
     lo.samplePeriod = ts;
     const LoopOutcome outcome = loop.run(lo);
     device.deactivate();
     device.cleanup();
     ev.metrics = sink.metrics.result();
+    ev.thetaTravel = sink.thetaTravel;
+    ev.updateShare = sink.samples > 0 ? static_cast<double>(sink.updates) / sink.samples : 0.0;
     const double window = (static_cast<double>(lo.steps) - 1.0) * ts - config.metricsFromS;
     ev.durationS = std::max(ts, window);
     ev.ok = outcome.end == LoopOutcome::End::Completed;

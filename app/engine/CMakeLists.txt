@@ -3,6 +3,7 @@
 # (devices/), so it lives in app/, not in core/.
 add_library(riasmc_engine STATIC
   engine.cpp engine.h
+  safety_layer.cpp safety_layer.h
   device_io.cpp device_io.h
   recorder.cpp recorder.h
   udp_stream.cpp udp_stream.h

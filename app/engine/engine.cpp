@@ -1,5 +1,7 @@
 #include "app/engine/engine.h"
 
+#include "app/engine/safety_layer.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -20,10 +22,22 @@ template <std::size_t N> void copyText(char (&dst)[N], const std::string &src)
 
 } // namespace
 
+SafetyConfig safetyConfig(const EngineConfig &c, double safeOutput)
+{
+    SafetyConfig s;
+    s.samplePeriod = c.samplePeriod;
+    s.outputMin = c.outputMin;
+    s.outputMax = c.outputMax;
+    s.slewRate = c.slewRate;
+    s.watchdogCycles = c.watchdogCycles;
+    s.safeOutput = safeOutput;
+    return s;
+}
+
 class Engine::Hooks final : public LoopHooks
 {
 public:
-    explicit Hooks(Engine &e) : m_e(e) {}
+    explicit Hooks(Engine &e) : m_e(e), m_safety(safetyConfig(e.m_config, e.m_io.safeOutput())) {}
 
     void beginCycle(long k, double t) override
     {
@@ -92,48 +106,16 @@ public:
             }
             m_e.m_rejected.store(m_rejected, std::memory_order_relaxed);
         }
-        if (status != static_cast<int>(LoopIo::Status::Stale)) {
-            m_stale = 0;
-            return nullptr;
-        }
-        ++m_stale;
-        const int limit = m_e.m_config.watchdogCycles;
-        if (limit > 0 && m_stale >= limit) {
-            std::snprintf(
-                m_fault, sizeof m_fault,
-                "watchdog: no fresh measurement for %d cycles (%.3g s) at k = %ld; outputs "
-                "driven to the safe value",
-                m_stale, m_stale * m_e.m_config.samplePeriod, m_k);
-            return m_fault;
-        }
-        return nullptr;
+        return m_safety.checkInput(status, m_k);
     }
 
     const char *checkOutput(double u, Sample &sample) override
     {
-        bool finite = std::isfinite(u);
-        const int nTheta = std::clamp(sample.nb + sample.na, 0, kMaxTheta);
-        for (int i = 0; i < nTheta; ++i)
-            finite = finite && std::isfinite(sample.theta[i]);
-        for (int i = 0; i < std::clamp(sample.np, 0, kMaxWeights); ++i)
-            finite = finite && std::isfinite(sample.p[i]);
-        for (int i = 0; i < std::clamp(sample.nq, 0, kMaxWeights); ++i)
-            finite = finite && std::isfinite(sample.q[i]);
-        if (finite)
-            return nullptr;
-        sample.flags |= kFlagNonFinite;
-        std::snprintf(
-            m_fault, sizeof m_fault,
-            "controller state went non-finite at k = %ld (u = %g, theta, P or Q NaN/Inf); "
-            "outputs driven to the safe value",
-            m_k, u);
-        return m_fault;
+        return m_safety.checkOutput(u, sample, m_k);
     }
 
     double filterOutput(double u, Sample &sample) override
     {
-        const EngineConfig &c = m_e.m_config;
-        double out = u;
         // The e-stop state of this cycle was sampled in beginCycle(): a reset takes effect at
         // the next cycle boundary (as its event says), but an e-stop pressed since then acts
         // on this cycle's output at once, and is logged at this k.
@@ -146,31 +128,7 @@ public:
             m_e.pushLoopEvent(ev);
             m_lastEStop = true;
         }
-        if (m_lastEStop) {
-            out = m_e.m_io.safeOutput();
-            sample.flags |= kFlagEStop | kFlagSafeOutput;
-        } else {
-            if (!std::isfinite(out)) {
-                out = m_e.m_io.safeOutput();
-                sample.flags |= kFlagSafeOutput;
-            }
-            if (out < c.outputMin || out > c.outputMax) {
-                out = std::clamp(out, c.outputMin, c.outputMax);
-                sample.flags |= kFlagClamped;
-            }
-            const double rate = c.slewRate;
-            if (rate > 0.0 && m_havePrev) {
-                const double step = rate * c.samplePeriod;
-                const double limited = std::clamp(out, m_prev - step, m_prev + step);
-                if (limited != out) {
-                    out = limited;
-                    sample.flags |= kFlagRateLimited;
-                }
-            }
-        }
-        m_prev = out;
-        m_havePrev = true;
-        return out;
+        return m_safety.filterOutput(u, sample, m_lastEStop);
     }
 
     void endCycle(const Sample &sample) override
@@ -184,12 +142,9 @@ private:
     Engine &m_e;
     long m_k = 0;
     double m_t = 0.0;
-    int m_stale = 0;
     std::uint64_t m_rejected = 0;
     bool m_lastEStop = false;
-    double m_prev = 0.0;
-    bool m_havePrev = false;
-    char m_fault[256] = {};
+    SafetyLayer m_safety;
     Command m_cmd;
 };
 

@@ -9,11 +9,12 @@
 //   eStop()/releaseEStop() ----> atomics                                  samples rings
 //                                 read -> step -> safety -> write ------> (recorder, GUI)
 //
-// Safety layer, in order: e-stop latch (safe output until releaseEStop()), output clamp to
-// [outputMin, outputMax], optional slew-rate limit (|du/dt| <= slewRate; preset key
-// safety.slew_rate). Watchdog (safety.watchdog_cycles): a
-// device read that fails, or that brings no fresh measurement for watchdogCycles cycles
-// in a row, ends the run with the safe output driven (outcome Fault; the record is kept).
+// Safety layer (app/engine/safety_layer.h, the one the tuner's evaluations use too), in
+// order: e-stop latch (safe output until releaseEStop()), output clamp to [outputMin,
+// outputMax], optional slew-rate limit (|du/dt| <= slewRate; preset key safety.slew_rate).
+// Watchdog (safety.watchdog_cycles): a device read that fails, or that brings no fresh
+// measurement for watchdogCycles cycles in a row, ends the run with the safe output driven
+// (outcome Fault; the record is kept).
 //
 // Threading: the public methods are for the owner thread (GUI or CLI) unless noted; the
 // control thread allocates nothing after start() (buffers are sized in the constructor).
@@ -50,6 +51,10 @@ struct EngineConfig
     double slewRate = 0.0; ///< max |du/dt| in output units per second (0: off)
     std::size_t ringCapacity = 1u << 15;
 };
+
+struct SafetyConfig;
+/// The safety layer's part of an engine configuration, with the device's safe output.
+SafetyConfig safetyConfig(const EngineConfig &config, double safeOutput);
 
 /// One entry of the run's event log.
 struct EngineEvent

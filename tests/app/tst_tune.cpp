@@ -61,6 +61,8 @@ private slots:
     void legacyTypesKeepWorking();
     void weightModeConflictsRefused();
     void evaluationMatchesRun();
+    void evaluationsCsvEqualsRunOfBestForEverySmaScenario_data();
+    void evaluationsCsvEqualsRunOfBestForEverySmaScenario();
     void defaultSpaces();
     void badSpacesRefused_data();
     void badSpacesRefused();
@@ -205,6 +207,72 @@ void TestTune::evaluationMatchesRun()
                      e.message.contains(QStringLiteral("simulated plants only")),
                  qPrintable(e.message));
     }
+}
+
+void TestTune::evaluationsCsvEqualsRunOfBestForEverySmaScenario_data()
+{
+    QTest::addColumn<QString>("preset");
+    for (const char *p : {"sma-load-200g", "sma-load-500g", "sma-stochastic", "sma-setpoint-500g",
+                          "sma-setpoint-700g", "sma-force-pulses"})
+        QTest::newRow(p) << QString::fromLatin1(p);
+}
+
+void TestTune::evaluationsCsvEqualsRunOfBestForEverySmaScenario()
+{
+    // One run path: the pick's metrics in evaluations.csv are those `run --preset BEST.json`
+    // reports on the same plant (the nominal one: one variation), to the last digit, with a
+    // slew-rate limit that binds (the tuner once left it out) and the watchdog on.
+    QFETCH(QString, preset);
+    QTemporaryDir dir;
+    const QStringList set{"--set", "scenario.duration_s=4", "--set", "scenario.metrics_from_s=1",
+                          "--set", "safety.slew_rate=0.1",  "--set", "safety.watchdog_cycles=3"};
+    // The limit binds: the same candidate without it gives other metrics.
+    QJsonObject p = loadPreset(preset);
+    for (int i = 1; i < set.size(); i += 2)
+        applyOverride(p, set[i]);
+    QJsonObject unlimited = p;
+    applyOverride(unlimited, QStringLiteral("safety.slew_rate=0"));
+    const Evaluation limited = evaluateScenario(buildRunConfig(p));
+    QVERIFY2(limited.ok, qPrintable(limited.message));
+    QVERIFY(limited.metrics.rmse != evaluateScenario(buildRunConfig(unlimited)).metrics.rmse);
+
+    const test::ProcessResult t =
+        tuner(QStringList{"tune", "--preset", preset, "--method", "lhs", "--budget", "4",
+                          "--variations", "1", "--rescore", "1", "--seed", "3", "--out",
+                          dir.filePath("best.json"), "--report", dir.filePath("r")} +
+              set);
+    QVERIFY2(t.code == 0, qPrintable(t.err));
+    const QJsonObject best = QJsonDocument::fromJson(readAll(dir.filePath("best.json"))).object();
+    const QString description = best.value(QStringLiteral("description")).toString();
+    const QRegularExpressionMatch m =
+        QRegularExpression(QStringLiteral("evaluation (\\d+) of")).match(description);
+    QVERIFY2(m.hasMatch(), qPrintable(description));
+    const QList<QByteArray> lines =
+        readAll(dir.filePath("r/evaluations.csv")).trimmed().split('\n');
+    const QList<QByteArray> header = lines.front().split(',');
+    const int rmseAt = static_cast<int>(header.indexOf(preset.toUtf8() + " rmse_m"));
+    const int tvAt = static_cast<int>(header.indexOf(preset.toUtf8() + " tv_u_per_s"));
+    QVERIFY(rmseAt > 0 && tvAt > 0);
+    QList<QByteArray> row;
+    for (const QByteArray &l : lines)
+        if (l.startsWith(m.captured(1).toUtf8() + ','))
+            row = l.split(',');
+    QVERIFY(!row.isEmpty());
+
+    const test::ProcessResult run =
+        tuner({"run", "--preset", dir.filePath("best.json"), "--metrics", dir.filePath("m.json")});
+    QVERIFY2(run.code == 0, qPrintable(run.err));
+    const QJsonObject metrics = QJsonDocument::fromJson(readAll(dir.filePath("m.json"))).object();
+    const double rmse = metrics.value(QStringLiteral("rmse")).toDouble();
+    QVERIFY2(row[rmseAt].toDouble() == rmse,
+             qPrintable(QString::fromUtf8(row[rmseAt]) + " != " + QString::number(rmse, 'g', 17)));
+    // TV(u) per second of the metrics window (4 s - 1 s, the last sample at 4 s - Ts).
+    const RunConfig config = buildRunConfig(best);
+    const double ts = 0.005;
+    const double window = (static_cast<double>(cycleCount(config, ts)) - 1.0) * ts - 1.0;
+    const double tv = metrics.value(QStringLiteral("total_variation_u")).toDouble() / window;
+    QVERIFY2(row[tvAt].toDouble() == tv,
+             qPrintable(QString::fromUtf8(row[tvAt]) + " != " + QString::number(tv, 'g', 17)));
 }
 
 void TestTune::defaultSpaces()
