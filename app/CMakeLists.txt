@@ -25,6 +25,8 @@ add_library(riasmc_app STATIC
   tune_eval.cpp tune_eval.h
   tune_space.cpp tune_space.h
   tune.cpp tune.h
+  tune_report.cpp tune_text.h
+  compare_test_set.cpp compare_test_set.h
   pagmo_search.cpp pagmo_search.h
   commands_tune.cpp commands_tune.h
   cli_options.cpp cli_options.h

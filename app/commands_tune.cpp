@@ -135,6 +135,17 @@ QString tuneHelpText()
         "  --variations K            plant variations per scenario in the search (default 3)\n"
         "  --robust worst|Q          what counts over the variations: the worst (default) or a\n"
         "                            quantile Q in (0, 1)\n"
+        "  --seeds K                 plant seeds per variation, the same for every candidate\n"
+        "                            (default 1)\n"
+        "  --seed-stat mean|median|worst|Q   what counts over a variation's K seeds (default\n"
+        "                            mean)\n"
+        "  --box load=LO:HI,h=LO:HI,noise=LO:HI   the box the training and validation\n"
+        "                            variations lie in, factors on the preset's values\n"
+        "                            (default load=0.9:1.1,h=0.8:1.2,noise=1:2)\n"
+        "  --test-seed S             the test set's seed (default 1): its seeds are never used\n"
+        "                            by the search or the pick\n"
+        "  --test-seeds N            test-set seeds, each on the nominal plant and the box's 8\n"
+        "                            corners (default 30; 0: no test set)\n"
         "  --pick knee|accuracy|smooth   the point of the Pareto front to pick (default knee)\n"
         "  --out BEST.json           the picked settings as a preset (run and the GUI load it)\n"
         "  --report DIR              DIR/report.md, DIR/pareto.png, DIR/evaluations.csv\n"
@@ -150,7 +161,8 @@ QString tuneHelpText()
         "                            within the bounds, and the pick is made within them\n"
         "  --max-smoothness S        the same for smoothness (e.g. 1.1 and 0.1: within 10 % of\n"
         "                            the paper's RMSE at a tenth of its TV(u))\n"
-        "  --rescore R               unseen variations for the pick (default max(K, 4))\n"
+        "  --rescore R               validation variations, where the pick is made (default\n"
+        "                            max(variations, 4))\n"
         "  --set KEY=VALUE           override a value of every scenario (repeatable)\n"
         "  --allow-unsettled         a set-point scenario need not settle (2 % band) to count\n"
         "  --write-plan PLAN.json    write the first batch as a plan, run nothing\n"
@@ -197,11 +209,13 @@ void checkTuneOutputs(const CommandOptions &p)
 
 int commandTune(const QStringList &args)
 {
-    CommandOptions p(QStringLiteral("tune"),
-                     {"budget", "space", "variations", "robust", "pick", "out", "report", "jobs",
-                      "seed", "method", "population", "rescore", "write-plan", "plan", "shard",
-                      "merge", "max-accuracy", "max-smoothness"},
-                     {"preset", "set"}, {"help", "allow-unsettled"});
+    CommandOptions p(
+        QStringLiteral("tune"),
+        {"budget",     "space",     "variations", "robust",     "pick",         "out",
+         "report",     "jobs",      "seed",       "method",     "population",   "rescore",
+         "write-plan", "plan",      "shard",      "merge",      "max-accuracy", "max-smoothness",
+         "seeds",      "seed-stat", "test-seed",  "test-seeds", "box"},
+        {"preset", "set"}, {"help", "allow-unsettled"});
     p.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (p.isSet(QStringLiteral("help"))) {
         out() << tuneHelpText();
@@ -223,7 +237,8 @@ int commandTune(const QStringList &args)
     if (planIn) {
         for (const char *o :
              {"preset", "budget", "space", "variations", "robust", "pick", "seed", "method",
-              "population", "rescore", "set", "allow-unsettled", "max-accuracy", "max-smoothness"})
+              "population", "rescore", "set", "allow-unsettled", "max-accuracy", "max-smoothness",
+              "seeds", "seed-stat", "test-seed", "test-seeds", "box"})
             if (p.isSet(QLatin1String(o)))
                 throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
                                   QStringLiteral(" comes from the plan: not with --plan")};
@@ -335,6 +350,31 @@ int commandTune(const QStringList &args)
                        gammaPoleLimit(settings.scenarios));
         settings.variations = intOption(p, QStringLiteral("variations"), 3, 1, 1000);
         settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
+        settings.seeds = intOption(p, QStringLiteral("seeds"), 1, 1, 100);
+        settings.testSeeds = intOption(p, QStringLiteral("test-seeds"), 30, 0, 10000);
+        if (p.isSet(QStringLiteral("box")))
+            settings.box = VariationBox::parse(p.value(QStringLiteral("box")));
+        if (p.isSet(QStringLiteral("test-seed"))) {
+            bool ok = false;
+            settings.testSeed = p.value(QStringLiteral("test-seed")).toULongLong(&ok);
+            if (!ok || settings.testSeed > 4000000000ULL)
+                throw ConfigError{
+                    QStringLiteral("--test-seed ") + p.value(QStringLiteral("test-seed")) +
+                    QStringLiteral(" is invalid: valid is an integer 0 .. 4000000000")};
+        }
+        if (p.isSet(QStringLiteral("seed-stat"))) {
+            const QString r = p.value(QStringLiteral("seed-stat"));
+            bool ok = true;
+            settings.seedQuantile = r == QLatin1String("mean")     ? -1.0
+                                    : r == QLatin1String("median") ? 0.5
+                                    : r == QLatin1String("worst")  ? 1.0
+                                                                   : r.toDouble(&ok);
+            if (!ok || !(settings.seedQuantile == -1.0 ||
+                         (settings.seedQuantile >= 0 && settings.seedQuantile <= 1)))
+                throw ConfigError{QStringLiteral("--seed-stat ") + r +
+                                  QStringLiteral(" is invalid: valid is mean, median, worst or a "
+                                                 "quantile in [0, 1]")};
+        }
         settings.population = intOption(p, QStringLiteral("population"), 0, 8, 100000);
         settings.pick = p.value(QStringLiteral("pick")).isEmpty() ? QStringLiteral("knee")
                                                                   : p.value(QStringLiteral("pick"));

@@ -1,4 +1,5 @@
 #include "app/tune.h"
+#include "app/tune_text.h"
 
 #include "app/output_paths.h"
 #include "app/pagmo_search.h"
@@ -7,6 +8,7 @@
 #include "app/tune_eval.h"
 #include "core/csv_format.h"
 #include "core/csv_reader.h"
+#include "core/paired_stats.h"
 #include "core/sma_plant.h"
 
 #include <QDir>
@@ -27,10 +29,6 @@
 
 namespace riasmc::app {
 
-namespace {
-
-constexpr double kInfeasible = 1e6;
-
 QString g17(double v)
 {
     return QString::number(v, 'g', 17);
@@ -41,25 +39,15 @@ QString g6(double v)
     return std::isfinite(v) ? QString::number(v, 'g', 4) : QStringLiteral("—");
 }
 
-/// What counts over the variations, as the report and the plot name it: "worst case" or
-/// "0.9 quantile".
 QString statisticName(double quantile)
 {
     return quantile >= 1.0 ? QStringLiteral("worst case")
                            : QStringLiteral("%1 quantile").arg(g6(quantile));
 }
 
-/// The value at quantile q of values (q = 1: the largest).
-double quantileOf(std::vector<double> v, double q)
-{
-    if (v.empty())
-        return std::numeric_limits<double>::quiet_NaN();
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(std::floor(pos));
-    const double f = pos - static_cast<double>(i);
-    return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v[i];
-}
+namespace {
+
+constexpr double kInfeasible = 1e6;
 
 bool hasSetpoints(const QJsonObject &preset)
 {
@@ -80,7 +68,22 @@ struct JobResult
     QString note;
     double rmse = std::numeric_limits<double>::quiet_NaN(); ///< NaN: not run (refused)
     double tvPerS = std::numeric_limits<double>::quiet_NaN();
+    double thetaTravel = 0.0, updateShare = 0.0;
 };
+
+/// What counts over the K seeds of one plant condition: the mean (q < 0) or the quantile q.
+/// One seed: its value, exactly.
+double overSeeds(const std::vector<double> &v, double q)
+{
+    if (v.size() == 1)
+        return v.front();
+    if (q >= 0.0)
+        return quantileOf(v, q);
+    double sum = 0.0;
+    for (double x : v)
+        sum += x;
+    return sum / static_cast<double>(v.size());
+}
 
 } // namespace
 
@@ -108,6 +111,48 @@ bool methodTakesPlans(const QString &method)
     return method != QLatin1String("moead");
 }
 
+bool VariationBox::operator==(const VariationBox &o) const
+{
+    auto same = [](const Range &a, const Range &b) {
+        return a.centre == b.centre && a.half == b.half;
+    };
+    return same(load, o.load) && same(convection, o.convection) && same(noise, o.noise);
+}
+
+QString VariationBox::toString() const
+{
+    auto range = [](const Range &r) {
+        return g17(r.centre - r.half) + QLatin1Char(':') + g17(r.centre + r.half);
+    };
+    return QStringLiteral("load=") + range(load) + QStringLiteral(",h=") + range(convection) +
+           QStringLiteral(",noise=") + range(noise);
+}
+
+VariationBox VariationBox::parse(const QString &text)
+{
+    VariationBox b;
+    if (text == b.toString())
+        return b; // the default, exactly (centre and half as they are)
+    for (const QString &part : text.split(QLatin1Char(','))) {
+        const QStringList kv = part.split(QLatin1Char('='));
+        const QStringList lohi = kv.size() == 2 ? kv[1].split(QLatin1Char(':')) : QStringList();
+        bool ok1 = false, ok2 = false;
+        const double lo = lohi.size() == 2 ? lohi[0].toDouble(&ok1) : 0.0;
+        const double hi = lohi.size() == 2 ? lohi[1].toDouble(&ok2) : 0.0;
+        Range *r = kv[0] == QLatin1String("load")    ? &b.load
+                   : kv[0] == QLatin1String("h")     ? &b.convection
+                   : kv[0] == QLatin1String("noise") ? &b.noise
+                                                     : nullptr;
+        if (!r || !ok1 || !ok2 || !(lo > 0.0) || !(hi >= lo) || !std::isfinite(hi) || hi > 100.0)
+            throw ConfigError{QStringLiteral("--box: '") + part +
+                              QStringLiteral("' is invalid: valid is load=LO:HI, h=LO:HI or "
+                                             "noise=LO:HI, factors on the preset's value with "
+                                             "0 < LO <= HI <= 100 (e.g. load=0.9:1.1)")};
+        *r = {(lo + hi) / 2.0, (hi - lo) / 2.0};
+    }
+    return b;
+}
+
 double TuneBounds::violation(double a, double s) const
 {
     double v = 0.0;
@@ -131,6 +176,11 @@ QJsonObject TuneSettings::toJson() const
         {QStringLiteral("variations"), variations},
         {QStringLiteral("rescore"), rescore},
         {QStringLiteral("quantile"), quantile},
+        {QStringLiteral("seeds"), seeds},
+        {QStringLiteral("seed_quantile"), seedQuantile},
+        {QStringLiteral("test_seed"), g17(static_cast<double>(testSeed))},
+        {QStringLiteral("test_seeds"), testSeeds},
+        {QStringLiteral("box"), box.toString()},
         {QStringLiteral("pick"), pick},
         {QStringLiteral("method"), method},
         {QStringLiteral("seed"), g17(static_cast<double>(seed))},
@@ -158,6 +208,11 @@ TuneSettings TuneSettings::fromJson(const QJsonObject &j)
     s.variations = j.value(QStringLiteral("variations")).toInt();
     s.rescore = j.value(QStringLiteral("rescore")).toInt();
     s.quantile = j.value(QStringLiteral("quantile")).toDouble(1.0);
+    s.seeds = j.value(QStringLiteral("seeds")).toInt(1);
+    s.seedQuantile = j.value(QStringLiteral("seed_quantile")).toDouble(-1.0);
+    s.testSeed = j.value(QStringLiteral("test_seed")).toString(QStringLiteral("1")).toULongLong();
+    s.testSeeds = j.value(QStringLiteral("test_seeds")).toInt(30);
+    s.box = VariationBox::parse(j.value(QStringLiteral("box")).toString(VariationBox().toString()));
     s.pick = j.value(QStringLiteral("pick")).toString();
     s.method = j.value(QStringLiteral("method")).toString();
     s.seed = j.value(QStringLiteral("seed")).toString().toULongLong();
@@ -186,6 +241,15 @@ void TuneSettings::validate() const
     if (variations < 1 || variations > 1000)
         throw ConfigError{
             QStringLiteral("--variations %1 is invalid: valid is 1 .. 1000").arg(variations)};
+    if (seeds < 1 || seeds > 100)
+        throw ConfigError{QStringLiteral("--seeds %1 is invalid: valid is 1 .. 100").arg(seeds)};
+    if (!(seedQuantile == -1.0 || (seedQuantile >= 0.0 && seedQuantile <= 1.0)))
+        throw ConfigError{QStringLiteral("--seed-stat %1 is invalid: valid is mean, median, worst "
+                                         "or a quantile in [0, 1]")
+                              .arg(seedQuantile)};
+    if (testSeeds < 0 || testSeeds > 10000)
+        throw ConfigError{
+            QStringLiteral("--test-seeds %1 is invalid: valid is 0 .. 10000").arg(testSeeds)};
     if (!(quantile > 0.0 && quantile <= 1.0))
         throw ConfigError{QStringLiteral("--robust %1 is invalid: valid is worst or a quantile in "
                                          "(0, 1]")
@@ -271,11 +335,29 @@ QStringList Variation::overrides(const QJsonObject &preset) const
         o << QStringLiteral("plant.convection=") +
                  g17(plant.value(QStringLiteral("convection")).toDouble(defaults.convection) *
                      convection);
+        o << extra; // absolute values after the scaled ones: they win
     }
     return o;
 }
 
-std::vector<Variation> variations(const TuneSettings &s, int stream, int count)
+namespace {
+
+/// The corners of the variation box, in the search's order: the doubled noise first, with the
+/// load and h at their extremes (the SMA rig's hardest: a light load with a high h, then both
+/// high).
+constexpr int kCorner[8][3] = {{-1, 1, 1},  {1, 1, 1},  {1, -1, 1},  {-1, -1, 1},
+                               {-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}};
+
+void setCorner(Variation &x, int corner, const VariationBox &b)
+{
+    const int *c = kCorner[corner];
+    x.load = b.load.centre + b.load.half * c[0];
+    x.convection = b.convection.centre + b.convection.half * c[1];
+    x.noise = b.noise.centre + b.noise.half * c[2];
+}
+
+/// The conditions of a stream, one seed each (replicate 0).
+std::vector<Variation> conditions(const TuneSettings &s, int stream, int count)
 {
     std::vector<Variation> v;
     for (int i = 0; i < count; ++i) {
@@ -291,23 +373,86 @@ std::vector<Variation> variations(const TuneSettings &s, int stream, int count)
                             static_cast<quint64>(i));
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         x.seed = 100000ULL * (static_cast<quint64>(stream) + 1) + static_cast<quint64>(i);
-        x.load = 1.0 + 0.1 * u(rng);
-        x.convection = 1.0 + 0.2 * u(rng);
-        x.noise = 1.5 + 0.5 * u(rng);
-        if (stream == 0 && i <= 8) {
-            // The search's first variations are the corners of the box, where a worst case
-            // usually lies: the doubled noise first, with the load and h at their extremes
-            // (the SMA rig's hardest: a light load with a high h, then both high).
-            static const int corner[8][3] = {{-1, 1, 1},  {1, 1, 1},  {1, -1, 1},  {-1, -1, 1},
-                                             {-1, 1, -1}, {1, 1, -1}, {1, -1, -1}, {-1, -1, -1}};
-            const int *c = corner[i - 1];
-            x.load = 1.0 + 0.1 * c[0];
-            x.convection = 1.0 + 0.2 * c[1];
-            x.noise = c[2] > 0 ? 2.0 : 1.0;
-        }
+        const VariationBox &b = s.box;
+        x.load = b.load.centre + b.load.half * u(rng);
+        x.convection = b.convection.centre + b.convection.half * u(rng);
+        x.noise = b.noise.centre + b.noise.half * u(rng);
+        if (stream == 0 && i <= 8)
+            setCorner(x, i - 1, b); // where a worst case usually lies
         v.push_back(x);
     }
     return v;
+}
+
+} // namespace
+
+std::vector<Variation> variations(const TuneSettings &s, int stream, int count)
+{
+    std::vector<Variation> v;
+    for (const Variation &c : conditions(s, stream, count))
+        for (int j = 0; j < std::max(1, s.seeds); ++j) {
+            Variation x = c;
+            x.replicate = j;
+            x.seed = c.seed + 10000000ULL * static_cast<quint64>(j);
+            v.push_back(x);
+        }
+    return v;
+}
+
+std::vector<Variation> testVariations(const TuneSettings &s)
+{
+    std::vector<Variation> v;
+    std::mt19937_64 rng(s.testSeed ^ 0x7e57'5eedULL);
+    std::uniform_int_distribution<quint64> draw(10000000000ULL, 99999999999ULL);
+    for (int j = 0; j < s.testSeeds; ++j) {
+        const quint64 seed = draw(rng);
+        for (int i = 0; i <= 8; ++i) {
+            Variation x;
+            x.index = i;
+            x.replicate = j;
+            x.seed = seed;
+            if (i > 0)
+                setCorner(x, i - 1, s.box);
+            v.push_back(x);
+        }
+    }
+    return v;
+}
+
+std::vector<Variation> wideChangeVariations(const TuneSettings &s)
+{
+    // Beyond the box, where a fixed model must lose: the paper's loads, h across its range, a
+    // longer wire, and the loads stepping 0.5 -> 0.7 -> 1.0 kg during the run.
+    static const char *const kConditions[][2] = {
+        {"plant.load_kg=0.7", nullptr},
+        {"plant.load_kg=1.0", nullptr},
+        {"plant.convection=30", nullptr},
+        {"plant.convection=60", nullptr},
+        {"plant.length_m=0.45", nullptr},
+        {"plant.load_kg=0.5", "plant.load_events=[[10, 0.2], [25, 0.3]]"}};
+    std::vector<Variation> v;
+    const std::vector<Variation> test = testVariations(s);
+    const int seeds = std::min(s.testSeeds, kWideChangeSeeds);
+    for (int j = 0; j < seeds; ++j)
+        for (int i = 0; i < 6; ++i) {
+            Variation x;
+            x.index = i;
+            x.replicate = j;
+            x.seed = test[static_cast<std::size_t>(9 * j)].seed;
+            x.noise = 1.0;
+            for (const char *o : kConditions[i])
+                if (o)
+                    x.extra << QLatin1String(o);
+            v.push_back(x);
+        }
+    return v;
+}
+
+QStringList wideChangeNames()
+{
+    return {QStringLiteral("load 0.7 kg"),  QStringLiteral("load 1.0 kg"),
+            QStringLiteral("h 30 W/(m²K)"), QStringLiteral("h 60 W/(m²K)"),
+            QStringLiteral("wire 0.45 m"),  QStringLiteral("loads 0.5 → 0.7 → 1.0 kg")};
 }
 
 // ---------------------------------------------------------------------------------------
@@ -455,6 +600,8 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
                 out.ok = true;
             out.rmse = m.rmse;
             out.tvPerS = m.totalVariationU / e.durationS;
+            out.thetaTravel = e.thetaTravel;
+            out.updateShare = e.updateShare;
         } catch (const ConfigError &e) {
             out.note = e.message;
         }
@@ -470,10 +617,14 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
         r.accuracy = 0.0;
         r.smoothness = 0.0;
         bool complete = true;
+        r.runs.assign(static_cast<std::size_t>(ns), {});
         for (int s = 0; s < ns; ++s) {
-            std::vector<double> rm, tv;
+            // Per plant condition, the statistic over its seeds; then over the conditions.
+            std::map<int, std::pair<std::vector<double>, std::vector<double>>> byCondition;
             for (int v = 0; v < nv; ++v) {
                 const JobResult &jr = results[static_cast<std::size_t>((c * ns + s) * nv + v)];
+                r.runs[static_cast<std::size_t>(s)].push_back(
+                    {jr.done && jr.ok, jr.rmse, jr.tvPerS, jr.thetaTravel, jr.updateShare});
                 if (!jr.done) {
                     complete = false;
                     continue;
@@ -482,8 +633,14 @@ std::vector<TuneRow> TuneRunner::evaluate(const std::vector<std::vector<double>>
                     r.feasible = false;
                     r.note = m_settings.scenarioNames[s] + QStringLiteral(": ") + jr.note;
                 }
-                rm.push_back(jr.rmse);
-                tv.push_back(jr.tvPerS);
+                auto &cell = byCondition[vars[static_cast<std::size_t>(v)].index];
+                cell.first.push_back(jr.rmse);
+                cell.second.push_back(jr.tvPerS);
+            }
+            std::vector<double> rm, tv;
+            for (const auto &[index, cell] : byCondition) {
+                rm.push_back(overSeeds(cell.first, m_settings.seedQuantile));
+                tv.push_back(overSeeds(cell.second, m_settings.seedQuantile));
             }
             ScenarioScore sc;
             sc.rmse = quantileOf(rm, m_settings.quantile);
@@ -774,8 +931,6 @@ int pickRow(const std::vector<TuneRow> &rows, const QString &pick, const TuneBou
 // ---------------------------------------------------------------------------------------
 // evaluations.csv
 
-namespace {
-
 QString paramText(const QJsonValue &v)
 {
     if (v.isDouble())
@@ -791,6 +946,17 @@ QString paramText(const QJsonValue &v)
     }
     return v.toString();
 }
+
+QString paramsText(const QJsonObject &p)
+{
+    QStringList parts;
+    for (auto it = p.begin(); it != p.end(); ++it)
+        parts << QStringLiteral("`") + it.key() + QStringLiteral(" = ") + paramText(it.value()) +
+                     QStringLiteral("`");
+    return parts.join(QStringLiteral(", "));
+}
+
+namespace {
 
 QStringList paramKeys(const TuneSpace &space)
 {
@@ -928,224 +1094,6 @@ QJsonObject bestPreset(const TuneRunner &runner, const TuneRow &row)
                  .arg(s.budget)
                  .arg(s.pick, s.scenarioNames.join(QStringLiteral(" + "))));
     return p;
-}
-
-namespace {
-
-QString paramsText(const QJsonObject &p)
-{
-    QStringList parts;
-    for (auto it = p.begin(); it != p.end(); ++it)
-        parts << QStringLiteral("`") + it.key() + QStringLiteral(" = ") + paramText(it.value()) +
-                     QStringLiteral("`");
-    return parts.join(QStringLiteral(", "));
-}
-
-} // namespace
-
-bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
-                      const TuneOutputs &out, QString *summary, QString *error)
-{
-    const TuneSettings &s = runner.settings();
-    const References refs = runner.references();
-    const int pick = pickRow(rows, s.pick, s.bounds);
-    const std::vector<int> front = paretoFront(rows);
-    const int ns = static_cast<int>(s.scenarios.size());
-    const int rescoreCount = s.rescore > 0 ? s.rescore : std::max(s.variations, 4);
-    const std::vector<Variation> unseen = variations(s, 1, rescoreCount);
-    const std::vector<Variation> searchVars = variations(s, 0, s.variations);
-
-    // The paper's settings, scored like the candidates (same variations).
-    std::vector<QJsonObject> online, fixedPresets;
-    for (const QJsonObject &p : s.scenarios) {
-        online.push_back(paperOnline(p));
-        fixedPresets.push_back(p);
-    }
-    // What the scenarios' own controller is called in the report and the plot.
-    QString presetsLabel = QStringLiteral("the presets' controller");
-    try {
-        const RunConfig c = buildRunConfig(s.scenarios.front());
-        if (controllerFamily(c.controllerType) == QLatin1String("riasmc"))
-            presetsLabel = QStringLiteral("paper, %1 weights").arg(c.weights);
-        else
-            presetsLabel = QStringLiteral("untuned %1").arg(c.controllerType);
-    } catch (const ConfigError &) {
-        // refused: its runs say why
-    }
-    TuneRow paperOn = runner.evaluatePreset(online, searchVars, jobs);
-    TuneRow paperFixed = runner.evaluatePreset(fixedPresets, searchVars, jobs);
-    TuneRow paperUnseen = runner.evaluatePreset(online, unseen, jobs);
-
-    TuneRow rescored;
-    if (pick >= 0) {
-        const TuneRow &p = rows[static_cast<std::size_t>(pick)];
-        rescored = runner.evaluate({p.x}, {p.id}, p.generation, unseen, jobs, nullptr).front();
-    }
-
-    QString r;
-    r += QStringLiteral("# Tuning report\n\n");
-    if (out.interrupted)
-        r += QStringLiteral("**Interrupted**: the report covers the %1 evaluations done.\n\n")
-                 .arg(rows.size());
-    r += QStringLiteral("- Scenarios: %1\n").arg(s.scenarioNames.join(QStringLiteral(", ")));
-    r += QStringLiteral("- Controller: %1; method %2, budget %3, seed %4; %5 plant variations per "
-                        "scenario in the search (%6 counts), %7 unseen ones for the re-scoring\n")
-             .arg(s.space.controller, s.method)
-             .arg(s.budget)
-             .arg(s.seed)
-             .arg(s.variations)
-             .arg(QStringLiteral("the ") + statisticName(s.quantile))
-             .arg(rescoreCount);
-    r += QStringLiteral("- Evaluations: %1 (%2 feasible), Pareto front: %3 %4%5\n")
-             .arg(rows.size())
-             .arg(std::count_if(rows.begin(), rows.end(),
-                                [](const TuneRow &x) { return x.feasible; }))
-             .arg(front.size())
-             .arg(front.size() == 1 ? QStringLiteral("point") : QStringLiteral("points"))
-             .arg(out.proposed > static_cast<long>(rows.size())
-                      ? QStringLiteral("; the search proposed %1 candidates, and a repeat "
-                                       "runs once")
-                            .arg(out.proposed)
-                      : QString());
-    r += QStringLiteral("- Objectives relative to the paper's online settings on the nominal "
-                        "plant: accuracy = max over scenarios of RMSE / RMSE(paper), smoothness "
-                        "= max of TV(u)/s / TV(u)/s(paper)\n");
-    if (s.bounds.any()) {
-        const long within = std::count_if(rows.begin(), rows.end(), [&](const TuneRow &x) {
-            return x.feasible && s.bounds.violation(x.accuracy, x.smoothness) == 0.0;
-        });
-        r += QStringLiteral("- Bounds: accuracy ≤ %1, smoothness ≤ %2 (%3)\n")
-                 .arg(s.bounds.accuracy > 0 ? g6(s.bounds.accuracy) : QStringLiteral("—"),
-                      s.bounds.smoothness > 0 ? g6(s.bounds.smoothness) : QStringLiteral("—"),
-                      within > 0 ? QStringLiteral("%1 evaluations within; the pick is made among "
-                                                  "them")
-                                       .arg(within)
-                                 : QStringLiteral("no evaluation within; the pick is made among "
-                                                  "all"));
-    }
-    r += QLatin1Char('\n');
-    r += QStringLiteral("## Reference: paper's online settings, nominal plant\n\n| scenario | RMSE "
-                        "[mm] | TV(u) [A/s] |\n|---|---:|---:|\n");
-    for (int i = 0; i < ns; ++i)
-        r += QStringLiteral("| %1 | %2 | %3 |\n")
-                 .arg(s.scenarioNames[i], g6(refs.rmse[static_cast<std::size_t>(i)] * 1e3),
-                      g6(refs.tvPerS[static_cast<std::size_t>(i)]));
-    // What counts over the variations, in the search and in the re-scoring alike.
-    const bool worst = s.quantile >= 1.0;
-    const QString stat = worst ? QStringLiteral("worst") : statisticName(s.quantile);
-    r += QStringLiteral("\nIn the search's variations (%1): paper online accuracy %2, smoothness "
-                        "%3; %4 (the presets' controller) %5, %6.\n\n")
-             .arg(statisticName(s.quantile), g6(paperOn.accuracy), g6(paperOn.smoothness),
-                  presetsLabel, g6(paperFixed.accuracy), g6(paperFixed.smoothness));
-    bool met = false;
-    if (pick < 0) {
-        r += QStringLiteral("## Pick\n\nNo feasible candidate.\n");
-    } else {
-        const TuneRow &p = rows[static_cast<std::size_t>(pick)];
-        r += QStringLiteral("## Pick (%1): evaluation %2\n\n%3\n\n")
-                 .arg(s.pick)
-                 .arg(p.id)
-                 .arg(paramsText(p.params));
-        r +=
-            QStringLiteral("Search: accuracy %1, smoothness %2. Re-scored on %3 unseen variations: "
-                           "accuracy %4, smoothness %5%6.\n\n")
-                .arg(g6(p.accuracy), g6(p.smoothness))
-                .arg(rescoreCount)
-                .arg(g6(rescored.accuracy), g6(rescored.smoothness),
-                     rescored.feasible ? QString()
-                                       : QStringLiteral(" (infeasible: ") + rescored.note + ')');
-        r += QStringLiteral("| scenario | search RMSE [mm] | search TV(u) [A/s] | unseen RMSE "
-                            "[mm] %1 / median | unseen TV(u) [A/s] %1 / median | RMSE / "
-                            "paper | TV / paper | within 10 % and ≤ 1/10 | paper online, unseen: "
-                            "RMSE [mm] %1 / median |\n"
-                            "|---|---:|---:|---:|---:|---:|---:|---|---:|\n")
-                 .arg(stat);
-        met = rescored.feasible;
-        for (int i = 0; i < ns; ++i) {
-            const ScenarioScore &a = p.scores[static_cast<std::size_t>(i)];
-            const ScenarioScore &b = rescored.scores[static_cast<std::size_t>(i)];
-            const double rr = b.rmse / refs.rmse[static_cast<std::size_t>(i)];
-            const double tr = b.tvPerS / refs.tvPerS[static_cast<std::size_t>(i)];
-            const bool ok = rr <= 1.1 && tr <= 0.1;
-            met = met && ok;
-            const ScenarioScore &c = paperUnseen.scores[static_cast<std::size_t>(i)];
-            r +=
-                QStringLiteral("| %1 | %2 | %3 | %4 / %5 | %6 / %7 | %8 | %9 | %10 | %11 / %12 |\n")
-                    .arg(s.scenarioNames[i], g6(a.rmse * 1e3), g6(a.tvPerS), g6(b.rmse * 1e3),
-                         g6(b.rmseMedian * 1e3), g6(b.tvPerS), g6(b.tvMedian), g6(rr))
-                    .arg(g6(tr), ok ? QStringLiteral("yes") : QStringLiteral("no"),
-                         g6(c.rmse * 1e3), g6(c.rmseMedian * 1e3));
-        }
-        bool medianMet = rescored.feasible;
-        for (int i = 0; i < ns; ++i) {
-            const ScenarioScore &b = rescored.scores[static_cast<std::size_t>(i)];
-            medianMet = medianMet && b.rmseMedian <= 1.1 * refs.rmse[static_cast<std::size_t>(i)] &&
-                        b.tvMedian <= 0.1 * refs.tvPerS[static_cast<std::size_t>(i)];
-        }
-        const QString counted = worst ? QStringLiteral("worst unseen variation")
-                                      : QStringLiteral("%1 over the unseen variations").arg(stat);
-        r += QStringLiteral("\nRMSE / paper and TV / paper: the %1 against the paper's online "
-                            "settings on the nominal plant. Target (within 10 % of the paper's "
-                            "RMSE, at most a tenth of its TV(u), every scenario): %1 %2; median "
-                            "unseen variation %3.\n\n")
-                 .arg(counted, met ? QStringLiteral("met") : QStringLiteral("not met"),
-                      medianMet ? QStringLiteral("met") : QStringLiteral("not met"));
-    }
-    r += QStringLiteral("## Pareto front\n\n| evaluation | accuracy | smoothness | parameters "
-                        "|\n|---:|---:|---:|---|\n");
-    for (int i : front) {
-        const TuneRow &x = rows[static_cast<std::size_t>(i)];
-        r += QStringLiteral("| %1%2 | %3 | %4 | %5 |\n")
-                 .arg(x.id)
-                 .arg(i == pick ? QStringLiteral(" (pick)") : QString())
-                 .arg(g6(x.accuracy), g6(x.smoothness), paramsText(x.params));
-    }
-
-    if (!out.reportDir.isEmpty()) {
-        if (!QDir().mkpath(out.reportDir)) {
-            if (error)
-                *error = out.reportDir + QStringLiteral(": cannot create the folder");
-            return false;
-        }
-        QString csv = evaluationsHeader(s) + QLatin1Char('\n');
-        for (const TuneRow &x : rows)
-            csv += evaluationsLine(s, x) + QLatin1Char('\n');
-        if (!writeOutputFile(QDir(out.reportDir).filePath(QStringLiteral("evaluations.csv")),
-                             csv.toUtf8(), error))
-            return false;
-        if (!writeOutputFile(QDir(out.reportDir).filePath(QStringLiteral("report.md")), r.toUtf8(),
-                             error))
-            return false;
-        std::vector<MarkedPoint> marks{
-            {QStringLiteral("paper, online"), paperOn.accuracy, paperOn.smoothness},
-            {presetsLabel, paperFixed.accuracy, paperFixed.smoothness}};
-        if (!renderPareto(rows, marks, pick,
-                          QDir(out.reportDir).filePath(QStringLiteral("pareto.png")), error,
-                          s.bounds, s.quantile))
-            return false;
-    }
-    if (!out.bestPath.isEmpty() && pick >= 0) {
-        const QJsonObject best = bestPreset(runner, rows[static_cast<std::size_t>(pick)]);
-        buildRunConfig(best); // the preset is valid
-        if (!writeOutputFile(out.bestPath, QJsonDocument(best).toJson(QJsonDocument::Indented),
-                             error))
-            return false;
-    }
-    if (summary) {
-        if (pick < 0)
-            *summary =
-                QStringLiteral("no feasible candidate among %1 evaluations").arg(rows.size());
-        else
-            *summary = QStringLiteral("pick %1: evaluation %2, accuracy %3, smoothness %4 (unseen "
-                                      "variations: %5, %6; target %7)")
-                           .arg(s.pick)
-                           .arg(rows[static_cast<std::size_t>(pick)].id)
-                           .arg(g6(rows[static_cast<std::size_t>(pick)].accuracy),
-                                g6(rows[static_cast<std::size_t>(pick)].smoothness),
-                                g6(rescored.accuracy), g6(rescored.smoothness),
-                                met ? QStringLiteral("met") : QStringLiteral("not met"));
-    }
-    return true;
 }
 
 bool renderPareto(const std::vector<TuneRow> &rows, const std::vector<MarkedPoint> &marks, int pick,

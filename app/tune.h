@@ -55,15 +55,42 @@ struct TuneBounds
     double violation(double accuracy, double smoothness) const;
 };
 
+/// The box the plant varies in, as factors on the preset's values: centre ± half.
+struct VariationBox
+{
+    struct Range
+    {
+        double centre, half;
+    };
+    Range load{1.0, 0.1};       ///< plant.load_kg (± 10 %)
+    Range convection{1.0, 0.2}; ///< plant.convection, h (± 20 %)
+    Range noise{1.5, 0.5};      ///< plant.noise_std (× 1 .. 2)
+    bool operator==(const VariationBox &o) const;
+    /// "load=0.9:1.1,h=0.8:1.2,noise=1:2"
+    QString toString() const;
+    /// Reads toString()'s form (any subset of the three, in any order).
+    /// @throws ConfigError naming the part that is wrong and what is valid.
+    static VariationBox parse(const QString &text);
+};
+
 struct TuneSettings
 {
     QStringList scenarioNames;
     std::vector<QJsonObject> scenarios; ///< the presets, --set applied
     TuneSpace space;
     int budget = 200;    ///< candidates evaluated
-    int variations = 3;  ///< K: plant variations per scenario in the search
-    int rescore = 0;     ///< unseen variations for the pick (0: max(K, 4))
+    int variations = 3;  ///< plant variations per scenario in the search (the training set)
+    int rescore = 0;     ///< validation variations (0: max(variations, 4))
     double quantile = 1; ///< 1: the worst case counts; else this quantile over the variations
+    /// K: plant seeds per variation (--seeds K), the same for every candidate (common random
+    /// numbers); what counts over them: seedQuantile < 0 the mean, else that quantile.
+    int seeds = 1;
+    double seedQuantile = -1.0;
+    /// The test set (--test-seed, --test-seeds): testSeeds seeds drawn from testSeed, each on
+    /// the nominal plant and the 8 corners of the variation box; 0 seeds: no test set.
+    quint64 testSeed = 1;
+    int testSeeds = 30;
+    VariationBox box; ///< --box: where the training and validation variations lie
     QString pick = QStringLiteral("knee"); ///< knee | accuracy | smooth
     QString method = QStringLiteral("nsga2");
     quint64 seed = 1;
@@ -87,9 +114,11 @@ bool methodTakesPlans(const QString &method);
 
 struct Variation
 {
-    int index = 0;
+    int index = 0;     ///< the plant condition (its replicates share it)
+    int replicate = 0; ///< which of the K seeds of the condition
     quint64 seed = 1;
     double load = 1.0, convection = 1.0, noise = 1.0; ///< scale factors
+    QStringList extra; ///< absolute plant overrides (the wide-change set)
     /// The overrides on a preset's plant section.
     QStringList overrides(const QJsonObject &preset) const;
 };
@@ -97,14 +126,33 @@ struct Variation
 /// A scenario's preset with the paper's online settings, the objectives' reference for every
 /// controller: controller.type riasmc with online weights, the rest of the preset as it is.
 QJsonObject paperOnline(const QJsonObject &preset);
-/// The search's variations (stream 0: variation 0 is the nominal plant) or the re-scoring's
-/// (stream 1).
+/// The search's variations (stream 0, the training set: variation 0 is the nominal plant) or
+/// the validation set's (stream 1), each with its K seeds (settings.seeds; replicate j > 0 has
+/// the seed of replicate 0 plus j 10^7).
 std::vector<Variation> variations(const TuneSettings &settings, int stream, int count);
+/// The test set: settings.testSeeds seeds drawn from settings.testSeed (>= 10^10: disjoint
+/// from the training and validation seeds), each on the nominal plant and the 8 corners of the
+/// box (index 0 .. 8; replicate: the seed's number).
+std::vector<Variation> testVariations(const TuneSettings &settings);
+/// The wide-change test set, beyond the box (where a fixed model must lose): 6 conditions
+/// (load 0.7 kg, 1.0 kg, h 30, h 60, a 0.45 m wire, the load stepping 0.5 -> 0.7 -> 1.0 kg)
+/// on the first min(testSeeds, kWideChangeSeeds) test seeds, nominal noise.
+constexpr int kWideChangeSeeds = 10;
+std::vector<Variation> wideChangeVariations(const TuneSettings &settings);
+QStringList wideChangeNames();
 
 struct ScenarioScore
 {
     double rmse = 0.0, tvPerS = 0.0; ///< aggregated over the variations
     double rmseMedian = 0.0, tvMedian = 0.0;
+};
+
+/// One run of a candidate (a scenario on one plant variation and seed).
+struct RunScore
+{
+    bool ok = false;
+    double rmse = 0.0, tvPerS = 0.0;
+    double thetaTravel = 0.0, updateShare = 0.0; ///< Evaluation's adaptation figures
 };
 
 struct TuneRow
@@ -117,6 +165,9 @@ struct TuneRow
     double accuracy = 0.0, smoothness = 0.0;
     bool feasible = false;
     QString note;
+    /// Every run, by scenario then variation (in the order of the variations evaluated; not in
+    /// evaluations.csv): the paired statistics of the report.
+    std::vector<std::vector<RunScore>> runs;
 };
 
 /// The paper's settings on each scenario, nominal plant: the normalisers of the objectives.

@@ -122,15 +122,15 @@ QJsonObject defaultJson(const QString &family)
     if (family == QLatin1String("flc"))
         return QJsonObject{{QStringLiteral("controller"), family},
                            {QStringLiteral("flc.poles"),
-                            QJsonArray{rangeJson(0.3, 10.0, true), rangeJson(0.3, 10.0, true),
-                                       rangeJson(0.3, 10.0, true)}},
-                           {QStringLiteral("flc.observer_pole"), rangeJson(5.0, 80.0, true)},
-                           {QStringLiteral("flc.reference_pole"), rangeJson(0.1, 3.0, true)}};
+                            QJsonArray{rangeJson(0.3, 40.0, true), rangeJson(0.3, 40.0, true),
+                                       rangeJson(0.3, 40.0, true)}},
+                           {QStringLiteral("flc.observer_pole"), rangeJson(5.0, 200.0, true)},
+                           {QStringLiteral("flc.reference_pole"), rangeJson(0.05, 10.0, true)}};
     if (family == QLatin1String("pid"))
         return QJsonObject{{QStringLiteral("controller"), family},
-                           {QStringLiteral("pid.kp"), rangeJson(1.0, 300.0, true)},
-                           {QStringLiteral("pid.ki"), rangeJson(0.1, 300.0, true)},
-                           {QStringLiteral("pid.kd"), rangeJson(0.01, 30.0, true)}};
+                           {QStringLiteral("pid.kp"), rangeJson(0.5, 3000.0, true)},
+                           {QStringLiteral("pid.ki"), rangeJson(0.05, 3000.0, true)},
+                           {QStringLiteral("pid.kd"), rangeJson(0.001, 100.0, true)}};
     throw ConfigError{QStringLiteral("space: controller = \"") + family +
                       QStringLiteral("\" is invalid: expected riasmc, flc or pid")};
 }
@@ -428,6 +428,21 @@ QStringList pointOverrides(const TuneSpace &space, const QJsonObject &p)
             o << QStringLiteral("controller.") + it.key() + QLatin1Char('=') + text(it.value());
     }
     return o;
+}
+
+QStringList edgeDims(const TuneSpace &space, const std::vector<double> &x)
+{
+    QStringList out;
+    for (std::size_t i = 0; i < space.dims.size() && i < x.size(); ++i) {
+        const SpaceDim &d = space.dims[i];
+        if (!d.choices.isEmpty())
+            continue;
+        if (x[i] <= 0.01)
+            out << d.key + QStringLiteral(" at its lower bound ") + QString::number(d.lo, 'g', 4);
+        else if (x[i] >= 0.99)
+            out << d.key + QStringLiteral(" at its upper bound ") + QString::number(d.hi, 'g', 4);
+    }
+    return out;
 }
 
 } // namespace riasmc::app

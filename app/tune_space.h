@@ -75,4 +75,9 @@ TuneSpace parseSpace(const QJsonObject &json, const QString &presetFamily, int m
 QJsonObject decodePoint(const TuneSpace &space, const std::vector<double> &x);
 QStringList pointOverrides(const TuneSpace &space, const QJsonObject &decoded);
 
+/// The dimensions where x lies on a bound of the space (within 1 % of its width; choices do
+/// not count), as "flc.poles[0] at its upper bound 10": a pick there may be limited by the
+/// space rather than the plant (the report says "at the edge: widen the space").
+QStringList edgeDims(const TuneSpace &space, const std::vector<double> &x);
+
 } // namespace riasmc::app

@@ -20,6 +20,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <csignal>
+#include <set>
 
 using namespace riasmc;
 using namespace riasmc::app;
@@ -63,6 +64,8 @@ private slots:
     void evaluationMatchesRun();
     void evaluationsCsvEqualsRunOfBestForEverySmaScenario_data();
     void evaluationsCsvEqualsRunOfBestForEverySmaScenario();
+    void seedsAreCommonAndTheThreeSetsDisjoint();
+    void reportHasTheTestSetStatistics();
     void defaultSpaces();
     void badSpacesRefused_data();
     void badSpacesRefused();
@@ -273,6 +276,122 @@ void TestTune::evaluationsCsvEqualsRunOfBestForEverySmaScenario()
     const double tv = metrics.value(QStringLiteral("total_variation_u")).toDouble() / window;
     QVERIFY2(row[tvAt].toDouble() == tv,
              qPrintable(QString::fromUtf8(row[tvAt]) + " != " + QString::number(tv, 'g', 17)));
+}
+
+void TestTune::seedsAreCommonAndTheThreeSetsDisjoint()
+{
+    TuneSettings s;
+    s.scenarioNames << QStringLiteral("sma-load-200g");
+    s.scenarios.push_back(loadPreset(QStringLiteral("sma-load-200g")));
+    const std::vector<Variation> one = variations(s, 0, 4);
+    s.seeds = 3;
+    const std::vector<Variation> three = variations(s, 0, 4);
+    QCOMPARE(three.size(), std::size_t(12));
+    // Replicate 0 is the one-seed set (so --seeds 1 searches as before); the others add seeds
+    // on the same plant condition.
+    for (std::size_t i = 0; i < one.size(); ++i) {
+        QCOMPARE(three[3 * i].seed, one[i].seed);
+        for (int j = 0; j < 3; ++j) {
+            const Variation &v = three[3 * i + static_cast<std::size_t>(j)];
+            QCOMPARE(v.index, one[i].index);
+            QCOMPARE(v.replicate, j);
+            QCOMPARE(v.load, one[i].load);
+            QCOMPARE(v.convection, one[i].convection);
+            QCOMPARE(v.noise, one[i].noise);
+        }
+    }
+    // Training, validation and test seeds are disjoint.
+    std::set<quint64> training, validation;
+    for (const Variation &v : variations(s, 0, 50))
+        training.insert(v.seed);
+    for (const Variation &v : variations(s, 1, 50)) {
+        QVERIFY(!training.count(v.seed));
+        validation.insert(v.seed);
+    }
+    const std::vector<Variation> test = testVariations(s);
+    QCOMPARE(test.size(), std::size_t(30 * 9)); // >= 30 seeds by default, 9 plant conditions
+    std::set<quint64> testSeeds;
+    for (const Variation &v : test) {
+        QVERIFY(!training.count(v.seed) && !validation.count(v.seed));
+        testSeeds.insert(v.seed);
+    }
+    QCOMPARE(testSeeds.size(), std::size_t(30));
+    QCOMPARE(test[1].load, 0.9); // the box's first corner: light load, high h, doubled noise
+    QCOMPARE(test[1].convection, 1.2);
+    QCOMPARE(test[1].noise, 2.0);
+    // The user's test seed draws other seeds; the same one, the same.
+    TuneSettings other = s;
+    other.testSeed = 2;
+    QVERIFY(testVariations(other).front().seed != test.front().seed);
+    QCOMPARE(testVariations(s).front().seed, test.front().seed);
+
+    // Common random numbers: a candidate's K seeds are the same for every candidate, and its
+    // score per condition is their mean (one seed: that run).
+    TuneRunner runner(s);
+    QJsonObject p = s.scenarios.front();
+    applyOverride(p, QStringLiteral("scenario.duration_s=4"));
+    applyOverride(p, QStringLiteral("scenario.metrics_from_s=1"));
+    const std::vector<Variation> two = [&] {
+        TuneSettings t = s;
+        t.seeds = 2;
+        return variations(t, 0, 1);
+    }();
+    const TuneRow row = runner.evaluatePreset({p}, two, 2);
+    QCOMPARE(row.runs.front().size(), std::size_t(2));
+    const double mean = (row.runs[0][0].rmse + row.runs[0][1].rmse) / 2.0;
+    QVERIFY(row.runs[0][0].rmse != row.runs[0][1].rmse); // two noise draws
+    QCOMPARE(row.scores.front().rmse, mean);
+}
+
+void TestTune::reportHasTheTestSetStatistics()
+{
+    QTemporaryDir dir;
+    const QStringList args{"tune",
+                           "--preset",
+                           "sma-load-200g",
+                           "--budget",
+                           "8",
+                           "--method",
+                           "lhs",
+                           "--variations",
+                           "2",
+                           "--seeds",
+                           "2",
+                           "--rescore",
+                           "2",
+                           "--test-seeds",
+                           "3",
+                           "--test-seed",
+                           "11",
+                           "--report",
+                           dir.filePath("r"),
+                           "--set",
+                           "scenario.duration_s=4",
+                           "--set",
+                           "scenario.metrics_from_s=1"};
+    const test::ProcessResult r = tuner(args);
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    for (const QString &text :
+         {QStringLiteral("**training** (the search's scores) 2 plant variations per scenario, 2 "
+                         "seeds each, the same for every candidate; the mean over them counts"),
+          QStringLiteral("**test** (the headline, used for neither) 3 seeds drawn from test "
+                         "seed 11"),
+          QStringLiteral("## Test set (the headline)"), QStringLiteral("27 runs per scenario"),
+          QStringLiteral("Made on the validation set."),
+          QStringLiteral("| scenario | median ratio [95 % CI] | p90 | worst | win rate | p |")})
+        QVERIFY2(report.contains(text), qPrintable(text + "\n---\n" + report));
+    // One row per scenario with the median, its interval and the p-value.
+    const QRegularExpression line(QStringLiteral(
+        "\\| sma-load-200g \\| [0-9.]+ \\[[0-9.]+, [0-9.]+\\] \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ "
+        "% \\| [0-9.<]+"));
+    QVERIFY2(line.match(report).hasMatch(), qPrintable(report));
+    QVERIFY2(r.out.contains(QStringLiteral("test sma-load-200g: median ratio")), qPrintable(r.out));
+    // --seeds and the test set are refused out of range, naming the value.
+    const test::ProcessResult bad =
+        tuner({"tune", "--preset", "sma-load-200g", "--budget", "8", "--seeds", "0"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains(QStringLiteral("--seeds 0 is invalid")), qPrintable(bad.err));
 }
 
 void TestTune::defaultSpaces()
@@ -486,7 +605,7 @@ void TestTune::tuneDeterministicAndOutputs()
     QVERIFY2(run.code == 0, qPrintable(run.err));
     const QString report = QString::fromUtf8(readAll(dir.filePath("a/report.md")));
     QVERIFY(report.contains(QStringLiteral("## Pick (knee)")));
-    QVERIFY(report.contains(QStringLiteral("unseen")));
+    QVERIFY(report.contains(QStringLiteral("Validation (2 variations)")));
     QVERIFY(report.contains(QStringLiteral("## Pareto front")));
     QVERIFY2(report.contains(QStringLiteral("- Evaluations: 16 (")) &&
                  !report.contains(QStringLiteral("proposed")), // no repeat here
@@ -560,15 +679,16 @@ void TestTune::quantileCountsWhereAsked()
              qPrintable(QStringLiteral("worst %1, median %2").arg(worst.rmse).arg(median.rmse)));
 
     QTemporaryDir dir;
-    const test::ProcessResult r = tuner(
-        {"tune", "--preset", "sma-load-200g", "--set", "scenario.duration_s=12", "--budget", "8",
-         "--variations", "3", "--rescore", "3", "--robust", "0.5", "--report", dir.filePath("r")});
+    const test::ProcessResult r =
+        tuner({"tune", "--preset", "sma-load-200g", "--set", "scenario.duration_s=12", "--budget",
+               "8", "--variations", "3", "--rescore", "3", "--robust", "0.5", "--test-seeds", "0",
+               "--report", dir.filePath("r")});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
     for (const char *text :
-         {"(the 0.5 quantile counts)", "In the search's variations (0.5 quantile)",
-          "unseen RMSE [mm] 0.5 quantile / median",
-          "the 0.5 quantile over the unseen variations against the paper's"})
+         {"1 seed each, the 0.5 quantile over the variations", "Training set (0.5 quantile)",
+          "validation RMSE [mm] 0.5 quantile / median",
+          "the validation set's 0.5 quantile against the paper's"})
         QVERIFY2(report.contains(QLatin1String(text)), text);
     QVERIFY(!report.contains(QStringLiteral("worst")));
 }
@@ -730,11 +850,22 @@ void TestTune::boundsRankAndPick()
         settings, QString::fromUtf8(readAll(dir.filePath("r/evaluations.csv"))), "r");
     TuneBounds smooth;
     smooth.smoothness = 0.1;
-    const int pick = pickRow(got, QStringLiteral("knee"), smooth);
-    QVERIFY(pick >= 0);
+    // The pick is made on the validation set among the training front's points within the
+    // bounds; the report names the training set's own pick when it differs.
+    const int trainingPick = pickRow(got, QStringLiteral("knee"), smooth);
+    QVERIFY(trainingPick >= 0);
+    const QRegularExpressionMatch picked =
+        QRegularExpression(QStringLiteral("## Pick \\(knee\\): evaluation (\\d+)")).match(report);
+    QVERIFY2(picked.hasMatch(), qPrintable(report));
+    const int pick = picked.captured(1).toInt();
     QVERIFY2(got[static_cast<std::size_t>(pick)].smoothness <= 0.1,
              qPrintable(QString::number(got[static_cast<std::size_t>(pick)].smoothness)));
-    QVERIFY(report.contains(QStringLiteral("## Pick (knee): evaluation %1").arg(pick)));
+    const std::vector<int> front = paretoFront(got);
+    QVERIFY(std::find(front.begin(), front.end(), pick) != front.end());
+    if (pick != trainingPick)
+        QVERIFY(report.contains(
+            QStringLiteral("The training set alone would have picked evaluation %1.")
+                .arg(trainingPick)));
     // The preset names the pick by the same number as the report and evaluations.csv's id.
     const QString description = QJsonDocument::fromJson(readAll(dir.filePath("best.json")))
                                     .object()
