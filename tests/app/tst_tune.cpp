@@ -66,6 +66,7 @@ private slots:
     void evaluationsCsvEqualsRunOfBestForEverySmaScenario();
     void seedsAreCommonAndTheThreeSetsDisjoint();
     void reportHasTheTestSetStatistics();
+    void compareOnATestSet();
     void defaultSpaces();
     void badSpacesRefused_data();
     void badSpacesRefused();
@@ -392,6 +393,35 @@ void TestTune::reportHasTheTestSetStatistics()
         tuner({"tune", "--preset", "sma-load-200g", "--budget", "8", "--seeds", "0"});
     QCOMPARE(bad.code, 2);
     QVERIFY2(bad.err.contains(QStringLiteral("--seeds 0 is invalid")), qPrintable(bad.err));
+}
+
+void TestTune::compareOnATestSet()
+{
+    // compare --test-seeds: every controller on the same (seed, plant) pairs as the paper's
+    // online settings, with the paired statistics, and the first against each other one.
+    const test::ProcessResult r =
+        tuner({"compare", "--preset", "sma-load-200g", "--controllers", "tuned-riasmc,pid",
+               "--test-seeds", "2", "--test-seed", "5", "--jobs", "2", "--set",
+               "scenario.duration_s=12", "--set", "scenario.metrics_from_s=2"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains(QStringLiteral("2 plant seeds drawn from test seed 5")) &&
+                 r.out.contains(QStringLiteral("18 runs per scenario and controller")),
+             qPrintable(r.out));
+    for (const char *c : {"tuned-riasmc", "pid"})
+        QVERIFY2(
+            QRegularExpression(QStringLiteral("\\| sma-load-200g \\| %1 \\| [0-9.]+ \\[[0-9.]+, "
+                                              "[0-9.]+\\] \\|")
+                                   .arg(QLatin1String(c)))
+                .match(r.out)
+                .hasMatch(),
+            qPrintable(r.out));
+    QVERIFY2(r.out.contains(QStringLiteral("| sma-load-200g | pid | ")) &&
+                 r.out.contains(QStringLiteral("tuned-riasmc against each other controller")),
+             qPrintable(r.out));
+    const test::ProcessResult bad =
+        tuner({"compare", "--preset", "sma-load-200g", "--test-seeds", "0"});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains(QStringLiteral("--test-seeds 0 is invalid")), qPrintable(bad.err));
 }
 
 void TestTune::defaultSpaces()
