@@ -251,6 +251,20 @@ struct TuneOutputs
 bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
                       const TuneOutputs &outputs, QString *summary, QString *error);
 
+/// The pick and its headline as the report makes them (for the Tuning tab): the pick on the
+/// validation set, its scores there, and the test set's median ratio with its 95 % interval,
+/// p90 and worst per scenario. stop ends it early (the training set's pick then stands).
+struct TuneHeadline
+{
+    int pick = -1;      ///< index into rows
+    QString edge;       ///< "at the edge (...): widen the space", or empty
+    QString validation; ///< "validation set (9 variations): accuracy 1.02, smoothness 0.07"
+    QString testSet;    ///< "test set (30 seeds × 9 plants, ...)", empty: none
+    QStringList test;   ///< one line per scenario
+};
+TuneHeadline tuneHeadline(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
+                          std::atomic<bool> *stop = nullptr);
+
 /// Renders the accuracy-smoothness scatter (log axes): every feasible evaluation, the front,
 /// the marked points (name, accuracy, smoothness) and the pick.
 struct MarkedPoint

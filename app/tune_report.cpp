@@ -10,6 +10,7 @@
 #include <QDir>
 #include <QJsonDocument>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace riasmc::app {
@@ -104,7 +105,8 @@ std::vector<int> boundedFront(const std::vector<TuneRow> &rows, const TuneBounds
 
 /// The pick: the search's front scored on the validation set, the pick rule applied there.
 void pickOnValidation(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
-                      const std::vector<Variation> &validation, Figures &f)
+                      const std::vector<Variation> &validation, Figures &f,
+                      std::atomic<bool> *stop = nullptr)
 {
     const TuneSettings &s = runner.settings();
     f.searchPick = pickRow(rows, s.pick, s.bounds);
@@ -123,7 +125,9 @@ void pickOnValidation(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     }
     const std::vector<TuneRow> scored =
         runner.evaluate(points, ids, rows[static_cast<std::size_t>(f.scored[0])].generation,
-                        validation, jobs, nullptr);
+                        validation, jobs, stop);
+    if (stop && stop->load())
+        return; // the training set's pick stands
     const int at = pickRow(scored, s.pick, s.bounds);
     const int chosen =
         at >= 0 ? at
@@ -133,13 +137,22 @@ void pickOnValidation(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     f.validation = scored[static_cast<std::size_t>(chosen)];
 }
 
+/// The runner's settings with settling not required: what the test sets measure.
+TuneRunner measuringRunner(const TuneRunner &runner)
+{
+    TuneSettings s = runner.settings();
+    s.requireSettling = false;
+    return TuneRunner(s);
+}
+
 double median(std::vector<double> v)
 {
     return quantileOf(std::move(v), 0.5);
 }
 
 /// The pick and the paper's online settings on the test set, paired per run.
-void scoreTestSet(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs, Figures &f)
+void scoreTestSet(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs, Figures &f,
+                  std::atomic<bool> *stop = nullptr)
 {
     const TuneSettings &s = runner.settings();
     const std::vector<Variation> test = testVariations(s);
@@ -149,8 +162,13 @@ void scoreTestSet(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs
     for (const QJsonObject &p : s.scenarios)
         online.push_back(paperOnline(p));
     const TuneRow &p = rows[static_cast<std::size_t>(f.pick)];
-    const TuneRow tuned = runner.evaluate({p.x}, {p.id}, p.generation, test, jobs, nullptr).front();
-    const TuneRow paper = runner.evaluatePreset(online, test, jobs);
+    // The test set measures RMSE whether a set-point settles or not (the paper's online
+    // settings do not always): only a run that fails counts as failed.
+    TuneRunner measure = measuringRunner(runner);
+    const TuneRow tuned = measure.evaluate({p.x}, {p.id}, p.generation, test, jobs, stop).front();
+    if (stop && stop->load())
+        return;
+    const TuneRow paper = measure.evaluatePreset(online, test, jobs);
     f.testRuns = static_cast<int>(test.size());
     for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
         ScenarioTest t;
@@ -209,13 +227,14 @@ void scoreWideChange(TuneRunner &runner, const std::vector<TuneRow> &rows, int j
         return;
     const std::vector<Variation> wide = wideChangeVariations(s);
     const TuneRow &p = rows[static_cast<std::size_t>(f.pick)];
-    const TuneRow pick = runner.evaluatePreset(candidatePresets(runner, p, {}), wide, jobs);
-    const TuneRow twin = runner.evaluatePreset(
+    TuneRunner measure = measuringRunner(runner);
+    const TuneRow pick = measure.evaluatePreset(candidatePresets(runner, p, {}), wide, jobs);
+    const TuneRow twin = measure.evaluatePreset(
         candidatePresets(runner, p, {QStringLiteral("controller.epsilon=1e-12")}), wide, jobs);
     std::vector<QJsonObject> online;
     for (const QJsonObject &q : s.scenarios)
         online.push_back(paperOnline(q));
-    const TuneRow paper = runner.evaluatePreset(online, wide, jobs);
+    const TuneRow paper = measure.evaluatePreset(online, wide, jobs);
     f.wideRuns = static_cast<int>(wide.size());
     for (std::size_t i = 0; i < s.scenarios.size(); ++i) {
         f.adaptGain.push_back(pairedSummary(rmseOf(pick.runs[i]), rmseOf(twin.runs[i])));
@@ -543,6 +562,37 @@ bool writeTuneOutputs(TuneRunner &runner, const std::vector<TuneRow> &rows, int 
     if (summary)
         *summary = summaryText(s, rows, f);
     return true;
+}
+
+TuneHeadline tuneHeadline(TuneRunner &runner, const std::vector<TuneRow> &rows, int jobs,
+                          std::atomic<bool> *stop)
+{
+    const TuneSettings &s = runner.settings();
+    const int validationCount = s.rescore > 0 ? s.rescore : std::max(s.variations, 4);
+    Figures f;
+    pickOnValidation(runner, rows, jobs, variations(s, 1, validationCount), f, stop);
+    TuneHeadline h;
+    h.pick = f.pick >= 0 ? f.pick : f.searchPick;
+    if (h.pick < 0)
+        return h;
+    const TuneRow &p = rows[static_cast<std::size_t>(h.pick)];
+    h.edge = edgeNote(s.space, p.x);
+    h.validation = f.pick >= 0 ? QStringLiteral("validation set (%1 variations): accuracy %2, "
+                                                "smoothness %3")
+                                     .arg(validationCount)
+                                     .arg(g6(f.validation.accuracy), g6(f.validation.smoothness))
+                               : QStringLiteral("validation set: not scored (stopped)");
+    if (f.pick >= 0 && !(stop && stop->load()))
+        scoreTestSet(runner, rows, jobs, f, stop);
+    for (std::size_t i = 0; i < f.test.size(); ++i)
+        h.test << QStringLiteral("%1: median ratio %2, p90 %3, worst %4, TV(u) ≤ %5×")
+                      .arg(s.scenarioNames[static_cast<int>(i)], withInterval(f.test[i].rmse),
+                           g6(f.test[i].rmse.p90), g6(f.test[i].rmse.worst), g6(f.test[i].tvWorst));
+    if (!f.test.empty())
+        h.testSet = QStringLiteral("test set (%1 seeds × 9 plants, paired with the paper's online "
+                                   "settings)")
+                        .arg(s.testSeeds);
+    return h;
 }
 
 } // namespace riasmc::app
