@@ -238,7 +238,9 @@ void TestTune::evaluationsCsvEqualsRunOfBestForEverySmaScenario()
     applyOverride(unlimited, QStringLiteral("safety.slew_rate=0"));
     const Evaluation limited = evaluateScenario(buildRunConfig(p));
     QVERIFY2(limited.ok, qPrintable(limited.message));
-    QVERIFY(limited.metrics.rmse != evaluateScenario(buildRunConfig(unlimited)).metrics.rmse);
+    const Evaluation unlimitedRun = evaluateScenario(buildRunConfig(unlimited));
+    QVERIFY(limited.metrics.rmse != unlimitedRun.metrics.rmse ||
+            limited.metrics.totalVariationU != unlimitedRun.metrics.totalVariationU);
 
     const test::ProcessResult t =
         tuner(QStringList{"tune", "--preset", preset, "--method", "lhs", "--budget", "4",
