@@ -244,8 +244,11 @@ void TestTune::evaluationsCsvEqualsRunOfBestForEverySmaScenario()
 
     const test::ProcessResult t =
         tuner(QStringList{"tune", "--preset", preset, "--method", "lhs", "--budget", "4",
-                          "--variations", "1", "--rescore", "1", "--seed", "3", "--out",
-                          dir.filePath("best.json"), "--report", dir.filePath("r")} +
+                          "--variations", "1", "--rescore", "1", "--seed", "3",
+                          // 4 s at 0.1 A/s settle no set-point: the metrics are compared, not
+                          // the settling (--allow-unsettled keeps every candidate feasible)
+                          "--allow-unsettled", "--out", dir.filePath("best.json"), "--report",
+                          dir.filePath("r")} +
               set);
     QVERIFY2(t.code == 0, qPrintable(t.err));
     const QJsonObject best = QJsonDocument::fromJson(readAll(dir.filePath("best.json"))).object();
