@@ -1,5 +1,6 @@
 #include "app/commands_tune.h"
 
+#include "app/calibrate.h"
 #include "app/cli_options.h"
 #include "app/commands.h"
 #include "app/file_names.h"
@@ -139,6 +140,11 @@ QString tuneHelpText()
         "                            (default 1)\n"
         "  --seed-stat mean|median|worst|Q   what counts over a variation's K seeds (default\n"
         "                            mean)\n"
+        "  --plant PLANT.json        tune on this plant (e.g. what calibrate wrote): its plant\n"
+        "                            parameters replace each scenario's; the scenario's\n"
+        "                            disturbance schedules stay\n"
+        "  --variations-from PLANT.json   the box's load and h from the 95 % intervals of a\n"
+        "                            calibrated preset's calibration section\n"
         "  --box load=LO:HI,h=LO:HI,noise=LO:HI   the box the training and validation\n"
         "                            variations lie in, factors on the preset's values\n"
         "                            (default load=0.9:1.1,h=0.8:1.2,noise=1:2)\n"
@@ -205,17 +211,79 @@ void checkTuneOutputs(const CommandOptions &p)
     checkOutputFiles(files);
 }
 
+/// --plant: the plant section of a preset (a calibrated plant); only an SMA plant.
+QJsonObject tunePlant(const QString &path)
+{
+    const QJsonObject plant = loadPreset(path).value(QStringLiteral("plant")).toObject();
+    if (plant.value(QStringLiteral("type")).toString() != QLatin1String("sma"))
+        throw ConfigError{QStringLiteral("tune: --plant ") + path +
+                          QStringLiteral(": its plant.type is '") +
+                          plant.value(QStringLiteral("type")).toString() +
+                          QStringLiteral("': --plant takes an SMA plant (plant.type = \"sma\")")};
+    return plant;
+}
+
+/// The scenario's preset with the plant's parameters in place of its own; the scenario's
+/// disturbance schedules (load events, force pulses, lateral) stay the scenario's.
+QJsonObject withPlant(QJsonObject preset, const QJsonObject &plant, const QString &path)
+{
+    QJsonObject own = preset.value(QStringLiteral("plant")).toObject();
+    if (own.value(QStringLiteral("type")).toString() != QLatin1String("sma"))
+        throw ConfigError{QStringLiteral("tune: --plant ") + path + QStringLiteral(": scenario ") +
+                          preset.value(QStringLiteral("name")).toString() +
+                          QStringLiteral(" does not simulate the SMA rig")};
+    static const QStringList schedules = {
+        QStringLiteral("load_events"), QStringLiteral("force_pulses"), QStringLiteral("lateral")};
+    for (auto it = plant.begin(); it != plant.end(); ++it)
+        if (!schedules.contains(it.key()))
+            own.insert(it.key(), it.value());
+    preset.insert(QStringLiteral("plant"), own);
+    return preset;
+}
+
+/// --variations-from: the box's load and h as the calibration's 95 % intervals, as factors
+/// on the estimates (the noise range stays the default).
+VariationBox boxFromCalibration(const QString &path)
+{
+    const CalibrationSummary c = calibrationSummary(loadPreset(path));
+    if (!c.found)
+        throw ConfigError{QStringLiteral("tune: --variations-from ") + path +
+                          QStringLiteral(": no calibration section (write one with "
+                                         "`riasmc-tuner calibrate ... --out PLANT.json`)")};
+    VariationBox box;
+    auto range = [&](const QString &key, VariationBox::Range &r) {
+        for (const CalibrationSummary::Interval &iv : c.intervals)
+            if (iv.key == key) {
+                if (!iv.identifiable || !(iv.value > 0.0) || !(iv.hi >= iv.lo))
+                    throw ConfigError{QStringLiteral("tune: --variations-from ") + path +
+                                      QStringLiteral(": ") + key +
+                                      QStringLiteral(" has no usable 95 % interval")};
+                r.centre = (iv.lo + iv.hi) / (2.0 * iv.value);
+                r.half = (iv.hi - iv.lo) / (2.0 * iv.value);
+                return;
+            }
+        throw ConfigError{QStringLiteral("tune: --variations-from ") + path +
+                          QStringLiteral(": the calibration did not fit ") + key};
+    };
+    range(QStringLiteral("plant.load_kg"), box.load);
+    range(QStringLiteral("plant.convection"), box.convection);
+    return box;
+}
+
 } // namespace
 
 int commandTune(const QStringList &args)
 {
-    CommandOptions p(
-        QStringLiteral("tune"),
-        {"budget",     "space",     "variations", "robust",     "pick",         "out",
-         "report",     "jobs",      "seed",       "method",     "population",   "rescore",
-         "write-plan", "plan",      "shard",      "merge",      "max-accuracy", "max-smoothness",
-         "seeds",      "seed-stat", "test-seed",  "test-seeds", "box"},
-        {"preset", "set"}, {"help", "allow-unsettled"});
+    CommandOptions p(QStringLiteral("tune"), {"budget",         "space",        "variations",
+                                              "robust",         "pick",         "out",
+                                              "report",         "jobs",         "seed",
+                                              "method",         "population",   "rescore",
+                                              "write-plan",     "plan",         "shard",
+                                              "merge",          "max-accuracy", "max-smoothness",
+                                              "seeds",          "seed-stat",    "test-seed",
+                                              "test-seeds",     "box",          "plant",
+                                              "variations-from"},
+                     {"preset", "set"}, {"help", "allow-unsettled"});
     p.parse(args); // a refusal: ConfigError, exit 2 (runCommandLine)
     if (p.isSet(QStringLiteral("help"))) {
         out() << tuneHelpText();
@@ -235,10 +303,12 @@ int commandTune(const QStringList &args)
     if (merge && shard)
         throw ConfigError{QStringLiteral("tune: --shard and --merge exclude each other")};
     if (planIn) {
-        for (const char *o :
-             {"preset", "budget", "space", "variations", "robust", "pick", "seed", "method",
-              "population", "rescore", "set", "allow-unsettled", "max-accuracy", "max-smoothness",
-              "seeds", "seed-stat", "test-seed", "test-seeds", "box"})
+        for (const char *o : {"preset",         "budget",         "space", "variations",
+                              "robust",         "pick",           "seed",  "method",
+                              "population",     "rescore",        "set",   "allow-unsettled",
+                              "max-accuracy",   "max-smoothness", "seeds", "seed-stat",
+                              "test-seed",      "test-seeds",     "box",   "plant",
+                              "variations-from"})
             if (p.isSet(QLatin1String(o)))
                 throw ConfigError{QStringLiteral("tune: --") + QLatin1String(o) +
                                   QStringLiteral(" comes from the plan: not with --plan")};
@@ -331,8 +401,13 @@ int commandTune(const QStringList &args)
         if (!p.isSet(QStringLiteral("budget")))
             throw ConfigError{QStringLiteral("tune: --budget N is required")};
         settings.budget = intOption(p, QStringLiteral("budget"), 200, 1, 1000000);
+        QJsonObject plant; // --plant: the plant parameters every scenario takes
+        if (p.isSet(QStringLiteral("plant")))
+            plant = tunePlant(p.value(QStringLiteral("plant")));
         for (const QString &name : presets) {
             QJsonObject preset = loadPreset(name);
+            if (!plant.isEmpty())
+                preset = withPlant(preset, plant, p.value(QStringLiteral("plant")));
             for (const QString &s : p.values(QStringLiteral("set")))
                 applyOverride(preset, s);
             buildRunConfig(preset);
@@ -352,8 +427,13 @@ int commandTune(const QStringList &args)
         settings.rescore = intOption(p, QStringLiteral("rescore"), 0, 1, 1000);
         settings.seeds = intOption(p, QStringLiteral("seeds"), 1, 1, 100);
         settings.testSeeds = intOption(p, QStringLiteral("test-seeds"), 30, 0, 10000);
+        if (p.isSet(QStringLiteral("box")) && p.isSet(QStringLiteral("variations-from")))
+            throw ConfigError{QStringLiteral("tune: --box and --variations-from both set the "
+                                             "variation box: give one")};
         if (p.isSet(QStringLiteral("box")))
             settings.box = VariationBox::parse(p.value(QStringLiteral("box")));
+        if (p.isSet(QStringLiteral("variations-from")))
+            settings.box = boxFromCalibration(p.value(QStringLiteral("variations-from")));
         if (p.isSet(QStringLiteral("test-seed"))) {
             bool ok = false;
             settings.testSeed = p.value(QStringLiteral("test-seed")).toULongLong(&ok);

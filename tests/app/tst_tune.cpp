@@ -58,6 +58,7 @@ class TestTune : public QObject
     Q_OBJECT
 
 private slots:
+    void tunesOnACalibratedPlant();
     void weightModesAsKeys();
     void legacyTypesKeepWorking();
     void weightModeConflictsRefused();
@@ -154,6 +155,72 @@ void TestTune::legacyTypesKeepWorking()
                QStringLiteral("--set"), QStringLiteral("controller.type=riasmc-fixed-placed"),
                QStringLiteral("--set"), QStringLiteral("scenario.duration_s=1")});
     QVERIFY2(r.code == 0, qPrintable(r.err));
+}
+
+void TestTune::tunesOnACalibratedPlant()
+{
+    // --plant: the calibrated plant's parameters replace the scenario's, its schedules stay;
+    // --variations-from: the box's load and h are the calibration's 95 % intervals.
+    QTemporaryDir dir;
+    const QString plant = dir.filePath("my-rig.json");
+    QVERIFY(writeFile(plant, QByteArray(R"({"name": "my-rig", "description": "calibrated",
+        "plant": {"type": "sma", "convection": 77, "load_kg": 0.61, "load_events": [[1, 0.5]]},
+        "calibration": {"residual_std_m": 1e-5, "residual_mean_m": 0, "estimates": {
+          "plant.load_kg": {"value": 0.61, "identifiable": true, "ci95": [0.59, 0.63]},
+          "plant.convection": {"value": 77, "identifiable": true, "ci95": [70, 84]}}}})")));
+    const QStringList search{"tune",
+                             "--preset",
+                             "sma-load-200g",
+                             "--method",
+                             "lhs",
+                             "--budget",
+                             "3",
+                             "--variations",
+                             "1",
+                             "--rescore",
+                             "1",
+                             "--test-seeds",
+                             "0",
+                             "--set",
+                             "scenario.duration_s=4",
+                             "--set",
+                             "scenario.metrics_from_s=1",
+                             "--allow-unsettled"};
+    const test::ProcessResult t =
+        tuner(search + QStringList{"--plant", plant, "--variations-from", plant, "--out",
+                                   dir.filePath("best.json"), "--report", dir.filePath("r")});
+    QVERIFY2(t.code == 0, qPrintable(t.err));
+    const QJsonObject p = QJsonDocument::fromJson(readAll(dir.filePath("best.json")))
+                              .object()
+                              .value("plant")
+                              .toObject();
+    QCOMPARE(p.value("convection").toDouble(), 77.0);
+    QCOMPARE(p.value("load_kg").toDouble(), 0.61);
+    // The scenario's load events, not the calibrated preset's.
+    QCOMPARE(p.value("load_events").toArray().first().toArray().first().toDouble(), 10.0);
+    const QString report = QString::fromUtf8(readAll(dir.filePath("r/report.md")));
+    QVERIFY2(report.contains(QStringLiteral("load × 0.9672–1.033, h × 0.9091–1.091")),
+             qPrintable(report.left(800)));
+
+    // Refused before anything runs: a plant that is not the SMA rig's, a preset without a
+    // calibration section, --box with --variations-from.
+    const QString bare = dir.filePath("bare.json");
+    QVERIFY(writeFile(bare, QByteArray(R"({"name": "bare", "description": "no calibration",
+        "plant": {"type": "sma"}})")));
+    const struct
+    {
+        QStringList args;
+        const char *says;
+    } bad[] = {
+        {{"--plant", "paper-section5"}, "--plant takes an SMA plant"},
+        {{"--variations-from", bare}, "no calibration section"},
+        {{"--variations-from", plant, "--box", "load=0.9:1.1"}, "give one"},
+    };
+    for (const auto &b : bad) {
+        const test::ProcessResult r = tuner(search + b.args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(QLatin1String(b.says)), qPrintable(r.err));
+    }
 }
 
 void TestTune::weightModeConflictsRefused()
