@@ -680,10 +680,14 @@ int runCommandLine(const QStringList &args)
     // The commands; tune has a help text of its own (tune --help).
     using Command = int (*)(const QStringList &);
     static const QList<QPair<QString, Command>> kCommands = {
-        {QStringLiteral("run"), commandRun},          {QStringLiteral("presets"), commandPresets},
-        {QStringLiteral("devices"), commandDevices},  {QStringLiteral("identify"), commandIdentify},
-        {QStringLiteral("compare"), commandCompare},  {QStringLiteral("tune"), commandTune},
-        {QStringLiteral("ethercat"), commandEthercat}, {QStringLiteral("calibrate"), commandCalibrate}};
+        {QStringLiteral("run"), commandRun},
+        {QStringLiteral("presets"), commandPresets},
+        {QStringLiteral("devices"), commandDevices},
+        {QStringLiteral("identify"), commandIdentify},
+        {QStringLiteral("compare"), commandCompare},
+        {QStringLiteral("tune"), commandTune},
+        {QStringLiteral("ethercat"), commandEthercat},
+        {QStringLiteral("calibrate"), commandCalibrate}};
     const auto found = std::find_if(kCommands.begin(), kCommands.end(),
                                     [&](const auto &c) { return c.first == command; });
     if (found != kCommands.end()) {

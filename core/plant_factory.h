@@ -44,7 +44,8 @@ const char *plantTypeName(PlantConfig::Type type);
 std::optional<PlantConfig::Type> plantTypeFromName(const std::string &name);
 
 /// The refusal (naming plant.KEY, the value and what is valid: the rows of the plant's table,
-/// core/plant_table.h, then its checks across rows) or nullopt; a warning that does not refuse (an SMA load above the recommended stress) goes to *warning.
+/// core/plant_table.h, then its checks across rows) or nullopt; a warning that does not refuse (an
+/// SMA load above the recommended stress) goes to *warning.
 std::optional<std::string> validatePlantConfig(const PlantConfig &config, std::string *warning);
 
 /// The plant. Throws std::invalid_argument with validatePlantConfig()'s message when invalid.

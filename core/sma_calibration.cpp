@@ -557,7 +557,10 @@ SmaCalibResult fitSmaPlant(const SmaParams &base, const std::vector<SmaRecording
     std::vector<double> costs(points.size(), std::numeric_limits<double>::infinity());
     std::mutex mutex;
     std::atomic<int> next{0}, done{0};
-    auto work = [&] {
+    int reported = 0;
+    // One loop for every thread; the calling thread (reports) also reports progress between
+    // its starts.
+    auto work = [&](bool reports) {
         std::vector<double> scratch;
         for (int s = next++; s < static_cast<int>(points.size()); s = next++) {
             if (options.stop && options.stop->load())
@@ -572,37 +575,18 @@ SmaCalibResult fitSmaPlant(const SmaParams &base, const std::vector<SmaRecording
             points[s] = z;
             costs[s] = c;
             ++done;
+            if (reports && options.progress) {
+                reported = done;
+                options.progress(reported, starts, *std::min_element(costs.begin(), costs.end()));
+            }
         }
     };
     {
         std::vector<std::thread> threads;
         const int jobs = std::min(std::max(1, options.jobs), starts);
         for (int j = 1; j < jobs; ++j)
-            threads.emplace_back(work);
-        // The calling thread works too and reports progress between its starts.
-        std::vector<double> scratch;
-        int reported = 0;
-        for (int s = next++; s < static_cast<int>(points.size()); s = next++) {
-            if (options.stop && options.stop->load())
-                break;
-            std::vector<double> z = points[s];
-            auto f = [&](const std::vector<double> &zz) {
-                ++evaluations;
-                return pb.cost(toValues(zz), scratch);
-            };
-            const double c = search(f, z, options.maxEvaluations, options.stop);
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                points[s] = z;
-                costs[s] = c;
-                ++done;
-            }
-            if (options.progress) {
-                std::lock_guard<std::mutex> lock(mutex);
-                reported = done;
-                options.progress(reported, starts, *std::min_element(costs.begin(), costs.end()));
-            }
-        }
+            threads.emplace_back(work, false);
+        work(true);
         for (std::thread &t : threads)
             t.join();
         if (options.progress && reported != done)
